@@ -1,0 +1,48 @@
+cmake_minimum_required(VERSION 3.24)
+project(dustcake VERSION 0.1.0 LANGUAGES C CXX
+        DESCRIPTION "Contact physics of micron-sized dust grains to material tables for porous-dust SPH")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(DUSTCAKE_BUILD_TOOLS "Build the dustcake command-line tool" ON)
+option(DUSTCAKE_BUILD_TESTS "Build the test suite" ON)
+option(DUSTCAKE_BUILD_BENCH "Build the benchmarks (target 'bench')" ON)
+option(DUSTCAKE_WITH_OPENMP "Use OpenMP threads in the N-body engine" ON)
+
+# Warnings: on and clean, for our own targets only.
+add_library(dustcake_warnings INTERFACE)
+target_compile_options(dustcake_warnings INTERFACE -Wall -Wextra -Wpedantic)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(GSL REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+if(DUSTCAKE_WITH_OPENMP)
+  find_package(OpenMP REQUIRED COMPONENTS CXX)
+endif()
+
+# Version/provenance string baked into outputs.
+execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE DUSTCAKE_GIT_SHA OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT DUSTCAKE_GIT_SHA)
+  set(DUSTCAKE_GIT_SHA "unknown")
+endif()
+configure_file(lib/dustcake/core/version.hpp.in ${CMAKE_BINARY_DIR}/generated/dustcake/core/version.hpp @ONLY)
+
+add_subdirectory(lib)
+if(DUSTCAKE_BUILD_TOOLS)
+  add_subdirectory(tools)
+endif()
+if(DUSTCAKE_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+if(DUSTCAKE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,9 @@
+# Benchmarks are never part of the test run. `cmake --build build --target bench` builds and runs them.
+file(GLOB DUSTCAKE_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(DUSTCAKE_BENCH_SOURCES)
+  add_executable(dustcake_bench ${DUSTCAKE_BENCH_SOURCES})
+  set_target_properties(dustcake_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+  target_link_libraries(dustcake_bench PRIVATE dustcake::dustcake dustcake_warnings)
+  add_custom_target(bench COMMAND $<TARGET_FILE:dustcake_bench> DEPENDS dustcake_bench USES_TERMINAL
+                    COMMENT "Running dustcake benchmarks")
+endif()

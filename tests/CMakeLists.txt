@@ -1,0 +1,32 @@
+find_package(doctest REQUIRED)
+include(${doctest_DIR}/doctest.cmake)
+
+# Unit/physics tests: every .cpp under tests/<module>/ except tests/validation/ and tests/cli/.
+file(GLOB_RECURSE DUSTCAKE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+list(FILTER DUSTCAKE_TEST_SOURCES EXCLUDE REGEX "/tests/(validation|cli|reader|fuzz)/")
+add_executable(dustcake_tests ${DUSTCAKE_TEST_SOURCES})
+target_include_directories(dustcake_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(dustcake_tests PRIVATE dustcake::dustcake doctest::doctest dustcake_warnings)
+target_compile_definitions(dustcake_tests PRIVATE DUSTCAKE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+doctest_discover_tests(dustcake_tests PROPERTIES LABELS "unit")
+
+# Long validation runs: `ctest -L validation`.
+file(GLOB DUSTCAKE_VALIDATION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/validation/*.cpp)
+if(DUSTCAKE_VALIDATION_SOURCES)
+  add_executable(dustcake_validation ${DUSTCAKE_VALIDATION_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/support/main.cpp)
+  target_include_directories(dustcake_validation PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(dustcake_validation PRIVATE dustcake::dustcake doctest::doctest dustcake_warnings)
+  target_compile_definitions(dustcake_validation PRIVATE DUSTCAKE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  doctest_discover_tests(dustcake_validation PROPERTIES LABELS "validation")
+endif()
+
+# Command-line tests (exit codes, messages, JSON keys).
+if(DUSTCAKE_BUILD_TOOLS)
+  file(GLOB DUSTCAKE_CLI_TEST_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cmake)
+  foreach(f ${DUSTCAKE_CLI_TEST_FILES})
+    include(${f})
+  endforeach()
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/reader/CMakeLists.txt)
+  add_subdirectory(reader)
+endif()
