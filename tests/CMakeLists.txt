@@ -13,7 +13,7 @@ doctest_discover_tests(dustcake_tests PROPERTIES LABELS "unit")
 # Long validation runs: `ctest -L validation`.
 file(GLOB DUSTCAKE_VALIDATION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/validation/*.cpp)
 if(DUSTCAKE_VALIDATION_SOURCES)
-  add_executable(dustcake_validation ${DUSTCAKE_VALIDATION_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/support/main.cpp)
+  add_executable(dustcake_validation ${DUSTCAKE_VALIDATION_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/support/doctest_main.cpp)
   target_include_directories(dustcake_validation PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(dustcake_validation PRIVATE dustcake::dustcake doctest::doctest dustcake_warnings)
   target_compile_definitions(dustcake_validation PRIVATE DUSTCAKE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

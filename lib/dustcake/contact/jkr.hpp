@@ -1,0 +1,87 @@
+#pragma once
+// JKR normal contact (Johnson, Kendall & Roberts 1971) in the conventions of Dominik & Tielens 1997 and
+// Paszun & Dominik 2008 ("PD08", equation numbers of the seed paper). SI units throughout.
+// gamma is the surface energy per surface (work of adhesion w = 2 gamma). Overlap delta > 0 in compression
+// (PD08 eq. 4.12). These free functions are the single source of the formulas: the closed-form tables and
+// the N-body engine's normal sub-model call exactly these.
+#include <limits>
+
+namespace dustcake::contact {
+
+/// Reduced radius R = (1/r1 + 1/r2)^-1 [m]. Pass r2 = +inf for a flat (then R = r1).
+double reduced_radius(double r1, double r2);
+/// Effective modulus 1/E* = (1-nu1^2)/E1 + (1-nu2^2)/E2 [Pa] (PD08 after eq. 4.5).
+double effective_modulus(double E1, double nu1, double E2, double nu2);
+/// Shear modulus G = E/(2(1+nu)) [Pa].
+double shear_modulus(double E, double nu);
+/// Effective tangential modulus 1/G* = (2-nu1)/G1 + (2-nu2)/G2 [Pa] (Wada et al. 2007).
+double effective_shear_modulus(double E1, double nu1, double E2, double nu2);
+
+/// Pull-off force Fc = 3 pi gamma R [N] (PD08 eq. 4.1).
+double pull_off_force(double gamma, double R);
+/// Zero-load contact radius a0 = (9 pi gamma R^2 / E*)^(1/3) [m] (PD08 eq. 4.5).
+double equilibrium_contact_radius(double gamma, double R, double E_star);
+/// Equilibrium overlap delta0 = a0^2/(3R) [m] (F = 0).
+double equilibrium_overlap(double a0, double R);
+/// Critical (rupture) overlap magnitude delta_c = a0^2 / (2 * 6^(1/3) R) [m]; the contact breaks at
+/// delta = -delta_c, where d delta/da = 0 (x = 6^(-2/3)).
+double critical_overlap(double a0, double R);
+/// Normal stiffness at equilibrium k_n = (6/5) E* a0 = (6/5)(9 pi gamma R^2 E*^2)^(1/3) [N/m] (PD08 eq. 4.25).
+double normal_stiffness(double a0, double E_star);
+
+/// F(a) = 4 Fc [x^3 - x^(3/2)], x = a/a0 [N], positive repulsive (PD08 eq. 4.13).
+double force_of_radius(double a, double a0, double Fc);
+/// delta(a) = (a0^2/R) [x^2 - (2/3) x^(1/2)] [m] (PD08 eqs. 4.15, 4.20).
+double overlap_of_radius(double a, double a0, double R);
+/// d delta / d a [dimensionless].
+double doverlap_dradius(double a, double a0, double R);
+/// Contact radius on the stable branch (x >= 6^(-2/3)) for an overlap delta >= -delta_c [m].
+/// Closed form (Ferrari's resolvent cubic) polished by Newton steps to machine precision.
+/// Throws DomainError for delta < -delta_c (beyond rupture; no stable branch).
+double radius_of_overlap(double delta, double a0, double R);
+/// Same with Newton iterations only, from a starting guess a_guess (> 0); used as an independent check.
+double radius_of_overlap_newton(double delta, double a0, double R, double a_guess);
+
+/// Elastic energy stored along the JKR curve, U(a) = int F d delta, zero at a = 0 [J] (PD08 eq. 4.16):
+/// U = 4 Fc (a0^2/R) [(2/5) x^5 - (2/3) x^(7/2) + (1/6) x^2].
+double elastic_energy(double a, double a0, double R, double Fc);
+
+/// Dimensionless x = a/a0 at the characteristic points.
+inline constexpr double x_rupture() { return 0.30285343213869; }    ///< 6^(-2/3)
+inline constexpr double x_snap_in() { return 0.76314448418259; }    ///< (2/3)^(2/3): delta = 0 on the stable branch
+inline constexpr double x_max_tension() { return 0.62996052494744; }  ///< 4^(-1/3): F = -Fc
+
+/// A pair's JKR scales, precomputed once (sphere-sphere or sphere-flat).
+struct Jkr {
+  double R = 0;        ///< reduced radius [m]
+  double E_star = 0;   ///< effective modulus [Pa]
+  double gamma = 0;    ///< surface energy per surface [J m^-2]
+  double Fc = 0;       ///< pull-off force [N]
+  double a0 = 0;       ///< zero-load contact radius [m]
+  double delta0 = 0;   ///< equilibrium overlap [m]
+  double delta_c = 0;  ///< rupture overlap magnitude [m]
+  double k_n = 0;      ///< normal stiffness at equilibrium [N/m]
+
+  static Jkr make(double gamma, double R, double E_star);
+
+  double force(double delta) const;               ///< F(delta) on the stable branch [N]
+  double contact_radius(double delta) const { return radius_of_overlap(delta, a0, R); }
+  double energy(double delta) const;              ///< U(delta) [J]
+  /// Energy to break a resting contact, U(x_rupture) - U(1) = 1.54259 Fc delta_c [J].
+  double breaking_energy() const;
+  /// Energy lost in one cycle formed at delta = 0 and broken at -delta_c: U(x_rupture) - U(x_snap_in)
+  /// = 0.93550 Fc delta_c [J]; the undamped head-on sticking threshold.
+  double cycle_energy() const;
+  /// Loaded contact radius for a normal load F (PD08 eq. 4.6/4.8, Johnson's JKR with w = 2 gamma) [m].
+  double loaded_contact_radius(double F) const;
+  /// Contact pressure profile p(r) under a contact of radius a (PD08 eq. 4.4) [Pa]; r < a.
+  double pressure(double r, double a) const;
+};
+
+/// Loaded contact radius a^3 = (3R/4E*)[F + 6 pi gamma R + sqrt((6 pi gamma R)^2 + 12 pi gamma R F)] [m]
+/// (PD08 eq. 4.6/4.8). F >= -(3/2) pi gamma R.
+double loaded_contact_radius(double F, double gamma, double R, double E_star);
+/// PD08 eq. 4.4: p(r) = (6Fc/pi a0^2)(a/a0)(1-r^2/a^2)^(1/2) - (2Fc/pi a0^2)(a/a0)^(-1/2)(1-r^2/a^2)^(-1/2) [Pa].
+double contact_pressure(double r, double a, double a0, double Fc);
+
+}  // namespace dustcake::contact

@@ -1,0 +1,60 @@
+#include "dustcake/contact/waves.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include "dustcake/core/error.hpp"
+
+namespace dustcake::contact {
+
+using std::numbers::pi;
+
+std::string_view to_string(ChainSprings c) { return c == ChainSprings::pd08 ? "pd08" : "n-minus-one"; }
+std::string_view to_string(RollingSpring c) {
+  switch (c) {
+    case RollingSpring::pd08: return "pd08";
+    case RollingSpring::no_slip: return "no-slip";
+    case RollingSpring::wada: return "wada";
+  }
+  return "?";
+}
+ChainSprings parse_chain_springs(std::string_view s) {
+  if (s == "pd08") return ChainSprings::pd08;
+  if (s == "n-minus-one") return ChainSprings::n_minus_one;
+  throw InputError("chain spring convention", std::string(s), "pd08 or n-minus-one");
+}
+RollingSpring parse_rolling_spring(std::string_view s) {
+  if (s == "pd08" || s == "6pi") return RollingSpring::pd08;
+  if (s == "no-slip" || s == "3pi") return RollingSpring::no_slip;
+  if (s == "wada" || s == "12pi") return RollingSpring::wada;
+  throw InputError("rolling spring convention", std::string(s), "pd08 (6 pi gamma), no-slip (3 pi gamma) or wada (12 pi gamma)");
+}
+double rolling_spring_constant(RollingSpring conv, double gamma) {
+  switch (conv) {
+    case RollingSpring::pd08: return 6.0 * pi * gamma;
+    case RollingSpring::no_slip: return 3.0 * pi * gamma;
+    case RollingSpring::wada: return 12.0 * pi * gamma;
+  }
+  return 0.0;
+}
+
+double chain_sound_speed(int n, double r0, double delta0, double k, double m, ChainSprings conv) {
+  if (n != 0 && n < 2) throw InputError("chain length", std::to_string(n), ">= 2 grains (0 for an infinite chain)");
+  double f = 1.0;
+  if (n != 0) f = conv == ChainSprings::pd08 ? 1.0 - 1.0 / n : std::sqrt((n - 1.0) / n);
+  return f * (2.0 * r0 - delta0) * std::sqrt(k / m);
+}
+
+double vibration_period(double mu, double k) { return 2.0 * pi * std::sqrt(mu / k); }
+
+double weak_damping_constant(double mu, double k, double decay, double periods) {
+  require_in_range("damping decay fraction", decay, 0.0, 1.0);
+  require_positive("damping periods", periods);
+  return mu * std::log(1.0 / (1.0 - decay)) / (periods * vibration_period(mu, k));
+}
+
+double sphere_volume(double r) { return 4.0 / 3.0 * pi * r * r * r; }
+double sphere_mass(double r, double rho) { return sphere_volume(r) * rho; }
+
+}  // namespace dustcake::contact

@@ -1,0 +1,11 @@
+#pragma once
+// One setup function per subcommand (cmd_<name>.cpp). Each binds its options and installs a callback that
+// calls library code; main() only calls the setups. Callbacks throw dustcake::Error on bad input.
+#include <CLI/CLI.hpp>
+
+namespace dustcake::cli {
+
+void setup_analytic(CLI::App& app);
+void setup_materials(CLI::App& app);
+
+}  // namespace dustcake::cli
