@@ -52,6 +52,7 @@ PairProperties pair_properties(const Material& m1, double r1, const Material& m2
   p.asperity_epsilon = 0.5 * (m1.asperity_epsilon + m2.asperity_epsilon);
   p.period = vibration_period(p.mu, p.jkr.k_n);
   p.t_c = std::sqrt(mass1 * p.jkr.delta_c / p.jkr.Fc);
+  p.viscoelastic_time = 0.5 * (m1.viscoelastic_time + m2.viscoelastic_time);
   return p;
 }
 

@@ -43,6 +43,7 @@ struct PairProperties {
   double asperity_epsilon = 0;  ///< eps of the pair (mean of the two materials) [J m^-2]
   double period = 0;       ///< normal vibration period 2 pi sqrt(mu/k_n) [s]
   double t_c = 0;          ///< characteristic time sqrt(m delta_c / Fc) with the monomer mass m [s]
+  double viscoelastic_time = 0;  ///< T_vis of the pair (mean of the two materials) [s]
   PairOptions options;
 };
 

@@ -1,0 +1,186 @@
+#include "dustcake/nbody/models.hpp"
+
+#include <cmath>
+
+#include "dustcake/contact/sticking.hpp"
+#include "dustcake/contact/waves.hpp"
+#include "dustcake/core/error.hpp"
+
+namespace dustcake::nbody {
+
+namespace {
+template <class V>
+void store(std::vector<V>& v, int pt, V value) {
+  if (pt != static_cast<int>(v.size())) throw Error("sub-model precompute: pair types must be added in order");
+  v.push_back(value);
+}
+}  // namespace
+
+// ---------------------------------------------------------------- normal
+void NormalJkr::precompute(int pt, const contact::PairProperties& p) { store(m_jkr, pt, p.jkr); }
+
+void NormalJkr::evaluate(int pt, double delta, double& a, double& Fn) const {
+  const auto& j = m_jkr[pt];
+  a = contact::radius_of_overlap(delta, j.a0, j.R);
+  Fn = contact::force_of_radius(a, j.a0, j.Fc);
+}
+
+// ---------------------------------------------------------------- damping
+void DampingPd08::precompute(int pt, const contact::PairProperties& p) {
+  require_in_range("damping decay fraction", m_decay, 0.0, 1.0);
+  require_positive("damping periods", m_periods);
+  store(m_c, pt, contact::weak_damping_constant(p.mu, p.jkr.k_n, m_decay, m_periods));
+}
+
+void DampingViscoelastic::precompute(int pt, const contact::PairProperties& p) {
+  if (!(p.viscoelastic_time > 0.0)) {
+    throw InputError("viscoelastic damping: material viscoelastic_time", format_number(p.viscoelastic_time) + " s",
+                     "> 0 s (set viscoelastic_time in the material, or use --damping none|pd08)");
+  }
+  if (!(p.nu > 0.0)) throw InputError("viscoelastic damping: Poisson ratio", format_number(p.nu), "> 0");
+  store(m_c, pt, 2.0 * p.viscoelastic_time * p.jkr.E_star / (p.nu * p.nu));
+}
+
+// ---------------------------------------------------------------- rolling
+void RollingWada::precompute(int pt, const contact::PairProperties& p) {
+  if (!(p.xi_roll > 0.0)) throw InputError("rolling: critical displacement xi_crit", format_number(p.xi_roll), "> 0 m");
+  store(m_k, pt, p.k_r);
+  m_R.push_back(p.jkr.R);
+  m_xi_crit.push_back(p.xi_roll);
+}
+
+double RollingWada::energy(int pt, const ContactGeometry&, const ContactState& s) const {
+  return 0.5 * m_k[pt] * displacement(pt, s).squaredNorm();
+}
+
+void RollingWada::compute(int pt, const ContactGeometry&, const ContactState& s, TangentialResult& out) const {
+  // U = 1/2 k_r R^2 |n1 + n2|^2; rotating grain i by d theta changes n1 by d theta x n1, so
+  // dU = k_r R^2 d theta . (n1 x n2) and M1 = -k_r R^2 (n1 x n2) = -M2 (physics.md section 3).
+  const double R = m_R[pt];
+  const Eigen::Vector3d M = -m_k[pt] * R * R * s.n1.cross(s.n2);
+  out.M1 += M;
+  out.M2 -= M;
+}
+
+double RollingWada::plastic_update(int pt, const ContactGeometry&, ContactState& s) const {
+  const double R = m_R[pt], xc = m_xi_crit[pt];
+  const Eigen::Vector3d u = 0.5 * (s.n1 + s.n2);  // xi = 2 R u
+  const double xi = 2.0 * R * u.norm();
+  if (xi <= xc) return 0.0;
+  const double E_before = 0.5 * m_k[pt] * xi * xi;
+  // Wada07 appendix: move both pointers back until |xi| = xi_crit. Done exactly: n1 = u + w, n2 = u - w with
+  // u perpendicular to w; scale u to |u| = xi_crit / 2R and w to keep the pointers unit vectors.
+  Eigen::Vector3d w = 0.5 * (s.n1 - s.n2);
+  const double wn = w.norm();
+  if (!(wn > 0.0)) return 0.0;  // n1 == n2: xi = 2R, only possible for xi_crit >= 2R (no finite update)
+  const Eigen::Vector3d u_new = u * (xc / xi);
+  const double w_len = std::sqrt(std::max(0.0, 1.0 - u_new.squaredNorm()));
+  w *= w_len / wn;
+  s.n1 = (u_new + w).normalized();
+  s.n2 = (u_new - w).normalized();
+  return E_before - 0.5 * m_k[pt] * displacement(pt, s).squaredNorm();
+}
+
+// ---------------------------------------------------------------- sliding
+void SlidingWada::precompute(int pt, const contact::PairProperties& p) {
+  store(m_k, pt, p.k_s);
+  m_crit.push_back(p.xi_slide);
+}
+
+Eigen::Vector3d SlidingWada::displacement(const ContactGeometry& g, const ContactState& s, double* lever) const {
+  Eigen::Vector3d sv;
+  if (g.flat) {
+    sv = g.x1 + g.r1 * s.n1 - (g.wall_point + s.anchor);
+    if (lever) *lever = 1.0;
+  } else {
+    sv = g.r1 * s.n1 - g.r2 * s.n2;
+    if (lever) *lever = sv.dot(g.n) / g.d;
+  }
+  return sv - sv.dot(g.n) * g.n;
+}
+
+double SlidingWada::energy(int pt, const ContactGeometry& g, const ContactState& s) const {
+  return 0.5 * m_k[pt] * displacement(g, s).squaredNorm();
+}
+
+void SlidingWada::compute(int pt, const ContactGeometry& g, const ContactState& s, TangentialResult& out) const {
+  double lever = 1.0;
+  const Eigen::Vector3d z = displacement(g, s, &lever);
+  const double k = m_k[pt];
+  // Exact gradient of U = 1/2 k_s |zeta|^2 (docs/engine.md): d zeta/d x1 through n = (x2 - x1)/d.
+  out.F1 += -k * lever * z;
+  out.M1 += -k * g.r1 * s.n1.cross(z);
+  if (!g.flat) out.M2 += k * g.r2 * s.n2.cross(z);
+}
+
+double SlidingWada::plastic_update(int pt, const ContactGeometry& g, ContactState& s) const {
+  const double xc = m_crit[pt];
+  Eigen::Vector3d z = displacement(g, s);
+  const double zn = z.norm();
+  if (zn <= xc) return 0.0;
+  const double E_before = 0.5 * m_k[pt] * zn * zn;
+  if (g.flat) {
+    // The anchor is a point on the wall: shifting it by the excess gives |zeta| = xi_crit exactly.
+    s.anchor += (1.0 - xc / zn) * z;
+  } else {
+    // Wada07: shift each pointer by half the excess (divided by its radius), renormalise; repeat the (second
+    // order) correction until |zeta| = xi_crit to round-off.
+    for (int it = 0; it < 8; ++it) {
+      const double n = z.norm();
+      if (std::abs(n - xc) <= 1e-13 * xc) break;
+      const Eigen::Vector3d excess = (1.0 - xc / n) * z;
+      s.n1 = (s.n1 - 0.5 / g.r1 * excess).normalized();
+      s.n2 = (s.n2 + 0.5 / g.r2 * excess).normalized();
+      z = displacement(g, s);
+    }
+  }
+  return E_before - energy(pt, g, s);
+}
+
+// ---------------------------------------------------------------- twisting
+void TwistingWada::precompute(int pt, const contact::PairProperties& p) {
+  store(m_k, pt, p.k_t);
+  m_crit.push_back(p.phi_twist);
+}
+
+void TwistingWada::advance(const ContactGeometry& g, ContactState& s, double dt) const {
+  s.hist[m_offset] += (g.w1 - g.w2).dot(g.n) * dt;
+}
+
+double TwistingWada::energy(int pt, const ContactGeometry&, const ContactState& s) const {
+  const double phi = s.hist[m_offset];
+  return 0.5 * m_k[pt] * phi * phi;
+}
+
+void TwistingWada::compute(int pt, const ContactGeometry& g, const ContactState& s, TangentialResult& out) const {
+  const Eigen::Vector3d M = -m_k[pt] * s.hist[m_offset] * g.n;
+  out.M1 += M;
+  out.M2 -= M;
+}
+
+double TwistingWada::plastic_update(int pt, const ContactGeometry&, ContactState& s) const {
+  double& phi = s.hist[m_offset];
+  const double pc = m_crit[pt];
+  if (std::abs(phi) <= pc) return 0.0;
+  const double E_before = 0.5 * m_k[pt] * phi * phi;
+  phi = std::copysign(pc, phi);
+  return E_before - 0.5 * m_k[pt] * pc * pc;
+}
+
+// ---------------------------------------------------------------- asperity
+void AsperityPd08::precompute(int pt, const contact::PairProperties& p) {
+  if (!(p.asperity_epsilon > 0.0)) {
+    throw InputError("asperity pd08: asperity_epsilon of the materials", format_number(p.asperity_epsilon) + " J m^-2",
+                     "> 0 J m^-2 (calibrate it, e.g. --calibrate-asperity 1.2m/s, or give --asperity-epsilon, "
+                     "or use --asperity none)");
+  }
+  store(m_pair, pt, p);
+}
+
+double AsperityPd08::energy(int pt, double E_kin) const {
+  if (!(E_kin > 0.0)) return 0.0;
+  const auto& p = m_pair[pt];
+  return contact::asperity_energy(E_kin, p.asperity_epsilon, p.jkr, p.options.hertz_prefactor);
+}
+
+}  // namespace dustcake::nbody

@@ -1,0 +1,167 @@
+#pragma once
+// The concrete contact sub-models (registered by keyword in registry.cpp). Each one derives its constants
+// in precompute() from contact::PairProperties, i.e. from the closed-form layer; nothing here re-derives a
+// formula that exists in lib/dustcake/contact/. See docs/engine.md for the model and the equations.
+#include <vector>
+
+#include "dustcake/contact/jkr.hpp"
+#include "dustcake/nbody/registry.hpp"
+#include "dustcake/nbody/submodel.hpp"
+
+namespace dustcake::nbody {
+
+/// `jkr`: JKR with hysteresis (PD08 eqs. 4.13, 4.15, 4.16; physics.md section 2). Forms at delta = 0 (snap
+/// onto the stable branch, F = -(8/9) Fc), breaks at delta = -delta_c (F = -(5/9) Fc). a(delta) from
+/// contact::radius_of_overlap, F from contact::force_of_radius, U from contact::Jkr::energy.
+class NormalJkr final : public NormalModel {
+ public:
+  std::string_view keyword() const override { return "jkr"; }
+  void precompute(int pt, const contact::PairProperties& p) override;
+  double onset_overlap(int) const override { return 0.0; }
+  double rupture_overlap(int pt) const override { return -m_jkr[pt].delta_c; }
+  void evaluate(int pt, double delta, double& a, double& Fn) const override;
+  double energy(int pt, double delta) const override { return m_jkr[pt].energy(delta); }
+  double equilibrium_overlap(int pt) const override { return m_jkr[pt].delta0; }
+  double stiffness(int pt) const override { return m_jkr[pt].k_n; }
+  const contact::Jkr& jkr(int pt) const { return m_jkr[pt]; }
+
+ private:
+  std::vector<contact::Jkr> m_jkr;
+};
+
+/// `none` damping.
+class DampingNone final : public DampingModel {
+ public:
+  std::string_view keyword() const override { return "none"; }
+  void precompute(int, const contact::PairProperties&) override {}
+  double force(int, double, double) const override { return 0.0; }
+  bool active() const override { return false; }
+};
+
+/// `pd08`: weak normal damping F = c v_n (PD08 eq. 4.11) with c = mu ln(1/(1-decay)) / (periods T) from
+/// contact::weak_damping_constant (95 % of the vibration energy gone in 100 periods by default).
+class DampingPd08 final : public DampingModel {
+ public:
+  DampingPd08(double decay, double periods) : m_decay(decay), m_periods(periods) {}
+  std::string_view keyword() const override { return "pd08"; }
+  void precompute(int pt, const contact::PairProperties& p) override;
+  double force(int pt, double ddelta_dt, double) const override { return m_c[pt] * ddelta_dt; }
+  double constant(int pt) const { return m_c[pt]; }
+
+ private:
+  double m_decay, m_periods;
+  std::vector<double> m_c;
+};
+
+/// `viscoelastic`: F = (2 T_vis E* / nu^2) a d delta/dt (Krijt et al. 2013 as implemented in the public
+/// DustSimulation code: viscoelastic_damping_constant = 2 T_vis E* / nu^2, times the contact radius and the
+/// normal relative velocity). T_vis from the materials (viscoelastic_time > 0 required).
+class DampingViscoelastic final : public DampingModel {
+ public:
+  std::string_view keyword() const override { return "viscoelastic"; }
+  void precompute(int pt, const contact::PairProperties& p) override;
+  double force(int pt, double ddelta_dt, double a) const override { return m_c[pt] * a * ddelta_dt; }
+
+ private:
+  std::vector<double> m_c;  // 2 T_vis E*/nu^2 [Pa s]
+};
+
+/// `none` for rolling, sliding or twisting.
+class TangentialNone final : public TangentialModel {
+ public:
+  explicit TangentialNone(Kind k) : m_kind(k) {}
+  Kind kind() const override { return m_kind; }
+  std::string_view keyword() const override { return "none"; }
+  void precompute(int, const contact::PairProperties&) override {}
+  double plastic_update(int, const ContactGeometry&, ContactState&) const override { return 0.0; }
+  void compute(int, const ContactGeometry&, const ContactState&, TangentialResult&) const override {}
+  double energy(int, const ContactGeometry&, const ContactState&) const override { return 0.0; }
+  bool active() const override { return false; }
+
+ private:
+  Kind m_kind;
+};
+
+/// `wada` rolling (Wada et al. 2007): xi = R (n1 + n2), U = 1/2 k_r |xi|^2, k_r = 4 Fc / R (times the
+/// material multiplier; contact::PairProperties::k_r). Torques M1 = -k_r R^2 (n1 x n2) = -M2 (exact
+/// gradient of U for body-fixed pointers). Beyond xi_crit both pointers are moved symmetrically in their
+/// common plane so that |xi| = xi_crit exactly; the spring energy removed, 1/2 k_r (|xi|^2 - xi_crit^2),
+/// is the dissipation (it tends to Seizinger's k xi_crit (|xi| - xi_crit) as dt -> 0).
+class RollingWada final : public TangentialModel {
+ public:
+  Kind kind() const override { return Kind::rolling; }
+  std::string_view keyword() const override { return "wada"; }
+  void precompute(int pt, const contact::PairProperties& p) override;
+  double plastic_update(int pt, const ContactGeometry& g, ContactState& s) const override;
+  void compute(int pt, const ContactGeometry& g, const ContactState& s, TangentialResult& out) const override;
+  double energy(int pt, const ContactGeometry& g, const ContactState& s) const override;
+  Eigen::Vector3d displacement(int pt, const ContactState& s) const { return m_R[pt] * (s.n1 + s.n2); }
+
+ private:
+  std::vector<double> m_k, m_R, m_xi_crit;
+};
+
+/// `wada` sliding (Wada et al. 2007): zeta = s - (s.n) n with s = r1 n1 - r2 n2; U = 1/2 k_s |zeta|^2,
+/// k_s = 8 G* a0 (PairProperties::k_s). Exact gradients: F1 = -k_s (s.n / d) zeta = -F2,
+/// M1 = -k_s r1 (n1 x zeta), M2 = +k_s r2 (n2 x zeta). On a flat wall s is replaced by the vector from the
+/// wall anchor point to the grain's contact pointer tip, F1 = -k_s zeta. Beyond xi_s,crit = (2-nu) a0/(16 pi)
+/// the pointers (or the wall anchor) are shifted so that |zeta| = xi_s,crit.
+class SlidingWada final : public TangentialModel {
+ public:
+  Kind kind() const override { return Kind::sliding; }
+  std::string_view keyword() const override { return "wada"; }
+  void precompute(int pt, const contact::PairProperties& p) override;
+  double plastic_update(int pt, const ContactGeometry& g, ContactState& s) const override;
+  void compute(int pt, const ContactGeometry& g, const ContactState& s, TangentialResult& out) const override;
+  double energy(int pt, const ContactGeometry& g, const ContactState& s) const override;
+  double stiffness(int pt) const override { return m_k[pt]; }
+  /// zeta and the lever factor s.n/d (1 for a flat wall).
+  Eigen::Vector3d displacement(const ContactGeometry& g, const ContactState& s, double* lever = nullptr) const;
+
+ private:
+  std::vector<double> m_k, m_crit;
+};
+
+/// `wada` twisting (Wada et al. 2007): phi integrates the relative spin about n, d phi/dt = (w1 - w2).n;
+/// U = 1/2 k_t phi^2 with k_t = (16/3) G_t a0^3 (PairProperties::k_t, G_t per --twisting-modulus);
+/// M1 = -k_t phi n = -M2; |phi| is capped at phi_crit = 1/(16 pi). History: phi (1 double).
+class TwistingWada final : public TangentialModel {
+ public:
+  Kind kind() const override { return Kind::twisting; }
+  std::string_view keyword() const override { return "wada"; }
+  int history_size() const override { return 1; }
+  void precompute(int pt, const contact::PairProperties& p) override;
+  void init_contact(ContactState& s) const override { s.hist[m_offset] = 0.0; }
+  double plastic_update(int pt, const ContactGeometry& g, ContactState& s) const override;
+  void compute(int pt, const ContactGeometry& g, const ContactState& s, TangentialResult& out) const override;
+  double energy(int pt, const ContactGeometry& g, const ContactState& s) const override;
+  void advance(const ContactGeometry& g, ContactState& s, double dt) const override;
+  double angle(const ContactState& s) const { return s.hist[m_offset]; }
+
+ private:
+  std::vector<double> m_k, m_crit;
+};
+
+/// `none` asperity model.
+class AsperityNone final : public AsperityModel {
+ public:
+  std::string_view keyword() const override { return "none"; }
+  void precompute(int, const contact::PairProperties&) override {}
+  double energy(int, double) const override { return 0.0; }
+  bool active() const override { return false; }
+};
+
+/// `pd08`: plastic asperities (PD08 eqs. 4.7-4.10): at contact formation remove
+/// E_asp = eps pi a_max^2 (contact::asperity_energy) from the relative normal kinetic energy.
+/// eps is PairProperties::asperity_epsilon (the materials' asperity_epsilon); must be > 0.
+class AsperityPd08 final : public AsperityModel {
+ public:
+  std::string_view keyword() const override { return "pd08"; }
+  void precompute(int pt, const contact::PairProperties& p) override;
+  double energy(int pt, double E_kin) const override;
+
+ private:
+  std::vector<contact::PairProperties> m_pair;
+};
+
+}  // namespace dustcake::nbody

@@ -1,0 +1,221 @@
+#pragma once
+// The embedded N-body engine: spheres with JKR + Wada07 contacts (sub-models from the registry), flat walls
+// and PD08 wall grains, velocity Verlet with contact events resolved inside the step, energy bookkeeping per
+// dissipation channel. See docs/engine.md. SI units throughout.
+//
+// Threading: per-contact forces are computed in parallel (OpenMP) and stored; they are reduced onto the
+// grains serially in contact order, so results are bitwise independent of the thread count and identical
+// for identical input. Events (contact formation, rupture) are processed serially in a fixed order.
+#include <Eigen/Core>
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "dustcake/aggregate/aggregate.hpp"
+#include "dustcake/core/material.hpp"
+#include "dustcake/nbody/neighbors.hpp"
+#include "dustcake/nbody/registry.hpp"
+
+namespace dustcake::nbody {
+
+/// A true flat wall: the half-space behind the plane through point(t) with unit `normal` pointing into the
+/// domain. Sphere-flat JKR (contact::pair_properties with r2 = inf) and the same tangential model.
+struct Wall {
+  Eigen::Vector3d point0 = Eigen::Vector3d::Zero();    ///< reference point at t = 0 [m]
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitX();   ///< unit normal into the domain [1]
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  ///< prescribed velocity [m/s]
+  int material = 0;                                    ///< index into System::materials()
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();     ///< force of the grains on the wall, last step [N]
+  bool record = false;                                 ///< keep (t, force) every step in `history`
+  std::vector<std::pair<double, Eigen::Vector3d>> history;
+  Eigen::Vector3d point(double t) const { return point0 + velocity * t; }
+};
+
+/// Cumulative dissipated energy per channel [J].
+struct Dissipation {
+  double rolling = 0;   ///< inelastic rolling (pointer updates) + rolling spring energy lost at rupture
+  double sliding = 0;   ///< idem, sliding
+  double twisting = 0;  ///< idem, twisting
+  double asperity = 0;  ///< PD08 plastic asperities at contact formation
+  double damping = 0;   ///< normal damping work
+  double onset = 0;     ///< JKR snap-in at formation: -U(delta = 0) = 0.84661 Fc delta_c per contact
+  double breaking = 0;  ///< JKR elastic energy U(-delta_c) = 0.08889 Fc delta_c lost per rupture
+  double event = 0;     ///< energy removed by clamping in the event resolution (0 unless a step is far too large)
+  double total() const { return rolling + sliding + twisting + asperity + damping + onset + breaking + event; }
+};
+
+struct Energies {
+  double kinetic_translational = 0;  ///< sum 1/2 m v^2 over free grains [J]
+  double kinetic_rotational = 0;     ///< sum 1/2 I w^2 over free grains [J]
+  double normal_elastic = 0;         ///< sum of JKR U(delta) (contact::Jkr::energy) [J]
+  double rolling_elastic = 0, sliding_elastic = 0, twisting_elastic = 0;  ///< 1/2 k x^2 [J]
+  Dissipation dissipated;
+  double external_work = 0;  ///< work done on the grains by prescribed bodies and external forces [J]
+  double kinetic() const { return kinetic_translational + kinetic_rotational; }
+  double elastic() const { return normal_elastic + rolling_elastic + sliding_elastic + twisting_elastic; }
+  /// K + U + dissipated - external work: constant up to the integrator error.
+  double balance() const { return kinetic() + elastic() + dissipated.total() - external_work; }
+};
+
+struct EngineOptions {
+  ModelConfig model;
+  /// Time step [s]; 0 = automatic: dt_fraction * T_min (T_min = the shortest contact period, see
+  /// docs/engine.md). A user step above kDtWarnFraction T_min is accepted with a warning; above
+  /// kDtMaxFraction T_min it is an InputError.
+  double dt = 0;
+  double dt_fraction = 1.0 / 50.0;
+  /// Neighbour-list skin [m]; 0 = 0.2 x the smallest radius.
+  double skin = 0;
+  /// Resolve contact formation/rupture inside the step (docs/engine.md). false only to demonstrate the
+  /// step-phase dependence of an unresolved scheme (the energy balance then does not close).
+  bool resolve_events = true;
+};
+
+inline constexpr double kDtWarnFraction = 1.0 / 10.0;  ///< see docs/engine.md "Time step"
+inline constexpr double kDtMaxFraction = 1.0 / 3.0;
+
+/// One contact (sphere-sphere or sphere-wall) and its cached per-step values.
+struct Contact {
+  int i = -1, j = -1;  ///< grains; j < 0 means flat wall number (-1 - j)
+  int pt = -1;         ///< pair type
+  int cand = -1;       ///< index in the candidate list (sphere-sphere)
+  ContactState s;
+  bool asperity_taken = true;  ///< the asperity energy was taken (at formation; true for initial contacts)
+  double delta = 0;            ///< overlap at the last evaluation [m]
+  double a = 0;                ///< contact radius [m]
+  double fn_el = 0;            ///< elastic normal force [N] (> 0 repulsive)
+  double fn_damp = 0;          ///< damping normal force [N]
+  Eigen::Vector3d n = Eigen::Vector3d::UnitX();
+  Eigen::Vector3d F1 = Eigen::Vector3d::Zero(), M1 = Eigen::Vector3d::Zero(), M2 = Eigen::Vector3d::Zero();
+  double d_roll = 0, d_slide = 0, d_twist = 0, p_damp = 0;  ///< this step's dissipation [J] / damping power [W]
+  bool wall() const { return j < 0; }
+  int wall_index() const { return -1 - j; }
+};
+
+/// Counters of contact events.
+struct EventCounts {
+  long onsets = 0, ruptures = 0;
+  long clamped = 0;  ///< events whose target energy had to be clamped (dt far too large)
+};
+
+class System {
+ public:
+  /// Grains and their contacts from an aggregate; `materials[k]` is aggregate material k (by index).
+  System(const aggregate::Aggregate& agg, std::vector<Material> materials, const EngineOptions& opt);
+  /// Materials resolved by name with dustcake::find_material.
+  System(const aggregate::Aggregate& agg, const EngineOptions& opt);
+
+  // -- set-up (before the first step, or between steps)
+  /// Adds a flat wall; returns its index. The wall's material must be in materials() (add_material).
+  int add_wall(const Wall& w);
+  int add_material(const Material& m);
+  /// Makes grain i a prescribed body (PD08 wall grain): infinite mass, no rotation, moves at velocity v.
+  void set_prescribed(int i, const Eigen::Vector3d& v);
+  void set_velocity(int i, const Eigen::Vector3d& v) { m_v[i] = v; }
+  void set_angular_velocity(int i, const Eigen::Vector3d& w) { m_w[i] = w; }
+  void set_position(int i, const Eigen::Vector3d& x);
+  void set_external_force(int i, const Eigen::Vector3d& f);
+
+  // -- integration
+  void step();
+  void run(long steps) {
+    for (long k = 0; k < steps; ++k) step();
+  }
+  double time() const { return m_t; }
+  double dt() const { return m_dt; }
+  /// The shortest contact period over the pair types present (normal, and sliding when active) [s].
+  double period_min() const { return m_T_min; }
+  const std::vector<std::string>& warnings() const { return m_warnings; }
+
+  // -- state
+  std::size_t size() const { return m_x.size(); }
+  const std::vector<Eigen::Vector3d>& positions() const { return m_x; }
+  const std::vector<Eigen::Vector3d>& velocities() const { return m_v; }
+  const std::vector<Eigen::Vector3d>& angular_velocities() const { return m_w; }
+  const std::vector<Eigen::Vector3d>& forces() const { return m_F; }
+  const std::vector<Eigen::Vector3d>& torques() const { return m_T; }
+  const std::vector<double>& radii() const { return m_r; }
+  double mass(int i) const { return m_m[i]; }
+  double inertia(int i) const { return m_I[i]; }
+  bool prescribed(int i) const { return m_invm[i] == 0.0; }
+  const std::vector<Contact>& contacts() const { return m_contacts; }
+  std::vector<Contact>& contacts_mutable() { return m_contacts; }
+  const std::vector<Wall>& walls() const { return m_walls; }
+  std::vector<Wall>& walls_mutable() { return m_walls; }
+  const std::vector<Material>& materials() const { return m_materials; }
+  const ContactModel& model() const { return m_model; }
+  const EventCounts& events() const { return m_events; }
+  Energies energies() const;
+  /// Pair properties of the pair type of contact c.
+  const contact::PairProperties& pair_of(const Contact& c) const { return m_model.pair(c.pt); }
+  /// Pair type of grains i and j (computing it if new).
+  int pair_type(int i, int j);
+  int wall_pair_type(int i, int w);
+  /// Geometry of contact c at the current positions.
+  ContactGeometry geometry(const Contact& c) const;
+  /// Recomputes all forces at the current state without moving (after set_position etc.).
+  void refresh_forces();
+  /// Candidate-pair list rebuilds so far.
+  long neighbor_rebuilds() const { return m_rebuilds; }
+
+ private:
+  struct Event {
+    bool onset;
+    int contact;  ///< onset: index of the new contact (after compaction)
+    int i, j;     ///< grains (j < 0: wall)
+    Eigen::Vector3d n;
+    double u_n;       ///< relative normal velocity at the start of the step
+    double K_target;  ///< relative normal kinetic energy the pair must have after the step (pair-only)
+    double fn_old;    ///< elastic normal force at the start of the step
+    double mu;
+  };
+
+  void init_from(const aggregate::Aggregate& agg);
+  void finalize_setup();
+  void compute_time_step();
+  int species_of(int material, double radius);
+  void rebuild_neighbors();
+  void detect_events();
+  void compute_forces();
+  void reduce_forces(double dt_weight);
+  void apply_event_corrections();
+  void form_contact(int i, int j, int cand, bool initial);
+  Eigen::Vector3d partner_velocity(const Contact& c) const;
+  double inv_mass_partner(const Contact& c) const;
+  // normal force/energy with a linear continuation beyond rupture (docs/engine.md, event resolution)
+  void normal_eval(int pt, double delta, double& a, double& Fn) const;
+  double normal_energy(int pt, double delta) const;
+  double overlap_of(const Contact& c, Eigen::Vector3d* n = nullptr) const;
+
+  EngineOptions m_opt;
+  ContactModel m_model;
+  std::vector<Material> m_materials;
+  // grains (SoA)
+  std::vector<Eigen::Vector3d> m_x, m_v, m_w, m_F, m_T, m_Fext, m_v_sync, m_x_build;
+  std::vector<double> m_r, m_m, m_I, m_invm, m_invI;
+  std::vector<int> m_mat, m_species;
+  std::vector<std::pair<int, double>> m_species_def;  // (material, radius)
+  std::map<std::pair<int, int>, int> m_pair_type;       // (species, species) -> pt
+  std::map<std::pair<int, int>, int> m_wall_pair_type;  // (species, wall material) -> pt
+  // contacts
+  std::vector<Contact> m_contacts;
+  PairList m_cand;
+  std::vector<char> m_cand_in_contact;
+  std::vector<std::vector<char>> m_wall_in_contact;  // [wall][grain]
+  std::vector<Wall> m_walls;
+  std::vector<Event> m_pending;
+  // integration
+  double m_t = 0, m_dt = 0, m_T_min = 0, m_skin = 0;
+  bool m_ready = false;
+  long m_rebuilds = 0;
+  EventCounts m_events;
+  Dissipation m_diss;
+  double m_ext_work = 0;
+  std::vector<std::string> m_warnings;
+};
+
+/// Rotates v by the rotation vector theta (angle |theta| about theta/|theta|), Rodrigues' formula.
+Eigen::Vector3d rotate(const Eigen::Vector3d& v, const Eigen::Vector3d& theta);
+
+}  // namespace dustcake::nbody
