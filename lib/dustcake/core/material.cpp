@@ -55,7 +55,9 @@ const std::vector<Material>& builtin_materials() {
       m.default_radius = 0.6 * u::micron;
       // Calibrated with `dustcake analytic` to Poppe et al. 2000 (1.2 m/s, 0.6 um onto a flat) with the
       // Hertz-consistent eq. 4.9 prefactor and the hysteresis-cycle JKR energy; see docs/physics.md section 6.
-      m.asperity_epsilon = 0.0;  // filled in below from the calibration itself
+      // = contact::calibrate_asperity_epsilon(1.2 m/s, sphere-flat, r0 = 0.6 um, hertz, hysteresis-cycle);
+      // the test "silica-pd08 asperity parameter is its own calibration" keeps this number honest.
+      m.asperity_epsilon = 0.34879095391127224;
       m.references = {
           "Paszun, D. & Dominik, C. 2008, A&A 484, 859 (Table 4.1: E* = 2.78e11 dyn/cm^2, gamma = 25 erg/cm^2, "
           "rho = 2.65 g/cm^3; xi_crit = 20 A)",
