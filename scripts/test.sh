@@ -4,4 +4,5 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 bash scripts/build.sh
+# Default suite: everything but the long validation runs (`ctest --test-dir build -L validation` runs those).
 ctest --test-dir build --output-on-failure -j "$(nproc)" -LE validation "$@"
