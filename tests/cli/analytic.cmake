@@ -52,3 +52,10 @@ dustcake_cli_test(materials.list ARGS materials REGEX "silica-pd08.*ice-dt97")
 dustcake_cli_test(materials.show ARGS materials show silica-pd08 REGEX "surface energy gamma +0\\.025 J/m\\^2")
 dustcake_cli_test(materials.show_json ARGS materials show ice-wada --json REGEX "\"surface_energy_J_per_m2\": 0\\.1")
 dustcake_cli_test(materials.show_unknown ARGS materials show nope FAIL)
+
+# --plot writes an SVG (checked by a second test that reads it back).
+add_test(NAME cli.analytic.plot COMMAND ${DC} analytic --plot ${CMAKE_CURRENT_BINARY_DIR}/jkr_curve_test.svg)
+add_test(NAME cli.analytic.plot_file COMMAND ${CMAKE_COMMAND} -E cat ${CMAKE_CURRENT_BINARY_DIR}/jkr_curve_test.svg)
+set_tests_properties(cli.analytic.plot PROPERTIES LABELS unit FIXTURES_SETUP jkr_plot)
+set_tests_properties(cli.analytic.plot_file PROPERTIES LABELS unit FIXTURES_REQUIRED jkr_plot
+                     PASS_REGULAR_EXPRESSION "<svg .*stable JKR branch")

@@ -23,6 +23,7 @@ struct AnalyticOptions {
   std::string chain_springs = "pd08";
   std::string calibrate_velocity, calibrate_radius;
   std::string impact_velocity, impact_time = "1e-9 s", yield_pressure = "104 MPa";
+  std::string plot;
 };
 
 void run_analytic(const AnalyticOptions& o) {
@@ -52,6 +53,11 @@ void run_analytic(const AnalyticOptions& o) {
   req.impact_time = quantity(o.impact_time, units::dim::time, "--impact-time");
   req.yield_pressure = quantity(o.yield_pressure, units::dim::pressure, "--yield-pressure");
   const auto rep = contact::analytic_report(req);
+  if (!o.plot.empty()) {
+    const auto pp = contact::pair_properties(req.material, req.radius, req.geometry, req.options);
+    contact::write_jkr_curve_svg(pp, "JKR contact with hysteresis: " + req.material.name + ", " +
+                                         std::string(contact::to_string(req.geometry)), o.plot);
+  }
   if (o.json) {
     std::cout << rep.json.dump() << "\n";
   } else {
@@ -81,6 +87,7 @@ void setup_analytic(CLI::App& app) {
   cmd->add_option("--impact-velocity", o->impact_velocity, "Report the PD08 impact estimate (F = mu v/dt) at this speed");
   cmd->add_option("--impact-time", o->impact_time, "dt of the impact estimate")->capture_default_str();
   cmd->add_option("--yield-pressure", o->yield_pressure, "Yield pressure for the impact estimate")->capture_default_str();
+  cmd->add_option("--plot", o->plot, "Write the JKR force-overlap curve with its hysteresis path as SVG");
   cmd->callback([o] { run_analytic(*o); });
 }
 

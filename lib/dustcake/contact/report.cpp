@@ -7,6 +7,7 @@
 
 #include "dustcake/core/error.hpp"
 #include "dustcake/core/version.hpp"
+#include "dustcake/io/plot.hpp"
 
 namespace dustcake::contact {
 
@@ -20,6 +21,29 @@ double pressure_crossing_fraction(const Jkr& jkr, double a, double p_target) {
   const double s = (p_target + std::sqrt(p_target * p_target + 4.0 * A * B)) / (2.0 * A);
   if (s >= 1.0) return 0.0;  // pressure below target everywhere
   return std::sqrt(1.0 - s * s);
+}
+
+void write_jkr_curve_svg(const PairProperties& p, const std::string& title, const std::string& path) {
+  const Jkr& j = p.jkr;
+  io::Series branch{"stable JKR branch F(delta)", {}, {}, {}, {}, true, false, "", false};
+  for (double x = x_rupture(); x <= 1.3; x += 0.002) {
+    const double a = x * j.a0;
+    branch.x.push_back(overlap_of_radius(a, j.a0, j.R) / j.delta_c);
+    branch.y.push_back(force_of_radius(a, j.a0, j.Fc) / j.Fc);
+  }
+  const double d_rupt = -1.0, d_max = branch.x.back();
+  io::Series approach{"approach: no force until touch, snap to -8/9 Fc", {d_rupt - 0.5, 0.0, 0.0}, {0.0, 0.0, -8.0 / 9.0},
+                      {}, {}, true, false, "#2ca02c", true};
+  io::Series rupture{"rupture at -delta_c (F = -5/9 Fc)", {d_rupt, d_rupt, d_rupt - 0.5}, {-5.0 / 9.0, 0.0, 0.0},
+                     {}, {}, true, false, "#d62728", true};
+  io::Series eq{"equilibrium delta0 (F = 0)", {j.delta0 / j.delta_c}, {0.0}, {}, {}, false, true, "black", false};
+  io::PlotSpec spec;
+  spec.title = title;
+  spec.xlabel = "overlap delta / delta_c";
+  spec.ylabel = "normal force F / Fc (repulsive > 0)";
+  spec.series = {branch, approach, rupture, eq};
+  spec.xmax = d_max;
+  io::write_svg(spec, path);
 }
 
 namespace {

@@ -43,6 +43,10 @@ struct AnalyticReport {
 
 AnalyticReport analytic_report(const AnalyticRequest& req);
 
+/// The JKR force-overlap curve of a pair with its hysteresis path (approach at F = 0 to delta = 0, snap onto
+/// the stable branch, rupture at -delta_c), in units of Fc and delta_c, as an SVG plot at `path`.
+void write_jkr_curve_svg(const PairProperties& p, const std::string& title, const std::string& path);
+
 /// Radius r/a inside a contact of radius a where the eq. 4.4 pressure equals p_target (outermost crossing) [1].
 double pressure_crossing_fraction(const Jkr& jkr, double a, double p_target);
 
