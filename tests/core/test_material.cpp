@@ -98,3 +98,20 @@ TEST_CASE("materials load from a .toml path") {
   std::remove(path.c_str());
   CHECK_THROWS_AS(find_material("does-not-exist.toml"), IoError);
 }
+
+TEST_CASE("shipped material files equal the built-ins") {
+  for (const auto& b : builtin_materials()) {
+    CAPTURE(b.name);
+    const Material f = load_material_toml(std::string(DUSTCAKE_SOURCE_DIR) + "/tables/materials/" + b.name + ".toml");
+    CHECK(f.name == b.name);
+    CHECK(f.surface_energy == b.surface_energy);
+    CHECK(f.youngs_modulus == b.youngs_modulus);
+    CHECK(f.poisson_ratio == b.poisson_ratio);
+    CHECK(f.density == b.density);
+    CHECK(f.xi_crit == b.xi_crit);
+    CHECK(f.asperity_epsilon == b.asperity_epsilon);
+    CHECK(f.pair_effective_modulus() == b.pair_effective_modulus());
+    CHECK(f.default_radius == b.default_radius);
+    CHECK(f.references == b.references);
+  }
+}

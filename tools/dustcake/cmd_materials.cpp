@@ -66,9 +66,13 @@ void setup_materials(CLI::App& app) {
   auto name = std::make_shared<std::string>();
   show->add_option("NAME", *name, "Material name or path to a .toml file")->required();
   show->add_flag("--json", *json, "Print JSON (SI units)");
-  show->callback([json, name] {
+  auto toml = std::make_shared<bool>(false);
+  show->add_flag("--toml", *toml, "Print as a TOML material file with units (loads back with --material FILE.toml)");
+  show->callback([json, toml, name] {
     const Material m = find_material(*name);
-    if (*json) {
+    if (*toml) {
+      std::cout << "# Written by `dustcake materials show " << m.name << " --toml`\n" << material_to_toml(m);
+    } else if (*json) {
       std::cout << material_json(m).dump() << "\n";
     } else {
       print_material(m);
