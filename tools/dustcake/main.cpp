@@ -14,6 +14,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   dustcake::cli::setup_analytic(app);
   dustcake::cli::setup_materials(app);
+  dustcake::cli::setup_aggregate(app);
+  dustcake::cli::set_command_line(argc, argv);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
