@@ -48,7 +48,7 @@ double elastic_energy(double a, double a0, double R, double Fc);
 
 /// Dimensionless x = a/a0 at the characteristic points.
 inline constexpr double x_rupture() { return 0.30285343213869; }    ///< 6^(-2/3)
-inline constexpr double x_snap_in() { return 0.76314448418259; }    ///< (2/3)^(2/3): delta = 0 on the stable branch
+inline constexpr double x_snap_in() { return 0.76314282836889; }    ///< (2/3)^(2/3): delta = 0 on the stable branch
 inline constexpr double x_max_tension() { return 0.62996052494744; }  ///< 4^(-1/3): F = -Fc
 
 /// A pair's JKR scales, precomputed once (sphere-sphere or sphere-flat).

@@ -1,0 +1,38 @@
+#pragma once
+// Running LAMMPS on an exported deck: `lmp -in in.dustcake` for one rank, `mpirun -np N lmp -in in.dustcake`
+// otherwise (as root with --allow-run-as-root and OMPI_ALLOW_RUN_AS_ROOT[_CONFIRM]=1, which Open MPI needs
+// together). Screen output goes to screen.txt in the deck directory; when LAMMPS fails, its own "ERROR: ..."
+// lines (and "Last command:") become the message of a dustcake::Error.
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace dustcake::lammps {
+
+struct RunOptions {
+  int ranks = 1;            ///< MPI ranks (1: plain lmp, no mpirun)
+  std::string lmp;          ///< LAMMPS binary (empty: $DUSTCAKE_LMP, else `lmp` on the PATH)
+  std::string mpirun;       ///< MPI launcher (empty: `mpirun`)
+};
+
+struct RunResult {
+  int exit_code = 0;
+  double wall_seconds = 0;
+  std::string screen;                 ///< LAMMPS's screen output (also in screen.txt)
+  std::vector<std::string> command;   ///< the argv that ran
+};
+
+/// Path of the LAMMPS binary ($DUSTCAKE_LMP or `lmp` on the PATH), or nothing when there is none.
+std::optional<std::string> find_lmp();
+
+/// The "ERROR..." lines of LAMMPS output (with its "Last command:" line), empty when there are none.
+std::string lammps_error_text(const std::string& output);
+
+/// The argv used to run `input` with the options (for messages and docs).
+std::vector<std::string> lammps_command(const RunOptions& opt, const std::string& lmp, const std::string& input);
+
+/// Runs LAMMPS in `dir` on `input`. Throws Error with LAMMPS's ERROR text when it exits non-zero or reports
+/// an error, Error when lmp (or mpirun) is missing, InputError for bad ranks.
+RunResult run_lammps(const std::string& dir, const RunOptions& opt = {}, const std::string& input = "in.dustcake");
+
+}  // namespace dustcake::lammps
