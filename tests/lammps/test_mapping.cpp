@@ -55,15 +55,18 @@ TEST_CASE("lammps mapping: caps equal Wada's thresholds at zero load, and status
   Material ma = m;
   ma.asperity_epsilon = 0.37;  // PD08 calibration order, 3.70e2 erg/cm^2
   const auto ca = lammps::map_pair(ma, 0.6e-6, ma, 0.6e-6);
+  Material m0 = m;
+  m0.asperity_epsilon = 0.0;  // asperities off: no asperity warning
+  const auto c0 = lammps::map_pair(m0, 0.6e-6, m0, 0.6e-6);
   bool asp = false, asp0 = false, rupture = false, caps = false;
   for (const auto& w : ca.warnings) asp |= w.find("asperity") != std::string::npos;
+  for (const auto& w : c0.warnings) asp0 |= w.find("asperity") != std::string::npos;
   for (const auto& w : c.warnings) {
-    asp0 |= w.find("asperity") != std::string::npos;
     rupture |= w.find("delta_c") != std::string::npos;
     caps |= w.find("load-independent caps") != std::string::npos;
   }
   CHECK(asp);
-  CHECK(!asp0);  // silica-pd08 as built in has eps = 0
+  CHECK(!asp0);
   CHECK(rupture);
   CHECK(caps);
   const std::string args = c.coefficient_args();
