@@ -8,6 +8,7 @@ namespace dustcake::cli {
 void setup_analytic(CLI::App& app);
 void setup_materials(CLI::App& app);
 void setup_aggregate(CLI::App& app);
+void setup_compress(CLI::App& app);  // cmd_compress.cpp (experiments)
 /// Records argv for the provenance of files written by `aggregate build`.
 void set_command_line(int argc, char** argv);
 

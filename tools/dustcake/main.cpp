@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   dustcake::cli::setup_analytic(app);
   dustcake::cli::setup_materials(app);
   dustcake::cli::setup_aggregate(app);
+  dustcake::cli::setup_compress(app);
   dustcake::cli::set_command_line(argc, argv);
   try {
     app.parse(argc, argv);

@@ -19,6 +19,8 @@
 
 namespace dustcake::nbody {
 
+struct SystemState;  // state.hpp (checkpoints)
+
 /// A true flat wall: the half-space behind the plane through point(t) with unit `normal` pointing into the
 /// domain. Sphere-flat JKR (contact::pair_properties with r2 = inf) and the same tangential model.
 struct Wall {
@@ -158,6 +160,13 @@ class System {
   void refresh_forces();
   /// Candidate-pair list rebuilds so far.
   long neighbor_rebuilds() const { return m_rebuilds; }
+
+  // -- checkpoints (state.cpp; docs/experiments.md "Checkpoints")
+  /// Everything the next step() reads. Call after at least one step or refresh_forces().
+  SystemState save_state() const;
+  /// Restores a state saved from a System built from the same aggregate, materials and options (grain count,
+  /// radii and materials must match); the next step() then continues bitwise as the saved run did.
+  void restore_state(const SystemState& st);
 
  private:
   struct Event {

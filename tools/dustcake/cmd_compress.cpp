@@ -1,0 +1,221 @@
+// `dustcake compress`: the PD08 compression of a cake between two walls (docs/experiments.md).
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "cli_util.hpp"
+#include "commands.hpp"
+#include "dustcake/aggregate/io.hpp"
+#include "dustcake/contact/sticking.hpp"
+#include "dustcake/contact/tangential.hpp"
+#include "dustcake/core/json.hpp"
+#include "dustcake/experiments/compress.hpp"
+#include "dustcake/io/atomic_file.hpp"
+#include "dustcake/io/plot.hpp"
+#include "experiment_cli.hpp"
+
+namespace dustcake::cli {
+
+nbody::ModelConfig ModelCli::config() const {
+  nbody::ModelConfig m;
+  m.normal = "jkr";
+  m.damping = damping;
+  m.rolling = rolling;
+  m.sliding = sliding;
+  m.twisting = twisting;
+  m.asperity = asperity;
+  m.pair_options.twisting_modulus = contact::parse_twisting_modulus(twisting_modulus);
+  m.pair_options.rolling_critical = contact::parse_rolling_critical(rolling_critical);
+  // Fail early (before any simulation) on unknown keywords.
+  nbody::ContactModel check(m);
+  (void)check;
+  return m;
+}
+
+namespace {
+
+struct CompressCli {
+  std::string file, output, h5, plot, resume, checkpoint;
+  bool json = false, quiet = false;
+  std::string walls = "grains", wall_radius = "100um", speed = "0.05m/s", gap = "0m", inner_radius;
+  int filter = 10, start_contacts = 5;
+  std::string area = "initial", pressure = "max-filter";
+  std::string max_pressure = "3e4Pa", sample, max_time;
+  double max_compression = 0.8;
+  long checkpoint_every = 0, stop_after = 0;
+  double checkpoint_seconds = 600;
+  std::vector<double> snapshots;
+  std::string snapshot_prefix;
+  ModelCli model;
+};
+
+Json summary_json(const experiments::Compression& c) {
+  Json j = Json::object();
+  const auto& s = c.setup();
+  j["grains"] = static_cast<unsigned long>(c.grains());
+  j["walls"] = experiments::to_string(s.walls);
+  j["wall_speed_m_per_s"] = s.wall_speed;
+  j["wall_radius_m"] = s.wall_radius;
+  j["area_mode"] = experiments::to_string(s.area);
+  j["pressure_from"] = s.mean_pressure ? "mean" : "max-filter";
+  j["filter_steps"] = s.filter_steps;
+  j["model"] = nbody::ContactModel(s.model).describe();
+  j["dt_s"] = c.system().dt();
+  j["steps"] = c.steps();
+  j["simulated_time_s"] = c.system().time();
+  j["monomer_radius_m"] = c.monomer_radius();
+  j["inner_radius_m"] = c.inner_radius();
+  j["initial_height_m"] = c.initial_height();
+  j["initial_area_m2"] = c.initial_area();
+  j["stop_reason"] = c.stop_reason();
+  const auto& v = c.samples();
+  if (!v.empty()) {
+    j["filling_factor_initial"] = v.front().filling_factor;
+    j["filling_factor_final"] = v.back().filling_factor;
+    double pmax = 0;
+    for (const auto& x : v) pmax = std::max(pmax, x.pressure);
+    j["pressure_max_Pa"] = pmax;
+    j["cross_section_growth_hull"] = v.back().growth_hull;
+    j["cross_section_growth_gyration"] = v.back().growth_gyration;
+  }
+  Json curve = Json::array();
+  for (const auto& x : v) {
+    Json p = Json::object();
+    p["pressure_Pa"] = x.pressure;
+    p["filling_factor"] = x.filling_factor;
+    p["filling_factor_error"] = x.filling_factor_error;
+    p["pressure_mean_Pa"] = x.pressure_mean;
+    p["cross_section_growth"] = x.growth_hull;
+    curve.push_back(p);
+  }
+  j["curve"] = curve;
+  return j;
+}
+
+void plot_curve(const experiments::Compression& c, const std::string& path) {
+  io::PlotSpec spec;
+  spec.title = "Compression: " + std::to_string(c.grains()) + " grains, " + experiments::to_string(c.setup().walls) +
+               " walls, " + format_number(c.setup().wall_speed) + " m/s";
+  spec.xlabel = "pressure P [Pa]";
+  spec.ylabel = "filling factor (inner cylinder)";
+  spec.logx = true;
+  io::Series filt, mean;
+  filt.label = "P (max-of-" + std::to_string(c.setup().filter_steps) + " filter)";
+  filt.line = false;
+  filt.markers = true;
+  mean.label = "P (interval mean)";
+  for (const auto& s : c.samples()) {
+    filt.x.push_back(s.pressure);
+    filt.y.push_back(s.filling_factor);
+    filt.y_lo.push_back(std::min(s.filling_factor, s.filling_factor_narrow));
+    filt.y_hi.push_back(std::max(s.filling_factor, s.filling_factor_narrow));
+    mean.x.push_back(s.pressure_mean);
+    mean.y.push_back(s.filling_factor);
+  }
+  spec.series = {filt, mean};
+  io::write_svg(spec, path);
+}
+
+void run_compress(const CompressCli& o) {
+  std::unique_ptr<experiments::Compression> c;
+  if (!o.resume.empty()) {
+    c = std::make_unique<experiments::Compression>(experiments::read_checkpoint(o.resume));
+  } else {
+    if (o.file.empty()) throw InputError("AGGREGATE", "(none)", "an aggregate file (.h5 or .xyz), or --resume CHECKPOINT");
+    experiments::CompressSetup s;
+    s.walls = experiments::parse_wall_kind(o.walls);
+    s.wall_radius = quantity(o.wall_radius, units::dim::length, "--wall-radius");
+    s.wall_speed = quantity(o.speed, units::dim::velocity, "--speed");
+    s.wall_gap = quantity(o.gap, units::dim::length, "--gap");
+    if (!o.inner_radius.empty()) s.inner_radius = quantity(o.inner_radius, units::dim::length, "--inner-radius");
+    s.filter_steps = o.filter;
+    s.area = experiments::parse_area_mode(o.area);
+    if (o.pressure != "max-filter" && o.pressure != "mean") throw InputError("--pressure", o.pressure, "max-filter or mean");
+    s.mean_pressure = o.pressure == "mean";
+    s.start_contacts = o.start_contacts;
+    s.max_pressure = quantity(o.max_pressure, units::dim::pressure, "--max-pressure");
+    s.max_compression = o.max_compression;
+    if (!o.sample.empty()) s.sample_travel = quantity(o.sample, units::dim::length, "--sample");
+    if (!o.max_time.empty()) s.max_time = quantity(o.max_time, units::dim::time, "--max-time");
+    s.snapshot_filling_factors = o.snapshots;
+    s.model = o.model.config();
+    s.dt_fraction = o.model.dt_fraction;
+    const auto cake = aggregate::read_aggregate(o.file);
+    c = std::make_unique<experiments::Compression>(cake, s);
+  }
+  if (!o.snapshots.empty() || !o.snapshot_prefix.empty()) {
+    const std::string prefix = o.snapshot_prefix.empty() ? o.output + ".phi" : o.snapshot_prefix;
+    c->on_snapshot = [prefix, &o](const experiments::CompressSnapshot& s) {
+      std::ostringstream name;
+      name.precision(3);
+      name << prefix << std::fixed << s.filling_factor << ".h5";
+      aggregate::write_hdf5(s.cake, name.str());
+      if (!o.quiet && !o.json) std::cerr << "snapshot phi = " << s.filling_factor << " -> " << name.str() << "\n";
+    };
+  }
+  experiments::RunControl rc;
+  rc.checkpoint_path = o.checkpoint;
+  rc.checkpoint_steps = o.checkpoint_every;
+  rc.checkpoint_seconds = o.checkpoint.empty() ? 0 : o.checkpoint_seconds;
+  rc.progress = !o.quiet;
+  rc.stop_after_steps = o.stop_after;
+  experiments::run(*c, rc);
+  io::write_file_atomic(o.output, experiments::compress_csv(*c));
+  if (!o.h5.empty()) experiments::write_compress_hdf5(*c, o.h5, process_command_line());
+  if (!o.plot.empty()) plot_curve(*c, o.plot);
+  if (o.json) {
+    Json j = summary_json(*c);
+    j["complete"] = c->done();
+    std::cout << j.dump() << "\n";
+  } else {
+    std::cout << "compress: " << c->grains() << " grains, " << c->steps() << " steps (dt " << format_number(c->system().dt())
+              << " s), " << c->samples().size() << " samples -> " << o.output << "\n";
+    if (!c->samples().empty()) {
+      const auto& a = c->samples().front();
+      const auto& b = c->samples().back();
+      std::cout << "  phi " << format_number(a.filling_factor) << " -> " << format_number(b.filling_factor)
+                << ", P_mean up to " << format_number(b.pressure_mean) << " Pa, cross-section x"
+                << format_number(b.growth_hull) << " (hull), x" << format_number(b.growth_gyration) << " (gyration)\n";
+    }
+    std::cout << "  " << (c->done() ? "finished: " + c->stop_reason() : "stopped early (resume with --resume " + o.checkpoint + ")")
+              << "\n";
+  }
+}
+
+}  // namespace
+
+void setup_compress(CLI::App& app) {
+  auto o = std::make_shared<CompressCli>();
+  auto* cmd = app.add_subcommand("compress", "Compress a cake between two walls (PD08 sec. 4.3.1): phi(P) curve");
+  cmd->add_option("AGGREGATE", o->file, "Cake file (.h5 or .xyz; axis z)");
+  cmd->add_option("--output,-o", o->output, "Output CSV of the phi(P) curve")->required();
+  cmd->add_option("--h5", o->h5, "Also write the curve and the run's parameters as HDF5");
+  cmd->add_option("--plot", o->plot, "Also write an SVG plot of phi(P)");
+  cmd->add_flag("--json", o->json, "Print a JSON summary with the curve [{pressure_Pa, filling_factor}]");
+  cmd->add_flag("--quiet,-q", o->quiet, "No progress display");
+  cmd->add_option("--walls", o->walls, "grains (PD08 wall grains) or flat")->capture_default_str();
+  cmd->add_option("--wall-radius", o->wall_radius, "Wall-grain radius (PD08: diameter 2e-2 cm)")->capture_default_str();
+  cmd->add_option("--speed", o->speed, "Speed of the moving (upper) wall")->capture_default_str();
+  cmd->add_option("--gap", o->gap, "Initial gap between each wall and the cake")->capture_default_str();
+  cmd->add_option("--inner-radius", o->inner_radius, "Inner-cylinder radius (default: cut radius - r0 = 6um for the PD08 cake)");
+  cmd->add_option("--filter", o->filter, "Max-of-N filter of the wall force in steps (1 = off)")->capture_default_str();
+  cmd->add_option("--area", o->area, "Area S in P = F/S: initial (cut cross-section) or current (hull)")->capture_default_str();
+  cmd->add_option("--pressure", o->pressure, "Reported P from max-filter (PD08) or mean (interval mean)")->capture_default_str();
+  cmd->add_option("--start-contacts", o->start_contacts, "Wall contacts that start the curve (PD08: 5)")->capture_default_str();
+  cmd->add_option("--max-pressure", o->max_pressure, "Stop when the interval-mean pressure reaches this")->capture_default_str();
+  cmd->add_option("--max-compression", o->max_compression, "Stop when the height has shrunk by this fraction")->capture_default_str();
+  cmd->add_option("--sample", o->sample, "Wall travel between samples (default: initial height / 500)");
+  cmd->add_option("--max-time", o->max_time, "Stop after this simulated time");
+  cmd->add_option("--snapshot", o->snapshots, "Write the cake when phi first reaches each of these values")->delimiter(',');
+  cmd->add_option("--snapshot-prefix", o->snapshot_prefix, "Snapshot file prefix (default: OUTPUT.phi); files PREFIX<phi>.h5");
+  cmd->add_option("--checkpoint", o->checkpoint, "Checkpoint file (HDF5, written atomically)");
+  cmd->add_option("--checkpoint-every", o->checkpoint_every, "Checkpoint every N steps (0 = off)")->capture_default_str();
+  cmd->add_option("--checkpoint-seconds", o->checkpoint_seconds, "Checkpoint every N seconds of wall clock")->capture_default_str();
+  cmd->add_option("--resume", o->resume, "Continue the run saved in this checkpoint (AGGREGATE and set-up options are taken from it)");
+  cmd->add_option("--stop-after", o->stop_after, "Stop after N steps of this call (writes the checkpoint; for tests)")->capture_default_str();
+  o->model.add(cmd);
+  cmd->callback([o] { run_compress(*o); });
+}
+
+}  // namespace dustcake::cli
