@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 #include "dustcake/contact/sticking.hpp"
 #include "dustcake/contact/waves.hpp"
@@ -54,6 +55,7 @@ CollisionResult simulate_collision(const CollideSetup& s, double v) {
   opt.resolve_events = s.resolve_events;
   const bool sphere = s.target == Target::sphere;
   if (sphere) require_in_range("--impact-parameter", s.impact_parameter, 0.0, 2.0 * r, "m", true, false);
+  require_in_range("--angle", s.angle, 0.0, 0.5 * std::numbers::pi, "rad", true, false);
   std::vector<Eigen::Vector3d> x = {Eigen::Vector3d(sphere ? -10 * r : 10 * r, 0, 0)};
   if (sphere) x.emplace_back(10 * r, 0, 0);
   System sys(grains(x, r, s.material.name), {s.material}, opt);
@@ -76,8 +78,9 @@ CollisionResult simulate_collision(const CollideSetup& s, double v) {
     sys.set_velocity(0, Eigen::Vector3d(0.5 * v, 0, 0));
     sys.set_velocity(1, Eigen::Vector3d(-0.5 * v, 0, 0));
   } else {
-    sys.set_position(0, Eigen::Vector3d(r + approach, 0, 0));
-    sys.set_velocity(0, Eigen::Vector3d(-v, 0, 0));
+    const double vn = v * std::cos(s.angle);
+    sys.set_position(0, Eigen::Vector3d(r + vn * dt * (2.0 + s.phase), 0, 0));
+    sys.set_velocity(0, Eigen::Vector3d(-vn, v * std::sin(s.angle), 0));
   }
   sys.refresh_forces();
   const auto pair = collision_pair(s);
@@ -105,7 +108,7 @@ CollisionResult simulate_collision(const CollideSetup& s, double v) {
         res.restitution = u_after / std::abs(v * n_impact.x());
       } else {
         u_after = sys.velocities()[0].dot(sys.walls()[wall_index].normal);
-        res.restitution = u_after / v;
+        res.restitution = u_after / (v * std::cos(s.angle));
       }
       break;
     }
@@ -209,11 +212,13 @@ ChainResult simulate_chain(const ChainSetup& s) {
     return std::numeric_limits<double>::quiet_NaN();
   };
   res.t_threshold = crossing(u, s.threshold * s.amplitude * d0, 1);
-  // First velocity peak: first local maximum above half the largest velocity of the record.
+  // First velocity peak: the first local maximum above 10 % of the largest velocity of the record. (The
+  // dispersive tail and the reflection at the free end later give larger velocities than the first peak;
+  // the precursor before the first peak grows monotonically.)
   const double vmax = *std::max_element(vel.begin(), vel.end());
   std::size_t kp = 0;
   for (std::size_t k = 1; k + 1 < vel.size(); ++k)
-    if (vel[k] >= 0.5 * vmax && vel[k] >= vel[k - 1] && vel[k] > vel[k + 1]) {
+    if (vel[k] >= 0.1 * vmax && vel[k] >= vel[k - 1] && vel[k] > vel[k + 1]) {
       kp = k;
       break;
     }

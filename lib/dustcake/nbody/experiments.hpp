@@ -20,6 +20,7 @@ struct CollideSetup {
   ModelConfig model = ModelConfig::normal_only();
   double dt_fraction = 1.0 / 50.0;  ///< dt = dt_fraction * T_min
   double impact_parameter = 0;    ///< sphere target: centre offset perpendicular to the velocity [m]
+  double angle = 0;               ///< flat target: angle of the velocity from the wall normal [rad]
   double phase = 0.37;            ///< fraction of a step at which the surfaces touch (tests phase independence)
   double stick_periods = 10;      ///< in contact this many normal periods after formation = stuck
   bool resolve_events = true;

@@ -16,6 +16,17 @@ void store(std::vector<V>& v, int pt, V value) {
 }
 }  // namespace
 
+// Energy booked for an inelastic update from |x| > x_crit back to x_crit: the work of the capped spring
+// force over the slip, k x_crit (|x| - x_crit) (Seizinger's code; physics.md section 3). It differs from the
+// spring energy removed, 1/2 k (|x|^2 - x_crit^2), by 1/2 k (|x| - x_crit)^2 = O(dt^2) per update: that part
+// is the spring energy velocity Verlet never delivered (its kicks use the capped force), so booking the work
+// keeps the energy balance second order in dt. If the update did not land exactly on x_crit (iterated
+// sliding correction), the residual of the spring energy is added.
+inline double plastic_work(double k, double x_crit, double x, double E_after) {
+  const double E_crit = 0.5 * k * x_crit * x_crit;
+  return k * x_crit * (x - x_crit) + (E_crit - E_after);
+}
+
 // ---------------------------------------------------------------- normal
 void NormalJkr::precompute(int pt, const contact::PairProperties& p) { store(m_jkr, pt, p.jkr); }
 
@@ -62,12 +73,22 @@ void RollingWada::compute(int pt, const ContactGeometry&, const ContactState& s,
   out.M2 -= M;
 }
 
-double RollingWada::plastic_update(int pt, const ContactGeometry&, ContactState& s) const {
+double RollingWada::plastic_update(int pt, const ContactGeometry& g, ContactState& s) const {
   const double R = m_R[pt], xc = m_xi_crit[pt];
   const Eigen::Vector3d u = 0.5 * (s.n1 + s.n2);  // xi = 2 R u
   const double xi = 2.0 * R * u.norm();
   if (xi <= xc) return 0.0;
-  const double E_before = 0.5 * m_k[pt] * xi * xi;
+  if (g.flat) {
+    // A flat wall: only the wall's pointer moves (the grain's pointer also carries the sliding spring). With
+    // n2 = -n1 cos b + e sin b (e the unit part of xi normal to n1), |n1 + n2| = 2 sin(b/2) = xi_crit/R.
+    Eigen::Vector3d e = (s.n1 + s.n2) - (s.n1 + s.n2).dot(s.n1) * s.n1;
+    const double en = e.norm();
+    if (!(en > 0.0)) return 0.0;
+    e /= en;
+    const double b = 2.0 * std::asin(std::min(1.0, xc / (2.0 * R)));
+    s.n2 = (-std::cos(b) * s.n1 + std::sin(b) * e).normalized();
+    return plastic_work(m_k[pt], xc, xi, 0.5 * m_k[pt] * displacement(pt, s).squaredNorm());
+  }
   // Wada07 appendix: move both pointers back until |xi| = xi_crit. Done exactly: n1 = u + w, n2 = u - w with
   // u perpendicular to w; scale u to |u| = xi_crit / 2R and w to keep the pointers unit vectors.
   Eigen::Vector3d w = 0.5 * (s.n1 - s.n2);
@@ -78,7 +99,7 @@ double RollingWada::plastic_update(int pt, const ContactGeometry&, ContactState&
   w *= w_len / wn;
   s.n1 = (u_new + w).normalized();
   s.n2 = (u_new - w).normalized();
-  return E_before - 0.5 * m_k[pt] * displacement(pt, s).squaredNorm();
+  return plastic_work(m_k[pt], xc, xi, 0.5 * m_k[pt] * displacement(pt, s).squaredNorm());
 }
 
 // ---------------------------------------------------------------- sliding
@@ -118,7 +139,6 @@ double SlidingWada::plastic_update(int pt, const ContactGeometry& g, ContactStat
   Eigen::Vector3d z = displacement(g, s);
   const double zn = z.norm();
   if (zn <= xc) return 0.0;
-  const double E_before = 0.5 * m_k[pt] * zn * zn;
   if (g.flat) {
     // The anchor is a point on the wall: shifting it by the excess gives |zeta| = xi_crit exactly.
     s.anchor += (1.0 - xc / zn) * z;
@@ -134,7 +154,7 @@ double SlidingWada::plastic_update(int pt, const ContactGeometry& g, ContactStat
       z = displacement(g, s);
     }
   }
-  return E_before - energy(pt, g, s);
+  return plastic_work(m_k[pt], xc, zn, energy(pt, g, s));
 }
 
 // ---------------------------------------------------------------- twisting
@@ -162,9 +182,9 @@ double TwistingWada::plastic_update(int pt, const ContactGeometry&, ContactState
   double& phi = s.hist[m_offset];
   const double pc = m_crit[pt];
   if (std::abs(phi) <= pc) return 0.0;
-  const double E_before = 0.5 * m_k[pt] * phi * phi;
+  const double x = std::abs(phi);
   phi = std::copysign(pc, phi);
-  return E_before - 0.5 * m_k[pt] * pc * pc;
+  return plastic_work(m_k[pt], pc, x, 0.5 * m_k[pt] * pc * pc);
 }
 
 // ---------------------------------------------------------------- asperity

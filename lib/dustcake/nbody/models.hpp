@@ -85,8 +85,8 @@ class TangentialNone final : public TangentialModel {
 /// `wada` rolling (Wada et al. 2007): xi = R (n1 + n2), U = 1/2 k_r |xi|^2, k_r = 4 Fc / R (times the
 /// material multiplier; contact::PairProperties::k_r). Torques M1 = -k_r R^2 (n1 x n2) = -M2 (exact
 /// gradient of U for body-fixed pointers). Beyond xi_crit both pointers are moved symmetrically in their
-/// common plane so that |xi| = xi_crit exactly; the spring energy removed, 1/2 k_r (|xi|^2 - xi_crit^2),
-/// is the dissipation (it tends to Seizinger's k xi_crit (|xi| - xi_crit) as dt -> 0).
+/// common plane so that |xi| = xi_crit exactly (on a flat wall only the wall's pointer moves). The booked
+/// dissipation is the work of the capped spring, k_r xi_crit (|xi| - xi_crit) (see plastic_work in models.cpp).
 class RollingWada final : public TangentialModel {
  public:
   Kind kind() const override { return Kind::rolling; }

@@ -105,7 +105,7 @@ class DampingModel : public SubModel {
 class TangentialModel : public SubModel {
  public:
   /// Inelastic update beyond the critical displacement (modifies the state); returns the energy
-  /// dissipated [J] (the spring energy removed).
+  /// dissipated [J]: k x_crit (|x| - x_crit), the work of the capped spring force over the slip.
   virtual double plastic_update(int pt, const ContactGeometry& g, ContactState& s) const = 0;
   /// Forces and torques at the current state, added into `out`.
   virtual void compute(int pt, const ContactGeometry& g, const ContactState& s, TangentialResult& out) const = 0;

@@ -192,6 +192,26 @@ void System::finalize_setup() {
   for (auto& f : m_wall_in_contact) f.resize(size(), 0);
   compute_time_step();
   rebuild_neighbors();
+  // Pairs that already touch at set-up (and are not listed contacts) become contacts without an event: the
+  // initial state is taken as given (no snap-in, no asperity).
+  const NormalModel& nm = m_model.normal();
+  for (std::size_t k = 0; k < m_cand.size(); ++k) {
+    if (m_cand_in_contact[k]) continue;
+    const auto [i, j] = m_cand[k];
+    if (m_r[i] + m_r[j] - (m_x[j] - m_x[i]).norm() >= nm.onset_overlap(pair_type(i, j))) {
+      form_contact(i, j, static_cast<int>(k), true);
+      m_cand_in_contact[k] = 1;
+    }
+  }
+  for (int w = 0; w < static_cast<int>(m_walls.size()); ++w)
+    for (int i = 0; i < static_cast<int>(size()); ++i) {
+      if (m_wall_in_contact[w][i]) continue;
+      const double delta = m_r[i] - (m_x[i] - m_walls[w].point(m_t)).dot(m_walls[w].normal);
+      if (delta >= nm.onset_overlap(wall_pair_type(i, w))) {
+        form_contact(i, -1 - w, -1, true);
+        m_wall_in_contact[w][i] = 1;
+      }
+    }
   m_ready = true;
   compute_forces();
   reduce_forces(0.0);
@@ -368,12 +388,22 @@ void System::detect_events() {
     const double E = (invsum > 0.0 ? 0.5 * mu * u * u : 0.0) + normal_energy(c.pt, c.delta);
     const double U_r = nm.energy(c.pt, rupt);
     if (invsum > 0.0 && E < U_r) continue;  // turns round before rupture: stays on the continued branch
-    // Break. The JKR energy at rupture and the tangential spring energies are dissipated.
-    const ContactGeometry g = geometry(c);
+    // Break. The JKR energy at rupture is dissipated. The tangential springs are released at the start of the
+    // step: their energies at the last evaluation are dissipated and the half kick their forces gave at the
+    // start of this step is taken back, so that no spring energy appears or vanishes unbooked.
     m_diss.breaking += U_r;
-    m_diss.rolling += m_model.rolling().energy(c.pt, g, c.s);
-    m_diss.sliding += m_model.sliding().energy(c.pt, g, c.s);
-    m_diss.twisting += m_model.twisting().energy(c.pt, g, c.s);
+    m_diss.rolling += c.u_roll;
+    m_diss.sliding += c.u_slide;
+    m_diss.twisting += c.u_twist;
+    if (m_opt.resolve_events) {
+      const double h = 0.5 * m_dt;
+      m_v[c.i] -= h * m_invm[c.i] * c.Ft;
+      m_w[c.i] -= h * m_invI[c.i] * c.M1;
+      if (!c.wall()) {
+        m_v[c.j] += h * m_invm[c.j] * c.Ft;
+        m_w[c.j] -= h * m_invI[c.j] * c.M2;
+      }
+    }
     if (invsum > 0.0) m_pending.push_back(Event{false, -1, c.i, c.j, n, u, E - U_r, c.fn_el, mu});
     if (c.wall())
       m_wall_in_contact[c.wall_index()][c.i] = 0;
@@ -453,16 +483,30 @@ void System::compute_forces() {
     c.fn_damp = damp.force(c.pt, ddelta_dt, c.a);
     c.p_damp = c.fn_damp * ddelta_dt;
     // Inelastic pointer updates first, so the springs act at (at most) the critical displacement.
-    c.d_roll = roll.plastic_update(c.pt, g, c.s);
-    c.d_slide = slide.plastic_update(c.pt, g, c.s);
+    // A pointer update of one spring can change the energy of another one that shares the pointers (rolling
+    // and sliding, for unequal radii); that change is booked to the channel of the update, so the sum closes.
+    {
+      const ContactState before = c.s;
+      c.d_roll = roll.plastic_update(c.pt, g, c.s);
+      if (c.d_roll != 0.0) c.d_roll -= slide.energy(c.pt, g, c.s) - slide.energy(c.pt, g, before);
+    }
+    {
+      const ContactState before = c.s;
+      c.d_slide = slide.plastic_update(c.pt, g, c.s);
+      if (c.d_slide != 0.0) c.d_slide -= roll.energy(c.pt, g, c.s) - roll.energy(c.pt, g, before);
+    }
     c.d_twist = twist.plastic_update(c.pt, g, c.s);
     TangentialResult t;
     roll.compute(c.pt, g, c.s, t);
     slide.compute(c.pt, g, c.s, t);
     twist.compute(c.pt, g, c.s, t);
     c.F1 = -(c.fn_el + c.fn_damp) * g.n + t.F1;
+    c.Ft = t.F1;
     c.M1 = t.M1;
     c.M2 = t.M2;
+    c.u_roll = roll.active() ? roll.energy(c.pt, g, c.s) : 0.0;
+    c.u_slide = slide.active() ? slide.energy(c.pt, g, c.s) : 0.0;
+    c.u_twist = twist.active() ? twist.energy(c.pt, g, c.s) : 0.0;
   }
 }
 

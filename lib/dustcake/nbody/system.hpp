@@ -89,6 +89,8 @@ struct Contact {
   Eigen::Vector3d n = Eigen::Vector3d::UnitX();
   Eigen::Vector3d F1 = Eigen::Vector3d::Zero(), M1 = Eigen::Vector3d::Zero(), M2 = Eigen::Vector3d::Zero();
   double d_roll = 0, d_slide = 0, d_twist = 0, p_damp = 0;  ///< this step's dissipation [J] / damping power [W]
+  Eigen::Vector3d Ft = Eigen::Vector3d::Zero();  ///< tangential (spring) part of F1 [N]
+  double u_roll = 0, u_slide = 0, u_twist = 0;   ///< spring energies at the last evaluation [J]
   bool wall() const { return j < 0; }
   int wall_index() const { return -1 - j; }
 };
