@@ -7,5 +7,10 @@ namespace dustcake::cli {
 
 void setup_analytic(CLI::App& app);
 void setup_materials(CLI::App& app);
+void setup_collide(CLI::App& app);
+/// Returns the `wave` subcommand group (its `chain` subcommand is set up here); further wave experiments
+/// attach to it.
+CLI::App* setup_wave(CLI::App& app);
+void setup_vibrate(CLI::App& app);
 
 }  // namespace dustcake::cli

@@ -14,6 +14,9 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   dustcake::cli::setup_analytic(app);
   dustcake::cli::setup_materials(app);
+  dustcake::cli::setup_collide(app);
+  dustcake::cli::setup_wave(app);
+  dustcake::cli::setup_vibrate(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,28 @@
+# CLI tests of the N-body subcommands (collide, wave chain, vibrate): exit codes, messages and JSON keys.
+set(_dc $<TARGET_FILE:dustcake_cli>)
+add_test(NAME cli_collide_json COMMAND ${_dc} collide --radius 0.6um --target sphere --velocity 0.1:0.2m/s
+         --samples 2 --sliding none --rolling none --twisting none --json)
+set_tests_properties(cli_collide_json PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "\"v_crit_measured_m_per_s\": 0\\.132[0-9]*.*")
+add_test(NAME cli_collide_analytic_keys COMMAND ${_dc} collide --target flat --velocity 1m/s --samples 1 --no-vcrit --json)
+set_tests_properties(cli_collide_analytic_keys PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "hysteresis_cycle_m_per_s.*breaking_energy_m_per_s.*dominik_tielens_1997_m_per_s.*chokshi_1993_m_per_s")
+add_test(NAME cli_collide_asperity_needs_eps COMMAND ${_dc} collide --target flat --asperity pd08 --velocity 1m/s)
+set_tests_properties(cli_collide_asperity_needs_eps PROPERTIES LABELS unit WILL_FAIL TRUE)
+add_test(NAME cli_collide_bad_model COMMAND ${_dc} collide --damping bogus)
+set_tests_properties(cli_collide_bad_model PROPERTIES LABELS unit WILL_FAIL TRUE)
+add_test(NAME cli_collide_bad_model_message COMMAND ${_dc} collide --damping bogus)
+set_tests_properties(cli_collide_bad_model_message PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "damping sub-model.*none\\|pd08\\|viscoelastic")
+add_test(NAME cli_collide_huge_dt COMMAND ${_dc} collide --dt-fraction 0.9 --velocity 1m/s)
+set_tests_properties(cli_collide_huge_dt PROPERTIES LABELS unit WILL_FAIL TRUE)
+add_test(NAME cli_wave_chain_json COMMAND ${_dc} wave chain --grains 50 --amplitude 0.1 --json)
+set_tests_properties(cli_wave_chain_json PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "\"sound_speed_measured_m_per_s\": 50[0-9]\\..*\"sound_speed_analytic_m_per_s\": 503\\.")
+add_test(NAME cli_wave_needs_subcommand COMMAND ${_dc} wave)
+set_tests_properties(cli_wave_needs_subcommand PROPERTIES LABELS unit WILL_FAIL TRUE)
+add_test(NAME cli_vibrate_csv COMMAND ${_dc} vibrate --periods 110 -o ${CMAKE_CURRENT_BINARY_DIR}/vibrate_test.csv --json)
+set_tests_properties(cli_vibrate_csv PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "\"damped_energy_left_after_100_periods\": 0\\.04[89]")
+add_test(NAME cli_vibrate_bad_dir COMMAND ${_dc} vibrate --periods 2 -o /nonexistent-dir/x.csv)
+set_tests_properties(cli_vibrate_bad_dir PROPERTIES LABELS unit WILL_FAIL TRUE)

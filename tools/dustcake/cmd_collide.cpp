@@ -1,0 +1,166 @@
+// `dustcake collide`: two-body impacts on the N-body engine, a stick/bounce verdict per velocity, the
+// coefficient of restitution and the measured critical velocity (bisection), beside the closed forms.
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "cli_util.hpp"
+#include "commands.hpp"
+#include "dustcake/contact/sticking.hpp"
+#include "dustcake/core/json.hpp"
+#include "dustcake/nbody/experiments.hpp"
+#include "nbody_options.hpp"
+
+namespace dustcake::cli {
+
+namespace {
+struct CollideOptions {
+  std::string material = "silica-pd08";
+  std::string radius;
+  std::string target = "sphere";
+  std::string velocity = "0.05:3m/s";
+  int samples = 8;
+  bool json = false;
+  std::string impact_parameter, angle = "0";
+  std::string asperity_epsilon, calibrate_asperity;
+  double precision = 1e-3;
+  bool no_vcrit = false, list_models = false;
+  ModelOptions model;
+};
+
+void run_collide(const CollideOptions& o) {
+  if (o.list_models) {
+    std::cout << "contact sub-models (lib/dustcake/nbody/registry.cpp):\n";
+    print_registry(std::cout);
+    return;
+  }
+  nbody::CollideSetup s;
+  s.material = find_material(o.material);
+  s.radius = o.radius.empty() ? s.material.default_radius : quantity(o.radius, units::dim::length, "--radius");
+  require_in_range("--radius", s.radius, 0.0, 1e-2, "m");
+  s.target = nbody::parse_target(o.target);
+  s.model = o.model.config();
+  s.dt_fraction = o.model.dt_fraction;
+  if (!o.impact_parameter.empty()) {
+    if (s.target != nbody::Target::sphere)
+      throw InputError("--impact-parameter", o.impact_parameter, "only with --target sphere (use --angle for flat)");
+    s.impact_parameter = quantity(o.impact_parameter, units::dim::length, "--impact-parameter");
+  }
+  s.angle = units::parse_quantity(o.angle, units::dim::dimensionless, "--angle (rad)");
+  if (s.angle != 0.0 && s.target != nbody::Target::flat)
+    throw InputError("--angle", o.angle, "only with --target flat (use --impact-parameter for sphere)");
+  if (!o.asperity_epsilon.empty())
+    s.material.asperity_epsilon = quantity(o.asperity_epsilon, units::dim::surface_energy, "--asperity-epsilon");
+  if (!o.calibrate_asperity.empty()) {
+    // "V" or "V@R": calibrate eps to a measured v_crit V of radius R (default --radius) onto a flat (mu = m).
+    const auto at = o.calibrate_asperity.find('@');
+    const double v = quantity(o.calibrate_asperity.substr(0, at), units::dim::velocity, "--calibrate-asperity");
+    const double r = at == std::string::npos
+                         ? s.radius
+                         : quantity(o.calibrate_asperity.substr(at + 1), units::dim::length, "--calibrate-asperity radius");
+    const auto pf = contact::pair_properties(s.material, r, contact::Geometry::sphere_flat, s.model.pair_options);
+    s.material.asperity_epsilon = contact::calibrate_asperity_epsilon(
+        v, pf.mu, pf.jkr, contact::StickingEnergy::hysteresis_cycle, s.model.pair_options.hertz_prefactor);
+  }
+  const auto [v_lo, v_hi] = quantity_range(o.velocity, units::dim::velocity, "--velocity");
+  require_positive("--velocity (lower end)", v_lo, "m/s");
+  if (v_hi < v_lo) throw InputError("--velocity", o.velocity, "lo:hi with lo <= hi");
+  if (o.samples < 1 || o.samples > 1000) throw InputError("--samples", std::to_string(o.samples), "1 .. 1000");
+  require_in_range("--precision", o.precision, 1e-6, 0.5);
+
+  const auto pair = nbody::collision_pair(s);
+  const auto& j = pair.jkr;
+  const double rho = s.material.density;
+  Json out = Json::object();
+  out["command"] = "collide";
+  out["material"] = s.material.name;
+  out["radius_m"] = s.radius;
+  out["target"] = o.target;
+  out["model"] = ModelOptions::to_json(s.model, s.dt_fraction);
+  out["reduced_radius_m"] = j.R;
+  out["reduced_mass_kg"] = pair.mu;
+  out["period_s"] = pair.period;
+  out["asperity_epsilon_J_per_m2"] = s.material.asperity_epsilon;
+  if (s.target == nbody::Target::sphere) out["impact_parameter_m"] = s.impact_parameter;
+  else out["angle_rad"] = s.angle;
+  Json analytic = Json::object();
+  analytic["hysteresis_cycle_m_per_s"] = contact::v_crit_energy(pair.E_cycle, pair.mu);
+  analytic["breaking_energy_m_per_s"] = contact::v_crit_energy(pair.E_break, pair.mu);
+  if (pair.asperity_epsilon > 0.0)
+    analytic["asperity_calibrated_m_per_s"] = contact::v_crit_asperity(
+        pair.asperity_epsilon, pair.mu, j, contact::StickingEnergy::hysteresis_cycle, pair.options.hertz_prefactor);
+  analytic["dominik_tielens_1997_m_per_s"] = contact::v_crit_dominik_tielens(j.gamma, j.E_star, j.R, rho);
+  analytic["chokshi_1993_m_per_s"] = contact::v_crit_chokshi(j.gamma, j.E_star, j.R, rho);
+  out["analytic"] = analytic;
+  const double predicted = nbody::predicted_critical_velocity(s);
+  out["v_crit_predicted_m_per_s"] = predicted;
+
+  if (!o.json) {
+    std::printf("collide: %s, r0 = %s m, target %s; %s; dt = %s T_min\n", s.material.name.c_str(),
+                format_number(s.radius).c_str(), o.target.c_str(), nbody::ContactModel(s.model).describe().c_str(),
+                format_number(s.dt_fraction).c_str());
+    std::printf("  %-14s %-8s %-12s %-14s\n", "v [m/s]", "verdict", "restitution", "contact [s]");
+  }
+  Json samples = Json::array();
+  for (int k = 0; k < o.samples; ++k) {
+    const double v = o.samples == 1 || v_hi == v_lo ? v_lo : v_lo * std::pow(v_hi / v_lo, double(k) / (o.samples - 1));
+    const auto r = nbody::simulate_collision(s, v);
+    Json js = Json::object();
+    js["velocity_m_per_s"] = v;
+    js["verdict"] = r.stuck ? "stick" : "bounce";
+    js["restitution"] = r.restitution;
+    js["contact_time_s"] = r.contact_time;
+    js["energy_balance_error"] = r.energy_balance_error;
+    samples.push_back(js);
+    if (!o.json)
+      std::printf("  %-14.5g %-8s %-12.5f %-14.4g\n", v, r.stuck ? "stick" : "bounce", r.restitution, r.contact_time);
+    if (v_hi == v_lo) break;
+  }
+  out["samples"] = samples;
+  if (!o.no_vcrit) {
+    const auto vc = nbody::find_critical_velocity(s, 0.7 * predicted, 1.4 * predicted, o.precision);
+    out["v_crit_measured_m_per_s"] = vc.v_crit;
+    out["v_crit_bracket_m_per_s"] = Json(Json::Array{vc.v_stick, vc.v_bounce});
+    out["v_crit_relative_precision"] = o.precision;
+    out["v_crit_simulations"] = vc.simulations;
+    if (!o.json) {
+      std::printf("  v_crit measured  %.6g m/s (bisection to %.1e relative; %d collisions)\n", vc.v_crit, o.precision,
+                  vc.simulations);
+      std::printf("  v_crit predicted %.6g m/s (closed form matching the sub-models)\n", predicted);
+      std::printf("  closed forms: hysteresis cycle %.4g, E_break %.4g, DT97 (1.07) %.4g, Chokshi (3.86) %.4g m/s\n",
+                  analytic.find("hysteresis_cycle_m_per_s")->as_number(),
+                  analytic.find("breaking_energy_m_per_s")->as_number(),
+                  analytic.find("dominik_tielens_1997_m_per_s")->as_number(),
+                  analytic.find("chokshi_1993_m_per_s")->as_number());
+    }
+  }
+  if (o.json) std::cout << out.dump() << "\n";
+}
+}  // namespace
+
+void setup_collide(CLI::App& app) {
+  auto o = std::make_shared<CollideOptions>();
+  auto* cmd = app.add_subcommand("collide", "Two-body impacts on the N-body engine: stick/bounce, restitution, v_crit");
+  cmd->add_option("--material,-m", o->material, "Built-in material name or .toml file")->capture_default_str();
+  cmd->add_option("--radius,-r", o->radius, "Monomer radius with unit, e.g. 0.6um (default: the material's)");
+  cmd->add_option("--target", o->target, "sphere (an equal grain, centre-of-mass frame) or flat (fixed wall)")
+      ->capture_default_str();
+  cmd->add_option("--velocity,-v", o->velocity, "Impact speed or range lo:hi with unit (relative speed)")
+      ->capture_default_str();
+  cmd->add_option("--samples", o->samples, "Velocities sampled (log-spaced) over the range")->capture_default_str();
+  cmd->add_option("--impact-parameter", o->impact_parameter, "Oblique sphere impact: centre offset, e.g. 0.3um");
+  cmd->add_option("--angle", o->angle, "Oblique flat impact: angle from the normal [rad]")->capture_default_str();
+  cmd->add_option("--asperity-epsilon", o->asperity_epsilon, "PD08 asperity parameter eps = Y h, e.g. 350mJ/m^2");
+  cmd->add_option("--calibrate-asperity", o->calibrate_asperity,
+                  "Calibrate eps to a measured v_crit onto a flat: V or V@R, e.g. 1.2m/s@0.6um");
+  cmd->add_option("--precision", o->precision, "Relative precision of the v_crit bisection")->capture_default_str();
+  cmd->add_flag("--no-vcrit", o->no_vcrit, "Skip the v_crit bisection");
+  cmd->add_flag("--list-models", o->list_models, "Print the sub-model registry and exit");
+  cmd->add_flag("--json", o->json, "Print one JSON object in SI units");
+  nbody::ModelConfig defaults;  // head-on default: all Wada springs on, no damping, no asperities
+  o->model.bind(cmd, defaults);
+  cmd->callback([o] { run_collide(*o); });
+}
+
+}  // namespace dustcake::cli
