@@ -70,6 +70,10 @@ void run_collide(const CollideOptions& o) {
   require_in_range("--precision", o.precision, 1e-6, 0.5);
 
   const auto pair = nbody::collision_pair(s);
+  {
+    nbody::ContactModel check(s.model);  // sub-model parameter checks (e.g. asperity eps) before any output
+    check.add_pair_type(pair);
+  }
   const auto& j = pair.jkr;
   const double rho = s.material.density;
   Json out = Json::object();

@@ -8,7 +8,9 @@
 
 #include "dustcake/contact/pair.hpp"
 #include "dustcake/core/json.hpp"
+#include "dustcake/core/error.hpp"
 #include "dustcake/nbody/registry.hpp"
+#include "dustcake/nbody/system.hpp"
 
 namespace dustcake::cli {
 
@@ -45,6 +47,11 @@ struct ModelOptions {
     c.pair_options.rolling_critical = contact::parse_rolling_critical(rolling_critical);
     c.pair_options.hertz_prefactor = contact::parse_hertz_prefactor(hertz);
     nbody::ContactModel check(c);  // validates the keywords against the registry
+    require_in_range("--dt-fraction", dt_fraction, 0.0, nbody::kDtMaxFraction, "of the shortest contact period",
+                     false, true);
+    if (dt_fraction > nbody::kDtWarnFraction)
+      std::cerr << "dustcake: warning: --dt-fraction " << dt_fraction << " is above " << nbody::kDtWarnFraction
+                << " of the shortest contact period: energies and verdicts lose accuracy (default 0.02)\n";
     return c;
   }
   static Json to_json(const nbody::ModelConfig& c, double dt_fraction) {

@@ -177,6 +177,9 @@ void System::compute_time_step() {
     m_dt = m_opt.dt;
   } else {
     require_in_range("dt fraction of the contact period", m_opt.dt_fraction, 0.0, kDtMaxFraction, "", false, true);
+    if (m_opt.dt_fraction > kDtWarnFraction)
+      m_warnings.push_back("time step " + format_number(m_opt.dt_fraction) + " T_min is larger than T_min/10: " +
+                           "energies and verdicts lose accuracy");
     m_dt = m_opt.dt_fraction * T;
   }
 }
@@ -317,6 +320,7 @@ void System::form_contact(int i, int j, int cand, bool initial) {
   m_model.init_contact(c.s);
   c.asperity_taken = initial || !m_model.asperity().active();
   m_contacts.push_back(c);
+  m_adj_valid = false;
 }
 
 // ------------------------------------------------------------------------------------------- stepping
@@ -376,11 +380,16 @@ void System::detect_events() {
   // whether the exact trajectory reaches delta = -delta_c inside the step; if so the contact breaks and the
   // pair leaves with exactly E - U(-delta_c) (applied in apply_event_corrections).
   bool removed = false;
-  for (auto& c : m_contacts) {
+  const long nc = static_cast<long>(m_contacts.size());
+  m_scratch.resize(std::max<std::size_t>(m_contacts.size(), m_cand.size()));
+#pragma omp parallel for schedule(static) if (nc > kParallelMin)
+  for (long k = 0; k < nc; ++k) m_scratch[k] = overlap_of(m_contacts[k]) - nm.rupture_overlap(m_contacts[k].pt);
+  for (long k = 0; k < nc; ++k) {
+    if (!(m_scratch[k] < 0.0)) continue;
+    Contact& c = m_contacts[k];
     Eigen::Vector3d n;
-    const double delta_new = overlap_of(c, &n);
+    overlap_of(c, &n);
     const double rupt = nm.rupture_overlap(c.pt);
-    if (!(delta_new < rupt)) continue;
     const double invsum = m_invm[c.i] + inv_mass_partner(c);
     const Eigen::Vector3d vj = c.wall() ? m_walls[c.wall_index()].velocity : m_v_sync[c.j];
     const double u = (vj - m_v_sync[c.i]).dot(n);
@@ -413,9 +422,11 @@ void System::detect_events() {
     removed = true;
     ++m_events.ruptures;
   }
-  if (removed)
+  if (removed) {
     m_contacts.erase(std::remove_if(m_contacts.begin(), m_contacts.end(), [](const Contact& c) { return c.pt == -2; }),
                      m_contacts.end());
+    m_adj_valid = false;
+  }
   // 2. Formations (delta >= onset overlap, i.e. touching for JKR).
   auto onset_event = [&](Contact& c, int index) {
     const double invsum = m_invm[c.i] + inv_mass_partner(c);
@@ -438,16 +449,22 @@ void System::detect_events() {
     m_pending.push_back(
         Event{true, index, c.i, c.j, c.n, u, E_kin - E_asp + U_touch - normal_energy(c.pt, c.delta), 0.0, mu});
   };
-  for (std::size_t k = 0; k < m_cand.size(); ++k) {
-    if (m_cand_in_contact[k]) continue;
+  const long ncand = static_cast<long>(m_cand.size());
+  m_scratch.resize(std::max<std::size_t>(m_scratch.size(), m_cand.size()));
+#pragma omp parallel for schedule(static) if (ncand > kParallelMin)
+  for (long k = 0; k < ncand; ++k) {
     const auto [i, j] = m_cand[k];
-    const double dist = (m_x[j] - m_x[i]).norm();
-    const double delta = m_r[i] + m_r[j] - dist;
+    m_scratch[k] = m_cand_in_contact[k] ? -kInf : m_r[i] + m_r[j] - (m_x[j] - m_x[i]).norm();
+  }
+  for (long k = 0; k < ncand; ++k) {
+    const double delta = m_scratch[k];
     if (delta < -m_skin) continue;
+    const auto [i, j] = m_cand[k];
     const int pt = pair_type(i, j);
     if (delta < nm.onset_overlap(pt)) continue;
     form_contact(i, j, static_cast<int>(k), false);
     m_cand_in_contact[k] = 1;
+    m_adj_valid = false;
     onset_event(m_contacts.back(), static_cast<int>(m_contacts.size()) - 1);
   }
   for (int w = 0; w < static_cast<int>(m_walls.size()); ++w) {
@@ -461,6 +478,7 @@ void System::detect_events() {
       if (delta < nm.onset_overlap(pt)) continue;
       form_contact(i, -1 - w, -1, false);
       m_wall_in_contact[w][i] = 1;
+      m_adj_valid = false;
       onset_event(m_contacts.back(), static_cast<int>(m_contacts.size()) - 1);
     }
   }
@@ -510,25 +528,53 @@ void System::compute_forces() {
   }
 }
 
+void System::build_adjacency() {
+  const int n = static_cast<int>(size());
+  m_adj_start.assign(n + 1, 0);
+  for (const auto& c : m_contacts) {
+    ++m_adj_start[c.i + 1];
+    if (!c.wall()) ++m_adj_start[c.j + 1];
+  }
+  for (int i = 0; i < n; ++i) m_adj_start[i + 1] += m_adj_start[i];
+  m_adj.resize(m_adj_start[n]);
+  std::vector<int> fill(m_adj_start.begin(), m_adj_start.end() - 1);
+  for (int k = 0; k < static_cast<int>(m_contacts.size()); ++k) {  // contact order within each grain's list
+    const auto& c = m_contacts[k];
+    m_adj[fill[c.i]++] = 2 * k;
+    if (!c.wall()) m_adj[fill[c.j]++] = 2 * k + 1;
+  }
+  m_adj_valid = true;
+}
+
 void System::reduce_forces(double dt_weight) {
+  if (!m_adj_valid) build_adjacency();
   const long n = static_cast<long>(size());
+  // Per grain, in contact order: the same sums as a serial loop over the contacts, bitwise, for any number
+  // of threads.
+#pragma omp parallel for schedule(static) if (n > kParallelMin)
   for (long i = 0; i < n; ++i) {
-    m_F[i] = m_Fext[i];
-    m_T[i].setZero();
+    Eigen::Vector3d F = m_Fext[i], T = Eigen::Vector3d::Zero();
+    for (int a = m_adj_start[i]; a < m_adj_start[i + 1]; ++a) {
+      const Contact& c = m_contacts[m_adj[a] >> 1];
+      if ((m_adj[a] & 1) == 0) {
+        F += c.F1;
+        T += c.M1;
+      } else {
+        F -= c.F1;
+        T += c.M2;
+      }
+    }
+    m_F[i] = F;
+    m_T[i] = T;
   }
   for (auto& W : m_walls) W.force.setZero();
-  // Serial reduction in contact order: bitwise independent of the number of threads.
   double P_presc = 0.0;
   for (const auto& c : m_contacts) {
-    m_F[c.i] += c.F1;
-    m_T[c.i] += c.M1;
     if (c.wall()) {
       Wall& W = m_walls[c.wall_index()];
       W.force -= c.F1;
       P_presc += c.F1.dot(W.velocity);
     } else {
-      m_F[c.j] -= c.F1;
-      m_T[c.j] += c.M2;
       if (m_invm[c.j] == 0.0 && m_invm[c.i] > 0.0) P_presc += c.F1.dot(m_v[c.j]);
       if (m_invm[c.i] == 0.0 && m_invm[c.j] > 0.0) P_presc -= c.F1.dot(m_v[c.i]);
     }

@@ -207,6 +207,11 @@ class System {
   std::vector<std::vector<char>> m_wall_in_contact;  // [wall][grain]
   std::vector<Wall> m_walls;
   std::vector<Event> m_pending;
+  // per-grain contact lists (CSR, in contact order) for the parallel force reduction; rebuilt on change
+  std::vector<int> m_adj_start, m_adj;  // m_adj: 2 * contact + side (0: grain i, 1: grain j)
+  bool m_adj_valid = false;
+  std::vector<double> m_scratch;        // per-contact / per-candidate overlaps of the parallel pre-pass
+  void build_adjacency();
   // integration
   double m_t = 0, m_dt = 0, m_T_min = 0, m_skin = 0;
   bool m_ready = false;
