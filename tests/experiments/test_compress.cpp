@@ -156,8 +156,9 @@ TEST_CASE("checkpoint + resume continues bitwise like the uninterrupted run") {
   s.wall_speed = 2.0;
   s.start_contacts = 1;
   s.sample_travel = 2e-9;
+  s.wall_gap = 0.3e-6;  // the walls reach the cake during the run: contact formation before and after the checkpoint
   const auto cake = small_cake();
-  const long N = 2500;
+  const long N = 3000;
   Compression a(cake, s);
   a.advance(2 * N);
   Compression b(cake, s);
@@ -185,7 +186,8 @@ TEST_CASE("checkpoint + resume continues bitwise like the uninterrupted run") {
   CHECK(a.system().contacts().size() == c.system().contacts().size());
   CHECK(a.system().events().onsets == c.system().events().onsets);
   CHECK(a.system().energies().dissipated.total() == c.system().energies().dissipated.total());
-  CHECK(a.system().events().onsets > 0);  // the test exercised contact formation after the checkpoint too
+  CHECK(b.system().events().onsets > 0);                             // events before the checkpoint
+  CHECK(c.system().events().onsets > b.system().events().onsets);    // and after it
 }
 
 TEST_CASE("compression set-up errors name the parameter") {

@@ -13,25 +13,11 @@
 #include "dustcake/experiments/compress.hpp"
 #include "dustcake/io/atomic_file.hpp"
 #include "dustcake/io/plot.hpp"
+#include "dustcake/experiments/common.hpp"
 #include "experiment_cli.hpp"
+#include "nbody_options.hpp"
 
 namespace dustcake::cli {
-
-nbody::ModelConfig ModelCli::config() const {
-  nbody::ModelConfig m;
-  m.normal = "jkr";
-  m.damping = damping;
-  m.rolling = rolling;
-  m.sliding = sliding;
-  m.twisting = twisting;
-  m.asperity = asperity;
-  m.pair_options.twisting_modulus = contact::parse_twisting_modulus(twisting_modulus);
-  m.pair_options.rolling_critical = contact::parse_rolling_critical(rolling_critical);
-  // Fail early (before any simulation) on unknown keywords.
-  nbody::ContactModel check(m);
-  (void)check;
-  return m;
-}
 
 namespace {
 
@@ -47,7 +33,7 @@ struct CompressCli {
   double checkpoint_seconds = 600;
   std::vector<double> snapshots;
   std::string snapshot_prefix;
-  ModelCli model;
+  ModelOptions model;
 };
 
 Json summary_json(const experiments::Compression& c) {
@@ -214,7 +200,7 @@ void setup_compress(CLI::App& app) {
   cmd->add_option("--checkpoint-seconds", o->checkpoint_seconds, "Checkpoint every N seconds of wall clock")->capture_default_str();
   cmd->add_option("--resume", o->resume, "Continue the run saved in this checkpoint (AGGREGATE and set-up options are taken from it)");
   cmd->add_option("--stop-after", o->stop_after, "Stop after N steps of this call (writes the checkpoint; for tests)")->capture_default_str();
-  o->model.add(cmd);
+  o->model.bind(cmd, experiments::pd08_model());
   cmd->callback([o] { run_compress(*o); });
 }
 

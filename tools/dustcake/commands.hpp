@@ -11,5 +11,12 @@ void setup_aggregate(CLI::App& app);
 void setup_compress(CLI::App& app);  // cmd_compress.cpp (experiments)
 /// Records argv for the provenance of files written by `aggregate build`.
 void set_command_line(int argc, char** argv);
+void setup_collide(CLI::App& app);
+/// Returns the `wave` subcommand group (its `chain` subcommand is set up here); further wave experiments
+/// attach to it.
+CLI::App* setup_wave(CLI::App& app);
+void setup_vibrate(CLI::App& app);
+/// `wave AGGREGATE` (cmd_wave_aggregate.cpp, experiments): attaches to the wave group.
+void setup_wave_aggregate(CLI::App* wave);
 
 }  // namespace dustcake::cli

@@ -15,6 +15,9 @@ namespace dustcake::experiments {
 
 namespace {
 constexpr double kFormatVersion = 1;
+constexpr std::size_t kContactScalarCount = 11;
+constexpr const char* kContactScalars =
+    "delta_m a_m fn_el_N fn_damp_N d_roll_J d_slide_J d_twist_J p_damp_W u_roll_J u_slide_J u_twist_J";
 
 double now_seconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -37,14 +40,15 @@ void write_state(hid_t g, const nbody::SystemState& s, const std::string& f) {
   h5::write_vec3(g, "F_ext", s.F_ext, f);
   h5::write_vec3(g, "x_build", s.x_build, f);
   h5::write_longs(g, "prescribed", std::vector<long long>(s.prescribed.begin(), s.prescribed.end()), f);
-  // contacts
+  // contacts: every field of nbody::Contact except the derived pt and cand
   std::vector<long long> ij, asp;
   std::vector<double> sc, hist;
-  std::vector<Eigen::Vector3d> n1, n2, anchor, n, F1, M1, M2;
+  std::vector<Eigen::Vector3d> n1, n2, anchor, n, F1, M1, M2, Ft;
   for (const auto& c : s.contacts) {
     ij.insert(ij.end(), {c.i, c.j});
     asp.push_back(c.asperity_taken ? 1 : 0);
-    sc.insert(sc.end(), {c.delta, c.a, c.fn_el, c.fn_damp});
+    sc.insert(sc.end(), {c.delta, c.a, c.fn_el, c.fn_damp, c.d_roll, c.d_slide, c.d_twist, c.p_damp, c.u_roll,
+                         c.u_slide, c.u_twist});
     hist.insert(hist.end(), c.s.hist.begin(), c.s.hist.end());
     n1.push_back(c.s.n1);
     n2.push_back(c.s.n2);
@@ -53,11 +57,13 @@ void write_state(hid_t g, const nbody::SystemState& s, const std::string& f) {
     F1.push_back(c.F1);
     M1.push_back(c.M1);
     M2.push_back(c.M2);
+    Ft.push_back(c.Ft);
   }
   h5::Handle cg = h5::create_group(g, "contacts", f);
+  h5::attr_string(cg, "scalar_columns", kContactScalars);
   h5::write_longs(cg, "ij", ij, f, 2);
   h5::write_longs(cg, "asperity_taken", asp, f);
-  h5::write_doubles(cg, "delta_a_fnel_fndamp", sc, f, 4);
+  h5::write_doubles(cg, "scalars", sc, f, kContactScalarCount);
   h5::write_doubles(cg, "history", hist, f, nbody::kMaxHistory);
   h5::write_vec3(cg, "n1", n1, f);
   h5::write_vec3(cg, "n2", n2, f);
@@ -66,6 +72,7 @@ void write_state(hid_t g, const nbody::SystemState& s, const std::string& f) {
   h5::write_vec3(cg, "F1", F1, f);
   h5::write_vec3(cg, "M1", M1, f);
   h5::write_vec3(cg, "M2", M2, f);
+  h5::write_vec3(cg, "Ft", Ft, f);
   // walls
   std::vector<Eigen::Vector3d> wp, wn, wv, wf;
   std::vector<long long> wm;
@@ -109,24 +116,33 @@ nbody::SystemState read_state(hid_t g, const std::string& f) {
   h5::Handle cg = h5::open_group(g, "contacts", f);
   const auto ij = h5::read_longs(cg, "ij", f);
   const auto asp = h5::read_longs(cg, "asperity_taken", f);
-  const auto sc = h5::read_doubles(cg, "delta_a_fnel_fndamp", f);
+  const auto sc = h5::read_doubles(cg, "scalars", f);
   const auto hist = h5::read_doubles(cg, "history", f);
   const auto n1 = h5::read_vec3(cg, "n1", f), n2 = h5::read_vec3(cg, "n2", f), an = h5::read_vec3(cg, "anchor", f),
              n = h5::read_vec3(cg, "n", f), F1 = h5::read_vec3(cg, "F1", f), M1 = h5::read_vec3(cg, "M1", f),
-             M2 = h5::read_vec3(cg, "M2", f);
-  const std::size_t m = asp.size();
-  if (ij.size() != 2 * m || sc.size() != 4 * m || hist.size() != nbody::kMaxHistory * m || n1.size() != m ||
-      n2.size() != m || an.size() != m || n.size() != m || F1.size() != m || M1.size() != m || M2.size() != m)
+             M2 = h5::read_vec3(cg, "M2", f), Ft = h5::read_vec3(cg, "Ft", f);
+  const std::size_t m = asp.size(), K = kContactScalarCount;
+  if (ij.size() != 2 * m || sc.size() != K * m || hist.size() != nbody::kMaxHistory * m || n1.size() != m ||
+      n2.size() != m || an.size() != m || n.size() != m || F1.size() != m || M1.size() != m || M2.size() != m ||
+      Ft.size() != m)
     throw IoError("'" + f + "': contact datasets of inconsistent length");
   for (std::size_t k = 0; k < m; ++k) {
-    nbody::ContactRecord c;
+    nbody::Contact c;
     c.i = static_cast<int>(ij[2 * k]);
     c.j = static_cast<int>(ij[2 * k + 1]);
     c.asperity_taken = asp[k] != 0;
-    c.delta = sc[4 * k];
-    c.a = sc[4 * k + 1];
-    c.fn_el = sc[4 * k + 2];
-    c.fn_damp = sc[4 * k + 3];
+    const double* q = &sc[K * k];
+    c.delta = q[0];
+    c.a = q[1];
+    c.fn_el = q[2];
+    c.fn_damp = q[3];
+    c.d_roll = q[4];
+    c.d_slide = q[5];
+    c.d_twist = q[6];
+    c.p_damp = q[7];
+    c.u_roll = q[8];
+    c.u_slide = q[9];
+    c.u_twist = q[10];
     for (int h = 0; h < nbody::kMaxHistory; ++h) c.s.hist[static_cast<std::size_t>(h)] = hist[nbody::kMaxHistory * k + h];
     c.s.n1 = n1[k];
     c.s.n2 = n2[k];
@@ -135,6 +151,7 @@ nbody::SystemState read_state(hid_t g, const std::string& f) {
     c.F1 = F1[k];
     c.M1 = M1[k];
     c.M2 = M2[k];
+    c.Ft = Ft[k];
     s.contacts.push_back(c);
   }
   h5::Handle wg = h5::open_group(g, "walls", f);

@@ -26,22 +26,7 @@ SystemState System::save_state() const {
   st.x_build = m_x_build;
   st.prescribed.resize(size());
   for (std::size_t i = 0; i < size(); ++i) st.prescribed[i] = m_invm[i] == 0.0 ? 1 : 0;
-  for (const auto& c : m_contacts) {
-    ContactRecord r;
-    r.i = c.i;
-    r.j = c.j;
-    r.s = c.s;
-    r.asperity_taken = c.asperity_taken;
-    r.delta = c.delta;
-    r.a = c.a;
-    r.fn_el = c.fn_el;
-    r.fn_damp = c.fn_damp;
-    r.n = c.n;
-    r.F1 = c.F1;
-    r.M1 = c.M1;
-    r.M2 = c.M2;
-    st.contacts.push_back(r);
-  }
+  st.contacts = m_contacts;
   st.walls = m_walls;
   for (auto& w : st.walls) w.history.clear();
   return st;
@@ -65,9 +50,11 @@ void System::restore_state(const SystemState& st) {
   m_walls = st.walls;
   m_wall_in_contact.assign(m_walls.size(), std::vector<char>(n, 0));
   if (!m_ready) {
-    // Pair types, T_min and the time-step checks exactly as a fresh set-up (the walls must be known).
+    // Pair types, T_min and the time-step checks exactly as a fresh set-up (the walls must be known). The
+    // contacts it forms for touching pairs are replaced below.
     finalize_setup();
   }
+  m_wall_in_contact.assign(m_walls.size(), std::vector<char>(n, 0));
   m_t = st.time;
   m_dt = st.dt;
   m_skin = st.skin;
@@ -95,20 +82,9 @@ void System::restore_state(const SystemState& st) {
         (r.j < 0 && -1 - r.j >= static_cast<int>(m_walls.size())))
       throw InputError("checkpoint contact", std::to_string(r.i) + "-" + std::to_string(r.j),
                        "grain indices below " + std::to_string(n) + " and existing walls");
-    Contact c;
-    c.i = r.i;
-    c.j = r.j;
+    Contact c = r;
     c.pt = r.j >= 0 ? pair_type(r.i, r.j) : wall_pair_type(r.i, -1 - r.j);
-    c.s = r.s;
-    c.asperity_taken = r.asperity_taken;
-    c.delta = r.delta;
-    c.a = r.a;
-    c.fn_el = r.fn_el;
-    c.fn_damp = r.fn_damp;
-    c.n = r.n;
-    c.F1 = r.F1;
-    c.M1 = r.M1;
-    c.M2 = r.M2;
+    c.cand = -1;  // set by rebuild_neighbors below
     if (c.wall()) m_wall_in_contact[c.wall_index()][c.i] = 1;
     m_contacts.push_back(c);
   }
@@ -119,6 +95,7 @@ void System::restore_state(const SystemState& st) {
   m_x = x_now;
   m_rebuilds = st.rebuilds;
   m_pending.clear();
+  m_adj_valid = false;  // per-grain contact lists: rebuilt from the restored contacts
   m_ready = true;
 }
 

@@ -91,6 +91,8 @@ struct Contact {
   Eigen::Vector3d n = Eigen::Vector3d::UnitX();
   Eigen::Vector3d F1 = Eigen::Vector3d::Zero(), M1 = Eigen::Vector3d::Zero(), M2 = Eigen::Vector3d::Zero();
   double d_roll = 0, d_slide = 0, d_twist = 0, p_damp = 0;  ///< this step's dissipation [J] / damping power [W]
+  Eigen::Vector3d Ft = Eigen::Vector3d::Zero();  ///< tangential (spring) part of F1 [N]
+  double u_roll = 0, u_slide = 0, u_twist = 0;   ///< spring energies at the last evaluation [J]
   bool wall() const { return j < 0; }
   int wall_index() const { return -1 - j; }
 };
@@ -214,6 +216,11 @@ class System {
   std::vector<std::vector<char>> m_wall_in_contact;  // [wall][grain]
   std::vector<Wall> m_walls;
   std::vector<Event> m_pending;
+  // per-grain contact lists (CSR, in contact order) for the parallel force reduction; rebuilt on change
+  std::vector<int> m_adj_start, m_adj;  // m_adj: 2 * contact + side (0: grain i, 1: grain j)
+  bool m_adj_valid = false;
+  std::vector<double> m_scratch;        // per-contact / per-candidate overlaps of the parallel pre-pass
+  void build_adjacency();
   // integration
   double m_t = 0, m_dt = 0, m_T_min = 0, m_skin = 0;
   bool m_ready = false;

@@ -1,0 +1,151 @@
+#include "dustcake/experiments/wave.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "dustcake/core/error.hpp"
+#include "dustcake/experiments/common.hpp"
+#include "dustcake/nbody/system.hpp"
+
+namespace dustcake::experiments {
+
+Response parse_response(const std::string& s) {
+  if (s == "displacement") return Response::displacement;
+  if (s == "velocity") return Response::velocity;
+  throw InputError("--criterion", s, "displacement or velocity");
+}
+std::string to_string(Response r) { return r == Response::displacement ? "displacement" : "velocity"; }
+
+WaveSetup::WaveSetup() : model(pd08_model()) {}
+
+WaveResult simulate_wave(const aggregate::Aggregate& agg, const WaveSetup& s) {
+  require_in_range("--force", s.force, 0.0, 1.0, "N");
+  require_in_range("--push-depth", s.push_depth, 0.0, 1e-3, "m", true);
+  require_in_range("--threshold", s.threshold, 0.0, 1.0, s.criterion == Response::displacement ? "m" : "m/s", true);
+  require_in_range("--duration", s.duration, 0.0, 1.0, "s", true);
+  require_in_range("--far-fraction", s.far_fraction, 0.0, 1.0, "", false, true);
+  require_in_range("--rolling-multiplier", s.rolling_multiplier, 0.0, 1e6, "");
+  const double dn = s.direction.norm();
+  if (!(dn > 0.0)) throw InputError("--direction", "(zero)", "a non-zero vector");
+  const Eigen::Vector3d dir = s.direction / dn;
+  const std::size_t n = agg.size();
+  if (n < 2) throw InputError("aggregate", std::to_string(n) + " grains", ">= 2 grains");
+  if (agg.any_periodic()) throw InputError("aggregate", "periodic", "an open aggregate (push from one side)");
+  double r0 = 0;
+  for (double r : agg.radius) r0 += r;
+  r0 /= static_cast<double>(n);
+  const double depth = s.push_depth > 0 ? s.push_depth : r0;
+  std::vector<int> ncont(n, 0);
+  for (const auto& [i, j] : agg.contacts) {
+    ++ncont[static_cast<std::size_t>(i)];
+    ++ncont[static_cast<std::size_t>(j)];
+  }
+  double rear = 1e300;
+  for (std::size_t i = 0; i < n; ++i)
+    if (ncont[i] > 0) rear = std::min(rear, agg.position[i].dot(dir));
+  std::vector<Material> mats;
+  for (const auto& name : agg.materials) {
+    Material m = find_material(name);
+    m.rolling_multiplier *= s.rolling_multiplier;
+    mats.push_back(m);
+  }
+  nbody::EngineOptions opt;
+  opt.model = s.model;
+  opt.dt_fraction = s.dt_fraction;
+  nbody::System sys(agg, mats, opt);
+  WaveResult res;
+  res.monomer_radius = r0;
+  std::vector<int> pushed;
+  for (std::size_t i = 0; i < n; ++i)
+    if (ncont[i] > 0 && agg.position[i].dot(dir) - rear <= depth) pushed.push_back(static_cast<int>(i));
+  res.pushed = static_cast<int>(pushed.size());
+  for (int i : pushed) sys.set_external_force(i, dir * (s.force / static_cast<double>(pushed.size())));
+  sys.refresh_forces();
+  std::vector<char> is_pushed(n, 0);
+  for (int i : pushed) is_pushed[static_cast<std::size_t>(i)] = 1;
+  std::vector<int> watch;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (ncont[i] == 0) {
+      ++res.isolated;
+      continue;
+    }
+    if (is_pushed[i]) continue;
+    WaveGrain g;
+    g.index = static_cast<int>(i);
+    g.distance = agg.position[i].dot(dir) - rear;
+    res.grains.push_back(g);
+    res.length = std::max(res.length, g.distance);
+  }
+  if (res.grains.empty()) throw InputError("aggregate", "no grain beyond the pushed layer", "an aggregate thicker than --push-depth");
+  res.threshold = s.threshold > 0 ? s.threshold : (s.criterion == Response::displacement ? 1e-9 : 1e-3);
+  // Default: until every grain responded, at most L / (1 m/s) (slower signals are not sound).
+  const double t_max = s.duration > 0 ? s.duration : res.length / 1.0;
+  std::vector<double> x0(n);
+  for (std::size_t i = 0; i < n; ++i) x0[i] = sys.positions()[i].dot(dir);
+  std::vector<double> prev(res.grains.size(), 0.0);
+  int waiting = static_cast<int>(res.grains.size());
+  while (sys.time() < t_max && (waiting > 0 || s.duration > 0)) {
+    const double t_old = sys.time();
+    sys.step();
+    ++res.steps;
+    const double t = sys.time();
+    for (std::size_t k = 0; k < res.grains.size(); ++k) {
+      auto& g = res.grains[k];
+      if (g.time >= 0) continue;
+      const auto i = static_cast<std::size_t>(g.index);
+      const double y = s.criterion == Response::displacement ? sys.positions()[i].dot(dir) - x0[i] : sys.velocities()[i].dot(dir);
+      if (y >= res.threshold) {
+        // Linear interpolation inside the step.
+        const double f = (res.threshold - prev[k]) / (y - prev[k]);
+        g.time = t_old + std::clamp(f, 0.0, 1.0) * (t - t_old);
+        g.speed = g.distance / g.time;
+        --waiting;
+      }
+      prev[k] = y;
+    }
+  }
+  res.simulated_time = sys.time();
+  res.dt = sys.dt();
+  // Statistics.
+  const double far = (1.0 - s.far_fraction) * res.length;
+  double sum = 0, st = 0, stt = 0, sd = 0, std_ = 0;
+  int nf = 0, nr = 0;
+  for (const auto& g : res.grains) {
+    if (g.time < 0) continue;
+    ++nr;
+    st += g.time;
+    stt += g.time * g.time;
+    sd += g.distance;
+    std_ += g.time * g.distance;
+    if (g.distance >= far) {
+      sum += g.speed;
+      ++nf;
+      res.far_max_time = std::max(res.far_max_time, g.time);
+    }
+  }
+  res.responded = nr;
+  res.far_mean_speed = nf ? sum / nf : 0.0;
+  if (nr >= 2) {
+    const double den = nr * stt - st * st;
+    res.front_speed = den > 0 ? (nr * std_ - st * sd) / den : 0.0;
+  }
+  const double bin = s.bin > 0 ? s.bin : 2.0 * r0;
+  const int nb = static_cast<int>(std::floor(res.length / bin)) + 1;
+  res.profile.resize(static_cast<std::size_t>(nb));
+  for (int b = 0; b < nb; ++b) res.profile[static_cast<std::size_t>(b)].distance = (b + 0.5) * bin;
+  for (const auto& g : res.grains) {
+    if (g.time < 0) continue;
+    auto& B = res.profile[static_cast<std::size_t>(std::min(nb - 1, static_cast<int>(g.distance / bin)))];
+    B.mean_speed += g.speed;
+    B.mean_time += g.time;
+    ++B.grains;
+  }
+  for (auto& B : res.profile)
+    if (B.grains) {
+      B.mean_speed /= B.grains;
+      B.mean_time /= B.grains;
+    }
+  return res;
+}
+
+}  // namespace dustcake::experiments

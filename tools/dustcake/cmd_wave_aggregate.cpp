@@ -1,0 +1,186 @@
+// `dustcake wave AGGREGATE... --force F`: push a cake from one side and time each grain's response
+// (PD08 sec. 4.3.2; docs/experiments.md "Sound speed in an aggregate"). Several files (e.g. compression
+// snapshots) give the sound speed versus filling factor. Attaches to the `wave` group of cmd_wave.cpp
+// (`wave chain` keeps working).
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "cli_util.hpp"
+#include "commands.hpp"
+#include "dustcake/aggregate/io.hpp"
+#include "dustcake/aggregate/stats.hpp"
+#include "dustcake/contact/pair.hpp"
+#include "dustcake/contact/waves.hpp"
+#include "dustcake/core/json.hpp"
+#include "dustcake/experiments/common.hpp"
+#include "dustcake/experiments/wave.hpp"
+#include "dustcake/io/atomic_file.hpp"
+#include "dustcake/io/plot.hpp"
+#include "nbody_options.hpp"
+
+namespace dustcake::cli {
+
+namespace {
+struct WaveAggOptions {
+  std::vector<std::string> files;
+  std::vector<std::string> forces{"5e-8N"};
+  std::string direction = "z", push_depth, criterion = "displacement", threshold, duration;
+  double far_fraction = 0.1, rolling_multiplier = 1;
+  std::string csv, plot;
+  bool json = false;
+  ModelOptions model;
+};
+
+Eigen::Vector3d parse_direction(const std::string& s) {
+  if (s == "x" || s == "+x") return Eigen::Vector3d::UnitX();
+  if (s == "y" || s == "+y") return Eigen::Vector3d::UnitY();
+  if (s == "z" || s == "+z") return Eigen::Vector3d::UnitZ();
+  if (s == "-x") return -Eigen::Vector3d::UnitX();
+  if (s == "-y") return -Eigen::Vector3d::UnitY();
+  if (s == "-z") return -Eigen::Vector3d::UnitZ();
+  throw InputError("--direction", s, "x, y, z, -x, -y or -z (the push direction)");
+}
+
+double cake_filling_factor(const aggregate::Aggregate& a) {
+  const std::string p = a.provenance_value("snapshot_filling_factor");
+  if (!p.empty()) return std::stod(p);
+  return aggregate::compute_stats(a).filling_factor;
+}
+
+void run_wave_aggregate(const WaveAggOptions& o) {
+  experiments::WaveSetup s;
+  s.direction = parse_direction(o.direction);
+  if (!o.push_depth.empty()) s.push_depth = quantity(o.push_depth, units::dim::length, "--push-depth");
+  s.criterion = experiments::parse_response(o.criterion);
+  if (!o.threshold.empty())
+    s.threshold = quantity(o.threshold, s.criterion == experiments::Response::displacement ? units::dim::length
+                                                                                          : units::dim::velocity,
+                           "--threshold");
+  if (!o.duration.empty()) s.duration = quantity(o.duration, units::dim::time, "--duration");
+  s.far_fraction = o.far_fraction;
+  s.rolling_multiplier = o.rolling_multiplier;
+  s.model = o.model.config();
+  s.dt_fraction = o.model.dt_fraction;
+  if (o.forces.empty()) throw InputError("--force", "(none)", "one or more forces with unit, e.g. 5e-8N");
+  std::vector<double> forces;
+  for (const auto& f : o.forces) forces.push_back(quantity(f, units::dim::force, "--force"));
+  Json out = Json::object();
+  out["command"] = "wave AGGREGATE";
+  out["criterion"] = experiments::to_string(s.criterion);
+  out["model"] = ModelOptions::to_json(s.model, s.dt_fraction);
+  out["rolling_multiplier"] = s.rolling_multiplier;
+  Json runs = Json::array();
+  std::ostringstream csv;
+  csv.precision(10);
+  csv << "file,force_N,grain,distance_m,response_time_s,speed_m_per_s\n";
+  io::PlotSpec spec;
+  spec.title = "Sound speed versus distance from the pushed side";
+  spec.xlabel = "distance [m]";
+  spec.ylabel = "distance / response time [m/s]";
+  spec.logy = true;
+  Json curve = Json::array();
+  for (const auto& file : o.files) {
+    const auto agg = aggregate::read_aggregate(file);
+    const double phi = cake_filling_factor(agg);
+    for (double F : forces) {
+      s.force = F;
+      const auto r = experiments::simulate_wave(agg, s);
+      // Analytic reference speeds of the material (first grain's), PD08 eqs. 4.29 and 4.33 (n -> infinity).
+      const auto mat = find_material(agg.materials.front());
+      const auto pair = contact::pair_properties(mat, r.monomer_radius, contact::Geometry::sphere_sphere,
+                                                 s.model.pair_options);
+      const double m = contact::sphere_mass(r.monomer_radius, mat.density);
+      const double c_chain = contact::chain_sound_speed(0, r.monomer_radius, pair.jkr.delta0, pair.jkr.k_n, m);
+      const double c_roll = contact::chain_sound_speed(
+          0, r.monomer_radius, pair.jkr.delta0,
+          contact::rolling_spring_constant(contact::RollingSpring::pd08, mat.surface_energy), m);
+      Json j = Json::object();
+      j["file"] = file;
+      j["grains"] = static_cast<unsigned long>(agg.size());
+      j["filling_factor"] = phi;
+      j["force_N"] = F;
+      j["threshold"] = r.threshold;
+      j["pushed_grains"] = r.pushed;
+      j["isolated_grains"] = r.isolated;
+      j["responded_grains"] = r.responded;
+      j["timed_grains"] = static_cast<unsigned long>(r.grains.size());
+      j["length_m"] = r.length;
+      j["far_mean_speed_m_per_s"] = r.far_mean_speed;
+      j["front_speed_m_per_s"] = r.front_speed;
+      j["far_max_response_time_s"] = r.far_max_time;
+      j["rolling_speed_analytic_m_per_s"] = c_roll;
+      j["chain_speed_analytic_m_per_s"] = c_chain;
+      j["steps"] = r.steps;
+      j["dt_s"] = r.dt;
+      Json prof = Json::array();
+      io::Series ser;
+      ser.label = file + ", F = " + format_number(F) + " N";
+      ser.markers = true;
+      for (const auto& b : r.profile) {
+        if (!b.grains) continue;
+        Json p = Json::object();
+        p["distance_m"] = b.distance;
+        p["speed_m_per_s"] = b.mean_speed;
+        p["response_time_s"] = b.mean_time;
+        p["grains"] = b.grains;
+        prof.push_back(p);
+        ser.x.push_back(b.distance);
+        ser.y.push_back(b.mean_speed);
+      }
+      j["profile"] = prof;
+      spec.series.push_back(ser);
+      for (const auto& g : r.grains)
+        csv << file << "," << F << "," << g.index << "," << g.distance << "," << g.time << "," << g.speed << "\n";
+      Json c = Json::object();
+      c["filling_factor"] = phi;
+      c["force_N"] = F;
+      c["far_mean_speed_m_per_s"] = r.far_mean_speed;
+      curve.push_back(c);
+      runs.push_back(j);
+      if (!o.json)
+        std::cout << file << " (" << agg.size() << " grains, phi " << format_number(phi) << "), F = " << format_number(F)
+                  << " N: far-end mean speed " << format_number(r.far_mean_speed) << " m/s, front fit "
+                  << format_number(r.front_speed) << " m/s (" << r.responded << "/" << r.grains.size()
+                  << " grains responded; rolling " << format_number(c_roll) << " m/s, chain " << format_number(c_chain)
+                  << " m/s analytic)\n";
+    }
+  }
+  out["runs"] = runs;
+  out["speed_vs_filling_factor"] = curve;
+  if (!o.csv.empty()) io::write_file_atomic(o.csv, csv.str());
+  if (!o.plot.empty()) io::write_svg(spec, o.plot);
+  if (o.json) std::cout << out.dump() << "\n";
+}
+}  // namespace
+
+void setup_wave_aggregate(CLI::App* wave) {
+  auto o = std::make_shared<WaveAggOptions>();
+  wave->require_subcommand(0, 1);  // `wave chain ...` or `wave AGGREGATE...`
+  wave->add_option("AGGREGATE", o->files,
+                   "Cake file(s) (.h5/.xyz) to push (several, e.g. compression snapshots: sound speed vs filling factor)");
+  wave->add_option("--force", o->forces, "Total push force(s) with unit (PD08: 5e-8N and 5e-6N)")
+      ->delimiter(',')
+      ->capture_default_str();
+  wave->add_option("--direction", o->direction, "Push direction: x, y, z, -x, -y, -z")->capture_default_str();
+  wave->add_option("--push-depth", o->push_depth, "Thickness of the pushed layer (default r0)");
+  wave->add_option("--criterion", o->criterion, "Response: displacement (> threshold) or velocity (> threshold)")
+      ->capture_default_str();
+  wave->add_option("--threshold", o->threshold, "Response threshold with unit (default 1nm, or 1mm/s for velocity)");
+  wave->add_option("--duration", o->duration, "Simulated time (default: until every grain responded)");
+  wave->add_option("--far-fraction", o->far_fraction, "Far end: this last fraction of the extent")->capture_default_str();
+  wave->add_option("--rolling-multiplier", o->rolling_multiplier, "Extra factor on the rolling stiffness (blocked rolling: e.g. 100)")
+      ->capture_default_str();
+  wave->add_option("--csv", o->csv, "Per-grain response times as CSV");
+  wave->add_option("--plot", o->plot, "SVG plot of speed versus distance");
+  wave->add_flag("--json", o->json, "Print JSON (SI units)");
+  o->model.bind(wave, experiments::pd08_model());
+  wave->callback([o, wave] {
+    if (!wave->get_subcommands().empty()) return;  // `wave chain` ran
+    if (o->files.empty()) throw InputError("wave", "(nothing)", "a subcommand (chain) or AGGREGATE file(s) with --force");
+    run_wave_aggregate(*o);
+  });
+}
+
+}  // namespace dustcake::cli
