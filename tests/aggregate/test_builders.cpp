@@ -161,6 +161,17 @@ TEST_CASE("aggregate: fractal dimensions of BCCA, BPCA, PCA and chains") {
     CHECK(p.fractal_dimension < 3.02);
     CHECK(p.filling_factor > b.filling_factor);
   }
+  SUBCASE("mass-radius method: 3 for homogeneous material, BCCA's D for a BCCA read without growth order") {
+    const auto fcc = compute_stats(make(Kind::fcc, 4 * 1000, 1, true));
+    CHECK(fcc.fractal_dimension_method == "mass-radius");
+    CHECK(std::abs(fcc.fractal_dimension - 3.0) < 0.02);  // lattice discreteness at r >= 4 r0: measured 2.9987
+    auto b = make(Kind::bcca, 4096, 2);
+    const double D_h = compute_stats(b).fractal_dimension;
+    b.set_provenance("growth_order", "false");
+    const auto st = compute_stats(b);
+    CHECK(st.fractal_dimension_method == "mass-radius");
+    CHECK(std::abs(st.fractal_dimension - D_h) < 0.15);  // two estimators of one aggregate's D
+  }
   SUBCASE("straight chain: D = 1 exactly") {
     const auto st = compute_stats(make(Kind::chain, 512));
     CHECK_REL(st.fractal_dimension, 1.0, 2e-2);  // R_g = L/sqrt(12) only asymptotically (+1/N^2 terms)

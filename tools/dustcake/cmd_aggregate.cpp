@@ -251,8 +251,14 @@ void run_stats(const StatsCli& c) {
   }
 }
 
+const char* palette(std::size_t k) {
+  static const char* colours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#17becf"};
+  return colours[k % 7];
+}
+
 void run_plot(const PlotCli& c) {
   io::PlotSpec spec;
+  std::size_t file_no = 0;
   if (c.what == "fractal") {
     spec.title = "Fractal dimension: N = k0 (Rg/r0)^D";
     spec.xlabel = "Rg / r0";
@@ -269,12 +275,14 @@ void run_plot(const PlotCli& c) {
       pts.y = fit.y;
       pts.line = false;
       pts.markers = true;
+      pts.color = palette(file_no);
       spec.series.push_back(pts);
       io::Series line;
       char buf[64];
       std::snprintf(buf, sizeof buf, "fit D = %.3f", fit.slope);
       line.label = buf;
       line.dashed = true;
+      line.color = palette(file_no++);
       for (double x : {fit.x.front(), fit.x.back()}) {
         line.x.push_back(x);
         line.y.push_back(fit.prefactor * std::pow(x, fit.slope));
@@ -293,25 +301,50 @@ void run_plot(const PlotCli& c) {
       const auto s = aggregate::compute_stats(a, so);
       io::Series ser;
       ser.label = a.provenance_value("builder") + " seed " + a.provenance_value("seed");
+      ser.color = palette(file_no);
       for (const auto& b : s.profile) {
         ser.x.push_back(0.5 * (b.z_lo + b.z_hi) / s.mean_radius);
         ser.y.push_back(b.filling_factor);
       }
       spec.series.push_back(ser);
+      const std::size_t this_file = file_no++;
+      (void)this_file;
       if (std::isfinite(s.filling_factor) && s.filling_factor_method == "rbd-bulk-slab") {
         io::Series bulk;
         char buf[64];
         std::snprintf(buf, sizeof buf, "bulk slab mean %.4f", s.filling_factor);
         bulk.label = buf;
         bulk.dashed = true;
+        bulk.color = palette(this_file);
         bulk.x = {10.0, ser.x.empty() ? 10.0 : ser.x.back()};
         bulk.y = {s.filling_factor, s.filling_factor};
         spec.series.push_back(bulk);
       }
     }
     spec.ymin = 0;
+  } else if (c.what == "radial") {
+    spec.title = "Radial filling factor about the centre of mass (centre counting)";
+    spec.xlabel = "r / r0";
+    spec.ylabel = "filling factor";
+    aggregate::StatsOptions so;
+    so.radial_dr = quantity(c.dz, units::dim::length, "--dz");
+    require_positive("--dz", so.radial_dr, "m");
+    for (const auto& f : c.files) {
+      const auto a = aggregate::read_aggregate(f);
+      const auto s = aggregate::compute_stats(a, so);
+      io::Series ser;
+      ser.label = a.provenance_value("builder") + " N = " + std::to_string(s.grains);
+      ser.markers = true;
+      ser.color = palette(file_no++);
+      for (const auto& b : s.radial_profile) {
+        ser.x.push_back(0.5 * (b.z_lo + b.z_hi) / s.mean_radius);
+        ser.y.push_back(b.filling_factor);
+      }
+      spec.series.push_back(ser);
+    }
+    spec.ymin = 0;
   } else {
-    throw InputError("plot kind", c.what, "fractal or profile");
+    throw InputError("plot kind", c.what, "fractal, profile or radial");
   }
   io::write_svg(spec, c.output);
   std::cout << "wrote " << c.output << "\n";
@@ -329,6 +362,10 @@ void set_command_line(int argc, char** argv) {
 }
 
 void setup_aggregate(CLI::App& app) {
+  // Unsigned options: CLI11 would otherwise wrap "-1" around to 2^64 - 1.
+  const CLI::Validator non_negative(
+      [](std::string& v) { return !v.empty() && v[0] == '-' ? std::string("must be >= 0, got " + v) : std::string(); },
+      "INTEGER >= 0");
   auto* grp = app.add_subcommand("aggregate", "Build aggregates (PCA, BPCA, BCCA, RBD, lattices, chains), cut them, and measure them");
   grp->require_subcommand(1);
 
@@ -336,10 +373,11 @@ void setup_aggregate(CLI::App& app) {
   auto* build = grp->add_subcommand("build", "Build an aggregate and write it as HDF5 (and optionally extended XYZ)");
   build->add_option("KIND", b->kind, "pca, bpca, bcca, rbd, sc, fcc (ccp), chain, random-chain")->required();
   build->add_option("--grains,-n", b->grains, "Number of grains (bcca: a power of two; lattices: rounded to full cells; "
-                                               "0 = automatic with --cut)");
+                                               "0 = automatic with --cut)")
+      ->check(non_negative);
   build->add_option("--radius,-r", b->radius, "Monomer radius with unit")->capture_default_str();
   build->add_option("--material,-m", b->material, "Built-in material or .toml file")->capture_default_str();
-  build->add_option("--seed,-s", b->seed, "Random seed")->capture_default_str();
+  build->add_option("--seed,-s", b->seed, "Random seed (0 .. 2^64 - 1)")->capture_default_str()->check(non_negative);
   build->add_option("--impact", b->impact, "PCA impact-parameter distribution: linear (b = b_max U) or area (b = b_max sqrt U)")
       ->capture_default_str();
   build->add_option("--width", b->width, "RBD substrate edge with unit (default 30 r0, or the cut + 4 r0)");
@@ -367,11 +405,11 @@ void setup_aggregate(CLI::App& app) {
   stats->callback([s] { run_stats(*s); });
 
   auto p = std::make_shared<PlotCli>();
-  auto* plot = grp->add_subcommand("plot", "SVG figures: `fractal FILES...` (R_g-N fits) or `profile FILES...` (phi vs z)");
-  plot->add_option("WHAT", p->what, "fractal or profile")->required();
+  auto* plot = grp->add_subcommand("plot", "SVG figures: `fractal FILES...` (R_g-N fits), `profile FILES...` (phi vs z) or `radial FILES...` (phi vs r)");
+  plot->add_option("WHAT", p->what, "fractal, profile or radial")->required();
   plot->add_option("FILES", p->files, "Aggregate files")->required();
   plot->add_option("--output,-o", p->output, "Output SVG")->required();
-  plot->add_option("--dz", p->dz, "Slab thickness for profile")->capture_default_str();
+  plot->add_option("--dz", p->dz, "Slab (profile) or shell (radial) thickness")->capture_default_str();
   plot->callback([p] { run_plot(*p); });
 }
 

@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <numbers>
+
+#include "dustcake/aggregate/rng.hpp"
 
 #include "dustcake/aggregate/overlap.hpp"
 #include "dustcake/core/error.hpp"
@@ -127,8 +130,12 @@ Stats compute_stats(const Aggregate& a, const StatsOptions& opt) {
   s.radius_of_gyration = gyration(a, n);
   s.characteristic_radius = std::sqrt(5.0 / 3.0) * s.radius_of_gyration;
 
+  double bulk_lo = 0;  // bottom of the RBD bulk slab [m]
   // Whole filling factor: periodic box, else cut shape, else RBD bulk slab, else characteristic radius.
-  const bool lateral = a.periodic[0] && a.periodic[1];
+  // Deposits on a substrate (RBD): the substrate square is the lateral reference area, periodic or not.
+  const bool lateral = (a.periodic[0] && a.periodic[1]) ||
+                       (a.provenance_value("builder") == "rbd" && a.cut.kind.empty() && a.box_hi.x() > a.box_lo.x() &&
+                        a.box_hi.y() > a.box_lo.y());
   if (a.periodic[0] && a.periodic[1] && a.periodic[2]) {
     s.reference_volume = (a.box_hi - a.box_lo).prod();
     s.filling_factor = s.grain_volume / s.reference_volume;
@@ -144,6 +151,7 @@ Stats compute_stats(const Aggregate& a, const StatsOptions& opt) {
     std::nth_element(zs.begin(), zs.begin() + static_cast<long>(n / 2), zs.end());
     const double z_top = a.substrate_z + 2.0 * (zs[n / 2] - a.substrate_z);
     const double lo = a.substrate_z + 10.0 * r0, hi = z_top - 10.0 * r0;
+    bulk_lo = lo;
     const double area = (a.box_hi.x() - a.box_lo.x()) * (a.box_hi.y() - a.box_lo.y());
     if (hi > lo) {
       s.reference_volume = area * (hi - lo);
@@ -156,44 +164,90 @@ Stats compute_stats(const Aggregate& a, const StatsOptions& opt) {
     s.filling_factor_method = "characteristic-radius";
   }
 
-  // Mass-radius fit: N(< r) about the centre of mass (box centre if periodic) for r in [4 r0, 0.5 R_c]
-  // (periodic: up to 0.45 of the shortest periodic edge), 12 log-spaced radii.
+  // Mass-radius fit, N(<r) averaged over up to 128 centres, at 12 log-spaced radii from 4 r0 to r_hi.
+  //  * Homogeneous material (periodic box, substrate deposit's bulk slab, cut): seeded random points whose
+  //    r_hi-spheres lie inside the material (unbiased for homogeneous material: E N(<r) = n (4/3) pi r^3);
+  //    r_hi = 0.45 of the shortest periodic edge, min(1/4 slab, 0.45 (periodic) or 1/4 (open) substrate
+  //    width), or half the cut's smallest half-size.
+  //  * Clusters: grains within R_g/2 of the centre of mass as centres (grain-centred), r_hi = 0.5 R_c.
   {
-    Vector3d c = s.centre_of_mass;
-    double r_hi = 0.5 * s.characteristic_radius;
-    if (a.any_periodic()) {
-      c = 0.5 * (a.box_lo + a.box_hi);
-      for (int k = 0; k < 3; ++k)
-        if (a.periodic[static_cast<std::size_t>(k)]) r_hi = std::min(r_hi > 0 ? r_hi : 1e300, 0.45 * (a.box_hi[k] - a.box_lo[k]));
-    }
-    if (!a.cut.kind.empty()) {
-      const double lim = a.cut.kind == "cylinder" ? 0.5 * std::min(a.cut.diameter, a.cut.height)
-                                                  : 0.5 * a.cut.size.minCoeff();
-      c = a.cut.centre;
-      r_hi = std::min(r_hi, lim);
-    }
     const double r_lo = 4.0 * r0;
-    if (r_hi > 2.0 * r_lo) {
-      std::vector<double> d(n);
-      for (std::size_t i = 0; i < n; ++i) {
-        Vector3d v = a.position[i] - c;
-        for (int k = 0; k < 3; ++k)
-          if (a.periodic[static_cast<std::size_t>(k)]) {
-            const double L = a.box_hi[k] - a.box_lo[k];
-            v[k] -= L * std::round(v[k] / L);
-          }
-        d[i] = v.norm();
+    double r_hi = 0.5 * s.characteristic_radius;
+    std::vector<Vector3d> refs;
+    auto wrap = [&](Vector3d v) {
+      for (int k = 0; k < 3; ++k)
+        if (a.periodic[static_cast<std::size_t>(k)]) {
+          const double L = a.box_hi[k] - a.box_lo[k];
+          v[k] -= L * std::round(v[k] / L);
+        }
+      return v;
+    };
+    std::function<bool(const Vector3d&)> eligible_region;
+    Vector3d region_lo = a.box_lo, region_hi = a.box_hi;
+    const bool all_periodic = a.periodic[0] && a.periodic[1] && a.periodic[2];
+    if (all_periodic) {
+      r_hi = 0.45 * (a.box_hi - a.box_lo).minCoeff();
+      eligible_region = [](const Vector3d&) { return true; };
+    } else if (!a.cut.kind.empty()) {
+      const Vector3d he = a.cut.kind == "cylinder" ? Vector3d(0.5 * a.cut.diameter, 0.5 * a.cut.diameter, 0.5 * a.cut.height)
+                                                   : Vector3d(0.5 * a.cut.size);
+      r_hi = 0.5 * he.minCoeff();
+      region_lo = a.cut.centre - he;
+      region_hi = a.cut.centre + he;
+      const CutShape cs = a.cut;
+      eligible_region = [cs, he, r_hi](const Vector3d& p) {
+        const Vector3d d = p - cs.centre;
+        return cs.kind == "cylinder" ? std::hypot(d.x(), d.y()) <= he.x() - r_hi && std::abs(d.z()) <= he.z() - r_hi
+                                     : (d.cwiseAbs() - he).maxCoeff() <= -r_hi;
+      };
+    } else if (lateral && s.filling_factor_method == "rbd-bulk-slab") {
+      const double slab = s.reference_volume / ((a.box_hi.x() - a.box_lo.x()) * (a.box_hi.y() - a.box_lo.y()));
+      const bool per = a.periodic[0] && a.periodic[1];
+      const double w = std::min(a.box_hi.x() - a.box_lo.x(), a.box_hi.y() - a.box_lo.y());
+      r_hi = std::min(0.25 * slab, per ? 0.45 * w : 0.25 * w);
+      region_lo.z() = bulk_lo;
+      region_hi.z() = bulk_lo + slab;
+      const Vector3d blo = a.box_lo, bhi = a.box_hi;
+      const double zl = bulk_lo;
+      eligible_region = [=](const Vector3d& p) {
+        bool ok = p.z() >= zl + r_hi && p.z() <= zl + slab - r_hi;
+        if (!per)
+          ok = ok && p.x() >= blo.x() + r_hi && p.x() <= bhi.x() - r_hi && p.y() >= blo.y() + r_hi && p.y() <= bhi.y() - r_hi;
+        return ok;
+      };
+    }
+    if (eligible_region) {
+      // Homogeneous material: 128 seeded random points in the eligible region (unbiased: E N(<r) = n (4/3) pi r^3).
+      Rng rng(20240607);
+      const Vector3d lo = region_lo, hi = region_hi;
+      for (int tries = 0; refs.size() < 128 && tries < 100000; ++tries) {
+        const Vector3d p(rng.uniform(lo.x(), hi.x()), rng.uniform(lo.y(), hi.y()), rng.uniform(lo.z(), hi.z()));
+        if (eligible_region(p)) refs.push_back(p);
       }
-      std::sort(d.begin(), d.end());
-      std::vector<double> xs, ys;
-      for (int k = 0; k < 12; ++k) {
-        const double r = r_lo * std::pow(r_hi / r_lo, k / 11.0);
-        const double cnt = static_cast<double>(std::upper_bound(d.begin(), d.end(), r) - d.begin());
-        if (cnt > 0) {
-          xs.push_back(r / r0);
-          ys.push_back(cnt);
+    } else {
+      // Clusters: up to 128 grains within R_g/2 of the centre of mass as centres (grain-centred mass-radius).
+      std::vector<int> core;
+      for (std::size_t i = 0; i < n; ++i)
+        if ((a.position[i] - s.centre_of_mass).norm() <= 0.5 * s.radius_of_gyration) core.push_back(static_cast<int>(i));
+      const std::size_t stride = std::max<std::size_t>(1, core.size() / 128);
+      for (std::size_t k = 0; k < core.size() && refs.size() < 128; k += stride)
+        refs.push_back(a.position[static_cast<std::size_t>(core[k])]);
+    }
+    if (r_hi > 2.0 * r_lo && !refs.empty()) {
+      std::vector<double> radii(12), counts(12, 0.0);
+      for (int k = 0; k < 12; ++k) radii[static_cast<std::size_t>(k)] = r_lo * std::pow(r_hi / r_lo, k / 11.0);
+      for (const auto& c : refs) {
+        for (std::size_t i = 0; i < n; ++i) {
+          const double d = wrap(a.position[i] - c).norm();
+          for (int k = 11; k >= 0 && d <= radii[static_cast<std::size_t>(k)]; --k) counts[static_cast<std::size_t>(k)] += 1.0;
         }
       }
+      std::vector<double> xs, ys;
+      for (int k = 0; k < 12; ++k)
+        if (counts[static_cast<std::size_t>(k)] > 0) {
+          xs.push_back(radii[static_cast<std::size_t>(k)] / r0);
+          ys.push_back(counts[static_cast<std::size_t>(k)] / static_cast<double>(refs.size()));
+        }
       s.mass_radius_fit = fit_power_law(xs, ys);
     }
   }
