@@ -8,6 +8,8 @@ add_executable(dustcake_tests ${DUSTCAKE_TEST_SOURCES})
 target_include_directories(dustcake_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dustcake_tests PRIVATE dustcake::dustcake doctest::doctest dustcake_warnings)
 target_compile_definitions(dustcake_tests PRIVATE DUSTCAKE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+# The HDF5 C API, for tests that write deliberately malformed files (tests/aggregate/test_io_hdf5_faults.cpp).
+target_link_libraries(dustcake_tests PRIVATE hdf5::hdf5)
 doctest_discover_tests(dustcake_tests PROPERTIES LABELS "unit")
 
 # Long validation runs: `ctest -L validation`.
