@@ -30,3 +30,9 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/reader/CMakeLists.txt)
   add_subdirectory(reader)
 endif()
+
+# Table tests (tests/tables/) make bad HDF5 files with the C API, compare the library with the reader
+# (dustcake_table) and parse the miluphcuda snippet back with libconfig.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBCONFIG REQUIRED IMPORTED_TARGET libconfig)
+target_link_libraries(dustcake_tests PRIVATE hdf5::hdf5 dustcake::dustcake_table PkgConfig::LIBCONFIG)

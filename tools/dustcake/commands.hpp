@@ -7,5 +7,6 @@ namespace dustcake::cli {
 
 void setup_analytic(CLI::App& app);
 void setup_materials(CLI::App& app);
+void setup_table(CLI::App& app);
 
 }  // namespace dustcake::cli

@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   dustcake::cli::setup_analytic(app);
   dustcake::cli::setup_materials(app);
+  dustcake::cli::setup_table(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,297 @@
+#include "dustcake/tables/fits.hpp"
+
+#include <gsl/gsl_blas.h>
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_matrix.h>
+#include <gsl/gsl_multifit_nlinear.h>
+#include <gsl/gsl_vector.h>
+
+#include <algorithm>
+#include <cfloat>
+#include <cmath>
+#include <functional>
+#include <limits>
+
+#include "dustcake/core/error.hpp"
+
+namespace dustcake::tables {
+
+namespace sirono {
+double branch(const StrengthParams& p, double phi) {
+  // ((phimax - phi0)/(phimax - phi) - 1)^(delta ln10), written as miluphcuda writes it.
+  const double base = (p.phimax - p.phi0) / (p.phimax - phi) - 1.0;
+  if (!(base >= 0)) return std::numeric_limits<double>::quiet_NaN();
+  return p.alpha * p.pm * std::pow(base, p.delta * ln10_literal);
+}
+double miluphcuda_strength(const StrengthParams& p, double phi) {
+  if (phi <= phi_plateau) return p.alpha * plateau_pa;
+  if (phi < phi_cut) return p.alpha * p.pm * std::pow((p.phimax - p.phi0) / (p.phimax - phi) - 1.0, p.delta * ln10_literal);
+  return DBL_MAX;
+}
+double jump_at_plateau(const StrengthParams& p) {
+  return branch(p, phi_plateau) - p.alpha * plateau_pa;
+}
+double miluphcuda_tensile(double phi) { return std::pow(10.0, tensile_c1 + tensile_c2 * phi); }
+}  // namespace sirono
+
+namespace {
+
+/// Generic log-space least squares: residual_i = w_i (model(u, x_i) - ln q_i), Jacobian supplied.
+struct Problem {
+  const std::vector<double>* x;
+  const std::vector<double>* lnq;
+  std::vector<double> w;
+  std::function<double(const double* u, double x, double* grad)> model;  // returns ln q; fills d/du
+  size_t p;
+};
+
+int f_cb(const gsl_vector* u, void* data, gsl_vector* f) {
+  auto* P = static_cast<Problem*>(data);
+  std::vector<double> g(P->p);
+  for (size_t i = 0; i < P->x->size(); ++i) {
+    const double m = P->model(u->data, (*P->x)[i], g.data());
+    if (!std::isfinite(m)) return GSL_EDOM;
+    gsl_vector_set(f, i, P->w[i] * (m - (*P->lnq)[i]));
+  }
+  return GSL_SUCCESS;
+}
+int df_cb(const gsl_vector* u, void* data, gsl_matrix* J) {
+  auto* P = static_cast<Problem*>(data);
+  std::vector<double> g(P->p);
+  for (size_t i = 0; i < P->x->size(); ++i) {
+    P->model(u->data, (*P->x)[i], g.data());
+    for (size_t k = 0; k < P->p; ++k) gsl_matrix_set(J, i, k, P->w[i] * g[k]);
+  }
+  return GSL_SUCCESS;
+}
+
+struct Solution {
+  std::vector<double> u, cov_u;  // cov_u p x p
+  double chi2 = 0;
+  int iterations = 0;
+};
+
+Solution solve(Problem& P, std::vector<double> u0, int max_iter, bool scale_cov) {
+  const size_t n = P.x->size(), p = P.p;
+  gsl_error_handler_t* old = gsl_set_error_handler_off();
+  gsl_multifit_nlinear_parameters params = gsl_multifit_nlinear_default_parameters();
+  gsl_multifit_nlinear_workspace* w = gsl_multifit_nlinear_alloc(gsl_multifit_nlinear_trust, &params, n, p);
+  gsl_multifit_nlinear_fdf fdf{};
+  fdf.f = f_cb;
+  fdf.df = df_cb;
+  fdf.fvv = nullptr;
+  fdf.n = n;
+  fdf.p = p;
+  fdf.params = &P;
+  gsl_vector_view x0 = gsl_vector_view_array(u0.data(), p);
+  Solution s;
+  int info = 0;
+  int status = gsl_multifit_nlinear_init(&x0.vector, &fdf, w);
+  if (status == GSL_SUCCESS) status = gsl_multifit_nlinear_driver(static_cast<size_t>(max_iter), 1e-12, 1e-12, 1e-12, nullptr, nullptr, &info, w);
+  if (status != GSL_SUCCESS && status != GSL_EMAXITER) {
+    gsl_multifit_nlinear_free(w);
+    gsl_set_error_handler(old);
+    throw DomainError(std::string("least-squares fit failed: ") + gsl_strerror(status));
+  }
+  const gsl_vector* u = gsl_multifit_nlinear_position(w);
+  s.u.assign(u->data, u->data + p);
+  const gsl_vector* f = gsl_multifit_nlinear_residual(w);
+  gsl_blas_ddot(f, f, &s.chi2);
+  gsl_matrix* cov = gsl_matrix_alloc(p, p);
+  gsl_multifit_nlinear_covar(gsl_multifit_nlinear_jac(w), 0.0, cov);
+  const double scale = scale_cov && n > p ? s.chi2 / static_cast<double>(n - p) : 1.0;
+  s.cov_u.resize(p * p);
+  for (size_t i = 0; i < p; ++i)
+    for (size_t j = 0; j < p; ++j) s.cov_u[i * p + j] = gsl_matrix_get(cov, i, j) * scale;
+  s.iterations = static_cast<int>(gsl_multifit_nlinear_niter(w));
+  gsl_matrix_free(cov);
+  gsl_multifit_nlinear_free(w);
+  gsl_set_error_handler(old);
+  return s;
+}
+
+void check_samples(const std::vector<double>& x, const std::vector<double>& q, size_t min_n, const std::string& what,
+                   const FitOptions& opt) {
+  if (x.size() != q.size()) throw InputError(what + " sample sizes", std::to_string(q.size()), std::to_string(x.size()) + " (as many values as phi)");
+  if (x.size() < min_n) throw InputError(what + " samples", std::to_string(x.size()), ">= " + std::to_string(min_n));
+  for (size_t i = 0; i < x.size(); ++i) {
+    if (!(std::isfinite(x[i]) && x[i] > 0)) throw InputError(what + " x[" + std::to_string(i) + "]", format_number(x[i]), "> 0 and finite");
+    if (!(std::isfinite(q[i]) && q[i] > 0)) throw InputError(what + " value[" + std::to_string(i) + "]", format_number(q[i]), "> 0 and finite (log-space fit)");
+  }
+  if (!opt.sigma_ln.empty()) {
+    if (opt.sigma_ln.size() != x.size()) throw InputError(what + " sigma_ln size", std::to_string(opt.sigma_ln.size()), std::to_string(x.size()));
+    for (double s : opt.sigma_ln)
+      if (!(s > 0 && std::isfinite(s))) throw InputError(what + " sigma_ln", format_number(s), "> 0 and finite");
+  }
+}
+
+std::vector<double> weights(size_t n, const FitOptions& opt) {
+  std::vector<double> w(n, 1.0);
+  for (size_t i = 0; i < opt.sigma_ln.size(); ++i) w[i] = 1.0 / opt.sigma_ln[i];
+  return w;
+}
+
+}  // namespace
+
+FitRecord fit_sirono_strength(const std::vector<double>& phi, const std::vector<double>& sig, const FitOptions& opt) {
+  check_samples(phi, sig, 5, "Sirono fit", opt);
+  for (size_t i = 0; i < phi.size(); ++i)
+    if (!(phi[i] < 1)) throw InputError("Sirono fit phi[" + std::to_string(i) + "]", format_number(phi[i]), "< 1");
+  const double dmin = *std::min_element(phi.begin(), phi.end()), dmax = *std::max_element(phi.begin(), phi.end());
+  if (!(dmax > dmin)) throw InputError("Sirono fit phi range", format_number(dmin), "at least two distinct phi");
+  // Bounds kept by construction: phi0 = pmin - e^a < pmin, phimax = pmax + e^b > pmax.
+  const double pmin = std::isnan(opt.phi0_max) ? dmin : std::min(dmin, opt.phi0_max);
+  const double pmax = std::isnan(opt.phimax_min) ? dmax : std::max(dmax, opt.phimax_min);
+  if (!(pmax < 1)) throw InputError("Sirono fit phimax_min", format_number(pmax), "< 1");
+  std::vector<double> lnq(sig.size());
+  for (size_t i = 0; i < sig.size(); ++i) lnq[i] = std::log(sig[i]);
+  // u = (ln pm, a, b, c): phi0 = pmin - e^a, phimax = pmax + e^b, delta = e^c.
+  // ln Sigma = ln pm + delta K [ln(phi - phi0) - ln(phimax - phi)], K = 2.302585 (porosity.cu).
+  const double K = sirono::ln10_literal;
+  Problem P;
+  P.x = &phi;
+  P.lnq = &lnq;
+  P.w = weights(phi.size(), opt);
+  P.p = 4;
+  P.model = [=](const double* u, double x, double* g) {
+    const double ea = std::exp(u[1]), eb = std::exp(u[2]), dK = std::exp(u[3]) * K;
+    const double phi0 = pmin - ea, phimax = pmax + eb;
+    const double L = std::log(x - phi0) - std::log(phimax - x);
+    g[0] = 1.0;
+    g[1] = dK * ea / (x - phi0);
+    g[2] = -dK * eb / (phimax - x);
+    g[3] = dK * L;
+    return u[0] + dK * L;
+  };
+  // Start: coarse scan over (phi0, phimax), linear least squares for (ln pm, delta) at each.
+  const double span = dmax - dmin;
+  double best = std::numeric_limits<double>::infinity();
+  std::vector<double> u0{0, 0, 0, 0};
+  for (int ia = 0; ia < 24; ++ia) {
+    const double ea = span * std::pow(10.0, -3.0 + 3.5 * ia / 23.0);
+    for (int ib = 0; ib < 24; ++ib) {
+      const double eb = span * std::pow(10.0, -3.0 + 3.5 * ib / 23.0);
+      if (pmax + eb >= 1.0) continue;
+      double s1 = 0, sL = 0, sLL = 0, sy = 0, sLy = 0;
+      for (size_t i = 0; i < phi.size(); ++i) {
+        const double w2 = P.w[i] * P.w[i];
+        const double L = K * (std::log(phi[i] - (pmin - ea)) - std::log(pmax + eb - phi[i]));
+        s1 += w2; sL += w2 * L; sLL += w2 * L * L; sy += w2 * lnq[i]; sLy += w2 * L * lnq[i];
+      }
+      const double det = s1 * sLL - sL * sL;
+      if (!(std::fabs(det) > 0)) continue;
+      const double delta = (s1 * sLy - sL * sy) / det, lpm = (sy - delta * sL) / s1;
+      if (!(delta > 0)) continue;
+      double chi2 = 0;
+      for (size_t i = 0; i < phi.size(); ++i) {
+        const double L = K * (std::log(phi[i] - (pmin - ea)) - std::log(pmax + eb - phi[i]));
+        const double r = P.w[i] * (lpm + delta * L - lnq[i]);
+        chi2 += r * r;
+      }
+      if (chi2 < best) {
+        best = chi2;
+        u0 = {lpm, std::log(ea), std::log(eb), std::log(delta)};
+      }
+    }
+  }
+  if (!std::isfinite(best)) throw DomainError("Sirono fit: no starting point with delta > 0 (is Sigma increasing with phi?)");
+  const Solution s = solve(P, u0, opt.max_iterations, opt.sigma_ln.empty());
+  const double pm = std::exp(s.u[0]), ea = std::exp(s.u[1]), eb = std::exp(s.u[2]), delta = std::exp(s.u[3]);
+  // Covariance of (pm, phi0, phimax, delta) = J cov_u J^T, J = diag(pm, -e^a, e^b, delta).
+  const double jd[4] = {pm, -ea, eb, delta};
+  FitRecord f;
+  f.name = "sirono_geretshauser";
+  f.quantity = "compressive_strength";
+  f.model = "Sigma = alpha*pm*((phimax - phi0)/(phimax - phi) - 1)^(delta*2.302585) for 0.125 < phi < 0.58; "
+            "alpha*31.45166 Pa at phi <= 0.125; DBL_MAX at phi >= 0.58 (miluphcuda src/porosity.cu)";
+  f.parameters = {{"pm", "Pa", pm, false}, {"phi0", "1", pmin - ea, false}, {"phimax", "1", pmax + eb, false},
+                  {"delta", "1", delta, false}, {"alpha", "1", 1.0, true}};
+  f.covariance.assign(25, 0.0);
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) f.covariance[static_cast<size_t>(i * 5 + j)] = jd[i] * jd[j] * s.cov_u[static_cast<size_t>(i * 4 + j)];
+  f.phi_min = dmin;
+  f.phi_max = dmax;
+  f.n_points = static_cast<int>(phi.size());
+  double ss = 0;
+  const sirono::StrengthParams sp{pm, pmin - ea, pmax + eb, delta, 1.0};
+  for (size_t i = 0; i < phi.size(); ++i) {
+    const double r = lnq[i] - std::log(sirono::branch(sp, phi[i]));
+    ss += r * r;
+  }
+  f.rms_dlog = std::sqrt(ss / static_cast<double>(phi.size()));
+  f.extra_numbers = {{"jump_at_phi_0p125", sirono::jump_at_plateau(sp)},
+                     {"plateau", sirono::plateau_pa},
+                     {"phi_cut", sirono::phi_cut},
+                     {"iterations", static_cast<double>(s.iterations)}};
+  return f;
+}
+
+FitOptions miluphcuda_safe_fit_options() {
+  FitOptions o;
+  o.phi0_max = sirono::phi_plateau;
+  o.phimax_min = sirono::phi_cut;
+  return o;
+}
+
+sirono::StrengthParams strength_params(const FitRecord& f) {
+  sirono::StrengthParams p;
+  p.pm = f.value("pm");
+  p.phi0 = f.value("phi0");
+  p.phimax = f.value("phimax");
+  p.delta = f.value("delta");
+  p.alpha = f.find("alpha") ? f.value("alpha") : 1.0;
+  return p;
+}
+
+FitRecord fit_power_law(const std::vector<double>& x, const std::vector<double>& q, const std::string& name,
+                        const std::string& quantity, const std::string& unit, double x_ref, const FitOptions& opt) {
+  check_samples(x, q, 3, "power-law fit", opt);
+  for (size_t i = 0; i < x.size(); ++i)
+    if (!(x[i] < 1)) throw InputError("power-law fit phi[" + std::to_string(i) + "]", format_number(x[i]), "< 1");
+  if (x_ref <= 0) {
+    double sl = 0;
+    for (double v : x) sl += std::log(v);
+    x_ref = std::exp(sl / static_cast<double>(x.size()));
+  }
+  std::vector<double> lnq(q.size());
+  for (size_t i = 0; i < q.size(); ++i) lnq[i] = std::log(q[i]);
+  Problem P;
+  P.x = &x;
+  P.lnq = &lnq;
+  P.w = weights(x.size(), opt);
+  P.p = 2;
+  const double lref = std::log(x_ref);
+  P.model = [=](const double* u, double xx, double* g) {
+    const double l = std::log(xx) - lref;
+    g[0] = 1.0;
+    g[1] = l;
+    return u[0] + u[1] * l;
+  };
+  double mean = 0;
+  for (double v : lnq) mean += v;
+  const Solution s = solve(P, {mean / static_cast<double>(lnq.size()), 1.0}, opt.max_iterations, opt.sigma_ln.empty());
+  const double A = std::exp(s.u[0]);
+  FitRecord f;
+  f.name = name;
+  f.quantity = quantity;
+  f.model = quantity + " = a*(phi/phi_ref)^n";
+  f.parameters = {{"a", unit, A, false}, {"n", "1", s.u[1], false}, {"phi_ref", "1", x_ref, true}};
+  // cov(A, n): dA/du0 = A.
+  f.covariance = {A * A * s.cov_u[0], A * s.cov_u[1], 0, A * s.cov_u[2], s.cov_u[3], 0, 0, 0, 0};
+  f.phi_min = *std::min_element(x.begin(), x.end());
+  f.phi_max = *std::max_element(x.begin(), x.end());
+  f.n_points = static_cast<int>(x.size());
+  double ss = 0;
+  for (size_t i = 0; i < x.size(); ++i) {
+    const double r = lnq[i] - std::log(A * std::pow(x[i] / x_ref, s.u[1]));
+    ss += r * r;
+  }
+  f.rms_dlog = std::sqrt(ss / static_cast<double>(x.size()));
+  return f;
+}
+
+double power_law_value(const FitRecord& f, double x) {
+  return f.value("a") * std::pow(x / f.value("phi_ref"), f.value("n"));
+}
+
+}  // namespace dustcake::tables

@@ -1,0 +1,79 @@
+#pragma once
+// Fits of the functional forms SPH codes evaluate, by GSL nonlinear least squares in log space
+// (gsl_multifit_nlinear, trust region), with parameter covariances and the residual rms of ln q.
+//
+// Sirono/Geretshauser compressive strength as miluphcuda evaluates it (src/porosity.cu,
+// calculateCompressiveStrength, read at commit eea2c5e), phi = rho / rho_s:
+//   phi <= 0.125:          Sigma = alpha * 31.45166 Pa                     (hard-coded plateau)
+//   0.125 < phi < 0.58:    Sigma = alpha * pm * ((phimax - phi0)/(phimax - phi) - 1)^(delta * 2.302585)
+//   phi >= 0.58:           Sigma = DBL_MAX                                  (hard-coded cut-off phi_cut)
+// (phimax - phi0)/(phimax - phi) - 1 = (phi - phi0)/(phimax - phi), so phi0 < phi < phimax is needed for a
+// real result; 2.302585 is miluphcuda's literal for ln 10. Tensile strength in miluphcuda is
+// T = -10^(2.8 + 1.48 phi) Pa, hard-coded, with no key.
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "dustcake/tables/table.hpp"
+
+namespace dustcake::tables {
+
+namespace sirono {
+inline constexpr double plateau_pa = 31.45166;       ///< miluphcuda's hard-coded plateau [Pa]
+inline constexpr double phi_plateau = 0.125;         ///< plateau below/at this phi [1]
+inline constexpr double phi_cut = 0.58;              ///< Sigma = DBL_MAX at and above [1]
+inline constexpr double ln10_literal = 2.302585;     ///< the exponent factor as written in porosity.cu
+inline constexpr double k_floor_pa = 2000.0;         ///< K floor on plastic yield (src/pressure.cu) [Pa]
+inline constexpr double tensile_c1 = 2.8, tensile_c2 = 1.48;  ///< |T| = 10^(c1 + c2 phi) Pa
+
+/// Compressive-strength parameters (miluphcuda keys porsirono_pm, _phi0, _phimax, _delta, _alpha).
+struct StrengthParams {
+  double pm = 0;      ///< [Pa]
+  double phi0 = 0;    ///< phi_1 [1]
+  double phimax = 0;  ///< phi_2 [1]
+  double delta = 0;   ///< Delta [1]
+  double alpha = 1;   ///< multiplier [1]
+};
+/// The power-law branch alone (any phi); NaN where (phi - phi0)/(phimax - phi) < 0.
+double branch(const StrengthParams& p, double phi);
+/// Sigma(phi) exactly as miluphcuda evaluates it (plateau, branch, DBL_MAX above phi_cut) [Pa].
+double miluphcuda_strength(const StrengthParams& p, double phi);
+/// Sigma just above phi = 0.125 minus the plateau alpha*31.45166 Pa [Pa] (0 for a continuous set).
+double jump_at_plateau(const StrengthParams& p);
+/// |T(phi)| = 10^(2.8 + 1.48 phi) Pa, miluphcuda's fixed tensile strength magnitude.
+double miluphcuda_tensile(double phi);
+}  // namespace sirono
+
+struct FitOptions {
+  int max_iterations = 200;
+  /// Per-point 1-sigma of ln q (relative errors). Empty: unweighted, and the covariance is scaled by the
+  /// residual variance chi^2 / (n - p).
+  std::vector<double> sigma_ln;
+  /// Sirono fit only: keep phi0 below this (NaN: below min(phi) only). miluphcuda needs phi0 < 0.125, else
+  /// pow(negative) = NaN for 0.125 < phi < phi0.
+  double phi0_max = std::numeric_limits<double>::quiet_NaN();
+  /// Sirono fit only: keep phimax above this (NaN: above max(phi) only). miluphcuda needs phimax > 0.58
+  /// (phi_cut), else NaN for phimax < phi < 0.58.
+  double phimax_min = std::numeric_limits<double>::quiet_NaN();
+};
+/// FitOptions for a parameter set miluphcuda can evaluate everywhere (phi0 < 0.125, phimax > 0.58).
+FitOptions miluphcuda_safe_fit_options();
+
+/// Fits pm, phi0, phimax, delta (alpha fixed to 1: it is degenerate with pm) to Sigma samples [Pa].
+/// Constraints kept by construction: phi0 < min(phi), phimax > max(phi), pm > 0, delta > 0.
+/// Record name "sirono_geretshauser", parameters pm [Pa], phi0, phimax, delta, alpha (fixed), extra
+/// numbers jump_at_phi_0p125 [Pa], plateau [Pa], phi_cut. Throws InputError for < 5 points or bad data.
+FitRecord fit_sirono_strength(const std::vector<double>& phi, const std::vector<double>& sigma_pa,
+                              const FitOptions& opt = {});
+sirono::StrengthParams strength_params(const FitRecord& sirono_fit);
+
+/// Power law q = a (phi / phi_ref)^n (the low-density form; also K(rho) = K_0 (rho/rho_0)^gamma_K with
+/// K_0 = a, rho_0 = phi_ref rho_s, gamma_K = n), fitted in log space; phi_ref fixed (default: geometric
+/// mean of phi, which decorrelates a and n). Record parameters a [unit], n [1], phi_ref [1] (fixed).
+FitRecord fit_power_law(const std::vector<double>& phi, const std::vector<double>& q, const std::string& name,
+                        const std::string& quantity, const std::string& unit, double phi_ref = 0,
+                        const FitOptions& opt = {});
+/// a (phi / phi_ref)^n of a power-law record.
+double power_law_value(const FitRecord& f, double phi);
+
+}  // namespace dustcake::tables

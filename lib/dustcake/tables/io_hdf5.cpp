@@ -1,0 +1,535 @@
+// HDF5 writer and reader of Table (HDF5 1.10 C API). Layout: docs/table-format.md sec. 2.
+#include <hdf5.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <mutex>
+#include <sstream>
+
+#include "dustcake/core/error.hpp"
+#include "dustcake/io/atomic_file.hpp"
+#include "dustcake/tables/io.hpp"
+
+namespace dustcake::tables {
+
+namespace {
+
+std::mutex g_hdf5_mutex;  // HDF5 calls of this library are serialised (and the error-stack switch with them)
+
+/// RAII handle.
+struct H {
+  hid_t id;
+  herr_t (*close)(hid_t);
+  H(hid_t i, herr_t (*c)(hid_t)) : id(i), close(c) {}
+  H(const H&) = delete;
+  H& operator=(const H&) = delete;
+  ~H() {
+    if (id >= 0) close(id);
+  }
+};
+
+/// Silences HDF5's automatic error printing for the scope (messages become exceptions instead).
+struct QuietHdf5 {
+  H5E_auto2_t func = nullptr;
+  void* data = nullptr;
+  QuietHdf5() {
+    H5Eget_auto2(H5E_DEFAULT, &func, &data);
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  }
+  ~QuietHdf5() { H5Eset_auto2(H5E_DEFAULT, func, data); }
+};
+
+hid_t check(hid_t id, const std::string& what) {
+  if (id < 0) throw IoError("HDF5: " + what + " failed");
+  return id;
+}
+
+// ---- writing ----
+hid_t string_type(size_t len) {
+  hid_t t = H5Tcopy(H5T_C_S1);
+  H5Tset_size(t, std::max<size_t>(len, 1));
+  H5Tset_strpad(t, H5T_STR_NULLTERM);
+  return t;
+}
+void put_string(hid_t obj, const char* name, const std::string& v) {
+  H type(string_type(v.size() + 1), H5Tclose);
+  H space(H5Screate(H5S_SCALAR), H5Sclose);
+  H a(check(H5Acreate2(obj, name, type.id, space.id, H5P_DEFAULT, H5P_DEFAULT), std::string("attribute ") + name), H5Aclose);
+  check(H5Awrite(a.id, type.id, v.c_str()), std::string("writing attribute ") + name);
+}
+void put_doubles(hid_t obj, const char* name, const std::vector<double>& v) {
+  const hsize_t n = v.size();
+  H space(v.size() == 1 ? H5Screate(H5S_SCALAR) : H5Screate_simple(1, &n, nullptr), H5Sclose);
+  H a(check(H5Acreate2(obj, name, H5T_IEEE_F64LE, space.id, H5P_DEFAULT, H5P_DEFAULT), std::string("attribute ") + name), H5Aclose);
+  check(H5Awrite(a.id, H5T_NATIVE_DOUBLE, v.data()), std::string("writing attribute ") + name);
+}
+void put_double(hid_t obj, const char* name, double v) { put_doubles(obj, name, {v}); }
+void put_int(hid_t obj, const char* name, long long v) {
+  H space(H5Screate(H5S_SCALAR), H5Sclose);
+  H a(check(H5Acreate2(obj, name, H5T_STD_I64LE, space.id, H5P_DEFAULT, H5P_DEFAULT), std::string("attribute ") + name), H5Aclose);
+  check(H5Awrite(a.id, H5T_NATIVE_LLONG, &v), std::string("writing attribute ") + name);
+}
+hid_t tracked_group(hid_t parent, const char* name) {
+  H gcpl(H5Pcreate(H5P_GROUP_CREATE), H5Pclose);
+  H5Pset_link_creation_order(gcpl.id, H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED);
+  H5Pset_attr_creation_order(gcpl.id, H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED);
+  return check(H5Gcreate2(parent, name, H5P_DEFAULT, gcpl.id, H5P_DEFAULT), std::string("group ") + name);
+}
+hid_t put_dataset(hid_t parent, const std::string& name, hid_t filetype, hid_t memtype, const void* data,
+                  std::vector<hsize_t> dims) {
+  H space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose);
+  H dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+  H5Pset_attr_creation_order(dcpl.id, H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED);
+  hid_t d = check(H5Dcreate2(parent, name.c_str(), filetype, space.id, H5P_DEFAULT, dcpl.id, H5P_DEFAULT), "dataset " + name);
+  bool empty = false;
+  for (auto x : dims) empty = empty || x == 0;
+  if (!empty && H5Dwrite(d, memtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) {
+    H5Dclose(d);
+    throw IoError("HDF5: writing dataset " + name + " failed");
+  }
+  return d;
+}
+hid_t put_vec(hid_t parent, const std::string& name, const std::vector<double>& v) {
+  return put_dataset(parent, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, v.data(), {v.size()});
+}
+void put_text_dataset(hid_t parent, const char* name, const std::string& v) {
+  H type(string_type(v.size() + 1), H5Tclose);
+  H space(H5Screate(H5S_SCALAR), H5Sclose);
+  H d(check(H5Dcreate2(parent, name, type.id, space.id, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), name), H5Dclose);
+  check(H5Dwrite(d.id, type.id, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.c_str()), name);
+}
+
+std::string join(const std::vector<std::string>& v, const char* sep) {
+  std::string s;
+  for (size_t i = 0; i < v.size(); ++i) s += (i ? sep : "") + v[i];
+  return s;
+}
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> r;
+  if (s.empty()) return r;
+  std::string cur;
+  std::istringstream in(s);
+  while (std::getline(in, cur, sep)) r.push_back(cur);
+  if (!s.empty() && s.back() == sep) r.emplace_back();
+  return r;
+}
+
+void write_file(const Table& t, const std::string& file_path) {
+  H f(check(H5Fcreate(file_path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), "creating " + file_path), H5Fclose);
+  H root(H5Gopen2(f.id, "/", H5P_DEFAULT), H5Gclose);
+  const auto& p = t.provenance;
+  put_string(root.id, "schema", schema_name);
+  put_string(root.id, "schema_version", schema_version);
+  put_string(root.id, "generator", p.generator);
+  put_string(root.id, "dustcake_version", p.dustcake_version);
+  put_string(root.id, "git_sha", p.git_sha);
+  put_string(root.id, "created_utc", p.created_utc);
+  put_string(root.id, "command_line", p.command_line);
+  put_string(root.id, "units_system", "SI");
+  put_string(root.id, "primary_axis", "filling_factor");
+
+  {
+    H g(check(H5Gcreate2(f.id, "material", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "group material"), H5Gclose);
+    const auto& m = t.material;
+    put_string(g.id, "name", m.name);
+    put_double(g.id, "monomer_radius", m.monomer_radius);
+    put_double(g.id, "matrix_density", m.matrix_density);
+    put_double(g.id, "surface_energy", m.surface_energy);
+    put_double(g.id, "youngs_modulus", m.youngs_modulus);
+    put_double(g.id, "poisson_ratio", m.poisson_ratio);
+    put_double(g.id, "xi_crit_rolling", m.xi_crit_rolling);
+    put_string(g.id, "preparation", m.preparation);
+    put_string(g.id, "references", join(m.references, "\n"));
+    put_string(g.id, "units", "monomer_radius: m; matrix_density: kg m-3; surface_energy: J m-2 (per surface); "
+                              "youngs_modulus: Pa; poisson_ratio: 1; xi_crit_rolling: m");
+  }
+  {
+    H g(check(H5Gcreate2(f.id, "grid", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "group grid"), H5Gclose);
+    {
+      H d(put_vec(g.id, "phi", t.phi), H5Dclose);
+      put_string(d.id, "units", "1");
+      put_string(d.id, "spacing", t.spacing);
+    }
+    {
+      H d(put_vec(g.id, "rho", t.rho()), H5Dclose);
+      put_string(d.id, "units", "kg m-3");
+    }
+    {
+      H d(put_vec(g.id, "alpha", t.alpha()), H5Dclose);
+      put_string(d.id, "units", "1");
+    }
+  }
+  {
+    H g(tracked_group(f.id, "properties"), H5Gclose);
+    for (const auto& q : t.quantities) {
+      {
+        H d(put_vec(g.id, q.name, q.values), H5Dclose);
+        put_string(d.id, "units", q.unit);
+        put_string(d.id, "symbol", q.symbol);
+        put_string(d.id, "method", q.method);
+        put_string(d.id, "interpolation", to_string(q.interpolation));
+        put_doubles(d.id, "valid_phi", {q.valid_phi_min, q.valid_phi_max});
+        put_string(d.id, "below_range", to_string(q.below));
+        put_string(d.id, "above_range", to_string(q.above));
+        if (!q.sign_convention.empty()) put_string(d.id, "sign_convention", q.sign_convention);
+      }
+      if (!q.sigma.empty()) {
+        H d(put_vec(g.id, q.name + "_sigma", q.sigma), H5Dclose);
+        put_string(d.id, "units", q.unit);
+        put_string(d.id, "meaning", "1-sigma uncertainty of " + q.name);
+      }
+      if (!q.flags.empty()) {
+        H d(put_dataset(g.id, q.name + "_flag", H5T_STD_U8LE, H5T_NATIVE_UINT8, q.flags.data(), {q.flags.size()}), H5Dclose);
+        put_string(d.id, "meaning", "0 measured, 1 interpolated, 2 extrapolated, 3 model");
+      }
+    }
+  }
+  {
+    H g(tracked_group(f.id, "fits"), H5Gclose);
+    for (const auto& fit : t.fits) {
+      H fg(tracked_group(g.id, fit.name.c_str()), H5Gclose);
+      put_string(fg.id, "model", fit.model);
+      put_string(fg.id, "quantity", fit.quantity);
+      std::vector<std::string> names, units, fixed;
+      for (const auto& par : fit.parameters) {
+        names.push_back(par.name);
+        units.push_back(par.unit);
+        fixed.push_back(par.fixed ? "1" : "0");
+      }
+      put_string(fg.id, "parameter_names", join(names, ","));
+      put_string(fg.id, "parameter_units", join(units, ","));
+      put_string(fg.id, "parameter_fixed", join(fixed, ","));
+      for (const auto& par : fit.parameters) put_double(fg.id, par.name.c_str(), par.value);
+      put_doubles(fg.id, "fit_phi_range", {fit.phi_min, fit.phi_max});
+      put_double(fg.id, "rms_dlog", fit.rms_dlog);
+      put_int(fg.id, "n_points", fit.n_points);
+      std::vector<std::string> xn, xt;
+      for (const auto& [k, v] : fit.extra_numbers) {
+        put_double(fg.id, k.c_str(), v);
+        xn.push_back(k);
+      }
+      for (const auto& [k, v] : fit.extra_text) {
+        put_string(fg.id, k.c_str(), v);
+        xt.push_back(k);
+      }
+      put_string(fg.id, "extra_number_names", join(xn, ","));
+      put_string(fg.id, "extra_text_names", join(xt, ","));
+      const hsize_t np = fit.parameters.size();
+      if (!fit.covariance.empty()) {
+        H d(put_dataset(fg.id, "covariance", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, fit.covariance.data(), {np, np}), H5Dclose);
+        put_string(d.id, "meaning", "covariance of the parameters in parameter_names order [unit_i unit_j]");
+      }
+    }
+  }
+  {
+    H g(check(H5Gcreate2(f.id, "provenance", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "group provenance"), H5Gclose);
+    put_string(g.id, "command_line", p.command_line);
+    {
+      H d(put_dataset(g.id, "seeds", H5T_STD_U64LE, H5T_NATIVE_UINT64, p.seeds.data(), {p.seeds.size()}), H5Dclose);
+    }
+    put_text_dataset(g.id, "input", p.input);
+    H sg(tracked_group(g.id, "samples"), H5Gclose);
+    for (const auto& s : p.samples) {
+      H qg(check(H5Gcreate2(sg.id, s.quantity.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "samples group"), H5Gclose);
+      { H d(put_vec(qg.id, "phi", s.phi), H5Dclose); }
+      { H d(put_vec(qg.id, "value", s.value), H5Dclose); }
+      { H d(put_dataset(qg.id, "seed", H5T_STD_U64LE, H5T_NATIVE_UINT64, s.seed.data(), {s.seed.size()}), H5Dclose); }
+    }
+  }
+  if (H5Fflush(f.id, H5F_SCOPE_GLOBAL) < 0) throw IoError("HDF5: flushing " + file_path + " failed");
+}
+
+// ---- reading ----
+struct Reader {
+  hid_t file;
+  std::string path;
+
+  [[noreturn]] void missing(const std::string& what) const { throw IoError(path + ": " + what + " is missing"); }
+  [[noreturn]] void bad(const std::string& what) const { throw IoError(path + ": " + what); }
+
+  bool exists(const std::string& p) const {
+    // Check each prefix, since H5Lexists fails on a missing intermediate group.
+    size_t pos = 1;
+    while (true) {
+      const size_t next = p.find('/', pos);
+      const std::string pre = p.substr(0, next);
+      if (H5Lexists(file, pre.c_str(), H5P_DEFAULT) <= 0) return false;
+      if (next == std::string::npos) return true;
+      pos = next + 1;
+    }
+  }
+  std::string str_attr(hid_t obj, const std::string& where, const char* name, bool required = true) const {
+    if (H5Aexists(obj, name) <= 0) {
+      if (required) missing(where + " attribute " + name);
+      return "";
+    }
+    H a(H5Aopen(obj, name, H5P_DEFAULT), H5Aclose);
+    H type(H5Aget_type(a.id), H5Tclose);
+    H space(H5Aget_space(a.id), H5Sclose);
+    if (H5Tget_class(type.id) != H5T_STRING || H5Sget_simple_extent_npoints(space.id) != 1)
+      bad(where + " attribute " + name + " is not a scalar string");
+    if (H5Tis_variable_str(type.id) > 0) {
+      H mem(H5Tcopy(H5T_C_S1), H5Tclose);
+      H5Tset_size(mem.id, H5T_VARIABLE);
+      char* s = nullptr;
+      if (H5Aread(a.id, mem.id, &s) < 0) bad(where + " attribute " + name + " unreadable");
+      std::string r = s ? s : "";
+      H5free_memory(s);
+      return r;
+    }
+    const size_t size = H5Tget_size(type.id);
+    std::vector<char> buf(size + 1, '\0');
+    H mem(string_type(size + 1), H5Tclose);
+    if (H5Aread(a.id, mem.id, buf.data()) < 0) bad(where + " attribute " + name + " unreadable");
+    return std::string(buf.data());
+  }
+  std::vector<double> dbl_attr(hid_t obj, const std::string& where, const char* name, size_t expect) const {
+    if (H5Aexists(obj, name) <= 0) missing(where + " attribute " + name);
+    H a(H5Aopen(obj, name, H5P_DEFAULT), H5Aclose);
+    H type(H5Aget_type(a.id), H5Tclose);
+    H space(H5Aget_space(a.id), H5Sclose);
+    if ((H5Tget_class(type.id) != H5T_FLOAT && H5Tget_class(type.id) != H5T_INTEGER) ||
+        H5Sget_simple_extent_npoints(space.id) != static_cast<hssize_t>(expect))
+      bad(where + " attribute " + name + " must be " + std::to_string(expect) + " number(s)");
+    std::vector<double> v(expect);
+    if (H5Aread(a.id, H5T_NATIVE_DOUBLE, v.data()) < 0) bad(where + " attribute " + name + " unreadable");
+    return v;
+  }
+  template <class T>
+  std::vector<T> vec(const std::string& p, hid_t memtype, H5T_class_t cls, int ndims = 1) const {
+    if (!exists(p)) missing("dataset " + p);
+    H d(H5Dopen2(file, p.c_str(), H5P_DEFAULT), H5Dclose);
+    if (d.id < 0) bad(p + " is not a dataset");
+    H type(H5Dget_type(d.id), H5Tclose);
+    H space(H5Dget_space(d.id), H5Sclose);
+    if (H5Tget_class(type.id) != cls) bad("dataset " + p + " has the wrong type class");
+    if (H5Sget_simple_extent_ndims(space.id) != ndims) bad("dataset " + p + " must be " + std::to_string(ndims) + "-D");
+    const hssize_t n = H5Sget_simple_extent_npoints(space.id);
+    if (n < 0 || n > (1 << 26)) bad("dataset " + p + " has a bad size");
+    std::vector<T> v(static_cast<size_t>(n));
+    if (n > 0 && H5Dread(d.id, memtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
+      bad("dataset " + p + " cannot be read (truncated or corrupt file?)");
+    return v;
+  }
+  std::vector<double> dvec(const std::string& p) const { return vec<double>(p, H5T_NATIVE_DOUBLE, H5T_FLOAT); }
+  std::string text_dataset(const std::string& p) const {
+    if (!exists(p)) return "";
+    H d(H5Dopen2(file, p.c_str(), H5P_DEFAULT), H5Dclose);
+    H type(H5Dget_type(d.id), H5Tclose);
+    if (H5Tget_class(type.id) != H5T_STRING || H5Tis_variable_str(type.id) > 0) bad("dataset " + p + " is not a fixed-length string");
+    const size_t size = H5Tget_size(type.id);
+    std::vector<char> buf(size + 1, '\0');
+    H mem(string_type(size + 1), H5Tclose);
+    if (H5Dread(d.id, mem.id, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()) < 0) bad("dataset " + p + " unreadable");
+    return std::string(buf.data());
+  }
+  std::vector<std::string> members(const std::string& group) const {
+    H g(H5Gopen2(file, group.c_str(), H5P_DEFAULT), H5Gclose);
+    if (g.id < 0) bad(group + " is not a group");
+    std::vector<std::string> names;
+    auto cb = [](hid_t, const char* name, const H5L_info_t*, void* data) -> herr_t {
+      static_cast<std::vector<std::string>*>(data)->emplace_back(name);
+      return 0;
+    };
+    hsize_t idx = 0;
+    if (H5Literate(g.id, H5_INDEX_CRT_ORDER, H5_ITER_INC, &idx, cb, &names) < 0) {
+      names.clear();
+      idx = 0;
+      if (H5Literate(g.id, H5_INDEX_NAME, H5_ITER_INC, &idx, cb, &names) < 0) bad(group + " cannot be listed");
+    }
+    return names;
+  }
+};
+
+bool ends_with(const std::string& s, const std::string& suf) {
+  return s.size() >= suf.size() && s.compare(s.size() - suf.size(), suf.size(), suf) == 0;
+}
+
+Table read_file(const std::string& path) {
+  {
+    std::ifstream probe(path, std::ios::binary);
+    if (!probe) throw IoError("cannot open '" + path + "'");
+  }
+  H f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  if (f.id < 0) throw IoError(path + ": cannot be opened as HDF5 (not HDF5, truncated or corrupt)");
+  Reader r{f.id, path};
+  Table t;
+  H root(H5Gopen2(f.id, "/", H5P_DEFAULT), H5Gclose);
+  const std::string schema = r.str_attr(root.id, "/", "schema");
+  if (schema != schema_name) r.bad("schema is '" + schema + "', expected '" + schema_name + "'");
+  t.schema_version_read = r.str_attr(root.id, "/", "schema_version");
+  {
+    char* end = nullptr;
+    const long major = std::strtol(t.schema_version_read.c_str(), &end, 10);
+    if (end == t.schema_version_read.c_str() || *end != '.' || major != schema_major)
+      r.bad("schema_version '" + t.schema_version_read + "' is not supported (expected " + std::to_string(schema_major) + ".x.y)");
+  }
+  auto& p = t.provenance;
+  p.generator = r.str_attr(root.id, "/", "generator", false);
+  p.dustcake_version = r.str_attr(root.id, "/", "dustcake_version", false);
+  p.git_sha = r.str_attr(root.id, "/", "git_sha", false);
+  p.created_utc = r.str_attr(root.id, "/", "created_utc", false);
+  p.command_line = r.str_attr(root.id, "/", "command_line", false);
+  const std::string units = r.str_attr(root.id, "/", "units_system", false);
+  if (!units.empty() && units != "SI") r.bad("units_system is '" + units + "'; only SI is defined");
+
+  if (!r.exists("/material")) r.missing("group /material");
+  {
+    H g(H5Gopen2(f.id, "/material", H5P_DEFAULT), H5Gclose);
+    if (g.id < 0) r.bad("/material is not a group");
+    auto& m = t.material;
+    m.name = r.str_attr(g.id, "/material", "name");
+    m.matrix_density = r.dbl_attr(g.id, "/material", "matrix_density", 1)[0];
+    auto opt = [&](const char* n) { return H5Aexists(g.id, n) > 0 ? r.dbl_attr(g.id, "/material", n, 1)[0] : 0.0; };
+    m.monomer_radius = opt("monomer_radius");
+    m.surface_energy = opt("surface_energy");
+    m.youngs_modulus = opt("youngs_modulus");
+    m.poisson_ratio = opt("poisson_ratio");
+    m.xi_crit_rolling = opt("xi_crit_rolling");
+    m.preparation = r.str_attr(g.id, "/material", "preparation", false);
+    const std::string refs = r.str_attr(g.id, "/material", "references", false);
+    m.references = split(refs, '\n');
+  }
+  t.phi = r.dvec("/grid/phi");
+  {
+    H d(H5Dopen2(f.id, "/grid/phi", H5P_DEFAULT), H5Dclose);
+    t.spacing = r.str_attr(d.id, "/grid/phi", "spacing", false);
+  }
+  const auto rho = r.dvec("/grid/rho");
+  const auto alpha = r.dvec("/grid/alpha");
+  if (rho.size() != t.phi.size() || alpha.size() != t.phi.size())
+    r.bad("/grid/rho and /grid/alpha must have the size of /grid/phi (" + std::to_string(t.phi.size()) + ")");
+  if (!r.exists("/properties")) r.missing("group /properties");
+  const auto names = r.members("/properties");
+  auto has = [&](const std::string& n) { return std::find(names.begin(), names.end(), n) != names.end(); };
+  for (const auto& n : names) {
+    if (ends_with(n, "_sigma") || ends_with(n, "_flag")) {
+      const std::string base = n.substr(0, n.rfind('_'));
+      if (!has(base)) r.bad("dataset /properties/" + n + " has no quantity " + base);
+      continue;
+    }
+    Quantity q;
+    q.name = n;
+    const std::string pp = "/properties/" + n;
+    q.values = r.dvec(pp);
+    H d(H5Dopen2(f.id, pp.c_str(), H5P_DEFAULT), H5Dclose);
+    q.unit = r.str_attr(d.id, pp, "units");
+    q.symbol = r.str_attr(d.id, pp, "symbol", false);
+    q.method = r.str_attr(d.id, pp, "method", false);
+    q.sign_convention = r.str_attr(d.id, pp, "sign_convention", false);
+    try {
+      q.interpolation = parse_interpolation(r.str_attr(d.id, pp, "interpolation"), pp + " interpolation");
+      q.below = parse_range_policy(r.str_attr(d.id, pp, "below_range"), pp + " below_range");
+      q.above = parse_range_policy(r.str_attr(d.id, pp, "above_range"), pp + " above_range");
+    } catch (const InputError& e) {
+      r.bad(e.what());
+    }
+    const auto vr = r.dbl_attr(d.id, pp, "valid_phi", 2);
+    q.valid_phi_min = vr[0];
+    q.valid_phi_max = vr[1];
+    if (has(n + "_sigma")) q.sigma = r.dvec(pp + "_sigma");
+    if (has(n + "_flag")) {
+      const auto fl = r.vec<int>(pp + "_flag", H5T_NATIVE_INT, H5T_INTEGER);
+      for (size_t i = 0; i < fl.size(); ++i) {
+        if (fl[i] < 0 || fl[i] > 3) throw InputError(pp + "_flag[" + std::to_string(i) + "]", std::to_string(fl[i]), "0..3");
+        q.flags.push_back(static_cast<std::uint8_t>(fl[i]));
+      }
+    }
+    t.quantities.push_back(std::move(q));
+  }
+  if (r.exists("/fits")) {
+    for (const auto& fn : r.members("/fits")) {
+      const std::string gp = "/fits/" + fn;
+      H g(H5Gopen2(f.id, gp.c_str(), H5P_DEFAULT), H5Gclose);
+      if (g.id < 0) r.bad(gp + " is not a group");
+      FitRecord fit;
+      fit.name = fn;
+      fit.model = r.str_attr(g.id, gp, "model", false);
+      fit.quantity = r.str_attr(g.id, gp, "quantity", false);
+      const auto pn = split(r.str_attr(g.id, gp, "parameter_names"), ',');
+      const auto pu = split(r.str_attr(g.id, gp, "parameter_units", false), ',');
+      const auto pf = split(r.str_attr(g.id, gp, "parameter_fixed", false), ',');
+      for (size_t i = 0; i < pn.size(); ++i) {
+        FitParameter par;
+        par.name = pn[i];
+        par.unit = i < pu.size() ? pu[i] : "";
+        par.fixed = i < pf.size() && pf[i] == "1";
+        par.value = r.dbl_attr(g.id, gp, pn[i].c_str(), 1)[0];
+        fit.parameters.push_back(par);
+      }
+      const auto range = r.dbl_attr(g.id, gp, "fit_phi_range", 2);
+      fit.phi_min = range[0];
+      fit.phi_max = range[1];
+      fit.rms_dlog = r.dbl_attr(g.id, gp, "rms_dlog", 1)[0];
+      fit.n_points = static_cast<int>(r.dbl_attr(g.id, gp, "n_points", 1)[0]);
+      for (const auto& k : split(r.str_attr(g.id, gp, "extra_number_names", false), ','))
+        fit.extra_numbers.emplace_back(k, r.dbl_attr(g.id, gp, k.c_str(), 1)[0]);
+      for (const auto& k : split(r.str_attr(g.id, gp, "extra_text_names", false), ','))
+        fit.extra_text.emplace_back(k, r.str_attr(g.id, gp, k.c_str()));
+      if (r.exists(gp + "/covariance")) {
+        fit.covariance = r.vec<double>(gp + "/covariance", H5T_NATIVE_DOUBLE, H5T_FLOAT, 2);
+        if (fit.covariance.size() != fit.parameters.size() * fit.parameters.size())
+          r.bad(gp + "/covariance must be " + std::to_string(fit.parameters.size()) + " x " + std::to_string(fit.parameters.size()));
+      }
+      t.fits.push_back(std::move(fit));
+    }
+  }
+  if (r.exists("/provenance")) {
+    if (r.exists("/provenance/seeds")) p.seeds = r.vec<std::uint64_t>("/provenance/seeds", H5T_NATIVE_UINT64, H5T_INTEGER);
+    p.input = r.text_dataset("/provenance/input");
+    if (r.exists("/provenance/samples"))
+      for (const auto& sn : r.members("/provenance/samples")) {
+        SampleSet s;
+        s.quantity = sn;
+        const std::string sp = "/provenance/samples/" + sn;
+        s.phi = r.dvec(sp + "/phi");
+        s.value = r.dvec(sp + "/value");
+        if (r.exists(sp + "/seed")) s.seed = r.vec<std::uint64_t>(sp + "/seed", H5T_NATIVE_UINT64, H5T_INTEGER);
+        p.samples.push_back(std::move(s));
+      }
+  }
+  t.validate();
+  // rho and alpha are redundant; they must agree with phi (checked after phi itself is known good).
+  for (size_t i = 0; i < t.phi.size(); ++i) {
+    const double rr = t.phi[i] * t.material.matrix_density, aa = 1.0 / t.phi[i];
+    if (!(std::fabs(rho[i] - rr) <= 1e-12 * std::fabs(rr)))
+      throw InputError("/grid/rho[" + std::to_string(i) + "]", format_number(rho[i]), "phi * matrix_density = " + format_number(rr));
+    if (!(std::fabs(alpha[i] - aa) <= 1e-12 * std::fabs(aa)))
+      throw InputError("/grid/alpha[" + std::to_string(i) + "]", format_number(alpha[i]), "1 / phi = " + format_number(aa));
+  }
+  return t;
+}
+
+}  // namespace
+
+void write_hdf5(const Table& t, const std::string& path) {
+  t.validate();
+  io::AtomicOutput out(path);
+  {
+    std::lock_guard<std::mutex> lock(g_hdf5_mutex);
+    QuietHdf5 quiet;
+    write_file(t, out.tmp_path());
+  }
+  out.commit();
+}
+
+Table read_hdf5(const std::string& path) {
+  std::lock_guard<std::mutex> lock(g_hdf5_mutex);
+  QuietHdf5 quiet;
+  return read_file(path);
+}
+
+Table read_table(const std::string& path) {
+  std::ifstream probe(path, std::ios::binary);
+  if (!probe) throw IoError("cannot open '" + path + "'");
+  char sig[8] = {};
+  probe.read(sig, 8);
+  if (probe.gcount() == 8 && std::memcmp(sig, "\x89HDF\r\n\x1a\n", 8) == 0) return read_hdf5(path);
+  return read_csv(path);
+}
+
+}  // namespace dustcake::tables

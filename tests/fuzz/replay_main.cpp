@@ -1,0 +1,57 @@
+// Driver for fuzz_reader.cpp without libFuzzer (GCC builds):
+//   dustcake_fuzz_replay FILE...            run each file through the target
+//   dustcake_fuzz_replay --mutate N SEED FILE...  also N deterministic mutations of each file
+//                                          (bit flips, byte overwrites, truncations, insertions)
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size);
+
+int main(int argc, char** argv) {
+  int mutations = 0;
+  std::uint64_t seed = 1;
+  int i = 1;
+  if (argc > 3 && std::strcmp(argv[1], "--mutate") == 0) {
+    mutations = std::atoi(argv[2]);
+    seed = std::strtoull(argv[3], nullptr, 10);
+    i = 4;
+  }
+  std::mt19937_64 rng(seed);
+  int runs = 0;
+  for (; i < argc; ++i) {
+    std::ifstream in(argv[i], std::ios::binary);
+    if (!in) {
+      std::fprintf(stderr, "cannot read %s\n", argv[i]);
+      return 2;
+    }
+    std::stringstream ss;
+    ss << in.rdbuf();
+    const std::string base = ss.str();
+    LLVMFuzzerTestOneInput(reinterpret_cast<const uint8_t*>(base.data()), base.size());
+    ++runs;
+    for (int m = 0; m < mutations; ++m) {
+      std::string s = base;
+      const int kind = static_cast<int>(rng() % 4);
+      const size_t n = s.empty() ? 0 : rng() % s.size();
+      if (kind == 0 && !s.empty()) {
+        for (int k = 0; k < 1 + static_cast<int>(rng() % 8); ++k) s[rng() % s.size()] ^= static_cast<char>(1u << (rng() % 8));
+      } else if (kind == 1 && !s.empty()) {
+        for (int k = 0; k < 1 + static_cast<int>(rng() % 16); ++k) s[rng() % s.size()] = static_cast<char>(rng() & 0xff);
+      } else if (kind == 2) {
+        s.resize(n);
+      } else {
+        s.insert(n, std::string(1 + rng() % 32, static_cast<char>(rng() & 0xff)));
+      }
+      LLVMFuzzerTestOneInput(reinterpret_cast<const uint8_t*>(s.data()), s.size());
+      ++runs;
+    }
+  }
+  std::printf("fuzz replay: %d inputs, no crash\n", runs);
+  return 0;
+}

@@ -1,0 +1,326 @@
+// `dustcake table check|show|eval|demo|miluphcuda`: validate, summarise, plot and evaluate
+// porous-aggregate-table files (HDF5 or CSV). `table build` is added by the experiments work.
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include "cli_util.hpp"
+#include "commands.hpp"
+#include "dustcake/core/error.hpp"
+#include "dustcake/core/json.hpp"
+#include "dustcake/io/atomic_file.hpp"
+#include "dustcake/io/plot.hpp"
+#include "dustcake/reader/dustcake_table.h"
+#include "dustcake/tables/demo.hpp"
+#include "dustcake/tables/fits.hpp"
+#include "dustcake/tables/io.hpp"
+#include "dustcake/tables/miluphcuda.hpp"
+
+namespace dustcake::cli {
+
+namespace {
+
+using tables::Table;
+
+std::string flag_text(int flags) {
+  std::string s;
+  auto add = [&](const char* t) { s += (s.empty() ? "" : ", ") + std::string(t); };
+  if (flags & DUSTCAKE_FLAG_BELOW_VALID) add("below the validated range");
+  if (flags & DUSTCAKE_FLAG_ABOVE_VALID) add("above the validated range");
+  if (flags & DUSTCAKE_FLAG_BELOW_GRID) add("below the grid (below_range policy applied)");
+  if (flags & DUSTCAKE_FLAG_ABOVE_GRID) add("above the grid (above_range policy applied)");
+  return s.empty() ? "inside the validated range" : s;
+}
+
+void print_summary(const Table& t, const std::string& path) {
+  const auto& m = t.material;
+  const auto& p = t.provenance;
+  std::cout << path << ": " << tables::schema_name << " " << t.schema_version_read << "\n"
+            << "  material      " << m.name << " (rho_s = " << format_number(m.matrix_density) << " kg m-3, r0 = "
+            << format_number(m.monomer_radius) << " m, preparation " << (m.preparation.empty() ? "-" : m.preparation) << ")\n"
+            << "  generator     " << p.generator << ", created " << p.created_utc << "\n";
+  if (!p.command_line.empty()) std::cout << "  command       " << p.command_line << "\n";
+  std::cout << "  grid          " << t.phi.size() << " points, phi in [" << format_number(t.phi.front()) << ", "
+            << format_number(t.phi.back()) << "], spacing: " << t.spacing << "\n";
+  for (const auto& q : t.quantities) {
+    const auto [lo, hi] = std::minmax_element(q.values.begin(), q.values.end());
+    int counts[4] = {0, 0, 0, 0};
+    for (auto f : q.flags) ++counts[f];
+    std::cout << "  " << q.name << " [" << q.unit << "]" << (q.symbol.empty() ? "" : " " + q.symbol) << ": "
+              << format_number(*lo) << " .. " << format_number(*hi) << "; valid phi [" << format_number(q.valid_phi_min)
+              << ", " << format_number(q.valid_phi_max) << "]; " << to_string(q.interpolation) << "; below "
+              << to_string(q.below) << ", above " << to_string(q.above) << (q.sigma.empty() ? "" : "; with sigma");
+    if (!q.flags.empty())
+      std::cout << "; points: " << counts[0] << " measured, " << counts[1] << " interpolated, " << counts[2]
+                << " extrapolated, " << counts[3] << " model";
+    std::cout << "\n";
+    if (!q.method.empty()) std::cout << "      method: " << q.method << "\n";
+  }
+  for (const auto& f : t.fits) {
+    std::cout << "  fit " << f.name << " (" << f.quantity << ", " << f.n_points << " points, phi in ["
+              << format_number(f.phi_min) << ", " << format_number(f.phi_max) << "], rms ln = " << format_number(f.rms_dlog)
+              << "):";
+    for (const auto& par : f.parameters)
+      std::cout << " " << par.name << " = " << format_number(par.value)
+                << (par.fixed ? " (fixed)" : " +- " + format_number(f.sigma(par.name))) << (par.unit == "1" ? "" : " " + par.unit) << ";";
+    for (const auto& [k, v] : f.extra_numbers) std::cout << " " << k << " = " << format_number(v) << ";";
+    std::cout << "\n";
+  }
+  for (const auto& s : p.samples) std::cout << "  samples " << s.quantity << ": " << s.phi.size() << " points\n";
+}
+
+Json summary_json(const Table& t, const std::string& path) {
+  Json o = Json::object();
+  o["file"] = path;
+  o["schema"] = tables::schema_name;
+  o["schema_version"] = t.schema_version_read;
+  o["material"] = t.material.name;
+  o["matrix_density_kg_per_m3"] = t.material.matrix_density;
+  o["generator"] = t.provenance.generator;
+  o["created_utc"] = t.provenance.created_utc;
+  o["grid_points"] = static_cast<int>(t.phi.size());
+  o["phi_min"] = t.phi.front();
+  o["phi_max"] = t.phi.back();
+  Json qs = Json::array();
+  for (const auto& q : t.quantities) {
+    Json j = Json::object();
+    j["name"] = q.name;
+    j["unit"] = q.unit;
+    j["valid_phi_min"] = q.valid_phi_min;
+    j["valid_phi_max"] = q.valid_phi_max;
+    j["interpolation"] = to_string(q.interpolation);
+    j["below_range"] = to_string(q.below);
+    j["above_range"] = to_string(q.above);
+    j["has_sigma"] = !q.sigma.empty();
+    qs.push_back(j);
+  }
+  o["quantities"] = qs;
+  Json fs = Json::array();
+  for (const auto& f : t.fits) {
+    Json j = Json::object();
+    j["name"] = f.name;
+    j["quantity"] = f.quantity;
+    j["rms_dlog"] = f.rms_dlog;
+    j["n_points"] = f.n_points;
+    Json ps = Json::object();
+    for (const auto& par : f.parameters) {
+      Json pj = Json::object();
+      pj["value"] = par.value;
+      pj["sigma"] = f.sigma(par.name);
+      pj["unit"] = par.unit;
+      pj["fixed"] = par.fixed;
+      ps[par.name] = pj;
+    }
+    j["parameters"] = ps;
+    fs.push_back(j);
+  }
+  o["fits"] = fs;
+  return o;
+}
+
+/// Plot of one quantity: table curve (dense PCHIP evaluation), sigma band, raw samples, fit.
+void plot_quantity(const Table& t, const tables::Quantity& q, const std::string& out) {
+  io::PlotSpec spec;
+  spec.title = t.material.name + ": " + q.name;
+  spec.xlabel = "filling factor phi";
+  spec.ylabel = q.name + " [" + q.unit + "]";
+  spec.logy = q.interpolation == tables::Interpolation::pchip_loglog || q.interpolation == tables::Interpolation::linear_loglog;
+  io::Series curve;
+  curve.label = "table (" + to_string(q.interpolation) + ")";
+  const double a = t.phi.front(), b = t.phi.back();
+  for (int i = 0; i <= 400; ++i) {
+    const double phi = a + (b - a) * i / 400.0;
+    const auto e = tables::evaluate(t, q, phi);
+    curve.x.push_back(phi);
+    curve.y.push_back(e.value);
+    if (e.has_sigma) {
+      curve.y_lo.push_back(e.value - e.sigma);
+      curve.y_hi.push_back(e.value + e.sigma);
+    }
+  }
+  spec.series.push_back(curve);
+  io::Series nodes;
+  nodes.label = "grid nodes";
+  nodes.line = false;
+  nodes.markers = false;
+  for (const auto& s : t.provenance.samples)
+    if (s.quantity == q.name) {
+      io::Series pts;
+      pts.label = "raw samples";
+      pts.line = false;
+      pts.markers = true;
+      pts.x = s.phi;
+      pts.y = s.value;
+      spec.series.push_back(pts);
+    }
+  for (const auto& f : t.fits) {
+    if (f.quantity != q.name) continue;
+    io::Series fc;
+    fc.label = "fit " + f.name;
+    fc.dashed = true;
+    for (int i = 0; i <= 200; ++i) {
+      const double phi = f.phi_min + (f.phi_max - f.phi_min) * i / 200.0;
+      double v = NAN;
+      if (f.name == "sirono_geretshauser") v = tables::sirono::branch(tables::strength_params(f), phi);
+      else if (f.find("phi_ref")) v = tables::power_law_value(f, phi);
+      fc.x.push_back(phi);
+      fc.y.push_back(v);
+    }
+    spec.series.push_back(fc);
+  }
+  io::write_svg(spec, out);
+}
+
+}  // namespace
+
+void setup_table(CLI::App& app) {
+  auto* cmd = app.add_subcommand("table", "Check, show, plot and evaluate porous-aggregate-table files (HDF5 or CSV)");
+  cmd->require_subcommand(1);
+
+  // check
+  {
+    auto* c = cmd->add_subcommand("check", "Validate a table file against schema porous-aggregate-table 1.x");
+    auto file = std::make_shared<std::string>();
+    auto json = std::make_shared<bool>(false);
+    c->add_option("FILE", *file, "Table file (.h5 or .csv)")->required();
+    c->add_flag("--json", *json, "Print JSON");
+    c->callback([file, json] {
+      const Table t = tables::read_table(*file);
+      if (*json) {
+        Json o = summary_json(t, *file);
+        o["valid"] = true;
+        std::cout << o.dump() << "\n";
+      } else {
+        std::cout << *file << ": OK (" << tables::schema_name << " " << t.schema_version_read << ", " << t.phi.size()
+                  << " grid points, " << t.quantities.size() << " quantities, " << t.fits.size() << " fits)\n";
+      }
+    });
+  }
+  // show
+  {
+    auto* c = cmd->add_subcommand("show", "Print a summary of a table and write an SVG plot");
+    auto file = std::make_shared<std::string>(), plot = std::make_shared<std::string>(), qname = std::make_shared<std::string>();
+    auto json = std::make_shared<bool>(false), noplot = std::make_shared<bool>(false);
+    c->add_option("FILE", *file, "Table file (.h5 or .csv)")->required();
+    c->add_option("--plot", *plot, "SVG path (default: FILE with .<quantity>.svg)");
+    c->add_option("--quantity", *qname, "Quantity to plot (default: compressive_strength, else the first)");
+    c->add_flag("--no-plot", *noplot, "Do not write the plot");
+    c->add_flag("--json", *json, "Print JSON");
+    c->callback([=] {
+      const Table t = tables::read_table(*file);
+      const tables::Quantity& q = !qname->empty() ? t.at(*qname)
+                                  : (t.find("compressive_strength") ? *t.find("compressive_strength") : t.quantities.front());
+      std::string out = *plot;
+      if (out.empty()) out = std::filesystem::path(*file).replace_extension("").string() + "." + q.name + ".svg";
+      if (!*noplot) plot_quantity(t, q, out);
+      if (*json) {
+        Json o = summary_json(t, *file);
+        o["plot"] = *noplot ? Json(nullptr) : Json(out);
+        std::cout << o.dump() << "\n";
+      } else {
+        print_summary(t, *file);
+        if (!*noplot) std::cout << "  plot          " << out << "\n";
+      }
+    });
+  }
+  // eval
+  {
+    auto* c = cmd->add_subcommand("eval", "Interpolated value of one quantity at a filling factor or density");
+    auto file = std::make_shared<std::string>(), qname = std::make_shared<std::string>();
+    auto phi_s = std::make_shared<std::string>(), rho_s = std::make_shared<std::string>();
+    auto json = std::make_shared<bool>(false);
+    c->add_option("FILE", *file, "Table file (.h5 or .csv)")->required();
+    c->add_option("--quantity,-q", *qname, "Quantity name (e.g. compressive_strength)")->required();
+    auto* o_phi = c->add_option("--phi", *phi_s, "Filling factor");
+    auto* o_rho = c->add_option("--rho", *rho_s, "Density (unit suffix, e.g. 500kg/m^3; bare numbers are SI)");
+    o_phi->excludes(o_rho);
+    c->add_flag("--json", *json, "Print JSON");
+    c->callback([=] {
+      if (phi_s->empty() && rho_s->empty()) throw InputError("--phi/--rho", "missing", "one of --phi or --rho");
+      const Table t = tables::read_table(*file);
+      const tables::Quantity& q = t.at(*qname);
+      double phi = 0;
+      if (!phi_s->empty()) {
+        phi = quantity(*phi_s, units::dim::dimensionless, "--phi");
+      } else {
+        phi = units::parse_quantity(*rho_s, units::dim::density, "--rho", true) / t.material.matrix_density;
+      }
+      if (!(phi > 0) || !std::isfinite(phi)) throw InputError("--phi", format_number(phi), "> 0 and finite");
+      const auto e = tables::evaluate(t, q, phi);
+      if (*json) {
+        Json o = Json::object();
+        o["file"] = *file;
+        o["quantity"] = q.name;
+        o["unit"] = q.unit;
+        o["phi"] = phi;
+        o["rho_kg_per_m3"] = phi * t.material.matrix_density;
+        o["value"] = std::isfinite(e.value) ? Json(e.value) : Json("inf");
+        o["dvalue_dphi"] = e.dvalue;
+        o["sigma"] = e.has_sigma ? Json(e.sigma) : Json(nullptr);
+        o["flags"] = e.flags;
+        o["in_valid_range"] = (e.flags & (DUSTCAKE_FLAG_BELOW_VALID | DUSTCAKE_FLAG_ABOVE_VALID)) == 0;
+        o["in_grid"] = (e.flags & (DUSTCAKE_FLAG_BELOW_GRID | DUSTCAKE_FLAG_ABOVE_GRID)) == 0;
+        o["range_note"] = flag_text(e.flags);
+        std::cout << o.dump() << "\n";
+      } else {
+        std::cout << q.name << "(phi = " << tables::format_exact(phi) << ") = " << tables::format_exact(e.value) << " "
+                  << q.unit;
+        if (e.has_sigma) std::cout << " +- " << tables::format_exact(e.sigma) << " " << q.unit;
+        std::cout << "\n  d/dphi = " << tables::format_exact(e.dvalue) << " " << q.unit << "\n  rho = "
+                  << tables::format_exact(phi * t.material.matrix_density) << " kg m-3; " << flag_text(e.flags) << "\n";
+      }
+    });
+  }
+  // demo
+  {
+    auto* c = cmd->add_subcommand("demo", "Write a SYNTHETIC table (made-up curves, for testing readers; not physics)");
+    auto out = std::make_shared<std::string>(), csv = std::make_shared<std::string>();
+    auto seed = std::make_shared<std::uint64_t>(12345);
+    c->add_option("-o,--output", *out, "HDF5 output")->required();
+    c->add_option("--csv", *csv, "Also write CSV here");
+    c->add_option("--seed", *seed, "Seed of the synthetic samples");
+    c->callback([=] {
+      const Table t = tables::synthetic_demo_table(*seed, "dustcake table demo -o " + *out + (csv->empty() ? "" : " --csv " + *csv));
+      tables::write_hdf5(t, *out);
+      if (!csv->empty()) tables::write_csv(t, *csv);
+      std::cout << "wrote " << *out << (csv->empty() ? "" : " and " + *csv) << " (synthetic demo table)\n";
+    });
+  }
+  // miluphcuda
+  {
+    auto* c = cmd->add_subcommand("miluphcuda", "Write the miluphcuda Sirono (eos.type = 10) material snippet from a table's fits");
+    auto file = std::make_shared<std::string>(), out = std::make_shared<std::string>(), name = std::make_shared<std::string>();
+    auto kfit = std::make_shared<std::string>("bulk_modulus_power_law");
+    auto sml = std::make_shared<std::string>();
+    auto force = std::make_shared<bool>(false);
+    c->add_option("FILE", *file, "Table file with a sirono_geretshauser fit")->required();
+    c->add_option("-o,--output", *out, "Output .cfg (default: stdout)");
+    c->add_option("--name", *name, "Material name (default: the table's)");
+    c->add_option("--k-fit", *kfit, "Name of the power-law bulk-modulus fit");
+    c->add_option("--sml", *sml, "Smoothing length with unit (e.g. 1mm)");
+    c->add_flag("--allow-nan-region", *force, "Write parameters for which miluphcuda computes NaN in part of 0.125 < phi < 0.58");
+    c->callback([=] {
+      const Table t = tables::read_table(*file);
+      const tables::FitRecord* sf = nullptr;
+      const tables::FitRecord* kf = nullptr;
+      for (const auto& f : t.fits) {
+        if (f.name == "sirono_geretshauser") sf = &f;
+        if (f.name == *kfit) kf = &f;
+      }
+      if (!sf) throw InputError("fit", "sirono_geretshauser", "present in " + *file + " (/fits/sirono_geretshauser)");
+      if (!kf) throw InputError("--k-fit", *kfit, "a power-law fit present in " + *file);
+      tables::MiluphcudaOptions o;
+      o.material_name = name->empty() ? t.material.name : *name;
+      o.source = *file;
+      o.allow_nan_region = *force;
+      if (!sml->empty()) o.sml = quantity(*sml, units::dim::length, "--sml");
+      const std::string cfg = tables::miluphcuda_sirono_cfg(tables::sirono_parameters(*sf, *kf, t.material.matrix_density), o, sf, kf);
+      if (out->empty()) std::cout << cfg;
+      else io::write_file_atomic(*out, cfg);
+    });
+  }
+}
+
+}  // namespace dustcake::cli
