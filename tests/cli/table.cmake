@@ -1,0 +1,67 @@
+# CLI tests of `dustcake table ...`, the example consumer and the installed package (label unit).
+set(_tdir ${CMAKE_BINARY_DIR}/test_tables)
+set(_run ${CMAKE_CURRENT_SOURCE_DIR}/cli/scripts/table_run.cmake)
+set(_cli $<TARGET_FILE:dustcake_cli>)
+add_test(NAME cli.table.demo COMMAND ${CMAKE_COMMAND} -E make_directory ${_tdir})
+add_test(NAME cli.table.demo_write COMMAND ${_cli} table demo -o ${_tdir}/demo.h5 --csv ${_tdir}/demo.csv)
+set_tests_properties(cli.table.demo PROPERTIES FIXTURES_SETUP table_dir LABELS unit)
+set_tests_properties(cli.table.demo_write PROPERTIES FIXTURES_SETUP table_demo FIXTURES_REQUIRED table_dir LABELS unit)
+
+function(dustcake_table_test name)
+  cmake_parse_arguments(T "FAIL" "MATCH;FILE" "CMD" ${ARGN})
+  string(REPLACE ";" "|" cmdq "${T_CMD}")
+  set(extra)
+  if(T_FAIL)
+    list(APPEND extra -DEXPECT_FAIL=1)
+  endif()
+  if(T_MATCH)
+    list(APPEND extra "-DMATCH=${T_MATCH}")
+  endif()
+  if(T_FILE)
+    list(APPEND extra -DFILE=${T_FILE})
+  endif()
+  add_test(NAME cli.table.${name} COMMAND ${CMAKE_COMMAND} "-DCMD=${cmdq}" ${extra} -P ${_run})
+  set_tests_properties(cli.table.${name} PROPERTIES FIXTURES_REQUIRED table_demo LABELS unit)
+endfunction()
+
+dustcake_table_test(check_h5 CMD ${_cli} table check ${_tdir}/demo.h5 MATCH "OK \\(porous-aggregate-table 1.0.0")
+dustcake_table_test(check_csv CMD ${_cli} table check ${_tdir}/demo.csv MATCH "OK")
+dustcake_table_test(check_json CMD ${_cli} table check ${_tdir}/demo.h5 --json MATCH "\"valid\": true")
+dustcake_table_test(check_bad_grid FAIL CMD ${_cli} table check ${CMAKE_CURRENT_SOURCE_DIR}/cli/data/bad_grid.csv
+                    MATCH "strictly increasing")
+dustcake_table_test(check_not_a_table FAIL CMD ${_cli} table check ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt
+                    MATCH "schema")
+dustcake_table_test(check_missing FAIL CMD ${_cli} table check ${_tdir}/nonexistent.h5 MATCH "cannot open")
+dustcake_table_test(eval_text CMD ${_cli} table eval ${_tdir}/demo.h5 -q compressive_strength --phi 0.32
+                    MATCH "compressive_strength\\(phi = 0.32000000000000001\\) = 999.9999[0-9]* Pa \\+- 100.0[0-9]* Pa")
+# (model value 1000 Pa exactly at phi = 0.32; PCHIP between nodes is within 1e-7 of it)
+dustcake_table_test(eval_rho_json CMD ${_cli} table eval ${_tdir}/demo.csv -q sound_speed --rho 0.64g/cm^3 --json
+                    MATCH "\"unit\": \"m s-1\".*\"phi\": 0.3199999.*\"in_valid_range\": true")
+dustcake_table_test(eval_above_grid CMD ${_cli} table eval ${_tdir}/demo.h5 -q compressive_strength --phi 0.7 --json
+                    MATCH "\"value\": \"inf\".*\"in_grid\": false")
+dustcake_table_test(eval_unknown_quantity FAIL CMD ${_cli} table eval ${_tdir}/demo.h5 -q viscosity --phi 0.2
+                    MATCH "compressive_strength, tensile_strength")
+dustcake_table_test(eval_bad_phi FAIL CMD ${_cli} table eval ${_tdir}/demo.h5 -q compressive_strength --phi -0.2 MATCH "phi")
+dustcake_table_test(show CMD ${_cli} table show ${_tdir}/demo.h5 --plot ${_tdir}/demo_plot.svg
+                    MATCH "fit sirono_geretshauser" FILE ${_tdir}/demo_plot.svg)
+dustcake_table_test(show_default_plot CMD ${_cli} table show ${_tdir}/demo.csv --quantity bulk_modulus
+                    FILE ${_tdir}/demo.bulk_modulus.svg)
+dustcake_table_test(miluphcuda CMD ${_cli} table miluphcuda ${_tdir}/demo.h5 --sml 1mm -o ${_tdir}/demo.cfg
+                    FILE ${_tdir}/demo.cfg)
+dustcake_table_test(consumer_h5 CMD $<TARGET_FILE:dustcake_example_consumer> ${_tdir}/demo.h5 MATCH "ok")
+dustcake_table_test(consumer_csv CMD $<TARGET_FILE:dustcake_example_consumer> ${_tdir}/demo.csv MATCH "ok")
+dustcake_table_test(consumer_bad FAIL CMD $<TARGET_FILE:dustcake_example_consumer>
+                    ${CMAKE_CURRENT_SOURCE_DIR}/cli/data/bad_grid.csv MATCH "strictly increasing")
+
+foreach(q compressive_strength sound_speed)
+  add_test(NAME cli.table.eval_same_as_reader_${q}
+           COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} -DCONSUMER=$<TARGET_FILE:dustcake_example_consumer>
+                   -DTABLE=${_tdir}/demo.h5 -DQ=${q} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/scripts/table_same_numbers.cmake)
+  set_tests_properties(cli.table.eval_same_as_reader_${q} PROPERTIES FIXTURES_REQUIRED table_demo LABELS unit)
+endforeach()
+
+add_test(NAME cli.table.install_find_package
+         COMMAND ${CMAKE_COMMAND} -DBUILD=${CMAKE_BINARY_DIR} -DSOURCE=${CMAKE_SOURCE_DIR}
+                 -DWORK=${CMAKE_BINARY_DIR}/test_install_consumer -DTABLE=${_tdir}/demo.h5
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/scripts/table_install_consumer.cmake)
+set_tests_properties(cli.table.install_find_package PROPERTIES FIXTURES_REQUIRED table_demo LABELS unit)
