@@ -9,7 +9,7 @@ add_executable(dustcake_reader_seeds write_seeds.cpp)
 target_link_libraries(dustcake_reader_seeds PRIVATE hdf5::hdf5 dustcake_warnings)
 
 # The libFuzzer target's function replayed on deterministic mutations of the seeds (GCC build, bounded:
-# 2 x 150 inputs, a few seconds). The real fuzzer is tests/fuzz (clang), run by scripts/fuzz.sh.
+# 2 x 400 inputs, a few seconds). The real fuzzer is tests/fuzz (clang), run by scripts/fuzz.sh.
 add_executable(dustcake_fuzz_replay ${CMAKE_CURRENT_SOURCE_DIR}/../fuzz/fuzz_reader.cpp
                                     ${CMAKE_CURRENT_SOURCE_DIR}/../fuzz/replay_main.cpp)
 target_link_libraries(dustcake_fuzz_replay PRIVATE dustcake::dustcake_table dustcake_warnings)

@@ -273,7 +273,7 @@ std::vector<double> read_double_attr(hid_t obj, const std::string& where, const 
   H type(H5Aget_type(a.id), H5Tclose);
   H space(H5Aget_space(a.id), H5Sclose);
   const hssize_t np = H5Sget_simple_extent_npoints(space.id);
-  if (H5Tget_class(type.id) != H5T_FLOAT || np != static_cast<hssize_t>(expect))
+  if (H5Tget_class(type.id) != H5T_FLOAT || H5Tget_size(type.id) != 8 || np != static_cast<hssize_t>(expect))
     fail(DUSTCAKE_ERR_FORMAT, where + ": attribute " + name + " must be " + std::to_string(expect) + " float64 value(s)");
   std::vector<double> v(expect);
   if (H5Aread(a.id, H5T_NATIVE_DOUBLE, v.data()) < 0) fail(DUSTCAKE_ERR_FORMAT, where + ": attribute " + name + " unreadable");
@@ -289,9 +289,14 @@ std::vector<T> read_vector(hid_t file, const std::string& path, H5T_class_t cls,
   H type(H5Dget_type(d.id), H5Tclose);
   H space(H5Dget_space(d.id), H5Sclose);
   if (H5Tget_class(type.id) != cls) fail(DUSTCAKE_ERR_FORMAT, "dataset " + path + " has the wrong type class");
+  // float64 (schema) / integers up to 64 bit: also guards against corrupt type sizes (which make HDF5's
+  // conversion loop for seconds).
+  const size_t tsize = H5Tget_size(type.id);
+  if (cls == H5T_FLOAT ? tsize != 8 : (tsize == 0 || tsize > 8))
+    fail(DUSTCAKE_ERR_FORMAT, "dataset " + path + " has an element size of " + std::to_string(tsize) + " bytes (float64 expected)");
   if (H5Sget_simple_extent_ndims(space.id) != 1) fail(DUSTCAKE_ERR_FORMAT, "dataset " + path + " is not 1-D");
   const hssize_t np = H5Sget_simple_extent_npoints(space.id);
-  if (np < 0 || np > (1 << 26)) fail(DUSTCAKE_ERR_FORMAT, "dataset " + path + " has a bad size");
+  if (np < 0 || np > (1 << 20)) fail(DUSTCAKE_ERR_FORMAT, "dataset " + path + " has a bad size");
   std::vector<T> v(static_cast<size_t>(np));
   if (np > 0 && H5Dread(d.id, memtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
     fail(DUSTCAKE_ERR_IO, "dataset " + path + " cannot be read (truncated or corrupt file?)");
@@ -304,7 +309,10 @@ herr_t collect_names(hid_t, const char* name, const H5L_info_t*, void* data) {
 }
 
 void read_hdf5(const char* path, RawTable& raw) {
-  H f(H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  // CLOSE_STRONG: closing the file closes every object in it, even after errors in a corrupt file.
+  H fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
+  H5Pset_fclose_degree(fapl.id, H5F_CLOSE_STRONG);
+  H f(H5Fopen(path, H5F_ACC_RDONLY, fapl.id), H5Fclose);
   if (!f.ok()) fail(DUSTCAKE_ERR_IO, std::string("'") + path + "' cannot be opened as HDF5 (truncated or corrupt?)");
   H root(H5Gopen2(f.id, "/", H5P_DEFAULT), H5Gclose);
   raw.schema = read_string_attr(root.id, "/", "schema");

@@ -292,7 +292,7 @@ struct Reader {
     H a(H5Aopen(obj, name, H5P_DEFAULT), H5Aclose);
     H type(H5Aget_type(a.id), H5Tclose);
     H space(H5Aget_space(a.id), H5Sclose);
-    if ((H5Tget_class(type.id) != H5T_FLOAT && H5Tget_class(type.id) != H5T_INTEGER) ||
+    if ((H5Tget_class(type.id) != H5T_FLOAT && H5Tget_class(type.id) != H5T_INTEGER) || H5Tget_size(type.id) > 8 ||
         H5Sget_simple_extent_npoints(space.id) != static_cast<hssize_t>(expect))
       bad(where + " attribute " + name + " must be " + std::to_string(expect) + " number(s)");
     std::vector<double> v(expect);
@@ -307,9 +307,13 @@ struct Reader {
     H type(H5Dget_type(d.id), H5Tclose);
     H space(H5Dget_space(d.id), H5Sclose);
     if (H5Tget_class(type.id) != cls) bad("dataset " + p + " has the wrong type class");
+    // float64 / integers up to 64 bit; also guards against corrupt type sizes (slow HDF5 conversions).
+    const size_t tsize = H5Tget_size(type.id);
+    if (cls == H5T_FLOAT ? tsize != 8 : (tsize == 0 || tsize > 8))
+      bad("dataset " + p + " has an element size of " + std::to_string(tsize) + " bytes (float64 expected)");
     if (H5Sget_simple_extent_ndims(space.id) != ndims) bad("dataset " + p + " must be " + std::to_string(ndims) + "-D");
     const hssize_t n = H5Sget_simple_extent_npoints(space.id);
-    if (n < 0 || n > (1 << 26)) bad("dataset " + p + " has a bad size");
+    if (n < 0 || n > (1 << 20)) bad("dataset " + p + " has a bad size");
     std::vector<T> v(static_cast<size_t>(n));
     if (n > 0 && H5Dread(d.id, memtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()) < 0)
       bad("dataset " + p + " cannot be read (truncated or corrupt file?)");
@@ -354,7 +358,10 @@ Table read_file(const std::string& path) {
     std::ifstream probe(path, std::ios::binary);
     if (!probe) throw IoError("cannot open '" + path + "'");
   }
-  H f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
+  // CLOSE_STRONG: closing the file closes every object in it, even after errors in a corrupt file.
+  H fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
+  H5Pset_fclose_degree(fapl.id, H5F_CLOSE_STRONG);
+  H f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl.id), H5Fclose);
   if (f.id < 0) throw IoError(path + ": cannot be opened as HDF5 (not HDF5, truncated or corrupt)");
   Reader r{f.id, path};
   Table t;
