@@ -10,6 +10,10 @@ PACKAGES=(
   libconfig-dev
   lammps openmpi-bin
 )
+# Optional: clang + libFuzzer for scripts/fuzz.sh (the table reader's fuzz target). DUSTCAKE_FUZZ=1 adds them.
+if [ "${DUSTCAKE_FUZZ:-0}" = "1" ]; then
+  PACKAGES+=(clang libclang-rt-14-dev)
+fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do
