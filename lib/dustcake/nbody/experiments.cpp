@@ -27,10 +27,13 @@ aggregate::Aggregate grains(const std::vector<Eigen::Vector3d>& x, double r, con
 Target parse_target(const std::string& s) {
   if (s == "sphere") return Target::sphere;
   if (s == "flat") return Target::flat;
-  throw InputError("--target", s, "sphere or flat");
+  if (s == "wall-grain") return Target::wall_grain;
+  throw InputError("--target", s, "sphere, flat or wall-grain");
 }
 
 contact::PairProperties collision_pair(const CollideSetup& s) {
+  if (s.target == Target::wall_grain)
+    return contact::pair_properties(s.material, s.radius, s.material, s.wall_grain_radius, s.model.pair_options);
   return contact::pair_properties(s.material, s.radius,
                                   s.target == Target::sphere ? contact::Geometry::sphere_sphere
                                                              : contact::Geometry::sphere_flat,
@@ -53,14 +56,22 @@ CollisionResult simulate_collision(const CollideSetup& s, double v) {
   opt.model = s.model;
   opt.dt_fraction = s.dt_fraction;
   opt.resolve_events = s.resolve_events;
-  const bool sphere = s.target == Target::sphere;
+  const bool sphere = s.target == Target::sphere, big = s.target == Target::wall_grain;
   if (sphere) require_in_range("--impact-parameter", s.impact_parameter, 0.0, 2.0 * r, "m", true, false);
+  if (big) require_in_range("wall grain radius", s.wall_grain_radius, r, 1e-2, "m");
   require_in_range("--angle", s.angle, 0.0, 0.5 * std::numbers::pi, "rad", true, false);
   std::vector<Eigen::Vector3d> x = {Eigen::Vector3d(sphere ? -10 * r : 10 * r, 0, 0)};
   if (sphere) x.emplace_back(10 * r, 0, 0);
-  System sys(grains(x, r, s.material.name), {s.material}, opt);
+  auto agg = grains(x, r, s.material.name);
+  if (big) {
+    agg.position = {Eigen::Vector3d(s.wall_grain_radius + 10 * r, 0, 0), Eigen::Vector3d::Zero()};
+    agg.radius = {r, s.wall_grain_radius};
+    agg.material = {0, 0};
+  }
+  System sys(agg, {s.material}, opt);
+  if (big) sys.set_prescribed(1, Eigen::Vector3d::Zero());
   int wall_index = -1;
-  if (!sphere) {
+  if (s.target == Target::flat) {
     Wall w;
     w.point0 = Eigen::Vector3d::Zero();
     w.normal = Eigen::Vector3d::UnitX();
@@ -77,6 +88,9 @@ CollisionResult simulate_collision(const CollideSetup& s, double v) {
     sys.set_position(1, Eigen::Vector3d(0.5 * sx, 0.5 * b, 0));
     sys.set_velocity(0, Eigen::Vector3d(0.5 * v, 0, 0));
     sys.set_velocity(1, Eigen::Vector3d(-0.5 * v, 0, 0));
+  } else if (big) {
+    sys.set_position(0, Eigen::Vector3d(r + s.wall_grain_radius + approach, 0, 0));
+    sys.set_velocity(0, Eigen::Vector3d(-v, 0, 0));
   } else {
     const double vn = v * std::cos(s.angle);
     sys.set_position(0, Eigen::Vector3d(r + vn * dt * (2.0 + s.phase), 0, 0));
@@ -102,7 +116,7 @@ CollisionResult simulate_collision(const CollideSetup& s, double v) {
       res.stuck = false;
       res.contact_time = sys.time() - t_onset;
       double u_after;
-      if (sphere) {
+      if (sphere || big) {
         const Eigen::Vector3d d = sys.positions()[1] - sys.positions()[0];
         u_after = (sys.velocities()[1] - sys.velocities()[0]).dot(d.normalized());
         res.restitution = u_after / std::abs(v * n_impact.x());

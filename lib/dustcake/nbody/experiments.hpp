@@ -10,8 +10,10 @@
 namespace dustcake::nbody {
 
 // ------------------------------------------------------------------------------------------- collisions
-enum class Target { sphere, flat };
-Target parse_target(const std::string&);  ///< "sphere" | "flat"
+/// sphere: an equal free grain (centre-of-mass frame); flat: a fixed true flat wall; wall_grain: a fixed PD08
+/// wall grain (a big sphere, radius CollideSetup::wall_grain_radius, prescribed at rest).
+enum class Target { sphere, flat, wall_grain };
+Target parse_target(const std::string&);  ///< "sphere" | "flat" | "wall-grain"
 
 struct CollideSetup {
   Material material;
@@ -21,6 +23,7 @@ struct CollideSetup {
   double dt_fraction = 1.0 / 50.0;  ///< dt = dt_fraction * T_min
   double impact_parameter = 0;    ///< sphere target: centre offset perpendicular to the velocity [m]
   double angle = 0;               ///< flat target: angle of the velocity from the wall normal [rad]
+  double wall_grain_radius = 1e-4;  ///< PD08 wall grains: diameter 2e-2 cm [m]
   double phase = 0.37;            ///< fraction of a step at which the surfaces touch (tests phase independence)
   double stick_periods = 10;      ///< in contact this many normal periods after formation = stuck
   bool resolve_events = true;

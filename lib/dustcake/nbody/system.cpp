@@ -396,7 +396,10 @@ void System::detect_events() {
     const double mu = invsum > 0.0 ? 1.0 / invsum : kInf;
     const double E = (invsum > 0.0 ? 0.5 * mu * u * u : 0.0) + normal_energy(c.pt, c.delta);
     const double U_r = nm.energy(c.pt, rupt);
-    if (invsum > 0.0 && E < U_r) continue;  // turns round before rupture: stays on the continued branch
+    // Turns round before rupture: stays on the continued branch. Safety net: a contact pulled far beyond
+    // rupture by other forces breaks anyway (the energy mismatch goes to the event channel), which also keeps
+    // every live contact inside the neighbour-list skin.
+    if (invsum > 0.0 && E < U_r && m_scratch[k] > -0.25 * m_skin) continue;
     // Break. The JKR energy at rupture is dissipated. The tangential springs are released at the start of the
     // step: their energies at the last evaluation are dissipated and the half kick their forces gave at the
     // start of this step is taken back, so that no spring energy appears or vanishes unbooked.
