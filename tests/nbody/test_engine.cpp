@@ -236,3 +236,18 @@ TEST_CASE("flat wall moving at a prescribed velocity records the force on it") {
   CHECK(E.external_work > 0);
   CHECK(std::abs(E.balance() - B0) < 0.02 * E.external_work);
 }
+
+TEST_CASE("viscoelastic damping (Krijt et al. 2013): needs T_vis; dissipates and is booked") {
+  VibrateSetup s;
+  s.material = silica();
+  s.radius = r0;
+  s.periods = 50;
+  s.model.damping = "viscoelastic";
+  CHECK_THROWS_AS(simulate_vibration(s), InputError);  // silica-pd08 has no viscoelastic_time
+  s.material.viscoelastic_time = 5e-14;
+  const auto r = simulate_vibration(s);
+  // c = 2 T_vis E*/nu^2 a0 ~ 1e-9 kg/s vs mu/T ~ 1e-7 kg/s: a decay over tens of periods.
+  CHECK(r.energy_left(50) < 0.9);
+  CHECK(r.energy_left(50) > 0.01);
+  CHECK(r.max_rel_drift < 5e-3);  // E_vib + dissipated = E0
+}

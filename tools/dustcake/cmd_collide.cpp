@@ -148,7 +148,7 @@ void setup_collide(CLI::App& app) {
   auto* cmd = app.add_subcommand("collide", "Two-body impacts on the N-body engine: stick/bounce, restitution, v_crit");
   cmd->add_option("--material,-m", o->material, "Built-in material name or .toml file")->capture_default_str();
   cmd->add_option("--radius,-r", o->radius, "Monomer radius with unit, e.g. 0.6um (default: the material's)");
-  cmd->add_option("--target", o->target, "sphere (an equal grain, centre-of-mass frame) or flat (fixed wall)")
+  cmd->add_option("--target", o->target, "sphere (an equal grain, centre-of-mass frame), flat (fixed wall) or wall-grain (fixed PD08 wall grain, r = 100 um)")
       ->capture_default_str();
   cmd->add_option("--velocity,-v", o->velocity, "Impact speed or range lo:hi with unit (relative speed)")
       ->capture_default_str();
