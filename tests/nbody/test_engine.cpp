@@ -234,6 +234,7 @@ TEST_CASE("flat wall moving at a prescribed velocity records the force on it") {
   // The grain follows the wall: its momentum comes from the wall's work (booked as external work).
   const auto E = sys.energies();
   CHECK(E.external_work > 0);
+  MESSAGE("moving wall: |balance - B0| / W_ext = " << std::abs(E.balance() - B0) / E.external_work);
   CHECK(std::abs(E.balance() - B0) < 0.02 * E.external_work);
 }
 
