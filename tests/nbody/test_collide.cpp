@@ -4,6 +4,8 @@
 #include <algorithm>
 
 #include "dustcake/contact/pair.hpp"
+#include "dustcake/contact/sticking.hpp"
+#include "dustcake/nbody/system.hpp"
 #include "dustcake/nbody/experiments.hpp"
 #include "support/approx.hpp"
 
@@ -52,4 +54,52 @@ TEST_CASE("collide: the verdict does not depend on where in the step the surface
   // Resolved events: phase spread < 0.5 % at T/20 (an unresolved scheme spreads by 20 %: docs/validation.md).
   CHECK((hi - lo) / lo < 5e-3);
   CHECK_REL(0.5 * (lo + hi), predicted_critical_velocity(s), 1e-2);
+}
+
+namespace {
+// Head-on impact of two unequal grains in the centre-of-mass frame, directly on the System; true = stuck.
+bool unequal_impact_sticks(const dustcake::Material& m, double r1, double r2, double v) {
+  aggregate::Aggregate a;
+  a.position = {Eigen::Vector3d(-20 * r1, 0, 0), Eigen::Vector3d(20 * r2, 0, 0)};
+  a.radius = {r1, r2};
+  a.material = {0, 0};
+  a.materials = {m.name};
+  EngineOptions o;
+  o.model = ModelConfig{};
+  System sys(a, {m}, o);
+  sys.refresh_forces();
+  const double m1 = sys.mass(0), m2 = sys.mass(1), gap = v * sys.dt() * 2.5;
+  sys.set_position(0, Eigen::Vector3d(-(r1 + gap / 2), 0, 0));
+  sys.set_position(1, Eigen::Vector3d(r2 + gap / 2, 0, 0));
+  sys.set_velocity(0, Eigen::Vector3d(v * m2 / (m1 + m2), 0, 0));
+  sys.set_velocity(1, Eigen::Vector3d(-v * m1 / (m1 + m2), 0, 0));
+  const double T = dustcake::contact::pair_properties(m, r1, m, r2).period;
+  while (sys.time() < 12 * T) {
+    sys.step();
+    if (sys.events().ruptures > 0) return false;
+  }
+  REQUIRE(sys.events().onsets == 1);
+  return true;
+}
+}  // namespace
+
+TEST_CASE("collide: unequal radii (0.6 on 0.3 um) stick below and bounce above sqrt(2 dE_cycle/mu)") {
+  const auto m = find_material("silica-pd08");
+  const auto p = dustcake::contact::pair_properties(m, 0.6e-6, m, 0.3e-6);  // R = 0.2 um, mu = m1 m2/(m1 + m2)
+  const double vc = dustcake::contact::v_crit_energy(p.E_cycle, p.mu);
+  CHECK(unequal_impact_sticks(m, 0.6e-6, 0.3e-6, 0.995 * vc));
+  CHECK_FALSE(unequal_impact_sticks(m, 0.6e-6, 0.3e-6, 1.005 * vc));
+}
+
+TEST_CASE("collide: oblique equal spheres slide, spin both grains alike and keep the balance") {
+  CollideSetup s;
+  s.material = find_material("silica-pd08");
+  s.radius = 0.6e-6;
+  s.model = ModelConfig{};
+  s.impact_parameter = 0.6e-6;  // 30 degrees
+  const auto r = simulate_collision(s, 1.0);
+  CHECK_FALSE(r.stuck);
+  CHECK(r.final_energies.dissipated.sliding > 0);
+  CHECK(r.final_energies.kinetic_rotational > 0);
+  CHECK(r.energy_balance_error < 2e-3);
 }
