@@ -11,5 +11,10 @@ void setup_aggregate(CLI::App& app);
 /// Records argv for the provenance of files written by `aggregate build`.
 void set_command_line(int argc, char** argv);
 void setup_table(CLI::App& app);
+void setup_collide(CLI::App& app);
+/// Returns the `wave` subcommand group (its `chain` subcommand is set up here); further wave experiments
+/// attach to it.
+CLI::App* setup_wave(CLI::App& app);
+void setup_vibrate(CLI::App& app);
 
 }  // namespace dustcake::cli
