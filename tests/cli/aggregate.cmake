@@ -52,3 +52,7 @@ set_tests_properties(cli.aggregate.not_hdf5 PROPERTIES LABELS unit PASS_REGULAR_
 add_test(NAME cli.aggregate.bad_inner COMMAND ${_dc} aggregate stats ${_agg_dir}/b.h5 --inner-cylinder 0.1um)
 set_tests_properties(cli.aggregate.bad_inner PROPERTIES LABELS unit FIXTURES_REQUIRED agg_b
   PASS_REGULAR_EXPRESSION "invalid inner cylinder radius = 1e-07 m; allowed: > the grain radius")
+add_test(NAME cli.aggregate.bad_output COMMAND ${_dc} aggregate build bpca -n 10 -o ${_agg_dir}/x.txt)
+set_tests_properties(cli.aggregate.bad_output PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "invalid --output = .*x.txt; allowed: a .h5 or .hdf5 file")
+add_test(NAME cli.aggregate.negative_grains COMMAND ${_dc} aggregate build bpca -n -5 -o ${_agg_dir}/x.h5)
+set_tests_properties(cli.aggregate.negative_grains PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "--grains: must be >= 0, got -5")

@@ -172,7 +172,15 @@ void print_stats(const aggregate::Stats& s) {
     std::cout << "  z " << format_number(b.z_lo) << " .. " << format_number(b.z_hi) << " m: phi = " << format_number(b.filling_factor) << "\n";
 }
 
+bool ends_with(const std::string& s, const std::string& e) {
+  return s.size() >= e.size() && s.compare(s.size() - e.size(), e.size(), e) == 0;
+}
+
 void run_build(const BuildCli& c) {
+  // Checked before building, so that a long build never ends in an unreadable file name.
+  if (!ends_with(c.output, ".h5") && !ends_with(c.output, ".hdf5")) throw InputError("--output", c.output, "a .h5 or .hdf5 file");
+  if (!c.xyz.empty() && !ends_with(c.xyz, ".xyz") && !ends_with(c.xyz, ".extxyz"))
+    throw InputError("--xyz", c.xyz, "a .xyz or .extxyz file");
   aggregate::BuildOptions o;
   o.kind = aggregate::parse_kind(c.kind);
   o.grains = c.grains;

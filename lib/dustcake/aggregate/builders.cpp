@@ -446,7 +446,7 @@ Aggregate build_chain(const BuildOptions& opt, const Mono& m, std::size_t n, boo
   // Self-avoiding random chain: each grain bonds to the previous one in a uniformly random direction; a
   // direction that would bring it within 2 r0 of any other grain is redrawn.
   Rng rng(opt.seed);
-  GrowGrid grid(m.touch);
+  HashGrid grid(m.touch);  // a random chain is dilute: a dense grid over its extent would not fit in memory
   add_grain(a, Vector3d::Zero(), m.r);
   grid.insert(0, Vector3d::Zero());
   std::size_t rejected = 0;

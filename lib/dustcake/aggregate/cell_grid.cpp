@@ -1,10 +1,17 @@
 #include "dustcake/aggregate/cell_grid.hpp"
 
 #include <algorithm>
+#include <string>
+
+#include "dustcake/core/error.hpp"
 
 namespace dustcake::aggregate {
 
 void GrowGrid::rebuild(const std::array<long, 3>& lo, const std::array<long, 3>& n) {
+  // A compact aggregate of N grains at filling factor >= 1e-3 needs far fewer cells than this.
+  if (static_cast<double>(n[0]) * static_cast<double>(n[1]) * static_cast<double>(n[2]) > 4e8)
+    throw DomainError("aggregate too extended for the dense collision grid (" + std::to_string(n[0]) + " x " +
+                      std::to_string(n[1]) + " x " + std::to_string(n[2]) + " cells)");
   m_lo = lo;
   m_n = n;
   m_head.assign(static_cast<std::size_t>(n[0] * n[1] * n[2]), -1);

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <unordered_map>
 #include <vector>
 
 namespace dustcake::aggregate {
@@ -56,6 +57,38 @@ class GrowGrid {
   std::array<long, 3> m_lo{0, 0, 0}, m_n{0, 0, 0};
   std::vector<int> m_head, m_next;
   std::vector<std::pair<int, Eigen::Vector3d>> m_items;
+};
+
+/// Sparse counterpart of GrowGrid for extended, dilute structures (random chains): cells in a hash map, so
+/// memory is O(grains) whatever the extent. Same neighbourhood interface, slower lookups.
+class HashGrid {
+ public:
+  explicit HashGrid(double h) : m_h(h) {}
+  std::array<long, 3> cell(const Eigen::Vector3d& x) const {
+    return {static_cast<long>(std::floor(x.x() / m_h)), static_cast<long>(std::floor(x.y() / m_h)),
+            static_cast<long>(std::floor(x.z() / m_h))};
+  }
+  void insert(int id, const Eigen::Vector3d& x) { m_cells[key(cell(x))].push_back(id); }
+  template <class F>
+  void for_each_near(const Eigen::Vector3d& x, F&& f) const {
+    const auto c = cell(x);
+    for (long dz = -1; dz <= 1; ++dz)
+      for (long dy = -1; dy <= 1; ++dy)
+        for (long dx = -1; dx <= 1; ++dx) {
+          const auto it = m_cells.find(key({c[0] + dx, c[1] + dy, c[2] + dz}));
+          if (it == m_cells.end()) continue;
+          for (int id : it->second) f(id);
+        }
+  }
+
+ private:
+  static std::uint64_t key(const std::array<long, 3>& c) {
+    // 21 bits per coordinate (offset binary): +-1e6 cells, far beyond any build here.
+    auto u = [](long v) { return static_cast<std::uint64_t>(v + (1L << 20)) & 0x1FFFFFu; };
+    return (u(c[2]) << 42) | (u(c[1]) << 21) | u(c[0]);
+  }
+  double m_h;
+  std::unordered_map<std::uint64_t, std::vector<int>> m_cells;
 };
 
 struct RayHit {
