@@ -36,10 +36,15 @@ done
 
 # The PD08 cake: d = h = 13.2 um cylinders cut from RBD, BPCA and PCA (centre cut), four seeds each.
 for k in rbd bpca pca; do
-  for s in 1 2 3 4; do
+  seeds="1 2 3 4"; [ $k = rbd ] && seeds="1 2 3 4 5 6 7 8"
+  for s in $seeds; do
     printf '%-4s seed %s: ' $k $s
     "$DC" aggregate build $k --periodic --cut cylinder:13.2um:13.2um -s $s -q -o "$WORK/c.h5" | grep -E "^grains" | tr -s ' '
   done
+done
+for s in 1 2 3 4 5 6; do
+  printf 'rbd --filling-factor 0.1458 seed %s: ' $s
+  "$DC" aggregate build rbd --periodic --cut cylinder:13.2um:13.2um --filling-factor 0.1458 -s $s -q -o "$WORK/cake.h5" | grep -E "^grains" | tr -s ' '
 done
 "$DC" aggregate build rbd --periodic --cut cylinder:13.2um:13.2um --filling-factor 0.1458 -s 1 -q -o "$WORK/cake.h5" > /dev/null
 "$DC" aggregate stats "$WORK/cake.h5" --inner-cylinder 6um | grep -E "^grains|^filling|inner"

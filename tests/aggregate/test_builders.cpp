@@ -115,7 +115,7 @@ TEST_CASE("aggregate: lattice filling factors pi/6 and pi/(3 sqrt 2) at spacing 
 
 TEST_CASE("aggregate: RBD bulk filling factor is 0.15 (Blum & Schraepler 2004)") {
   // Monodisperse ballistic deposition with hit and stick. Across seeds the bulk-slab value of a 30 r0 wide
-  // periodic deposit of 2e4 grains scatters by sigma ~ 0.004 (8 seeds: mean 0.1507); the mean of 3 seeds
+  // periodic deposit of 2e4 grains scatters by sigma ~ 0.004 (8 seeds: mean 0.1509); the mean of 3 seeds
   // has sigma ~ 0.0023, so +-0.008 is ~3.5 sigma around the measured 0.15 +- 0.01 of the lab cakes.
   double sum = 0;
   for (std::uint64_t s : {1, 2, 3}) {
@@ -198,16 +198,22 @@ TEST_CASE("aggregate: RBD cut recipe reproduces the PD08 cake") {
   o.cut = s;
   const double v = 4.0 / 3.0 * std::numbers::pi * r0 * r0 * r0;
   SUBCASE("plain cut: phi = 0.15 +- counting noise") {
-    // One cut holds ~290 grains; seed-to-seed sigma ~ 0.005 (measured over 4 seeds: 0.146-0.155).
-    for (std::uint64_t seed : {2, 3}) {
+    // One cut holds ~290 grains; cut-to-cut sigma 0.0094 (8 seeds: 270-322 grains, Poisson-like), so the mean of
+    // 8 seeds has sigma 0.0033 and must lie within 3 sigma = 0.010 of the bulk value 0.15.
+    double sum = 0;
+    for (std::uint64_t seed = 1; seed <= 8; ++seed) {
       o.seed = seed;
       const auto a = build(o);
       const auto st = compute_stats(a);
       CHECK(st.filling_factor_method == "cut-shape");
-      CHECK(std::abs(st.filling_factor - 0.15) < 0.015);
-      check_geometry(a, false, false);
-      for (const auto& p : a.position) CHECK(s.diameter * 0.5 >= std::hypot(p.x() - a.cut.centre.x(), p.y() - a.cut.centre.y()));
+      sum += st.filling_factor;
+      if (seed <= 2) {
+        check_geometry(a, false, false);
+        for (const auto& p : a.position)
+          CHECK(s.diameter * 0.5 >= std::hypot(p.x() - a.cut.centre.x(), p.y() - a.cut.centre.y()));
+      }
     }
+    CHECK(std::abs(sum / 8 - 0.15) < 0.010);
   }
   SUBCASE("--filling-factor selects a cut within one grain of the target") {
     o.seed = 1;
@@ -232,6 +238,29 @@ TEST_CASE("aggregate: cuts keep the grains inside and their contacts") {
   for (const auto& p : c.position) CHECK(s.contains(p));
   check_geometry(c, false, false);  // a cut may disconnect; check bonds and overlaps only
   CHECK(c.provenance_value("growth_order") == "false");
+}
+
+TEST_CASE("aggregate: a periodic deposit can be cut across its boundary") {
+  const auto a = make(Kind::rbd, 6000, 3, true);
+  CutShape s;
+  s.kind = "cylinder";
+  s.diameter = 10e-6;
+  s.height = 8e-6;
+  s.centre = Eigen::Vector3d(0.0, a.box_hi.y(), 12e-6);  // on the corner of the box: four periodic images meet
+  const auto c = cut(a, s);
+  std::size_t inside = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const Eigen::Vector3d d = a.position[i] - s.centre;
+    const double L = a.box_hi.x() - a.box_lo.x();
+    const double dx = d.x() - L * std::round(d.x() / L), dy = d.y() - L * std::round(d.y() / L);
+    inside += (dx * dx + dy * dy <= 25e-12 && std::abs(d.z()) <= 4e-6) ? 1 : 0;
+  }
+  CHECK(c.size() == inside);
+  CHECK(c.size() > 50);
+  CHECK(!c.any_periodic());
+  check_geometry(c, false, false);  // contacts across the old boundary are now plain contacts at delta0
+  s.diameter = 20e-6;  // wider than the 18 um box
+  CHECK_THROWS_AS(cut(a, s), InputError);
 }
 
 TEST_CASE("aggregate: invalid options are InputErrors naming the parameter") {

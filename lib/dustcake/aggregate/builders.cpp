@@ -584,26 +584,35 @@ std::vector<std::pair<int, int>> touching_pairs(const Aggregate& a) {
 
 Aggregate cut(const Aggregate& a, const CutShape& shape) {
   validate_cut(shape);
-  if (a.any_periodic()) {
-    // The piece must lie inside the periodic box, so that no kept contact crosses the boundary.
-    const Vector3d he = half_extent(shape);
+  // Periodic directions: positions are taken as the image nearest to the shape's centre, so the shape may sit
+  // anywhere (across the boundary too). It must be narrower than the box, so that a kept grain has only one
+  // image in it and every kept contact (shorter than the shape) joins the images kept.
+  const Vector3d he = half_extent(shape);
+  for (int d = 0; d < 3; ++d) {
+    if (!a.periodic[static_cast<std::size_t>(d)]) continue;
+    const double L = a.box_hi[d] - a.box_lo[d];
+    if (2.0 * he[d] >= L)
+      throw InputError("cut shape", shape.kind + " of width " + format_number(2.0 * he[d]) + " m along axis " + std::to_string(d),
+                       "narrower than the periodic box (" + format_number(L) + " m)");
+  }
+  auto image = [&](const Vector3d& x) {
+    Vector3d v = x;
     for (int d = 0; d < 3; ++d) {
       if (!a.periodic[static_cast<std::size_t>(d)]) continue;
-      if (shape.centre[d] - he[d] < a.box_lo[d] || shape.centre[d] + he[d] > a.box_hi[d])
-        throw InputError("cut shape", shape.kind + " at centre " + format_number(shape.centre[d]) + " m (axis " +
-                                          std::to_string(d) + ")",
-                         "a shape inside the periodic box [" + format_number(a.box_lo[d]) + ", " +
-                             format_number(a.box_hi[d]) + "] m");
+      const double L = a.box_hi[d] - a.box_lo[d];
+      v[d] = shape.centre[d] + (x[d] - shape.centre[d]) - L * std::round((x[d] - shape.centre[d]) / L);
     }
-  }
+    return v;
+  };
   Aggregate out;
   out.materials = a.materials;
   out.provenance = a.provenance;
   std::vector<int> map(a.size(), -1);
   for (std::size_t i = 0; i < a.size(); ++i) {
-    if (!shape.contains(a.position[i])) continue;
+    const Vector3d x = image(a.position[i]);
+    if (!shape.contains(x)) continue;
     map[i] = static_cast<int>(out.position.size());
-    out.position.push_back(a.position[i]);
+    out.position.push_back(x);
     out.radius.push_back(a.radius[i]);
     out.material.push_back(a.material[i]);
   }
@@ -651,6 +660,7 @@ Aggregate build(const BuildOptions& opt) {
   std::size_t n = opt.grains;
   const Vector3d he = opt.cut ? half_extent(*opt.cut) : Vector3d::Zero();
   double L = opt.substrate_width;
+  // Automatic RBD substrate: 30 r0, or the cut's width + 4 r0.
   if (opt.kind == Kind::rbd && L == 0) L = opt.cut ? 2.0 * std::max(he.x(), he.y()) + 4.0 * m.r : 30.0 * m.r;
   if (opt.kind == Kind::rbd) require_positive("substrate width", L, "m");
   std::array<long, 3> cells{};
@@ -672,7 +682,9 @@ Aggregate build(const BuildOptions& opt) {
     // Enough grains that the cut lies well inside the homogeneous part (see docs/aggregates.md).
     const double v = m.volume;
     if (opt.kind == Kind::rbd) {
-      const double H = 2.0 * he.z() + 24.0 * m.r;  // bottom boundary layer and rough top: 12 r0 each
+      // Bottom boundary layer (10 r0) and rough top (20 r0), plus margin; with a target three cake heights, so
+      // that the candidate cuts sample independent material.
+      const double H = (opt.target_filling_factor > 0 ? 6.0 : 2.0) * he.z() + 40.0 * m.r;
       n = static_cast<std::size_t>(std::ceil(0.16 * L * L * H / v));
     } else if (opt.kind == Kind::pca || opt.kind == Kind::bpca) {
       const double Rs = he.norm();  // bounding sphere of the shape
@@ -712,16 +724,40 @@ Aggregate build(const BuildOptions& opt) {
   for (int d = 0; d < 3; ++d)
     if (std::isnan(shape.centre[d])) shape.centre[d] = auto_c[d];
   if (opt.target_filling_factor == 0) return cut(a, shape);
-  // Choose the cut centre among seeded candidates (the first is the automatic centre; the others are
-  // displaced uniformly by up to 3 r0 in x, y, z) whose filling factor is closest to the target.
+  // Choose, among seeded candidate centres, the one whose filling factor is closest to the target. The first
+  // candidate is the automatic centre. For a laterally periodic deposit the others are uniform over the box in
+  // x, y (any lateral position is valid, see cut()) and over the bulk in z (10 r0 above the substrate to 20 r0
+  // below twice the median height, minus the shape's half-height). Otherwise they are displaced uniformly by up
+  // to 3 r0 in x, y and z.
   Rng rng(opt.seed ^ 0x9e3779b97f4a7c15ULL);
   CutShape best_shape = shape;
   double best_err = std::numeric_limits<double>::infinity(), sum = 0, sum2 = 0;
+  const bool lateral = a.periodic[0] && a.periodic[1] && !a.periodic[2];
+  double z_lo = shape.centre.z(), z_hi = shape.centre.z();
+  if (lateral) {
+    const double z_top = 2.0 * (auto_c.z() - a.substrate_z) + a.substrate_z;
+    z_lo = std::min(shape.centre.z(), a.substrate_z + 10.0 * m.r + he.z());
+    z_hi = std::max(shape.centre.z(), z_top - 20.0 * m.r - he.z());
+  }
+  int evaluated = 0;
   for (int c = 0; c < opt.cut_candidates; ++c) {
     CutShape s = shape;
-    if (c > 0) s.centre += 3.0 * m.r * Vector3d(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+    if (c > 0 && lateral) {
+      s.centre = Vector3d(rng.uniform(a.box_lo.x(), a.box_hi.x()), rng.uniform(a.box_lo.y(), a.box_hi.y()), rng.uniform(z_lo, z_hi));
+    } else if (c > 0) {
+      s.centre += 3.0 * m.r * Vector3d(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+    }
+    ++evaluated;
     std::size_t k = 0;
-    for (const auto& p : a.position) k += s.contains(p) ? 1 : 0;
+    for (const auto& p : a.position) {
+      Vector3d x = p;
+      for (int d = 0; d < 3; ++d)
+        if (a.periodic[static_cast<std::size_t>(d)]) {
+          const double L = a.box_hi[d] - a.box_lo[d];
+          x[d] -= L * std::round((x[d] - s.centre[d]) / L);
+        }
+      k += s.contains(x) ? 1 : 0;
+    }
     const double phi = static_cast<double>(k) * m.volume / s.volume();
     sum += phi;
     sum2 += phi * phi;
@@ -731,12 +767,12 @@ Aggregate build(const BuildOptions& opt) {
     }
   }
   Aggregate out = cut(a, best_shape);
-  const double mean = sum / opt.cut_candidates;
+  const double mean = sum / evaluated;
   out.set_provenance("cut_target_filling_factor", format_number(opt.target_filling_factor));
-  out.set_provenance("cut_candidates", std::to_string(opt.cut_candidates));
+  out.set_provenance("cut_candidates", std::to_string(evaluated));
   out.set_provenance("cut_candidates_phi_mean", format_number(mean));
   out.set_provenance("cut_candidates_phi_std",
-                     format_number(std::sqrt(std::max(0.0, sum2 / opt.cut_candidates - mean * mean))));
+                     format_number(std::sqrt(std::max(0.0, sum2 / evaluated - mean * mean))));
   return out;
 }
 

@@ -45,7 +45,7 @@ struct BuildOptions {
   std::string material = "silica-pd08";  ///< built-in name or .toml path
   std::uint64_t seed = 1;
   Impact impact = Impact::linear;   ///< PCA only
-  double substrate_width = 0;       ///< RBD: square substrate edge [m]; 0 = automatic (30 r0, or cut + 4 r0)
+  double substrate_width = 0;       ///< RBD: square substrate edge [m]; 0 = automatic (30 r0, or cut + 8 r0)
   bool periodic = false;            ///< RBD: periodic lateral boundaries; lattices: periodic in x, y, z
   std::optional<CutShape> cut;      ///< cut to this shape; NaN centre components = automatic centre
   /// With a cut: choose, among `cut_candidates` seeded cut centres in the parent's bulk, the one whose

@@ -145,12 +145,13 @@ Stats compute_stats(const Aggregate& a, const StatsOptions& opt) {
     s.filling_factor = s.grain_volume / s.reference_volume;
     s.filling_factor_method = "cut-shape";
   } else if (lateral) {
-    // RBD bulk: the slab from 10 r0 above the substrate to 10 r0 below z_top = 2 * (median height).
+    // RBD bulk: the slab from 10 r0 above the substrate to 20 r0 below z_top = 2 * (median height); the
+    // rough top (docs/figures/aggregate_rbd_profile.svg) is looser over ~20-40 r0.
     std::vector<double> zs;
     for (const auto& p : a.position) zs.push_back(p.z());
     std::nth_element(zs.begin(), zs.begin() + static_cast<long>(n / 2), zs.end());
     const double z_top = a.substrate_z + 2.0 * (zs[n / 2] - a.substrate_z);
-    const double lo = a.substrate_z + 10.0 * r0, hi = z_top - 10.0 * r0;
+    const double lo = a.substrate_z + 10.0 * r0, hi = z_top - 20.0 * r0;
     bulk_lo = lo;
     const double area = (a.box_hi.x() - a.box_lo.x()) * (a.box_hi.y() - a.box_lo.y());
     if (hi > lo) {
