@@ -36,10 +36,10 @@ done
 
 # The PD08 cake: d = h = 13.2 um cylinders cut from RBD, BPCA and PCA (centre cut), four seeds each.
 for k in rbd bpca pca; do
-  seeds="1 2 3 4"; [ $k = rbd ] && seeds="1 2 3 4 5 6 7 8"
+  seeds="1 2 3 4"; per=""; [ $k = rbd ] && seeds="1 2 3 4 5 6 7 8" && per="--periodic"
   for s in $seeds; do
     printf '%-4s seed %s: ' $k $s
-    "$DC" aggregate build $k --periodic --cut cylinder:13.2um:13.2um -s $s -q -o "$WORK/c.h5" | grep -E "^grains" | tr -s ' '
+    "$DC" aggregate build $k $per --cut cylinder:13.2um:13.2um -s $s -q -o "$WORK/c.h5" | grep -E "^grains" | tr -s ' '
   done
 done
 for s in 1 2 3 4 5 6; do

@@ -279,6 +279,10 @@ TEST_CASE("aggregate: invalid options are InputErrors naming the parameter") {
   CHECK_THROWS_AS(build(o), InputError);
   CHECK_THROWS_AS(parse_kind("dla"), InputError);
   o.material = "silica-pd08";
+  o.periodic = true;  // only RBD and lattices
+  CHECK_THROWS_AS(build(o), InputError);
+  o.periodic = false;
+  o.material = "silica-pd08";
   o.kind = Kind::rbd;
   o.substrate_width = 2e-6;
   CHECK_THROWS_AS(build(o), InputError);

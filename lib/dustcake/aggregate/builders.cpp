@@ -652,6 +652,13 @@ Aggregate build(const BuildOptions& opt) {
   if (opt.grains > max_grains)
     throw InputError("grains", std::to_string(opt.grains), "<= " + std::to_string(max_grains));
   if (opt.cut) validate_cut(*opt.cut);
+  const bool lattice = opt.kind == Kind::simple_cubic || opt.kind == Kind::fcc;
+  if (opt.periodic && opt.kind != Kind::rbd && !lattice)
+    throw InputError("periodic boundaries", "requested for " + std::string(to_string(opt.kind)),
+                     "only for rbd (lateral) and the sc/fcc lattices");
+  if (opt.substrate_width != 0 && opt.kind != Kind::rbd)
+    throw InputError("substrate width", format_number(opt.substrate_width) + " m for " + std::string(to_string(opt.kind)),
+                     "rbd only");
   if (opt.target_filling_factor != 0) {
     require_in_range("filling factor", opt.target_filling_factor, 0.0, 1.0);
     if (!opt.cut) throw InputError("filling factor", format_number(opt.target_filling_factor), "only together with a cut");

@@ -48,8 +48,9 @@ struct BuildOptions {
   double substrate_width = 0;       ///< RBD: square substrate edge [m]; 0 = automatic (30 r0, or cut + 8 r0)
   bool periodic = false;            ///< RBD: periodic lateral boundaries; lattices: periodic in x, y, z
   std::optional<CutShape> cut;      ///< cut to this shape; NaN centre components = automatic centre
-  /// With a cut: choose, among `cut_candidates` seeded cut centres in the parent's bulk, the one whose
-  /// filling factor N v / V_cut is closest to this target (0 = off: one centre, the automatic one).
+  /// With a cut: choose, among `cut_candidates` seeded cut centres, the one whose filling factor N v / V_cut is
+  /// closest to this target (0 = off: one centre, the automatic one). Periodic RBD: candidates anywhere
+  /// laterally and over the bulk in z; otherwise within +-3 r0 of the automatic centre.
   double target_filling_factor = 0;
   int cut_candidates = 64;
   /// Called now and then with (grains placed, grains wanted) during long builds.
@@ -62,6 +63,8 @@ struct BuildOptions {
 Aggregate build(const BuildOptions& opt);
 
 /// Keeps the grains whose centres lie in `shape` (boundary inclusive), with their contacts; records the cut.
+/// In periodic directions each grain is taken as its image nearest to the shape's centre, so the shape may sit
+/// anywhere, but it must be narrower than the box (else InputError); the result is not periodic.
 /// Substrate contacts survive only for kept grains. Clears "growth_order" in the provenance.
 Aggregate cut(const Aggregate& a, const CutShape& shape);
 
