@@ -8,6 +8,7 @@
 
 #include "dustcake/core/error.hpp"
 #include "dustcake/tables/fits.hpp"
+#include "dustcake/tables/table.hpp"
 #include "support/approx.hpp"
 
 using namespace dustcake;
@@ -179,4 +180,35 @@ TEST_CASE("fits: bad samples are refused") {
   CHECK_THROWS_AS(fit_power_law({0.1, 0.2, 1.5}, {1, 2, 3}, "p", "q", "Pa"), InputError);
   // Decreasing strength has no Sirono fit with delta > 0.
   CHECK_THROWS_AS(fit_sirono_strength({0.2, 0.3, 0.4, 0.5, 0.55}, {50, 40, 30, 20, 10}), DomainError);
+}
+
+TEST_CASE("fits: model band from the covariance and the samples -> fit -> table path") {
+  // Power law: q = a (phi/phi_ref)^n; at phi = phi_ref the band is exactly sigma(a).
+  FitRecord pl;
+  pl.name = "power_law";
+  pl.parameters = {{"a", "Pa", 50.0, false}, {"n", "1", 2.0, false}, {"phi_ref", "1", 0.1, true}};
+  pl.covariance = {4.0, 0.0, 0, 0.0, 0.01, 0, 0, 0, 0};
+  pl.phi_min = 0.05;
+  pl.phi_max = 0.2;
+  CHECK_REL(fit_sigma(pl, 0.1), 2.0, 1e-8);
+  // Elsewhere: sigma^2 = (q/a)^2 var(a) + (q ln(phi/phi_ref))^2 var(n).
+  const double q = fit_value(pl, 0.2), l = std::log(2.0);
+  CHECK_REL(fit_sigma(pl, 0.2), std::sqrt(q * q / 2500.0 * 4.0 + q * q * l * l * 0.01), 1e-7);
+  // Samples -> fit -> Quantity on a grid -> valid table.
+  const sirono::StrengthParams truth{800.0, 0.08, 0.64, 0.7, 1.0};
+  const auto s = sirono_samples(truth, 0.15, 0.55, 30, 0.05, 3);
+  const FitRecord f = fit_sirono_strength(s.phi, s.q, miluphcuda_safe_fit_options());
+  MaterialInfo m;
+  m.name = "x";
+  m.matrix_density = 2650;
+  Table t = make_table(m, {0.1, 0.2, 0.3, 0.4, 0.5, 0.6});
+  t.add(quantity_from_fit(t.phi, f, "compressive_strength", "Pa", "Sigma", "test"));
+  t.fits.push_back(f);
+  CHECK_NOTHROW(t.validate());
+  const Quantity& c = t.at("compressive_strength");
+  CHECK(c.flags[0] == static_cast<std::uint8_t>(PointFlag::extrapolated));
+  CHECK(c.flags[2] == static_cast<std::uint8_t>(PointFlag::model));
+  CHECK(c.values[2] == sirono::branch(strength_params(f), 0.3));
+  CHECK(c.sigma[2] > 0);
+  CHECK(c.sigma[2] < 0.1 * c.values[2]);  // 30 points of 5 % noise pin Sigma(0.3) to a few %
 }

@@ -141,10 +141,6 @@ void plot_quantity(const Table& t, const tables::Quantity& q, const std::string&
     }
   }
   spec.series.push_back(curve);
-  io::Series nodes;
-  nodes.label = "grid nodes";
-  nodes.line = false;
-  nodes.markers = false;
   for (const auto& s : t.provenance.samples)
     if (s.quantity == q.name) {
       io::Series pts;
@@ -162,11 +158,8 @@ void plot_quantity(const Table& t, const tables::Quantity& q, const std::string&
     fc.dashed = true;
     for (int i = 0; i <= 200; ++i) {
       const double phi = f.phi_min + (f.phi_max - f.phi_min) * i / 200.0;
-      double v = NAN;
-      if (f.name == "sirono_geretshauser") v = tables::sirono::branch(tables::strength_params(f), phi);
-      else if (f.find("phi_ref")) v = tables::power_law_value(f, phi);
       fc.x.push_back(phi);
-      fc.y.push_back(v);
+      fc.y.push_back(tables::fit_value(f, phi));
     }
     spec.series.push_back(fc);
   }

@@ -294,4 +294,48 @@ double power_law_value(const FitRecord& f, double x) {
   return f.value("a") * std::pow(x / f.value("phi_ref"), f.value("n"));
 }
 
+double fit_value(const FitRecord& f, double phi) {
+  if (f.name == "sirono_geretshauser") return sirono::branch(strength_params(f), phi);
+  if (f.find("a") && f.find("n") && f.find("phi_ref")) return power_law_value(f, phi);
+  throw InputError("fit model", f.name, "sirono_geretshauser or a power law (a, n, phi_ref)");
+}
+
+double fit_sigma(const FitRecord& f, double phi) {
+  const size_t p = f.parameters.size();
+  if (f.covariance.size() != p * p) return 0.0;
+  std::vector<double> g(p, 0.0);
+  for (size_t i = 0; i < p; ++i) {
+    if (f.parameters[i].fixed) continue;
+    const double v = f.parameters[i].value, h = 1e-6 * (std::fabs(v) > 0 ? std::fabs(v) : 1.0);
+    FitRecord a = f, b = f;
+    a.parameters[i].value = v + h;
+    b.parameters[i].value = v - h;
+    g[i] = (fit_value(a, phi) - fit_value(b, phi)) / (2 * h);
+  }
+  double var = 0;
+  for (size_t i = 0; i < p; ++i)
+    for (size_t j = 0; j < p; ++j) var += g[i] * f.covariance[i * p + j] * g[j];
+  return std::sqrt(std::max(0.0, var));
+}
+
+Quantity quantity_from_fit(const std::vector<double>& grid, const FitRecord& f, const std::string& name,
+                           const std::string& unit, const std::string& symbol, const std::string& method,
+                           RangePolicy below, RangePolicy above) {
+  Quantity q;
+  q.name = name;
+  q.unit = unit;
+  q.symbol = symbol;
+  q.method = method;
+  q.valid_phi_min = f.phi_min;
+  q.valid_phi_max = f.phi_max;
+  q.below = below;
+  q.above = above;
+  for (double phi : grid) {
+    q.values.push_back(fit_value(f, phi));
+    q.sigma.push_back(fit_sigma(f, phi));
+    q.flags.push_back(static_cast<std::uint8_t>(phi < f.phi_min || phi > f.phi_max ? PointFlag::extrapolated : PointFlag::model));
+  }
+  return q;
+}
+
 }  // namespace dustcake::tables

@@ -76,4 +76,19 @@ FitRecord fit_power_law(const std::vector<double>& phi, const std::vector<double
 /// a (phi / phi_ref)^n of a power-law record.
 double power_law_value(const FitRecord& f, double phi);
 
+/// Value of a fit record's model at phi: Sirono branch for "sirono_geretshauser", a (phi/phi_ref)^n for
+/// power-law records (any record with a, n, phi_ref). Throws InputError for other models.
+double fit_value(const FitRecord& f, double phi);
+/// 1-sigma of the fitted model at phi from the parameter covariance: sqrt(g^T C g), g = d q / d p by
+/// central differences (relative step 1e-6). The uncertainty band of a fitted curve.
+double fit_sigma(const FitRecord& f, double phi);
+
+/// Tabulates a fit on a grid: values fit_value, sigma fit_sigma, flags `model` inside the fitted phi range
+/// and `extrapolated` outside; valid_phi = the fitted range. The quick way from samples to a Quantity:
+///   auto fit = fit_sirono_strength(phi, sigma);  t.add(quantity_from_fit(t.phi, fit, "compressive_strength",
+///   "Pa", "Sigma", "N-body compression, Sirono fit"));  t.fits.push_back(fit);
+Quantity quantity_from_fit(const std::vector<double>& grid, const FitRecord& f, const std::string& name,
+                           const std::string& unit, const std::string& symbol, const std::string& method,
+                           RangePolicy below = RangePolicy::clamp, RangePolicy above = RangePolicy::extrapolate_loglog);
+
 }  // namespace dustcake::tables
