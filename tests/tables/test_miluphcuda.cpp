@@ -164,3 +164,26 @@ TEST_CASE("miluphcuda: parameters from fits map K = a (phi/phi_ref)^n to K_0 (rh
   CHECK_REL(p.K_0 * std::pow(rho / p.rho_0, p.gamma_K), 3e4 * std::pow(rho / 2650.0 / 0.25, 2.7), 1e-13);
   CHECK(p.strength.pm == 900);
 }
+
+TEST_CASE("miluphcuda: Sirono initial state for a stress-free start") {
+  const SironoParameters p = params();  // rho_s = 2000, K = 2000 Pa (rho/500)^3
+  const auto s = sirono_initial_state(p, 600.0);  // phi = 0.3
+  CHECK(s.rho_0prime == 600.0);
+  CHECK(s.rho_c_plus == 600.0);
+  CHECK(s.rho_c_minus == 600.0);
+  CHECK_REL(s.K, 2000.0 * 1.2 * 1.2 * 1.2, 1e-14);
+  CHECK(s.compressive_strength == sirono::miluphcuda_strength(p.strength, 0.3));
+  CHECK_REL(s.tensile_strength, -std::pow(10.0, 2.8 + 1.48 * 0.3), 1e-14);
+  CHECK_REL(s.shear_strength, std::sqrt(-s.tensile_strength * s.compressive_strength), 1e-15);
+  CHECK(s.flag_plastic == -1);
+  CHECK(s.flag_rho_0prime == -1);
+  // K floor at 2000 Pa below rho_0; plateau strength below phi = 0.125.
+  const auto low = sirono_initial_state(p, 200.0);
+  CHECK(low.K == 2000.0);
+  CHECK(low.compressive_strength == 31.45166);
+  // ASCII order: rho_0prime rho_c_plus rho_c_minus Sigma T K flag_rho_0prime flag_plastic Y
+  const std::string a = sirono_initial_state_ascii(s);
+  CHECK(a.rfind("600 600 600 ", 0) == 0);
+  CHECK(a.find(" -1 -1 ") != std::string::npos);
+  CHECK_THROWS_AS(sirono_initial_state(p, 2000.0 * 0.6), InputError);  // above phi_cut
+}

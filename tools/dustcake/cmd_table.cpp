@@ -288,7 +288,9 @@ void setup_table(CLI::App& app) {
     auto kfit = std::make_shared<std::string>("bulk_modulus_power_law");
     auto sml = std::make_shared<std::string>();
     auto force = std::make_shared<bool>(false);
+    auto ic_rho = std::make_shared<std::string>();
     c->add_option("FILE", *file, "Table file with a sirono_geretshauser fit")->required();
+    c->add_option("--initial-rho", *ic_rho, "Also print the Sirono initial-state columns for a stress-free start at this density");
     c->add_option("-o,--output", *out, "Output .cfg (default: stdout)");
     c->add_option("--name", *name, "Material name (default: the table's)");
     c->add_option("--k-fit", *kfit, "Name of the power-law bulk-modulus fit");
@@ -309,7 +311,15 @@ void setup_table(CLI::App& app) {
       o.source = *file;
       o.allow_nan_region = *force;
       if (!sml->empty()) o.sml = quantity(*sml, units::dim::length, "--sml");
-      const std::string cfg = tables::miluphcuda_sirono_cfg(tables::sirono_parameters(*sf, *kf, t.material.matrix_density), o, sf, kf);
+      const auto sp = tables::sirono_parameters(*sf, *kf, t.material.matrix_density);
+      std::string cfg = tables::miluphcuda_sirono_cfg(sp, o, sf, kf);
+      if (!ic_rho->empty()) {
+        const double rho = units::parse_quantity(*ic_rho, units::dim::density, "--initial-rho", true);
+        cfg += "# Initial state (stress-free start, inferred; see docs/table-format.md) at rho = " + format_number(rho) +
+               " kg m-3, ASCII columns after the deviatoric stress:\n# rho_0prime rho_c_plus rho_c_minus "
+               "compressive_strength tensile_strength K flag_rho_0prime flag_plastic shear_strength\n# " +
+               tables::sirono_initial_state_ascii(tables::sirono_initial_state(sp, rho)) + "\n";
+      }
       if (out->empty()) std::cout << cfg;
       else io::write_file_atomic(*out, cfg);
     });

@@ -1,5 +1,6 @@
 #include "dustcake/tables/miluphcuda.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -117,6 +118,30 @@ std::string miluphcuda_sirono_cfg(const SironoParameters& p, const MiluphcudaOpt
     << "  }\n"
     << ");\n";
   return c.str();
+}
+
+SironoInitialState sirono_initial_state(const SironoParameters& p, double rho) {
+  require_positive("rho", rho, "kg m-3");
+  require_positive("porsirono_rho_s", p.rho_s, "kg m-3");
+  require_positive("porsirono_rho_0", p.rho_0, "kg m-3");
+  const double phi = rho / p.rho_s;
+  require_in_range("phi = rho / rho_s", phi, 0.0, sirono::phi_cut);  // DBL_MAX strength at and above phi_cut
+  SironoInitialState s;
+  s.rho_0prime = s.rho_c_plus = s.rho_c_minus = rho;
+  s.K = std::max(p.K_0 * std::pow(rho / p.rho_0, p.gamma_K), sirono::k_floor_pa);
+  s.compressive_strength = sirono::miluphcuda_strength(p.strength, phi);
+  if (!std::isfinite(s.compressive_strength))
+    throw InputError("rho", format_number(rho), "a density where miluphcuda's Sigma is real (phi0 < phi < phimax)");
+  s.tensile_strength = -sirono::miluphcuda_tensile(phi);
+  s.shear_strength = std::sqrt(-s.tensile_strength * s.compressive_strength);
+  return s;
+}
+
+std::string sirono_initial_state_ascii(const SironoInitialState& s) {
+  char b[512];
+  std::snprintf(b, sizeof b, "%.17g %.17g %.17g %.17g %.17g %.17g %d %d %.17g", s.rho_0prime, s.rho_c_plus, s.rho_c_minus,
+                s.compressive_strength, s.tensile_strength, s.K, s.flag_rho_0prime, s.flag_plastic, s.shear_strength);
+  return b;
 }
 
 }  // namespace dustcake::tables

@@ -44,6 +44,23 @@ std::string miluphcuda_sirono_cfg(const SironoParameters& p, const MiluphcudaOpt
 /// A float literal that libconfig parses as a float: %.17g, with ".0" added when it has no '.'/exponent.
 std::string libconfig_float(double v);
 
+/// Per-particle initial fields miluphcuda's Sirono model requires in the input file (src/io.cu) for a
+/// stress-free start at density rho. OUR INFERENCE, not confirmed upstream: rho_0' = rho_c+ = rho_c- = rho,
+/// K = K_0 (rho/rho_0)^gamma_K floored at 2000 Pa (the floor miluphcuda applies on yield), flags -1, and the
+/// strengths as miluphcuda computes them (Sigma from its piecewise form, T = -10^(2.8 + 1.48 phi) < 0,
+/// Y = sqrt(|T| Sigma)).
+struct SironoInitialState {
+  double rho_0prime = 0, rho_c_plus = 0, rho_c_minus = 0;  ///< [kg m^-3]
+  double K = 0;                                            ///< [Pa]
+  double compressive_strength = 0, tensile_strength = 0, shear_strength = 0;  ///< [Pa]; T negative
+  int flag_rho_0prime = -1, flag_plastic = -1;
+};
+SironoInitialState sirono_initial_state(const SironoParameters& p, double rho);
+/// The nine ASCII input columns after the deviatoric stress, in miluphcuda's order: rho_0prime, rho_c_plus,
+/// rho_c_minus, compressive_strength, tensile_strength, K, flag_rho_0prime, flag_plastic, shear_strength
+/// (%.17g, space-separated). The HDF5 input uses datasets of the same names.
+std::string sirono_initial_state_ascii(const SironoInitialState& s);
+
 /// Names of the float keys miluphcuda_sirono_cfg writes inside eos {} (for tests and docs).
 const std::vector<std::string>& miluphcuda_sirono_float_keys();
 
