@@ -1,6 +1,7 @@
 # dustcake_table: the SPH-facing table reader. C ABI (dustcake_table.h) + header-only C++ evaluator
 # (evaluator.hpp). Depends on HDF5 only -- never on Eigen, GSL or the rest of dustcake -- so SPH codes
 # can link it (find_package(dustcake) -> dustcake::dustcake_table) or vendor the two headers and one source.
+include(GNUInstallDirs)  # before the INSTALL_INTERFACE include path below uses CMAKE_INSTALL_INCLUDEDIR
 add_library(dustcake_table dustcake_table.cpp)
 add_library(dustcake::dustcake_table ALIAS dustcake_table)
 target_compile_features(dustcake_table PUBLIC cxx_std_17)
@@ -13,7 +14,6 @@ target_link_libraries(dustcake_table PRIVATE $<BUILD_INTERFACE:dustcake_warnings
 target_compile_definitions(dustcake_table PRIVATE DUSTCAKE_READER_VERSION="${PROJECT_VERSION}")
 
 # Install tree + CMake package config: find_package(dustcake) in an SPH code gives dustcake::dustcake_table.
-include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 install(TARGETS dustcake_table EXPORT dustcakeTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
