@@ -24,7 +24,7 @@ function(dustcake_table_test name)
   set_tests_properties(cli.table.${name} PROPERTIES FIXTURES_REQUIRED table_demo LABELS unit)
 endfunction()
 
-dustcake_table_test(check_h5 CMD ${_cli} table check ${_tdir}/demo.h5 MATCH "OK \\(porous-aggregate-table 1.0.0")
+dustcake_table_test(check_h5 CMD ${_cli} table check ${_tdir}/demo.h5 MATCH "OK, readable by dustcake_table \\(porous-aggregate-table 1.0.0")
 dustcake_table_test(check_csv CMD ${_cli} table check ${_tdir}/demo.csv MATCH "OK")
 dustcake_table_test(check_json CMD ${_cli} table check ${_tdir}/demo.h5 --json MATCH "\"valid\": true")
 dustcake_table_test(check_bad_grid FAIL CMD ${_cli} table check ${CMAKE_CURRENT_SOURCE_DIR}/cli/data/bad_grid.csv

@@ -181,12 +181,18 @@ void setup_table(CLI::App& app) {
     c->add_flag("--json", *json, "Print JSON");
     c->callback([file, json] {
       const Table t = tables::read_table(*file);
+      // The SPH reader applies the same load rules with its own code: both must accept the file.
+      int err = 0;
+      char msg[512];
+      dustcake_table* r = dustcake_table_open_ex(file->c_str(), &err, msg, sizeof msg);
+      if (!r) throw IoError(std::string("the SPH reader (dustcake_table) refuses the file: ") + msg);
+      dustcake_table_close(r);
       if (*json) {
         Json o = summary_json(t, *file);
         o["valid"] = true;
         std::cout << o.dump() << "\n";
       } else {
-        std::cout << *file << ": OK (" << tables::schema_name << " " << t.schema_version_read << ", " << t.phi.size()
+        std::cout << *file << ": OK, readable by dustcake_table (" << tables::schema_name << " " << t.schema_version_read << ", " << t.phi.size()
                   << " grid points, " << t.quantities.size() << " quantities, " << t.fits.size() << " fits)\n";
       }
     });
