@@ -103,7 +103,7 @@ TEST_CASE("fits: noise-free Sirono points give the exact parameters") {
 
 TEST_CASE("fits: covariance is calibrated -- pulls over 40 seeds behave like a unit normal") {
   const sirono::StrengthParams truth{800.0, 0.08, 0.64, 0.7, 1.0};
-  int within2[4] = {0, 0, 0, 0}, within3[4] = {0, 0, 0, 0};
+  int within1[4] = {0, 0, 0, 0}, within2[4] = {0, 0, 0, 0}, within3[4] = {0, 0, 0, 0};
   const char* names[4] = {"pm", "phi0", "phimax", "delta"};
   const double vals[4] = {truth.pm, truth.phi0, truth.phimax, truth.delta};
   const int n_seeds = 40;
@@ -112,12 +112,18 @@ TEST_CASE("fits: covariance is calibrated -- pulls over 40 seeds behave like a u
     const FitRecord f = fit_sirono_strength(s.phi, s.q);
     for (int k = 0; k < 4; ++k) {
       const double pull = (f.value(names[k]) - vals[k]) / f.sigma(names[k]);
+      within1[k] += std::fabs(pull) < 1.0;
       within2[k] += std::fabs(pull) < 2.0;
       within3[k] += std::fabs(pull) < 3.0;
     }
   }
   for (int k = 0; k < 4; ++k) {
     CAPTURE(names[k]);
+    MESSAGE(std::string(names[k]) << ": " << within1[k] << "/40 pulls within 1 sigma, " << within2[k] << "/40 within 2, "
+                                  << within3[k] << "/40 within 3");
+    // Not too wide either: 68.3 % within 1 sigma is 27 +- 3 of 40.
+    CHECK(within1[k] >= 20);
+    CHECK(within1[k] <= 36);
     // Normal: 95.4 % within 2 sigma, 99.7 % within 3; allow for the nonlinearity and 40 draws.
     CHECK(within2[k] >= 32);
     CHECK(within3[k] >= 38);
