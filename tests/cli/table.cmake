@@ -65,3 +65,7 @@ add_test(NAME cli.table.install_find_package
                  -DWORK=${CMAKE_BINARY_DIR}/test_install_consumer -DTABLE=${_tdir}/demo.h5
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/scripts/table_install_consumer.cmake)
 set_tests_properties(cli.table.install_find_package PROPERTIES FIXTURES_REQUIRED table_demo LABELS unit)
+
+if(TARGET dustcake_fortran_example)
+  dustcake_table_test(fortran_consumer CMD $<TARGET_FILE:dustcake_fortran_example> ${_tdir}/demo.h5 MATCH "phi =  0.30  Sigma = .*ok")
+endif()

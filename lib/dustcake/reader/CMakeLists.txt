@@ -19,7 +19,7 @@ install(TARGETS dustcake_table EXPORT dustcakeTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(FILES dustcake_table.h evaluator.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/dustcake/reader)
+install(FILES dustcake_table.h evaluator.hpp dustcake_table.f90 DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/dustcake/reader)
 install(EXPORT dustcakeTargets NAMESPACE dustcake:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dustcake)
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/dustcakeConfig.cmake.in
   ${PROJECT_BINARY_DIR}/dustcakeConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dustcake)
