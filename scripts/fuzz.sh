@@ -21,4 +21,9 @@ fi
 mkdir -p build-fuzz/corpus
 build/tests/reader/dustcake_reader_seeds build-fuzz/corpus
 cd build-fuzz
-ASAN_OPTIONS=detect_leaks=1 ./fuzz_reader -max_total_time="$SECONDS_TO_RUN" -rss_limit_mb=2048 -timeout=10 "$@" corpus
+# HDF5 1.10.8 itself tries huge allocations (e.g. 30 GB in H5C_protect) and leaks on corrupt metadata: let
+# malloc return NULL there (HDF5 then reports an error, as it would without ASan) and suppress leaks inside
+# libhdf5 (tests/fuzz/lsan.supp). Leaks and faults in dustcake code are still fatal.
+ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1 \
+LSAN_OPTIONS=suppressions="$PWD/../tests/fuzz/lsan.supp" \
+  ./fuzz_reader -max_total_time="$SECONDS_TO_RUN" -rss_limit_mb=4096 -malloc_limit_mb=65536 -timeout=10 "$@" corpus

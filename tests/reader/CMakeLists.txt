@@ -16,5 +16,6 @@ target_link_libraries(dustcake_fuzz_replay PRIVATE dustcake::dustcake_table dust
 set(SEEDS ${CMAKE_CURRENT_BINARY_DIR}/seeds)
 add_test(NAME reader.fuzz_replay_mutations
          COMMAND ${CMAKE_COMMAND} -DSEEDS=${SEEDS} -DWRITE=$<TARGET_FILE:dustcake_reader_seeds>
-                 -DREPLAY=$<TARGET_FILE:dustcake_fuzz_replay> -P ${CMAKE_CURRENT_SOURCE_DIR}/run_replay.cmake)
+                 -DREPLAY=$<TARGET_FILE:dustcake_fuzz_replay>
+                 -DREGRESSIONS=${CMAKE_CURRENT_SOURCE_DIR}/../fuzz/regressions -P ${CMAKE_CURRENT_SOURCE_DIR}/run_replay.cmake)
 set_tests_properties(reader.fuzz_replay_mutations PROPERTIES LABELS "unit" PASS_REGULAR_EXPRESSION "no crash")
