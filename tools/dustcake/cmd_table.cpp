@@ -141,10 +141,6 @@ void plot_quantity(const Table& t, const tables::Quantity& q, const std::string&
     }
   }
   spec.series.push_back(curve);
-  io::Series nodes;
-  nodes.label = "grid nodes";
-  nodes.line = false;
-  nodes.markers = false;
   for (const auto& s : t.provenance.samples)
     if (s.quantity == q.name) {
       io::Series pts;
@@ -162,11 +158,8 @@ void plot_quantity(const Table& t, const tables::Quantity& q, const std::string&
     fc.dashed = true;
     for (int i = 0; i <= 200; ++i) {
       const double phi = f.phi_min + (f.phi_max - f.phi_min) * i / 200.0;
-      double v = NAN;
-      if (f.name == "sirono_geretshauser") v = tables::sirono::branch(tables::strength_params(f), phi);
-      else if (f.find("phi_ref")) v = tables::power_law_value(f, phi);
       fc.x.push_back(phi);
-      fc.y.push_back(v);
+      fc.y.push_back(tables::fit_value(f, phi));
     }
     spec.series.push_back(fc);
   }
@@ -188,12 +181,18 @@ void setup_table(CLI::App& app) {
     c->add_flag("--json", *json, "Print JSON");
     c->callback([file, json] {
       const Table t = tables::read_table(*file);
+      // The SPH reader applies the same load rules with its own code: both must accept the file.
+      int err = 0;
+      char msg[512];
+      dustcake_table* r = dustcake_table_open_ex(file->c_str(), &err, msg, sizeof msg);
+      if (!r) throw IoError(std::string("the SPH reader (dustcake_table) refuses the file: ") + msg);
+      dustcake_table_close(r);
       if (*json) {
         Json o = summary_json(t, *file);
         o["valid"] = true;
         std::cout << o.dump() << "\n";
       } else {
-        std::cout << *file << ": OK (" << tables::schema_name << " " << t.schema_version_read << ", " << t.phi.size()
+        std::cout << *file << ": OK, readable by dustcake_table (" << tables::schema_name << " " << t.schema_version_read << ", " << t.phi.size()
                   << " grid points, " << t.quantities.size() << " quantities, " << t.fits.size() << " fits)\n";
       }
     });
@@ -295,7 +294,9 @@ void setup_table(CLI::App& app) {
     auto kfit = std::make_shared<std::string>("bulk_modulus_power_law");
     auto sml = std::make_shared<std::string>();
     auto force = std::make_shared<bool>(false);
+    auto ic_rho = std::make_shared<std::string>();
     c->add_option("FILE", *file, "Table file with a sirono_geretshauser fit")->required();
+    c->add_option("--initial-rho", *ic_rho, "Also print the Sirono initial-state columns for a stress-free start at this density");
     c->add_option("-o,--output", *out, "Output .cfg (default: stdout)");
     c->add_option("--name", *name, "Material name (default: the table's)");
     c->add_option("--k-fit", *kfit, "Name of the power-law bulk-modulus fit");
@@ -316,7 +317,15 @@ void setup_table(CLI::App& app) {
       o.source = *file;
       o.allow_nan_region = *force;
       if (!sml->empty()) o.sml = quantity(*sml, units::dim::length, "--sml");
-      const std::string cfg = tables::miluphcuda_sirono_cfg(tables::sirono_parameters(*sf, *kf, t.material.matrix_density), o, sf, kf);
+      const auto sp = tables::sirono_parameters(*sf, *kf, t.material.matrix_density);
+      std::string cfg = tables::miluphcuda_sirono_cfg(sp, o, sf, kf);
+      if (!ic_rho->empty()) {
+        const double rho = units::parse_quantity(*ic_rho, units::dim::density, "--initial-rho", true);
+        cfg += "# Initial state (stress-free start, inferred; see docs/table-format.md) at rho = " + format_number(rho) +
+               " kg m-3, ASCII columns after the deviatoric stress:\n# rho_0prime rho_c_plus rho_c_minus "
+               "compressive_strength tensile_strength K flag_rho_0prime flag_plastic shear_strength\n# " +
+               tables::sirono_initial_state_ascii(tables::sirono_initial_state(sp, rho)) + "\n";
+      }
       if (out->empty()) std::cout << cfg;
       else io::write_file_atomic(*out, cfg);
     });

@@ -1,7 +1,7 @@
 # dustcake_table: the SPH-facing table reader. C ABI (dustcake_table.h) + header-only C++ evaluator
 # (evaluator.hpp). Depends on HDF5 only -- never on Eigen, GSL or the rest of dustcake -- so SPH codes
 # can link it (find_package(dustcake) -> dustcake::dustcake_table) or vendor the two headers and one source.
-include(GNUInstallDirs)  # before CMAKE_INSTALL_INCLUDEDIR is used below
+include(GNUInstallDirs)  # before the INSTALL_INTERFACE include path below uses CMAKE_INSTALL_INCLUDEDIR
 add_library(dustcake_table dustcake_table.cpp)
 add_library(dustcake::dustcake_table ALIAS dustcake_table)
 target_compile_features(dustcake_table PUBLIC cxx_std_17)
@@ -19,7 +19,7 @@ install(TARGETS dustcake_table EXPORT dustcakeTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(FILES dustcake_table.h evaluator.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/dustcake/reader)
+install(FILES dustcake_table.h evaluator.hpp dustcake_table.f90 DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/dustcake/reader)
 install(EXPORT dustcakeTargets NAMESPACE dustcake:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dustcake)
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/dustcakeConfig.cmake.in
   ${PROJECT_BINARY_DIR}/dustcakeConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dustcake)
