@@ -8,6 +8,8 @@ add_executable(dustcake_tests ${DUSTCAKE_TEST_SOURCES})
 target_include_directories(dustcake_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dustcake_tests PRIVATE dustcake::dustcake doctest::doctest dustcake_warnings)
 target_compile_definitions(dustcake_tests PRIVATE DUSTCAKE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+# The HDF5 C API, for tests that write deliberately malformed files (tests/aggregate/test_io_hdf5_faults.cpp).
+target_link_libraries(dustcake_tests PRIVATE hdf5::hdf5)
 doctest_discover_tests(dustcake_tests PROPERTIES LABELS "unit")
 
 # Long validation runs: `ctest -L validation`.
@@ -30,3 +32,9 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/reader/CMakeLists.txt)
   add_subdirectory(reader)
 endif()
+
+# Table tests (tests/tables/) make bad HDF5 files with the C API, compare the library with the reader
+# (dustcake_table) and parse the miluphcuda snippet back with libconfig.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBCONFIG REQUIRED IMPORTED_TARGET libconfig)
+target_link_libraries(dustcake_tests PRIVATE hdf5::hdf5 dustcake::dustcake_table PkgConfig::LIBCONFIG)

@@ -28,7 +28,7 @@ struct WaveAggOptions {
   std::vector<std::string> forces{"5e-8N"};
   std::string direction = "z", push_depth, criterion = "displacement", threshold, duration;
   double far_fraction = 0.1, rolling_multiplier = 1;
-  std::string csv, plot;
+  std::string csv, plot, plot_speeds;
   bool json = false;
   ModelOptions model;
 };
@@ -81,10 +81,17 @@ void run_wave_aggregate(const WaveAggOptions& o) {
   spec.ylabel = "distance / response time [m/s]";
   spec.logy = true;
   Json curve = Json::array();
+  std::vector<io::Series> by_force(forces.size());
+  for (std::size_t k = 0; k < forces.size(); ++k) {
+    by_force[k].label = "measured far-end speed, F = " + format_number(forces[k]) + " N";
+    by_force[k].markers = true;
+  }
+  double c_roll_ref = 0, c_chain_ref = 0;
   for (const auto& file : o.files) {
     const auto agg = aggregate::read_aggregate(file);
     const double phi = cake_filling_factor(agg);
-    for (double F : forces) {
+    for (std::size_t kf = 0; kf < forces.size(); ++kf) {
+      const double F = forces[kf];
       s.force = F;
       const auto r = experiments::simulate_wave(agg, s);
       // Analytic reference speeds of the material (first grain's), PD08 eqs. 4.29 and 4.33 (n -> infinity).
@@ -133,6 +140,10 @@ void run_wave_aggregate(const WaveAggOptions& o) {
       spec.series.push_back(ser);
       for (const auto& g : r.grains)
         csv << file << "," << F << "," << g.index << "," << g.distance << "," << g.time << "," << g.speed << "\n";
+      by_force[kf].x.push_back(phi);
+      by_force[kf].y.push_back(r.far_mean_speed);
+      c_roll_ref = c_roll;
+      c_chain_ref = c_chain;
       Json c = Json::object();
       c["filling_factor"] = phi;
       c["force_N"] = F;
@@ -151,6 +162,26 @@ void run_wave_aggregate(const WaveAggOptions& o) {
   out["speed_vs_filling_factor"] = curve;
   if (!o.csv.empty()) io::write_file_atomic(o.csv, csv.str());
   if (!o.plot.empty()) io::write_svg(spec, o.plot);
+  if (!o.plot_speeds.empty()) {
+    // The three-speed picture (PD08 conclusions): analytic rolling and chain speeds against the measured ones.
+    io::PlotSpec p;
+    p.title = "Sound speeds: rolling (analytic), aggregates (measured), chain (analytic)";
+    p.xlabel = "filling factor";
+    p.ylabel = "sound speed [m/s]";
+    p.logy = true;
+    p.xmin = 0.0;
+    p.xmax = 0.75;
+    io::Series roll, chain;
+    roll.label = "rolling, PD08 eq. 4.33 (6 pi gamma, n -> inf): " + format_number(c_roll_ref) + " m/s";
+    chain.label = "chain, PD08 eq. 4.29 (n -> inf): " + format_number(c_chain_ref) + " m/s";
+    roll.dashed = chain.dashed = true;
+    roll.x = chain.x = {0.0, 0.75};
+    roll.y = {c_roll_ref, c_roll_ref};
+    chain.y = {c_chain_ref, c_chain_ref};
+    p.series = {roll, chain};
+    for (auto& b : by_force) p.series.push_back(b);
+    io::write_svg(p, o.plot_speeds);
+  }
   if (o.json) std::cout << out.dump() << "\n";
 }
 }  // namespace
@@ -174,6 +205,8 @@ void setup_wave_aggregate(CLI::App* wave) {
       ->capture_default_str();
   wave->add_option("--csv", o->csv, "Per-grain response times as CSV");
   wave->add_option("--plot", o->plot, "SVG plot of speed versus distance");
+  wave->add_option("--plot-speeds", o->plot_speeds,
+                   "SVG of the far-end speed versus filling factor with the analytic rolling and chain speeds");
   wave->add_flag("--json", o->json, "Print JSON (SI units)");
   o->model.bind(wave, experiments::pd08_model());
   wave->callback([o, wave] {

@@ -11,6 +11,7 @@ void setup_aggregate(CLI::App& app);
 void setup_compress(CLI::App& app);  // cmd_compress.cpp (experiments)
 /// Records argv for the provenance of files written by `aggregate build`.
 void set_command_line(int argc, char** argv);
+void setup_table(CLI::App& app);
 void setup_collide(CLI::App& app);
 /// Returns the `wave` subcommand group (its `chain` subcommand is set up here); further wave experiments
 /// attach to it.

@@ -16,10 +16,11 @@ int main(int argc, char** argv) {
   dustcake::cli::setup_materials(app);
   dustcake::cli::setup_aggregate(app);
   dustcake::cli::setup_compress(app);
+  dustcake::cli::set_command_line(argc, argv);
+  dustcake::cli::setup_table(app);
   dustcake::cli::setup_collide(app);
   dustcake::cli::setup_wave_aggregate(dustcake::cli::setup_wave(app));
   dustcake::cli::setup_vibrate(app);
-  dustcake::cli::set_command_line(argc, argv);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
