@@ -11,6 +11,7 @@
 #include "dustcake/contact/tangential.hpp"
 #include "dustcake/core/json.hpp"
 #include "dustcake/experiments/compress.hpp"
+#include "dustcake/experiments/isotropic.hpp"
 #include "dustcake/io/atomic_file.hpp"
 #include "dustcake/io/plot.hpp"
 #include "dustcake/experiments/common.hpp"
@@ -23,7 +24,8 @@ namespace {
 
 struct CompressCli {
   std::string file, output, h5, plot, resume, checkpoint;
-  bool json = false, quiet = false;
+  bool json = false, quiet = false, periodic = false;
+  std::string max_filling_factor = "0.5";
   std::string walls = "grains", wall_radius = "100um", speed = "0.05m/s", gap = "0m", inner_radius;
   int filter = 10, start_contacts = 5;
   std::string area = "initial", pressure = "max-filter";
@@ -103,7 +105,71 @@ void plot_curve(const experiments::Compression& c, const std::string& path) {
   io::write_svg(spec, path);
 }
 
+void run_isotropic_cli(const CompressCli& o) {
+  if (o.file.empty()) throw InputError("AGGREGATE", "(none)", "an aggregate file (.h5 or .xyz)");
+  if (!o.resume.empty()) throw InputError("--resume", o.resume, "not with --periodic (no checkpoints for the periodic box yet)");
+  experiments::IsotropicSetup s;
+  s.edge_speed = quantity(o.speed, units::dim::velocity, "--speed");
+  s.max_pressure = quantity(o.max_pressure, units::dim::pressure, "--max-pressure");
+  s.max_filling_factor = quantity(o.max_filling_factor, units::dim::dimensionless, "--max-filling-factor");
+  if (!o.max_time.empty()) s.max_time = quantity(o.max_time, units::dim::time, "--max-time");
+  s.model = o.model.config();
+  s.dt_fraction = o.model.dt_fraction;
+  const auto agg = aggregate::read_aggregate(o.file);
+  const auto r = experiments::run_isotropic(agg, s, !o.quiet);
+  std::ostringstream csv;
+  csv.precision(10);
+  csv << "# dustcake compress --periodic: " << r.grains << " grains, edge speed " << s.edge_speed << " m/s, dt " << r.dt
+      << " s, virial pressure\n";
+  csv << "time_s,edge_m,volume_m3,pressure_Pa,filling_factor,coordination\n";
+  for (const auto& x : r.samples)
+    csv << x.time << "," << x.edge << "," << x.volume << "," << x.pressure << "," << x.filling_factor << ","
+        << x.coordination << "\n";
+  io::write_file_atomic(o.output, csv.str());
+  if (!o.plot.empty()) {
+    io::PlotSpec spec;
+    spec.title = "Isotropic compression (periodic box, virial pressure): " + std::to_string(r.grains) + " grains";
+    spec.xlabel = "pressure P [Pa]";
+    spec.ylabel = "filling factor";
+    spec.logx = true;
+    io::Series ser;
+    ser.label = "edge speed " + format_number(s.edge_speed) + " m/s";
+    for (const auto& x : r.samples) {
+      ser.x.push_back(x.pressure);
+      ser.y.push_back(x.filling_factor);
+    }
+    spec.series = {ser};
+    io::write_svg(spec, o.plot);
+  }
+  if (o.json) {
+    Json j = Json::object();
+    j["mode"] = "periodic";
+    j["grains"] = static_cast<unsigned long>(r.grains);
+    j["edge_speed_m_per_s"] = s.edge_speed;
+    j["dt_s"] = r.dt;
+    j["steps"] = r.steps;
+    j["stop_reason"] = r.stop_reason;
+    Json curve = Json::array();
+    for (const auto& x : r.samples) {
+      Json p = Json::object();
+      p["pressure_Pa"] = x.pressure;
+      p["filling_factor"] = x.filling_factor;
+      p["coordination"] = x.coordination;
+      curve.push_back(p);
+    }
+    j["curve"] = curve;
+    std::cout << j.dump() << "\n";
+  } else {
+    std::cout << "compress --periodic: " << r.grains << " grains, " << r.steps << " steps, " << r.samples.size()
+              << " samples -> " << o.output << " (" << r.stop_reason << ")\n";
+  }
+}
+
 void run_compress(const CompressCli& o) {
+  if (o.periodic) {
+    run_isotropic_cli(o);
+    return;
+  }
   std::unique_ptr<experiments::Compression> c;
   if (!o.resume.empty()) {
     c = std::make_unique<experiments::Compression>(experiments::read_checkpoint(o.resume));
@@ -180,6 +246,11 @@ void setup_compress(CLI::App& app) {
   cmd->add_option("--plot", o->plot, "Also write an SVG plot of phi(P)");
   cmd->add_flag("--json", o->json, "Print a JSON summary with the curve [{pressure_Pa, filling_factor}]");
   cmd->add_flag("--quiet,-q", o->quiet, "No progress display");
+  cmd->add_flag("--periodic", o->periodic,
+                "Isotropic compression in a shrinking periodic box (virial pressure) instead of walls; --speed is "
+                "the shrink rate of each box edge");
+  cmd->add_option("--max-filling-factor", o->max_filling_factor, "--periodic: stop at this filling factor")
+      ->capture_default_str();
   cmd->add_option("--walls", o->walls, "grains (PD08 wall grains) or flat")->capture_default_str();
   cmd->add_option("--wall-radius", o->wall_radius, "Wall-grain radius (PD08: diameter 2e-2 cm)")->capture_default_str();
   cmd->add_option("--speed", o->speed, "Speed of the moving (upper) wall")->capture_default_str();

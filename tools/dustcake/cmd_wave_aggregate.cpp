@@ -198,7 +198,7 @@ void setup_wave_aggregate(CLI::App* wave) {
   wave->add_option("--push-depth", o->push_depth, "Thickness of the pushed layer (default r0)");
   wave->add_option("--criterion", o->criterion, "Response: displacement (> threshold) or velocity (> threshold)")
       ->capture_default_str();
-  wave->add_option("--threshold", o->threshold, "Response threshold with unit (default 1nm, or 1mm/s for velocity)");
+  wave->add_option("--threshold", o->threshold, "Response threshold with unit (default 0.1nm ~ delta0/2, or 1mm/s for velocity)");
   wave->add_option("--duration", o->duration, "Simulated time (default: until every grain responded)");
   wave->add_option("--far-fraction", o->far_fraction, "Far end: this last fraction of the extent")->capture_default_str();
   wave->add_option("--rolling-multiplier", o->rolling_multiplier, "Extra factor on the rolling stiffness (blocked rolling: e.g. 100)")

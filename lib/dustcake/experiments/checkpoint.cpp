@@ -89,6 +89,10 @@ void write_state(hid_t g, const nbody::SystemState& s, const std::string& f) {
   h5::write_vec3(wg, "velocity", wv, f);
   h5::write_vec3(wg, "force", wf, f);
   h5::write_longs(wg, "material", wm, f);
+  h5::Handle bg = h5::create_group(g, "box", f);
+  h5::write_doubles(bg, "lo", {s.box.lo.x(), s.box.lo.y(), s.box.lo.z()}, f);
+  h5::write_doubles(bg, "hi", {s.box.hi.x(), s.box.hi.y(), s.box.hi.z()}, f);
+  h5::write_longs(bg, "periodic", {s.box.periodic[0], s.box.periodic[1], s.box.periodic[2]}, f);
 }
 
 nbody::SystemState read_state(hid_t g, const std::string& f) {
@@ -169,6 +173,13 @@ nbody::SystemState read_state(hid_t g, const std::string& f) {
     w.material = static_cast<int>(wm[k]);
     s.walls.push_back(w);
   }
+  h5::Handle bg = h5::open_group(g, "box", f);
+  const auto lo = h5::read_doubles(bg, "lo", f), hi = h5::read_doubles(bg, "hi", f);
+  const auto per = h5::read_longs(bg, "periodic", f);
+  if (lo.size() != 3 || hi.size() != 3 || per.size() != 3) throw IoError("'" + f + "': malformed box");
+  s.box.lo = Eigen::Vector3d(lo[0], lo[1], lo[2]);
+  s.box.hi = Eigen::Vector3d(hi[0], hi[1], hi[2]);
+  for (std::size_t k = 0; k < 3; ++k) s.box.periodic[k] = per[k] != 0;
   return s;
 }
 }  // namespace

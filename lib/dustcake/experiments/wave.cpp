@@ -77,7 +77,7 @@ WaveResult simulate_wave(const aggregate::Aggregate& agg, const WaveSetup& s) {
     res.length = std::max(res.length, g.distance);
   }
   if (res.grains.empty()) throw InputError("aggregate", "no grain beyond the pushed layer", "an aggregate thicker than --push-depth");
-  res.threshold = s.threshold > 0 ? s.threshold : (s.criterion == Response::displacement ? 1e-9 : 1e-3);
+  res.threshold = s.threshold > 0 ? s.threshold : (s.criterion == Response::displacement ? 1e-10 : 1e-3);
   // Default: until every grain responded, at most L / (1 m/s) (slower signals are not sound).
   const double t_max = s.duration > 0 ? s.duration : res.length / 1.0;
   std::vector<double> x0(n);

@@ -25,7 +25,7 @@ struct WaveSetup {
   Eigen::Vector3d direction = Eigen::Vector3d::UnitZ();
   double push_depth = 0;                          ///< pushed layer thickness; 0 = r0 [m]
   Response criterion = Response::displacement;
-  double threshold = 0;                           ///< [m] or [m/s]; 0 = default (1e-9 m, or 1e-3 m/s)
+  double threshold = 0;                           ///< [m] or [m/s]; 0 = default (1e-10 m ~ delta0/2, or 1e-3 m/s)
   double duration = 0;                            ///< simulated time limit; 0 = until all respond, at most L / (1 m/s) [s]
   double far_fraction = 0.1;                      ///< far end = last 10 % of the extent [1]
   double bin = 0;                                 ///< distance bin of the speed profile; 0 = 2 r0 [m]

@@ -28,6 +28,7 @@ SystemState System::save_state() const {
   for (std::size_t i = 0; i < size(); ++i) st.prescribed[i] = m_invm[i] == 0.0 ? 1 : 0;
   st.contacts = m_contacts;
   st.walls = m_walls;
+  st.box = m_box;
   for (auto& w : st.walls) w.history.clear();
   return st;
 }
@@ -48,6 +49,7 @@ void System::restore_state(const SystemState& st) {
   need(st.x_build.size(), "neighbour-build positions");
   need(st.prescribed.size(), "prescribed flags");
   m_walls = st.walls;
+  m_box = st.box;
   m_wall_in_contact.assign(m_walls.size(), std::vector<char>(n, 0));
   if (!m_ready) {
     // Pair types, T_min and the time-step checks exactly as a fresh set-up (the walls must be known). The

@@ -24,6 +24,7 @@ struct SystemState {
   /// tangential force and spring energies for event resolution). pt and cand are re-derived on restore.
   std::vector<Contact> contacts;
   std::vector<Wall> walls;                                    ///< flat walls (history not kept)
+  PeriodicBox box;                                            ///< periodic box (may have been rescaled)
 };
 
 }  // namespace dustcake::nbody

@@ -49,6 +49,12 @@ void System::init_from(const aggregate::Aggregate& agg) {
     throw InputError("aggregate", std::to_string(n) + " positions", "as many radii and material indices");
   for (auto& m : m_materials) m.validate();
   m_x = agg.position;
+  if (agg.any_periodic()) {  // periodic aggregate: the engine uses its box (periodic.hpp)
+    m_box.lo = agg.box_lo;
+    m_box.hi = agg.box_hi;
+    m_box.periodic = agg.periodic;
+    for (auto& x : m_x) x = m_box.wrap(x);
+  }
   m_r = agg.radius;
   m_mat = agg.material;
   m_v.assign(n, Eigen::Vector3d::Zero());
@@ -201,7 +207,7 @@ void System::finalize_setup() {
   for (std::size_t k = 0; k < m_cand.size(); ++k) {
     if (m_cand_in_contact[k]) continue;
     const auto [i, j] = m_cand[k];
-    if (m_r[i] + m_r[j] - (m_x[j] - m_x[i]).norm() >= nm.onset_overlap(pair_type(i, j))) {
+    if (m_r[i] + m_r[j] - separation(i, j).norm() >= nm.onset_overlap(pair_type(i, j))) {
       form_contact(i, j, static_cast<int>(k), true);
       m_cand_in_contact[k] = 1;
     }
@@ -230,7 +236,7 @@ void System::refresh_forces() {
 }
 
 void System::rebuild_neighbors() {
-  m_cand = find_pairs(m_x, m_r, m_skin);
+  m_cand = m_box.any() ? find_pairs_periodic(m_x, m_r, m_skin, m_box) : find_pairs(m_x, m_r, m_skin);
   m_cand_in_contact.assign(m_cand.size(), 0);
   for (auto& c : m_contacts) {
     if (c.wall()) continue;
@@ -260,7 +266,7 @@ ContactGeometry System::geometry(const Contact& c) const {
     g.d = (m_x[c.i] - g.wall_point).dot(W.normal);
     g.w2.setZero();
   } else {
-    const Eigen::Vector3d dx = m_x[c.j] - m_x[c.i];
+    const Eigen::Vector3d dx = separation(c.i, c.j);
     g.d = dx.norm();
     g.n = dx / g.d;
     g.r2 = m_r[c.j];
@@ -276,7 +282,7 @@ double System::overlap_of(const Contact& c, Eigen::Vector3d* n) const {
     if (n) *n = -W.normal;
     return m_r[c.i] - (m_x[c.i] - W.point(m_t)).dot(W.normal);
   }
-  const Eigen::Vector3d dx = m_x[c.j] - m_x[c.i];
+  const Eigen::Vector3d dx = separation(c.i, c.j);
   const double d = dx.norm();
   if (n) *n = dx / d;
   return m_r[c.i] + m_r[c.j] - d;
@@ -339,6 +345,7 @@ void System::step() {
     const Eigen::Vector3d dx = dt * m_v[i];
     if (m_invm[i] > 0.0) ext += m_Fext[i].dot(dx);  // exact work of a constant external force
     m_x[i] += dx;
+    if (m_box.any()) m_x[i] = m_box.wrap(m_x[i]);
   }
   m_ext_work += ext;
   m_t += dt;
@@ -356,7 +363,7 @@ void System::step() {
   // Neighbour list: rebuild when any grain moved more than half the skin since the last build.
   double max_d2 = 0.0;
 #pragma omp parallel for schedule(static) reduction(max : max_d2) if (n > kParallelMin)
-  for (long i = 0; i < n; ++i) max_d2 = std::max(max_d2, (m_x[i] - m_x_build[i]).squaredNorm());
+  for (long i = 0; i < n; ++i) max_d2 = std::max(max_d2, m_box.min_image(m_x[i] - m_x_build[i]).squaredNorm());
   if (max_d2 > 0.25 * m_skin * m_skin) rebuild_neighbors();
   detect_events();
   compute_forces();
@@ -457,7 +464,7 @@ void System::detect_events() {
 #pragma omp parallel for schedule(static) if (ncand > kParallelMin)
   for (long k = 0; k < ncand; ++k) {
     const auto [i, j] = m_cand[k];
-    m_scratch[k] = m_cand_in_contact[k] ? -kInf : m_r[i] + m_r[j] - (m_x[j] - m_x[i]).norm();
+    m_scratch[k] = m_cand_in_contact[k] ? -kInf : m_r[i] + m_r[j] - separation(i, j).norm();
   }
   for (long k = 0; k < ncand; ++k) {
     const double delta = m_scratch[k];

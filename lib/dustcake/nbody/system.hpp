@@ -15,6 +15,7 @@
 #include "dustcake/aggregate/aggregate.hpp"
 #include "dustcake/core/material.hpp"
 #include "dustcake/nbody/neighbors.hpp"
+#include "dustcake/nbody/periodic.hpp"
 #include "dustcake/nbody/registry.hpp"
 
 namespace dustcake::nbody {
@@ -170,6 +171,19 @@ class System {
   /// radii and materials must match); the next step() then continues bitwise as the saved run did.
   void restore_state(const SystemState& st);
 
+  // -- periodic boundaries (periodic.hpp; docs/experiments.md "Periodic box"). Taken from the aggregate's
+  // box when it is periodic; set_periodic_box() before the first step replaces it.
+  void set_periodic_box(const PeriodicBox& b);
+  const PeriodicBox& periodic_box() const { return m_box; }
+  /// Affine rescaling of the box about its centre by `factor` in every periodic direction; positions are
+  /// remapped with it (x -> c + factor (x - c)), velocities are kept (isotropic compression).
+  void scale_periodic_box(double factor);
+  /// x_j - x_i, minimum image in periodic directions [m].
+  Eigen::Vector3d separation(int i, int j) const { return m_box.min_image(m_x[j] - m_x[i]); }
+  /// Virial pressure P = (1/3V) [sum m v^2 + sum_contacts r_ij . F_ij] over the free grains and grain-grain
+  /// contacts (r_ij = x_i - x_j minimum image, F_ij the force on i), V = the box volume [Pa].
+  double virial_pressure() const;
+
  private:
   struct Event {
     bool onset;
@@ -229,6 +243,7 @@ class System {
   Dissipation m_diss;
   double m_ext_work = 0;
   std::vector<std::string> m_warnings;
+  PeriodicBox m_box;
 };
 
 /// Rotates v by the rotation vector theta (angle |theta| about theta/|theta|), Rodrigues' formula.

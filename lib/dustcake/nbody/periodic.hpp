@@ -1,0 +1,52 @@
+#pragma once
+// Periodic boundaries for the N-body engine (docs/experiments.md "Periodic box"). In each periodic direction
+// pair separations use the minimum image and positions are wrapped into [lo, hi). The box can be rescaled
+// affinely about its centre (isotropic compression). The box must be larger than twice the largest
+// interaction range (2 r_max + skin) in every periodic direction. SI units.
+#include <Eigen/Core>
+#include <array>
+#include <cmath>
+#include <utility>
+#include <vector>
+
+namespace dustcake::nbody {
+
+struct PeriodicBox {
+  Eigen::Vector3d lo = Eigen::Vector3d::Zero();  ///< [m]
+  Eigen::Vector3d hi = Eigen::Vector3d::Zero();  ///< [m]
+  std::array<bool, 3> periodic{false, false, false};
+
+  bool any() const { return periodic[0] || periodic[1] || periodic[2]; }
+  Eigen::Vector3d length() const { return hi - lo; }
+  double volume() const { return (hi - lo).prod(); }  ///< [m^3]
+  /// Minimum image of a separation vector.
+  Eigen::Vector3d min_image(Eigen::Vector3d d) const {
+    for (int k = 0; k < 3; ++k)
+      if (periodic[static_cast<std::size_t>(k)]) {
+        const double L = hi[k] - lo[k];
+        d[k] -= L * std::nearbyint(d[k] / L);
+      }
+    return d;
+  }
+  /// Position wrapped into [lo, hi) in the periodic directions.
+  Eigen::Vector3d wrap(Eigen::Vector3d x) const {
+    for (int k = 0; k < 3; ++k)
+      if (periodic[static_cast<std::size_t>(k)]) {
+        const double L = hi[k] - lo[k];
+        x[k] -= L * std::floor((x[k] - lo[k]) / L);
+        if (x[k] >= hi[k]) x[k] -= L;  // round-off at the upper edge
+      }
+    return x;
+  }
+};
+
+using PairList = std::vector<std::pair<int, int>>;
+/// O(N^2) with the minimum image (the oracle for the tests).
+PairList find_pairs_brute_force_periodic(const std::vector<Eigen::Vector3d>& x, const std::vector<double>& r,
+                                         double skin, const PeriodicBox& box);
+/// Cell list with periodic wrap of the cell indices (falls back to brute force when a periodic direction
+/// holds fewer than 3 cells). Sorted by (i, j).
+PairList find_pairs_periodic(const std::vector<Eigen::Vector3d>& x, const std::vector<double>& r, double skin,
+                             const PeriodicBox& box);
+
+}  // namespace dustcake::nbody
