@@ -252,3 +252,26 @@ TEST_CASE("viscoelastic damping (Krijt et al. 2013): needs T_vis; dissipates and
   CHECK(r.energy_left(50) > 0.01);
   CHECK(r.max_rel_drift < 5e-3);  // E_vib + dissipated = E0
 }
+
+TEST_CASE("external force: its work is booked exactly and the pair still conserves the balance") {
+  const auto p = contact::pair_properties(silica(), r0, contact::Geometry::sphere_sphere);
+  aggregate::Aggregate a;
+  a.position = {Vector3d::Zero(), Vector3d(2 * r0 - p.jkr.delta0, 0, 0)};
+  a.radius = {r0, r0};
+  a.material = {0, 0};
+  a.materials = {"silica-pd08"};
+  a.contacts = {{0, 1}};
+  EngineOptions o;
+  o.model = ModelConfig{};
+  System sys(a, o);
+  // A pull of 0.3 Fc on grain 1 along +x and a small transverse push on grain 0: stays bonded, vibrates.
+  sys.set_external_force(1, Vector3d(0.3 * p.jkr.Fc, 0, 0));
+  sys.set_external_force(0, Vector3d(0, 1e-3 * p.jkr.Fc, 0));
+  sys.refresh_forces();
+  const double B0 = sys.energies().balance();
+  sys.run(2000);
+  const auto E = sys.energies();
+  REQUIRE(sys.contacts().size() == 1);
+  CHECK(E.external_work > 0);
+  CHECK(std::abs(E.balance() - B0) < 5e-3 * E.external_work);
+}

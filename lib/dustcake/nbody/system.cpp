@@ -116,7 +116,10 @@ void System::set_position(int i, const Eigen::Vector3d& x) {
   m_ready = false;
 }
 
-void System::set_external_force(int i, const Eigen::Vector3d& f) { m_Fext[i] = f; }
+void System::set_external_force(int i, const Eigen::Vector3d& f) {
+  m_Fext[i] = f;
+  if (f.squaredNorm() > 0.0) m_has_ext = true;
+}
 
 int System::pair_type(int i, int j) {
   int si = m_species[i], sj = m_species[j];
@@ -329,18 +332,18 @@ void System::step() {
   const double dt = m_dt, h = 0.5 * dt;
   const long n = static_cast<long>(size());
   m_v_sync = m_v;
-  double ext = 0.0;
-#pragma omp parallel for schedule(static) reduction(+ : ext) if (n > kParallelMin)
+#pragma omp parallel for schedule(static) if (n > kParallelMin)
   for (long i = 0; i < n; ++i) {
     if (m_invm[i] > 0.0) {
       m_v[i] += h * m_invm[i] * m_F[i];
       m_w[i] += h * m_invI[i] * m_T[i];
     }
-    const Eigen::Vector3d dx = dt * m_v[i];
-    if (m_invm[i] > 0.0) ext += m_Fext[i].dot(dx);  // exact work of a constant external force
-    m_x[i] += dx;
+    m_x[i] += dt * m_v[i];
   }
-  m_ext_work += ext;
+  if (m_has_ext) {  // exact work of the (constant) external forces over the drift; serial, so deterministic
+    for (long i = 0; i < n; ++i)
+      if (m_invm[i] > 0.0) m_ext_work += m_Fext[i].dot(dt * m_v[i]);
+  }
   m_t += dt;
   // Contact pointers are attached to the grains: rotate them with the drift angular velocities; integrate
   // the twisting angle (sub-model history) over the same interval.

@@ -215,6 +215,7 @@ class System {
   // integration
   double m_t = 0, m_dt = 0, m_T_min = 0, m_skin = 0;
   bool m_ready = false;
+  bool m_has_ext = false;
   long m_rebuilds = 0;
   EventCounts m_events;
   Dissipation m_diss;
