@@ -7,7 +7,7 @@ set_tests_properties(cli_collide_json PROPERTIES LABELS unit
 add_test(NAME cli_collide_analytic_keys COMMAND ${_dc} collide --target flat --velocity 1m/s --samples 1 --no-vcrit --json)
 set_tests_properties(cli_collide_analytic_keys PROPERTIES LABELS unit
   PASS_REGULAR_EXPRESSION "hysteresis_cycle_m_per_s.*breaking_energy_m_per_s.*dominik_tielens_1997_m_per_s.*chokshi_1993_m_per_s")
-add_test(NAME cli_collide_asperity_needs_eps COMMAND ${_dc} collide --target flat --asperity pd08 --velocity 1m/s)
+add_test(NAME cli_collide_asperity_needs_eps COMMAND ${_dc} collide --target flat --asperity pd08 --asperity-epsilon 0J/m^2 --velocity 1m/s)
 set_tests_properties(cli_collide_asperity_needs_eps PROPERTIES LABELS unit WILL_FAIL TRUE)
 add_test(NAME cli_collide_bad_model COMMAND ${_dc} collide --damping bogus)
 set_tests_properties(cli_collide_bad_model PROPERTIES LABELS unit WILL_FAIL TRUE)
