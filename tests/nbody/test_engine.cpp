@@ -11,6 +11,7 @@
 #include "dustcake/contact/sticking.hpp"
 #include "dustcake/core/error.hpp"
 #include "dustcake/nbody/experiments.hpp"
+#include "dustcake/nbody/models.hpp"
 #include "dustcake/nbody/neighbors.hpp"
 #include "dustcake/nbody/system.hpp"
 #include "support/approx.hpp"
@@ -274,4 +275,12 @@ TEST_CASE("external force: its work is booked exactly and the pair still conserv
   REQUIRE(sys.contacts().size() == 1);
   CHECK(E.external_work > 0);
   CHECK(std::abs(E.balance() - B0) < 5e-3 * E.external_work);
+}
+
+TEST_CASE("pd08 damping constant: physics.md table A (3.461e-6 g/s spheres, 6.167e-6 g/s on a flat)") {
+  DampingPd08 d(0.95, 100.0);
+  d.precompute(0, contact::pair_properties(silica(), r0, contact::Geometry::sphere_sphere));
+  d.precompute(1, contact::pair_properties(silica(), r0, contact::Geometry::sphere_flat));
+  CHECK_PRINTED(d.constant(0), 3.461e-9, 4);
+  CHECK_PRINTED(d.constant(1), 6.167e-9, 4);
 }
