@@ -7,6 +7,7 @@
 
 #include "dustcake/contact/waves.hpp"
 #include "dustcake/core/error.hpp"
+#include "dustcake/nbody/omp.hpp"
 
 namespace dustcake::nbody {
 
@@ -332,7 +333,7 @@ void System::step() {
   const double dt = m_dt, h = 0.5 * dt;
   const long n = static_cast<long>(size());
   m_v_sync = m_v;
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
+DUSTCAKE_OMP(omp parallel for schedule(static) if (n > kParallelMin))
   for (long i = 0; i < n; ++i) {
     if (m_invm[i] > 0.0) {
       m_v[i] += h * m_invm[i] * m_F[i];
@@ -348,7 +349,7 @@ void System::step() {
   // Contact pointers are attached to the grains: rotate them with the drift angular velocities; integrate
   // the twisting angle (sub-model history) over the same interval.
   const long nc = static_cast<long>(m_contacts.size());
-#pragma omp parallel for schedule(static) if (nc > kParallelMin)
+DUSTCAKE_OMP(omp parallel for schedule(static) if (nc > kParallelMin))
   for (long k = 0; k < nc; ++k) {
     Contact& c = m_contacts[k];
     c.s.n1 = rotate(c.s.n1, dt * m_w[c.i]).normalized();
@@ -358,13 +359,13 @@ void System::step() {
   }
   // Neighbour list: rebuild when any grain moved more than half the skin since the last build.
   double max_d2 = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : max_d2) if (n > kParallelMin)
+DUSTCAKE_OMP(omp parallel for schedule(static) reduction(max : max_d2) if (n > kParallelMin))
   for (long i = 0; i < n; ++i) max_d2 = std::max(max_d2, (m_x[i] - m_x_build[i]).squaredNorm());
   if (max_d2 > 0.25 * m_skin * m_skin) rebuild_neighbors();
   detect_events();
   compute_forces();
   reduce_forces(dt);
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
+DUSTCAKE_OMP(omp parallel for schedule(static) if (n > kParallelMin))
   for (long i = 0; i < n; ++i) {
     if (m_invm[i] > 0.0) {
       m_v[i] += h * m_invm[i] * m_F[i];
@@ -385,7 +386,7 @@ void System::detect_events() {
   bool removed = false;
   const long nc = static_cast<long>(m_contacts.size());
   m_scratch.resize(std::max<std::size_t>(m_contacts.size(), m_cand.size()));
-#pragma omp parallel for schedule(static) if (nc > kParallelMin)
+DUSTCAKE_OMP(omp parallel for schedule(static) if (nc > kParallelMin))
   for (long k = 0; k < nc; ++k) m_scratch[k] = overlap_of(m_contacts[k]) - nm.rupture_overlap(m_contacts[k].pt);
   for (long k = 0; k < nc; ++k) {
     if (!(m_scratch[k] < 0.0)) continue;
@@ -457,7 +458,7 @@ void System::detect_events() {
   };
   const long ncand = static_cast<long>(m_cand.size());
   m_scratch.resize(std::max<std::size_t>(m_scratch.size(), m_cand.size()));
-#pragma omp parallel for schedule(static) if (ncand > kParallelMin)
+DUSTCAKE_OMP(omp parallel for schedule(static) if (ncand > kParallelMin))
   for (long k = 0; k < ncand; ++k) {
     const auto [i, j] = m_cand[k];
     m_scratch[k] = m_cand_in_contact[k] ? -kInf : m_r[i] + m_r[j] - (m_x[j] - m_x[i]).norm();
@@ -496,7 +497,7 @@ void System::compute_forces() {
   const TangentialModel& roll = m_model.rolling();
   const TangentialModel& slide = m_model.sliding();
   const TangentialModel& twist = m_model.twisting();
-#pragma omp parallel for schedule(static) if (nc > kParallelMin)
+DUSTCAKE_OMP(omp parallel for schedule(static) if (nc > kParallelMin))
   for (long k = 0; k < nc; ++k) {
     Contact& c = m_contacts[k];
     const ContactGeometry g = geometry(c);
@@ -557,7 +558,7 @@ void System::reduce_forces(double dt_weight) {
   const long n = static_cast<long>(size());
   // Per grain, in contact order: the same sums as a serial loop over the contacts, bitwise, for any number
   // of threads.
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
+DUSTCAKE_OMP(omp parallel for schedule(static) if (n > kParallelMin))
   for (long i = 0; i < n; ++i) {
     Eigen::Vector3d F = m_Fext[i], T = Eigen::Vector3d::Zero();
     for (int a = m_adj_start[i]; a < m_adj_start[i + 1]; ++a) {
