@@ -263,3 +263,38 @@ TEST_CASE("wada sliding and twisting: elastic below, capped at the critical disp
     CHECK_REL(diss, p.k_t * p.phi_twist * (0.04 - p.phi_twist), 2e-3);
   }
 }
+
+TEST_CASE("engine: a grain driven round a fixed neighbour dissipates E_roll per quarter turn (dynamics)") {
+  // Grain 0 fixed (prescribed), grain 1 pushed by a constant force along +y (3x the rolling threshold force
+  // M_crit/r0, 1 % of the sliding threshold): it rolls round grain 0 without slipping. Between orbit angles
+  // theta_a and theta_a + pi/4 grain 1 turns by pi/2 relative to grain 0 and the rolling channel must gain E_roll.
+  const auto p = silica_pair();
+  aggregate::Aggregate a;
+  const double d = 2 * r0 - p.jkr.delta0;
+  a.position = {Vector3d::Zero(), Vector3d(d, 0, 0)};
+  a.radius = {r0, r0};
+  a.material = {0, 0};
+  a.materials = {"silica-pd08"};
+  a.contacts = {{0, 1}};
+  EngineOptions o;
+  o.model = ModelConfig{};
+  System sys(a, o);
+  sys.set_prescribed(0, Vector3d::Zero());
+  const double M_crit = p.k_r * p.jkr.R * p.xi_roll;
+  sys.set_external_force(1, Vector3d(0, 3 * M_crit / r0, 0));
+  auto theta = [&] { return std::atan2(sys.positions()[1].y(), sys.positions()[1].x()); };
+  double D_a = -1, D_b = -1;
+  const double th_a = 0.1, th_b = th_a + std::numbers::pi / 4;
+  bool bonded = true;
+  while (sys.time() < 1e-5 && D_b < 0 && bonded) {
+    sys.step();
+    bonded = sys.contacts().size() == 1;
+    if (D_a < 0 && theta() >= th_a) D_a = sys.energies().dissipated.rolling;
+    if (D_b < 0 && theta() >= th_b) D_b = sys.energies().dissipated.rolling;
+  }
+  REQUIRE(bonded);
+  REQUIRE(D_b > 0);
+  MESSAGE("rolling dissipation over a quarter turn: " << D_b - D_a << " J; E_roll = " << p.E_roll << " J");
+  CHECK_REL(D_b - D_a, p.E_roll, 1e-3);
+  CHECK(sys.energies().dissipated.sliding == 0.0);  // no slip
+}
