@@ -182,7 +182,13 @@ TEST_CASE("engine: results independent of thread count and reproducible") {
     sys.run(30);
     return std::make_pair(sys.positions(), sys.energies().balance());
   };
+#ifdef DUSTCAKE_WITH_OPENMP
+  const int saved_threads = omp_get_max_threads();
+#endif
   const auto a = run(1), b = run(2), c = run(2);
+#ifdef DUSTCAKE_WITH_OPENMP
+  omp_set_num_threads(saved_threads);
+#endif
   CHECK(a.first == b.first);  // bitwise: forces are reduced serially in contact order
   CHECK(b.first == c.first);
   CHECK(a.second == b.second);
