@@ -69,6 +69,9 @@ void System::restore_state(const SystemState& st) {
   m_F = st.F;
   m_T = st.T;
   m_Fext = st.F_ext;
+  m_has_ext = false;
+  for (const auto& f : m_Fext)
+    if (f.squaredNorm() > 0.0) m_has_ext = true;
   for (std::size_t i = 0; i < n; ++i) {
     if (st.prescribed[i]) {
       m_invm[i] = 0.0;
