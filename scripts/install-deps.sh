@@ -7,7 +7,7 @@ PACKAGES=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev libgsl-dev libhdf5-dev hdf5-tools
   libcli11-dev doctest-dev libtomlplusplus-dev libomp-dev
-  libconfig-dev
+  libconfig-dev gfortran
   lammps openmpi-bin
 )
 # Optional: clang + libFuzzer for scripts/fuzz.sh (the table reader's fuzz target). DUSTCAKE_FUZZ=1 adds them.
