@@ -11,6 +11,7 @@
 #include "dustcake/contact/sticking.hpp"
 #include "dustcake/core/error.hpp"
 #include "dustcake/nbody/experiments.hpp"
+#include "dustcake/nbody/models.hpp"
 #include "dustcake/nbody/neighbors.hpp"
 #include "dustcake/nbody/system.hpp"
 #include "support/approx.hpp"
@@ -181,7 +182,13 @@ TEST_CASE("engine: results independent of thread count and reproducible") {
     sys.run(30);
     return std::make_pair(sys.positions(), sys.energies().balance());
   };
+#ifdef DUSTCAKE_WITH_OPENMP
+  const int saved_threads = omp_get_max_threads();
+#endif
   const auto a = run(1), b = run(2), c = run(2);
+#ifdef DUSTCAKE_WITH_OPENMP
+  omp_set_num_threads(saved_threads);
+#endif
   CHECK(a.first == b.first);  // bitwise: forces are reduced serially in contact order
   CHECK(b.first == c.first);
   CHECK(a.second == b.second);
@@ -251,4 +258,35 @@ TEST_CASE("viscoelastic damping (Krijt et al. 2013): needs T_vis; dissipates and
   CHECK(r.energy_left(50) < 0.9);
   CHECK(r.energy_left(50) > 0.01);
   CHECK(r.max_rel_drift < 5e-3);  // E_vib + dissipated = E0
+}
+
+TEST_CASE("external force: its work is booked exactly and the pair still conserves the balance") {
+  const auto p = contact::pair_properties(silica(), r0, contact::Geometry::sphere_sphere);
+  aggregate::Aggregate a;
+  a.position = {Vector3d::Zero(), Vector3d(2 * r0 - p.jkr.delta0, 0, 0)};
+  a.radius = {r0, r0};
+  a.material = {0, 0};
+  a.materials = {"silica-pd08"};
+  a.contacts = {{0, 1}};
+  EngineOptions o;
+  o.model = ModelConfig{};
+  System sys(a, o);
+  // A pull of 0.3 Fc on grain 1 along +x and a small transverse push on grain 0: stays bonded, vibrates.
+  sys.set_external_force(1, Vector3d(0.3 * p.jkr.Fc, 0, 0));
+  sys.set_external_force(0, Vector3d(0, 1e-3 * p.jkr.Fc, 0));
+  sys.refresh_forces();
+  const double B0 = sys.energies().balance();
+  sys.run(2000);
+  const auto E = sys.energies();
+  REQUIRE(sys.contacts().size() == 1);
+  CHECK(E.external_work > 0);
+  CHECK(std::abs(E.balance() - B0) < 5e-3 * E.external_work);
+}
+
+TEST_CASE("pd08 damping constant: physics.md table A (3.461e-6 g/s spheres, 6.167e-6 g/s on a flat)") {
+  DampingPd08 d(0.95, 100.0);
+  d.precompute(0, contact::pair_properties(silica(), r0, contact::Geometry::sphere_sphere));
+  d.precompute(1, contact::pair_properties(silica(), r0, contact::Geometry::sphere_flat));
+  CHECK_PRINTED(d.constant(0), 3.461e-9, 4);
+  CHECK_PRINTED(d.constant(1), 6.167e-9, 4);
 }

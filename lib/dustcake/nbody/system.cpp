@@ -7,6 +7,7 @@
 
 #include "dustcake/contact/waves.hpp"
 #include "dustcake/core/error.hpp"
+#include "dustcake/nbody/omp.hpp"
 
 namespace dustcake::nbody {
 
@@ -116,7 +117,10 @@ void System::set_position(int i, const Eigen::Vector3d& x) {
   m_ready = false;
 }
 
-void System::set_external_force(int i, const Eigen::Vector3d& f) { m_Fext[i] = f; }
+void System::set_external_force(int i, const Eigen::Vector3d& f) {
+  m_Fext[i] = f;
+  if (f.squaredNorm() > 0.0) m_has_ext = true;
+}
 
 int System::pair_type(int i, int j) {
   int si = m_species[i], sj = m_species[j];
@@ -329,23 +333,23 @@ void System::step() {
   const double dt = m_dt, h = 0.5 * dt;
   const long n = static_cast<long>(size());
   m_v_sync = m_v;
-  double ext = 0.0;
-#pragma omp parallel for schedule(static) reduction(+ : ext) if (n > kParallelMin)
+DUSTCAKE_OMP(omp parallel for schedule(static) if (n > kParallelMin))
   for (long i = 0; i < n; ++i) {
     if (m_invm[i] > 0.0) {
       m_v[i] += h * m_invm[i] * m_F[i];
       m_w[i] += h * m_invI[i] * m_T[i];
     }
-    const Eigen::Vector3d dx = dt * m_v[i];
-    if (m_invm[i] > 0.0) ext += m_Fext[i].dot(dx);  // exact work of a constant external force
-    m_x[i] += dx;
+    m_x[i] += dt * m_v[i];
   }
-  m_ext_work += ext;
+  if (m_has_ext) {  // exact work of the (constant) external forces over the drift; serial, so deterministic
+    for (long i = 0; i < n; ++i)
+      if (m_invm[i] > 0.0) m_ext_work += m_Fext[i].dot(dt * m_v[i]);
+  }
   m_t += dt;
   // Contact pointers are attached to the grains: rotate them with the drift angular velocities; integrate
   // the twisting angle (sub-model history) over the same interval.
   const long nc = static_cast<long>(m_contacts.size());
-#pragma omp parallel for schedule(static) if (nc > kParallelMin)
+DUSTCAKE_OMP(omp parallel for schedule(static) if (nc > kParallelMin))
   for (long k = 0; k < nc; ++k) {
     Contact& c = m_contacts[k];
     c.s.n1 = rotate(c.s.n1, dt * m_w[c.i]).normalized();
@@ -355,13 +359,13 @@ void System::step() {
   }
   // Neighbour list: rebuild when any grain moved more than half the skin since the last build.
   double max_d2 = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : max_d2) if (n > kParallelMin)
+DUSTCAKE_OMP(omp parallel for schedule(static) reduction(max : max_d2) if (n > kParallelMin))
   for (long i = 0; i < n; ++i) max_d2 = std::max(max_d2, (m_x[i] - m_x_build[i]).squaredNorm());
   if (max_d2 > 0.25 * m_skin * m_skin) rebuild_neighbors();
   detect_events();
   compute_forces();
   reduce_forces(dt);
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
+DUSTCAKE_OMP(omp parallel for schedule(static) if (n > kParallelMin))
   for (long i = 0; i < n; ++i) {
     if (m_invm[i] > 0.0) {
       m_v[i] += h * m_invm[i] * m_F[i];
@@ -382,7 +386,7 @@ void System::detect_events() {
   bool removed = false;
   const long nc = static_cast<long>(m_contacts.size());
   m_scratch.resize(std::max<std::size_t>(m_contacts.size(), m_cand.size()));
-#pragma omp parallel for schedule(static) if (nc > kParallelMin)
+DUSTCAKE_OMP(omp parallel for schedule(static) if (nc > kParallelMin))
   for (long k = 0; k < nc; ++k) m_scratch[k] = overlap_of(m_contacts[k]) - nm.rupture_overlap(m_contacts[k].pt);
   for (long k = 0; k < nc; ++k) {
     if (!(m_scratch[k] < 0.0)) continue;
@@ -454,7 +458,7 @@ void System::detect_events() {
   };
   const long ncand = static_cast<long>(m_cand.size());
   m_scratch.resize(std::max<std::size_t>(m_scratch.size(), m_cand.size()));
-#pragma omp parallel for schedule(static) if (ncand > kParallelMin)
+DUSTCAKE_OMP(omp parallel for schedule(static) if (ncand > kParallelMin))
   for (long k = 0; k < ncand; ++k) {
     const auto [i, j] = m_cand[k];
     m_scratch[k] = m_cand_in_contact[k] ? -kInf : m_r[i] + m_r[j] - (m_x[j] - m_x[i]).norm();
@@ -493,7 +497,7 @@ void System::compute_forces() {
   const TangentialModel& roll = m_model.rolling();
   const TangentialModel& slide = m_model.sliding();
   const TangentialModel& twist = m_model.twisting();
-#pragma omp parallel for schedule(static) if (nc > kParallelMin)
+DUSTCAKE_OMP(omp parallel for schedule(static) if (nc > kParallelMin))
   for (long k = 0; k < nc; ++k) {
     Contact& c = m_contacts[k];
     const ContactGeometry g = geometry(c);
@@ -554,7 +558,7 @@ void System::reduce_forces(double dt_weight) {
   const long n = static_cast<long>(size());
   // Per grain, in contact order: the same sums as a serial loop over the contacts, bitwise, for any number
   // of threads.
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
+DUSTCAKE_OMP(omp parallel for schedule(static) if (n > kParallelMin))
   for (long i = 0; i < n; ++i) {
     Eigen::Vector3d F = m_Fext[i], T = Eigen::Vector3d::Zero();
     for (int a = m_adj_start[i]; a < m_adj_start[i + 1]; ++a) {
