@@ -29,3 +29,7 @@ set_tests_properties(cli_vibrate_csv PROPERTIES LABELS unit
   PASS_REGULAR_EXPRESSION "\"damped_energy_left_after_100_periods\": 0\\.04[89]")
 add_test(NAME cli_vibrate_bad_dir COMMAND ${_dc} vibrate --periods 2 -o /nonexistent-dir/x.csv)
 set_tests_properties(cli_vibrate_bad_dir PROPERTIES LABELS unit WILL_FAIL TRUE)
+# The issue's spelling `--velocity 0.05:3` (bare numbers in m/s) is part of the public contract.
+add_test(NAME cli_collide_bare_velocity_range COMMAND ${_dc} collide --target sphere --velocity 0.05:3 --json)
+set_tests_properties(cli_collide_bare_velocity_range PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "\"v_crit_measured_m_per_s\": 0\\.132")

@@ -13,11 +13,14 @@ inline double quantity(const std::string& text, units::Dimension d, const std::s
   return units::parse_quantity(text, d, option);
 }
 
-/// Parses "lo:hi" (two quantities) into SI.
-inline std::pair<double, double> quantity_range(const std::string& text, units::Dimension d, const std::string& option) {
+/// Parses "lo:hi" (two quantities) into SI. A unit written once at the end applies to both ends
+/// ("0.05:3m/s"). With allow_bare_si, numbers without any unit are read in SI ("0.05:3" = m/s).
+inline std::pair<double, double> quantity_range(const std::string& text, units::Dimension d, const std::string& option,
+                                                bool allow_bare_si = false) {
+  auto q = [&](const std::string& t) { return units::parse_quantity(t, d, option, allow_bare_si); };
   const auto colon = text.find(':');
   if (colon == std::string::npos) {
-    const double v = quantity(text, d, option);
+    const double v = q(text);
     return {v, v};
   }
   std::string lo = text.substr(0, colon), hi = text.substr(colon + 1);
@@ -34,7 +37,7 @@ inline std::pair<double, double> quantity_range(const std::string& text, units::
       ++k;
     lo += hi.substr(k);
   }
-  return {quantity(lo, d, option), quantity(hi, d, option)};
+  return {q(lo), q(hi)};
 }
 
 }  // namespace dustcake::cli

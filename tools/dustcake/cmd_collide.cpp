@@ -63,7 +63,8 @@ void run_collide(const CollideOptions& o) {
     s.material.asperity_epsilon = contact::calibrate_asperity_epsilon(
         v, pf.mu, pf.jkr, contact::StickingEnergy::hysteresis_cycle, s.model.pair_options.hertz_prefactor);
   }
-  const auto [v_lo, v_hi] = quantity_range(o.velocity, units::dim::velocity, "--velocity");
+  // Bare numbers are m/s: the contract spells the option as `--velocity 0.05:3`.
+  const auto [v_lo, v_hi] = quantity_range(o.velocity, units::dim::velocity, "--velocity", true);
   require_positive("--velocity (lower end)", v_lo, "m/s");
   if (v_hi < v_lo) throw InputError("--velocity", o.velocity, "lo:hi with lo <= hi");
   if (o.samples < 1 || o.samples > 1000) throw InputError("--samples", std::to_string(o.samples), "1 .. 1000");
@@ -150,7 +151,7 @@ void setup_collide(CLI::App& app) {
   cmd->add_option("--radius,-r", o->radius, "Monomer radius with unit, e.g. 0.6um (default: the material's)");
   cmd->add_option("--target", o->target, "sphere (an equal grain, centre-of-mass frame), flat (fixed wall) or wall-grain (fixed PD08 wall grain, r = 100 um)")
       ->capture_default_str();
-  cmd->add_option("--velocity,-v", o->velocity, "Impact speed or range lo:hi with unit (relative speed)")
+  cmd->add_option("--velocity,-v", o->velocity, "Impact speed or range lo:hi (relative speed; unit optional, bare numbers are m/s: 0.05:3 = 0.05:3m/s)")
       ->capture_default_str();
   cmd->add_option("--samples", o->samples, "Velocities sampled (log-spaced) over the range")->capture_default_str();
   cmd->add_option("--impact-parameter", o->impact_parameter, "Oblique sphere impact: centre offset, e.g. 0.3um");
