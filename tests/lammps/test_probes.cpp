@@ -198,6 +198,27 @@ TEST_CASE("lammps probe: a grain on a flat wall (R_eff = r), walls' E* = E/(2(1-
                                       s.wall.coefficient_args() + " region plate\n"),
               j);
   }
+  SUBCASE("trap 11: a fix wall/gran JKR contact does not break at delta_p (nor at -delta_c)") {
+    // Pull the grain off the wall slowly from delta0: the force stays on the JKR curve past r = R + delta_p
+    // and past R + delta_c (where the stable branch ends), then becomes NaN.
+    const int n = 1000;
+    const double step = (j.delta0 + 1.1 * j.delta_c) / n;
+    std::string in = test::probe_preamble(1, 1e-5) + test::probe_atom(1, 0, 0, r0 - j.delta0) +
+                     "set group all diameter " + fmt(2 * r0) + " density " + fmt(s.m.density) + "\n" +
+                     "pair_style granular\npair_coeff * * " + s.c.coefficient_args() + "\n" + s.neigh() +
+                     "fix wall all wall/gran granular " + s.wall.coefficient_args() + " zplane 0 NULL\n" +
+                     "fix mv all move linear 0 0 " + fmt(step / 1e-9) + "\n" +
+                     "fix out all print 1 \"$(step) $(z[1]-" + fmt(r0) + ") $(fz[1])\" file probe.out screen no title \"# step sep f\"\n" +
+                     "run " + std::to_string(n) + "\n";
+    const auto t = test::run_probe("walltrap11", in);
+    bool past_dp = false, past_dc = false;
+    for (const auto& row : t.rows) {
+      if (row[1] > 2.0 * s.wall.delta_pulloff && row[2] < -0.5 * j.Fc) past_dp = true;  // still attached
+      if (row[1] > j.delta_c && row[2] != 0.0) past_dc = true;                         // attached or NaN
+    }
+    CHECK(past_dp);
+    CHECK(past_dc);
+  }
   SUBCASE("trap 10: the grain-grain E on a wall gives E*(1 + nu)") {
     const auto stiff = contact::Jkr::make(j.gamma, j.R, j.E_star * (1 + s.wall.nu));
     check_jkr(probe("walltrap", "fix wall all wall/gran granular " + s.c.coefficient_args() + " zplane 0 NULL\n"), stiff);

@@ -35,28 +35,59 @@ constexpr double inf = std::numeric_limits<double>::infinity();
 
 struct Common {
   Deck deck;
-  GranularCoefficients wall;  // valid when has_wall
-  bool has_wall = false;
-  double period = inf;        // shortest normal period of any pair (incl. wall) [s]
+  int n_grains = 0;           // grains proper; wall grains (if any) follow them
+  int wall_type = 0;          // LAMMPS type of the wall grains (0: none)
+  double wall_radius = 0;     // [m]
+  Eigen::Vector3d lo, hi;     // bounding box of the grains proper [m]
+  double period = inf;        // shortest normal period of any pair [s]
   double skin = 0;
   double r_min = 0, r_max = 0;
   std::ostringstream header, setup;
+  const GranularCoefficients& coeff(int ti, int tj) const {  // 1-based types
+    if (ti > tj) std::swap(ti, tj);
+    const int nt = static_cast<int>(deck.grains.types.size());
+    int k = 0;
+    for (int i = 1; i <= nt; ++i)
+      for (int j = i; j <= nt; ++j, ++k)
+        if (i == ti && j == tj) return deck.coefficients[k];
+    throw Error("internal: no coefficients for type pair");
+  }
 };
 
 void add_meta(Deck& d, const std::string& k, const std::string& v) { d.meta.emplace_back(k, v); }
 void add_meta(Deck& d, const std::string& k, double v) { d.meta.emplace_back(k, fmt(v)); }
 
-// Grains, types, coefficients for every type pair (and the wall), timestep, header and the common setup.
+// Grains, types, coefficients for every type pair, timestep, header and the common setup. With n_walls > 0,
+// wall grains (PD08's setup: huge spheres, default diameter 2e-2 cm) of one extra type are appended; their
+// positions are set by the experiment. They replace fix wall/gran, whose JKR contacts never break in this
+// version (trap 11, tests/lammps/test_probes.cpp).
 void make_common(Common& c, const aggregate::Aggregate& agg, const std::vector<Material>& materials,
-                 const DeckOptions& opt, Experiment exp, bool need_wall) {
+                 const DeckOptions& opt, Experiment exp, int n_walls) {
   require_in_range("--dt-fraction", opt.dt_fraction, 0.0, 0.2, "", false, true);
   require_in_range("--skin", opt.skin_fraction, 0.0, 1.0, "", false, true);
   Deck& d = c.deck;
   d.experiment = exp;
   d.grains = prepare_grains(agg, materials, opt.touch, opt.mapping);
-  const GrainSet& g = d.grains;
+  GrainSet& g = d.grains;
+  c.n_grains = static_cast<int>(g.position.size());
+  c.lo = g.lo;
+  c.hi = g.hi;
   c.r_min = *std::min_element(g.radius.begin(), g.radius.end());
   c.r_max = *std::max_element(g.radius.begin(), g.radius.end());
+  if (n_walls > 0) {
+    require_in_range("--wall-radius", opt.wall_radius, 10.0 * c.r_max, 1e-2, "m", true, true);
+    const Material wm = opt.wall_material.empty() ? g.materials[g.types[0].material] : find_material(opt.wall_material);
+    g.materials.push_back(wm);
+    g.types.push_back({static_cast<int>(g.materials.size()) - 1, opt.wall_radius});
+    c.wall_type = static_cast<int>(g.types.size());
+    c.wall_radius = opt.wall_radius;
+    for (int k = 0; k < n_walls; ++k) {
+      g.position.push_back(Eigen::Vector3d::Zero());
+      g.radius.push_back(opt.wall_radius);
+      g.density.push_back(wm.density);
+      g.type.push_back(c.wall_type);
+    }
+  }
   const int nt = static_cast<int>(g.types.size());
   double dp_max = 0;
   for (int i = 0; i < nt; ++i)
@@ -64,20 +95,10 @@ void make_common(Common& c, const aggregate::Aggregate& agg, const std::vector<M
       const auto& ti = g.types[i];
       const auto& tj = g.types[j];
       d.coefficients.push_back(map_pair(g.materials[ti.material], ti.radius, g.materials[tj.material], tj.radius, opt.mapping));
-      c.period = std::min(c.period, d.coefficients.back().pair.period);
+      const bool wall_wall = c.wall_type > 0 && i + 1 == c.wall_type && j + 1 == c.wall_type;
+      if (!wall_wall) c.period = std::min(c.period, d.coefficients.back().pair.period);
       dp_max = std::max(dp_max, d.coefficients.back().delta_pulloff);
     }
-  if (need_wall) {
-    const Material wm = opt.wall_material.empty() ? g.materials[g.types[0].material] : find_material(opt.wall_material);
-    // One coefficient set for all grains (fix wall/gran has no per-type coefficients): evaluated for type 1.
-    c.wall = map_pair(g.materials[g.types[0].material], g.types[0].radius, wm, inf, opt.mapping);
-    c.has_wall = true;
-    c.period = std::min(c.period, c.wall.pair.period);
-    dp_max = std::max(dp_max, c.wall.delta_pulloff);
-    if (nt > 1)
-      c.wall.warnings.push_back("wall coefficients evaluated for type 1 (r = " + fmt_short(g.types[0].radius) +
-                                " m); fix wall/gran takes one set for all types");
-  }
   d.timestep = opt.dt_fraction * c.period;
   c.skin = opt.skin_fraction * 2.0 * c.r_min;
   if (c.skin < 10.0 * dp_max)
@@ -91,9 +112,12 @@ void make_common(Common& c, const aggregate::Aggregate& agg, const std::vector<M
       if (std::find(w.begin(), w.end(), s) == w.end()) w.push_back(s);
   };
   for (const auto& co : d.coefficients) add(co.warnings);
-  if (c.has_wall) add(c.wall.warnings);
   if (!g.radii_exact) w.push_back("radius-dependent coefficients (k_s, mu_s, mu_roll, k_twist, mu_twist, damping) are "
                                   "evaluated at each type's mean radius");
+  if (c.wall_type > 0)
+    w.push_back("walls are wall grains of radius " + fmt_short(c.wall_radius) + " m (type " + std::to_string(c.wall_type) +
+                ", PD08's setup), not flat: R_eff = r R_w/(r + R_w), and a flat sample face sees a sagitta rho^2/(2 R_w); "
+                "fix wall/gran is not used because its JKR contacts never break in this LAMMPS (trap 11)");
   d.warnings = w;
 
   auto& h = c.header;
@@ -101,7 +125,8 @@ void make_common(Common& c, const aggregate::Aggregate& agg, const std::vector<M
   h << "# For LAMMPS 29 Sep 2021 - Update 2 (Debian lmp; GRANULAR package, pair_style granular). Run: lmp -in "
     << kInputFile << "  or  mpirun -np N lmp -in " << kInputFile << "\n";
   if (!opt.command_line.empty()) h << "# Command: " << opt.command_line << "\n";
-  h << "# Grains: " << g.position.size() << ", types: " << nt << ", contacts: " << g.bonds.size();
+  h << "# Grains: " << c.n_grains << (c.wall_type ? " + " + std::to_string(n_walls) + " wall grains" : std::string())
+    << ", types: " << nt << ", contacts: " << g.bonds.size();
   if (!g.bonds.empty()) h << " (overlap " << fmt_short(g.min_bond_overlap) << " .. " << fmt_short(g.max_bond_overlap) << " m)";
   h << "\n#\n";
   int k = 0;
@@ -113,14 +138,13 @@ void make_common(Common& c, const aggregate::Aggregate& agg, const std::vector<M
                                    " m, " + g.materials[g.types[j].material].name + " r = " +
                                    fmt_short(g.types[j].radius) + " m)");
     }
-  if (c.has_wall) h << mapping_comment(c.wall, "walls (flat, type 1 grain)");
   h << "#\n# WARNINGS (what cannot be carried over from dustcake's model):\n";
   for (const auto& s : w) h << "#   - " << s << "\n";
   h << "#\n# Traps of this LAMMPS version handled here: (1) pair_coeff * * plus explicit i j for every type pair;\n"
        "# (2) touching pairs written at R_i + R_j - delta0; (3) no compute pair/local; (4) no limit_damping;\n"
        "# (5) no /omp /gpu /kk suffix; (6) contact history is not in the data file: contacts start unstretched;\n"
        "# (7) x_gamma_t = 0; (8) skin = " << fmt_short(c.skin) << " m >> delta_p, neigh_modify every 1 check yes;\n"
-       "# (9) newton off with comm_style tiled and balance rcb.\n";
+       "# (9) newton off with comm_style tiled and balance rcb; (10, 11) no fix wall/gran: wall grains instead.\n";
   h << "# Timestep " << fmt_short(d.timestep) << " s = " << fmt_short(opt.dt_fraction) << " x shortest normal period "
     << fmt_short(c.period) << " s.\n\n";
 
@@ -134,15 +158,38 @@ void make_common(Common& c, const aggregate::Aggregate& agg, const std::vector<M
   k = 0;
   for (int i = 0; i < nt; ++i)
     for (int j = i; j < nt; ++j) s << "pair_coeff " << i + 1 << ' ' << j + 1 << ' ' << d.coefficients[k++].coefficient_args() << "\n";
+  const int ngt = c.wall_type ? c.wall_type - 1 : nt;  // grain types 1..ngt
+  const std::string grain_types = ngt == 1 ? "1" : "1*" + std::to_string(ngt);
+  // With wall grains the bins are as large as the wall grains (a few bins: O(N^2) neighbour builds, and every
+  // rank ghosts everything). `neighbor multi` would bin per size, but its stencils for the wall-grain collection
+  // in small-grain bins take ~1 s per build, and reduce/multi comm needs newton on (trap 9). docs/scaling.md.
   s << "\nneighbor " << fmt(c.skin) << " bin\nneigh_modify delay 0 every 1 check yes\n";
-  s << "fix integrate all nve/sphere\n";
+  s << "group grains type " << grain_types << "\n";
+  if (c.wall_type) s << "group walls type " << c.wall_type << "\n";
+  s << "fix integrate grains nve/sphere\n";
   s << "timestep " << fmt(d.timestep) << "\n";
   s << "thermo_style custom step time atoms ke\nthermo_modify norm no\n";
 
   add_meta(d, "experiment", std::string(to_string(exp)));
-  add_meta(d, "n_grains", std::to_string(g.position.size()));
+  add_meta(d, "n_grains", std::to_string(c.n_grains));
   add_meta(d, "timestep", d.timestep);
   add_meta(d, "period", c.period);
+  if (c.wall_type) add_meta(d, "wall_radius", c.wall_radius);
+}
+
+// z of the centre of a wall grain below (sign -1) or above (+1) the grains, on the vertical axis through
+// (x, y), such that the closest grain is at centre distance r_i + R_w + s_gap (s_gap < 0: overlap).
+double wall_centre_z(const Common& c, double x, double y, int sign, double s_gap) {
+  const auto& g = c.deck.grains;
+  double best = sign < 0 ? inf : -inf;
+  for (int i = 0; i < c.n_grains; ++i) {
+    const double D = g.radius[i] + c.wall_radius + s_gap;
+    const double rho2 = std::pow(g.position[i].x() - x, 2) + std::pow(g.position[i].y() - y, 2);
+    if (rho2 >= D * D) continue;
+    const double z = g.position[i].z() + sign * std::sqrt(D * D - rho2);
+    best = sign < 0 ? std::min(best, z) : std::max(best, z);
+  }
+  return best;
 }
 
 std::string data_comment(const Common& c) {
@@ -150,9 +197,19 @@ std::string data_comment(const Common& c) {
          "): units si, atom_style sphere, experiment " + std::string(to_string(c.deck.experiment));
 }
 
-void finish(Common& c, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, const std::string& body, long steps,
-            int thermo_every) {
+void finish(Common& c, const std::string& body, long steps, int thermo_every) {
   Deck& d = c.deck;
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(inf), hi = Eigen::Vector3d::Constant(-inf);
+  // Grains with their surfaces, wall grains by their centres only: the bins of the small-grain collection span
+  // the whole box (neighbor multi), so a box around the full wall spheres would hold ~1e7 bins.
+  for (std::size_t i = 0; i < d.grains.position.size(); ++i) {
+    const double r = static_cast<int>(i) < c.n_grains ? d.grains.radius[i] : 0.0;
+    lo = lo.cwiseMin(d.grains.position[i] - Eigen::Vector3d::Constant(r));
+    hi = hi.cwiseMax(d.grains.position[i] + Eigen::Vector3d::Constant(r));
+  }
+  const Eigen::Vector3d pad = Eigen::Vector3d::Constant(2.0 * c.r_max);
+  lo -= pad;
+  hi += pad;
   d.steps = steps;
   d.data = data_file_text(d.grains, lo, hi, data_comment(c));
   std::ostringstream in;
@@ -176,12 +233,11 @@ Deck build_collide_deck(const aggregate::Aggregate& agg, const std::vector<Mater
   const bool wall = spec.target == CollideTarget::wall;
   if (!wall && agg.size() != 2)
     throw InputError("collide grains", std::to_string(agg.size()), "exactly 2 for a grain-grain collision (use --target wall otherwise)");
-  make_common(c, agg, materials, opt, Experiment::collide, wall);
+  make_common(c, agg, materials, opt, Experiment::collide, wall ? 1 : 0);
   Deck& d = c.deck;
-  const GrainSet& g = d.grains;
+  GrainSet& g = d.grains;
   std::ostringstream b;
   const int every = spec.output_every > 0 ? spec.output_every : std::max(1, static_cast<int>(std::lround(c.period / d.timestep / 10)));
-  Eigen::Vector3d lo = g.lo, hi = g.hi;
   double approach = 0;
   if (!wall) {
     const Eigen::Vector3d dx = g.position[1] - g.position[0];
@@ -204,25 +260,32 @@ Deck build_collide_deck(const aggregate::Aggregate& agg, const std::vector<Mater
     b << "variable sep equal v_r-" << fmt(rs) << "\n";
     b << "variable vn equal ((vx[2]-vx[1])*v_dx+(vy[2]-vy[1])*v_dy+(vz[2]-vz[1])*v_dz)/v_r\n";
     b << "variable fn equal (fx[2]*v_dx+fy[2]*v_dy+fz[2]*v_dz)/v_r\n";
+    const auto& co = c.coeff(g.type[0], g.type[1]);
     add_meta(d, "target", "pair");
     add_meta(d, "radius_sum", rs);
-    add_meta(d, "delta_pulloff", d.coefficients[d.coefficients.size() == 1 ? 0 : 1].delta_pulloff);
-    add_meta(d, "delta0", rs - equilibrium_distance(g, 0, 1, opt.mapping));
+    add_meta(d, "delta_pulloff", co.delta_pulloff);
+    add_meta(d, "delta0", co.pair.jkr.delta0);
   } else {
+    // A wall grain below the aggregate's centroid axis, the closest grain `gap` away; the aggregate moves down.
     const double gap = spec.wall_gap > 0 ? spec.wall_gap : 0.01 * c.r_min;
-    const double zw = g.lo.z() - gap;
-    lo.z() = zw - gap;
+    const double xc = 0.5 * (c.lo.x() + c.hi.x()), yc = 0.5 * (c.lo.y() + c.hi.y());
+    const double zc = wall_centre_z(c, xc, yc, -1, gap);
+    const int wid = c.n_grains + 1;
+    g.position[wid - 1] = {xc, yc, zc};
     approach = gap / spec.velocity;
-    b << "# Aggregate onto a flat wall at z = " << fmt_short(zw) << " m at " << fmt_short(spec.velocity) << " m/s\n";
-    b << "fix wall all wall/gran granular " << c.wall.coefficient_args() << " zplane " << fmt(zw) << " NULL\n";
-    b << "velocity all set 0 0 " << fmt(-spec.velocity) << " units box\n";
-    b << "variable zb atom z-radius\ncompute zb all reduce min v_zb\n";
-    b << "variable sep equal c_zb-" << fmt(zw) << "\n";
-    b << "variable vn equal vcm(all,z)\nvariable fn equal fcm(all,z)\n";
+    const auto& co = c.coeff(g.type[0], c.wall_type);
+    b << "# Aggregate onto a wall grain (R_w = " << fmt_short(c.wall_radius) << " m, atom " << wid << ", frozen) at "
+      << fmt_short(spec.velocity) << " m/s\n";
+    b << "velocity grains set 0 0 " << fmt(-spec.velocity) << " units box\n";
+    b << "compute rad all property/atom radius\n";
+    b << "variable wd atom sqrt((x-" << fmt(xc) << ")^2+(y-" << fmt(yc) << ")^2+(z-" << fmt(zc) << ")^2)-c_rad-"
+      << fmt(c.wall_radius) << "\n";
+    b << "compute wd grains reduce min v_wd\n";
+    b << "variable sep equal c_wd\n";
+    b << "variable vn equal vcm(grains,z)\nvariable fn equal fcm(grains,z)\n";
     add_meta(d, "target", "wall");
-    add_meta(d, "z_wall", zw);
-    add_meta(d, "delta_pulloff", c.wall.delta_pulloff);
-    add_meta(d, "delta0", c.wall.pair.jkr.delta0);
+    add_meta(d, "delta_pulloff", co.delta_pulloff);
+    add_meta(d, "delta0", co.pair.jkr.delta0);
   }
   const double duration = spec.duration > 0 ? spec.duration : 2.0 * approach + 40.0 * c.period;
   const long steps = steps_for(duration, d.timestep);
@@ -231,8 +294,7 @@ Deck build_collide_deck(const aggregate::Aggregate& agg, const std::vector<Mater
   b << "run " << steps << "\n";
   add_meta(d, "v_in", spec.velocity);
   add_meta(d, "output_every", std::to_string(every));
-  const Eigen::Vector3d pad = Eigen::Vector3d::Constant(2.0 * c.r_max);
-  finish(c, lo - pad, hi + pad, b.str(), steps, static_cast<int>(steps / 20));
+  finish(c, b.str(), steps, static_cast<int>(steps / 20));
   return c.deck;
 }
 
@@ -242,43 +304,41 @@ Deck build_compress_deck(const aggregate::Aggregate& agg, const std::vector<Mate
   require_in_range("--strain", spec.strain, 0.0, 1.0);
   if (spec.output_every < 1) throw InputError("--output-every", std::to_string(spec.output_every), ">= 1");
   Common c;
-  make_common(c, agg, materials, opt, Experiment::compress, true);
+  make_common(c, agg, materials, opt, Experiment::compress, 2);
   Deck& d = c.deck;
-  const GrainSet& g = d.grains;
-  // Bottom wall at the equilibrium overlap of the lowest grain(s); piston just above the highest grain
-  // (walls form a contact already at r = R, unlike grain pairs; probed in tests/lammps/).
-  const double zb = g.lo.z() + c.wall.pair.jkr.delta0;
-  const double zt = g.hi.z() + 1e-3 * c.r_min;
-  const double height = zt - zb;
-  const double area = (g.hi.x() - g.lo.x()) * (g.hi.y() - g.lo.y());
+  GrainSet& g = d.grains;
+  // PD08: two wall grains on the sample axis, the lower one fixed (here at the equilibrium overlap with the
+  // closest grain), the upper one moving down at constant speed, starting just clear of the highest grain.
+  const double xc = 0.5 * (c.lo.x() + c.hi.x()), yc = 0.5 * (c.lo.y() + c.hi.y());
+  const auto& cw = c.coeff(1, c.wall_type);
+  const double zcb = wall_centre_z(c, xc, yc, -1, -cw.pair.jkr.delta0);
+  const double zct = wall_centre_z(c, xc, yc, +1, 1e-3 * c.r_min);
+  const int wb = c.n_grains + 1, wt = c.n_grains + 2;
+  g.position[wb - 1] = {xc, yc, zcb};
+  g.position[wt - 1] = {xc, yc, zct};
+  const double Rw = c.wall_radius;
+  const double height = (zct - Rw) - (zcb + Rw);
+  const double area = (c.hi.x() - c.lo.x()) * (c.hi.y() - c.lo.y());
   const long steps = steps_for(spec.strain * height / spec.speed, d.timestep);
   std::ostringstream b;
-  b << "# Uniaxial compression: fixed flat wall at z = " << fmt_short(zb) << " m, piston from z = " << fmt_short(zt)
-    << " m moving down at " << fmt_short(spec.speed) << " m/s for " << fmt_short(spec.strain) << " of the height\n";
-  b << "variable dzp equal " << fmt(-spec.speed) << "*time\n";
-  b << "region piston plane 0 0 " << fmt(zt) << " 0 0 -1 side in units box move NULL NULL v_dzp\n";
-  b << "fix bottom all wall/gran granular " << c.wall.coefficient_args() << " zplane " << fmt(zb) << " NULL contacts\n";
-  b << "fix top all wall/gran/region granular " << c.wall.coefficient_args() << " region piston contacts\n";
+  b << "# Uniaxial compression between wall grains " << wb << " (fixed, below) and " << wt << " (piston, moving down at "
+    << fmt_short(spec.speed) << " m/s for " << fmt_short(spec.strain) << " of the gap " << fmt_short(height) << " m)\n";
+  b << "group piston id " << wt << "\n";
+  b << "fix piston piston move linear 0 0 " << fmt(-spec.speed) << "\n";
   b << "fix bal all balance 1000 1.1 rcb\n";
-  b << "compute fb all reduce sum f_bottom[4]\ncompute ft all reduce sum f_top[4]\n";
-  b << "compute nb all reduce sum f_bottom[1]\ncompute nt all reduce sum f_top[1]\n";
-  b << "variable zp equal " << fmt(zt) << "+v_dzp\n";
-  // Wall forces on the grains: bottom pushes +z, piston pushes -z; F_bottom, F_top reported as compressive > 0.
-  b << "fix out all print " << spec.output_every << " \"$(step) $(time) " << fmt(zb)
-    << " $(v_zp) $(c_fb) $(-c_ft) $(c_nb) $(c_nt)\" file " << kCompressOut
-    << " screen no title \"# step time z_bottom z_top F_bottom F_top n_bottom n_top\"\n";
+  // Forces of the grains on the walls: the cake pushes the bottom wall down (fz < 0) and the piston up (fz > 0);
+  // both reported as compressive forces > 0. Per-atom forces are right in tension too (unlike pair/local, trap 3).
+  b << "variable zb equal z[" << wb << "]+" << fmt(Rw) << "\nvariable zt equal z[" << wt << "]-" << fmt(Rw) << "\n";
+  b << "variable Fb equal -fz[" << wb << "]\nvariable Ft equal fz[" << wt << "]\n";
+  b << "fix out all print " << spec.output_every << " \"$(step) $(time) $(v_zb) $(v_zt) $(v_Fb) $(v_Ft)\" file "
+    << kCompressOut << " screen no title \"# step time z_bottom z_top F_bottom F_top\"\n";
   b << "run " << steps << "\n";
   add_meta(d, "speed", spec.speed);
   add_meta(d, "strain", spec.strain);
-  add_meta(d, "z_bottom", zb);
-  add_meta(d, "z_top0", zt);
   add_meta(d, "area", area);
+  add_meta(d, "height0", height);
   add_meta(d, "output_every", std::to_string(spec.output_every));
-  Eigen::Vector3d lo = g.lo, hi = g.hi;
-  lo.z() = zb;
-  hi.z() = zt;
-  const Eigen::Vector3d pad = Eigen::Vector3d::Constant(2.0 * c.r_max);
-  finish(c, lo - pad, hi + pad, b.str(), steps, static_cast<int>(steps / 20));
+  finish(c, b.str(), steps, static_cast<int>(steps / 20));
   return c.deck;
 }
 
@@ -286,7 +346,7 @@ Deck build_wave_deck(const aggregate::Aggregate& agg, const std::vector<Material
                      const DeckOptions& opt) {
   require_in_range("--threshold", spec.threshold, 0.0, 100.0);
   Common c;
-  make_common(c, agg, materials, opt, Experiment::wave, false);
+  make_common(c, agg, materials, opt, Experiment::wave, 0);
   Deck& d = c.deck;
   const GrainSet& g = d.grains;
   const auto& p11 = d.coefficients[0].pair;
@@ -301,20 +361,28 @@ Deck build_wave_deck(const aggregate::Aggregate& agg, const std::vector<Material
   std::ostringstream b;
   b << "# Sound wave: constant force " << fmt_short(F) << " N along +z on each grain with z - r < " << fmt_short(z_push)
     << " m; per-grain displacements dumped every " << every << " steps\n";
-  b << "variable zlow atom z-radius<" << fmt(z_push) << "\ngroup pushed variable zlow\n";
+  // The pushed layer by ids (an atom-style variable on radius would need a current compute before the run).
+  int npushed = 0;
+  for (std::size_t i = 0; i < g.position.size(); ++i)
+    if (g.position[i].z() - g.radius[i] < z_push) {
+      if (npushed % 50 == 0) b << (npushed ? "\n" : "") << "group pushed id";
+      b << ' ' << i + 1;
+      ++npushed;
+    }
+  b << "\n";
   b << "fix push pushed addforce 0 0 " << fmt(F) << "\n";
   b << "compute d all displace/atom\n";
   b << "dump w all custom " << every << ' ' << kWaveDump << " id z c_d[3] c_d[4]\n";
   b << "dump_modify w sort id format float %.17g\n";
   b << "run " << steps << "\n";
   add_meta(d, "push_force", F);
+  add_meta(d, "n_pushed", std::to_string(npushed));
   add_meta(d, "z_push", z_push);
   add_meta(d, "z_min", g.lo.z());
   add_meta(d, "threshold_m", spec.threshold * p11.jkr.delta0);
   add_meta(d, "chain_sound_speed", c_chain);
   add_meta(d, "dump_every", std::to_string(every));
-  const Eigen::Vector3d pad = Eigen::Vector3d::Constant(2.0 * c.r_max);
-  finish(c, g.lo - pad, g.hi + pad, b.str(), steps, static_cast<int>(steps / 20));
+  finish(c, b.str(), steps, static_cast<int>(steps / 20));
   return c.deck;
 }
 

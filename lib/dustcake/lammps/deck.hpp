@@ -1,8 +1,10 @@
 #pragma once
 // LAMMPS input decks (for the Debian `lmp`, LAMMPS 29 Sep 2021 - Update 2) for three experiments:
-//   collide   two grains approaching head-on at a relative speed, or an aggregate hitting a flat wall
-//   compress  a cake between a fixed flat wall (below) and a flat piston moving down at constant speed
-//             (`fix wall/gran/region` on a moving plane region); wall forces from the `contacts` arrays
+//   collide   two grains approaching head-on at a relative speed, or an aggregate hitting a wall grain
+//   compress  a cake between a fixed wall grain (below) and a wall grain moving down at constant speed (PD08's
+//             setup: wall grains of diameter 2e-2 cm); wall forces are the per-atom forces on the wall grains.
+//             Flat `fix wall/gran[/region]` walls are not used: in this version their JKR contacts never break
+//             (a receding grain runs past -delta_c to NaN, trap 11) and they form E* = E/(2(1-nu)) (trap 10).
 //   wave      a constant force pushes the grains of the bottom layer along +z; a dump of per-grain
 //             displacements from which dustcake computes arrival times
 // Every deck handles the traps of that version (docs/lammps.md, "Traps"): `pair_coeff * *` plus explicit
@@ -24,7 +26,7 @@ inline constexpr const char* kInputFile = "in.dustcake";
 inline constexpr const char* kDataFile = "grains.data";
 inline constexpr const char* kMetaFile = "dustcake.meta";
 inline constexpr const char* kCollideOut = "collide.out";    ///< fix print: step time sep v_n f_n
-inline constexpr const char* kCompressOut = "compress.out";  ///< fix print: step time z_bottom z_top F_bottom F_top n_top
+inline constexpr const char* kCompressOut = "compress.out";  ///< fix print: step time z_bottom z_top F_bottom F_top
 inline constexpr const char* kWaveDump = "wave.dump";        ///< dump custom: id z dz |d|
 inline constexpr const char* kLogFile = "log.lammps";
 inline constexpr const char* kScreenFile = "screen.txt";
@@ -41,7 +43,7 @@ enum class CollideTarget {
 struct CollideSpec {
   double velocity = 0.1;       ///< relative normal speed at the start [m/s]
   CollideTarget target = CollideTarget::pair;
-  double wall_gap = 0;         ///< wall: initial surface gap (0: 1 % of the smallest radius) [m]
+  double wall_gap = 0;         ///< wall: initial surface gap of the closest grain (0: 1 % of the smallest radius) [m]
   double duration = 0;         ///< simulated time (0: 2 x approach time + 40 periods) [s]
   int output_every = 0;        ///< steps between output rows (0: about 10 per period)
 };
@@ -64,6 +66,7 @@ struct DeckOptions {
   double dt_fraction = 1.0 / 50.0;  ///< timestep = dt_fraction x the shortest normal period T = 2 pi sqrt(mu/k_n)
   TouchPolicy touch = TouchPolicy::fix;
   std::string wall_material;        ///< material of walls (empty: the first grain material)
+  double wall_radius = 1e-4;        ///< radius of the wall grains standing in for walls [m] (PD08: diameter 2e-2 cm)
   double skin_fraction = 0.05;      ///< neighbour skin as a fraction of the smallest diameter (>= 10 delta_p)
   std::string command_line;         ///< recorded in the header
 };
