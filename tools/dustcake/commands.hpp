@@ -11,5 +11,6 @@ void setup_aggregate(CLI::App& app);
 /// Records argv for the provenance of files written by `aggregate build`.
 void set_command_line(int argc, char** argv);
 void setup_table(CLI::App& app);
+void setup_lammps(CLI::App& app);
 
 }  // namespace dustcake::cli

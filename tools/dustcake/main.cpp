@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   dustcake::cli::setup_aggregate(app);
   dustcake::cli::set_command_line(argc, argv);
   dustcake::cli::setup_table(app);
+  dustcake::cli::setup_lammps(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

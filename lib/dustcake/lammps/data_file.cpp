@@ -94,6 +94,9 @@ GrainSet prepare_grains(const aggregate::Aggregate& agg, const std::vector<Mater
   if (!agg.material.empty() && agg.material.size() != n)
     throw InputError("aggregate materials", std::to_string(agg.material.size()), std::to_string(n) + " (one per grain)");
   if (materials.empty()) throw InputError("materials", "none", "at least one material");
+  if (agg.any_periodic())
+    throw InputError("aggregate", "periodic", "open boundaries (the LAMMPS exporter writes boundary m m m; periodic "
+                                              "aggregates are not supported yet)");
   GrainSet g;
   g.materials = materials;
   g.position = agg.position;
@@ -170,6 +173,9 @@ GrainSet prepare_grains(const aggregate::Aggregate& agg, const std::vector<Mater
   if (detected > 0)
     g.warnings.push_back(std::to_string(detected) + " touching pairs not in the contact list were treated as contacts");
   g.bonds.assign(bonds.begin(), bonds.end());
+  if (!agg.substrate_contacts.empty())
+    g.warnings.push_back(std::to_string(agg.substrate_contacts.size()) +
+                         " substrate contacts of the aggregate are not exported (no substrate in the deck)");
 
   // Which bonds are off equilibrium: touching or barely overlapping (delta < delta0 (1 - 1e-9)).
   std::vector<double> target(g.bonds.size());

@@ -1,0 +1,62 @@
+# CLI tests of `dustcake lammps export|run` (issue 6): exit codes, JSON keys, messages. The `run` tests need
+# the real lmp (CI installs it); they are skipped (not added) when it is absent.
+set(DCL $<TARGET_FILE:dustcake_cli>)
+set(DCL_OUT ${CMAKE_CURRENT_BINARY_DIR}/lammps_cli)
+
+function(dustcake_lammps_cli_test name)
+  cmake_parse_arguments(T "FAIL" "REGEX;DEPENDS" "ARGS" ${ARGN})
+  add_test(NAME cli.lammps.${name} COMMAND ${DCL} ${T_ARGS})
+  set(props LABELS unit)
+  if(T_REGEX)
+    list(APPEND props PASS_REGULAR_EXPRESSION "${T_REGEX}")
+  endif()
+  if(T_FAIL)
+    list(APPEND props WILL_FAIL TRUE)
+  endif()
+  if(T_DEPENDS)
+    list(APPEND props FIXTURES_REQUIRED ${T_DEPENDS})
+  endif()
+  set_tests_properties(cli.lammps.${name} PROPERTIES ${props})
+endfunction()
+
+# export: JSON keys and the mapping table with status.
+foreach(key dir experiment input data grains types timestep_s steps mapping warnings status)
+  dustcake_lammps_cli_test(export.json.${key}
+    ARGS lammps export --two-grains --experiment collide -o ${DCL_OUT}/json --json REGEX "\"${key}\": ")
+endforeach()
+dustcake_lammps_cli_test(export.status_values
+  ARGS lammps export --two-grains --experiment collide -o ${DCL_OUT}/json --json
+  REGEX "\"status\": \"not mappable\"")
+dustcake_lammps_cli_test(export.k_t_value
+  ARGS lammps export --two-grains --experiment collide -o ${DCL_OUT}/json --json
+  REGEX "\"value\": 664\\.70")
+# Bad input: named parameter, non-zero exit.
+dustcake_lammps_cli_test(export.no_aggregate ARGS lammps export -e collide -o ${DCL_OUT}/bad
+  REGEX "AGGREGATE = none")
+dustcake_lammps_cli_test(export.no_aggregate_rc ARGS lammps export -e collide -o ${DCL_OUT}/bad FAIL)
+dustcake_lammps_cli_test(export.bad_experiment ARGS lammps export --two-grains -e shear -o ${DCL_OUT}/bad
+  REGEX "--experiment = shear")
+dustcake_lammps_cli_test(export.bad_velocity ARGS lammps export --two-grains -e collide --velocity -1m/s -o ${DCL_OUT}/bad
+  REGEX "--velocity")
+dustcake_lammps_cli_test(export.collide_needs_two ARGS lammps export --chain 5 -e collide -o ${DCL_OUT}/bad
+  REGEX "exactly 2")
+dustcake_lammps_cli_test(export.missing_file ARGS lammps export /nonexistent.h5 -e compress -o ${DCL_OUT}/bad FAIL)
+dustcake_lammps_cli_test(run.missing_dir ARGS lammps run ${DCL_OUT}/does-not-exist FAIL)
+
+find_program(DUSTCAKE_LMP_FOR_TESTS lmp)
+if(DUSTCAKE_LMP_FOR_TESTS)
+  add_test(NAME cli.lammps.setup.wave COMMAND ${DCL} lammps export --chain 12 -e wave -o ${DCL_OUT}/wave)
+  set_tests_properties(cli.lammps.setup.wave PROPERTIES FIXTURES_SETUP lammps_wave LABELS unit)
+  dustcake_lammps_cli_test(run.wave ARGS lammps run ${DCL_OUT}/wave --json DEPENDS lammps_wave
+    REGEX "\"arrived\": 12")
+  add_test(NAME cli.lammps.setup.collide COMMAND ${DCL} lammps export --two-grains -e collide --velocity 2m/s
+           -o ${DCL_OUT}/collide)
+  set_tests_properties(cli.lammps.setup.collide PROPERTIES FIXTURES_SETUP lammps_collide LABELS unit)
+  dustcake_lammps_cli_test(run.collide ARGS lammps run ${DCL_OUT}/collide --json DEPENDS lammps_collide
+    REGEX "\"verdict\": \"bounce\"")
+  # LAMMPS's own error text reaches the user: a deck with a broken command.
+  file(MAKE_DIRECTORY ${DCL_OUT}/broken)
+  file(WRITE ${DCL_OUT}/broken/in.dustcake "units si\nbogus_command\n")
+  file(WRITE ${DCL_OUT}/broken/dustcake.meta "experiment collide\n")
+  dustcake_lammps_cli_test(run.lammps_error ARGS lammps run ${DCL_OUT}/broken REGEX "ERROR: Unknown command: bogus_command")
+endif()
