@@ -60,3 +60,12 @@ if(DUSTCAKE_LMP_FOR_TESTS)
   file(WRITE ${DCL_OUT}/broken/dustcake.meta "experiment collide\n")
   dustcake_lammps_cli_test(run.lammps_error ARGS lammps run ${DCL_OUT}/broken REGEX "ERROR: Unknown command: bogus_command")
 endif()
+
+# The physics that differs from dustcake's default, as exported (PD08 silica; expected from physics.md: the
+# dustcake undamped threshold 0.1326 m/s; LAMMPS's from the same criterion with rupture at delta_p).
+dustcake_lammps_cli_test(export.v_stick_dustcake
+  ARGS lammps export --two-grains --experiment collide -o ${DCL_OUT}/json --json
+  REGEX "\"v_stick_undamped_dustcake_m_per_s\": 0\\.1325")
+dustcake_lammps_cli_test(export.v_stick_lammps
+  ARGS lammps export --two-grains --experiment collide -o ${DCL_OUT}/json --json
+  REGEX "\"v_stick_undamped_lammps_m_per_s\": 0\\.0931")

@@ -9,6 +9,7 @@
 #include "cli_util.hpp"
 #include "commands.hpp"
 #include "dustcake/aggregate/io.hpp"
+#include "dustcake/contact/sticking.hpp"
 #include "dustcake/core/json.hpp"
 #include "dustcake/io/atomic_file.hpp"
 #include "dustcake/lammps/deck.hpp"
@@ -154,6 +155,20 @@ void run_export(const ExportCli& o) {
       map.push_back(r);
     }
     j["mapping"] = map;
+    // The physics that differs (type pair 1-1): rupture at delta_p instead of -delta_c, and what it does to
+    // the breaking energy and the undamped head-on sticking threshold 1/2 mu v^2 = E_cycle.
+    const auto& c0 = deck.coefficients.front();
+    const auto& jk = c0.pair.jkr;
+    Json phys = Json::object();
+    phys["pulloff_distance_lammps_m"] = c0.delta_pulloff;
+    phys["rupture_overlap_dustcake_m"] = jk.delta_c;
+    phys["breaking_energy_lammps_J"] = c0.E_break_lammps;
+    phys["breaking_energy_dustcake_J"] = jk.breaking_energy();
+    phys["cycle_energy_lammps_J"] = lammps::lammps_cycle_energy(jk);
+    phys["cycle_energy_dustcake_J"] = jk.cycle_energy();
+    phys["v_stick_undamped_lammps_m_per_s"] = contact::v_crit_energy(lammps::lammps_cycle_energy(jk), c0.pair.mu);
+    phys["v_stick_undamped_dustcake_m_per_s"] = contact::v_crit_energy(jk.cycle_energy(), c0.pair.mu);
+    j["physics_type_1_1"] = phys;
     Json w = Json::array();
     for (const auto& s : deck.warnings) w.push_back(s);
     j["warnings"] = w;
