@@ -69,3 +69,9 @@ dustcake_lammps_cli_test(export.v_stick_dustcake
 dustcake_lammps_cli_test(export.v_stick_lammps
   ARGS lammps export --two-grains --experiment collide -o ${DCL_OUT}/json --json
   REGEX "\"v_stick_undamped_lammps_m_per_s\": 0\\.0931")
+if(DUSTCAKE_LMP_FOR_TESTS)
+  # Parse a run made elsewhere (cluster workflow): reuses the wave fixture's outputs.
+  dustcake_lammps_cli_test(run.parse_only ARGS lammps run ${DCL_OUT}/wave --parse-only --json DEPENDS lammps_wave
+    REGEX "\"arrived\": 12")
+  set_tests_properties(cli.lammps.run.parse_only PROPERTIES DEPENDS cli.lammps.run.wave)
+endif()

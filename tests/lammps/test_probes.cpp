@@ -156,8 +156,8 @@ TEST_CASE("lammps probe: rolling torque, slope k_roll and cap mu_roll |F_ne + 2 
     CHECK(test::abs_small(t.rows.back()[2], 1e-12 * cap));  // torque only about y
     CHECK(test::abs_small(t.rows.back()[3], 1e-12 * cap));
     // Linear regime: after k steps xi = k dt Reff 2 w (history += v_roll dt, then F = -k xi), torque
-    // Reff k_roll xi. Check at the step where xi = xi_crit / 4, far below every cap (1e-9: sin/cos of the
-    // tiny rotation angles only).
+    // Reff k_roll xi. Check at the step where xi = xi_crit / 4, far below every cap. 1e-6: the rotation
+    // angles (< 0.02 rad) enter through the projection of the history into the tangent plane only.
     const int k = n / 20;
     const double xi = k * dt * Reff * 2 * w;
     CHECK_REL(std::abs(t.rows[k][1]), Reff * s.c.k_roll * xi, 1e-6);

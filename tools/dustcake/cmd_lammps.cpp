@@ -54,6 +54,7 @@ struct RunCli {
   int ranks = 1;
   std::string lmp;
   bool json = false;
+  bool parse_only = false;
 };
 
 aggregate::Aggregate load_aggregate(const ExportCli& o, const lammps::MappingOptions& mo) {
@@ -191,12 +192,14 @@ void run_run(const RunCli& o) {
   lammps::RunOptions ro;
   ro.ranks = o.ranks;
   ro.lmp = o.lmp;
-  const auto res = lammps::run_lammps(o.dir, ro);
   Json j = Json::object();
   j["dir"] = o.dir;
   j["experiment"] = std::string(lammps::to_string(exp));
-  j["ranks"] = o.ranks;
-  j["wall_seconds"] = res.wall_seconds;
+  if (!o.parse_only) {
+    const auto res = lammps::run_lammps(o.dir, ro);
+    j["ranks"] = o.ranks;
+    j["wall_seconds"] = res.wall_seconds;
+  }
   std::string csv;
   switch (exp) {
     case lammps::Experiment::collide: {
@@ -289,6 +292,7 @@ void setup_lammps(CLI::App& app) {
   rn->add_option("--ranks,-n", r->ranks, "MPI ranks (1: plain lmp; N > 1: mpirun -np N lmp)")->capture_default_str();
   rn->add_option("--lmp", r->lmp, "LAMMPS binary (default $DUSTCAKE_LMP or lmp on the PATH)");
   rn->add_flag("--json", r->json, "Print the summary as JSON");
+  rn->add_flag("--parse-only", r->parse_only, "Do not run: parse the outputs of a deck run elsewhere (e.g. on a cluster)");
   rn->callback([r]() { run_run(*r); });
 }
 
