@@ -171,3 +171,21 @@ TEST_CASE("lammps deck: collide deck contents (traps 1, 3, 7, 8, 9)") {
   const auto p = contact::pair_properties(find_material("silica-pd08"), 0.6e-6, contact::Geometry::sphere_sphere);
   CHECK_REL(d.timestep, p.period / 50.0, 1e-14);
 }
+
+TEST_CASE("lammps deck: two grain classes get explicit coefficients for every type pair (trap 1)") {
+  const Material m = find_material("silica-pd08");
+  aggregate::Aggregate a = lammps::two_grains("silica-pd08", 0.6e-6, 1e-9);
+  a.radius[1] = 0.3e-6;
+  a.position[1].z() = 0.9e-6 + 1e-9;
+  const auto d = lammps::build_collide_deck(a, {m}, {});
+  REQUIRE(d.grains.types.size() == 2);
+  CHECK(d.input.find("pair_coeff * * jkr") != std::string::npos);
+  CHECK(d.input.find("\npair_coeff 1 1 jkr") != std::string::npos);
+  CHECK(d.input.find("\npair_coeff 1 2 jkr") != std::string::npos);
+  CHECK(d.input.find("\npair_coeff 2 2 jkr") != std::string::npos);
+  // The cross pair's coefficients are the unequal-sphere pair's: k_s = 8 G* a0 with R = 0.2 um.
+  const auto p12 = contact::pair_properties(m, 0.3e-6, m, 0.6e-6);
+  REQUIRE(d.coefficients.size() == 3);
+  CHECK_REL(d.coefficients[1].k_t, p12.k_s, 1e-14);
+  CHECK_REL(d.coefficients[1].pair.jkr.R, 0.2e-6, 1e-14);
+}

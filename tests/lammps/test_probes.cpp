@@ -164,6 +164,39 @@ TEST_CASE("lammps probe: rolling torque, slope k_roll and cap mu_roll |F_ne + 2 
   }
 }
 
+TEST_CASE("lammps probe: twisting cap at zero load, sds and marshall both give Wada's G a0^3/(6 pi)") {
+  DUSTCAKE_REQUIRE_LMP();
+  // lammps.md section 4: with mu_s = k_s xi_s,crit/(2 Fc), `twisting marshall` (mu = (2/3) a mu_s) has the same
+  // zero-load critical torque as Wada's k_t phi_crit with G_t = G/2, namely G a0^3/(6 pi).
+  const Material m = find_material("silica-pd08");
+  const auto& j0 = Setup().c.pair.jkr;
+  const double M_wada = m.shear_modulus() * std::pow(j0.a0, 3) / (6.0 * M_PI);
+  for (auto tw : {lammps::Twisting::sds, lammps::Twisting::marshall}) {
+    lammps::MappingOptions o;
+    o.damping = lammps::Damping::none;
+    o.twisting = tw;
+    Setup s;
+    s.c = lammps::map_pair(m, r0, m, r0, o);
+    const auto& j = s.c.pair.jkr;
+    // Pure twist: grains spin about the normal (x) in opposite senses; relative twist angle 2 w t reaches
+    // 0.2 rad (4 x the marshall threshold ~0.05 rad, 10 x phi_crit) in n steps. F_ne = 0 at delta0.
+    const int n = 400;
+    const double dt = 1e-9, w = 0.2 / (2 * n * dt), period = 2 * M_PI / w;
+    std::string in = s.grains(2 * r0 - j.delta0) + "pair_coeff * * " + s.c.coefficient_args() + "\n" + s.neigh();
+    in += "group g1 id 1\ngroup g2 id 2\n";
+    in += "fix r1 g1 move rotate 0 0 0 1 0 0 " + fmt(period) + "\n";
+    in += "fix r2 g2 move rotate " + fmt(2 * r0 - j.delta0) + " 0 0 -1 0 0 " + fmt(period) + "\n";
+    in += "compute tq all property/atom tqx tqy tqz\n";
+    in += "fix out all print 1 \"$(step) $(c_tq[1][1]) $(fx[2])\" file probe.out screen no title \"# step mx fn\"\n";
+    in += "run " + std::to_string(n) + "\n";
+    const auto t = test::run_probe("twist", in);
+    INFO("twisting " << lammps::to_string(tw) << ": plateau " << t.rows.back()[1] << " N m, Wada " << M_wada << " N m");
+    CHECK(test::abs_small(t.rows.back()[2], 1e-8 * j.Fc));  // F_ne = 0 at delta0 (LAMMPS's a(delta))
+    // The cap uses LAMMPS's a(delta0) = a0 (marshall) and F_ne(delta0) ~ 0: both to ~1e-8.
+    CHECK_REL(std::abs(t.rows.back()[1]), M_wada, 1e-7);
+  }
+}
+
 TEST_CASE("lammps probe: a grain on a flat wall (R_eff = r), walls' E* = E/(2(1-nu)), contact at r = R") {
   DUSTCAKE_REQUIRE_LMP();
   const Setup s;
