@@ -190,8 +190,8 @@ std::string GranularCoefficients::coefficient_args() const {
 
 std::string mapping_comment(const GranularCoefficients& c, const std::string& title) {
   std::ostringstream os;
-  os << "# Mapping " << title << " (R = " << fmt(c.pair.jkr.R) << " m, E* = " << fmt(c.pair.jkr.E_star)
-     << " Pa, Fc = " << fmt(c.pair.jkr.Fc) << " N, a0 = " << fmt(c.pair.jkr.a0) << " m):\n";
+  os << "# Mapping " << title << " (R = " << fmt_short(c.pair.jkr.R) << " m, E* = " << fmt_short(c.pair.jkr.E_star)
+     << " Pa, Fc = " << fmt_short(c.pair.jkr.Fc) << " N, a0 = " << fmt_short(c.pair.jkr.a0) << " m):\n";
   for (const auto& r : c.table) {
     os << "#   [" << to_string(r.status) << "] " << r.quantity << " -> " << r.lammps;
     if (std::isfinite(r.value)) os << " = " << fmt_short(r.value) << (r.unit.empty() ? "" : " " + r.unit);
