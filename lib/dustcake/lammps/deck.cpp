@@ -152,7 +152,7 @@ void make_common(Common& c, const aggregate::Aggregate& agg, const std::vector<M
   s << "units si\natom_style sphere\natom_modify map array\ndimension 3\nboundary m m m\nnewton off\n"
        "comm_style tiled\ncomm_modify vel yes\n";
   s << "read_data " << kDataFile << "\n";
-  s << "balance 1.1 rcb\n\n";
+  s << "\n";
   s << "pair_style granular\n";
   s << "pair_coeff * * " << d.coefficients[0].coefficient_args() << "\n";
   k = 0;
@@ -164,6 +164,7 @@ void make_common(Common& c, const aggregate::Aggregate& agg, const std::vector<M
   // rank ghosts everything). `neighbor multi` would bin per size, but its stencils for the wall-grain collection
   // in small-grain bins take ~1 s per build, and reduce/multi comm needs newton on (trap 9). docs/scaling.md.
   s << "\nneighbor " << fmt(c.skin) << " bin\nneigh_modify delay 0 every 1 check yes\n";
+  s << "balance 1.1 rcb\n";  // after pair and neighbor settings, so the comm cutoff is known
   s << "group grains type " << grain_types << "\n";
   if (c.wall_type) s << "group walls type " << c.wall_type << "\n";
   s << "fix integrate grains nve/sphere\n";
