@@ -2,14 +2,20 @@
 // PD08 silica inputs of ../shared/lammps.md section 4, compared to the printed digits.
 #include <doctest/doctest.h>
 
+#include <unistd.h>
+
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <limits>
 
 #include "dustcake/contact/pair.hpp"
 #include "dustcake/core/error.hpp"
 #include "dustcake/lammps/data_file.hpp"
 #include "dustcake/lammps/deck.hpp"
+#include "dustcake/io/atomic_file.hpp"
 #include "dustcake/lammps/mapping.hpp"
+#include "dustcake/lammps/output.hpp"
 #include "support/approx.hpp"
 
 using namespace dustcake;
@@ -188,4 +194,27 @@ TEST_CASE("lammps deck: two grain classes get explicit coefficients for every ty
   REQUIRE(d.coefficients.size() == 3);
   CHECK_REL(d.coefficients[1].k_t, p12.k_s, 1e-14);
   CHECK_REL(d.coefficients[1].pair.jkr.R, 0.2e-6, 1e-14);
+}
+
+TEST_CASE("lammps output parser: fix print tables, truncated last row, malformed files") {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("dustcake-lammps-parse-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string p = (dir / "t.out").string();
+  io::write_file_atomic(p, "# step sep f\n0 -1e-10 0.5\n10 2.5e-10 -1.25e-07\n20 3e-10");  // cut-off last row
+  const auto t = lammps::read_print_file(p);
+  REQUIRE(t.columns.size() == 3);
+  CHECK(t.rows.size() == 2);
+  CHECK(t.rows[1][2] == -1.25e-07);
+  CHECK(t.column("sep") == 1);
+  CHECK_THROWS_AS(t.column("nope"), IoError);
+  CHECK(t.to_csv().find("step,sep,f\n0,") == 0);
+  io::write_file_atomic(p, "# a b\n1 2\n3\n4 5\n");  // short row in the middle: malformed
+  CHECK_THROWS_AS(lammps::read_print_file(p), IoError);
+  io::write_file_atomic(p, "# a b\n1 x\n");
+  CHECK_THROWS_AS(lammps::read_print_file(p), IoError);
+  io::write_file_atomic(p, "# a b\n");
+  CHECK_THROWS_AS(lammps::read_print_file(p), IoError);
+  CHECK_THROWS_AS(lammps::read_print_file((dir / "missing").string()), IoError);
+  fs::remove_all(dir);
 }
