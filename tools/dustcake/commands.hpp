@@ -16,5 +16,6 @@ void setup_collide(CLI::App& app);
 /// attach to it.
 CLI::App* setup_wave(CLI::App& app);
 void setup_vibrate(CLI::App& app);
+void setup_lammps(CLI::App& app);
 
 }  // namespace dustcake::cli

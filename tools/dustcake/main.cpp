@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   dustcake::cli::setup_collide(app);
   dustcake::cli::setup_wave(app);
   dustcake::cli::setup_vibrate(app);
+  dustcake::cli::setup_lammps(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
