@@ -7,8 +7,11 @@ set_tests_properties(cli_collide_json PROPERTIES LABELS unit
 add_test(NAME cli_collide_analytic_keys COMMAND ${_dc} collide --target flat --velocity 1m/s --samples 1 --no-vcrit --json)
 set_tests_properties(cli_collide_analytic_keys PROPERTIES LABELS unit
   PASS_REGULAR_EXPRESSION "hysteresis_cycle_m_per_s.*breaking_energy_m_per_s.*dominik_tielens_1997_m_per_s.*chokshi_1993_m_per_s")
-add_test(NAME cli_collide_asperity_needs_eps COMMAND ${_dc} collide --target flat --asperity pd08 --asperity-epsilon 0J/m^2 --velocity 1m/s)
+# ice-wada has no asperity calibration (eps = 0): asking for the pd08 asperity model must fail.
+add_test(NAME cli_collide_asperity_needs_eps COMMAND ${_dc} collide --material ice-wada --radius 0.1um --target flat --asperity pd08 --velocity 1m/s)
+add_test(NAME cli_collide_asperity_zero_eps COMMAND ${_dc} collide --target flat --asperity pd08 --asperity-epsilon 0J/m^2 --velocity 1m/s)
 set_tests_properties(cli_collide_asperity_needs_eps PROPERTIES LABELS unit WILL_FAIL TRUE)
+set_tests_properties(cli_collide_asperity_zero_eps PROPERTIES LABELS unit WILL_FAIL TRUE)
 add_test(NAME cli_collide_bad_model COMMAND ${_dc} collide --damping bogus)
 set_tests_properties(cli_collide_bad_model PROPERTIES LABELS unit WILL_FAIL TRUE)
 add_test(NAME cli_collide_bad_model_message COMMAND ${_dc} collide --damping bogus)
@@ -26,3 +29,7 @@ set_tests_properties(cli_vibrate_csv PROPERTIES LABELS unit
   PASS_REGULAR_EXPRESSION "\"damped_energy_left_after_100_periods\": 0\\.04[89]")
 add_test(NAME cli_vibrate_bad_dir COMMAND ${_dc} vibrate --periods 2 -o /nonexistent-dir/x.csv)
 set_tests_properties(cli_vibrate_bad_dir PROPERTIES LABELS unit WILL_FAIL TRUE)
+# The issue's spelling `--velocity 0.05:3` (bare numbers in m/s) is part of the public contract.
+add_test(NAME cli_collide_bare_velocity_range COMMAND ${_dc} collide --target sphere --velocity 0.05:3 --json)
+set_tests_properties(cli_collide_bare_velocity_range PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "\"v_crit_measured_m_per_s\": 0\\.132")

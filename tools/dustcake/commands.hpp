@@ -19,5 +19,6 @@ CLI::App* setup_wave(CLI::App& app);
 void setup_vibrate(CLI::App& app);
 /// `wave AGGREGATE` (cmd_wave_aggregate.cpp, experiments): attaches to the wave group.
 void setup_wave_aggregate(CLI::App* wave);
+void setup_lammps(CLI::App& app);
 
 }  // namespace dustcake::cli
