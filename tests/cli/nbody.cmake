@@ -33,3 +33,15 @@ set_tests_properties(cli_vibrate_bad_dir PROPERTIES LABELS unit WILL_FAIL TRUE)
 add_test(NAME cli_collide_bare_velocity_range COMMAND ${_dc} collide --target sphere --velocity 0.05:3 --json)
 set_tests_properties(cli_collide_bare_velocity_range PROPERTIES LABELS unit
   PASS_REGULAR_EXPRESSION "\"v_crit_measured_m_per_s\": 0\\.132")
+# dustcake plot: columns of a CSV into an SVG; unknown columns are named in the error.
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/plot_test.csv "# comment\nx,y,g\n1,2,a\n2,4,a\n1,3,b\n")
+add_test(NAME cli_plot_csv COMMAND ${_dc} plot ${CMAKE_CURRENT_BINARY_DIR}/plot_test.csv --x x --y y --group g
+         -o ${CMAKE_CURRENT_BINARY_DIR}/plot_test.svg)
+set_tests_properties(cli_plot_csv PROPERTIES LABELS unit)
+add_test(NAME cli_plot_bad_column COMMAND ${_dc} plot ${CMAKE_CURRENT_BINARY_DIR}/plot_test.csv --x x --y nope
+         -o ${CMAKE_CURRENT_BINARY_DIR}/plot_bad.svg)
+set_tests_properties(cli_plot_bad_column PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "column.*nope.*one of x, y, g")
+add_test(NAME cli_collide_unresolved COMMAND ${_dc} collide --target sphere --rolling none --sliding none --twisting none
+         --velocity 0.13 --samples 1 --no-event-resolution --phase 0.05 --dt-fraction 0.05 --json)
+# the plain scheme at T/20 is ~9 % off (docs/validation.md): v_crit far from 0.1326
+set_tests_properties(cli_collide_unresolved PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "\"v_crit_measured_m_per_s\": 0\\.14[0-9]")

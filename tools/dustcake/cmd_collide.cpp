@@ -26,6 +26,8 @@ struct CollideOptions {
   std::string asperity_epsilon, calibrate_asperity;
   double precision = 1e-3;
   bool no_vcrit = false, list_models = false;
+  bool no_event_resolution = false;
+  double phase = 0.37;
   ModelOptions model;
 };
 
@@ -42,6 +44,9 @@ void run_collide(const CollideOptions& o) {
   s.target = nbody::parse_target(o.target);
   s.model = o.model.config();
   s.dt_fraction = o.model.dt_fraction;
+  require_in_range("--phase", o.phase, 0.0, 1.0);
+  s.phase = o.phase;
+  s.resolve_events = !o.no_event_resolution;
   if (!o.impact_parameter.empty()) {
     if (s.target != nbody::Target::sphere)
       throw InputError("--impact-parameter", o.impact_parameter, "only with --target sphere (use --angle for flat)");
@@ -161,6 +166,9 @@ void setup_collide(CLI::App& app) {
                   "Calibrate eps to a measured v_crit onto a flat: V or V@R, e.g. 1.2m/s@0.6um");
   cmd->add_option("--precision", o->precision, "Relative precision of the v_crit bisection")->capture_default_str();
   cmd->add_flag("--no-vcrit", o->no_vcrit, "Skip the v_crit bisection");
+  cmd->add_option("--phase", o->phase, "Fraction of a time step at which the surfaces touch (0..1)")->capture_default_str();
+  cmd->add_flag("--no-event-resolution", o->no_event_resolution,
+                "Switch contact forces on/off at the detecting step only (the plain scheme; for convergence studies)");
   cmd->add_flag("--list-models", o->list_models, "Print the sub-model registry and exit");
   cmd->add_flag("--json", o->json, "Print one JSON object in SI units");
   nbody::ModelConfig defaults;  // head-on default: all Wada springs on, no damping, no asperities

@@ -70,13 +70,18 @@ void run_vibrate(const VibrateOptions& o) {
     io::Series a, b, c;
     a.label = "total, undamped";
     b.label = "total, damping " + s.model.damping;
-    c.label = "kinetic, undamped";
+    // The kinetic energy oscillates at 2/T and would alias at a few samples per period; the plot shows the
+    // totals and the 5 % level that PD08's damping reaches after 100 periods instead.
+    c.label = "5 % of E0 (PD08: reached after 100 T)";
     c.dashed = true;
+    c.color = "#555555";
     for (std::size_t k = 0; k < ru.t.size(); ++k) {
       a.x.push_back(ru.t[k] / ru.period);
       a.y.push_back(ru.total[k] / ru.E0);
-      c.x.push_back(ru.t[k] / ru.period);
-      c.y.push_back(ru.kinetic[k] / ru.E0);
+    }
+    if (!ru.t.empty()) {
+      c.x = {0.0, ru.t.back() / ru.period};
+      c.y = {0.05, 0.05};
     }
     for (std::size_t k = 0; k < rd.t.size(); ++k) {
       b.x.push_back(rd.t[k] / rd.period);

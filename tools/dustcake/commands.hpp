@@ -17,5 +17,6 @@ void setup_collide(CLI::App& app);
 CLI::App* setup_wave(CLI::App& app);
 void setup_vibrate(CLI::App& app);
 void setup_lammps(CLI::App& app);
+void setup_plot(CLI::App& app);
 
 }  // namespace dustcake::cli
