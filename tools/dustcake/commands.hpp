@@ -20,5 +20,6 @@ void setup_vibrate(CLI::App& app);
 /// `wave AGGREGATE` (cmd_wave_aggregate.cpp, experiments): attaches to the wave group.
 void setup_wave_aggregate(CLI::App* wave);
 void setup_lammps(CLI::App& app);
+void setup_plot(CLI::App& app);
 
 }  // namespace dustcake::cli
