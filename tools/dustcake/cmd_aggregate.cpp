@@ -160,8 +160,12 @@ void print_stats(const aggregate::Stats& s) {
   for (std::size_t k = 0; k < s.coordination_histogram.size(); ++k) std::cout << " " << k << ":" << s.coordination_histogram[k];
   std::cout << "\n";
   std::cout << "radius of gyration     " << format_number(s.radius_of_gyration) << " m\n";
-  std::cout << "fractal dimension      " << format_number(s.fractal_dimension) << " +- "
-            << format_number(s.fractal_fit.slope_stderr) << " (" << s.fractal_dimension_method << ")\n";
+  if (std::isfinite(s.fractal_dimension)) {
+    std::cout << "fractal dimension      " << format_number(s.fractal_dimension) << " +- "
+              << format_number(s.fractal_fit.slope_stderr) << " (" << s.fractal_dimension_method << ")\n";
+  } else {
+    std::cout << "fractal dimension      n/a (no growth order or radial range to fit, e.g. a cut aggregate)\n";
+  }
   if (s.inner)
     std::cout << "inner cylinder         r = " << format_number(s.inner->radius) << " m: phi = "
               << format_number(s.inner->filling_factor) << " +- " << format_number(s.inner->error) << " (r - r0: "
