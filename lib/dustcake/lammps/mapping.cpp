@@ -67,6 +67,14 @@ double lammps_cycle_energy(const contact::Jkr& j) {
   return contact::elastic_energy(a_p, j.a0, j.R, j.Fc) - contact::elastic_energy(a_touch, j.a0, j.R, j.Fc);
 }
 
+CoulombCoefficients coulomb_coefficients(const contact::PairProperties& p) {
+  CoulombCoefficients c;
+  c.mu_s = p.k_s * p.xi_slide / (2.0 * p.jkr.Fc);
+  c.mu_roll = p.k_r * p.xi_roll / (2.0 * p.jkr.Fc);
+  c.mu_twist = p.k_t * p.phi_twist / (2.0 * p.jkr.Fc);
+  return c;
+}
+
 GranularCoefficients map_pair(const Material& m1, double r1, const Material& m2, double r2, const MappingOptions& opt) {
   GranularCoefficients c;
   c.pair = contact::pair_properties(m1, r1, m2, r2, opt.pair);
@@ -126,7 +134,7 @@ GranularCoefficients map_pair(const Material& m1, double r1, const Material& m2,
   // Sliding: constant k_s = 8 G* a0 as linear_history; cap mu_s |F_ne + 2Fc| = k_s xi_s,crit at F_ne = 0.
   c.k_t = p.k_s;
   c.x_gamma_t = 0.0;
-  c.mu_s = p.k_s * p.xi_slide / (2.0 * j.Fc);
+  c.mu_s = coulomb_coefficients(p).mu_s;
   row("k_s = 8 G* a0", "tangential linear_history k_t", c.k_t, "N/m", MapStatus::exact,
       "constant; mindlin NULL would give 8 G* a(t)");
   row("xi_s,crit = (2-nu) a0/(16 pi) = " + fmt_short(p.xi_slide) + " m", "tangential mu_s", c.mu_s, "1",
@@ -135,7 +143,7 @@ GranularCoefficients map_pair(const Material& m1, double r1, const Material& m2,
   // Rolling.
   c.k_roll = p.k_r;
   c.gamma_roll = 0.0;
-  c.mu_roll = p.k_r * p.xi_roll / (2.0 * j.Fc);
+  c.mu_roll = coulomb_coefficients(p).mu_roll;
   row("k_r = 4 Fc/R", "rolling sds k_roll", c.k_roll, "N/m", MapStatus::exact,
       "small xi; LAMMPS xi_roll = R_eff x relative rotation, Wada's R(n1 + n2)");
   row("xi_crit (rolling) = " + fmt_short(p.xi_roll) + " m", "rolling mu_roll", c.mu_roll, "1", MapStatus::approximate,
@@ -146,7 +154,7 @@ GranularCoefficients map_pair(const Material& m1, double r1, const Material& m2,
   c.gamma_twist = 0.0;
   if (opt.twisting == Twisting::sds) {
     c.k_twist = p.k_t;
-    c.mu_twist = p.k_t * p.phi_twist / (2.0 * j.Fc);
+    c.mu_twist = coulomb_coefficients(p).mu_twist;
     row("k_t = (16/3) G_t a0^3", "twisting sds k_twist", c.k_twist, "N m/rad", MapStatus::exact,
         std::string("G_t convention: ") + std::string(contact::to_string(p.options.twisting_modulus)));
     row("phi_crit = 1/(16 pi)", "twisting mu_twist", c.mu_twist, "m", MapStatus::approximate,

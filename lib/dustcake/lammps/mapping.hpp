@@ -101,6 +101,15 @@ double lammps_breaking_energy(const contact::Jkr& jkr);
 /// broken at -delta_p: U(a_p) - U(a_touch) [J]; the undamped head-on sticking threshold of LAMMPS.
 double lammps_cycle_energy(const contact::Jkr& jkr);
 
+/// LAMMPS's Coulomb coefficients for a dustcake pair: the mu that make the load-dependent caps
+/// mu |F_ne + 2 Fc| equal Wada's k x_crit at zero load (F_ne = 0): mu_s = k_s xi_s,crit/(2 Fc),
+/// mu_roll = k_r xi_crit/(2 Fc), mu_twist = k_t phi_crit/(2 Fc) [m]. Used by map_pair and by the embedded
+/// engine's LAMMPS-equivalent sub-models (nbody/models_lammps.hpp).
+struct CoulombCoefficients {
+  double mu_s = 0, mu_roll = 0, mu_twist = 0;
+};
+CoulombCoefficients coulomb_coefficients(const contact::PairProperties& p);
+
 /// Maps a sphere-sphere pair (r2 finite) or a grain on a flat wall of material m2 (r2 = +inf).
 /// Throws InputError for an invalid option (e.g. viscoelastic damping without T_vis).
 GranularCoefficients map_pair(const Material& m1, double r1, const Material& m2, double r2,

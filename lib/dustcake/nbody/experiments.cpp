@@ -8,6 +8,7 @@
 #include "dustcake/contact/sticking.hpp"
 #include "dustcake/contact/waves.hpp"
 #include "dustcake/core/error.hpp"
+#include "dustcake/lammps/mapping.hpp"
 
 namespace dustcake::nbody {
 
@@ -45,6 +46,9 @@ double predicted_critical_velocity(const CollideSetup& s) {
   if (s.model.asperity == "pd08")
     return contact::v_crit_asperity(p.asperity_epsilon, p.mu, p.jkr, contact::StickingEnergy::hysteresis_cycle,
                                     p.options.hertz_prefactor);
+  // LAMMPS rules (jkr/lammps-2021): formed at delta = 0, broken at -delta_p, so the loss per cycle is
+  // lammps::lammps_cycle_energy (0.46201 Fc delta_c) instead of E_cycle.
+  if (s.model.normal == "jkr/lammps-2021") return contact::v_crit_energy(lammps::lammps_cycle_energy(p.jkr), p.mu);
   return contact::v_crit_energy(p.E_cycle, p.mu);
 }
 

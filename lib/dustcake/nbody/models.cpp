@@ -16,16 +16,7 @@ void store(std::vector<V>& v, int pt, V value) {
 }
 }  // namespace
 
-// Energy booked for an inelastic update from |x| > x_crit back to x_crit: the work of the capped spring
-// force over the slip, k x_crit (|x| - x_crit) (Seizinger's code; physics.md section 3). It differs from the
-// spring energy removed, 1/2 k (|x|^2 - x_crit^2), by 1/2 k (|x| - x_crit)^2 = O(dt^2) per update: that part
-// is the spring energy velocity Verlet never delivered (its kicks use the capped force), so booking the work
-// keeps the energy balance second order in dt. If the update did not land exactly on x_crit (iterated
-// sliding correction), the residual of the spring energy is added.
-inline double plastic_work(double k, double x_crit, double x, double E_after) {
-  const double E_crit = 0.5 * k * x_crit * x_crit;
-  return k * x_crit * (x - x_crit) + (E_crit - E_after);
-}
+// plastic_work(): models.hpp.
 
 // ---------------------------------------------------------------- normal
 void NormalJkr::precompute(int pt, const contact::PairProperties& p) { store(m_jkr, pt, p.jkr); }

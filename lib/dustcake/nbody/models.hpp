@@ -10,6 +10,18 @@
 
 namespace dustcake::nbody {
 
+// Energy booked for an inelastic update from |x| > x_crit back to x_crit: the work of the capped spring
+// force over the slip, k x_crit (|x| - x_crit) (Seizinger's code; physics.md section 3). It differs from the
+// spring energy removed, 1/2 k (|x|^2 - x_crit^2), by 1/2 k (|x| - x_crit)^2 = O(dt^2) per update: that part
+// is the spring energy velocity Verlet never delivered (its kicks use the capped force), so booking the work
+// keeps the energy balance second order in dt. If the update did not land exactly on x_crit (iterated
+// sliding correction), the residual of the spring energy is added.
+inline double plastic_work(double k, double x_crit, double x, double E_after) {
+  const double E_crit = 0.5 * k * x_crit * x_crit;
+  return k * x_crit * (x - x_crit) + (E_crit - E_after);
+}
+
+
 /// `jkr`: JKR with hysteresis (PD08 eqs. 4.13, 4.15, 4.16; physics.md section 2). Forms at delta = 0 (snap
 /// onto the stable branch, F = -(8/9) Fc), breaks at delta = -delta_c (F = -(5/9) Fc). a(delta) from
 /// contact::radius_of_overlap, F from contact::force_of_radius, U from contact::Jkr::energy.

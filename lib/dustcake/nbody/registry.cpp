@@ -12,6 +12,7 @@
 
 #include "dustcake/core/error.hpp"
 #include "dustcake/nbody/models.hpp"
+#include "dustcake/nbody/models_lammps.hpp"
 
 namespace dustcake::nbody {
 
@@ -39,6 +40,8 @@ const std::vector<RegistryEntry>& registry() {
       // keyword         kind              creator
       {"jkr", Kind::normal, &make<NormalJkr>,
        "JKR with hysteresis: forms at delta = 0, breaks at -delta_c (PD08 eqs. 4.13-4.16)"},
+      {"jkr/lammps-2021", Kind::normal, &make<NormalJkrLammps>,
+       "LAMMPS 2021 granular jkr: same curve, forms at delta > 0 (strict), breaks at -delta_p = -a_p^2/(3R)"},
       {"none", Kind::damping, &make<DampingNone>, "no normal damping"},
       {"pd08", Kind::damping,
        [](const ModelConfig& c) -> std::unique_ptr<SubModel> {
@@ -51,16 +54,22 @@ const std::vector<RegistryEntry>& registry() {
       {"none", Kind::rolling,
        [](const ModelConfig&) -> std::unique_ptr<SubModel> { return std::make_unique<TangentialNone>(Kind::rolling); },
        "free rolling"},
+      {"sds", Kind::rolling, &make<RollingSds>,
+       "LAMMPS 2021 rolling sds: k_roll = k_r, pseudo-force capped at mu_roll |F_ne + 2 Fc|, lever R_eff"},
       {"wada", Kind::sliding, &make<SlidingWada>,
        "sliding spring k_s = 8 G* a0, limit (2-nu) a0/(16 pi) (Wada et al. 2007)"},
       {"none", Kind::sliding,
        [](const ModelConfig&) -> std::unique_ptr<SubModel> { return std::make_unique<TangentialNone>(Kind::sliding); },
        "free sliding"},
+      {"linear_history", Kind::sliding, &make<SlidingLinearHistory>,
+       "LAMMPS 2021 tangential linear_history: k_t = k_s, x_gamma_t = 0, capped at mu_s |F_ne + 2 Fc|"},
       {"wada", Kind::twisting, &make<TwistingWada>,
        "twisting spring k_t = (16/3) G_t a0^3, limit 1/(16 pi) (Wada et al. 2007)"},
       {"none", Kind::twisting,
        [](const ModelConfig&) -> std::unique_ptr<SubModel> { return std::make_unique<TangentialNone>(Kind::twisting); },
        "free twisting"},
+      {"sds", Kind::twisting, &make<TwistingSds>,
+       "LAMMPS 2021 twisting sds: k_twist = k_t (Wada), torque capped at mu_twist |F_ne + 2 Fc|"},
       {"pd08", Kind::asperity, &make<AsperityPd08>,
        "plastic asperities: E_asp = eps pi a_max^2 removed at first contact (PD08 eqs. 4.7-4.10)"},
       {"none", Kind::asperity, &make<AsperityNone>, "no asperity dissipation"},
@@ -79,6 +88,34 @@ std::unique_ptr<SubModel> create_submodel(Kind kind, const std::string& keyword,
   for (const auto& e : registry())
     if (e.kind == kind && e.keyword == keyword) return e.create(cfg);
   throw InputError(std::string(to_string(kind)) + " sub-model", "\"" + keyword + "\"", keywords_of(kind));
+}
+
+const std::vector<ModelPreset>& model_presets() {
+  static const std::vector<ModelPreset> table = {
+      {"default", "dustcake's Dominik-Tielens/Wada/PD08 set",
+       "jkr", "none", "wada", "wada", "wada", "none"},
+      {"lammps-2021",
+       "the deck `dustcake lammps export` writes for LAMMPS 29 Sep 2021 (damping velocity = pd08, x_gamma_t = 0)",
+       "jkr/lammps-2021", "pd08", "sds", "linear_history", "sds", "none"},
+  };
+  return table;
+}
+
+void apply_preset(const std::string& name, ModelConfig& cfg) {
+  std::string names;
+  for (const auto& p : model_presets()) {
+    if (p.name == name) {
+      cfg.normal = p.normal;
+      cfg.damping = p.damping;
+      cfg.rolling = p.rolling;
+      cfg.sliding = p.sliding;
+      cfg.twisting = p.twisting;
+      cfg.asperity = p.asperity;
+      return;
+    }
+    names += (names.empty() ? "" : "|") + p.name;
+  }
+  throw InputError("--model", "\"" + name + "\"", names);
 }
 
 ModelConfig ModelConfig::normal_only() {

@@ -14,7 +14,7 @@ namespace dustcake::nbody {
 
 /// Names one sub-model per kind, plus the closed-form conventions used to build the pair properties.
 struct ModelConfig {
-  std::string normal = "jkr";       //!< normal: jkr
+  std::string normal = "jkr";       //!< normal: jkr | jkr/lammps-2021
   std::string damping = "none";     //!< damping: none | pd08 | viscoelastic
   std::string rolling = "wada";     //!< rolling: wada | none
   std::string sliding = "wada";     //!< sliding: wada | none
@@ -35,6 +35,16 @@ struct RegistryEntry {
   std::function<std::unique_ptr<SubModel>(const ModelConfig&)> create;
   std::string description;                       ///< one line, with the citation
 };
+
+/// A named set of keywords, one per kind (CLI `--model NAME`).
+struct ModelPreset {
+  std::string name, description;
+  std::string normal, damping, rolling, sliding, twisting, asperity;
+};
+/// The presets: "default" and "lammps-2021" (the LAMMPS-equivalent set, docs/engine.md).
+const std::vector<ModelPreset>& model_presets();
+/// Sets the six keywords of `cfg` from preset `name`; throws InputError listing the presets.
+void apply_preset(const std::string& name, ModelConfig& cfg);
 
 /// All rows, in table order.
 const std::vector<RegistryEntry>& registry();

@@ -26,7 +26,7 @@ enum class Kind { normal, damping, rolling, sliding, twisting, asperity };
 std::string_view to_string(Kind);
 
 /// Most per-contact history doubles all sub-models of one configuration may declare together.
-inline constexpr int kMaxHistory = 4;
+inline constexpr int kMaxHistory = 8;
 
 /// Per-contact state. The contact pointers n1, n2 (Wada et al. 2007) are unit vectors attached to grain i
 /// and to the partner j; they are kept in the lab frame and rotated with each grain's angular velocity every
@@ -49,6 +49,10 @@ struct ContactGeometry {
   Eigen::Vector3d x1;         ///< centre of grain i [m]
   Eigen::Vector3d wall_point; ///< flat wall: current reference point of the wall [m]
   Eigen::Vector3d w1, w2;     ///< angular velocities (partner: 0 for walls) [rad/s]
+  Eigen::Vector3d v1 = Eigen::Vector3d::Zero(), v2 = Eigen::Vector3d::Zero();  ///< velocities (wall: its own) [m/s]
+  /// Elastic normal force of the contact [N] (> 0 repulsive), set before the plastic updates and forces of
+  /// compute_forces (load-dependent caps, jkr/lammps-2021 family); 0 elsewhere.
+  double fn = 0;
 };
 
 /// Forces and torques from one tangential sub-model (force on j is -F1).

@@ -255,6 +255,7 @@ ContactGeometry System::geometry(const Contact& c) const {
   g.r1 = m_r[c.i];
   g.x1 = m_x[c.i];
   g.w1 = m_w[c.i];
+  g.v1 = m_v[c.i];
   if (c.wall()) {
     const Wall& W = m_walls[c.wall_index()];
     g.flat = true;
@@ -263,12 +264,14 @@ ContactGeometry System::geometry(const Contact& c) const {
     g.wall_point = W.point(m_t);
     g.d = (m_x[c.i] - g.wall_point).dot(W.normal);
     g.w2.setZero();
+    g.v2 = W.velocity;
   } else {
     const Eigen::Vector3d dx = m_x[c.j] - m_x[c.i];
     g.d = dx.norm();
     g.n = dx / g.d;
     g.r2 = m_r[c.j];
     g.w2 = m_w[c.j];
+    g.v2 = m_v[c.j];
     g.wall_point.setZero();
   }
   return g;
@@ -355,6 +358,8 @@ DUSTCAKE_OMP(omp parallel for schedule(static) if (nc > kParallelMin))
     c.s.n1 = rotate(c.s.n1, dt * m_w[c.i]).normalized();
     if (!c.wall()) c.s.n2 = rotate(c.s.n2, dt * m_w[c.j]).normalized();
     const ContactGeometry g = geometry(c);
+    m_model.rolling().advance(g, c.s, dt);
+    m_model.sliding().advance(g, c.s, dt);
     m_model.twisting().advance(g, c.s, dt);
   }
   // Neighbour list: rebuild when any grain moved more than half the skin since the last build.
@@ -500,10 +505,11 @@ void System::compute_forces() {
 DUSTCAKE_OMP(omp parallel for schedule(static) if (nc > kParallelMin))
   for (long k = 0; k < nc; ++k) {
     Contact& c = m_contacts[k];
-    const ContactGeometry g = geometry(c);
+    ContactGeometry g = geometry(c);
     c.n = g.n;
     c.delta = g.flat ? g.r1 - g.d : g.r1 + g.r2 - g.d;
     normal_eval(c.pt, c.delta, c.a, c.fn_el);
+    g.fn = c.fn_el;
     const double ddelta_dt = -(partner_velocity(c) - m_v[c.i]).dot(g.n);
     c.fn_damp = damp.force(c.pt, ddelta_dt, c.a);
     c.p_damp = c.fn_damp * ddelta_dt;
