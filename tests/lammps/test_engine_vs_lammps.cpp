@@ -1,0 +1,107 @@
+// Side by side: the embedded engine with the lammps-2021 preset and the real lmp (LAMMPS 29 Sep 2021 -
+// Update 2) on the same two-grain head-on collisions (docs/validation.md, "Embedded engine vs LAMMPS").
+// Skipped with a message only when lmp is absent.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+
+#include "dustcake/contact/pair.hpp"
+#include "dustcake/contact/sticking.hpp"
+#include "dustcake/lammps/deck.hpp"
+#include "dustcake/lammps/mapping.hpp"
+#include "dustcake/lammps/output.hpp"
+#include "dustcake/lammps/runner.hpp"
+#include "dustcake/nbody/experiments.hpp"
+#include "dustcake/nbody/registry.hpp"
+#include "lammps/lammps_probe.hpp"
+#include "support/approx.hpp"
+
+using namespace dustcake;
+
+namespace {
+constexpr double r0 = 0.6e-6;
+constexpr double kLammpsDtFraction = 1.0 / 1000.0;  // lmp: dt = T/1000 (no event resolution there)
+constexpr double kEngineDtFraction = 1.0 / 50.0;    // engine: its default, events resolved inside the step
+
+lammps::CollideResult run_lmp(const std::string& name, double v, lammps::Damping damping) {
+  const Material m = find_material("silica-pd08");
+  lammps::DeckOptions o;
+  o.mapping.damping = damping;
+  o.dt_fraction = kLammpsDtFraction;
+  lammps::CollideSpec c;
+  c.velocity = v;
+  c.target = lammps::CollideTarget::pair;
+  const auto deck = lammps::build_collide_deck(lammps::two_grains("silica-pd08", r0, 0.2e-9), {m}, c, o);
+  const std::string dir = test::probe_dir(name);
+  lammps::write_deck(deck, dir);
+  lammps::run_lammps(dir);
+  auto r = lammps::analyse_collide(dir);
+  if (!std::getenv("DUSTCAKE_KEEP_PROBES")) std::filesystem::remove_all(dir);
+  return r;
+}
+
+nbody::CollisionResult run_engine(double v, const std::string& damping) {
+  nbody::CollideSetup s;
+  s.material = find_material("silica-pd08");
+  s.radius = r0;
+  nbody::apply_preset("lammps-2021", s.model);
+  s.model.damping = damping;
+  s.dt_fraction = kEngineDtFraction;
+  return nbody::simulate_collision(s, v);
+}
+}  // namespace
+
+TEST_CASE("engine (lammps-2021) vs lmp: head-on velocity scan, same verdicts, same restitution") {
+  DUSTCAKE_REQUIRE_LMP();
+  const auto p = contact::pair_properties(find_material("silica-pd08"), r0, contact::Geometry::sphere_sphere);
+  const auto& j = p.jkr;
+  // E_cycle,LAMMPS from the JKR energy (PD08 eq. 4.16): formed at delta = 0, broken where F = -Fc.
+  const double E_cycle = contact::elastic_energy(j.a0 * contact::x_max_tension(), j.a0, j.R, j.Fc) -
+                         contact::elastic_energy(j.a0 * contact::x_snap_in(), j.a0, j.R, j.Fc);
+  CHECK_PRINTED(E_cycle / (j.Fc * j.delta_c), 0.46201, 5);
+  const double v_s = contact::v_crit_energy(E_cycle, p.mu);
+  for (const double f : {0.5, 0.9, 1.1, 1.5, 3.0}) {
+    const double v = f * v_s;
+    CAPTURE(f);
+    const auto L = run_lmp("scan", v, lammps::Damping::none);
+    const auto E = run_engine(v, "none");
+    const bool stick = f < 1.0;
+    CHECK(L.verdict == (stick ? "stick" : "bounce"));
+    CHECK(E.stuck == stick);
+    if (stick) continue;
+    const double e = std::sqrt(1.0 - 1.0 / (f * f));  // 1/2 mu v_out^2 = 1/2 mu v^2 - E_cycle
+    // Tolerance. lmp samples the force jumps at its steps: formation within v dt of touching on F ~ -(8/9) Fc
+    // and rupture up to one step beyond delta_p at F ~ -Fc, |dE| <= 2 Fc v dt, so e moves by at most
+    // 2 Fc v dt / (mu v^2 e). The engine resolves both events exactly in energy; its Verlet error at T/50
+    // is ~ (dt/T)^2 = 4e-4 of the pair energy, below 1e-3 in e (docs/validation.md).
+    const double tol_L = 2.0 * j.Fc * v * kLammpsDtFraction * p.period / (p.mu * v * v * e);
+    const double tol_E = 1e-3;
+    INFO("v = " << v << " m/s: e_lmp = " << L.restitution << ", e_engine = " << E.restitution << ", closed form "
+                << e << "; tol lmp " << tol_L << ", engine " << tol_E);
+    CHECK(std::abs(L.restitution - e) <= tol_L);
+    CHECK(std::abs(E.restitution - e) <= tol_E);
+    CHECK(std::abs(L.restitution - E.restitution) <= tol_L + tol_E);
+    // The sticking velocity each engine implies, v sqrt(1 - e^2) = sqrt(2 E_cycle / mu):
+    MESSAGE("v/v_s = " << f << ": v_stick from e: lmp " << v * std::sqrt(1.0 - L.restitution * L.restitution)
+                       << " m/s, engine " << v * std::sqrt(1.0 - E.restitution * E.restitution)
+                       << " m/s, sqrt(2 E_cycle/mu) = " << v_s << " m/s");
+  }
+}
+
+TEST_CASE("engine (lammps-2021) vs lmp: with PD08 damping (`damping velocity`) the bounce agrees too") {
+  DUSTCAKE_REQUIRE_LMP();
+  const auto p = contact::pair_properties(find_material("silica-pd08"), r0, contact::Geometry::sphere_sphere);
+  const double v_s = contact::v_crit_energy(lammps::lammps_cycle_energy(p.jkr), p.mu);
+  const double v = 1.5 * v_s;
+  const auto L = run_lmp("damped", v, lammps::Damping::pd08);
+  const auto E = run_engine(v, "pd08");
+  REQUIRE(L.verdict == "bounce");
+  REQUIRE_FALSE(E.stuck);
+  const double e_undamped = std::sqrt(1.0 - 1.0 / 2.25);
+  const double tol_L = 2.0 * p.jkr.Fc * v * kLammpsDtFraction * p.period / (p.mu * v * v * e_undamped);
+  INFO("e_lmp = " << L.restitution << ", e_engine = " << E.restitution << ", undamped " << e_undamped);
+  CHECK(E.restitution < e_undamped);  // the damping does dissipate ...
+  CHECK(std::abs(L.restitution - E.restitution) <= tol_L + 1e-3);  // ... the same in both
+}
