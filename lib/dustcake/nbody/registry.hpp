@@ -16,9 +16,9 @@ namespace dustcake::nbody {
 struct ModelConfig {
   std::string normal = "jkr";       //!< normal: jkr | jkr/lammps-2021
   std::string damping = "none";     //!< damping: none | pd08 | viscoelastic
-  std::string rolling = "wada";     //!< rolling: wada | none
-  std::string sliding = "wada";     //!< sliding: wada | none
-  std::string twisting = "wada";    //!< twisting: wada | none
+  std::string rolling = "wada";     //!< rolling: wada | none | sds
+  std::string sliding = "wada";     //!< sliding: wada | none | linear_history
+  std::string twisting = "wada";    //!< twisting: wada | none | sds
   std::string asperity = "none";    //!< asperity: pd08 | none
   contact::PairOptions pair_options;  //!< twisting modulus, rolling critical, eq. 4.9 prefactor
   double damping_decay = 0.95;      //!< pd08: fraction of the vibration energy removed ...
