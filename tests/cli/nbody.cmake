@@ -33,3 +33,17 @@ set_tests_properties(cli_vibrate_bad_dir PROPERTIES LABELS unit WILL_FAIL TRUE)
 add_test(NAME cli_collide_bare_velocity_range COMMAND ${_dc} collide --target sphere --velocity 0.05:3 --json)
 set_tests_properties(cli_collide_bare_velocity_range PROPERTIES LABELS unit
   PASS_REGULAR_EXPRESSION "\"v_crit_measured_m_per_s\": 0\\.132")
+# --model presets (registry.cpp): lammps-2021 selects the LAMMPS-equivalent set; explicit keywords override it.
+add_test(NAME cli_collide_list_models_presets COMMAND ${_dc} collide --list-models)
+set_tests_properties(cli_collide_list_models_presets PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "jkr/lammps-2021.*linear_history.*presets.*lammps-2021 +normal=jkr/lammps-2021 damping=pd08 rolling=sds sliding=linear_history twisting=sds")
+# v_crit = sqrt(2 E_cycle,LAMMPS / mu) = 0.0931549 m/s (docs/validation.md), damping overridden to none
+add_test(NAME cli_collide_model_lammps COMMAND ${_dc} collide --model lammps-2021 --damping none --velocity 0.05:0.2
+         --samples 2 --json)
+set_tests_properties(cli_collide_model_lammps PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "\"normal\": \"jkr/lammps-2021\",[^}]*\"damping\": \"none\".*\"v_crit_predicted_m_per_s\": 0\\.093154.*\"v_crit_measured_m_per_s\": 0\\.0931[0-9]*,")
+add_test(NAME cli_collide_bad_preset COMMAND ${_dc} collide --model bogus)
+set_tests_properties(cli_collide_bad_preset PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "--model.*bogus.*default\\|lammps-2021")
+add_test(NAME cli_collide_bad_preset_rc COMMAND ${_dc} collide --model bogus)
+set_tests_properties(cli_collide_bad_preset_rc PROPERTIES LABELS unit WILL_FAIL TRUE)
