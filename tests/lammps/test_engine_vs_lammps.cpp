@@ -15,6 +15,7 @@
 #include "dustcake/lammps/runner.hpp"
 #include "dustcake/nbody/experiments.hpp"
 #include "dustcake/nbody/registry.hpp"
+#include "dustcake/nbody/system.hpp"
 #include "lammps/lammps_probe.hpp"
 #include "support/approx.hpp"
 
@@ -104,4 +105,95 @@ TEST_CASE("engine (lammps-2021) vs lmp: with PD08 damping (`damping velocity`) t
   INFO("e_lmp = " << L.restitution << ", e_engine = " << E.restitution << ", undamped " << e_undamped);
   CHECK(E.restitution < e_undamped);  // the damping does dissipate ...
   CHECK(std::abs(L.restitution - E.restitution) <= tol_L + 1e-3);  // ... the same in both
+}
+
+namespace {
+struct ShearRun {
+  double dv_max = 0, dw_max = 0, dx_max = 0, w_max = 0;
+  nbody::Energies energies;
+};
+// Two grains in contact at the equilibrium overlap delta0 (F_ne = 0), grain 1 given (0, vt, 0) and spin
+// (0, 0, w0), grain 2 the opposite; run n steps at the same dt on lmp and on the engine, compare every 100.
+ShearRun shear_run(double vt, double w0) {
+  const Material m = find_material("silica-pd08");
+  lammps::MappingOptions mo;
+  mo.damping = lammps::Damping::none;
+  const auto c = lammps::map_pair(m, r0, m, r0, mo);
+  const auto& j = c.pair.jkr;
+  const double d = 2 * r0 - j.delta0;
+  const double dt = c.pair.period / 50.0;
+  const int n = 2000, every = 100;
+  using lammps::fmt;
+  std::string in = test::probe_preamble(1, 1e-5);
+  in += test::probe_atom(1, 0, 0, 0) + test::probe_atom(1, d, 0, 0);
+  in += "set group all diameter " + fmt(2 * r0) + " density " + fmt(m.density) + "\n";
+  in += "set atom 1 vx 0 vy " + fmt(vt) + " vz 0\nset atom 2 vx 0 vy " + fmt(-vt) + " vz 0\n";
+  in += "set atom 1 omega 0 0 " + fmt(w0) + "\nset atom 2 omega 0 0 " + fmt(-w0) + "\n";
+  in += "pair_style granular\npair_coeff * * " + c.coefficient_args() + "\n";
+  in += "neighbor 1e-7 bin\nneigh_modify delay 0 every 1 check yes\ntimestep " + fmt(dt) + "\n";
+  in += "fix nve all nve/sphere\ncompute om all property/atom omegaz\n";
+  in += "fix out all print " + std::to_string(every) + " \"$(step) $(vy[1]) $(c_om[1]) $(x[2])\" file probe.out "
+        "screen no title \"# step vy1 wz1 x2\"\n";
+  in += "run " + std::to_string(n) + "\n";
+  const auto t = test::run_probe("shear", in);
+  REQUIRE(t.rows.size() == static_cast<std::size_t>(n / every + 1));
+
+  aggregate::Aggregate agg;
+  agg.position = {Eigen::Vector3d::Zero(), Eigen::Vector3d(d, 0, 0)};
+  agg.radius = {r0, r0};
+  agg.material = {0, 0};
+  agg.materials = {"silica-pd08"};
+  agg.contacts = {{0, 1}};
+  nbody::EngineOptions opt;
+  nbody::apply_preset("lammps-2021", opt.model);
+  opt.model.damping = "none";
+  opt.dt = dt;
+  nbody::System sys(agg, opt);
+  sys.set_velocity(0, Eigen::Vector3d(0, vt, 0));
+  sys.set_velocity(1, Eigen::Vector3d(0, -vt, 0));
+  sys.set_angular_velocity(0, Eigen::Vector3d(0, 0, w0));
+  sys.set_angular_velocity(1, Eigen::Vector3d(0, 0, -w0));
+  sys.refresh_forces();
+  ShearRun r;
+  for (std::size_t k = 0; k < t.rows.size(); ++k) {
+    if (k > 0) sys.run(every);
+    const auto& row = t.rows[k];
+    r.w_max = std::max(r.w_max, std::abs(row[2]));
+    r.dv_max = std::max(r.dv_max, std::abs(sys.velocities()[0].y() - row[1]));
+    r.dw_max = std::max(r.dw_max, std::abs(sys.angular_velocities()[0].z() - row[2]));
+    r.dx_max = std::max(r.dx_max, std::abs(sys.positions()[1].x() - row[3]));
+  }
+  r.energies = sys.energies();
+  return r;
+}
+}  // namespace
+
+TEST_CASE("engine (lammps-2021) vs lmp: capped sliding and capped rolling follow lmp step by step") {
+  DUSTCAKE_REQUIRE_LMP();
+  const auto p = contact::pair_properties(find_material("silica-pd08"), r0, contact::Geometry::sphere_sphere);
+  // No events (the contact never breaks), the same dt and velocity Verlet in both: the trajectories must
+  // coincide up to round-off and the details in which the implementations differ (LAMMPS skips the frame
+  // update when the normal part of a history is below 1e-10 of its cap). Allowed: 1e-9 of the velocity
+  // scales and of delta0 after 2000 steps (measured: <= 1e-12).
+  SUBCASE("sliding: opposite tangential velocities +-1 m/s, the pair orbits (rotating tangent plane)") {
+    const double vt = 1.0;  // fast enough to slide: the spring force 2 v_t k_s / omega_s exceeds mu_s 2 Fc
+    const auto r = shear_run(vt, 0.0);
+    MESSAGE("sliding: max |dv_y| = " << r.dv_max / vt << " v_t, |dw_z| = " << r.dw_max / r.w_max
+                                     << " max|w|, |dx| = " << r.dx_max / p.jkr.delta0 << " delta0; slip work "
+                                     << r.energies.dissipated.sliding << " J");
+    CHECK(r.energies.dissipated.sliding > 0.0);  // the cap was reached
+    CHECK(r.dv_max <= 1e-9 * vt);
+    CHECK(r.dw_max <= 1e-9 * r.w_max);
+    CHECK(r.dx_max <= 1e-9 * p.jkr.delta0);
+  }
+  SUBCASE("rolling: opposite spins 1e6 rad/s about z, no orbit") {
+    const auto r = shear_run(0.0, 1e6);
+    MESSAGE("rolling: max |dw_z| = " << r.dw_max / r.w_max << " max|w|; slip work " << r.energies.dissipated.rolling
+                                     << " J");
+    CHECK(r.energies.dissipated.rolling > 0.0);  // the cap was reached
+    CHECK(r.dw_max <= 1e-9 * r.w_max);
+    CHECK(r.dx_max <= 1e-9 * p.jkr.delta0);
+  }
+  // Known difference, not asserted (docs/validation.md): spins AND an orbit together (vt = 1 m/s, w0 = 1e6
+  // rad/s) agree to 1e-12 for 1000 steps, then w_z drifts apart by 1.3 % of max|w| while v_y still agrees.
 }
