@@ -114,7 +114,8 @@ struct ShearRun {
 };
 // Two grains in contact at the equilibrium overlap delta0 (F_ne = 0), grain 1 given (0, vt, 0) and spin
 // (0, 0, w0), grain 2 the opposite; run n steps at the same dt on lmp and on the engine, compare every 100.
-ShearRun shear_run(double vt, double w0) {
+// skin: lmp's neighbour skin [m]; 4 um means no neighbour rebuild during the run (see the last subcase).
+ShearRun shear_run(double vt, double w0, double skin = 4e-6) {
   const Material m = find_material("silica-pd08");
   lammps::MappingOptions mo;
   mo.damping = lammps::Damping::none;
@@ -130,7 +131,7 @@ ShearRun shear_run(double vt, double w0) {
   in += "set atom 1 vx 0 vy " + fmt(vt) + " vz 0\nset atom 2 vx 0 vy " + fmt(-vt) + " vz 0\n";
   in += "set atom 1 omega 0 0 " + fmt(w0) + "\nset atom 2 omega 0 0 " + fmt(-w0) + "\n";
   in += "pair_style granular\npair_coeff * * " + c.coefficient_args() + "\n";
-  in += "neighbor 1e-7 bin\nneigh_modify delay 0 every 1 check yes\ntimestep " + fmt(dt) + "\n";
+  in += "neighbor " + fmt(skin) + " bin\nneigh_modify delay 0 every 1 check yes\ntimestep " + fmt(dt) + "\n";
   in += "fix nve all nve/sphere\ncompute om all property/atom omegaz\n";
   in += "fix out all print " + std::to_string(every) + " \"$(step) $(vy[1]) $(c_om[1]) $(x[2])\" file probe.out "
         "screen no title \"# step vy1 wz1 x2\"\n";
@@ -194,6 +195,24 @@ TEST_CASE("engine (lammps-2021) vs lmp: capped sliding and capped rolling follow
     CHECK(r.dw_max <= 1e-9 * r.w_max);
     CHECK(r.dx_max <= 1e-9 * p.jkr.delta0);
   }
-  // Known difference, not asserted (docs/validation.md): spins AND an orbit together (vt = 1 m/s, w0 = 1e6
-  // rad/s) agree to 1e-12 for 1000 steps, then w_z drifts apart by 1.3 % of max|w| while v_y still agrees.
+  SUBCASE("sliding and rolling together: +-1 m/s and +-1e6 rad/s, the rolling history in a rotating frame") {
+    const double vt = 1.0;
+    const auto r = shear_run(vt, 1e6);
+    // LAMMPS trap (found here, docs/lammps.md trap 12): with a small skin (1e-7 m) lmp rebuilds its neighbour
+    // list while the pair orbits, and after a rebuild at step ~1000 its rolling torque jumps: w_z departs from
+    // the engine by > 1 % of max|w| while v_y (normal and sliding forces) still agrees to 1e-12. With no
+    // rebuild (skin 4 um) the runs coincide. The engine keeps its contact state across rebuilds.
+    const auto rebuilt = shear_run(vt, 1e6, 1e-7);
+    MESSAGE("both, skin 1e-7 m: |dv_y| = " << rebuilt.dv_max / vt << " v_t, |dw_z| = " << rebuilt.dw_max / rebuilt.w_max
+                                           << " max|w|");
+    CHECK(rebuilt.dv_max <= 1e-9 * vt);
+    CHECK(rebuilt.dw_max > 1e-3 * rebuilt.w_max);
+    MESSAGE("both: max |dv_y| = " << r.dv_max / vt << " v_t, |dw_z| = " << r.dw_max / r.w_max
+                                  << " max|w|, |dx| = " << r.dx_max / p.jkr.delta0 << " delta0");
+    CHECK(r.energies.dissipated.sliding > 0.0);
+    CHECK(r.energies.dissipated.rolling > 0.0);
+    CHECK(r.dv_max <= 1e-9 * vt);
+    CHECK(r.dw_max <= 1e-9 * r.w_max);
+    CHECK(r.dx_max <= 1e-9 * p.jkr.delta0);
+  }
 }
