@@ -8,6 +8,7 @@ namespace dustcake::cli {
 void setup_analytic(CLI::App& app);
 void setup_materials(CLI::App& app);
 void setup_aggregate(CLI::App& app);
+void setup_compress(CLI::App& app);  // cmd_compress.cpp (experiments)
 /// Records argv for the provenance of files written by `aggregate build`.
 void set_command_line(int argc, char** argv);
 void setup_table(CLI::App& app);
@@ -16,6 +17,9 @@ void setup_collide(CLI::App& app);
 /// attach to it.
 CLI::App* setup_wave(CLI::App& app);
 void setup_vibrate(CLI::App& app);
+/// `wave AGGREGATE` (cmd_wave_aggregate.cpp, experiments): attaches to the wave group.
+void setup_wave_aggregate(CLI::App* wave);
 void setup_lammps(CLI::App& app);
+void setup_plot(CLI::App& app);
 
 }  // namespace dustcake::cli

@@ -1,0 +1,72 @@
+#pragma once
+// Sound speed in an aggregate (PD08 sec. 4.3.2; docs/experiments.md "Sound speed in an aggregate"): a
+// constant total force F along `direction` acts, shared equally, on the grains of the pushed layer (centres
+// within `push_depth` of the rearmost centre plane); every other grain's response time is the first time its
+// displacement along `direction` exceeds `threshold` (criterion displacement, the default) or its velocity
+// along `direction` exceeds `threshold` (criterion velocity). Distance d_i = (x_i - x_rear) . direction
+// from the rearmost centre plane; speed_i = d_i / t_i. The far-end speed is the
+// mean of d_i / t_i over the responding grains in the last `far_fraction` of the extent. Grains without
+// contacts are left out (they cannot respond). SI units.
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "dustcake/aggregate/aggregate.hpp"
+#include "dustcake/nbody/registry.hpp"
+
+namespace dustcake::experiments {
+
+enum class Response { displacement, velocity };
+Response parse_response(const std::string&);  ///< "displacement" | "velocity"
+std::string to_string(Response);
+
+struct WaveSetup {
+  double force = 5e-8;                            ///< total push force [N] (PD08: 5e-8 and 5e-6 N)
+  Eigen::Vector3d direction = Eigen::Vector3d::UnitZ();
+  double push_depth = 0;                          ///< pushed layer thickness; 0 = r0 [m]
+  Response criterion = Response::displacement;
+  double threshold = 0;                           ///< [m] or [m/s]; 0 = default (1e-10 m ~ delta0/2, or 1e-3 m/s)
+  double duration = 0;                            ///< simulated time limit; 0 = until all respond, at most L / (1 m/s) [s]
+  double far_fraction = 0.1;                      ///< far end = last 10 % of the extent [1]
+  double bin = 0;                                 ///< distance bin of the speed profile; 0 = 2 r0 [m]
+  double rolling_multiplier = 1;                  ///< extra factor on k_r (blocked rolling: large) [1]
+  nbody::ModelConfig model;                       ///< default pd08_model()
+  double dt_fraction = 1.0 / 50.0;
+  WaveSetup();
+};
+
+struct WaveGrain {
+  int index = 0;
+  double distance = 0;  ///< [m]
+  double time = -1;     ///< response time (< 0: no response within the run) [s]
+  double speed = 0;     ///< distance / time [m/s]
+};
+
+struct WaveBin {
+  double distance = 0;  ///< bin centre [m]
+  double mean_speed = 0, mean_time = 0;  ///< [m/s], [s]
+  int grains = 0;
+};
+
+struct WaveResult {
+  std::vector<WaveGrain> grains;  ///< all non-pushed grains with contacts
+  std::vector<WaveBin> profile;   ///< speed versus distance
+  double length = 0;              ///< largest distance [m]
+  double far_mean_speed = 0;      ///< mean d/t over the far end [m/s]
+  double far_max_time = 0;        ///< latest response at the far end [s]
+  double front_speed = 0;         ///< slope of a least-squares fit d = c t + b over all responding grains [m/s]
+  int responded = 0, pushed = 0, isolated = 0;
+  double simulated_time = 0, dt = 0, threshold = 0;
+  long steps = 0;
+  double monomer_radius = 0;
+};
+
+WaveResult simulate_wave(const aggregate::Aggregate& agg, const WaveSetup& s);
+
+/// Sound speed versus filling factor: each cake (e.g. compression snapshots) probed with the same set-up.
+struct WavePhiPoint {
+  double filling_factor = 0;  ///< of the cake (stats' filling factor, as given) [1]
+  WaveResult result;
+};
+
+}  // namespace dustcake::experiments
