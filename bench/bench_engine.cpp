@@ -11,6 +11,7 @@
 #endif
 
 #include "dustcake/contact/pair.hpp"
+#include "dustcake/aggregate/builders.hpp"
 #include "dustcake/nbody/system.hpp"
 
 using namespace dustcake;
@@ -18,24 +19,7 @@ using namespace dustcake::nbody;
 
 namespace {
 aggregate::Aggregate cubic_block(int n, double spacing, double r) {
-  aggregate::Aggregate a;
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j)
-      for (int k = 0; k < n; ++k) {
-        a.position.emplace_back(i * spacing, j * spacing, k * spacing);
-        a.radius.push_back(r);
-        a.material.push_back(0);
-      }
-  a.materials = {"silica-pd08"};
-  auto idx = [n](int i, int j, int k) { return (i * n + j) * n + k; };
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j)
-      for (int k = 0; k < n; ++k) {
-        if (i + 1 < n) a.contacts.emplace_back(idx(i, j, k), idx(i + 1, j, k));
-        if (j + 1 < n) a.contacts.emplace_back(idx(i, j, k), idx(i, j + 1, k));
-        if (k + 1 < n) a.contacts.emplace_back(idx(i, j, k), idx(i, j, k + 1));
-      }
-  return a;
+  return aggregate::bonded_cubic_block(n, n, n, spacing, r, "silica-pd08");
 }
 
 double particle_steps_per_second(int n, int threads, double min_seconds) {

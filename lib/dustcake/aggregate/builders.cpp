@@ -783,4 +783,27 @@ Aggregate build(const BuildOptions& opt) {
   return out;
 }
 
+Aggregate bonded_cubic_block(int nx, int ny, int nz, double spacing, double radius, const std::string& material) {
+  if (nx < 1 || ny < 1 || nz < 1 || static_cast<long>(nx) * ny * nz > 10000000L)
+    throw InputError("block size", std::to_string(nx) + "x" + std::to_string(ny) + "x" + std::to_string(nz),
+                     "1 .. 1e7 grains");
+  require_positive("block spacing", spacing, "m");
+  require_positive("block grain radius", radius, "m");
+  Aggregate a;
+  auto id = [&](int i, int j, int k) { return (k * ny + j) * nx + i; };
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        a.position.emplace_back(i * spacing, j * spacing, k * spacing);
+        a.radius.push_back(radius);
+        a.material.push_back(0);
+        if (i > 0) a.contacts.emplace_back(id(i - 1, j, k), id(i, j, k));
+        if (j > 0) a.contacts.emplace_back(id(i, j - 1, k), id(i, j, k));
+        if (k > 0) a.contacts.emplace_back(id(i, j, k - 1), id(i, j, k));
+      }
+  a.materials = {material};
+  a.provenance = {{"builder", "cubic-block"}};
+  return a;
+}
+
 }  // namespace dustcake::aggregate

@@ -72,6 +72,12 @@ Aggregate cut(const Aggregate& a, const CutShape& shape);
 /// periodic directions. O(N) with a cell grid.
 std::vector<std::pair<int, int>> touching_pairs(const Aggregate& a);
 
+/// An nx x ny x nz simple-cubic block of equal grains at centre spacing `spacing`, each bonded to its (up to
+/// 6) lattice neighbours (contacts i < j, in lattice order), material index 0 = `material`. For benchmarks,
+/// tests and the LAMMPS exporter; `build` with Kind::simple_cubic is the lattice builder with its statistics.
+/// Throws InputError for a non-positive size, more than 1e7 grains or a non-positive spacing/radius.
+Aggregate bonded_cubic_block(int nx, int ny, int nz, double spacing, double radius, const std::string& material);
+
 /// Centre distance of two bonded grains at equilibrium, r1 + r2 - delta0, delta0 from
 /// contact::pair_properties(material, r1, material, r2).jkr.delta0 [m].
 double contact_distance(const Material& m, double r1, double r2);

@@ -1,5 +1,7 @@
 #include "dustcake/lammps/deck.hpp"
 
+#include "dustcake/aggregate/builders.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -443,26 +445,9 @@ aggregate::Aggregate chain(const std::string& material, double radius, int n, co
 
 aggregate::Aggregate cubic_block(const std::string& material, double radius, int nx, int ny, int nz,
                                  const MappingOptions& mapping) {
-  if (nx < 1 || ny < 1 || nz < 1 || static_cast<long>(nx) * ny * nz > 10000000L)
-    throw InputError("block size", std::to_string(nx) + "x" + std::to_string(ny) + "x" + std::to_string(nz),
-                     "1 .. 1e7 grains");
   const Material m = find_material(material);
   const double d = 2.0 * radius - contact::pair_properties(m, radius, contact::Geometry::sphere_sphere, mapping.pair).jkr.delta0;
-  aggregate::Aggregate a;
-  auto idx = [&](int i, int j, int k) { return (k * ny + j) * nx + i; };
-  for (int k = 0; k < nz; ++k)
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i) {
-        a.position.push_back({i * d, j * d, k * d});
-        a.radius.push_back(radius);
-        a.material.push_back(0);
-        if (i > 0) a.contacts.emplace_back(idx(i - 1, j, k), idx(i, j, k));
-        if (j > 0) a.contacts.emplace_back(idx(i, j - 1, k), idx(i, j, k));
-        if (k > 0) a.contacts.emplace_back(idx(i, j, k - 1), idx(i, j, k));
-      }
-  a.materials = {material};
-  a.provenance = {{"builder", "cubic-block"}};
-  return a;
+  return aggregate::bonded_cubic_block(nx, ny, nz, d, radius, material);
 }
 
 }  // namespace dustcake::lammps
