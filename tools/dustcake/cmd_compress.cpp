@@ -1,5 +1,6 @@
 // `dustcake compress`: the PD08 compression of a cake between two walls (docs/experiments.md).
 #include <cmath>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -34,7 +35,7 @@ struct CompressCli {
   long checkpoint_every = 0, stop_after = 0;
   double checkpoint_seconds = 600;
   std::vector<double> snapshots;
-  std::string snapshot_prefix;
+  std::string snapshot_prefix, log;
   ModelOptions model;
 };
 
@@ -116,7 +117,19 @@ void run_isotropic_cli(const CompressCli& o) {
   s.model = o.model.config();
   s.dt_fraction = o.model.dt_fraction;
   const auto agg = aggregate::read_aggregate(o.file);
-  const auto r = experiments::run_isotropic(agg, s, !o.quiet);
+  std::unique_ptr<std::ofstream> log;
+  if (!o.log.empty()) {
+    log = std::make_unique<std::ofstream>(o.log);
+    if (!*log) throw IoError("cannot open --log file " + o.log);
+    log->precision(10);
+    *log << "time_s,edge_m,volume_m3,pressure_Pa,filling_factor,coordination\n";
+  }
+  const auto r = experiments::run_isotropic(agg, s, !o.quiet, [&log](const experiments::IsotropicSample& x) {
+    if (!log) return;
+    *log << x.time << "," << x.edge << "," << x.volume << "," << x.pressure << "," << x.filling_factor << ","
+         << x.coordination << "\n";
+    log->flush();
+  });
   std::ostringstream csv;
   csv.precision(10);
   csv << "# dustcake compress --periodic: " << r.grains << " grains, edge speed " << s.edge_speed << " m/s, dt " << r.dt
@@ -251,6 +264,9 @@ void setup_compress(CLI::App& app) {
                 "the shrink rate of each box edge");
   cmd->add_option("--max-filling-factor", o->max_filling_factor, "--periodic: stop at this filling factor")
       ->capture_default_str();
+  cmd->add_option("--log", o->log,
+                  "--periodic: append each sample to this CSV as it is taken (a live log for long runs; the result is "
+                  "still written atomically to --output at the end)");
   cmd->add_option("--walls", o->walls, "grains (PD08 wall grains) or flat")->capture_default_str();
   cmd->add_option("--wall-radius", o->wall_radius, "Wall-grain radius (PD08: diameter 2e-2 cm)")->capture_default_str();
   cmd->add_option("--speed", o->speed, "Speed of the moving (upper) wall")->capture_default_str();

@@ -13,7 +13,8 @@ namespace dustcake::experiments {
 
 IsotropicSetup::IsotropicSetup() : model(pd08_model()) {}
 
-IsotropicResult run_isotropic(const aggregate::Aggregate& agg, const IsotropicSetup& s, bool progress) {
+IsotropicResult run_isotropic(const aggregate::Aggregate& agg, const IsotropicSetup& s, bool progress,
+                              const IsotropicObserver& observer) {
   require_in_range("--speed", s.edge_speed, 0.0, 100.0, "m/s");
   require_in_range("--margin", s.margin, 0.0, 1e-3, "m", true);
   require_in_range("--max-filling-factor", s.max_filling_factor, 0.0, 0.74);
@@ -27,10 +28,8 @@ IsotropicResult run_isotropic(const aggregate::Aggregate& agg, const IsotropicSe
   }
   r0 /= static_cast<double>(agg.size());
   nbody::PeriodicBox box;
-  if (agg.periodic[0] && agg.periodic[1] && agg.periodic[2]) {
-    box.lo = agg.box_lo;
-    box.hi = agg.box_hi;
-  } else {
+  {
+    // Open directions: bounding box (centres +- r) + margin; periodic directions: the aggregate's own box.
     const double m = s.margin > 0 ? s.margin : 2.0 * r0;
     box.lo = agg.position[0];
     box.hi = agg.position[0];
@@ -38,14 +37,19 @@ IsotropicResult run_isotropic(const aggregate::Aggregate& agg, const IsotropicSe
       box.lo = box.lo.cwiseMin(agg.position[i] - Eigen::Vector3d::Constant(agg.radius[i] + m));
       box.hi = box.hi.cwiseMax(agg.position[i] + Eigen::Vector3d::Constant(agg.radius[i] + m));
     }
+    for (int d = 0; d < 3; ++d)
+      if (agg.periodic[static_cast<std::size_t>(d)]) {
+        box.lo[d] = agg.box_lo[d];
+        box.hi[d] = agg.box_hi[d];
+      }
   }
   box.periodic = {true, true, true};
   nbody::EngineOptions opt;
   opt.model = s.model;
   opt.dt_fraction = s.dt_fraction;
-  aggregate::Aggregate a = agg;
-  a.periodic = {false, false, false};  // the box is set explicitly below
-  nbody::System sys(a, opt);
+  // Built with the aggregate's own periodic directions, so that listed contacts across its boundary are formed
+  // with the minimum image; the full periodic box replaces that box at once.
+  nbody::System sys(agg, opt);
   sys.set_periodic_box(box);
   sys.refresh_forces();
   IsotropicResult res;
@@ -76,6 +80,7 @@ IsotropicResult run_isotropic(const aggregate::Aggregate& agg, const IsotropicSe
       if (!c.wall()) ++cc;
     x.coordination = 2.0 * static_cast<double>(cc) / static_cast<double>(agg.size());
     res.samples.push_back(x);
+    if (observer) observer(x);
     std::ostringstream os;
     os.precision(3);
     os << "P = " << x.pressure << " Pa  phi = " << x.filling_factor;

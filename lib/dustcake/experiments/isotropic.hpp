@@ -2,11 +2,13 @@
 // Isotropic compression in a periodic box whose edges shrink slowly (the method of the later literature for
 // large aggregates, e.g. Seizinger et al. 2012 / Kataoka et al. 2013; docs/experiments.md "Isotropic
 // compression"). The aggregate sits in a periodic box (its own box if periodic in x, y and z, otherwise its
-// bounding box plus a margin); every step the box shrinks affinely about its centre so that its mean edge
+// bounding box plus a margin; in the directions where it is periodic, e.g. x and y of a laterally periodic RBD
+// cake, its own box edges are kept and only the open directions get bounding box + margin); every step the box shrinks affinely about its centre so that its mean edge
 // decreases by edge_speed dt, with an affine remap of
 // the positions (System::scale_periodic_box). Pressure from the virial (System::virial_pressure):
 // P = (1/3V) [sum m v^2 + sum r_ij . F_ij]; filling factor phi = sum (4/3) pi r^3 / V (overlap lenses are
 // counted twice, an error ~ 3 delta0/(2 r0) phi_coordination ~ 1e-3). SI units. No checkpoints yet.
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -42,6 +44,10 @@ struct IsotropicResult {
   std::size_t grains = 0;
 };
 
-IsotropicResult run_isotropic(const aggregate::Aggregate& agg, const IsotropicSetup& s, bool progress = true);
+/// Called after each sample is taken (e.g. to append it to a live log); may be empty.
+using IsotropicObserver = std::function<void(const IsotropicSample&)>;
+
+IsotropicResult run_isotropic(const aggregate::Aggregate& agg, const IsotropicSetup& s, bool progress = true,
+                              const IsotropicObserver& observer = {});
 
 }  // namespace dustcake::experiments
