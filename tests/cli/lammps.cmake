@@ -75,3 +75,37 @@ if(DUSTCAKE_LMP_FOR_TESTS)
     REGEX "\"arrived\": 12")
   set_tests_properties(cli.lammps.run.parse_only PROPERTIES DEPENDS cli.lammps.run.wave)
 endif()
+
+# --engine lammps on the experiment commands (issue 6): option checks (no lmp needed) ...
+dustcake_lammps_cli_test(engine.bad_engine ARGS collide --engine gromacs --no-vcrit REGEX "--engine = gromacs")
+dustcake_lammps_cli_test(engine.bad_engine_rc ARGS collide --engine gromacs --no-vcrit FAIL)
+dustcake_lammps_cli_test(engine.ranks_needs_lammps ARGS collide --ranks 2 --no-vcrit REGEX "--ranks = 2.*only with --engine lammps")
+dustcake_lammps_cli_test(engine.flat_refused ARGS collide --engine lammps --target flat --no-vcrit REGEX "trap 11")
+dustcake_lammps_cli_test(engine.flat_refused_rc ARGS collide --engine lammps --target flat --no-vcrit FAIL)
+dustcake_lammps_cli_test(engine.asperity_refused ARGS collide --engine lammps --asperity pd08 --no-vcrit
+  REGEX "--asperity = pd08")
+dustcake_lammps_cli_test(engine.sliding_none_refused ARGS wave chain --engine lammps --sliding none --grains 5
+  REGEX "--sliding = none")
+# ... and runs with the real lmp: same JSON keys as the embedded engine, plus engine/lammps_dir/not_mapped.
+if(DUSTCAKE_LMP_FOR_TESTS)
+  dustcake_lammps_cli_test(engine.collide_scan
+    ARGS collide --engine lammps --model lammps-2021 --velocity 0.05:0.5 --samples 3 --no-vcrit --json
+         --lammps-dir ${DCL_OUT}/collide_scan
+    REGEX "\"engine\": \"lammps\".*\"verdict\": \"stick\".*\"verdict\": \"bounce\"")
+  dustcake_lammps_cli_test(engine.collide_vcrit
+    ARGS collide --engine lammps --model lammps-2021 --damping none --dt-fraction 0.001 --velocity 0.1 --samples 1
+         --precision 0.02 --json --lammps-dir ${DCL_OUT}/collide_vcrit
+    REGEX "\"v_crit_measured_m_per_s\": 0\\.09[0-9]")
+  dustcake_lammps_cli_test(engine.wave_chain
+    ARGS wave chain --engine lammps --grains 12 --model lammps-2021 --json --lammps-dir ${DCL_OUT}/chain12
+    REGEX "\"sound_speed_measured_m_per_s\": [45][0-9][0-9]\\.")
+  add_test(NAME cli.lammps.setup.sc_periodic COMMAND ${DCL} aggregate build sc --grains 64 --periodic -q
+           -o ${DCL_OUT}/sc64.h5)
+  set_tests_properties(cli.lammps.setup.sc_periodic PROPERTIES FIXTURES_SETUP lammps_sc64 LABELS unit)
+  dustcake_lammps_cli_test(engine.compress_periodic
+    ARGS compress ${DCL_OUT}/sc64.h5 --periodic --engine lammps --model lammps-2021 --speed 1m/s
+         --max-filling-factor 0.55 -o ${DCL_OUT}/sc64_iso.csv --json --lammps-dir ${DCL_OUT}/sc64_iso
+    DEPENDS lammps_sc64 REGEX "\"engine\": \"lammps\".*\"stop_reason\": \"filling factor reached")
+  dustcake_lammps_cli_test(engine.wave_block_error
+    ARGS wave ${DCL_OUT}/sc64.h5 --engine lammps --force 5e-8N DEPENDS lammps_sc64 REGEX "periodic")
+endif()

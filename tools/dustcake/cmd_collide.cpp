@@ -10,6 +10,7 @@
 #include "dustcake/contact/sticking.hpp"
 #include "dustcake/core/json.hpp"
 #include "dustcake/nbody/experiments.hpp"
+#include "engine_options.hpp"
 #include "nbody_options.hpp"
 
 namespace dustcake::cli {
@@ -29,6 +30,7 @@ struct CollideOptions {
   bool no_event_resolution = false;
   double phase = 0.37;
   ModelOptions model;
+  EngineOptions engine;
 };
 
 void run_collide(const CollideOptions& o) {
@@ -75,6 +77,27 @@ void run_collide(const CollideOptions& o) {
   if (o.samples < 1 || o.samples > 1000) throw InputError("--samples", std::to_string(o.samples), "1 .. 1000");
   require_in_range("--precision", o.precision, 1e-6, 0.5);
 
+  const bool use_lammps = o.engine.lammps();
+  Json not_mapped = Json::array();
+  std::string dir;
+  if (use_lammps) {
+    not_mapped = EngineOptions::check_model(o.model, s.model, s.model);
+    if (s.target == nbody::Target::flat)
+      throw InputError("--target", "flat", "sphere or wall-grain with --engine lammps (fix wall/gran's JKR contacts "
+                                           "never break in LAMMPS 29 Sep 2021, trap 11)");
+    if (!o.impact_parameter.empty()) throw InputError("--impact-parameter", o.impact_parameter, "not with --engine lammps (head-on decks)");
+    if (s.angle != 0.0) throw InputError("--angle", o.angle, "not with --engine lammps (head-on decks)");
+    if (o.no_event_resolution) throw InputError("--no-event-resolution", "set", "not with --engine lammps");
+    dir = o.engine.dir("", "collide");
+  }
+  const auto ro = o.engine.run_options();
+  int run_no = 0;
+  auto collide_once = [&](double v) {
+    if (!use_lammps) return nbody::simulate_collision(s, v);
+    char name[32];
+    std::snprintf(name, sizeof name, "/v%03d", run_no++);
+    return lammps::run_collision(s, v, ro, dir + name);
+  };
   const auto pair = nbody::collision_pair(s);
   {
     nbody::ContactModel check(s.model);  // sub-model parameter checks (e.g. asperity eps) before any output
@@ -103,25 +126,34 @@ void run_collide(const CollideOptions& o) {
   analytic["dominik_tielens_1997_m_per_s"] = contact::v_crit_dominik_tielens(j.gamma, j.E_star, j.R, rho);
   analytic["chokshi_1993_m_per_s"] = contact::v_crit_chokshi(j.gamma, j.E_star, j.R, rho);
   out["analytic"] = analytic;
-  const double predicted = nbody::predicted_critical_velocity(s);
+  double predicted = nbody::predicted_critical_velocity(s);
+  if (use_lammps && s.model.damping == "none")  // LAMMPS's undamped threshold: formed at delta = 0, broken at delta_p
+    predicted = contact::v_crit_energy(lammps::lammps_cycle_energy(pair.jkr), pair.mu);
   out["v_crit_predicted_m_per_s"] = predicted;
+  o.engine.add_json(out, dir, not_mapped, {"energy_balance_error"});
 
   if (!o.json) {
     std::printf("collide: %s, r0 = %s m, target %s; %s; dt = %s T_min\n", s.material.name.c_str(),
                 format_number(s.radius).c_str(), o.target.c_str(), nbody::ContactModel(s.model).describe().c_str(),
                 format_number(s.dt_fraction).c_str());
+    if (use_lammps)
+      std::printf("  engine: LAMMPS (%d rank%s), decks in %s; pair_style granular as mapped (docs/lammps.md)\n",
+                  o.engine.ranks, o.engine.ranks > 1 ? "s" : "", dir.c_str());
     std::printf("  %-14s %-8s %-12s %-14s\n", "v [m/s]", "verdict", "restitution", "contact [s]");
   }
   Json samples = Json::array();
   for (int k = 0; k < o.samples; ++k) {
     const double v = o.samples == 1 || v_hi == v_lo ? v_lo : v_lo * std::pow(v_hi / v_lo, double(k) / (o.samples - 1));
-    const auto r = nbody::simulate_collision(s, v);
+    const auto r = collide_once(v);
     Json js = Json::object();
     js["velocity_m_per_s"] = v;
     js["verdict"] = r.stuck ? "stick" : "bounce";
     js["restitution"] = r.restitution;
     js["contact_time_s"] = r.contact_time;
-    js["energy_balance_error"] = r.energy_balance_error;
+    if (use_lammps)
+      js["energy_balance_error"] = Json();  // no LAMMPS counterpart (listed in "unavailable")
+    else
+      js["energy_balance_error"] = r.energy_balance_error;
     samples.push_back(js);
     if (!o.json)
       std::printf("  %-14.5g %-8s %-12.5f %-14.4g\n", v, r.stuck ? "stick" : "bounce", r.restitution, r.contact_time);
@@ -129,7 +161,8 @@ void run_collide(const CollideOptions& o) {
   }
   out["samples"] = samples;
   if (!o.no_vcrit) {
-    const auto vc = nbody::find_critical_velocity(s, 0.7 * predicted, 1.4 * predicted, o.precision);
+    const auto vc = nbody::find_critical_velocity([&](double v) { return collide_once(v).stuck; }, 0.7 * predicted,
+                                                  1.4 * predicted, o.precision);
     out["v_crit_measured_m_per_s"] = vc.v_crit;
     out["v_crit_bracket_m_per_s"] = Json(Json::Array{vc.v_stick, vc.v_bounce});
     out["v_crit_relative_precision"] = o.precision;
@@ -171,6 +204,7 @@ void setup_collide(CLI::App& app) {
                 "Switch contact forces on/off at the detecting step only (the plain scheme; for convergence studies)");
   cmd->add_flag("--list-models", o->list_models, "Print the sub-model registry and exit");
   cmd->add_flag("--json", o->json, "Print one JSON object in SI units");
+  o->engine.bind(cmd);
   nbody::ModelConfig defaults;  // head-on default: all Wada springs on, no damping, no asperities
   o->model.bind(cmd, defaults);
   cmd->callback([o] { run_collide(*o); });

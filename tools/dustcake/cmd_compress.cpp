@@ -17,6 +17,7 @@
 #include "dustcake/io/plot.hpp"
 #include "dustcake/experiments/common.hpp"
 #include "experiment_cli.hpp"
+#include "engine_options.hpp"
 #include "nbody_options.hpp"
 
 namespace dustcake::cli {
@@ -37,6 +38,7 @@ struct CompressCli {
   std::vector<double> snapshots;
   std::string snapshot_prefix, log;
   ModelOptions model;
+  EngineOptions engine;
 };
 
 Json summary_json(const experiments::Compression& c) {
@@ -117,6 +119,14 @@ void run_isotropic_cli(const CompressCli& o) {
   s.model = o.model.config();
   s.dt_fraction = o.model.dt_fraction;
   const auto agg = aggregate::read_aggregate(o.file);
+  const bool use_lammps = o.engine.lammps();
+  Json not_mapped = Json::array();
+  std::string dir;
+  if (use_lammps) {
+    not_mapped = EngineOptions::check_model(o.model, s.model, s.model);
+    if (!o.log.empty()) throw InputError("--log", o.log, "not with --engine lammps (LAMMPS writes its own log.lammps)");
+    dir = o.engine.dir(o.output, "compress");
+  }
   std::unique_ptr<std::ofstream> log;
   if (!o.log.empty()) {
     log = std::make_unique<std::ofstream>(o.log);
@@ -124,16 +134,18 @@ void run_isotropic_cli(const CompressCli& o) {
     log->precision(10);
     *log << "time_s,edge_m,volume_m3,pressure_Pa,filling_factor,coordination\n";
   }
-  const auto r = experiments::run_isotropic(agg, s, !o.quiet, [&log](const experiments::IsotropicSample& x) {
-    if (!log) return;
-    *log << x.time << "," << x.edge << "," << x.volume << "," << x.pressure << "," << x.filling_factor << ","
-         << x.coordination << "\n";
-    log->flush();
-  });
+  const auto r = use_lammps ? lammps::run_isotropic(agg, s, o.engine.run_options(), dir)
+                            : experiments::run_isotropic(agg, s, !o.quiet, [&log](const experiments::IsotropicSample& x) {
+                                if (!log) return;
+                                *log << x.time << "," << x.edge << "," << x.volume << "," << x.pressure << ","
+                                     << x.filling_factor << "," << x.coordination << "\n";
+                                log->flush();
+                              });
   std::ostringstream csv;
   csv.precision(10);
   csv << "# dustcake compress --periodic: " << r.grains << " grains, edge speed " << s.edge_speed << " m/s, dt " << r.dt
-      << " s, virial pressure\n";
+      << " s, virial pressure" << (use_lammps ? ", engine lammps (coordination: overlapping pairs, compute contact/atom)" : "")
+      << "\n";
   csv << "time_s,edge_m,volume_m3,pressure_Pa,filling_factor,coordination\n";
   for (const auto& x : r.samples)
     csv << x.time << "," << x.edge << "," << x.volume << "," << x.pressure << "," << x.filling_factor << ","
@@ -162,6 +174,7 @@ void run_isotropic_cli(const CompressCli& o) {
     j["dt_s"] = r.dt;
     j["steps"] = r.steps;
     j["stop_reason"] = r.stop_reason;
+    o.engine.add_json(j, dir, not_mapped, {});
     Json curve = Json::array();
     for (const auto& x : r.samples) {
       Json p = Json::object();
@@ -178,9 +191,114 @@ void run_isotropic_cli(const CompressCli& o) {
   }
 }
 
+experiments::CompressSetup wall_setup(const CompressCli& o) {
+  experiments::CompressSetup s;
+  s.walls = experiments::parse_wall_kind(o.walls);
+  s.wall_radius = quantity(o.wall_radius, units::dim::length, "--wall-radius");
+  s.wall_speed = quantity(o.speed, units::dim::velocity, "--speed");
+  s.wall_gap = quantity(o.gap, units::dim::length, "--gap");
+  if (!o.inner_radius.empty()) s.inner_radius = quantity(o.inner_radius, units::dim::length, "--inner-radius");
+  s.filter_steps = o.filter;
+  s.area = experiments::parse_area_mode(o.area);
+  if (o.pressure != "max-filter" && o.pressure != "mean") throw InputError("--pressure", o.pressure, "max-filter or mean");
+  s.mean_pressure = o.pressure == "mean";
+  s.start_contacts = o.start_contacts;
+  s.max_pressure = quantity(o.max_pressure, units::dim::pressure, "--max-pressure");
+  s.max_compression = o.max_compression;
+  if (!o.sample.empty()) s.sample_travel = quantity(o.sample, units::dim::length, "--sample");
+  if (!o.max_time.empty()) s.max_time = quantity(o.max_time, units::dim::time, "--max-time");
+  s.snapshot_filling_factors = o.snapshots;
+  s.model = o.model.config();
+  s.dt_fraction = o.model.dt_fraction;
+  return s;
+}
+
+void run_walls_lammps(const CompressCli& o) {
+  if (!o.resume.empty()) throw InputError("--resume", o.resume, "not with --engine lammps (LAMMPS runs are not checkpointed)");
+  if (!o.checkpoint.empty()) throw InputError("--checkpoint", o.checkpoint, "not with --engine lammps");
+  if (o.file.empty()) throw InputError("AGGREGATE", "(none)", "an aggregate file (.h5 or .xyz)");
+  experiments::CompressSetup s = wall_setup(o);
+  const Json not_mapped = EngineOptions::check_model(o.model, s.model, s.model);
+  const auto cake = aggregate::read_aggregate(o.file);
+  const std::string dir = o.engine.dir(o.output, "compress");
+  const auto r = lammps::run_compress(cake, s, o.engine.run_options(), dir);
+  std::ostringstream comment;
+  comment.precision(10);
+  comment << "dustcake compress --engine lammps: " << r.info.grains << " grains, walls grains, speed " << s.wall_speed
+          << " m/s, S0 " << r.info.initial_area << " m^2, inner radius " << r.info.inner_radius << " m, filter "
+          << s.filter_steps << " steps, area " << experiments::to_string(s.area) << "; contacts counted as overlaps";
+  io::write_file_atomic(o.output, experiments::compress_csv(r.samples, comment.str()));
+  if (!o.h5.empty()) experiments::write_compress_hdf5(r.info, r.samples, o.h5, process_command_line());
+  if (!o.plot.empty()) {
+    io::PlotSpec spec;
+    spec.title = "Compression on LAMMPS: " + std::to_string(r.info.grains) + " grains, " + format_number(s.wall_speed) + " m/s";
+    spec.xlabel = "pressure P [Pa]";
+    spec.ylabel = "filling factor (inner cylinder)";
+    spec.logx = true;
+    io::Series ser;
+    ser.label = "P (max-of-" + std::to_string(s.filter_steps) + " filter)";
+    for (const auto& x : r.samples) {
+      ser.x.push_back(x.pressure);
+      ser.y.push_back(x.filling_factor);
+    }
+    spec.series = {ser};
+    io::write_svg(spec, o.plot);
+  }
+  if (o.json) {
+    Json j = Json::object();
+    j["grains"] = static_cast<unsigned long>(r.info.grains);
+    j["walls"] = experiments::to_string(s.walls);
+    j["wall_speed_m_per_s"] = s.wall_speed;
+    j["wall_radius_m"] = s.wall_radius;
+    j["area_mode"] = experiments::to_string(s.area);
+    j["pressure_from"] = s.mean_pressure ? "mean" : "max-filter";
+    j["filter_steps"] = s.filter_steps;
+    j["model"] = r.info.model;
+    j["dt_s"] = r.info.dt;
+    j["steps"] = r.info.steps;
+    j["simulated_time_s"] = static_cast<double>(r.info.steps) * r.info.dt;
+    j["monomer_radius_m"] = r.info.monomer_radius;
+    j["inner_radius_m"] = r.info.inner_radius;
+    j["initial_height_m"] = r.info.initial_height;
+    j["initial_area_m2"] = r.info.initial_area;
+    j["stop_reason"] = r.info.stop_reason;
+    o.engine.add_json(j, dir, not_mapped, {"checkpoints", "snapshots"});
+    if (!r.samples.empty()) {
+      j["filling_factor_initial"] = r.samples.front().filling_factor;
+      j["filling_factor_final"] = r.samples.back().filling_factor;
+      double pmax = 0;
+      for (const auto& x : r.samples) pmax = std::max(pmax, x.pressure);
+      j["pressure_max_Pa"] = pmax;
+      j["cross_section_growth_hull"] = r.samples.back().growth_hull;
+      j["cross_section_growth_gyration"] = r.samples.back().growth_gyration;
+    }
+    Json curve = Json::array();
+    for (const auto& x : r.samples) {
+      Json p = Json::object();
+      p["pressure_Pa"] = x.pressure;
+      p["filling_factor"] = x.filling_factor;
+      p["filling_factor_error"] = x.filling_factor_error;
+      p["pressure_mean_Pa"] = x.pressure_mean;
+      p["cross_section_growth"] = x.growth_hull;
+      curve.push_back(p);
+    }
+    j["curve"] = curve;
+    j["complete"] = true;
+    std::cout << j.dump() << "\n";
+  } else {
+    std::cout << "compress (LAMMPS, deck in " << dir << "): " << r.info.grains << " grains, " << r.info.steps
+              << " steps (dt " << format_number(r.info.dt) << " s), " << r.samples.size() << " samples -> " << o.output
+              << "\n  " << r.info.stop_reason << "\n";
+  }
+}
+
 void run_compress(const CompressCli& o) {
   if (o.periodic) {
     run_isotropic_cli(o);
+    return;
+  }
+  if (o.engine.lammps()) {
+    run_walls_lammps(o);
     return;
   }
   std::unique_ptr<experiments::Compression> c;
@@ -188,24 +306,7 @@ void run_compress(const CompressCli& o) {
     c = std::make_unique<experiments::Compression>(experiments::read_checkpoint(o.resume));
   } else {
     if (o.file.empty()) throw InputError("AGGREGATE", "(none)", "an aggregate file (.h5 or .xyz), or --resume CHECKPOINT");
-    experiments::CompressSetup s;
-    s.walls = experiments::parse_wall_kind(o.walls);
-    s.wall_radius = quantity(o.wall_radius, units::dim::length, "--wall-radius");
-    s.wall_speed = quantity(o.speed, units::dim::velocity, "--speed");
-    s.wall_gap = quantity(o.gap, units::dim::length, "--gap");
-    if (!o.inner_radius.empty()) s.inner_radius = quantity(o.inner_radius, units::dim::length, "--inner-radius");
-    s.filter_steps = o.filter;
-    s.area = experiments::parse_area_mode(o.area);
-    if (o.pressure != "max-filter" && o.pressure != "mean") throw InputError("--pressure", o.pressure, "max-filter or mean");
-    s.mean_pressure = o.pressure == "mean";
-    s.start_contacts = o.start_contacts;
-    s.max_pressure = quantity(o.max_pressure, units::dim::pressure, "--max-pressure");
-    s.max_compression = o.max_compression;
-    if (!o.sample.empty()) s.sample_travel = quantity(o.sample, units::dim::length, "--sample");
-    if (!o.max_time.empty()) s.max_time = quantity(o.max_time, units::dim::time, "--max-time");
-    s.snapshot_filling_factors = o.snapshots;
-    s.model = o.model.config();
-    s.dt_fraction = o.model.dt_fraction;
+    experiments::CompressSetup s = wall_setup(o);
     const auto cake = aggregate::read_aggregate(o.file);
     c = std::make_unique<experiments::Compression>(cake, s);
   }
@@ -288,6 +389,7 @@ void setup_compress(CLI::App& app) {
   cmd->add_option("--resume", o->resume, "Continue the run saved in this checkpoint (AGGREGATE and set-up options are taken from it)");
   cmd->add_option("--stop-after", o->stop_after, "Stop after N steps of this call (writes the checkpoint; for tests)")->capture_default_str();
   o->model.bind(cmd, experiments::pd08_model());
+  o->engine.bind(cmd);
   cmd->callback([o] { run_compress(*o); });
 }
 

@@ -82,6 +82,10 @@ aggregate::Aggregate load_aggregate(const ExportCli& o, const lammps::MappingOpt
 void run_export(const ExportCli& o) {
   if (o.output.empty()) throw InputError("-o", "(missing)", "an output directory");
   const auto exp = lammps::parse_experiment(o.experiment);
+  if (exp != lammps::Experiment::collide && exp != lammps::Experiment::compress && exp != lammps::Experiment::wave)
+    throw InputError("--experiment", o.experiment,
+                     "compress, wave or collide (release, response and isotropic decks are written by the experiment "
+                     "commands with --engine lammps --lammps-dir DIR)");
   lammps::DeckOptions d;
   d.mapping.damping = lammps::parse_damping(o.damping);
   d.mapping.twisting = lammps::parse_twisting(o.twisting);
@@ -132,6 +136,7 @@ void run_export(const ExportCli& o) {
       deck = lammps::build_wave_deck(agg, mats, w, d);
       break;
     }
+    default: break;
   }
   lammps::write_deck(deck, o.output);
   if (o.json) {
@@ -234,8 +239,14 @@ void run_run(const RunCli& o) {
       j["sound_speed_m_per_s"] = w.sound_speed;
       break;
     }
+    case lammps::Experiment::release:
+    case lammps::Experiment::response:
+    case lammps::Experiment::isotropic:
+      // Matched-protocol decks: their analysis belongs to the experiment command that wrote them.
+      j["note"] = "deck of an experiment command with --engine lammps: ran it; that command analyses the output";
+      break;
   }
-  j["csv"] = csv;
+  if (!csv.empty()) j["csv"] = csv;
   if (o.json) {
     std::cout << j.dump() << "\n";
   } else {

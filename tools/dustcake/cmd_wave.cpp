@@ -11,6 +11,7 @@
 #include "commands.hpp"
 #include "dustcake/core/json.hpp"
 #include "dustcake/nbody/experiments.hpp"
+#include "engine_options.hpp"
 #include "nbody_options.hpp"
 
 namespace dustcake::cli {
@@ -25,6 +26,7 @@ struct ChainOptions {
   double threshold = 0.01;
   bool json = false;
   ModelOptions model;
+  EngineOptions engine;
 };
 
 Json criteria_json(const nbody::ChainResult& r) {
@@ -49,10 +51,24 @@ void run_chain(const ChainOptions& o) {
   s.dt_fraction = o.model.dt_fraction;
   const auto arrival = nbody::parse_arrival(o.arrival);
   if (o.amplitudes.empty()) throw InputError("--amplitude", "(none)", "one or more values in units of delta0");
+  const bool use_lammps = o.engine.lammps();
+  Json not_mapped = Json::array();
+  std::string dir;
+  if (use_lammps) {
+    not_mapped = EngineOptions::check_model(o.model, s.model, s.model);
+    dir = o.engine.dir("", "chain");
+  }
   std::vector<nbody::ChainResult> res;
+  int run_no = 0;
   for (double A : o.amplitudes) {
     s.amplitude = A;
-    res.push_back(nbody::simulate_chain(s));
+    if (use_lammps) {
+      // The embedded protocol on LAMMPS: the same chain, displacement and arrival analysis.
+      const std::string sub = o.amplitudes.size() > 1 ? dir + "/A" + std::to_string(run_no++) : dir;
+      res.push_back(lammps::run_chain(s, o.engine.run_options(), sub));
+    } else {
+      res.push_back(nbody::simulate_chain(s));
+    }
   }
   const auto& r0 = res.front();
   if (o.json) {
@@ -62,6 +78,7 @@ void run_chain(const ChainOptions& o) {
     out["radius_m"] = s.radius;
     out["grains"] = s.grains;
     out["model"] = ModelOptions::to_json(s.model, s.dt_fraction);
+    o.engine.add_json(out, dir, not_mapped, {});
     out["amplitude_delta0"] = o.amplitudes.front();
     out["arrival"] = nbody::to_string(arrival);
     out["threshold_fraction"] = o.threshold;
@@ -88,6 +105,7 @@ void run_chain(const ChainOptions& o) {
   }
   std::printf("wave chain: %d x %s, r0 = %s m; distance (n-1)(2 r0 - delta0) = %s m\n", s.grains,
               s.material.name.c_str(), format_number(s.radius).c_str(), format_number(r0.distance).c_str());
+  if (use_lammps) std::printf("  engine: LAMMPS (%d rank(s)), deck in %s\n", o.engine.ranks, dir.c_str());
   std::printf("  analytic (PD08 eq. 4.29): %.2f m/s for n = %d, %.2f m/s for n -> inf\n", r0.analytic, s.grains,
               r0.analytic_infinite);
   std::printf("  %-10s %-26s %-26s %-26s\n", "A/delta0", "velocity-peak [s, m/s]", "half-max [s, m/s]",
@@ -122,6 +140,7 @@ CLI::App* setup_wave(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--json", o->json, "Print one JSON object in SI units");
   o->model.bind(cmd, nbody::ModelConfig{});
+  o->engine.bind(cmd);
   cmd->callback([o] { run_chain(*o); });
   return wave;
 }

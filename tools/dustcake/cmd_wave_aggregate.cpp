@@ -18,6 +18,7 @@
 #include "dustcake/experiments/wave.hpp"
 #include "dustcake/io/atomic_file.hpp"
 #include "dustcake/io/plot.hpp"
+#include "engine_options.hpp"
 #include "nbody_options.hpp"
 
 namespace dustcake::cli {
@@ -31,6 +32,7 @@ struct WaveAggOptions {
   std::string csv, plot, plot_speeds;
   bool json = false;
   ModelOptions model;
+  EngineOptions engine;
 };
 
 Eigen::Vector3d parse_direction(const std::string& s) {
@@ -71,6 +73,16 @@ void run_wave_aggregate(const WaveAggOptions& o) {
   out["criterion"] = experiments::to_string(s.criterion);
   out["model"] = ModelOptions::to_json(s.model, s.dt_fraction);
   out["rolling_multiplier"] = s.rolling_multiplier;
+  const bool use_lammps = o.engine.lammps();
+  Json not_mapped = Json::array();
+  std::string dir;
+  if (use_lammps) {
+    not_mapped = EngineOptions::check_model(o.model, s.model, s.model);
+    out["model"] = ModelOptions::to_json(s.model, s.dt_fraction);
+    dir = o.engine.dir(o.csv, "wave");
+  }
+  o.engine.add_json(out, dir, not_mapped, {});
+  int run_no = 0;
   Json runs = Json::array();
   std::ostringstream csv;
   csv.precision(10);
@@ -93,7 +105,9 @@ void run_wave_aggregate(const WaveAggOptions& o) {
     for (std::size_t kf = 0; kf < forces.size(); ++kf) {
       const double F = forces[kf];
       s.force = F;
-      const auto r = experiments::simulate_wave(agg, s);
+      const std::string sub = dir + "/run" + std::to_string(run_no++);
+      const auto r = use_lammps ? lammps::run_wave(agg, s, o.engine.run_options(), sub, true)
+                                : experiments::simulate_wave(agg, s);
       // Analytic reference speeds of the material (first grain's), PD08 eqs. 4.29 and 4.33 (n -> infinity).
       const auto mat = find_material(agg.materials.front());
       const auto pair = contact::pair_properties(mat, r.monomer_radius, contact::Geometry::sphere_sphere,
@@ -121,6 +135,7 @@ void run_wave_aggregate(const WaveAggOptions& o) {
       j["chain_speed_analytic_m_per_s"] = c_chain;
       j["steps"] = r.steps;
       j["dt_s"] = r.dt;
+      if (use_lammps) j["lammps_dir"] = sub;
       Json prof = Json::array();
       io::Series ser;
       ser.label = file + ", F = " + format_number(F) + " N";
@@ -209,6 +224,7 @@ void setup_wave_aggregate(CLI::App* wave) {
                    "SVG of the far-end speed versus filling factor with the analytic rolling and chain speeds");
   wave->add_flag("--json", o->json, "Print JSON (SI units)");
   o->model.bind(wave, experiments::pd08_model());
+  o->engine.bind(wave);
   wave->callback([o, wave] {
     if (!wave->get_subcommands().empty()) return;  // `wave chain` ran
     if (o->files.empty()) throw InputError("wave", "(nothing)", "a subcommand (chain) or AGGREGATE file(s) with --force");

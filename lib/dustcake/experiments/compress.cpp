@@ -495,16 +495,23 @@ void run(Compression& c, const RunControl& rc) {
 std::string compress_csv(const Compression& c) {
   std::ostringstream os;
   os.precision(10);
-  os << "# dustcake compress: " << c.grains() << " grains, walls " << to_string(c.setup().walls) << ", speed "
+  os << "dustcake compress: " << c.grains() << " grains, walls " << to_string(c.setup().walls) << ", speed "
      << c.setup().wall_speed << " m/s, S0 " << c.initial_area() << " m^2, inner radius " << c.inner_radius()
-     << " m, filter " << c.setup().filter_steps << " steps, area " << to_string(c.setup().area) << "\n";
+     << " m, filter " << c.setup().filter_steps << " steps, area " << to_string(c.setup().area);
+  return compress_csv(c.samples(), os.str());
+}
+
+std::string compress_csv(const std::vector<CompressSample>& samples, const std::string& comment) {
+  std::ostringstream os;
+  os.precision(10);
+  os << "# " << comment << "\n";
   bool first = true;
   for (const auto& col : columns()) {
     os << (first ? "" : ",") << col.name;
     first = false;
   }
   os << "\n";
-  for (const auto& s : c.samples()) {
+  for (const auto& s : samples) {
     first = true;
     for (const auto& col : columns()) {
       os << (first ? "" : ",");
@@ -519,7 +526,28 @@ std::string compress_csv(const Compression& c) {
   return os.str();
 }
 
+CompressRunInfo run_info(const Compression& c) {
+  CompressRunInfo r;
+  r.setup = c.setup();
+  r.dt = c.system().dt();
+  r.grains = c.grains();
+  r.monomer_radius = c.monomer_radius();
+  r.inner_radius = c.inner_radius();
+  r.initial_height = c.initial_height();
+  r.initial_area = c.initial_area();
+  r.initial_hull_area = c.initial_hull_area();
+  r.steps = c.steps();
+  r.stop_reason = c.stop_reason();
+  r.model = nbody::ContactModel(c.setup().model).describe();
+  return r;
+}
+
 void write_compress_hdf5(const Compression& c, const std::string& path, const std::string& command_line) {
+  write_compress_hdf5(run_info(c), c.samples(), path, command_line);
+}
+
+void write_compress_hdf5(const CompressRunInfo& c, const std::vector<CompressSample>& samples, const std::string& path,
+                         const std::string& command_line) {
   io::AtomicOutput out(path);
   {
     h5::Handle f = h5::create_file(out.tmp_path());
@@ -527,29 +555,30 @@ void write_compress_hdf5(const Compression& c, const std::string& path, const st
     h5::attr_double(f, "format_version", 1);
     h5::attr_string(f, "dustcake_version", std::string(version_string) + " (" + git_sha + ")");
     h5::attr_string(f, "command_line", command_line);
-    const auto& s = c.setup();
+    h5::attr_string(f, "engine", c.engine);
+    const auto& s = c.setup;
     h5::attr_string(f, "walls", to_string(s.walls));
     h5::attr_string(f, "area_mode", to_string(s.area));
     h5::attr_string(f, "pressure_from", s.mean_pressure ? "mean" : "max-filter");
-    h5::attr_string(f, "model", nbody::ContactModel(s.model).describe());
+    h5::attr_string(f, "model", c.model);
     h5::attr_double(f, "wall_radius_m", s.wall_radius);
     h5::attr_double(f, "wall_speed_m_per_s", s.wall_speed);
-    h5::attr_double(f, "dt_s", c.system().dt());
+    h5::attr_double(f, "dt_s", c.dt);
     h5::attr_double(f, "dt_fraction", s.dt_fraction);
     h5::attr_double(f, "filter_steps", s.filter_steps);
     h5::attr_double(f, "start_contacts", s.start_contacts);
-    h5::attr_double(f, "grains", static_cast<double>(c.grains()));
-    h5::attr_double(f, "monomer_radius_m", c.monomer_radius());
-    h5::attr_double(f, "inner_radius_m", c.inner_radius());
-    h5::attr_double(f, "initial_height_m", c.initial_height());
-    h5::attr_double(f, "initial_area_m2", c.initial_area());
-    h5::attr_double(f, "initial_hull_area_m2", c.initial_hull_area());
-    h5::attr_double(f, "steps", static_cast<double>(c.steps()));
-    h5::attr_string(f, "stop_reason", c.stop_reason());
+    h5::attr_double(f, "grains", static_cast<double>(c.grains));
+    h5::attr_double(f, "monomer_radius_m", c.monomer_radius);
+    h5::attr_double(f, "inner_radius_m", c.inner_radius);
+    h5::attr_double(f, "initial_height_m", c.initial_height);
+    h5::attr_double(f, "initial_area_m2", c.initial_area);
+    h5::attr_double(f, "initial_hull_area_m2", c.initial_hull_area);
+    h5::attr_double(f, "steps", static_cast<double>(c.steps));
+    h5::attr_string(f, "stop_reason", c.stop_reason);
     h5::Handle g = h5::create_group(f, "curve", path);
     for (const auto& col : columns()) {
       std::vector<double> v;
-      for (const auto& smp : c.samples()) v.push_back(col.d ? smp.*(col.d) : static_cast<double>(smp.*(col.l)));
+      for (const auto& smp : samples) v.push_back(col.d ? smp.*(col.d) : static_cast<double>(smp.*(col.l)));
       h5::write_doubles(g, col.name, v, path);
     }
   }

@@ -121,6 +121,10 @@ class Compression {
   double initial_area() const { return m_S0; }       ///< S0 [m^2]
   double initial_hull_area() const { return m_A0; }  ///< hull cross-section at t = 0 [m^2]
   double inner_radius() const { return m_Rin; }
+  /// Axis (x, y) of the inner cylinder and of the wall grains [m].
+  Eigen::Vector2d axis() const { return m_axis; }
+  /// Wall-grain centres (or flat-wall planes) at t = 0: bottom, top [m].
+  std::pair<double, double> wall_z0() const { return {m_z_bot0, m_z_top0}; }
   double monomer_radius() const { return m_r0; }
   std::size_t grains() const { return m_free.size(); }
   /// The filling factor of the inner cylinder now (exact partial volumes) and with radius R_in - r0.
@@ -173,7 +177,24 @@ void run(Compression& c, const RunControl& rc);
 
 /// CSV of the samples (header line with units, then one row per sample).
 std::string compress_csv(const Compression& c);
+/// The same CSV for samples from elsewhere (lammps::run_compress), with `comment` as its "# " line.
+std::string compress_csv(const std::vector<CompressSample>& samples, const std::string& comment);
 /// HDF5 of the curve: datasets per column + the run's parameters as attributes. Atomic.
 void write_compress_hdf5(const Compression& c, const std::string& path, const std::string& command_line);
+
+/// What the curve files record about a run: a Compression's (run_info), or a LAMMPS run's (lammps::run_compress).
+struct CompressRunInfo {
+  CompressSetup setup;
+  std::string engine = "embedded";
+  std::string model;           ///< description of the contact model
+  double dt = 0;               ///< [s]
+  std::size_t grains = 0;
+  double monomer_radius = 0, inner_radius = 0, initial_height = 0, initial_area = 0, initial_hull_area = 0;
+  long steps = 0;
+  std::string stop_reason;
+};
+CompressRunInfo run_info(const Compression& c);
+void write_compress_hdf5(const CompressRunInfo& info, const std::vector<CompressSample>& samples, const std::string& path,
+                         const std::string& command_line);
 
 }  // namespace dustcake::experiments

@@ -18,7 +18,7 @@ std::string to_string(Response r) { return r == Response::displacement ? "displa
 
 WaveSetup::WaveSetup() : model(pd08_model()) {}
 
-WaveResult simulate_wave(const aggregate::Aggregate& agg, const WaveSetup& s) {
+WavePlan plan_wave(const aggregate::Aggregate& agg, const WaveSetup& s) {
   require_in_range("--force", s.force, 0.0, 1.0, "N");
   require_in_range("--push-depth", s.push_depth, 0.0, 1e-3, "m", true);
   require_in_range("--threshold", s.threshold, 0.0, 1.0, s.criterion == Response::displacement ? "m" : "m/s", true);
@@ -27,7 +27,9 @@ WaveResult simulate_wave(const aggregate::Aggregate& agg, const WaveSetup& s) {
   require_in_range("--rolling-multiplier", s.rolling_multiplier, 0.0, 1e6, "");
   const double dn = s.direction.norm();
   if (!(dn > 0.0)) throw InputError("--direction", "(zero)", "a non-zero vector");
+  WavePlan plan;
   const Eigen::Vector3d dir = s.direction / dn;
+  plan.direction = dir;
   const std::size_t n = agg.size();
   if (n < 2) throw InputError("aggregate", std::to_string(n) + " grains", ">= 2 grains");
   if (agg.any_periodic()) throw InputError("aggregate", "periodic", "an open aggregate (push from one side)");
@@ -43,27 +45,18 @@ WaveResult simulate_wave(const aggregate::Aggregate& agg, const WaveSetup& s) {
   double rear = 1e300;
   for (std::size_t i = 0; i < n; ++i)
     if (ncont[i] > 0) rear = std::min(rear, agg.position[i].dot(dir));
-  std::vector<Material> mats;
   for (const auto& name : agg.materials) {
     Material m = find_material(name);
     m.rolling_multiplier *= s.rolling_multiplier;
-    mats.push_back(m);
+    plan.materials.push_back(m);
   }
-  nbody::EngineOptions opt;
-  opt.model = s.model;
-  opt.dt_fraction = s.dt_fraction;
-  nbody::System sys(agg, mats, opt);
-  WaveResult res;
+  WaveResult& res = plan.result;
   res.monomer_radius = r0;
-  std::vector<int> pushed;
   for (std::size_t i = 0; i < n; ++i)
-    if (ncont[i] > 0 && agg.position[i].dot(dir) - rear <= depth) pushed.push_back(static_cast<int>(i));
-  res.pushed = static_cast<int>(pushed.size());
-  for (int i : pushed) sys.set_external_force(i, dir * (s.force / static_cast<double>(pushed.size())));
-  sys.refresh_forces();
+    if (ncont[i] > 0 && agg.position[i].dot(dir) - rear <= depth) plan.pushed.push_back(static_cast<int>(i));
+  res.pushed = static_cast<int>(plan.pushed.size());
   std::vector<char> is_pushed(n, 0);
-  for (int i : pushed) is_pushed[static_cast<std::size_t>(i)] = 1;
-  std::vector<int> watch;
+  for (int i : plan.pushed) is_pushed[static_cast<std::size_t>(i)] = 1;
   for (std::size_t i = 0; i < n; ++i) {
     if (ncont[i] == 0) {
       ++res.isolated;
@@ -79,7 +72,22 @@ WaveResult simulate_wave(const aggregate::Aggregate& agg, const WaveSetup& s) {
   if (res.grains.empty()) throw InputError("aggregate", "no grain beyond the pushed layer", "an aggregate thicker than --push-depth");
   res.threshold = s.threshold > 0 ? s.threshold : (s.criterion == Response::displacement ? 1e-10 : 1e-3);
   // Default: until every grain responded, at most L / (1 m/s) (slower signals are not sound).
-  const double t_max = s.duration > 0 ? s.duration : res.length / 1.0;
+  plan.t_max = s.duration > 0 ? s.duration : res.length / 1.0;
+  return plan;
+}
+
+WaveResult simulate_wave(const aggregate::Aggregate& agg, const WaveSetup& s) {
+  WavePlan plan = plan_wave(agg, s);
+  const Eigen::Vector3d dir = plan.direction;
+  const std::size_t n = agg.size();
+  nbody::EngineOptions opt;
+  opt.model = s.model;
+  opt.dt_fraction = s.dt_fraction;
+  nbody::System sys(agg, plan.materials, opt);
+  WaveResult res = plan.result;
+  for (int i : plan.pushed) sys.set_external_force(i, dir * (s.force / static_cast<double>(plan.pushed.size())));
+  sys.refresh_forces();
+  const double t_max = plan.t_max;
   std::vector<double> x0(n);
   for (std::size_t i = 0; i < n; ++i) x0[i] = sys.positions()[i].dot(dir);
   std::vector<double> prev(res.grains.size(), 0.0);
@@ -106,10 +114,17 @@ WaveResult simulate_wave(const aggregate::Aggregate& agg, const WaveSetup& s) {
   }
   res.simulated_time = sys.time();
   res.dt = sys.dt();
+  finish_wave(res, s);
+  return res;
+}
+
+void finish_wave(WaveResult& res, const WaveSetup& s) {
+  const double r0 = res.monomer_radius;
   // Statistics.
   const double far = (1.0 - s.far_fraction) * res.length;
   double sum = 0, st = 0, stt = 0, sd = 0, std_ = 0;
   int nf = 0, nr = 0;
+  res.far_max_time = 0;
   for (const auto& g : res.grains) {
     if (g.time < 0) continue;
     ++nr;
@@ -131,7 +146,7 @@ WaveResult simulate_wave(const aggregate::Aggregate& agg, const WaveSetup& s) {
   }
   const double bin = s.bin > 0 ? s.bin : 2.0 * r0;
   const int nb = static_cast<int>(std::floor(res.length / bin)) + 1;
-  res.profile.resize(static_cast<std::size_t>(nb));
+  res.profile.assign(static_cast<std::size_t>(nb), WaveBin{});
   for (int b = 0; b < nb; ++b) res.profile[static_cast<std::size_t>(b)].distance = (b + 0.5) * bin;
   for (const auto& g : res.grains) {
     if (g.time < 0) continue;
@@ -145,7 +160,6 @@ WaveResult simulate_wave(const aggregate::Aggregate& agg, const WaveSetup& s) {
       B.mean_speed /= B.grains;
       B.mean_time /= B.grains;
     }
-  return res;
 }
 
 }  // namespace dustcake::experiments

@@ -63,6 +63,19 @@ struct WaveResult {
 
 WaveResult simulate_wave(const aggregate::Aggregate& agg, const WaveSetup& s);
 
+/// The protocol of simulate_wave before any stepping, shared with the LAMMPS run (lammps::run_wave) so that
+/// both engines push the same grains and time the same ones by the same threshold.
+struct WavePlan {
+  Eigen::Vector3d direction;          ///< unit push direction
+  std::vector<int> pushed;            ///< grains of the pushed layer (each gets force / pushed.size())
+  std::vector<Material> materials;    ///< the aggregate's, with rolling_multiplier applied
+  WaveResult result;                  ///< grains (watched, distances), length, pushed, isolated, threshold, r0
+  double t_max = 0;                   ///< simulated time limit [s]
+};
+WavePlan plan_wave(const aggregate::Aggregate& agg, const WaveSetup& s);
+/// The statistics of simulate_wave (responded, far-end mean, front fit, profile) from res.grains' times.
+void finish_wave(WaveResult& res, const WaveSetup& s);
+
 /// Sound speed versus filling factor: each cake (e.g. compression snapshots) probed with the same set-up.
 struct WavePhiPoint {
   double filling_factor = 0;  ///< of the cake (stats' filling factor, as given) [1]

@@ -21,6 +21,9 @@ std::string_view to_string(Experiment e) {
     case Experiment::collide: return "collide";
     case Experiment::compress: return "compress";
     case Experiment::wave: return "wave";
+    case Experiment::release: return "release";
+    case Experiment::response: return "response";
+    case Experiment::isotropic: return "isotropic";
   }
   return "?";
 }
@@ -28,6 +31,9 @@ Experiment parse_experiment(std::string_view s) {
   if (s == "collide") return Experiment::collide;
   if (s == "compress") return Experiment::compress;
   if (s == "wave") return Experiment::wave;
+  if (s == "release") return Experiment::release;
+  if (s == "response") return Experiment::response;
+  if (s == "isotropic") return Experiment::isotropic;
   throw InputError("--experiment", std::string(s), "compress, wave or collide");
 }
 
@@ -44,6 +50,9 @@ struct Common {
   double period = inf;        // shortest normal period of any pair [s]
   double skin = 0;
   double r_min = 0, r_max = 0;
+  std::string boundary = "m m m";
+  bool fixed_box = false;          // use box_lo/box_hi (periodic decks) instead of the grains' box + padding
+  Eigen::Vector3d box_lo{0, 0, 0}, box_hi{0, 0, 0};
   std::ostringstream header, setup;
   const GranularCoefficients& coeff(int ti, int tj) const {  // 1-based types
     if (ti > tj) std::swap(ti, tj);
@@ -151,7 +160,7 @@ void make_common(Common& c, const aggregate::Aggregate& agg, const std::vector<M
     << fmt_short(c.period) << " s.\n\n";
 
   auto& s = c.setup;
-  s << "units si\natom_style sphere\natom_modify map array\ndimension 3\nboundary m m m\nnewton off\n"
+  s << "units si\natom_style sphere\natom_modify map array\ndimension 3\nboundary " << c.boundary << "\nnewton off\n"
        "comm_style tiled\ncomm_modify vel yes\n";
   s << "read_data " << kDataFile << "\n";
   s << "\n";
@@ -213,6 +222,10 @@ void finish(Common& c, const std::string& body, long steps, int thermo_every) {
   const Eigen::Vector3d pad = Eigen::Vector3d::Constant(2.0 * c.r_max);
   lo -= pad;
   hi += pad;
+  if (c.fixed_box) {
+    lo = c.box_lo;
+    hi = c.box_hi;
+  }
   d.steps = steps;
   d.data = data_file_text(d.grains, lo, hi, data_comment(c));
   std::ostringstream in;
@@ -386,6 +399,177 @@ Deck build_wave_deck(const aggregate::Aggregate& agg, const std::vector<Material
   add_meta(d, "chain_sound_speed", c_chain);
   add_meta(d, "dump_every", std::to_string(every));
   finish(c, b.str(), steps, static_cast<int>(steps / 20));
+  return c.deck;
+}
+
+namespace {
+// "group NAME id a b c ..." (50 ids a line; LAMMPS appends to a group named again).
+std::string group_by_ids(const std::string& name, const std::vector<int>& idx0) {
+  std::ostringstream b;
+  for (std::size_t k = 0; k < idx0.size(); ++k) {
+    if (k % 50 == 0) b << (k ? "\n" : "") << "group " << name << " id";
+    b << ' ' << idx0[k] + 1;
+  }
+  b << "\n";
+  return b.str();
+}
+}  // namespace
+
+Deck build_release_deck(const aggregate::Aggregate& agg, const std::vector<Material>& materials, const ReleaseSpec& spec,
+                        const DeckOptions& opt) {
+  if (spec.record < 0 || spec.record >= static_cast<int>(agg.size()))
+    throw InputError("recorded grain", std::to_string(spec.record), "0 .. " + std::to_string(agg.size() - 1));
+  Common c;
+  make_common(c, agg, materials, opt, Experiment::release, 0);
+  Deck& d = c.deck;
+  const long steps = steps_for(spec.duration, d.timestep);
+  const int id = spec.record + 1;
+  std::ostringstream b;
+  b << "# Release from rest; position and velocity of grain " << id << " every step\n";
+  b << "fix out all print 1 \"$(step) $(time) $(x[" << id << "]:%.17g) $(y[" << id << "]:%.17g) $(z[" << id
+    << "]:%.17g) $(vx[" << id << "]:%.17g) $(vy[" << id << "]:%.17g) $(vz[" << id << "]:%.17g)\" file " << kRecordOut
+    << " screen no title \"# step time x y z vx vy vz\"\n";
+  b << "run " << steps << "\n";
+  add_meta(d, "record_id", std::to_string(id));
+  finish(c, b.str(), steps, static_cast<int>(steps / 20));
+  return c.deck;
+}
+
+Deck build_response_deck(const aggregate::Aggregate& agg, const std::vector<Material>& materials,
+                         const ResponseSpec& spec, const DeckOptions& opt) {
+  if (spec.pushed.empty()) throw InputError("pushed grains", "none", "at least one");
+  if (spec.watched.empty()) throw InputError("watched grains", "none", "at least one");
+  require_in_range("threshold", spec.threshold, 0.0, 1.0, spec.velocity_criterion ? "m/s" : "m");
+  const double dn = spec.direction.norm();
+  if (!(std::abs(dn - 1.0) < 1e-9)) throw InputError("direction", fmt_short(dn), "a unit vector");
+  for (int i : spec.pushed)
+    if (i < 0 || i >= static_cast<int>(agg.size())) throw InputError("pushed grain", std::to_string(i), "a grain index");
+  for (int i : spec.watched)
+    if (i < 0 || i >= static_cast<int>(agg.size())) throw InputError("watched grain", std::to_string(i), "a grain index");
+  Common c;
+  make_common(c, agg, materials, opt, Experiment::response, 0);
+  Deck& d = c.deck;
+  const long steps = steps_for(spec.duration, d.timestep);
+  const Eigen::Vector3d& n = spec.direction;
+  const Eigen::Vector3d& F = spec.force_per_grain;
+  std::ostringstream b;
+  b << "# Push: force (" << fmt_short(F.x()) << ", " << fmt_short(F.y()) << ", " << fmt_short(F.z()) << ") N on each of "
+    << spec.pushed.size() << " grains; response of " << spec.watched.size() << " grains: "
+    << (spec.velocity_criterion ? "velocity" : "displacement") << " along (" << fmt_short(n.x()) << ", "
+    << fmt_short(n.y()) << ", " << fmt_short(n.z()) << ") >= " << fmt_short(spec.threshold) << "\n";
+  b << group_by_ids("pushed", spec.pushed);
+  b << group_by_ids("watched", spec.watched);
+  b << "fix push pushed addforce " << fmt(F.x()) << ' ' << fmt(F.y()) << ' ' << fmt(F.z()) << "\n";
+  if (spec.velocity_criterion) {
+    b << "variable y atom vx*" << fmt(n.x()) << "+vy*" << fmt(n.y()) << "+vz*" << fmt(n.z()) << "\n";
+  } else {
+    b << "compute d all displace/atom\n";
+    b << "variable y atom c_d[1]*" << fmt(n.x()) << "+c_d[2]*" << fmt(n.y()) << "+c_d[3]*" << fmt(n.z()) << "\n";
+  }
+  // Response time, kept per atom by fix store/state (t = 0: not yet). ta is evaluated before fix yp stores this
+  // step's y, so f_yp is the previous step's value: linear interpolation inside the step, as the embedded engine.
+  // (No ternary() in this version: the guard (y == y_prev) keeps the unused branch finite.)
+  b << "variable thr equal " << fmt(spec.threshold) << "\n";
+  b << "variable hit atom (f_ta==0)*(v_y>=v_thr)\n";
+  b << "variable tnew atom time-dt+dt*(v_thr-f_yp)/(v_y-f_yp+(v_y==f_yp))\n";
+  b << "variable ta atom v_hit*v_tnew+(1-v_hit)*f_ta\n";
+  b << "fix ta all store/state 1 v_ta\n";
+  b << "fix yp all store/state 1 v_y\n";
+  b << "variable done atom f_ta>0\n";
+  b << "compute ndone watched reduce sum v_done\n";
+  b << "variable waiting equal " << spec.watched.size() << "-c_ndone\n";
+  b << "thermo_style custom step time c_ndone ke\n";
+  b << "fix halt all halt 1 v_waiting == 0 error continue\n";
+  b << "run " << steps << "\n";
+  b << "write_dump watched custom " << kResponseDump << " id f_ta modify sort id format float %.17g\n";
+  add_meta(d, "threshold", spec.threshold);
+  add_meta(d, "watched", std::to_string(spec.watched.size()));
+  finish(c, b.str(), steps, std::max<long>(1, steps / 20));
+  return c.deck;
+}
+
+Deck build_isotropic_deck(const aggregate::Aggregate& agg, const std::vector<Material>& materials,
+                          const IsotropicSpec& spec, const DeckOptions& opt) {
+  require_in_range("--speed", spec.edge_speed, 0.0, 100.0, "m/s");
+  if (spec.sample_steps < 1) throw InputError("sample steps", std::to_string(spec.sample_steps), ">= 1");
+  if (spec.steps < 1) throw InputError("steps", std::to_string(spec.steps), ">= 1");
+  const Eigen::Vector3d L = spec.box_hi - spec.box_lo;
+  if (!(L.minCoeff() > 0)) throw InputError("periodic box", "empty", "box_hi > box_lo in x, y and z");
+  Common c;
+  c.boundary = "p p p";
+  c.fixed_box = true;
+  c.box_lo = spec.box_lo;
+  c.box_hi = spec.box_hi;
+  make_common(c, agg, materials, opt, Experiment::isotropic, 0);
+  Deck& d = c.deck;
+  for (std::size_t i = 0; i < d.grains.position.size(); ++i)
+    for (int k = 0; k < 3; ++k)
+      if (d.grains.position[i][k] < spec.box_lo[k] || d.grains.position[i][k] >= spec.box_hi[k])
+        throw InputError("grain " + std::to_string(i + 1), "outside the periodic box", "positions inside [box_lo, box_hi)");
+  const double L0 = L.mean();
+  const double erate = -spec.edge_speed / L0;  // L_k(t) = L_k0 (1 - v t / L0): mean edge L0 - v t
+  const long S = spec.sample_steps;
+  std::ostringstream b;
+  b << "# Isotropic compression: every edge shrinks affinely, mean edge L0 - v t, v = " << fmt_short(spec.edge_speed)
+    << " m/s, L0 = " << fmt_short(L0) << " m\n";
+  b << "fix shrink all deform 1 x erate " << fmt(erate) << " y erate " << fmt(erate) << " z erate " << fmt(erate)
+    << " remap x\n";
+  b << "fix bal all balance 1000 1.1 rcb\n";
+  // compute pressure: (2 KE_trans + sum r_ij . F_ij) / (3 V), the pair virial of pair granular (ev_tally_xyz
+  // with the full contact force), i.e. the embedded engine's System::virial_pressure.
+  b << "compute p all pressure thermo_temp\n";
+  b << "fix pav all ave/time 1 " << S << ' ' << S << " c_p\n";
+  b << "compute cn all contact/atom\ncompute csum all reduce sum c_cn\n";
+  b << "variable pav equal f_pav\n";
+  b << "fix out all print " << S << " \"$(step) $(time:%.17g) $(lx:%.17g) $(ly:%.17g) $(lz:%.17g) $(vol:%.17g) "
+    << "$(f_pav:%.17g) $(c_csum)\" file " << kIsotropicOut
+    << " screen no title \"# step time lx ly lz vol pressure contact_sum\"\n";
+  b << "fix halt all halt " << S << " v_pav >= " << fmt(spec.max_pressure) << " error continue\n";
+  b << "run " << spec.steps << "\n";
+  add_meta(d, "edge_speed", spec.edge_speed);
+  add_meta(d, "sample_steps", std::to_string(S));
+  add_meta(d, "max_pressure", spec.max_pressure);
+  finish(c, b.str(), spec.steps, static_cast<int>(std::max<long>(1, spec.steps / 20)));
+  return c.deck;
+}
+
+Deck build_walls_deck(const aggregate::Aggregate& agg, const std::vector<Material>& materials, const WallsSpec& spec,
+                      const DeckOptions& opt) {
+  require_in_range("--speed", spec.speed, 0.0, 1e3, "m/s");
+  if (spec.steps < 1) throw InputError("steps", std::to_string(spec.steps), ">= 1");
+  if (spec.dump_every < 1) throw InputError("dump interval", std::to_string(spec.dump_every), ">= 1");
+  Common c;
+  make_common(c, agg, materials, opt, Experiment::compress, 2);
+  Deck& d = c.deck;
+  GrainSet& g = d.grains;
+  const int wb = c.n_grains + 1, wt = c.n_grains + 2;
+  g.position[wb - 1] = {spec.axis_x, spec.axis_y, spec.z_bottom};
+  g.position[wt - 1] = {spec.axis_x, spec.axis_y, spec.z_top};
+  const double Rw = c.wall_radius;
+  std::ostringstream b;
+  b << "# Compression between wall grains " << wb << " (fixed) and " << wt << " (moving down at " << fmt_short(spec.speed)
+    << " m/s), placed as dustcake's embedded compress places them\n";
+  b << "group piston id " << wt << "\n";
+  b << "fix piston piston move linear 0 0 " << fmt(-spec.speed) << "\n";
+  b << "fix bal all balance 1000 1.1 rcb\n";
+  b << "compute cn all contact/atom\n";
+  b << "variable zb equal z[" << wb << "]+" << fmt(Rw) << "\nvariable zt equal z[" << wt << "]-" << fmt(Rw) << "\n";
+  b << "variable Fb equal -fz[" << wb << "]\nvariable Ft equal fz[" << wt << "]\n";
+  b << "variable wc equal c_cn[" << wb << "]+c_cn[" << wt << "]\n";
+  b << "fix out all print 1 \"$(step) $(time:%.17g) $(v_zb:%.17g) $(v_zt:%.17g) $(v_Fb:%.17g) $(v_Ft:%.17g) $(v_wc)\" file "
+    << kCompressOut << " screen no title \"# step time z_bottom z_top F_bottom F_top wall_contacts\"\n";
+  b << "dump fr grains custom " << spec.dump_every << ' ' << kFramesDump << " id x y z c_cn\n";
+  b << "dump_modify fr sort id format float %.17g\n";
+  if (spec.halt_pressure > 0 && spec.halt_area > 0) {
+    b << "variable F equal 0.5*(v_Fb+v_Ft)\n";
+    b << "fix fav all ave/time 1 " << spec.dump_every << ' ' << spec.dump_every << " v_F\n";
+    b << "variable Pm equal f_fav/" << fmt(spec.halt_area) << "\n";
+    b << "fix halt all halt " << spec.dump_every << " v_Pm >= " << fmt(spec.halt_pressure) << " error continue\n";
+  }
+  b << "run " << spec.steps << "\n";
+  add_meta(d, "speed", spec.speed);
+  add_meta(d, "dump_every", std::to_string(spec.dump_every));
+  finish(c, b.str(), spec.steps, static_cast<int>(std::max<long>(1, spec.steps / 20)));
   return c.deck;
 }
 

@@ -12,6 +12,7 @@
 // no limit_damping (4), no accelerator suffixes (5), x_gamma_t = 0 (7), skin >> delta_p with neigh_modify
 // every 1 check yes (8), newton off with comm_style tiled + balance rcb (9).
 // Output files have fixed names in the deck directory; see kFile* below and docs/lammps.md, "Outputs".
+#include <Eigen/Core>
 #include <map>
 #include <string>
 #include <vector>
@@ -28,12 +29,18 @@ inline constexpr const char* kMetaFile = "dustcake.meta";
 inline constexpr const char* kCollideOut = "collide.out";    ///< fix print: step time sep v_n f_n
 inline constexpr const char* kCompressOut = "compress.out";  ///< fix print: step time z_bottom z_top F_bottom F_top
 inline constexpr const char* kWaveDump = "wave.dump";        ///< dump custom: id z dz |d|
+inline constexpr const char* kRecordOut = "record.out";      ///< fix print every step: step time x y z vx vy vz
+inline constexpr const char* kResponseDump = "response.dump"; ///< write_dump at the end: id response_time
+inline constexpr const char* kIsotropicOut = "isotropic.out"; ///< fix print: step time lx ly lz vol pressure contact_sum
 inline constexpr const char* kLogFile = "log.lammps";
 inline constexpr const char* kScreenFile = "screen.txt";
 
-enum class Experiment { collide, compress, wave };
+/// collide, compress, wave: the decks of `dustcake lammps export`. release, response, isotropic: the matched
+/// protocols of the embedded engine's experiments (lammps/experiments.hpp, `--engine lammps`).
+enum class Experiment { collide, compress, wave, release, response, isotropic };
 std::string_view to_string(Experiment);
-Experiment parse_experiment(std::string_view);  ///< "collide" | "compress" | "wave"
+/// "collide" | "compress" | "wave" | "release" | "response" | "isotropic"
+Experiment parse_experiment(std::string_view);
 
 enum class CollideTarget {
   pair,  ///< exactly two grains, head-on along their line of centres, centre-of-mass frame
@@ -90,6 +97,68 @@ Deck build_compress_deck(const aggregate::Aggregate& agg, const std::vector<Mate
                          const CompressSpec& spec, const DeckOptions& opt = {});
 Deck build_wave_deck(const aggregate::Aggregate& agg, const std::vector<Material>& materials, const WaveSpec& spec,
                      const DeckOptions& opt = {});
+
+/// Release from rest (the embedded `wave chain` protocol): the grains start at rest where the aggregate puts
+/// them (e.g. a chain at equilibrium with its first grain displaced), and every step the position and velocity
+/// of grain `record` (0-based) are printed to kRecordOut.
+struct ReleaseSpec {
+  int record = 0;          ///< 0-based index of the recorded grain
+  double duration = 0;     ///< simulated time [s] (> 0)
+};
+Deck build_release_deck(const aggregate::Aggregate& agg, const std::vector<Material>& materials, const ReleaseSpec& spec,
+                        const DeckOptions& opt = {});
+
+/// Push and time the response (the embedded `wave AGGREGATE` protocol, experiments/wave.hpp): constant force
+/// `force_per_grain` on each grain of `pushed`; the response time of each grain of `watched` is the first time
+/// its displacement (or velocity) along `direction` reaches `threshold`, linearly interpolated inside the step
+/// as the embedded engine does (fix store/state keeps the previous step's value). The run stops when all
+/// watched grains responded (fix halt) or after `duration`. Output: kResponseDump (id response_time; 0 = none).
+struct ResponseSpec {
+  std::vector<int> pushed;                    ///< 0-based
+  std::vector<int> watched;                   ///< 0-based
+  Eigen::Vector3d force_per_grain{0, 0, 0};   ///< [N]
+  Eigen::Vector3d direction{0, 0, 1};         ///< unit vector
+  bool velocity_criterion = false;            ///< velocity instead of displacement along direction
+  double threshold = 1e-10;                   ///< [m] or [m/s]
+  double duration = 0;                        ///< simulated time limit [s] (> 0)
+};
+Deck build_response_deck(const aggregate::Aggregate& agg, const std::vector<Material>& materials,
+                         const ResponseSpec& spec, const DeckOptions& opt = {});
+
+/// Isotropic compression in a shrinking periodic box (the embedded `compress --periodic`, experiments/
+/// isotropic.hpp): boundary p p p, box [box_lo, box_hi]; every edge shrinks affinely, `fix deform 1 x erate
+/// -v/L0 ... remap x`, so that the mean edge is L0 - v t exactly as in the embedded engine. Every
+/// `sample_steps` steps a row of kIsotropicOut: box edges, volume, the virial pressure of `compute pressure`
+/// (kinetic + pair virial sum r_ij.F_ij of pair granular) averaged over the sample's steps (fix ave/time), and
+/// the sum of compute contact/atom. fix halt stops the run when the sample pressure reaches max_pressure.
+/// The aggregate must be open here (no periodic flags; lammps::run_isotropic prepares periodic ones).
+struct IsotropicSpec {
+  Eigen::Vector3d box_lo{0, 0, 0}, box_hi{0, 0, 0};  ///< [m]
+  double edge_speed = 0.05;   ///< [m/s]
+  long sample_steps = 200;
+  long steps = 0;             ///< maximum number of steps
+  double max_pressure = 1e6;  ///< [Pa]
+};
+Deck build_isotropic_deck(const aggregate::Aggregate& agg, const std::vector<Material>& materials,
+                          const IsotropicSpec& spec, const DeckOptions& opt = {});
+
+/// Compression between two wall grains placed as the embedded `compress` places them (experiments/compress.hpp):
+/// bottom wall grain fixed at (axis, z_bottom), top one at (axis, z_top) moving down at `speed`. Every step a row
+/// of kCompressOut: step time z_bottom z_top F_bottom F_top wall_contacts (wall surfaces, forces > 0
+/// compressive, contacts by compute contact/atom); every `dump_every` steps a frame of kFramesDump (id x y z
+/// contacts). fix halt stops the run when the mean of (F_bottom + F_top)/2 over the last dump_every steps,
+/// divided by halt_area, reaches halt_pressure (0: no halt).
+inline constexpr const char* kFramesDump = "frames.dump";
+struct WallsSpec {
+  double axis_x = 0, axis_y = 0;     ///< [m]
+  double z_bottom = 0, z_top = 0;    ///< wall-grain centres [m]
+  double speed = 0.05;               ///< [m/s]
+  long steps = 0;
+  long dump_every = 100;
+  double halt_pressure = 0, halt_area = 0;  ///< [Pa], [m^2]
+};
+Deck build_walls_deck(const aggregate::Aggregate& agg, const std::vector<Material>& materials, const WallsSpec& spec,
+                      const DeckOptions& opt = {});
 
 /// Writes in.dustcake, grains.data and dustcake.meta into `dir` (created if missing), each atomically.
 void write_deck(const Deck& deck, const std::string& dir);

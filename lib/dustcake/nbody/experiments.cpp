@@ -143,12 +143,17 @@ CollisionResult simulate_collision(const CollideSetup& s, double v) {
 }
 
 CriticalVelocity find_critical_velocity(const CollideSetup& s, double v_lo, double v_hi, double rel_precision) {
+  return find_critical_velocity([&s](double v) { return simulate_collision(s, v).stuck; }, v_lo, v_hi, rel_precision);
+}
+
+CriticalVelocity find_critical_velocity(const std::function<bool(double)>& sticks, double v_lo, double v_hi,
+                                        double rel_precision) {
   require_in_range("bisection precision", rel_precision, 1e-8, 0.5);
   CriticalVelocity out;
   out.rel_precision = rel_precision;
   auto stuck = [&](double v) {
     ++out.simulations;
-    return simulate_collision(s, v).stuck;
+    return sticks(v);
   };
   for (int k = 0; !stuck(v_lo); ++k) {
     if (k > 30) throw Error("critical velocity: no sticking found down to " + format_number(v_lo) + " m/s");
@@ -192,6 +197,42 @@ double ChainResult::time(Arrival a) const {
   return a == Arrival::threshold ? t_threshold : a == Arrival::half_max ? t_half_max : t_velocity_peak;
 }
 
+void chain_arrivals(ChainResult& res, const std::vector<double>& t, const std::vector<double>& u,
+                    const std::vector<double>& vel, double threshold_displacement) {
+  if (t.size() < 3 || u.size() != t.size() || vel.size() != t.size())
+    throw Error("chain: the record of the last grain has fewer than 3 samples");
+  auto crossing = [&](const std::vector<double>& y, double level, std::size_t from) {
+    for (std::size_t k = std::max<std::size_t>(from, 1); k < y.size(); ++k)
+      if (y[k] >= level && y[k - 1] < level) return t[k - 1] + (level - y[k - 1]) / (y[k] - y[k - 1]) * (t[k] - t[k - 1]);
+    return std::numeric_limits<double>::quiet_NaN();
+  };
+  res.t_threshold = crossing(u, threshold_displacement, 1);
+  // First velocity peak: the first local maximum above 10 % of the largest velocity of the record. (The
+  // dispersive tail and the reflection at the free end later give larger velocities than the first peak;
+  // the precursor before the first peak grows monotonically.)
+  const double vmax = *std::max_element(vel.begin(), vel.end());
+  std::size_t kp = 0;
+  for (std::size_t k = 1; k + 1 < vel.size(); ++k)
+    if (vel[k] >= 0.1 * vmax && vel[k] >= vel[k - 1] && vel[k] > vel[k + 1]) {
+      kp = k;
+      break;
+    }
+  if (kp == 0) throw Error("chain: no velocity peak at the last grain within the run");
+  {
+    // Parabola through the three samples around the peak.
+    const double y0 = vel[kp - 1], y1 = vel[kp], y2 = vel[kp + 1], h = t[kp] - t[kp - 1];
+    const double den = y0 - 2.0 * y1 + y2;
+    res.t_velocity_peak = t[kp] + (den != 0.0 ? 0.5 * h * (y0 - y2) / den : 0.0);
+    const double vpeak = y1 - 0.125 * (y0 - y2) * (den != 0.0 ? (y0 - y2) / den : 0.0);
+    res.t_half_max = crossing(vel, 0.5 * vpeak, 1);
+  }
+  res.speed_threshold = res.distance / res.t_threshold;
+  res.speed_half_max = res.distance / res.t_half_max;
+  res.speed_velocity_peak = res.distance / res.t_velocity_peak;
+  if (!std::isfinite(res.speed_threshold))
+    throw Error("chain: the last grain never moved beyond the threshold; lower --threshold");
+}
+
 ChainResult simulate_chain(const ChainSetup& s) {
   if (s.grains < 3 || s.grains > 100000) throw InputError("--grains", std::to_string(s.grains), "3 .. 100000");
   require_in_range("--amplitude", s.amplitude, 0.0, 5.0, "delta0");
@@ -224,36 +265,7 @@ ChainResult simulate_chain(const ChainSetup& s) {
     u.push_back(sys.positions()[last].x() - x_last0);
     vel.push_back(sys.velocities()[last].x());
   }
-  auto crossing = [&](const std::vector<double>& y, double level, std::size_t from) {
-    for (std::size_t k = std::max<std::size_t>(from, 1); k < y.size(); ++k)
-      if (y[k] >= level && y[k - 1] < level) return t[k - 1] + (level - y[k - 1]) / (y[k] - y[k - 1]) * (t[k] - t[k - 1]);
-    return std::numeric_limits<double>::quiet_NaN();
-  };
-  res.t_threshold = crossing(u, s.threshold * s.amplitude * d0, 1);
-  // First velocity peak: the first local maximum above 10 % of the largest velocity of the record. (The
-  // dispersive tail and the reflection at the free end later give larger velocities than the first peak;
-  // the precursor before the first peak grows monotonically.)
-  const double vmax = *std::max_element(vel.begin(), vel.end());
-  std::size_t kp = 0;
-  for (std::size_t k = 1; k + 1 < vel.size(); ++k)
-    if (vel[k] >= 0.1 * vmax && vel[k] >= vel[k - 1] && vel[k] > vel[k + 1]) {
-      kp = k;
-      break;
-    }
-  if (kp == 0) throw Error("chain: no velocity peak at the last grain within the run");
-  {
-    // Parabola through the three samples around the peak.
-    const double y0 = vel[kp - 1], y1 = vel[kp], y2 = vel[kp + 1], h = t[kp] - t[kp - 1];
-    const double den = y0 - 2.0 * y1 + y2;
-    res.t_velocity_peak = t[kp] + (den != 0.0 ? 0.5 * h * (y0 - y2) / den : 0.0);
-    const double vpeak = y1 - 0.125 * (y0 - y2) * (den != 0.0 ? (y0 - y2) / den : 0.0);
-    res.t_half_max = crossing(vel, 0.5 * vpeak, 1);
-  }
-  res.speed_threshold = res.distance / res.t_threshold;
-  res.speed_half_max = res.distance / res.t_half_max;
-  res.speed_velocity_peak = res.distance / res.t_velocity_peak;
-  if (!std::isfinite(res.speed_threshold))
-    throw Error("chain: the last grain never moved beyond the threshold; lower --threshold");
+  chain_arrivals(res, t, u, vel, s.threshold * s.amplitude * d0);
   return res;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // Numerical experiments on the N-body engine (PD08 section 4): two-body collisions and the critical
 // sticking velocity, the chain sound-speed experiment, and the vibrating pair of Fig. 4.2. SI units.
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -50,6 +51,9 @@ struct CriticalVelocity {
 /// Bisection of the stick/bounce boundary to (v_bounce - v_stick) / v_crit <= rel_precision, starting from
 /// the bracket [v_lo, v_hi] (expanded when it does not bracket).
 CriticalVelocity find_critical_velocity(const CollideSetup& s, double v_lo, double v_hi, double rel_precision);
+/// The same bisection over any stick/bounce predicate (e.g. a LAMMPS run per velocity, lammps/experiments.hpp).
+CriticalVelocity find_critical_velocity(const std::function<bool(double)>& sticks, double v_lo, double v_hi,
+                                        double rel_precision);
 
 /// Pair properties of the collision (sphere-sphere or sphere-flat).
 contact::PairProperties collision_pair(const CollideSetup& s);
@@ -87,6 +91,11 @@ struct ChainResult {
   double time(Arrival a) const;
 };
 ChainResult simulate_chain(const ChainSetup& s);
+/// The arrival analysis of simulate_chain on a record of the last grain (time from release t, displacement u
+/// and velocity vel along the chain, every step): fills t_* and speed_* from res.distance. Shared with the
+/// LAMMPS chain run (lammps::run_chain), so both engines time the arrival by the same rules.
+void chain_arrivals(ChainResult& res, const std::vector<double>& t, const std::vector<double>& u,
+                    const std::vector<double>& vel, double threshold_displacement);
 
 // ------------------------------------------------------------------------------------------- vibration
 struct VibrateSetup {
