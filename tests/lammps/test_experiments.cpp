@@ -10,11 +10,13 @@
 #include "dustcake/aggregate/builders.hpp"
 #include "dustcake/contact/pair.hpp"
 #include "dustcake/contact/sticking.hpp"
+#include "dustcake/core/error.hpp"
 #include "dustcake/experiments/isotropic.hpp"
 #include "dustcake/experiments/wave.hpp"
 #include "dustcake/lammps/experiments.hpp"
 #include "dustcake/nbody/experiments.hpp"
 #include "dustcake/nbody/registry.hpp"
+#include "dustcake/nbody/system.hpp"
 #include "lammps/lammps_probe.hpp"
 #include "support/approx.hpp"
 
@@ -28,6 +30,21 @@ nbody::ModelConfig lammps_preset(const std::string& damping) {
   nbody::apply_preset("lammps-2021", m);
   m.damping = damping;
   return m;
+}
+
+// The embedded engine's timestep for two such grains (System::compute_time_step: normal and tangential periods).
+double engine_dt(const nbody::ModelConfig& model, double dt_fraction) {
+  aggregate::Aggregate a;
+  a.position = {{0, 0, 0}, {20 * r0, 0, 0}};
+  a.radius = {r0, r0};
+  a.material = {0, 0};
+  a.materials = {"silica-pd08"};
+  nbody::EngineOptions o;
+  o.model = model;
+  o.dt_fraction = dt_fraction;
+  nbody::System sys(a, o);
+  sys.refresh_forces();
+  return sys.dt();
 }
 
 struct Dir {
@@ -81,12 +98,14 @@ TEST_CASE("lammps experiments: the 50-grain chain, same protocol in both engines
   Dir dir("chain50");
   const auto l = lammps::run_chain(s, {}, dir.path);
   // Tolerance: both integrate the same JKR chain (delta > 0 throughout: the lammps-2021 and LAMMPS curves are
-  // identical there) with velocity Verlet at the same dt = T/50, so the records differ by round-off only; the
+  // identical there) with velocity Verlet at the same dt (the engine's: T_min/50, T_min the tangential period
+  // 2 pi sqrt(mu/(3.5 k_s)) here; the deck takes the engine's dt), so the records differ by round-off only; the
   // arrival is located on the same step grid. One step in the arrival time bounds what a different
   // interpolation or a rounding-level shift of a sample across the peak can do: rtol = dt / t_arrival.
-  const auto pair = contact::pair_properties(s.material, r0, contact::Geometry::sphere_sphere, s.model.pair_options);
-  const double dt = s.dt_fraction * pair.period;
+  const double dt = engine_dt(s.model, s.dt_fraction);
   const double rtol = dt / e.t_velocity_peak;
+  MESSAGE("chain 50: engine " << e.speed_velocity_peak << " lmp " << l.speed_velocity_peak << " m/s, dt " << dt
+          << " s, t_arrival " << e.t_velocity_peak << " s, analytic n=50 " << e.analytic);
   INFO("engine " << e.speed_velocity_peak << " m/s, lmp " << l.speed_velocity_peak << " m/s, rtol " << rtol);
   CHECK(l.distance == e.distance);
   CHECK_REL(l.speed_velocity_peak, e.speed_velocity_peak, rtol);
@@ -120,6 +139,8 @@ TEST_CASE("lammps experiments: pushing a bonded block, the same grains respond a
     REQUIRE(l.grains[k].index == e.grains[k].index);
     worst = std::max(worst, std::abs(l.grains[k].time - e.grains[k].time));
   }
+  MESSAGE("block wave: largest response-time difference " << worst / dt << " steps; far-end speed engine "
+          << e.far_mean_speed << " lmp " << l.far_mean_speed << " m/s");
   INFO("largest response-time difference " << worst / dt << " steps; far-end speed engine " << e.far_mean_speed
                                            << " lmp " << l.far_mean_speed);
   CHECK(worst <= dt);
@@ -128,14 +149,15 @@ TEST_CASE("lammps experiments: pushing a bonded block, the same grains respond a
 
 TEST_CASE("lammps experiments: isotropic compression of a periodic simple-cubic lattice, P = F_JKR(delta)/d^2") {
   DUSTCAKE_REQUIRE_LMP();
-  // A 4x4x4 simple-cubic block at the equilibrium distance d0 = 2 r0 - delta0, periodic with edge 4 d0: every
+  // A 5x5x5 simple-cubic block at the equilibrium distance d0 = 2 r0 - delta0, periodic with edge 5 d0 (> 8 r0,
+  // the runs' minimum edge): every
   // grain has 6 contacts and the box shrinks affinely, so the lattice stays perfect (no net force on any grain)
   // and the virial pressure is exactly 3 N d F(delta) / (3 N d^3) = F_JKR(2 r0 - d) / d^2 with
   // d(t) = d0 (1 - v t / L0). Both engines must give that at every sample (mean over the sample's steps).
   const Material m = find_material("silica-pd08");
   const auto pair = contact::pair_properties(m, r0, contact::Geometry::sphere_sphere);
   const double d0 = aggregate::contact_distance(m, r0, r0);
-  const int n = 4;
+  const int n = 5;
   auto agg = aggregate::bonded_cubic_block(n, n, n, d0, r0, "silica-pd08");
   Eigen::Vector3d lo = agg.position[0], hi = agg.position[0];
   for (const auto& x : agg.position) {
@@ -150,7 +172,7 @@ TEST_CASE("lammps experiments: isotropic compression of a periodic simple-cubic 
   s.edge_speed = 1.0;
   s.sample_steps = 20;
   s.max_filling_factor = 0.56;  // phi0 = pi/6 (2 r0/d0)^3 ~ 0.5236: compress by ~2 % in edge
-  s.max_pressure = 1e12;
+  s.max_pressure = 1e11;
   const auto e = experiments::run_isotropic(agg, s, false);
   Dir dir("lattice_iso");
   const auto l = lammps::run_isotropic(agg, s, {}, dir.path);
@@ -158,28 +180,39 @@ TEST_CASE("lammps experiments: isotropic compression of a periodic simple-cubic 
   REQUIRE(l.samples.size() >= 5);
   const double L0 = n * d0, dt = e.dt;
   CHECK_REL(l.dt, e.dt, 1e-12);
-  auto analytic = [&](double t_end) {  // mean of F(delta)/d^2 over the sample's steps ending at t_end
+  // Per step k: the forces come from the positions of the previous step's box, d_{k-1} (both engines shrink
+  // the box at the end of the step); the engine takes r_ij and V after the shrink, P = F(2 r0 - d_{k-1}) / d_k^2,
+  // LAMMPS tallies r_ij inside the force loop and takes V after fix deform: P = F(2 r0 - d_{k-1}) d_{k-1} / d_k^3.
+  // The two differ by d_{k-1}/d_k - 1 ~ v dt / L0 ~ 1.5e-5.
+  auto analytic = [&](double t_end, bool lmp) {  // mean over the sample's steps ending at t_end
     double sum = 0;
     for (long k = 0; k < s.sample_steps; ++k) {
       const double t = t_end - static_cast<double>(k) * dt;
-      const double d = d0 * (1.0 - s.edge_speed * t / L0);
-      sum += pair.jkr.force(2.0 * r0 - d) / (d * d);
+      const double d = d0 * (1.0 - s.edge_speed * t / L0), dm = d0 * (1.0 - s.edge_speed * (t - dt) / L0);
+      sum += pair.jkr.force(2.0 * r0 - dm) * (lmp ? dm / (d * d * d) : 1.0 / (d * d));
     }
     return sum / static_cast<double>(s.sample_steps);
   };
   const std::size_t ns = std::min(e.samples.size(), l.samples.size());
-  for (std::size_t k = 1; k < ns; ++k) {
+  CHECK(ns == e.samples.size());
+  CHECK(ns == l.samples.size());
+  for (std::size_t k = 0; k < ns; ++k) {
     const auto& a = e.samples[k];
     const auto& b = l.samples[k];
     CHECK_REL(b.time, a.time, 1e-9);
     CHECK_REL(b.edge, a.edge, 1e-9);
     CHECK_REL(b.filling_factor, a.filling_factor, 1e-9);
-    // The analytic value in both engines: the force law is the same JKR curve (delta > delta0 > 0 here); a
-    // perfect lattice has no dynamics, so only round-off separates them.
-    CHECK_REL(a.pressure, analytic(a.time), 1e-6);
-    CHECK_REL(b.pressure, analytic(b.time), 1e-6);
-    CHECK(b.coordination == doctest::Approx(6.0).epsilon(0));
+    // The force law is the same JKR curve (delta > delta0 > 0 here) and a perfect lattice has no dynamics, so
+    // only round-off separates each engine from its closed form (1e-9: F(delta) from a(delta) by a cubic root).
+    CHECK_REL(a.pressure, analytic(a.time, false), 1e-9);
+    CHECK_REL(b.pressure, analytic(b.time, true), 1e-9);
+    CHECK_REL(b.pressure, a.pressure, 2.0 * s.edge_speed * dt / L0);
+    CHECK_REL(b.coordination, 6.0, 1e-12);
+    CHECK_REL(a.coordination, 6.0, 1e-12);
   }
+  MESSAGE("lattice: " << ns << " samples, phi " << e.samples.front().filling_factor << " .. "
+                      << e.samples.back().filling_factor << ", P up to " << e.samples.back().pressure << " Pa (engine) "
+                      << l.samples.back().pressure << " Pa (lmp)");
   CHECK(l.stop_reason == e.stop_reason);
 }
 
@@ -197,7 +230,7 @@ TEST_CASE("lammps experiments: collisions through run_collision: LAMMPS's undamp
   const auto b = lammps::run_collision(s, 1.5 * v_s, {}, dir.path + "/b");
   CHECK_FALSE(b.stuck);
   const double e_exp = std::sqrt(1.0 - 1.0 / (1.5 * 1.5));
-  const double v = 1.5 * v_s, dt = s.dt_fraction * pair.period;
+  const double v = 1.5 * v_s, dt = engine_dt(s.model, s.dt_fraction);
   CHECK(std::abs(b.restitution - e_exp) <= 2.0 * pair.jkr.Fc * v * dt / (pair.mu * v * v * e_exp));
   s.target = nbody::Target::flat;
   CHECK_THROWS_AS(lammps::run_collision(s, 1.0, {}, dir.path + "/c"), InputError);

@@ -110,7 +110,10 @@ void make_common(Common& c, const aggregate::Aggregate& agg, const std::vector<M
       if (!wall_wall) c.period = std::min(c.period, d.coefficients.back().pair.period);
       dp_max = std::max(dp_max, d.coefficients.back().delta_pulloff);
     }
-  d.timestep = opt.dt_fraction * c.period;
+  if (opt.timestep < 0 || opt.timestep > 0.2 * c.period)
+    throw InputError("timestep", fmt_short(opt.timestep) + " s", "0 (automatic) .. 0.2 x the shortest normal period " +
+                                                                     fmt_short(c.period) + " s");
+  d.timestep = opt.timestep > 0 ? opt.timestep : opt.dt_fraction * c.period;
   c.skin = opt.skin_fraction * 2.0 * c.r_min;
   if (c.skin < 10.0 * dp_max)
     throw InputError("--skin", fmt_short(opt.skin_fraction), ">= " + fmt_short(10.0 * dp_max / (2.0 * c.r_min)) +
@@ -156,8 +159,8 @@ void make_common(Common& c, const aggregate::Aggregate& agg, const std::vector<M
        "# (5) no /omp /gpu /kk suffix; (6) contact history is not in the data file: contacts start unstretched;\n"
        "# (7) x_gamma_t = 0; (8) skin = " << fmt_short(c.skin) << " m >> delta_p, neigh_modify every 1 check yes;\n"
        "# (9) newton off with comm_style tiled and balance rcb; (10, 11) no fix wall/gran: wall grains instead.\n";
-  h << "# Timestep " << fmt_short(d.timestep) << " s = " << fmt_short(opt.dt_fraction) << " x shortest normal period "
-    << fmt_short(c.period) << " s.\n\n";
+  h << "# Timestep " << fmt_short(d.timestep) << " s = " << fmt_short(d.timestep / c.period) << " x shortest normal period "
+    << fmt_short(c.period) << " s" << (opt.timestep > 0 ? " (the embedded engine's timestep)" : "") << ".\n\n";
 
   auto& s = c.setup;
   s << "units si\natom_style sphere\natom_modify map array\ndimension 3\nboundary " << c.boundary << "\nnewton off\n"

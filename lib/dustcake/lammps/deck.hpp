@@ -71,6 +71,7 @@ struct WaveSpec {
 struct DeckOptions {
   MappingOptions mapping;
   double dt_fraction = 1.0 / 50.0;  ///< timestep = dt_fraction x the shortest normal period T = 2 pi sqrt(mu/k_n)
+  double timestep = 0;              ///< > 0: this timestep instead [s] (the embedded engine's, for matched runs)
   TouchPolicy touch = TouchPolicy::fix;
   std::string wall_material;        ///< material of walls (empty: the first grain material)
   double wall_radius = 1e-4;        ///< radius of the wall grains standing in for walls [m] (PD08: diameter 2e-2 cm)

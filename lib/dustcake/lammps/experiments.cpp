@@ -18,6 +18,7 @@
 #include "dustcake/io/atomic_file.hpp"
 #include "dustcake/lammps/format.hpp"
 #include "dustcake/lammps/output.hpp"
+#include "dustcake/nbody/system.hpp"
 
 namespace dustcake::lammps {
 
@@ -76,6 +77,43 @@ std::vector<Material> resolve_materials(const aggregate::Aggregate& agg) {
   return mats;
 }
 
+// The embedded engine's timestep for grains of these (material, radius) classes: a System of one grain per
+// class, far apart (nbody::System::compute_time_step covers every class pair: normal and tangential periods).
+double engine_dt(const std::vector<std::pair<std::string, double>>& classes, const nbody::ModelConfig& model,
+                 double dt_fraction) {
+  aggregate::Aggregate a;
+  double rmax = 0;
+  for (const auto& c : classes) rmax = std::max(rmax, c.second);
+  for (const auto& [mat, r] : classes) {
+    int mi = -1;
+    for (std::size_t k = 0; k < a.materials.size(); ++k)
+      if (a.materials[k] == mat) mi = static_cast<int>(k);
+    if (mi < 0) {
+      a.materials.push_back(mat);
+      mi = static_cast<int>(a.materials.size()) - 1;
+    }
+    a.position.emplace_back(static_cast<double>(a.position.size()) * 10.0 * rmax, 0, 0);
+    a.radius.push_back(r);
+    a.material.push_back(mi);
+  }
+  nbody::EngineOptions opt;
+  opt.model = model;
+  opt.dt_fraction = dt_fraction;
+  nbody::System sys(a, opt);
+  sys.refresh_forces();  // finishes the set-up, which computes the timestep
+  return sys.dt();
+}
+
+std::vector<std::pair<std::string, double>> classes_of(const aggregate::Aggregate& agg) {
+  std::vector<std::pair<std::string, double>> c;
+  for (std::size_t i = 0; i < agg.size(); ++i) {
+    const std::string& m = agg.materials[static_cast<std::size_t>(agg.material.empty() ? 0 : agg.material[i])];
+    if (std::find(c.begin(), c.end(), std::make_pair(m, agg.radius[i])) == c.end()) c.emplace_back(m, agg.radius[i]);
+    if (c.size() > 64) break;  // the engine evaluates only like pairs beyond 64 classes: no exact match anyway
+  }
+  return c;
+}
+
 void run_deck(const Deck& deck, const std::string& dir, const RunOptions& ro) {
   write_deck(deck, dir);
   run_lammps(dir, ro);
@@ -127,8 +165,11 @@ nbody::CollisionResult run_collision(const nbody::CollideSetup& s, double v, con
   DeckOptions d = deck_options(s.model, s.dt_fraction, strict);
   d.wall_radius = s.wall_grain_radius;
   const auto pair = nbody::collision_pair(s);
+  std::vector<std::pair<std::string, double>> cls{{s.material.name, s.radius}};
+  if (s.target == nbody::Target::wall_grain) cls.emplace_back(s.material.name, s.wall_grain_radius);
+  d.timestep = engine_dt(cls, s.model, s.dt_fraction);
   // Touch at (10 + phase) steps from the start, as the embedded run places the touching point inside a step.
-  const double dt = s.dt_fraction * pair.period;
+  const double dt = d.timestep;
   const double gap = v * dt * (10.0 + s.phase);
   CollideSpec c;
   c.velocity = v;
@@ -194,6 +235,7 @@ nbody::ChainResult run_chain(const nbody::ChainSetup& s, const RunOptions& ro, c
   res.analytic = contact::chain_sound_speed(s.grains, r, d0, pair.jkr.k_n, m);
   res.analytic_infinite = contact::chain_sound_speed(0, r, d0, pair.jkr.k_n, m);
   DeckOptions d = deck_options(s.model, s.dt_fraction, strict);
+  d.timestep = engine_dt({{s.material.name, s.radius}}, s.model, s.dt_fraction);
   ReleaseSpec rs;
   rs.record = s.grains - 1;
   rs.duration = 2.5 * res.distance / res.analytic;
@@ -222,6 +264,7 @@ experiments::WaveResult run_wave(const aggregate::Aggregate& agg, const experime
                                  const std::string& dir, bool strict) {
   experiments::WavePlan plan = experiments::plan_wave(agg, s);
   DeckOptions d = deck_options(s.model, s.dt_fraction, strict);
+  d.timestep = engine_dt(classes_of(agg), s.model, s.dt_fraction);
   ResponseSpec rs;
   rs.pushed = plan.pushed;
   for (const auto& g : plan.result.grains) rs.watched.push_back(g.index);
@@ -321,13 +364,8 @@ experiments::IsotropicResult run_isotropic(const aggregate::Aggregate& agg_in, c
   }
   const Eigen::Vector3d L = hi - lo;
   const double L0 = L.mean(), V0 = L.prod();
-  const double dt = [&] {
-    // The deck's timestep (shortest normal period of any type pair) - as a probe deck costs nothing, take it
-    // from a release deck of the same grains.
-    ReleaseSpec probe;
-    probe.duration = 1e-300;
-    return build_release_deck(agg, mats, probe, d).timestep;
-  }();
+  d.timestep = engine_dt(classes_of(agg_in), s.model, s.dt_fraction);
+  const double dt = d.timestep;
   // Steps: until the first sample at which phi >= max, the edge < 8 r0 or the time limit (the embedded stops),
   // plus one sample; the pressure limit by fix halt.
   double t_end = std::numeric_limits<double>::infinity();
@@ -402,6 +440,7 @@ CompressRun run_compress(const aggregate::Aggregate& cake, const experiments::Co
   DeckOptions d = deck_options(s.model, s.dt_fraction, true);
   d.wall_radius = s.wall_radius;
   const double dt = emb.system().dt();
+  d.timestep = dt;
   const double h0 = emb.initial_height(), r0 = emb.monomer_radius(), Rin = emb.inner_radius(), S0 = emb.initial_area();
   const double ds = s.sample_travel > 0 ? s.sample_travel : h0 / 500.0;
   const long K = std::max(1L, static_cast<long>(std::floor(ds / (s.wall_speed * dt))));
