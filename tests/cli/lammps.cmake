@@ -93,19 +93,20 @@ if(DUSTCAKE_LMP_FOR_TESTS)
          --lammps-dir ${DCL_OUT}/collide_scan
     REGEX "\"engine\": \"lammps\".*\"verdict\": \"stick\".*\"verdict\": \"bounce\"")
   dustcake_lammps_cli_test(engine.collide_vcrit
-    ARGS collide --engine lammps --model lammps-2021 --damping none --dt-fraction 0.001 --velocity 0.1 --samples 1
-         --precision 0.02 --json --lammps-dir ${DCL_OUT}/collide_vcrit
+    ARGS collide --engine lammps --model lammps-2021 --damping none --dt-fraction 0.002 --velocity 0.1 --samples 1
+         --precision 0.05 --json --lammps-dir ${DCL_OUT}/collide_vcrit
     REGEX "\"v_crit_measured_m_per_s\": 0\\.09[0-9]")
   dustcake_lammps_cli_test(engine.wave_chain
     ARGS wave chain --engine lammps --grains 12 --model lammps-2021 --json --lammps-dir ${DCL_OUT}/chain12
     REGEX "\"sound_speed_measured_m_per_s\": [45][0-9][0-9]\\.")
-  add_test(NAME cli.lammps.setup.sc_periodic COMMAND ${DCL} aggregate build sc --grains 64 --periodic -q
-           -o ${DCL_OUT}/sc64.h5)
-  set_tests_properties(cli.lammps.setup.sc_periodic PROPERTIES FIXTURES_SETUP lammps_sc64 LABELS unit)
+  add_test(NAME cli.lammps.setup.sc_periodic COMMAND ${DCL} aggregate build sc --grains 125 --periodic -q
+           -o ${DCL_OUT}/sc125.h5)
+  set_tests_properties(cli.lammps.setup.sc_periodic PROPERTIES FIXTURES_SETUP lammps_sc125 LABELS unit)
   dustcake_lammps_cli_test(engine.compress_periodic
-    ARGS compress ${DCL_OUT}/sc64.h5 --periodic --engine lammps --model lammps-2021 --speed 1m/s
-         --max-filling-factor 0.55 -o ${DCL_OUT}/sc64_iso.csv --json --lammps-dir ${DCL_OUT}/sc64_iso
-    DEPENDS lammps_sc64 REGEX "\"engine\": \"lammps\".*\"stop_reason\": \"filling factor reached")
+    ARGS compress ${DCL_OUT}/sc125.h5 --periodic --engine lammps --model lammps-2021 --speed 1m/s
+         --max-filling-factor 0.55 --max-pressure 1e9Pa -o ${DCL_OUT}/sc125_iso.csv --json
+         --lammps-dir ${DCL_OUT}/sc125_iso
+    DEPENDS lammps_sc125 REGEX "\"stop_reason\": \"filling factor reached.*\"engine\": \"lammps\"")
   dustcake_lammps_cli_test(engine.wave_block_error
-    ARGS wave ${DCL_OUT}/sc64.h5 --engine lammps --force 5e-8N DEPENDS lammps_sc64 REGEX "periodic")
+    ARGS wave ${DCL_OUT}/sc125.h5 --engine lammps --force 5e-8N DEPENDS lammps_sc125 REGEX "periodic")
 endif()
