@@ -110,3 +110,18 @@ if(DUSTCAKE_LMP_FOR_TESTS)
   dustcake_lammps_cli_test(engine.wave_block_error
     ARGS wave ${DCL_OUT}/sc125.h5 --engine lammps --force 5e-8N DEPENDS lammps_sc125 REGEX "periodic")
 endif()
+if(DUSTCAKE_LMP_FOR_TESTS)
+  # Wall compression on LAMMPS: the embedded CSV columns, a curve, the LAMMPS engine keys.
+  add_test(NAME cli.lammps.setup.sc_block COMMAND ${DCL} aggregate build sc --grains 64 -q -o ${DCL_OUT}/sc_block.h5)
+  set_tests_properties(cli.lammps.setup.sc_block PROPERTIES FIXTURES_SETUP lammps_sc_block LABELS unit)
+  dustcake_lammps_cli_test(engine.compress_walls
+    ARGS compress ${DCL_OUT}/sc_block.h5 --engine lammps --model lammps-2021 --speed 1m/s --max-pressure 3e6Pa
+         -o ${DCL_OUT}/sc_block.csv --json --lammps-dir ${DCL_OUT}/sc_block_walls
+    DEPENDS lammps_sc_block REGEX "\"stop_reason\": \"pressure reached --max-pressure\".*\"engine\": \"lammps\".*\"filling_factor_final\": 0\\.[45]")
+  dustcake_lammps_cli_test(engine.compress_walls_csv
+    ARGS plot ${DCL_OUT}/sc_block.csv --x pressure_Pa --y filling_factor -o ${DCL_OUT}/sc_block.svg
+    DEPENDS lammps_sc_block)
+  set_tests_properties(cli.lammps.engine.compress_walls_csv PROPERTIES DEPENDS cli.lammps.engine.compress_walls)
+endif()
+dustcake_lammps_cli_test(engine.walls_flat_refused ARGS compress /nonexistent.h5 --engine lammps --walls flat -o x.csv
+  REGEX "--walls = flat.*trap 11")

@@ -218,6 +218,9 @@ void run_walls_lammps(const CompressCli& o) {
   if (!o.checkpoint.empty()) throw InputError("--checkpoint", o.checkpoint, "not with --engine lammps");
   if (o.file.empty()) throw InputError("AGGREGATE", "(none)", "an aggregate file (.h5 or .xyz)");
   experiments::CompressSetup s = wall_setup(o);
+  if (s.walls != experiments::WallKind::grains)
+    throw InputError("--walls", o.walls, "grains with --engine lammps (fix wall/gran's JKR contacts never break in "
+                                         "LAMMPS 29 Sep 2021, trap 11)");
   const Json not_mapped = EngineOptions::check_model(o.model, s.model, s.model);
   const auto cake = aggregate::read_aggregate(o.file);
   const std::string dir = o.engine.dir(o.output, "compress");

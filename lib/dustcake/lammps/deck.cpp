@@ -558,14 +558,25 @@ Deck build_walls_deck(const aggregate::Aggregate& agg, const std::vector<Materia
   b << "compute cn all contact/atom\n";
   b << "variable zb equal z[" << wb << "]+" << fmt(Rw) << "\nvariable zt equal z[" << wt << "]-" << fmt(Rw) << "\n";
   b << "variable Fb equal -fz[" << wb << "]\nvariable Ft equal fz[" << wt << "]\n";
-  b << "variable wc equal c_cn[" << wb << "]+c_cn[" << wt << "]\n";
+  // Wall contacts: grains within delta_p of a wall grain's surface (LAMMPS keeps a contact until delta_p; compute
+  // contact/atom would count overlaps only and miss the stretched contacts of grains stuck to a receding wall).
+  double dpw = 0;
+  for (int t = 1; t < c.wall_type; ++t) dpw = std::max(dpw, c.coeff(t, c.wall_type).delta_pulloff);
+  b << "compute wrad all property/atom radius\n";
+  b << "variable dwb atom sqrt((x-x[" << wb << "])^2+(y-y[" << wb << "])^2+(z-z[" << wb << "])^2)-c_wrad-" << fmt(Rw) << "\n";
+  b << "variable dwt atom sqrt((x-x[" << wt << "])^2+(y-y[" << wt << "])^2+(z-z[" << wt << "])^2)-c_wrad-" << fmt(Rw) << "\n";
+  b << "variable inw atom (v_dwb<" << fmt(dpw) << ")+(v_dwt<" << fmt(dpw) << ")\n";
+  b << "compute nwc grains reduce sum v_inw\n";
+  b << "variable wc equal c_nwc\n";
   b << "fix out all print 1 \"$(step) $(time:%.17g) $(v_zb:%.17g) $(v_zt:%.17g) $(v_Fb:%.17g) $(v_Ft:%.17g) $(v_wc)\" file "
     << kCompressOut << " screen no title \"# step time z_bottom z_top F_bottom F_top wall_contacts\"\n";
   b << "dump fr grains custom " << spec.dump_every << ' ' << kFramesDump << " id x y z c_cn\n";
   b << "dump_modify fr sort id format float %.17g\n";
   if (spec.halt_pressure > 0 && spec.halt_area > 0) {
     b << "variable F equal 0.5*(v_Fb+v_Ft)\n";
-    b << "fix fav all ave/time 1 " << spec.dump_every << ' ' << spec.dump_every << " v_F\n";
+    // Mean over the last 8 dump intervals (two sample intervals of lammps::run_compress): the halt comes after
+    // the sample whose interval mean crossed the limit on a rising curve.
+    b << "fix fav all ave/time 1 " << spec.dump_every << ' ' << spec.dump_every << " v_F ave window 8\n";
     b << "variable Pm equal f_fav/" << fmt(spec.halt_area) << "\n";
     b << "fix halt all halt " << spec.dump_every << " v_Pm >= " << fmt(spec.halt_pressure) << " error continue\n";
   }

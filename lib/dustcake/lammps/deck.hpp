@@ -147,7 +147,7 @@ Deck build_isotropic_deck(const aggregate::Aggregate& agg, const std::vector<Mat
 /// bottom wall grain fixed at (axis, z_bottom), top one at (axis, z_top) moving down at `speed`. Every step a row
 /// of kCompressOut: step time z_bottom z_top F_bottom F_top wall_contacts (wall surfaces, forces > 0
 /// compressive, contacts by compute contact/atom); every `dump_every` steps a frame of kFramesDump (id x y z
-/// contacts). fix halt stops the run when the mean of (F_bottom + F_top)/2 over the last dump_every steps,
+/// contacts). fix halt stops the run when the mean of (F_bottom + F_top)/2 over the last 8 dump_every steps,
 /// divided by halt_area, reaches halt_pressure (0: no halt).
 inline constexpr const char* kFramesDump = "frames.dump";
 struct WallsSpec {

@@ -443,7 +443,9 @@ CompressRun run_compress(const aggregate::Aggregate& cake, const experiments::Co
   d.timestep = dt;
   const double h0 = emb.initial_height(), r0 = emb.monomer_radius(), Rin = emb.inner_radius(), S0 = emb.initial_area();
   const double ds = s.sample_travel > 0 ? s.sample_travel : h0 / 500.0;
-  const long K = std::max(1L, static_cast<long>(std::floor(ds / (s.wall_speed * dt))));
+  // Positions every K steps, a quarter of the sample interval: a sample lands at most ds/4 of travel after the
+  // step the embedded rule picks.
+  const long K = std::max(1L, static_cast<long>(std::floor(0.25 * ds / (s.wall_speed * dt))));
   double travel_max = s.max_compression * h0;
   travel_max = std::min(travel_max, h0 - 4.0 * r0);
   double t_max = travel_max / s.wall_speed;

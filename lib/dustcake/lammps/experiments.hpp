@@ -66,8 +66,8 @@ experiments::IsotropicResult run_isotropic(const aggregate::Aggregate& agg, cons
 /// Wall compression (experiments::Compression's protocol, wall grains only: flat walls are refused, trap 11):
 /// the same wall positions, speed, max-of-N filter, interval-mean force, start at `start_contacts` wall contacts,
 /// inner-cylinder filling factor and cross-sections by the same functions, the same stopping rules. Sampling
-/// differs in one way: positions are dumped every floor(sample_travel / (v dt)) steps, and each sample is the
-/// first dump frame at or after the step the embedded rule would sample at (at most one interval later).
+/// differs in one way: positions are dumped every floor(sample_travel / (4 v dt)) steps, and each sample is the
+/// first dump frame at or after the step the embedded rule would sample at (at most a quarter interval later).
 /// Contacts (wall and grain) are counted as overlapping pairs (compute contact/atom). Snapshots are refused.
 struct CompressRun {
   experiments::CompressRunInfo info;
