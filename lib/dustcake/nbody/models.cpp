@@ -80,6 +80,25 @@ double RollingWada::plastic_update(int pt, const ContactGeometry& g, ContactStat
     s.n2 = (-std::cos(b) * s.n1 + std::sin(b) * e).normalized();
     return plastic_work(m_k[pt], xc, xi, 0.5 * m_k[pt] * displacement(pt, s).squaredNorm());
   }
+  if (g.r1 != g.r2) {
+    // Unequal radii (e.g. a cake grain on a PD08 wall grain): Wada07's symmetric update below would move both
+    // contact points by different distances r_i |dn| and so change the sliding displacement r1 n1 - r2 n2 by
+    // (r1 - r2) dn, an unbooked jump of the sliding spring energy (it heated cakes between wall grains). Instead
+    // each pointer moves so that its contact point moves by the same vector: dn_i = -excess / r_i, which leaves
+    // r1 n1 - r2 n2 unchanged and reduces xi = R (n1 + n2) by R (1/r1 + 1/r2) excess = excess. Renormalising is
+    // second order, so the correction is repeated until |xi| = xi_crit to round-off. For r1 = r2 it is the same
+    // displacement, to first order, as the exact symmetric update (kept below, bit for bit).
+    Eigen::Vector3d xiv = 2.0 * R * u;
+    for (int it = 0; it < 8; ++it) {
+      const double n = xiv.norm();
+      if (std::abs(n - xc) <= 1e-13 * xc) break;
+      const Eigen::Vector3d excess = (1.0 - xc / n) * xiv;
+      s.n1 = (s.n1 - excess / g.r1).normalized();
+      s.n2 = (s.n2 - excess / g.r2).normalized();
+      xiv = displacement(pt, s);
+    }
+    return plastic_work(m_k[pt], xc, xi, 0.5 * m_k[pt] * displacement(pt, s).squaredNorm());
+  }
   // Wada07 appendix: move both pointers back until |xi| = xi_crit. Done exactly: n1 = u + w, n2 = u - w with
   // u perpendicular to w; scale u to |u| = xi_crit / 2R and w to keep the pointers unit vectors.
   Eigen::Vector3d w = 0.5 * (s.n1 - s.n2);
@@ -134,14 +153,18 @@ double SlidingWada::plastic_update(int pt, const ContactGeometry& g, ContactStat
     // The anchor is a point on the wall: shifting it by the excess gives |zeta| = xi_crit exactly.
     s.anchor += (1.0 - xc / zn) * z;
   } else {
-    // Wada07: shift each pointer by half the excess (divided by its radius), renormalise; repeat the (second
+    // Wada07: shift the pointers by opposite angles, dn1 = -dn2 = -excess / (r1 + r2), so that r1 n1 - r2 n2
+    // loses the excess while n1 + n2 (the rolling displacement) is unchanged; for r1 = r2 this is Wada07's
+    // "half the excess divided by the radius" (bit for bit: 1/(r + r) = 0.5/r exactly). The older form
+    // 0.5 excess / r_i changed the rolling displacement for unequal radii. Renormalise; repeat the (second
     // order) correction until |zeta| = xi_crit to round-off.
+    const double inv_sum = 1.0 / (g.r1 + g.r2);
     for (int it = 0; it < 8; ++it) {
       const double n = z.norm();
       if (std::abs(n - xc) <= 1e-13 * xc) break;
       const Eigen::Vector3d excess = (1.0 - xc / n) * z;
-      s.n1 = (s.n1 - 0.5 / g.r1 * excess).normalized();
-      s.n2 = (s.n2 + 0.5 / g.r2 * excess).normalized();
+      s.n1 = (s.n1 - inv_sum * excess).normalized();
+      s.n2 = (s.n2 + inv_sum * excess).normalized();
       z = displacement(g, s);
     }
   }
