@@ -125,3 +125,11 @@ if(DUSTCAKE_LMP_FOR_TESTS)
 endif()
 dustcake_lammps_cli_test(engine.walls_flat_refused ARGS compress /nonexistent.h5 --engine lammps --walls flat -o x.csv
   REGEX "--walls = flat.*trap 11")
+if(DUSTCAKE_LMP_FOR_TESTS)
+  # wave AGGREGATE on LAMMPS: the embedded keys; every grain of the 4x4x4 block beyond the pushed layer responds,
+  # at the engine's far-end speed 140.98 m/s (--model lammps-2021, same protocol; tests/lammps/test_experiments.cpp).
+  dustcake_lammps_cli_test(engine.wave_block
+    ARGS wave ${DCL_OUT}/sc_block.h5 --engine lammps --model lammps-2021 --force 5e-8N --json
+         --lammps-dir ${DCL_OUT}/sc_block_wave
+    DEPENDS lammps_sc_block REGEX "\"engine\": \"lammps\".*\"responded_grains\": 48.*\"far_mean_speed_m_per_s\": 140\\.98")
+endif()
