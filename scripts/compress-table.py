@@ -1,23 +1,23 @@
 #!/usr/bin/env python3
-"""P(phi) of periodic compression runs: mean virial pressure in phi bins (width 0.02) per run."""
-import csv, sys, math, glob, os
+"""Mean virial pressure of periodic-box compression runs in filling-factor bins (phi +- 0.01), as a markdown
+table (docs/validation.md "Size, seeds and rate"). usage: compress-table.py [LABEL=]FILE.csv ..."""
+import csv, os, sys
 bins = [0.15, 0.20, 0.25, 0.30, 0.35, 0.40, 0.45]
 def load(f):
-    rows = [r for r in csv.reader(l for l in open(f) if not l.startswith('#'))]
-    h = rows[0]; rows = rows[1:]
-    ip, iphi, ic = h.index('pressure_Pa'), h.index('filling_factor'), h.index('coordination')
-    return [(float(r[iphi]), float(r[ip]), float(r[ic])) for r in rows if len(r) == len(h)]
-def binned(data, c, w=0.01):
-    sel = [d for d in data if abs(d[0] - c) <= w]
-    if len(sel) < 3: return None
-    p = [d[1] for d in sel]; m = sum(p) / len(p)
-    return m, sum(d[2] for d in sel) / len(sel)
-files = sys.argv[1:]
-print("run," + ",".join(f"P({b})" for b in bins) + ",phi_end")
-for f in files:
+    rows = list(csv.DictReader(l for l in open(f) if not l.startswith('#')))
+    return [(float(r['filling_factor']), float(r['pressure_Pa']), float(r['coordination'])) for r in rows
+            if r.get('pressure_Pa') not in (None, '')]
+def binned(d, c, w=0.01):
+    sel = [x for x in d if abs(x[0] - c) <= w]
+    return (sum(x[1] for x in sel) / len(sel), sum(x[2] for x in sel) / len(sel)) if len(sel) >= 3 else None
+print("| run | " + " | ".join(f"φ = {b:.2f}" for b in bins) + " | coordination at φ = 0.30 |")
+print("|---" * (len(bins) + 2) + "|")
+for a in sys.argv[1:]:
+    label, f = a.split('=', 1) if '=' in a else (os.path.basename(a), a)
     d = load(f)
-    out = []
+    cells = []
     for b in bins:
         r = binned(d, b)
-        out.append(f"{r[0]:.3g}" if r else "")
-    print(os.path.basename(f) + "," + ",".join(out) + f",{d[-1][0]:.3f}")
+        cells.append(f"{r[0]:.3g}" if r else "—")
+    c = binned(d, 0.30)
+    print(f"| {label} | " + " | ".join(cells) + f" | {c[1]:.2f} |" if c else f"| {label} | " + " | ".join(cells) + " | — |")
