@@ -47,3 +47,54 @@ add_test(NAME cli.experiments.wave_bad_force COMMAND ${_dc} wave ${_exp_dir}/cak
 set_tests_properties(cli.experiments.wave_bad_force PROPERTIES LABELS unit FIXTURES_REQUIRED exp_cake PASS_REGULAR_EXPRESSION "--force")
 add_test(NAME cli.experiments.wave_nothing COMMAND ${_dc} wave)
 set_tests_properties(cli.experiments.wave_nothing PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "subcommand \\(chain\\) or AGGREGATE")
+
+# Periodic box: checkpoint/resume with the same CSV (a fast, fragmenting run: only the bookkeeping is tested),
+# expansion probes (--probe-phi, JSON keys) and snapshots on the sc lattice, tensile.
+set(_per --periodic --speed 5m/s --max-filling-factor 0.2)
+add_test(NAME cli.experiments.periodic_full
+         COMMAND ${_dc} compress ${_exp_dir}/cake.h5 ${_per} --probe-phi 0.1 --probe-strain 0.02 -o ${_exp_dir}/per_full.csv -q)
+set_tests_properties(cli.experiments.periodic_full PROPERTIES LABELS unit FIXTURES_REQUIRED exp_cake FIXTURES_SETUP exp_per_full)
+add_test(NAME cli.experiments.periodic_checkpoint
+         COMMAND ${_dc} compress ${_exp_dir}/cake.h5 ${_per} --probe-phi 0.1 --probe-strain 0.02 --stop-after 2100
+                 --checkpoint ${_exp_dir}/per_ck.h5 -o ${_exp_dir}/per_part.csv)
+set_tests_properties(cli.experiments.periodic_checkpoint PROPERTIES LABELS unit FIXTURES_REQUIRED exp_cake
+  FIXTURES_SETUP exp_per_ck PASS_REGULAR_EXPRESSION "stopped early \\(resume with --resume")
+add_test(NAME cli.experiments.periodic_resume
+         COMMAND ${_dc} compress --resume ${_exp_dir}/per_ck.h5 -o ${_exp_dir}/per_resumed.csv --json -q)
+set_tests_properties(cli.experiments.periodic_resume PROPERTIES LABELS unit FIXTURES_REQUIRED exp_per_ck
+  FIXTURES_SETUP exp_per_resumed PASS_REGULAR_EXPRESSION "\"complete\": true.*\"probes\": \\[.*\"filling_factor\"")
+add_test(NAME cli.experiments.periodic_resume_same_csv
+         COMMAND ${CMAKE_COMMAND} -E compare_files ${_exp_dir}/per_full.csv ${_exp_dir}/per_resumed.csv)
+set_tests_properties(cli.experiments.periodic_resume_same_csv PROPERTIES LABELS unit
+  FIXTURES_REQUIRED "exp_per_full;exp_per_resumed")
+add_test(NAME cli.experiments.periodic_bad_probe_phi
+         COMMAND ${_dc} compress ${_exp_dir}/cake.h5 ${_per} --probe-phi 0.3 -o ${_exp_dir}/x.csv)
+set_tests_properties(cli.experiments.periodic_bad_probe_phi PROPERTIES LABELS unit FIXTURES_REQUIRED exp_cake
+  PASS_REGULAR_EXPRESSION "invalid --probe-phi = 0\\.3; allowed: \\(0\\.[0-9e-]+, 0\\.2\\)")
+add_test(NAME cli.experiments.probe_phi_needs_periodic
+         COMMAND ${_dc} compress ${_exp_dir}/cake.h5 --probe-phi 0.3 -o ${_exp_dir}/x.csv)
+set_tests_properties(cli.experiments.probe_phi_needs_periodic PROPERTIES LABELS unit FIXTURES_REQUIRED exp_cake
+  PASS_REGULAR_EXPRESSION "--probe-phi.*only with --periodic")
+
+add_test(NAME cli.experiments.build_sc COMMAND ${_dc} aggregate build sc --periodic -n 125 -o ${_exp_dir}/sc.h5)
+set_tests_properties(cli.experiments.build_sc PROPERTIES LABELS unit FIXTURES_SETUP exp_sc)
+# Probes on the periodic sc lattice (phi0 = 0.5238): compressed by a linear strain 1.8e-4, then expanded: K ~ 1.7e8 Pa (1.22e8 at delta0).
+add_test(NAME cli.experiments.periodic_probes
+         COMMAND ${_dc} compress ${_exp_dir}/sc.h5 --periodic --speed 0.01m/s --max-filling-factor 0.6 --max-pressure 1e7Pa --probe-phi 0.5241
+                 --probe-strain 1e-3 --modulus-strain 1e-5 --snapshot 0.524 -o ${_exp_dir}/sc_per.csv --json -q)
+set_tests_properties(cli.experiments.periodic_probes PROPERTIES LABELS unit FIXTURES_REQUIRED exp_sc
+  PASS_REGULAR_EXPRESSION "\"probes\": \\[.*\"filling_factor\": 0\\.524[0-9]*,.*\"pressure_Pa\": [0-9.e+]+,.*\"bulk_modulus_Pa\": 1[4-9][0-9][0-9][0-9][0-9][0-9][0-9][0-9][.0-9]*,.*\"bulk_modulus_sigma_Pa\": [0-9.e+-]+,.*\"tensile_strength_Pa\": [0-9.e+]+,.*\"tensile_strain\": [0-9.e-]+,.*\"coordination\": 6")
+add_test(NAME cli.experiments.periodic_snapshot_stats COMMAND ${_dc} aggregate stats ${_exp_dir}/sc_per.csv.phi0.524.h5)
+set_tests_properties(cli.experiments.periodic_snapshot_stats PROPERTIES LABELS unit DEPENDS cli.experiments.periodic_probes
+  FIXTURES_REQUIRED exp_sc PASS_REGULAR_EXPRESSION "contacts +375")
+add_test(NAME cli.experiments.tensile_json
+         COMMAND ${_dc} tensile ${_exp_dir}/sc.h5 --speed 0.01m/s --max-strain 1e-3 --modulus-strain 1e-5
+                 --sample-steps 1 -o ${_exp_dir}/sc_tensile.csv --json)
+set_tests_properties(cli.experiments.tensile_json PROPERTIES LABELS unit FIXTURES_REQUIRED exp_sc
+  PASS_REGULAR_EXPRESSION "\"bulk_modulus_Pa\": 1[12][0-9][0-9][0-9][0-9][0-9][0-9][0-9][.0-9]*,.*\"tensile_strength_Pa\": 4[89][0-9][0-9][0-9][.0-9]*,.*\"stop_reason\": \"linear strain reached --probe-strain\"")
+add_test(NAME cli.experiments.tensile_not_periodic COMMAND ${_dc} tensile ${_exp_dir}/cake.h5)
+set_tests_properties(cli.experiments.tensile_not_periodic PROPERTIES LABELS unit FIXTURES_REQUIRED exp_cake
+  PASS_REGULAR_EXPRESSION "invalid snapshot = not periodic; allowed: periodic in x, y and z")
+add_test(NAME cli.experiments.tensile_bad_strain COMMAND ${_dc} tensile ${_exp_dir}/sc.h5 --max-strain 2)
+set_tests_properties(cli.experiments.tensile_bad_strain PROPERTIES LABELS unit FIXTURES_REQUIRED exp_sc
+  PASS_REGULAR_EXPRESSION "--max-strain = 2")

@@ -3,6 +3,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include "cli_util.hpp"
@@ -34,8 +35,9 @@ struct CompressCli {
   double max_compression = 0.8;
   long checkpoint_every = 0, stop_after = 0;
   double checkpoint_seconds = 600;
-  std::vector<double> snapshots;
+  std::vector<double> snapshots, probe_phi;
   std::string snapshot_prefix, log;
+  std::string probe_speed, probe_strain = "0.08", modulus_strain = "2e-3";
   ModelOptions model;
 };
 
@@ -106,39 +108,96 @@ void plot_curve(const experiments::Compression& c, const std::string& path) {
   io::write_svg(spec, path);
 }
 
-void run_isotropic_cli(const CompressCli& o) {
-  if (o.file.empty()) throw InputError("AGGREGATE", "(none)", "an aggregate file (.h5 or .xyz)");
-  if (!o.resume.empty()) throw InputError("--resume", o.resume, "not with --periodic (no checkpoints for the periodic box yet)");
-  experiments::IsotropicSetup s;
-  s.edge_speed = quantity(o.speed, units::dim::velocity, "--speed");
-  s.max_pressure = quantity(o.max_pressure, units::dim::pressure, "--max-pressure");
-  s.max_filling_factor = quantity(o.max_filling_factor, units::dim::dimensionless, "--max-filling-factor");
-  if (!o.max_time.empty()) s.max_time = quantity(o.max_time, units::dim::time, "--max-time");
-  s.model = o.model.config();
-  s.dt_fraction = o.model.dt_fraction;
-  const auto agg = aggregate::read_aggregate(o.file);
-  std::unique_ptr<std::ofstream> log;
-  if (!o.log.empty()) {
-    log = std::make_unique<std::ofstream>(o.log);
-    if (!*log) throw IoError("cannot open --log file " + o.log);
-    log->precision(10);
-    *log << "time_s,edge_m,volume_m3,pressure_Pa,filling_factor,coordination\n";
-  }
-  const auto r = experiments::run_isotropic(agg, s, !o.quiet, [&log](const experiments::IsotropicSample& x) {
-    if (!log) return;
-    *log << x.time << "," << x.edge << "," << x.volume << "," << x.pressure << "," << x.filling_factor << ","
-         << x.coordination << "\n";
-    log->flush();
-  });
+std::string isotropic_csv(const experiments::IsotropicResult& r, double edge_speed) {
   std::ostringstream csv;
   csv.precision(10);
-  csv << "# dustcake compress --periodic: " << r.grains << " grains, edge speed " << s.edge_speed << " m/s, dt " << r.dt
+  csv << "# dustcake compress --periodic: " << r.grains << " grains, edge speed " << edge_speed << " m/s, dt " << r.dt
       << " s, virial pressure\n";
   csv << "time_s,edge_m,volume_m3,pressure_Pa,filling_factor,coordination\n";
   for (const auto& x : r.samples)
     csv << x.time << "," << x.edge << "," << x.volume << "," << x.pressure << "," << x.filling_factor << ","
         << x.coordination << "\n";
-  io::write_file_atomic(o.output, csv.str());
+  return csv.str();
+}
+
+std::string fixed3(double v) {
+  std::ostringstream os;
+  os.precision(3);
+  os << std::fixed << v;
+  return os.str();
+}
+
+/// OUTPUT without a trailing ".csv".
+std::string output_stem(const std::string& out) {
+  if (out.size() > 4 && out.compare(out.size() - 4, 4, ".csv") == 0) return out.substr(0, out.size() - 4);
+  return out;
+}
+
+void run_isotropic_cli(const CompressCli& o, const experiments::Checkpoint* resume) {
+  std::unique_ptr<experiments::IsotropicRun> run;
+  if (resume) {
+    run = std::make_unique<experiments::IsotropicRun>(*resume);
+  } else {
+    if (o.file.empty()) throw InputError("AGGREGATE", "(none)", "an aggregate file (.h5 or .xyz), or --resume CHECKPOINT");
+    experiments::IsotropicSetup s;
+    s.edge_speed = quantity(o.speed, units::dim::velocity, "--speed");
+    s.max_pressure = quantity(o.max_pressure, units::dim::pressure, "--max-pressure");
+    s.max_filling_factor = quantity(o.max_filling_factor, units::dim::dimensionless, "--max-filling-factor");
+    if (!o.max_time.empty()) s.max_time = quantity(o.max_time, units::dim::time, "--max-time");
+    s.model = o.model.config();
+    s.dt_fraction = o.model.dt_fraction;
+    s.probe_phi = o.probe_phi;
+    s.snapshot_phi = o.snapshots;
+    if (!o.probe_speed.empty()) s.probe.edge_speed = quantity(o.probe_speed, units::dim::velocity, "--probe-speed");
+    s.probe.max_strain = quantity(o.probe_strain, units::dim::dimensionless, "--probe-strain");
+    s.probe.modulus_strain = quantity(o.modulus_strain, units::dim::dimensionless, "--modulus-strain");
+    const auto agg = aggregate::read_aggregate(o.file);
+    run = std::make_unique<experiments::IsotropicRun>(agg, s);
+  }
+  const auto& s = run->setup();
+  std::unique_ptr<std::ofstream> log;
+  if (!o.log.empty()) {
+    log = std::make_unique<std::ofstream>(o.log, resume ? std::ios::app : std::ios::trunc);
+    if (!*log) throw IoError("cannot open --log file " + o.log);
+    log->precision(10);
+    if (!resume) *log << "time_s,edge_m,volume_m3,pressure_Pa,filling_factor,coordination\n";
+  }
+  run->on_sample = [&log](const experiments::IsotropicSample& x) {
+    if (!log) return;
+    *log << x.time << "," << x.edge << "," << x.volume << "," << x.pressure << "," << x.filling_factor << ","
+         << x.coordination << "\n";
+    log->flush();
+  };
+  const std::string snap_prefix = o.snapshot_prefix.empty() ? o.output + ".phi" : o.snapshot_prefix;
+  run->on_snapshot = [&](const experiments::IsotropicSnapshot& x) {
+    const std::string name = snap_prefix + fixed3(x.filling_factor) + ".h5";
+    aggregate::write_hdf5(x.cake, name);
+    if (!o.quiet && !o.json) std::cerr << "snapshot phi = " << x.filling_factor << " -> " << name << "\n";
+  };
+  experiments::RunControl rc;
+  rc.checkpoint_path = o.checkpoint;
+  rc.checkpoint_steps = o.checkpoint_every;
+  rc.checkpoint_seconds = o.checkpoint.empty() ? 0 : o.checkpoint_seconds;
+  rc.progress = !o.quiet;
+  rc.stop_after_steps = o.stop_after;
+  experiments::run(*run, rc);
+  const auto& r = run->result();
+  io::write_file_atomic(o.output, isotropic_csv(r, s.edge_speed));
+  // Probe curves and their start states (all probes so far, also those restored from a checkpoint).
+  const std::string probe_prefix = output_stem(o.output) + ".probe";
+  for (const auto& p : r.probes) {
+    std::ostringstream csv;
+    csv.precision(10);
+    csv << "# dustcake compress --periodic probe: expansion from phi " << p.filling_factor << " (P " << p.pressure
+        << " Pa) at edge speed " << p.edge_speed << " m/s, " << p.sample_steps << " steps per sample; K "
+        << p.bulk_modulus << " +- " << p.bulk_modulus_sigma << " Pa, T " << p.tensile_strength << " Pa\n";
+    csv << "time_s,edge_m,strain,volume_m3,pressure_Pa,filling_factor,coordination\n";
+    for (const auto& x : p.curve)
+      csv << x.time << "," << x.edge << "," << x.strain << "," << x.volume << "," << x.pressure << ","
+          << x.filling_factor << "," << x.coordination << "\n";
+    io::write_file_atomic(probe_prefix + fixed3(p.filling_factor) + ".csv", csv.str());
+    aggregate::write_hdf5(p.snapshot, probe_prefix + fixed3(p.filling_factor) + ".h5");
+  }
   if (!o.plot.empty()) {
     io::PlotSpec spec;
     spec.title = "Isotropic compression (periodic box, virial pressure): " + std::to_string(r.grains) + " grains";
@@ -161,6 +220,8 @@ void run_isotropic_cli(const CompressCli& o) {
     j["edge_speed_m_per_s"] = s.edge_speed;
     j["dt_s"] = r.dt;
     j["steps"] = r.steps;
+    j["initial_filling_factor"] = r.initial_filling_factor;
+    j["complete"] = run->done();
     j["stop_reason"] = r.stop_reason;
     Json curve = Json::array();
     for (const auto& x : r.samples) {
@@ -171,21 +232,36 @@ void run_isotropic_cli(const CompressCli& o) {
       curve.push_back(p);
     }
     j["curve"] = curve;
+    Json probes = Json::array();
+    for (const auto& p : r.probes) probes.push_back(probe_json(p));
+    j["probes"] = probes;
     std::cout << j.dump() << "\n";
   } else {
     std::cout << "compress --periodic: " << r.grains << " grains, " << r.steps << " steps, " << r.samples.size()
-              << " samples -> " << o.output << " (" << r.stop_reason << ")\n";
+              << " samples -> " << o.output << " ("
+              << (run->done() ? r.stop_reason : "stopped early (resume with --resume " + o.checkpoint + ")") << ")\n";
+    for (const auto& p : r.probes)
+      std::cout << "  probe phi " << format_number(p.filling_factor) << ": K " << format_number(p.bulk_modulus) << " +- "
+                << format_number(p.bulk_modulus_sigma) << " Pa, T " << format_number(p.tensile_strength)
+                << " Pa at strain " << format_number(p.tensile_strain) << " -> " << probe_prefix
+                << fixed3(p.filling_factor) << ".csv\n";
   }
+  if (run->done() && r.probes.size() < s.probe_phi.size() && !o.quiet)
+    std::cerr << "warning: the run stopped (" << r.stop_reason << ") before reaching --probe-phi "
+              << format_number(s.probe_phi[r.probes.size()]) << "\n";
 }
 
 void run_compress(const CompressCli& o) {
-  if (o.periodic) {
-    run_isotropic_cli(o);
+  std::optional<experiments::Checkpoint> ck;
+  if (!o.resume.empty()) ck = experiments::read_checkpoint(o.resume);
+  if (o.periodic || (ck && ck->kind == "compress-periodic")) {
+    run_isotropic_cli(o, ck ? &*ck : nullptr);
     return;
   }
+  if (!o.probe_phi.empty()) throw InputError("--probe-phi", "(given)", "only with --periodic");
   std::unique_ptr<experiments::Compression> c;
-  if (!o.resume.empty()) {
-    c = std::make_unique<experiments::Compression>(experiments::read_checkpoint(o.resume));
+  if (ck) {
+    c = std::make_unique<experiments::Compression>(*ck);
   } else {
     if (o.file.empty()) throw InputError("AGGREGATE", "(none)", "an aggregate file (.h5 or .xyz), or --resume CHECKPOINT");
     experiments::CompressSetup s;
@@ -267,6 +343,16 @@ void setup_compress(CLI::App& app) {
   cmd->add_option("--log", o->log,
                   "--periodic: append each sample to this CSV as it is taken (a live log for long runs; the result is "
                   "still written atomically to --output at the end)");
+  cmd->add_option("--probe-phi", o->probe_phi,
+                  "--periodic: expansion probe (unloading bulk modulus, tensile strength) when phi first reaches each "
+                  "of these; writes OUTPUT.probe<phi>.csv and .h5, adds `probes` to --json")
+      ->delimiter(',');
+  cmd->add_option("--probe-speed", o->probe_speed, "--periodic: edge growth speed of the probes (default: --speed)");
+  cmd->add_option("--probe-strain", o->probe_strain, "--periodic: stop each probe at this linear strain")
+      ->capture_default_str();
+  cmd->add_option("--modulus-strain", o->modulus_strain,
+                  "--periodic: the probe's bulk modulus is fitted over the first this much linear strain")
+      ->capture_default_str();
   cmd->add_option("--walls", o->walls, "grains (PD08 wall grains) or flat")->capture_default_str();
   cmd->add_option("--wall-radius", o->wall_radius, "Wall-grain radius (PD08: diameter 2e-2 cm)")->capture_default_str();
   cmd->add_option("--speed", o->speed, "Speed of the moving (upper) wall")->capture_default_str();
@@ -280,7 +366,7 @@ void setup_compress(CLI::App& app) {
   cmd->add_option("--max-compression", o->max_compression, "Stop when the height has shrunk by this fraction")->capture_default_str();
   cmd->add_option("--sample", o->sample, "Wall travel between samples (default: initial height / 500)");
   cmd->add_option("--max-time", o->max_time, "Stop after this simulated time");
-  cmd->add_option("--snapshot", o->snapshots, "Write the cake when phi first reaches each of these values")->delimiter(',');
+  cmd->add_option("--snapshot", o->snapshots, "Write the cake when phi first reaches each of these values (--periodic: periodic snapshot with its box)")->delimiter(',');
   cmd->add_option("--snapshot-prefix", o->snapshot_prefix, "Snapshot file prefix (default: OUTPUT.phi); files PREFIX<phi>.h5");
   cmd->add_option("--checkpoint", o->checkpoint, "Checkpoint file (HDF5, written atomically)");
   cmd->add_option("--checkpoint-every", o->checkpoint_every, "Checkpoint every N steps (0 = off)")->capture_default_str();

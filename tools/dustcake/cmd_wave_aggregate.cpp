@@ -88,8 +88,14 @@ void run_wave_aggregate(const WaveAggOptions& o) {
   }
   double c_roll_ref = 0, c_chain_ref = 0;
   for (const auto& file : o.files) {
-    const auto agg = aggregate::read_aggregate(file);
+    auto agg = aggregate::read_aggregate(file);
     const double phi = cake_filling_factor(agg);
+    for (int d = 0; d < 3; ++d)
+      if (agg.periodic[static_cast<std::size_t>(d)] && s.direction[d] != 0.0) {
+        // A periodic snapshot (compress --periodic --snapshot): a slab open along the push axis, periodic across.
+        agg = experiments::open_slab(agg, d);
+        if (!o.json) std::cerr << file << ": periodic along the push axis; opened into a slab (contacts across the boundary cut)\n";
+      }
     for (std::size_t kf = 0; kf < forces.size(); ++kf) {
       const double F = forces[kf];
       s.force = F;

@@ -21,5 +21,6 @@ void setup_vibrate(CLI::App& app);
 void setup_wave_aggregate(CLI::App* wave);
 void setup_lammps(CLI::App& app);
 void setup_plot(CLI::App& app);
+void setup_tensile(CLI::App& app);  // cmd_tensile.cpp (experiments)
 
 }  // namespace dustcake::cli

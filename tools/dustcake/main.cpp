@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   dustcake::cli::setup_vibrate(app);
   dustcake::cli::setup_lammps(app);
   dustcake::cli::setup_plot(app);
+  dustcake::cli::setup_tensile(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

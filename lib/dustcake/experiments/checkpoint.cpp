@@ -173,6 +173,7 @@ nbody::SystemState read_state(hid_t g, const std::string& f) {
     w.material = static_cast<int>(wm[k]);
     s.walls.push_back(w);
   }
+  if (!h5::exists(g, "box")) return s;  // checkpoints written before the periodic box: open boundaries
   h5::Handle bg = h5::open_group(g, "box", f);
   const auto lo = h5::read_doubles(bg, "lo", f), hi = h5::read_doubles(bg, "hi", f);
   const auto per = h5::read_longs(bg, "periodic", f);

@@ -1,36 +1,185 @@
 #include "dustcake/experiments/isotropic.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <sstream>
 
 #include "dustcake/core/error.hpp"
-#include "dustcake/experiments/checkpoint.hpp"
 #include "dustcake/experiments/common.hpp"
+#include "dustcake/nbody/state.hpp"
 #include "dustcake/nbody/system.hpp"
 
 namespace dustcake::experiments {
 
 IsotropicSetup::IsotropicSetup() : model(pd08_model()) {}
 
-IsotropicResult run_isotropic(const aggregate::Aggregate& agg, const IsotropicSetup& s, bool progress,
-                              const IsotropicObserver& observer) {
+LineFit fit_line(const std::vector<double>& x, const std::vector<double>& y) {
+  const std::size_t n = x.size();
+  if (n < 2 || y.size() != n) throw Error("fit_line: needs >= 2 points of (x, y)");
+  double mx = 0, my = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    mx += x[k];
+    my += y[k];
+  }
+  mx /= static_cast<double>(n);
+  my /= static_cast<double>(n);
+  double sxx = 0, sxy = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    sxx += (x[k] - mx) * (x[k] - mx);
+    sxy += (x[k] - mx) * (y[k] - my);
+  }
+  if (!(sxx > 0.0)) throw Error("fit_line: all x equal");
+  LineFit f;
+  f.slope = sxy / sxx;
+  f.intercept = my - f.slope * mx;
+  if (n > 2) {
+    double ssr = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      const double r = y[k] - f.intercept - f.slope * x[k];
+      ssr += r * r;
+    }
+    f.slope_sigma = std::sqrt(ssr / static_cast<double>(n - 2) / sxx);
+  }
+  return f;
+}
+
+namespace {
+
+void validate_probe(const ProbeSetup& p) {
+  require_in_range("--probe-speed", p.edge_speed, 0.0, 100.0, "m/s", true);
+  require_in_range("--probe-strain", p.max_strain, 0.0, 1.0, "", false, true);
+  require_in_range("--modulus-strain", p.modulus_strain, 0.0, p.max_strain, "", false, true);
+  if (p.sample_steps < 0) throw InputError("probe sample steps", std::to_string(p.sample_steps), ">= 0 (0 = automatic)");
+}
+
+void validate(const IsotropicSetup& s) {
   require_in_range("--speed", s.edge_speed, 0.0, 100.0, "m/s");
   require_in_range("--margin", s.margin, 0.0, 1e-3, "m", true);
   require_in_range("--max-filling-factor", s.max_filling_factor, 0.0, 0.74);
   require_in_range("--max-pressure", s.max_pressure, 0.0, 1e12, "Pa");
   if (s.sample_steps < 1) throw InputError("sample steps", std::to_string(s.sample_steps), ">= 1");
-  if (agg.size() < 2) throw InputError("aggregate", std::to_string(agg.size()) + " grains", ">= 2 grains");
-  double r0 = 0, vol = 0;
-  for (double r : agg.radius) {
-    r0 += r;
-    vol += 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  validate_probe(s.probe);
+}
+
+long grain_contacts(const nbody::System& sys) {
+  long cc = 0;
+  for (const auto& c : sys.contacts())
+    if (!c.wall()) ++cc;
+  return cc;
+}
+
+double grain_volume(const std::vector<double>& radius) {
+  double vol = 0;
+  for (double r : radius) vol += 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  return vol;
+}
+
+/// The expansion of a probe on `sys` (which it advances). Fills everything of ProbeResult except
+/// filling_factor, pressure, coordination and snapshot.
+ProbeResult expand(nbody::System& sys, double vol, const ProbeSetup& p, long default_sample_steps, double default_speed) {
+  ProbeResult pr;
+  const double v = p.edge_speed > 0 ? p.edge_speed : default_speed;
+  const double dt = sys.dt();
+  const double L0 = sys.periodic_box().length().mean();
+  // Steps over the modulus window: the edge grows by v dt per step.
+  const double n_mod = p.modulus_strain * L0 / (v * dt);
+  long ps = p.sample_steps;
+  if (ps <= 0) ps = std::clamp(static_cast<long>(n_mod / 20.0), 1L, std::max(1L, default_sample_steps));
+  if (n_mod / static_cast<double>(ps) < 3.0)
+    throw InputError("--probe-speed", format_number(v) + " m/s",
+                     "at most " + format_number(p.modulus_strain * L0 / (3.0 * static_cast<double>(ps) * dt)) +
+                         " m/s (3 samples of " + std::to_string(ps) + " steps over --modulus-strain " +
+                         format_number(p.modulus_strain) + " of the edge " + format_number(L0) + " m)");
+  pr.edge_speed = v;
+  pr.sample_steps = ps;
+  const auto n = static_cast<double>(sys.size());
+  double sumP = 0, sumE = 0;
+  long k = 0;
+  while (true) {
+    const double L = sys.periodic_box().length().mean();
+    sys.step();
+    sys.scale_periodic_box((L + v * dt) / L);
+    ++pr.steps;
+    ++k;
+    sumP += sys.virial_pressure();
+    const double e = sys.periodic_box().length().mean() / L0 - 1.0;
+    sumE += e;
+    if (k < ps) continue;
+    IsotropicSample x;
+    x.time = sys.time();
+    x.edge = sys.periodic_box().length().mean();
+    x.volume = sys.periodic_box().volume();
+    x.filling_factor = vol / x.volume;
+    x.pressure = sumP / static_cast<double>(k);
+    x.strain = sumE / static_cast<double>(k);
+    const long cc = grain_contacts(sys);
+    x.coordination = 2.0 * static_cast<double>(cc) / n;
+    pr.curve.push_back(x);
+    sumP = sumE = 0;
+    k = 0;
+    if (e >= p.max_strain) {
+      pr.stop_reason = "linear strain reached --probe-strain";
+      break;
+    }
+    if (cc == 0) {
+      pr.stop_reason = "no contacts left";
+      break;
+    }
   }
-  r0 /= static_cast<double>(agg.size());
+  // K = -dP/d ln V with ln(V/V0) = 3 ln(1 + e) (the box is scaled isotropically); e is the sample's mean strain
+  // (3 ln(1 + mean e) and the mean of ln(V/V0) over the sample differ by O(de^2), de the strain of one sample).
+  std::vector<double> xs, ys;
+  for (const auto& c : pr.curve)
+    if (c.strain <= p.modulus_strain) {
+      xs.push_back(3.0 * std::log1p(c.strain));
+      ys.push_back(c.pressure);
+    }
+  pr.modulus_samples = static_cast<int>(xs.size());
+  if (xs.size() >= 2) {
+    const LineFit f = fit_line(xs, ys);
+    pr.bulk_modulus = -f.slope;
+    pr.bulk_modulus_sigma = f.slope_sigma;
+  }
+  for (const auto& c : pr.curve)
+    if (-c.pressure > pr.tensile_strength) {
+      pr.tensile_strength = -c.pressure;
+      pr.tensile_strain = c.strain;
+    }
+  return pr;
+}
+
+}  // namespace
+
+aggregate::Aggregate periodic_snapshot(const nbody::System& sys, const aggregate::Aggregate& base, double phi,
+                                       double pressure) {
+  std::vector<int> all(sys.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
+  aggregate::Aggregate a = snapshot(sys, base, all);
+  const auto& b = sys.periodic_box();
+  a.box_lo = b.lo;
+  a.box_hi = b.hi;
+  a.periodic = b.periodic;
+  a.set_provenance("snapshot_filling_factor", format_number(phi));
+  a.set_provenance("snapshot_pressure_Pa", format_number(pressure));
+  return a;
+}
+
+// ------------------------------------------------------------------------------------------------ the run
+IsotropicRun::~IsotropicRun() = default;
+
+IsotropicRun::IsotropicRun(const aggregate::Aggregate& agg, const IsotropicSetup& s) : m_setup(s) {
+  validate(s);
+  if (agg.size() < 2) throw InputError("aggregate", std::to_string(agg.size()) + " grains", ">= 2 grains");
+  std::sort(m_setup.probe_phi.begin(), m_setup.probe_phi.end());
+  std::sort(m_setup.snapshot_phi.begin(), m_setup.snapshot_phi.end());
+  for (double r : agg.radius) m_r0 += r;
+  m_r0 /= static_cast<double>(agg.size());
+  m_vol = grain_volume(agg.radius);
   nbody::PeriodicBox box;
   {
     // Open directions: bounding box (centres +- r) + margin; periodic directions: the aggregate's own box.
-    const double m = s.margin > 0 ? s.margin : 2.0 * r0;
+    const double m = s.margin > 0 ? s.margin : 2.0 * m_r0;
     box.lo = agg.position[0];
     box.hi = agg.position[0];
     for (std::size_t i = 0; i < agg.size(); ++i) {
@@ -44,66 +193,400 @@ IsotropicResult run_isotropic(const aggregate::Aggregate& agg, const IsotropicSe
       }
   }
   box.periodic = {true, true, true};
+  const double phi0 = m_vol / box.volume();
+  m_res.initial_filling_factor = phi0;
+  const std::string range = "(" + format_number(phi0) + ", " + format_number(s.max_filling_factor) +
+                            ") (above the initial filling factor, below --max-filling-factor)";
+  for (double p : m_setup.probe_phi)
+    if (!(p > phi0 && p < s.max_filling_factor)) throw InputError("--probe-phi", format_number(p), range);
+  for (double p : m_setup.snapshot_phi)
+    if (!(p > phi0 && p < s.max_filling_factor)) throw InputError("--snapshot", format_number(p), range);
+  m_grains.position = agg.position;
+  m_grains.radius = agg.radius;
+  m_grains.material = agg.material;
+  m_grains.materials = agg.materials;
+  m_provenance = agg.provenance;
   nbody::EngineOptions opt;
   opt.model = s.model;
   opt.dt_fraction = s.dt_fraction;
   // Built with the aggregate's own periodic directions, so that listed contacts across its boundary are formed
   // with the minimum image; the full periodic box replaces that box at once.
-  nbody::System sys(agg, opt);
-  sys.set_periodic_box(box);
-  sys.refresh_forces();
-  IsotropicResult res;
-  res.grains = agg.size();
-  res.dt = sys.dt();
-  Progress bar("compress --periodic", progress);
-  double sumP = 0;
-  long nP = 0;
-  while (true) {
-    const nbody::PeriodicBox& b = sys.periodic_box();
-    const double L = b.length().mean();
-    sys.step();
-    sys.scale_periodic_box((L - s.edge_speed * sys.dt()) / L);
-    ++res.steps;
-    sumP += sys.virial_pressure();
-    ++nP;
-    if (res.steps % s.sample_steps != 0) continue;
-    IsotropicSample x;
-    x.time = sys.time();
-    x.edge = sys.periodic_box().length().mean();
-    x.volume = sys.periodic_box().volume();
-    x.filling_factor = vol / x.volume;
-    x.pressure = sumP / static_cast<double>(nP);
-    sumP = 0;
-    nP = 0;
-    long cc = 0;
-    for (const auto& c : sys.contacts())
-      if (!c.wall()) ++cc;
-    x.coordination = 2.0 * static_cast<double>(cc) / static_cast<double>(agg.size());
-    res.samples.push_back(x);
-    if (observer) observer(x);
-    std::ostringstream os;
-    os.precision(3);
-    os << "P = " << x.pressure << " Pa  phi = " << x.filling_factor;
-    bar.update(x.filling_factor / s.max_filling_factor, os.str());
-    if (x.filling_factor >= s.max_filling_factor) {
-      res.stop_reason = "filling factor reached --max-filling-factor";
-      break;
+  m_sys = std::make_unique<nbody::System>(agg, opt);
+  m_sys->set_periodic_box(box);
+  m_sys->refresh_forces();
+  m_res.grains = agg.size();
+  m_res.dt = m_sys->dt();
+}
+
+aggregate::Aggregate IsotropicRun::cake() const {
+  aggregate::Aggregate base = m_grains;
+  base.provenance = m_provenance;
+  const double V = m_sys->periodic_box().volume();
+  const double P = m_res.samples.empty() ? 0.0 : m_res.samples.back().pressure;
+  return periodic_snapshot(*m_sys, base, m_vol / V, P);
+}
+
+void IsotropicRun::do_probe(double phi, double pressure, double coordination) {
+  nbody::EngineOptions opt;
+  opt.model = m_setup.model;
+  opt.dt_fraction = m_setup.dt_fraction;
+  // A second System restored from the state (the compression's own System is only read, so the compression
+  // continues exactly as without the probe).
+  nbody::System probe(m_grains, opt);
+  probe.restore_state(m_sys->save_state());
+  ProbeResult pr = expand(probe, m_vol, m_setup.probe, m_setup.sample_steps, m_setup.edge_speed);
+  pr.filling_factor = phi;
+  pr.pressure = pressure;
+  pr.coordination = coordination;
+  aggregate::Aggregate base = m_grains;
+  base.provenance = m_provenance;
+  pr.snapshot = periodic_snapshot(*m_sys, base, phi, pressure);
+  m_res.probes.push_back(std::move(pr));
+  if (on_probe) on_probe(m_res.probes.back());
+}
+
+void IsotropicRun::take_sample() {
+  IsotropicSample x;
+  x.time = m_sys->time();
+  x.edge = m_sys->periodic_box().length().mean();
+  x.volume = m_sys->periodic_box().volume();
+  x.filling_factor = m_vol / x.volume;
+  x.pressure = m_sumP / static_cast<double>(m_nP);
+  m_sumP = 0;
+  m_nP = 0;
+  x.coordination = 2.0 * static_cast<double>(grain_contacts(*m_sys)) / static_cast<double>(m_sys->size());
+  m_res.samples.push_back(x);
+  if (on_sample) on_sample(x);
+  while (m_next_snapshot < m_setup.snapshot_phi.size() && x.filling_factor >= m_setup.snapshot_phi[m_next_snapshot]) {
+    aggregate::Aggregate base = m_grains;
+    base.provenance = m_provenance;
+    IsotropicSnapshot snap{x.filling_factor, x.pressure, periodic_snapshot(*m_sys, base, x.filling_factor, x.pressure)};
+    m_res.snapshots.push_back(std::move(snap));
+    if (on_snapshot) on_snapshot(m_res.snapshots.back());
+    ++m_next_snapshot;
+  }
+  while (m_next_probe < m_setup.probe_phi.size() && x.filling_factor >= m_setup.probe_phi[m_next_probe]) {
+    do_probe(x.filling_factor, x.pressure, x.coordination);
+    ++m_next_probe;
+  }
+  if (x.filling_factor >= m_setup.max_filling_factor) {
+    m_res.stop_reason = "filling factor reached --max-filling-factor";
+    m_done = true;
+  } else if (x.pressure >= m_setup.max_pressure) {
+    m_res.stop_reason = "pressure reached --max-pressure";
+    m_done = true;
+  } else if (m_setup.max_time > 0 && m_sys->time() >= m_setup.max_time) {
+    m_res.stop_reason = "simulated time reached --max-time";
+    m_done = true;
+  } else if (x.edge < 8.0 * m_r0) {
+    m_res.stop_reason = "box edge below 8 monomer radii";
+    m_done = true;
+  }
+}
+
+void IsotropicRun::advance(long max_steps) {
+  for (long k = 0; !m_done && (max_steps <= 0 || k < max_steps); ++k) {
+    const double L = m_sys->periodic_box().length().mean();
+    m_sys->step();
+    m_sys->scale_periodic_box((L - m_setup.edge_speed * m_sys->dt()) / L);
+    ++m_res.steps;
+    m_sumP += m_sys->virial_pressure();
+    ++m_nP;
+    if (m_res.steps % m_setup.sample_steps == 0) take_sample();
+  }
+}
+
+double IsotropicRun::progress() const {
+  if (m_done) return 1.0;
+  const double phi = m_vol / m_sys->periodic_box().volume();
+  double f = (phi - m_res.initial_filling_factor) / (m_setup.max_filling_factor - m_res.initial_filling_factor);
+  if (m_setup.max_time > 0) f = std::max(f, m_sys->time() / m_setup.max_time);
+  return std::clamp(f, 0.0, 1.0);
+}
+
+// ------------------------------------------------------------------------------------------- checkpoints
+namespace {
+struct SampleColumn {
+  const char* name;
+  double IsotropicSample::* d;
+};
+const std::vector<SampleColumn>& sample_columns() {
+  static const std::vector<SampleColumn> c = {
+      {"time_s", &IsotropicSample::time},         {"edge_m", &IsotropicSample::edge},
+      {"volume_m3", &IsotropicSample::volume},     {"filling_factor", &IsotropicSample::filling_factor},
+      {"pressure_Pa", &IsotropicSample::pressure}, {"coordination", &IsotropicSample::coordination},
+      {"strain", &IsotropicSample::strain},
+  };
+  return c;
+}
+
+void store_samples(Checkpoint& c, const std::string& prefix, const std::vector<IsotropicSample>& v) {
+  for (const auto& col : sample_columns()) {
+    std::vector<double> a;
+    for (const auto& s : v) a.push_back(s.*(col.d));
+    c.set(prefix + col.name, a);
+  }
+}
+
+std::vector<IsotropicSample> load_samples(const Checkpoint& c, const std::string& prefix) {
+  const std::size_t n = c.array(prefix + "time_s").size();
+  std::vector<IsotropicSample> v(n);
+  for (const auto& col : sample_columns()) {
+    const auto& a = c.array(prefix + col.name);
+    if (a.size() != n) throw IoError("checkpoint: column " + prefix + col.name + " has the wrong length");
+    for (std::size_t k = 0; k < n; ++k) v[k].*(col.d) = a[k];
+  }
+  return v;
+}
+
+/// A periodic aggregate's geometry (positions, box, contacts, pointers) as checkpoint arrays; radii and materials
+/// are those of the checkpoint's grains.
+void store_aggregate(Checkpoint& c, const std::string& prefix, const aggregate::Aggregate& a) {
+  std::vector<double> x, ij, n1, n2;
+  for (const auto& p : a.position) x.insert(x.end(), {p.x(), p.y(), p.z()});
+  for (const auto& [i, j] : a.contacts) ij.insert(ij.end(), {static_cast<double>(i), static_cast<double>(j)});
+  for (const auto& p : a.contact_n1) n1.insert(n1.end(), {p.x(), p.y(), p.z()});
+  for (const auto& p : a.contact_n2) n2.insert(n2.end(), {p.x(), p.y(), p.z()});
+  c.set(prefix + "x", x);
+  c.set(prefix + "contacts", ij);
+  c.set(prefix + "n1", n1);
+  c.set(prefix + "n2", n2);
+  c.set(prefix + "twist", a.contact_twist);
+  c.set(prefix + "box", std::vector<double>{a.box_lo.x(), a.box_lo.y(), a.box_lo.z(), a.box_hi.x(), a.box_hi.y(),
+                                            a.box_hi.z(), a.periodic[0] ? 1.0 : 0.0, a.periodic[1] ? 1.0 : 0.0,
+                                            a.periodic[2] ? 1.0 : 0.0});
+}
+
+aggregate::Aggregate load_aggregate(const Checkpoint& c, const std::string& prefix, const aggregate::Aggregate& grains,
+                                    const std::vector<std::pair<std::string, std::string>>& provenance, double phi,
+                                    double pressure) {
+  aggregate::Aggregate a;
+  a.radius = grains.radius;
+  a.material = grains.material;
+  a.materials = grains.materials;
+  a.provenance = provenance;
+  const auto& x = c.array(prefix + "x");
+  const auto& ij = c.array(prefix + "contacts");
+  const auto& n1 = c.array(prefix + "n1");
+  const auto& n2 = c.array(prefix + "n2");
+  const auto& tw = c.array(prefix + "twist");
+  const auto& box = c.array(prefix + "box");
+  const std::size_t m = ij.size() / 2;
+  if (x.size() != 3 * grains.size() || ij.size() != 2 * m || n1.size() != 3 * m || n2.size() != 3 * m ||
+      tw.size() != m || box.size() != 9)
+    throw IoError("checkpoint: snapshot " + prefix + " of inconsistent length");
+  for (std::size_t i = 0; i < grains.size(); ++i) a.position.emplace_back(x[3 * i], x[3 * i + 1], x[3 * i + 2]);
+  for (std::size_t k = 0; k < m; ++k) {
+    a.contacts.emplace_back(static_cast<int>(ij[2 * k]), static_cast<int>(ij[2 * k + 1]));
+    a.contact_n1.emplace_back(n1[3 * k], n1[3 * k + 1], n1[3 * k + 2]);
+    a.contact_n2.emplace_back(n2[3 * k], n2[3 * k + 1], n2[3 * k + 2]);
+  }
+  a.contact_twist = tw;
+  a.box_lo = Eigen::Vector3d(box[0], box[1], box[2]);
+  a.box_hi = Eigen::Vector3d(box[3], box[4], box[5]);
+  a.periodic = {box[6] != 0.0, box[7] != 0.0, box[8] != 0.0};
+  a.set_provenance("snapshot_filling_factor", format_number(phi));
+  a.set_provenance("snapshot_pressure_Pa", format_number(pressure));
+  return a;
+}
+}  // namespace
+
+Checkpoint IsotropicRun::checkpoint() const {
+  Checkpoint c;
+  c.kind = "compress-periodic";
+  c.grains = m_grains;
+  c.system = m_sys->save_state();
+  const auto& s = m_setup;
+  store_model(c, s.model);
+  c.set("edge_speed", s.edge_speed);
+  c.set("margin", s.margin);
+  c.set("max_filling_factor", s.max_filling_factor);
+  c.set("max_pressure", s.max_pressure);
+  c.set("max_time", s.max_time);
+  c.set("sample_steps", static_cast<double>(s.sample_steps));
+  c.set("dt_fraction", s.dt_fraction);
+  c.set("probe_phi", s.probe_phi);
+  c.set("snapshot_phi", s.snapshot_phi);
+  c.set("probe.edge_speed", s.probe.edge_speed);
+  c.set("probe.max_strain", s.probe.max_strain);
+  c.set("probe.modulus_strain", s.probe.modulus_strain);
+  c.set("probe.sample_steps", static_cast<double>(s.probe.sample_steps));
+  c.set("vol", m_vol);
+  c.set("r0", m_r0);
+  c.set("sumP", m_sumP);
+  c.set("nP", static_cast<double>(m_nP));
+  c.set("next_probe", static_cast<double>(m_next_probe));
+  c.set("next_snapshot", static_cast<double>(m_next_snapshot));
+  c.set("done", m_done ? 1.0 : 0.0);
+  c.set("steps", static_cast<double>(m_res.steps));
+  c.set("dt", m_res.dt);
+  c.set("initial_filling_factor", m_res.initial_filling_factor);
+  c.set("stop", m_res.stop_reason);
+  for (std::size_t k = 0; k < m_provenance.size(); ++k) {
+    c.set("provenance.key." + std::to_string(k), m_provenance[k].first);
+    c.set("provenance.value." + std::to_string(k), m_provenance[k].second);
+  }
+  c.set("provenance_count", static_cast<double>(m_provenance.size()));
+  store_samples(c, "sample.", m_res.samples);
+  for (std::size_t k = 0; k < m_res.probes.size(); ++k) {
+    const auto& p = m_res.probes[k];
+    const std::string pre = "probe" + std::to_string(k) + ".";
+    c.set(pre + "values", std::vector<double>{p.filling_factor, p.pressure, p.bulk_modulus, p.bulk_modulus_sigma,
+                                              p.tensile_strength, p.tensile_strain, p.coordination, p.edge_speed,
+                                              static_cast<double>(p.sample_steps),
+                                              static_cast<double>(p.modulus_samples), static_cast<double>(p.steps)});
+    c.set(pre + "stop", p.stop_reason);
+    store_samples(c, pre + "curve.", p.curve);
+    store_aggregate(c, pre + "snapshot.", p.snapshot);
+  }
+  for (std::size_t k = 0; k < m_res.snapshots.size(); ++k) {
+    const auto& sn = m_res.snapshots[k];
+    const std::string pre = "snapshot" + std::to_string(k) + ".";
+    c.set(pre + "values", std::vector<double>{sn.filling_factor, sn.pressure});
+    store_aggregate(c, pre, sn.cake);
+  }
+  return c;
+}
+
+IsotropicRun::IsotropicRun(const Checkpoint& c) {
+  if (c.kind != "compress-periodic")
+    throw IoError("checkpoint kind '" + c.kind + "' is not a periodic compression run (compress --periodic)");
+  auto& s = m_setup;
+  s.model = load_model(c);
+  s.edge_speed = c.scalar("edge_speed");
+  s.margin = c.scalar("margin");
+  s.max_filling_factor = c.scalar("max_filling_factor");
+  s.max_pressure = c.scalar("max_pressure");
+  s.max_time = c.scalar("max_time");
+  s.sample_steps = static_cast<long>(c.scalar("sample_steps"));
+  s.dt_fraction = c.scalar("dt_fraction");
+  s.probe_phi = c.array("probe_phi");
+  s.snapshot_phi = c.array("snapshot_phi");
+  s.probe.edge_speed = c.scalar("probe.edge_speed");
+  s.probe.max_strain = c.scalar("probe.max_strain");
+  s.probe.modulus_strain = c.scalar("probe.modulus_strain");
+  s.probe.sample_steps = static_cast<long>(c.scalar("probe.sample_steps"));
+  validate(s);
+  m_grains = c.grains;
+  m_vol = c.scalar("vol");
+  m_r0 = c.scalar("r0");
+  m_sumP = c.scalar("sumP");
+  m_nP = static_cast<long>(c.scalar("nP"));
+  m_next_probe = static_cast<std::size_t>(c.scalar("next_probe"));
+  m_next_snapshot = static_cast<std::size_t>(c.scalar("next_snapshot"));
+  m_done = c.scalar("done") != 0.0;
+  m_res.steps = static_cast<long>(c.scalar("steps"));
+  m_res.dt = c.scalar("dt");
+  m_res.initial_filling_factor = c.scalar("initial_filling_factor");
+  m_res.stop_reason = c.string("stop");
+  m_res.grains = m_grains.size();
+  const auto np = static_cast<std::size_t>(c.scalar("provenance_count"));
+  for (std::size_t k = 0; k < np; ++k)
+    m_provenance.emplace_back(c.string("provenance.key." + std::to_string(k)),
+                              c.string("provenance.value." + std::to_string(k)));
+  if (m_next_probe > s.probe_phi.size() || m_next_snapshot > s.snapshot_phi.size() || s.sample_steps < 1)
+    throw IoError("checkpoint: probe or snapshot counters out of range");
+  m_res.samples = load_samples(c, "sample.");
+  for (std::size_t k = 0; k < m_next_probe; ++k) {
+    const std::string pre = "probe" + std::to_string(k) + ".";
+    const auto& v = c.array(pre + "values");
+    if (v.size() != 11) throw IoError("checkpoint: " + pre + "values of the wrong length");
+    ProbeResult p;
+    p.filling_factor = v[0];
+    p.pressure = v[1];
+    p.bulk_modulus = v[2];
+    p.bulk_modulus_sigma = v[3];
+    p.tensile_strength = v[4];
+    p.tensile_strain = v[5];
+    p.coordination = v[6];
+    p.edge_speed = v[7];
+    p.sample_steps = static_cast<long>(v[8]);
+    p.modulus_samples = static_cast<int>(v[9]);
+    p.steps = static_cast<long>(v[10]);
+    p.stop_reason = c.string(pre + "stop");
+    p.curve = load_samples(c, pre + "curve.");
+    p.snapshot = load_aggregate(c, pre + "snapshot.", m_grains, m_provenance, p.filling_factor, p.pressure);
+    m_res.probes.push_back(std::move(p));
+  }
+  for (std::size_t k = 0; k < m_next_snapshot; ++k) {
+    const std::string pre = "snapshot" + std::to_string(k) + ".";
+    const auto& v = c.array(pre + "values");
+    if (v.size() != 2) throw IoError("checkpoint: " + pre + "values of the wrong length");
+    m_res.snapshots.push_back({v[0], v[1], load_aggregate(c, pre, m_grains, m_provenance, v[0], v[1])});
+  }
+  nbody::EngineOptions opt;
+  opt.model = s.model;
+  opt.dt_fraction = s.dt_fraction;
+  m_sys = std::make_unique<nbody::System>(m_grains, opt);
+  m_sys->restore_state(c.system);
+}
+
+// ---------------------------------------------------------------------------------------------- drivers
+void run(IsotropicRun& r, const RunControl& rc) {
+  Progress bar("compress --periodic", rc.progress);
+  CheckpointTimer timer(rc.checkpoint_steps, rc.checkpoint_seconds);
+  timer.reset(r.result().steps);
+  const long chunk = std::max(1L, r.setup().sample_steps);
+  long done_here = 0;
+  while (!r.done()) {
+    long n = chunk;
+    if (rc.stop_after_steps > 0) n = std::min(n, rc.stop_after_steps - done_here);
+    if (n <= 0) break;
+    r.advance(n);
+    done_here += n;
+    if (!rc.checkpoint_path.empty() && timer.due(r.result().steps)) {
+      write_checkpoint(rc.checkpoint_path, r.checkpoint());
+      timer.reset(r.result().steps);
     }
-    if (x.pressure >= s.max_pressure) {
-      res.stop_reason = "pressure reached --max-pressure";
-      break;
-    }
-    if (s.max_time > 0 && sys.time() >= s.max_time) {
-      res.stop_reason = "simulated time reached --max-time";
-      break;
-    }
-    if (x.edge < 8.0 * r0) {
-      res.stop_reason = "box edge below 8 monomer radii";
-      break;
+    if (!r.result().samples.empty()) {
+      const auto& x = r.result().samples.back();
+      std::ostringstream os;
+      os.precision(3);
+      os << "P = " << x.pressure << " Pa  phi = " << x.filling_factor;
+      bar.update(r.progress(), os.str());
     }
   }
   bar.finish();
-  return res;
+  if (!rc.checkpoint_path.empty() && !r.done()) write_checkpoint(rc.checkpoint_path, r.checkpoint());
+}
+
+IsotropicResult run_isotropic(const aggregate::Aggregate& agg, const IsotropicSetup& s, bool progress,
+                              const IsotropicObserver& observer) {
+  IsotropicRun r(agg, s);
+  r.on_sample = observer;
+  RunControl rc;
+  rc.progress = progress;
+  run(r, rc);
+  return r.result();
+}
+
+ProbeResult run_probe(const aggregate::Aggregate& snap, const ProbeSetup& probe, const IsotropicSetup& s) {
+  validate_probe(probe);
+  require_in_range("--speed", s.edge_speed, 0.0, 100.0, "m/s");
+  if (s.sample_steps < 1) throw InputError("sample steps", std::to_string(s.sample_steps), ">= 1");
+  if (snap.size() < 2) throw InputError("snapshot", std::to_string(snap.size()) + " grains", ">= 2 grains");
+  if (!(snap.periodic[0] && snap.periodic[1] && snap.periodic[2])) {
+    std::string p;
+    for (int d = 0; d < 3; ++d)
+      if (snap.periodic[static_cast<std::size_t>(d)]) p += "xyz"[d];
+    throw InputError("snapshot", p.empty() ? "not periodic" : "periodic in " + p + " only",
+                     "periodic in x, y and z with its box (a compress --periodic --snapshot file or a periodic lattice)");
+  }
+  nbody::EngineOptions opt;
+  opt.model = s.model;
+  opt.dt_fraction = s.dt_fraction;
+  nbody::System sys(snap, opt);
+  sys.refresh_forces();
+  const double vol = grain_volume(snap.radius);
+  const double phi = vol / sys.periodic_box().volume();
+  const double P = sys.virial_pressure();
+  const double coord = 2.0 * static_cast<double>(grain_contacts(sys)) / static_cast<double>(sys.size());
+  ProbeResult pr = expand(sys, vol, probe, s.sample_steps, s.edge_speed);
+  pr.filling_factor = phi;
+  pr.pressure = P;
+  pr.coordination = coord;
+  pr.snapshot = snap;
+  return pr;
 }
 
 }  // namespace dustcake::experiments

@@ -3,19 +3,42 @@
 // large aggregates, e.g. Seizinger et al. 2012 / Kataoka et al. 2013; docs/experiments.md "Isotropic
 // compression"). The aggregate sits in a periodic box (its own box if periodic in x, y and z, otherwise its
 // bounding box plus a margin; in the directions where it is periodic, e.g. x and y of a laterally periodic RBD
-// cake, its own box edges are kept and only the open directions get bounding box + margin); every step the box shrinks affinely about its centre so that its mean edge
-// decreases by edge_speed dt, with an affine remap of
+// cake, its own box edges are kept and only the open directions get bounding box + margin); every step the box
+// shrinks affinely about its centre so that its mean edge decreases by edge_speed dt, with an affine remap of
 // the positions (System::scale_periodic_box). Pressure from the virial (System::virial_pressure):
 // P = (1/3V) [sum m v^2 + sum r_ij . F_ij]; filling factor phi = sum (4/3) pi r^3 / V (overlap lenses are
-// counted twice, an error ~ 3 delta0/(2 r0) phi_coordination ~ 1e-3). SI units. No checkpoints yet.
+// counted twice, an error ~ 3 delta0/(2 r0) phi_coordination ~ 1e-3). SI units.
+//
+// Probes (docs/experiments.md "Expansion probes"): when the compression first reaches a filling factor in
+// `probe_phi`, a copy of the engine state is expanded isotropically (the box edge grows at the probe speed) and
+// its virial pressure recorded; the compression itself continues from the unexpanded state (bitwise as without
+// probes). From the expansion curve P(e), e = L/L0 - 1 the linear strain:
+//   unloading bulk modulus  K = -dP/d ln V,  ln V/V0 = 3 ln(1 + e), least squares over e <= modulus_strain;
+//   tensile strength        T = max over the expansion of (-P)  (0 if P never went negative).
+// Resumable: IsotropicRun can be checkpointed and resumed bitwise (Checkpoint kind "compress-periodic").
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "dustcake/aggregate/aggregate.hpp"
+#include "dustcake/experiments/checkpoint.hpp"
+#include "dustcake/experiments/compress.hpp"
 #include "dustcake/nbody/registry.hpp"
 
+namespace dustcake::nbody {
+class System;
+}
+
 namespace dustcake::experiments {
+
+struct ProbeSetup {
+  double edge_speed = 0;        ///< expansion speed of the mean edge [m/s]; 0 = the compression's edge_speed
+  double max_strain = 0.08;     ///< stop the expansion after this linear strain (edge growth / edge) [1]
+  double modulus_strain = 2e-3; ///< the unloading bulk modulus is fitted over the first this much linear strain [1]
+  /// Steps per expansion sample; 0 = automatic: min(sample_steps, steps over modulus_strain / 20), >= 1.
+  long sample_steps = 0;
+};
 
 struct IsotropicSetup {
   double edge_speed = 0.05;        ///< the mean box edge shrinks at this rate [m/s]
@@ -26,6 +49,11 @@ struct IsotropicSetup {
   long sample_steps = 200;         ///< steps per sample (the pressure is averaged over them)
   nbody::ModelConfig model;        ///< default pd08_model()
   double dt_fraction = 1.0 / 50.0;
+  /// Expansion probes when phi first reaches each of these (sorted on use; each in (initial phi, max phi)) [1].
+  std::vector<double> probe_phi;
+  ProbeSetup probe;
+  /// Periodic snapshots (as ProbeResult::snapshot) when phi first reaches each of these (same range) [1].
+  std::vector<double> snapshot_phi;
   IsotropicSetup();
 };
 
@@ -34,6 +62,32 @@ struct IsotropicSample {
   double filling_factor = 0;              ///< [1]
   double pressure = 0;                    ///< virial, mean over the sample's steps [Pa]
   double coordination = 0;                ///< 2 contacts / N
+  double strain = 0;                      ///< probes: mean linear strain L/L0 - 1 over the sample's steps [1]
+};
+
+struct ProbeResult {
+  double filling_factor = 0;    ///< phi where the probe started [1]
+  double pressure = 0;          ///< compression pressure there (sample mean) [Pa]
+  double bulk_modulus = 0;      ///< unloading K = -dP/d ln V over the first modulus_strain (least squares) [Pa]
+  double bulk_modulus_sigma = 0;///< its 1-sigma from the regression [Pa]
+  double tensile_strength = 0;  ///< max over the expansion of -P (positive magnitude; 0 if P never went negative) [Pa]
+  double tensile_strain = 0;    ///< linear strain at that maximum [1]
+  double coordination = 0;      ///< at the start
+  std::vector<IsotropicSample> curve;  ///< the expansion samples
+  aggregate::Aggregate snapshot;       ///< the compressed state at the probe start: periodic x,y,z with its box,
+                                       ///< contacts and their Wada pointers (so it can be read back and resumed)
+  // added
+  double edge_speed = 0;        ///< expansion speed used [m/s]
+  long sample_steps = 0;        ///< steps per expansion sample used
+  int modulus_samples = 0;      ///< samples in the modulus fit
+  long steps = 0;               ///< expansion steps
+  std::string stop_reason;
+};
+
+/// A periodic snapshot of the compression (setup.snapshot_phi).
+struct IsotropicSnapshot {
+  double filling_factor = 0, pressure = 0;  ///< [1], sample-mean virial pressure [Pa]
+  aggregate::Aggregate cake;                ///< periodic x,y,z with the box, contacts and Wada pointers
 };
 
 struct IsotropicResult {
@@ -42,12 +96,80 @@ struct IsotropicResult {
   double dt = 0;
   std::string stop_reason;
   std::size_t grains = 0;
+  std::vector<ProbeResult> probes;
+  std::vector<IsotropicSnapshot> snapshots;
+  double initial_filling_factor = 0;  ///< [1]
 };
 
 /// Called after each sample is taken (e.g. to append it to a live log); may be empty.
 using IsotropicObserver = std::function<void(const IsotropicSample&)>;
 
+/// The compression as a resumable object: construct (from an aggregate or a checkpoint), advance(), read.
+class IsotropicRun {
+ public:
+  IsotropicRun(const aggregate::Aggregate& agg, const IsotropicSetup& s);
+  explicit IsotropicRun(const Checkpoint& c);
+  ~IsotropicRun();
+  IsotropicRun(const IsotropicRun&) = delete;
+  IsotropicRun& operator=(const IsotropicRun&) = delete;
+
+  /// Steps until done() or `max_steps` more steps (<= 0: until done).
+  void advance(long max_steps = 0);
+  bool done() const { return m_done; }
+  double progress() const;  ///< [0, 1]
+  Checkpoint checkpoint() const;
+  const IsotropicSetup& setup() const { return m_setup; }
+  const IsotropicResult& result() const { return m_res; }
+  const nbody::System& system() const { return *m_sys; }
+  /// The current state as a periodic aggregate (as ProbeResult::snapshot).
+  aggregate::Aggregate cake() const;
+
+  IsotropicObserver on_sample;                                   ///< after each sample
+  std::function<void(const IsotropicSnapshot&)> on_snapshot;     ///< when a snapshot is taken
+  std::function<void(const ProbeResult&)> on_probe;              ///< when a probe has finished
+
+ private:
+  void build_system();
+  void take_sample();
+  void do_probe(double phi, double pressure, double coordination);
+
+  IsotropicSetup m_setup;
+  aggregate::Aggregate m_grains;  ///< what the System is built from (positions, radii, materials; no contacts)
+  std::vector<std::pair<std::string, std::string>> m_provenance;
+  std::unique_ptr<nbody::System> m_sys;
+  double m_vol = 0, m_r0 = 0;
+  double m_sumP = 0;
+  long m_nP = 0;
+  std::size_t m_next_probe = 0, m_next_snapshot = 0;
+  bool m_done = false;
+  IsotropicResult m_res;
+};
+
 IsotropicResult run_isotropic(const aggregate::Aggregate& agg, const IsotropicSetup& s, bool progress = true,
                               const IsotropicObserver& observer = {});
+
+/// Runs to the end (or rc.stop_after_steps), checkpointing as asked (and at the end when stopped early).
+void run(IsotropicRun& r, const RunControl& rc);
+
+/// One expansion probe on a periodic snapshot (x, y, z periodic with its box: ProbeResult::snapshot, a
+/// `compress --periodic --snapshot` file or a periodic lattice): the stand-alone pull-apart experiment
+/// (`dustcake tensile`). The grains start at rest with the snapshot's contacts and pointers (velocities and
+/// tangential spring history are not in an aggregate file, so it differs from the in-run probe at the same phi
+/// by the relaxation of those); `pressure` is the virial pressure of that state. Uses s.model, s.dt_fraction,
+/// s.sample_steps and, when probe.edge_speed is 0, s.edge_speed.
+ProbeResult run_probe(const aggregate::Aggregate& periodic_snapshot, const ProbeSetup& probe,
+                      const IsotropicSetup& s = IsotropicSetup());
+
+/// The grains of a periodic system as a periodic aggregate (box, periodic flags, contacts with their Wada
+/// pointers and twisting angles; provenance of `base` plus snapshot_filling_factor, snapshot_pressure_Pa).
+aggregate::Aggregate periodic_snapshot(const nbody::System& sys, const aggregate::Aggregate& base, double phi,
+                                       double pressure);
+
+/// Least-squares line y = a + b x: slope b and its 1-sigma standard error (residual variance / (n - 2) over
+/// S_xx; 0 for n = 2). Needs n >= 2 distinct x.
+struct LineFit {
+  double intercept = 0, slope = 0, slope_sigma = 0;
+};
+LineFit fit_line(const std::vector<double>& x, const std::vector<double>& y);
 
 }  // namespace dustcake::experiments

@@ -30,7 +30,13 @@ WaveResult simulate_wave(const aggregate::Aggregate& agg, const WaveSetup& s) {
   const Eigen::Vector3d dir = s.direction / dn;
   const std::size_t n = agg.size();
   if (n < 2) throw InputError("aggregate", std::to_string(n) + " grains", ">= 2 grains");
-  if (agg.any_periodic()) throw InputError("aggregate", "periodic", "an open aggregate (push from one side)");
+  // Periodic directions are allowed across the push (a laterally periodic slab); along it the wave needs a rear
+  // face to push and a far end (open_slab() opens a periodic snapshot along one axis).
+  for (int d = 0; d < 3; ++d)
+    if (agg.periodic[static_cast<std::size_t>(d)] && dir[d] != 0.0)
+      throw InputError("aggregate", std::string("periodic along ") + "xyz"[d] + ", a component of --direction",
+                       "open along the push direction (push from one side; open_slab / measure_sound_speed open a "
+                       "periodic snapshot along one axis)");
   double r0 = 0;
   for (double r : agg.radius) r0 += r;
   r0 /= static_cast<double>(n);
@@ -146,6 +152,41 @@ WaveResult simulate_wave(const aggregate::Aggregate& agg, const WaveSetup& s) {
       B.mean_time /= B.grains;
     }
   return res;
+}
+
+aggregate::Aggregate open_slab(const aggregate::Aggregate& a, int axis) {
+  if (axis < 0 || axis > 2) throw InputError("slab axis", std::to_string(axis), "0, 1 or 2 (x, y, z)");
+  const auto ax = static_cast<std::size_t>(axis);
+  if (!a.periodic[ax]) throw InputError("aggregate", std::string("open along ") + "xyz"[axis], "periodic along the slab axis");
+  aggregate::Aggregate b = a;
+  const double L = a.box_hi[axis] - a.box_lo[axis];
+  b.periodic[ax] = false;
+  b.contacts.clear();
+  b.contact_n1.clear();
+  b.contact_n2.clear();
+  b.contact_twist.clear();
+  const bool ptr = a.contact_n1.size() == a.contacts.size() && a.contact_n2.size() == a.contacts.size();
+  const bool tw = a.contact_twist.size() == a.contacts.size();
+  for (std::size_t k = 0; k < a.contacts.size(); ++k) {
+    const auto [i, j] = a.contacts[k];
+    const double dz = a.position[static_cast<std::size_t>(j)][axis] - a.position[static_cast<std::size_t>(i)][axis];
+    if (std::abs(dz) > 0.5 * L) continue;  // the minimum image crosses the boundary: cut
+    b.contacts.push_back(a.contacts[k]);
+    if (ptr) {
+      b.contact_n1.push_back(a.contact_n1[k]);
+      b.contact_n2.push_back(a.contact_n2[k]);
+    }
+    if (tw) b.contact_twist.push_back(a.contact_twist[k]);
+  }
+  b.set_provenance("opened_along", std::string(1, "xyz"[axis]));
+  return b;
+}
+
+WaveResult measure_sound_speed(const aggregate::Aggregate& periodic_snapshot, double force, const WaveSetup& base) {
+  WaveSetup s = base;
+  s.force = force;
+  s.direction = Eigen::Vector3d::UnitZ();
+  return simulate_wave(open_slab(periodic_snapshot, 2), s);
 }
 
 }  // namespace dustcake::experiments

@@ -69,4 +69,17 @@ struct WavePhiPoint {
   WaveResult result;
 };
 
+/// A periodic aggregate opened along `axis` (0, 1, 2 = x, y, z): that direction becomes open and the contacts
+/// whose minimum image crosses its boundary are cut; the other directions keep their periodicity and the
+/// positions (wrapped into [box_lo, box_hi)) are kept, so the result is a slab of thickness box edge with free
+/// faces at box_lo and box_hi along `axis`. Throws InputError unless periodic along `axis`.
+aggregate::Aggregate open_slab(const aggregate::Aggregate& periodic, int axis = 2);
+
+/// Sound speed of a periodic snapshot (compress --periodic --snapshot / ProbeResult::snapshot): the wave
+/// experiment (simulate_wave, with `base`'s settings, force `force` along +z) on open_slab(snapshot, 2), a slab
+/// laterally periodic in x and y with free faces in z. The far-end speed is WaveResult::far_mean_speed [m/s],
+/// the grains that responded WaveResult::responded. Grains start at rest (velocities are not in a snapshot).
+WaveResult measure_sound_speed(const aggregate::Aggregate& periodic_snapshot, double force,
+                               const WaveSetup& base = WaveSetup());
+
 }  // namespace dustcake::experiments
