@@ -81,7 +81,7 @@ set_tests_properties(cli.experiments.build_sc PROPERTIES LABELS unit FIXTURES_SE
 # Probes on the periodic sc lattice (phi0 = 0.5238): compressed by a linear strain 1.8e-4, then expanded: K ~ 1.7e8 Pa (1.22e8 at delta0).
 add_test(NAME cli.experiments.periodic_probes
          COMMAND ${_dc} compress ${_exp_dir}/sc.h5 --periodic --speed 0.01m/s --max-filling-factor 0.6 --max-pressure 1e7Pa --probe-phi 0.5241
-                 --probe-strain 1e-3 --modulus-strain 1e-5 --snapshot 0.524 -o ${_exp_dir}/sc_per.csv --json -q)
+                 --probe-strain 1e-3 --modulus-strain 1e-5 --smoothing-strain 0 --snapshot 0.524 -o ${_exp_dir}/sc_per.csv --json -q)
 set_tests_properties(cli.experiments.periodic_probes PROPERTIES LABELS unit FIXTURES_REQUIRED exp_sc
   PASS_REGULAR_EXPRESSION "\"probes\": \\[.*\"filling_factor\": 0\\.524[0-9]*,.*\"pressure_Pa\": [0-9.e+]+,.*\"bulk_modulus_Pa\": 1[4-9][0-9][0-9][0-9][0-9][0-9][0-9][0-9][.0-9]*,.*\"bulk_modulus_sigma_Pa\": [0-9.e+-]+,.*\"tensile_strength_Pa\": [0-9.e+]+,.*\"tensile_strain\": [0-9.e-]+,.*\"coordination\": 6")
 add_test(NAME cli.experiments.periodic_snapshot_stats COMMAND ${_dc} aggregate stats ${_exp_dir}/sc_per.csv.phi0.524.h5)
@@ -89,7 +89,7 @@ set_tests_properties(cli.experiments.periodic_snapshot_stats PROPERTIES LABELS u
   FIXTURES_REQUIRED exp_sc PASS_REGULAR_EXPRESSION "contacts +375")
 add_test(NAME cli.experiments.tensile_json
          COMMAND ${_dc} tensile ${_exp_dir}/sc.h5 --speed 0.01m/s --max-strain 1e-3 --modulus-strain 1e-5
-                 --sample-steps 1 -o ${_exp_dir}/sc_tensile.csv --json)
+                 --sample-steps 1 --smoothing-strain 0 -o ${_exp_dir}/sc_tensile.csv --json)
 set_tests_properties(cli.experiments.tensile_json PROPERTIES LABELS unit FIXTURES_REQUIRED exp_sc
   PASS_REGULAR_EXPRESSION "\"bulk_modulus_Pa\": 1[12][0-9][0-9][0-9][0-9][0-9][0-9][0-9][.0-9]*,.*\"tensile_strength_Pa\": 4[89][0-9][0-9][0-9][.0-9]*,.*\"stop_reason\": \"linear strain reached --probe-strain\"")
 add_test(NAME cli.experiments.tensile_not_periodic COMMAND ${_dc} tensile ${_exp_dir}/cake.h5)

@@ -107,6 +107,7 @@ TEST_CASE("probe of a bonded simple-cubic periodic lattice: K = k_n / (3 a), T =
   p.max_strain = 1e-3;        // the bonds break at (delta0 + delta_c) / a = 2.9e-4
   p.modulus_strain = 1e-5;    // overlap change a e = 1.2e-11 m = 6 % of delta0
   p.sample_steps = 1;
+  p.smoothing_strain = 0;  // raw samples: the peak is sharp on the scale of the default window (2e-3)
   IsotropicSetup s;
   const auto r = run_probe(agg, p, s);
   // The affine state is symmetric until the first bonds break (by round-off, one family first): the lattice then
@@ -132,6 +133,11 @@ TEST_CASE("probe of a bonded simple-cubic periodic lattice: K = k_n / (3 a), T =
   CHECK_REL(r.tensile_strength, j.Fc / (a * a), 1e-3);
   CHECK(r.tensile_strain > 0.0);
   CHECK(r.tensile_strain < (j.delta0 + j.delta_c) / a * 1.05);
+  // Averaged over a window of 1e-4 strain (a third of the way to rupture) the peak is lower but of the same order.
+  p.smoothing_strain = 1e-4;
+  const auto rs = run_probe(agg, p, s);
+  CHECK(rs.tensile_strength < r.tensile_strength);
+  CHECK(rs.tensile_strength > 0.5 * r.tensile_strength);
 }
 
 TEST_CASE("in-run probe of the compressed sc lattice: K at the compressed overlap") {
@@ -149,6 +155,7 @@ TEST_CASE("in-run probe of the compressed sc lattice: K at the compressed overla
   s.probe.max_strain = 3e-4;
   s.probe.modulus_strain = 1e-5;
   s.probe.sample_steps = 1;
+  s.probe.smoothing_strain = 0;
   IsotropicRun run(agg, s);
   while (!run.done() && run.result().probes.empty()) run.advance(10);
   REQUIRE(run.result().probes.size() == 1);

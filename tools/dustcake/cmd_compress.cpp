@@ -37,7 +37,7 @@ struct CompressCli {
   double checkpoint_seconds = 600;
   std::vector<double> snapshots, probe_phi;
   std::string snapshot_prefix, log;
-  std::string probe_speed, probe_strain = "0.08", modulus_strain = "2e-3";
+  std::string probe_speed, probe_strain = "0.08", modulus_strain = "2e-3", smoothing_strain = "2e-3";
   ModelOptions model;
 };
 
@@ -151,6 +151,7 @@ void run_isotropic_cli(const CompressCli& o, const experiments::Checkpoint* resu
     if (!o.probe_speed.empty()) s.probe.edge_speed = quantity(o.probe_speed, units::dim::velocity, "--probe-speed");
     s.probe.max_strain = quantity(o.probe_strain, units::dim::dimensionless, "--probe-strain");
     s.probe.modulus_strain = quantity(o.modulus_strain, units::dim::dimensionless, "--modulus-strain");
+    s.probe.smoothing_strain = quantity(o.smoothing_strain, units::dim::dimensionless, "--smoothing-strain");
     const auto agg = aggregate::read_aggregate(o.file);
     run = std::make_unique<experiments::IsotropicRun>(agg, s);
   }
@@ -349,6 +350,10 @@ void setup_compress(CLI::App& app) {
       ->delimiter(',');
   cmd->add_option("--probe-speed", o->probe_speed, "--periodic: edge growth speed of the probes (default: --speed)");
   cmd->add_option("--probe-strain", o->probe_strain, "--periodic: stop each probe at this linear strain")
+      ->capture_default_str();
+  cmd->add_option("--smoothing-strain", o->smoothing_strain,
+                  "--periodic: the probe's tensile strength is the maximum of -P averaged over this strain window (0 = "
+                  "raw samples)")
       ->capture_default_str();
   cmd->add_option("--modulus-strain", o->modulus_strain,
                   "--periodic: the probe's bulk modulus is fitted over the first this much linear strain")

@@ -20,7 +20,7 @@ namespace dustcake::cli {
 namespace {
 
 struct TensileCli {
-  std::string file, output, speed = "0.05m/s", max_strain = "0.08", modulus_strain = "2e-3";
+  std::string file, output, speed = "0.05m/s", max_strain = "0.08", modulus_strain = "2e-3", smoothing_strain = "2e-3";
   long sample_steps = 0;
   bool json = false;
   ModelOptions model;
@@ -36,6 +36,8 @@ void run_tensile(const TensileCli& o) {
   p.modulus_strain = quantity(o.modulus_strain, units::dim::dimensionless, "--modulus-strain");
   require_in_range("--max-strain", p.max_strain, 0.0, 1.0, "", false, true);
   require_in_range("--modulus-strain", p.modulus_strain, 0.0, p.max_strain, "", false, true);
+  p.smoothing_strain = quantity(o.smoothing_strain, units::dim::dimensionless, "--smoothing-strain");
+  require_in_range("--smoothing-strain", p.smoothing_strain, 0.0, p.max_strain, "", true, false);
   if (o.sample_steps < 0) throw InputError("--sample-steps", std::to_string(o.sample_steps), ">= 0 (0 = automatic)");
   p.sample_steps = o.sample_steps;
   s.sample_steps = 200;
@@ -78,6 +80,9 @@ void setup_tensile(CLI::App& app) {
   cmd->add_option("--speed", o->speed, "Growth speed of the mean box edge")->capture_default_str();
   cmd->add_option("--max-strain", o->max_strain, "Stop at this linear strain (edge growth / edge)")->capture_default_str();
   cmd->add_option("--modulus-strain", o->modulus_strain, "Fit the bulk modulus over the first this much strain")
+      ->capture_default_str();
+  cmd->add_option("--smoothing-strain", o->smoothing_strain,
+                  "T = maximum of -P averaged over this strain window (0 = raw samples)")
       ->capture_default_str();
   cmd->add_option("--sample-steps", o->sample_steps,
                   "Steps per sample (pressure averaged over them); 0 = automatic (20 samples over --modulus-strain, "

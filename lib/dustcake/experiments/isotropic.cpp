@@ -50,6 +50,7 @@ void validate_probe(const ProbeSetup& p) {
   require_in_range("--probe-speed", p.edge_speed, 0.0, 100.0, "m/s", true);
   require_in_range("--probe-strain", p.max_strain, 0.0, 1.0, "", false, true);
   require_in_range("--modulus-strain", p.modulus_strain, 0.0, p.max_strain, "", false, true);
+  require_in_range("--smoothing-strain", p.smoothing_strain, 0.0, p.max_strain, "", true, false);
   if (p.sample_steps < 0) throw InputError("probe sample steps", std::to_string(p.sample_steps), ">= 0 (0 = automatic)");
 }
 
@@ -141,11 +142,30 @@ ProbeResult expand(nbody::System& sys, double vol, const ProbeSetup& p, long def
     pr.bulk_modulus = -f.slope;
     pr.bulk_modulus_sigma = f.slope_sigma;
   }
-  for (const auto& c : pr.curve)
-    if (-c.pressure > pr.tensile_strength) {
-      pr.tensile_strength = -c.pressure;
-      pr.tensile_strain = c.strain;
+  // T = max of -P over the curve averaged over a strain window w (centred; only where the whole window lies in
+  // the curve): removes the vibrations faster than w / (strain rate), notably the ringing when the box reverses
+  // from compression to expansion. w = 0: the raw samples.
+  const double w = p.smoothing_strain;
+  const std::size_t nc = pr.curve.size();
+  for (std::size_t k = 0; k < nc; ++k) {
+    const double e = pr.curve[k].strain;
+    double t = -pr.curve[k].pressure;
+    if (w > 0) {
+      if (e < 0.5 * w || e > pr.curve.back().strain - 0.5 * w) continue;
+      double sum = 0;
+      int m = 0;
+      for (std::size_t q = 0; q < nc; ++q)
+        if (std::abs(pr.curve[q].strain - e) <= 0.5 * w) {
+          sum += pr.curve[q].pressure;
+          ++m;
+        }
+      t = -sum / m;
     }
+    if (t > pr.tensile_strength) {
+      pr.tensile_strength = t;
+      pr.tensile_strain = e;
+    }
+  }
   return pr;
 }
 
@@ -411,6 +431,7 @@ Checkpoint IsotropicRun::checkpoint() const {
   c.set("probe.max_strain", s.probe.max_strain);
   c.set("probe.modulus_strain", s.probe.modulus_strain);
   c.set("probe.sample_steps", static_cast<double>(s.probe.sample_steps));
+  c.set("probe.smoothing_strain", s.probe.smoothing_strain);
   c.set("vol", m_vol);
   c.set("r0", m_r0);
   c.set("sumP", m_sumP);
@@ -466,6 +487,7 @@ IsotropicRun::IsotropicRun(const Checkpoint& c) {
   s.probe.max_strain = c.scalar("probe.max_strain");
   s.probe.modulus_strain = c.scalar("probe.modulus_strain");
   s.probe.sample_steps = static_cast<long>(c.scalar("probe.sample_steps"));
+  s.probe.smoothing_strain = c.scalar("probe.smoothing_strain");
   validate(s);
   m_grains = c.grains;
   m_vol = c.scalar("vol");

@@ -14,7 +14,8 @@
 // its virial pressure recorded; the compression itself continues from the unexpanded state (bitwise as without
 // probes). From the expansion curve P(e), e = L/L0 - 1 the linear strain:
 //   unloading bulk modulus  K = -dP/d ln V,  ln V/V0 = 3 ln(1 + e), least squares over e <= modulus_strain;
-//   tensile strength        T = max over the expansion of (-P)  (0 if P never went negative).
+//   tensile strength        T = max over the expansion of (-P) averaged over a strain window smoothing_strain
+//                           (0 if it never went negative).
 // Resumable: IsotropicRun can be checkpointed and resumed bitwise (Checkpoint kind "compress-periodic").
 #include <functional>
 #include <memory>
@@ -38,6 +39,9 @@ struct ProbeSetup {
   double modulus_strain = 2e-3; ///< the unloading bulk modulus is fitted over the first this much linear strain [1]
   /// Steps per expansion sample; 0 = automatic: min(sample_steps, steps over modulus_strain / 20), >= 1.
   long sample_steps = 0;
+  /// The tensile strength is the maximum of -P averaged over this strain window (centred, whole windows only);
+  /// 0 = the raw samples [1]. Removes the ringing when the box reverses and the contact vibrations.
+  double smoothing_strain = 2e-3;
 };
 
 struct IsotropicSetup {
@@ -70,7 +74,8 @@ struct ProbeResult {
   double pressure = 0;          ///< compression pressure there (sample mean) [Pa]
   double bulk_modulus = 0;      ///< unloading K = -dP/d ln V over the first modulus_strain (least squares) [Pa]
   double bulk_modulus_sigma = 0;///< its 1-sigma from the regression [Pa]
-  double tensile_strength = 0;  ///< max over the expansion of -P (positive magnitude; 0 if P never went negative) [Pa]
+  double tensile_strength = 0;  ///< max over the expansion of -P (positive magnitude; 0 if P never went negative),
+                                ///< P averaged over ProbeSetup::smoothing_strain [Pa]
   double tensile_strain = 0;    ///< linear strain at that maximum [1]
   double coordination = 0;      ///< at the start
   std::vector<IsotropicSample> curve;  ///< the expansion samples

@@ -26,7 +26,9 @@ void System::scale_periodic_box(double factor) {
   }
   for (auto& x : m_x) x = m_box.wrap(x);
   // The candidate list is refreshed by the usual displacement check (m_x_build is not remapped, so the affine
-  // displacement counts), and at once if the shrink alone could bring new pairs into range.
+  // displacement counts), and at once if the shrink alone could bring new pairs into range. An expansion
+  // (factor > 1) only moves pairs apart, so it cannot bring a pair into range: the displacement check of the
+  // next step() (which includes the affine part, conservatively) is enough (expansion probes, isotropic.hpp).
   if (m_ready && factor < 1.0) {
     double max_d2 = 0;
     for (std::size_t i = 0; i < size(); ++i) max_d2 = std::max(max_d2, m_box.min_image(m_x[i] - m_x_build[i]).squaredNorm());
