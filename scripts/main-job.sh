@@ -1,8 +1,12 @@
 #!/usr/bin/env bash
-# The main job: install dependencies, build, and produce the silica-pd08 material properties from the
-# built-in defaults. (Until the table layer lands this prints the closed-form properties; see README.)
+# The main job: install dependencies, build, and build the silica-pd08 material table (r0 = 0.6 um) with
+# `dustcake table build` into out/silica-pd08/ (table.h5, table.csv, RECIPE.md, plots).
+# Quality: MAIN_QUALITY=quick (default: 2 seeds x 250 grains, minutes on 2 cores) or standard (3 x 800, the
+# quality of the shipped tables/silica-pd08/, ~25 min on 2 cores); threads: MAIN_THREADS (default 2).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 bash scripts/build.sh
 ./build/bin/dustcake analytic --material silica-pd08
+bash scripts/build-tables.sh --quality "${MAIN_QUALITY:-quick}" --threads "${MAIN_THREADS:-2}" --out-dir out silica-pd08
+./build/bin/dustcake table show out/silica-pd08/table.h5 --no-plot

@@ -1,5 +1,5 @@
 // `dustcake table check|show|eval|demo|miluphcuda`: validate, summarise, plot and evaluate
-// porous-aggregate-table files (HDF5 or CSV). `table build` is added by the experiments work.
+// porous-aggregate-table files (HDF5 or CSV). `table build` is in cmd_table_build.cpp.
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -17,6 +17,7 @@
 #include "dustcake/tables/fits.hpp"
 #include "dustcake/tables/io.hpp"
 #include "dustcake/tables/miluphcuda.hpp"
+#include "dustcake/tables/plot.hpp"
 
 namespace dustcake::cli {
 
@@ -120,57 +121,12 @@ Json summary_json(const Table& t, const std::string& path) {
   return o;
 }
 
-/// Plot of one quantity: table curve (dense PCHIP evaluation), sigma band, raw samples, fit.
-void plot_quantity(const Table& t, const tables::Quantity& q, const std::string& out) {
-  io::PlotSpec spec;
-  spec.title = t.material.name + ": " + q.name;
-  spec.xlabel = "filling factor phi";
-  spec.ylabel = q.name + " [" + q.unit + "]";
-  spec.logy = q.interpolation == tables::Interpolation::pchip_loglog || q.interpolation == tables::Interpolation::linear_loglog;
-  io::Series curve;
-  curve.label = "table (" + to_string(q.interpolation) + ")";
-  const double a = t.phi.front(), b = t.phi.back();
-  for (int i = 0; i <= 400; ++i) {
-    const double phi = a + (b - a) * i / 400.0;
-    const auto e = tables::evaluate(t, q, phi);
-    curve.x.push_back(phi);
-    curve.y.push_back(e.value);
-    if (e.has_sigma) {
-      curve.y_lo.push_back(e.value - e.sigma);
-      curve.y_hi.push_back(e.value + e.sigma);
-    }
-  }
-  spec.series.push_back(curve);
-  for (const auto& s : t.provenance.samples)
-    if (s.quantity == q.name) {
-      io::Series pts;
-      pts.label = "raw samples";
-      pts.line = false;
-      pts.markers = true;
-      pts.x = s.phi;
-      pts.y = s.value;
-      spec.series.push_back(pts);
-    }
-  for (const auto& f : t.fits) {
-    if (f.quantity != q.name) continue;
-    io::Series fc;
-    fc.label = "fit " + f.name;
-    fc.dashed = true;
-    for (int i = 0; i <= 200; ++i) {
-      const double phi = f.phi_min + (f.phi_max - f.phi_min) * i / 200.0;
-      fc.x.push_back(phi);
-      fc.y.push_back(tables::fit_value(f, phi));
-    }
-    spec.series.push_back(fc);
-  }
-  io::write_svg(spec, out);
-}
-
 }  // namespace
 
 void setup_table(CLI::App& app) {
   auto* cmd = app.add_subcommand("table", "Check, show, plot and evaluate porous-aggregate-table files (HDF5 or CSV)");
   cmd->require_subcommand(1);
+  setup_table_build(*cmd);
 
   // check
   {
@@ -213,7 +169,7 @@ void setup_table(CLI::App& app) {
                                   : (t.find("compressive_strength") ? *t.find("compressive_strength") : t.quantities.front());
       std::string out = *plot;
       if (out.empty()) out = std::filesystem::path(*file).replace_extension("").string() + "." + q.name + ".svg";
-      if (!*noplot) plot_quantity(t, q, out);
+      if (!*noplot) tables::plot_quantity(t, q, out);
       if (*json) {
         Json o = summary_json(t, *file);
         o["plot"] = *noplot ? Json(nullptr) : Json(out);

@@ -12,6 +12,8 @@ void setup_compress(CLI::App& app);  // cmd_compress.cpp (experiments)
 /// Records argv for the provenance of files written by `aggregate build`.
 void set_command_line(int argc, char** argv);
 void setup_table(CLI::App& app);
+/// `table build` (cmd_table_build.cpp): attaches to the table group.
+void setup_table_build(CLI::App& table);
 void setup_collide(CLI::App& app);
 /// Returns the `wave` subcommand group (its `chain` subcommand is set up here); further wave experiments
 /// attach to it.

@@ -13,6 +13,29 @@ namespace dustcake::experiments {
 
 IsotropicSetup::IsotropicSetup() : model(pd08_model()) {}
 
+nbody::PeriodicBox isotropic_initial_box(const aggregate::Aggregate& agg, double margin) {
+  if (agg.size() < 1) throw InputError("aggregate", "0 grains", ">= 1 grain");
+  double r0 = 0;
+  for (double r : agg.radius) r0 += r;
+  r0 /= static_cast<double>(agg.size());
+  nbody::PeriodicBox box;
+  // Open directions: bounding box (centres +- r) + margin; periodic directions: the aggregate's own box.
+  const double m = margin > 0 ? margin : 2.0 * r0;
+  box.lo = agg.position[0];
+  box.hi = agg.position[0];
+  for (std::size_t i = 0; i < agg.size(); ++i) {
+    box.lo = box.lo.cwiseMin(agg.position[i] - Eigen::Vector3d::Constant(agg.radius[i] + m));
+    box.hi = box.hi.cwiseMax(agg.position[i] + Eigen::Vector3d::Constant(agg.radius[i] + m));
+  }
+  for (int d = 0; d < 3; ++d)
+    if (agg.periodic[static_cast<std::size_t>(d)]) {
+      box.lo[d] = agg.box_lo[d];
+      box.hi[d] = agg.box_hi[d];
+    }
+  box.periodic = {true, true, true};
+  return box;
+}
+
 IsotropicResult run_isotropic(const aggregate::Aggregate& agg, const IsotropicSetup& s, bool progress,
                               const IsotropicObserver& observer) {
   require_in_range("--speed", s.edge_speed, 0.0, 100.0, "m/s");
@@ -27,23 +50,7 @@ IsotropicResult run_isotropic(const aggregate::Aggregate& agg, const IsotropicSe
     vol += 4.0 / 3.0 * std::numbers::pi * r * r * r;
   }
   r0 /= static_cast<double>(agg.size());
-  nbody::PeriodicBox box;
-  {
-    // Open directions: bounding box (centres +- r) + margin; periodic directions: the aggregate's own box.
-    const double m = s.margin > 0 ? s.margin : 2.0 * r0;
-    box.lo = agg.position[0];
-    box.hi = agg.position[0];
-    for (std::size_t i = 0; i < agg.size(); ++i) {
-      box.lo = box.lo.cwiseMin(agg.position[i] - Eigen::Vector3d::Constant(agg.radius[i] + m));
-      box.hi = box.hi.cwiseMax(agg.position[i] + Eigen::Vector3d::Constant(agg.radius[i] + m));
-    }
-    for (int d = 0; d < 3; ++d)
-      if (agg.periodic[static_cast<std::size_t>(d)]) {
-        box.lo[d] = agg.box_lo[d];
-        box.hi[d] = agg.box_hi[d];
-      }
-  }
-  box.periodic = {true, true, true};
+  const nbody::PeriodicBox box = isotropic_initial_box(agg, s.margin);
   nbody::EngineOptions opt;
   opt.model = s.model;
   opt.dt_fraction = s.dt_fraction;

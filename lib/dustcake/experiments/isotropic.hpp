@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "dustcake/aggregate/aggregate.hpp"
+#include "dustcake/nbody/periodic.hpp"
 #include "dustcake/nbody/registry.hpp"
 
 namespace dustcake::experiments {
@@ -46,6 +47,10 @@ struct IsotropicResult {
 
 /// Called after each sample is taken (e.g. to append it to a live log); may be empty.
 using IsotropicObserver = std::function<void(const IsotropicSample&)>;
+
+/// The periodic box run_isotropic starts from: in the aggregate's periodic directions its own box, in the open
+/// ones its bounding box (centres +- r) plus `margin` (0 = 2 r0, r0 the mean radius) on each side.
+nbody::PeriodicBox isotropic_initial_box(const aggregate::Aggregate& agg, double margin = 0);
 
 IsotropicResult run_isotropic(const aggregate::Aggregate& agg, const IsotropicSetup& s, bool progress = true,
                               const IsotropicObserver& observer = {});

@@ -295,7 +295,8 @@ double power_law_value(const FitRecord& f, double x) {
 }
 
 double fit_value(const FitRecord& f, double phi) {
-  if (f.name == "sirono_geretshauser") return sirono::branch(strength_params(f), phi);
+  if (f.name == "sirono_geretshauser" || (f.find("pm") && f.find("phi0") && f.find("phimax") && f.find("delta")))
+    return sirono::branch(strength_params(f), phi);
   if (f.find("a") && f.find("n") && f.find("phi_ref")) return power_law_value(f, phi);
   throw InputError("fit model", f.name, "sirono_geretshauser or a power law (a, n, phi_ref)");
 }

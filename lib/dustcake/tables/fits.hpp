@@ -76,7 +76,8 @@ FitRecord fit_power_law(const std::vector<double>& phi, const std::vector<double
 /// a (phi / phi_ref)^n of a power-law record.
 double power_law_value(const FitRecord& f, double phi);
 
-/// Value of a fit record's model at phi: Sirono branch for "sirono_geretshauser", a (phi/phi_ref)^n for
+/// Value of a fit record's model at phi: Sirono branch for "sirono_geretshauser" or any record with pm, phi0,
+/// phimax, delta (e.g. table build's "sirono_geretshauser_free"), a (phi/phi_ref)^n for
 /// power-law records (any record with a, n, phi_ref). Throws InputError for other models.
 double fit_value(const FitRecord& f, double phi);
 /// 1-sigma of the fitted model at phi from the parameter covariance: sqrt(g^T C g), g = d q / d p by

@@ -1,0 +1,125 @@
+#pragma once
+// `dustcake table build`: the simulation campaign behind a material table (docs/tables.md).
+//
+// For each seed s = 1..n a laterally periodic RBD cake of N grains (aggregate::build, Kind::rbd, periodic,
+// substrate width W = (N (4/3) pi r0^3 / 0.15)^(1/3), so the cake is about a cube at phi ~ 0.15) is compressed
+// in the shrinking periodic box (experiments::run_isotropic, virial pressure) at a constant strain rate
+// eps_dot: edge speed v = eps_dot L0 with L0 the initial mean box edge. eps_dot = 7e3 s^-1 for silica-pd08 at
+// r0 = 0.6 um (0.1 m/s on a 14 um edge), scaled for other materials and radii with c_roll / r0 (the rolling
+// sound speed, contact::chain_sound_speed with the PD08 rolling spring, over the grain radius: the inverse
+// time a rolling signal needs to cross a grain), so every material is compressed equally slowly in its own
+// time unit. Each finished run is saved atomically in the work directory (a small CSV keyed by material,
+// radius, quality, seed, grains, set-up and the dustcake version), so an interrupted build resumes where it
+// stopped and gives the same table. The samples of all seeds are binned in phi and fitted
+// (fit_sirono_strength, fit_power_law); the table holds the fits with their 1-sigma bands.
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "dustcake/aggregate/aggregate.hpp"
+#include "dustcake/core/material.hpp"
+#include "dustcake/experiments/isotropic.hpp"
+#include "dustcake/tables/table.hpp"
+
+namespace dustcake::tables {
+
+enum class Quality { quick, standard, high };
+std::string to_string(Quality q);
+/// "quick" | "standard" | "high"; throws InputError naming --quality and the keywords.
+Quality parse_quality(const std::string& s);
+
+/// Seeds and grains of a quality preset (docs/tables.md "Quality presets").
+struct QualityPreset {
+  int seeds = 0;
+  std::size_t grains = 0;
+  const char* purpose = "";
+};
+QualityPreset quality_preset(Quality q);
+
+/// The strain rate of the compression [1/s]: 7e3 s^-1 x (c_roll / r0) / (c_roll / r0 of silica-pd08 at 0.6 um).
+double campaign_strain_rate(const Material& m, double r0);
+/// Rolling sound speed of an infinite chain, PD08 eq. 4.33 with k = 6 pi gamma (contact::chain_sound_speed) [m/s].
+double rolling_sound_speed(const Material& m, double r0);
+/// Substrate width of the RBD cake: (N (4/3) pi r0^3 / 0.15)^(1/3) [m].
+double campaign_cake_width(std::size_t grains, double r0);
+
+/// The compression engine: runs one periodic-box compression (embedded: experiments::run_isotropic).
+/// `observer` is called after every sample (progress); the result must depend only on the aggregate and set-up.
+using CompressionEngine = std::function<experiments::IsotropicResult(
+    const aggregate::Aggregate&, const experiments::IsotropicSetup&, const experiments::IsotropicObserver&)>;
+/// "embedded" -> experiments::run_isotropic. "lammps" -> InputError (not available yet). ranks: MPI ranks
+/// (lammps only; must be 1 for embedded).
+CompressionEngine compression_engine(const std::string& name, int ranks = 1);
+
+struct BuildConfig {
+  std::string material = "silica-pd08";  ///< built-in name or .toml path
+  double radius = 0;                     ///< r0 [m]; 0 = the material's default radius
+  Quality quality = Quality::standard;
+  int seeds = 0;                         ///< 0 = preset
+  std::size_t grains = 0;                ///< 0 = preset
+  int threads = 2;                       ///< concurrent simulations (each single-threaded)
+  std::string engine = "embedded";
+  int ranks = 1;
+  std::string work_dir;                  ///< required: where finished runs are kept
+  bool require_resume = false;           ///< --resume: the work dir must exist (finished runs are always reused)
+  int stop_after_runs = 0;               ///< testing: stop after this many newly computed runs (0 = off)
+  double max_filling_factor = 0.5;       ///< stop each compression here [1]
+  double max_pressure = 1e6;             ///< or here [Pa]
+  double strain_rate = 0;                ///< [1/s]; 0 = campaign_strain_rate(material, radius)
+  std::string command_line;
+  bool progress = true;                  ///< progress line on a terminal (stderr)
+};
+
+/// One finished compression (as saved in the work dir).
+struct RunRecord {
+  std::uint64_t seed = 0;
+  std::size_t grains = 0;
+  long steps = 0;
+  double dt = 0;             ///< [s]
+  double edge_speed = 0;     ///< [m/s]
+  double initial_edge = 0;   ///< L0 [m]
+  double wall_seconds = 0;   ///< wall time of the run when it was computed [s]
+  std::string stop_reason;
+  std::vector<experiments::IsotropicSample> samples;
+  bool reused = false;       ///< loaded from the work dir, not computed now
+  std::string file;
+};
+
+/// Binned compression curve: per bin the mean over seeds of each seed's bin mean, and its standard error.
+struct StrengthBin {
+  double phi = 0, pressure = 0, sigma = 0;  ///< [1], [Pa], [Pa]
+  double coordination = 0, coordination_sigma = 0;  ///< the same for the coordination number [1]
+  int seeds = 0;                            ///< seeds with samples in this bin
+  long samples = 0;
+};
+
+struct BuildResult {
+  bool complete = false;   ///< false: stopped by stop_after_runs (no table)
+  Table table;
+  std::vector<RunRecord> runs;
+  std::vector<StrengthBin> bins;
+  double valid_phi_min = 0, valid_phi_max = 0;
+  double strain_rate = 0;
+  int seeds = 0;
+  std::size_t grains = 0;
+  double wall_seconds = 0;
+};
+
+/// Runs (or reuses) the campaign and assembles the table. Throws InputError for bad configuration.
+BuildResult build_table(const BuildConfig& cfg, const CompressionEngine& engine);
+
+/// The table from given runs (the second half of build_table; for tests and re-assembly): bins, fits, grid,
+/// quantities, provenance. cfg gives material, radius, quality, seeds, grains and the command line.
+BuildResult assemble_from_runs(const BuildConfig& cfg, std::vector<RunRecord> runs);
+
+/// Bins compression samples of several runs in phi (width dphi) and averages (see StrengthBin).
+std::vector<StrengthBin> bin_strength(const std::vector<RunRecord>& runs, double dphi = 0.01);
+
+/// Serialisation of a run (the work-dir file; %.17g, so a reloaded run is bit-identical).
+std::string run_to_text(const RunRecord& r, const std::string& key);
+/// Parses a run file; returns false when the key differs or the file is malformed.
+bool run_from_text(const std::string& text, const std::string& key, RunRecord& r);
+
+}  // namespace dustcake::tables

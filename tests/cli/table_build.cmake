@@ -1,0 +1,76 @@
+# CLI tests of `dustcake table build` (label unit): a tiny campaign (2 seeds x 60 grains), its outputs, resume
+# after an interruption (bitwise-equal CSV), and input errors.
+set(_bdir ${CMAKE_BINARY_DIR}/test_table_build)
+set(_run ${CMAKE_CURRENT_SOURCE_DIR}/cli/scripts/table_run.cmake)
+set(_cli $<TARGET_FILE:dustcake_cli>)
+# 60 grains at 3e4/s (4x the default rate: not quasi-static, but seconds) up to phi 0.45.
+set(_tiny --quality quick --seeds 2 --grains 60 --strain-rate 3e4/s --max-filling-factor 0.45)
+string(REPLACE ";" "|" _tinyq "${_tiny}")
+
+add_test(NAME cli.table_build.tiny
+         COMMAND ${CMAKE_COMMAND} -E make_directory ${_bdir})
+add_test(NAME cli.table_build.tiny_run
+         COMMAND sh -c "\"$1\" table build ${_tiny} --threads 2 -o \"$2/tiny.h5\" --csv \"$2/tiny.csv\" --plot-prefix \"$2/tiny.\" --json > \"$2/tiny.json\""
+                 sh ${_cli} ${_bdir})
+set_tests_properties(cli.table_build.tiny PROPERTIES FIXTURES_SETUP tbuild_dir LABELS unit)
+set_tests_properties(cli.table_build.tiny_run PROPERTIES FIXTURES_SETUP tbuild_tiny FIXTURES_REQUIRED tbuild_dir LABELS unit)
+
+function(dustcake_tbuild_test name)
+  cmake_parse_arguments(T "FAIL" "MATCH;FILE" "CMD" ${ARGN})
+  string(REPLACE ";" "|" cmdq "${T_CMD}")
+  set(extra)
+  if(T_FAIL)
+    list(APPEND extra -DEXPECT_FAIL=1)
+  endif()
+  if(T_MATCH)
+    list(APPEND extra "-DMATCH=${T_MATCH}")
+  endif()
+  if(T_FILE)
+    list(APPEND extra -DFILE=${T_FILE})
+  endif()
+  add_test(NAME cli.table_build.${name} COMMAND ${CMAKE_COMMAND} "-DCMD=${cmdq}" ${extra} -P ${_run})
+  set(fixture tbuild_tiny)
+  if(T_FAIL)
+    set(fixture tbuild_dir)
+  endif()
+  set_tests_properties(cli.table_build.${name} PROPERTIES FIXTURES_REQUIRED ${fixture} LABELS unit)
+endfunction()
+
+add_test(NAME cli.table_build.json COMMAND ${CMAKE_COMMAND} -DOUT=${_bdir}/tiny.json
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/scripts/table_build_json.cmake)
+set_tests_properties(cli.table_build.json PROPERTIES FIXTURES_REQUIRED tbuild_tiny LABELS unit)
+dustcake_tbuild_test(check CMD ${_cli} table check ${_bdir}/tiny.h5 MATCH "OK, readable by dustcake_table")
+dustcake_tbuild_test(check_csv CMD ${_cli} table check ${_bdir}/tiny.csv MATCH "OK")
+dustcake_tbuild_test(eval CMD ${_cli} table eval ${_bdir}/tiny.h5 -q compressive_strength --phi 0.3 --json
+                     MATCH "\"unit\": \"Pa\".*\"in_valid_range\": true")
+dustcake_tbuild_test(eval_above CMD ${_cli} table eval ${_bdir}/tiny.h5 -q compressive_strength --phi 0.8 --json
+                     MATCH "\"value\": \"inf\"")
+dustcake_tbuild_test(show CMD ${_cli} table show ${_bdir}/tiny.h5 --no-plot
+                     MATCH "fit sirono_geretshauser_free.*samples compressive_strength")
+dustcake_tbuild_test(plot_written CMD ${_cli} table check ${_bdir}/tiny.h5 FILE ${_bdir}/tiny.compressive_strength.svg)
+dustcake_tbuild_test(reuse CMD ${_cli} table build ${_tiny} -o ${_bdir}/tiny.h5 --resume
+                     MATCH "2 run\\(s\\) reused")
+add_test(NAME cli.table_build.resume_bitwise
+         COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} -DDIR=${_bdir} -DREF=${_bdir}/tiny.csv "-DARGS=${_tinyq}"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/scripts/table_build_resume.cmake)
+set_tests_properties(cli.table_build.resume_bitwise PROPERTIES FIXTURES_REQUIRED tbuild_tiny LABELS unit)
+
+# Input errors: exit status 2 (InputError) and a message naming the parameter and what is allowed.
+dustcake_tbuild_test(bad_quality FAIL CMD ${_cli} table build --quality best -o ${_bdir}/x.h5
+                     MATCH "--quality.*quick, standard, high")
+dustcake_tbuild_test(bad_grains FAIL CMD ${_cli} table build --grains 10 -o ${_bdir}/x.h5 MATCH "--grains.*50")
+dustcake_tbuild_test(bad_material FAIL CMD ${_cli} table build --material unobtainium -o ${_bdir}/x.h5
+                     MATCH "material.*silica-pd08")
+dustcake_tbuild_test(bad_radius FAIL CMD ${_cli} table build --radius 1m -o ${_bdir}/x.h5 MATCH "--radius")
+dustcake_tbuild_test(bad_engine FAIL CMD ${_cli} table build --engine lammps -o ${_bdir}/x.h5 MATCH "lammps.*not available")
+dustcake_tbuild_test(bad_ranks FAIL CMD ${_cli} table build --ranks 4 -o ${_bdir}/x.h5 MATCH "--ranks")
+dustcake_tbuild_test(bad_resume FAIL CMD ${_cli} table build --resume -o ${_bdir}/none.h5 MATCH "--resume.*none found")
+dustcake_tbuild_test(no_miluphcuda_yet FAIL CMD ${_cli} table build --miluphcuda ${_bdir}/x.cfg -o ${_bdir}/x.h5
+                     MATCH "--miluphcuda.*bulk-modulus")
+
+# Validation (label validation, minutes): the quick silica-pd08 table regenerated against the shipped one.
+add_test(NAME validation.table_build_quick_vs_shipped
+         COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} -DDIR=${CMAKE_BINARY_DIR}/test_table_validation
+                 -DSHIPPED=${PROJECT_SOURCE_DIR}/tables/silica-pd08/table.h5
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/scripts/table_build_validate.cmake)
+set_tests_properties(validation.table_build_quick_vs_shipped PROPERTIES LABELS validation TIMEOUT 3600)

@@ -1,0 +1,207 @@
+// `dustcake table build`: run the compression campaign and write the material table (library:
+// tables/build.hpp; docs/tables.md). The CLI only parses options and writes the outputs.
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include "cli_util.hpp"
+#include "commands.hpp"
+#include "dustcake/core/error.hpp"
+#include "dustcake/core/json.hpp"
+#include "dustcake/io/atomic_file.hpp"
+#include "dustcake/tables/build.hpp"
+#include "dustcake/tables/fits.hpp"
+#include "dustcake/tables/io.hpp"
+#include "dustcake/tables/miluphcuda.hpp"
+#include "dustcake/tables/plot.hpp"
+#include "experiment_cli.hpp"
+
+namespace dustcake::cli {
+
+namespace {
+
+struct BuildCli {
+  std::string material = "silica-pd08", radius, quality = "standard", output, csv, miluphcuda, engine = "embedded";
+  std::string work_dir, plot_prefix, strain_rate, max_phi = "0.5", max_pressure = "1e6Pa";
+  int ranks = 1, seeds = 0, threads = 2, stop_after = 0;
+  long grains = 0;
+  bool resume = false, json = false, quiet = false;
+};
+
+std::vector<std::string> write_plots(const tables::BuildResult& r, const std::string& prefix) {
+  std::vector<std::string> files;
+  const auto& t = r.table;
+  for (const auto& q : t.quantities) {
+    if (q.name == "sound_speed_rolling" || q.name == "sound_speed_normal") continue;  // constants
+    std::vector<io::Series> extra;
+    if (q.name == "compressive_strength" || q.name == "coordination_number") {
+      io::Series b;
+      b.label = "phi-binned mean of " + std::to_string(r.seeds) + " seeds (+- 1 sigma)";
+      b.line = false;
+      b.markers = true;
+      for (const auto& x : r.bins) {
+        if (x.phi < r.valid_phi_min - 1e-12 || x.phi > r.valid_phi_max + 1e-12) continue;
+        const double v = q.name == "compressive_strength" ? x.pressure : x.coordination;
+        const double s = q.name == "compressive_strength" ? x.sigma : x.coordination_sigma;
+        b.x.push_back(x.phi);
+        b.y.push_back(v);
+        b.y_lo.push_back(v - s);
+        b.y_hi.push_back(v + s);
+      }
+      extra.push_back(b);
+    }
+    const std::string out = prefix + q.name + ".svg";
+    tables::plot_quantity(t, q, out, extra, false);
+    files.push_back(out);
+  }
+  return files;
+}
+
+void run_build(const BuildCli& o) {
+  if (o.output.empty()) throw InputError("-o", "(missing)", "an output .h5 path");
+  tables::BuildConfig c;
+  c.material = o.material;
+  if (!o.radius.empty()) c.radius = quantity(o.radius, units::dim::length, "--radius");
+  c.quality = tables::parse_quality(o.quality);
+  if (o.seeds < 0 || o.seeds > 1000) throw InputError("--seeds", std::to_string(o.seeds), "1 .. 1000");
+  c.seeds = o.seeds;
+  if (o.grains < 0) throw InputError("--grains", std::to_string(o.grains), "50 .. 1e7");
+  c.grains = static_cast<std::size_t>(o.grains);
+  c.threads = o.threads;
+  c.engine = o.engine;
+  c.ranks = o.ranks;
+  c.work_dir = o.work_dir.empty() ? o.output + ".work" : o.work_dir;
+  c.require_resume = o.resume;
+  c.stop_after_runs = o.stop_after;
+  if (!o.strain_rate.empty()) c.strain_rate = quantity(o.strain_rate, units::Dimension{0, 0, -1}, "--strain-rate");
+  c.max_filling_factor = quantity(o.max_phi, units::dim::dimensionless, "--max-filling-factor");
+  c.max_pressure = quantity(o.max_pressure, units::dim::pressure, "--max-pressure");
+  c.command_line = process_command_line();
+  c.progress = !o.quiet && !o.json;
+  const tables::CompressionEngine engine = tables::compression_engine(o.engine, o.ranks);
+  if (!o.miluphcuda.empty())
+    throw InputError("--miluphcuda", o.miluphcuda,
+                     "not available yet: the snippet needs the bulk-modulus fit K(phi), which this build does not measure "
+                     "(write it later with `dustcake table miluphcuda` once the table has a bulk_modulus_power_law fit)");
+  const auto r = tables::build_table(c, engine);
+  if (!r.complete) {
+    std::cerr << "table build: stopped after " << o.stop_after << " new run(s) (--stop-after-runs); " << r.runs.size()
+              << " of " << r.seeds << " runs are finished in " << c.work_dir << "; run the same command again (--resume) to finish\n";
+    throw Error("table build interrupted (--stop-after-runs); no table written");
+  }
+  tables::write_hdf5(r.table, o.output);
+  if (!o.csv.empty()) tables::write_csv(r.table, o.csv);
+  std::vector<std::string> plots;
+  if (!o.plot_prefix.empty()) plots = write_plots(r, o.plot_prefix);
+  int reused = 0;
+  for (const auto& x : r.runs) reused += x.reused ? 1 : 0;
+  if (o.json) {
+    Json j = Json::object();
+    j["output"] = o.output;
+    j["csv"] = o.csv.empty() ? Json(nullptr) : Json(o.csv);
+    j["material"] = r.table.material.name;
+    j["radius_m"] = r.table.material.monomer_radius;
+    j["quality"] = o.quality;
+    j["engine"] = o.engine;
+    j["seeds"] = r.seeds;
+    j["grains"] = static_cast<long>(r.grains);
+    j["strain_rate_per_s"] = r.strain_rate;
+    j["work_dir"] = c.work_dir;
+    Json runs = Json::array();
+    for (const auto& x : r.runs) {
+      Json rj = Json::object();
+      rj["seed"] = static_cast<long>(x.seed);
+      rj["grains"] = static_cast<long>(x.grains);
+      rj["steps"] = x.steps;
+      rj["dt_s"] = x.dt;
+      rj["edge_speed_m_per_s"] = x.edge_speed;
+      rj["initial_edge_m"] = x.initial_edge;
+      rj["samples"] = static_cast<long>(x.samples.size());
+      rj["stop_reason"] = x.stop_reason;
+      rj["wall_seconds"] = x.wall_seconds;
+      rj["reused"] = x.reused;
+      runs.push_back(rj);
+    }
+    j["runs"] = runs;
+    Json fits = Json::object();
+    for (const auto& f : r.table.fits) {
+      Json fj = Json::object();
+      Json ps = Json::object();
+      for (const auto& par : f.parameters) {
+        Json pj = Json::object();
+        pj["value"] = par.value;
+        pj["sigma"] = f.sigma(par.name);
+        pj["unit"] = par.unit;
+        pj["fixed"] = par.fixed;
+        ps[par.name] = pj;
+      }
+      fj["quantity"] = f.quantity;
+      fj["parameters"] = ps;
+      fj["rms_dlog"] = f.rms_dlog;
+      fj["n_points"] = f.n_points;
+      Json range = Json::array();
+      range.push_back(f.phi_min);
+      range.push_back(f.phi_max);
+      fj["phi_range"] = range;
+      fits[f.name] = fj;
+    }
+    j["fits"] = fits;
+    Json pr = Json::array();
+    pr.push_back(r.valid_phi_min);
+    pr.push_back(r.valid_phi_max);
+    j["phi_range"] = pr;
+    Json qs = Json::array();
+    for (const auto& q : r.table.quantities) qs.push_back(q.name);
+    j["quantities"] = qs;
+    Json pl = Json::array();
+    for (const auto& f : plots) pl.push_back(f);
+    j["plots"] = pl;
+    j["wall_seconds"] = r.wall_seconds;
+    std::cout << j.dump() << "\n";
+  } else {
+    std::cout << "table build " << r.table.material.name << " (r0 = " << format_number(r.table.material.monomer_radius)
+              << " m, quality " << o.quality << "): " << r.seeds << " seeds x " << r.grains << " grains, strain rate "
+              << format_number(r.strain_rate) << " /s, " << reused << " run(s) reused from " << c.work_dir << "\n"
+              << "  simulated phi range [" << format_number(r.valid_phi_min) << ", " << format_number(r.valid_phi_max) << "]\n";
+    for (const auto& f : r.table.fits) {
+      std::cout << "  fit " << f.name << ": rms ln = " << format_number(f.rms_dlog) << ";";
+      for (const auto& par : f.parameters)
+        if (!par.fixed) std::cout << " " << par.name << " = " << format_number(par.value) << " +- " << format_number(f.sigma(par.name)) << ";";
+      std::cout << "\n";
+    }
+    std::cout << "wrote " << o.output << (o.csv.empty() ? "" : " and " + o.csv);
+    for (const auto& f : plots) std::cout << ", " << f;
+    std::cout << " (" << format_number(r.wall_seconds) << " s)\n";
+  }
+}
+
+}  // namespace
+
+void setup_table_build(CLI::App& table) {
+  auto o = std::make_shared<BuildCli>();
+  auto* c = table.add_subcommand("build", "Run the compression campaign (N-body, periodic box) and write the material table");
+  c->add_option("--material", o->material, "Built-in material or .toml path (default silica-pd08)");
+  c->add_option("--radius", o->radius, "Monomer radius with unit (default: the material's, e.g. 0.6um)");
+  c->add_option("--quality", o->quality, "quick (2 seeds x 250 grains), standard (4 x 600, default), high (8 x 1e4)");
+  c->add_option("-o,--output", o->output, "HDF5 table to write")->required();
+  c->add_option("--csv", o->csv, "Also write the CSV table here");
+  c->add_option("--miluphcuda", o->miluphcuda, "Also write the miluphcuda Sirono snippet (needs a bulk-modulus fit)");
+  c->add_option("--engine", o->engine, "embedded (default) or lammps");
+  c->add_option("--ranks", o->ranks, "MPI ranks per simulation (lammps only)");
+  c->add_option("--work-dir", o->work_dir, "Directory for the finished runs (default OUTPUT.work)");
+  c->add_flag("--resume", o->resume, "Require the work directory of an earlier build (finished runs are always reused)");
+  c->add_option("--seeds", o->seeds, "Number of seeds (overrides the preset)");
+  c->add_option("--grains", o->grains, "Grains per cake (overrides the preset)");
+  c->add_option("--threads", o->threads, "Simulations run concurrently (default 2)");
+  c->add_flag("--json", o->json, "Print a JSON summary");
+  c->add_flag("--quiet", o->quiet, "No progress line");
+  c->add_option("--plot-prefix", o->plot_prefix, "Write PREFIX<quantity>.svg for every measured quantity");
+  c->add_option("--strain-rate", o->strain_rate,
+                 "Compression strain rate, e.g. 7e3/s (default: 7e3/s scaled with c_roll/r0; faster is less quasi-static)");
+  c->add_option("--max-filling-factor", o->max_phi, "Stop each compression at this phi (default 0.5)");
+  c->add_option("--max-pressure", o->max_pressure, "Or at this pressure (default 1e6Pa)");
+  c->add_option("--stop-after-runs", o->stop_after, "Testing: stop after this many new runs")->group("");
+  c->callback([o] { run_build(*o); });
+}
+
+}  // namespace dustcake::cli
