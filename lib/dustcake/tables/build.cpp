@@ -9,6 +9,7 @@
 #include <map>
 #include <mutex>
 #include <numbers>
+#include <random>
 #include <sstream>
 #include <thread>
 
@@ -38,6 +39,10 @@ constexpr double cake_filling_factor = 0.15;    // W chosen so the cake is about
 constexpr double grid_phi_min = 0.01, grid_phi_max = 0.74;
 constexpr double bin_width = 0.01;
 constexpr double sigma_ln_floor = 0.01;         // smallest relative error given to a bin in the fits
+// Part of every run key with the dustcake version: bump it when the set-up or the content of a run changes, so
+// that old run files are recomputed. (The git sha is recorded in each file but not keyed, so that a rebuild
+// after an unrelated commit still resumes.)
+constexpr int campaign_revision = 1;
 
 double wall_now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -121,6 +126,7 @@ std::string run_to_text(const RunRecord& r, const std::string& key) {
   std::ostringstream os;
   os << "# dustcake table build run\n"
      << "# key: " << key << "\n"
+     << "# git_sha: " << git_sha << "\n"
      << "# seed: " << r.seed << "\n"
      << "# grains: " << r.grains << "\n"
      << "# steps: " << r.steps << "\n"
@@ -291,7 +297,7 @@ std::string run_key(const BuildConfig& c, const Plan& p, std::uint64_t seed) {
   os << "material=" << p.material.name << ";radius=" << fmt(p.r0) << ";quality=" << to_string(p.quality)
      << ";seed=" << seed << ";grains=" << p.grains << ";strain_rate=" << fmt(p.strain_rate)
      << ";model=" << model_text(campaign_model(p.material)) << ";max_phi=" << fmt(c.max_filling_factor) << ";max_pressure=" << fmt(c.max_pressure) << ";engine=" << c.engine
-     << ";dustcake=" << version_string << "-" << git_sha;
+     << ";dustcake=" << version_string << ";campaign_revision=" << campaign_revision;
   return os.str();
 }
 
@@ -428,8 +434,7 @@ Table assemble_table(const BuildConfig& c, const Plan& p, BuildResult& br) {
   // Sigma on the table: clamp below the simulated range, the free Sirono fit inside, above it a power law
   // from the fit's value at the top with the high-density exponent n (>= 0).
   const double n_hi = std::max(0.0, phigh.value("n")), sn_hi = phigh.sigma("n");
-  const double s_top = fit_value(sfree, hi), srel_top = fit_sigma(sfree, hi) / s_top;
-  const double s_bot = fit_value(sfree, lo), sig_bot = fit_sigma(sfree, lo);
+  const double s_top = fit_value(sfree, hi), s_bot = fit_value(sfree, lo);
   auto sigma_value = [&](double phi) {
     if (phi < lo) return s_bot;
     if (phi <= hi) return fit_value(sfree, phi);
@@ -439,6 +444,58 @@ Table assemble_table(const BuildConfig& c, const Plan& p, BuildResult& br) {
   go.max_dlogq = 0.05;
   go.max_dphi = 0.02;
   std::vector<double> grid = merge_grids({refined_grid(sigma_value, grid_phi_min, grid_phi_max, go), {lo, hi}}, 1e-6);
+
+  // 1-sigma band of ln Sigma inside the range: from the fit covariance (fit_sigma). When the Sirono form is
+  // degenerate (phimax > 1: the data show no divergence and the form turns into a power law in phi - phi0, with
+  // huge, correlated parameters), linear propagation of that covariance is meaningless; the band is then a
+  // parametric bootstrap: 64 refits to the bin means perturbed by their sigma_ln x sqrt(max(1, chi2/dof))
+  // (fixed seed), sd of ln Sigma over the refits.
+  std::vector<double> inside;
+  for (double phi : grid)
+    if (phi >= lo && phi <= hi) inside.push_back(phi);
+  std::vector<double> band(inside.size());
+  bool degenerate = !(sfree.value("phimax") <= 1.0);
+  for (std::size_t i = 0; i < inside.size(); ++i) {
+    band[i] = fit_sigma(sfree, inside[i]) / fit_value(sfree, inside[i]);
+    if (!(std::isfinite(band[i]) && band[i] < 1.0)) degenerate = true;
+  }
+  std::string band_method = "1-sigma band from the fit covariance (scaled by max(1, chi2/dof))";
+  if (degenerate) {
+    const double scale = std::sqrt(std::max(1.0, chi2_reduced(sfree, all.phi, all.q, all.sl)));
+    std::mt19937_64 rng(20261213);
+    std::normal_distribution<double> z(0.0, 1.0);
+    std::vector<double> sum(inside.size(), 0.0), sum2(inside.size(), 0.0);
+    int n_ok = 0;
+    for (int rep = 0; rep < 64; ++rep) {
+      std::vector<double> q = all.q;
+      for (std::size_t i = 0; i < q.size(); ++i) q[i] *= std::exp(all.sl[i] * scale * z(rng));
+      try {
+        const FitRecord f = fit_sirono_strength(all.phi, q, fo);
+        for (std::size_t i = 0; i < inside.size(); ++i) {
+          const double v = std::log(fit_value(f, inside[i]));
+          sum[i] += v;
+          sum2[i] += v * v;
+        }
+        ++n_ok;
+      } catch (const Error&) {
+      }
+    }
+    if (n_ok < 16) throw DomainError("table build: the bootstrap of the Sirono fit failed (" + std::to_string(n_ok) + " of 64 refits)");
+    for (std::size_t i = 0; i < inside.size(); ++i) {
+      const double m = sum[i] / n_ok;
+      band[i] = std::sqrt(std::max(0.0, sum2[i] / n_ok - m * m) * n_ok / (n_ok - 1));
+    }
+    band_method = "1-sigma band from a parametric bootstrap (" + std::to_string(n_ok) +
+                  " refits to the bin means perturbed by their errors; the Sirono fit is degenerate, phimax = " +
+                  format_number(sfree.value("phimax")) + " > 1, so its covariance is not used)";
+    sfree.extra_text.emplace_back("band", band_method);
+  }
+  auto band_at = [&](double phi) {
+    for (std::size_t i = 0; i < inside.size(); ++i)
+      if (inside[i] == phi) return band[i];
+    throw DomainError("table build: no band at phi = " + format_exact(phi));
+  };
+  const double srel_top = band_at(inside.back()), sig_bot = s_bot * band_at(inside.front());
 
   MaterialInfo mi;
   mi.name = p.material.name;
@@ -460,8 +517,8 @@ Table assemble_table(const BuildConfig& c, const Plan& p, BuildResult& br) {
   qs.unit = "Pa";
   qs.symbol = "Sigma";
   qs.method = "N-body isotropic compression in a periodic box (virial pressure), " + std::to_string(p.seeds) + " seeds x " +
-              std::to_string(p.grains) + " grains; weighted fit sirono_geretshauser_free to the phi-binned seed means, "
-              "1-sigma band from its covariance (scaled by max(1, chi2/dof)); below the simulated range clamped, above it "
+              std::to_string(p.grains) + " grains; weighted fit sirono_geretshauser_free to the phi-binned seed means, " +
+              band_method + "; below the simulated range clamped, above it "
               "a power law with the exponent of compressive_strength_high_density_power_law; +inf above the grid";
   qs.interpolation = Interpolation::pchip_loglog;
   qs.valid_phi_min = lo;
@@ -475,7 +532,7 @@ Table assemble_table(const BuildConfig& c, const Plan& p, BuildResult& br) {
       qs.flags.push_back(static_cast<std::uint8_t>(PointFlag::extrapolated));
     } else if (phi <= hi) {
       qs.values.push_back(fit_value(sfree, phi));
-      qs.sigma.push_back(fit_sigma(sfree, phi));
+      qs.sigma.push_back(qs.values.back() * band_at(phi));
       qs.flags.push_back(static_cast<std::uint8_t>(PointFlag::model));
     } else {
       const double v = sigma_value(phi), l = std::log(phi / hi);
