@@ -6,11 +6,12 @@ set(_cli $<TARGET_FILE:dustcake_cli>)
 # 60 grains at 3e4/s (4x the default rate: not quasi-static, but seconds) up to phi 0.45.
 set(_tiny --quality quick --seeds 2 --grains 60 --strain-rate 3e4/s --max-filling-factor 0.45)
 string(REPLACE ";" "|" _tinyq "${_tiny}")
+string(REPLACE ";" " " _tinysp "${_tiny}")
 
 add_test(NAME cli.table_build.tiny
          COMMAND ${CMAKE_COMMAND} -E make_directory ${_bdir})
 add_test(NAME cli.table_build.tiny_run
-         COMMAND sh -c "\"$1\" table build ${_tiny} --threads 2 -o \"$2/tiny.h5\" --csv \"$2/tiny.csv\" --plot-prefix \"$2/tiny.\" --json > \"$2/tiny.json\""
+         COMMAND sh -c "\"$1\" table build ${_tinysp} --threads 2 -o \"$2/tiny.h5\" --csv \"$2/tiny.csv\" --plot-prefix \"$2/tiny.\" --json > \"$2/tiny.json\""
                  sh ${_cli} ${_bdir})
 set_tests_properties(cli.table_build.tiny PROPERTIES FIXTURES_SETUP tbuild_dir LABELS unit)
 set_tests_properties(cli.table_build.tiny_run PROPERTIES FIXTURES_SETUP tbuild_tiny FIXTURES_REQUIRED tbuild_dir LABELS unit)
@@ -47,6 +48,11 @@ dustcake_tbuild_test(eval_above CMD ${_cli} table eval ${_bdir}/tiny.h5 -q compr
                      MATCH "\"value\": \"inf\"")
 dustcake_tbuild_test(show CMD ${_cli} table show ${_bdir}/tiny.h5 --no-plot
                      MATCH "fit sirono_geretshauser_free.*samples compressive_strength")
+dustcake_tbuild_test(eval_tensile CMD ${_cli} table eval ${_bdir}/tiny.h5 -q tensile_strength --phi 0.3 --json
+                     MATCH "\"unit\": \"Pa\".*\"in_valid_range\": true")
+dustcake_tbuild_test(eval_sound_speed CMD ${_cli} table eval ${_bdir}/tiny.csv -q sound_speed --phi 0.3 --json
+                     MATCH "\"unit\": \"m s-1\"")
+dustcake_tbuild_test(eval_shear CMD ${_cli} table eval ${_bdir}/tiny.h5 -q shear_strength --phi 0.3 MATCH "shear_strength")
 dustcake_tbuild_test(plot_written CMD ${_cli} table check ${_bdir}/tiny.h5 FILE ${_bdir}/tiny.compressive_strength.svg)
 dustcake_tbuild_test(reuse CMD ${_cli} table build ${_tiny} -o ${_bdir}/tiny.h5 --resume
                      MATCH "2 run\\(s\\) reused")
@@ -65,8 +71,6 @@ dustcake_tbuild_test(bad_radius FAIL CMD ${_cli} table build --radius 1m -o ${_b
 dustcake_tbuild_test(bad_engine FAIL CMD ${_cli} table build --engine lammps -o ${_bdir}/x.h5 MATCH "lammps.*not available")
 dustcake_tbuild_test(bad_ranks FAIL CMD ${_cli} table build --ranks 4 -o ${_bdir}/x.h5 MATCH "--ranks")
 dustcake_tbuild_test(bad_resume FAIL CMD ${_cli} table build --resume -o ${_bdir}/none.h5 MATCH "--resume.*none found")
-dustcake_tbuild_test(no_miluphcuda_yet FAIL CMD ${_cli} table build --miluphcuda ${_bdir}/x.cfg -o ${_bdir}/x.h5
-                     MATCH "--miluphcuda.*bulk-modulus")
 
 # Validation (label validation, minutes): the quick silica-pd08 table regenerated against the shipped one.
 add_test(NAME validation.table_build_quick_vs_shipped

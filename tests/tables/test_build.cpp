@@ -11,6 +11,7 @@
 #include "dustcake/core/material.hpp"
 #include "dustcake/tables/build.hpp"
 #include "dustcake/tables/fits.hpp"
+#include "dustcake/tables/miluphcuda.hpp"
 #include "support/approx.hpp"
 
 using namespace dustcake;
@@ -76,6 +77,20 @@ RunRecord synthetic_run(std::uint64_t seed, const sirono::StrengthParams& sp, do
     x.coordination = 2.0 + 5.0 * x.filling_factor;
     r.samples.push_back(x);
   }
+  // Probes with known power laws and 3 % scatter: T = 300 Pa (phi/0.3)^3, K = 1e5 Pa (phi/0.3)^4, c = 30 m/s (phi/0.3).
+  for (double phi : {0.2, 0.25, 0.3, 0.35, 0.4}) {
+    ProbeRecord q;
+    q.phi = phi;
+    q.pressure = sirono::branch(sp, phi);
+    q.tensile_strength = 300.0 * std::pow(phi / 0.3, 3.0) * std::exp(0.03 * n(rng));
+    q.tensile_strain = 0.005;
+    q.bulk_modulus = 1e5 * std::pow(phi / 0.3, 4.0) * std::exp(0.03 * n(rng));
+    q.bulk_modulus_sigma = 0.01 * q.bulk_modulus;
+    q.coordination = 3.0;
+    q.sound_speed = 30.0 * (phi / 0.3) * std::exp(0.03 * n(rng));
+    q.sound_responded = 50;
+    r.probes.push_back(q);
+  }
   return r;
 }
 
@@ -91,6 +106,10 @@ TEST_CASE("table build: run files round-trip bit-exactly and check their key") {
   CHECK(back.steps == r.steps);
   CHECK(back.dt == r.dt);
   CHECK(back.stop_reason == r.stop_reason);
+  REQUIRE(back.probes.size() == r.probes.size());
+  CHECK(back.probes[2].tensile_strength == r.probes[2].tensile_strength);
+  CHECK(back.probes[4].sound_speed == r.probes[4].sound_speed);
+  CHECK(back.probes[1].sound_responded == r.probes[1].sound_responded);
   REQUIRE(back.samples.size() == r.samples.size());
   for (std::size_t i = 0; i < r.samples.size(); ++i) {
     CHECK(back.samples[i].pressure == r.samples[i].pressure);
@@ -132,8 +151,9 @@ TEST_CASE("table build: assembled table recovers a known Sigma(phi) within its b
   const BuildResult br = assemble_from_runs(c, runs);
   const Table& t = br.table;
   t.validate();
-  // Load-bearing range: the first bin above phi 0.12 to the last sample.
-  CHECK(br.valid_phi_min > 0.119);
+  // Load-bearing range: the first bin above phi 0.12 to the last sample. The onset test is statistical (mean > 2 sigma
+  // in two consecutive bins, sigma from 3 seeds); one noise bin below the onset may pass it, hence 0.105.
+  CHECK(br.valid_phi_min > 0.105);
   CHECK(br.valid_phi_min < 0.135);
   CHECK(br.valid_phi_max > 0.44);
   const Quantity& q = t.at("compressive_strength");
@@ -164,11 +184,55 @@ TEST_CASE("table build: assembled table recovers a known Sigma(phi) within its b
   REQUIRE(safe != nullptr);
   CHECK(safe->value("phi0") < 0.125);
   CHECK(safe->value("phimax") > 0.58);
-  CHECK(t.fits.size() == 4);
+  CHECK(t.fits.size() == 7);  // + tensile, bulk modulus, sound speed power laws
   // The coordination number follows the linear synthetic law inside the range.
   CHECK_REL(evaluate(t, t.at("coordination_number"), 0.3).value, 2.0 + 5.0 * 0.3, 0.02);
   // Raw samples with P > 0 are kept with their seeds.
-  REQUIRE(!t.provenance.samples.empty());
-  CHECK(t.provenance.samples[0].quantity == "compressive_strength");
+  bool raw = false;
+  for (const auto& ss : t.provenance.samples)
+    if (ss.quantity == "compressive_strength") raw = !ss.phi.empty() && ss.seed.size() == ss.phi.size();
+  CHECK(raw);
   CHECK(t.provenance.seeds.size() == 3);
+}
+
+TEST_CASE("table build: probes give T, K, c_s power laws and Y = sqrt(T Sigma)") {
+  const sirono::StrengthParams sp{1000.0, 0.05, 0.6, 0.8, 1.0};
+  std::vector<RunRecord> runs;
+  for (std::uint64_t s = 1; s <= 3; ++s) runs.push_back(synthetic_run(s, sp, 0.05));
+  BuildConfig c;
+  c.seeds = 3;
+  c.grains = 100;
+  const Table t = assemble_from_runs(c, runs).table;
+  const auto check_law = [&](const std::string& q, double a, double n_exp) {
+    const Quantity& qq = t.at(q);
+    CHECK_REL(qq.valid_phi_min, 0.2, 1e-12);
+    CHECK_REL(qq.valid_phi_max, 0.4, 1e-12);
+    for (double phi : {0.22, 0.3, 0.38}) {
+      const auto e = evaluate(t, qq, phi);
+      const double truth = a * std::pow(phi / 0.3, n_exp);
+      CHECK_MESSAGE(std::abs(e.value - truth) <= 3.0 * e.sigma, q << " at " << phi << ": " << e.value << " +- " << e.sigma
+                                                                    << " vs " << truth);
+      CHECK(e.sigma < 0.05 * e.value);  // 15 points with 3 % scatter
+    }
+  };
+  check_law("tensile_strength", 300.0, 3.0);
+  check_law("bulk_modulus", 1e5, 4.0);
+  check_law("sound_speed", 30.0, 1.0);
+  CHECK(!t.at("tensile_strength").sign_convention.empty());
+  const Quantity& y = t.at("shear_strength");
+  for (std::size_t i = 0; i < t.phi.size(); i += 17)
+    CHECK_REL(y.values[i], std::sqrt(t.at("tensile_strength").values[i] * t.at("compressive_strength").values[i]), 1e-14);
+  // The miluphcuda snippet can be written from the safe Sirono fit and the K power law.
+  const FitRecord* sf = nullptr;
+  const FitRecord* kf = nullptr;
+  for (const auto& f : t.fits) {
+    if (f.name == "sirono_geretshauser") sf = &f;
+    if (f.name == "bulk_modulus_power_law") kf = &f;
+  }
+  REQUIRE(sf != nullptr);
+  REQUIRE(kf != nullptr);
+  CHECK_REL(kf->value("n"), 4.0, 0.1);
+  const std::string cfg = miluphcuda_sirono_cfg(sirono_parameters(*sf, *kf, 2000.0));
+  CHECK(cfg.find("porsirono_K_0 = ") != std::string::npos);
+  CHECK(cfg.find("porsirono_gamma_K = ") != std::string::npos);
 }

@@ -32,7 +32,7 @@ std::vector<std::string> write_plots(const tables::BuildResult& r, const std::st
   std::vector<std::string> files;
   const auto& t = r.table;
   for (const auto& q : t.quantities) {
-    if (q.name == "sound_speed_rolling" || q.name == "sound_speed_normal") continue;  // constants
+    if (q.name == "sound_speed_rolling" || q.name == "sound_speed_normal") continue;  // constants (drawn with c_s)
     std::vector<io::Series> extra;
     if (q.name == "compressive_strength" || q.name == "coordination_number") {
       io::Series b;
@@ -50,8 +50,19 @@ std::vector<std::string> write_plots(const tables::BuildResult& r, const std::st
       }
       extra.push_back(b);
     }
+    if (q.name == "sound_speed")
+      for (const char* b : {"sound_speed_rolling", "sound_speed_normal"})
+        if (const auto* qb = t.find(b)) {
+          io::Series s;
+          s.label = std::string(b) + " (analytic chain)";
+          s.dashed = true;
+          s.x = {t.phi.front(), t.phi.back()};
+          s.y = {qb->values.front(), qb->values.back()};
+          extra.push_back(s);
+        }
     const std::string out = prefix + q.name + ".svg";
-    tables::plot_quantity(t, q, out, extra, false);
+    // The compression has thousands of raw samples: the binned means are drawn instead; probes: every sample.
+    tables::plot_quantity(t, q, out, extra, q.name != "compressive_strength");
     files.push_back(out);
   }
   return files;
@@ -79,10 +90,6 @@ void run_build(const BuildCli& o) {
   c.command_line = process_command_line();
   c.progress = !o.quiet && !o.json;
   const tables::CompressionEngine engine = tables::compression_engine(o.engine, o.ranks);
-  if (!o.miluphcuda.empty())
-    throw InputError("--miluphcuda", o.miluphcuda,
-                     "not available yet: the snippet needs the bulk-modulus fit K(phi), which this build does not measure "
-                     "(write it later with `dustcake table miluphcuda` once the table has a bulk_modulus_power_law fit)");
   const auto r = tables::build_table(c, engine);
   if (!r.complete) {
     std::cerr << "table build: stopped after " << o.stop_after << " new run(s) (--stop-after-runs); " << r.runs.size()
@@ -91,6 +98,23 @@ void run_build(const BuildCli& o) {
   }
   tables::write_hdf5(r.table, o.output);
   if (!o.csv.empty()) tables::write_csv(r.table, o.csv);
+  if (!o.miluphcuda.empty()) {
+    const tables::FitRecord* sf = nullptr;
+    const tables::FitRecord* kf = nullptr;
+    for (const auto& f : r.table.fits) {
+      if (f.name == "sirono_geretshauser") sf = &f;
+      if (f.name == "bulk_modulus_power_law") kf = &f;
+    }
+    if (!sf || !kf)
+      throw DomainError("--miluphcuda: " + o.output + " is written, but it has no " +
+                        std::string(sf ? "bulk_modulus_power_law" : "sirono_geretshauser") +
+                        " fit (no probe gave a positive bulk modulus; use more --grains or a slower --strain-rate)");
+    tables::MiluphcudaOptions mo;
+    mo.material_name = r.table.material.name;
+    mo.source = o.output + " (dustcake table build)";
+    io::write_file_atomic(o.miluphcuda, tables::miluphcuda_sirono_cfg(
+                                            tables::sirono_parameters(*sf, *kf, r.table.material.matrix_density), mo, sf, kf));
+  }
   std::vector<std::string> plots;
   if (!o.plot_prefix.empty()) plots = write_plots(r, o.plot_prefix);
   int reused = 0;
@@ -185,7 +209,7 @@ void setup_table_build(CLI::App& table) {
   c->add_option("--quality", o->quality, "quick (2 seeds x 250 grains), standard (4 x 600, default), high (8 x 1e4)");
   c->add_option("-o,--output", o->output, "HDF5 table to write")->required();
   c->add_option("--csv", o->csv, "Also write the CSV table here");
-  c->add_option("--miluphcuda", o->miluphcuda, "Also write the miluphcuda Sirono snippet (needs a bulk-modulus fit)");
+  c->add_option("--miluphcuda", o->miluphcuda, "Also write the miluphcuda Sirono snippet (fits sirono_geretshauser, bulk_modulus_power_law)");
   c->add_option("--engine", o->engine, "embedded (default) or lammps");
   c->add_option("--ranks", o->ranks, "MPI ranks per simulation (lammps only)");
   c->add_option("--work-dir", o->work_dir, "Directory for the finished runs (default OUTPUT.work)");

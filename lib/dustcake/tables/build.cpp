@@ -24,6 +24,7 @@
 #include "dustcake/core/version.hpp"
 #include "dustcake/experiments/checkpoint.hpp"
 #include "dustcake/experiments/common.hpp"
+#include "dustcake/experiments/wave.hpp"
 #include "dustcake/io/atomic_file.hpp"
 #include "dustcake/tables/fits.hpp"
 #include "dustcake/tables/grid.hpp"
@@ -42,7 +43,11 @@ constexpr double sigma_ln_floor = 0.01;         // smallest relative error given
 // Part of every run key with the dustcake version: bump it when the set-up or the content of a run changes, so
 // that old run files are recomputed. (The git sha is recorded in each file but not keyed, so that a rebuild
 // after an unrelated commit still resumes.)
-constexpr int campaign_revision = 1;
+constexpr int campaign_revision = 3;
+constexpr double probe_max_strain = 0.02;  // expansion probes stop at this linear strain (cost: ~5 % of a run each)
+// Window of the unloading modulus: the elastic (affine normal) response of a cake lasts ~1e-4 of linear strain,
+// then rolling relaxes the network and -dP/dlnV turns negative; the probes' default 2e-3 measures that relaxation.
+constexpr double probe_modulus_strain = 1e-4;
 
 double wall_now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -101,6 +106,17 @@ double campaign_strain_rate(const Material& m, double r0) {
   return reference_strain_rate * (rolling_sound_speed(m, r0) / r0) / rate_ref;
 }
 
+const std::vector<double>& campaign_probe_phi() {
+  static const std::vector<double> v{0.2, 0.25, 0.3, 0.35, 0.4};
+  return v;
+}
+
+double campaign_sound_force(const Material& m, double r0) {
+  const Material ref = find_material("silica-pd08");
+  const double fc_ref = contact::pair_properties(ref, reference_radius, contact::Geometry::sphere_sphere).jkr.Fc;
+  return 5e-8 * contact::pair_properties(m, r0, contact::Geometry::sphere_sphere).jkr.Fc / fc_ref;
+}
+
 double campaign_cake_width(std::size_t grains, double r0) {
   return std::cbrt(static_cast<double>(grains) * 4.0 / 3.0 * std::numbers::pi * r0 * r0 * r0 / cake_filling_factor);
 }
@@ -139,6 +155,10 @@ std::string run_to_text(const RunRecord& r, const std::string& key) {
   for (const auto& x : r.samples)
     os << fmt(x.time) << "," << fmt(x.edge) << "," << fmt(x.volume) << "," << fmt(x.filling_factor) << ","
        << fmt(x.pressure) << "," << fmt(x.coordination) << "\n";
+  for (const auto& q : r.probes)
+    os << "# probe: " << fmt(q.phi) << " " << fmt(q.pressure) << " " << fmt(q.bulk_modulus) << " "
+       << fmt(q.bulk_modulus_sigma) << " " << fmt(q.tensile_strength) << " " << fmt(q.tensile_strain) << " "
+       << fmt(q.coordination) << " " << fmt(q.sound_speed) << " " << q.sound_responded << "\n";
   os << "# end\n";
   return os.str();
 }
@@ -154,6 +174,24 @@ bool run_from_text(const std::string& text, const std::string& key, RunRecord& r
       if (line == "# end") {
         end = true;
         break;
+      }
+      if (line.rfind("# probe: ", 0) == 0) {
+        std::istringstream ps(line.substr(9));
+        ProbeRecord q;
+        std::string f[9];
+        for (auto& v : f)
+          if (!(ps >> v)) return false;
+        q.phi = std::stod(f[0]);
+        q.pressure = std::stod(f[1]);
+        q.bulk_modulus = std::stod(f[2]);
+        q.bulk_modulus_sigma = std::stod(f[3]);
+        q.tensile_strength = std::stod(f[4]);
+        q.tensile_strain = std::stod(f[5]);
+        q.coordination = std::stod(f[6]);
+        q.sound_speed = std::stod(f[7]);
+        q.sound_responded = std::stoi(f[8]);
+        out.probes.push_back(q);
+        continue;
       }
       if (line.rfind("# ", 0) == 0) {
         const auto c = line.find(": ");
@@ -329,6 +367,11 @@ RunRecord compute_run(const BuildConfig& c, const Plan& p, std::uint64_t seed, c
   s.edge_speed = p.strain_rate * L0;
   s.max_filling_factor = c.max_filling_factor;
   s.max_pressure = c.max_pressure;
+  const double phi0 = vol / box.volume();
+  for (double q : campaign_probe_phi())
+    if (q > phi0 + 0.02 && q < c.max_filling_factor) s.probe_phi.push_back(q);
+  s.probe.max_strain = probe_max_strain;
+  s.probe.modulus_strain = probe_modulus_strain;
   // Progress: the edge shrinks linearly in time; it ends (at the latest) where phi = max_filling_factor.
   const double L_end = L0 * std::cbrt(vol / box.volume() / c.max_filling_factor);
   auto observer = [&](const experiments::IsotropicSample& x) {
@@ -344,6 +387,23 @@ RunRecord compute_run(const BuildConfig& c, const Plan& p, std::uint64_t seed, c
   r.initial_edge = L0;
   r.stop_reason = res.stop_reason;
   r.samples = res.samples;
+  experiments::WaveSetup ws;
+  ws.model = s.model;
+  const double force = campaign_sound_force(p.material, p.r0);
+  for (const auto& pr : res.probes) {
+    ProbeRecord q;
+    q.phi = pr.filling_factor;
+    q.pressure = pr.pressure;
+    q.bulk_modulus = pr.bulk_modulus;
+    q.bulk_modulus_sigma = pr.bulk_modulus_sigma;
+    q.tensile_strength = pr.tensile_strength;
+    q.tensile_strain = pr.tensile_strain;
+    q.coordination = pr.coordination;
+    const auto w = experiments::measure_sound_speed(pr.snapshot, force, ws);
+    q.sound_speed = w.far_mean_speed;
+    q.sound_responded = w.responded;
+    r.probes.push_back(q);
+  }
   r.wall_seconds = wall_now() - t0;
   return r;
 }
@@ -390,13 +450,15 @@ Table assemble_table(const BuildConfig& c, const Plan& p, BuildResult& br) {
   br.bins = bin_strength(br.runs, bin_width);
   const auto& bins = br.bins;
   // Simulated range: bins reached by at least half of the seeds; from the top down as long as the mean pressure
-  // is positive (log fits), then up from there to the first bin whose mean is above 2 sigma (below it the box
+  // is positive (log fits), then up from there to the first significant bin, mean above 2 sigma (below it the box
   // has not closed on the cake, or the virial pressure is noise about zero).
   std::size_t last = bins.size();
   while (last > 0 && 2 * bins[last - 1].seeds < p.seeds) --last;
   std::size_t first = last;
   while (first > 0 && bins[first - 1].pressure > 0) --first;
-  while (first < last && !(bins[first].pressure > 2.0 * bins[first].sigma)) ++first;
+  // (two consecutive significant bins, so that one noise bin passing the 2-sigma test by chance is not enough)
+  auto significant = [&](std::size_t i) { return i < last && bins[i].pressure > 2.0 * bins[i].sigma; };
+  while (first < last && !(significant(first) && (first + 1 == last || significant(first + 1)))) ++first;
   std::vector<StrengthBin> used(bins.begin() + static_cast<std::ptrdiff_t>(first), bins.begin() + static_cast<std::ptrdiff_t>(last));
   if (used.size() < 6)
     throw DomainError("table build: only " + std::to_string(used.size()) +
@@ -599,6 +661,106 @@ Table assemble_table(const BuildConfig& c, const Plan& p, BuildResult& br) {
   }
 
   t.fits = {sfree, ssafe, plow, phigh};
+
+  // Expansion probes (experiments::ProbeResult): tensile strength, unloading bulk modulus and the sound speed of
+  // the probe start states, each fitted with a power law in phi over the probe phis of all seeds.
+  {
+    SampleSet sT{"tensile_strength", {}, {}, {}}, sK{"bulk_modulus", {}, {}, {}}, sC{"sound_speed", {}, {}, {}};
+    std::vector<double> kslw;
+    for (const auto& r : br.runs)
+      for (const auto& q : r.probes) {
+        if (q.tensile_strength > 0) {
+          sT.phi.push_back(q.phi);
+          sT.value.push_back(q.tensile_strength);
+          sT.seed.push_back(r.seed);
+        }
+        if (q.bulk_modulus > 2.0 * q.bulk_modulus_sigma) {  // significant and positive
+          sK.phi.push_back(q.phi);
+          sK.value.push_back(q.bulk_modulus);
+          sK.seed.push_back(r.seed);
+        }
+        if (q.sound_speed > 0 && q.sound_responded > 0) {
+          sC.phi.push_back(q.phi);
+          sC.value.push_back(q.sound_speed);
+          sC.seed.push_back(r.seed);
+        }
+      }
+    auto distinct_phi = [](const SampleSet& ss) {
+      std::vector<double> v = ss.phi;
+      for (double& x : v) x = std::round(x * 100.0);
+      std::sort(v.begin(), v.end());
+      return std::unique(v.begin(), v.end()) - v.begin();
+    };
+    auto add_power = [&](const SampleSet& ss, const std::string& fit_name, const std::string& unit, const std::string& sym,
+                         const std::string& method) -> const FitRecord* {
+      if (ss.phi.size() < 3 || distinct_phi(ss) < 2) return nullptr;
+      FitRecord f = fit_power_law(ss.phi, ss.value, fit_name, ss.quantity, unit);
+      t.fits.push_back(f);
+      Quantity q = quantity_from_fit(grid, f, ss.quantity, unit, sym, method, RangePolicy::extrapolate_loglog,
+                                     RangePolicy::extrapolate_loglog);
+      t.add(q);
+      t.provenance.samples.push_back(ss);
+      return &t.fits.back();
+    };
+    const std::string probe_text = "expansion probes of the compressed cakes at phi " + [] {
+      std::string x;
+      for (double v : campaign_probe_phi()) x += (x.empty() ? "" : ", ") + format_number(v);
+      return x;
+    }() + " (where reached; experiments::ProbeResult, box edge growing at the compression speed up to a linear strain " +
+                                   format_number(probe_max_strain) + ")";
+    add_power(sT, "tensile_strength_power_law", "Pa", "T",
+              "max of -P over the isotropic expansion, " + probe_text +
+                  "; power-law fit (1-sigma band from its covariance, scaled by the residual variance), extrapolated as a "
+                  "power law outside the probed range");
+    if (Quantity* q = t.find("tensile_strength")) q->sign_convention = "positive magnitude; tension is negative in miluphcuda";
+    std::string kmethod = "unloading bulk modulus K = -dP/dlnV over the first " + format_number(probe_modulus_strain) +
+                          " of linear strain of the expansion (probes with K < 2 sigma_K left out), " +
+                          probe_text + "; power-law fit K = a (phi/phi_ref)^n (miluphcuda K_0 = a, rho_0 = phi_ref rho_s, "
+                          "gamma_K = n), extrapolated as a power law";
+    add_power(sK, "bulk_modulus_power_law", "Pa", "K", kmethod);
+    std::string cmethod = "far-end mean speed of the wave experiment (experiments::measure_sound_speed: the probe start state "
+                          "opened along z, a total force of " +
+                          format_number(campaign_sound_force(p.material, p.r0)) +
+                          " N = PD08's 5e-8 N scaled with Fc, on the bottom layer, displacement threshold 0.1 nm) at the "
+                          "probe phis; power-law fit, extrapolated as a power law";
+    if (t.find("bulk_modulus")) {
+      std::string ck;
+      for (const auto& r : br.runs)
+        if (r.seed == 1)
+          for (const auto& q : r.probes)
+            if (q.bulk_modulus > 0)
+              ck += (ck.empty() ? "" : ", ") + format_number(q.phi) + ": " +
+                    format_number(std::sqrt(q.bulk_modulus / (q.phi * p.material.density))) + " m/s";
+      if (!ck.empty()) cmethod += "; for comparison sqrt(K/rho) of seed 1 at phi " + ck;
+    }
+    add_power(sC, "sound_speed_power_law", "m s-1", "c_s", cmethod);
+    // Shear strength: miluphcuda's von Mises form Y = sqrt(|T| Sigma) on the table grid.
+    const Quantity* qt = t.find("tensile_strength");
+    const Quantity* qsig = t.find("compressive_strength");
+    if (qt && qsig) {
+      Quantity y;
+      y.name = "shear_strength";
+      y.unit = "Pa";
+      y.symbol = "Y";
+      y.method = "Y = sqrt(|T| Sigma) (miluphcuda's von Mises form, src/plasticity.cu) from the tensile_strength and "
+                 "compressive_strength of this table; 1-sigma from both (relative errors added in quadrature, halved)";
+      y.interpolation = Interpolation::pchip_loglog;
+      y.valid_phi_min = std::max(qt->valid_phi_min, qsig->valid_phi_min);
+      y.valid_phi_max = std::min(qt->valid_phi_max, qsig->valid_phi_max);
+      y.below = RangePolicy::clamp;
+      y.above = RangePolicy::inf;
+      for (std::size_t i = 0; i < grid.size(); ++i) {
+        const double v = std::sqrt(qt->values[i] * qsig->values[i]);
+        const double rt = qt->sigma.empty() ? 0 : qt->sigma[i] / qt->values[i];
+        const double rs = qsig->sigma.empty() ? 0 : qsig->sigma[i] / qsig->values[i];
+        y.values.push_back(v);
+        y.sigma.push_back(0.5 * v * std::sqrt(rt * rt + rs * rs));
+        const bool in = grid[i] >= y.valid_phi_min && grid[i] <= y.valid_phi_max;
+        y.flags.push_back(static_cast<std::uint8_t>(in ? PointFlag::model : PointFlag::extrapolated));
+      }
+      if (y.valid_phi_min < y.valid_phi_max) t.add(y);
+    }
+  }
   t.provenance.seeds.clear();
   for (int k = 1; k <= p.seeds; ++k) t.provenance.seeds.push_back(static_cast<std::uint64_t>(k));
   SampleSet raw{"compressive_strength", {}, {}, {}};
@@ -626,6 +788,19 @@ Table assemble_table(const BuildConfig& c, const Plan& p, BuildResult& br) {
     in << "run seed=" << r.seed << " grains=" << r.grains << " steps=" << r.steps << " dt_s=" << fmt(r.dt)
        << " edge_speed_m_per_s=" << fmt(r.edge_speed) << " initial_edge_m=" << fmt(r.initial_edge)
        << " samples=" << r.samples.size() << " stop=\"" << r.stop_reason << "\"\n";
+  int at_limit = 0;
+  for (const auto& r : br.runs)
+    for (const auto& q : r.probes) {
+      in << "probe seed=" << r.seed << " phi=" << fmt(q.phi) << " pressure_Pa=" << fmt(q.pressure)
+         << " bulk_modulus_Pa=" << fmt(q.bulk_modulus) << " +- " << fmt(q.bulk_modulus_sigma)
+         << " tensile_strength_Pa=" << fmt(q.tensile_strength) << " tensile_strain=" << fmt(q.tensile_strain)
+         << " coordination=" << fmt(q.coordination) << " sound_speed_m_per_s=" << fmt(q.sound_speed)
+         << " responded=" << q.sound_responded << "\n";
+      if (q.tensile_strain >= 0.95 * probe_max_strain) ++at_limit;
+    }
+  if (at_limit > 0)
+    in << "note: " << at_limit << " probe(s) had their tension maximum at the end of the expansion (strain "
+       << fmt(probe_max_strain) << "): their T is a lower bound\n";
   t.provenance.input = in.str();
   t.validate();
   return t;

@@ -42,6 +42,11 @@ QualityPreset quality_preset(Quality q);
 double campaign_strain_rate(const Material& m, double r0);
 /// Rolling sound speed of an infinite chain, PD08 eq. 4.33 with k = 6 pi gamma (contact::chain_sound_speed) [m/s].
 double rolling_sound_speed(const Material& m, double r0);
+/// Probe filling factors of the campaign (where reached): 0.2, 0.25, 0.3, 0.35, 0.4.
+const std::vector<double>& campaign_probe_phi();
+/// Total push force of the sound-speed measurement: PD08's weak force 5e-8 N (at silica 0.6 um) scaled with the
+/// pull-off force Fc of the material and radius (contact::pair_properties) [N].
+double campaign_sound_force(const Material& m, double r0);
 /// Substrate width of the RBD cake: (N (4/3) pi r0^3 / 0.15)^(1/3) [m].
 double campaign_cake_width(std::size_t grains, double r0);
 
@@ -72,6 +77,16 @@ struct BuildConfig {
   bool progress = true;                  ///< progress line on a terminal (stderr)
 };
 
+/// One expansion probe of a run (experiments::ProbeResult) and the sound speed of its start state.
+struct ProbeRecord {
+  double phi = 0, pressure = 0;               ///< [1], compression pressure there [Pa]
+  double bulk_modulus = 0, bulk_modulus_sigma = 0;  ///< unloading K and its regression 1-sigma [Pa]
+  double tensile_strength = 0, tensile_strain = 0;  ///< max -P over the expansion [Pa], strain there [1]
+  double coordination = 0;
+  double sound_speed = 0;                     ///< far-end mean speed of the wave experiment on the snapshot [m/s]
+  int sound_responded = 0;                    ///< grains that responded
+};
+
 /// One finished compression (as saved in the work dir).
 struct RunRecord {
   std::uint64_t seed = 0;
@@ -83,6 +98,7 @@ struct RunRecord {
   double wall_seconds = 0;   ///< wall time of the run when it was computed [s]
   std::string stop_reason;
   std::vector<experiments::IsotropicSample> samples;
+  std::vector<ProbeRecord> probes;
   bool reused = false;       ///< loaded from the work dir, not computed now
   std::string file;
 };
