@@ -38,11 +38,11 @@ for m in "${materials[@]}"; do
   "${cmd[@]}" --json > "$out/build.json.tmp"
   mv "$out/build.json.tmp" "$out/build.json"
   "$D" table check "$out/table.h5"
-  cfg_note="not written: the table has no bulk-modulus fit (bulk_modulus_power_law), which the Sirono snippet needs"
   if "$D" table miluphcuda "$out/table.h5" -o "$out/miluphcuda.cfg" 2> "$out/miluphcuda.err"; then
     cfg_note="miluphcuda.cfg: \`$D table miluphcuda $out/table.h5 -o $out/miluphcuda.cfg\` (fit sirono_geretshauser, miluphcuda-safe)"
   else
     rm -f "$out/miluphcuda.cfg"
+    cfg_note="miluphcuda.cfg not written: \`dustcake table miluphcuda\` refused the table: $(tr '\n' ' ' < "$out/miluphcuda.err")"
   fi
   rm -f "$out/miluphcuda.err"
   {

@@ -98,6 +98,8 @@ void run_build(const BuildCli& o) {
   }
   tables::write_hdf5(r.table, o.output);
   if (!o.csv.empty()) tables::write_csv(r.table, o.csv);
+  std::vector<std::string> plots;
+  if (!o.plot_prefix.empty()) plots = write_plots(r, o.plot_prefix);
   if (!o.miluphcuda.empty()) {
     const tables::FitRecord* sf = nullptr;
     const tables::FitRecord* kf = nullptr;
@@ -112,11 +114,15 @@ void run_build(const BuildCli& o) {
     tables::MiluphcudaOptions mo;
     mo.material_name = r.table.material.name;
     mo.source = o.output + " (dustcake table build)";
-    io::write_file_atomic(o.miluphcuda, tables::miluphcuda_sirono_cfg(
-                                            tables::sirono_parameters(*sf, *kf, r.table.material.matrix_density), mo, sf, kf));
+    std::string cfg;
+    try {
+      cfg = tables::miluphcuda_sirono_cfg(tables::sirono_parameters(*sf, *kf, r.table.material.matrix_density), mo, sf, kf);
+    } catch (const InputError& e) {
+      throw DomainError("--miluphcuda: " + o.output + " is written, but its miluphcuda-safe Sirono fit cannot be emitted (" +
+                        e.what() + "); a fit with phimax >= 1 means the compression curve shows no divergence below phi = 1");
+    }
+    io::write_file_atomic(o.miluphcuda, cfg);
   }
-  std::vector<std::string> plots;
-  if (!o.plot_prefix.empty()) plots = write_plots(r, o.plot_prefix);
   int reused = 0;
   for (const auto& x : r.runs) reused += x.reused ? 1 : 0;
   if (o.json) {
