@@ -1,6 +1,6 @@
 # (helper script, label validation) Regenerates the quick silica-pd08 table and compares it with the shipped one
 # (SHIPPED, standard quality): at phi points inside both simulated ranges, |Sigma_quick - Sigma_shipped| must be
-# within 3 sqrt(sigma_quick^2 + sigma_shipped^2) (the 1-sigma bands of the two tables); the same for the
+# within 3 sqrt(sigma_quick^2 + sigma_shipped^2) (the 1-sigma bands of the two tables); the same for T, K and the
 # coordination number. CLI, DIR, SHIPPED.
 if(NOT EXISTS ${SHIPPED})
   message(FATAL_ERROR "${SHIPPED} is missing: run scripts/build-tables.sh silica-pd08 first")
@@ -26,7 +26,7 @@ function(eval_at file q phi outv outs outok)
 endfunction()
 set(bad 0)
 set(n 0)
-foreach(q compressive_strength coordination_number)
+foreach(q compressive_strength coordination_number tensile_strength bulk_modulus)
   foreach(phi 0.15 0.18 0.2 0.22 0.25 0.28 0.3 0.33 0.36 0.4 0.45)
     eval_at(${DIR}/quick.h5 ${q} ${phi} vq sq okq)
     eval_at(${SHIPPED} ${q} ${phi} vs ss oks)
