@@ -186,6 +186,29 @@ aggregate::Aggregate periodic_snapshot(const nbody::System& sys, const aggregate
 }
 
 // ------------------------------------------------------------------------------------------------ the run
+nbody::PeriodicBox isotropic_initial_box(const aggregate::Aggregate& agg, double margin) {
+  if (agg.size() < 1) throw InputError("aggregate", "0 grains", ">= 1 grain");
+  double r0 = 0;
+  for (double r : agg.radius) r0 += r;
+  r0 /= static_cast<double>(agg.size());
+  nbody::PeriodicBox box;
+  // Open directions: bounding box (centres +- r) + margin; periodic directions: the aggregate's own box.
+  const double m = margin > 0 ? margin : 2.0 * r0;
+  box.lo = agg.position[0];
+  box.hi = agg.position[0];
+  for (std::size_t i = 0; i < agg.size(); ++i) {
+    box.lo = box.lo.cwiseMin(agg.position[i] - Eigen::Vector3d::Constant(agg.radius[i] + m));
+    box.hi = box.hi.cwiseMax(agg.position[i] + Eigen::Vector3d::Constant(agg.radius[i] + m));
+  }
+  for (int d = 0; d < 3; ++d)
+    if (agg.periodic[static_cast<std::size_t>(d)]) {
+      box.lo[d] = agg.box_lo[d];
+      box.hi[d] = agg.box_hi[d];
+    }
+  box.periodic = {true, true, true};
+  return box;
+}
+
 IsotropicRun::~IsotropicRun() = default;
 
 IsotropicRun::IsotropicRun(const aggregate::Aggregate& agg, const IsotropicSetup& s) : m_setup(s) {
@@ -196,23 +219,7 @@ IsotropicRun::IsotropicRun(const aggregate::Aggregate& agg, const IsotropicSetup
   for (double r : agg.radius) m_r0 += r;
   m_r0 /= static_cast<double>(agg.size());
   m_vol = grain_volume(agg.radius);
-  nbody::PeriodicBox box;
-  {
-    // Open directions: bounding box (centres +- r) + margin; periodic directions: the aggregate's own box.
-    const double m = s.margin > 0 ? s.margin : 2.0 * m_r0;
-    box.lo = agg.position[0];
-    box.hi = agg.position[0];
-    for (std::size_t i = 0; i < agg.size(); ++i) {
-      box.lo = box.lo.cwiseMin(agg.position[i] - Eigen::Vector3d::Constant(agg.radius[i] + m));
-      box.hi = box.hi.cwiseMax(agg.position[i] + Eigen::Vector3d::Constant(agg.radius[i] + m));
-    }
-    for (int d = 0; d < 3; ++d)
-      if (agg.periodic[static_cast<std::size_t>(d)]) {
-        box.lo[d] = agg.box_lo[d];
-        box.hi[d] = agg.box_hi[d];
-      }
-  }
-  box.periodic = {true, true, true};
+  const nbody::PeriodicBox box = isotropic_initial_box(agg, s.margin);
   const double phi0 = m_vol / box.volume();
   m_res.initial_filling_factor = phi0;
   const std::string range = "(" + format_number(phi0) + ", " + format_number(s.max_filling_factor) +

@@ -25,6 +25,7 @@
 #include "dustcake/aggregate/aggregate.hpp"
 #include "dustcake/experiments/checkpoint.hpp"
 #include "dustcake/experiments/compress.hpp"
+#include "dustcake/nbody/periodic.hpp"
 #include "dustcake/nbody/registry.hpp"
 
 namespace dustcake::nbody {
@@ -149,6 +150,10 @@ class IsotropicRun {
   bool m_done = false;
   IsotropicResult m_res;
 };
+
+/// The periodic box the compression starts from: in the aggregate's periodic directions its own box, in the open
+/// ones its bounding box (centres +- r) plus `margin` (0 = 2 r0, r0 the mean radius) on each side.
+nbody::PeriodicBox isotropic_initial_box(const aggregate::Aggregate& agg, double margin = 0);
 
 IsotropicResult run_isotropic(const aggregate::Aggregate& agg, const IsotropicSetup& s, bool progress = true,
                               const IsotropicObserver& observer = {});
