@@ -68,7 +68,16 @@ dustcake_tbuild_test(bad_grains FAIL CMD ${_cli} table build --grains 10 -o ${_b
 dustcake_tbuild_test(bad_material FAIL CMD ${_cli} table build --material unobtainium -o ${_bdir}/x.h5
                      MATCH "material.*silica-pd08")
 dustcake_tbuild_test(bad_radius FAIL CMD ${_cli} table build --radius 1m -o ${_bdir}/x.h5 MATCH "--radius")
-dustcake_tbuild_test(bad_engine FAIL CMD ${_cli} table build --engine lammps -o ${_bdir}/x.h5 MATCH "lammps.*not available")
+dustcake_tbuild_test(bad_engine FAIL CMD ${_cli} table build --engine gromacs -o ${_bdir}/x.h5 MATCH "--engine.*embedded or lammps")
+# The strength points on LAMMPS: one tiny seed through lammps::run_isotropic; the table has the compressive
+# strength (no probes on LAMMPS) and passes the load rules.
+add_test(NAME cli.table_build.lammps_run
+         COMMAND sh -c "\"$1\" table build --quality quick --seeds 1 --grains 60 --strain-rate 3e4/s --max-filling-factor 0.45 --engine lammps --threads 1 -o \"$2/lmp.h5\" --json > \"$2/lmp.json\""
+                 sh ${_cli} ${_bdir})
+set_tests_properties(cli.table_build.lammps_run PROPERTIES FIXTURES_SETUP tbuild_lmp FIXTURES_REQUIRED tbuild_dir LABELS unit)
+add_test(NAME cli.table_build.lammps_check COMMAND ${_cli} table eval ${_bdir}/lmp.h5 -q compressive_strength --phi 0.3 --json)
+set_tests_properties(cli.table_build.lammps_check PROPERTIES FIXTURES_REQUIRED tbuild_lmp LABELS unit
+                     PASS_REGULAR_EXPRESSION "\"unit\": \"Pa\"")
 dustcake_tbuild_test(bad_ranks FAIL CMD ${_cli} table build --ranks 4 -o ${_bdir}/x.h5 MATCH "--ranks")
 dustcake_tbuild_test(bad_resume FAIL CMD ${_cli} table build --resume -o ${_bdir}/none.h5 MATCH "--resume.*none found")
 

@@ -212,7 +212,7 @@ void setup_table_build(CLI::App& table) {
   auto* c = table.add_subcommand("build", "Run the compression campaign (N-body, periodic box) and write the material table");
   c->add_option("--material", o->material, "Built-in material or .toml path (default silica-pd08)");
   c->add_option("--radius", o->radius, "Monomer radius with unit (default: the material's, e.g. 0.6um)");
-  c->add_option("--quality", o->quality, "quick (2 seeds x 250 grains), standard (4 x 600, default), high (8 x 1e4)");
+  c->add_option("--quality", o->quality, "quick (2 seeds x 250 grains), standard (3 x 400, default), high (8 x 1e4)");
   c->add_option("-o,--output", o->output, "HDF5 table to write")->required();
   c->add_option("--csv", o->csv, "Also write the CSV table here");
   c->add_option("--miluphcuda", o->miluphcuda, "Also write the miluphcuda Sirono snippet (fits sirono_geretshauser, bulk_modulus_power_law)");
@@ -227,7 +227,7 @@ void setup_table_build(CLI::App& table) {
   c->add_flag("--quiet", o->quiet, "No progress line");
   c->add_option("--plot-prefix", o->plot_prefix, "Write PREFIX<quantity>.svg for every measured quantity");
   c->add_option("--strain-rate", o->strain_rate,
-                 "Compression strain rate, e.g. 7e3/s (default: 7e3/s scaled with c_roll/r0; faster is less quasi-static)");
+                 "Compression strain rate, e.g. 3.5e3/s (default: 3.5e3/s scaled with c_roll/r0; faster is less quasi-static)");
   c->add_option("--max-filling-factor", o->max_phi, "Stop each compression at this phi (default 0.5)");
   c->add_option("--max-pressure", o->max_pressure, "Or at this pressure (default 1e6Pa)");
   c->add_option("--stop-after-runs", o->stop_after, "Testing: stop after this many new runs")->group("");

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <exception>
 #include <filesystem>
 #include <fstream>
@@ -26,6 +27,8 @@
 #include "dustcake/experiments/common.hpp"
 #include "dustcake/experiments/wave.hpp"
 #include "dustcake/io/atomic_file.hpp"
+#include "dustcake/lammps/experiments.hpp"
+#include "dustcake/lammps/runner.hpp"
 #include "dustcake/tables/fits.hpp"
 #include "dustcake/tables/grid.hpp"
 #include "dustcake/tables/io.hpp"
@@ -34,7 +37,8 @@ namespace dustcake::tables {
 
 namespace {
 
-constexpr double reference_strain_rate = 7e3;   // [1/s], silica-pd08 at 0.6 um (docs/tables.md)
+constexpr double reference_strain_rate = 3.5e3;  // [1/s], silica-pd08 at 0.6 um: the quasi-static rate within 10 %
+                                                 // (docs/validation.md "Size, seeds and rate"; docs/tables.md)
 constexpr double reference_radius = 0.6e-6;     // [m]
 constexpr double cake_filling_factor = 0.15;    // W chosen so the cake is about a cube at this phi
 constexpr double grid_phi_min = 0.01, grid_phi_max = 0.74;
@@ -88,7 +92,7 @@ Quality parse_quality(const std::string& s) {
 QualityPreset quality_preset(Quality q) {
   switch (q) {
     case Quality::quick: return {2, 250, "a few minutes on 2 cores (tests, trying materials)"};
-    case Quality::standard: return {4, 600, "the shipped tables: ~10 min per material on 2 idle cores"};
+    case Quality::standard: return {3, 400, "the shipped tables: ~25 min per material on 2 idle cores"};
     case Quality::high: return {8, 10000, "a cluster (many cores; --engine lammps once available)"};
   }
   return {};
@@ -129,9 +133,24 @@ CompressionEngine compression_engine(const std::string& name, int ranks) {
       return experiments::run_isotropic(a, s, false, o);
     };
   }
-  if (name == "lammps")
-    throw InputError("--engine", "lammps",
-                     "embedded (the LAMMPS periodic compression is not available in this build yet)");
+  if (name == "lammps") {
+    if (ranks < 1) throw InputError("--ranks", std::to_string(ranks), ">= 1");
+    // The strength points on LAMMPS (lammps::run_isotropic, the same box, rate and stopping rules). LAMMPS has
+    // no asperity model (dropped) and the expansion probes and snapshots need the embedded engine, so a LAMMPS
+    // table has compressive strength (and coordination) only; docs/tables.md. Each run's deck directory is kept
+    // in the system temporary directory (its path is in the run's stop reason on error).
+    return [ranks](const aggregate::Aggregate& a, const experiments::IsotropicSetup& s0, const experiments::IsotropicObserver&) {
+      experiments::IsotropicSetup s = s0;
+      s.model.asperity = "none";
+      s.probe_phi.clear();
+      s.snapshot_phi.clear();
+      lammps::RunOptions ro;
+      ro.ranks = ranks;
+      std::string tmpl = (std::filesystem::temp_directory_path() / "dustcake-table-lammps-XXXXXX").string();
+      if (!mkdtemp(tmpl.data())) throw IoError("cannot create a LAMMPS run directory from " + tmpl);
+      return lammps::run_isotropic(a, s, ro, tmpl);
+    };
+  }
   throw InputError("--engine", "\"" + name + "\"", "embedded or lammps");
 }
 
@@ -779,7 +798,7 @@ Table assemble_table(const BuildConfig& c, const Plan& p, BuildResult& br) {
      << "\naggregate: RBD, laterally periodic, substrate width (N (4/3) pi r0^3 / 0.15)^(1/3) = " << fmt(p.width) << " m"
      << "\ncompression: periodic box (experiments::run_isotropic), virial pressure averaged over 200 steps per sample, "
         "edge speed = strain_rate x initial mean edge\nstrain_rate_per_s: " << fmt(p.strain_rate)
-     << " (7e3 /s x (c_roll/r0) / (c_roll/r0 of silica-pd08 at 0.6 um))\nmax_filling_factor: " << fmt(c.max_filling_factor)
+     << " (3.5e3 /s x (c_roll/r0) / (c_roll/r0 of silica-pd08 at 0.6 um))\nmax_filling_factor: " << fmt(c.max_filling_factor)
      << "\nmax_pressure_Pa: " << fmt(c.max_pressure) << "\nbinning: phi bins of " << fmt(bin_width)
      << ", per seed mean, then mean and standard error over seeds\nsimulated_phi_range: " << fmt(lo) << " " << fmt(hi)
      << "\nmodel: " << model_text(campaign_model(p.material))

@@ -4,7 +4,7 @@
 // For each seed s = 1..n a laterally periodic RBD cake of N grains (aggregate::build, Kind::rbd, periodic,
 // substrate width W = (N (4/3) pi r0^3 / 0.15)^(1/3), so the cake is about a cube at phi ~ 0.15) is compressed
 // in the shrinking periodic box (experiments::run_isotropic, virial pressure) at a constant strain rate
-// eps_dot: edge speed v = eps_dot L0 with L0 the initial mean box edge. eps_dot = 7e3 s^-1 for silica-pd08 at
+// eps_dot: edge speed v = eps_dot L0 with L0 the initial mean box edge. eps_dot = 3.5e3 s^-1 for silica-pd08 at
 // r0 = 0.6 um (0.1 m/s on a 14 um edge), scaled for other materials and radii with c_roll / r0 (the rolling
 // sound speed, contact::chain_sound_speed with the PD08 rolling spring, over the grain radius: the inverse
 // time a rolling signal needs to cross a grain), so every material is compressed equally slowly in its own
@@ -38,7 +38,7 @@ struct QualityPreset {
 };
 QualityPreset quality_preset(Quality q);
 
-/// The strain rate of the compression [1/s]: 7e3 s^-1 x (c_roll / r0) / (c_roll / r0 of silica-pd08 at 0.6 um).
+/// The strain rate of the compression [1/s]: 3.5e3 s^-1 x (c_roll / r0) / (c_roll / r0 of silica-pd08 at 0.6 um).
 double campaign_strain_rate(const Material& m, double r0);
 /// Rolling sound speed of an infinite chain, PD08 eq. 4.33 with k = 6 pi gamma (contact::chain_sound_speed) [m/s].
 double rolling_sound_speed(const Material& m, double r0);
@@ -54,7 +54,7 @@ double campaign_cake_width(std::size_t grains, double r0);
 /// `observer` is called after every sample (progress); the result must depend only on the aggregate and set-up.
 using CompressionEngine = std::function<experiments::IsotropicResult(
     const aggregate::Aggregate&, const experiments::IsotropicSetup&, const experiments::IsotropicObserver&)>;
-/// "embedded" -> experiments::run_isotropic. "lammps" -> InputError (not available yet). ranks: MPI ranks
+/// "embedded" -> experiments::run_isotropic. "lammps" -> lammps::run_isotropic (no probes: compressive strength only). ranks: MPI ranks
 /// (lammps only; must be 1 for embedded).
 CompressionEngine compression_engine(const std::string& name, int ranks = 1);
 

@@ -139,13 +139,15 @@ FitRecord fit_sirono_strength(const std::vector<double>& phi, const std::vector<
     if (!(phi[i] < 1)) throw InputError("Sirono fit phi[" + std::to_string(i) + "]", format_number(phi[i]), "< 1");
   const double dmin = *std::min_element(phi.begin(), phi.end()), dmax = *std::max_element(phi.begin(), phi.end());
   if (!(dmax > dmin)) throw InputError("Sirono fit phi range", format_number(dmin), "at least two distinct phi");
-  // Bounds kept by construction: phi0 = pmin - e^a < pmin, phimax = pmax + e^b > pmax.
+  // Bounds kept by construction: phi0 = pmin - e^a < pmin, pmax < phimax = pmax + (1 - pmax) s(b) < 1 with the
+  // logistic s(b) = 1/(1 + e^-b): a filling factor cannot exceed 1, and miluphcuda's emitter needs phimax < 1 (an
+  // unbounded phimax ran off to 1.4-1.9 on curves that do not yet diverge, docs/tables.md).
   const double pmin = std::isnan(opt.phi0_max) ? dmin : std::min(dmin, opt.phi0_max);
   const double pmax = std::isnan(opt.phimax_min) ? dmax : std::max(dmax, opt.phimax_min);
   if (!(pmax < 1)) throw InputError("Sirono fit phimax_min", format_number(pmax), "< 1");
   std::vector<double> lnq(sig.size());
   for (size_t i = 0; i < sig.size(); ++i) lnq[i] = std::log(sig[i]);
-  // u = (ln pm, a, b, c): phi0 = pmin - e^a, phimax = pmax + e^b, delta = e^c.
+  // u = (ln pm, a, b, c): phi0 = pmin - e^a, phimax = pmax + (1 - pmax) s(b), delta = e^c.
   // ln Sigma = ln pm + delta K [ln(phi - phi0) - ln(phimax - phi)], K = 2.302585 (porosity.cu).
   const double K = sirono::ln10_literal;
   Problem P;
@@ -154,12 +156,12 @@ FitRecord fit_sirono_strength(const std::vector<double>& phi, const std::vector<
   P.w = weights(phi.size(), opt);
   P.p = 4;
   P.model = [=](const double* u, double x, double* g) {
-    const double ea = std::exp(u[1]), eb = std::exp(u[2]), dK = std::exp(u[3]) * K;
-    const double phi0 = pmin - ea, phimax = pmax + eb;
+    const double ea = std::exp(u[1]), sb = 1.0 / (1.0 + std::exp(-u[2])), dK = std::exp(u[3]) * K;
+    const double phi0 = pmin - ea, phimax = pmax + (1.0 - pmax) * sb;
     const double L = std::log(x - phi0) - std::log(phimax - x);
     g[0] = 1.0;
     g[1] = dK * ea / (x - phi0);
-    g[2] = -dK * eb / (phimax - x);
+    g[2] = -dK * (1.0 - pmax) * sb * (1.0 - sb) / (phimax - x);
     g[3] = dK * L;
     return u[0] + dK * L;
   };
@@ -190,15 +192,16 @@ FitRecord fit_sirono_strength(const std::vector<double>& phi, const std::vector<
       }
       if (chi2 < best) {
         best = chi2;
-        u0 = {lpm, std::log(ea), std::log(eb), std::log(delta)};
+        u0 = {lpm, std::log(ea), std::log(eb / (1.0 - pmax - eb)), std::log(delta)};
       }
     }
   }
   if (!std::isfinite(best)) throw DomainError("Sirono fit: no starting point with delta > 0 (is Sigma increasing with phi?)");
   const Solution s = solve(P, u0, opt.max_iterations, opt.sigma_ln.empty());
-  const double pm = std::exp(s.u[0]), ea = std::exp(s.u[1]), eb = std::exp(s.u[2]), delta = std::exp(s.u[3]);
-  // Covariance of (pm, phi0, phimax, delta) = J cov_u J^T, J = diag(pm, -e^a, e^b, delta).
-  const double jd[4] = {pm, -ea, eb, delta};
+  const double pm = std::exp(s.u[0]), ea = std::exp(s.u[1]), delta = std::exp(s.u[3]);
+  const double sb = 1.0 / (1.0 + std::exp(-s.u[2])), eb = (1.0 - pmax) * sb;
+  // Covariance of (pm, phi0, phimax, delta) = J cov_u J^T, J = diag(pm, -e^a, (1 - pmax) s (1 - s), delta).
+  const double jd[4] = {pm, -ea, (1.0 - pmax) * sb * (1.0 - sb), delta};
   FitRecord f;
   f.name = "sirono_geretshauser";
   f.quantity = "compressive_strength";

@@ -60,7 +60,7 @@ struct FitOptions {
 FitOptions miluphcuda_safe_fit_options();
 
 /// Fits pm, phi0, phimax, delta (alpha fixed to 1: it is degenerate with pm) to Sigma samples [Pa].
-/// Constraints kept by construction: phi0 < min(phi), phimax > max(phi), pm > 0, delta > 0.
+/// Constraints kept by construction: phi0 < min(phi), max(phi) < phimax < 1, pm > 0, delta > 0.
 /// Record name "sirono_geretshauser", parameters pm [Pa], phi0, phimax, delta, alpha (fixed), extra
 /// numbers jump_at_phi_0p125 [Pa], plateau [Pa], phi_cut. Throws InputError for < 5 points or bad data.
 FitRecord fit_sirono_strength(const std::vector<double>& phi, const std::vector<double>& sigma_pa,
