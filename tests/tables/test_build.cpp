@@ -24,7 +24,8 @@ TEST_CASE("table build: quality presets and input errors") {
   CHECK_THROWS_AS(parse_quality("best"), InputError);
   CHECK(quality_preset(Quality::quick).grains < quality_preset(Quality::standard).grains);
   CHECK(quality_preset(Quality::standard).grains < quality_preset(Quality::high).grains);
-  CHECK_THROWS_AS(compression_engine("lammps"), InputError);
+  CHECK_THROWS_AS(compression_engine("lammps", 0), InputError);  // ranks >= 1
+  CHECK(static_cast<bool>(compression_engine("lammps", 2)));
   CHECK_THROWS_AS(compression_engine("embedded", 4), InputError);
   CHECK_THROWS_AS(compression_engine("gromacs"), InputError);
   CHECK(static_cast<bool>(compression_engine("embedded")));
@@ -44,10 +45,11 @@ TEST_CASE("table build: strain rate scaled with c_roll / r0, cake width") {
   const Material si = find_material("silica-pd08");
   // validation.md: the analytic rolling speed of silica-pd08 at 0.6 um, eq. 4.33 with 6 pi gamma, n -> inf, is 16.8 m/s.
   CHECK_REL(rolling_sound_speed(si, 0.6e-6), 16.8, 0.005);
-  CHECK_REL(campaign_strain_rate(si, 0.6e-6), 7e3, 1e-12);
+  // The quasi-static rate of the rate study (docs/validation.md "Size, seeds and rate").
+  CHECK_REL(campaign_strain_rate(si, 0.6e-6), 3.5e3, 1e-12);
   // c_roll = (2 r0 - delta0) sqrt(k/m) with k = 6 pi gamma independent of r0 and m ~ r0^3: c_roll / r0 ~ r0^-3/2
   // (up to delta0 / r0, ~1e-3), so doubling r0 divides the rate by 2^1.5.
-  CHECK_REL(campaign_strain_rate(si, 1.2e-6), 7e3 / std::pow(2.0, 1.5), 2e-3);
+  CHECK_REL(campaign_strain_rate(si, 1.2e-6), 3.5e3 / std::pow(2.0, 1.5), 2e-3);
   // W^3 * 0.15 = N (4/3) pi r0^3
   const double w = campaign_cake_width(300, 0.6e-6);
   CHECK_REL(w * w * w * 0.15, 300 * 4.0 / 3.0 * std::numbers::pi * std::pow(0.6e-6, 3), 1e-12);
