@@ -110,16 +110,54 @@ void plot_curve(const experiments::Compression& c, const std::string& path) {
   io::write_svg(spec, path);
 }
 
-std::string isotropic_csv(const experiments::IsotropicResult& r, double edge_speed) {
+std::string isotropic_csv(const experiments::IsotropicResult& r, double edge_speed, const std::string& note = "") {
   std::ostringstream csv;
   csv.precision(10);
   csv << "# dustcake compress --periodic: " << r.grains << " grains, edge speed " << edge_speed << " m/s, dt " << r.dt
-      << " s, virial pressure\n";
+      << " s, virial pressure" << note << "\n";
   csv << "time_s,edge_m,volume_m3,pressure_Pa,filling_factor,coordination\n";
   for (const auto& x : r.samples)
     csv << x.time << "," << x.edge << "," << x.volume << "," << x.pressure << "," << x.filling_factor << ","
         << x.coordination << "\n";
   return csv.str();
+}
+
+/// SVG of the periodic-box phi(P) curve (both engines).
+void plot_isotropic(const experiments::IsotropicResult& r, double edge_speed, const std::string& title, const std::string& path) {
+  io::PlotSpec spec;
+  spec.title = title + ": " + std::to_string(r.grains) + " grains";
+  spec.xlabel = "pressure P [Pa]";
+  spec.ylabel = "filling factor";
+  spec.logx = true;
+  io::Series ser;
+  ser.label = "edge speed " + format_number(edge_speed) + " m/s";
+  for (const auto& x : r.samples) {
+    ser.x.push_back(x.pressure);
+    ser.y.push_back(x.filling_factor);
+  }
+  spec.series = {ser};
+  io::write_svg(spec, path);
+}
+
+/// The JSON summary keys common to both engines, with the `curve` [{pressure_Pa, filling_factor, coordination}].
+Json isotropic_json(const experiments::IsotropicResult& r, double edge_speed) {
+  Json j = Json::object();
+  j["mode"] = "periodic";
+  j["grains"] = static_cast<unsigned long>(r.grains);
+  j["edge_speed_m_per_s"] = edge_speed;
+  j["dt_s"] = r.dt;
+  j["steps"] = r.steps;
+  j["stop_reason"] = r.stop_reason;
+  Json curve = Json::array();
+  for (const auto& x : r.samples) {
+    Json p = Json::object();
+    p["pressure_Pa"] = x.pressure;
+    p["filling_factor"] = x.filling_factor;
+    p["coordination"] = x.coordination;
+    curve.push_back(p);
+  }
+  j["curve"] = curve;
+  return j;
 }
 
 std::string fixed3(double v) {
@@ -153,48 +191,11 @@ void run_isotropic_lammps(const CompressCli& o) {
   const Json not_mapped = EngineOptions::check_model(o.model, s.model, s.model);
   const std::string dir = o.engine.dir(o.output, "compress");
   const auto r = lammps::run_isotropic(agg, s, o.engine.run_options(), dir);
-  std::ostringstream csv;
-  csv.precision(10);
-  csv << "# dustcake compress --periodic: " << r.grains << " grains, edge speed " << s.edge_speed << " m/s, dt " << r.dt
-      << " s, virial pressure, engine lammps (coordination: overlapping pairs, compute contact/atom)\n";
-  csv << "time_s,edge_m,volume_m3,pressure_Pa,filling_factor,coordination\n";
-  for (const auto& x : r.samples)
-    csv << x.time << "," << x.edge << "," << x.volume << "," << x.pressure << "," << x.filling_factor << ","
-        << x.coordination << "\n";
-  io::write_file_atomic(o.output, csv.str());
-  if (!o.plot.empty()) {
-    io::PlotSpec spec;
-    spec.title = "Isotropic compression on LAMMPS (periodic box, virial pressure): " + std::to_string(r.grains) + " grains";
-    spec.xlabel = "pressure P [Pa]";
-    spec.ylabel = "filling factor";
-    spec.logx = true;
-    io::Series ser;
-    ser.label = "edge speed " + format_number(s.edge_speed) + " m/s";
-    for (const auto& x : r.samples) {
-      ser.x.push_back(x.pressure);
-      ser.y.push_back(x.filling_factor);
-    }
-    spec.series = {ser};
-    io::write_svg(spec, o.plot);
-  }
+  io::write_file_atomic(o.output, isotropic_csv(r, s.edge_speed, ", engine lammps (coordination: overlapping pairs, compute contact/atom)"));
+  if (!o.plot.empty()) plot_isotropic(r, s.edge_speed, "Isotropic compression on LAMMPS (periodic box, virial pressure)", o.plot);
   if (o.json) {
-    Json j = Json::object();
-    j["mode"] = "periodic";
-    j["grains"] = static_cast<unsigned long>(r.grains);
-    j["edge_speed_m_per_s"] = s.edge_speed;
-    j["dt_s"] = r.dt;
-    j["steps"] = r.steps;
-    j["stop_reason"] = r.stop_reason;
+    Json j = isotropic_json(r, s.edge_speed);
     o.engine.add_json(j, dir, not_mapped, {});
-    Json curve = Json::array();
-    for (const auto& x : r.samples) {
-      Json p = Json::object();
-      p["pressure_Pa"] = x.pressure;
-      p["filling_factor"] = x.filling_factor;
-      p["coordination"] = x.coordination;
-      curve.push_back(p);
-    }
-    j["curve"] = curve;
     std::cout << j.dump() << "\n";
   } else {
     std::cout << "compress --periodic --engine lammps: " << r.grains << " grains, " << r.steps << " steps, "
@@ -268,40 +269,11 @@ void run_isotropic_cli(const CompressCli& o, const experiments::Checkpoint* resu
     io::write_file_atomic(probe_prefix + fixed3(p.filling_factor) + ".csv", csv.str());
     aggregate::write_hdf5(p.snapshot, probe_prefix + fixed3(p.filling_factor) + ".h5");
   }
-  if (!o.plot.empty()) {
-    io::PlotSpec spec;
-    spec.title = "Isotropic compression (periodic box, virial pressure): " + std::to_string(r.grains) + " grains";
-    spec.xlabel = "pressure P [Pa]";
-    spec.ylabel = "filling factor";
-    spec.logx = true;
-    io::Series ser;
-    ser.label = "edge speed " + format_number(s.edge_speed) + " m/s";
-    for (const auto& x : r.samples) {
-      ser.x.push_back(x.pressure);
-      ser.y.push_back(x.filling_factor);
-    }
-    spec.series = {ser};
-    io::write_svg(spec, o.plot);
-  }
+  if (!o.plot.empty()) plot_isotropic(r, s.edge_speed, "Isotropic compression (periodic box, virial pressure)", o.plot);
   if (o.json) {
-    Json j = Json::object();
-    j["mode"] = "periodic";
-    j["grains"] = static_cast<unsigned long>(r.grains);
-    j["edge_speed_m_per_s"] = s.edge_speed;
-    j["dt_s"] = r.dt;
-    j["steps"] = r.steps;
+    Json j = isotropic_json(r, s.edge_speed);
     j["initial_filling_factor"] = r.initial_filling_factor;
     j["complete"] = run->done();
-    j["stop_reason"] = r.stop_reason;
-    Json curve = Json::array();
-    for (const auto& x : r.samples) {
-      Json p = Json::object();
-      p["pressure_Pa"] = x.pressure;
-      p["filling_factor"] = x.filling_factor;
-      p["coordination"] = x.coordination;
-      curve.push_back(p);
-    }
-    j["curve"] = curve;
     Json probes = Json::array();
     for (const auto& p : r.probes) probes.push_back(probe_json(p));
     j["probes"] = probes;
