@@ -9,6 +9,7 @@
 
 #include "dustcake/core/error.hpp"
 #include "dustcake/io/atomic_file.hpp"
+#include "dustcake/reader/seal.hpp"
 #include "dustcake/tables/demo.hpp"
 #include "dustcake/tables/io.hpp"
 #include "support/approx.hpp"
@@ -41,12 +42,18 @@ Table small() {
   return t;
 }
 
-// Edits an HDF5 file in place with the C API (to make bad files).
-void h5_edit(const std::string& path, void (*edit)(hid_t)) {
+// Edits an HDF5 file in place with the C API (to make bad files), then refreshes its seal as a deliberate
+// edit would (the load rules, not the checksum, must then reject it). reseal_hdf5 itself refuses content
+// that is not a valid table, so the seal is refreshed by hand here.
+void h5_edit(const std::string& path, void (*edit)(hid_t), bool reseal = true) {
   hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
   REQUIRE(f >= 0);
   edit(f);
   H5Fclose(f);
+  if (!reseal) return;
+  std::string bytes = io::read_file(path);
+  REQUIRE(dustcake::reader::seal::write(bytes));
+  io::write_file_atomic(path, bytes);
 }
 void overwrite_doubles(hid_t f, const char* dset, const std::vector<double>& v) {
   hid_t d = H5Dopen2(f, dset, H5P_DEFAULT);

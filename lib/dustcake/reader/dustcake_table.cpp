@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "dustcake/reader/evaluator.hpp"
+#include "dustcake/reader/seal.hpp"
 
 #ifndef DUSTCAKE_READER_VERSION
 #define DUSTCAKE_READER_VERSION "0.0.0"
@@ -32,6 +33,7 @@ struct dustcake_table {
   std::vector<double> phi;  // copy of the grid for dustcake_table_grid
   double rho_s = 0.0;
   std::string material, generator, schema_version;
+  int checksum = 0;  // 1: the content seal was verified; 0: the file has none (older file, CSV)
 };
 
 namespace {
@@ -248,8 +250,12 @@ std::string read_string_attr(hid_t obj, const std::string& where, const char* na
   if (H5Tget_class(type.id) != H5T_STRING || H5Sget_simple_extent_npoints(space.id) != 1)
     fail(DUSTCAKE_ERR_FORMAT, where + ": attribute " + name + " is not a scalar string");
   if (H5Tis_variable_str(type.id) > 0) {
+    // HDF5 converts no strings between character sets: read in the file's (dustcake writes UTF-8).
+    const H5T_cset_t cset = H5Tget_cset(type.id);
+    if (cset != H5T_CSET_ASCII && cset != H5T_CSET_UTF8) fail(DUSTCAKE_ERR_FORMAT, where + ": attribute " + name + " has an unknown character set");
     H mem(H5Tcopy(H5T_C_S1), H5Tclose);
-    H5Tset_size(mem.id, H5T_VARIABLE);
+    if (!mem.ok() || H5Tset_size(mem.id, H5T_VARIABLE) < 0 || H5Tset_cset(mem.id, cset) < 0)
+      fail(DUSTCAKE_ERR_FORMAT, where + ": attribute " + name + ": no string type");
     char* s = nullptr;
     if (H5Aread(a.id, mem.id, &s) < 0) fail(DUSTCAKE_ERR_FORMAT, where + ": attribute " + name + " unreadable");
     std::string r = s ? s : "";
@@ -308,12 +314,19 @@ herr_t collect_names(hid_t, const char* name, const H5L_info_t*, void* data) {
   return 0;
 }
 
-void read_hdf5(const char* path, RawTable& raw) {
-  // CLOSE_STRONG: closing the file closes every object in it, even after errors in a corrupt file.
+/// Parses an HDF5 file image (the file's bytes, already checked against its seal when it has one) through
+/// the core driver, so HDF5 reads exactly the verified bytes.
+void read_hdf5(const std::string& bytes, RawTable& raw) {
   H fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
-  H5Pset_fclose_degree(fapl.id, H5F_CLOSE_STRONG);
-  H f(H5Fopen(path, H5F_ACC_RDONLY, fapl.id), H5Fclose);
-  if (!f.ok()) fail(DUSTCAKE_ERR_IO, std::string("'") + path + "' cannot be opened as HDF5 (truncated or corrupt?)");
+  if (!fapl.ok()) fail(DUSTCAKE_ERR_IO, "HDF5 property list");
+  // CLOSE_STRONG: closing the file closes every object in it, even after errors in a corrupt file.
+  if (H5Pset_fclose_degree(fapl.id, H5F_CLOSE_STRONG) < 0 || H5Pset_fapl_core(fapl.id, 1 << 16, 0) < 0 ||
+      H5Pset_file_image(fapl.id, const_cast<char*>(bytes.data()), bytes.size()) < 0)
+    fail(DUSTCAKE_ERR_IO, "cannot hand the file image to HDF5");
+  static unsigned long counter = 0;  // a distinct name per open (under g_open_mutex)
+  const std::string name = "dustcake_table-image-" + std::to_string(++counter);
+  H f(H5Fopen(name.c_str(), H5F_ACC_RDONLY, fapl.id), H5Fclose);
+  if (!f.ok()) fail(DUSTCAKE_ERR_IO, "cannot be opened as HDF5 (truncated or corrupt?)");
   H root(H5Gopen2(f.id, "/", H5P_DEFAULT), H5Gclose);
   raw.schema = read_string_attr(root.id, "/", "schema");
   raw.schema_version = read_string_attr(root.id, "/", "schema_version");
@@ -487,6 +500,7 @@ void read_csv(const std::string& text, RawTable& raw) {
 }
 
 std::mutex g_open_mutex;  // serialises HDF5 use and the error-stack switch during open (not eval)
+constexpr std::streamoff kMaxFileBytes = std::streamoff{1} << 30;
 
 void set_err(int* err, int code) {
   if (err) *err = code;
@@ -517,11 +531,21 @@ dustcake_table* dustcake_table_open_ex(const char* path, int* err, char* msg, si
     auto t = std::make_unique<dustcake_table>();
     RawTable raw;
     {
-      std::ifstream probe(path, std::ios::binary);
-      if (!probe) fail(DUSTCAKE_ERR_IO, std::string("cannot open '") + path + "': " + std::strerror(errno));
-      char sig[8] = {};
-      probe.read(sig, 8);
-      const bool hdf5 = probe.gcount() == 8 && std::memcmp(sig, "\x89HDF\r\n\x1a\n", 8) == 0;
+      std::ifstream in(path, std::ios::binary);
+      if (!in) fail(DUSTCAKE_ERR_IO, std::string("cannot open '") + path + "': " + std::strerror(errno));
+      in.seekg(0, std::ios::end);
+      const std::streamoff size = in.tellg();
+      if (size < 0) fail(DUSTCAKE_ERR_IO, std::string("cannot read '") + path + "'");
+      if (size > kMaxFileBytes) fail(DUSTCAKE_ERR_FORMAT, std::to_string(size) + " bytes; a table file is at most 1 GiB");
+      in.seekg(0);
+      std::string bytes(static_cast<size_t>(size), '\0');
+      if (size > 0 && !in.read(&bytes[0], size)) fail(DUSTCAKE_ERR_IO, std::string("cannot read '") + path + "'");
+      const auto seal = dustcake::reader::seal::check(bytes.data(), bytes.size());
+      if (seal.status == dustcake::reader::seal::Status::mismatch || seal.status == dustcake::reader::seal::Status::malformed)
+        fail(DUSTCAKE_ERR_CHECKSUM, "content checksum mismatch (" + seal.detail +
+                                        "): the file is corrupt or was modified after dustcake wrote it");
+      t->checksum = seal.status == dustcake::reader::seal::Status::verified ? 1 : 0;
+      const bool hdf5 = t->checksum == 1 || (bytes.size() >= 8 && std::memcmp(bytes.data(), "\x89HDF\r\n\x1a\n", 8) == 0);
       if (hdf5) {
         std::lock_guard<std::mutex> lock(g_open_mutex);
         H5E_auto2_t old_func = nullptr;
@@ -529,21 +553,16 @@ dustcake_table* dustcake_table_open_ex(const char* path, int* err, char* msg, si
         H5Eget_auto2(H5E_DEFAULT, &old_func, &old_data);
         H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
         try {
-          read_hdf5(path, raw);
+          read_hdf5(bytes, raw);
         } catch (...) {
           H5Eset_auto2(H5E_DEFAULT, old_func, old_data);
           throw;
         }
         H5Eset_auto2(H5E_DEFAULT, old_func, old_data);
       } else {
-        probe.clear();
-        probe.seekg(0);
-        std::stringstream ss;
-        ss << probe.rdbuf();
-        const std::string text = ss.str();
-        if (text.rfind("# schema:", 0) != 0)
+        if (bytes.rfind("# schema:", 0) != 0)
           fail(DUSTCAKE_ERR_IO, std::string("'") + path + "' is neither HDF5 nor a dustcake CSV table (no '# schema:' first line)");
-        read_csv(text, raw);
+        read_csv(bytes, raw);
       }
     }
     build(raw, *t);
@@ -595,6 +614,7 @@ double dustcake_table_matrix_density(const dustcake_table* t) { return t ? t->rh
 const char* dustcake_table_material(const dustcake_table* t) { return t ? t->material.c_str() : nullptr; }
 const char* dustcake_table_generator(const dustcake_table* t) { return t ? t->generator.c_str() : nullptr; }
 const char* dustcake_table_schema_version(const dustcake_table* t) { return t ? t->schema_version.c_str() : nullptr; }
+int dustcake_table_checksum_verified(const dustcake_table* t) { return t ? t->checksum : DUSTCAKE_ERR_ARGUMENT; }
 
 int dustcake_table_eval(const dustcake_table* t, int q, double phi, double* val, double* dval) {
   if (!t || !val) return DUSTCAKE_ERR_ARGUMENT;
@@ -690,6 +710,7 @@ const char* dustcake_strerror(int code) {
     case DUSTCAKE_ERR_ARGUMENT: return "invalid argument (null pointer, or phi not positive and finite)";
     case DUSTCAKE_ERR_NO_SIGMA: return "the quantity has no uncertainty";
     case DUSTCAKE_ERR_NOMEM: return "out of memory";
+    case DUSTCAKE_ERR_CHECKSUM: return "content checksum mismatch (file corrupt or modified after writing)";
     default:
       if (code > 0) return "out-of-range flags (not an error)";
       return "unknown error code";

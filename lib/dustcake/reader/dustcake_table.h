@@ -48,6 +48,7 @@ extern "C" {
 #define DUSTCAKE_ERR_ARGUMENT (-11)       /* null pointer, phi <= 0 or not finite */
 #define DUSTCAKE_ERR_NO_SIGMA (-12)       /* the quantity carries no uncertainty */
 #define DUSTCAKE_ERR_NOMEM (-13)
+#define DUSTCAKE_ERR_CHECKSUM (-14)       /* the file's content seal (SHA-256) does not match its bytes */
 
 /* Interpolation kinds (dustcake_quantity_view.interp); file keyword in brackets. */
 #define DUSTCAKE_INTERP_PCHIP_LOGLOG 0  /* "pchip_loglog": PCHIP in (ln phi, ln q), q > 0 */
@@ -99,6 +100,10 @@ double dustcake_table_matrix_density(const dustcake_table* t); /* rho_s [kg m^-3
 const char* dustcake_table_material(const dustcake_table* t);   /* material name */
 const char* dustcake_table_generator(const dustcake_table* t);  /* "dustcake <version> <git-sha>" */
 const char* dustcake_table_schema_version(const dustcake_table* t);
+/* 1 if the file's content checksum (the SHA-256 seal dustcake writes into HDF5 tables) was present and
+ * verified on open; 0 if the file carries none (written before seals, by another program, or CSV).
+ * A file whose seal does not match is never opened (DUSTCAKE_ERR_CHECKSUM). */
+int dustcake_table_checksum_verified(const dustcake_table* t);
 
 /* q(phi) and dq/dphi (dval may be NULL). Returns flags (>= 0) or a negative error code. */
 int dustcake_table_eval(const dustcake_table* t, int q, double phi, double* val, double* dval);

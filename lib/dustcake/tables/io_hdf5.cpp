@@ -1,26 +1,34 @@
 // HDF5 writer and reader of Table (HDF5 1.10 C API). Layout: docs/table-format.md sec. 2.
+// Files are built in memory (io::h5::MemoryFile), sealed (reader/seal.hpp: SHA-256 of the content in the
+// 512-byte user block) and written atomically; the reader checks the seal before HDF5 parses the bytes.
 #include <hdf5.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <cstdio>
+#include <cerrno>
 #include <cstring>
+#include <exception>
 #include <fstream>
-#include <mutex>
 #include <sstream>
 
 #include "dustcake/core/error.hpp"
 #include "dustcake/io/atomic_file.hpp"
+#include "dustcake/io/hdf5.hpp"
+#include "dustcake/reader/seal.hpp"
 #include "dustcake/tables/io.hpp"
 
 namespace dustcake::tables {
 
 namespace {
 
-std::mutex g_hdf5_mutex;  // HDF5 calls of this library are serialised (and the error-stack switch with them)
+namespace h5 = io::h5;
 
-/// RAII handle.
+/// Set when an HDF5 close fails in a destructor on the success path (checked by write_hdf5/read_hdf5).
+bool g_close_failed = false;
+
+/// RAII handle. A failed close on the success path (not while unwinding) is recorded in g_close_failed.
 struct H {
   hid_t id;
   herr_t (*close)(hid_t);
@@ -28,79 +36,35 @@ struct H {
   H(const H&) = delete;
   H& operator=(const H&) = delete;
   ~H() {
-    if (id >= 0) close(id);
+    if (id >= 0 && close(id) < 0 && std::uncaught_exceptions() == 0) g_close_failed = true;
   }
 };
 
-/// Silences HDF5's automatic error printing for the scope (messages become exceptions instead).
-struct QuietHdf5 {
-  H5E_auto2_t func = nullptr;
-  void* data = nullptr;
-  QuietHdf5() {
-    H5Eget_auto2(H5E_DEFAULT, &func, &data);
-    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  }
-  ~QuietHdf5() { H5Eset_auto2(H5E_DEFAULT, func, data); }
-};
-
-hid_t check(hid_t id, const std::string& what) {
-  if (id < 0) throw IoError("HDF5: " + what + " failed");
-  return id;
-}
+hid_t check(hid_t id, const std::string& what) { return h5::check(id, what); }
 
 // ---- writing ----
-hid_t string_type(size_t len) {
-  hid_t t = H5Tcopy(H5T_C_S1);
-  H5Tset_size(t, std::max<size_t>(len, 1));
-  H5Tset_strpad(t, H5T_STR_NULLTERM);
-  return t;
-}
-void put_string(hid_t obj, const char* name, const std::string& v) {
-  H type(string_type(v.size() + 1), H5Tclose);
-  H space(H5Screate(H5S_SCALAR), H5Sclose);
-  H a(check(H5Acreate2(obj, name, type.id, space.id, H5P_DEFAULT, H5P_DEFAULT), std::string("attribute ") + name), H5Aclose);
-  check(H5Awrite(a.id, type.id, v.c_str()), std::string("writing attribute ") + name);
-}
+// Strings are variable-length UTF-8 (h5py reads them as str); numbers float64 / int64 / uint8 / uint64 LE.
+void put_string(hid_t obj, const char* name, const std::string& v) { h5::attr_string(obj, name, v, "attribute"); }
 void put_doubles(hid_t obj, const char* name, const std::vector<double>& v) {
-  const hsize_t n = v.size();
-  H space(v.size() == 1 ? H5Screate(H5S_SCALAR) : H5Screate_simple(1, &n, nullptr), H5Sclose);
-  H a(check(H5Acreate2(obj, name, H5T_IEEE_F64LE, space.id, H5P_DEFAULT, H5P_DEFAULT), std::string("attribute ") + name), H5Aclose);
-  check(H5Awrite(a.id, H5T_NATIVE_DOUBLE, v.data()), std::string("writing attribute ") + name);
+  h5::attr_doubles(obj, name, v.data(), v.size(), "attribute", true);
 }
 void put_double(hid_t obj, const char* name, double v) { put_doubles(obj, name, {v}); }
-void put_int(hid_t obj, const char* name, long long v) {
-  H space(H5Screate(H5S_SCALAR), H5Sclose);
-  H a(check(H5Acreate2(obj, name, H5T_STD_I64LE, space.id, H5P_DEFAULT, H5P_DEFAULT), std::string("attribute ") + name), H5Aclose);
-  check(H5Awrite(a.id, H5T_NATIVE_LLONG, &v), std::string("writing attribute ") + name);
-}
+void put_int(hid_t obj, const char* name, long long v) { h5::attr_int64(obj, name, v, "attribute"); }
 hid_t tracked_group(hid_t parent, const char* name) {
-  H gcpl(H5Pcreate(H5P_GROUP_CREATE), H5Pclose);
-  H5Pset_link_creation_order(gcpl.id, H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED);
-  H5Pset_attr_creation_order(gcpl.id, H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED);
+  H gcpl(check(H5Pcreate(H5P_GROUP_CREATE), std::string("group ") + name), H5Pclose);
+  h5::check_status(H5Pset_link_creation_order(gcpl.id, H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED), std::string("group ") + name);
+  h5::check_status(H5Pset_attr_creation_order(gcpl.id, H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED), std::string("group ") + name);
   return check(H5Gcreate2(parent, name, H5P_DEFAULT, gcpl.id, H5P_DEFAULT), std::string("group ") + name);
 }
 hid_t put_dataset(hid_t parent, const std::string& name, hid_t filetype, hid_t memtype, const void* data,
                   std::vector<hsize_t> dims) {
-  H space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose);
-  H dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
-  H5Pset_attr_creation_order(dcpl.id, H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED);
-  hid_t d = check(H5Dcreate2(parent, name.c_str(), filetype, space.id, H5P_DEFAULT, dcpl.id, H5P_DEFAULT), "dataset " + name);
-  bool empty = false;
-  for (auto x : dims) empty = empty || x == 0;
-  if (!empty && H5Dwrite(d, memtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) {
-    H5Dclose(d);
-    throw IoError("HDF5: writing dataset " + name + " failed");
-  }
-  return d;
+  return h5::write_dataset(parent, name, filetype, memtype, dims, data, "dataset", true).release();
 }
 hid_t put_vec(hid_t parent, const std::string& name, const std::vector<double>& v) {
   return put_dataset(parent, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, v.data(), {v.size()});
 }
 void put_text_dataset(hid_t parent, const char* name, const std::string& v) {
-  H type(string_type(v.size() + 1), H5Tclose);
-  H space(H5Screate(H5S_SCALAR), H5Sclose);
-  H d(check(H5Dcreate2(parent, name, type.id, space.id, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), name), H5Dclose);
-  check(H5Dwrite(d.id, type.id, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.c_str()), name);
+  h5::write_strings(parent, name, {v}, "dataset", true).close(std::string("dataset ") + name);
 }
 
 std::string join(const std::vector<std::string>& v, const char* sep) {
@@ -118,9 +82,12 @@ std::vector<std::string> split(const std::string& s, char sep) {
   return r;
 }
 
-void write_file(const Table& t, const std::string& file_path) {
-  H f(check(H5Fcreate(file_path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), "creating " + file_path), H5Fclose);
-  H root(H5Gopen2(f.id, "/", H5P_DEFAULT), H5Gclose);
+struct FileRef {
+  hid_t id;  ///< the open (memory) file
+};
+
+void write_file(const Table& t, const FileRef& f) {
+  H root(check(H5Gopen2(f.id, "/", H5P_DEFAULT), "group /"), H5Gclose);
   const auto& p = t.provenance;
   put_string(root.id, "schema", schema_name);
   put_string(root.id, "schema_version", schema_version);
@@ -240,7 +207,6 @@ void write_file(const Table& t, const std::string& file_path) {
       { H d(put_dataset(qg.id, "seed", H5T_STD_U64LE, H5T_NATIVE_UINT64, s.seed.data(), {s.seed.size()}), H5Dclose); }
     }
   }
-  if (H5Fflush(f.id, H5F_SCOPE_GLOBAL) < 0) throw IoError("HDF5: flushing " + file_path + " failed");
 }
 
 // ---- reading ----
@@ -273,19 +239,21 @@ struct Reader {
     if (H5Tget_class(type.id) != H5T_STRING || H5Sget_simple_extent_npoints(space.id) != 1)
       bad(where + " attribute " + name + " is not a scalar string");
     if (H5Tis_variable_str(type.id) > 0) {
-      H mem(H5Tcopy(H5T_C_S1), H5Tclose);
-      H5Tset_size(mem.id, H5T_VARIABLE);
+      // Variable-length (dustcake >= 0.2 writes UTF-8); HDF5 does not convert between ASCII and UTF-8.
+      const H5T_cset_t cset = H5Tget_cset(type.id);
+      if (cset < 0) bad(where + " attribute " + name + " has no character set");
+      h5::Id mem = h5::vlen_string_type(cset);
       char* s = nullptr;
-      if (H5Aread(a.id, mem.id, &s) < 0) bad(where + " attribute " + name + " unreadable");
+      if (H5Aread(a.id, mem, &s) < 0) bad(where + " attribute " + name + " unreadable");
       std::string r = s ? s : "";
       H5free_memory(s);
       return r;
     }
     const size_t size = H5Tget_size(type.id);
+    if (size == 0 || size > (size_t{1} << 24)) bad(where + " attribute " + name + " has a bad size");
     std::vector<char> buf(size + 1, '\0');
-    H mem(string_type(size + 1), H5Tclose);
-    if (H5Aread(a.id, mem.id, buf.data()) < 0) bad(where + " attribute " + name + " unreadable");
-    return std::string(buf.data());
+    if (H5Aread(a.id, type.id, buf.data()) < 0) bad(where + " attribute " + name + " unreadable");
+    return std::string(buf.data(), strnlen(buf.data(), size));
   }
   std::vector<double> dbl_attr(hid_t obj, const std::string& where, const char* name, size_t expect) const {
     if (H5Aexists(obj, name) <= 0) missing(where + " attribute " + name);
@@ -322,14 +290,9 @@ struct Reader {
   std::vector<double> dvec(const std::string& p) const { return vec<double>(p, H5T_NATIVE_DOUBLE, H5T_FLOAT); }
   std::string text_dataset(const std::string& p) const {
     if (!exists(p)) return "";
-    H d(H5Dopen2(file, p.c_str(), H5P_DEFAULT), H5Dclose);
-    H type(H5Dget_type(d.id), H5Tclose);
-    if (H5Tget_class(type.id) != H5T_STRING || H5Tis_variable_str(type.id) > 0) bad("dataset " + p + " is not a fixed-length string");
-    const size_t size = H5Tget_size(type.id);
-    std::vector<char> buf(size + 1, '\0');
-    H mem(string_type(size + 1), H5Tclose);
-    if (H5Dread(d.id, mem.id, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()) < 0) bad("dataset " + p + " unreadable");
-    return std::string(buf.data());
+    const auto v = h5::read_strings(file, p, path);
+    if (v.size() != 1) bad("dataset " + p + " must hold one string");
+    return v[0];
   }
   std::vector<std::string> members(const std::string& group) const {
     H g(H5Gopen2(file, group.c_str(), H5P_DEFAULT), H5Gclose);
@@ -353,16 +316,36 @@ bool ends_with(const std::string& s, const std::string& suf) {
   return s.size() >= suf.size() && s.compare(s.size() - suf.size(), suf.size(), suf) == 0;
 }
 
-Table read_file(const std::string& path) {
-  {
-    std::ifstream probe(path, std::ios::binary);
-    if (!probe) throw IoError("cannot open '" + path + "'");
+/// Largest table file read (a 100-point table with samples is ~100 kB).
+constexpr std::size_t kMaxTableBytes = std::size_t{1} << 30;
+
+/// The file's bytes, its seal checked (unless `verify` is off) before HDF5 sees any of them.
+std::string load_bytes(const std::string& path, bool verify, ReadReport& report) {
+  std::string bytes = io::read_file(path);
+  if (bytes.size() > kMaxTableBytes) throw IoError(path + ": " + std::to_string(bytes.size()) + " bytes; a table file is at most 1 GiB");
+  const auto seal = reader::seal::check(bytes.data(), bytes.size());
+  report.sealed = seal.status == reader::seal::Status::verified;
+  if (seal.status == reader::seal::Status::none) {
+    report.note = "no content checksum (written before dustcake sealed its tables, or by another program)";
+  } else if (seal.status != reader::seal::Status::verified) {
+    if (verify)
+      throw IoError(path + ": content checksum mismatch (" + seal.detail +
+                    "): the file is corrupt or was modified after dustcake wrote it");
+    report.note = "content checksum not verified (" + seal.detail + ")";
   }
-  // CLOSE_STRONG: closing the file closes every object in it, even after errors in a corrupt file.
-  H fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
-  H5Pset_fclose_degree(fapl.id, H5F_CLOSE_STRONG);
-  H f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl.id), H5Fclose);
-  if (f.id < 0) throw IoError(path + ": cannot be opened as HDF5 (not HDF5, truncated or corrupt)");
+  return bytes;
+}
+
+Table read_file(const std::string& path, bool verify, ReadReport& report) {
+  const std::string bytes = load_bytes(path, verify, report);
+  h5::Id file = [&] {
+    try {
+      return h5::open_image(bytes, path);
+    } catch (const IoError&) {
+      throw IoError(path + ": cannot be opened as HDF5 (not HDF5, truncated or corrupt)");
+    }
+  }();
+  struct { hid_t id; } f{file.get()};
   Reader r{f.id, path};
   Table t;
   H root(H5Gopen2(f.id, "/", H5P_DEFAULT), H5Gclose);
@@ -515,27 +498,62 @@ Table read_file(const std::string& path) {
 
 void write_hdf5(const Table& t, const std::string& path) {
   t.validate();
-  io::AtomicOutput out(path);
-  {
-    std::lock_guard<std::mutex> lock(g_hdf5_mutex);
-    QuietHdf5 quiet;
-    write_file(t, out.tmp_path());
+  h5::MemoryFile::Options opt;
+  opt.userblock = reader::seal::kUserblock;
+  opt.finalize = [](std::string& image) {
+    if (!reader::seal::write(image)) throw IoError("table image too short to seal");
+  };
+  h5::MemoryFile file(path, opt);
+  g_close_failed = false;
+  try {
+    write_file(t, FileRef{file.id()});
+  } catch (const IoError& e) {
+    throw IoError("cannot write '" + path + "': " + e.what());
   }
-  out.commit();
+  if (g_close_failed) throw IoError("cannot write '" + path + "': an HDF5 object could not be closed");
+  file.commit();
 }
 
-Table read_hdf5(const std::string& path) {
-  std::lock_guard<std::mutex> lock(g_hdf5_mutex);
-  QuietHdf5 quiet;
-  return read_file(path);
+Table read_hdf5(const std::string& path) { return read_hdf5(path, nullptr); }
+
+Table read_hdf5(const std::string& path, ReadReport* report, bool verify) {
+  h5::Session session;
+  ReadReport local;
+  Table t = read_file(path, verify, report ? *report : local);
+  return t;
 }
 
-Table read_table(const std::string& path) {
+void reseal_hdf5(const std::string& path) {
+  ReadReport report;
+  std::string bytes;
+  {
+    h5::Session session;
+    bytes = load_bytes(path, false, report);
+  }
+  if (reader::seal::starts_sealed(bytes.data(), bytes.size())) {
+    if (bytes.size() <= reader::seal::kUserblock) throw IoError(path + ": too short to hold a sealed table");
+  } else {
+    throw IoError(path + ": has no seal block to refresh (write the table again with dustcake to seal it)");
+  }
+  (void)read_hdf5(path, nullptr, false);  // the content must be a valid table
+  if (!reader::seal::write(bytes)) throw IoError(path + ": too short to seal");
+  io::write_file_atomic(path, bytes);
+}
+
+Table read_table(const std::string& path) { return read_table(path, nullptr); }
+
+Table read_table(const std::string& path, ReadReport* report) {
   std::ifstream probe(path, std::ios::binary);
-  if (!probe) throw IoError("cannot open '" + path + "'");
+  if (!probe) throw IoError("cannot open '" + path + "': " + std::strerror(errno));
   char sig[8] = {};
   probe.read(sig, 8);
-  if (probe.gcount() == 8 && std::memcmp(sig, "\x89HDF\r\n\x1a\n", 8) == 0) return read_hdf5(path);
+  const bool hdf5 = probe.gcount() == 8 && (std::memcmp(sig, "\x89HDF\r\n\x1a\n", 8) == 0 ||
+                                            reader::seal::starts_sealed(sig, 8));
+  if (hdf5) return read_hdf5(path, report);
+  if (report) {
+    report->sealed = false;
+    report->note = "CSV tables carry no content checksum";
+  }
   return read_csv(path);
 }
 
