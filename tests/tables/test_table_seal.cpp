@@ -5,6 +5,7 @@
 #include <hdf5.h>
 
 #include <cstdint>
+#include <fstream>
 #include <random>
 #include <string>
 
@@ -24,6 +25,13 @@ namespace {
 
 std::string sha(const std::string& s) {
   return seal::sha256_hex(reinterpret_cast<const unsigned char*>(s.data()), s.size());
+}
+
+/// Plain (non-atomic, unsynced) write: the loops below write thousands of files.
+void put(const std::string& path, const std::string& bytes) {
+  std::ofstream o(path, std::ios::binary | std::ios::trunc);
+  o.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  REQUIRE(o.good());
 }
 
 /// Library reader and SPH reader on the file: how many of the two accept it.
@@ -110,30 +118,33 @@ TEST_CASE("seal: every changed byte is refused by both readers (checksum), every
   tables::write_hdf5(tables::synthetic_demo_table(12, "flip test"), p.path);
   const std::string good = io::read_file(p.path);
   int tried = 0, accepted = 0;
-  // Every byte of the seal block, then every 7th byte of the content.
-  for (size_t i = 0; i < good.size(); i += i < seal::kUserblock ? 1 : 7) {
+  // Every byte of the seal block, then ~400 bytes spread over the content (an odd stride, so every
+  // structure of the file is hit somewhere).
+  const size_t stride = (good.size() / 400) | 1;
+  MESSAGE("file " << good.size() << " bytes, content stride " << stride);
+  for (size_t i = 0; i < good.size(); i += i < seal::kUserblock ? 1 : stride) {
     std::string b = good;
     b[i] = static_cast<char>(b[i] ^ 0x10);
-    io::write_file_atomic(q.path, b);
+    put(q.path, b);
     ++tried;
     accepted += accepted_by(q.path);
   }
-  CHECK(tried > 600);
+  CHECK(tried > 900);
   CHECK(accepted == 0);
   // A flip in the content names the checksum.
   std::string b = good;
   b[good.size() / 2] ^= 1;
-  io::write_file_atomic(q.path, b);
+  put(q.path, b);
   CHECK_THROWS_WITH_AS((void)tables::read_table(q.path), doctest::Contains("content checksum mismatch"), IoError);
   int err = 0;
   CHECK(dustcake_table_open(q.path.c_str(), &err) == nullptr);
   CHECK(err == DUSTCAKE_ERR_CHECKSUM);
   // Truncated anywhere, or extended.
   for (size_t keep : {size_t{100}, size_t{511}, size_t{512}, good.size() / 2, good.size() - 1}) {
-    io::write_file_atomic(q.path, good.substr(0, keep));
+    put(q.path, good.substr(0, keep));
     CHECK(accepted_by(q.path) == 0);
   }
-  io::write_file_atomic(q.path, good + std::string(8, '\0'));
+  put(q.path, good + std::string(8, '\0'));
   CHECK(accepted_by(q.path) == 0);
 }
 
@@ -149,7 +160,7 @@ TEST_CASE("seal: 400 random mutations of a sealed table: none loads (fuzz-replay
       ++identical;  // e.g. a byte overwritten with its own value
       continue;
     }
-    io::write_file_atomic(q.path, s);
+    put(q.path, s);
     accepted += accepted_by(q.path);
   }
   MESSAGE("mutations identical to the original: " << identical);
