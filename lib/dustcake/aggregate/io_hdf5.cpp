@@ -7,7 +7,7 @@
 
 #include "dustcake/aggregate/io.hpp"
 #include "dustcake/core/error.hpp"
-#include "dustcake/io/atomic_file.hpp"
+#include "dustcake/io/hdf5.hpp"
 
 namespace dustcake::aggregate {
 
@@ -15,78 +15,16 @@ namespace {
 
 constexpr int format_version = 1;
 
-/// Owns an hid_t and closes it with the matching H5*close.
-struct Handle {
-  hid_t id = -1;
-  herr_t (*close)(hid_t) = nullptr;
-  Handle(hid_t i, herr_t (*c)(hid_t)) : id(i), close(c) {}
-  Handle(const Handle&) = delete;
-  Handle& operator=(const Handle&) = delete;
-  ~Handle() {
-    if (id >= 0 && close) close(id);
-  }
-  operator hid_t() const { return id; }
-};
-
-/// Silences HDF5's own error printing while alive (we throw IoError instead).
-struct QuietErrors {
-  H5E_auto2_t func = nullptr;
-  void* data = nullptr;
-  QuietErrors() {
-    H5Eget_auto2(H5E_DEFAULT, &func, &data);
-    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  }
-  ~QuietErrors() { H5Eset_auto2(H5E_DEFAULT, func, data); }
-};
-
-void check(herr_t st, const std::string& what) {
-  if (st < 0) throw IoError(what);
-}
+namespace h5 = io::h5;
+using Handle = h5::Id;
 
 void write_dataset(hid_t file, const char* name, hid_t mem_type, hid_t file_type, const std::vector<hsize_t>& dims,
                    const void* data, const std::string& path) {
-  Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose);
-  if (space < 0) throw IoError("'" + path + "': cannot create dataspace for " + name);
-  Handle ds(H5Dcreate2(file, name, file_type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
-  if (ds < 0) throw IoError("'" + path + "': cannot create dataset " + name);
-  hsize_t count = 1;
-  for (auto d : dims) count *= d;
-  if (count > 0) check(H5Dwrite(ds, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "'" + path + "': cannot write " + name);
+  h5::write_dataset(file, name, file_type, mem_type, dims, data, "'" + path + "'").close("'" + path + "'");
 }
 
 void write_strings(hid_t file, const char* name, const std::vector<std::string>& v, const std::string& path) {
-  Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
-  H5Tset_size(type, H5T_VARIABLE);
-  H5Tset_cset(type, H5T_CSET_UTF8);
-  std::vector<const char*> ptrs;
-  for (const auto& s : v) ptrs.push_back(s.c_str());
-  write_dataset(file, name, type, type, {static_cast<hsize_t>(v.size())}, ptrs.data(), path);
-}
-
-void attr_string(hid_t obj, const std::string& name, const std::string& value) {
-  Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
-  H5Tset_size(type, H5T_VARIABLE);
-  H5Tset_cset(type, H5T_CSET_UTF8);
-  Handle space(H5Screate(H5S_SCALAR), H5Sclose);
-  if (H5Aexists(obj, name.c_str()) > 0) H5Adelete(obj, name.c_str());
-  Handle at(H5Acreate2(obj, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
-  if (at < 0) throw IoError("cannot create attribute " + name);
-  const char* p = value.c_str();
-  check(H5Awrite(at, type, &p), "cannot write attribute " + name);
-}
-
-void attr_doubles(hid_t obj, const char* name, const double* v, hsize_t n) {
-  Handle space(H5Screate_simple(1, &n, nullptr), H5Sclose);
-  Handle at(H5Acreate2(obj, name, H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
-  if (at < 0) throw IoError(std::string("cannot create attribute ") + name);
-  check(H5Awrite(at, H5T_NATIVE_DOUBLE, v), std::string("cannot write attribute ") + name);
-}
-
-void attr_ints(hid_t obj, const char* name, const int* v, hsize_t n) {
-  Handle space(H5Screate_simple(1, &n, nullptr), H5Sclose);
-  Handle at(H5Acreate2(obj, name, H5T_STD_I32LE, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
-  if (at < 0) throw IoError(std::string("cannot create attribute ") + name);
-  check(H5Awrite(at, H5T_NATIVE_INT, v), std::string("cannot write attribute ") + name);
+  h5::write_strings(file, name, v, "'" + path + "'").close("'" + path + "'");
 }
 
 // ---- reading ----
@@ -144,9 +82,9 @@ struct Reader {
     std::vector<std::string> out;
     if (d[0] == 0) return out;
     if (H5Tis_variable_str(ftype) > 0) {
-      Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
-      H5Tset_size(type, H5T_VARIABLE);
-      H5Tset_cset(type, H5Tget_cset(ftype));  // HDF5 does not convert between ASCII and UTF-8
+      const H5T_cset_t cset = H5Tget_cset(ftype);
+      if (cset < 0) fail(std::string("dataset '") + name + "' has no character set");
+      Handle type = h5::vlen_string_type(cset);  // HDF5 does not convert between ASCII and UTF-8
       std::vector<char*> ptrs(d[0], nullptr);
       if (H5Dread(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, ptrs.data()) < 0) fail(std::string("cannot read ") + name);
       for (char* p : ptrs) out.emplace_back(p ? p : "");
@@ -167,9 +105,9 @@ struct Reader {
     Handle ftype(H5Aget_type(at), H5Tclose);
     if (H5Tget_class(ftype) != H5T_STRING) fail(std::string("attribute '") + name + "' is not a string");
     if (H5Tis_variable_str(ftype) > 0) {
-      Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
-      H5Tset_size(type, H5T_VARIABLE);
-      H5Tset_cset(type, H5Tget_cset(ftype));
+      const H5T_cset_t cset = H5Tget_cset(ftype);
+      if (cset < 0) fail(std::string("attribute '") + name + "' has no character set");
+      Handle type = h5::vlen_string_type(cset);
       char* p = nullptr;
       if (H5Aread(at, type, &p) < 0) fail(std::string("cannot read attribute '") + name + "'");
       std::string s = p ? p : "";
@@ -199,11 +137,9 @@ struct Reader {
 
 void write_hdf5(const Aggregate& a, const std::string& path) {
   validate(a, "aggregate to write to '" + path + "'");
-  QuietErrors quiet;
-  io::AtomicOutput out(path);
+  h5::MemoryFile file(path);
+  const std::string ctx = "cannot write '" + path + "'";
   {
-    Handle file(H5Fcreate(out.tmp_path().c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
-    if (file < 0) throw IoError("cannot create '" + path + "' (temporary " + out.tmp_path() + ")");
     const hsize_t n = a.size(), m = a.contacts.size();
     std::vector<double> pos(3 * n);
     for (std::size_t i = 0; i < n; ++i)
@@ -238,37 +174,33 @@ void write_hdf5(const Aggregate& a, const std::string& path) {
     }
     write_strings(file, "provenance_keys", keys, path);
     write_strings(file, "provenance_values", values, path);
-    attr_string(file, "format", "dustcake-aggregate");
-    attr_ints(file, "format_version", &format_version, 1);
-    attr_doubles(file, "box_lo", a.box_lo.data(), 3);
-    attr_doubles(file, "box_hi", a.box_hi.data(), 3);
+    h5::attr_string(file, "format", "dustcake-aggregate", ctx);
+    h5::attr_ints(file, "format_version", &format_version, 1, ctx);
+    h5::attr_doubles(file, "box_lo", a.box_lo.data(), 3, ctx);
+    h5::attr_doubles(file, "box_hi", a.box_hi.data(), 3, ctx);
     const int per[3] = {a.periodic[0], a.periodic[1], a.periodic[2]};
-    attr_ints(file, "periodic", per, 3);
-    attr_string(file, "cut_kind", a.cut.kind);
-    attr_doubles(file, "cut_centre", a.cut.centre.data(), 3);
-    attr_doubles(file, "cut_diameter", &a.cut.diameter, 1);
-    attr_doubles(file, "cut_height", &a.cut.height, 1);
-    attr_doubles(file, "cut_size", a.cut.size.data(), 3);
-    attr_doubles(file, "substrate_z", &a.substrate_z, 1);
+    h5::attr_ints(file, "periodic", per, 3, ctx);
+    h5::attr_string(file, "cut_kind", a.cut.kind, ctx);
+    h5::attr_doubles(file, "cut_centre", a.cut.centre.data(), 3, ctx);
+    h5::attr_doubles(file, "cut_diameter", &a.cut.diameter, 1, ctx, false);
+    h5::attr_doubles(file, "cut_height", &a.cut.height, 1, ctx, false);
+    h5::attr_doubles(file, "cut_size", a.cut.size.data(), 3, ctx);
+    h5::attr_doubles(file, "substrate_z", &a.substrate_z, 1, ctx, false);
     // Human-readable copies of the provenance (h5dump); the datasets above are what read_hdf5 uses.
     for (const auto& [k, v] : a.provenance) {
       static const char* reserved[] = {"format", "format_version", "box_lo", "box_hi", "periodic", "cut_kind",
                                        "cut_centre", "cut_diameter", "cut_height", "cut_size", "substrate_z"};
       bool clash = false;
       for (const char* r : reserved) clash = clash || k == r;
-      attr_string(file, clash ? "provenance_" + k : k, v);
+      h5::attr_string(file, clash ? "provenance_" + k : k, v, ctx);
     }
-    if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0) throw IoError("cannot flush '" + path + "'");
   }
-  out.commit();
+  file.commit();
 }
 
 Aggregate read_hdf5(const std::string& path) {
-  if (!std::filesystem::exists(path)) throw IoError("cannot open '" + path + "': no such file");
-  QuietErrors quiet;
-  if (H5Fis_hdf5(path.c_str()) <= 0) throw IoError("'" + path + "' is not an HDF5 file");
-  Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
-  if (file < 0) throw IoError("cannot open '" + path + "' as HDF5");
+  h5::Session session;
+  Handle file = h5::open_read(path);
   Reader r{file, path};
   if (!r.has_attr("format") || r.attr_str("format") != "dustcake-aggregate")
     r.fail("attribute 'format' is not \"dustcake-aggregate\"");

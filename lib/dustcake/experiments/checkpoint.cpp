@@ -6,173 +6,206 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 
 #include "dustcake/core/error.hpp"
 #include "dustcake/experiments/h5.hpp"
-#include "dustcake/io/atomic_file.hpp"
 
 namespace dustcake::experiments {
 
 namespace {
 constexpr double kFormatVersion = 1;
-constexpr std::size_t kContactScalarCount = 11;
-constexpr const char* kContactScalars =
-    "delta_m a_m fn_el_N fn_damp_N d_roll_J d_slide_J d_twist_J p_damp_W u_roll_J u_slide_J u_twist_J";
 
 double now_seconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-void write_state(hid_t g, const nbody::SystemState& s, const std::string& f) {
-  h5::attr_double(g, "time_s", s.time);
-  h5::attr_double(g, "dt_s", s.dt);
-  h5::attr_double(g, "skin_m", s.skin);
-  h5::attr_double(g, "external_work_J", s.external_work);
-  h5::write_longs(g, "counters", {s.rebuilds, s.events.onsets, s.events.ruptures, s.events.clamped}, f);
-  const auto& d = s.dissipated;
-  h5::write_doubles(g, "dissipated_J",
-                    {d.rolling, d.sliding, d.twisting, d.asperity, d.damping, d.onset, d.breaking, d.event}, f);
-  h5::write_vec3(g, "x", s.x, f);
-  h5::write_vec3(g, "v", s.v, f);
-  h5::write_vec3(g, "w", s.w, f);
-  h5::write_vec3(g, "F", s.F, f);
-  h5::write_vec3(g, "T", s.T, f);
-  h5::write_vec3(g, "F_ext", s.F_ext, f);
-  h5::write_vec3(g, "x_build", s.x_build, f);
+// ---- field tables: one list per record drives both write_state and read_state ----
+// Adding a field to nbody::SystemState / Contact / Wall means adding one row here (and, for a new dataset,
+// a note in docs/experiments.md); the writer and the reader cannot disagree. Accessors return references
+// into the state; the writer only reads through them.
+using S = nbody::SystemState;
+using C = nbody::Contact;
+using W = nbody::Wall;
+
+struct AttrField {
+  const char* name;  // root attribute of the "system" group
+  double S::*m;
+};
+constexpr AttrField kAttrs[] = {
+    {"time_s", &S::time}, {"dt_s", &S::dt}, {"skin_m", &S::skin}, {"external_work_J", &S::external_work}};
+
+struct GrainField {
+  const char* name;  // dataset [N,3] of the "system" group
+  std::vector<Eigen::Vector3d> S::*m;
+};
+constexpr GrainField kGrainFields[] = {{"x", &S::x},   {"v", &S::v},         {"w", &S::w},           {"F", &S::F},
+                                       {"T", &S::T},   {"F_ext", &S::F_ext}, {"x_build", &S::x_build}};
+
+struct CounterField {
+  const char* name;  // column of the dataset "counters"
+  long& (*ref)(S&);
+};
+constexpr CounterField kCounters[] = {
+    {"rebuilds", [](S& s) -> long& { return s.rebuilds; }},
+    {"onsets", [](S& s) -> long& { return s.events.onsets; }},
+    {"ruptures", [](S& s) -> long& { return s.events.ruptures; }},
+    {"clamped", [](S& s) -> long& { return s.events.clamped; }}};
+
+struct DissipationField {
+  const char* name;  // column of the dataset "dissipated_J"
+  double nbody::Dissipation::*m;
+};
+constexpr DissipationField kDissipation[] = {
+    {"rolling", &nbody::Dissipation::rolling}, {"sliding", &nbody::Dissipation::sliding},
+    {"twisting", &nbody::Dissipation::twisting}, {"asperity", &nbody::Dissipation::asperity},
+    {"damping", &nbody::Dissipation::damping}, {"onset", &nbody::Dissipation::onset},
+    {"breaking", &nbody::Dissipation::breaking}, {"event", &nbody::Dissipation::event}};
+
+struct ContactScalar {
+  const char* name;  // column of contacts/scalars (names listed in its attribute scalar_columns)
+  double C::*m;
+};
+constexpr ContactScalar kContactScalars[] = {
+    {"delta_m", &C::delta},     {"a_m", &C::a},           {"fn_el_N", &C::fn_el},   {"fn_damp_N", &C::fn_damp},
+    {"d_roll_J", &C::d_roll},   {"d_slide_J", &C::d_slide}, {"d_twist_J", &C::d_twist}, {"p_damp_W", &C::p_damp},
+    {"u_roll_J", &C::u_roll},   {"u_slide_J", &C::u_slide}, {"u_twist_J", &C::u_twist}};
+constexpr std::size_t kContactScalarCount = std::size(kContactScalars);
+
+struct ContactVector {
+  const char* name;  // dataset [M,3] of the "contacts" group
+  Eigen::Vector3d& (*ref)(C&);
+};
+constexpr ContactVector kContactVectors[] = {
+    {"n1", [](C& c) -> Eigen::Vector3d& { return c.s.n1; }},
+    {"n2", [](C& c) -> Eigen::Vector3d& { return c.s.n2; }},
+    {"anchor", [](C& c) -> Eigen::Vector3d& { return c.s.anchor; }},
+    {"n", [](C& c) -> Eigen::Vector3d& { return c.n; }},
+    {"F1", [](C& c) -> Eigen::Vector3d& { return c.F1; }},
+    {"M1", [](C& c) -> Eigen::Vector3d& { return c.M1; }},
+    {"M2", [](C& c) -> Eigen::Vector3d& { return c.M2; }},
+    {"Ft", [](C& c) -> Eigen::Vector3d& { return c.Ft; }}};
+
+struct WallVector {
+  const char* name;  // dataset [K,3] of the "walls" group
+  Eigen::Vector3d W::*m;
+};
+constexpr WallVector kWallVectors[] = {
+    {"point0", &W::point0}, {"normal", &W::normal}, {"velocity", &W::velocity}, {"force", &W::force}};
+
+std::string contact_scalar_columns() {
+  std::string s;
+  for (const auto& f : kContactScalars) {
+    if (!s.empty()) s += ' ';
+    s += f.name;
+  }
+  return s;
+}
+
+void write_state(hid_t g, const S& state, const std::string& f) {
+  S& s = const_cast<S&>(state);  // read only: the accessors of the field tables take non-const references
+  for (const auto& a : kAttrs) h5::attr_double(g, a.name, s.*a.m);
+  std::vector<long long> cnt;
+  for (const auto& c : kCounters) cnt.push_back(c.ref(s));
+  h5::write_longs(g, "counters", cnt, f);
+  std::vector<double> d;
+  for (const auto& c : kDissipation) d.push_back(s.dissipated.*c.m);
+  h5::write_doubles(g, "dissipated_J", d, f);
+  for (const auto& v : kGrainFields) h5::write_vec3(g, v.name, s.*v.m, f);
   h5::write_longs(g, "prescribed", std::vector<long long>(s.prescribed.begin(), s.prescribed.end()), f);
   // contacts: every field of nbody::Contact except the derived pt and cand
   std::vector<long long> ij, asp;
   std::vector<double> sc, hist;
-  std::vector<Eigen::Vector3d> n1, n2, anchor, n, F1, M1, M2, Ft;
-  for (const auto& c : s.contacts) {
+  std::vector<std::vector<Eigen::Vector3d>> vecs(std::size(kContactVectors));
+  for (auto& c : s.contacts) {
     ij.insert(ij.end(), {c.i, c.j});
     asp.push_back(c.asperity_taken ? 1 : 0);
-    sc.insert(sc.end(), {c.delta, c.a, c.fn_el, c.fn_damp, c.d_roll, c.d_slide, c.d_twist, c.p_damp, c.u_roll,
-                         c.u_slide, c.u_twist});
+    for (const auto& col : kContactScalars) sc.push_back(c.*col.m);
     hist.insert(hist.end(), c.s.hist.begin(), c.s.hist.end());
-    n1.push_back(c.s.n1);
-    n2.push_back(c.s.n2);
-    anchor.push_back(c.s.anchor);
-    n.push_back(c.n);
-    F1.push_back(c.F1);
-    M1.push_back(c.M1);
-    M2.push_back(c.M2);
-    Ft.push_back(c.Ft);
+    for (std::size_t k = 0; k < std::size(kContactVectors); ++k) vecs[k].push_back(kContactVectors[k].ref(c));
   }
   h5::Handle cg = h5::create_group(g, "contacts", f);
-  h5::attr_string(cg, "scalar_columns", kContactScalars);
+  h5::attr_string(cg, "scalar_columns", contact_scalar_columns());
   h5::write_longs(cg, "ij", ij, f, 2);
   h5::write_longs(cg, "asperity_taken", asp, f);
   h5::write_doubles(cg, "scalars", sc, f, kContactScalarCount);
   h5::write_doubles(cg, "history", hist, f, nbody::kMaxHistory);
-  h5::write_vec3(cg, "n1", n1, f);
-  h5::write_vec3(cg, "n2", n2, f);
-  h5::write_vec3(cg, "anchor", anchor, f);
-  h5::write_vec3(cg, "n", n, f);
-  h5::write_vec3(cg, "F1", F1, f);
-  h5::write_vec3(cg, "M1", M1, f);
-  h5::write_vec3(cg, "M2", M2, f);
-  h5::write_vec3(cg, "Ft", Ft, f);
+  for (std::size_t k = 0; k < std::size(kContactVectors); ++k) h5::write_vec3(cg, kContactVectors[k].name, vecs[k], f);
+  cg.close("'" + f + "'");
   // walls
-  std::vector<Eigen::Vector3d> wp, wn, wv, wf;
-  std::vector<long long> wm;
-  for (const auto& w : s.walls) {
-    wp.push_back(w.point0);
-    wn.push_back(w.normal);
-    wv.push_back(w.velocity);
-    wf.push_back(w.force);
-    wm.push_back(w.material);
-  }
   h5::Handle wg = h5::create_group(g, "walls", f);
-  h5::write_vec3(wg, "point0", wp, f);
-  h5::write_vec3(wg, "normal", wn, f);
-  h5::write_vec3(wg, "velocity", wv, f);
-  h5::write_vec3(wg, "force", wf, f);
+  for (const auto& v : kWallVectors) {
+    std::vector<Eigen::Vector3d> col;
+    for (const auto& w : s.walls) col.push_back(w.*v.m);
+    h5::write_vec3(wg, v.name, col, f);
+  }
+  std::vector<long long> wm;
+  for (const auto& w : s.walls) wm.push_back(w.material);
   h5::write_longs(wg, "material", wm, f);
+  wg.close("'" + f + "'");
   h5::Handle bg = h5::create_group(g, "box", f);
   h5::write_doubles(bg, "lo", {s.box.lo.x(), s.box.lo.y(), s.box.lo.z()}, f);
   h5::write_doubles(bg, "hi", {s.box.hi.x(), s.box.hi.y(), s.box.hi.z()}, f);
   h5::write_longs(bg, "periodic", {s.box.periodic[0], s.box.periodic[1], s.box.periodic[2]}, f);
+  bg.close("'" + f + "'");
 }
 
-nbody::SystemState read_state(hid_t g, const std::string& f) {
-  nbody::SystemState s;
-  s.time = h5::read_attr_double(g, "time_s", f);
-  s.dt = h5::read_attr_double(g, "dt_s", f);
-  s.skin = h5::read_attr_double(g, "skin_m", f);
-  s.external_work = h5::read_attr_double(g, "external_work_J", f);
+S read_state(hid_t g, const std::string& f) {
+  S s;
+  for (const auto& a : kAttrs) s.*a.m = h5::read_attr_double(g, a.name, f);
   const auto cnt = h5::read_longs(g, "counters", f);
   const auto d = h5::read_doubles(g, "dissipated_J", f);
-  if (cnt.size() != 4 || d.size() != 8) throw IoError("'" + f + "': malformed counters or dissipated_J");
-  s.rebuilds = cnt[0];
-  s.events.onsets = cnt[1];
-  s.events.ruptures = cnt[2];
-  s.events.clamped = cnt[3];
-  s.dissipated = {d[0], d[1], d[2], d[3], d[4], d[5], d[6], d[7]};
-  s.x = h5::read_vec3(g, "x", f);
-  s.v = h5::read_vec3(g, "v", f);
-  s.w = h5::read_vec3(g, "w", f);
-  s.F = h5::read_vec3(g, "F", f);
-  s.T = h5::read_vec3(g, "T", f);
-  s.F_ext = h5::read_vec3(g, "F_ext", f);
-  s.x_build = h5::read_vec3(g, "x_build", f);
+  if (cnt.size() != std::size(kCounters) || d.size() != std::size(kDissipation))
+    throw IoError("'" + f + "': malformed counters or dissipated_J");
+  for (std::size_t k = 0; k < cnt.size(); ++k) kCounters[k].ref(s) = static_cast<long>(cnt[k]);
+  for (std::size_t k = 0; k < d.size(); ++k) s.dissipated.*kDissipation[k].m = d[k];
+  for (const auto& v : kGrainFields) s.*v.m = h5::read_vec3(g, v.name, f);
+  const std::size_t n = s.x.size();
+  for (const auto& v : kGrainFields)
+    if ((s.*v.m).size() != n) throw IoError("'" + f + "': grain dataset " + v.name + " has " + std::to_string((s.*v.m).size()) + " rows for " + std::to_string(n) + " grains");
   for (auto p : h5::read_longs(g, "prescribed", f)) s.prescribed.push_back(p ? 1 : 0);
+  if (s.prescribed.size() != n) throw IoError("'" + f + "': prescribed has the wrong length");
   h5::Handle cg = h5::open_group(g, "contacts", f);
+  const std::string cols = h5::read_attr_string(cg, "scalar_columns", f);
+  if (cols != contact_scalar_columns())
+    throw IoError("'" + f + "': contact scalar columns are '" + cols + "', this dustcake reads '" + contact_scalar_columns() + "'");
   const auto ij = h5::read_longs(cg, "ij", f);
   const auto asp = h5::read_longs(cg, "asperity_taken", f);
   const auto sc = h5::read_doubles(cg, "scalars", f);
   const auto hist = h5::read_doubles(cg, "history", f);
-  const auto n1 = h5::read_vec3(cg, "n1", f), n2 = h5::read_vec3(cg, "n2", f), an = h5::read_vec3(cg, "anchor", f),
-             n = h5::read_vec3(cg, "n", f), F1 = h5::read_vec3(cg, "F1", f), M1 = h5::read_vec3(cg, "M1", f),
-             M2 = h5::read_vec3(cg, "M2", f), Ft = h5::read_vec3(cg, "Ft", f);
+  std::vector<std::vector<Eigen::Vector3d>> vecs;
+  for (const auto& v : kContactVectors) vecs.push_back(h5::read_vec3(cg, v.name, f));
   const std::size_t m = asp.size(), K = kContactScalarCount;
-  if (ij.size() != 2 * m || sc.size() != K * m || hist.size() != nbody::kMaxHistory * m || n1.size() != m ||
-      n2.size() != m || an.size() != m || n.size() != m || F1.size() != m || M1.size() != m || M2.size() != m ||
-      Ft.size() != m)
-    throw IoError("'" + f + "': contact datasets of inconsistent length");
+  bool ok = ij.size() == 2 * m && sc.size() == K * m && hist.size() == nbody::kMaxHistory * m;
+  for (const auto& v : vecs) ok = ok && v.size() == m;
+  if (!ok) throw IoError("'" + f + "': contact datasets of inconsistent length");
   for (std::size_t k = 0; k < m; ++k) {
-    nbody::Contact c;
+    C c;
     c.i = static_cast<int>(ij[2 * k]);
     c.j = static_cast<int>(ij[2 * k + 1]);
+    if (c.i < 0 || static_cast<std::size_t>(c.i) >= n || (c.j >= 0 && static_cast<std::size_t>(c.j) >= n))
+      throw IoError("'" + f + "': contact " + std::to_string(k) + " names a grain out of range");
     c.asperity_taken = asp[k] != 0;
-    const double* q = &sc[K * k];
-    c.delta = q[0];
-    c.a = q[1];
-    c.fn_el = q[2];
-    c.fn_damp = q[3];
-    c.d_roll = q[4];
-    c.d_slide = q[5];
-    c.d_twist = q[6];
-    c.p_damp = q[7];
-    c.u_roll = q[8];
-    c.u_slide = q[9];
-    c.u_twist = q[10];
+    for (std::size_t q = 0; q < K; ++q) c.*kContactScalars[q].m = sc[K * k + q];
     for (int h = 0; h < nbody::kMaxHistory; ++h) c.s.hist[static_cast<std::size_t>(h)] = hist[nbody::kMaxHistory * k + h];
-    c.s.n1 = n1[k];
-    c.s.n2 = n2[k];
-    c.s.anchor = an[k];
-    c.n = n[k];
-    c.F1 = F1[k];
-    c.M1 = M1[k];
-    c.M2 = M2[k];
-    c.Ft = Ft[k];
+    for (std::size_t q = 0; q < vecs.size(); ++q) kContactVectors[q].ref(c) = vecs[q][k];
     s.contacts.push_back(c);
   }
   h5::Handle wg = h5::open_group(g, "walls", f);
-  const auto wp = h5::read_vec3(wg, "point0", f), wn = h5::read_vec3(wg, "normal", f),
-             wv = h5::read_vec3(wg, "velocity", f), wf = h5::read_vec3(wg, "force", f);
+  std::vector<std::vector<Eigen::Vector3d>> wv;
+  for (const auto& v : kWallVectors) wv.push_back(h5::read_vec3(wg, v.name, f));
   const auto wm = h5::read_longs(wg, "material", f);
-  if (wn.size() != wp.size() || wv.size() != wp.size() || wf.size() != wp.size() || wm.size() != wp.size())
-    throw IoError("'" + f + "': wall datasets of inconsistent length");
-  for (std::size_t k = 0; k < wp.size(); ++k) {
-    nbody::Wall w;
-    w.point0 = wp[k];
-    w.normal = wn[k];
-    w.velocity = wv[k];
-    w.force = wf[k];
+  for (const auto& v : wv)
+    if (v.size() != wm.size()) throw IoError("'" + f + "': wall datasets of inconsistent length");
+  for (std::size_t k = 0; k < wm.size(); ++k) {
+    W w;
+    for (std::size_t q = 0; q < wv.size(); ++q) w.*kWallVectors[q].m = wv[q][k];
     w.material = static_cast<int>(wm[k]);
     s.walls.push_back(w);
   }
+  for (const auto& c : s.contacts)
+    if (c.j < 0 && static_cast<std::size_t>(-1 - c.j) >= s.walls.size())
+      throw IoError("'" + f + "': a contact names wall " + std::to_string(-1 - c.j) + " of " + std::to_string(s.walls.size()));
   if (!h5::exists(g, "box")) return s;  // checkpoints written before the periodic box: open boundaries
   h5::Handle bg = h5::open_group(g, "box", f);
   const auto lo = h5::read_doubles(bg, "lo", f), hi = h5::read_doubles(bg, "hi", f);
@@ -202,10 +235,9 @@ const std::vector<double>& Checkpoint::array(const std::string& key) const {
 }
 
 void write_checkpoint(const std::string& path, const Checkpoint& c) {
-  io::AtomicOutput out(path);
-  {
+  h5::File file(path);
+  try {
     const std::string& f = path;
-    h5::Handle file = h5::create_file(out.tmp_path());
     h5::attr_string(file, "format", "dustcake-checkpoint");
     h5::attr_double(file, "format_version", kFormatVersion);
     h5::attr_string(file, "kind", c.kind);
@@ -235,8 +267,16 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
     h5::write_strings(eg, "string_values", svals, f);
     h5::Handle ag = h5::create_group(eg, "arrays", f);
     for (const auto& [k, v] : c.arrays) h5::write_doubles(ag, k, v, f);
+    ag.close("'" + f + "'");
+    eg.close("'" + f + "'");
+    sg.close("'" + f + "'");
+    gg.close("'" + f + "'");
+  } catch (const IoError& e) {
+    const std::string what = e.what();
+    if (what.rfind("cannot write '" + path + "'", 0) == 0) throw;
+    throw IoError("cannot write checkpoint '" + path + "': " + what);
   }
-  out.commit();
+  file.commit();
 }
 
 Checkpoint read_checkpoint(const std::string& path) {
@@ -267,11 +307,15 @@ Checkpoint read_checkpoint(const std::string& path) {
   if (skeys.size() != svals.size()) throw IoError("'" + f + "': string keys and values differ in length");
   for (std::size_t k = 0; k < skeys.size(); ++k) c.strings.emplace_back(skeys[k], svals[k]);
   h5::Handle ag = h5::open_group(eg, "arrays", f);
-  hsize_t nobj = 0;
-  H5Gget_num_objs(ag, &nobj);
-  for (hsize_t k = 0; k < nobj; ++k) {
-    char name[256];
-    H5Gget_objname_by_idx(ag, k, name, sizeof name);
+  H5G_info_t info{};
+  io::h5::check_status(H5Gget_info(ag, &info), "'" + f + "': group experiment/arrays");
+  for (hsize_t k = 0; k < info.nlinks; ++k) {
+    const ssize_t len = H5Lget_name_by_idx(ag, ".", H5_INDEX_NAME, H5_ITER_INC, k, nullptr, 0, H5P_DEFAULT);
+    if (len <= 0 || len > 4096) io::h5::fail("'" + f + "': name of array " + std::to_string(k));
+    std::string name(static_cast<std::size_t>(len) + 1, '\0');
+    if (H5Lget_name_by_idx(ag, ".", H5_INDEX_NAME, H5_ITER_INC, k, name.data(), name.size(), H5P_DEFAULT) != len)
+      io::h5::fail("'" + f + "': name of array " + std::to_string(k));
+    name.resize(static_cast<std::size_t>(len));
     c.arrays.emplace_back(name, h5::read_doubles(ag, name, f));
   }
   return c;

@@ -548,9 +548,8 @@ void write_compress_hdf5(const Compression& c, const std::string& path, const st
 
 void write_compress_hdf5(const CompressRunInfo& c, const std::vector<CompressSample>& samples, const std::string& path,
                          const std::string& command_line) {
-  io::AtomicOutput out(path);
+  h5::File f(path);
   {
-    h5::Handle f = h5::create_file(out.tmp_path());
     h5::attr_string(f, "format", "dustcake-compress");
     h5::attr_double(f, "format_version", 1);
     h5::attr_string(f, "dustcake_version", std::string(version_string) + " (" + git_sha + ")");
@@ -581,8 +580,9 @@ void write_compress_hdf5(const CompressRunInfo& c, const std::vector<CompressSam
       for (const auto& smp : samples) v.push_back(col.d ? smp.*(col.d) : static_cast<double>(smp.*(col.l)));
       h5::write_doubles(g, col.name, v, path);
     }
+    g.close("'" + path + "'");
   }
-  out.commit();
+  f.commit();
 }
 
 }  // namespace dustcake::experiments

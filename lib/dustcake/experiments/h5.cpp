@@ -4,59 +4,45 @@
 
 namespace dustcake::experiments::h5 {
 
+namespace ioh5 = io::h5;
+
 namespace {
-void check(herr_t st, const std::string& what) {
-  if (st < 0) throw IoError(what);
-}
-Handle str_type() {
-  Handle t(H5Tcopy(H5T_C_S1), H5Tclose);
-  H5Tset_size(t, H5T_VARIABLE);
-  H5Tset_cset(t, H5T_CSET_UTF8);
-  return t;
-}
+
 void write_raw(hid_t g, const std::string& name, hid_t mem, hid_t ftype, const std::vector<hsize_t>& dims,
                const void* data, const std::string& file) {
-  Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose);
-  if (!space.valid()) throw IoError("'" + file + "': cannot create dataspace for " + name);
-  Handle ds(H5Dcreate2(g, name.c_str(), ftype, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Dclose);
-  if (!ds.valid()) throw IoError("'" + file + "': cannot create dataset " + name);
-  hsize_t count = 1;
-  for (auto d : dims) count *= d;
-  if (count > 0) check(H5Dwrite(ds, mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "'" + file + "': cannot write " + name);
+  const std::string ctx = "'" + file + "'";
+  ioh5::write_dataset(g, name, ftype, mem, dims, data, ctx).close(ctx);
 }
-/// Opens dataset `name` and returns its total element count and dims.
+
+/// Opens dataset `name` (rank 0, 1 or 2, at most 2^28 elements) and returns its element count.
 Handle open_ds(hid_t g, const std::string& name, const std::string& file, hsize_t& count) {
   QuietErrors q;
   Handle ds(H5Dopen2(g, name.c_str(), H5P_DEFAULT), H5Dclose);
   if (!ds.valid()) throw IoError("'" + file + "': missing dataset " + name);
   Handle sp(H5Dget_space(ds), H5Sclose);
+  if (!sp.valid()) ioh5::fail("'" + file + "': dataset " + name);
   const int nd = H5Sget_simple_extent_ndims(sp);
   if (nd < 0 || nd > 2) throw IoError("'" + file + "': dataset " + name + " has an unexpected rank");
   hsize_t dims[2] = {0, 1};
-  H5Sget_simple_extent_dims(sp, dims, nullptr);
+  if (nd > 0 && H5Sget_simple_extent_dims(sp, dims, nullptr) < 0) ioh5::fail("'" + file + "': dataset " + name);
   count = nd == 0 ? 1 : dims[0] * (nd == 2 ? dims[1] : 1);
+  if (count > (hsize_t{1} << 28)) throw IoError("'" + file + "': dataset " + name + " is implausibly large");
   return ds;
 }
-}  // namespace
 
-Handle create_file(const std::string& path) {
-  QuietErrors q;
-  Handle f(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
-  if (!f.valid()) throw IoError("cannot create HDF5 file '" + path + "'");
-  return f;
-}
+}  // namespace
 
 Handle open_file(const std::string& path) {
   QuietErrors q;
-  Handle f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
-  if (!f.valid()) throw IoError("cannot open HDF5 file '" + path + "' (missing or not HDF5)");
-  return f;
+  try {
+    return ioh5::open_read(path);
+  } catch (const IoError&) {
+    throw IoError("cannot open HDF5 file '" + path + "' (missing or not HDF5)");
+  }
 }
 
 Handle create_group(hid_t parent, const std::string& name, const std::string& file) {
-  Handle g(H5Gcreate2(parent, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
-  if (!g.valid()) throw IoError("'" + file + "': cannot create group " + name);
-  return g;
+  return ioh5::create_group(parent, name, "'" + file + "'");
 }
 
 Handle open_group(hid_t parent, const std::string& name, const std::string& file) {
@@ -93,17 +79,15 @@ void write_vec3(hid_t g, const std::string& name, const std::vector<Eigen::Vecto
 }
 
 void write_strings(hid_t g, const std::string& name, const std::vector<std::string>& v, const std::string& file) {
-  Handle t = str_type();
-  std::vector<const char*> p;
-  for (const auto& s : v) p.push_back(s.c_str());
-  write_raw(g, name, t, t, {static_cast<hsize_t>(v.size())}, p.data(), file);
+  const std::string ctx = "'" + file + "'";
+  ioh5::write_strings(g, name, v, ctx).close(ctx);
 }
 
 std::vector<double> read_doubles(hid_t g, const std::string& name, const std::string& file) {
   hsize_t n = 0;
   Handle ds = open_ds(g, name, file, n);
   std::vector<double> v(n);
-  if (n) check(H5Dread(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), "'" + file + "': cannot read " + name);
+  if (n) ioh5::check_status(H5Dread(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), "'" + file + "': cannot read " + name);
   return v;
 }
 
@@ -111,7 +95,7 @@ std::vector<long long> read_longs(hid_t g, const std::string& name, const std::s
   hsize_t n = 0;
   Handle ds = open_ds(g, name, file, n);
   std::vector<long long> v(n);
-  if (n) check(H5Dread(ds, H5T_NATIVE_LLONG, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), "'" + file + "': cannot read " + name);
+  if (n) ioh5::check_status(H5Dread(ds, H5T_NATIVE_LLONG, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), "'" + file + "': cannot read " + name);
   return v;
 }
 
@@ -124,55 +108,30 @@ std::vector<Eigen::Vector3d> read_vec3(hid_t g, const std::string& name, const s
 }
 
 std::vector<std::string> read_strings(hid_t g, const std::string& name, const std::string& file) {
-  hsize_t n = 0;
-  Handle ds = open_ds(g, name, file, n);
-  Handle t = str_type();
-  std::vector<char*> p(n, nullptr);
-  if (n) check(H5Dread(ds, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, p.data()), "'" + file + "': cannot read " + name);
-  std::vector<std::string> v;
-  for (auto* s : p) v.emplace_back(s ? s : "");
-  if (n) {
-    Handle sp(H5Dget_space(ds), H5Sclose);
-    H5Dvlen_reclaim(t, sp, H5P_DEFAULT, p.data());
-  }
-  return v;
+  QuietErrors q;
+  return ioh5::read_strings(g, name, "'" + file + "'");
 }
 
-void attr_double(hid_t obj, const std::string& name, double v) {
-  Handle space(H5Screate(H5S_SCALAR), H5Sclose);
-  Handle at(H5Acreate2(obj, name.c_str(), H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
-  if (!at.valid()) throw IoError("cannot create attribute " + name);
-  check(H5Awrite(at, H5T_NATIVE_DOUBLE, &v), "cannot write attribute " + name);
-}
+void attr_double(hid_t obj, const std::string& name, double v) { ioh5::attr_double(obj, name, v, "HDF5 file"); }
 
 void attr_string(hid_t obj, const std::string& name, const std::string& v) {
-  Handle t = str_type();
-  Handle space(H5Screate(H5S_SCALAR), H5Sclose);
-  Handle at(H5Acreate2(obj, name.c_str(), t, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
-  if (!at.valid()) throw IoError("cannot create attribute " + name);
-  const char* p = v.c_str();
-  check(H5Awrite(at, t, &p), "cannot write attribute " + name);
+  ioh5::attr_string(obj, name, v, "HDF5 file");
 }
 
 double read_attr_double(hid_t obj, const std::string& name, const std::string& file) {
   QuietErrors q;
   Handle at(H5Aopen(obj, name.c_str(), H5P_DEFAULT), H5Aclose);
   if (!at.valid()) throw IoError("'" + file + "': missing attribute " + name);
+  Handle sp(H5Aget_space(at), H5Sclose);
+  if (!sp.valid() || H5Sget_simple_extent_npoints(sp) != 1) throw IoError("'" + file + "': attribute " + name + " is not one number");
   double v = 0;
-  check(H5Aread(at, H5T_NATIVE_DOUBLE, &v), "'" + file + "': cannot read attribute " + name);
+  ioh5::check_status(H5Aread(at, H5T_NATIVE_DOUBLE, &v), "'" + file + "': cannot read attribute " + name);
   return v;
 }
 
 std::string read_attr_string(hid_t obj, const std::string& name, const std::string& file) {
   QuietErrors q;
-  Handle at(H5Aopen(obj, name.c_str(), H5P_DEFAULT), H5Aclose);
-  if (!at.valid()) throw IoError("'" + file + "': missing attribute " + name);
-  Handle t = str_type();
-  char* p = nullptr;
-  check(H5Aread(at, t, &p), "'" + file + "': cannot read attribute " + name);
-  std::string s = p ? p : "";
-  if (p) H5free_memory(p);
-  return s;
+  return ioh5::read_attr_string(obj, name, "'" + file + "'");
 }
 
 }  // namespace dustcake::experiments::h5

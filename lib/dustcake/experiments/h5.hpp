@@ -1,7 +1,10 @@
 #pragma once
-// Minimal RAII helpers over the HDF5 C API for the experiment files (curves, checkpoints). Internal to
+// Helpers over the HDF5 C API for the experiment files (curves, checkpoints), on top of io/hdf5.hpp (which
+// states the rules: memory file + one checked atomic write, every call checked, UTF-8 strings). Internal to
 // lib/dustcake/experiments. Errors throw IoError naming the file and the object.
 #include <hdf5.h>
+
+#include "dustcake/io/hdf5.hpp"
 
 #include <Eigen/Core>
 #include <string>
@@ -9,39 +12,11 @@
 
 namespace dustcake::experiments::h5 {
 
-/// Owns an hid_t and closes it with the matching H5*close.
-class Handle {
- public:
-  Handle(hid_t id, herr_t (*close)(hid_t)) : m_id(id), m_close(close) {}
-  Handle(const Handle&) = delete;
-  Handle& operator=(const Handle&) = delete;
-  Handle(Handle&& o) noexcept : m_id(o.m_id), m_close(o.m_close) { o.m_id = -1; }
-  ~Handle() {
-    if (m_id >= 0 && m_close) m_close(m_id);
-  }
-  operator hid_t() const { return m_id; }
-  bool valid() const { return m_id >= 0; }
+using Handle = io::h5::Id;
+using QuietErrors = io::h5::Session;
+/// A new file, built in memory: write into it, then commit() (checked, atomic; see io/hdf5.hpp).
+using File = io::h5::MemoryFile;
 
- private:
-  hid_t m_id;
-  herr_t (*m_close)(hid_t);
-};
-
-/// Silences HDF5's own error printing while alive.
-class QuietErrors {
- public:
-  QuietErrors() {
-    H5Eget_auto2(H5E_DEFAULT, &m_func, &m_data);
-    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  }
-  ~QuietErrors() { H5Eset_auto2(H5E_DEFAULT, m_func, m_data); }
-
- private:
-  H5E_auto2_t m_func = nullptr;
-  void* m_data = nullptr;
-};
-
-Handle create_file(const std::string& path);
 Handle open_file(const std::string& path);  ///< read-only
 Handle create_group(hid_t parent, const std::string& name, const std::string& file);
 Handle open_group(hid_t parent, const std::string& name, const std::string& file);

@@ -219,7 +219,8 @@ void MemoryFile::commit() {
 }
 
 Id open_read(const std::string& path) {
-  if (::access(path.c_str(), R_OK) != 0) throw IoError("cannot open '" + path + "': " + std::strerror(errno));
+  if (::access(path.c_str(), R_OK) != 0)
+    throw IoError("cannot open '" + path + "': " + (errno == ENOENT ? std::string("no such file") : std::strerror(errno)));
   const std::string ctx = "cannot open '" + path + "' as HDF5";
   Id fapl(check(H5Pcreate(H5P_FILE_ACCESS), ctx), H5Pclose);
   // CLOSE_STRONG: closing the file closes every object in it, even after errors in a corrupt file.
