@@ -14,6 +14,11 @@ option(DUSTCAKE_BUILD_TOOLS "Build the dustcake command-line tool" ON)
 option(DUSTCAKE_BUILD_TESTS "Build the test suite" ON)
 option(DUSTCAKE_BUILD_BENCH "Build the benchmarks (target 'bench')" ON)
 option(DUSTCAKE_WITH_OPENMP "Use OpenMP threads in the N-body engine" ON)
+option(DUSTCAKE_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer (scripts/sanitize.sh)" OFF)
+if(DUSTCAKE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # Warnings: on and clean, for our own targets only.
 add_library(dustcake_warnings INTERFACE)

@@ -9,3 +9,11 @@ target_link_libraries(dustcake_cli PRIVATE dustcake::dustcake_table)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/example_consumer/CMakeLists.txt)
   add_subdirectory(example_consumer)
 endif()
+
+# `cmake --install`: the CLI, the shipped tables (with their recipes, snippets and plots) and the material
+# files, beside the reader (lib/dustcake/reader/CMakeLists.txt).
+include(GNUInstallDirs)
+install(TARGETS dustcake_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/tables/ DESTINATION ${CMAKE_INSTALL_DATADIR}/dustcake/tables
+        PATTERN materials EXCLUDE)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/tables/materials/ DESTINATION ${CMAKE_INSTALL_DATADIR}/dustcake/materials)

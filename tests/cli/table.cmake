@@ -63,6 +63,7 @@ endforeach()
 add_test(NAME cli.table.install_find_package
          COMMAND ${CMAKE_COMMAND} -DBUILD=${CMAKE_BINARY_DIR} -DSOURCE=${CMAKE_SOURCE_DIR}
                  -DWORK=${CMAKE_BINARY_DIR}/test_install_consumer -DTABLE=${_tdir}/demo.h5
+                 -DCC=${CMAKE_C_COMPILER} -DPKG_CONFIG=${PKG_CONFIG_EXECUTABLE}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/scripts/table_install_consumer.cmake)
 set_tests_properties(cli.table.install_find_package PROPERTIES FIXTURES_REQUIRED table_demo LABELS unit)
 

@@ -7,15 +7,35 @@ doctest_discover_tests(dustcake_reader_tests PROPERTIES LABELS "unit")
 # Writes the seed files (a good HDF5 table and a good CSV table) for the fuzzer and the replay.
 add_executable(dustcake_reader_seeds write_seeds.cpp)
 target_link_libraries(dustcake_reader_seeds PRIVATE hdf5::hdf5 dustcake_warnings)
+target_include_directories(dustcake_reader_seeds PRIVATE ${PROJECT_SOURCE_DIR}/lib)
 
 # The libFuzzer target's function replayed on deterministic mutations of the seeds (GCC build, bounded:
-# 2 x 400 inputs, a few seconds). The real fuzzer is tests/fuzz (clang), run by scripts/fuzz.sh.
+# a few seconds). The real fuzzer is tests/fuzz (clang), run by scripts/fuzz.sh.
 add_executable(dustcake_fuzz_replay ${CMAKE_CURRENT_SOURCE_DIR}/../fuzz/fuzz_reader.cpp
                                     ${CMAKE_CURRENT_SOURCE_DIR}/../fuzz/replay_main.cpp)
 target_link_libraries(dustcake_fuzz_replay PRIVATE dustcake::dustcake_table dustcake_warnings)
-set(SEEDS ${CMAKE_CURRENT_BINARY_DIR}/seeds)
+# The seeds of today's format (sealed and unsealed 1.8-format HDF5, CSV): clean under AddressSanitizer + UBSan
+# (scripts/sanitize.sh). (`dustcake_fuzz_replay --reseal` also seals the mutated content again, so that HDF5
+# parses corrupt bytes behind a valid seal: libhdf5 1.10.8 then crashes in H5HG_read on corrupt global heaps
+# (variable-length strings carry no HDF5 checksum); the seal guards against corruption, not against a
+# writer that seals garbage, so that mode is not part of the suite: docs/table-format.md.)
 add_test(NAME reader.fuzz_replay_mutations
-         COMMAND ${CMAKE_COMMAND} -DSEEDS=${SEEDS} -DWRITE=$<TARGET_FILE:dustcake_reader_seeds>
-                 -DREPLAY=$<TARGET_FILE:dustcake_fuzz_replay>
+         COMMAND ${CMAKE_COMMAND} -DSEEDS=${CMAKE_CURRENT_BINARY_DIR}/seeds "-DFILES=modern.h5;sealed.h5;good.csv"
+                 -DWRITE=$<TARGET_FILE:dustcake_reader_seeds> -DREPLAY=$<TARGET_FILE:dustcake_fuzz_replay>
                  -DREGRESSIONS=${CMAKE_CURRENT_SOURCE_DIR}/../fuzz/regressions -P ${CMAKE_CURRENT_SOURCE_DIR}/run_replay.cmake)
-set_tests_properties(reader.fuzz_replay_mutations PROPERTIES LABELS "unit" PASS_REGULAR_EXPRESSION "no crash")
+set_tests_properties(reader.fuzz_replay_mutations PROPERTIES LABELS "unit" PASS_REGULAR_EXPRESSION "no crash"
+                     FAIL_REGULAR_EXPRESSION "failed|CMake Error")
+# The legacy seed (HDF5's earliest format: v1 object headers without metadata checksums, as dustcake wrote
+# before sealing its tables). libhdf5 1.10.8 decodes v1 attribute messages without bounds checks: under
+# AddressSanitizer mutation 47 (a dataspace-size field of a root attribute) makes libhdf5 itself read past its
+# buffer, inside H5O_attr_decode. Unsealed legacy files are therefore parsed on libhdf5's robustness alone
+# (docs/table-format.md "Content checksum"); this replay checks dustcake's own code on them and is left out of
+# sanitizer builds.
+if(NOT DUSTCAKE_SANITIZE)
+  add_test(NAME reader.fuzz_replay_legacy
+           COMMAND ${CMAKE_COMMAND} -DSEEDS=${CMAKE_CURRENT_BINARY_DIR}/seeds_legacy -DFILES=good.h5
+                   -DWRITE=$<TARGET_FILE:dustcake_reader_seeds> -DREPLAY=$<TARGET_FILE:dustcake_fuzz_replay>
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/run_replay.cmake)
+  set_tests_properties(reader.fuzz_replay_legacy PROPERTIES LABELS "unit" PASS_REGULAR_EXPRESSION "no crash"
+                       FAIL_REGULAR_EXPRESSION "failed|CMake Error")
+endif()

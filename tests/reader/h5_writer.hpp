@@ -19,6 +19,10 @@ struct H5Quantity {
 };
 
 struct H5Spec {
+  /// File format: false = HDF5's earliest (v1 object headers, no metadata checksums; what dustcake wrote
+  /// before 0.2), true = the 1.8 format dustcake writes now (checksummed object headers) with
+  /// variable-length UTF-8 strings and a 512-byte user block for the seal.
+  bool modern = false;
   std::string schema = "porous-aggregate-table", version = "1.0.0";
   double rho_s = 2000.0;
   bool write_rho_s = true, write_grid_phi = true, write_rho = true, write_alpha = true, write_properties = true;
@@ -27,12 +31,21 @@ struct H5Spec {
   std::vector<H5Quantity> q;
 };
 
+inline bool g_vlen_strings = false;  // set by write_h5 from H5Spec::modern
+
 inline void attr_str(hid_t o, const char* n, const std::string& v) {
   hid_t t = H5Tcopy(H5T_C_S1);
-  H5Tset_size(t, v.size() + 1);
+  if (g_vlen_strings) {
+    H5Tset_size(t, H5T_VARIABLE);
+    H5Tset_cset(t, H5T_CSET_UTF8);
+  } else {
+    H5Tset_size(t, v.size() + 1);
+  }
   hid_t s = H5Screate(H5S_SCALAR);
   hid_t a = H5Acreate2(o, n, t, s, H5P_DEFAULT, H5P_DEFAULT);
-  H5Awrite(a, t, v.c_str());
+  const char* p = v.c_str();
+  if (g_vlen_strings) H5Awrite(a, t, &p);
+  else H5Awrite(a, t, v.c_str());
   H5Aclose(a);
   H5Sclose(s);
   H5Tclose(t);
@@ -54,7 +67,15 @@ inline hid_t dset(hid_t g, const std::string& n, const std::vector<double>& v) {
 }
 
 inline bool write_h5(const std::string& path, const H5Spec& sp) {
-  hid_t f = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  g_vlen_strings = sp.modern;
+  hid_t fcpl = H5Pcreate(H5P_FILE_CREATE), fapl = H5Pcreate(H5P_FILE_ACCESS);
+  if (sp.modern) {
+    H5Pset_userblock(fcpl, 512);
+    H5Pset_libver_bounds(fapl, H5F_LIBVER_V18, H5F_LIBVER_V18);
+  }
+  hid_t f = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl, fapl);
+  H5Pclose(fcpl);
+  H5Pclose(fapl);
   if (f < 0) return false;
   attr_str(f, "schema", sp.schema);
   attr_str(f, "schema_version", sp.version);

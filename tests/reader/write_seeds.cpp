@@ -1,8 +1,15 @@
-// Writes DIR/good.h5 and DIR/good.csv: valid tables used as fuzzing seeds.
+// Writes the fuzzing seeds, valid tables of every kind the reader meets:
+//   DIR/good.h5      HDF5's earliest format (v1 object headers, no metadata checksums, fixed-length
+//                    strings): the tables dustcake wrote before it sealed them;
+//   DIR/modern.h5    the format dustcake writes now (1.8 format, UTF-8 strings, 512-byte user block), unsealed;
+//   DIR/sealed.h5    the same, sealed (SHA-256 in the user block, lib/dustcake/reader/seal.hpp);
+//   DIR/good.csv     a CSV table.
 #include <cstdio>
 #include <fstream>
+#include <sstream>
 #include <string>
 
+#include "dustcake/reader/seal.hpp"
 #include "h5_writer.hpp"
 
 int main(int argc, char** argv) {
@@ -12,6 +19,19 @@ int main(int argc, char** argv) {
   }
   const std::string dir = argv[1];
   if (!reader_test::write_h5(dir + "/good.h5", reader_test::good_spec())) return 1;
+  auto modern = reader_test::good_spec();
+  modern.modern = true;
+  if (!reader_test::write_h5(dir + "/modern.h5", modern)) return 1;
+  {
+    std::ifstream in(dir + "/modern.h5", std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    std::string bytes = ss.str();
+    if (!dustcake::reader::seal::write(bytes)) return 1;
+    std::ofstream out(dir + "/sealed.h5", std::ios::binary);
+    out << bytes;
+    if (!out) return 1;
+  }
   std::ofstream csv(dir + "/good.csv");
   csv << "# schema: porous-aggregate-table 1.0.0\n"
          "# material.name: seed\n"

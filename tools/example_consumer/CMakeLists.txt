@@ -1,15 +1,15 @@
 # Example SPH-side consumer of the table reader, in C. Builds inside dustcake, or stand-alone against an
-# installed dustcake:
+# installed dustcake, as a C-only project (the target dustcake::dustcake_table brings the C++ runtime and
+# libm the reader needs):
 #   cmake -S tools/example_consumer -B build-consumer -DCMAKE_PREFIX_PATH=<install prefix>
 cmake_minimum_required(VERSION 3.24)
 if(NOT TARGET dustcake::dustcake_table)
-  project(dustcake_example_consumer LANGUAGES C CXX)
+  project(dustcake_example_consumer LANGUAGES C)
   find_package(dustcake 0.1 REQUIRED)
 endif()
 add_executable(dustcake_example_consumer compaction.c)
+# m: compaction.c itself calls pow and fabs.
 target_link_libraries(dustcake_example_consumer PRIVATE dustcake::dustcake_table m)
-# The reader is C++: link with the C++ runtime.
-set_target_properties(dustcake_example_consumer PROPERTIES LINKER_LANGUAGE CXX)
 if(TARGET dustcake_warnings)
   target_link_libraries(dustcake_example_consumer PRIVATE dustcake_warnings)
   set_target_properties(dustcake_example_consumer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
@@ -28,7 +28,6 @@ if(CMAKE_Fortran_COMPILER)
   if(_dustcake_f90)
     add_executable(dustcake_fortran_example ${_dustcake_f90} fortran_example.f90)
     target_link_libraries(dustcake_fortran_example PRIVATE dustcake::dustcake_table)
-    set_target_properties(dustcake_fortran_example PROPERTIES LINKER_LANGUAGE CXX)
     if(TARGET dustcake_warnings)
       set_target_properties(dustcake_fortran_example PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
     endif()

@@ -21,6 +21,7 @@
 
 #include "dustcake/reader/evaluator.hpp"
 #include "dustcake/reader/seal.hpp"
+#include "dustcake/reader/text.hpp"
 
 #ifndef DUSTCAKE_READER_VERSION
 #define DUSTCAKE_READER_VERSION "0.0.0"
@@ -507,7 +508,8 @@ void set_err(int* err, int code) {
 }
 void set_msg(char* msg, size_t size, const std::string& s) {
   if (!msg || size == 0) return;
-  std::snprintf(msg, size, "%s", s.c_str());
+  // Messages quote the file (names, keywords), which may be corrupt: printable UTF-8 only.
+  std::snprintf(msg, size, "%s", dustcake::reader::printable(s).c_str());
 }
 
 const dustcake_quantity_view* view(const dustcake_table* t, int q) {

@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "dustcake/core/error.hpp"
+#include "dustcake/core/format.hpp"
 #include "dustcake/io/atomic_file.hpp"
 #include "dustcake/io/hdf5.hpp"
 #include "dustcake/reader/seal.hpp"
@@ -214,8 +215,8 @@ struct Reader {
   hid_t file;
   std::string path;
 
-  [[noreturn]] void missing(const std::string& what) const { throw IoError(path + ": " + what + " is missing"); }
-  [[noreturn]] void bad(const std::string& what) const { throw IoError(path + ": " + what); }
+  [[noreturn]] void missing(const std::string& what) const { throw IoError(path + ": " + printable(what) + " is missing"); }
+  [[noreturn]] void bad(const std::string& what) const { throw IoError(path + ": " + printable(what)); }
 
   bool exists(const std::string& p) const {
     // Check each prefix, since H5Lexists fails on a missing intermediate group.
