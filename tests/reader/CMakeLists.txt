@@ -39,3 +39,10 @@ if(NOT DUSTCAKE_SANITIZE)
   set_tests_properties(reader.fuzz_replay_legacy PROPERTIES LABELS "unit" PASS_REGULAR_EXPRESSION "no crash"
                        FAIL_REGULAR_EXPRESSION "failed|CMake Error")
 endif()
+
+# The Fortran module binds the whole C ABI (functions and constants).
+add_test(NAME reader.fortran_module_complete
+         COMMAND ${CMAKE_COMMAND} -DHEADER=${PROJECT_SOURCE_DIR}/lib/dustcake/reader/dustcake_table.h
+                 -DMODULE=${PROJECT_SOURCE_DIR}/lib/dustcake/reader/dustcake_table.f90
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/fortran_complete.cmake)
+set_tests_properties(reader.fortran_module_complete PROPERTIES LABELS "unit" PASS_REGULAR_EXPRESSION "covers the C ABI")
