@@ -14,13 +14,12 @@ target_include_directories(dustcake_reader_seeds PRIVATE ${PROJECT_SOURCE_DIR}/l
 add_executable(dustcake_fuzz_replay ${CMAKE_CURRENT_SOURCE_DIR}/../fuzz/fuzz_reader.cpp
                                     ${CMAKE_CURRENT_SOURCE_DIR}/../fuzz/replay_main.cpp)
 target_link_libraries(dustcake_fuzz_replay PRIVATE dustcake::dustcake_table dustcake_warnings)
-# The seeds of today's format (sealed and unsealed 1.8-format HDF5, CSV): clean under AddressSanitizer + UBSan
-# (scripts/sanitize.sh). (`dustcake_fuzz_replay --reseal` also seals the mutated content again, so that HDF5
-# parses corrupt bytes behind a valid seal: libhdf5 1.10.8 then crashes in H5HG_read on corrupt global heaps
-# (variable-length strings carry no HDF5 checksum); the seal guards against corruption, not against a
-# writer that seals garbage, so that mode is not part of the suite: docs/table-format.md.)
+# The seeds of today's format (sealed and unsealed 1.8-format HDF5 with UTF-8 strings, CSV), and the sealed one's
+# content mutated and sealed again (--reseal: HDF5 itself parses corrupt bytes behind a valid seal, as from a
+# writer with a bug). Clean under AddressSanitizer + UBSan (scripts/sanitize.sh) thanks to the pre-check of the
+# global heaps (reader/hdf5_precheck.hpp): without it libhdf5 1.10.8 crashes in H5HG_read on 4 in 400.
 add_test(NAME reader.fuzz_replay_mutations
-         COMMAND ${CMAKE_COMMAND} -DSEEDS=${CMAKE_CURRENT_BINARY_DIR}/seeds "-DFILES=modern.h5;sealed.h5;good.csv"
+         COMMAND ${CMAKE_COMMAND} -DSEEDS=${CMAKE_CURRENT_BINARY_DIR}/seeds "-DFILES=modern.h5;sealed.h5;good.csv" -DRESEAL=ON
                  -DWRITE=$<TARGET_FILE:dustcake_reader_seeds> -DREPLAY=$<TARGET_FILE:dustcake_fuzz_replay>
                  -DREGRESSIONS=${CMAKE_CURRENT_SOURCE_DIR}/../fuzz/regressions -P ${CMAKE_CURRENT_SOURCE_DIR}/run_replay.cmake)
 set_tests_properties(reader.fuzz_replay_mutations PROPERTIES LABELS "unit" PASS_REGULAR_EXPRESSION "no crash"
@@ -46,3 +45,22 @@ add_test(NAME reader.fortran_module_complete
                  -DMODULE=${PROJECT_SOURCE_DIR}/lib/dustcake/reader/dustcake_table.f90
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/fortran_complete.cmake)
 set_tests_properties(reader.fortran_module_complete PROPERTIES LABELS "unit" PASS_REGULAR_EXPRESSION "covers the C ABI")
+
+# The header evaluator in device code: compiled with nvcc wherever the CUDA toolkit is found (run only where a
+# GPU is: the test exits 77, skipped, without one). Run by hand on a GPU machine:
+#   build/tests/reader/dustcake_reader_cuda_test [TABLE]
+include(CheckLanguage)
+check_language(CUDA)
+if(CMAKE_CUDA_COMPILER AND NOT DUSTCAKE_SANITIZE)
+  enable_language(CUDA)
+  find_package(CUDAToolkit REQUIRED)
+  add_executable(dustcake_reader_cuda_test cuda/device_eval.cu)
+  # sm_80 (A100) and sm_90 (H100/H200) code, plus compute_90 PTX for later GPUs.
+  set_target_properties(dustcake_reader_cuda_test PROPERTIES CUDA_ARCHITECTURES "80-real;90" CUDA_STANDARD 17)
+  target_include_directories(dustcake_reader_cuda_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(dustcake_reader_cuda_test PRIVATE dustcake::dustcake_table hdf5::hdf5 CUDA::cudart)
+  add_test(NAME reader.cuda_device_eval COMMAND dustcake_reader_cuda_test)
+  set_tests_properties(reader.cuda_device_eval PROPERTIES LABELS "unit" SKIP_RETURN_CODE 77)
+else()
+  message(STATUS "CUDA toolkit not found: the device test of the header evaluator is not built")
+endif()

@@ -14,6 +14,7 @@
 
 #include "dustcake/reader/dustcake_table.h"
 #include "dustcake/reader/evaluator.hpp"
+#include "dustcake/reader/seal.hpp"
 #include "h5_writer.hpp"
 
 using namespace reader_test;
@@ -364,4 +365,51 @@ TEST_CASE("reader: CSV tables load with the same rules") {
   std::string v2 = head;
   v2.replace(v2.find("1.0.0"), 5, "3.1.0");
   rejects(v2 + "0.1,200,10,10,1\n0.2,400,5,100,10\n", DUSTCAKE_ERR_SCHEMA_VERSION);
+}
+
+TEST_CASE("reader: today's format (1.8 HDF5, UTF-8 strings, user block) unsealed, sealed, and a broken seal") {
+  auto spec = good_spec();
+  spec.modern = true;
+  Tmp f("modern.h5"), s("sealed.h5");
+  REQUIRE(write_h5(f.path, spec));
+  {
+    Opened o(f.path);  // HDF5 signature at byte 512, no seal: opens, unverified
+    REQUIRE_MESSAGE(o.t, o.msg);
+    CHECK(dustcake_table_checksum_verified(o.t) == 0);
+    CHECK(std::string(dustcake_table_material(o.t)) == "test-material");  // a variable-length UTF-8 attribute
+  }
+  std::string bytes;
+  {
+    std::ifstream in(f.path, std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    bytes = ss.str();
+  }
+  REQUIRE(dustcake::reader::seal::write(bytes));
+  write_text(s.path, bytes);
+  {
+    Opened o(s.path);
+    REQUIRE_MESSAGE(o.t, o.msg);
+    CHECK(dustcake_table_checksum_verified(o.t) == 1);
+  }
+  bytes[bytes.size() - 100] ^= 0x01;  // one bit of the content
+  write_text(s.path, bytes);
+  {
+    Opened o(s.path);
+    CHECK(o.t == nullptr);
+    CHECK(o.err == DUSTCAKE_ERR_CHECKSUM);
+    CHECK(std::string(o.msg).find("content checksum mismatch") != std::string::npos);
+    CHECK(std::string(dustcake_strerror(DUSTCAKE_ERR_CHECKSUM)).find("checksum") != std::string::npos);
+  }
+  CHECK(dustcake_table_checksum_verified(nullptr) == DUSTCAKE_ERR_ARGUMENT);
+}
+
+TEST_CASE("reader: messages quoting a corrupt file are printable") {
+  auto spec = good_spec();
+  spec.schema = std::string("por\x1b[31mous\xff", 12);
+  const auto [code, msg] = try_open(spec);
+  CHECK(code == DUSTCAKE_ERR_SCHEMA);
+  CHECK(msg.find('\x1b') == std::string::npos);
+  CHECK(msg.find('\xff') == std::string::npos);
+  CHECK(msg.find("por?[31mous?") != std::string::npos);
 }

@@ -31,7 +31,7 @@ install(TARGETS dustcake_table EXPORT dustcakeTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(FILES dustcake_table.h evaluator.hpp seal.hpp text.hpp dustcake_table.f90
+install(FILES dustcake_table.h evaluator.hpp seal.hpp text.hpp hdf5_precheck.hpp dustcake_table.f90
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/dustcake/reader)
 install(EXPORT dustcakeTargets NAMESPACE dustcake:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/dustcake)
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/dustcakeConfig.cmake.in

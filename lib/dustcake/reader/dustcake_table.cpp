@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "dustcake/reader/evaluator.hpp"
+#include "dustcake/reader/hdf5_precheck.hpp"
 #include "dustcake/reader/seal.hpp"
 #include "dustcake/reader/text.hpp"
 
@@ -547,8 +548,10 @@ dustcake_table* dustcake_table_open_ex(const char* path, int* err, char* msg, si
         fail(DUSTCAKE_ERR_CHECKSUM, "content checksum mismatch (" + seal.detail +
                                         "): the file is corrupt or was modified after dustcake wrote it");
       t->checksum = seal.status == dustcake::reader::seal::Status::verified ? 1 : 0;
-      const bool hdf5 = t->checksum == 1 || (bytes.size() >= 8 && std::memcmp(bytes.data(), "\x89HDF\r\n\x1a\n", 8) == 0);
+      const bool hdf5 = t->checksum == 1 || dustcake::reader::seal::hdf5_signature_offset(bytes.data(), bytes.size()) >= 0;
       if (hdf5) {
+        const std::string bad = dustcake::reader::hdf5_precheck::check(bytes.data(), bytes.size());
+        if (!bad.empty()) fail(DUSTCAKE_ERR_FORMAT, "corrupt HDF5 file: " + bad);
         std::lock_guard<std::mutex> lock(g_open_mutex);
         H5E_auto2_t old_func = nullptr;
         void* old_data = nullptr;

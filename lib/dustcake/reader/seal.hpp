@@ -110,8 +110,24 @@ struct Result {
   std::string detail;  ///< what failed (for messages)
 };
 
-/// The file claims a seal (begins with "dustcake"); check() says whether it holds.
-inline bool starts_sealed(const char* bytes, std::size_t n) { return n >= 8 && std::memcmp(bytes, "dustcake", 8) == 0; }
+/// Where the HDF5 superblock signature is: HDF5 looks at byte 0, 512, 1024, 2048, ... (a file may start
+/// with a user block, as sealed tables do). Returns the offset, or -1 if there is none.
+inline long long hdf5_signature_offset(const char* bytes, std::size_t n) {
+  static const char sig[8] = {'\x89', 'H', 'D', 'F', '\r', '\n', '\x1a', '\n'};
+  for (std::size_t off = 0; off + 8 <= n; off = off == 0 ? 512 : 2 * off)
+    if (std::memcmp(bytes + off, sig, 8) == 0) return static_cast<long long>(off);
+  return -1;
+}
+
+/// The file claims a seal: it begins with "dustcake", or its first 512 bytes hold any of the seal's other
+/// markers (so a seal with a damaged first line is still checked, not taken for an unsealed user block);
+/// check() says whether the seal holds.
+inline bool starts_sealed(const char* bytes, std::size_t n) {
+  if (n >= 8 && std::memcmp(bytes, "dustcake", 8) == 0) return true;
+  const std::string head(bytes, n < kUserblock ? n : kUserblock);
+  return head.find("-seal ") != std::string::npos || head.find("\nsha256 ") != std::string::npos ||
+         head.find("\nbytes ") != std::string::npos;
+}
 
 /// Checks the seal of a whole file's bytes.
 inline Result check(const char* bytes, std::size_t n) {

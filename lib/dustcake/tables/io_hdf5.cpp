@@ -17,6 +17,7 @@
 #include "dustcake/core/format.hpp"
 #include "dustcake/io/atomic_file.hpp"
 #include "dustcake/io/hdf5.hpp"
+#include "dustcake/reader/hdf5_precheck.hpp"
 #include "dustcake/reader/seal.hpp"
 #include "dustcake/tables/io.hpp"
 
@@ -334,6 +335,8 @@ std::string load_bytes(const std::string& path, bool verify, ReadReport& report)
                     "): the file is corrupt or was modified after dustcake wrote it");
     report.note = "content checksum not verified (" + seal.detail + ")";
   }
+  const std::string bad = reader::hdf5_precheck::check(bytes.data(), bytes.size());
+  if (!bad.empty()) throw IoError(path + ": corrupt HDF5 file: " + bad);
   return bytes;
 }
 
@@ -546,10 +549,11 @@ Table read_table(const std::string& path) { return read_table(path, nullptr); }
 Table read_table(const std::string& path, ReadReport* report) {
   std::ifstream probe(path, std::ios::binary);
   if (!probe) throw IoError("cannot open '" + path + "': " + std::strerror(errno));
-  char sig[8] = {};
-  probe.read(sig, 8);
-  const bool hdf5 = probe.gcount() == 8 && (std::memcmp(sig, "\x89HDF\r\n\x1a\n", 8) == 0 ||
-                                            reader::seal::starts_sealed(sig, 8));
+  // The HDF5 signature at 0, 512, 1024, ... (user block), or a seal; else CSV.
+  char head[4096] = {};
+  probe.read(head, sizeof head);
+  const auto got = static_cast<std::size_t>(probe.gcount());
+  const bool hdf5 = reader::seal::starts_sealed(head, got) || reader::seal::hdf5_signature_offset(head, got) >= 0;
   if (hdf5) return read_hdf5(path, report);
   if (report) {
     report->sealed = false;
