@@ -22,6 +22,7 @@ std::string esc(const std::string& s) {
     if (ch == '<') o += "&lt;";
     else if (ch == '>') o += "&gt;";
     else if (ch == '&') o += "&amp;";
+    else if (ch == '"') o += "&quot;";
     else o += ch;
   }
   return o;
@@ -31,6 +32,13 @@ std::string num(double v) {
   char b[32];
   std::snprintf(b, sizeof b, "%.4g", v);
   return b;
+}
+
+/// Display width of a label in characters (UTF-8 continuation bytes do not count).
+std::size_t chars(const std::string& s) {
+  std::size_t n = 0;
+  for (unsigned char c : s) n += (c & 0xc0) != 0x80;
+  return n;
 }
 
 struct Axis {
@@ -93,52 +101,89 @@ std::string render_svg(const PlotSpec& spec) {
   const double padx = ax.log ? 0.0 : 0.02 * (xh - xl), pady = 0.05 * (yh - yl);
   ax.lo = xl - padx; ax.hi = xh + padx; ay.lo = yl - pady; ay.hi = yh + pady;
 
-  const double W = spec.width, H = spec.height, L = 80, R = 20, T = 40, B = 60;
-  auto px = [&](double v) { return L + (ax.t(v) - ax.lo) / (ax.hi - ax.lo) * (W - L - R); };
-  auto py = [&](double v) { return H - B - (ay.t(v) - ay.lo) / (ay.hi - ay.lo) * (H - T - B); };
+  // Legend entries: series with a label, then spans with a label. The legend stands right of the frame.
+  std::size_t widest = 0, entries = 0;
+  auto count = [&](const std::string& label) {
+    if (label.empty()) return;
+    widest = std::max(widest, chars(label));
+    ++entries;
+  };
+  for (const auto& s : spec.series) count(s.label);
+  for (const auto& sp : spec.x_spans) count(sp.label);
+  const double legend_w = entries ? 56.0 + 6.8 * static_cast<double>(widest) : 0.0;
+
+  const double FW = spec.width, H = spec.height, L = 80, R = 20, T = 40, B = 60;
+  const double W = FW + legend_w;           // the figure
+  const double right = FW - R;               // right edge of the frame
+  const double bottom = H - B;
+  auto px = [&](double v) { return L + (ax.t(v) - ax.lo) / (ax.hi - ax.lo) * (right - L); };
+  auto py = [&](double v) { return bottom - (ay.t(v) - ay.lo) / (ay.hi - ay.lo) * (bottom - T); };
+  // A band edge on a log axis at or below zero: the bottom of the frame (the band reaches down to zero).
+  auto py_edge = [&](double v) { return ay.log && std::isfinite(v) && v <= 0.0 ? bottom : py(v); };
+  auto edge_ok = [](double v) { return std::isfinite(v); };  // any finite lower edge is drawn (clipped above)
 
   std::ostringstream o;
   o << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
   o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H << "\" viewBox=\"0 0 " << W
     << " " << H << "\" font-family=\"sans-serif\" font-size=\"12\">\n";
   o << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  o << "<text x=\"" << W / 2 << "\" y=\"22\" text-anchor=\"middle\" font-size=\"14\">" << esc(spec.title) << "</text>\n";
+  o << "<text x=\"" << (L + right) / 2 << "\" y=\"22\" text-anchor=\"middle\" font-size=\"14\">" << esc(spec.title) << "</text>\n";
+  o << "<clipPath id=\"plotarea\"><rect x=\"" << L << "\" y=\"" << T << "\" width=\"" << right - L << "\" height=\""
+    << bottom - T << "\"/></clipPath>\n";
+  // shaded x ranges, behind everything
+  for (const auto& sp : spec.x_spans) {
+    if (!usable(sp.lo, ax.log) || !usable(sp.hi, ax.log) || !(sp.hi > sp.lo)) continue;
+    const double a = std::clamp(px(sp.lo), L, right), b = std::clamp(px(sp.hi), L, right);
+    o << "<rect class=\"span\" x=\"" << a << "\" y=\"" << T << "\" width=\"" << b - a << "\" height=\"" << bottom - T
+      << "\" fill=\"" << sp.color << "\" fill-opacity=\"" << sp.opacity << "\"/>\n";
+  }
   // grid and ticks
   for (double tv : ax.ticks()) {
     const double x = px(tv);
-    o << "<line x1=\"" << x << "\" y1=\"" << T << "\" x2=\"" << x << "\" y2=\"" << H - B << "\" stroke=\"#e0e0e0\"/>\n";
-    o << "<text x=\"" << x << "\" y=\"" << H - B + 16 << "\" text-anchor=\"middle\">" << num(tv) << "</text>\n";
+    o << "<line x1=\"" << x << "\" y1=\"" << T << "\" x2=\"" << x << "\" y2=\"" << bottom << "\" stroke=\"#e0e0e0\"/>\n";
+    o << "<text x=\"" << x << "\" y=\"" << bottom + 16 << "\" text-anchor=\"middle\">" << num(tv) << "</text>\n";
   }
   for (double tv : ay.ticks()) {
     const double y = py(tv);
-    o << "<line x1=\"" << L << "\" y1=\"" << y << "\" x2=\"" << W - R << "\" y2=\"" << y << "\" stroke=\"#e0e0e0\"/>\n";
+    o << "<line x1=\"" << L << "\" y1=\"" << y << "\" x2=\"" << right << "\" y2=\"" << y << "\" stroke=\"#e0e0e0\"/>\n";
     o << "<text x=\"" << L - 6 << "\" y=\"" << y + 4 << "\" text-anchor=\"end\">" << num(tv) << "</text>\n";
   }
-  o << "<rect x=\"" << L << "\" y=\"" << T << "\" width=\"" << W - L - R << "\" height=\"" << H - T - B
+  o << "<rect class=\"frame\" x=\"" << L << "\" y=\"" << T << "\" width=\"" << right - L << "\" height=\"" << bottom - T
     << "\" fill=\"none\" stroke=\"black\"/>\n";
-  o << "<text x=\"" << (L + W - R) / 2 << "\" y=\"" << H - 18 << "\" text-anchor=\"middle\">" << esc(spec.xlabel)
+  o << "<text x=\"" << (L + right) / 2 << "\" y=\"" << H - 18 << "\" text-anchor=\"middle\">" << esc(spec.xlabel)
     << "</text>\n";
-  o << "<text transform=\"translate(18," << (T + H - B) / 2 << ") rotate(-90)\" text-anchor=\"middle\">"
+  o << "<text transform=\"translate(18," << (T + bottom) / 2 << ") rotate(-90)\" text-anchor=\"middle\">"
     << esc(spec.ylabel) << "</text>\n";
-  o << "<clipPath id=\"plotarea\"><rect x=\"" << L << "\" y=\"" << T << "\" width=\"" << W - L - R << "\" height=\""
-    << H - T - B << "\"/></clipPath>\n<g clip-path=\"url(#plotarea)\">\n";
+  o << "<g clip-path=\"url(#plotarea)\">\n";
   for (std::size_t k = 0; k < spec.series.size(); ++k) {
     const auto& s = spec.series[k];
     const std::string col = s.color.empty() ? palette(k) : s.color;
     const std::size_t n = std::min(s.x.size(), s.y.size());
-    if (s.y_lo.size() == n && s.y_hi.size() == n && n > 0) {
+    const bool has_band = s.y_lo.size() == n && s.y_hi.size() == n && n > 0;
+    if (has_band && !s.error_bars) {
       std::ostringstream up, down;
       bool any = false;
       for (std::size_t i = 0; i < n; ++i) {
-        if (!usable(s.x[i], ax.log) || !usable(s.y_hi[i], ay.log) || !usable(s.y_lo[i], ay.log)) continue;
+        if (!usable(s.x[i], ax.log) || !usable(s.y_hi[i], ay.log) || !edge_ok(s.y_lo[i])) continue;
         up << (any ? " L" : "M") << px(s.x[i]) << "," << py(s.y_hi[i]);
         any = true;
       }
       for (std::size_t i = n; i-- > 0;) {
-        if (!usable(s.x[i], ax.log) || !usable(s.y_hi[i], ay.log) || !usable(s.y_lo[i], ay.log)) continue;
-        down << " L" << px(s.x[i]) << "," << py(s.y_lo[i]);
+        if (!usable(s.x[i], ax.log) || !usable(s.y_hi[i], ay.log) || !edge_ok(s.y_lo[i])) continue;
+        down << " L" << px(s.x[i]) << "," << py_edge(s.y_lo[i]);
       }
-      if (any) o << "<path d=\"" << up.str() << down.str() << " Z\" fill=\"" << col << "\" fill-opacity=\"0.2\" stroke=\"none\"/>\n";
+      if (any)
+        o << "<path class=\"band\" d=\"" << up.str() << down.str() << " Z\" fill=\"" << col
+          << "\" fill-opacity=\"0.2\" stroke=\"none\"/>\n";
+    }
+    if (has_band && s.error_bars) {
+      for (std::size_t i = 0; i < n; ++i) {
+        if (!usable(s.x[i], ax.log) || !usable(s.y_hi[i], ay.log) || !edge_ok(s.y_lo[i])) continue;
+        const double x = px(s.x[i]);
+        o << "<path class=\"errorbar\" d=\"M" << x << "," << py(s.y_hi[i]) << " L" << x << "," << py_edge(s.y_lo[i])
+          << " M" << x - 3 << "," << py(s.y_hi[i]) << " L" << x + 3 << "," << py(s.y_hi[i]) << "\" stroke=\"" << col
+          << "\" stroke-width=\"1\"/>\n";
+      }
     }
     if (s.line) {
       std::ostringstream d;
@@ -148,27 +193,52 @@ std::string render_svg(const PlotSpec& spec) {
         d << (pen ? " L" : " M") << px(s.x[i]) << "," << py(s.y[i]);
         pen = true;
       }
-      o << "<path d=\"" << d.str() << "\" fill=\"none\" stroke=\"" << col << "\" stroke-width=\"1.6\""
+      o << "<path class=\"series\" d=\"" << d.str() << "\" fill=\"none\" stroke=\"" << col << "\" stroke-width=\"1.6\""
         << (s.dashed ? " stroke-dasharray=\"6,4\"" : "") << "/>\n";
     }
     if (s.markers) {
       for (std::size_t i = 0; i < n; ++i) {
         if (!usable(s.x[i], ax.log) || !usable(s.y[i], ay.log)) continue;
-        o << "<circle cx=\"" << px(s.x[i]) << "\" cy=\"" << py(s.y[i]) << "\" r=\"3\" fill=\"" << col << "\"/>\n";
+        if (s.open_markers)
+          o << "<rect x=\"" << px(s.x[i]) - 3.5 << "\" y=\"" << py(s.y[i]) - 3.5 << "\" width=\"7\" height=\"7\" fill=\"white\" stroke=\""
+            << col << "\" stroke-width=\"1.4\"/>\n";
+        else
+          o << "<circle cx=\"" << px(s.x[i]) << "\" cy=\"" << py(s.y[i]) << "\" r=\"3\" fill=\"" << col << "\"/>\n";
       }
     }
   }
   o << "</g>\n";
-  // legend
-  double ly = T + 16;
-  for (std::size_t k = 0; k < spec.series.size(); ++k) {
-    const auto& s = spec.series[k];
-    if (s.label.empty()) continue;
-    const std::string col = s.color.empty() ? palette(k) : s.color;
-    o << "<line x1=\"" << L + 10 << "\" y1=\"" << ly - 4 << "\" x2=\"" << L + 34 << "\" y2=\"" << ly - 4
-      << "\" stroke=\"" << col << "\" stroke-width=\"2\"" << (s.dashed ? " stroke-dasharray=\"6,4\"" : "") << "/>\n";
-    o << "<text x=\"" << L + 40 << "\" y=\"" << ly << "\">" << esc(s.label) << "</text>\n";
-    ly += 16;
+  // legend, right of the frame (never over the data)
+  if (entries) {
+    const double lx = FW - 4;
+    o << "<g class=\"legend\" transform=\"translate(" << lx << "," << T << ")\">\n";
+    double ly = 12;
+    for (std::size_t k = 0; k < spec.series.size(); ++k) {
+      const auto& s = spec.series[k];
+      if (s.label.empty()) continue;
+      const std::string col = s.color.empty() ? palette(k) : s.color;
+      const bool band = s.y_lo.size() == s.y.size() && !s.y.empty() && !s.error_bars;
+      if (band) o << "<rect x=\"4\" y=\"" << ly - 9 << "\" width=\"28\" height=\"10\" fill=\"" << col << "\" fill-opacity=\"0.2\"/>\n";
+      if (s.line)
+        o << "<line x1=\"4\" y1=\"" << ly - 4 << "\" x2=\"32\" y2=\"" << ly - 4 << "\" stroke=\"" << col
+          << "\" stroke-width=\"2\"" << (s.dashed ? " stroke-dasharray=\"6,4\"" : "") << "/>\n";
+      if (s.markers) {
+        if (s.open_markers)
+          o << "<rect x=\"14.5\" y=\"" << ly - 7.5 << "\" width=\"7\" height=\"7\" fill=\"white\" stroke=\"" << col << "\"/>\n";
+        else
+          o << "<circle cx=\"18\" cy=\"" << ly - 4 << "\" r=\"3\" fill=\"" << col << "\"/>\n";
+      }
+      o << "<text x=\"38\" y=\"" << ly << "\">" << esc(s.label) << "</text>\n";
+      ly += 16;
+    }
+    for (const auto& sp : spec.x_spans) {
+      if (sp.label.empty()) continue;
+      o << "<rect x=\"4\" y=\"" << ly - 10 << "\" width=\"28\" height=\"12\" fill=\"" << sp.color << "\" fill-opacity=\""
+        << sp.opacity * 2 << "\"/>\n";
+      o << "<text x=\"38\" y=\"" << ly << "\">" << esc(sp.label) << "</text>\n";
+      ly += 16;
+    }
+    o << "</g>\n";
   }
   o << "</svg>\n";
   return o.str();
