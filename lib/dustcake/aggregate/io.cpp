@@ -1,6 +1,7 @@
 // Aggregate validation and the extended-XYZ format (layout in io.hpp).
 #include "dustcake/aggregate/io.hpp"
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -97,8 +98,28 @@ double parse_double(const std::string& s, const std::string& where) {
 
 }  // namespace
 
-std::string to_xyz(const Aggregate& a) {
+void GrainFields::check(std::size_t grains) const {
+  auto name_ok = [](const std::string& n) {
+    if (n.empty()) return false;
+    for (char c : n)
+      if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_') return false;
+    return true;
+  };
+  for (const auto& [n, v] : scalars) {
+    if (!name_ok(n)) throw InputError("grain field name", "'" + n + "'", "letters, digits and _");
+    if (v.size() != grains) throw InputError("grain field " + n, std::to_string(v.size()) + " values", std::to_string(grains) + " (one per grain)");
+  }
+  for (const auto& [n, v] : vectors) {
+    if (!name_ok(n)) throw InputError("grain field name", "'" + n + "'", "letters, digits and _");
+    if (v.size() != grains) throw InputError("grain field " + n, std::to_string(v.size()) + " values", std::to_string(grains) + " (one per grain)");
+  }
+}
+
+std::string to_xyz(const Aggregate& a) { return to_xyz(a, GrainFields{}); }
+
+std::string to_xyz(const Aggregate& a, const GrainFields& fields) {
   validate(a, "aggregate to write as XYZ");
+  fields.check(a.size());
   std::vector<int> coord(a.size(), 0);
   for (const auto& [i, j] : a.contacts) {
     ++coord[static_cast<std::size_t>(i)];
@@ -123,7 +144,11 @@ std::string to_xyz(const Aggregate& a) {
   os << "Lattice=\"" << num(hi.x() - lo.x()) << " 0 0 0 " << num(hi.y() - lo.y()) << " 0 0 0 " << num(hi.z() - lo.z())
      << "\" Origin=\"" << num(lo.x()) << " " << num(lo.y()) << " " << num(lo.z()) << "\" pbc=\""
      << (a.periodic[0] ? 'T' : 'F') << " " << (a.periodic[1] ? 'T' : 'F') << " " << (a.periodic[2] ? 'T' : 'F')
-     << "\" Properties=species:S:1:pos:R:3:radius:R:1:material:I:1:coordination:I:1 dustcake_format=aggregate-xyz-1";
+     << "\" Properties=species:S:1:pos:R:3:radius:R:1:material:I:1:coordination:I:1";
+  for (const auto& f : fields.scalars) os << ":" << f.first << ":R:1";
+  for (const auto& f : fields.vectors) os << ":" << f.first << ":R:3";
+  os << " dustcake_format=aggregate-xyz-1";
+  if (std::isfinite(fields.time)) os << " Time=" << num(fields.time);
   os << " materials=\"";
   for (std::size_t k = 0; k < a.materials.size(); ++k) os << (k ? "," : "") << a.materials[k];
   os << "\"";
@@ -135,7 +160,10 @@ std::string to_xyz(const Aggregate& a) {
   for (std::size_t i = 0; i < a.size(); ++i) {
     const auto& p = a.position[i];
     os << a.materials[static_cast<std::size_t>(a.material[i])] << " " << num(p.x()) << " " << num(p.y()) << " "
-       << num(p.z()) << " " << num(a.radius[i]) << " " << a.material[i] << " " << coord[i] << "\n";
+       << num(p.z()) << " " << num(a.radius[i]) << " " << a.material[i] << " " << coord[i];
+    for (const auto& f : fields.scalars) os << " " << num(f.second[i]);
+    for (const auto& f : fields.vectors) os << " " << num(f.second[i].x()) << " " << num(f.second[i].y()) << " " << num(f.second[i].z());
+    os << "\n";
   }
   return os.str();
 }

@@ -10,11 +10,24 @@
 //    round trip of positions and radii). Contacts are not stored: read_xyz rebuilds them as the touching pairs
 //    (centre distance < r_i + r_j), which is exact for built aggregates.
 // Writers are atomic (dustcake/io/atomic_file.hpp); readers validate and throw IoError naming file and fault.
+#include <limits>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "dustcake/aggregate/aggregate.hpp"
 
 namespace dustcake::aggregate {
+
+/// Per-grain data of a snapshot beyond the aggregate itself, for the viewer files (XYZ columns, VTK point
+/// data): the time and named per-grain scalars and vectors in SI (names carry the unit: "speed_m_per_s").
+struct GrainFields {
+  double time = std::numeric_limits<double>::quiet_NaN();  ///< [s]; NaN: not written
+  std::vector<std::pair<std::string, std::vector<double>>> scalars;
+  std::vector<std::pair<std::string, std::vector<Eigen::Vector3d>>> vectors;
+  /// Throws InputError unless every field has one entry per grain and a name of [A-Za-z0-9_] only.
+  void check(std::size_t grains) const;
+};
 
 /// Throws IoError (prefixed with `where`) unless the aggregate is consistent: sizes match, positions finite,
 /// radii > 0, material indices in range, contacts in range with i < j, contact state empty or one per contact.
@@ -24,6 +37,8 @@ void write_hdf5(const Aggregate& a, const std::string& path);
 Aggregate read_hdf5(const std::string& path);
 
 std::string to_xyz(const Aggregate& a);
+/// As to_xyz with a "Time=" header entry (when finite) and one more column per field (name:R:1 / name:R:3).
+std::string to_xyz(const Aggregate& a, const GrainFields& fields);
 void write_xyz(const Aggregate& a, const std::string& path);
 Aggregate xyz_from_string(const std::string& text, const std::string& where = "<string>");
 Aggregate read_xyz(const std::string& path);
