@@ -70,3 +70,12 @@ set_tests_properties(cli.table.install_find_package PROPERTIES FIXTURES_REQUIRED
 if(TARGET dustcake_fortran_example)
   dustcake_table_test(fortran_consumer CMD $<TARGET_FILE:dustcake_fortran_example> ${_tdir}/demo.h5 MATCH "phi =  0.30  Sigma = .*ok")
 endif()
+
+# h5py reads a table as docs/table-format.md shows (str attributes, the seal); skipped without h5py.
+# -DDUSTCAKE_PYTHON=<a python with h5py> (e.g. a venv with `pip install h5py`) picks the interpreter.
+find_package(Python3 COMPONENTS Interpreter QUIET)
+set(DUSTCAKE_PYTHON "${Python3_EXECUTABLE}" CACHE FILEPATH "Python for the h5py test (skipped without h5py)")
+if(DUSTCAKE_PYTHON)
+  add_test(NAME cli.table.h5py_read COMMAND ${DUSTCAKE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/scripts/h5py_read.py ${_tdir}/demo.h5)
+  set_tests_properties(cli.table.h5py_read PROPERTIES FIXTURES_REQUIRED table_demo LABELS unit SKIP_RETURN_CODE 77)
+endif()
