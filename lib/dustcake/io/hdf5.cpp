@@ -186,6 +186,7 @@ MemoryFile::MemoryFile(std::string path, Options options)
                                     m_capture.get()};
   check_status(H5Pset_file_image_callbacks(fapl, &cb), ctx);
   Id fcpl(check(H5Pcreate(H5P_FILE_CREATE), ctx), H5Pclose);
+  set_compact_storage(fcpl, ctx);  // the root group
   if (m_options.userblock > 0) check_status(H5Pset_userblock(fcpl, m_options.userblock), ctx);
   // A name no other open file has (the core driver keeps it in memory only).
   const std::string name = "dustcake-memory-" + std::to_string(++g_memory_file_counter) + "-" + m_path;
@@ -241,9 +242,16 @@ Id open_image(const std::string& image, const std::string& name) {
 
 // ---- writing ----
 
+void set_compact_storage(hid_t plist, const std::string& context) {
+  if (H5Pisa_class(plist, H5P_GROUP_CREATE) > 0)
+    check_status(H5Pset_link_phase_change(plist, kCompactMax, kCompactMax - 1), context + ": link storage");
+  check_status(H5Pset_attr_phase_change(plist, kCompactMax, kCompactMax - 1), context + ": attribute storage");
+}
+
 Id create_group(hid_t parent, const std::string& name, const std::string& context, bool track_order) {
   const std::string ctx = context + ": cannot create group " + name;
   Id gcpl(check(H5Pcreate(H5P_GROUP_CREATE), ctx), H5Pclose);
+  set_compact_storage(gcpl, ctx);
   if (track_order) {
     check_status(H5Pset_link_creation_order(gcpl, H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED), ctx);
     check_status(H5Pset_attr_creation_order(gcpl, H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED), ctx);
@@ -257,6 +265,7 @@ Id write_dataset(hid_t parent, const std::string& name, hid_t file_type, hid_t m
   Id space(check(dims.empty() ? H5Screate(H5S_SCALAR) : H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), ctx),
            H5Sclose);
   Id dcpl(check(H5Pcreate(H5P_DATASET_CREATE), ctx), H5Pclose);
+  set_compact_storage(dcpl, ctx);
   if (track_attr_order) check_status(H5Pset_attr_creation_order(dcpl, H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED), ctx);
   Id ds(check(H5Dcreate2(parent, name.c_str(), file_type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT), ctx), H5Dclose);
   hsize_t count = 1;

@@ -13,6 +13,9 @@
 //  * Files use the HDF5 1.8 file format (libver bounds v18..v18): object headers, the superblock and the
 //    B-trees carry HDF5's own metadata checksums, and every HDF5 >= 1.8 (h5py, h5dump) reads them.
 //  * Strings (attributes and string datasets) are variable-length UTF-8, so h5py returns `str`.
+//  * Links and attributes are stored compactly in the object headers (up to kCompactMax per object), never
+//    in HDF5's "dense" storage: object headers are checksummed, dense storage's fractal-heap blocks are not,
+//    and libhdf5 1.10.8 frees wild pointers iterating corrupt dense link storage (found by the fuzz replay).
 #include <hdf5.h>
 
 #include <cstddef>
@@ -116,6 +119,12 @@ class MemoryFile {
 Id open_read(const std::string& path);
 /// Opens an in-memory file image read-only (core driver; the image is copied).
 Id open_image(const std::string& image, const std::string& name);
+
+/// Links / attributes per object kept compact (in the checksummed object header).
+constexpr unsigned kCompactMax = 1000;
+/// Sets compact link and attribute storage (kCompactMax) on a group, file or object creation property list
+/// (links only where the list is a group/file one).
+void set_compact_storage(hid_t create_plist, const std::string& context);
 
 // ---- writing (context names the file for messages) ----
 Id create_group(hid_t parent, const std::string& name, const std::string& context, bool track_order = false);

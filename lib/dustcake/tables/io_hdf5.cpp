@@ -17,6 +17,7 @@
 #include "dustcake/core/format.hpp"
 #include "dustcake/io/atomic_file.hpp"
 #include "dustcake/io/hdf5.hpp"
+#include "dustcake/io/isolate.hpp"
 #include "dustcake/reader/hdf5_precheck.hpp"
 #include "dustcake/reader/seal.hpp"
 #include "dustcake/tables/io.hpp"
@@ -52,8 +53,13 @@ void put_doubles(hid_t obj, const char* name, const std::vector<double>& v) {
 }
 void put_double(hid_t obj, const char* name, double v) { put_doubles(obj, name, {v}); }
 void put_int(hid_t obj, const char* name, long long v) { h5::attr_int64(obj, name, v, "attribute"); }
+/// A group with compact link and attribute storage (io/hdf5.hpp: checksummed object headers only).
+hid_t plain_group(hid_t parent, const char* name) {
+  return h5::create_group(parent, name, "group").release();
+}
 hid_t tracked_group(hid_t parent, const char* name) {
   H gcpl(check(H5Pcreate(H5P_GROUP_CREATE), std::string("group ") + name), H5Pclose);
+  h5::set_compact_storage(gcpl.id, std::string("group ") + name);
   h5::check_status(H5Pset_link_creation_order(gcpl.id, H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED), std::string("group ") + name);
   h5::check_status(H5Pset_attr_creation_order(gcpl.id, H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED), std::string("group ") + name);
   return check(H5Gcreate2(parent, name, H5P_DEFAULT, gcpl.id, H5P_DEFAULT), std::string("group ") + name);
@@ -102,7 +108,7 @@ void write_file(const Table& t, const FileRef& f) {
   put_string(root.id, "primary_axis", "filling_factor");
 
   {
-    H g(check(H5Gcreate2(f.id, "material", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "group material"), H5Gclose);
+    H g(plain_group(f.id, "material"), H5Gclose);
     const auto& m = t.material;
     put_string(g.id, "name", m.name);
     put_double(g.id, "monomer_radius", m.monomer_radius);
@@ -117,7 +123,7 @@ void write_file(const Table& t, const FileRef& f) {
                               "youngs_modulus: Pa; poisson_ratio: 1; xi_crit_rolling: m");
   }
   {
-    H g(check(H5Gcreate2(f.id, "grid", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "group grid"), H5Gclose);
+    H g(plain_group(f.id, "grid"), H5Gclose);
     {
       H d(put_vec(g.id, "phi", t.phi), H5Dclose);
       put_string(d.id, "units", "1");
@@ -195,7 +201,7 @@ void write_file(const Table& t, const FileRef& f) {
     }
   }
   {
-    H g(check(H5Gcreate2(f.id, "provenance", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "group provenance"), H5Gclose);
+    H g(plain_group(f.id, "provenance"), H5Gclose);
     put_string(g.id, "command_line", p.command_line);
     {
       H d(put_dataset(g.id, "seeds", H5T_STD_U64LE, H5T_NATIVE_UINT64, p.seeds.data(), {p.seeds.size()}), H5Dclose);
@@ -203,7 +209,7 @@ void write_file(const Table& t, const FileRef& f) {
     put_text_dataset(g.id, "input", p.input);
     H sg(tracked_group(g.id, "samples"), H5Gclose);
     for (const auto& s : p.samples) {
-      H qg(check(H5Gcreate2(sg.id, s.quantity.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "samples group"), H5Gclose);
+      H qg(plain_group(sg.id, s.quantity.c_str()), H5Gclose);
       { H d(put_vec(qg.id, "phi", s.phi), H5Dclose); }
       { H d(put_vec(qg.id, "value", s.value), H5Dclose); }
       { H d(put_dataset(qg.id, "seed", H5T_STD_U64LE, H5T_NATIVE_UINT64, s.seed.data(), {s.seed.size()}), H5Dclose); }
@@ -521,10 +527,31 @@ void write_hdf5(const Table& t, const std::string& path) {
 Table read_hdf5(const std::string& path) { return read_hdf5(path, nullptr); }
 
 Table read_hdf5(const std::string& path, ReadReport* report, bool verify) {
-  h5::Session session;
   ReadReport local;
-  Table t = read_file(path, verify, report ? *report : local);
-  return t;
+  ReadReport& rep = report ? *report : local;
+  {
+    // A file whose seal is verified holds the bytes dustcake wrote (compact, checksummed HDF5 structures).
+    // Any other file is parsed first in a child process: libhdf5 1.10 crashes on some corrupt files (freeing
+    // wild pointers in dense link storage, reading past attribute messages of v1 object headers), and that
+    // must be an error here, not the end of the program.
+    ReadReport probe;
+    {
+      h5::Session session;
+      (void)load_bytes(path, verify, probe);
+    }
+    if (!probe.sealed) {
+      const io::Isolated r = io::run_isolated([&] {
+        h5::Session session;
+        ReadReport ignored;
+        (void)read_file(path, verify, ignored);
+      });
+      if (r.signal)
+        throw IoError(path + ": corrupt HDF5 file: libhdf5 " + (r.timed_out ? "hung" : "crashed") + " parsing it (" +
+                      r.describe() + "); the file carries no content checksum");
+    }
+  }
+  h5::Session session;
+  return read_file(path, verify, rep);
 }
 
 void reseal_hdf5(const std::string& path) {
