@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# AddressSanitizer + UndefinedBehaviorSanitizer build of everything (build-sanitize/, RelWithDebInfo) and a
-# run of its tests:
+# AddressSanitizer + UndefinedBehaviorSanitizer build of everything (build-sanitize/: -O1 -g1, assertions on,
+# e.g. Eigen's bounds checks) and a run of its tests:
 #   scripts/sanitize.sh            the whole default suite (ctest -LE validation)
 #   scripts/sanitize.sh --ci       the part CI runs: the reader, core, io and table tests and the fuzz replay
 #                                  (docs/ARCHITECTURE.md "Testing conventions" gives the timings)
@@ -22,8 +22,9 @@ LAUNCHER=()
 if command -v ccache >/dev/null; then
   LAUNCHER=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
 fi
-cmake -S . -B build-sanitize -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDUSTCAKE_SANITIZE=ON \
-      -DDUSTCAKE_BUILD_BENCH=OFF "${LAUNCHER[@]}" >/dev/null
+# -O1 -g1: compiling with both sanitizers costs ~2x the Release build's CPU time at -O1 (4.5x at -O2 -g).
+cmake -S . -B build-sanitize -G Ninja -DCMAKE_BUILD_TYPE=Sanitize -DCMAKE_CXX_FLAGS_SANITIZE="-O1 -g1" \
+      -DCMAKE_C_FLAGS_SANITIZE="-O1 -g1" -DDUSTCAKE_SANITIZE=ON -DDUSTCAKE_BUILD_BENCH=OFF "${LAUNCHER[@]}" >/dev/null
 if [ "$SUBSET" = ci ]; then
   cmake --build build-sanitize -j "$JOBS" --target dustcake_tests dustcake_reader_tests dustcake_fuzz_replay \
         dustcake_reader_seeds
