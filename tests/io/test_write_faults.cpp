@@ -241,3 +241,36 @@ TEST_CASE("temporaries: SIGTERM during an atomic write removes the temporary (in
   CHECK(temporaries_in(dir) == 0);
   CHECK_FALSE(fs::exists(target));
 }
+
+TEST_CASE("read faults: truncated or corrupt files are one IoError each, and HDF5 prints nothing") {
+  const fs::path dir = scratch("reads");
+  const std::string ck = (dir / "ck.h5").string(), agg = (dir / "agg.h5").string(), tab = (dir / "t.h5").string();
+  experiments::write_checkpoint(ck, checkpoint_of(20));
+  aggregate::write_hdf5(cake(30, 1), agg);
+  tables::write_hdf5(tables::synthetic_demo_table(1, "x"), tab);
+  for (const std::string& p : {ck, agg, tab}) {
+    const std::string good = bytes_of(p);
+    for (const std::size_t keep : {good.size() / 3, good.size() - 8}) {
+      {
+        std::ofstream o(p, std::ios::binary | std::ios::trunc);
+        o << good.substr(0, keep);
+      }
+      std::string message;
+      const std::string printed = captured_stderr([&] {
+        try {
+          if (p == ck) (void)experiments::read_checkpoint(p);
+          else if (p == agg) (void)aggregate::read_hdf5(p);
+          else (void)tables::read_table(p);
+          message = "no error";
+        } catch (const IoError& e) {
+          message = e.what();
+        }
+      });
+      CAPTURE(p);
+      CAPTURE(message);
+      CHECK(message != "no error");
+      CHECK(message.find(p) != std::string::npos);
+      CHECK(printed.empty());
+    }
+  }
+}

@@ -280,6 +280,7 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
 }
 
 Checkpoint read_checkpoint(const std::string& path) {
+  h5::QuietErrors session;  // serialised HDF5, no error stack printed, for the whole read
   const std::string& f = path;
   h5::Handle file = h5::open_file(path);
   if (h5::read_attr_string(file, "format", f) != "dustcake-checkpoint")

@@ -15,6 +15,7 @@ namespace dustcake::io::h5 {
 namespace {
 
 std::recursive_mutex g_mutex;
+bool g_forked_child = false;
 
 struct Walk {
   std::string os_reason, innermost, outermost;
@@ -74,7 +75,10 @@ void Id::close(const std::string& context) {
   if (m_close(id) < 0) fail(context + ": cannot close an HDF5 object");
 }
 
-Session::Session() : m_lock(g_mutex) {
+void in_forked_child() { g_forked_child = true; }
+
+Session::Session() : m_lock(g_mutex, std::defer_lock) {
+  if (!g_forked_child) m_lock.lock();
   H5Eget_auto2(H5E_DEFAULT, &m_func, &m_data);
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
 }

@@ -66,10 +66,14 @@ class Session {
   Session& operator=(const Session&) = delete;
 
  private:
-  std::unique_lock<std::recursive_mutex> m_lock;
+  std::unique_lock<std::recursive_mutex> m_lock;  // not held in a forked child (in_forked_child)
   H5E_auto2_t m_func = nullptr;
   void* m_data = nullptr;
 };
+
+/// In a forked child (io::run_isolated) the library is single-threaded and the parent's lock state is a copy
+/// that no thread of the child can release: call this first there, and Sessions stop locking.
+void in_forked_child();
 
 /// The reason of the last HDF5 failure, from the error stack (the operating system's message where HDF5
 /// recorded one, else the innermost HDF5 message); "unknown HDF5 error" when the stack is empty.

@@ -541,6 +541,7 @@ Table read_hdf5(const std::string& path, ReadReport* report, bool verify) {
     }
     if (!probe.sealed) {
       const io::Isolated r = io::run_isolated([&] {
+        h5::in_forked_child();
         h5::Session session;
         ReadReport ignored;
         (void)read_file(path, verify, ignored);
