@@ -50,3 +50,8 @@ TEST_CASE("format: printable replaces control bytes and invalid UTF-8, keeps val
   CHECK(printable("\xed\xa0\x80") == "???");     // surrogate
   CHECK(printable("\xf4\x90\x80\x80") == "????");  // above U+10FFFF
 }
+
+TEST_CASE("format: xml_escape") {
+  CHECK(dustcake::xml_escape("a < b & \"c\" > d") == "a &lt; b &amp; &quot;c&quot; &gt; d");
+  CHECK(dustcake::xml_escape("φ [Pa]") == "φ [Pa]");
+}

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "dustcake/core/error.hpp"
+#include "dustcake/core/format.hpp"
 #include "dustcake/io/atomic_file.hpp"
 
 namespace dustcake::aggregate {
@@ -28,17 +29,6 @@ bool ends_with(const std::string& s, const std::string& e) {
   return s.size() >= e.size() && s.compare(s.size() - e.size(), e.size(), e) == 0;
 }
 
-std::string xml_escape(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '&') o += "&amp;";
-    else if (c == '<') o += "&lt;";
-    else if (c == '>') o += "&gt;";
-    else if (c == '"') o += "&quot;";
-    else o += c;
-  }
-  return o;
-}
 
 }  // namespace
 

@@ -24,4 +24,17 @@ std::string format_human(double v, const std::string& unit, int digits) {
 
 std::string printable(std::string_view s) { return reader::printable(s); }
 
+std::string xml_escape(std::string_view s) {
+  std::string o;
+  o.reserve(s.size());
+  for (char c : s) {
+    if (c == '&') o += "&amp;";
+    else if (c == '<') o += "&lt;";
+    else if (c == '>') o += "&gt;";
+    else if (c == '"') o += "&quot;";
+    else o += c;
+  }
+  return o;
+}
+
 }  // namespace dustcake

@@ -18,4 +18,7 @@ std::string format_human(double v, const std::string& unit, int digits = 6);
 /// tabs kept): for messages that quote the content of a file, which may be corrupt.
 std::string printable(std::string_view s);
 
+/// The text with &, <, > and " as XML entities (SVG labels, VTK files).
+std::string xml_escape(std::string_view s);
+
 }  // namespace dustcake

@@ -309,15 +309,23 @@ void attr_string(hid_t obj, const std::string& name, const std::string& value, c
   type.close(ctx);
 }
 
-void attr_doubles(hid_t obj, const std::string& name, const double* v, std::size_t n, const std::string& context,
-                  bool scalar) {
+namespace {
+/// Numeric attribute of n values (scalar when n == 1 and `scalar`).
+void numeric_attr(hid_t obj, const std::string& name, hid_t file_type, hid_t mem_type, const void* v, std::size_t n,
+                  bool scalar, const std::string& context) {
   const std::string ctx = context + ": cannot write attribute " + name;
   const hsize_t dim = n;
   Id space(check(n == 1 && scalar ? H5Screate(H5S_SCALAR) : H5Screate_simple(1, &dim, nullptr), ctx), H5Sclose);
-  Id at(check(H5Acreate2(obj, name.c_str(), H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT), ctx), H5Aclose);
-  check_status(H5Awrite(at, H5T_NATIVE_DOUBLE, v), ctx);
+  Id at(check(H5Acreate2(obj, name.c_str(), file_type, space, H5P_DEFAULT, H5P_DEFAULT), ctx), H5Aclose);
+  check_status(H5Awrite(at, mem_type, v), ctx);
   at.close(ctx);
   space.close(ctx);
+}
+}  // namespace
+
+void attr_doubles(hid_t obj, const std::string& name, const double* v, std::size_t n, const std::string& context,
+                  bool scalar) {
+  numeric_attr(obj, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, v, n, scalar, context);
 }
 
 void attr_double(hid_t obj, const std::string& name, double v, const std::string& context) {
@@ -325,22 +333,11 @@ void attr_double(hid_t obj, const std::string& name, double v, const std::string
 }
 
 void attr_ints(hid_t obj, const std::string& name, const int* v, std::size_t n, const std::string& context, bool scalar) {
-  const std::string ctx = context + ": cannot write attribute " + name;
-  const hsize_t dim = n;
-  Id space(check(n == 1 && scalar ? H5Screate(H5S_SCALAR) : H5Screate_simple(1, &dim, nullptr), ctx), H5Sclose);
-  Id at(check(H5Acreate2(obj, name.c_str(), H5T_STD_I32LE, space, H5P_DEFAULT, H5P_DEFAULT), ctx), H5Aclose);
-  check_status(H5Awrite(at, H5T_NATIVE_INT, v), ctx);
-  at.close(ctx);
-  space.close(ctx);
+  numeric_attr(obj, name, H5T_STD_I32LE, H5T_NATIVE_INT, v, n, scalar, context);
 }
 
 void attr_int64(hid_t obj, const std::string& name, long long v, const std::string& context) {
-  const std::string ctx = context + ": cannot write attribute " + name;
-  Id space(check(H5Screate(H5S_SCALAR), ctx), H5Sclose);
-  Id at(check(H5Acreate2(obj, name.c_str(), H5T_STD_I64LE, space, H5P_DEFAULT, H5P_DEFAULT), ctx), H5Aclose);
-  check_status(H5Awrite(at, H5T_NATIVE_LLONG, &v), ctx);
-  at.close(ctx);
-  space.close(ctx);
+  numeric_attr(obj, name, H5T_STD_I64LE, H5T_NATIVE_LLONG, &v, 1, true, context);
 }
 
 // ---- reading ----

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "dustcake/core/format.hpp"
 #include "dustcake/io/atomic_file.hpp"
 
 namespace dustcake::io {
@@ -16,17 +17,6 @@ const char* palette(std::size_t i) {
   return c[i % 8];
 }
 
-std::string esc(const std::string& s) {
-  std::string o;
-  for (char ch : s) {
-    if (ch == '<') o += "&lt;";
-    else if (ch == '>') o += "&gt;";
-    else if (ch == '&') o += "&amp;";
-    else if (ch == '"') o += "&quot;";
-    else o += ch;
-  }
-  return o;
-}
 
 std::string num(double v) {
   char b[32];
@@ -127,7 +117,7 @@ std::string render_svg(const PlotSpec& spec) {
   o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H << "\" viewBox=\"0 0 " << W
     << " " << H << "\" font-family=\"sans-serif\" font-size=\"12\">\n";
   o << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  o << "<text x=\"" << (L + right) / 2 << "\" y=\"22\" text-anchor=\"middle\" font-size=\"14\">" << esc(spec.title) << "</text>\n";
+  o << "<text x=\"" << (L + right) / 2 << "\" y=\"22\" text-anchor=\"middle\" font-size=\"14\">" << xml_escape(spec.title) << "</text>\n";
   o << "<clipPath id=\"plotarea\"><rect x=\"" << L << "\" y=\"" << T << "\" width=\"" << right - L << "\" height=\""
     << bottom - T << "\"/></clipPath>\n";
   // shaded x ranges, behind everything
@@ -150,10 +140,10 @@ std::string render_svg(const PlotSpec& spec) {
   }
   o << "<rect class=\"frame\" x=\"" << L << "\" y=\"" << T << "\" width=\"" << right - L << "\" height=\"" << bottom - T
     << "\" fill=\"none\" stroke=\"black\"/>\n";
-  o << "<text x=\"" << (L + right) / 2 << "\" y=\"" << H - 18 << "\" text-anchor=\"middle\">" << esc(spec.xlabel)
+  o << "<text x=\"" << (L + right) / 2 << "\" y=\"" << H - 18 << "\" text-anchor=\"middle\">" << xml_escape(spec.xlabel)
     << "</text>\n";
   o << "<text transform=\"translate(18," << (T + bottom) / 2 << ") rotate(-90)\" text-anchor=\"middle\">"
-    << esc(spec.ylabel) << "</text>\n";
+    << xml_escape(spec.ylabel) << "</text>\n";
   o << "<g clip-path=\"url(#plotarea)\">\n";
   for (std::size_t k = 0; k < spec.series.size(); ++k) {
     const auto& s = spec.series[k];
@@ -228,14 +218,14 @@ std::string render_svg(const PlotSpec& spec) {
         else
           o << "<circle cx=\"18\" cy=\"" << ly - 4 << "\" r=\"3\" fill=\"" << col << "\"/>\n";
       }
-      o << "<text x=\"38\" y=\"" << ly << "\">" << esc(s.label) << "</text>\n";
+      o << "<text x=\"38\" y=\"" << ly << "\">" << xml_escape(s.label) << "</text>\n";
       ly += 16;
     }
     for (const auto& sp : spec.x_spans) {
       if (sp.label.empty()) continue;
       o << "<rect x=\"4\" y=\"" << ly - 10 << "\" width=\"28\" height=\"12\" fill=\"" << sp.color << "\" fill-opacity=\""
         << sp.opacity * 2 << "\"/>\n";
-      o << "<text x=\"38\" y=\"" << ly << "\">" << esc(sp.label) << "</text>\n";
+      o << "<text x=\"38\" y=\"" << ly << "\">" << xml_escape(sp.label) << "</text>\n";
       ly += 16;
     }
     o << "</g>\n";
