@@ -2,7 +2,8 @@
 # AddressSanitizer + UndefinedBehaviorSanitizer build of everything (build-sanitize/: -O1 -g1, assertions on,
 # e.g. Eigen's bounds checks) and a run of its tests:
 #   scripts/sanitize.sh            the whole default suite (ctest -LE validation)
-#   scripts/sanitize.sh --ci       the part CI runs: the reader, core, io and table tests and the fuzz replay
+#   scripts/sanitize.sh --ci       the part CI runs (scripts/test.sh): the unit tests of tests/core, io, tables,
+#                                  support and the aggregate file tests, the reader's tests and the fuzz replay
 #                                  (docs/ARCHITECTURE.md "Testing conventions" gives the timings)
 #   scripts/sanitize.sh [--ci] -- EXTRA_CTEST_ARGS
 # Any sanitizer report fails the test that triggered it (halt_on_error, -fno-sanitize-recover=undefined).
@@ -35,9 +36,11 @@ export ASAN_OPTIONS="detect_leaks=1:allocator_may_return_null=1:halt_on_error=1:
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 export LSAN_OPTIONS="suppressions=$PWD/tests/fuzz/lsan.supp:print_suppressions=0"
 if [ "$SUBSET" = ci ]; then
-  # Test names: the reader's own tests, the fuzz replay, and the unit tests of core/, io/ and tables/.
-  ctest --test-dir build-sanitize --output-on-failure -j "$JOBS" -LE validation \
-        -R '^(reader|seal|table|grid|fits?|miluphcuda|json|units|material|format|write faults|temporaries|hdf5|approx)' "$@"
+  # By source file (doctest -sf), in one process each; then the reader's CTest entries (fuzz replay, Fortran check).
+  build-sanitize/tests/dustcake_tests \
+    -sf='*tests/core/*,*tests/io/*,*tests/tables/*,*tests/support/*,*tests/aggregate/test_io*,*tests/aggregate/test_view*'
+  build-sanitize/tests/reader/dustcake_reader_tests
+  ctest --test-dir build-sanitize --output-on-failure -j "$JOBS" -R '^reader\.' "$@"
 else
   ctest --test-dir build-sanitize --output-on-failure -j "$JOBS" -LE validation "$@"
 fi

@@ -1,8 +1,16 @@
 #!/usr/bin/env bash
-# Installs dependencies, builds, and runs the default test suite (everything except the 'validation' label).
+# Installs dependencies, builds, and runs the default test suite (everything except the 'validation' label),
+# then the sanitizer part: an AddressSanitizer + UBSan build of the test binaries running the reader, core, io,
+# table and aggregate-file tests and the fuzz replay (scripts/sanitize.sh --ci). SANITIZE=full runs the whole
+# default suite under the sanitizers instead, SANITIZE=off skips them. Timings: docs/ARCHITECTURE.md.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 bash scripts/build.sh
 # Default suite: everything but the long validation runs (`ctest --test-dir build -L validation` runs those).
 ctest --test-dir build --output-on-failure -j "$(nproc)" -LE validation "$@"
+case "${SANITIZE:-ci}" in
+  off) ;;
+  full) bash scripts/sanitize.sh ;;
+  *) bash scripts/sanitize.sh --ci ;;
+esac
