@@ -170,6 +170,18 @@ double Jkr::cycle_energy() const {
   return elastic_energy(a0 * x_rupture(), a0, R, Fc) - elastic_energy(a0 * x_snap_in(), a0, R, Fc);
 }
 
+double pulloff_overlap_load_controlled(const Jkr& j) {
+  return -overlap_of_radius(j.a0 * x_max_tension(), j.a0, j.R);
+}
+
+double breaking_energy_load_controlled(const Jkr& j) {
+  return elastic_energy(j.a0 * x_max_tension(), j.a0, j.R, j.Fc) - elastic_energy(j.a0, j.a0, j.R, j.Fc);
+}
+
+double cycle_energy_load_controlled(const Jkr& j) {
+  return elastic_energy(j.a0 * x_max_tension(), j.a0, j.R, j.Fc) - elastic_energy(j.a0 * x_snap_in(), j.a0, j.R, j.Fc);
+}
+
 double loaded_contact_radius(double F, double gamma, double R, double E_star) {
   const double w = 6.0 * pi * gamma * R;  // 3 pi (2 gamma) R
   const double disc = w * w + 2.0 * w * F;  // (6 pi gamma R)^2 + 12 pi gamma R F

@@ -81,6 +81,17 @@ struct Jkr {
 /// Loaded contact radius a^3 = (3R/4E*)[F + 6 pi gamma R + sqrt((6 pi gamma R)^2 + 12 pi gamma R F)] [m]
 /// (PD08 eq. 4.6/4.8). F >= -(3/2) pi gamma R.
 double loaded_contact_radius(double F, double gamma, double R, double E_star);
+/// Rupture at the load-controlled pull-off point (LAMMPS 29 Sep 2021 `pair_style granular jkr`): the contact
+/// breaks at delta = -delta_p, delta_p = a_p^2/(3R) with a_p = a0 4^(-1/3) = a0 x_max_tension() (F = -Fc there),
+/// instead of -delta_c. LAMMPS writes it as a_p = (9 pi gamma R^2/(4 E*))^(1/3), delta_p = a_p^2/R - 2 sqrt(pi gamma
+/// a_p/E*), the JKR overlap at a_p; with pi gamma/E* = 4 a_p^3/(9 R^2) that is -a_p^2/(3R) [m] (magnitude).
+double pulloff_overlap_load_controlled(const Jkr& jkr);
+/// Energy to separate a resting contact that ruptures at -delta_p: U(a_p) - U(a0) along the JKR curve [J].
+double breaking_energy_load_controlled(const Jkr& jkr);
+/// Energy lost in one cycle formed at delta = 0 (x = (2/3)^(2/3)) and broken at -delta_p: U(a_p) - U(a_touch)
+/// = 0.46201 Fc delta_c [J]; the undamped head-on sticking threshold of that rule.
+double cycle_energy_load_controlled(const Jkr& jkr);
+
 /// PD08 eq. 4.4: p(r) = (6Fc/pi a0^2)(a/a0)(1-r^2/a^2)^(1/2) - (2Fc/pi a0^2)(a/a0)^(-1/2)(1-r^2/a^2)^(-1/2) [Pa].
 double contact_pressure(double r, double a, double a0, double Fc);
 

@@ -60,4 +60,12 @@ PairProperties pair_properties(const Material& m, double r0, Geometry g, const P
   return pair_properties(m, r0, m, g == Geometry::sphere_sphere ? r0 : std::numeric_limits<double>::infinity(), opt);
 }
 
+CoulombCoefficients coulomb_coefficients(const PairProperties& p) {
+  CoulombCoefficients c;
+  c.mu_s = p.k_s * p.xi_slide / (2.0 * p.jkr.Fc);
+  c.mu_roll = p.k_r * p.xi_roll / (2.0 * p.jkr.Fc);
+  c.mu_twist = p.k_t * p.phi_twist / (2.0 * p.jkr.Fc);
+  return c;
+}
+
 }  // namespace dustcake::contact

@@ -54,4 +54,13 @@ PairProperties pair_properties(const Material& m1, double r1, const Material& m2
 /// Convenience: equal spheres or sphere-on-flat of one material and radius r0.
 PairProperties pair_properties(const Material& m, double r0, Geometry g, const PairOptions& opt = {});
 
+/// The Coulomb coefficients of load-dependent caps mu |F_ne + 2 Fc| (LAMMPS 29 Sep 2021 `pair_style granular`)
+/// that equal Wada's load-independent limits k x_crit at zero load (F_ne = 0): mu_s = k_s xi_s,crit/(2 Fc),
+/// mu_roll = k_r xi_crit/(2 Fc), mu_twist = k_t phi_crit/(2 Fc) [m]. The LAMMPS mapping and the engine's
+/// LAMMPS-equivalent sub-models both take them from here.
+struct CoulombCoefficients {
+  double mu_s = 0, mu_roll = 0, mu_twist = 0;  ///< [1], [1], [m]
+};
+CoulombCoefficients coulomb_coefficients(const PairProperties& p);
+
 }  // namespace dustcake::contact

@@ -54,6 +54,14 @@ double weak_damping_constant(double mu, double k, double decay, double periods) 
   return mu * std::log(1.0 / (1.0 - decay)) / (periods * vibration_period(mu, k));
 }
 
+double viscoelastic_damping_constant(double T_vis, double E_star, double nu) {
+  if (!(T_vis > 0.0))
+    throw InputError("viscoelastic damping: material viscoelastic_time", format_number(T_vis) + " s",
+                     "> 0 s (set viscoelastic_time in the material, or use --damping none|pd08)");
+  if (!(nu > 0.0)) throw InputError("viscoelastic damping: Poisson ratio", format_number(nu), "> 0");
+  return 2.0 * T_vis * E_star / (nu * nu);
+}
+
 double sphere_volume(double r) { return 4.0 / 3.0 * pi * r * r * r; }
 double sphere_mass(double r, double rho) { return sphere_volume(r) * rho; }
 

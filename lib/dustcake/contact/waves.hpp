@@ -32,6 +32,10 @@ double vibration_period(double mu, double k);
 /// energy is gone after `periods` periods: E ~ exp(-c t / mu)  =>  c = mu ln(1/(1-decay)) / (periods T) [kg/s].
 double weak_damping_constant(double mu, double k, double decay = 0.95, double periods = 100.0);
 
+/// Viscoelastic damping constant c_vis = 2 T_vis E* / nu^2 of F = -c_vis a d delta/dt (Krijt et al. 2013, as
+/// in the public DustSimulation code) [kg m^-1 s^-1]; T_vis the viscoelastic time [s], nu the Poisson ratio.
+double viscoelastic_damping_constant(double T_vis, double E_star, double nu);
+
 /// Mass of a sphere of radius r and density rho [kg].
 double sphere_mass(double r, double rho);
 /// Volume of a sphere [m^3].
