@@ -35,12 +35,7 @@ void DampingPd08::precompute(int pt, const contact::PairProperties& p) {
 }
 
 void DampingViscoelastic::precompute(int pt, const contact::PairProperties& p) {
-  if (!(p.viscoelastic_time > 0.0)) {
-    throw InputError("viscoelastic damping: material viscoelastic_time", format_number(p.viscoelastic_time) + " s",
-                     "> 0 s (set viscoelastic_time in the material, or use --damping none|pd08)");
-  }
-  if (!(p.nu > 0.0)) throw InputError("viscoelastic damping: Poisson ratio", format_number(p.nu), "> 0");
-  store(m_c, pt, 2.0 * p.viscoelastic_time * p.jkr.E_star / (p.nu * p.nu));
+  store(m_c, pt, contact::viscoelastic_damping_constant(p.viscoelastic_time, p.jkr.E_star, p.nu));
 }
 
 // ---------------------------------------------------------------- rolling

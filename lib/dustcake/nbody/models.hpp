@@ -148,7 +148,7 @@ class TwistingWada final : public TangentialModel {
   void compute(int pt, const ContactGeometry& g, const ContactState& s, TangentialResult& out) const override;
   double energy(int pt, const ContactGeometry& g, const ContactState& s) const override;
   void advance(const ContactGeometry& g, ContactState& s, double dt) const override;
-  double angle(const ContactState& s) const { return s.hist[m_offset]; }
+  double angle(const ContactState& s) const override { return s.hist[m_offset]; }
 
  private:
   std::vector<double> m_k, m_crit;

@@ -4,7 +4,7 @@
 #include <limits>
 
 #include "dustcake/core/error.hpp"
-#include "dustcake/lammps/mapping.hpp"
+#include "dustcake/contact/pair.hpp"
 #include "dustcake/nbody/models.hpp"
 
 namespace dustcake::nbody {
@@ -46,7 +46,7 @@ inline double f_ncrit(double fn, double Fc) { return std::abs(fn + 2.0 * Fc); }
 void NormalJkrLammps::precompute(int pt, const contact::PairProperties& p) {
   check_order(m_jkr.size(), pt);
   m_jkr.push_back(p.jkr);
-  m_pulloff.push_back(lammps::lammps_pulloff_distance(p.jkr));
+  m_pulloff.push_back(contact::pulloff_overlap_load_controlled(p.jkr));
 }
 
 double NormalJkrLammps::onset_overlap(int) const {
@@ -65,7 +65,7 @@ void NormalJkrLammps::evaluate(int pt, double delta, double& a, double& Fn) cons
 void SlidingLinearHistory::precompute(int pt, const contact::PairProperties& p) {
   check_order(m_k.size(), pt);
   m_k.push_back(p.k_s);
-  m_mu.push_back(lammps::coulomb_coefficients(p).mu_s);
+  m_mu.push_back(contact::coulomb_coefficients(p).mu_s);
   m_Fc.push_back(p.jkr.Fc);
 }
 
@@ -101,7 +101,7 @@ double SlidingLinearHistory::energy(int pt, const ContactGeometry&, const Contac
 void RollingSds::precompute(int pt, const contact::PairProperties& p) {
   check_order(m_k.size(), pt);
   m_k.push_back(p.k_r);
-  m_mu.push_back(lammps::coulomb_coefficients(p).mu_roll);
+  m_mu.push_back(contact::coulomb_coefficients(p).mu_roll);
   m_Fc.push_back(p.jkr.Fc);
   m_R.push_back(p.jkr.R);
 }
@@ -136,7 +136,7 @@ double RollingSds::energy(int pt, const ContactGeometry&, const ContactState& s)
 void TwistingSds::precompute(int pt, const contact::PairProperties& p) {
   check_order(m_k.size(), pt);
   m_k.push_back(p.k_t);
-  m_mu.push_back(lammps::coulomb_coefficients(p).mu_twist);
+  m_mu.push_back(contact::coulomb_coefficients(p).mu_twist);
   m_Fc.push_back(p.jkr.Fc);
 }
 

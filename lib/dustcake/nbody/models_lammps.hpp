@@ -3,9 +3,9 @@
 //   jkr E eta_n0 nu gamma damping velocity tangential linear_history k_t 0 mu_s
 //   rolling sds k_roll 0 mu_roll twisting sds k_twist 0 mu_twist
 // as written by the exporter (lib/dustcake/lammps/mapping.hpp), so that the embedded engine and lmp run the
-// same problem (../shared/lammps.md section 3; docs/engine.md, "LAMMPS-equivalent sub-models"). Every
-// constant comes from contact::PairProperties, lammps::lammps_pulloff_distance and
-// lammps::coulomb_coefficients (the same functions the exporter calls); nothing is re-derived.
+// same problem (docs/lammps.md; docs/engine.md, "LAMMPS-equivalent sub-models"). Every constant comes from
+// contact::PairProperties, contact::pulloff_overlap_load_controlled and contact::coulomb_coefficients (the
+// same functions the exporter calls); nothing is re-derived.
 //
 // Vector conventions follow LAMMPS's pair_granular.cpp (2021) with its normal n_L = -n (from j to i):
 // relrot = w_i - w_j; the histories are projected into the current tangent plane every step and rescaled to
@@ -21,7 +21,7 @@ namespace dustcake::nbody {
 /// `jkr/lammps-2021`: the JKR curve of `jkr` (contact::radius_of_overlap, contact::force_of_radius,
 /// contact::Jkr::energy), formed only for r < R_i + R_j strictly (delta > 0: onset_overlap is the smallest
 /// positive double) and broken at r > R_i + R_j + delta_p, delta_p = a_p^2/(3R), a_p = a0 4^(-1/3)
-/// (lammps::lammps_pulloff_distance; the load-controlled pull-off point, F = -Fc there).
+/// (contact::pulloff_overlap_load_controlled; the load-controlled pull-off point, F = -Fc there).
 class NormalJkrLammps final : public NormalModel {
  public:
   std::string_view keyword() const override { return "jkr/lammps-2021"; }

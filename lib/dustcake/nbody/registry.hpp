@@ -1,7 +1,9 @@
 #pragma once
-// The single keyword -> sub-model table of the N-body engine (rows live in registry.cpp), and the
-// configuration that names one sub-model per kind. Physics is chosen here at run time; there is no
-// preprocessor switch anywhere.
+// The single keyword -> sub-model table of the N-body engine (rows live in registry.cpp), the configuration
+// that names one sub-model per kind, and the named presets. Physics is chosen here at run time; there is no
+// preprocessor switch anywhere, and no sub-model keyword is tested outside this registry: what a sub-model
+// means elsewhere (its LAMMPS form, the closed-form sticking threshold it implies) is a column of its row.
+#include <array>
 #include <functional>
 #include <memory>
 #include <string>
@@ -10,22 +12,43 @@
 #include "dustcake/contact/pair.hpp"
 #include "dustcake/nbody/submodel.hpp"
 
+namespace dustcake {
+struct Material;
+}
+
 namespace dustcake::nbody {
 
-/// Names one sub-model per kind, plus the closed-form conventions used to build the pair properties.
+/// Every kind, in slot order (the order of the CLI options, the describe() text and the checkpoints).
+inline constexpr std::array<Kind, 6> kKinds = {Kind::normal,  Kind::damping,  Kind::rolling,
+                                               Kind::sliding, Kind::twisting, Kind::asperity};
+
+/// Names one sub-model per kind (keyed by Kind), plus the closed-form conventions used to build the pair
+/// properties. A default-constructed ModelConfig is the `elastic` preset (JKR with the three Wada springs, no
+/// damping, no asperities); the commands default to the `default` preset, the paper's model.
 struct ModelConfig {
-  std::string normal = "jkr";       //!< normal: jkr | jkr/lammps-2021
-  std::string damping = "none";     //!< damping: none | pd08 | viscoelastic
-  std::string rolling = "wada";     //!< rolling: wada | none | sds
-  std::string sliding = "wada";     //!< sliding: wada | none | linear_history
-  std::string twisting = "wada";    //!< twisting: wada | none | sds
-  std::string asperity = "none";    //!< asperity: pd08 | none
+  std::array<std::string, kKinds.size()> keywords{"jkr", "none", "wada", "wada", "wada", "none"};
   contact::PairOptions pair_options;  //!< twisting modulus, rolling critical, eq. 4.9 prefactor
   double damping_decay = 0.95;      //!< pd08: fraction of the vibration energy removed ...
   double damping_periods = 100.0;   //!< ... within this many normal periods (PD08 eq. 4.11)
 
-  /// All sub-models off except the normal one (for tests of the bare JKR contact).
+  std::string& operator[](Kind k) { return keywords[static_cast<std::size_t>(k)]; }
+  const std::string& operator[](Kind k) const { return keywords[static_cast<std::size_t>(k)]; }
+  bool operator==(const ModelConfig&) const = default;
+
+  /// All sub-models off except the normal one (the `jkr-only` preset; tests of the bare JKR contact).
   static ModelConfig normal_only();
+};
+
+/// How LAMMPS 29 Sep 2021 `pair_style granular` (the Debian lmp) carries a sub-model over.
+struct LammpsForm {
+  enum class Status {
+    same,         ///< LAMMPS runs exactly this sub-model (the lammps-2021 family of the engine)
+    substituted,  ///< LAMMPS runs the engine's sub-model `keyword` instead (its own rules; `note` says how)
+    none,         ///< LAMMPS has no such form: an --engine lammps run refuses it (or drops it, see lammps/)
+  };
+  Status status = Status::none;
+  std::string keyword;  ///< the engine keyword LAMMPS is equivalent to (same: the row's own keyword)
+  std::string note;     ///< substituted: what differs; none: why
 };
 
 /// One row of the registry.
@@ -34,24 +57,47 @@ struct RegistryEntry {
   Kind kind;                                     ///< which slot it fills
   std::function<std::unique_ptr<SubModel>(const ModelConfig&)> create;
   std::string description;                       ///< one line, with the citation
+  LammpsForm lammps;                             ///< its LAMMPS form
+  /// Normal models: energy lost in one touch -> rupture cycle of a pair (the undamped head-on sticking
+  /// threshold 1/2 mu v^2 = E) [J].
+  std::function<double(const contact::PairProperties&)> cycle_energy;
+  /// Asperity models that set the sticking threshold themselves: the closed-form v_crit [m/s].
+  std::function<double(const contact::PairProperties&)> sticking_velocity;
 };
 
 /// A named set of keywords, one per kind (CLI `--model NAME`).
 struct ModelPreset {
   std::string name, description;
-  std::string normal, damping, rolling, sliding, twisting, asperity;
+  std::array<std::string, kKinds.size()> keywords;
 };
-/// The presets: "default" and "lammps-2021" (the LAMMPS-equivalent set, docs/engine.md).
+/// The presets, in this order: "default" (the paper's model), "lammps-2021" (the LAMMPS-equivalent set),
+/// "jkr-only", "elastic" (docs/engine.md "Presets").
 const std::vector<ModelPreset>& model_presets();
-/// Sets the six keywords of `cfg` from preset `name`; throws InputError listing the presets.
+/// Names of the presets, "a|b|c".
+std::string preset_names();
+/// Sets the six keywords of `cfg` from preset `name`; throws InputError naming --model and the presets.
 void apply_preset(const std::string& name, ModelConfig& cfg);
+/// The configuration of preset `name` for grains of `material`: as apply_preset, except that the paper's
+/// plastic asperities are switched off for a material without a calibrated eps (asperity_epsilon = 0),
+/// as the table build does (the asperity model needs eps > 0).
+ModelConfig preset_for(const std::string& name, const Material& material);
 
 /// All rows, in table order.
 const std::vector<RegistryEntry>& registry();
+/// The row (kind, keyword); throws InputError naming the kind's option and listing its keywords.
+const RegistryEntry& registry_entry(Kind kind, const std::string& keyword);
 /// Creates the sub-model (kind, keyword); throws InputError listing the keywords of that kind.
 std::unique_ptr<SubModel> create_submodel(Kind kind, const std::string& keyword, const ModelConfig& cfg);
 /// Keywords of one kind, "a|b|c".
 std::string keywords_of(Kind kind);
+/// "normal=jkr damping=none ..." (provenance, run keys, the CLI's text output).
+std::string describe(const ModelConfig& cfg);
+
+/// The closed-form critical sticking velocity matching the sub-models of `cfg` for a pair [m/s]: the asperity
+/// model's own (PD08 eq. 4.10 root, contact::v_crit_asperity) when it sets one, else sqrt(2 E_cycle/mu) with
+/// the normal model's cycle energy (dustcake's JKR: 0.93550 Fc delta_c; jkr/lammps-2021: 0.46201 Fc delta_c).
+/// Damping is not in it (weak damping shifts it by < 1 %, docs/validation.md).
+double sticking_velocity(const ModelConfig& cfg, const contact::PairProperties& pair);
 
 /// The composed contact model: one sub-model per kind, their history offsets, and the pair-type table.
 class ContactModel {
@@ -73,9 +119,12 @@ class ContactModel {
   /// Initialises the sub-model history of a new contact.
   void init_contact(ContactState& s) const;
   /// "normal=jkr damping=none ..." for provenance.
-  std::string describe() const;
+  std::string describe() const { return nbody::describe(m_cfg); }
 
  private:
+  /// The sub-models in slot order (kKinds).
+  std::array<SubModel*, kKinds.size()> slots() const;
+
   ModelConfig m_cfg;
   std::unique_ptr<NormalModel> m_normal;
   std::unique_ptr<DampingModel> m_damping;

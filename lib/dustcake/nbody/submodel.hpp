@@ -120,6 +120,9 @@ class TangentialModel : public SubModel {
   /// Effective stiffness and mass factor for the time step: returns k [N/m] of the fastest mode (0: none).
   virtual double stiffness(int /*pt*/) const { return 0.0; }
   virtual bool active() const { return true; }
+  /// The rotation angle the sub-model stores for a contact (Wada twisting: the twisting angle, written into
+  /// aggregate snapshots as contact_twist) [rad]; 0 for sub-models that keep none.
+  virtual double angle(const ContactState&) const { return 0.0; }
 };
 
 /// Energy removed at contact formation from the pair's relative normal kinetic energy.
