@@ -178,11 +178,18 @@ class System {
   /// Affine rescaling of the box about its centre by `factor` in every periodic direction; positions are
   /// remapped with it (x -> c + factor (x - c)), velocities are kept (isotropic compression).
   void scale_periodic_box(double factor);
+  /// The same with one factor per axis (a diagonal deformation: uniaxial stretch, pure shear); factors of open
+  /// directions are ignored.
+  void scale_periodic_box(const Eigen::Vector3d& factors);
   /// x_j - x_i, minimum image in periodic directions [m].
   Eigen::Vector3d separation(int i, int j) const { return m_box.min_image(m_x[j] - m_x[i]); }
   /// Virial pressure P = (1/3V) [sum m v^2 + sum_contacts r_ij . F_ij] over the free grains and grain-grain
   /// contacts (r_ij = x_i - x_j minimum image, F_ij the force on i), V = the box volume [Pa].
   double virial_pressure() const;
+  /// The diagonal of the virial stress tensor, sigma_kk = (1/V) [sum m v_k^2 + sum_contacts r_ij,k F_ij,k] over the
+  /// same grains and contacts (compressive positive, as LAMMPS's compute pressure; its trace / 3 is
+  /// virial_pressure() up to round-off) [Pa].
+  Eigen::Vector3d virial_stress() const;
 
  private:
   struct Event {
