@@ -6,26 +6,33 @@
 
 #include "dustcake/contact/sticking.hpp"
 #include "dustcake/contact/tangential.hpp"
-#include "dustcake/nbody/models.hpp"
 
 namespace dustcake::experiments {
 
-nbody::ModelConfig pd08_model() {
-  nbody::ModelConfig m;
-  m.normal = "jkr";
-  m.damping = "pd08";
-  m.rolling = m.sliding = m.twisting = "wada";
-  m.asperity = "pd08";
-  return m;
+aggregate::Aggregate equal_grains(const std::vector<Eigen::Vector3d>& x, double r, const std::string& material) {
+  aggregate::Aggregate a;
+  a.position = x;
+  a.radius.assign(x.size(), r);
+  a.material.assign(x.size(), 0);
+  a.materials = {material};
+  return a;
+}
+
+long grain_contacts(const nbody::System& sys) {
+  long cc = 0;
+  for (const auto& c : sys.contacts())
+    if (!c.wall()) ++cc;
+  return cc;
+}
+
+double grain_volume(const std::vector<double>& radius) {
+  double vol = 0;
+  for (double r : radius) vol += 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  return vol;
 }
 
 void store_model(Checkpoint& c, const nbody::ModelConfig& m) {
-  c.set("model.normal", m.normal);
-  c.set("model.damping", m.damping);
-  c.set("model.rolling", m.rolling);
-  c.set("model.sliding", m.sliding);
-  c.set("model.twisting", m.twisting);
-  c.set("model.asperity", m.asperity);
+  for (nbody::Kind k : nbody::kKinds) c.set("model." + std::string(nbody::to_string(k)), m[k]);
   c.set("model.twisting_modulus", std::string(contact::to_string(m.pair_options.twisting_modulus)));
   c.set("model.rolling_critical", std::string(contact::to_string(m.pair_options.rolling_critical)));
   c.set("model.hertz_prefactor", std::string(contact::to_string(m.pair_options.hertz_prefactor)));
@@ -36,12 +43,7 @@ void store_model(Checkpoint& c, const nbody::ModelConfig& m) {
 
 nbody::ModelConfig load_model(const Checkpoint& c) {
   nbody::ModelConfig m;
-  m.normal = c.string("model.normal");
-  m.damping = c.string("model.damping");
-  m.rolling = c.string("model.rolling");
-  m.sliding = c.string("model.sliding");
-  m.twisting = c.string("model.twisting");
-  m.asperity = c.string("model.asperity");
+  for (nbody::Kind k : nbody::kKinds) m[k] = c.string("model." + std::string(nbody::to_string(k)));
   m.pair_options.twisting_modulus = contact::parse_twisting_modulus(c.string("model.twisting_modulus"));
   m.pair_options.rolling_critical = contact::parse_rolling_critical(c.string("model.rolling_critical"));
   m.pair_options.hertz_prefactor = contact::parse_hertz_prefactor(c.string("model.hertz_prefactor"));
@@ -67,12 +69,12 @@ aggregate::Aggregate snapshot(const nbody::System& sys, const aggregate::Aggrega
     double twist;
   };
   std::vector<C> cs;
-  const auto* tw = dynamic_cast<const nbody::TwistingWada*>(&sys.model().twisting());
+  const nbody::TangentialModel& twisting = sys.model().twisting();
   for (const auto& c : sys.contacts()) {
     if (c.wall()) continue;
     const int i = index[static_cast<std::size_t>(c.i)], j = index[static_cast<std::size_t>(c.j)];
     if (i < 0 || j < 0) continue;
-    const double phi = tw ? tw->angle(c.s) : 0.0;
+    const double phi = twisting.angle(c.s);
     if (i < j)
       cs.push_back({i, j, c.s.n1, c.s.n2, phi});
     else

@@ -1,6 +1,5 @@
 #pragma once
-// Helpers shared by the experiments: the default engine configuration of the PD08 experiments, model
-// configuration <-> checkpoint, engine state -> aggregate snapshot, cross-section measures. SI units.
+// Helpers shared by the experiments: equal grains, model configuration <-> checkpoint, engine state -> aggregate snapshot, cross-section measures. SI units.
 #include <Eigen/Core>
 #include <vector>
 
@@ -11,8 +10,13 @@
 
 namespace dustcake::experiments {
 
-/// The full PD08 model: JKR, weak damping (eq. 4.11), Wada07 rolling/sliding/twisting, plastic asperities.
-nbody::ModelConfig pd08_model();
+/// Equal grains of radius r and one material at the positions x, no contacts listed.
+aggregate::Aggregate equal_grains(const std::vector<Eigen::Vector3d>& x, double r, const std::string& material);
+
+/// Grain-grain contacts of a system (flat-wall contacts left out).
+long grain_contacts(const nbody::System& sys);
+/// Total volume of spheres of these radii [m^3].
+double grain_volume(const std::vector<double>& radius);
 
 void store_model(Checkpoint& c, const nbody::ModelConfig& m);
 nbody::ModelConfig load_model(const Checkpoint& c);

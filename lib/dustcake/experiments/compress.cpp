@@ -28,7 +28,7 @@ AreaMode parse_area_mode(const std::string& s) {
 }
 std::string to_string(AreaMode a) { return a == AreaMode::initial ? "initial" : "current"; }
 
-CompressSetup::CompressSetup() : model(pd08_model()) {}
+CompressSetup::CompressSetup() { nbody::apply_preset("default", model); }
 
 MaxFilter::MaxFilter(int n) {
   if (n < 1) throw InputError("filter length", std::to_string(n), ">= 1");
@@ -77,43 +77,151 @@ Compression::Compression(const aggregate::Aggregate& cake, const CompressSetup& 
   build(cake);
 }
 
-void Compression::build(const aggregate::Aggregate& cake) {
+WallPlan plan_walls(const aggregate::Aggregate& cake, const CompressSetup& s) {
   const std::size_t n = cake.size();
-  m_r0 = 0;
-  for (double r : cake.radius) m_r0 += r;
-  m_r0 /= static_cast<double>(n);
-  for (std::size_t i = 0; i < n; ++i) m_free.push_back(static_cast<int>(i));
-  const CrossSection cs0 = cross_section(cake.position, cake.radius, m_free);
-  m_A0 = cs0.hull;
+  WallPlan p;
+  p.grains = n;
+  for (double r : cake.radius) p.r0 += r;
+  p.r0 /= static_cast<double>(n);
+  std::vector<int> all(n);
+  for (std::size_t i = 0; i < n; ++i) all[i] = static_cast<int>(i);
+  const CrossSection cs0 = cross_section(cake.position, cake.radius, all);
+  p.hull0 = cs0.hull;
+  p.gyration0 = cs0.gyration;
   if (cake.cut.kind == "cylinder") {
-    m_axis = Eigen::Vector2d(cake.cut.centre.x(), cake.cut.centre.y());
-    m_S0 = std::numbers::pi * 0.25 * cake.cut.diameter * cake.cut.diameter;
-    m_Rin = m_setup.inner_radius > 0 ? m_setup.inner_radius : 0.5 * cake.cut.diameter - m_r0;
+    p.axis = Eigen::Vector2d(cake.cut.centre.x(), cake.cut.centre.y());
+    p.S0 = std::numbers::pi * 0.25 * cake.cut.diameter * cake.cut.diameter;
+    p.inner_radius = s.inner_radius > 0 ? s.inner_radius : 0.5 * cake.cut.diameter - p.r0;
   } else {
-    m_axis = cs0.centroid;
-    m_S0 = cs0.hull;
-    m_Rin = m_setup.inner_radius > 0 ? m_setup.inner_radius : std::sqrt(cs0.hull / std::numbers::pi) - 2.0 * m_r0;
+    p.axis = cs0.centroid;
+    p.S0 = cs0.hull;
+    p.inner_radius = s.inner_radius > 0 ? s.inner_radius : std::sqrt(cs0.hull / std::numbers::pi) - 2.0 * p.r0;
   }
-  if (!(m_Rin > m_r0))
-    throw InputError("--inner-radius", format_number(m_Rin) + " m", "> the monomer radius " + format_number(m_r0) + " m");
+  if (!(p.inner_radius > p.r0))
+    throw InputError("--inner-radius", format_number(p.inner_radius) + " m", "> the monomer radius " + format_number(p.r0) + " m");
   // Wall positions: as close as possible without overlapping any grain (+ gap).
-  const double Rw = m_setup.wall_radius;
+  const double Rw = s.wall_radius;
   double z_top = -1e300, z_bot = 1e300;
   for (std::size_t i = 0; i < n; ++i) {
-    const auto& p = cake.position[i];
+    const auto& x = cake.position[i];
     const double r = cake.radius[i];
-    if (m_setup.walls == WallKind::grains) {
-      const double rho = std::hypot(p.x() - m_axis.x(), p.y() - m_axis.y());
-      const double reach = r + Rw + m_setup.wall_gap;
+    if (s.walls == WallKind::grains) {
+      const double rho = std::hypot(x.x() - p.axis.x(), x.y() - p.axis.y());
+      const double reach = r + Rw + s.wall_gap;
       if (rho >= reach) continue;
       const double dz = std::sqrt(reach * reach - rho * rho);
-      z_top = std::max(z_top, p.z() + dz);
-      z_bot = std::min(z_bot, p.z() - dz);
+      z_top = std::max(z_top, x.z() + dz);
+      z_bot = std::min(z_bot, x.z() - dz);
     } else {
-      z_top = std::max(z_top, p.z() + r + m_setup.wall_gap);
-      z_bot = std::min(z_bot, p.z() - r - m_setup.wall_gap);
+      z_top = std::max(z_top, x.z() + r + s.wall_gap);
+      z_bot = std::min(z_bot, x.z() - r - s.wall_gap);
     }
   }
+  p.z_top0 = z_top;
+  p.z_bottom0 = z_bot;
+  return p;
+}
+
+bool wall_sample_due(const CompressSetup& s, double ds, double F, double travel, long wall_contacts, MaxFilter& window,
+                     double& sum_F, long& n_F, bool& started, double& next_travel) {
+  window.push(F);
+  sum_F += F;
+  ++n_F;
+  if (!started && wall_contacts >= s.start_contacts) {
+    started = true;
+    next_travel = travel;
+  }
+  if (!(started && travel >= next_travel)) return false;
+  next_travel += ds;
+  return true;
+}
+
+std::pair<double, double> inner_filling_factor(const WallPlan& plan, const std::vector<Eigen::Vector3d>& x,
+                                               const std::vector<double>& r, double z_lo, double z_hi) {
+  const double Rin = plan.inner_radius, R2 = Rin - plan.r0;
+  double v1 = 0, v2 = 0;
+  for (std::size_t i = 0; i < plan.grains; ++i) {
+    const auto& p = x[i];
+    const double d = std::hypot(p.x() - plan.axis.x(), p.y() - plan.axis.y());
+    v1 += aggregate::sphere_cylinder_volume(r[i], d, p.z(), Rin, z_lo, z_hi);
+    v2 += aggregate::sphere_cylinder_volume(r[i], d, p.z(), R2, z_lo, z_hi);
+  }
+  const double h = z_hi - z_lo;
+  return {v1 / (std::numbers::pi * Rin * Rin * h), v2 / (std::numbers::pi * R2 * R2 * h)};
+}
+
+CompressSample wall_sample(const CompressSetup& s, const WallPlan& plan, const WallFrame& f, const MaxFilter& window,
+                           double& sum_F, long& n_F) {
+  CompressSample x;
+  x.time = f.time;
+  x.travel = s.wall_speed * f.time;
+  x.height = f.z_hi - f.z_lo;
+  x.force_top = f.force_top;
+  x.force_bottom = f.force_bottom;
+  x.force_filtered = window.max();
+  x.force_mean = n_F > 0 ? sum_F / static_cast<double>(n_F) : 0.5 * (f.force_top + f.force_bottom);
+  sum_F = 0;
+  n_F = 0;
+  std::vector<int> cake(plan.grains);
+  for (std::size_t i = 0; i < plan.grains; ++i) cake[i] = static_cast<int>(i);
+  const CrossSection cs = cross_section(*f.positions, *f.radii, cake);
+  x.area_hull = cs.hull;
+  x.area_gyration = cs.gyration;
+  x.growth_hull = cs.hull / plan.hull0;
+  x.growth_gyration = cs.gyration / plan.gyration0;
+  x.pressure_initial_area = x.force_filtered / plan.S0;
+  x.pressure_current_area = x.force_filtered / cs.hull;
+  const double S = s.area == AreaMode::initial ? plan.S0 : cs.hull;
+  x.pressure_mean = x.force_mean / S;
+  x.pressure = s.mean_pressure ? x.pressure_mean : x.force_filtered / S;
+  const auto [phi, phi_n] = inner_filling_factor(plan, *f.positions, *f.radii, f.z_lo, f.z_hi);
+  x.filling_factor = phi;
+  x.filling_factor_narrow = phi_n;
+  x.filling_factor_error = std::abs(phi - phi_n);
+  x.contacts = f.contacts;
+  x.wall_contacts = f.wall_contacts;
+  x.coordination = 2.0 * static_cast<double>(f.contacts) / static_cast<double>(plan.grains);
+  return x;
+}
+
+std::string wall_sample_stop(const CompressSetup& s, const CompressSample& x, double h0) {
+  if (x.pressure_mean >= s.max_pressure) return "pressure reached --max-pressure";
+  if (x.height <= (1.0 - s.max_compression) * h0) return "height reached (1 - --max-compression) of the initial height";
+  return "";
+}
+
+std::string wall_step_stop(const CompressSetup& s, double time, double height, double r0) {
+  if (s.max_time > 0 && time >= s.max_time) return "simulated time reached --max-time";
+  if (height <= 4.0 * r0) return "walls closer than 4 monomer radii";
+  return "";
+}
+
+WallPlan Compression::plan() const {
+  WallPlan p;
+  p.grains = m_free.size();
+  p.r0 = m_r0;
+  p.axis = m_axis;
+  p.inner_radius = m_Rin;
+  p.S0 = m_S0;
+  const CrossSection cs0 = cross_section(m_grains.position, m_grains.radius, m_free);
+  p.hull0 = cs0.hull;
+  p.gyration0 = cs0.gyration;
+  p.z_bottom0 = m_z_bot0;
+  p.z_top0 = m_z_top0;
+  return p;
+}
+
+void Compression::build(const aggregate::Aggregate& cake) {
+  const std::size_t n = cake.size();
+  const WallPlan p = plan_walls(cake, m_setup);
+  m_r0 = p.r0;
+  for (std::size_t i = 0; i < n; ++i) m_free.push_back(static_cast<int>(i));
+  m_A0 = p.hull0;
+  m_axis = p.axis;
+  m_S0 = p.S0;
+  m_Rin = p.inner_radius;
+  const double Rw = m_setup.wall_radius;
+  const double z_top = p.z_top0, z_bot = p.z_bottom0;
   m_z_top0 = z_top;
   m_z_bot0 = z_bot;
   aggregate::Aggregate full;
@@ -183,25 +291,15 @@ long Compression::wall_contact_count() const {
 }
 
 std::pair<double, double> Compression::filling_factor() const {
-  double z_lo, z_hi;
-  if (m_setup.walls == WallKind::grains) {
-    z_lo = m_sys->positions()[static_cast<std::size_t>(m_wall_grain[0])].z() + m_setup.wall_radius;
-    z_hi = m_sys->positions()[static_cast<std::size_t>(m_wall_grain[1])].z() - m_setup.wall_radius;
-  } else {
-    z_lo = m_sys->walls()[0].point(m_sys->time()).z();
-    z_hi = m_sys->walls()[1].point(m_sys->time()).z();
-  }
-  const double R2 = m_Rin - m_r0;
-  double v1 = 0, v2 = 0;
-  for (int i : m_free) {
-    const auto& p = m_sys->positions()[static_cast<std::size_t>(i)];
-    const double r = m_sys->radii()[static_cast<std::size_t>(i)];
-    const double d = std::hypot(p.x() - m_axis.x(), p.y() - m_axis.y());
-    v1 += aggregate::sphere_cylinder_volume(r, d, p.z(), m_Rin, z_lo, z_hi);
-    v2 += aggregate::sphere_cylinder_volume(r, d, p.z(), R2, z_lo, z_hi);
-  }
-  const double h = z_hi - z_lo;
-  return {v1 / (std::numbers::pi * m_Rin * m_Rin * h), v2 / (std::numbers::pi * R2 * R2 * h)};
+  const auto [z_lo, z_hi] = wall_faces();
+  return inner_filling_factor(plan(), m_sys->positions(), m_sys->radii(), z_lo, z_hi);
+}
+
+std::pair<double, double> Compression::wall_faces() const {
+  if (m_setup.walls == WallKind::grains)
+    return {m_sys->positions()[static_cast<std::size_t>(m_wall_grain[0])].z() + m_setup.wall_radius,
+            m_sys->positions()[static_cast<std::size_t>(m_wall_grain[1])].z() - m_setup.wall_radius};
+  return {m_sys->walls()[0].point(m_sys->time()).z(), m_sys->walls()[1].point(m_sys->time()).z()};
 }
 
 aggregate::Aggregate Compression::cake() const {
@@ -211,38 +309,21 @@ aggregate::Aggregate Compression::cake() const {
 }
 
 void Compression::take_sample() {
-  CompressSample s;
-  s.time = m_sys->time();
-  s.travel = m_setup.wall_speed * s.time;
-  s.height = height();
-  s.force_top = wall_force(1);
-  s.force_bottom = wall_force(0);
-  s.force_filtered = m_window.max();
-  s.force_mean = m_n_F > 0 ? m_sum_F / static_cast<double>(m_n_F) : 0.5 * (s.force_top + s.force_bottom);
-  m_sum_F = 0;
-  m_n_F = 0;
-  const CrossSection cs = cross_section(m_sys->positions(), m_sys->radii(), m_free);
-  s.area_hull = cs.hull;
-  s.area_gyration = cs.gyration;
-  const CrossSection cs0 = cross_section(m_grains.position, m_grains.radius, m_free);
-  s.growth_hull = cs.hull / cs0.hull;
-  s.growth_gyration = cs.gyration / cs0.gyration;
-  s.pressure_initial_area = s.force_filtered / m_S0;
-  s.pressure_current_area = s.force_filtered / cs.hull;
-  const double S = m_setup.area == AreaMode::initial ? m_S0 : cs.hull;
-  s.pressure_mean = s.force_mean / S;
-  s.pressure = m_setup.mean_pressure ? s.pressure_mean : s.force_filtered / S;
-  const auto [phi, phi_n] = filling_factor();
-  s.filling_factor = phi;
-  s.filling_factor_narrow = phi_n;
-  s.filling_factor_error = std::abs(phi - phi_n);
   long grain_contacts = 0;
   for (const auto& c : m_sys->contacts())
     if (!c.wall() && c.i != m_wall_grain[0] && c.i != m_wall_grain[1] && c.j != m_wall_grain[0] && c.j != m_wall_grain[1])
       ++grain_contacts;
-  s.contacts = grain_contacts;
-  s.wall_contacts = static_cast<long>(m_sys->contacts().size()) - grain_contacts;
-  s.coordination = 2.0 * static_cast<double>(grain_contacts) / static_cast<double>(m_free.size());
+  WallFrame f;
+  f.time = m_sys->time();
+  std::tie(f.z_lo, f.z_hi) = wall_faces();
+  f.force_top = wall_force(1);
+  f.force_bottom = wall_force(0);
+  f.positions = &m_sys->positions();
+  f.radii = &m_sys->radii();
+  f.contacts = grain_contacts;
+  f.wall_contacts = static_cast<long>(m_sys->contacts().size()) - grain_contacts;
+  const CompressSample s = wall_sample(m_setup, plan(), f, m_window, m_sum_F, m_n_F);
+  const double phi = s.filling_factor;
   m_samples.push_back(s);
   m_last_P = s.pressure_mean;
   while (m_next_snapshot < m_setup.snapshot_filling_factors.size() &&
@@ -254,38 +335,21 @@ void Compression::take_sample() {
     m_snapshots.push_back(std::move(snap));
     ++m_next_snapshot;
   }
-  if (s.pressure_mean >= m_setup.max_pressure) {
-    m_done = true;
-    m_stop = "pressure reached --max-pressure";
-  } else if (s.height <= (1.0 - m_setup.max_compression) * m_h0) {
-    m_done = true;
-    m_stop = "height reached (1 - --max-compression) of the initial height";
-  }
+  m_stop = wall_sample_stop(m_setup, s, m_h0);
+  m_done = !m_stop.empty();
 }
 
 void Compression::step_once() {
   m_sys->step();
   ++m_step;
   const double F = 0.5 * (wall_force(0) + wall_force(1));
-  m_window.push(F);
-  m_sum_F += F;
-  ++m_n_F;
   const double travel = m_setup.wall_speed * m_sys->time();
-  if (!m_started && wall_contact_count() >= m_setup.start_contacts) {
-    m_started = true;
-    m_next_travel = travel;
-  }
-  if (m_started && travel >= m_next_travel) {
+  if (wall_sample_due(m_setup, m_ds, F, travel, m_started ? 0 : wall_contact_count(), m_window, m_sum_F, m_n_F,
+                      m_started, m_next_travel))
     take_sample();
-    m_next_travel += m_ds;
-  }
-  if (!m_done && m_setup.max_time > 0 && m_sys->time() >= m_setup.max_time) {
-    m_done = true;
-    m_stop = "simulated time reached --max-time";
-  }
-  if (!m_done && height() <= 4.0 * m_r0) {
-    m_done = true;
-    m_stop = "walls closer than 4 monomer radii";
+  if (!m_done) {
+    m_stop = wall_step_stop(m_setup, m_sys->time(), height(), m_r0);
+    m_done = !m_stop.empty();
   }
 }
 

@@ -91,6 +91,44 @@ struct CompressSample {
   double coordination = 0;    ///< 2 (grain-grain contacts) / N [1]
 };
 
+/// The geometry of a wall compression, fixed before the first step (the same for both engines).
+struct WallPlan {
+  std::size_t grains = 0;     ///< cake grains (indices 0 .. grains-1)
+  double r0 = 0;              ///< mean radius [m]
+  Eigen::Vector2d axis = Eigen::Vector2d::Zero();  ///< axis (x, y) of the inner cylinder and the wall grains [m]
+  double inner_radius = 0;    ///< R_in [m]
+  double S0 = 0;              ///< the area of P = F/S0 [m^2]
+  double hull0 = 0, gyration0 = 0;  ///< cross-sections at t = 0 (common.hpp) [m^2]
+  double z_bottom0 = 0, z_top0 = 0; ///< wall-grain centres (or flat-wall planes) at t = 0 [m]
+};
+WallPlan plan_walls(const aggregate::Aggregate& cake, const CompressSetup& s);
+
+/// What the walls and grains look like at a sample step (either engine).
+struct WallFrame {
+  double time = 0;
+  double z_lo = 0, z_hi = 0;              ///< inner faces of the walls (wall-grain surfaces on the axis, flat planes) [m]
+  double force_top = 0, force_bottom = 0; ///< [N], > 0 compressive
+  const std::vector<Eigen::Vector3d>* positions = nullptr;  ///< grain centres, the cake's first [m]
+  const std::vector<double>* radii = nullptr;
+  long contacts = 0, wall_contacts = 0;
+};
+/// The sampling rule of one step (either engine): pushes F = (F_top + F_bottom)/2 into the max-of-N filter and
+/// the interval mean, starts the curve at start_contacts wall contacts, and says whether a sample is due (the
+/// travel reached next_travel, which then advances by ds).
+bool wall_sample_due(const CompressSetup& s, double ds, double F, double travel, long wall_contacts, MaxFilter& window,
+                     double& sum_F, long& n_F, bool& started, double& next_travel);
+/// The sample of a frame (pressures, inner-cylinder filling factor, cross-sections, coordination); resets the
+/// interval mean.
+CompressSample wall_sample(const CompressSetup& s, const WallPlan& plan, const WallFrame& f, const MaxFilter& window,
+                           double& sum_F, long& n_F);
+/// The inner-cylinder filling factor (exact partial volumes) with radius R_in and R_in - r0 between z_lo and z_hi.
+std::pair<double, double> inner_filling_factor(const WallPlan& plan, const std::vector<Eigen::Vector3d>& x,
+                                               const std::vector<double>& r, double z_lo, double z_hi);
+/// The stopping rule after a sample: P_mean >= max_pressure, height <= (1 - max_compression) h0; "" = go on.
+std::string wall_sample_stop(const CompressSetup& s, const CompressSample& x, double h0);
+/// The stopping rule after a step: time >= max_time (> 0), height <= 4 r0; "" = go on.
+std::string wall_step_stop(const CompressSetup& s, double time, double height, double r0);
+
 struct CompressSnapshot {
   double filling_factor = 0, pressure = 0;
   aggregate::Aggregate cake;
@@ -132,6 +170,10 @@ class Compression {
   double height() const;
   /// Cake as an aggregate now (free grains, their contacts and pointers).
   aggregate::Aggregate cake() const;
+  /// The run's geometry (as plan_walls gave it at the start).
+  WallPlan plan() const;
+  /// The inner faces of the walls now: bottom, top [m].
+  std::pair<double, double> wall_faces() const;
 
  private:
   void build(const aggregate::Aggregate& cake);
@@ -169,6 +211,7 @@ struct RunControl {
   double checkpoint_seconds = 0; ///< every N seconds of wall clock (0 = off)
   bool progress = true;          ///< progress line on stderr (only when it is a terminal)
   long stop_after_steps = 0;     ///< stop (as if interrupted) after this many steps of this call; 0 = off
+  const Checkpoint* resume = nullptr;  ///< continue this checkpointed run instead (the set-up comes from it)
 };
 
 /// Runs to the end (or stop_after_steps), writing checkpoints as asked (and one at the end when a path is

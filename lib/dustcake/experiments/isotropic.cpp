@@ -7,12 +7,13 @@
 
 #include "dustcake/core/error.hpp"
 #include "dustcake/experiments/common.hpp"
+#include "dustcake/experiments/embedded.hpp"
 #include "dustcake/nbody/state.hpp"
 #include "dustcake/nbody/system.hpp"
 
 namespace dustcake::experiments {
 
-IsotropicSetup::IsotropicSetup() : model(pd08_model()) {}
+IsotropicSetup::IsotropicSetup() { nbody::apply_preset("default", model); }
 
 LineFit fit_line(const std::vector<double>& x, const std::vector<double>& y) {
   const std::size_t n = x.size();
@@ -54,35 +55,29 @@ void validate_probe(const ProbeSetup& p) {
   if (p.sample_steps < 0) throw InputError("probe sample steps", std::to_string(p.sample_steps), ">= 0 (0 = automatic)");
 }
 
-void validate(const IsotropicSetup& s) {
-  require_in_range("--speed", s.edge_speed, 0.0, 100.0, "m/s");
-  require_in_range("--margin", s.margin, 0.0, 1e-3, "m", true);
-  require_in_range("--max-filling-factor", s.max_filling_factor, 0.0, 0.74);
-  require_in_range("--max-pressure", s.max_pressure, 0.0, 1e12, "Pa");
-  if (s.sample_steps < 1) throw InputError("sample steps", std::to_string(s.sample_steps), ">= 1");
-  validate_probe(s.probe);
+}  // namespace
+
+void IsotropicSetup::validate() const {
+  require_in_range("--speed", edge_speed, 0.0, 100.0, "m/s");
+  require_in_range("--margin", margin, 0.0, 1e-3, "m", true);
+  require_in_range("--max-filling-factor", max_filling_factor, 0.0, 0.74);
+  require_in_range("--max-pressure", max_pressure, 0.0, 1e12, "Pa");
+  if (sample_steps < 1) throw InputError("sample steps", std::to_string(sample_steps), ">= 1");
+  validate_probe(probe);
 }
 
-long grain_contacts(const nbody::System& sys) {
-  long cc = 0;
-  for (const auto& c : sys.contacts())
-    if (!c.wall()) ++cc;
-  return cc;
+std::string isotropic_stop(const IsotropicSetup& s, const IsotropicSample& x, double r0) {
+  if (x.filling_factor >= s.max_filling_factor) return "filling factor reached --max-filling-factor";
+  if (x.pressure >= s.max_pressure) return "pressure reached --max-pressure";
+  if (s.max_time > 0 && x.time >= s.max_time * (1.0 - 1e-12)) return "simulated time reached --max-time";  // to round-off
+  if (x.edge < 8.0 * r0) return "box edge below 8 monomer radii";
+  return "";
 }
 
-double grain_volume(const std::vector<double>& radius) {
-  double vol = 0;
-  for (double r : radius) vol += 4.0 / 3.0 * std::numbers::pi * r * r * r;
-  return vol;
-}
-
-/// The expansion of a probe on `sys` (which it advances). Fills everything of ProbeResult except
-/// filling_factor, pressure, coordination and snapshot.
-ProbeResult expand(nbody::System& sys, double vol, const ProbeSetup& p, long default_sample_steps, double default_speed) {
-  ProbeResult pr;
+DeformPlan probe_plan(const ProbeSetup& p, double L0, double dt, long default_sample_steps, double default_speed,
+                      const nbody::ModelConfig& model, double dt_fraction) {
+  validate_probe(p);
   const double v = p.edge_speed > 0 ? p.edge_speed : default_speed;
-  const double dt = sys.dt();
-  const double L0 = sys.periodic_box().length().mean();
   // Steps over the modulus window: the edge grows by v dt per step.
   const double n_mod = p.modulus_strain * L0 / (v * dt);
   long ps = p.sample_steps;
@@ -92,42 +87,27 @@ ProbeResult expand(nbody::System& sys, double vol, const ProbeSetup& p, long def
                      "at most " + format_number(p.modulus_strain * L0 / (3.0 * static_cast<double>(ps) * dt)) +
                          " m/s (3 samples of " + std::to_string(ps) + " steps over --modulus-strain " +
                          format_number(p.modulus_strain) + " of the edge " + format_number(L0) + " m)");
-  pr.edge_speed = v;
-  pr.sample_steps = ps;
-  const auto n = static_cast<double>(sys.size());
-  double sumP = 0, sumE = 0;
-  long k = 0;
-  while (true) {
-    const double L = sys.periodic_box().length().mean();
-    sys.step();
-    sys.scale_periodic_box((L + v * dt) / L);
-    ++pr.steps;
-    ++k;
-    sumP += sys.virial_pressure();
-    const double e = sys.periodic_box().length().mean() / L0 - 1.0;
-    sumE += e;
-    if (k < ps) continue;
-    IsotropicSample x;
-    x.time = sys.time();
-    x.edge = sys.periodic_box().length().mean();
-    x.volume = sys.periodic_box().volume();
-    x.filling_factor = vol / x.volume;
-    x.pressure = sumP / static_cast<double>(k);
-    x.strain = sumE / static_cast<double>(k);
-    const long cc = grain_contacts(sys);
-    x.coordination = 2.0 * static_cast<double>(cc) / n;
-    pr.curve.push_back(x);
-    sumP = sumE = 0;
-    k = 0;
-    if (e >= p.max_strain) {
-      pr.stop_reason = "linear strain reached --probe-strain";
-      break;
-    }
-    if (cc == 0) {
-      pr.stop_reason = "no contacts left";
-      break;
-    }
-  }
+  DeformPlan plan;
+  plan.edge_speed = Eigen::Vector3d::Constant(v);
+  plan.sample_steps = ps;
+  plan.control_axis = -1;
+  plan.max_strain = p.max_strain;
+  plan.strain_reason = "linear strain reached --probe-strain";
+  plan.model = model;
+  plan.dt_fraction = dt_fraction;
+  return plan;
+}
+
+ProbeResult finish_probe(const ProbeSetup& p, const DeformPlan& plan, const DeformRecord& rec) {
+  ProbeResult pr;
+  pr.edge_speed = plan.edge_speed.x();
+  pr.sample_steps = plan.sample_steps;
+  pr.steps = rec.steps;
+  pr.stop_reason = rec.stop_reason;
+  pr.curve = rec.samples;
+  pr.filling_factor = rec.filling_factor;
+  pr.pressure = rec.pressure;
+  pr.coordination = rec.coordination;
   // K = -dP/d ln V with ln(V/V0) = 3 ln(1 + e) (the box is scaled isotropically); e is the sample's mean strain
   // (3 ln(1 + mean e) and the mean of ln(V/V0) over the sample differ by O(de^2), de the strain of one sample).
   std::vector<double> xs, ys;
@@ -169,7 +149,16 @@ ProbeResult expand(nbody::System& sys, double vol, const ProbeSetup& p, long def
   return pr;
 }
 
-}  // namespace
+void require_periodic_snapshot(const aggregate::Aggregate& snap) {
+  if (snap.size() < 2) throw InputError("snapshot", std::to_string(snap.size()) + " grains", ">= 2 grains");
+  if (!(snap.periodic[0] && snap.periodic[1] && snap.periodic[2])) {
+    std::string p;
+    for (int d = 0; d < 3; ++d)
+      if (snap.periodic[static_cast<std::size_t>(d)]) p += "xyz"[d];
+    throw InputError("snapshot", p.empty() ? "not periodic" : "periodic in " + p + " only",
+                     "periodic in x, y and z with its box (a compress --periodic --snapshot file or a periodic lattice)");
+  }
+}
 
 aggregate::Aggregate periodic_snapshot(const nbody::System& sys, const aggregate::Aggregate& base, double phi,
                                        double pressure) {
@@ -212,7 +201,7 @@ nbody::PeriodicBox isotropic_initial_box(const aggregate::Aggregate& agg, double
 IsotropicRun::~IsotropicRun() = default;
 
 IsotropicRun::IsotropicRun(const aggregate::Aggregate& agg, const IsotropicSetup& s) : m_setup(s) {
-  validate(s);
+  s.validate();
   if (agg.size() < 2) throw InputError("aggregate", std::to_string(agg.size()) + " grains", ">= 2 grains");
   std::sort(m_setup.probe_phi.begin(), m_setup.probe_phi.end());
   std::sort(m_setup.snapshot_phi.begin(), m_setup.snapshot_phi.end());
@@ -261,10 +250,13 @@ void IsotropicRun::do_probe(double phi, double pressure, double coordination) {
   // continues exactly as without the probe).
   nbody::System probe(m_grains, opt);
   probe.restore_state(m_sys->save_state());
-  ProbeResult pr = expand(probe, m_vol, m_setup.probe, m_setup.sample_steps, m_setup.edge_speed);
-  pr.filling_factor = phi;
-  pr.pressure = pressure;
-  pr.coordination = coordination;
+  const DeformPlan plan = probe_plan(m_setup.probe, probe.periodic_box().length().mean(), probe.dt(),
+                                     m_setup.sample_steps, m_setup.edge_speed, m_setup.model, m_setup.dt_fraction);
+  DeformRecord rec = deform_system(probe, m_vol, plan);
+  rec.filling_factor = phi;
+  rec.pressure = pressure;
+  rec.coordination = coordination;
+  ProbeResult pr = finish_probe(m_setup.probe, plan, rec);
   aggregate::Aggregate base = m_grains;
   base.provenance = m_provenance;
   pr.snapshot = periodic_snapshot(*m_sys, base, phi, pressure);
@@ -296,19 +288,8 @@ void IsotropicRun::take_sample() {
     do_probe(x.filling_factor, x.pressure, x.coordination);
     ++m_next_probe;
   }
-  if (x.filling_factor >= m_setup.max_filling_factor) {
-    m_res.stop_reason = "filling factor reached --max-filling-factor";
-    m_done = true;
-  } else if (x.pressure >= m_setup.max_pressure) {
-    m_res.stop_reason = "pressure reached --max-pressure";
-    m_done = true;
-  } else if (m_setup.max_time > 0 && m_sys->time() >= m_setup.max_time) {
-    m_res.stop_reason = "simulated time reached --max-time";
-    m_done = true;
-  } else if (x.edge < 8.0 * m_r0) {
-    m_res.stop_reason = "box edge below 8 monomer radii";
-    m_done = true;
-  }
+  m_res.stop_reason = isotropic_stop(m_setup, x, m_r0);
+  m_done = !m_res.stop_reason.empty();
 }
 
 void IsotropicRun::advance(long max_steps) {
@@ -495,7 +476,7 @@ IsotropicRun::IsotropicRun(const Checkpoint& c) {
   s.probe.modulus_strain = c.scalar("probe.modulus_strain");
   s.probe.sample_steps = static_cast<long>(c.scalar("probe.sample_steps"));
   s.probe.smoothing_strain = c.scalar("probe.smoothing_strain");
-  validate(s);
+  s.validate();
   m_grains = c.grains;
   m_vol = c.scalar("vol");
   m_r0 = c.scalar("r0");
@@ -579,6 +560,8 @@ void run(IsotropicRun& r, const RunControl& rc) {
   if (!rc.checkpoint_path.empty() && !r.done()) write_checkpoint(rc.checkpoint_path, r.checkpoint());
 }
 
+bool is_periodic_checkpoint(const Checkpoint& c) { return c.kind == "compress-periodic"; }
+
 IsotropicResult run_isotropic(const aggregate::Aggregate& agg, const IsotropicSetup& s, bool progress,
                               const IsotropicObserver& observer) {
   IsotropicRun r(agg, s);
@@ -589,31 +572,21 @@ IsotropicResult run_isotropic(const aggregate::Aggregate& agg, const IsotropicSe
   return r.result();
 }
 
-ProbeResult run_probe(const aggregate::Aggregate& snap, const ProbeSetup& probe, const IsotropicSetup& s) {
-  validate_probe(probe);
+ProbeResult run_probe(const aggregate::Aggregate& snap, const ProbeSetup& p, const IsotropicSetup& s) {
+  EmbeddedEngine engine;
+  return probe(engine, snap, p, s, "");
+}
+
+ProbeResult probe(Engine& engine, const aggregate::Aggregate& snap, const ProbeSetup& p, const IsotropicSetup& s,
+                  const std::string& run) {
+  validate_probe(p);
   require_in_range("--speed", s.edge_speed, 0.0, 100.0, "m/s");
   if (s.sample_steps < 1) throw InputError("sample steps", std::to_string(s.sample_steps), ">= 1");
-  if (snap.size() < 2) throw InputError("snapshot", std::to_string(snap.size()) + " grains", ">= 2 grains");
-  if (!(snap.periodic[0] && snap.periodic[1] && snap.periodic[2])) {
-    std::string p;
-    for (int d = 0; d < 3; ++d)
-      if (snap.periodic[static_cast<std::size_t>(d)]) p += "xyz"[d];
-    throw InputError("snapshot", p.empty() ? "not periodic" : "periodic in " + p + " only",
-                     "periodic in x, y and z with its box (a compress --periodic --snapshot file or a periodic lattice)");
-  }
-  nbody::EngineOptions opt;
-  opt.model = s.model;
-  opt.dt_fraction = s.dt_fraction;
-  nbody::System sys(snap, opt);
-  sys.refresh_forces();
-  const double vol = grain_volume(snap.radius);
-  const double phi = vol / sys.periodic_box().volume();
-  const double P = sys.virial_pressure();
-  const double coord = 2.0 * static_cast<double>(grain_contacts(sys)) / static_cast<double>(sys.size());
-  ProbeResult pr = expand(sys, vol, probe, s.sample_steps, s.edge_speed);
-  pr.filling_factor = phi;
-  pr.pressure = P;
-  pr.coordination = coord;
+  require_periodic_snapshot(snap);
+  const double dt = engine_timestep(snap, s.model, s.dt_fraction);
+  const DeformPlan plan =
+      probe_plan(p, (snap.box_hi - snap.box_lo).mean(), dt, s.sample_steps, s.edge_speed, s.model, s.dt_fraction);
+  ProbeResult pr = finish_probe(p, plan, engine.deform(snap, plan, run));
   pr.snapshot = snap;
   return pr;
 }

@@ -25,6 +25,7 @@
 #include "dustcake/aggregate/aggregate.hpp"
 #include "dustcake/experiments/checkpoint.hpp"
 #include "dustcake/experiments/compress.hpp"
+#include "dustcake/experiments/deform.hpp"
 #include "dustcake/nbody/periodic.hpp"
 #include "dustcake/nbody/registry.hpp"
 
@@ -33,6 +34,8 @@ class System;
 }
 
 namespace dustcake::experiments {
+
+class Engine;
 
 struct ProbeSetup {
   double edge_speed = 0;        ///< expansion speed of the mean edge [m/s]; 0 = the compression's edge_speed
@@ -54,6 +57,7 @@ struct IsotropicSetup {
   long sample_steps = 200;         ///< steps per sample (the pressure is averaged over them)
   nbody::ModelConfig model;        ///< default pd08_model()
   double dt_fraction = 1.0 / 50.0;
+  void validate() const;
   /// Expansion probes when phi first reaches each of these (sorted on use; each in (initial phi, max phi)) [1].
   std::vector<double> probe_phi;
   ProbeSetup probe;
@@ -68,7 +72,16 @@ struct IsotropicSample {
   double pressure = 0;                    ///< virial, mean over the sample's steps [Pa]
   double coordination = 0;                ///< 2 contacts / N
   double strain = 0;                      ///< probes: mean linear strain L/L0 - 1 over the sample's steps [1]
+  // Deformation runs (deform.hpp) only; not kept in checkpoints (zero in restored probe curves):
+  Eigen::Vector3d lengths = Eigen::Vector3d::Zero();      ///< box edges at the sample's last step [m]
+  Eigen::Vector3d axis_strain = Eigen::Vector3d::Zero();  ///< L_k/L_k0 - 1, mean over the sample's steps [1]
+  Eigen::Vector3d stress = Eigen::Vector3d::Zero();       ///< diagonal virial stress, sample mean [Pa]
 };
+
+/// The stopping rules of the compression after a sample, in this order (both engines): phi >= max_filling_factor,
+/// sample pressure >= max_pressure, time >= max_time (> 0), mean edge < 8 r0 (r0 the mean grain radius);
+/// "" = go on.
+std::string isotropic_stop(const IsotropicSetup& s, const IsotropicSample& x, double r0);
 
 struct ProbeResult {
   double filling_factor = 0;    ///< phi where the probe started [1]
@@ -105,6 +118,7 @@ struct IsotropicResult {
   std::vector<ProbeResult> probes;
   std::vector<IsotropicSnapshot> snapshots;
   double initial_filling_factor = 0;  ///< [1]
+  std::string note;                   ///< what the engine measures differently (the CSV comment); "" = nothing
 };
 
 /// Called after each sample is taken (e.g. to append it to a live log); may be empty.
@@ -160,6 +174,21 @@ IsotropicResult run_isotropic(const aggregate::Aggregate& agg, const IsotropicSe
 
 /// Runs to the end (or rc.stop_after_steps), checkpointing as asked (and at the end when stopped early).
 void run(IsotropicRun& r, const RunControl& rc);
+/// Whether a checkpoint is one of IsotropicRun (else of Compression).
+bool is_periodic_checkpoint(const Checkpoint& c);
+
+/// The expansion of a probe as a deformation plan, for a box of mean edge L0 and time step dt: isotropic at
+/// probe.edge_speed (0: default_speed), sample_steps automatic (0) = min(default_sample_steps, steps over
+/// modulus_strain / 20), >= 1; InputError when the modulus window would hold fewer than 3 samples.
+DeformPlan probe_plan(const ProbeSetup& probe, double L0, double dt, long default_sample_steps, double default_speed,
+                      const nbody::ModelConfig& model, double dt_fraction);
+/// The probe's analysis of an expansion record (the unloading modulus, the tensile strength; docs above).
+ProbeResult finish_probe(const ProbeSetup& probe, const DeformPlan& plan, const DeformRecord& rec);
+/// Throws InputError unless `snap` is periodic in x, y and z.
+void require_periodic_snapshot(const aggregate::Aggregate& snap);
+/// The stand-alone probe (`dustcake tensile`) on `engine`.
+ProbeResult probe(Engine& engine, const aggregate::Aggregate& periodic_snapshot, const ProbeSetup& probe,
+                  const IsotropicSetup& s, const std::string& run);
 
 /// One expansion probe on a periodic snapshot (x, y, z periodic with its box: ProbeResult::snapshot, a
 /// `compress --periodic --snapshot` file or a periodic lattice): the stand-alone pull-apart experiment

@@ -5,6 +5,7 @@
 
 #include "dustcake/core/error.hpp"
 #include "dustcake/experiments/common.hpp"
+#include "dustcake/experiments/embedded.hpp"
 #include "dustcake/nbody/system.hpp"
 
 namespace dustcake::experiments {
@@ -16,7 +17,7 @@ Response parse_response(const std::string& s) {
 }
 std::string to_string(Response r) { return r == Response::displacement ? "displacement" : "velocity"; }
 
-WaveSetup::WaveSetup() : model(pd08_model()) {}
+WaveSetup::WaveSetup() { nbody::apply_preset("default", model); }
 
 WavePlan plan_wave(const aggregate::Aggregate& agg, const WaveSetup& s) {
   require_in_range("--force", s.force, 0.0, 1.0, "N");
@@ -82,8 +83,7 @@ WavePlan plan_wave(const aggregate::Aggregate& agg, const WaveSetup& s) {
   return plan;
 }
 
-WaveResult simulate_wave(const aggregate::Aggregate& agg, const WaveSetup& s) {
-  WavePlan plan = plan_wave(agg, s);
+WaveResult simulate_push(const aggregate::Aggregate& agg, const WavePlan& plan, const WaveSetup& s) {
   const Eigen::Vector3d dir = plan.direction;
   const std::size_t n = agg.size();
   nbody::EngineOptions opt;
@@ -120,6 +120,17 @@ WaveResult simulate_wave(const aggregate::Aggregate& agg, const WaveSetup& s) {
   }
   res.simulated_time = sys.time();
   res.dt = sys.dt();
+  return res;
+}
+
+WaveResult simulate_wave(const aggregate::Aggregate& agg, const WaveSetup& s) {
+  EmbeddedEngine engine;
+  return wave(engine, agg, s, "");
+}
+
+WaveResult wave(Engine& engine, const aggregate::Aggregate& agg, const WaveSetup& s, const std::string& run) {
+  const WavePlan plan = plan_wave(agg, s);
+  WaveResult res = engine.push(agg, plan, s, run);
   finish_wave(res, s);
   return res;
 }
@@ -197,10 +208,16 @@ aggregate::Aggregate open_slab(const aggregate::Aggregate& a, int axis) {
 }
 
 WaveResult measure_sound_speed(const aggregate::Aggregate& periodic_snapshot, double force, const WaveSetup& base) {
+  EmbeddedEngine engine;
+  return measure_sound_speed(engine, periodic_snapshot, force, base, "");
+}
+
+WaveResult measure_sound_speed(Engine& engine, const aggregate::Aggregate& periodic_snapshot, double force,
+                               const WaveSetup& base, const std::string& run) {
   WaveSetup s = base;
   s.force = force;
   s.direction = Eigen::Vector3d::UnitZ();
-  return simulate_wave(open_slab(periodic_snapshot, 2), s);
+  return wave(engine, open_slab(periodic_snapshot, 2), s, run);
 }
 
 }  // namespace dustcake::experiments

@@ -16,6 +16,8 @@
 
 namespace dustcake::experiments {
 
+class Engine;
+
 enum class Response { displacement, velocity };
 Response parse_response(const std::string&);  ///< "displacement" | "velocity"
 std::string to_string(Response);
@@ -30,7 +32,7 @@ struct WaveSetup {
   double far_fraction = 0.1;                      ///< far end = last 10 % of the extent [1]
   double bin = 0;                                 ///< distance bin of the speed profile; 0 = 2 r0 [m]
   double rolling_multiplier = 1;                  ///< extra factor on k_r (blocked rolling: large) [1]
-  nbody::ModelConfig model;                       ///< default pd08_model()
+  nbody::ModelConfig model;                       ///< default: the `default` preset (the paper's model)
   double dt_fraction = 1.0 / 50.0;
   WaveSetup();
 };
@@ -61,7 +63,6 @@ struct WaveResult {
   double monomer_radius = 0;
 };
 
-WaveResult simulate_wave(const aggregate::Aggregate& agg, const WaveSetup& s);
 
 /// The protocol of simulate_wave before any stepping, shared with the LAMMPS run (lammps::run_wave) so that
 /// both engines push the same grains and time the same ones by the same threshold.
@@ -75,6 +76,13 @@ struct WavePlan {
 WavePlan plan_wave(const aggregate::Aggregate& agg, const WaveSetup& s);
 /// The statistics of simulate_wave (responded, far-end mean, front fit, profile) from res.grains' times.
 void finish_wave(WaveResult& res, const WaveSetup& s);
+
+/// The embedded engine's push: plan.result with the response times, dt, steps and simulated time filled in.
+WaveResult simulate_push(const aggregate::Aggregate& agg, const WavePlan& plan, const WaveSetup& s);
+/// The experiment on the embedded engine.
+WaveResult simulate_wave(const aggregate::Aggregate& agg, const WaveSetup& s);
+/// The experiment on `engine`.
+WaveResult wave(Engine& engine, const aggregate::Aggregate& agg, const WaveSetup& s, const std::string& run);
 
 /// Sound speed versus filling factor: each cake (e.g. compression snapshots) probed with the same set-up.
 struct WavePhiPoint {
@@ -94,5 +102,8 @@ aggregate::Aggregate open_slab(const aggregate::Aggregate& periodic, int axis = 
 /// the grains that responded WaveResult::responded. Grains start at rest (velocities are not in a snapshot).
 WaveResult measure_sound_speed(const aggregate::Aggregate& periodic_snapshot, double force,
                                const WaveSetup& base = WaveSetup());
+/// The same on `engine`.
+WaveResult measure_sound_speed(Engine& engine, const aggregate::Aggregate& periodic_snapshot, double force,
+                               const WaveSetup& base, const std::string& run);
 
 }  // namespace dustcake::experiments

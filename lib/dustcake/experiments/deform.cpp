@@ -1,0 +1,218 @@
+#include "dustcake/experiments/deform.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "dustcake/core/error.hpp"
+#include "dustcake/experiments/common.hpp"
+#include "dustcake/experiments/engine.hpp"
+#include "dustcake/experiments/isotropic.hpp"
+#include "dustcake/nbody/system.hpp"
+
+namespace dustcake::experiments {
+
+void DeformPlan::validate() const {
+  if (!(edge_speed.cwiseAbs().maxCoeff() > 0.0)) throw InputError("deformation edge speed", "0 on every axis", "non-zero");
+  require_in_range("--speed", edge_speed.cwiseAbs().maxCoeff(), 0.0, 100.0, "m/s");
+  if (sample_steps < 1) throw InputError("sample steps", std::to_string(sample_steps), ">= 1");
+  if (control_axis < -1 || control_axis > 2) throw InputError("control axis", std::to_string(control_axis), "-1, 0, 1, 2");
+  require_in_range("--max-strain", max_strain, 0.0, 1.0, "", false, true);
+  require_in_range("--stress-fraction", stress_fraction, 0.0, 1.0, "", true, false);
+}
+
+Eigen::Vector3d DeformPlan::direction() const { return edge_speed / edge_speed.cwiseAbs().maxCoeff(); }
+
+double tensile_response(const DeformPlan& plan, const IsotropicSample& x) {
+  const Eigen::Vector3d n = plan.direction();
+  return -n.dot(x.stress) / n.cwiseAbs().sum();
+}
+
+std::string DeformStopRule::after(const IsotropicSample& x, double control, long contacts) {
+  const double resp = tensile_response(m_plan, x);
+  m_peak = std::max(m_peak, resp);
+  if (std::abs(control) >= m_plan.max_strain) return m_plan.strain_reason;
+  if (m_plan.stress_fraction > 0 && m_peak > 0 && resp < m_plan.stress_fraction * m_peak)
+    return "stress fell below --stress-fraction of its peak";
+  if (contacts == 0) return "no contacts left";
+  return "";
+}
+
+DeformRecord deform_system(nbody::System& sys, double vol, const DeformPlan& plan) {
+  plan.validate();
+  DeformRecord rec;
+  rec.dt = sys.dt();
+  const double dt = sys.dt();
+  const Eigen::Vector3d Lk0 = sys.periodic_box().length();
+  const double L0 = Lk0.mean();
+  const Eigen::Vector3d& s = plan.edge_speed;
+  const bool isotropic = s.x() == s.y() && s.y() == s.z();
+  const auto n = static_cast<double>(sys.size());
+  const long S = plan.sample_steps;
+  double sumP = 0, sumE = 0;
+  Eigen::Vector3d sumS = Eigen::Vector3d::Zero(), sumEk = Eigen::Vector3d::Zero();
+  DeformStopRule stop(plan);
+  long k = 0;
+  while (true) {
+    const Eigen::Vector3d Lk = sys.periodic_box().length();
+    const double L = Lk.mean();
+    sys.step();
+    if (isotropic) {
+      sys.scale_periodic_box((L + s.x() * dt) / L);
+    } else {
+      // lambda_k = L_k L0 / L_k0: edge k in mean-edge units; lambda_k(t) = L0 + s_k t.
+      Eigen::Vector3d f;
+      for (int a = 0; a < 3; ++a) {
+        const double lambda = Lk[a] * L0 / Lk0[a];
+        f[a] = (lambda + s[a] * dt) / lambda;
+      }
+      sys.scale_periodic_box(f);
+    }
+    ++rec.steps;
+    ++k;
+    sumP += sys.virial_pressure();
+    sumS += sys.virial_stress();
+    const Eigen::Vector3d Lnow = sys.periodic_box().length();
+    const double e = Lnow.mean() / L0 - 1.0;
+    const Eigen::Vector3d ek = Lnow.cwiseQuotient(Lk0) - Eigen::Vector3d::Ones();
+    sumE += e;
+    sumEk += ek;
+    if (k < S) continue;
+    IsotropicSample x;
+    x.time = sys.time();
+    x.edge = Lnow.mean();
+    x.lengths = Lnow;
+    x.volume = sys.periodic_box().volume();
+    x.filling_factor = vol / x.volume;
+    x.pressure = sumP / static_cast<double>(k);
+    x.strain = sumE / static_cast<double>(k);
+    x.stress = sumS / static_cast<double>(k);
+    x.axis_strain = sumEk / static_cast<double>(k);
+    const long cc = grain_contacts(sys);
+    x.coordination = 2.0 * static_cast<double>(cc) / n;
+    rec.samples.push_back(x);
+    sumP = sumE = 0;
+    sumS.setZero();
+    sumEk.setZero();
+    k = 0;
+    // The stop rule: on the strain at this step (not the sample mean), the response of the sample, the contacts.
+    rec.stop_reason = stop.after(x, plan.control_axis < 0 ? e : ek[plan.control_axis], cc);
+    if (!rec.stop_reason.empty()) break;
+  }
+  return rec;
+}
+
+// ----------------------------------------------------------------------------------- tension and shear
+DeformMode parse_deform_mode(const std::string& s) {
+  for (DeformMode m : {DeformMode::isotropic, DeformMode::uniaxial, DeformMode::pure_shear})
+    if (s == to_string(m)) return m;
+  throw InputError("--mode", s, "isotropic, uniaxial or shear");
+}
+std::string to_string(DeformMode m) {
+  switch (m) {
+    case DeformMode::isotropic: return "isotropic";
+    case DeformMode::uniaxial: return "uniaxial";
+    case DeformMode::pure_shear: return "shear";
+  }
+  return "?";
+}
+
+StrengthSetup::StrengthSetup() { nbody::apply_preset("default", model); }
+
+DeformPlan strength_plan(const StrengthSetup& s, double L0, double dt) {
+  if (s.axis < 0 || s.axis > 2) throw InputError("--axis", std::to_string(s.axis), "0, 1 or 2 (x, y, z)");
+  require_in_range("--speed", s.edge_speed, 0.0, 100.0, "m/s");
+  require_in_range("--max-strain", s.max_strain, 0.0, 1.0, "", false, true);
+  require_in_range("--stress-fraction", s.stress_fraction, 0.0, 1.0, "", true, false);
+  if (s.sample_steps < 0) throw InputError("--sample-steps", std::to_string(s.sample_steps), ">= 0 (0 = automatic)");
+  DeformPlan p;
+  p.model = s.model;
+  p.dt_fraction = s.dt_fraction;
+  p.max_strain = s.max_strain;
+  p.stress_fraction = s.stress_fraction;
+  p.strain_reason = "strain reached --max-strain";
+  switch (s.mode) {
+    case DeformMode::isotropic:
+      p.edge_speed = Eigen::Vector3d::Constant(s.edge_speed);
+      p.control_axis = -1;
+      break;
+    case DeformMode::uniaxial:
+      p.edge_speed[s.axis] = s.edge_speed;
+      p.control_axis = s.axis;
+      break;
+    case DeformMode::pure_shear:
+      p.edge_speed[s.axis] = s.edge_speed;
+      p.edge_speed[(s.axis + 1) % 3] = -s.edge_speed;
+      p.control_axis = s.axis;
+      break;
+  }
+  // Automatic sampling: about 200 samples up to max_strain, at most 200 steps each.
+  const double steps_total = s.max_strain * L0 / (s.edge_speed * dt);
+  p.sample_steps = s.sample_steps > 0 ? s.sample_steps : std::clamp(static_cast<long>(steps_total / 200.0), 1L, 200L);
+  p.validate();
+  return p;
+}
+
+StrengthResult finish_strength(const StrengthSetup& s, const DeformPlan& plan, DeformRecord rec) {
+  StrengthResult r;
+  r.mode = s.mode;
+  r.axis = s.axis;
+  std::vector<double> xs, ys;
+  std::size_t kpeak = 0;
+  for (std::size_t k = 0; k < rec.samples.size(); ++k) {
+    const auto& x = rec.samples[k];
+    const double e = plan.control_axis < 0 ? x.strain : x.axis_strain[plan.control_axis];
+    const double S = tensile_response(plan, x);
+    if (k == 0 || S > r.peak_stress) {
+      r.peak_stress = S;
+      r.peak_strain = e;
+      kpeak = k;
+    }
+    if (std::abs(e) <= 0.1 * s.max_strain) {
+      xs.push_back(e);
+      ys.push_back(S);
+    }
+  }
+  r.peak_passed = !rec.samples.empty() && kpeak + 1 < rec.samples.size();
+  if (xs.size() >= 2) r.modulus = fit_line(xs, ys).slope;
+  r.plan = plan;
+  r.record = std::move(rec);
+  return r;
+}
+
+StrengthResult strength(Engine& engine, const aggregate::Aggregate& snap, const StrengthSetup& s, const std::string& run) {
+  require_periodic_snapshot(snap);
+  const double dt = engine_timestep(snap, s.model, s.dt_fraction);
+  const DeformPlan plan = strength_plan(s, (snap.box_hi - snap.box_lo).mean(), dt);
+  return finish_strength(s, plan, engine.deform(snap, plan, run));
+}
+
+double engine_timestep(const aggregate::Aggregate& agg, const nbody::ModelConfig& model, double dt_fraction,
+                       const std::vector<Material>& materials) {
+  // One grain per (material, radius) class, far apart: nbody::System's time step covers every class pair.
+  aggregate::Aggregate a;
+  double rmax = 0;
+  for (double r : agg.radius) rmax = std::max(rmax, r);
+  a.materials = agg.materials;
+  std::vector<std::pair<int, double>> classes;
+  for (std::size_t i = 0; i < agg.size(); ++i) {
+    const std::pair<int, double> c{agg.material.empty() ? 0 : agg.material[i], agg.radius[i]};
+    if (std::find(classes.begin(), classes.end(), c) != classes.end()) continue;
+    classes.push_back(c);
+    a.position.emplace_back(static_cast<double>(a.position.size()) * 10.0 * rmax, 0, 0);
+    a.radius.push_back(c.second);
+    a.material.push_back(c.first);
+    if (classes.size() > 64) break;  // the engine evaluates only like pairs beyond 64 classes: no exact match anyway
+  }
+  nbody::EngineOptions opt;
+  opt.model = model;
+  opt.dt_fraction = dt_fraction;
+  std::vector<Material> mats = materials;
+  if (mats.empty())
+    for (const auto& name : agg.materials) mats.push_back(find_material(name));
+  nbody::System sys(a, mats, opt);
+  sys.refresh_forces();  // finishes the set-up, which computes the time step
+  return sys.dt();
+}
+
+}  // namespace dustcake::experiments

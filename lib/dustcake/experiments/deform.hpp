@@ -1,0 +1,129 @@
+#pragma once
+// Diagonal deformations of a periodic box at constant rate (docs/experiments.md "Deforming a periodic box"):
+// the expansion probe (isotropic), uniaxial tension (one axis stretched, the other two fixed) and pure shear (one
+// axis stretched, the next one shrunk at the same rate, the third fixed: volume-preserving to first order).
+//
+// The box law: every edge k follows L_k(t) = L_k0 (1 + s_k t / L0), L0 the mean initial edge and s_k the edge
+// speed of axis k in mean-edge units [m/s], i.e. the engineering strain rate s_k / L0 (LAMMPS `fix deform ...
+// erate`). With equal s_k (isotropic) every edge is scaled by the same factor (L + s dt)/L per step, L the mean
+// edge: the same law, and bitwise the expansion of earlier versions. Positions are remapped affinely.
+//
+// Measured every step and averaged over each sample: the diagonal virial stress sigma_kk = (1/V)[sum m v_k^2 +
+// sum_contacts r_ij,k F_ij,k] (compressive positive, LAMMPS `compute pressure` convention; P = trace/3 from
+// nbody::System::virial_pressure), the per-axis strains L_k/L_k0 - 1 and the mean-edge strain L/L0 - 1. The
+// response conjugate to the deformation is the tensile stress
+//     S = -sum_k n_k sigma_kk / sum_k |n_k|,   n = s / max_k |s_k|
+// (uniaxial along z: -sigma_zz; pure shear +z/-x: (sigma_xx - sigma_zz)/2; isotropic expansion: -P).
+//
+// Written once: a DeformPlan (the probe, tension and shear set-ups below build it), an Engine's deform() (the
+// embedded engine's deform_system, LAMMPS's deform deck), and the finish steps finish_probe / finish_strength.
+// SI units.
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "dustcake/aggregate/aggregate.hpp"
+#include "dustcake/nbody/registry.hpp"
+
+namespace dustcake::nbody {
+class System;
+}
+
+namespace dustcake::experiments {
+
+class Engine;
+struct IsotropicSample;
+
+/// The stop rule and rate of one deformation run.
+struct DeformPlan {
+  Eigen::Vector3d edge_speed = Eigen::Vector3d::Zero();  ///< s_k [m/s] (mean-edge units, see above)
+  long sample_steps = 200;      ///< steps per sample (>= 1)
+  /// The strain of the stop rule: -1 the mean-edge strain L/L0 - 1, else axis k's L_k/L_k0 - 1.
+  int control_axis = -1;
+  double max_strain = 0.08;     ///< stop when |control strain| reaches this [1]
+  double stress_fraction = 0;   ///< stop when S has fallen below this fraction of its peak (> 0); 0 = off [1]
+  std::string strain_reason = "strain reached --max-strain";  ///< the stop reason of max_strain
+  nbody::ModelConfig model;
+  double dt_fraction = 1.0 / 50.0;
+  void validate() const;
+  /// n = s / max |s_k| (the weights of the response S).
+  Eigen::Vector3d direction() const;
+};
+
+/// The samples of one deformation run and the state it started from.
+struct DeformRecord {
+  std::vector<IsotropicSample> samples;
+  double filling_factor = 0;    ///< start state [1]
+  double pressure = 0;          ///< virial pressure of the start state [Pa]
+  double coordination = 0;      ///< 2 contacts / N of the start state
+  double dt = 0;                ///< [s]
+  long steps = 0;
+  std::string stop_reason;
+};
+
+/// The response S of a sample for a plan (see above) [Pa].
+double tensile_response(const DeformPlan& plan, const IsotropicSample& x);
+
+/// The stop rule of a deformation run, fed one sample at a time by either engine: |control strain| at the
+/// sample's last step >= max_strain (plan.strain_reason), S fell below stress_fraction of its peak so far, or no
+/// grain-grain contact left.
+class DeformStopRule {
+ public:
+  explicit DeformStopRule(const DeformPlan& plan) : m_plan(plan) {}
+  /// "" = go on.
+  std::string after(const IsotropicSample& x, double control_strain, long contacts);
+
+ private:
+  const DeformPlan& m_plan;
+  double m_peak = 0;
+};
+
+/// The embedded engine's deformation of a running system (advanced by the run): every step one engine step,
+/// then the box scaled by the law above; `vol` the grain volume for the filling factor. Fills everything of the
+/// record but the start state.
+DeformRecord deform_system(nbody::System& sys, double vol, const DeformPlan& plan);
+
+// ----------------------------------------------------------------------------------- tension and shear
+enum class DeformMode { isotropic, uniaxial, pure_shear };
+DeformMode parse_deform_mode(const std::string&);  ///< "isotropic" | "uniaxial" | "shear"
+std::string to_string(DeformMode);
+
+/// Uniaxial tension or pure shear of a periodic snapshot until a stop rule set by the caller.
+struct StrengthSetup {
+  DeformMode mode = DeformMode::uniaxial;
+  int axis = 2;                 ///< the stretched axis; pure shear shrinks axis (axis + 1) % 3
+  double edge_speed = 0.05;     ///< speed of the moving edges (mean-edge units) [m/s]; strain rate edge_speed / L0
+  long sample_steps = 0;        ///< steps per sample; 0 = automatic (200 samples up to max_strain, at most 200)
+  double max_strain = 0.1;      ///< stop at this strain of the stretched axis [1]
+  double stress_fraction = 0;   ///< stop when S fell below this fraction of its peak (0 = off) [1]
+  nbody::ModelConfig model;     ///< default: the `default` preset
+  double dt_fraction = 1.0 / 50.0;
+  StrengthSetup();
+};
+
+struct StrengthResult {
+  DeformMode mode = DeformMode::uniaxial;
+  int axis = 2;
+  double peak_stress = 0;       ///< the largest S [Pa]
+  double peak_strain = 0;       ///< control strain there [1]
+  /// The peak was passed (S fell below stress_fraction of it, or the last sample is below the peak): a strength;
+  /// false: the run stopped while S still rose, so peak_stress is a lower bound.
+  bool peak_passed = false;
+  double modulus = 0;           ///< dS/d(strain) of a least-squares line over the first 10 % of max_strain [Pa]
+  DeformPlan plan;              ///< as run
+  DeformRecord record;
+};
+
+/// The plan of a strength test on a periodic snapshot (box edge L0, time step dt of the engine).
+DeformPlan strength_plan(const StrengthSetup& s, double L0, double dt);
+StrengthResult finish_strength(const StrengthSetup& s, const DeformPlan& plan, DeformRecord rec);
+/// The strength test on `engine`.
+StrengthResult strength(Engine& engine, const aggregate::Aggregate& periodic_snapshot, const StrengthSetup& s,
+                        const std::string& run);
+
+/// The time step the engines use for the grains of `agg` under `model` (nbody::System's rule over every pair of
+/// its (material, radius) classes; `materials` = the aggregate's, resolved by name when empty) [s].
+double engine_timestep(const aggregate::Aggregate& agg, const nbody::ModelConfig& model, double dt_fraction,
+                       const std::vector<Material>& materials = {});
+
+}  // namespace dustcake::experiments
