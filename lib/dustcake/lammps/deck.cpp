@@ -24,6 +24,7 @@ std::string_view to_string(Experiment e) {
     case Experiment::release: return "release";
     case Experiment::response: return "response";
     case Experiment::isotropic: return "isotropic";
+    case Experiment::deform: return "deform";
   }
   return "?";
 }
@@ -34,6 +35,7 @@ Experiment parse_experiment(std::string_view s) {
   if (s == "release") return Experiment::release;
   if (s == "response") return Experiment::response;
   if (s == "isotropic") return Experiment::isotropic;
+  if (s == "deform") return Experiment::deform;
   throw InputError("--experiment", std::string(s), "compress, wave or collide");
 }
 
@@ -420,20 +422,29 @@ std::string group_by_ids(const std::string& name, const std::vector<int>& idx0) 
 
 Deck build_release_deck(const aggregate::Aggregate& agg, const std::vector<Material>& materials, const ReleaseSpec& spec,
                         const DeckOptions& opt) {
-  if (spec.record < 0 || spec.record >= static_cast<int>(agg.size()))
-    throw InputError("recorded grain", std::to_string(spec.record), "0 .. " + std::to_string(agg.size() - 1));
+  if (spec.record.empty()) throw InputError("recorded grains", "none", "at least one");
+  for (int r : spec.record)
+    if (r < 0 || r >= static_cast<int>(agg.size()))
+      throw InputError("recorded grain", std::to_string(r), "0 .. " + std::to_string(agg.size() - 1));
   Common c;
   make_common(c, agg, materials, opt, Experiment::release, 0);
   Deck& d = c.deck;
   const long steps = steps_for(spec.duration, d.timestep);
-  const int id = spec.record + 1;
-  std::ostringstream b;
-  b << "# Release from rest; position and velocity of grain " << id << " every step\n";
-  b << "fix out all print 1 \"$(step) $(time) $(x[" << id << "]:%.17g) $(y[" << id << "]:%.17g) $(z[" << id
-    << "]:%.17g) $(vx[" << id << "]:%.17g) $(vy[" << id << "]:%.17g) $(vz[" << id << "]:%.17g)\" file " << kRecordOut
-    << " screen no title \"# step time x y z vx vy vz\"\n";
+  std::ostringstream b, values, title;
+  for (std::size_t k = 0; k < spec.record.size(); ++k) {
+    const int id = spec.record[k] + 1;
+    for (const char* q : {"x", "y", "z", "vx", "vy", "vz"}) {
+      values << " $(" << q << "[" << id << "]:%.17g)";
+      title << ' ' << q << k;
+    }
+  }
+  b << "# Release from rest; positions and velocities of " << spec.record.size() << " grain(s) every step\n";
+  b << "fix out all print 1 \"$(step) $(time)" << values.str() << "\" file " << kRecordOut
+    << " screen no title \"# step time" << title.str() << "\"\n";
   b << "run " << steps << "\n";
-  add_meta(d, "record_id", std::to_string(id));
+  std::string ids;
+  for (int r : spec.record) ids += (ids.empty() ? "" : ",") + std::to_string(r + 1);
+  add_meta(d, "record_ids", ids);
   finish(c, b.str(), steps, static_cast<int>(steps / 20));
   return c.deck;
 }
@@ -493,7 +504,8 @@ Deck build_response_deck(const aggregate::Aggregate& agg, const std::vector<Mate
 
 Deck build_isotropic_deck(const aggregate::Aggregate& agg, const std::vector<Material>& materials,
                           const IsotropicSpec& spec, const DeckOptions& opt) {
-  require_in_range("--speed", spec.edge_speed, 0.0, 100.0, "m/s");
+  if (!(spec.erate.cwiseAbs().maxCoeff() > 0)) throw InputError("strain rate", "0 on every axis", "non-zero");
+  require_in_range("strain rate", spec.erate.cwiseAbs().maxCoeff(), 0.0, 1e12, "1/s");
   if (spec.sample_steps < 1) throw InputError("sample steps", std::to_string(spec.sample_steps), ">= 1");
   if (spec.steps < 1) throw InputError("steps", std::to_string(spec.steps), ">= 1");
   const Eigen::Vector3d L = spec.box_hi - spec.box_lo;
@@ -503,33 +515,38 @@ Deck build_isotropic_deck(const aggregate::Aggregate& agg, const std::vector<Mat
   c.fixed_box = true;
   c.box_lo = spec.box_lo;
   c.box_hi = spec.box_hi;
-  make_common(c, agg, materials, opt, Experiment::isotropic, 0);
+  make_common(c, agg, materials, opt, spec.experiment, 0);
   Deck& d = c.deck;
   for (std::size_t i = 0; i < d.grains.position.size(); ++i)
     for (int k = 0; k < 3; ++k)
       if (d.grains.position[i][k] < spec.box_lo[k] || d.grains.position[i][k] >= spec.box_hi[k])
         throw InputError("grain " + std::to_string(i + 1), "outside the periodic box", "positions inside [box_lo, box_hi)");
   const double L0 = L.mean();
-  const double erate = -spec.edge_speed / L0;  // L_k(t) = L_k0 (1 - v t / L0): mean edge L0 - v t
   const long S = spec.sample_steps;
+  const Eigen::Vector3d& e = spec.erate;
   std::ostringstream b;
-  b << "# Isotropic compression: every edge shrinks affinely, mean edge L0 - v t, v = " << fmt_short(spec.edge_speed)
-    << " m/s, L0 = " << fmt_short(L0) << " m\n";
-  b << "fix shrink all deform 1 x erate " << fmt(erate) << " y erate " << fmt(erate) << " z erate " << fmt(erate)
+  b << "# Box deformation: L_k(t) = L_k0 (1 + e_k t), e = (" << fmt_short(e.x()) << ", " << fmt_short(e.y()) << ", "
+    << fmt_short(e.z()) << ") 1/s, L0 = " << fmt_short(L0) << " m\n";
+  b << "fix shrink all deform 1 x erate " << fmt(e.x()) << " y erate " << fmt(e.y()) << " z erate " << fmt(e.z())
     << " remap x\n";
   b << "fix bal all balance 1000 1.1 rcb\n";
-  // compute pressure: (2 KE_trans + sum r_ij . F_ij) / (3 V), the pair virial of pair granular (ev_tally_xyz
-  // with the full contact force), i.e. the embedded engine's System::virial_pressure.
+  // compute pressure: (2 KE_trans + sum r_ij . F_ij) / (3 V) and its diagonal, the pair virial of pair granular
+  // (ev_tally_xyz with the full contact force), i.e. the embedded engine's System::virial_pressure/_stress.
   b << "compute p all pressure thermo_temp\n";
-  b << "fix pav all ave/time 1 " << S << ' ' << S << " c_p\n";
+  b << "variable e equal (lx+ly+lz)/" << fmt(3.0 * L0) << "-1\n";
+  b << "variable ex equal lx/" << fmt(L.x()) << "-1\nvariable ey equal ly/" << fmt(L.y()) << "-1\nvariable ez equal lz/"
+    << fmt(L.z()) << "-1\n";
+  b << "fix pav all ave/time 1 " << S << ' ' << S << " c_p c_p[1] c_p[2] c_p[3] v_e v_ex v_ey v_ez\n";
   b << "compute cn all contact/atom\ncompute csum all reduce sum c_cn\n";
-  b << "variable pav equal f_pav\n";
-  b << "fix out all print " << S << " \"$(step) $(time:%.17g) $(lx:%.17g) $(ly:%.17g) $(lz:%.17g) $(vol:%.17g) "
-    << "$(f_pav:%.17g) $(c_csum)\" file " << kIsotropicOut
-    << " screen no title \"# step time lx ly lz vol pressure contact_sum\"\n";
-  b << "fix halt all halt " << S << " v_pav >= " << fmt(spec.max_pressure) << " error continue\n";
+  b << "variable pav equal f_pav[1]\n";
+  b << "fix out all print " << S << " \"$(step) $(time:%.17g) $(lx:%.17g) $(ly:%.17g) $(lz:%.17g) $(vol:%.17g)";
+  for (int k = 1; k <= 8; ++k) b << " $(f_pav[" << k << "]:%.17g)";
+  b << " $(c_csum)\" file " << kIsotropicOut
+    << " screen no title \"# step time lx ly lz vol pressure pxx pyy pzz strain ex ey ez contact_sum\"\n";
+  if (spec.max_pressure > 0)
+    b << "fix halt all halt " << S << " v_pav >= " << fmt(spec.max_pressure) << " error continue\n";
   b << "run " << spec.steps << "\n";
-  add_meta(d, "edge_speed", spec.edge_speed);
+  add_meta(d, "erate", fmt(e.x()) + " " + fmt(e.y()) + " " + fmt(e.z()));
   add_meta(d, "sample_steps", std::to_string(S));
   add_meta(d, "max_pressure", spec.max_pressure);
   finish(c, b.str(), spec.steps, static_cast<int>(std::max<long>(1, spec.steps / 20)));

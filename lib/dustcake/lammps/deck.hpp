@@ -29,17 +29,18 @@ inline constexpr const char* kMetaFile = "dustcake.meta";
 inline constexpr const char* kCollideOut = "collide.out";    ///< fix print: step time sep v_n f_n
 inline constexpr const char* kCompressOut = "compress.out";  ///< fix print: step time z_bottom z_top F_bottom F_top
 inline constexpr const char* kWaveDump = "wave.dump";        ///< dump custom: id z dz |d|
-inline constexpr const char* kRecordOut = "record.out";      ///< fix print every step: step time x y z vx vy vz
+inline constexpr const char* kRecordOut = "record.out";      ///< fix print every step: step time x0 y0 z0 vx0 vy0 vz0 ...
 inline constexpr const char* kResponseDump = "response.dump"; ///< write_dump at the end: id response_time
-inline constexpr const char* kIsotropicOut = "isotropic.out"; ///< fix print: step time lx ly lz vol pressure contact_sum
+/// fix print every sample: step time lx ly lz vol pressure pxx pyy pzz strain ex ey ez contact_sum
+inline constexpr const char* kIsotropicOut = "isotropic.out";
 inline constexpr const char* kLogFile = "log.lammps";
 inline constexpr const char* kScreenFile = "screen.txt";
 
-/// collide, compress, wave: the decks of `dustcake lammps export`. release, response, isotropic: the matched
-/// protocols of the embedded engine's experiments (lammps/experiments.hpp, `--engine lammps`).
-enum class Experiment { collide, compress, wave, release, response, isotropic };
+/// collide, compress, wave: the decks of `dustcake lammps export`. release, response, isotropic, deform: the
+/// matched protocols of the embedded engine's experiments (lammps/engine.hpp, `--engine lammps`).
+enum class Experiment { collide, compress, wave, release, response, isotropic, deform };
 std::string_view to_string(Experiment);
-/// "collide" | "compress" | "wave" | "release" | "response" | "isotropic"
+/// "collide" | "compress" | "wave" | "release" | "response" | "isotropic" | "deform"
 Experiment parse_experiment(std::string_view);
 
 enum class CollideTarget {
@@ -99,12 +100,13 @@ Deck build_compress_deck(const aggregate::Aggregate& agg, const std::vector<Mate
 Deck build_wave_deck(const aggregate::Aggregate& agg, const std::vector<Material>& materials, const WaveSpec& spec,
                      const DeckOptions& opt = {});
 
-/// Release from rest (the embedded `wave chain` protocol): the grains start at rest where the aggregate puts
-/// them (e.g. a chain at equilibrium with its first grain displaced), and every step the position and velocity
-/// of grain `record` (0-based) are printed to kRecordOut.
+/// Release from rest (the embedded `wave chain` and `vibrate` protocols): the grains start at rest where the
+/// aggregate puts them (e.g. a chain at equilibrium with its first grain displaced), and every step the positions
+/// and velocities of the grains `record` (0-based) are printed to kRecordOut, columns x<k> y<k> z<k> vx<k> vy<k>
+/// vz<k> for the k-th recorded grain.
 struct ReleaseSpec {
-  int record = 0;          ///< 0-based index of the recorded grain
-  double duration = 0;     ///< simulated time [s] (> 0)
+  std::vector<int> record{0};  ///< 0-based indices of the recorded grains
+  double duration = 0;         ///< simulated time [s] (> 0)
 };
 Deck build_release_deck(const aggregate::Aggregate& agg, const std::vector<Material>& materials, const ReleaseSpec& spec,
                         const DeckOptions& opt = {});
@@ -126,19 +128,22 @@ struct ResponseSpec {
 Deck build_response_deck(const aggregate::Aggregate& agg, const std::vector<Material>& materials,
                          const ResponseSpec& spec, const DeckOptions& opt = {});
 
-/// Isotropic compression in a shrinking periodic box (the embedded `compress --periodic`, experiments/
-/// isotropic.hpp): boundary p p p, box [box_lo, box_hi]; every edge shrinks affinely, `fix deform 1 x erate
-/// -v/L0 ... remap x`, so that the mean edge is L0 - v t exactly as in the embedded engine. Every
-/// `sample_steps` steps a row of kIsotropicOut: box edges, volume, the virial pressure of `compute pressure`
-/// (kinetic + pair virial sum r_ij.F_ij of pair granular) averaged over the sample's steps (fix ave/time), and
-/// the sum of compute contact/atom. fix halt stops the run when the sample pressure reaches max_pressure.
-/// The aggregate must be open here (no periodic flags; lammps::run_isotropic prepares periodic ones).
+/// A diagonal deformation of a periodic box (the embedded `compress --periodic` and the deformation runs,
+/// experiments/isotropic.hpp and deform.hpp): boundary p p p, box [box_lo, box_hi]; every edge follows
+/// `fix deform 1 x erate e_x y erate e_y z erate e_z remap x`, L_k(t) = L_k0 (1 + e_k t), exactly the embedded
+/// law (isotropic compression: e_k = -v/L0, the mean edge L0 - v t). Every `sample_steps` steps a row of
+/// kIsotropicOut: box edges and volume at that step, then averaged over the sample's steps (fix ave/time): the
+/// virial pressure of `compute pressure` (kinetic + pair virial sum r_ij.F_ij of pair granular), its diagonal
+/// pxx pyy pzz, the mean-edge strain L/L0 - 1 and the axis strains L_k/L_k0 - 1; and the sum of compute
+/// contact/atom. fix halt stops the run when the sample pressure reaches max_pressure (0: no halt). The
+/// aggregate must be open here (no periodic flags; lammps::prepare_periodic prepares periodic ones).
 struct IsotropicSpec {
   Eigen::Vector3d box_lo{0, 0, 0}, box_hi{0, 0, 0};  ///< [m]
-  double edge_speed = 0.05;   ///< [m/s]
+  Eigen::Vector3d erate{0, 0, 0};  ///< engineering strain rate per axis [1/s]
   long sample_steps = 200;
   long steps = 0;             ///< maximum number of steps
-  double max_pressure = 1e6;  ///< [Pa]
+  double max_pressure = 1e6;  ///< [Pa]; 0 = no halt
+  Experiment experiment = Experiment::isotropic;  ///< isotropic (compression) or deform (the header tag)
 };
 Deck build_isotropic_deck(const aggregate::Aggregate& agg, const std::vector<Material>& materials,
                           const IsotropicSpec& spec, const DeckOptions& opt = {});

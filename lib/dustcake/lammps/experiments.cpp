@@ -11,14 +11,11 @@
 #include <sstream>
 
 #include "dustcake/contact/pair.hpp"
-#include "dustcake/aggregate/overlap.hpp"
-#include "dustcake/contact/waves.hpp"
-#include "dustcake/experiments/common.hpp"
 #include "dustcake/core/error.hpp"
+#include "dustcake/experiments/common.hpp"
 #include "dustcake/io/atomic_file.hpp"
 #include "dustcake/lammps/format.hpp"
 #include "dustcake/lammps/output.hpp"
-#include "dustcake/nbody/system.hpp"
 
 namespace dustcake::lammps {
 
@@ -27,29 +24,28 @@ ModelMapping map_model(const nbody::ModelConfig& c) {
   m.mapping.pair = c.pair_options;
   m.mapping.damping_decay = c.damping_decay;
   m.mapping.damping_periods = c.damping_periods;
-  if (c.normal == "jkr")
-    m.substituted.push_back("--normal jkr: LAMMPS forms a contact only at r < R_i + R_j and breaks it at delta_p = "
-                            "a_p^2/(3R) (load-controlled pull-off), not at -delta_c: jkr/lammps-2021");
-  else if (c.normal != "jkr/lammps-2021")
-    m.refused.push_back("--normal " + c.normal);
-  if (c.damping == "pd08") m.mapping.damping = Damping::pd08;
-  else if (c.damping == "none") m.mapping.damping = Damping::none;
-  else if (c.damping == "viscoelastic") m.mapping.damping = Damping::viscoelastic;
-  else m.refused.push_back("--damping " + c.damping);
-  auto tangential = [&](const std::string& kind, const std::string& v, const std::string& lammps_kw) {
-    if (v == lammps_kw) return;
-    if (v == "wada")
-      m.substituted.push_back("--" + kind + " wada: LAMMPS caps the spring at mu |F_ne + 2 Fc| (load dependent; equal to "
-                              "Wada's limit at zero load): " + lammps_kw);
-    else if (v == "none" && kind == "twisting")
-      m.mapping.twisting = Twisting::none;
-    else
-      m.refused.push_back("--" + kind + " " + v);
-  };
-  tangential("rolling", c.rolling, "sds");
-  tangential("sliding", c.sliding, "linear_history");
-  tangential("twisting", c.twisting, "sds");
-  if (c.asperity != "none") m.refused.push_back("--asperity " + c.asperity);
+  m.runs = c;
+  for (nbody::Kind k : nbody::kKinds) {
+    const auto& row = nbody::registry_entry(k, c[k]);
+    const std::string option = "--" + std::string(nbody::to_string(k)) + " " + c[k];
+    switch (row.lammps.status) {
+      case nbody::LammpsForm::Status::same: break;
+      case nbody::LammpsForm::Status::substituted:
+        m.substituted.push_back(option + ": " + row.lammps.note + ": " + row.lammps.keyword);
+        m.runs[k] = row.lammps.keyword;
+        break;
+      case nbody::LammpsForm::Status::none:
+        m.refused.push_back(option);
+        m.refused_kinds.push_back({k, row.lammps.note});
+        m.runs[k] = "none";
+        break;
+    }
+  }
+  // The LAMMPS option enums are named after the engine keywords LAMMPS runs.
+  if (registry_entry(nbody::Kind::damping, m.runs[nbody::Kind::damping]).lammps.status == nbody::LammpsForm::Status::same)
+    m.mapping.damping = parse_damping(m.runs[nbody::Kind::damping]);
+  if (registry_entry(nbody::Kind::twisting, m.runs[nbody::Kind::twisting]).lammps.status == nbody::LammpsForm::Status::same)
+    m.mapping.twisting = parse_twisting(m.runs[nbody::Kind::twisting]);
   return m;
 }
 
@@ -58,9 +54,8 @@ DeckOptions deck_options(const nbody::ModelConfig& cfg, double dt_fraction, bool
   if (strict && !mm.refused.empty())
     throw InputError(mm.refused.front().substr(0, mm.refused.front().find(' ')),
                      mm.refused.front().substr(mm.refused.front().find(' ') + 1),
-                     "a sub-model LAMMPS pair_style granular (29 Sep 2021) has, with --engine lammps "
-                     "(normal jkr|jkr/lammps-2021, damping none|pd08|viscoelastic, rolling wada|sds, sliding "
-                     "wada|linear_history, twisting wada|sds|none, asperity none)");
+                     "a sub-model LAMMPS pair_style granular (29 Sep 2021) has, with --engine lammps (" +
+                         mm.refused_kinds.front().why + ")");
   DeckOptions d;
   d.mapping = mm.mapping;
   d.dt_fraction = dt_fraction;
@@ -77,46 +72,45 @@ std::vector<Material> resolve_materials(const aggregate::Aggregate& agg) {
   return mats;
 }
 
-// The embedded engine's timestep for grains of these (material, radius) classes: a System of one grain per
-// class, far apart (nbody::System::compute_time_step covers every class pair: normal and tangential periods).
-double engine_dt(const std::vector<std::pair<std::string, double>>& classes, const nbody::ModelConfig& model,
-                 double dt_fraction) {
-  aggregate::Aggregate a;
-  double rmax = 0;
-  for (const auto& c : classes) rmax = std::max(rmax, c.second);
-  for (const auto& [mat, r] : classes) {
-    int mi = -1;
-    for (std::size_t k = 0; k < a.materials.size(); ++k)
-      if (a.materials[k] == mat) mi = static_cast<int>(k);
-    if (mi < 0) {
-      a.materials.push_back(mat);
-      mi = static_cast<int>(a.materials.size()) - 1;
-    }
-    a.position.emplace_back(static_cast<double>(a.position.size()) * 10.0 * rmax, 0, 0);
-    a.radius.push_back(r);
-    a.material.push_back(mi);
+// The commands of a deck: its lines without comments and blank lines (the header records versions and the
+// command line, which may differ between the run made elsewhere and the parse).
+std::string deck_commands(const std::string& input) {
+  std::istringstream is(input);
+  std::string line, out;
+  while (std::getline(is, line)) {
+    const auto h = line.find('#');
+    if (h != std::string::npos) line.erase(h);
+    while (!line.empty() && std::isspace(static_cast<unsigned char>(line.back()))) line.pop_back();
+    if (!line.empty()) out += line + "\n";
   }
-  nbody::EngineOptions opt;
-  opt.model = model;
-  opt.dt_fraction = dt_fraction;
-  nbody::System sys(a, opt);
-  sys.refresh_forces();  // finishes the set-up, which computes the timestep
-  return sys.dt();
-}
-
-std::vector<std::pair<std::string, double>> classes_of(const aggregate::Aggregate& agg) {
-  std::vector<std::pair<std::string, double>> c;
-  for (std::size_t i = 0; i < agg.size(); ++i) {
-    const std::string& m = agg.materials[static_cast<std::size_t>(agg.material.empty() ? 0 : agg.material[i])];
-    if (std::find(c.begin(), c.end(), std::make_pair(m, agg.radius[i])) == c.end()) c.emplace_back(m, agg.radius[i]);
-    if (c.size() > 64) break;  // the engine evaluates only like pairs beyond 64 classes: no exact match anyway
-  }
-  return c;
+  return out;
 }
 
 void run_deck(const Deck& deck, const std::string& dir, const RunOptions& ro) {
-  write_deck(deck, dir);
-  run_lammps(dir, ro);
+  if (!ro.parse_only) {
+    write_deck(deck, dir);
+    run_lammps(dir, ro);
+    return;
+  }
+  // A run made elsewhere: the deck in dir must be the one this plan writes (so the parse reads the right run).
+  std::string there;
+  try {
+    there = io::read_file(dir + "/" + kInputFile);
+  } catch (const IoError&) {
+    throw IoError("--parse-only: no LAMMPS deck " + dir + "/" + kInputFile + " (run the deck there first)");
+  }
+  const std::string a = deck_commands(there), b = deck_commands(deck.input);
+  if (a != b) {
+    std::size_t k = 0;
+    while (k < a.size() && k < b.size() && a[k] == b[k]) ++k;
+    const auto line_of = [](const std::string& s, std::size_t at) {
+      const auto from = s.rfind('\n', at == 0 ? 0 : at - 1);
+      const auto start = from == std::string::npos ? 0 : from + 1;
+      return s.substr(start, s.find('\n', start) - start);
+    };
+    throw InputError("--parse-only " + dir, "a deck written for other inputs (differs at '" + line_of(a, k) + "')",
+                     "the deck this command writes with the same options (expected '" + line_of(b, k) + "')");
+  }
 }
 
 // Total steps run, from the "Loop time of X on N procs for M steps" lines of the screen output.
@@ -151,9 +145,8 @@ std::string fresh_deck_dir(const std::string& beside_path, const std::string& st
 }
 
 // ------------------------------------------------------------------------------------------- collisions
-nbody::CollisionResult run_collision(const nbody::CollideSetup& s, double v, const RunOptions& ro, const std::string& dir,
-                                     bool strict) {
-  if (s.target == nbody::Target::flat)
+void check_collision(const experiments::CollideSetup& s) {
+  if (s.target == experiments::Target::flat)
     throw InputError("--target", "flat", "sphere or wall-grain with --engine lammps (fix wall/gran's JKR contacts "
                                          "never break in LAMMPS 29 Sep 2021, trap 11)");
   if (s.impact_parameter != 0.0)
@@ -161,13 +154,24 @@ nbody::CollisionResult run_collision(const nbody::CollideSetup& s, double v, con
   if (s.angle != 0.0) throw InputError("--angle", fmt_short(s.angle), "0 with --engine lammps (head-on decks only)");
   if (!s.resolve_events)
     throw InputError("--no-event-resolution", "set", "not with --engine lammps (LAMMPS samples contacts at steps)");
-  require_in_range("--velocity", v, 0.0, 1e4, "m/s");
+}
+
+experiments::CollisionResult run_collision(const experiments::CollideSetup& s, double v, const RunOptions& ro,
+                                           const std::string& dir, bool strict) {
+  check_collision(s);
+  s.validate(v);
   DeckOptions d = deck_options(s.model, s.dt_fraction, strict);
   d.wall_radius = s.wall_grain_radius;
-  const auto pair = nbody::collision_pair(s);
-  std::vector<std::pair<std::string, double>> cls{{s.material.name, s.radius}};
-  if (s.target == nbody::Target::wall_grain) cls.emplace_back(s.material.name, s.wall_grain_radius);
-  d.timestep = engine_dt(cls, s.model, s.dt_fraction);
+  const auto pair = experiments::collision_pair(s);
+  // The embedded time step of the grain classes (the grain, and the wall grain).
+  std::vector<Eigen::Vector3d> cls{Eigen::Vector3d::Zero()};
+  aggregate::Aggregate classes = experiments::equal_grains(cls, s.radius, s.material.name);
+  if (s.target == experiments::Target::wall_grain) {
+    classes.position.emplace_back(1, 0, 0);
+    classes.radius.push_back(s.wall_grain_radius);
+    classes.material.push_back(0);
+  }
+  d.timestep = experiments::engine_timestep(classes, s.model, s.dt_fraction, {s.material});
   // Touch at (10 + phase) steps from the start, as the embedded run places the touching point inside a step.
   const double dt = d.timestep;
   const double gap = v * dt * (10.0 + s.phase);
@@ -177,7 +181,7 @@ nbody::CollisionResult run_collision(const nbody::CollideSetup& s, double v, con
   // (2 x approach + 40 periods) covers it.
   aggregate::Aggregate agg = two_grains(s.material.name, s.radius, gap);
   std::vector<Material> mats{s.material};
-  if (s.target == nbody::Target::wall_grain) {
+  if (s.target == experiments::Target::wall_grain) {
     agg.position.pop_back();
     agg.radius.pop_back();
     agg.material.pop_back();
@@ -190,7 +194,7 @@ nbody::CollisionResult run_collision(const nbody::CollideSetup& s, double v, con
   run_deck(deck, dir, ro);
   const CollideResult r = analyse_collide(dir);
   if (r.verdict == "incomplete") throw Error("LAMMPS collide in " + dir + ": the grains never touched within the run");
-  nbody::CollisionResult out;
+  experiments::CollisionResult out;
   out.velocity = v;
   out.stuck = r.verdict == "stick";
   out.restitution = out.stuck ? 0.0 : r.restitution;
@@ -199,72 +203,91 @@ nbody::CollisionResult run_collision(const nbody::CollideSetup& s, double v, con
   return out;
 }
 
-nbody::CriticalVelocity find_critical_velocity(const nbody::CollideSetup& s, double v_lo, double v_hi,
-                                               double rel_precision, const RunOptions& ro, const std::string& dir) {
-  int k = 0;
-  return nbody::find_critical_velocity(
-      [&](double v) {
-        char name[32];
-        std::snprintf(name, sizeof name, "/vcrit%03d", k++);
-        return run_collision(s, v, ro, dir + name).stuck;
-      },
-      v_lo, v_hi, rel_precision);
-}
-
-// ------------------------------------------------------------------------------------------- chain
-nbody::ChainResult run_chain(const nbody::ChainSetup& s, const RunOptions& ro, const std::string& dir, bool strict) {
-  if (s.grains < 3 || s.grains > 100000) throw InputError("--grains", std::to_string(s.grains), "3 .. 100000");
-  require_in_range("--amplitude", s.amplitude, 0.0, 5.0, "delta0");
-  require_in_range("--threshold", s.threshold, 0.0, 1.0);
-  // The embedded set-up (nbody::simulate_chain): along x at 2 r - delta0, first grain displaced by A delta0
-  // towards the chain, released from rest; the last grain recorded every step.
-  const auto pair = contact::pair_properties(s.material, s.radius, contact::Geometry::sphere_sphere, s.model.pair_options);
-  const double d0 = pair.jkr.delta0, r = s.radius, spacing = 2.0 * r - d0;
-  aggregate::Aggregate agg;
-  for (int k = 0; k < s.grains; ++k) {
-    agg.position.emplace_back(k * spacing, 0, 0);
-    agg.radius.push_back(r);
-    agg.material.push_back(0);
-    if (k > 0) agg.contacts.emplace_back(k - 1, k);
-  }
-  agg.materials = {s.material.name};
-  agg.position[0].x() += s.amplitude * d0;
-  nbody::ChainResult res;
-  res.distance = (s.grains - 1) * spacing;
-  const double m = contact::sphere_mass(r, s.material.density);
-  res.analytic = contact::chain_sound_speed(s.grains, r, d0, pair.jkr.k_n, m);
-  res.analytic_infinite = contact::chain_sound_speed(0, r, d0, pair.jkr.k_n, m);
-  DeckOptions d = deck_options(s.model, s.dt_fraction, strict);
-  d.timestep = engine_dt({{s.material.name, s.radius}}, s.model, s.dt_fraction);
+// ------------------------------------------------------------------------------------------- release
+experiments::ReleaseRecord run_release(const experiments::ReleasePlan& p, const RunOptions& ro, const std::string& dir,
+                                       bool strict) {
+  DeckOptions d = deck_options(p.model, p.dt_fraction, strict);
+  d.timestep = experiments::engine_timestep(p.grains, p.model, p.dt_fraction, p.materials);
   ReleaseSpec rs;
-  rs.record = s.grains - 1;
-  rs.duration = 2.5 * res.distance / res.analytic;
-  const Deck deck = build_release_deck(agg, {s.material}, rs, d);
+  rs.record = {p.record};
+  rs.duration = p.duration;
+  const Deck deck = build_release_deck(p.grains, p.materials, rs, d);
   run_deck(deck, dir, ro);
   const Table t = read_print_file(dir + "/" + kRecordOut);
-  const int ct = t.column("time"), cx = t.column("x"), cv = t.column("vx");
-  const double x0 = deck.grains.position[static_cast<std::size_t>(rs.record)].x();
-  std::vector<double> tt, u, vel;
+  const int ct = t.column("time"), cx = t.column("x0"), cv = t.column("vx0");
+  const double x0 = deck.grains.position[static_cast<std::size_t>(p.record)].x();
+  experiments::ReleaseRecord rec;
   if (t.rows.front()[ct] > 0) {  // no row at step 0: the release state
-    tt.push_back(0.0);
-    u.push_back(0.0);
-    vel.push_back(0.0);
+    rec.t.push_back(0.0);
+    rec.u.push_back(0.0);
+    rec.vel.push_back(0.0);
   }
   for (const auto& row : t.rows) {
-    tt.push_back(row[ct]);
-    u.push_back(row[cx] - x0);
-    vel.push_back(row[cv]);
+    rec.t.push_back(row[ct]);
+    rec.u.push_back(row[cx] - x0);
+    rec.vel.push_back(row[cv]);
   }
-  nbody::chain_arrivals(res, tt, u, vel, s.threshold * s.amplitude * d0);
-  return res;
+  return rec;
+}
+
+experiments::PairRecord run_pair(const experiments::VibratePlan& p, const RunOptions& ro, const std::string& dir,
+                                 bool strict) {
+  // LAMMPS forms the listed contact only at r < R_i + R_j (trap 2): the pair must start overlapping.
+  const double r0 = (p.grains.position[1] - p.grains.position[0]).norm();
+  const double rs = p.grains.radius[0] + p.grains.radius[1];
+  if (!(r0 < rs))
+    throw InputError("--amplitude", fmt_short((rs - r0) / p.pair.jkr.delta0 - 1.0) + " delta0",
+                     "> -1 with --engine lammps (LAMMPS forms a contact only for overlapping grains)");
+  DeckOptions d = deck_options(p.model, p.dt_fraction, strict);
+  d.timestep = experiments::engine_timestep(p.grains, p.model, p.dt_fraction, p.materials);
+  d.touch = TouchPolicy::warn;  // the pair is displaced from equilibrium on purpose
+  ReleaseSpec spec;
+  spec.record = {0, 1};
+  spec.duration = p.duration;
+  const Deck deck = build_release_deck(p.grains, p.materials, spec, d);
+  run_deck(deck, dir, ro);
+  const Table t = read_print_file(dir + "/" + kRecordOut);
+  const int ct = t.column("time");
+  int cx[2][3], cv[2][3];
+  for (int g = 0; g < 2; ++g)
+    for (int a = 0; a < 3; ++a) {
+      cx[g][a] = t.column(std::string(1, "xyz"[a]) + std::to_string(g));
+      cv[g][a] = t.column("v" + std::string(1, "xyz"[a]) + std::to_string(g));
+    }
+  experiments::PairRecord rec;
+  auto add = [&](double time, const Eigen::Vector3d& x0, const Eigen::Vector3d& x1, const Eigen::Vector3d& v0,
+                 const Eigen::Vector3d& v1) {
+    const Eigen::Vector3d dx = x1 - x0;
+    rec.t.push_back(time);
+    rec.overlap.push_back(rs - dx.norm());
+    rec.speed.push_back((v1 - v0).dot(dx.normalized()));
+  };
+  if (t.rows.front()[ct] > 0)  // the release state
+    add(0.0, deck.grains.position[0], deck.grains.position[1], Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+  for (const auto& row : t.rows) {
+    Eigen::Vector3d x[2], v[2];
+    for (int g = 0; g < 2; ++g)
+      for (int a = 0; a < 3; ++a) {
+        x[g][a] = row[cx[g][a]];
+        v[g][a] = row[cv[g][a]];
+      }
+    add(row[ct], x[0], x[1], v[0], v[1]);
+  }
+  return rec;
+}
+
+experiments::ChainResult run_chain(const experiments::ChainSetup& s, const RunOptions& ro, const std::string& dir,
+                                   bool strict) {
+  const experiments::ChainPlan plan = experiments::plan_chain(s);
+  return experiments::finish_chain(plan, run_release(plan.release, ro, dir, strict));
 }
 
 // ------------------------------------------------------------------------------------------- wave
-experiments::WaveResult run_wave(const aggregate::Aggregate& agg, const experiments::WaveSetup& s, const RunOptions& ro,
-                                 const std::string& dir, bool strict) {
-  experiments::WavePlan plan = experiments::plan_wave(agg, s);
+experiments::WaveResult run_push(const aggregate::Aggregate& agg, const experiments::WavePlan& plan,
+                                 const experiments::WaveSetup& s, const RunOptions& ro, const std::string& dir,
+                                 bool strict) {
   DeckOptions d = deck_options(s.model, s.dt_fraction, strict);
-  d.timestep = engine_dt(classes_of(agg), s.model, s.dt_fraction);
+  d.timestep = experiments::engine_timestep(agg, s.model, s.dt_fraction, plan.materials);
   ResponseSpec rs;
   rs.pushed = plan.pushed;
   for (const auto& g : plan.result.grains) rs.watched.push_back(g.index);
@@ -303,40 +326,29 @@ experiments::WaveResult run_wave(const aggregate::Aggregate& agg, const experime
   res.dt = deck.timestep;
   res.steps = loop_steps(dir);
   res.simulated_time = static_cast<double>(res.steps) * res.dt;
+  return res;
+}
+
+experiments::WaveResult run_wave(const aggregate::Aggregate& agg, const experiments::WaveSetup& s, const RunOptions& ro,
+                                 const std::string& dir, bool strict) {
+  const experiments::WavePlan plan = experiments::plan_wave(agg, s);
+  experiments::WaveResult res = run_push(agg, plan, s, ro, dir, strict);
   experiments::finish_wave(res, s);
   return res;
 }
 
-// ------------------------------------------------------------------------------------------- isotropic
-experiments::IsotropicResult run_isotropic(const aggregate::Aggregate& agg_in, const experiments::IsotropicSetup& s,
-                                           const RunOptions& ro, const std::string& dir) {
-  require_in_range("--speed", s.edge_speed, 0.0, 100.0, "m/s");
-  require_in_range("--margin", s.margin, 0.0, 1e-3, "m", true);
-  require_in_range("--max-filling-factor", s.max_filling_factor, 0.0, 0.74);
-  require_in_range("--max-pressure", s.max_pressure, 0.0, 1e12, "Pa");
-  if (s.sample_steps < 1) throw InputError("sample steps", std::to_string(s.sample_steps), ">= 1");
-  if (agg_in.size() < 2) throw InputError("aggregate", std::to_string(agg_in.size()) + " grains", ">= 2 grains");
-  const std::vector<Material> mats = resolve_materials(agg_in);
-  DeckOptions d = deck_options(s.model, s.dt_fraction, false);
-  aggregate::Aggregate agg = agg_in;
-  double r0 = 0, vol = 0;
-  for (double r : agg.radius) {
-    r0 += r;
-    vol += 4.0 / 3.0 * std::numbers::pi * r * r * r;
-  }
+// ------------------------------------------------------------------------------------------- periodic boxes
+PeriodicGrains prepare_periodic(const aggregate::Aggregate& agg_in, const std::vector<Material>& mats,
+                                const contact::PairOptions& pair, double margin_in) {
+  PeriodicGrains out;
+  aggregate::Aggregate& agg = out.grains;
+  agg = agg_in;
+  double r0 = 0;
+  for (double r : agg.radius) r0 += r;
   r0 /= static_cast<double>(agg.size());
   // The embedded box: open directions bounding box (centres +- r) + margin, periodic ones the aggregate's box.
-  Eigen::Vector3d lo = agg.position[0], hi = agg.position[0];
-  const double margin = s.margin > 0 ? s.margin : 2.0 * r0;
-  for (std::size_t i = 0; i < agg.size(); ++i) {
-    lo = lo.cwiseMin(agg.position[i] - Eigen::Vector3d::Constant(agg.radius[i] + margin));
-    hi = hi.cwiseMax(agg.position[i] + Eigen::Vector3d::Constant(agg.radius[i] + margin));
-  }
-  for (int k = 0; k < 3; ++k)
-    if (agg.periodic[static_cast<std::size_t>(k)]) {
-      lo[k] = agg.box_lo[k];
-      hi[k] = agg.box_hi[k];
-    }
+  const nbody::PeriodicBox box = experiments::isotropic_initial_box(agg_in, margin_in);
+  Eigen::Vector3d lo = box.lo, hi = box.hi;
   if (agg.any_periodic()) {
     // Trap 2 for periodic aggregates: contract positions and box about the box centre so that every listed
     // contact (minimum image) is at R_i + R_j - delta0 or closer; LAMMPS then forms all of them, also across
@@ -348,23 +360,87 @@ experiments::IsotropicResult run_isotropic(const aggregate::Aggregate& agg_in, c
       const auto& mi = mats[static_cast<std::size_t>(agg.material.empty() ? 0 : agg.material[static_cast<std::size_t>(i)])];
       const auto& mj = mats[static_cast<std::size_t>(agg.material.empty() ? 0 : agg.material[static_cast<std::size_t>(j)])];
       const double ri = agg.radius[static_cast<std::size_t>(i)], rj = agg.radius[static_cast<std::size_t>(j)];
-      const double target = ri + rj - contact::pair_properties(mi, ri, mj, rj, d.mapping.pair).jkr.delta0;
+      const double target = ri + rj - contact::pair_properties(mi, ri, mj, rj, pair).jkr.delta0;
       if (dist > 0) f = std::min(f, target / dist);
     }
     const Eigen::Vector3d c = 0.5 * (lo + hi);
     for (auto& x : agg.position) x = c + f * (x - c);
     lo = c + f * (lo - c);
     hi = c + f * (hi - c);
+    nbody::PeriodicBox wrap;
+    wrap.lo = lo;
+    wrap.hi = hi;
+    wrap.periodic = agg.periodic;
+    for (auto& x : agg.position) x = wrap.wrap(x);
     agg.contacts.clear();
     agg.contact_n1.clear();
     agg.contact_n2.clear();
     agg.contact_twist.clear();
     agg.periodic = {false, false, false};
-    d.touch = TouchPolicy::warn;
+    out.contracted = true;
   }
-  const Eigen::Vector3d L = hi - lo;
+  out.lo = lo;
+  out.hi = hi;
+  return out;
+}
+
+namespace {
+
+// One row of kIsotropicOut as a sample (the embedded names); contacts = overlapping pairs.
+struct BoxRow {
+  experiments::IsotropicSample x;
+  long step = 0;
+  long contacts = 0;
+};
+
+std::vector<BoxRow> read_box_rows(const std::string& dir, double grain_volume, std::size_t grains) {
+  const Table t = read_print_file(dir + "/" + kIsotropicOut);
+  const int cs = t.column("step"), ctime = t.column("time"), clx = t.column("lx"), cly = t.column("ly"),
+            clz = t.column("lz"), cvol = t.column("vol"), cp = t.column("pressure"), cxx = t.column("pxx"),
+            cyy = t.column("pyy"), czz = t.column("pzz"), ce = t.column("strain"), cex = t.column("ex"),
+            cey = t.column("ey"), cez = t.column("ez"), cc = t.column("contact_sum");
+  std::vector<BoxRow> rows;
+  for (const auto& row : t.rows) {
+    if (row[cs] <= 0) continue;  // a setup row at step 0 (the embedded run samples after steps only)
+    BoxRow b;
+    auto& x = b.x;
+    x.time = row[ctime];
+    x.lengths = Eigen::Vector3d(row[clx], row[cly], row[clz]);
+    x.edge = x.lengths.mean();
+    x.volume = row[cvol];
+    x.filling_factor = grain_volume / x.volume;
+    x.pressure = row[cp];
+    x.stress = Eigen::Vector3d(row[cxx], row[cyy], row[czz]);
+    x.strain = row[ce];
+    x.axis_strain = Eigen::Vector3d(row[cex], row[cey], row[cez]);
+    b.contacts = std::lround(row[cc] / 2.0);  // sum over atoms of contacts = 2 x contacts
+    x.coordination = row[cc] / static_cast<double>(grains);
+    b.step = static_cast<long>(row[cs]);
+    rows.push_back(b);
+  }
+  if (rows.empty()) throw Error("LAMMPS box run in " + dir + ": no samples");
+  return rows;
+}
+
+}  // namespace
+
+experiments::IsotropicResult run_isotropic(const aggregate::Aggregate& agg_in, const experiments::IsotropicSetup& s,
+                                           const RunOptions& ro, const std::string& dir,
+                                           const std::function<void(const experiments::IsotropicSample&)>& on_sample) {
+  s.validate();
+  check_isotropic(s);
+  if (agg_in.size() < 2) throw InputError("aggregate", std::to_string(agg_in.size()) + " grains", ">= 2 grains");
+  const std::vector<Material> mats = resolve_materials(agg_in);
+  DeckOptions d = deck_options(s.model, s.dt_fraction, false);
+  const PeriodicGrains pg = prepare_periodic(agg_in, mats, d.mapping.pair, s.margin);
+  if (pg.contracted) d.touch = TouchPolicy::warn;
+  const double vol = experiments::grain_volume(agg_in.radius);
+  double r0 = 0;
+  for (double r : agg_in.radius) r0 += r;
+  r0 /= static_cast<double>(agg_in.size());
+  const Eigen::Vector3d L = pg.hi - pg.lo;
   const double L0 = L.mean(), V0 = L.prod();
-  d.timestep = engine_dt(classes_of(agg_in), s.model, s.dt_fraction);
+  d.timestep = experiments::engine_timestep(agg_in, s.model, s.dt_fraction, mats);
   const double dt = d.timestep;
   // Steps: until the first sample at which phi >= max, the edge < 8 r0 or the time limit (the embedded stops),
   // plus one sample; the pressure limit by fix halt.
@@ -377,71 +453,110 @@ experiments::IsotropicResult run_isotropic(const aggregate::Aggregate& agg_in, c
   const long samples = static_cast<long>(std::ceil(t_end / (dt * static_cast<double>(S)))) + 1;
   if (samples > 2000000000L / S) throw InputError("--speed", fmt_short(s.edge_speed) + " m/s", "a run of at most 2e9 steps");
   IsotropicSpec is;
-  is.box_lo = lo;
-  is.box_hi = hi;
-  is.edge_speed = s.edge_speed;
+  is.box_lo = pg.lo;
+  is.box_hi = pg.hi;
+  is.erate = Eigen::Vector3d::Constant(-s.edge_speed / L0);  // L_k(t) = L_k0 (1 - v t / L0): mean edge L0 - v t
   is.sample_steps = S;
   is.steps = std::max(1L, samples) * S;
   is.max_pressure = s.max_pressure;
-  const Deck deck = build_isotropic_deck(agg, mats, is, d);
+  const Deck deck = build_isotropic_deck(pg.grains, mats, is, d);
   run_deck(deck, dir, ro);
-  const Table t = read_print_file(dir + "/" + kIsotropicOut);
-  const int cs = t.column("step"), ctime = t.column("time"), clx = t.column("lx"), cly = t.column("ly"),
-            clz = t.column("lz"), cvol = t.column("vol"), cp = t.column("pressure"), cc = t.column("contact_sum");
   experiments::IsotropicResult res;
-  res.grains = agg.size();
+  res.grains = agg_in.size();
   res.dt = deck.timestep;
-  for (const auto& row : t.rows) {
-    if (row[cs] <= 0) continue;  // a setup row at step 0 (the embedded run samples after steps only)
-    experiments::IsotropicSample x;
-    x.time = row[ctime];
-    x.edge = (row[clx] + row[cly] + row[clz]) / 3.0;
-    x.volume = row[cvol];
-    x.filling_factor = vol / x.volume;
-    x.pressure = row[cp];
-    x.coordination = row[cc] / static_cast<double>(agg.size());  // sum over atoms of contacts = 2 x contacts
-    res.samples.push_back(x);
-    res.steps = static_cast<long>(row[cs]);
+  res.initial_filling_factor = vol / V0;
+  for (const auto& b : read_box_rows(dir, vol, agg_in.size())) {
+    res.samples.push_back(b.x);
+    res.steps = b.step;
+    if (on_sample) on_sample(b.x);
     // The embedded run's stopping rules, in its order.
-    if (x.filling_factor >= s.max_filling_factor) {
-      res.stop_reason = "filling factor reached --max-filling-factor";
-      break;
-    }
-    if (x.pressure >= s.max_pressure) {
-      res.stop_reason = "pressure reached --max-pressure";
-      break;
-    }
-    if (s.max_time > 0 && x.time >= s.max_time * (1.0 - 1e-12)) {
-      res.stop_reason = "simulated time reached --max-time";
-      break;
-    }
-    if (x.edge < 8.0 * r0) {
-      res.stop_reason = "box edge below 8 monomer radii";
-      break;
-    }
+    res.stop_reason = experiments::isotropic_stop(s, b.x, r0);
+    if (!res.stop_reason.empty()) break;
   }
-  if (res.samples.empty()) throw Error("LAMMPS isotropic run in " + dir + ": no samples");
   if (res.stop_reason.empty()) res.stop_reason = "end of the LAMMPS run (" + std::to_string(res.steps) + " steps)";
+  res.note = ", engine lammps (coordination: overlapping pairs, compute contact/atom)";
   return res;
 }
 
+experiments::DeformRecord run_deform(const aggregate::Aggregate& snap, const experiments::DeformPlan& plan,
+                                     const RunOptions& ro, const std::string& dir) {
+  plan.validate();
+  experiments::require_periodic_snapshot(snap);
+  const std::vector<Material> mats = resolve_materials(snap);
+  DeckOptions d = deck_options(plan.model, plan.dt_fraction, false);
+  const PeriodicGrains pg = prepare_periodic(snap, mats, d.mapping.pair, 0.0);
+  d.touch = TouchPolicy::warn;
+  d.timestep = experiments::engine_timestep(snap, plan.model, plan.dt_fraction, mats);
+  const double dt = d.timestep;
+  const Eigen::Vector3d L = pg.hi - pg.lo;
+  const double L0 = L.mean();
+  // Run until the control strain reaches max_strain, plus one sample; the stop rule cuts the record.
+  const Eigen::Vector3d erate = plan.edge_speed / L0;
+  const double e_rate = plan.control_axis < 0 ? std::abs(plan.edge_speed.mean()) / L0 : std::abs(erate[plan.control_axis]);
+  if (!(e_rate > 0)) throw InputError("deformation", "no strain on the control axis", "a non-zero rate there");
+  const long S = plan.sample_steps;
+  const long samples = static_cast<long>(std::ceil(plan.max_strain / e_rate / (dt * static_cast<double>(S)))) + 1;
+  if (samples > 2000000000L / S) throw InputError("--max-strain", fmt_short(plan.max_strain), "a run of at most 2e9 steps");
+  IsotropicSpec is;
+  is.box_lo = pg.lo;
+  is.box_hi = pg.hi;
+  is.erate = erate;
+  is.sample_steps = S;
+  is.steps = samples * S;
+  is.max_pressure = 0;
+  is.experiment = Experiment::deform;
+  const Deck deck = build_isotropic_deck(pg.grains, mats, is, d);
+  run_deck(deck, dir, ro);
+  const double vol = experiments::grain_volume(snap.radius);
+  experiments::DeformRecord rec;
+  rec.dt = deck.timestep;
+  rec.filling_factor = vol / L.prod();
+  experiments::DeformStopRule stop(plan);
+  for (const auto& b : read_box_rows(dir, vol, snap.size())) {
+    rec.samples.push_back(b.x);
+    rec.steps = b.step;
+    const double control = plan.control_axis < 0 ? b.x.edge / L0 - 1.0 : b.x.lengths[plan.control_axis] / L[plan.control_axis] - 1.0;
+    rec.stop_reason = stop.after(b.x, control, b.contacts);
+    if (!rec.stop_reason.empty()) break;
+  }
+  if (rec.stop_reason.empty()) rec.stop_reason = "end of the LAMMPS run (" + std::to_string(rec.steps) + " steps)";
+  return rec;
+}
+
 // ------------------------------------------------------------------------------------------- walls
-CompressRun run_compress(const aggregate::Aggregate& cake, const experiments::CompressSetup& s, const RunOptions& ro,
-                         const std::string& dir) {
+void check_compress(const experiments::CompressSetup& s) {
   if (s.walls != experiments::WallKind::grains)
     throw InputError("--walls", experiments::to_string(s.walls),
                      "grains with --engine lammps (fix wall/gran's JKR contacts never break in LAMMPS 29 Sep 2021, "
                      "trap 11)");
   if (!s.snapshot_filling_factors.empty())
     throw InputError("--snapshot", "set", "not with --engine lammps (no snapshots of LAMMPS runs yet)");
-  // The embedded set-up fixes the geometry (axis, inner radius, S0, wall positions, sample travel).
-  const experiments::Compression emb(cake, s);
+}
+
+void check_isotropic(const experiments::IsotropicSetup& s) {
+  if (!s.probe_phi.empty()) throw InputError("--probe-phi", "(given)", "not with --engine lammps (probes run on the embedded engine)");
+  if (!s.snapshot_phi.empty()) throw InputError("--snapshot", "(given)", "not with --engine lammps");
+}
+
+experiments::WallRun run_compress(const aggregate::Aggregate& cake, const experiments::CompressSetup& s,
+                                  const RunOptions& ro, const std::string& dir) {
+  check_compress(s);
+  if (cake.size() < 2) throw InputError("aggregate", std::to_string(cake.size()) + " grains", ">= 2 grains");
+  if (cake.any_periodic())
+    throw InputError("aggregate", "periodic", "an open (non-periodic) cake for compression between walls");
+  const experiments::WallPlan plan = experiments::plan_walls(cake, s);
   const std::vector<Material> mats = resolve_materials(cake);
   DeckOptions d = deck_options(s.model, s.dt_fraction, true);
   d.wall_radius = s.wall_radius;
-  const double dt = emb.system().dt();
+  // The embedded time step of the cake's classes and the wall grains (of the first grain's material).
+  aggregate::Aggregate classes = cake;
+  classes.position.emplace_back(0, 0, 0);
+  classes.radius.push_back(s.wall_radius);
+  classes.material.push_back(cake.material.empty() ? 0 : cake.material[0]);
+  const double dt = experiments::engine_timestep(classes, s.model, s.dt_fraction, mats);
   d.timestep = dt;
-  const double h0 = emb.initial_height(), r0 = emb.monomer_radius(), Rin = emb.inner_radius(), S0 = emb.initial_area();
+  const double Rw = s.wall_radius, r0 = plan.r0, S0 = plan.S0;
+  const double h0 = plan.z_top0 - plan.z_bottom0 - 2.0 * Rw;
   const double ds = s.sample_travel > 0 ? s.sample_travel : h0 / 500.0;
   // Positions every K steps, a quarter of the sample interval: a sample lands at most ds/4 of travel after the
   // step the embedded rule picks.
@@ -451,10 +566,10 @@ CompressRun run_compress(const aggregate::Aggregate& cake, const experiments::Co
   double t_max = travel_max / s.wall_speed;
   if (s.max_time > 0) t_max = std::min(t_max, s.max_time);
   WallsSpec w;
-  w.axis_x = emb.axis().x();
-  w.axis_y = emb.axis().y();
-  w.z_bottom = emb.wall_z0().first;
-  w.z_top = emb.wall_z0().second;
+  w.axis_x = plan.axis.x();
+  w.axis_y = plan.axis.y();
+  w.z_bottom = plan.z_bottom0;
+  w.z_top = plan.z_top0;
   w.speed = s.wall_speed;
   w.steps = static_cast<long>(std::ceil(t_max / dt)) + K;
   w.dump_every = K;
@@ -501,95 +616,43 @@ CompressRun run_compress(const aggregate::Aggregate& cake, const experiments::Co
       }
     }
   }
-  std::vector<int> free(n);
-  for (std::size_t i = 0; i < n; ++i) free[i] = static_cast<int>(i);
-  const experiments::CrossSection cs0 = experiments::cross_section(cake.position, cake.radius, free);
-  CompressRun out;
+  experiments::WallRun out;
   experiments::MaxFilter window(s.filter_steps);
   double sum_F = 0;
   long n_F = 0;
-  bool started = s.start_contacts == 0, pending = false, done = false;
+  bool started = s.start_contacts == 0, pending = false;
   double next_travel = 0;
   std::string stop;
   long last_step = 0;
-  const Eigen::Vector2d axis = emb.axis();
   for (const auto& row : t.rows) {
     const long step = static_cast<long>(row[cstep]);
     if (step <= 0) continue;
     last_step = step;
     const double time = row[ctime];
     const double Fb = row[cfb], Ft = row[cft];
-    const double F = 0.5 * (Fb + Ft);
-    window.push(F);
-    sum_F += F;
-    ++n_F;
     const double travel = s.wall_speed * time;
-    if (!started && row[cwc] >= s.start_contacts) {
-      started = true;
-      next_travel = travel;
-    }
-    if (started && travel >= next_travel) {
+    if (experiments::wall_sample_due(s, ds, 0.5 * (Fb + Ft), travel, static_cast<long>(row[cwc]), window, sum_F, n_F,
+                                     started, next_travel))
       pending = true;
-      next_travel += ds;
-    }
-    const double z_lo = row[czb], z_hi = row[czt], height = z_hi - z_lo;
+    const double z_lo = row[czb], z_hi = row[czt];
     auto fr = frames.find(step);
     if (pending && fr != frames.end()) {
       pending = false;
-      experiments::CompressSample x;
-      x.time = time;
-      x.travel = travel;
-      x.height = height;
-      x.force_top = Ft;
-      x.force_bottom = Fb;
-      x.force_filtered = window.max();
-      x.force_mean = n_F > 0 ? sum_F / static_cast<double>(n_F) : F;
-      sum_F = 0;
-      n_F = 0;
-      const experiments::CrossSection cs = experiments::cross_section(fr->second.x, cake.radius, free);
-      x.area_hull = cs.hull;
-      x.area_gyration = cs.gyration;
-      x.growth_hull = cs.hull / cs0.hull;
-      x.growth_gyration = cs.gyration / cs0.gyration;
-      x.pressure_initial_area = x.force_filtered / S0;
-      x.pressure_current_area = x.force_filtered / cs.hull;
-      const double S = s.area == experiments::AreaMode::initial ? S0 : cs.hull;
-      x.pressure_mean = x.force_mean / S;
-      x.pressure = s.mean_pressure ? x.pressure_mean : x.force_filtered / S;
-      // Inner-cylinder filling factor: exact partial volumes, as Compression::filling_factor.
-      const double R2 = Rin - r0;
-      double v1 = 0, v2 = 0;
-      for (std::size_t i = 0; i < n; ++i) {
-        const auto& p = fr->second.x[i];
-        const double r = cake.radius[i];
-        const double dd = std::hypot(p.x() - axis.x(), p.y() - axis.y());
-        v1 += aggregate::sphere_cylinder_volume(r, dd, p.z(), Rin, z_lo, z_hi);
-        v2 += aggregate::sphere_cylinder_volume(r, dd, p.z(), R2, z_lo, z_hi);
-      }
-      x.filling_factor = v1 / (std::numbers::pi * Rin * Rin * height);
-      x.filling_factor_narrow = v2 / (std::numbers::pi * R2 * R2 * height);
-      x.filling_factor_error = std::abs(x.filling_factor - x.filling_factor_narrow);
-      x.wall_contacts = static_cast<long>(row[cwc]);
-      x.contacts = static_cast<long>(std::lround((fr->second.contact_sum - row[cwc]) / 2.0));
-      x.coordination = 2.0 * static_cast<double>(x.contacts) / static_cast<double>(n);
-      out.samples.push_back(x);
-      if (x.pressure_mean >= s.max_pressure) {
-        done = true;
-        stop = "pressure reached --max-pressure";
-      } else if (x.height <= (1.0 - s.max_compression) * h0) {
-        done = true;
-        stop = "height reached (1 - --max-compression) of the initial height";
-      }
+      experiments::WallFrame f;
+      f.time = time;
+      f.z_lo = z_lo;
+      f.z_hi = z_hi;
+      f.force_top = Ft;
+      f.force_bottom = Fb;
+      f.positions = &fr->second.x;
+      f.radii = &cake.radius;
+      f.wall_contacts = static_cast<long>(row[cwc]);
+      f.contacts = static_cast<long>(std::lround((fr->second.contact_sum - row[cwc]) / 2.0));
+      out.samples.push_back(experiments::wall_sample(s, plan, f, window, sum_F, n_F));
+      stop = experiments::wall_sample_stop(s, out.samples.back(), h0);
     }
-    if (!done && s.max_time > 0 && time >= s.max_time) {
-      done = true;
-      stop = "simulated time reached --max-time";
-    }
-    if (!done && height <= 4.0 * r0) {
-      done = true;
-      stop = "walls closer than 4 monomer radii";
-    }
-    if (done) break;
+    if (stop.empty()) stop = experiments::wall_step_stop(s, time, z_hi - z_lo, r0);
+    if (!stop.empty()) break;
   }
   out.info.setup = s;
   out.info.engine = "lammps";
@@ -598,12 +661,13 @@ CompressRun run_compress(const aggregate::Aggregate& cake, const experiments::Co
   out.info.dt = deck.timestep;
   out.info.grains = n;
   out.info.monomer_radius = r0;
-  out.info.inner_radius = Rin;
+  out.info.inner_radius = plan.inner_radius;
   out.info.initial_height = h0;
   out.info.initial_area = S0;
-  out.info.initial_hull_area = emb.initial_hull_area();
+  out.info.initial_hull_area = plan.hull0;
   out.info.steps = last_step;
-  out.info.stop_reason = done ? stop : "end of the LAMMPS run (" + std::to_string(last_step) + " steps)";
+  out.info.stop_reason = !stop.empty() ? stop : "end of the LAMMPS run (" + std::to_string(last_step) + " steps)";
+  out.complete = true;
   return out;
 }
 

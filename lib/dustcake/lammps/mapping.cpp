@@ -49,32 +49,6 @@ Twisting parse_twisting(std::string_view s) {
   throw InputError("--twisting", std::string(s), "sds, marshall or none");
 }
 
-double lammps_pulloff_distance(const contact::Jkr& j) {
-  // LAMMPS pair_granular.cpp (2021): a = cbrt(9 pi coh R^2/(4 E*)), delta_pulloff = a^2/R - 2 sqrt(pi coh a/E*),
-  // which is the JKR overlap at a_p = a0 4^(-1/3); with pi gamma/E* = 4 a_p^3/(9 R^2) it equals -a_p^2/(3R).
-  const double a_p = j.a0 * contact::x_max_tension();
-  return -contact::overlap_of_radius(a_p, j.a0, j.R);
-}
-
-double lammps_breaking_energy(const contact::Jkr& j) {
-  const double a_p = j.a0 * contact::x_max_tension();
-  return contact::elastic_energy(a_p, j.a0, j.R, j.Fc) - contact::elastic_energy(j.a0, j.a0, j.R, j.Fc);
-}
-
-double lammps_cycle_energy(const contact::Jkr& j) {
-  const double a_p = j.a0 * contact::x_max_tension();
-  const double a_touch = j.a0 * contact::x_snap_in();
-  return contact::elastic_energy(a_p, j.a0, j.R, j.Fc) - contact::elastic_energy(a_touch, j.a0, j.R, j.Fc);
-}
-
-CoulombCoefficients coulomb_coefficients(const contact::PairProperties& p) {
-  CoulombCoefficients c;
-  c.mu_s = p.k_s * p.xi_slide / (2.0 * p.jkr.Fc);
-  c.mu_roll = p.k_r * p.xi_roll / (2.0 * p.jkr.Fc);
-  c.mu_twist = p.k_t * p.phi_twist / (2.0 * p.jkr.Fc);
-  return c;
-}
-
 GranularCoefficients map_pair(const Material& m1, double r1, const Material& m2, double r2, const MappingOptions& opt) {
   GranularCoefficients c;
   c.pair = contact::pair_properties(m1, r1, m2, r2, opt.pair);
@@ -99,8 +73,8 @@ GranularCoefficients map_pair(const Material& m1, double r1, const Material& m2,
            : "E passed as 2(1-nu^2) E* so LAMMPS's E* is dustcake's; explicit pair_coeff for every type pair (trap 1)");
   row("JKR F(delta) for delta > -delta_p", "built in", nan, "", MapStatus::exact,
       "same curve with w = 2 gamma; a(delta) closed form");
-  c.delta_pulloff = lammps_pulloff_distance(j);
-  c.E_break_lammps = lammps_breaking_energy(j);
+  c.delta_pulloff = contact::pulloff_overlap_load_controlled(j);
+  c.E_break_lammps = contact::breaking_energy_load_controlled(j);
   row("rupture at -delta_c = " + fmt_short(-j.delta_c) + " m", "-", nan, "m", MapStatus::not_mappable,
       "LAMMPS breaks at r = R_i + R_j + delta_p, delta_p = " + fmt_short(c.delta_pulloff) + " m; E_break " +
           fmt_short(p.E_break) + " J (dustcake) vs " + fmt_short(c.E_break_lammps) + " J (LAMMPS)");
@@ -120,11 +94,9 @@ GranularCoefficients map_pair(const Material& m1, double r1, const Material& m2,
       row("no damping", "damping velocity eta_n0 = 0", 0.0, "kg/s", MapStatus::exact, "");
       break;
     case Damping::viscoelastic: {
-      const double T_vis = 0.5 * (m1.viscoelastic_time + m2.viscoelastic_time);
-      if (!(T_vis > 0)) throw InputError("--damping", "viscoelastic", "a material with viscoelastic_time > 0");
       // Krijt et al. 2013: F = (2 T_vis E*/nu^2) a v_n; LAMMPS viscoelastic: F = eta_n0 a m_eff v_n
-      // (docs/lammps.md; ../shared/lammps.md section 4). m_eff = mu of the pair (m on a wall).
-      c.eta_n0 = 2.0 * T_vis * j.E_star / (c.nu * c.nu * p.mu);
+      // (docs/lammps.md). m_eff = mu of the pair (m on a wall).
+      c.eta_n0 = contact::viscoelastic_damping_constant(p.viscoelastic_time, j.E_star, p.nu) / p.mu;
       row("viscoelastic (2 T_vis E*/nu^2) a v", "damping viscoelastic eta_n0", c.eta_n0, "m^-1 s^-1",
           MapStatus::exact, "exact for this pair's m_eff only (monodisperse)");
       break;
@@ -134,7 +106,7 @@ GranularCoefficients map_pair(const Material& m1, double r1, const Material& m2,
   // Sliding: constant k_s = 8 G* a0 as linear_history; cap mu_s |F_ne + 2Fc| = k_s xi_s,crit at F_ne = 0.
   c.k_t = p.k_s;
   c.x_gamma_t = 0.0;
-  c.mu_s = coulomb_coefficients(p).mu_s;
+  c.mu_s = contact::coulomb_coefficients(p).mu_s;
   row("k_s = 8 G* a0", "tangential linear_history k_t", c.k_t, "N/m", MapStatus::exact,
       "constant; mindlin NULL would give 8 G* a(t)");
   row("xi_s,crit = (2-nu) a0/(16 pi) = " + fmt_short(p.xi_slide) + " m", "tangential mu_s", c.mu_s, "1",
@@ -143,7 +115,7 @@ GranularCoefficients map_pair(const Material& m1, double r1, const Material& m2,
   // Rolling.
   c.k_roll = p.k_r;
   c.gamma_roll = 0.0;
-  c.mu_roll = coulomb_coefficients(p).mu_roll;
+  c.mu_roll = contact::coulomb_coefficients(p).mu_roll;
   row("k_r = 4 Fc/R", "rolling sds k_roll", c.k_roll, "N/m", MapStatus::exact,
       "small xi; LAMMPS xi_roll = R_eff x relative rotation, Wada's R(n1 + n2)");
   row("xi_crit (rolling) = " + fmt_short(p.xi_roll) + " m", "rolling mu_roll", c.mu_roll, "1", MapStatus::approximate,
@@ -154,7 +126,7 @@ GranularCoefficients map_pair(const Material& m1, double r1, const Material& m2,
   c.gamma_twist = 0.0;
   if (opt.twisting == Twisting::sds) {
     c.k_twist = p.k_t;
-    c.mu_twist = coulomb_coefficients(p).mu_twist;
+    c.mu_twist = contact::coulomb_coefficients(p).mu_twist;
     row("k_t = (16/3) G_t a0^3", "twisting sds k_twist", c.k_twist, "N m/rad", MapStatus::exact,
         std::string("G_t convention: ") + std::string(contact::to_string(p.options.twisting_modulus)));
     row("phi_crit = 1/(16 pi)", "twisting mu_twist", c.mu_twist, "m", MapStatus::approximate,

@@ -3,7 +3,7 @@
 // contact::pair_properties) onto LAMMPS `pair_style granular` coefficients of the version dustcake targets:
 // LAMMPS 29 Sep 2021 - Update 2 (the Debian `lmp`). Every number is taken from contact::PairProperties or a
 // contact:: function; this file only re-expresses them in LAMMPS's parametrisation (see docs/lammps.md,
-// "Mapping", and ../shared/lammps.md section 4). SI units throughout (LAMMPS `units si`).
+// "Mapping"). SI units throughout (LAMMPS `units si`).
 //
 //   jkr E eta_n0 nu gamma        E passed as 2 (1 - nu^2) E*  so that LAMMPS's E* = E/(2(1-nu^2)) equals ours;
 //                                on walls 2 (1 - nu) E*, since fix wall/gran forms E* = E/(2(1-nu)) (measured)
@@ -90,25 +90,6 @@ struct GranularCoefficients {
   /// "jkr E eta nu gamma damping velocity tangential linear_history k_t 0 mu_s rolling sds ... twisting ...".
   std::string coefficient_args() const;
 };
-
-/// LAMMPS's pull-off overlap magnitude delta_p = a_p^2/(3R) with a_p = a0 4^(-1/3) = a0 x_max_tension()
-/// (the load-controlled pull-off point, F = -Fc there) [m].
-double lammps_pulloff_distance(const contact::Jkr& jkr);
-/// Energy to separate a resting contact in LAMMPS: U(a_p) - U(a0) along the same JKR curve, since LAMMPS
-/// ruptures at delta = -delta_p (x = 4^(-1/3)) instead of -delta_c (x = 6^(-2/3)) [J].
-double lammps_breaking_energy(const contact::Jkr& jkr);
-/// Energy lost in one touch -> rupture cycle in LAMMPS: contact formed at delta = 0 (x = (2/3)^(2/3)),
-/// broken at -delta_p: U(a_p) - U(a_touch) [J]; the undamped head-on sticking threshold of LAMMPS.
-double lammps_cycle_energy(const contact::Jkr& jkr);
-
-/// LAMMPS's Coulomb coefficients for a dustcake pair: the mu that make the load-dependent caps
-/// mu |F_ne + 2 Fc| equal Wada's k x_crit at zero load (F_ne = 0): mu_s = k_s xi_s,crit/(2 Fc),
-/// mu_roll = k_r xi_crit/(2 Fc), mu_twist = k_t phi_crit/(2 Fc) [m]. Used by map_pair and by the embedded
-/// engine's LAMMPS-equivalent sub-models (nbody/models_lammps.hpp).
-struct CoulombCoefficients {
-  double mu_s = 0, mu_roll = 0, mu_twist = 0;
-};
-CoulombCoefficients coulomb_coefficients(const contact::PairProperties& p);
 
 /// Maps a sphere-sphere pair (r2 finite) or a grain on a flat wall of material m2 (r2 = +inf).
 /// Throws InputError for an invalid option (e.g. viscoelastic damping without T_vis).

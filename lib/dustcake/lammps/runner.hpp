@@ -13,6 +13,10 @@ struct RunOptions {
   int ranks = 1;            ///< MPI ranks (1: plain lmp, no mpirun)
   std::string lmp;          ///< LAMMPS binary (empty: $DUSTCAKE_LMP, else `lmp` on the PATH)
   std::string mpirun;       ///< MPI launcher (empty: `mpirun`)
+  /// Parse-only (runs made elsewhere): the matched experiments (lammps/experiments.hpp) write and run nothing;
+  /// they check that each run directory holds the deck they would write (its commands; comments may differ)
+  /// and read its output.
+  bool parse_only = false;
 };
 
 struct RunResult {

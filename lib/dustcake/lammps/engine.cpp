@@ -1,0 +1,89 @@
+#include "dustcake/lammps/engine.hpp"
+
+#include <filesystem>
+
+#include "dustcake/core/error.hpp"
+#include "dustcake/lammps/experiments.hpp"
+
+namespace dustcake::lammps {
+
+LammpsEngine::LammpsEngine(EngineOptions o) : m_opt(std::move(o)) {
+  if (m_opt.run.ranks < 1 || m_opt.run.ranks > 4096) throw InputError("--ranks", std::to_string(m_opt.run.ranks), "1 .. 4096");
+  if (m_opt.run.parse_only && m_opt.root.empty())
+    throw InputError("--parse-only", "(no directory)", "the directory of the runs made elsewhere");
+}
+
+experiments::EngineFeatures LammpsEngine::features() const {
+  experiments::EngineFeatures f;
+  f.flat_walls = false;
+  f.oblique_impacts = false;
+  f.unresolved_events = false;
+  f.checkpoints = false;
+  f.probes = false;
+  f.snapshots = false;
+  f.energy_balance = false;
+  return f;
+}
+
+experiments::ModelUse LammpsEngine::use_model(const nbody::ModelConfig& requested) const {
+  const ModelMapping m = map_model(requested);
+  experiments::ModelUse u;
+  u.requested = requested;
+  u.runs = m.runs;
+  u.substituted = m.substituted;
+  u.refused = m.refused_kinds;
+  return u;
+}
+
+void LammpsEngine::check(const experiments::CollideSetup& s) const { check_collision(s); }
+void LammpsEngine::check(const experiments::CompressSetup& s) const { check_compress(s); }
+void LammpsEngine::check(const experiments::IsotropicSetup& s) const { check_isotropic(s); }
+
+std::string LammpsEngine::run_dir(const std::string& run) const {
+  namespace fs = std::filesystem;
+  if (m_opt.root.empty()) {
+    std::string tmpl = (fs::temp_directory_path() / "dustcake-lammps-XXXXXX").string();
+    if (!::mkdtemp(tmpl.data())) throw IoError("cannot create a LAMMPS run directory from " + tmpl);
+    return tmpl;
+  }
+  return run.empty() ? m_opt.root : (fs::path(m_opt.root) / run).string();
+}
+
+experiments::CollisionResult LammpsEngine::collide(const experiments::CollideSetup& s, double v, const std::string& run) {
+  return run_collision(s, v, m_opt.run, run_dir(run));
+}
+
+experiments::ReleaseRecord LammpsEngine::release(const experiments::ReleasePlan& p, const std::string& run) {
+  return run_release(p, m_opt.run, run_dir(run));
+}
+
+experiments::PairRecord LammpsEngine::vibrate(const experiments::VibratePlan& p, const std::string& run) {
+  return run_pair(p, m_opt.run, run_dir(run));
+}
+
+experiments::WaveResult LammpsEngine::push(const aggregate::Aggregate& agg, const experiments::WavePlan& plan,
+                                           const experiments::WaveSetup& s, const std::string& run) {
+  return run_push(agg, plan, s, m_opt.run, run_dir(run), true);
+}
+
+experiments::WallRun LammpsEngine::compress_walls(const aggregate::Aggregate& cake, const experiments::CompressSetup& s,
+                                                  const experiments::RunControl& rc,
+                                                  const std::function<void(const experiments::CompressSnapshot&)>&,
+                                                  const std::string& run) {
+  experiments::require_run_control(*this, rc);
+  return run_compress(cake, s, m_opt.run, run_dir(run));
+}
+
+experiments::BoxRun LammpsEngine::compress_box(const aggregate::Aggregate& agg, const experiments::IsotropicSetup& s,
+                                               const experiments::RunControl& rc, const experiments::BoxHooks& hooks,
+                                               const std::string& run) {
+  experiments::require_run_control(*this, rc);
+  return {s, run_isotropic(agg, s, m_opt.run, run_dir(run), hooks.on_sample), true};
+}
+
+experiments::DeformRecord LammpsEngine::deform(const aggregate::Aggregate& snap, const experiments::DeformPlan& plan,
+                                               const std::string& run) {
+  return run_deform(snap, plan, m_opt.run, run_dir(run));
+}
+
+}  // namespace dustcake::lammps
