@@ -27,8 +27,7 @@
 #include "dustcake/experiments/common.hpp"
 #include "dustcake/experiments/wave.hpp"
 #include "dustcake/io/atomic_file.hpp"
-#include "dustcake/lammps/experiments.hpp"
-#include "dustcake/lammps/runner.hpp"
+#include "dustcake/experiments/engine.hpp"
 #include "dustcake/tables/fits.hpp"
 #include "dustcake/tables/grid.hpp"
 #include "dustcake/tables/io.hpp"
@@ -123,35 +122,6 @@ double campaign_sound_force(const Material& m, double r0) {
 
 double campaign_cake_width(std::size_t grains, double r0) {
   return std::cbrt(static_cast<double>(grains) * 4.0 / 3.0 * std::numbers::pi * r0 * r0 * r0 / cake_filling_factor);
-}
-
-CompressionEngine compression_engine(const std::string& name, int ranks) {
-  if (name == "embedded") {
-    if (ranks != 1)
-      throw InputError("--ranks", std::to_string(ranks), "1 with --engine embedded (use --threads for concurrent seeds)");
-    return [](const aggregate::Aggregate& a, const experiments::IsotropicSetup& s, const experiments::IsotropicObserver& o) {
-      return experiments::run_isotropic(a, s, false, o);
-    };
-  }
-  if (name == "lammps") {
-    if (ranks < 1) throw InputError("--ranks", std::to_string(ranks), ">= 1");
-    // The strength points on LAMMPS (lammps::run_isotropic, the same box, rate and stopping rules). LAMMPS has
-    // no asperity model (dropped) and the expansion probes and snapshots need the embedded engine, so a LAMMPS
-    // table has compressive strength (and coordination) only; docs/tables.md. Each run's deck directory is kept
-    // in the system temporary directory (its path is in the run's stop reason on error).
-    return [ranks](const aggregate::Aggregate& a, const experiments::IsotropicSetup& s0, const experiments::IsotropicObserver&) {
-      experiments::IsotropicSetup s = s0;
-      s.model.asperity = "none";
-      s.probe_phi.clear();
-      s.snapshot_phi.clear();
-      lammps::RunOptions ro;
-      ro.ranks = ranks;
-      std::string tmpl = (std::filesystem::temp_directory_path() / "dustcake-table-lammps-XXXXXX").string();
-      if (!mkdtemp(tmpl.data())) throw IoError("cannot create a LAMMPS run directory from " + tmpl);
-      return lammps::run_isotropic(a, s, ro, tmpl);
-    };
-  }
-  throw InputError("--engine", "\"" + name + "\"", "embedded or lammps");
 }
 
 // ---------------------------------------------------------------------------------------------------------
@@ -338,15 +308,12 @@ struct Plan {
 
 /// The PD08 model (experiments::pd08_model); without the plastic asperities for materials that have no
 /// asperity_epsilon (all but silica-pd08).
-nbody::ModelConfig campaign_model(const Material& m) {
-  nbody::ModelConfig mc = experiments::pd08_model();
-  if (!(m.asperity_epsilon > 0)) mc.asperity = "none";
-  return mc;
-}
+nbody::ModelConfig campaign_model(const Material& m) { return nbody::preset_for("default", m); }
 
 std::string model_text(const nbody::ModelConfig& m) {
-  return "normal=" + m.normal + ",damping=" + m.damping + ",rolling=" + m.rolling + ",sliding=" + m.sliding +
-         ",twisting=" + m.twisting + ",asperity=" + m.asperity;
+  std::string t = nbody::describe(m);
+  std::replace(t.begin(), t.end(), ' ', ',');
+  return t;
 }
 
 std::string run_key(const BuildConfig& c, const Plan& p, std::uint64_t seed) {
@@ -365,7 +332,7 @@ std::string run_file(const Plan& p, std::uint64_t seed) {
       .string();
 }
 
-RunRecord compute_run(const BuildConfig& c, const Plan& p, std::uint64_t seed, const CompressionEngine& engine,
+RunRecord compute_run(const BuildConfig& c, const Plan& p, std::uint64_t seed, experiments::Engine& engine,
                       std::atomic<double>& fraction) {
   const double t0 = wall_now();
   aggregate::BuildOptions bo;
@@ -382,13 +349,16 @@ RunRecord compute_run(const BuildConfig& c, const Plan& p, std::uint64_t seed, c
   double vol = 0;
   for (double r : agg.radius) vol += contact::sphere_volume(r);
   experiments::IsotropicSetup s;
-  s.model = campaign_model(p.material);
+  // The campaign's model as the engine can run it (LAMMPS: no asperities, dropped).
+  s.model = experiments::choose_model(engine, campaign_model(p.material), {}).config;
   s.edge_speed = p.strain_rate * L0;
   s.max_filling_factor = c.max_filling_factor;
   s.max_pressure = c.max_pressure;
   const double phi0 = vol / box.volume();
-  for (double q : campaign_probe_phi())
-    if (q > phi0 + 0.02 && q < c.max_filling_factor) s.probe_phi.push_back(q);
+  // Expansion probes where the engine has them (LAMMPS: compressive strength and coordination only).
+  if (engine.features().probes)
+    for (double q : campaign_probe_phi())
+      if (q > phi0 + 0.02 && q < c.max_filling_factor) s.probe_phi.push_back(q);
   s.probe.max_strain = probe_max_strain;
   s.probe.modulus_strain = probe_modulus_strain;
   // Progress: the edge shrinks linearly in time; it ends (at the latest) where phi = max_filling_factor.
@@ -396,7 +366,12 @@ RunRecord compute_run(const BuildConfig& c, const Plan& p, std::uint64_t seed, c
   auto observer = [&](const experiments::IsotropicSample& x) {
     fraction.store(std::clamp((L0 - x.edge) / std::max(L0 - L_end, 1e-30), 0.0, 1.0));
   };
-  const auto res = engine(agg, s, observer);
+  experiments::RunControl rc;
+  rc.progress = false;
+  experiments::BoxHooks hooks;
+  hooks.on_sample = observer;
+  const std::string run = "seed" + std::to_string(seed);
+  const auto res = engine.compress_box(agg, s, rc, hooks, run).result;
   RunRecord r;
   r.seed = seed;
   r.grains = res.grains;
@@ -418,7 +393,7 @@ RunRecord compute_run(const BuildConfig& c, const Plan& p, std::uint64_t seed, c
     q.tensile_strength = pr.tensile_strength;
     q.tensile_strain = pr.tensile_strain;
     q.coordination = pr.coordination;
-    const auto w = experiments::measure_sound_speed(pr.snapshot, force, ws);
+    const auto w = experiments::measure_sound_speed(engine, pr.snapshot, force, ws, run + "-sound" + std::to_string(r.probes.size()));
     q.sound_speed = w.far_mean_speed;
     q.sound_responded = w.responded;
     r.probes.push_back(q);
@@ -864,9 +839,10 @@ BuildResult assemble_from_runs(const BuildConfig& c, std::vector<RunRecord> runs
   return br;
 }
 
-BuildResult build_table(const BuildConfig& c, const CompressionEngine& engine) {
+BuildResult build_table(const BuildConfig& c_in, experiments::Engine& engine) {
   const double t_start = wall_now();
-  if (!engine) throw InputError("--engine", c.engine, "an available engine");
+  BuildConfig c = c_in;
+  c.engine = engine.name();  // keyed in the run files and recorded in the recipe
   if (c.work_dir.empty()) throw InputError("--work-dir", "(empty)", "a directory path");
   const Plan p = resolve_plan(c);
   if (c.require_resume && !std::filesystem::is_directory(p.work_dir))

@@ -21,6 +21,10 @@
 #include "dustcake/aggregate/aggregate.hpp"
 #include "dustcake/core/material.hpp"
 #include "dustcake/experiments/isotropic.hpp"
+
+namespace dustcake::experiments {
+class Engine;
+}
 #include "dustcake/tables/table.hpp"
 
 namespace dustcake::tables {
@@ -50,14 +54,6 @@ double campaign_sound_force(const Material& m, double r0);
 /// Substrate width of the RBD cake: (N (4/3) pi r0^3 / 0.15)^(1/3) [m].
 double campaign_cake_width(std::size_t grains, double r0);
 
-/// The compression engine: runs one periodic-box compression (embedded: experiments::run_isotropic).
-/// `observer` is called after every sample (progress); the result must depend only on the aggregate and set-up.
-using CompressionEngine = std::function<experiments::IsotropicResult(
-    const aggregate::Aggregate&, const experiments::IsotropicSetup&, const experiments::IsotropicObserver&)>;
-/// "embedded" -> experiments::run_isotropic. "lammps" -> lammps::run_isotropic (no probes: compressive strength only). ranks: MPI ranks
-/// (lammps only; must be 1 for embedded).
-CompressionEngine compression_engine(const std::string& name, int ranks = 1);
-
 struct BuildConfig {
   std::string material = "silica-pd08";  ///< built-in name or .toml path
   double radius = 0;                     ///< r0 [m]; 0 = the material's default radius
@@ -65,8 +61,7 @@ struct BuildConfig {
   int seeds = 0;                         ///< 0 = preset
   std::size_t grains = 0;                ///< 0 = preset
   int threads = 2;                       ///< concurrent simulations (each single-threaded)
-  std::string engine = "embedded";
-  int ranks = 1;
+  std::string engine = "embedded";      ///< set from the Engine by build_table (run keys, recipe)
   std::string work_dir;                  ///< required: where finished runs are kept
   bool require_resume = false;           ///< --resume: the work dir must exist (finished runs are always reused)
   int stop_after_runs = 0;               ///< testing: stop after this many newly computed runs (0 = off)
@@ -123,8 +118,10 @@ struct BuildResult {
   double wall_seconds = 0;
 };
 
-/// Runs (or reuses) the campaign and assembles the table. Throws InputError for bad configuration.
-BuildResult build_table(const BuildConfig& cfg, const CompressionEngine& engine);
+/// Runs (or reuses) the campaign on `engine` (the compressions, and where the engine has them the expansion
+/// probes and their sound speeds; experiments/engine.hpp) and assembles the table. Throws InputError for bad
+/// configuration.
+BuildResult build_table(const BuildConfig& cfg, experiments::Engine& engine);
 
 /// The table from given runs (the second half of build_table; for tests and re-assembly): bins, fits, grid,
 /// quantities, provenance. cfg gives material, radius, quality, seeds, grains and the command line.
