@@ -32,7 +32,7 @@ double particle_steps_per_second(int n, int threads, double min_seconds) {
   const auto p = contact::pair_properties(find_material("silica-pd08"), r0, contact::Geometry::sphere_sphere);
   EngineOptions opt;
   opt.model = ModelConfig{};
-  opt.model.damping = "pd08";
+  opt.model[nbody::Kind::damping] = "pd08";
   System sys(cubic_block(n, 2 * r0 - 1.3 * p.jkr.delta0, r0), opt);
   std::mt19937_64 rng(1);
   std::normal_distribution<double> N(0.0, 0.01);

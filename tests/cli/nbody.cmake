@@ -1,7 +1,9 @@
 # CLI tests of the N-body subcommands (collide, wave chain, vibrate): exit codes, messages and JSON keys.
 set(_dc $<TARGET_FILE:dustcake_cli>)
+# The commands default to the paper's model (--model default); --model elastic is the undamped JKR + Wada set
+# these tests were written for (the default before the paper's model became every command's default).
 add_test(NAME cli_collide_json COMMAND ${_dc} collide --radius 0.6um --target sphere --velocity 0.1:0.2m/s
-         --samples 2 --sliding none --rolling none --twisting none --json)
+         --samples 2 --model elastic --sliding none --rolling none --twisting none --json)
 set_tests_properties(cli_collide_json PROPERTIES LABELS unit
   PASS_REGULAR_EXPRESSION "\"v_crit_measured_m_per_s\": 0\\.132[0-9]*.*")
 add_test(NAME cli_collide_analytic_keys COMMAND ${_dc} collide --target flat --velocity 1m/s --samples 1 --no-vcrit --json)
@@ -24,13 +26,14 @@ set_tests_properties(cli_wave_chain_json PROPERTIES LABELS unit
   PASS_REGULAR_EXPRESSION "\"sound_speed_measured_m_per_s\": 50[0-9]\\..*\"sound_speed_analytic_m_per_s\": 503\\.")
 add_test(NAME cli_wave_needs_subcommand COMMAND ${_dc} wave)
 set_tests_properties(cli_wave_needs_subcommand PROPERTIES LABELS unit WILL_FAIL TRUE)
-add_test(NAME cli_vibrate_csv COMMAND ${_dc} vibrate --periods 110 -o ${CMAKE_CURRENT_BINARY_DIR}/vibrate_test.csv --json)
+add_test(NAME cli_vibrate_csv COMMAND ${_dc} vibrate --periods 110 --model jkr-only --damping pd08
+         -o ${CMAKE_CURRENT_BINARY_DIR}/vibrate_test.csv --json)
 set_tests_properties(cli_vibrate_csv PROPERTIES LABELS unit
   PASS_REGULAR_EXPRESSION "\"damped_energy_left_after_100_periods\": 0\\.04[89]")
 add_test(NAME cli_vibrate_bad_dir COMMAND ${_dc} vibrate --periods 2 -o /nonexistent-dir/x.csv)
 set_tests_properties(cli_vibrate_bad_dir PROPERTIES LABELS unit WILL_FAIL TRUE)
 # The issue's spelling `--velocity 0.05:3` (bare numbers in m/s) is part of the public contract.
-add_test(NAME cli_collide_bare_velocity_range COMMAND ${_dc} collide --target sphere --velocity 0.05:3 --json)
+add_test(NAME cli_collide_bare_velocity_range COMMAND ${_dc} collide --target sphere --velocity 0.05:3 --model elastic --json)
 set_tests_properties(cli_collide_bare_velocity_range PROPERTIES LABELS unit
   PASS_REGULAR_EXPRESSION "\"v_crit_measured_m_per_s\": 0\\.132")
 # --model presets (registry.cpp): lammps-2021 selects the LAMMPS-equivalent set; explicit keywords override it.
@@ -59,3 +62,12 @@ add_test(NAME cli_collide_unresolved COMMAND ${_dc} collide --target sphere --ro
          --velocity 0.13 --samples 1 --no-event-resolution --phase 0.05 --dt-fraction 0.05 --json)
 # the plain scheme at T/20 is ~9 % off (docs/validation.md): v_crit far from 0.1326
 set_tests_properties(cli_collide_unresolved PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "\"v_crit_measured_m_per_s\": 0\\.14[0-9]")
+# The default model is the paper's for every command: onto a flat, PD08's measured 1.2 m/s (the calibrated
+# asperities; JKR alone gives 0.149 m/s), with the preset named in the JSON.
+add_test(NAME cli_collide_flat_default_paper COMMAND ${_dc} collide --target flat --velocity 1m/s --samples 1 --json)
+set_tests_properties(cli_collide_flat_default_paper PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "\"asperity\": \"pd08\".*\"preset\": \"default\".*\"v_crit_predicted_m_per_s\": 1\\.2,.*\"v_crit_measured_m_per_s\": 1\\.20[0-9]*,")
+# ... and the vibrating pair's weak damping leaves PD08's 5 % after 100 periods.
+add_test(NAME cli_vibrate_default_paper COMMAND ${_dc} vibrate --periods 110 --json)
+set_tests_properties(cli_vibrate_default_paper PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "\"damping\": \"pd08\".*\"damped_energy_left_after_100_periods\": 0\\.050")

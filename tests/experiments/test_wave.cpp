@@ -1,5 +1,5 @@
 // Sound speed in an aggregate: the response-time criterion on a straight chain against the engine's chain
-// experiment (nbody::simulate_chain, `wave chain`), threshold monotonicity, and input errors.
+// experiment (experiments::simulate_chain, `wave chain`), threshold monotonicity, and input errors.
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -8,7 +8,9 @@
 #include "dustcake/core/error.hpp"
 #include "dustcake/core/material.hpp"
 #include "dustcake/experiments/wave.hpp"
-#include "dustcake/nbody/experiments.hpp"
+#include "dustcake/experiments/chain.hpp"
+#include "dustcake/experiments/collide.hpp"
+#include "dustcake/experiments/vibrate.hpp"
 #include "support/approx.hpp"
 
 using namespace dustcake;
@@ -33,11 +35,11 @@ WaveSetup chain_setup(double threshold) {
 }  // namespace
 
 TEST_CASE("wave on a chain: far-end speed vs the engine's chain sound speed") {
-  nbody::ChainSetup cs;
+  experiments::ChainSetup cs;
   cs.material = find_material("silica-pd08");
   cs.radius = 0.6e-6;
   cs.grains = 50;
-  const double c_chain = nbody::simulate_chain(cs).speed(nbody::Arrival::velocity_peak);  // 505.9 m/s
+  const double c_chain = experiments::simulate_chain(cs).speed(experiments::Arrival::velocity_peak);  // 505.9 m/s
   const auto chain = chain50();
   // A constant-force step spreads as it travels (dispersive discrete chain): a displacement threshold times
   // the leading edge of the front, which runs ahead of the velocity peak. The lead shrinks as the threshold

@@ -51,7 +51,7 @@ TEST_CASE("lammps end to end: two-grain collide deck, stick below and bounce abo
   const Material m = find_material("silica-pd08");
   const auto p = contact::pair_properties(m, r0, contact::Geometry::sphere_sphere);
   // Undamped LAMMPS rules: formed at delta = 0, broken at -delta_p, so 1/2 mu v_s^2 = lammps_cycle_energy.
-  const double E = lammps::lammps_cycle_energy(p.jkr);
+  const double E = contact::cycle_energy_load_controlled(p.jkr);
   const double v_s = std::sqrt(2.0 * E / p.mu);
   const double dtf = 1.0 / 1000.0;  // dt = T/1000: the contact forms within v dt of touching (see below)
   SUBCASE("0.7 v_s sticks") {
@@ -83,7 +83,7 @@ TEST_CASE("lammps end to end: a grain onto a (frozen) wall grain: stick below, b
   // immovable partner, so the energy balance uses the grain's own mass.
   const auto p = contact::pair_properties(m, r0, m, 1e-4);
   const double mass = contact::sphere_mass(r0, m.density);
-  const double E = lammps::lammps_cycle_energy(p.jkr);
+  const double E = contact::cycle_energy_load_controlled(p.jkr);
   const double v_s = std::sqrt(2.0 * E / mass);
   const double dtf = 1.0 / 1000.0;
   const double v = 2.0 * v_s;

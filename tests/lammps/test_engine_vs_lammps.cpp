@@ -13,7 +13,9 @@
 #include "dustcake/lammps/mapping.hpp"
 #include "dustcake/lammps/output.hpp"
 #include "dustcake/lammps/runner.hpp"
-#include "dustcake/nbody/experiments.hpp"
+#include "dustcake/experiments/chain.hpp"
+#include "dustcake/experiments/collide.hpp"
+#include "dustcake/experiments/vibrate.hpp"
 #include "dustcake/nbody/registry.hpp"
 #include "dustcake/nbody/system.hpp"
 #include "lammps/lammps_probe.hpp"
@@ -43,14 +45,14 @@ lammps::CollideResult run_lmp(const std::string& name, double v, lammps::Damping
   return r;
 }
 
-nbody::CollisionResult run_engine(double v, const std::string& damping) {
-  nbody::CollideSetup s;
+experiments::CollisionResult run_engine(double v, const std::string& damping) {
+  experiments::CollideSetup s;
   s.material = find_material("silica-pd08");
   s.radius = r0;
   nbody::apply_preset("lammps-2021", s.model);
-  s.model.damping = damping;
+  s.model[nbody::Kind::damping] = damping;
   s.dt_fraction = kEngineDtFraction;
-  return nbody::simulate_collision(s, v);
+  return experiments::simulate_collision(s, v);
 }
 }  // namespace
 
@@ -94,7 +96,7 @@ TEST_CASE("engine (lammps-2021) vs lmp: head-on velocity scan, same verdicts, sa
 TEST_CASE("engine (lammps-2021) vs lmp: with PD08 damping (`damping velocity`) the bounce agrees too") {
   DUSTCAKE_REQUIRE_LMP();
   const auto p = contact::pair_properties(find_material("silica-pd08"), r0, contact::Geometry::sphere_sphere);
-  const double v_s = contact::v_crit_energy(lammps::lammps_cycle_energy(p.jkr), p.mu);
+  const double v_s = contact::v_crit_energy(contact::cycle_energy_load_controlled(p.jkr), p.mu);
   const double v = 1.5 * v_s;
   const auto L = run_lmp("damped", v, lammps::Damping::pd08);
   const auto E = run_engine(v, "pd08");
@@ -147,7 +149,7 @@ ShearRun shear_run(double vt, double w0, double skin = 4e-6) {
   agg.contacts = {{0, 1}};
   nbody::EngineOptions opt;
   nbody::apply_preset("lammps-2021", opt.model);
-  opt.model.damping = "none";
+  opt.model[nbody::Kind::damping] = "none";
   opt.dt = dt;
   nbody::System sys(agg, opt);
   sys.set_velocity(0, Eigen::Vector3d(0, vt, 0));

@@ -14,7 +14,9 @@
 #include "dustcake/experiments/isotropic.hpp"
 #include "dustcake/experiments/wave.hpp"
 #include "dustcake/lammps/experiments.hpp"
-#include "dustcake/nbody/experiments.hpp"
+#include "dustcake/experiments/chain.hpp"
+#include "dustcake/experiments/collide.hpp"
+#include "dustcake/experiments/vibrate.hpp"
 #include "dustcake/nbody/registry.hpp"
 #include "dustcake/nbody/system.hpp"
 #include "lammps/lammps_probe.hpp"
@@ -28,7 +30,7 @@ constexpr double r0 = 0.6e-6;
 nbody::ModelConfig lammps_preset(const std::string& damping) {
   nbody::ModelConfig m;
   nbody::apply_preset("lammps-2021", m);
-  m.damping = damping;
+  m[nbody::Kind::damping] = damping;
   return m;
 }
 
@@ -88,13 +90,13 @@ TEST_CASE("lammps experiments: compute pressure is the pair virial sum r_ij.F_ij
 TEST_CASE("lammps experiments: the 50-grain chain, same protocol in both engines, same sound speed") {
   DUSTCAKE_REQUIRE_LMP();
   // `wave chain --grains 50 --model lammps-2021 --damping none` in both engines: the first grain displaced by
-  // 0.1 delta0, released from rest, the last grain recorded every step, timed by nbody::chain_arrivals.
-  nbody::ChainSetup s;
+  // 0.1 delta0, released from rest, the last grain recorded every step, timed by experiments::chain_arrivals.
+  experiments::ChainSetup s;
   s.material = find_material("silica-pd08");
   s.radius = r0;
   s.grains = 50;
   s.model = lammps_preset("none");
-  const auto e = nbody::simulate_chain(s);
+  const auto e = experiments::simulate_chain(s);
   Dir dir("chain50");
   const auto l = lammps::run_chain(s, {}, dir.path);
   // Tolerance: both integrate the same JKR chain (delta > 0 throughout: the lammps-2021 and LAMMPS curves are
@@ -218,13 +220,13 @@ TEST_CASE("lammps experiments: isotropic compression of a periodic simple-cubic 
 
 TEST_CASE("lammps experiments: collisions through run_collision: LAMMPS's undamped threshold, and refusals") {
   DUSTCAKE_REQUIRE_LMP();
-  nbody::CollideSetup s;
+  experiments::CollideSetup s;
   s.material = find_material("silica-pd08");
   s.radius = r0;
   s.model = lammps_preset("none");
   s.dt_fraction = 1.0 / 1000.0;  // LAMMPS detects contact at steps: the energy error ~ Fc v dt (test_end_to_end)
-  const auto pair = nbody::collision_pair(s);
-  const double v_s = contact::v_crit_energy(lammps::lammps_cycle_energy(pair.jkr), pair.mu);
+  const auto pair = experiments::collision_pair(s);
+  const double v_s = contact::v_crit_energy(contact::cycle_energy_load_controlled(pair.jkr), pair.mu);
   Dir dir("collide_api");
   CHECK(lammps::run_collision(s, 0.7 * v_s, {}, dir.path + "/a").stuck);
   const auto b = lammps::run_collision(s, 1.5 * v_s, {}, dir.path + "/b");
@@ -232,10 +234,10 @@ TEST_CASE("lammps experiments: collisions through run_collision: LAMMPS's undamp
   const double e_exp = std::sqrt(1.0 - 1.0 / (1.5 * 1.5));
   const double v = 1.5 * v_s, dt = engine_dt(s.model, s.dt_fraction);
   CHECK(std::abs(b.restitution - e_exp) <= 2.0 * pair.jkr.Fc * v * dt / (pair.mu * v * v * e_exp));
-  s.target = nbody::Target::flat;
+  s.target = experiments::Target::flat;
   CHECK_THROWS_AS(lammps::run_collision(s, 1.0, {}, dir.path + "/c"), InputError);
-  s.target = nbody::Target::sphere;
-  s.model.asperity = "pd08";
+  s.target = experiments::Target::sphere;
+  s.model[nbody::Kind::asperity] = "pd08";
   CHECK_THROWS_AS(lammps::run_collision(s, 1.0, {}, dir.path + "/d"), InputError);
 }
 

@@ -88,12 +88,12 @@ TEST_CASE("lammps mapping: pull-off distance and energies from contact:: functio
   const auto& j = p.jkr;
   // delta_p = a_p^2/(3R), a_p = (9 pi gamma R^2/(4 E*))^(1/3)  (LAMMPS's rule, lammps.md section 3).
   const double a_p = std::cbrt(9.0 * M_PI * j.gamma * j.R * j.R / (4.0 * j.E_star));
-  CHECK_REL(lammps::lammps_pulloff_distance(j), a_p * a_p / (3.0 * j.R), 1e-13);
+  CHECK_REL(contact::pulloff_overlap_load_controlled(j), a_p * a_p / (3.0 * j.R), 1e-13);
   // At a_p the JKR force is -Fc (load-controlled pull-off): consistency of the two descriptions.
   CHECK_REL(contact::force_of_radius(a_p, j.a0, j.Fc), -j.Fc, 1e-12);
   // Energies in units of Fc delta_c: derived in docs/lammps.md; LAMMPS < dustcake.
-  const double eb = lammps::lammps_breaking_energy(j) / (j.Fc * j.delta_c);
-  const double ec = lammps::lammps_cycle_energy(j) / (j.Fc * j.delta_c);
+  const double eb = contact::breaking_energy_load_controlled(j) / (j.Fc * j.delta_c);
+  const double ec = contact::cycle_energy_load_controlled(j) / (j.Fc * j.delta_c);
   CHECK(eb < j.breaking_energy() / (j.Fc * j.delta_c));
   CHECK(ec < j.cycle_energy() / (j.Fc * j.delta_c));
   CHECK_PRINTED(eb, 1.06910, 6);  // python from PD08 eq. 4.16: 1.0690966

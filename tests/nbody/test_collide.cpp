@@ -6,11 +6,14 @@
 #include "dustcake/contact/pair.hpp"
 #include "dustcake/contact/sticking.hpp"
 #include "dustcake/nbody/system.hpp"
-#include "dustcake/nbody/experiments.hpp"
+#include "dustcake/experiments/chain.hpp"
+#include "dustcake/experiments/collide.hpp"
+#include "dustcake/experiments/vibrate.hpp"
 #include "support/approx.hpp"
 
 using namespace dustcake;
 using namespace dustcake::nbody;
+using namespace dustcake::experiments;
 
 TEST_CASE("collide: undamped JKR, equal spheres, v_crit = sqrt(2 dE_cycle/mu) = 0.1326 m/s") {
   CollideSetup s;

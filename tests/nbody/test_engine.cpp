@@ -10,7 +10,9 @@
 #include "dustcake/contact/pair.hpp"
 #include "dustcake/contact/sticking.hpp"
 #include "dustcake/core/error.hpp"
-#include "dustcake/nbody/experiments.hpp"
+#include "dustcake/experiments/chain.hpp"
+#include "dustcake/experiments/collide.hpp"
+#include "dustcake/experiments/vibrate.hpp"
 #include "dustcake/nbody/models.hpp"
 #include "dustcake/nbody/neighbors.hpp"
 #include "dustcake/aggregate/builders.hpp"
@@ -19,6 +21,7 @@
 
 using namespace dustcake;
 using namespace dustcake::nbody;
+using namespace dustcake::experiments;
 using Eigen::Vector3d;
 
 namespace {
@@ -38,7 +41,7 @@ TEST_CASE("registry: every row creates its kind; unknown keywords name the alter
     CHECK(p->keyword() == e.keyword);
   }
   ModelConfig c;
-  c.damping = "bogus";
+  c[nbody::Kind::damping] = "bogus";
   CHECK_THROWS_AS(ContactModel{c}, InputError);
   try {
     ContactModel m{c};
@@ -64,7 +67,7 @@ TEST_CASE("vibrating pair: undamped energy conserved, pd08 damping removes 95 % 
     CHECK(r2.max_rel_drift < 0.3 * r.max_rel_drift);
   }
   SUBCASE("pd08 damping (PD08 eq. 4.11): 5 % of the vibration energy left after 100 T (tolerance 1 %)") {
-    s.model.damping = "pd08";
+    s.model[nbody::Kind::damping] = "pd08";
     auto r = simulate_vibration(s);
     CHECK_REL(r.energy_left(100), 0.05, 0.01);
     // The damping work is booked: E_vib + dissipated stays E0.
@@ -101,9 +104,9 @@ TEST_CASE("collide: damping does not move v_crit when the asperities dissipate (
   s.material = m;
   s.radius = r0;
   s.target = Target::flat;
-  s.model.asperity = "pd08";
+  s.model[nbody::Kind::asperity] = "pd08";
   const auto undamped = find_critical_velocity(s, 1.0, 1.5, 2e-4);
-  s.model.damping = "pd08";
+  s.model[nbody::Kind::damping] = "pd08";
   const auto damped = find_critical_velocity(s, 1.0, 1.5, 2e-4);
   CHECK_REL(undamped.v_crit, 1.2, 1e-3);  // the calibration is reproduced by the engine
   CHECK_REL(damped.v_crit, undamped.v_crit, 2e-3);
@@ -149,7 +152,7 @@ TEST_CASE("engine: results independent of thread count and reproducible") {
   auto agg = cubic_block(17, 2 * r0 - 1.3 * p.jkr.delta0, r0);
   EngineOptions opt;
   opt.model = ModelConfig{};
-  opt.model.damping = "pd08";
+  opt.model[nbody::Kind::damping] = "pd08";
   auto run = [&](int threads) {
 #ifdef DUSTCAKE_WITH_OPENMP
     omp_set_num_threads(threads);
@@ -234,7 +237,7 @@ TEST_CASE("viscoelastic damping (Krijt et al. 2013): needs T_vis; dissipates and
   s.material = silica();
   s.radius = r0;
   s.periods = 50;
-  s.model.damping = "viscoelastic";
+  s.model[nbody::Kind::damping] = "viscoelastic";
   CHECK_THROWS_AS(simulate_vibration(s), InputError);  // silica-pd08 has no viscoelastic_time
   s.material.viscoelastic_time = 5e-14;
   const auto r = simulate_vibration(s);

@@ -10,13 +10,16 @@
 #include "dustcake/contact/sticking.hpp"
 #include "dustcake/core/error.hpp"
 #include "dustcake/lammps/mapping.hpp"
-#include "dustcake/nbody/experiments.hpp"
+#include "dustcake/experiments/chain.hpp"
+#include "dustcake/experiments/collide.hpp"
+#include "dustcake/experiments/vibrate.hpp"
 #include "dustcake/nbody/models.hpp"
 #include "dustcake/nbody/registry.hpp"
 #include "support/approx.hpp"
 
 using namespace dustcake;
 using namespace dustcake::nbody;
+using namespace dustcake::experiments;
 using Eigen::Vector3d;
 
 namespace {
@@ -42,12 +45,12 @@ double cycle_energy_from_contact(const contact::Jkr& j) {
 
 TEST_CASE("lammps-2021 preset: keywords, and an unknown preset is an InputError") {
   const ModelConfig c = lammps_config();
-  CHECK(c.normal == "jkr/lammps-2021");
-  CHECK(c.damping == "pd08");
-  CHECK(c.rolling == "sds");
-  CHECK(c.sliding == "linear_history");
-  CHECK(c.twisting == "sds");
-  CHECK(c.asperity == "none");
+  CHECK(c[nbody::Kind::normal] == "jkr/lammps-2021");
+  CHECK(c[nbody::Kind::damping] == "pd08");
+  CHECK(c[nbody::Kind::rolling] == "sds");
+  CHECK(c[nbody::Kind::sliding] == "linear_history");
+  CHECK(c[nbody::Kind::twisting] == "sds");
+  CHECK(c[nbody::Kind::asperity] == "none");
   ModelConfig d;
   CHECK_THROWS_AS(apply_preset("lammps-2023", d), InputError);
   CHECK_NOTHROW(ContactModel{c});
@@ -84,7 +87,7 @@ TEST_CASE("jkr/lammps-2021: the engine's undamped head-on sticking velocity is s
   s.material = find_material("silica-pd08");
   s.radius = r0;
   s.model = lammps_config();
-  s.model.damping = "none";
+  s.model[nbody::Kind::damping] = "none";
   CHECK_REL(predicted_critical_velocity(s), v_s, 1e-12);
   const double prec = 1e-3;
   const auto vc = find_critical_velocity(s, 0.7 * v_s, 1.4 * v_s, prec);
@@ -105,7 +108,7 @@ TEST_CASE("lammps-2021 tangential caps: mu |F_ne + 2 Fc| at three loads, elastic
   ContactModel cm(lammps_config());
   const auto p = silica_pair();
   const int pt = cm.add_pair_type(p);
-  const auto mu = lammps::coulomb_coefficients(p);
+  const auto mu = contact::coulomb_coefficients(p);
   const double Fc = p.jkr.Fc, R = p.jkr.R;
   ContactGeometry g;
   g.r1 = g.r2 = r0;

@@ -9,6 +9,8 @@
 
 #include "dustcake/core/error.hpp"
 #include "dustcake/core/material.hpp"
+#include "dustcake/experiments/embedded.hpp"
+#include "dustcake/lammps/engine.hpp"
 #include "dustcake/tables/build.hpp"
 #include "dustcake/tables/fits.hpp"
 #include "dustcake/tables/miluphcuda.hpp"
@@ -24,11 +26,13 @@ TEST_CASE("table build: quality presets and input errors") {
   CHECK_THROWS_AS(parse_quality("best"), InputError);
   CHECK(quality_preset(Quality::quick).grains < quality_preset(Quality::standard).grains);
   CHECK(quality_preset(Quality::standard).grains < quality_preset(Quality::high).grains);
-  CHECK_THROWS_AS(compression_engine("lammps", 0), InputError);  // ranks >= 1
-  CHECK(static_cast<bool>(compression_engine("lammps", 2)));
-  CHECK_THROWS_AS(compression_engine("embedded", 4), InputError);
-  CHECK_THROWS_AS(compression_engine("gromacs"), InputError);
-  CHECK(static_cast<bool>(compression_engine("embedded")));
+  // The engines the build takes (the CLI's --engine/--ranks checks are tests/cli/table_build.cmake's).
+  lammps::EngineOptions eo;
+  eo.run.ranks = 0;
+  CHECK_THROWS_AS(lammps::LammpsEngine{eo}, InputError);  // ranks >= 1
+  eo.run.ranks = 2;
+  CHECK(lammps::LammpsEngine(eo).name() == "lammps");
+  CHECK(experiments::EmbeddedEngine().name() == "embedded");
   BuildConfig c;
   c.work_dir = "unused";
   c.grains = 10;

@@ -8,11 +8,14 @@
 
 #include "dustcake/contact/pair.hpp"
 #include "dustcake/contact/sticking.hpp"
-#include "dustcake/nbody/experiments.hpp"
+#include "dustcake/experiments/chain.hpp"
+#include "dustcake/experiments/collide.hpp"
+#include "dustcake/experiments/vibrate.hpp"
 #include "support/approx.hpp"
 
 using namespace dustcake;
 using namespace dustcake::nbody;
+using namespace dustcake::experiments;
 
 namespace {
 const double r0 = 0.6e-6;
@@ -86,12 +89,12 @@ TEST_CASE("engine validation: calibrated asperities give 1.2 m/s at 0.6 um and p
   CollideSetup s;
   s.material = calibrated_silica();
   s.target = Target::flat;
-  s.model.asperity = "pd08";
+  s.model[nbody::Kind::asperity] = "pd08";
   std::ostringstream out;
   for (double r : {0.6e-6, 0.25e-6}) {
     s.radius = r;
     for (const char* d : {"none", "pd08"}) {
-      s.model.damping = d;
+      s.model[nbody::Kind::damping] = d;
       const auto vc = find_critical_velocity(s, 0.8, 3.0, 1e-4);
       const double pred = predicted_critical_velocity(s);
       out << "r0 = " << r << " m, damping " << d << ": v_crit = " << vc.v_crit << " m/s (closed form " << pred << ")\n";
@@ -101,8 +104,8 @@ TEST_CASE("engine validation: calibrated asperities give 1.2 m/s at 0.6 um and p
   CHECK_REL(predicted_critical_velocity(s), 2.489, 2e-4);  // physics.md: 2.489 m/s at 0.25 um
   // Without asperities the weak damping does shift v_crit (it acts on the whole rebound energy).
   s.radius = r0;
-  s.model.asperity = "none";
-  s.model.damping = "pd08";
+  s.model[nbody::Kind::asperity] = "none";
+  s.model[nbody::Kind::damping] = "pd08";
   const auto vd = find_critical_velocity(s, 0.1, 0.3, 1e-4);
   out << "no asperities, pd08 damping: v_crit = " << vd.v_crit << " m/s vs " << predicted_critical_velocity(s)
       << " undamped closed form\n";

@@ -1,5 +1,5 @@
-// `dustcake collide`: two-body impacts on the N-body engine, a stick/bounce verdict per velocity, the
-// coefficient of restitution and the measured critical velocity (bisection), beside the closed forms.
+// `dustcake collide`: two-body impacts, a stick/bounce verdict per velocity, the coefficient of restitution and
+// the measured critical velocity (bisection), beside the closed forms. Library: experiments/collide.hpp.
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -9,7 +9,8 @@
 #include "commands.hpp"
 #include "dustcake/contact/sticking.hpp"
 #include "dustcake/core/json.hpp"
-#include "dustcake/nbody/experiments.hpp"
+#include "dustcake/experiments/collide.hpp"
+#include "dustcake/experiments/report.hpp"
 #include "engine_options.hpp"
 #include "nbody_options.hpp"
 
@@ -33,30 +34,22 @@ struct CollideOptions {
   EngineOptions engine;
 };
 
-void run_collide(const CollideOptions& o) {
+void run_collide(CollideOptions& o) {
   if (o.list_models) {
     std::cout << "contact sub-models (lib/dustcake/nbody/registry.cpp):\n";
     print_registry(std::cout);
     return;
   }
-  nbody::CollideSetup s;
+  experiments::CollideSetup s;
   s.material = find_material(o.material);
   s.radius = o.radius.empty() ? s.material.default_radius : quantity(o.radius, units::dim::length, "--radius");
   require_in_range("--radius", s.radius, 0.0, 1e-2, "m");
-  s.target = nbody::parse_target(o.target);
-  s.model = o.model.config();
+  s.target = experiments::parse_target(o.target);
   s.dt_fraction = o.model.dt_fraction;
-  require_in_range("--phase", o.phase, 0.0, 1.0);
   s.phase = o.phase;
   s.resolve_events = !o.no_event_resolution;
-  if (!o.impact_parameter.empty()) {
-    if (s.target != nbody::Target::sphere)
-      throw InputError("--impact-parameter", o.impact_parameter, "only with --target sphere (use --angle for flat)");
-    s.impact_parameter = quantity(o.impact_parameter, units::dim::length, "--impact-parameter");
-  }
+  if (!o.impact_parameter.empty()) s.impact_parameter = quantity(o.impact_parameter, units::dim::length, "--impact-parameter");
   s.angle = units::parse_quantity(o.angle, units::dim::dimensionless, "--angle (rad)");
-  if (s.angle != 0.0 && s.target != nbody::Target::flat)
-    throw InputError("--angle", o.angle, "only with --target flat (use --impact-parameter for sphere)");
   if (!o.asperity_epsilon.empty())
     s.material.asperity_epsilon = quantity(o.asperity_epsilon, units::dim::surface_energy, "--asperity-epsilon");
   if (!o.calibrate_asperity.empty()) {
@@ -66,103 +59,67 @@ void run_collide(const CollideOptions& o) {
     const double r = at == std::string::npos
                          ? s.radius
                          : quantity(o.calibrate_asperity.substr(at + 1), units::dim::length, "--calibrate-asperity radius");
-    const auto pf = contact::pair_properties(s.material, r, contact::Geometry::sphere_flat, s.model.pair_options);
+    const auto conventions = o.model.pair_options();
+    const auto pf = contact::pair_properties(s.material, r, contact::Geometry::sphere_flat, conventions);
     s.material.asperity_epsilon = contact::calibrate_asperity_epsilon(
-        v, pf.mu, pf.jkr, contact::StickingEnergy::hysteresis_cycle, s.model.pair_options.hertz_prefactor);
+        v, pf.mu, pf.jkr, contact::StickingEnergy::hysteresis_cycle, conventions.hertz_prefactor);
   }
+  s.model = o.model.config(s.material);
   // Bare numbers are m/s: the contract spells the option as `--velocity 0.05:3`.
   const auto [v_lo, v_hi] = quantity_range(o.velocity, units::dim::velocity, "--velocity", true);
   require_positive("--velocity (lower end)", v_lo, "m/s");
   if (v_hi < v_lo) throw InputError("--velocity", o.velocity, "lo:hi with lo <= hi");
   if (o.samples < 1 || o.samples > 1000) throw InputError("--samples", std::to_string(o.samples), "1 .. 1000");
   require_in_range("--precision", o.precision, 1e-6, 0.5);
+  s.validate(v_lo);
 
-  const bool use_lammps = o.engine.lammps();
-  Json not_mapped = Json::array();
-  std::string dir;
-  if (use_lammps) {
-    not_mapped = EngineOptions::check_model(o.model, s.model, s.model);
-    if (s.target == nbody::Target::flat)
-      throw InputError("--target", "flat", "sphere or wall-grain with --engine lammps (fix wall/gran's JKR contacts "
-                                           "never break in LAMMPS 29 Sep 2021, trap 11)");
-    if (!o.impact_parameter.empty()) throw InputError("--impact-parameter", o.impact_parameter, "not with --engine lammps (head-on decks)");
-    if (s.angle != 0.0) throw InputError("--angle", o.angle, "not with --engine lammps (head-on decks)");
-    if (o.no_event_resolution) throw InputError("--no-event-resolution", "set", "not with --engine lammps");
-    dir = o.engine.dir("", "collide");
-  }
-  const auto ro = o.engine.run_options();
-  int run_no = 0;
-  auto collide_once = [&](double v) {
-    if (!use_lammps) return nbody::simulate_collision(s, v);
-    char name[32];
-    std::snprintf(name, sizeof name, "/v%03d", run_no++);
-    return lammps::run_collision(s, v, ro, dir + name);
-  };
-  const auto pair = nbody::collision_pair(s);
+  const auto engine = o.engine.make("", "collide");
+  const auto choice = experiments::choose_model(*engine, s.model, o.model.explicit_kinds());
+  s.model = choice.config;
   {
     nbody::ContactModel check(s.model);  // sub-model parameter checks (e.g. asperity eps) before any output
-    check.add_pair_type(pair);
+    check.add_pair_type(experiments::collision_pair(s));
   }
-  const auto& j = pair.jkr;
-  const double rho = s.material.density;
+  const auto pair = experiments::collision_pair(s);
+  const double predicted = experiments::predicted_critical_velocity(*engine, s);
   Json out = Json::object();
   out["command"] = "collide";
   out["material"] = s.material.name;
   out["radius_m"] = s.radius;
   out["target"] = o.target;
-  out["model"] = ModelOptions::to_json(s.model, s.dt_fraction);
-  out["reduced_radius_m"] = j.R;
+  out["model"] = experiments::model_json(s.model, s.dt_fraction, o.model.preset);
+  out["reduced_radius_m"] = pair.jkr.R;
   out["reduced_mass_kg"] = pair.mu;
   out["period_s"] = pair.period;
   out["asperity_epsilon_J_per_m2"] = s.material.asperity_epsilon;
-  if (s.target == nbody::Target::sphere) out["impact_parameter_m"] = s.impact_parameter;
+  if (s.target == experiments::Target::sphere) out["impact_parameter_m"] = s.impact_parameter;
   else out["angle_rad"] = s.angle;
-  Json analytic = Json::object();
-  analytic["hysteresis_cycle_m_per_s"] = contact::v_crit_energy(pair.E_cycle, pair.mu);
-  analytic["breaking_energy_m_per_s"] = contact::v_crit_energy(pair.E_break, pair.mu);
-  if (pair.asperity_epsilon > 0.0)
-    analytic["asperity_calibrated_m_per_s"] = contact::v_crit_asperity(
-        pair.asperity_epsilon, pair.mu, j, contact::StickingEnergy::hysteresis_cycle, pair.options.hertz_prefactor);
-  analytic["dominik_tielens_1997_m_per_s"] = contact::v_crit_dominik_tielens(j.gamma, j.E_star, j.R, rho);
-  analytic["chokshi_1993_m_per_s"] = contact::v_crit_chokshi(j.gamma, j.E_star, j.R, rho);
+  const Json analytic = experiments::collide_analytic_json(s);
   out["analytic"] = analytic;
-  double predicted = nbody::predicted_critical_velocity(s);
-  if (use_lammps && s.model.damping == "none")  // LAMMPS's undamped threshold: formed at delta = 0, broken at delta_p
-    predicted = contact::v_crit_energy(lammps::lammps_cycle_energy(pair.jkr), pair.mu);
   out["v_crit_predicted_m_per_s"] = predicted;
-  o.engine.add_json(out, dir, not_mapped, {"energy_balance_error"});
+  merge_json(out, o.engine.json(*engine, choice.not_mapped(), {"energy_balance_error"}));
 
   if (!o.json) {
-    std::printf("collide: %s, r0 = %s m, target %s; %s; dt = %s T_min\n", s.material.name.c_str(),
-                format_number(s.radius).c_str(), o.target.c_str(), nbody::ContactModel(s.model).describe().c_str(),
-                format_number(s.dt_fraction).c_str());
-    if (use_lammps)
-      std::printf("  engine: LAMMPS (%d rank%s), decks in %s; pair_style granular as mapped (docs/lammps.md)\n",
-                  o.engine.ranks, o.engine.ranks > 1 ? "s" : "", dir.c_str());
+    std::printf("collide: %s, r0 = %s m, target %s; %s (preset %s); dt = %s T_min\n", s.material.name.c_str(),
+                format_number(s.radius).c_str(), o.target.c_str(), nbody::describe(s.model).c_str(),
+                o.model.preset.c_str(), format_number(s.dt_fraction).c_str());
+    if (const auto line = o.engine.describe(*engine); !line.empty()) std::printf("  %s\n", line.c_str());
     std::printf("  %-14s %-8s %-12s %-14s\n", "v [m/s]", "verdict", "restitution", "contact [s]");
   }
   Json samples = Json::array();
   for (int k = 0; k < o.samples; ++k) {
     const double v = o.samples == 1 || v_hi == v_lo ? v_lo : v_lo * std::pow(v_hi / v_lo, double(k) / (o.samples - 1));
-    const auto r = collide_once(v);
-    Json js = Json::object();
-    js["velocity_m_per_s"] = v;
-    js["verdict"] = r.stuck ? "stick" : "bounce";
-    js["restitution"] = r.restitution;
-    js["contact_time_s"] = r.contact_time;
-    if (use_lammps)
-      js["energy_balance_error"] = Json();  // no LAMMPS counterpart (listed in "unavailable")
-    else
-      js["energy_balance_error"] = r.energy_balance_error;
-    samples.push_back(js);
+    char run[32];
+    std::snprintf(run, sizeof run, "v%03d", k);
+    const auto r = experiments::collide(*engine, s, v, run);
+    samples.push_back(experiments::collision_json(r, engine->features()));
     if (!o.json)
       std::printf("  %-14.5g %-8s %-12.5f %-14.4g\n", v, r.stuck ? "stick" : "bounce", r.restitution, r.contact_time);
     if (v_hi == v_lo) break;
   }
   out["samples"] = samples;
   if (!o.no_vcrit) {
-    const auto vc = nbody::find_critical_velocity([&](double v) { return collide_once(v).stuck; }, 0.7 * predicted,
-                                                  1.4 * predicted, o.precision);
+    const auto vc = experiments::critical_velocity(*engine, s, o.precision);
     out["v_crit_measured_m_per_s"] = vc.v_crit;
     out["v_crit_bracket_m_per_s"] = Json(Json::Array{vc.v_stick, vc.v_bounce});
     out["v_crit_relative_precision"] = o.precision;
@@ -184,7 +141,7 @@ void run_collide(const CollideOptions& o) {
 
 void setup_collide(CLI::App& app) {
   auto o = std::make_shared<CollideOptions>();
-  auto* cmd = app.add_subcommand("collide", "Two-body impacts on the N-body engine: stick/bounce, restitution, v_crit");
+  auto* cmd = app.add_subcommand("collide", "Two-body impacts: stick/bounce, restitution, v_crit (default: the paper's model)");
   cmd->add_option("--material,-m", o->material, "Built-in material name or .toml file")->capture_default_str();
   cmd->add_option("--radius,-r", o->radius, "Monomer radius with unit, e.g. 0.6um (default: the material's)");
   cmd->add_option("--target", o->target, "sphere (an equal grain, centre-of-mass frame), flat (fixed wall) or wall-grain (fixed PD08 wall grain, r = 100 um)")
@@ -205,8 +162,7 @@ void setup_collide(CLI::App& app) {
   cmd->add_flag("--list-models", o->list_models, "Print the sub-model registry and exit");
   cmd->add_flag("--json", o->json, "Print one JSON object in SI units");
   o->engine.bind(cmd);
-  nbody::ModelConfig defaults;  // head-on default: all Wada springs on, no damping, no asperities
-  o->model.bind(cmd, defaults);
+  o->model.bind(cmd);
   cmd->callback([o] { run_collide(*o); });
 }
 

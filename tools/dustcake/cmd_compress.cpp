@@ -1,4 +1,5 @@
-// `dustcake compress`: the PD08 compression of a cake between two walls (docs/experiments.md).
+// `dustcake compress`: the PD08 compression of a cake between two walls, or the isotropic compression in a
+// shrinking periodic box (docs/experiments.md). Library: experiments/compress.hpp, experiments/isotropic.hpp.
 #include <cmath>
 #include <fstream>
 #include <iostream>
@@ -9,16 +10,13 @@
 #include "cli_util.hpp"
 #include "commands.hpp"
 #include "dustcake/aggregate/io.hpp"
-#include "dustcake/contact/sticking.hpp"
-#include "dustcake/contact/tangential.hpp"
 #include "dustcake/core/json.hpp"
 #include "dustcake/experiments/compress.hpp"
 #include "dustcake/experiments/isotropic.hpp"
+#include "dustcake/experiments/report.hpp"
 #include "dustcake/io/atomic_file.hpp"
-#include "dustcake/io/plot.hpp"
-#include "dustcake/experiments/common.hpp"
-#include "experiment_cli.hpp"
 #include "engine_options.hpp"
+#include "experiment_cli.hpp"
 #include "nbody_options.hpp"
 
 namespace dustcake::cli {
@@ -43,123 +41,6 @@ struct CompressCli {
   EngineOptions engine;
 };
 
-Json summary_json(const experiments::Compression& c) {
-  Json j = Json::object();
-  const auto& s = c.setup();
-  j["grains"] = static_cast<unsigned long>(c.grains());
-  j["walls"] = experiments::to_string(s.walls);
-  j["wall_speed_m_per_s"] = s.wall_speed;
-  j["wall_radius_m"] = s.wall_radius;
-  j["area_mode"] = experiments::to_string(s.area);
-  j["pressure_from"] = s.mean_pressure ? "mean" : "max-filter";
-  j["filter_steps"] = s.filter_steps;
-  j["model"] = nbody::ContactModel(s.model).describe();
-  j["dt_s"] = c.system().dt();
-  j["steps"] = c.steps();
-  j["simulated_time_s"] = c.system().time();
-  j["monomer_radius_m"] = c.monomer_radius();
-  j["inner_radius_m"] = c.inner_radius();
-  j["initial_height_m"] = c.initial_height();
-  j["initial_area_m2"] = c.initial_area();
-  j["stop_reason"] = c.stop_reason();
-  const auto& v = c.samples();
-  if (!v.empty()) {
-    j["filling_factor_initial"] = v.front().filling_factor;
-    j["filling_factor_final"] = v.back().filling_factor;
-    double pmax = 0;
-    for (const auto& x : v) pmax = std::max(pmax, x.pressure);
-    j["pressure_max_Pa"] = pmax;
-    j["cross_section_growth_hull"] = v.back().growth_hull;
-    j["cross_section_growth_gyration"] = v.back().growth_gyration;
-  }
-  Json curve = Json::array();
-  for (const auto& x : v) {
-    Json p = Json::object();
-    p["pressure_Pa"] = x.pressure;
-    p["filling_factor"] = x.filling_factor;
-    p["filling_factor_error"] = x.filling_factor_error;
-    p["pressure_mean_Pa"] = x.pressure_mean;
-    p["cross_section_growth"] = x.growth_hull;
-    curve.push_back(p);
-  }
-  j["curve"] = curve;
-  return j;
-}
-
-void plot_curve(const experiments::Compression& c, const std::string& path) {
-  io::PlotSpec spec;
-  spec.title = "Compression: " + std::to_string(c.grains()) + " grains, " + experiments::to_string(c.setup().walls) +
-               " walls, " + format_number(c.setup().wall_speed) + " m/s";
-  spec.xlabel = "pressure P [Pa]";
-  spec.ylabel = "filling factor (inner cylinder)";
-  spec.logx = true;
-  io::Series filt, mean;
-  filt.label = "P (max-of-" + std::to_string(c.setup().filter_steps) + " filter)";
-  filt.line = false;
-  filt.markers = true;
-  mean.label = "P (interval mean)";
-  for (const auto& s : c.samples()) {
-    filt.x.push_back(s.pressure);
-    filt.y.push_back(s.filling_factor);
-    filt.y_lo.push_back(std::min(s.filling_factor, s.filling_factor_narrow));
-    filt.y_hi.push_back(std::max(s.filling_factor, s.filling_factor_narrow));
-    mean.x.push_back(s.pressure_mean);
-    mean.y.push_back(s.filling_factor);
-  }
-  spec.series = {filt, mean};
-  io::write_svg(spec, path);
-}
-
-std::string isotropic_csv(const experiments::IsotropicResult& r, double edge_speed, const std::string& note = "") {
-  std::ostringstream csv;
-  csv.precision(10);
-  csv << "# dustcake compress --periodic: " << r.grains << " grains, edge speed " << edge_speed << " m/s, dt " << r.dt
-      << " s, virial pressure" << note << "\n";
-  csv << "time_s,edge_m,volume_m3,pressure_Pa,filling_factor,coordination\n";
-  for (const auto& x : r.samples)
-    csv << x.time << "," << x.edge << "," << x.volume << "," << x.pressure << "," << x.filling_factor << ","
-        << x.coordination << "\n";
-  return csv.str();
-}
-
-/// SVG of the periodic-box phi(P) curve (both engines).
-void plot_isotropic(const experiments::IsotropicResult& r, double edge_speed, const std::string& title, const std::string& path) {
-  io::PlotSpec spec;
-  spec.title = title + ": " + std::to_string(r.grains) + " grains";
-  spec.xlabel = "pressure P [Pa]";
-  spec.ylabel = "filling factor";
-  spec.logx = true;
-  io::Series ser;
-  ser.label = "edge speed " + format_number(edge_speed) + " m/s";
-  for (const auto& x : r.samples) {
-    ser.x.push_back(x.pressure);
-    ser.y.push_back(x.filling_factor);
-  }
-  spec.series = {ser};
-  io::write_svg(spec, path);
-}
-
-/// The JSON summary keys common to both engines, with the `curve` [{pressure_Pa, filling_factor, coordination}].
-Json isotropic_json(const experiments::IsotropicResult& r, double edge_speed) {
-  Json j = Json::object();
-  j["mode"] = "periodic";
-  j["grains"] = static_cast<unsigned long>(r.grains);
-  j["edge_speed_m_per_s"] = edge_speed;
-  j["dt_s"] = r.dt;
-  j["steps"] = r.steps;
-  j["stop_reason"] = r.stop_reason;
-  Json curve = Json::array();
-  for (const auto& x : r.samples) {
-    Json p = Json::object();
-    p["pressure_Pa"] = x.pressure;
-    p["filling_factor"] = x.filling_factor;
-    p["coordination"] = x.coordination;
-    curve.push_back(p);
-  }
-  j["curve"] = curve;
-  return j;
-}
-
 std::string fixed3(double v) {
   std::ostringstream os;
   os.precision(3);
@@ -173,124 +54,102 @@ std::string output_stem(const std::string& out) {
   return out;
 }
 
-void run_isotropic_lammps(const CompressCli& o) {
-  if (o.file.empty()) throw InputError("AGGREGATE", "(none)", "an aggregate file (.h5 or .xyz)");
-  if (!o.resume.empty()) throw InputError("--resume", o.resume, "not with --engine lammps (LAMMPS runs are not checkpointed)");
-  if (!o.checkpoint.empty()) throw InputError("--checkpoint", o.checkpoint, "not with --engine lammps");
-  if (!o.log.empty()) throw InputError("--log", o.log, "not with --engine lammps (LAMMPS writes its own log.lammps)");
-  if (!o.snapshots.empty()) throw InputError("--snapshot", "(given)", "not with --engine lammps");
-  if (!o.probe_phi.empty()) throw InputError("--probe-phi", "(given)", "not with --engine lammps (probes run on the embedded engine)");
-  experiments::IsotropicSetup s;
-  s.edge_speed = quantity(o.speed, units::dim::velocity, "--speed");
-  s.max_pressure = quantity(o.max_pressure, units::dim::pressure, "--max-pressure");
-  s.max_filling_factor = quantity(o.max_filling_factor, units::dim::dimensionless, "--max-filling-factor");
-  if (!o.max_time.empty()) s.max_time = quantity(o.max_time, units::dim::time, "--max-time");
-  s.model = o.model.config();
-  s.dt_fraction = o.model.dt_fraction;
-  const auto agg = aggregate::read_aggregate(o.file);
-  const Json not_mapped = EngineOptions::check_model(o.model, s.model, s.model);
-  const std::string dir = o.engine.dir(o.output, "compress");
-  const auto r = lammps::run_isotropic(agg, s, o.engine.run_options(), dir);
-  io::write_file_atomic(o.output, isotropic_csv(r, s.edge_speed, ", engine lammps (coordination: overlapping pairs, compute contact/atom)"));
-  if (!o.plot.empty()) plot_isotropic(r, s.edge_speed, "Isotropic compression on LAMMPS (periodic box, virial pressure)", o.plot);
-  if (o.json) {
-    Json j = isotropic_json(r, s.edge_speed);
-    o.engine.add_json(j, dir, not_mapped, {});
-    std::cout << j.dump() << "\n";
-  } else {
-    std::cout << "compress --periodic --engine lammps: " << r.grains << " grains, " << r.steps << " steps, "
-              << r.samples.size() << " samples -> " << o.output << " (" << r.stop_reason << ")\n";
-  }
-}
-
-void run_isotropic_cli(const CompressCli& o, const experiments::Checkpoint* resume) {
-  std::unique_ptr<experiments::IsotropicRun> run;
-  if (resume) {
-    run = std::make_unique<experiments::IsotropicRun>(*resume);
-  } else {
-    if (o.file.empty()) throw InputError("AGGREGATE", "(none)", "an aggregate file (.h5 or .xyz), or --resume CHECKPOINT");
-    experiments::IsotropicSetup s;
-    s.edge_speed = quantity(o.speed, units::dim::velocity, "--speed");
-    s.max_pressure = quantity(o.max_pressure, units::dim::pressure, "--max-pressure");
-    s.max_filling_factor = quantity(o.max_filling_factor, units::dim::dimensionless, "--max-filling-factor");
-    if (!o.max_time.empty()) s.max_time = quantity(o.max_time, units::dim::time, "--max-time");
-    s.model = o.model.config();
-    s.dt_fraction = o.model.dt_fraction;
-    s.probe_phi = o.probe_phi;
-    s.snapshot_phi = o.snapshots;
-    if (!o.probe_speed.empty()) s.probe.edge_speed = quantity(o.probe_speed, units::dim::velocity, "--probe-speed");
-    s.probe.max_strain = quantity(o.probe_strain, units::dim::dimensionless, "--probe-strain");
-    s.probe.modulus_strain = quantity(o.modulus_strain, units::dim::dimensionless, "--modulus-strain");
-    s.probe.smoothing_strain = quantity(o.smoothing_strain, units::dim::dimensionless, "--smoothing-strain");
-    const auto agg = aggregate::read_aggregate(o.file);
-    run = std::make_unique<experiments::IsotropicRun>(agg, s);
-  }
-  const auto& s = run->setup();
-  std::unique_ptr<std::ofstream> log;
-  if (!o.log.empty()) {
-    log = std::make_unique<std::ofstream>(o.log, resume ? std::ios::app : std::ios::trunc);
-    if (!*log) throw IoError("cannot open --log file " + o.log);
-    log->precision(10);
-    if (!resume) *log << "time_s,edge_m,volume_m3,pressure_Pa,filling_factor,coordination\n";
-  }
-  run->on_sample = [&log](const experiments::IsotropicSample& x) {
-    if (!log) return;
-    *log << x.time << "," << x.edge << "," << x.volume << "," << x.pressure << "," << x.filling_factor << ","
-         << x.coordination << "\n";
-    log->flush();
-  };
-  const std::string snap_prefix = o.snapshot_prefix.empty() ? o.output + ".phi" : o.snapshot_prefix;
-  run->on_snapshot = [&](const experiments::IsotropicSnapshot& x) {
-    const std::string name = snap_prefix + fixed3(x.filling_factor) + ".h5";
-    aggregate::write_hdf5(x.cake, name);
-    if (!o.quiet && !o.json) std::cerr << "snapshot phi = " << x.filling_factor << " -> " << name << "\n";
-  };
+experiments::RunControl run_control(const CompressCli& o, const experiments::Checkpoint* resume) {
   experiments::RunControl rc;
   rc.checkpoint_path = o.checkpoint;
   rc.checkpoint_steps = o.checkpoint_every;
   rc.checkpoint_seconds = o.checkpoint.empty() ? 0 : o.checkpoint_seconds;
   rc.progress = !o.quiet;
   rc.stop_after_steps = o.stop_after;
-  experiments::run(*run, rc);
-  const auto& r = run->result();
-  io::write_file_atomic(o.output, isotropic_csv(r, s.edge_speed));
+  rc.resume = resume;
+  return rc;
+}
+
+std::string stopped_text(bool complete, const std::string& reason, const std::string& checkpoint) {
+  return complete ? reason : "stopped early (resume with --resume " + checkpoint + ")";
+}
+
+experiments::IsotropicSetup isotropic_setup(const CompressCli& o) {
+  experiments::IsotropicSetup s;
+  s.edge_speed = quantity(o.speed, units::dim::velocity, "--speed");
+  s.max_pressure = quantity(o.max_pressure, units::dim::pressure, "--max-pressure");
+  s.max_filling_factor = quantity(o.max_filling_factor, units::dim::dimensionless, "--max-filling-factor");
+  if (!o.max_time.empty()) s.max_time = quantity(o.max_time, units::dim::time, "--max-time");
+  s.dt_fraction = o.model.dt_fraction;
+  s.probe_phi = o.probe_phi;
+  s.snapshot_phi = o.snapshots;
+  if (!o.probe_speed.empty()) s.probe.edge_speed = quantity(o.probe_speed, units::dim::velocity, "--probe-speed");
+  s.probe.max_strain = quantity(o.probe_strain, units::dim::dimensionless, "--probe-strain");
+  s.probe.modulus_strain = quantity(o.modulus_strain, units::dim::dimensionless, "--modulus-strain");
+  s.probe.smoothing_strain = quantity(o.smoothing_strain, units::dim::dimensionless, "--smoothing-strain");
+  return s;
+}
+
+void run_periodic(CompressCli& o, experiments::Engine& engine, const experiments::Checkpoint* resume) {
+  experiments::IsotropicSetup s;
+  aggregate::Aggregate agg;
+  std::vector<std::string> not_mapped;
+  if (!resume) {
+    if (o.file.empty()) throw InputError("AGGREGATE", "(none)", "an aggregate file (.h5 or .xyz), or --resume CHECKPOINT");
+    s = isotropic_setup(o);
+    engine.check(s);
+    agg = aggregate::read_aggregate(o.file);
+    const auto choice = experiments::choose_model(engine, o.model.config(agg.materials), o.model.explicit_kinds());
+    s.model = choice.config;
+    not_mapped = choice.not_mapped();
+  }
+  std::unique_ptr<std::ofstream> log;
+  if (!o.log.empty()) {
+    log = std::make_unique<std::ofstream>(o.log, resume ? std::ios::app : std::ios::trunc);
+    if (!*log) throw IoError("cannot open --log file " + o.log);
+    if (!resume) *log << experiments::isotropic_csv_header();
+  }
+  experiments::BoxHooks hooks;
+  hooks.on_sample = [&log](const experiments::IsotropicSample& x) {
+    if (!log) return;
+    *log << experiments::isotropic_csv_row(x);
+    log->flush();
+  };
+  const std::string snap_prefix = o.snapshot_prefix.empty() ? o.output + ".phi" : o.snapshot_prefix;
+  hooks.on_snapshot = [&](const experiments::IsotropicSnapshot& x) {
+    const std::string name = snap_prefix + fixed3(x.filling_factor) + ".h5";
+    aggregate::write_hdf5(x.cake, name);
+    if (!o.quiet && !o.json) std::cerr << "snapshot phi = " << x.filling_factor << " -> " << name << "\n";
+  };
+  const auto run = engine.compress_box(agg, s, run_control(o, resume), hooks, "");
+  const auto& r = run.result;
+  const double speed = run.setup.edge_speed;
+  io::write_file_atomic(o.output, experiments::isotropic_csv(r, speed));
   // Probe curves and their start states (all probes so far, also those restored from a checkpoint).
   const std::string probe_prefix = output_stem(o.output) + ".probe";
   for (const auto& p : r.probes) {
-    std::ostringstream csv;
-    csv.precision(10);
-    csv << "# dustcake compress --periodic probe: expansion from phi " << p.filling_factor << " (P " << p.pressure
-        << " Pa) at edge speed " << p.edge_speed << " m/s, " << p.sample_steps << " steps per sample; K "
-        << p.bulk_modulus << " +- " << p.bulk_modulus_sigma << " Pa, T " << p.tensile_strength << " Pa\n";
-    csv << "time_s,edge_m,strain,volume_m3,pressure_Pa,filling_factor,coordination\n";
-    for (const auto& x : p.curve)
-      csv << x.time << "," << x.edge << "," << x.strain << "," << x.volume << "," << x.pressure << ","
-          << x.filling_factor << "," << x.coordination << "\n";
-    io::write_file_atomic(probe_prefix + fixed3(p.filling_factor) + ".csv", csv.str());
+    std::ostringstream comment;
+    comment.precision(10);
+    comment << "dustcake compress --periodic probe: expansion from phi " << p.filling_factor << " (P " << p.pressure
+            << " Pa) at edge speed " << p.edge_speed << " m/s, " << p.sample_steps << " steps per sample; K "
+            << p.bulk_modulus << " +- " << p.bulk_modulus_sigma << " Pa, T " << p.tensile_strength << " Pa";
+    io::write_file_atomic(probe_prefix + fixed3(p.filling_factor) + ".csv", experiments::probe_csv(p, comment.str()));
     aggregate::write_hdf5(p.snapshot, probe_prefix + fixed3(p.filling_factor) + ".h5");
   }
-  if (!o.plot.empty()) plot_isotropic(r, s.edge_speed, "Isotropic compression (periodic box, virial pressure)", o.plot);
+  if (!o.plot.empty())
+    experiments::plot_isotropic(r, speed, "Isotropic compression (" + engine.name() + " engine, periodic box, virial pressure)",
+                                o.plot);
   if (o.json) {
-    Json j = isotropic_json(r, s.edge_speed);
-    j["initial_filling_factor"] = r.initial_filling_factor;
-    j["complete"] = run->done();
-    Json probes = Json::array();
-    for (const auto& p : r.probes) probes.push_back(probe_json(p));
-    j["probes"] = probes;
-    std::cout << j.dump() << "\n";
+    std::cout << experiments::isotropic_json(run, speed, o.engine.json(engine, not_mapped, {})).dump() << "\n";
   } else {
     std::cout << "compress --periodic: " << r.grains << " grains, " << r.steps << " steps, " << r.samples.size()
-              << " samples -> " << o.output << " ("
-              << (run->done() ? r.stop_reason : "stopped early (resume with --resume " + o.checkpoint + ")") << ")\n";
+              << " samples -> " << o.output << " (" << stopped_text(run.complete, r.stop_reason, o.checkpoint) << ")\n";
+    if (const auto line = o.engine.describe(engine); !line.empty()) std::cout << "  " << line << "\n";
     for (const auto& p : r.probes)
       std::cout << "  probe phi " << format_number(p.filling_factor) << ": K " << format_number(p.bulk_modulus) << " +- "
                 << format_number(p.bulk_modulus_sigma) << " Pa, T " << format_number(p.tensile_strength)
                 << " Pa at strain " << format_number(p.tensile_strain) << " -> " << probe_prefix
                 << fixed3(p.filling_factor) << ".csv\n";
   }
-  if (run->done() && r.probes.size() < s.probe_phi.size() && !o.quiet)
+  const auto& probe_phi = run.setup.probe_phi;
+  if (run.complete && r.probes.size() < probe_phi.size() && !o.quiet)
     std::cerr << "warning: the run stopped (" << r.stop_reason << ") before reaching --probe-phi "
-              << format_number(s.probe_phi[r.probes.size()]) << "\n";
+              << format_number(probe_phi[r.probes.size()]) << "\n";
 }
 
 experiments::CompressSetup wall_setup(const CompressCli& o) {
@@ -310,157 +169,68 @@ experiments::CompressSetup wall_setup(const CompressCli& o) {
   if (!o.sample.empty()) s.sample_travel = quantity(o.sample, units::dim::length, "--sample");
   if (!o.max_time.empty()) s.max_time = quantity(o.max_time, units::dim::time, "--max-time");
   s.snapshot_filling_factors = o.snapshots;
-  s.model = o.model.config();
   s.dt_fraction = o.model.dt_fraction;
   return s;
 }
 
-void run_walls_lammps(const CompressCli& o) {
-  if (!o.resume.empty()) throw InputError("--resume", o.resume, "not with --engine lammps (LAMMPS runs are not checkpointed)");
-  if (!o.checkpoint.empty()) throw InputError("--checkpoint", o.checkpoint, "not with --engine lammps");
-  if (o.file.empty()) throw InputError("AGGREGATE", "(none)", "an aggregate file (.h5 or .xyz)");
-  experiments::CompressSetup s = wall_setup(o);
-  if (s.walls != experiments::WallKind::grains)
-    throw InputError("--walls", o.walls, "grains with --engine lammps (fix wall/gran's JKR contacts never break in "
-                                         "LAMMPS 29 Sep 2021, trap 11)");
-  const Json not_mapped = EngineOptions::check_model(o.model, s.model, s.model);
-  const auto cake = aggregate::read_aggregate(o.file);
-  const std::string dir = o.engine.dir(o.output, "compress");
-  const auto r = lammps::run_compress(cake, s, o.engine.run_options(), dir);
-  std::ostringstream comment;
-  comment.precision(10);
-  comment << "dustcake compress --engine lammps: " << r.info.grains << " grains, walls grains, speed " << s.wall_speed
-          << " m/s, S0 " << r.info.initial_area << " m^2, inner radius " << r.info.inner_radius << " m, filter "
-          << s.filter_steps << " steps, area " << experiments::to_string(s.area) << "; contacts counted as overlaps";
-  io::write_file_atomic(o.output, experiments::compress_csv(r.samples, comment.str()));
-  if (!o.h5.empty()) experiments::write_compress_hdf5(r.info, r.samples, o.h5, process_command_line());
-  if (!o.plot.empty()) {
-    io::PlotSpec spec;
-    spec.title = "Compression on LAMMPS: " + std::to_string(r.info.grains) + " grains, " + format_number(s.wall_speed) + " m/s";
-    spec.xlabel = "pressure P [Pa]";
-    spec.ylabel = "filling factor (inner cylinder)";
-    spec.logx = true;
-    io::Series ser;
-    ser.label = "P (max-of-" + std::to_string(s.filter_steps) + " filter)";
-    for (const auto& x : r.samples) {
-      ser.x.push_back(x.pressure);
-      ser.y.push_back(x.filling_factor);
-    }
-    spec.series = {ser};
-    io::write_svg(spec, o.plot);
-  }
-  if (o.json) {
-    Json j = Json::object();
-    j["grains"] = static_cast<unsigned long>(r.info.grains);
-    j["walls"] = experiments::to_string(s.walls);
-    j["wall_speed_m_per_s"] = s.wall_speed;
-    j["wall_radius_m"] = s.wall_radius;
-    j["area_mode"] = experiments::to_string(s.area);
-    j["pressure_from"] = s.mean_pressure ? "mean" : "max-filter";
-    j["filter_steps"] = s.filter_steps;
-    j["model"] = r.info.model;
-    j["dt_s"] = r.info.dt;
-    j["steps"] = r.info.steps;
-    j["simulated_time_s"] = static_cast<double>(r.info.steps) * r.info.dt;
-    j["monomer_radius_m"] = r.info.monomer_radius;
-    j["inner_radius_m"] = r.info.inner_radius;
-    j["initial_height_m"] = r.info.initial_height;
-    j["initial_area_m2"] = r.info.initial_area;
-    j["stop_reason"] = r.info.stop_reason;
-    o.engine.add_json(j, dir, not_mapped, {"checkpoints", "snapshots"});
-    if (!r.samples.empty()) {
-      j["filling_factor_initial"] = r.samples.front().filling_factor;
-      j["filling_factor_final"] = r.samples.back().filling_factor;
-      double pmax = 0;
-      for (const auto& x : r.samples) pmax = std::max(pmax, x.pressure);
-      j["pressure_max_Pa"] = pmax;
-      j["cross_section_growth_hull"] = r.samples.back().growth_hull;
-      j["cross_section_growth_gyration"] = r.samples.back().growth_gyration;
-    }
-    Json curve = Json::array();
-    for (const auto& x : r.samples) {
-      Json p = Json::object();
-      p["pressure_Pa"] = x.pressure;
-      p["filling_factor"] = x.filling_factor;
-      p["filling_factor_error"] = x.filling_factor_error;
-      p["pressure_mean_Pa"] = x.pressure_mean;
-      p["cross_section_growth"] = x.growth_hull;
-      curve.push_back(p);
-    }
-    j["curve"] = curve;
-    j["complete"] = true;
-    std::cout << j.dump() << "\n";
-  } else {
-    std::cout << "compress (LAMMPS, deck in " << dir << "): " << r.info.grains << " grains, " << r.info.steps
-              << " steps (dt " << format_number(r.info.dt) << " s), " << r.samples.size() << " samples -> " << o.output
-              << "\n  " << r.info.stop_reason << "\n";
-  }
-}
-
-void run_compress(const CompressCli& o) {
-  if (o.engine.lammps() && !o.resume.empty())
-    throw InputError("--resume", o.resume, "not with --engine lammps (LAMMPS runs are not checkpointed)");
-  std::optional<experiments::Checkpoint> ck;
-  if (!o.resume.empty()) ck = experiments::read_checkpoint(o.resume);
-  if (o.periodic && o.engine.lammps()) {
-    run_isotropic_lammps(o);
-    return;
-  }
-  if (o.periodic || (ck && ck->kind == "compress-periodic")) {
-    run_isotropic_cli(o, ck ? &*ck : nullptr);
-    return;
-  }
+void run_walls(CompressCli& o, experiments::Engine& engine, const experiments::Checkpoint* resume) {
   if (!o.probe_phi.empty()) throw InputError("--probe-phi", "(given)", "only with --periodic");
-  if (o.engine.lammps()) {
-    run_walls_lammps(o);
-    return;
-  }
-  std::unique_ptr<experiments::Compression> c;
-  if (ck) {
-    c = std::make_unique<experiments::Compression>(*ck);
-  } else {
+  experiments::CompressSetup s;
+  aggregate::Aggregate cake;
+  std::vector<std::string> not_mapped;
+  if (!resume) {
     if (o.file.empty()) throw InputError("AGGREGATE", "(none)", "an aggregate file (.h5 or .xyz), or --resume CHECKPOINT");
-    experiments::CompressSetup s = wall_setup(o);
-    const auto cake = aggregate::read_aggregate(o.file);
-    c = std::make_unique<experiments::Compression>(cake, s);
+    s = wall_setup(o);
+    engine.check(s);
+    cake = aggregate::read_aggregate(o.file);
+    const auto choice = experiments::choose_model(engine, o.model.config(cake.materials), o.model.explicit_kinds());
+    s.model = choice.config;
+    not_mapped = choice.not_mapped();
   }
+  std::function<void(const experiments::CompressSnapshot&)> on_snapshot;
   if (!o.snapshots.empty() || !o.snapshot_prefix.empty()) {
     const std::string prefix = o.snapshot_prefix.empty() ? o.output + ".phi" : o.snapshot_prefix;
-    c->on_snapshot = [prefix, &o](const experiments::CompressSnapshot& s) {
-      std::ostringstream name;
-      name.precision(3);
-      name << prefix << std::fixed << s.filling_factor << ".h5";
-      aggregate::write_hdf5(s.cake, name.str());
-      if (!o.quiet && !o.json) std::cerr << "snapshot phi = " << s.filling_factor << " -> " << name.str() << "\n";
+    on_snapshot = [prefix, &o](const experiments::CompressSnapshot& x) {
+      const std::string name = prefix + fixed3(x.filling_factor) + ".h5";
+      aggregate::write_hdf5(x.cake, name);
+      if (!o.quiet && !o.json) std::cerr << "snapshot phi = " << x.filling_factor << " -> " << name << "\n";
     };
   }
-  experiments::RunControl rc;
-  rc.checkpoint_path = o.checkpoint;
-  rc.checkpoint_steps = o.checkpoint_every;
-  rc.checkpoint_seconds = o.checkpoint.empty() ? 0 : o.checkpoint_seconds;
-  rc.progress = !o.quiet;
-  rc.stop_after_steps = o.stop_after;
-  experiments::run(*c, rc);
-  io::write_file_atomic(o.output, experiments::compress_csv(*c));
-  if (!o.h5.empty()) experiments::write_compress_hdf5(*c, o.h5, process_command_line());
-  if (!o.plot.empty()) plot_curve(*c, o.plot);
+  const auto r = engine.compress_walls(cake, s, run_control(o, resume), on_snapshot, "");
+  io::write_file_atomic(o.output, experiments::wall_csv(r));
+  if (!o.h5.empty()) experiments::write_compress_hdf5(r.info, r.samples, o.h5, process_command_line());
+  if (!o.plot.empty()) experiments::plot_walls(r, o.plot);
   if (o.json) {
-    Json j = summary_json(*c);
-    j["complete"] = c->done();
-    std::cout << j.dump() << "\n";
-  } else {
-    std::cout << "compress: " << c->grains() << " grains, " << c->steps() << " steps (dt " << format_number(c->system().dt())
-              << " s), " << c->samples().size() << " samples -> " << o.output << "\n";
-    if (!c->samples().empty()) {
-      const auto& a = c->samples().front();
-      const auto& b = c->samples().back();
-      std::cout << "  phi " << format_number(a.filling_factor) << " -> " << format_number(b.filling_factor)
-                << ", P_mean up to " << format_number(b.pressure_mean) << " Pa, cross-section x"
-                << format_number(b.growth_hull) << " (hull), x" << format_number(b.growth_gyration) << " (gyration)\n";
-    }
-    std::cout << "  " << (c->done() ? "finished: " + c->stop_reason() : "stopped early (resume with --resume " + o.checkpoint + ")")
+    std::cout << experiments::wall_json(r, o.engine.json(engine, not_mapped, engine.features().checkpoints
+                                                                               ? std::vector<std::string>{}
+                                                                               : std::vector<std::string>{"checkpoints", "snapshots"}))
+                     .dump()
               << "\n";
+    return;
   }
+  std::cout << "compress: " << r.info.grains << " grains, " << r.info.steps << " steps (dt " << format_number(r.info.dt)
+            << " s), " << r.samples.size() << " samples -> " << o.output << "\n";
+  if (const auto line = o.engine.describe(engine); !line.empty()) std::cout << "  " << line << "\n";
+  if (!r.samples.empty()) {
+    const auto& a = r.samples.front();
+    const auto& b = r.samples.back();
+    std::cout << "  phi " << format_number(a.filling_factor) << " -> " << format_number(b.filling_factor)
+              << ", P_mean up to " << format_number(b.pressure_mean) << " Pa, cross-section x"
+              << format_number(b.growth_hull) << " (hull), x" << format_number(b.growth_gyration) << " (gyration)\n";
+  }
+  std::cout << "  " << (r.complete ? "finished: " + r.info.stop_reason : stopped_text(false, "", o.checkpoint)) << "\n";
+}
+
+void run_compress(CompressCli& o) {
+  const auto engine = o.engine.make(o.output, "compress");
+  std::optional<experiments::Checkpoint> ck;
+  experiments::require_run_control(*engine, run_control(o, nullptr), o.resume);
+  if (!o.resume.empty()) ck = experiments::read_checkpoint(o.resume);
+  const experiments::Checkpoint* resume = ck ? &*ck : nullptr;
+  if (o.periodic || (ck && experiments::is_periodic_checkpoint(*ck)))
+    run_periodic(o, *engine, resume);
+  else
+    run_walls(o, *engine, resume);
 }
 
 }  // namespace
@@ -516,7 +286,7 @@ void setup_compress(CLI::App& app) {
   cmd->add_option("--checkpoint-seconds", o->checkpoint_seconds, "Checkpoint every N seconds of wall clock")->capture_default_str();
   cmd->add_option("--resume", o->resume, "Continue the run saved in this checkpoint (AGGREGATE and set-up options are taken from it)");
   cmd->add_option("--stop-after", o->stop_after, "Stop after N steps of this call (writes the checkpoint; for tests)")->capture_default_str();
-  o->model.bind(cmd, experiments::pd08_model());
+  o->model.bind(cmd);
   o->engine.bind(cmd);
   cmd->callback([o] { run_compress(*o); });
 }

@@ -170,9 +170,9 @@ void run_export(const ExportCli& o) {
     phys["rupture_overlap_dustcake_m"] = jk.delta_c;
     phys["breaking_energy_lammps_J"] = c0.E_break_lammps;
     phys["breaking_energy_dustcake_J"] = jk.breaking_energy();
-    phys["cycle_energy_lammps_J"] = lammps::lammps_cycle_energy(jk);
+    phys["cycle_energy_lammps_J"] = contact::cycle_energy_load_controlled(jk);
     phys["cycle_energy_dustcake_J"] = jk.cycle_energy();
-    phys["v_stick_undamped_lammps_m_per_s"] = contact::v_crit_energy(lammps::lammps_cycle_energy(jk), c0.pair.mu);
+    phys["v_stick_undamped_lammps_m_per_s"] = contact::v_crit_energy(contact::cycle_energy_load_controlled(jk), c0.pair.mu);
     phys["v_stick_undamped_dustcake_m_per_s"] = contact::v_crit_energy(jk.cycle_energy(), c0.pair.mu);
     j["physics_type_1_1"] = phys;
     Json w = Json::array();

@@ -8,6 +8,7 @@
 
 #include "cli_util.hpp"
 #include "commands.hpp"
+#include "table_cli.hpp"
 #include "dustcake/core/error.hpp"
 #include "dustcake/core/json.hpp"
 #include "dustcake/io/atomic_file.hpp"
@@ -105,16 +106,7 @@ Json summary_json(const Table& t, const std::string& path) {
     j["quantity"] = f.quantity;
     j["rms_dlog"] = f.rms_dlog;
     j["n_points"] = f.n_points;
-    Json ps = Json::object();
-    for (const auto& par : f.parameters) {
-      Json pj = Json::object();
-      pj["value"] = par.value;
-      pj["sigma"] = f.sigma(par.name);
-      pj["unit"] = par.unit;
-      pj["fixed"] = par.fixed;
-      ps[par.name] = pj;
-    }
-    j["parameters"] = ps;
+    j["parameters"] = fit_parameters_json(f);
     fs.push_back(j);
   }
   o["fits"] = fs;
@@ -260,12 +252,8 @@ void setup_table(CLI::App& app) {
     c->add_flag("--allow-nan-region", *force, "Write parameters for which miluphcuda computes NaN in part of 0.125 < phi < 0.58");
     c->callback([=] {
       const Table t = tables::read_table(*file);
-      const tables::FitRecord* sf = nullptr;
-      const tables::FitRecord* kf = nullptr;
-      for (const auto& f : t.fits) {
-        if (f.name == "sirono_geretshauser") sf = &f;
-        if (f.name == *kfit) kf = &f;
-      }
+      const tables::FitRecord* sf = find_fit(t, "sirono_geretshauser");
+      const tables::FitRecord* kf = find_fit(t, *kfit);
       if (!sf) throw InputError("fit", "sirono_geretshauser", "present in " + *file + " (/fits/sirono_geretshauser)");
       if (!kf) throw InputError("--k-fit", *kfit, "a power-law fit present in " + *file);
       tables::MiluphcudaOptions o;
@@ -273,8 +261,8 @@ void setup_table(CLI::App& app) {
       o.source = *file;
       o.allow_nan_region = *force;
       if (!sml->empty()) o.sml = quantity(*sml, units::dim::length, "--sml");
-      const auto sp = tables::sirono_parameters(*sf, *kf, t.material.matrix_density);
-      std::string cfg = tables::miluphcuda_sirono_cfg(sp, o, sf, kf);
+      tables::SironoParameters sp;
+      std::string cfg = miluphcuda_snippet(t, *sf, *kf, o, &sp);
       if (!ic_rho->empty()) {
         const double rho = units::parse_quantity(*ic_rho, units::dim::density, "--initial-rho", true);
         cfg += "# Initial state (stress-free start, inferred; see docs/table-format.md) at rho = " + format_number(rho) +

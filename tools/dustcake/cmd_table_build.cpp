@@ -14,18 +14,21 @@
 #include "dustcake/tables/io.hpp"
 #include "dustcake/tables/miluphcuda.hpp"
 #include "dustcake/tables/plot.hpp"
+#include "engine_options.hpp"
 #include "experiment_cli.hpp"
+#include "table_cli.hpp"
 
 namespace dustcake::cli {
 
 namespace {
 
 struct BuildCli {
-  std::string material = "silica-pd08", radius, quality = "standard", output, csv, miluphcuda, engine = "embedded";
+  std::string material = "silica-pd08", radius, quality = "standard", output, csv, miluphcuda;
   std::string work_dir, plot_prefix, strain_rate, max_phi = "0.5", max_pressure = "1e6Pa";
-  int ranks = 1, seeds = 0, threads = 2, stop_after = 0;
+  int seeds = 0, threads = 2, stop_after = 0;
   long grains = 0;
   bool resume = false, json = false, quiet = false;
+  EngineOptions engine;
 };
 
 std::vector<std::string> write_plots(const tables::BuildResult& r, const std::string& prefix) {
@@ -68,7 +71,7 @@ std::vector<std::string> write_plots(const tables::BuildResult& r, const std::st
   return files;
 }
 
-void run_build(const BuildCli& o) {
+void run_build(BuildCli& o) {
   if (o.output.empty()) throw InputError("-o", "(missing)", "an output .h5 path");
   tables::BuildConfig c;
   c.material = o.material;
@@ -79,8 +82,6 @@ void run_build(const BuildCli& o) {
   if (o.grains < 0) throw InputError("--grains", std::to_string(o.grains), "50 .. 1e7");
   c.grains = static_cast<std::size_t>(o.grains);
   c.threads = o.threads;
-  c.engine = o.engine;
-  c.ranks = o.ranks;
   c.work_dir = o.work_dir.empty() ? o.output + ".work" : o.work_dir;
   c.require_resume = o.resume;
   c.stop_after_runs = o.stop_after;
@@ -89,8 +90,8 @@ void run_build(const BuildCli& o) {
   c.max_pressure = quantity(o.max_pressure, units::dim::pressure, "--max-pressure");
   c.command_line = process_command_line();
   c.progress = !o.quiet && !o.json;
-  const tables::CompressionEngine engine = tables::compression_engine(o.engine, o.ranks);
-  const auto r = tables::build_table(c, engine);
+  const auto engine = o.engine.make("", "");  // LAMMPS: each run in a fresh temporary directory (or --lammps-dir/seedN)
+  const auto r = tables::build_table(c, *engine);
   if (!r.complete) {
     std::cerr << "table build: stopped after " << o.stop_after << " new run(s) (--stop-after-runs); " << r.runs.size()
               << " of " << r.seeds << " runs are finished in " << c.work_dir << "; run the same command again (--resume) to finish\n";
@@ -101,12 +102,8 @@ void run_build(const BuildCli& o) {
   std::vector<std::string> plots;
   if (!o.plot_prefix.empty()) plots = write_plots(r, o.plot_prefix);
   if (!o.miluphcuda.empty()) {
-    const tables::FitRecord* sf = nullptr;
-    const tables::FitRecord* kf = nullptr;
-    for (const auto& f : r.table.fits) {
-      if (f.name == "sirono_geretshauser") sf = &f;
-      if (f.name == "bulk_modulus_power_law") kf = &f;
-    }
+    const tables::FitRecord* sf = find_fit(r.table, "sirono_geretshauser");
+    const tables::FitRecord* kf = find_fit(r.table, "bulk_modulus_power_law");
     if (!sf || !kf)
       throw DomainError("--miluphcuda: " + o.output + " is written, but it has no " +
                         std::string(sf ? "bulk_modulus_power_law" : "sirono_geretshauser") +
@@ -116,7 +113,7 @@ void run_build(const BuildCli& o) {
     mo.source = o.output + " (dustcake table build)";
     std::string cfg;
     try {
-      cfg = tables::miluphcuda_sirono_cfg(tables::sirono_parameters(*sf, *kf, r.table.material.matrix_density), mo, sf, kf);
+      cfg = miluphcuda_snippet(r.table, *sf, *kf, mo);
     } catch (const InputError& e) {
       throw DomainError("--miluphcuda: " + o.output + " is written, but its miluphcuda-safe Sirono fit cannot be emitted (" +
                         e.what() + "); a fit with phimax >= 1 means the compression curve shows no divergence below phi = 1");
@@ -132,7 +129,7 @@ void run_build(const BuildCli& o) {
     j["material"] = r.table.material.name;
     j["radius_m"] = r.table.material.monomer_radius;
     j["quality"] = o.quality;
-    j["engine"] = o.engine;
+    j["engine"] = engine->name();
     j["seeds"] = r.seeds;
     j["grains"] = static_cast<long>(r.grains);
     j["strain_rate_per_s"] = r.strain_rate;
@@ -156,17 +153,8 @@ void run_build(const BuildCli& o) {
     Json fits = Json::object();
     for (const auto& f : r.table.fits) {
       Json fj = Json::object();
-      Json ps = Json::object();
-      for (const auto& par : f.parameters) {
-        Json pj = Json::object();
-        pj["value"] = par.value;
-        pj["sigma"] = f.sigma(par.name);
-        pj["unit"] = par.unit;
-        pj["fixed"] = par.fixed;
-        ps[par.name] = pj;
-      }
       fj["quantity"] = f.quantity;
-      fj["parameters"] = ps;
+      fj["parameters"] = fit_parameters_json(f);
       fj["rms_dlog"] = f.rms_dlog;
       fj["n_points"] = f.n_points;
       Json range = Json::array();
@@ -216,8 +204,7 @@ void setup_table_build(CLI::App& table) {
   c->add_option("-o,--output", o->output, "HDF5 table to write")->required();
   c->add_option("--csv", o->csv, "Also write the CSV table here");
   c->add_option("--miluphcuda", o->miluphcuda, "Also write the miluphcuda Sirono snippet (fits sirono_geretshauser, bulk_modulus_power_law)");
-  c->add_option("--engine", o->engine, "embedded (default) or lammps");
-  c->add_option("--ranks", o->ranks, "MPI ranks per simulation (lammps only)");
+  o->engine.bind(c);
   c->add_option("--work-dir", o->work_dir, "Directory for the finished runs (default OUTPUT.work)");
   c->add_flag("--resume", o->resume, "Require the work directory of an earlier build (finished runs are always reused)");
   c->add_option("--seeds", o->seeds, "Number of seeds (overrides the preset)");

@@ -1,5 +1,7 @@
-// `dustcake tensile`: one isotropic expansion probe (pull-apart) on a periodic snapshot: unloading bulk modulus
-// and tensile strength (docs/experiments.md "Expansion probes"; experiments::run_probe).
+// `dustcake tensile`: a periodic snapshot pulled apart at constant rate (docs/experiments.md "Deforming a periodic
+// box"): --mode isotropic (the expansion probe: unloading bulk modulus and tensile strength; the default),
+// uniaxial (one axis stretched, the other two fixed) or shear (pure shear: one axis stretched, the next one
+// shrunk), each until its stop rule. Library: experiments/isotropic.hpp (probe), experiments/deform.hpp.
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -9,10 +11,11 @@
 #include "dustcake/aggregate/io.hpp"
 #include "dustcake/core/error.hpp"
 #include "dustcake/core/json.hpp"
-#include "dustcake/experiments/common.hpp"
+#include "dustcake/experiments/deform.hpp"
 #include "dustcake/experiments/isotropic.hpp"
+#include "dustcake/experiments/report.hpp"
 #include "dustcake/io/atomic_file.hpp"
-#include "experiment_cli.hpp"
+#include "engine_options.hpp"
 #include "nbody_options.hpp"
 
 namespace dustcake::cli {
@@ -21,49 +24,95 @@ namespace {
 
 struct TensileCli {
   std::string file, output, speed = "0.05m/s", max_strain = "0.08", modulus_strain = "2e-3", smoothing_strain = "2e-3";
+  std::string mode = "isotropic", axis = "z", stress_fraction = "0";
   long sample_steps = 0;
   bool json = false;
   ModelOptions model;
+  EngineOptions engine;
 };
 
-void run_tensile(const TensileCli& o) {
-  experiments::IsotropicSetup s;
-  s.edge_speed = quantity(o.speed, units::dim::velocity, "--speed");
-  s.model = o.model.config();
-  s.dt_fraction = o.model.dt_fraction;
-  experiments::ProbeSetup p;
-  p.max_strain = quantity(o.max_strain, units::dim::dimensionless, "--max-strain");
-  p.modulus_strain = quantity(o.modulus_strain, units::dim::dimensionless, "--modulus-strain");
-  require_in_range("--max-strain", p.max_strain, 0.0, 1.0, "", false, true);
-  require_in_range("--modulus-strain", p.modulus_strain, 0.0, p.max_strain, "", false, true);
-  p.smoothing_strain = quantity(o.smoothing_strain, units::dim::dimensionless, "--smoothing-strain");
-  require_in_range("--smoothing-strain", p.smoothing_strain, 0.0, p.max_strain, "", true, false);
+int parse_axis(const std::string& a) {
+  if (a == "x") return 0;
+  if (a == "y") return 1;
+  if (a == "z") return 2;
+  throw InputError("--axis", a, "x, y or z");
+}
+
+void run_tensile(TensileCli& o) {
+  const auto mode = experiments::parse_deform_mode(o.mode);
   if (o.sample_steps < 0) throw InputError("--sample-steps", std::to_string(o.sample_steps), ">= 0 (0 = automatic)");
-  p.sample_steps = o.sample_steps;
-  s.sample_steps = 200;
+  const double speed = quantity(o.speed, units::dim::velocity, "--speed");
+  const double max_strain = quantity(o.max_strain, units::dim::dimensionless, "--max-strain");
+  require_in_range("--max-strain", max_strain, 0.0, 1.0, "", false, true);
   const auto snap = aggregate::read_aggregate(o.file);
-  const auto r = experiments::run_probe(snap, p, s);
+  experiments::require_periodic_snapshot(snap);
+  const auto engine = o.engine.make(o.output, "tensile");
+  const auto choice = experiments::choose_model(*engine, o.model.config(snap.materials), o.model.explicit_kinds());
+  const Json engine_keys = o.engine.json(*engine, choice.not_mapped(), {});
+  if (mode == experiments::DeformMode::isotropic) {
+    experiments::IsotropicSetup s;
+    s.edge_speed = speed;
+    s.model = choice.config;
+    s.dt_fraction = o.model.dt_fraction;
+    experiments::ProbeSetup p;
+    p.max_strain = max_strain;
+    p.modulus_strain = quantity(o.modulus_strain, units::dim::dimensionless, "--modulus-strain");
+    require_in_range("--modulus-strain", p.modulus_strain, 0.0, p.max_strain, "", false, true);
+    p.smoothing_strain = quantity(o.smoothing_strain, units::dim::dimensionless, "--smoothing-strain");
+    require_in_range("--smoothing-strain", p.smoothing_strain, 0.0, p.max_strain, "", true, false);
+    p.sample_steps = o.sample_steps;
+    s.sample_steps = 200;
+    const auto r = experiments::probe(*engine, snap, p, s, "");
+    if (!o.output.empty()) {
+      std::ostringstream comment;
+      comment.precision(10);
+      comment << "dustcake tensile " << o.file << ": expansion from phi " << r.filling_factor << " at edge speed "
+              << r.edge_speed << " m/s, " << r.sample_steps << " steps per sample";
+      io::write_file_atomic(o.output, experiments::probe_csv(r, comment.str()));
+    }
+    if (o.json) {
+      Json j = experiments::probe_json(r);
+      j["grains"] = static_cast<unsigned long>(snap.size());
+      j["mode"] = experiments::to_string(mode);
+      merge_json(j, engine_keys);
+      std::cout << j.dump() << "\n";
+    } else {
+      std::cout << "tensile: " << snap.size() << " grains, phi " << format_number(r.filling_factor) << ", P0 "
+                << format_number(r.pressure) << " Pa: K " << format_number(r.bulk_modulus) << " +- "
+                << format_number(r.bulk_modulus_sigma) << " Pa, T " << format_number(r.tensile_strength)
+                << " Pa at strain " << format_number(r.tensile_strain) << " (" << r.steps << " steps, "
+                << r.stop_reason << ")\n";
+    }
+    return;
+  }
+  experiments::StrengthSetup s;
+  s.mode = mode;
+  s.axis = parse_axis(o.axis);
+  s.edge_speed = speed;
+  s.max_strain = max_strain;
+  s.stress_fraction = quantity(o.stress_fraction, units::dim::dimensionless, "--stress-fraction");
+  s.sample_steps = o.sample_steps;
+  s.model = choice.config;
+  s.dt_fraction = o.model.dt_fraction;
+  const auto r = experiments::strength(*engine, snap, s, "");
   if (!o.output.empty()) {
-    std::ostringstream csv;
-    csv.precision(10);
-    csv << "# dustcake tensile " << o.file << ": expansion from phi " << r.filling_factor << " at edge speed "
-        << r.edge_speed << " m/s, " << r.sample_steps << " steps per sample\n";
-    csv << "time_s,edge_m,strain,volume_m3,pressure_Pa,filling_factor,coordination\n";
-    for (const auto& x : r.curve)
-      csv << x.time << "," << x.edge << "," << x.strain << "," << x.volume << "," << x.pressure << ","
-          << x.filling_factor << "," << x.coordination << "\n";
-    io::write_file_atomic(o.output, csv.str());
+    std::ostringstream comment;
+    comment.precision(10);
+    comment << "dustcake tensile --mode " << experiments::to_string(mode) << " " << o.file << ": axis " << o.axis
+            << ", edge speed " << speed << " m/s, " << r.plan.sample_steps << " steps per sample; stresses compressive "
+            << "positive, response = the tensile stress conjugate to the deformation";
+    io::write_file_atomic(o.output, experiments::strength_csv(r, comment.str()));
   }
   if (o.json) {
-    Json j = probe_json(r);
+    Json j = experiments::strength_json(r);
     j["grains"] = static_cast<unsigned long>(snap.size());
+    merge_json(j, engine_keys);
     std::cout << j.dump() << "\n";
   } else {
-    std::cout << "tensile: " << snap.size() << " grains, phi " << format_number(r.filling_factor) << ", P0 "
-              << format_number(r.pressure) << " Pa: K " << format_number(r.bulk_modulus) << " +- "
-              << format_number(r.bulk_modulus_sigma) << " Pa, T " << format_number(r.tensile_strength)
-              << " Pa at strain " << format_number(r.tensile_strain) << " (" << r.steps << " steps, "
-              << r.stop_reason << ")\n";
+    std::cout << "tensile --mode " << experiments::to_string(mode) << ": " << snap.size() << " grains, phi "
+              << format_number(r.record.filling_factor) << ": peak " << format_number(r.peak_stress) << " Pa at strain "
+              << format_number(r.peak_strain) << (r.peak_passed ? "" : " (still rising: a lower bound)") << ", modulus "
+              << format_number(r.modulus) << " Pa (" << r.record.steps << " steps, " << r.record.stop_reason << ")\n";
   }
 }
 
@@ -72,24 +121,34 @@ void run_tensile(const TensileCli& o) {
 void setup_tensile(CLI::App& app) {
   auto o = std::make_shared<TensileCli>();
   auto* cmd = app.add_subcommand(
-      "tensile", "Isotropic expansion of a periodic snapshot: unloading bulk modulus and tensile strength");
+      "tensile", "Pull a periodic snapshot apart: isotropic (bulk modulus, tensile strength), uniaxial or shear");
   cmd->add_option("SNAPSHOT", o->file, "Periodic aggregate (x, y, z periodic: compress --periodic --snapshot or "
                                        "--probe-phi files, periodic lattices)")
       ->required();
-  cmd->add_option("--output,-o", o->output, "Write the expansion curve P(strain) as CSV");
-  cmd->add_option("--speed", o->speed, "Growth speed of the mean box edge")->capture_default_str();
-  cmd->add_option("--max-strain", o->max_strain, "Stop at this linear strain (edge growth / edge)")->capture_default_str();
-  cmd->add_option("--modulus-strain", o->modulus_strain, "Fit the bulk modulus over the first this much strain")
+  cmd->add_option("--output,-o", o->output, "Write the curve (isotropic: P(strain); else the stress diagonal) as CSV");
+  cmd->add_option("--mode", o->mode, "isotropic (expansion probe), uniaxial (one axis stretched, the others fixed) or "
+                                     "shear (pure shear: --axis stretched, the next axis shrunk, volume kept)")
+      ->capture_default_str();
+  cmd->add_option("--axis", o->axis, "uniaxial/shear: the stretched axis (x, y, z)")->capture_default_str();
+  cmd->add_option("--speed", o->speed, "Speed of the moving edges (mean-edge units; strain rate = speed / edge)")
+      ->capture_default_str();
+  cmd->add_option("--max-strain", o->max_strain, "Stop at this linear strain (isotropic: of the mean edge)")
+      ->capture_default_str();
+  cmd->add_option("--stress-fraction", o->stress_fraction,
+                  "uniaxial/shear: also stop when the tensile stress fell below this fraction of its peak (0 = off)")
+      ->capture_default_str();
+  cmd->add_option("--modulus-strain", o->modulus_strain, "isotropic: fit the bulk modulus over the first this much strain")
       ->capture_default_str();
   cmd->add_option("--smoothing-strain", o->smoothing_strain,
-                  "T = maximum of -P averaged over this strain window (0 = raw samples)")
+                  "isotropic: T = maximum of -P averaged over this strain window (0 = raw samples)")
       ->capture_default_str();
   cmd->add_option("--sample-steps", o->sample_steps,
-                  "Steps per sample (pressure averaged over them); 0 = automatic (20 samples over --modulus-strain, "
-                  "at most 200)")
+                  "Steps per sample (stresses averaged over them); 0 = automatic (isotropic: 20 samples over "
+                  "--modulus-strain, at most 200; else 200 samples up to --max-strain, at most 200 steps)")
       ->capture_default_str();
   cmd->add_flag("--json", o->json, "Print a JSON summary");
-  o->model.bind(cmd, experiments::pd08_model());
+  o->model.bind(cmd);
+  o->engine.bind(cmd);
   cmd->callback([o] { run_tensile(*o); });
 }
 

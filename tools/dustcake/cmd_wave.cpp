@@ -1,4 +1,4 @@
-// `dustcake wave ...`: sound-speed experiments on the N-body engine. `wave` is a subcommand group; `chain` is
+// `dustcake wave ...`: sound-speed experiments (library: experiments/chain.hpp, experiments/wave.hpp). `wave` is a subcommand group; `chain` is
 // PD08's linear-chain experiment (displace the first grain of an equilibrium chain, time the arrival at the
 // last). Further experiments (e.g. `wave AGGREGATE` for a stored aggregate) attach to the group returned by
 // setup_wave().
@@ -10,7 +10,8 @@
 #include "cli_util.hpp"
 #include "commands.hpp"
 #include "dustcake/core/json.hpp"
-#include "dustcake/nbody/experiments.hpp"
+#include "dustcake/experiments/chain.hpp"
+#include "dustcake/experiments/report.hpp"
 #include "engine_options.hpp"
 #include "nbody_options.hpp"
 
@@ -29,46 +30,28 @@ struct ChainOptions {
   EngineOptions engine;
 };
 
-Json criteria_json(const nbody::ChainResult& r) {
-  Json c = Json::object();
-  for (auto a : {nbody::Arrival::velocity_peak, nbody::Arrival::half_max, nbody::Arrival::threshold}) {
-    Json e = Json::object();
-    e["arrival_time_s"] = r.time(a);
-    e["sound_speed_m_per_s"] = r.speed(a);
-    c[nbody::to_string(a)] = e;
-  }
-  return c;
-}
-
-void run_chain(const ChainOptions& o) {
-  nbody::ChainSetup s;
+void run_chain(ChainOptions& o) {
+  experiments::ChainSetup s;
   s.material = find_material(o.material);
   s.radius = o.radius.empty() ? s.material.default_radius : quantity(o.radius, units::dim::length, "--radius");
   require_in_range("--radius", s.radius, 0.0, 1e-2, "m");
   s.grains = o.grains;
   s.threshold = o.threshold;
-  s.model = o.model.config();
+  s.model = o.model.config(s.material);
   s.dt_fraction = o.model.dt_fraction;
-  const auto arrival = nbody::parse_arrival(o.arrival);
+  const auto arrival = experiments::parse_arrival(o.arrival);
   if (o.amplitudes.empty()) throw InputError("--amplitude", "(none)", "one or more values in units of delta0");
-  const bool use_lammps = o.engine.lammps();
-  Json not_mapped = Json::array();
-  std::string dir;
-  if (use_lammps) {
-    not_mapped = EngineOptions::check_model(o.model, s.model, s.model);
-    dir = o.engine.dir("", "chain");
-  }
-  std::vector<nbody::ChainResult> res;
-  int run_no = 0;
   for (double A : o.amplitudes) {
     s.amplitude = A;
-    if (use_lammps) {
-      // The embedded protocol on LAMMPS: the same chain, displacement and arrival analysis.
-      const std::string sub = o.amplitudes.size() > 1 ? dir + "/A" + std::to_string(run_no++) : dir;
-      res.push_back(lammps::run_chain(s, o.engine.run_options(), sub));
-    } else {
-      res.push_back(nbody::simulate_chain(s));
-    }
+    experiments::plan_chain(s);  // the set-up checks, before any run
+  }
+  const auto engine = o.engine.make("", "chain");
+  const auto choice = experiments::choose_model(*engine, s.model, o.model.explicit_kinds());
+  s.model = choice.config;
+  std::vector<experiments::ChainResult> res;
+  for (std::size_t k = 0; k < o.amplitudes.size(); ++k) {
+    s.amplitude = o.amplitudes[k];
+    res.push_back(experiments::chain(*engine, s, o.amplitudes.size() > 1 ? "A" + std::to_string(k) : ""));
   }
   const auto& r0 = res.front();
   if (o.json) {
@@ -77,23 +60,23 @@ void run_chain(const ChainOptions& o) {
     out["material"] = s.material.name;
     out["radius_m"] = s.radius;
     out["grains"] = s.grains;
-    out["model"] = ModelOptions::to_json(s.model, s.dt_fraction);
-    o.engine.add_json(out, dir, not_mapped, {});
+    out["model"] = experiments::model_json(s.model, s.dt_fraction, o.model.preset);
+    merge_json(out, o.engine.json(*engine, choice.not_mapped(), {}));
     out["amplitude_delta0"] = o.amplitudes.front();
-    out["arrival"] = nbody::to_string(arrival);
+    out["arrival"] = experiments::to_string(arrival);
     out["threshold_fraction"] = o.threshold;
     out["distance_m"] = r0.distance;
     out["arrival_time_s"] = r0.time(arrival);
     out["sound_speed_measured_m_per_s"] = r0.speed(arrival);
     out["sound_speed_analytic_m_per_s"] = r0.analytic;
     out["sound_speed_analytic_infinite_m_per_s"] = r0.analytic_infinite;
-    out["criteria"] = criteria_json(r0);
+    out["criteria"] = experiments::chain_criteria_json(r0);
     Json scan = Json::array();
     for (std::size_t k = 0; k < res.size(); ++k) {
       Json e = Json::object();
       e["amplitude_delta0"] = o.amplitudes[k];
       e["sound_speed_measured_m_per_s"] = res[k].speed(arrival);
-      e["criteria"] = criteria_json(res[k]);
+      e["criteria"] = experiments::chain_criteria_json(res[k]);
       scan.push_back(e);
     }
     out["amplitude_scan"] = scan;
@@ -105,7 +88,7 @@ void run_chain(const ChainOptions& o) {
   }
   std::printf("wave chain: %d x %s, r0 = %s m; distance (n-1)(2 r0 - delta0) = %s m\n", s.grains,
               s.material.name.c_str(), format_number(s.radius).c_str(), format_number(r0.distance).c_str());
-  if (use_lammps) std::printf("  engine: LAMMPS (%d rank(s)), deck in %s\n", o.engine.ranks, dir.c_str());
+  if (const auto line = o.engine.describe(*engine); !line.empty()) std::printf("  %s\n", line.c_str());
   std::printf("  analytic (PD08 eq. 4.29): %.2f m/s for n = %d, %.2f m/s for n -> inf\n", r0.analytic, s.grains,
               r0.analytic_infinite);
   std::printf("  %-10s %-26s %-26s %-26s\n", "A/delta0", "velocity-peak [s, m/s]", "half-max [s, m/s]",
@@ -116,13 +99,13 @@ void run_chain(const ChainOptions& o) {
                 r.speed_velocity_peak, r.t_half_max, r.speed_half_max, r.t_threshold, r.speed_threshold);
   }
   std::printf("  sound_speed_measured (%s, A = %g delta0): %.2f m/s (%.2f %% from analytic)\n",
-              nbody::to_string(arrival).c_str(), o.amplitudes.front(), r0.speed(arrival),
+              experiments::to_string(arrival).c_str(), o.amplitudes.front(), r0.speed(arrival),
               100.0 * (r0.speed(arrival) / r0.analytic - 1.0));
 }
 }  // namespace
 
 CLI::App* setup_wave(CLI::App& app) {
-  auto* wave = app.add_subcommand("wave", "Sound-speed experiments on the N-body engine");
+  auto* wave = app.add_subcommand("wave", "Sound-speed experiments (chain, aggregates)");
   wave->require_subcommand(1);
   auto o = std::make_shared<ChainOptions>();
   auto* cmd = wave->add_subcommand("chain", "PD08 chain experiment: displace the first grain, time the last");
@@ -139,7 +122,7 @@ CLI::App* setup_wave(CLI::App& app) {
   cmd->add_option("--threshold", o->threshold, "Fraction of the initial displacement for --arrival threshold")
       ->capture_default_str();
   cmd->add_flag("--json", o->json, "Print one JSON object in SI units");
-  o->model.bind(cmd, nbody::ModelConfig{});
+  o->model.bind(cmd);
   o->engine.bind(cmd);
   cmd->callback([o] { run_chain(*o); });
   return wave;

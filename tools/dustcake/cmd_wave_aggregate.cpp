@@ -11,10 +11,8 @@
 #include "commands.hpp"
 #include "dustcake/aggregate/io.hpp"
 #include "dustcake/aggregate/stats.hpp"
-#include "dustcake/contact/pair.hpp"
-#include "dustcake/contact/waves.hpp"
 #include "dustcake/core/json.hpp"
-#include "dustcake/experiments/common.hpp"
+#include "dustcake/experiments/report.hpp"
 #include "dustcake/experiments/wave.hpp"
 #include "dustcake/io/atomic_file.hpp"
 #include "dustcake/io/plot.hpp"
@@ -51,7 +49,7 @@ double cake_filling_factor(const aggregate::Aggregate& a) {
   return aggregate::compute_stats(a).filling_factor;
 }
 
-void run_wave_aggregate(const WaveAggOptions& o) {
+void run_wave_aggregate(WaveAggOptions& o) {
   experiments::WaveSetup s;
   s.direction = parse_direction(o.direction);
   if (!o.push_depth.empty()) s.push_depth = quantity(o.push_depth, units::dim::length, "--push-depth");
@@ -63,30 +61,26 @@ void run_wave_aggregate(const WaveAggOptions& o) {
   if (!o.duration.empty()) s.duration = quantity(o.duration, units::dim::time, "--duration");
   s.far_fraction = o.far_fraction;
   s.rolling_multiplier = o.rolling_multiplier;
-  s.model = o.model.config();
   s.dt_fraction = o.model.dt_fraction;
   if (o.forces.empty()) throw InputError("--force", "(none)", "one or more forces with unit, e.g. 5e-8N");
   std::vector<double> forces;
   for (const auto& f : o.forces) forces.push_back(quantity(f, units::dim::force, "--force"));
+  std::vector<aggregate::Aggregate> cakes;
+  for (const auto& file : o.files) cakes.push_back(aggregate::read_aggregate(file));
+  const auto engine = o.engine.make(o.csv, "wave");
+  // The model for each cake's material (the preset's asperities need a calibrated material), as the engine runs it.
+  std::vector<experiments::ModelChoice> choices;
+  for (const auto& agg : cakes)
+    choices.push_back(experiments::choose_model(*engine, o.model.config(agg.materials), o.model.explicit_kinds()));
   Json out = Json::object();
   out["command"] = "wave AGGREGATE";
   out["criterion"] = experiments::to_string(s.criterion);
-  out["model"] = ModelOptions::to_json(s.model, s.dt_fraction);
+  out["model"] = experiments::model_json(choices.front().config, s.dt_fraction, o.model.preset);
   out["rolling_multiplier"] = s.rolling_multiplier;
-  const bool use_lammps = o.engine.lammps();
-  Json not_mapped = Json::array();
-  std::string dir;
-  if (use_lammps) {
-    not_mapped = EngineOptions::check_model(o.model, s.model, s.model);
-    out["model"] = ModelOptions::to_json(s.model, s.dt_fraction);
-    dir = o.engine.dir(o.csv, "wave");
-  }
-  o.engine.add_json(out, dir, not_mapped, {});
+  merge_json(out, o.engine.json(*engine, choices.front().not_mapped(), {}));
   int run_no = 0;
   Json runs = Json::array();
-  std::ostringstream csv;
-  csv.precision(10);
-  csv << "file,force_N,grain,distance_m,response_time_s,speed_m_per_s\n";
+  std::string csv = experiments::wave_csv_header();
   io::PlotSpec spec;
   spec.title = "Sound speed versus distance from the pushed side";
   spec.xlabel = "distance [m]";
@@ -98,9 +92,11 @@ void run_wave_aggregate(const WaveAggOptions& o) {
     by_force[k].label = "measured far-end speed, F = " + format_number(forces[k]) + " N";
     by_force[k].markers = true;
   }
-  double c_roll_ref = 0, c_chain_ref = 0;
-  for (const auto& file : o.files) {
-    auto agg = aggregate::read_aggregate(file);
+  experiments::ReferenceSpeeds ref_last;
+  for (std::size_t kf = 0; kf < o.files.size(); ++kf) {
+    const auto& file = o.files[kf];
+    auto agg = cakes[kf];
+    s.model = choices[kf].config;
     const double phi = cake_filling_factor(agg);
     for (int d = 0; d < 3; ++d)
       if (agg.periodic[static_cast<std::size_t>(d)] && s.direction[d] != 0.0) {
@@ -108,63 +104,28 @@ void run_wave_aggregate(const WaveAggOptions& o) {
         agg = experiments::open_slab(agg, d);
         if (!o.json) std::cerr << file << ": periodic along the push axis; opened into a slab (contacts across the boundary cut)\n";
       }
-    for (std::size_t kf = 0; kf < forces.size(); ++kf) {
-      const double F = forces[kf];
+    for (std::size_t k = 0; k < forces.size(); ++k) {
+      const double F = forces[k];
       s.force = F;
-      const std::string sub = dir + "/run" + std::to_string(run_no++);
-      const auto r = use_lammps ? lammps::run_wave(agg, s, o.engine.run_options(), sub, true)
-                                : experiments::simulate_wave(agg, s);
-      // Analytic reference speeds of the material (first grain's), PD08 eqs. 4.29 and 4.33 (n -> infinity).
-      const auto mat = find_material(agg.materials.front());
-      const auto pair = contact::pair_properties(mat, r.monomer_radius, contact::Geometry::sphere_sphere,
-                                                 s.model.pair_options);
-      const double m = contact::sphere_mass(r.monomer_radius, mat.density);
-      const double c_chain = contact::chain_sound_speed(0, r.monomer_radius, pair.jkr.delta0, pair.jkr.k_n, m);
-      const double c_roll = contact::chain_sound_speed(
-          0, r.monomer_radius, pair.jkr.delta0,
-          contact::rolling_spring_constant(contact::RollingSpring::pd08, mat.surface_energy), m);
-      Json j = Json::object();
-      j["file"] = file;
-      j["grains"] = static_cast<unsigned long>(agg.size());
-      j["filling_factor"] = phi;
-      j["force_N"] = F;
-      j["threshold"] = r.threshold;
-      j["pushed_grains"] = r.pushed;
-      j["isolated_grains"] = r.isolated;
-      j["responded_grains"] = r.responded;
-      j["timed_grains"] = static_cast<unsigned long>(r.grains.size());
-      j["length_m"] = r.length;
-      j["far_mean_speed_m_per_s"] = r.far_mean_speed;
-      j["front_speed_m_per_s"] = r.front_speed;
-      j["far_max_response_time_s"] = r.far_max_time;
-      j["rolling_speed_analytic_m_per_s"] = c_roll;
-      j["chain_speed_analytic_m_per_s"] = c_chain;
-      j["steps"] = r.steps;
-      j["dt_s"] = r.dt;
-      if (use_lammps) j["lammps_dir"] = sub;
-      Json prof = Json::array();
+      const std::string run = "run" + std::to_string(run_no++);
+      const auto r = experiments::wave(*engine, agg, s, run);
+      const auto ref = experiments::reference_speeds(find_material(agg.materials.front()), r.monomer_radius,
+                                                     s.model.pair_options);
+      Json j = experiments::wave_run_json(file, agg.size(), phi, F, r, ref);
+      merge_json(j, o.engine.run_json(*engine, run));
       io::Series ser;
       ser.label = file + ", F = " + format_number(F) + " N";
       ser.markers = true;
-      for (const auto& b : r.profile) {
-        if (!b.grains) continue;
-        Json p = Json::object();
-        p["distance_m"] = b.distance;
-        p["speed_m_per_s"] = b.mean_speed;
-        p["response_time_s"] = b.mean_time;
-        p["grains"] = b.grains;
-        prof.push_back(p);
-        ser.x.push_back(b.distance);
-        ser.y.push_back(b.mean_speed);
-      }
-      j["profile"] = prof;
+      for (const auto& b : r.profile)
+        if (b.grains) {
+          ser.x.push_back(b.distance);
+          ser.y.push_back(b.mean_speed);
+        }
       spec.series.push_back(ser);
-      for (const auto& g : r.grains)
-        csv << file << "," << F << "," << g.index << "," << g.distance << "," << g.time << "," << g.speed << "\n";
-      by_force[kf].x.push_back(phi);
-      by_force[kf].y.push_back(r.far_mean_speed);
-      c_roll_ref = c_roll;
-      c_chain_ref = c_chain;
+      csv += experiments::wave_csv_rows(file, F, r);
+      by_force[k].x.push_back(phi);
+      by_force[k].y.push_back(r.far_mean_speed);
+      ref_last = ref;
       Json c = Json::object();
       c["filling_factor"] = phi;
       c["force_N"] = F;
@@ -175,13 +136,14 @@ void run_wave_aggregate(const WaveAggOptions& o) {
         std::cout << file << " (" << agg.size() << " grains, phi " << format_number(phi) << "), F = " << format_number(F)
                   << " N: far-end mean speed " << format_number(r.far_mean_speed) << " m/s, front fit "
                   << format_number(r.front_speed) << " m/s (" << r.responded << "/" << r.grains.size()
-                  << " grains responded; rolling " << format_number(c_roll) << " m/s, chain " << format_number(c_chain)
-                  << " m/s analytic)\n";
+                  << " grains responded; rolling " << format_number(ref.rolling) << " m/s, chain "
+                  << format_number(ref.chain) << " m/s analytic)\n";
     }
   }
+  const double c_roll_ref = ref_last.rolling, c_chain_ref = ref_last.chain;
   out["runs"] = runs;
   out["speed_vs_filling_factor"] = curve;
-  if (!o.csv.empty()) io::write_file_atomic(o.csv, csv.str());
+  if (!o.csv.empty()) io::write_file_atomic(o.csv, csv);
   if (!o.plot.empty()) io::write_svg(spec, o.plot);
   if (!o.plot_speeds.empty()) {
     // The three-speed picture (PD08 conclusions): analytic rolling and chain speeds against the measured ones.
@@ -229,7 +191,7 @@ void setup_wave_aggregate(CLI::App* wave) {
   wave->add_option("--plot-speeds", o->plot_speeds,
                    "SVG of the far-end speed versus filling factor with the analytic rolling and chain speeds");
   wave->add_flag("--json", o->json, "Print JSON (SI units)");
-  o->model.bind(wave, experiments::pd08_model());
+  o->model.bind(wave);
   o->engine.bind(wave);
   wave->callback([o, wave] {
     if (!wave->get_subcommands().empty()) return;  // `wave chain` ran

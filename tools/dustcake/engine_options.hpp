@@ -1,90 +1,108 @@
 #pragma once
-// `--engine embedded|lammps`, `--ranks N`, `--lammps-dir DIR`, `--lmp PATH` of the experiment commands
-// (collide, compress, wave chain, wave AGGREGATE). With lammps the command runs the same protocol on LAMMPS
-// through lib/dustcake/lammps/experiments.hpp and writes the same outputs; see docs/lammps.md.
+// `--engine embedded|lammps`, `--ranks N`, `--lammps-dir DIR`, `--lmp PATH`, `--parse-only DIR` of the
+// experiment commands (collide, wave chain, vibrate, wave AGGREGATE, compress, tensile, table build). This is
+// the one place of the CLI that names an engine: make() turns the options into an experiments::Engine once, and
+// the commands run the same code path on whichever it is (docs/lammps.md, docs/ARCHITECTURE.md "Engines").
 #include <CLI/CLI.hpp>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "dustcake/core/error.hpp"
 #include "dustcake/core/json.hpp"
+#include "dustcake/experiments/embedded.hpp"
+#include "dustcake/lammps/engine.hpp"
 #include "dustcake/lammps/experiments.hpp"
-#include "nbody_options.hpp"
 
 namespace dustcake::cli {
 
 struct EngineOptions {
   std::string engine = "embedded";
   int ranks = 1;
-  std::string lammps_dir, lmp;
+  std::string lammps_dir, lmp, parse_only;
+  CLI::Option* engine_opt = nullptr;
   CLI::Option* ranks_opt = nullptr;
   CLI::Option* dir_opt = nullptr;
+  std::string dir;  ///< the LAMMPS run root actually used (set by make)
 
   void bind(CLI::App* cmd) {
-    cmd->add_option("--engine", engine,
-                    "embedded (dustcake's N-body engine) or lammps (the same protocol on LAMMPS pair_style granular, "
-                    "`lmp`; docs/lammps.md)")
-        ->capture_default_str();
+    engine_opt = cmd->add_option("--engine", engine,
+                                 "embedded (dustcake's N-body engine) or lammps (the same protocol on LAMMPS pair_style "
+                                 "granular, `lmp`; docs/lammps.md)")
+                     ->capture_default_str();
     ranks_opt = cmd->add_option("--ranks", ranks, "--engine lammps: MPI ranks (1: lmp; N > 1: mpirun -np N lmp)")
                     ->capture_default_str();
     dir_opt = cmd->add_option("--lammps-dir", lammps_dir,
-                              "--engine lammps: directory for the deck and LAMMPS's output (default: a fresh "
+                              "--engine lammps: directory for the decks and LAMMPS's output (default: a fresh "
                               "<output>-lammps-XXXXXX beside the output, kept)");
     cmd->add_option("--lmp", lmp, "--engine lammps: LAMMPS binary (default $DUSTCAKE_LMP or lmp on the PATH)");
+    cmd->add_option("--parse-only", parse_only,
+                    "Parse the LAMMPS runs in DIR (the --lammps-dir of a run made elsewhere, e.g. on a cluster) "
+                    "through the same analysis, writing and running nothing; implies --engine lammps");
   }
-  /// Validates --engine and the LAMMPS-only options.
-  bool lammps() const {
-    if (engine != "embedded" && engine != "lammps") throw InputError("--engine", engine, "embedded or lammps");
+
+  /// The engine of the command. `beside` is an output path next to which a fresh LAMMPS directory `stem`-lammps-
+  /// XXXXXX is made when --lammps-dir is not given ("" = the working directory). `stem` empty: LAMMPS runs get a
+  /// fresh temporary directory each (the table build).
+  std::unique_ptr<experiments::Engine> make(const std::string& beside, const std::string& stem) {
+    if (!parse_only.empty()) {
+      if (engine_opt && engine_opt->count() > 0 && engine != "lammps")
+        throw InputError("--engine", engine, "lammps with --parse-only (it reads LAMMPS runs)");
+      if (dir_opt && dir_opt->count() > 0) throw InputError("--lammps-dir", lammps_dir, "not with --parse-only DIR");
+      engine = "lammps";
+    }
     if (engine == "embedded") {
       if (ranks_opt && ranks_opt->count() > 0) throw InputError("--ranks", std::to_string(ranks), "only with --engine lammps");
       if (dir_opt && dir_opt->count() > 0) throw InputError("--lammps-dir", lammps_dir, "only with --engine lammps");
-      return false;
+      return std::make_unique<experiments::EmbeddedEngine>();
     }
+    if (engine != "lammps") throw InputError("--engine", engine, "embedded or lammps");
     if (ranks < 1 || ranks > 4096) throw InputError("--ranks", std::to_string(ranks), "1 .. 4096");
-    return true;
+    lammps::EngineOptions o;
+    o.run.ranks = ranks;
+    o.run.lmp = lmp;
+    o.run.parse_only = !parse_only.empty();
+    if (!parse_only.empty()) dir = parse_only;
+    else if (!lammps_dir.empty()) dir = lammps_dir;
+    else if (!stem.empty()) dir = lammps::fresh_deck_dir(beside.empty() ? "./x" : beside, stem);
+    o.root = dir;
+    return std::make_unique<lammps::LammpsEngine>(o);
   }
-  lammps::RunOptions run_options() const {
-    lammps::RunOptions r;
-    r.ranks = ranks;
-    r.lmp = lmp;
-    return r;
-  }
-  /// --lammps-dir, or a fresh directory beside `beside` (an output path; "" = the working directory).
-  std::string dir(const std::string& beside, const std::string& stem) const {
-    if (!lammps_dir.empty()) return lammps_dir;
-    return lammps::fresh_deck_dir(beside.empty() ? "./x" : beside, stem);
-  }
-  /// Refuses sub-models LAMMPS cannot do when they were asked for (explicitly or by --model); the defaults
-  /// of the command that LAMMPS cannot do are dropped and reported. Returns the JSON list "not_mapped".
-  static Json check_model(const ModelOptions& mo, const nbody::ModelConfig& cfg, nbody::ModelConfig& used) {
-    const auto mm = lammps::map_model(cfg);
-    used = cfg;
-    Json list = Json::array();
-    for (const auto& r : mm.refused) {
-      const std::string opt = r.substr(0, r.find(' '));
-      bool asked = !mo.preset.empty();
-      for (const auto& [o, member] : mo.explicit_opts)
-        if (o->count() > 0 && o->get_name() == opt) asked = true;
-      if (asked || opt != "--asperity")
-        throw InputError(opt, r.substr(r.find(' ') + 1),
-                         "a sub-model LAMMPS pair_style granular (29 Sep 2021) has, with --engine lammps");
-      list.push_back(r + " (the command's default): not in LAMMPS, dropped");
-      if (opt == "--asperity") used.asperity = "none";
-    }
-    for (const auto& s : mm.substituted) list.push_back(s);
-    return list;
-  }
-  /// JSON keys common to every --engine lammps run.
-  void add_json(Json& out, const std::string& dir, const Json& not_mapped, const std::vector<std::string>& unavailable) const {
-    out["engine"] = engine;
-    if (engine != "lammps") return;
+
+  /// JSON keys common to every run: engine, and for LAMMPS lammps_dir, ranks, parse_only, not_mapped (the
+  /// sub-models dropped or replaced) and unavailable (keys without a value on this engine).
+  Json json(const experiments::Engine& e, const std::vector<std::string>& not_mapped,
+            const std::vector<std::string>& unavailable) const {
+    Json out = Json::object();
+    out["engine"] = e.name();
+    if (e.name() == "embedded") return out;
     out["lammps_dir"] = dir;
     out["ranks"] = ranks;
-    out["not_mapped"] = not_mapped;
-    Json u = Json::array();
+    out["parse_only"] = !parse_only.empty();
+    Json nm = Json::array(), u = Json::array();
+    for (const auto& s : not_mapped) nm.push_back(s);
     for (const auto& s : unavailable) u.push_back(s);
+    out["not_mapped"] = nm;
     out["unavailable"] = u;
+    return out;
+  }
+  /// JSON keys of one run of a command with several (LAMMPS: its lammps_dir).
+  Json run_json(const experiments::Engine& e, const std::string& run) const {
+    Json out = Json::object();
+    if (e.name() != "embedded") out["lammps_dir"] = dir + "/" + run;
+    return out;
+  }
+  /// A line for the text output ("" for the embedded engine).
+  std::string describe(const experiments::Engine& e) const {
+    if (e.name() == "embedded") return "";
+    return "engine: LAMMPS (" + std::to_string(ranks) + " rank" + (ranks > 1 ? "s" : "") + "), runs in " + dir +
+           (parse_only.empty() ? "" : " (parsed only)");
   }
 };
+
+/// Appends the keys of `b` to object `a`.
+inline void merge_json(Json& a, const Json& b) {
+  for (const auto& [k, v] : b.as_object()) a[k] = v;
+}
 
 }  // namespace dustcake::cli

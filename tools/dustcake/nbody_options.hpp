@@ -1,44 +1,45 @@
 #pragma once
-// Options shared by the N-body subcommands (collide, wave chain, vibrate): the sub-model keywords of the
-// registry (lib/dustcake/nbody/registry.cpp), the closed-form conventions and the time step.
+// Options of the contact model shared by the experiment subcommands: --model PRESET (default: `default`, the
+// paper's model, for every command), one keyword option per sub-model kind (--normal, --damping, ... from the
+// registry, lib/dustcake/nbody/registry.cpp; given explicitly they override the preset), the closed-form
+// conventions and the time step.
 #include <CLI/CLI.hpp>
+#include <array>
 #include <iostream>
-#include <memory>
 #include <string>
+#include <vector>
 
 #include "dustcake/contact/pair.hpp"
-#include "dustcake/core/json.hpp"
 #include "dustcake/core/error.hpp"
+#include "dustcake/core/material.hpp"
 #include "dustcake/nbody/registry.hpp"
 #include "dustcake/nbody/system.hpp"
 
 namespace dustcake::cli {
 
 struct ModelOptions {
-  nbody::ModelConfig cfg;
+  std::string preset = "default";
+  std::array<std::string, nbody::kKinds.size()> keywords;
   std::string twisting_modulus = "half-shear", rolling_critical = "material", hertz = "hertz";
   double dt_fraction = 1.0 / 50.0;
-  std::string preset;  ///< --model NAME: a registry preset, applied first (explicit --normal etc. win)
+  CLI::Option* preset_opt = nullptr;
+  std::array<CLI::Option*, nbody::kKinds.size()> kind_opts{};
 
-  /// Binds --normal, --damping, --rolling, --sliding, --twisting, --asperity, the conventions and --dt-fraction.
-  /// `defaults` gives the initial keywords.
-  void bind(CLI::App* cmd, const nbody::ModelConfig& defaults) {
-    cfg = defaults;
-    std::string presets;
-    for (const auto& p : nbody::model_presets()) presets += (presets.empty() ? "" : "|") + p.name;
-    cmd->add_option("--model", preset,
-                    "sub-model preset (" + presets + "): sets all six keywords; explicit --normal ... override it");
-    auto kw = [&](const char* name, std::string nbody::ModelConfig::*member, nbody::Kind k) {
-      auto* opt = cmd->add_option(name, cfg.*member, std::string(to_string(k)) + " sub-model: " + nbody::keywords_of(k))
-                      ->capture_default_str();
-      explicit_opts.push_back({opt, member});
-    };
-    kw("--normal", &nbody::ModelConfig::normal, nbody::Kind::normal);
-    kw("--damping", &nbody::ModelConfig::damping, nbody::Kind::damping);
-    kw("--rolling", &nbody::ModelConfig::rolling, nbody::Kind::rolling);
-    kw("--sliding", &nbody::ModelConfig::sliding, nbody::Kind::sliding);
-    kw("--twisting", &nbody::ModelConfig::twisting, nbody::Kind::twisting);
-    kw("--asperity", &nbody::ModelConfig::asperity, nbody::Kind::asperity);
+  void bind(CLI::App* cmd) {
+    preset_opt = cmd->add_option("--model", preset,
+                                 "sub-model preset (" + nbody::preset_names() +
+                                     "; default: the paper's model): sets all six keywords; explicit --normal ... "
+                                     "override it")
+                     ->capture_default_str();
+    nbody::ModelConfig shown;
+    nbody::apply_preset("default", shown);
+    for (std::size_t k = 0; k < nbody::kKinds.size(); ++k) {
+      const nbody::Kind kind = nbody::kKinds[k];
+      keywords[k] = shown[kind];
+      kind_opts[k] = cmd->add_option("--" + std::string(nbody::to_string(kind)), keywords[k],
+                                     std::string(nbody::to_string(kind)) + " sub-model: " + nbody::keywords_of(kind))
+                         ->capture_default_str();
+    }
     cmd->add_option("--twisting-modulus", twisting_modulus, "half-shear (G/2) or effective (G*)")->capture_default_str();
     cmd->add_option("--rolling-critical", rolling_critical, "material or krijt2014 (a0/12)")->capture_default_str();
     cmd->add_option("--hertz-prefactor", hertz, "eq. 4.9 prefactor: hertz or pd08-printed")->capture_default_str();
@@ -46,18 +47,15 @@ struct ModelOptions {
                     "time step as a fraction of the shortest contact period (warning above 0.1, error above 1/3)")
         ->capture_default_str();
   }
-  /// The configuration with the conventions parsed (throws InputError on bad keywords).
-  nbody::ModelConfig config() const {
-    nbody::ModelConfig c = cfg;
-    if (!preset.empty()) {
-      nbody::apply_preset(preset, c);
-      // keywords given explicitly on the command line override the preset
-      for (const auto& [opt, member] : explicit_opts)
-        if (opt->count() > 0) c.*member = cfg.*member;
-    }
-    c.pair_options.twisting_modulus = contact::parse_twisting_modulus(twisting_modulus);
-    c.pair_options.rolling_critical = contact::parse_rolling_critical(rolling_critical);
-    c.pair_options.hertz_prefactor = contact::parse_hertz_prefactor(hertz);
+
+  /// The configuration for grains of `material`: the preset (nbody::preset_for: the paper's plastic asperities
+  /// only for a material with a calibrated eps), the keywords given explicitly over it, the conventions. Throws
+  /// InputError on bad keywords.
+  nbody::ModelConfig config(const Material& material) const {
+    nbody::ModelConfig c = nbody::preset_for(preset, material);
+    for (std::size_t k = 0; k < nbody::kKinds.size(); ++k)
+      if (kind_opts[k] && kind_opts[k]->count() > 0) c[nbody::kKinds[k]] = keywords[k];
+    c.pair_options = pair_options();
     nbody::ContactModel check(c);  // validates the keywords against the registry
     require_in_range("--dt-fraction", dt_fraction, 0.0, nbody::kDtMaxFraction, "of the shortest contact period",
                      false, true);
@@ -66,34 +64,40 @@ struct ModelOptions {
                 << " of the shortest contact period: energies and verdicts lose accuracy (default 0.02)\n";
     return c;
   }
-  std::vector<std::pair<CLI::Option*, std::string nbody::ModelConfig::*>> explicit_opts;
-  static Json to_json(const nbody::ModelConfig& c, double dt_fraction) {
-    Json o = Json::object();
-    o["normal"] = c.normal;
-    o["damping"] = c.damping;
-    o["rolling"] = c.rolling;
-    o["sliding"] = c.sliding;
-    o["twisting"] = c.twisting;
-    o["asperity"] = c.asperity;
-    o["twisting_modulus"] = std::string(contact::to_string(c.pair_options.twisting_modulus));
-    o["rolling_critical"] = std::string(contact::to_string(c.pair_options.rolling_critical));
-    o["hertz_prefactor"] = std::string(contact::to_string(c.pair_options.hertz_prefactor));
-    o["dt_fraction_of_period"] = dt_fraction;
-    return o;
+  /// The closed-form conventions (--twisting-modulus, --rolling-critical, --hertz-prefactor).
+  contact::PairOptions pair_options() const {
+    contact::PairOptions p;
+    p.twisting_modulus = contact::parse_twisting_modulus(twisting_modulus);
+    p.rolling_critical = contact::parse_rolling_critical(rolling_critical);
+    p.hertz_prefactor = contact::parse_hertz_prefactor(hertz);
+    return p;
+  }
+  /// The configuration for an aggregate of the named materials (the first one's calibration decides the preset).
+  nbody::ModelConfig config(const std::vector<std::string>& materials) const {
+    return config(find_material(materials.empty() ? std::string("silica-pd08") : materials.front()));
+  }
+  /// The kinds the user asked for: given explicitly, or all of them when --model was given.
+  std::vector<nbody::Kind> explicit_kinds() const {
+    std::vector<nbody::Kind> v;
+    for (std::size_t k = 0; k < nbody::kKinds.size(); ++k)
+      if ((preset_opt && preset_opt->count() > 0) || (kind_opts[k] && kind_opts[k]->count() > 0))
+        v.push_back(nbody::kKinds[k]);
+    return v;
   }
 };
 
-/// Prints the registry table (keyword, kind, description).
+/// Prints the registry table (keyword, kind, description) and the presets.
 inline void print_registry(std::ostream& os) {
   for (const auto& e : nbody::registry())
     os << "  " << to_string(e.kind) << std::string(10 - to_string(e.kind).size(), ' ') << e.keyword
        << std::string(e.keyword.size() < 16 ? 16 - e.keyword.size() : 1, ' ') << e.description << "\n";
   os << "presets (--model NAME):\n";
-  for (const auto& p : nbody::model_presets())
-    os << "  " << p.name << std::string(p.name.size() < 14 ? 14 - p.name.size() : 1, ' ') << "normal=" << p.normal
-       << " damping=" << p.damping << " rolling=" << p.rolling << " sliding=" << p.sliding
-       << " twisting=" << p.twisting << " asperity=" << p.asperity << "\n"
+  for (const auto& p : nbody::model_presets()) {
+    nbody::ModelConfig c;
+    c.keywords = p.keywords;
+    os << "  " << p.name << std::string(p.name.size() < 14 ? 14 - p.name.size() : 1, ' ') << nbody::describe(c) << "\n"
        << std::string(16, ' ') << p.description << "\n";
+  }
 }
 
 }  // namespace dustcake::cli
