@@ -38,10 +38,14 @@ def module_edges():
 def allowed_edges():
     """{module: set(dependencies)} from the dustcake_module() calls of lib/CMakeLists.txt."""
     text = (ROOT / "lib" / "CMakeLists.txt").read_text()
-    allowed = {}
+    allowed = {"reader": set()}  # the SPH reader is its own target (lib/dustcake/reader/CMakeLists.txt): alone
     for name, body in re.findall(r"dustcake_module\(\s*([a-z_]+)([^)]*)\)", text):
-        deps = re.search(r"DEPENDS([^)]*)", body)
-        allowed[name] = set(deps.group(1).split()) if deps else set()
+        deps = set()
+        for key in ("DEPENDS", "HEADERS_FROM"):
+            m = re.search(key + r"((?:\s+[a-z_]+)+)", body)
+            if m:
+                deps |= set(m.group(1).split()) - {"DEPENDS", "HEADERS_FROM"}
+        allowed[name] = deps
     return allowed
 
 
