@@ -19,6 +19,7 @@ struct PairOptions {
   RollingCritical rolling_critical = RollingCritical::material;    //!< xi_crit from material or a0/12
   HertzPrefactor hertz_prefactor = HertzPrefactor::hertz;          //!< eq. 4.9 prefactor
   StickingEnergy sticking_energy = StickingEnergy::hysteresis_cycle;  //!< JKR energy in the v_crit criteria
+  bool operator==(const PairOptions&) const = default;
 };
 
 enum class Geometry { sphere_sphere, sphere_flat };

@@ -439,7 +439,7 @@ Deck build_release_deck(const aggregate::Aggregate& agg, const std::vector<Mater
     }
   }
   b << "# Release from rest; positions and velocities of " << spec.record.size() << " grain(s) every step\n";
-  b << "fix out all print 1 \"$(step) $(time)" << values.str() << "\" file " << kRecordOut
+  b << "fix out all print 1 \"$(step) $(time:%.17g)" << values.str() << "\" file " << kRecordOut
     << " screen no title \"# step time" << title.str() << "\"\n";
   b << "run " << steps << "\n";
   std::string ids;

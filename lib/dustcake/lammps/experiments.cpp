@@ -92,25 +92,31 @@ void run_deck(const Deck& deck, const std::string& dir, const RunOptions& ro) {
     run_lammps(dir, ro);
     return;
   }
-  // A run made elsewhere: the deck in dir must be the one this plan writes (so the parse reads the right run).
-  std::string there;
-  try {
-    there = io::read_file(dir + "/" + kInputFile);
-  } catch (const IoError&) {
-    throw IoError("--parse-only: no LAMMPS deck " + dir + "/" + kInputFile + " (run the deck there first)");
-  }
-  const std::string a = deck_commands(there), b = deck_commands(deck.input);
-  if (a != b) {
+  // A run made elsewhere: the deck in dir must be the one this plan writes (so the parse reads the right run):
+  // the same commands and the same data file (grains, types, box; its first line is a comment).
+  auto read = [&](const char* name) {
+    try {
+      return io::read_file(dir + "/" + name);
+    } catch (const IoError&) {
+      throw IoError("--parse-only: no LAMMPS deck " + dir + "/" + name + " (run the deck there first)");
+    }
+  };
+  auto differ = [&](const std::string& a, const std::string& b, const char* name) {
+    if (a == b) return;
     std::size_t k = 0;
     while (k < a.size() && k < b.size() && a[k] == b[k]) ++k;
     const auto line_of = [](const std::string& s, std::size_t at) {
-      const auto from = s.rfind('\n', at == 0 ? 0 : at - 1);
+      const auto from = at == 0 ? std::string::npos : s.rfind('\n', at - 1);
       const auto start = from == std::string::npos ? 0 : from + 1;
       return s.substr(start, s.find('\n', start) - start);
     };
-    throw InputError("--parse-only " + dir, "a deck written for other inputs (differs at '" + line_of(a, k) + "')",
+    throw InputError("--parse-only " + dir, std::string("a deck written for other inputs (") + name + " differs at '" +
+                                                line_of(a, k) + "')",
                      "the deck this command writes with the same options (expected '" + line_of(b, k) + "')");
-  }
+  };
+  differ(deck_commands(read(kInputFile)), deck_commands(deck.input), kInputFile);
+  const auto body = [](const std::string& s) { return s.substr(std::min(s.size(), s.find('\n'))); };
+  differ(body(read(kDataFile)), body(deck.data), kDataFile);
 }
 
 // Total steps run, from the "Loop time of X on N procs for M steps" lines of the screen output.
