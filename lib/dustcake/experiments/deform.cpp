@@ -34,7 +34,7 @@ std::string DeformStopRule::after(const IsotropicSample& x, double control, long
   if (std::abs(control) >= m_plan.max_strain) return m_plan.strain_reason;
   if (m_plan.stress_fraction > 0 && m_peak > 0 && resp < m_plan.stress_fraction * m_peak)
     return "stress fell below --stress-fraction of its peak";
-  if (contacts == 0) return "no contacts left";
+  if (contacts == 0) return "no contacts left";  // contacts < 0: unknown to the engine, not applied
   return "";
 }
 

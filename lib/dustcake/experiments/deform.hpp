@@ -66,7 +66,7 @@ double tensile_response(const DeformPlan& plan, const IsotropicSample& x);
 
 /// The stop rule of a deformation run, fed one sample at a time by either engine: |control strain| at the
 /// sample's last step >= max_strain (plan.strain_reason), S fell below stress_fraction of its peak so far, or no
-/// grain-grain contact left.
+/// grain-grain contact left (`contacts` < 0: the engine cannot count its bonds, the last rule is not applied).
 class DeformStopRule {
  public:
   explicit DeformStopRule(const DeformPlan& plan) : m_plan(plan) {}

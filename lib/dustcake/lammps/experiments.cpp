@@ -522,7 +522,9 @@ experiments::DeformRecord run_deform(const aggregate::Aggregate& snap, const exp
     rec.samples.push_back(b.x);
     rec.steps = b.step;
     const double control = plan.control_axis < 0 ? b.x.edge / L0 - 1.0 : b.x.lengths[plan.control_axis] / L[plan.control_axis] - 1.0;
-    rec.stop_reason = stop.after(b.x, control, b.contacts);
+    // compute contact/atom counts overlapping pairs only, not the stretched bonds (0 < r - R_i - R_j < delta_p)
+    // that hold a stretched sample together: "no contacts left" cannot be told, the run ends at max strain.
+    rec.stop_reason = stop.after(b.x, control, -1);
     if (!rec.stop_reason.empty()) break;
   }
   if (rec.stop_reason.empty()) rec.stop_reason = "end of the LAMMPS run (" + std::to_string(rec.steps) + " steps)";

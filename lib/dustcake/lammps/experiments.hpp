@@ -91,7 +91,8 @@ experiments::IsotropicResult run_isotropic(const aggregate::Aggregate& agg, cons
                                            const RunOptions& ro, const std::string& dir,
                                            const std::function<void(const experiments::IsotropicSample&)>& on_sample = {});
 /// A diagonal deformation of a periodic snapshot (x, y, z periodic), run to the plan's maximum strain and cut at
-/// its stop rule (experiments::DeformStopRule); contacts as in run_isotropic.
+/// its stop rule (experiments::DeformStopRule) but for "no contacts left": the coordination counts overlapping
+/// pairs as in run_isotropic, which a stretched sample loses long before its bonds break.
 experiments::DeformRecord run_deform(const aggregate::Aggregate& snapshot, const experiments::DeformPlan& plan,
                                      const RunOptions& ro, const std::string& dir);
 

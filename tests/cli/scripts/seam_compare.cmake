@@ -1,0 +1,42 @@
+# Compares the runs of one experiment command on the two engines (tests/cli/seam.cmake):
+#   the JSON keys of OUTDIR/embedded.json and OUTDIR/lammps.json are the same, but for the keys only the LAMMPS
+#   engine writes (lammps_dir, ranks, parse_only, not_mapped, unavailable);
+#   OUTDIR/parsed.json (the LAMMPS run parsed back) is OUTDIR/lammps.json but for "parse_only";
+#   every file in FILES ('|'-separated names under OUTDIR/<variant>*) is the same for lammps and parsed, and its
+#   header line(s) (lines starting with a letter before the first number) the same for embedded and lammps.
+function(keys_of path out)
+  file(READ ${path} text)
+  string(REGEX MATCHALL "\"[A-Za-z0-9_ -]+\": " ks "${text}")
+  list(REMOVE_DUPLICATES ks)
+  list(REMOVE_ITEM ks "\"lammps_dir\": " "\"ranks\": " "\"parse_only\": " "\"not_mapped\": " "\"unavailable\": ")
+  list(SORT ks)
+  set(${out} "${ks}" PARENT_SCOPE)
+endfunction()
+keys_of(${OUTDIR}/embedded.json ke)
+keys_of(${OUTDIR}/lammps.json kl)
+if(NOT ke STREQUAL kl)
+  message(FATAL_ERROR "JSON keys differ between the engines:\n embedded: ${ke}\n lammps: ${kl}")
+endif()
+file(READ ${OUTDIR}/lammps.json a)
+file(READ ${OUTDIR}/parsed.json b)
+string(REGEX REPLACE "\"parse_only\": (true|false)" "" a "${a}")
+string(REGEX REPLACE "\"parse_only\": (true|false)" "" b "${b}")
+string(REPLACE "${OUTDIR}/lammps" "${OUTDIR}/VARIANT" a "${a}")  # output paths named after the variant
+string(REPLACE "${OUTDIR}/parsed" "${OUTDIR}/VARIANT" b "${b}")
+if(NOT a STREQUAL b)
+  message(FATAL_ERROR "the parsed-back LAMMPS run differs from the run:\n${a}\n---\n${b}")
+endif()
+string(REPLACE "|" ";" files "${FILES}")
+foreach(f ${files})
+  file(READ ${OUTDIR}/lammps${f} fl)
+  file(READ ${OUTDIR}/parsed${f} fp)
+  if(NOT fl STREQUAL fp)
+    message(FATAL_ERROR "${f}: the parsed-back LAMMPS run wrote another file than the run")
+  endif()
+  file(STRINGS ${OUTDIR}/embedded${f} he REGEX "^[A-Za-z]")
+  file(STRINGS ${OUTDIR}/lammps${f} hl REGEX "^[A-Za-z]")
+  if(NOT he STREQUAL hl)
+    message(FATAL_ERROR "${f}: the engines write other columns:\n${he}\n${hl}")
+  endif()
+endforeach()
+message(STATUS "same keys on both engines; the parsed-back run is the run")
