@@ -5,30 +5,29 @@
 #include <string>
 
 #include "dustcake/core/error.hpp"
+#include "dustcake/core/keywords.hpp"
 
 namespace dustcake::contact {
 
 using std::numbers::pi;
 
-std::string_view to_string(ChainSprings c) { return c == ChainSprings::pd08 ? "pd08" : "n-minus-one"; }
-std::string_view to_string(RollingSpring c) {
-  switch (c) {
-    case RollingSpring::pd08: return "pd08";
-    case RollingSpring::no_slip: return "no-slip";
-    case RollingSpring::wada: return "wada";
-  }
-  return "?";
-}
-ChainSprings parse_chain_springs(std::string_view s) {
-  if (s == "pd08") return ChainSprings::pd08;
-  if (s == "n-minus-one") return ChainSprings::n_minus_one;
-  throw InputError("chain spring convention", std::string(s), "pd08 or n-minus-one");
-}
+namespace {
+constexpr std::array<Keyword<ChainSprings>, 2> kChainSprings{{{ChainSprings::pd08, "pd08"},
+                                                              {ChainSprings::n_minus_one, "n-minus-one"}}};
+constexpr std::array<Keyword<RollingSpring>, 6> kRollingSprings{{{RollingSpring::pd08, "pd08"},
+                                                                 {RollingSpring::no_slip, "no-slip"},
+                                                                 {RollingSpring::wada, "wada"},
+                                                                 {RollingSpring::pd08, "6pi"},
+                                                                 {RollingSpring::no_slip, "3pi"},
+                                                                 {RollingSpring::wada, "12pi"}}};
+}  // namespace
+
+std::string_view to_string(ChainSprings c) { return keyword_of(kChainSprings, c); }
+std::string_view to_string(RollingSpring c) { return keyword_of(kRollingSprings, c); }
+ChainSprings parse_chain_springs(std::string_view s) { return parse_keyword(kChainSprings, s, "chain spring convention"); }
 RollingSpring parse_rolling_spring(std::string_view s) {
-  if (s == "pd08" || s == "6pi") return RollingSpring::pd08;
-  if (s == "no-slip" || s == "3pi") return RollingSpring::no_slip;
-  if (s == "wada" || s == "12pi") return RollingSpring::wada;
-  throw InputError("rolling spring convention", std::string(s), "pd08 (6 pi gamma), no-slip (3 pi gamma) or wada (12 pi gamma)");
+  return parse_keyword(kRollingSprings, s, "rolling spring convention",
+                       "pd08 (6 pi gamma), no-slip (3 pi gamma) or wada (12 pi gamma)");
 }
 double rolling_spring_constant(RollingSpring conv, double gamma) {
   switch (conv) {

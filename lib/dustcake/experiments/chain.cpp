@@ -7,26 +7,20 @@
 #include "dustcake/contact/pair.hpp"
 #include "dustcake/contact/waves.hpp"
 #include "dustcake/core/error.hpp"
+#include "dustcake/core/keywords.hpp"
 #include "dustcake/experiments/common.hpp"
 #include "dustcake/experiments/embedded.hpp"
 #include "dustcake/nbody/system.hpp"
 
 namespace dustcake::experiments {
 
-Arrival parse_arrival(const std::string& s) {
-  if (s == "threshold") return Arrival::threshold;
-  if (s == "half-max") return Arrival::half_max;
-  if (s == "velocity-peak") return Arrival::velocity_peak;
-  throw InputError("--arrival", s, "threshold, half-max or velocity-peak");
-}
-std::string to_string(Arrival a) {
-  switch (a) {
-    case Arrival::threshold: return "threshold";
-    case Arrival::half_max: return "half-max";
-    case Arrival::velocity_peak: return "velocity-peak";
-  }
-  return "?";
-}
+namespace {
+constexpr std::array<Keyword<Arrival>, 3> kArrivals{
+    {{Arrival::threshold, "threshold"}, {Arrival::half_max, "half-max"}, {Arrival::velocity_peak, "velocity-peak"}}};
+}  // namespace
+
+Arrival parse_arrival(const std::string& s) { return parse_keyword(kArrivals, s, "--arrival"); }
+std::string to_string(Arrival a) { return std::string(keyword_of(kArrivals, a)); }
 double ChainResult::speed(Arrival a) const {
   return a == Arrival::threshold ? speed_threshold : a == Arrival::half_max ? speed_half_max : speed_velocity_peak;
 }

@@ -9,6 +9,7 @@
 #include "dustcake/contact/sticking.hpp"
 #include "dustcake/contact/waves.hpp"
 #include "dustcake/core/error.hpp"
+#include "dustcake/core/keywords.hpp"
 #include "dustcake/experiments/common.hpp"
 #include "dustcake/experiments/engine.hpp"
 
@@ -18,19 +19,13 @@ using nbody::System;
 using nbody::Wall;
 using nbody::EngineOptions;
 
-Target parse_target(const std::string& s) {
-  for (Target t : {Target::sphere, Target::flat, Target::wall_grain})
-    if (s == to_string(t)) return t;
-  throw InputError("--target", s, "sphere, flat or wall-grain");
-}
-std::string to_string(Target t) {
-  switch (t) {
-    case Target::sphere: return "sphere";
-    case Target::flat: return "flat";
-    case Target::wall_grain: return "wall-grain";
-  }
-  return "?";
-}
+namespace {
+constexpr std::array<Keyword<Target>, 3> kTargets{
+    {{Target::sphere, "sphere"}, {Target::flat, "flat"}, {Target::wall_grain, "wall-grain"}}};
+}  // namespace
+
+Target parse_target(const std::string& s) { return parse_keyword(kTargets, s, "--target"); }
+std::string to_string(Target t) { return std::string(keyword_of(kTargets, t)); }
 
 void CollideSetup::validate(double v) const {
   require_positive("impact velocity", v, "m/s");

@@ -7,6 +7,7 @@
 
 #include "dustcake/aggregate/overlap.hpp"
 #include "dustcake/core/error.hpp"
+#include "dustcake/core/keywords.hpp"
 #include "dustcake/core/version.hpp"
 #include "dustcake/experiments/common.hpp"
 #include "dustcake/experiments/h5.hpp"
@@ -14,19 +15,18 @@
 
 namespace dustcake::experiments {
 
-WallKind parse_wall_kind(const std::string& s) {
-  if (s == "grains" || s == "grain") return WallKind::grains;
-  if (s == "flat") return WallKind::flat;
-  throw InputError("--walls", s, "grains (PD08 wall grains) or flat");
-}
-std::string to_string(WallKind w) { return w == WallKind::grains ? "grains" : "flat"; }
+namespace {
+constexpr std::array<Keyword<WallKind>, 3> kWalls{
+    {{WallKind::grains, "grains"}, {WallKind::flat, "flat"}, {WallKind::grains, "grain"}}};
+constexpr std::array<Keyword<AreaMode>, 2> kAreas{{{AreaMode::initial, "initial"}, {AreaMode::current, "current"}}};
+}  // namespace
 
-AreaMode parse_area_mode(const std::string& s) {
-  if (s == "initial") return AreaMode::initial;
-  if (s == "current") return AreaMode::current;
-  throw InputError("--area", s, "initial or current");
+WallKind parse_wall_kind(const std::string& s) {
+  return parse_keyword(kWalls, s, "--walls", "grains (PD08 wall grains) or flat");
 }
-std::string to_string(AreaMode a) { return a == AreaMode::initial ? "initial" : "current"; }
+std::string to_string(WallKind w) { return std::string(keyword_of(kWalls, w)); }
+AreaMode parse_area_mode(const std::string& s) { return parse_keyword(kAreas, s, "--area"); }
+std::string to_string(AreaMode a) { return std::string(keyword_of(kAreas, a)); }
 
 CompressSetup::CompressSetup() { nbody::apply_preset("default", model); }
 

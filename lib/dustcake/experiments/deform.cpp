@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "dustcake/core/error.hpp"
+#include "dustcake/core/keywords.hpp"
 #include "dustcake/experiments/common.hpp"
 #include "dustcake/experiments/engine.hpp"
 #include "dustcake/experiments/isotropic.hpp"
@@ -103,19 +104,13 @@ DeformRecord deform_system(nbody::System& sys, double vol, const DeformPlan& pla
 }
 
 // ----------------------------------------------------------------------------------- tension and shear
-DeformMode parse_deform_mode(const std::string& s) {
-  for (DeformMode m : {DeformMode::isotropic, DeformMode::uniaxial, DeformMode::pure_shear})
-    if (s == to_string(m)) return m;
-  throw InputError("--mode", s, "isotropic, uniaxial or shear");
-}
-std::string to_string(DeformMode m) {
-  switch (m) {
-    case DeformMode::isotropic: return "isotropic";
-    case DeformMode::uniaxial: return "uniaxial";
-    case DeformMode::pure_shear: return "shear";
-  }
-  return "?";
-}
+namespace {
+constexpr std::array<Keyword<DeformMode>, 3> kModes{
+    {{DeformMode::isotropic, "isotropic"}, {DeformMode::uniaxial, "uniaxial"}, {DeformMode::pure_shear, "shear"}}};
+}  // namespace
+
+DeformMode parse_deform_mode(const std::string& s) { return parse_keyword(kModes, s, "--mode"); }
+std::string to_string(DeformMode m) { return std::string(keyword_of(kModes, m)); }
 
 StrengthSetup::StrengthSetup() { nbody::apply_preset("default", model); }
 

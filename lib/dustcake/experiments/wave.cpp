@@ -4,18 +4,20 @@
 #include <cmath>
 
 #include "dustcake/core/error.hpp"
+#include "dustcake/core/keywords.hpp"
 #include "dustcake/experiments/common.hpp"
 #include "dustcake/experiments/embedded.hpp"
 #include "dustcake/nbody/system.hpp"
 
 namespace dustcake::experiments {
 
-Response parse_response(const std::string& s) {
-  if (s == "displacement") return Response::displacement;
-  if (s == "velocity") return Response::velocity;
-  throw InputError("--criterion", s, "displacement or velocity");
-}
-std::string to_string(Response r) { return r == Response::displacement ? "displacement" : "velocity"; }
+namespace {
+constexpr std::array<Keyword<Response>, 2> kResponses{
+    {{Response::displacement, "displacement"}, {Response::velocity, "velocity"}}};
+}  // namespace
+
+Response parse_response(const std::string& s) { return parse_keyword(kResponses, s, "--criterion"); }
+std::string to_string(Response r) { return std::string(keyword_of(kResponses, r)); }
 
 WaveSetup::WaveSetup() { nbody::apply_preset("default", model); }
 

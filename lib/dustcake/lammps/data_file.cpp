@@ -10,24 +10,18 @@
 #include <unordered_map>
 
 #include "dustcake/core/error.hpp"
+#include "dustcake/core/keywords.hpp"
 #include "dustcake/lammps/format.hpp"
 
 namespace dustcake::lammps {
 
-std::string_view to_string(TouchPolicy p) {
-  switch (p) {
-    case TouchPolicy::fix: return "fix";
-    case TouchPolicy::warn: return "warn";
-    case TouchPolicy::error: return "error";
-  }
-  return "?";
-}
-TouchPolicy parse_touch_policy(std::string_view s) {
-  if (s == "fix") return TouchPolicy::fix;
-  if (s == "warn") return TouchPolicy::warn;
-  if (s == "error") return TouchPolicy::error;
-  throw InputError("--touching", std::string(s), "fix, warn or error");
-}
+namespace {
+constexpr std::array<Keyword<TouchPolicy>, 3> kTouchPolicies{
+    {{TouchPolicy::fix, "fix"}, {TouchPolicy::warn, "warn"}, {TouchPolicy::error, "error"}}};
+}  // namespace
+
+std::string_view to_string(TouchPolicy p) { return keyword_of(kTouchPolicies, p); }
+TouchPolicy parse_touch_policy(std::string_view s) { return parse_keyword(kTouchPolicies, s, "--touching"); }
 
 namespace {
 

@@ -10,34 +10,26 @@
 
 #include "dustcake/contact/waves.hpp"
 #include "dustcake/core/error.hpp"
+#include "dustcake/core/keywords.hpp"
 #include "dustcake/core/version.hpp"
 #include "dustcake/io/atomic_file.hpp"
 #include "dustcake/lammps/format.hpp"
 
 namespace dustcake::lammps {
 
-std::string_view to_string(Experiment e) {
-  switch (e) {
-    case Experiment::collide: return "collide";
-    case Experiment::compress: return "compress";
-    case Experiment::wave: return "wave";
-    case Experiment::release: return "release";
-    case Experiment::response: return "response";
-    case Experiment::isotropic: return "isotropic";
-    case Experiment::deform: return "deform";
-  }
-  return "?";
-}
-Experiment parse_experiment(std::string_view s) {
-  if (s == "collide") return Experiment::collide;
-  if (s == "compress") return Experiment::compress;
-  if (s == "wave") return Experiment::wave;
-  if (s == "release") return Experiment::release;
-  if (s == "response") return Experiment::response;
-  if (s == "isotropic") return Experiment::isotropic;
-  if (s == "deform") return Experiment::deform;
-  throw InputError("--experiment", std::string(s), "compress, wave or collide");
-}
+namespace {
+constexpr std::array<Keyword<Experiment>, 7> kExperiments{{{Experiment::collide, "collide"},
+                                                           {Experiment::compress, "compress"},
+                                                           {Experiment::wave, "wave"},
+                                                           {Experiment::release, "release"},
+                                                           {Experiment::response, "response"},
+                                                           {Experiment::isotropic, "isotropic"},
+                                                           {Experiment::deform, "deform"}}};
+}  // namespace
+
+std::string_view to_string(Experiment e) { return keyword_of(kExperiments, e); }
+// The message names the decks of `lammps export`; the others are written by the experiment commands.
+Experiment parse_experiment(std::string_view s) { return parse_keyword(kExperiments, s, "--experiment", "compress, wave or collide"); }
 
 namespace {
 
@@ -443,7 +435,10 @@ Deck build_release_deck(const aggregate::Aggregate& agg, const std::vector<Mater
     << " screen no title \"# step time" << title.str() << "\"\n";
   b << "run " << steps << "\n";
   std::string ids;
-  for (int r : spec.record) ids += (ids.empty() ? "" : ",") + std::to_string(r + 1);
+  for (int r : spec.record) {
+    if (!ids.empty()) ids += ',';
+    ids += std::to_string(r + 1);
+  }
   add_meta(d, "record_ids", ids);
   finish(c, b.str(), steps, static_cast<int>(steps / 20));
   return c.deck;

@@ -6,48 +6,26 @@
 
 #include "dustcake/contact/waves.hpp"
 #include "dustcake/core/error.hpp"
+#include "dustcake/core/keywords.hpp"
 #include "dustcake/lammps/format.hpp"
 
 namespace dustcake::lammps {
 
-std::string_view to_string(MapStatus s) {
-  switch (s) {
-    case MapStatus::exact: return "exact";
-    case MapStatus::approximate: return "approximate";
-    case MapStatus::not_mappable: return "not mappable";
-  }
-  return "?";
-}
+namespace {
+constexpr std::array<Keyword<MapStatus>, 3> kStatuses{{{MapStatus::exact, "exact"},
+                                                       {MapStatus::approximate, "approximate"},
+                                                       {MapStatus::not_mappable, "not mappable"}}};
+constexpr std::array<Keyword<Damping>, 3> kDampings{
+    {{Damping::pd08, "pd08"}, {Damping::none, "none"}, {Damping::viscoelastic, "viscoelastic"}}};
+constexpr std::array<Keyword<Twisting>, 3> kTwistings{
+    {{Twisting::sds, "sds"}, {Twisting::marshall, "marshall"}, {Twisting::none, "none"}}};
+}  // namespace
 
-std::string_view to_string(Damping d) {
-  switch (d) {
-    case Damping::pd08: return "pd08";
-    case Damping::none: return "none";
-    case Damping::viscoelastic: return "viscoelastic";
-  }
-  return "?";
-}
-Damping parse_damping(std::string_view s) {
-  if (s == "pd08") return Damping::pd08;
-  if (s == "none") return Damping::none;
-  if (s == "viscoelastic") return Damping::viscoelastic;
-  throw InputError("--damping", std::string(s), "pd08, none or viscoelastic");
-}
-
-std::string_view to_string(Twisting t) {
-  switch (t) {
-    case Twisting::sds: return "sds";
-    case Twisting::marshall: return "marshall";
-    case Twisting::none: return "none";
-  }
-  return "?";
-}
-Twisting parse_twisting(std::string_view s) {
-  if (s == "sds") return Twisting::sds;
-  if (s == "marshall") return Twisting::marshall;
-  if (s == "none") return Twisting::none;
-  throw InputError("--twisting", std::string(s), "sds, marshall or none");
-}
+std::string_view to_string(MapStatus s) { return keyword_of(kStatuses, s); }
+std::string_view to_string(Damping d) { return keyword_of(kDampings, d); }
+Damping parse_damping(std::string_view s) { return parse_keyword(kDampings, s, "--damping"); }
+std::string_view to_string(Twisting t) { return keyword_of(kTwistings, t); }
+Twisting parse_twisting(std::string_view s) { return parse_keyword(kTwistings, s, "--twisting"); }
 
 GranularCoefficients map_pair(const Material& m1, double r1, const Material& m2, double r2, const MappingOptions& opt) {
   GranularCoefficients c;

@@ -14,23 +14,23 @@
 
 #include "dustcake/contact/sticking.hpp"
 #include "dustcake/core/error.hpp"
+#include "dustcake/core/keywords.hpp"
 #include "dustcake/core/material.hpp"
 #include "dustcake/nbody/models.hpp"
 #include "dustcake/nbody/models_lammps.hpp"
 
 namespace dustcake::nbody {
 
-std::string_view to_string(Kind k) {
-  switch (k) {
-    case Kind::normal: return "normal";
-    case Kind::damping: return "damping";
-    case Kind::rolling: return "rolling";
-    case Kind::sliding: return "sliding";
-    case Kind::twisting: return "twisting";
-    case Kind::asperity: return "asperity";
-  }
-  return "?";
-}
+namespace {
+constexpr std::array<Keyword<Kind>, kKinds.size()> kKindNames{{{Kind::normal, "normal"},
+                                                               {Kind::damping, "damping"},
+                                                               {Kind::rolling, "rolling"},
+                                                               {Kind::sliding, "sliding"},
+                                                               {Kind::twisting, "twisting"},
+                                                               {Kind::asperity, "asperity"}}};
+}  // namespace
+
+std::string_view to_string(Kind k) { return keyword_of(kKindNames, k); }
 
 namespace {
 template <class T>
@@ -126,7 +126,10 @@ std::unique_ptr<SubModel> create_submodel(Kind kind, const std::string& keyword,
 
 std::string describe(const ModelConfig& cfg) {
   std::string s;
-  for (Kind k : kKinds) s += (s.empty() ? "" : " ") + std::string(to_string(k)) + "=" + cfg[k];
+  for (Kind k : kKinds) {
+    if (!s.empty()) s += ' ';
+    s.append(to_string(k)).append("=").append(cfg[k]);
+  }
   return s;
 }
 
