@@ -14,7 +14,7 @@ function(dustcake_cli_test name)
   set_tests_properties(cli.${name} PROPERTIES ${props})
 endfunction()
 
-# JSON keys of the public contract (issue 2), each checked separately.
+# JSON keys of the public contract, each checked separately.
 foreach(key reduced_radius_m pull_off_force_N contact_radius_m overlap_equilibrium_m overlap_critical_m
             normal_stiffness_N_per_m breaking_energy_J rolling_energy_J sound_speed_chain_m_per_s
             sound_speed_rolling_m_per_s v_crit_m_per_s dominik_tielens_1997 chokshi_1993 breaking_energy

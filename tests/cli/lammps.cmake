@@ -1,4 +1,4 @@
-# CLI tests of `dustcake lammps export|run` (issue 6): exit codes, JSON keys, messages. The `run` tests need
+# CLI tests of `dustcake lammps export|run`: exit codes, JSON keys, messages. The `run` tests need
 # the real lmp (CI installs it); they are skipped (not added) when it is absent.
 set(DCL $<TARGET_FILE:dustcake_cli>)
 set(DCL_OUT ${CMAKE_CURRENT_BINARY_DIR}/lammps_cli)
@@ -76,7 +76,7 @@ if(DUSTCAKE_LMP_FOR_TESTS)
   set_tests_properties(cli.lammps.run.parse_only PROPERTIES DEPENDS cli.lammps.run.wave)
 endif()
 
-# --engine lammps on the experiment commands (issue 6): option checks (no lmp needed) ...
+# --engine lammps on the experiment commands: option checks (no lmp needed) ...
 dustcake_lammps_cli_test(engine.bad_engine ARGS collide --engine gromacs --no-vcrit REGEX "--engine = gromacs")
 dustcake_lammps_cli_test(engine.bad_engine_rc ARGS collide --engine gromacs --no-vcrit FAIL)
 dustcake_lammps_cli_test(engine.ranks_needs_lammps ARGS collide --ranks 2 --no-vcrit REGEX "--ranks = 2.*only with --engine lammps")

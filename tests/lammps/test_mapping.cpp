@@ -1,5 +1,5 @@
 // Parameter mapping dustcake -> LAMMPS pair_style granular (no lmp needed). Reference numbers: the worked
-// PD08 silica inputs of ../shared/lammps.md section 4, compared to the printed digits.
+// PD08 silica inputs of docs/lammps.md ("Mapping"), compared to the printed digits.
 #include <doctest/doctest.h>
 
 #include <unistd.h>

@@ -1,6 +1,6 @@
 // Probes of the real LAMMPS (`lmp`, 29 Sep 2021 - Update 2): two grains (and a grain on a wall) with
 // dustcake's mapped coefficients, expected values from contact:: functions and the rules of
-// ../shared/lammps.md section 3. Each probe is one short lmp run (well under a second).
+// docs/lammps.md. Each probe is one short lmp run (well under a second).
 //
 // Tolerances. LAMMPS solves delta = a^2/R - 2 sqrt(pi gamma a/E*) for a in closed form (cubic roots in double
 // with cancellation), so its F_ne agrees with contact::force_of_radius to ~1e-10 relative; we allow 1e-8 Fc

@@ -1,4 +1,4 @@
-// The engine on aggregates from the builders (issue 4): a BPCA aggregate hit by a monomer. Many contacts
+// The engine on aggregates from the builders: a BPCA aggregate hit by a monomer. Many contacts
 // roll, slide, form and break; the energy balance must close.
 #include <doctest/doctest.h>
 

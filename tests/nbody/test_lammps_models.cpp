@@ -63,7 +63,7 @@ TEST_CASE("jkr/lammps-2021: strict formation at delta > 0, rupture at -delta_p w
   const int pt = cm.add_pair_type(p);
   const auto& nm = cm.normal();
   const auto& j = p.jkr;
-  // ../shared/lammps.md section 3: delta_p = a_p^2/(3R), a_p = (9 pi gamma R^2/(4 E*))^(1/3).
+  // docs/lammps.md (rupture at the pull-off point): delta_p = a_p^2/(3R), a_p = (9 pi gamma R^2/(4 E*))^(1/3).
   const double a_p = std::cbrt(9.0 * std::numbers::pi * j.gamma * j.R * j.R / (4.0 * j.E_star));
   CHECK_REL(-nm.rupture_overlap(pt), a_p * a_p / (3.0 * j.R), 1e-12);
   CHECK_REL(-nm.rupture_overlap(pt), lammps::map_pair(find_material("silica-pd08"), r0,

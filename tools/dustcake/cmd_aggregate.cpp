@@ -1,4 +1,4 @@
-// `dustcake aggregate build|stats|plot`: aggregate builders, statistics and figures (issue 4).
+// `dustcake aggregate build|stats|plot`: aggregate builders, statistics and figures.
 #include <unistd.h>
 
 #include <cmath>

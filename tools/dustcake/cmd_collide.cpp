@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <tuple>
 
 #include "cli_util.hpp"
 #include "commands.hpp"
@@ -18,8 +19,7 @@ namespace dustcake::cli {
 
 namespace {
 struct CollideOptions {
-  std::string material = "silica-pd08";
-  std::string radius;
+  GrainOptions grain;
   std::string target = "sphere";
   std::string velocity = "0.05:3m/s";
   int samples = 8;
@@ -41,9 +41,7 @@ void run_collide(CollideOptions& o) {
     return;
   }
   experiments::CollideSetup s;
-  s.material = find_material(o.material);
-  s.radius = o.radius.empty() ? s.material.default_radius : quantity(o.radius, units::dim::length, "--radius");
-  require_in_range("--radius", s.radius, 0.0, 1e-2, "m");
+  std::tie(s.material, s.radius) = o.grain.resolve();
   s.target = experiments::parse_target(o.target);
   s.dt_fraction = o.model.dt_fraction;
   s.phase = o.phase;
@@ -142,8 +140,7 @@ void run_collide(CollideOptions& o) {
 void setup_collide(CLI::App& app) {
   auto o = std::make_shared<CollideOptions>();
   auto* cmd = app.add_subcommand("collide", "Two-body impacts: stick/bounce, restitution, v_crit (default: the paper's model)");
-  cmd->add_option("--material,-m", o->material, "Built-in material name or .toml file")->capture_default_str();
-  cmd->add_option("--radius,-r", o->radius, "Monomer radius with unit, e.g. 0.6um (default: the material's)");
+  o->grain.bind(cmd);
   cmd->add_option("--target", o->target, "sphere (an equal grain, centre-of-mass frame), flat (fixed wall) or wall-grain (fixed PD08 wall grain, r = 100 um)")
       ->capture_default_str();
   cmd->add_option("--velocity,-v", o->velocity, "Impact speed or range lo:hi (relative speed; unit optional, bare numbers are m/s: 0.05:3 = 0.05:3m/s)")

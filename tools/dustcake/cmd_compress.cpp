@@ -85,19 +85,25 @@ experiments::IsotropicSetup isotropic_setup(const CompressCli& o) {
   return s;
 }
 
+/// A new run: the set-up checked by the engine before the cake is read, the model for its material as the engine
+/// runs it; returns the JSON list "not_mapped".
+template <class Setup>
+std::vector<std::string> prepare(const CompressCli& o, const experiments::Engine& engine, const Setup& setup, Setup& s,
+                                 aggregate::Aggregate& cake) {
+  if (o.file.empty()) throw InputError("AGGREGATE", "(none)", "an aggregate file (.h5 or .xyz), or --resume CHECKPOINT");
+  s = setup;
+  engine.check(s);
+  cake = aggregate::read_aggregate(o.file);
+  const auto choice = experiments::choose_model(engine, o.model.config(cake.materials), o.model.explicit_kinds());
+  s.model = choice.config;
+  return choice.not_mapped();
+}
+
 void run_periodic(CompressCli& o, experiments::Engine& engine, const experiments::Checkpoint* resume) {
   experiments::IsotropicSetup s;
   aggregate::Aggregate agg;
   std::vector<std::string> not_mapped;
-  if (!resume) {
-    if (o.file.empty()) throw InputError("AGGREGATE", "(none)", "an aggregate file (.h5 or .xyz), or --resume CHECKPOINT");
-    s = isotropic_setup(o);
-    engine.check(s);
-    agg = aggregate::read_aggregate(o.file);
-    const auto choice = experiments::choose_model(engine, o.model.config(agg.materials), o.model.explicit_kinds());
-    s.model = choice.config;
-    not_mapped = choice.not_mapped();
-  }
+  if (!resume) not_mapped = prepare(o, engine, isotropic_setup(o), s, agg);
   std::unique_ptr<std::ofstream> log;
   if (!o.log.empty()) {
     log = std::make_unique<std::ofstream>(o.log, resume ? std::ios::app : std::ios::trunc);
@@ -178,15 +184,7 @@ void run_walls(CompressCli& o, experiments::Engine& engine, const experiments::C
   experiments::CompressSetup s;
   aggregate::Aggregate cake;
   std::vector<std::string> not_mapped;
-  if (!resume) {
-    if (o.file.empty()) throw InputError("AGGREGATE", "(none)", "an aggregate file (.h5 or .xyz), or --resume CHECKPOINT");
-    s = wall_setup(o);
-    engine.check(s);
-    cake = aggregate::read_aggregate(o.file);
-    const auto choice = experiments::choose_model(engine, o.model.config(cake.materials), o.model.explicit_kinds());
-    s.model = choice.config;
-    not_mapped = choice.not_mapped();
-  }
+  if (!resume) not_mapped = prepare(o, engine, wall_setup(o), s, cake);
   std::function<void(const experiments::CompressSnapshot&)> on_snapshot;
   if (!o.snapshots.empty() || !o.snapshot_prefix.empty()) {
     const std::string prefix = o.snapshot_prefix.empty() ? o.output + ".phi" : o.snapshot_prefix;

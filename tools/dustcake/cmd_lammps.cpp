@@ -1,5 +1,5 @@
 // `dustcake lammps export|run`: LAMMPS decks (pair_style granular, LAMMPS 29 Sep 2021 - Update 2) from an
-// aggregate or a built-in shape, and running them with the real `lmp` (issue 6). Library: dustcake/lammps/.
+// aggregate or a built-in shape, and running them with the real `lmp`. Library: dustcake/lammps/.
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -242,8 +242,11 @@ void run_run(const RunCli& o) {
     case lammps::Experiment::release:
     case lammps::Experiment::response:
     case lammps::Experiment::isotropic:
-      // Matched-protocol decks: their analysis belongs to the experiment command that wrote them.
-      j["note"] = "deck of an experiment command with --engine lammps: ran it; that command analyses the output";
+    case lammps::Experiment::deform:
+      // Matched-protocol decks: their analysis belongs to the experiment command that wrote them (rerun it with
+      // --parse-only DIR to analyse a run made here).
+      j["note"] = "deck of an experiment command with --engine lammps: ran it; that command analyses the output "
+                  "(the same command with --parse-only DIR)";
       break;
   }
   if (!csv.empty()) j["csv"] = csv;

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <tuple>
 
 #include "cli_util.hpp"
 #include "commands.hpp"
@@ -18,8 +19,7 @@ namespace dustcake::cli {
 
 namespace {
 struct VibrateOptions {
-  std::string material = "silica-pd08";
-  std::string radius;
+  GrainOptions grain;
   double amplitude = 0.5;
   double periods = 200;
   int samples = 4;
@@ -31,9 +31,7 @@ struct VibrateOptions {
 
 void run_vibrate(VibrateOptions& o) {
   experiments::VibrateSetup s;
-  s.material = find_material(o.material);
-  s.radius = o.radius.empty() ? s.material.default_radius : quantity(o.radius, units::dim::length, "--radius");
-  require_in_range("--radius", s.radius, 0.0, 1e-2, "m");
+  std::tie(s.material, s.radius) = o.grain.resolve();
   s.amplitude = o.amplitude;
   s.periods = o.periods;
   s.samples_per_period = o.samples;
@@ -96,8 +94,7 @@ void run_vibrate(VibrateOptions& o) {
 void setup_vibrate(CLI::App& app) {
   auto o = std::make_shared<VibrateOptions>();
   auto* cmd = app.add_subcommand("vibrate", "Vibrating pair: energy over time with and without damping (PD08 Fig. 4.2)");
-  cmd->add_option("--material,-m", o->material, "Built-in material name or .toml file")->capture_default_str();
-  cmd->add_option("--radius,-r", o->radius, "Monomer radius with unit (default: the material's)");
+  o->grain.bind(cmd);
   cmd->add_option("--amplitude", o->amplitude, "Initial compression beyond delta0, in units of delta0")
       ->capture_default_str();
   cmd->add_option("--periods", o->periods, "Duration in vibration periods")->capture_default_str();

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <tuple>
 #include <vector>
 
 #include "cli_util.hpp"
@@ -19,8 +20,7 @@ namespace dustcake::cli {
 
 namespace {
 struct ChainOptions {
-  std::string material = "silica-pd08";
-  std::string radius;
+  GrainOptions grain;
   int grains = 50;
   std::vector<double> amplitudes{0.1};
   std::string arrival = "velocity-peak";
@@ -32,9 +32,7 @@ struct ChainOptions {
 
 void run_chain(ChainOptions& o) {
   experiments::ChainSetup s;
-  s.material = find_material(o.material);
-  s.radius = o.radius.empty() ? s.material.default_radius : quantity(o.radius, units::dim::length, "--radius");
-  require_in_range("--radius", s.radius, 0.0, 1e-2, "m");
+  std::tie(s.material, s.radius) = o.grain.resolve();
   s.grains = o.grains;
   s.threshold = o.threshold;
   s.model = o.model.config(s.material);
@@ -109,8 +107,7 @@ CLI::App* setup_wave(CLI::App& app) {
   wave->require_subcommand(1);
   auto o = std::make_shared<ChainOptions>();
   auto* cmd = wave->add_subcommand("chain", "PD08 chain experiment: displace the first grain, time the last");
-  cmd->add_option("--material,-m", o->material, "Built-in material name or .toml file")->capture_default_str();
-  cmd->add_option("--radius,-r", o->radius, "Monomer radius with unit (default: the material's)");
+  o->grain.bind(cmd);
   cmd->add_option("--grains,-n", o->grains, "Grains in the chain")->capture_default_str();
   cmd->add_option("--amplitude", o->amplitudes,
                   "Displacement(s) of the first grain towards the chain, in units of delta0 (several: a scan)")

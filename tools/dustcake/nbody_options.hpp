@@ -7,15 +7,34 @@
 #include <array>
 #include <iostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "dustcake/contact/pair.hpp"
 #include "dustcake/core/error.hpp"
 #include "dustcake/core/material.hpp"
+#include "dustcake/core/units.hpp"
 #include "dustcake/nbody/registry.hpp"
 #include "dustcake/nbody/system.hpp"
 
 namespace dustcake::cli {
+
+/// --material and --radius of the commands that build their own grains (collide, wave chain, vibrate).
+struct GrainOptions {
+  std::string material = "silica-pd08";
+  std::string radius;
+  void bind(CLI::App* cmd) {
+    cmd->add_option("--material,-m", material, "Built-in material name or .toml file")->capture_default_str();
+    cmd->add_option("--radius,-r", radius, "Monomer radius with unit, e.g. 0.6um (default: the material's)");
+  }
+  /// The material and the radius (the material's default when --radius is not given) [m].
+  std::pair<Material, double> resolve() const {
+    const Material m = find_material(material);
+    const double r = radius.empty() ? m.default_radius : units::parse_quantity(radius, units::dim::length, "--radius");
+    require_in_range("--radius", r, 0.0, 1e-2, "m");
+    return {m, r};
+  }
+};
 
 struct ModelOptions {
   std::string preset = "default";

@@ -29,7 +29,7 @@ struct Aggregate {
   /// Free-form provenance: builder kind, seed, parameters, dustcake version (key, value).
   std::vector<std::pair<std::string, std::string>> provenance;
 
-  // ---- added by the aggregate module (issue 4) ----
+  // ---- added by the aggregate module ----
   /// Optional engine contact state, either empty or one entry per contact (same order as `contacts`):
   /// the Wada07 contact pointers n1, n2 (unit vectors in the body frames of grains i and j) and the
   /// twisting angle. Builders leave them empty (= "fresh contact": n1 = +n_c, n2 = -n_c, phi = 0).

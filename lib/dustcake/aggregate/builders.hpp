@@ -1,5 +1,5 @@
 #pragma once
-// Seeded, reproducible aggregate builders (issue 4). Every builder is monodisperse (one radius r0, one
+// Seeded, reproducible aggregate builders. Every builder is monodisperse (one radius r0, one
 // material), places touching grains at the pair's JKR equilibrium overlap delta0 (centre distance
 // 2 r0 - delta0, delta0 from contact::pair_properties) and records them as contacts. No two grains that are
 // not in contact come closer than 2 r0 (trajectories that would end so are rejected and redrawn).

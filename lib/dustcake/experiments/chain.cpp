@@ -100,11 +100,8 @@ ChainResult finish_chain(const ChainPlan& plan, const ReleaseRecord& rec) {
 }
 
 ReleaseRecord simulate_release(const ReleasePlan& p) {
-  nbody::EngineOptions opt;
-  opt.model = p.model;
-  opt.dt_fraction = p.dt_fraction;
-  nbody::System sys(p.grains, p.materials, opt);
-  sys.refresh_forces();
+  const auto system = make_system(p.grains, p.materials, p.model, p.dt_fraction);
+  nbody::System& sys = *system;
   const auto k = static_cast<std::size_t>(p.record);
   const double x0 = sys.positions()[k].x();
   ReleaseRecord rec;

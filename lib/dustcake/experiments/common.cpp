@@ -18,6 +18,16 @@ aggregate::Aggregate equal_grains(const std::vector<Eigen::Vector3d>& x, double 
   return a;
 }
 
+std::unique_ptr<nbody::System> make_system(const aggregate::Aggregate& grains, const std::vector<Material>& materials,
+                                           const nbody::ModelConfig& model, double dt_fraction) {
+  nbody::EngineOptions opt;
+  opt.model = model;
+  opt.dt_fraction = dt_fraction;
+  auto sys = std::make_unique<nbody::System>(grains, materials, opt);
+  sys->refresh_forces();
+  return sys;
+}
+
 long grain_contacts(const nbody::System& sys) {
   long cc = 0;
   for (const auto& c : sys.contacts())

@@ -1,6 +1,7 @@
 #pragma once
 // Helpers shared by the experiments: equal grains, model configuration <-> checkpoint, engine state -> aggregate snapshot, cross-section measures. SI units.
 #include <Eigen/Core>
+#include <memory>
 #include <vector>
 
 #include "dustcake/aggregate/aggregate.hpp"
@@ -12,6 +13,11 @@ namespace dustcake::experiments {
 
 /// Equal grains of radius r and one material at the positions x, no contacts listed.
 aggregate::Aggregate equal_grains(const std::vector<Eigen::Vector3d>& x, double r, const std::string& material);
+
+/// The embedded engine on `grains` (materials in aggregate order) with a model and time-step fraction, its
+/// forces evaluated (the set-up done).
+std::unique_ptr<nbody::System> make_system(const aggregate::Aggregate& grains, const std::vector<Material>& materials,
+                                           const nbody::ModelConfig& model, double dt_fraction);
 
 /// Grain-grain contacts of a system (flat-wall contacts left out).
 long grain_contacts(const nbody::System& sys);

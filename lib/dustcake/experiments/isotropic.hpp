@@ -149,7 +149,6 @@ class IsotropicRun {
   std::function<void(const ProbeResult&)> on_probe;              ///< when a probe has finished
 
  private:
-  void build_system();
   void take_sample();
   void do_probe(double phi, double pressure, double coordination);
 

@@ -81,11 +81,8 @@ VibrateResult finish_vibration(const VibratePlan& p, const PairRecord& rec) {
 }
 
 PairRecord simulate_pair(const VibratePlan& p) {
-  nbody::EngineOptions opt;
-  opt.model = p.model;
-  opt.dt_fraction = p.dt_fraction;
-  nbody::System sys(p.grains, p.materials, opt);
-  sys.refresh_forces();
+  const auto system = make_system(p.grains, p.materials, p.model, p.dt_fraction);
+  nbody::System& sys = *system;
   PairRecord rec;
   const double rs = p.grains.radius[0] + p.grains.radius[1];
   auto record = [&] {

@@ -664,8 +664,7 @@ experiments::WallRun run_compress(const aggregate::Aggregate& cake, const experi
   }
   out.info.setup = s;
   out.info.engine = "lammps";
-  out.info.model = "LAMMPS pair_style granular (jkr, damping " + std::string(to_string(d.mapping.damping)) +
-                   ", linear_history, rolling sds, twisting " + std::string(to_string(d.mapping.twisting)) + ")";
+  out.info.model = nbody::describe(map_model(s.model).runs);  // the sub-models LAMMPS runs
   out.info.dt = deck.timestep;
   out.info.grains = n;
   out.info.monomer_radius = r0;
