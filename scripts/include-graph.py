@@ -4,8 +4,9 @@
 Reads every header and source under lib/dustcake/<module>/, collects its `#include "dustcake/<other>/..."`
 lines and prints the graph between modules: one line per module with the modules it includes, then the layers
 (each module above everything it includes) and any cycle. With --check it exits 1 when the graph has a cycle or an
-edge that lib/CMakeLists.txt does not allow (the DEPENDS of each dustcake_module()), so the documented arrows, the
-build's arrows and the code's arrows are the same. With --markdown it prints the block for docs/ARCHITECTURE.md.
+edge that lib/CMakeLists.txt does not allow (the DEPENDS of each dustcake_module()), or when the graph printed in
+docs/ARCHITECTURE.md is not this one, so the documented arrows, the build's arrows and the code's arrows are the
+same. With --markdown it prints the block for docs/ARCHITECTURE.md.
 
 Usage: scripts/include-graph.py [--check] [--markdown] [--files]
 """
@@ -109,6 +110,9 @@ def main():
                 bad.append(f"{m} -> {o}: not allowed by lib/CMakeLists.txt ({', '.join(sorted(set(os_[o])))})")
     if cycle:
         bad.append(f"cycle through {cycle}")
+    doc = (ROOT / "docs" / "ARCHITECTURE.md").read_text()
+    if level is not None and "```\n" + "\n".join(out) + "\n```" not in doc:
+        bad.append("docs/ARCHITECTURE.md does not show this graph (paste the output of --markdown)")
     if a.markdown:
         print("```")
         print("\n".join(out))
