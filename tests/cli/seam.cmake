@@ -4,6 +4,7 @@
 # gives the same JSON and files as the run. Needs the real lmp (CI installs it); skipped (not added) without.
 find_program(DUSTCAKE_LMP_FOR_SEAM lmp)
 set(_seam_dir ${CMAKE_CURRENT_BINARY_DIR}/seam)
+file(MAKE_DIRECTORY ${_seam_dir})
 set(_seam_dc $<TARGET_FILE:dustcake_cli>)
 
 # dustcake_seam_test(NAME ARGS command... [FILES name...] [DEPENDS fixture]): @OUT@ in ARGS is the variant's prefix.
@@ -42,8 +43,7 @@ if(DUSTCAKE_LMP_FOR_SEAM)
   add_test(NAME cli.seam.setup.block COMMAND ${_seam_dc} aggregate build sc --grains 64 -q -o ${_seam_dir}/block.h5)
   add_test(NAME cli.seam.setup.lattice COMMAND ${_seam_dc} aggregate build sc --grains 125 --periodic -q -o ${_seam_dir}/lattice.h5)
   set_tests_properties(cli.seam.setup.block PROPERTIES FIXTURES_SETUP seam_block LABELS unit)
-  set_tests_properties(cli.seam.setup.lattice PROPERTIES FIXTURES_SETUP seam_lattice LABELS unit
-                       DEPENDS cli.seam.setup.block)  # not at once: both make the directory
+  set_tests_properties(cli.seam.setup.lattice PROPERTIES FIXTURES_SETUP seam_lattice LABELS unit)
   # The lammps-2021 sub-models (what LAMMPS runs) on both engines.
   set(_l2021 --model lammps-2021)
   dustcake_seam_test(collide ARGS collide ${_l2021} --damping none --dt-fraction 0.002 --velocity 0.05:0.2 --samples 2
