@@ -7,7 +7,7 @@
 # Each module sees only its own headers and those of the modules it depends on (a per-module include root in
 # the build tree holding links to exactly those folders), so an include against the arrows -- e.g. nbody
 # including dustcake/lammps/..., or tables including dustcake/lammps/... -- fails to compile. dustcake::dustcake
-# is all of them (for the CLI, the tests and the benchmarks).
+# is all of them (for the CLI, the tests and the benchmarks); lib/libdustcake.a the same in one archive.
 set(DUSTCAKE_MODULE_ROOT ${CMAKE_BINARY_DIR}/module-include)
 
 # dustcake_module(NAME [DEPENDS module ...] [HEADERS_FROM folder ...])
@@ -50,10 +50,20 @@ dustcake_module(lammps DEPENDS experiments)
 # tables reads the reader's header-only evaluator and C flag constants (the same PCHIP code as SPH codes).
 dustcake_module(tables DEPENDS experiments HEADERS_FROM reader)
 
-add_library(dustcake INTERFACE)
-add_library(dustcake::dustcake ALIAS dustcake)
+add_library(dustcake_modules INTERFACE)
+add_library(dustcake::dustcake ALIAS dustcake_modules)
 get_property(modules GLOBAL PROPERTY DUSTCAKE_MODULES)
-target_link_libraries(dustcake INTERFACE ${modules})
+target_link_libraries(dustcake_modules INTERFACE ${modules})
+
+# lib/libdustcake.a: every module's objects in one archive, for builds outside this tree that link dustcake
+# as one library (the DUSTCAKE LAMMPS package, lammps/DUSTCAKE/dustcake-deps.cmake; `--target dustcake`).
+# Nothing in this tree links it (the CLI, tests and benchmarks link the modules, dustcake::dustcake).
+set(_objects)
+foreach(m ${modules})
+  list(APPEND _objects $<TARGET_OBJECTS:${m}>)
+endforeach()
+add_library(dustcake STATIC ${_objects})
+set_target_properties(dustcake PROPERTIES LINKER_LANGUAGE CXX)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/dustcake/reader/CMakeLists.txt)
   add_subdirectory(dustcake/reader)

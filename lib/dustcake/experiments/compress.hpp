@@ -59,7 +59,7 @@ struct CompressSetup {
   double wall_radius = 1e-4;     ///< PD08 wall grains: diameter 2e-2 cm [m]
   double wall_speed = 0.05;      ///< speed of the upper wall [m/s]
   double wall_gap = 0;           ///< initial gap between each wall and the nearest grain surface [m]
-  nbody::ModelConfig model;      ///< default: pd08_model() (set by the constructor)
+  nbody::ModelConfig model;      ///< default: the `default` preset, the paper's model (set by the constructor)
   double dt_fraction = 1.0 / 50.0;
   double inner_radius = 0;       ///< 0 = cut radius - r0 (cut cylinder) or hull-equivalent radius - r0 [m]
   int filter_steps = 10;         ///< max-of-N filter of the wall force; 1 = off

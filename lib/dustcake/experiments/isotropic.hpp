@@ -55,7 +55,7 @@ struct IsotropicSetup {
   double max_pressure = 1e6;       ///< stop when the (sample-mean) virial pressure reaches this [Pa]
   double max_time = 0;             ///< stop after this simulated time; 0 = no limit [s]
   long sample_steps = 200;         ///< steps per sample (the pressure is averaged over them)
-  nbody::ModelConfig model;        ///< default pd08_model()
+  nbody::ModelConfig model;        ///< default: the `default` preset, the paper's model
   double dt_fraction = 1.0 / 50.0;
   void validate() const;
   /// Expansion probes when phi first reaches each of these (sorted on use; each in (initial phi, max phi)) [1].

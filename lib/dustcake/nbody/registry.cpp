@@ -32,6 +32,12 @@ constexpr std::array<Keyword<Kind>, kKinds.size()> kKindNames{{{Kind::normal, "n
 
 std::string_view to_string(Kind k) { return keyword_of(kKindNames, k); }
 
+std::optional<Kind> kind_of(std::string_view name) {
+  for (const auto& k : kKindNames)
+    if (k.name == name) return k.value;
+  return std::nullopt;
+}
+
 namespace {
 template <class T>
 std::unique_ptr<SubModel> make(const ModelConfig&) {

@@ -6,6 +6,7 @@
 #include <array>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,9 @@ struct Material;
 }
 
 namespace dustcake::nbody {
+
+/// The kind named `name` ("normal", "damping", ...), or nothing.
+std::optional<Kind> kind_of(std::string_view name);
 
 /// Every kind, in slot order (the order of the CLI options, the describe() text and the checkpoints).
 inline constexpr std::array<Kind, 6> kKinds = {Kind::normal,  Kind::damping,  Kind::rolling,
