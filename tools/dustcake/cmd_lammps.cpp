@@ -1,5 +1,5 @@
 // `dustcake lammps export|run`: LAMMPS decks (pair_style granular, LAMMPS 29 Sep 2021 - Update 2) from an
-// aggregate or a built-in shape, and running them with the real `lmp` (issue 6). Library: dustcake/lammps/.
+// aggregate or a built-in shape, and running them with the real `lmp`. Library: dustcake/lammps/.
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -170,9 +170,9 @@ void run_export(const ExportCli& o) {
     phys["rupture_overlap_dustcake_m"] = jk.delta_c;
     phys["breaking_energy_lammps_J"] = c0.E_break_lammps;
     phys["breaking_energy_dustcake_J"] = jk.breaking_energy();
-    phys["cycle_energy_lammps_J"] = lammps::lammps_cycle_energy(jk);
+    phys["cycle_energy_lammps_J"] = contact::cycle_energy_load_controlled(jk);
     phys["cycle_energy_dustcake_J"] = jk.cycle_energy();
-    phys["v_stick_undamped_lammps_m_per_s"] = contact::v_crit_energy(lammps::lammps_cycle_energy(jk), c0.pair.mu);
+    phys["v_stick_undamped_lammps_m_per_s"] = contact::v_crit_energy(contact::cycle_energy_load_controlled(jk), c0.pair.mu);
     phys["v_stick_undamped_dustcake_m_per_s"] = contact::v_crit_energy(jk.cycle_energy(), c0.pair.mu);
     j["physics_type_1_1"] = phys;
     Json w = Json::array();
@@ -242,8 +242,11 @@ void run_run(const RunCli& o) {
     case lammps::Experiment::release:
     case lammps::Experiment::response:
     case lammps::Experiment::isotropic:
-      // Matched-protocol decks: their analysis belongs to the experiment command that wrote them.
-      j["note"] = "deck of an experiment command with --engine lammps: ran it; that command analyses the output";
+    case lammps::Experiment::deform:
+      // Matched-protocol decks: their analysis belongs to the experiment command that wrote them (rerun it with
+      // --parse-only DIR to analyse a run made here).
+      j["note"] = "deck of an experiment command with --engine lammps: ran it; that command analyses the output "
+                  "(the same command with --parse-only DIR)";
       break;
   }
   if (!csv.empty()) j["csv"] = csv;

@@ -21,6 +21,7 @@ module dustcake_table_mod
   ! Flags (non-negative results of the eval functions)
   integer(c_int), parameter :: DUSTCAKE_FLAG_BELOW_VALID = 1, DUSTCAKE_FLAG_ABOVE_VALID = 2
   integer(c_int), parameter :: DUSTCAKE_FLAG_BELOW_GRID = 4, DUSTCAKE_FLAG_ABOVE_GRID = 8
+  integer(c_int), parameter :: DUSTCAKE_FLAG_LOWER_BOUND = 16, DUSTCAKE_FLAG_UPPER_BOUND = 32
   ! Error codes
   integer(c_int), parameter :: DUSTCAKE_OK = 0, DUSTCAKE_ERR_IO = -1, DUSTCAKE_ERR_SCHEMA = -2
   integer(c_int), parameter :: DUSTCAKE_ERR_SCHEMA_VERSION = -3, DUSTCAKE_ERR_MISSING = -4, DUSTCAKE_ERR_GRID = -5
@@ -33,7 +34,7 @@ module dustcake_table_mod
   integer(c_int32_t), parameter :: DUSTCAKE_INTERP_PCHIP_LINEAR = 2, DUSTCAKE_INTERP_LINEAR = 3
   integer(c_int32_t), parameter :: DUSTCAKE_POLICY_CLAMP = 0, DUSTCAKE_POLICY_EXTRAPOLATE_LOGLOG = 1
   integer(c_int32_t), parameter :: DUSTCAKE_POLICY_INF = 2, DUSTCAKE_POLICY_ERROR = 3
-  integer(c_int), parameter :: DUSTCAKE_TABLE_SCHEMA_MAJOR = 1
+  integer(c_int), parameter :: DUSTCAKE_TABLE_SCHEMA_MAJOR = 2, DUSTCAKE_TABLE_SCHEMA_MAJOR_MIN = 1
 
   !> One quantity inside the flat buffer (dustcake_quantity_view); offsets count doubles from the start.
   type, bind(C) :: dustcake_quantity_view
@@ -104,6 +105,11 @@ module dustcake_table_mod
       real(c_double) :: rho_s
     end function
     function dustcake_table_material(t) bind(C, name="dustcake_table_material") result(s)
+      import :: c_ptr
+      type(c_ptr), value :: t
+      type(c_ptr) :: s
+    end function
+    function dustcake_table_initial_structure(t) bind(C, name="dustcake_table_initial_structure") result(s)
       import :: c_ptr
       type(c_ptr), value :: t
       type(c_ptr) :: s
@@ -254,6 +260,13 @@ contains
     type(c_ptr), intent(in) :: t
     character(len=:), allocatable :: s
     s = c_f_string(dustcake_table_material(t))
+  end function
+
+  !> The initial structure of the simulated samples: "rbd", "bpca", "bcca", or "" when the file records none.
+  function dustcake_table_initial_structure_f(t) result(s)
+    type(c_ptr), intent(in) :: t
+    character(len=:), allocatable :: s
+    s = c_f_string(dustcake_table_initial_structure(t))
   end function
 
   function dustcake_table_generator_f(t) result(s)
