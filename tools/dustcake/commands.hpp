@@ -24,5 +24,6 @@ void setup_wave_aggregate(CLI::App* wave);
 void setup_lammps(CLI::App& app);
 void setup_plot(CLI::App& app);
 void setup_tensile(CLI::App& app);  // cmd_tensile.cpp (experiments)
+void setup_validate(CLI::App& app);  // cmd_validate.cpp (lib/dustcake/validate)
 
 }  // namespace dustcake::cli

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   dustcake::cli::setup_lammps(app);
   dustcake::cli::setup_plot(app);
   dustcake::cli::setup_tensile(app);
+  dustcake::cli::setup_validate(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -67,4 +67,6 @@ DeformRecord EmbeddedEngine::deform(const aggregate::Aggregate& snap, const Defo
   return rec;
 }
 
+DriveRecord EmbeddedEngine::drive(const DrivePlan& plan, const std::string&) { return simulate_drive(plan); }
+
 }  // namespace dustcake::experiments

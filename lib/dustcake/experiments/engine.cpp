@@ -6,6 +6,11 @@
 
 namespace dustcake::experiments {
 
+DriveRecord Engine::drive(const DrivePlan&, const std::string&) {
+  throw Error("the two-grain drive protocol (prescribed paths, experiments/drive.hpp) is not implemented on the " +
+              name() + " engine");
+}
+
 std::vector<std::string> ModelChoice::not_mapped() const {
   std::vector<std::string> v = dropped;
   v.insert(v.end(), use.substituted.begin(), use.substituted.end());

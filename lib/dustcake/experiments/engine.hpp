@@ -21,6 +21,7 @@
 #include "dustcake/experiments/collide.hpp"
 #include "dustcake/experiments/compress.hpp"
 #include "dustcake/experiments/deform.hpp"
+#include "dustcake/experiments/drive.hpp"
 #include "dustcake/experiments/isotropic.hpp"
 #include "dustcake/experiments/vibrate.hpp"
 #include "dustcake/experiments/wave.hpp"
@@ -37,6 +38,8 @@ struct EngineFeatures {
   bool probes = true;             ///< expansion probes on the running periodic compression (--probe-phi)
   bool snapshots = true;          ///< aggregate snapshots of a running compression (--snapshot)
   bool energy_balance = true;     ///< energy bookkeeping (collide energy_balance_error, the vibrate balance)
+  bool resolved_events = true;    ///< contact formation and rupture resolved inside the step (else at the steps)
+  bool two_grain_drive = true;    ///< drive(): two grains along prescribed paths (the checks of `validate`)
 };
 
 /// What an engine runs for a requested contact model.
@@ -112,6 +115,9 @@ class Engine {
   /// shear): the samples until the plan's stop rule.
   virtual DeformRecord deform(const aggregate::Aggregate& periodic_snapshot, const DeformPlan& plan,
                               const std::string& run) = 0;
+  /// Two grains driven along a prescribed path or by a constant force (experiments/drive.hpp; the contact-law
+  /// checks of `dustcake validate`). Default: refused (dustcake::Error saying which engine lacks the protocol).
+  virtual DriveRecord drive(const DrivePlan& plan, const std::string& run);
 };
 
 /// The model to run on `engine` for a request: a sub-model the engine has no form for is refused (InputError

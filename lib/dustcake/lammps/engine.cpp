@@ -22,6 +22,8 @@ experiments::EngineFeatures LammpsEngine::features() const {
   f.probes = false;
   f.snapshots = false;
   f.energy_balance = false;
+  f.resolved_events = false;  // lmp forms and breaks contacts at its steps
+  f.two_grain_drive = false;  // no deck for prescribed two-grain paths (Engine::drive refuses)
   return f;
 }
 
