@@ -612,8 +612,9 @@ void tangential_group(Ctx& c) {
     if (!drive) c.skip("tangential.sliding_onset", no_drive);
     else {
       c.tell("tangential.sliding_onset");
-      // Grain 1 prescribed (no rotation) translated along y: the pointers stay, so the rolling displacement stays
-      // zero and the sliding displacement is the translation to first order in y/d.
+      // Grain 1 prescribed (no rotation) translated along y: the pointers n1 = x, n2 = -x stay, so the rolling
+      // displacement R(n1 + n2) stays zero and the sliding displacement (Wada07: r1 n1 - r2 n2 projected on the
+      // tangent plane) is 2 r0 sin(theta), theta the turn of the line of centres: the translation y times 2 r0/d.
       auto p = bonded();
       const double dt = experiments::engine_timestep(p.grains, p.model, p.dt_fraction, p.materials);
       const double h = pair.xi_slide / 1000, v = h / dt;
@@ -621,16 +622,18 @@ void tangential_group(Ctx& c) {
       const auto rec = c.engine.drive(p, "sliding");
       double y_on = kNaN, F_cap = 0;
       for (std::size_t k = 1; k < rec.t.size(); ++k) {
-        if (std::isnan(y_on) && rec.dissipated[k].sliding > 0) y_on = rec.x[k].y();
+        if (std::isnan(y_on) && rec.dissipated[k].sliding > 0) y_on = 2 * r * rec.x[k].y() / rec.x[k].norm();
         const Vector3d n = rec.x[k].normalized();
         F_cap = std::max(F_cap, (rec.force[k] - rec.force[k].dot(n) * n).norm());
       }
       Check k = c.make("tangential.sliding_onset");
       k.analytic = pair.xi_slide;
       k.simulated = y_on;
-      k.tolerance = h + pair.xi_slide * std::pow(pair.xi_slide / d, 2);
-      k.tolerance_source = "one step of the prescribed travel (xi_s,crit/1000) + the second-order geometry (y/d)^2";
-      k.note = "tangential force at the cap " + num(F_cap) + " N; k_s xi_s,crit (2 r0/d) = " +
+      k.tolerance = h * 2 * r / d;
+      k.tolerance_source = "one step of the prescribed travel h = xi_s,crit/1000, as sliding displacement h 2 r0/d "
+                           "(dissipation is booked at the first step past the threshold)";
+      k.note = "simulated: the sliding displacement 2 r0 sin(theta) at the first step with sliding dissipation; "
+               "tangential force at the cap " + num(F_cap) + " N; k_s xi_s,crit (2 r0/d) = " +
                num(pair.k_s * pair.xi_slide * 2 * r / d) + " N";
       k.decide(std::isfinite(y_on));
       c.add(k);

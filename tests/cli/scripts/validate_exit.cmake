@@ -1,0 +1,10 @@
+# (helper script) `dustcake validate ARGS -o OUT` must exit with EXPECT and write no report.
+separate_arguments(args UNIX_COMMAND "${ARGS}")
+file(REMOVE_RECURSE ${OUT})
+execute_process(COMMAND ${DC} validate ${args} -o ${OUT} RESULT_VARIABLE rc OUTPUT_QUIET ERROR_VARIABLE err)
+if(NOT rc EQUAL EXPECT)
+  message(FATAL_ERROR "exit ${rc}, expected ${EXPECT}: ${err}")
+endif()
+if(EXISTS ${OUT}/report.json)
+  message(FATAL_ERROR "a report was written for bad input")
+endif()
