@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The main job: install dependencies, build, and build the silica-pd08 material table (r0 = 0.6 um) with
-# `dustcake table build` into out/silica-pd08/ (table.h5, table.csv, RECIPE.md, plots).
+# `dustcake table build` into out/silica-pd08/ (table.h5, table.csv, RECIPE.md, plots), then `dustcake validate`
+# (the engine against the closed forms) into out/validate-silica-pd08/.
 # Quality: MAIN_QUALITY=quick (default: 2 seeds x 250 grains, minutes on 2 cores) or standard (5 x 400 to phi 0.62,
 # the quality of the shipped tables, ~25 min on 2 idle cores for silica); threads: MAIN_THREADS (default 2).
 set -euo pipefail
@@ -10,3 +11,6 @@ bash scripts/build.sh
 ./build/bin/dustcake analytic --material silica-pd08
 bash scripts/build-tables.sh --quality "${MAIN_QUALITY:-quick}" --threads "${MAIN_THREADS:-2}" --out-dir out silica-pd08
 ./build/bin/dustcake table show out/silica-pd08/table.h5 --no-plot
+# The engine against the closed forms for the same material (exit 1 if a check fails).
+./build/bin/dustcake validate --quick --material silica-pd08 -o out/validate-silica-pd08
+echo "main job: table in out/silica-pd08/, validation report in out/validate-silica-pd08/report.html"
