@@ -3,7 +3,7 @@
 #
 #   core   io -> core   contact -> io   aggregate -> contact   nbody -> aggregate   experiments -> nbody
 #   lammps -> experiments   tables -> experiments, reader (header-only evaluator)   reader: alone (HDF5 only)
-#   validate -> experiments (the checks of `dustcake validate`, on any Engine)
+#   validate -> experiments, tables (the checks of `dustcake validate` on any Engine; published laws)
 #
 # Each module sees only its own headers and those of the modules it depends on (a per-module include root in
 # the build tree holding links to exactly those folders), so an include against the arrows -- e.g. nbody
@@ -51,7 +51,7 @@ dustcake_module(lammps DEPENDS experiments)
 # tables reads the reader's header-only evaluator and C flag constants (the same PCHIP code as SPH codes).
 dustcake_module(tables DEPENDS experiments HEADERS_FROM reader)
 # validate: the closed forms against the experiments, run on any Engine (`dustcake validate`).
-dustcake_module(validate DEPENDS experiments)
+dustcake_module(validate DEPENDS experiments tables)
 
 add_library(dustcake_modules INTERFACE)
 add_library(dustcake::dustcake ALIAS dustcake_modules)

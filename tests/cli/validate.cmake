@@ -5,6 +5,11 @@ add_test(NAME cli.validate.quick_silica
          COMMAND ${CMAKE_COMMAND} -DDC=${DC} "-DARGS=--quick --material silica-pd08" -DOUT=${CMAKE_BINARY_DIR}/validate-report
                  -DEXPECT_PLOTS=1 -P ${CMAKE_CURRENT_LIST_DIR}/scripts/validate_run.cmake)
 set_tests_properties(cli.validate.quick_silica PROPERTIES LABELS unit TIMEOUT 600)
+# The full suite (adds the aggregate-level comparisons; ~1 min): label validation.
+add_test(NAME cli.validate.full_silica
+         COMMAND ${CMAKE_COMMAND} -DDC=${DC} "-DARGS=--full --material silica-pd08" -DOUT=${CMAKE_BINARY_DIR}/validate-report-full
+                 -DEXPECT_PLOTS=1 -P ${CMAKE_CURRENT_LIST_DIR}/scripts/validate_run.cmake)
+set_tests_properties(cli.validate.full_silica PROPERTIES LABELS validation TIMEOUT 1800)
 # --engine lammps without a LAMMPS binary: every check skipped with the reason, exit 0.
 add_test(NAME cli.validate.lammps_missing
          COMMAND ${CMAKE_COMMAND} -DDC=${DC} "-DARGS=--engine lammps --lmp /nonexistent/lmp --only jkr" -DSTATUS=skipped

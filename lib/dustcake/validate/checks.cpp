@@ -15,6 +15,7 @@
 #include "dustcake/core/error.hpp"
 #include "dustcake/experiments/common.hpp"
 #include "dustcake/experiments/engine.hpp"
+#include "dustcake/tables/laws.hpp"
 #include "dustcake/validate/validate.hpp"
 
 namespace dustcake::validate {
@@ -59,6 +60,10 @@ const std::vector<Spec>& specs() {
       {"lattice.tensile_strength", "bonded periodic sc lattice: tensile strength against Fc / a^2", "Pa"},
       {"full.vcrit_dominik_tielens", "comparison: measured JKR v_crit of equal spheres / the DT97 fit 1.07 gamma^5/6 ...", "m/s", true},
       {"full.chain_amplitude", "comparison: 50-grain chain speed at amplitude 2 delta0 (JKR stiffens) / eq. 4.29", "m/s", true},
+      {"full.compression_kataoka2013", "comparison: isotropic compression of periodic RBD cakes, P at phi = 0.3, against Kataoka et al. 2013", "Pa", true},
+      {"full.compression_tatsuuma2023", "comparison: the same against Tatsuuma et al. 2023", "Pa", true},
+      {"full.compression_omnidirectional", "comparison: the same against the omnidirectional laboratory curve (Guettler et al. 2009 parameters)", "Pa", true},
+      {"full.sound_speed_teiser2007", "comparison: sound speed of the RBD cake (far-end speed, 5e-8 N push) against Teiser 2007", "m/s", true},
   };
   return v;
 }
@@ -258,7 +263,7 @@ void jkr_group(Ctx& c) {
       s.x.push_back(delta[k] / j.delta_c);
       s.y.push_back(F[k] / j.Fc);
     }
-    ps.series = {cf, ap, wd};
+    ps.series = {cf, wd, ap};  // the approach on top: both branches coincide for delta > 0
     cc.figure = ps;
     c.add(cc);
   }
@@ -877,6 +882,103 @@ void full_group(Ctx& c) {
     k.status = Status::comparison;
     k.note = "ratio " + num(k.simulated / k.analytic) + ": JKR stiffens under compression, the speed grows with the "
              "amplitude (PD08)";
+    c.add(k);
+  }
+  // Aggregate level: two laterally periodic RBD cakes (150 grains, seeds 1 and 2) compressed isotropically in a
+  // periodic box at 0.5 m/s (scaled with the radius) to phi = 0.4; P at phi = 0.3 (samples within 0.01) against
+  // the published laws, the spread being the two seeds'.
+  const std::vector<std::string> laws = {"kataoka2013", "tatsuuma2023", "omnidirectional"};
+  bool want_comp = false;
+  for (const auto& l : laws) want_comp = want_comp || c.wanted("full.compression_" + l);
+  const bool want_wave = c.wanted("full.sound_speed_teiser2007");
+  if (!want_comp && !want_wave) return;
+  const double r = c.s.radius, scale = r / 0.6e-6;
+  auto cake = [&](std::uint64_t seed) {
+    aggregate::BuildOptions o;
+    o.kind = aggregate::Kind::rbd;
+    o.grains = 150;
+    o.radius = r;
+    o.material = c.s.material.name;
+    o.periodic = true;
+    o.substrate_width = 5.5e-6 * scale;
+    o.seed = seed;
+    return aggregate::build(o);
+  };
+  if (want_comp) {
+    c.tell("full.compression");
+    const double phi = 0.3;
+    std::vector<double> P;
+    io::PlotSpec ps;
+    ps.title = "isotropic compression of periodic RBD cakes (150 grains) against published laws";
+    ps.xlabel = "filling factor";
+    ps.ylabel = "P [Pa]";
+    ps.logy = true;
+    for (std::uint64_t seed : {1, 2}) {
+      experiments::IsotropicSetup is;
+      is.edge_speed = 0.5 * std::sqrt(scale);
+      is.max_filling_factor = 0.4;
+      is.max_pressure = 1e9;
+      is.model = on_engine(c.engine, nbody::preset_for("default", c.s.material));
+      is.dt_fraction = c.s.dt_fraction;
+      const auto run = c.engine.compress_box(cake(seed), is, experiments::RunControl{}, {}, "rbd" + std::to_string(seed));
+      double sum = 0;
+      int n = 0;
+      io::Series sr{"seed " + std::to_string(seed), {}, {}, {}, {}, true, false, "", false};
+      for (const auto& x : run.result.samples) {
+        if (std::abs(x.filling_factor - phi) < 0.01) {
+          sum += x.pressure;
+          ++n;
+        }
+        sr.x.push_back(x.filling_factor);
+        sr.y.push_back(x.pressure);
+      }
+      ps.series.push_back(sr);
+      P.push_back(n > 0 ? sum / n : kNaN);
+    }
+    const double mean = 0.5 * (P[0] + P[1]);
+    for (const auto& name : laws) {
+      const auto law = tables::laws::law(name, c.s.material, r);
+      io::Series ls{law.name, {}, {}, {}, {}, true, false, "", true};
+      for (int k = 0; k <= 40; ++k) {
+        const double f = 0.12 + 0.28 * k / 40.0;
+        ls.x.push_back(f);
+        ls.y.push_back(law.value(f));
+      }
+      ps.series.push_back(ls);
+    }
+    for (const auto& name : laws) {
+      const std::string cname = "full.compression_" + name;
+      if (!c.wanted(cname)) continue;
+      const auto law = tables::laws::law(name, c.s.material, r);
+      Check k = c.make(cname);
+      k.analytic = law.value(phi);
+      k.simulated = mean;
+      k.status = Status::comparison;
+      k.note = "ratio simulated/law " + num(mean / k.analytic) + "; seeds: " + num(P[0]) + ", " + num(P[1]) +
+               " Pa (spread " + num(std::abs(P[0] - P[1]) / 2) + " Pa); law: " + law.formula + " (" + law.citation +
+               "; stated for phi " + num(law.phi_min) + "-" + num(law.phi_max) + ")" +
+               (phi < law.phi_min || phi > law.phi_max ? "; phi = 0.3 is OUTSIDE the law's stated range" : "");
+      if (name == laws.front()) k.figure = ps;
+      c.add(k);
+    }
+  }
+  if (want_wave) {
+    c.tell("full.sound_speed_teiser2007");
+    const auto agg = cake(1);
+    experiments::WaveSetup ws;
+    ws.force = 5e-8 * scale;  // PD08's weak push, scaled with Fc ~ r0
+    ws.duration = 2e-6 * scale;
+    ws.model = on_engine(c.engine, nbody::preset_for("default", c.s.material));
+    ws.dt_fraction = c.s.dt_fraction;
+    const auto res = experiments::wave(c.engine, agg, ws, "teiser");
+    const auto law = tables::laws::teiser2007_sound_speed(r);
+    Check k = c.make("full.sound_speed_teiser2007");
+    k.analytic = law.value(0.15);
+    k.simulated = res.far_mean_speed;
+    k.status = Status::comparison;
+    k.note = "ratio " + num(res.far_mean_speed / k.analytic) + "; " + std::to_string(res.responded) +
+             " grains responded; " + law.formula + " (" + law.citation + "); PD08: the laboratory lies between the "
+             "weak (5e-8 N) and strong (5e-6 N) push";
     c.add(k);
   }
 }
