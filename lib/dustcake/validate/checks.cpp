@@ -152,6 +152,14 @@ nbody::ModelConfig on_engine(const Engine& e, const nbody::ModelConfig& m) {
   return experiments::choose_model(e, m, {nbody::Kind::normal, nbody::Kind::damping, nbody::Kind::asperity}).config;
 }
 
+/// The paper's model (the `default` preset) as the engine runs it: sub-models it lacks are dropped (listed in
+/// `dropped`), as the experiment commands do for their defaults.
+nbody::ModelConfig default_on_engine(const Engine& e, const Material& m, std::string& dropped) {
+  const auto choice = experiments::choose_model(e, nbody::preset_for("default", m), {});
+  for (const auto& d : choice.not_mapped()) dropped += (dropped.empty() ? "" : "; ") + d;
+  return choice.config;
+}
+
 /// JKR with the Wada springs, no damping, no asperities: the head-on runs (the springs stay unloaded by symmetry)
 /// and the tangential ones.
 nbody::ModelConfig tangential_model() {
@@ -893,6 +901,9 @@ void full_group(Ctx& c) {
   const bool want_wave = c.wanted("full.sound_speed_teiser2007");
   if (!want_comp && !want_wave) return;
   const double r = c.s.radius, scale = r / 0.6e-6;
+  std::string dropped;
+  const nbody::ModelConfig model = default_on_engine(c.engine, c.s.material, dropped);
+  const std::string model_note = dropped.empty() ? "" : "; on this engine: " + dropped;
   auto cake = [&](std::uint64_t seed) {
     aggregate::BuildOptions o;
     o.kind = aggregate::Kind::rbd;
@@ -918,7 +929,7 @@ void full_group(Ctx& c) {
       is.edge_speed = 0.5 * std::sqrt(scale);
       is.max_filling_factor = 0.4;
       is.max_pressure = 1e9;
-      is.model = on_engine(c.engine, nbody::preset_for("default", c.s.material));
+      is.model = model;
       is.dt_fraction = c.s.dt_fraction;
       const auto run = c.engine.compress_box(cake(seed), is, experiments::RunControl{}, {}, "rbd" + std::to_string(seed));
       double sum = 0;
@@ -957,7 +968,8 @@ void full_group(Ctx& c) {
       k.note = "ratio simulated/law " + num(mean / k.analytic) + "; seeds: " + num(P[0]) + ", " + num(P[1]) +
                " Pa (spread " + num(std::abs(P[0] - P[1]) / 2) + " Pa); law: " + law.formula + " (" + law.citation +
                "; stated for phi " + num(law.phi_min) + "-" + num(law.phi_max) + ")" +
-               (phi < law.phi_min || phi > law.phi_max ? "; phi = 0.3 is OUTSIDE the law's stated range" : "");
+               (phi < law.phi_min || phi > law.phi_max ? "; phi = 0.3 is OUTSIDE the law's stated range" : "") +
+               model_note;
       if (name == laws.front()) k.figure = ps;
       c.add(k);
     }
@@ -968,9 +980,15 @@ void full_group(Ctx& c) {
     experiments::WaveSetup ws;
     ws.force = 5e-8 * scale;  // PD08's weak push, scaled with Fc ~ r0
     ws.duration = 2e-6 * scale;
-    ws.model = on_engine(c.engine, nbody::preset_for("default", c.s.material));
+    ws.model = model;
     ws.dt_fraction = c.s.dt_fraction;
-    const auto res = experiments::wave(c.engine, agg, ws, "teiser");
+    experiments::WaveResult res;
+    try {
+      res = experiments::wave(c.engine, agg, ws, "teiser");
+    } catch (const InputError& e) {
+      c.skip("full.sound_speed_teiser2007", std::string("not on this engine: ") + e.what());
+      return;
+    }
     const auto law = tables::laws::teiser2007_sound_speed(r);
     Check k = c.make("full.sound_speed_teiser2007");
     k.analytic = law.value(0.15);
@@ -978,7 +996,7 @@ void full_group(Ctx& c) {
     k.status = Status::comparison;
     k.note = "ratio " + num(res.far_mean_speed / k.analytic) + "; " + std::to_string(res.responded) +
              " grains responded; " + law.formula + " (" + law.citation + "); PD08: the laboratory lies between the "
-             "weak (5e-8 N) and strong (5e-6 N) push";
+             "weak (5e-8 N) and strong (5e-6 N) push" + model_note;
     c.add(k);
   }
 }
