@@ -186,7 +186,17 @@ std::string Report::html() const {
         << html_escape(c.tolerance_source) << "</li>\n";
     if (!c.note.empty()) h << "<li>" << html_escape(c.note) << "</li>\n";
     h << "<li>reproduce: <code>" << html_escape(c.command) << "</code></li></ul>\n";
-    if (c.figure) h << io::render_svg(*c.figure) << "\n";
+    if (c.figure) {
+      // Inline SVGs share one id space: give each plot's clip path its own id.
+      std::string svg = io::render_svg(*c.figure);
+      const std::string id = "plotarea-" + c.name;
+      for (const std::string from : {"id=\"plotarea\"", "url(#plotarea)"}) {
+        const std::string to = from[0] == 'i' ? "id=\"" + id + "\"" : "url(#" + id + ")";
+        for (auto at = svg.find(from); at != std::string::npos; at = svg.find(from, at + to.size()))
+          svg.replace(at, from.size(), to);
+      }
+      h << svg << "\n";
+    }
   }
   h << "</body></html>\n";
   return h.str();
