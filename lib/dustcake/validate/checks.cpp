@@ -100,7 +100,10 @@ struct Ctx {
     c.title = sp.title;
     c.unit = sp.unit;
     c.analytic = c.simulated = c.tolerance = kNaN;
-    c.command = s.command + " --only " + name + " -o validate-" + name;
+    const std::string base = s.command.empty() ? "dustcake validate --material " + s.material.name + " --radius " +
+                                                     format_number(s.radius) + "m"
+                                               : s.command;
+    c.command = base + " --only " + name + " -o validate-" + name;
     return c;
   }
   void add(Check c) {
@@ -333,7 +336,7 @@ struct VcritRun {
 /// Bisection on the engine to `prec`; tolerance: the bisection bracket + the Verlet energy error of the contact
 /// ((omega dt)^2/4 of the pair energy, half of it in v) + on an engine sampling events at its steps the energy of
 /// one step of force jump, 2 Fc v dt / (mu v^2).
-VcritRun vcrit_run(Ctx& c, experiments::CollideSetup cs, double prec, const std::string&) {
+VcritRun vcrit_run(Ctx& c, experiments::CollideSetup cs, double prec) {
   VcritRun out;
   cs.model = on_engine(c.engine, cs.model);
   c.engine.check(cs);
@@ -368,7 +371,7 @@ void sticking_group(Ctx& c) {
     c.tell(name);
     Check k = c.make(name);
     try {
-      const VcritRun v = vcrit_run(c, cs, prec, name);
+      const VcritRun v = vcrit_run(c, cs, prec);
       k.analytic = v.predicted;
       k.simulated = v.cv.v_crit;
       k.tolerance = v.tol_rel * v.predicted;
@@ -428,7 +431,7 @@ void sticking_group(Ctx& c) {
     d.model[nbody::Kind::damping] = "pd08";
     Check k = c.make("sticking.vcrit_asperity_damped");
     try {
-      const VcritRun v = vcrit_run(c, d, prec, k.name);
+      const VcritRun v = vcrit_run(c, d, prec);
       d.model = on_engine(c.engine, d.model);
       // The energy the damping takes out of one impact at v_crit (booked by the engine) bounds how far it can
       // move the threshold: |dv/v| <= E_damp / (2 E_kin).
@@ -868,7 +871,7 @@ void full_group(Ctx& c) {
     cs.model = tangential_model();
     cs.dt_fraction = c.engine.features().resolved_events ? c.s.dt_fraction : c.s.dt_fraction / 10;
     try {
-      const auto v = vcrit_run(c, cs, 1e-3, "dt97");
+      const auto v = vcrit_run(c, cs, 1e-3);
       const auto pair = experiments::collision_pair(cs);
       Check k = c.make("full.vcrit_dominik_tielens");
       k.analytic = contact::v_crit_dominik_tielens(pair.jkr.gamma, pair.jkr.E_star, pair.jkr.R, c.s.material.density);
