@@ -11,7 +11,6 @@
 
 #include "commands.hpp"
 #include "dustcake/core/error.hpp"
-#include "dustcake/lammps/runner.hpp"
 #include "dustcake/validate/validate.hpp"
 #include "engine_options.hpp"
 #include "nbody_options.hpp"
@@ -49,23 +48,15 @@ void run_validate(ValidateOptions& o) {
               format_number(s.radius) + "m" + (o.full ? " --full" : "");
   if (o.dt_fraction != 1.0 / 50.0) s.command += " --dt-fraction " + format_number(o.dt_fraction);
   s.validate();
-  std::unique_ptr<experiments::Engine> engine;
-  if (o.engine.engine == "lammps" && o.engine.parse_only.empty()) {
-    s.command += " --engine lammps";
-    const bool have = o.engine.lmp.empty() ? lammps::find_lmp().has_value() : std::filesystem::exists(o.engine.lmp);
-    if (!have)
-      s.engine_unavailable = "no LAMMPS binary (" + (o.engine.lmp.empty() ? std::string("lmp not on the PATH, "
-                                                                                        "$DUSTCAKE_LMP unset")
-                                                                          : "--lmp " + o.engine.lmp + " missing") +
-                             "): the LAMMPS checks are not run";
-  }
-  if (s.engine_unavailable.empty() && o.engine.engine == "lammps" && o.engine.lammps_dir.empty() &&
-      o.engine.parse_only.empty()) {
-    std::error_code ec;  // the LAMMPS runs go to a fresh DIR/lammps-XXXXXX
+  s.command += o.engine.command_args();
+  if (const auto why = o.engine.unavailable(); !why.empty()) s.engine_unavailable = why + ": its checks are not run";
+  {
+    std::error_code ec;  // the report, and the engine's own runs when it makes files (DIR/<engine>-XXXXXX)
     std::filesystem::create_directories(o.out, ec);
     if (ec) throw IoError("validate: cannot create the report directory " + o.out + ": " + ec.message());
   }
-  if (s.engine_unavailable.empty()) engine = o.engine.make(o.out + "/x", "lammps");
+  std::unique_ptr<experiments::Engine> engine;
+  if (s.engine_unavailable.empty()) engine = o.engine.make(o.out + "/x", o.engine.selected());
   else engine = std::make_unique<experiments::EmbeddedEngine>();  // not run: every check is skipped
   const bool tty = isatty(fileno(stderr)) != 0;
   auto progress = [&](const std::string& what) {
@@ -75,7 +66,7 @@ void run_validate(ValidateOptions& o) {
   if (s.engine_unavailable.empty()) r = validate::run(*engine, s, progress);
   else {
     r = validate::run(*engine, s);
-    r.engine = "lammps";
+    r.engine = o.engine.selected();
   }
   if (tty) std::fprintf(stderr, "\r%60s\r", "");
   validate::write_report(r, o.out);

@@ -4,6 +4,7 @@
 // the one place of the CLI that names an engine: make() turns the options into an experiments::Engine once, and
 // the commands run the same code path on whichever it is (docs/lammps.md, docs/ARCHITECTURE.md "Engines").
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
@@ -39,6 +40,22 @@ struct EngineOptions {
     cmd->add_option("--parse-only", parse_only,
                     "Parse the LAMMPS runs in DIR (the --lammps-dir of a run made elsewhere, e.g. on a cluster) "
                     "through the same analysis, writing and running nothing; implies --engine lammps");
+  }
+
+  /// The selected engine's name ("embedded", "lammps"; --parse-only selects lammps).
+  std::string selected() const { return parse_only.empty() ? engine : std::string("lammps"); }
+
+  /// The options that select a non-default engine, for a command line that reproduces a run ("" or
+  /// " --engine lammps").
+  std::string command_args() const { return selected() == "embedded" ? std::string() : " --engine " + selected(); }
+
+  /// "" when the selected engine can run here; otherwise why not (no LAMMPS binary). --parse-only runs nothing.
+  std::string unavailable() const {
+    if (selected() != "lammps" || !parse_only.empty()) return {};
+    const bool have = lmp.empty() ? lammps::find_lmp().has_value() : std::filesystem::exists(lmp);
+    if (have) return {};
+    return "no LAMMPS binary (" +
+           (lmp.empty() ? std::string("lmp not on the PATH, $DUSTCAKE_LMP unset") : "--lmp " + lmp + " missing") + ")";
   }
 
   /// The engine of the command. `beside` is an output path next to which a fresh LAMMPS directory `stem`-lammps-
