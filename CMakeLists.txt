@@ -14,10 +14,20 @@ option(DUSTCAKE_BUILD_TOOLS "Build the dustcake command-line tool" ON)
 option(DUSTCAKE_BUILD_TESTS "Build the test suite" ON)
 option(DUSTCAKE_BUILD_BENCH "Build the benchmarks (target 'bench')" ON)
 option(DUSTCAKE_WITH_OPENMP "Use OpenMP threads in the N-body engine" ON)
+# Portable by default (x86-64 baseline). ON: -march=native -mtune=native for this machine's vector units
+# (AVX2/FMA on the development machine); the binaries then need a CPU like the build machine's. Floating-point
+# contraction stays off (ISO C++), so the native build computes the same numbers. dustcake_bench prints which.
+option(DUSTCAKE_NATIVE "Build for this machine's CPU (-march=native) instead of the portable baseline" OFF)
 
 # Warnings: on and clean, for our own targets only.
 add_library(dustcake_warnings INTERFACE)
 target_compile_options(dustcake_warnings INTERFACE -Wall -Wextra -Wpedantic)
+if(DUSTCAKE_NATIVE)
+  add_compile_options(-march=native -mtune=native)
+  set(DUSTCAKE_BUILD_FLAVOUR "native")
+else()
+  set(DUSTCAKE_BUILD_FLAVOUR "portable")
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(GSL REQUIRED)

@@ -4,6 +4,7 @@ if(DUSTCAKE_BENCH_SOURCES)
   add_executable(dustcake_bench ${DUSTCAKE_BENCH_SOURCES})
   set_target_properties(dustcake_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
   target_link_libraries(dustcake_bench PRIVATE dustcake::dustcake dustcake_warnings)
+  target_compile_definitions(dustcake_bench PRIVATE DUSTCAKE_BENCH_BUILD="${DUSTCAKE_BUILD_FLAVOUR}")
   add_custom_target(bench COMMAND $<TARGET_FILE:dustcake_bench> DEPENDS dustcake_bench USES_TERMINAL
                     COMMENT "Running dustcake benchmarks")
 endif()

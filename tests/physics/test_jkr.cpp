@@ -229,3 +229,64 @@ TEST_CASE("bad JKR input is refused with the parameter named") {
   CHECK_THROWS_WITH_AS(Jkr::make(0.025, 0.0, 1e10), doctest::Contains("reduced radius"), InputError);
   CHECK_THROWS_WITH_AS(Jkr::make(0.025, 1e-6, std::nan("")), doctest::Contains("effective modulus"), InputError);
 }
+
+namespace {
+// The root of s^4 - p s - R delta in long double (64-bit mantissa), Newton from the double root.
+double root_long(double delta, const Jkr& j, double s0) {
+  const long double p = (2.0L / 3.0L) * j.a0 * std::sqrt(static_cast<long double>(j.a0)), q = static_cast<long double>(j.R) * delta;
+  long double s = s0;
+  for (int it = 0; it < 20; ++it) {
+    const long double df = 4 * s * s * s - p;
+    if (df <= 0) break;
+    s -= (s * s * s * s - p * s - q) / df;
+  }
+  return static_cast<double>(s);
+}
+}  // namespace
+
+TEST_CASE("JkrCurve: warm-started root equals the closed form to round-off along the whole stable branch") {
+  // The engine solves a(delta) each step from the contact's previous s = sqrt(a) (Halley iterations, closed
+  // form near rupture). Against a long-double root, the warm start must be as accurate as the closed form
+  // (4 ulp), from starts as far as a step can move it (1e-2) and farther (0.3). Both are a few ulp
+  // off near x = 0.4, where the root is ill-conditioned (f' small); there they differ by up to 3 ulp.
+  const double eps = std::numeric_limits<double>::epsilon();
+  for (double R : {0.3e-6, 0.6e-6, 0.05e-6}) {
+    const Jkr j = pd08(R);
+    const JkrCurve c = JkrCurve::of(j);
+    double worst_warm = 0, worst_diff = 0;
+    int n = 0;
+    for (double x = x_rupture(); x < 30.0; x *= 1.013) {
+      const double d = overlap_of_radius(x * j.a0, j.a0, j.R);
+      const double s_ref = root_radius_of_overlap(d, j.a0, j.R);
+      CHECK(s_ref * s_ref == radius_of_overlap(d, j.a0, j.R));
+      const double s_exact = root_long(d, j, s_ref);
+      if (x > 1.2 * x_rupture()) CHECK(std::abs(s_ref / s_exact - 1.0) <= 4.0 * eps);
+      for (double f : {1.0, 1.0 + 1e-9, 1.0 - 1e-4, 1.0 + 1e-2, 1.0 - 1e-2, 1.3, 0.7}) {
+        const double s = c.root(d, f * s_ref);
+        const double e = std::abs(s / s_exact - 1.0);
+        if (x > 1.2 * x_rupture()) worst_warm = std::max(worst_warm, e);  // (at the double root both are clamped)
+        worst_diff = std::max(worst_diff, std::abs(s / s_ref - 1.0));
+        ++n;
+      }
+      CHECK(c.root(d, 0.0) == s_ref);  // no start: the closed form
+    }
+    CHECK_MESSAGE(worst_warm <= 4.0 * eps, "R = " << R << ": warm start " << worst_warm / eps << " ulp off");
+    CHECK_MESSAGE(worst_diff <= 8.0 * eps, "R = " << R << ": warm vs closed " << worst_diff / eps << " ulp");
+    CHECK(n > 1400);
+  }
+}
+
+TEST_CASE("force_of_root_radius equals force_of_radius (PD08 eq. 4.13 in s = sqrt(a))") {
+  const Jkr j = pd08(0.3e-6);
+  const JkrCurve c = JkrCurve::of(j);
+  double worst = 0;
+  for (double x = x_rupture(); x < 30.0; x *= 1.02) {
+    const double a = x * j.a0;
+    const double F = force_of_radius(a, j.a0, j.Fc);
+    const double F2 = c.force(std::sqrt(a));
+    // relative to the larger term (F = 0 at x = 1)
+    worst = std::max(worst, std::abs(F2 - F) / (4.0 * j.Fc * std::max(x * x * x, x * std::sqrt(x))));
+  }
+  CHECK_MESSAGE(worst <= 8.0 * std::numeric_limits<double>::epsilon(), "worst " << worst);
+  CHECK_REL(c.force(std::sqrt(j.a0 * x_snap_in())), -8.0 / 9.0 * j.Fc, 1e-14);
+}

@@ -78,11 +78,16 @@ double largest_cubic_root(double q, double r) {
 }  // namespace
 
 double radius_of_overlap(double delta, double a0, double R) {
+  const double s = root_radius_of_overlap(delta, a0, R);
+  return s * s;
+}
+
+double root_radius_of_overlap(double delta, double a0, double R) {
   const double dc = critical_overlap(a0, R);
   const double s_rupt = std::sqrt(a0 * x_rupture());
   if (delta < -dc) {
     // Round-off right at the rupture point is tolerated; anything beyond is outside the stable branch.
-    if (delta >= -dc * (1.0 + 1e-9)) return a0 * x_rupture();
+    if (delta >= -dc * (1.0 + 1e-9)) return std::sqrt(a0 * x_rupture());
     throw DomainError("JKR radius_of_overlap: overlap " + format_number(delta) + " m is beyond rupture (-delta_c = " +
                       format_number(-dc) + " m)");
   }
@@ -107,7 +112,40 @@ double radius_of_overlap(double delta, double a0, double R) {
     s = s_new;
     if (std::abs(step) <= 4e-16 * s) break;
   }
-  return s * s;
+  return s;
+}
+
+JkrCurve JkrCurve::of(const Jkr& j) {
+  JkrCurve c;
+  c.a0 = j.a0;
+  c.R = j.R;
+  c.Fc = j.Fc;
+  const double a0_32 = j.a0 * std::sqrt(j.a0);
+  c.p = (2.0 / 3.0) * a0_32;
+  c.inv_a0_32 = 1.0 / a0_32;
+  // f'(s) = 4 s^3 - p >= p/2 for s^3 >= (3/8) p = a0^(3/2)/4, i.e. x >= 4^(-2/3) = 0.397.
+  c.s_safe = std::sqrt(j.a0 * std::pow(0.25, 2.0 / 3.0));
+  return c;
+}
+
+double JkrCurve::root(double delta, double s) const {
+  // Halley's method on f(s) = s^4 - p s - q (cubic convergence): s -= f f' / (f'^2 - f f''/2). Near the
+  // equilibrium the relative error after a step is ~2 e^3 (e the error before it; at most ~17 e^3 above
+  // s_safe), so a step below 1e-6 s leaves an error below 2e-17 s: then s is converged to round-off. A step
+  // from one time step to the next starts within ~1e-2 and needs two iterations.
+  if (s >= s_safe) {
+    const double q = R * delta;
+    for (int it = 0; it < 4; ++it) {
+      const double s2 = s * s;
+      const double f = s2 * s2 - p * s - q;
+      const double df = 4.0 * s2 * s - p;
+      const double step = f * df / (df * df - 6.0 * f * s2);
+      s -= step;
+      if (!(s >= s_safe)) break;  // left the well-conditioned part (or NaN): closed form
+      if (std::abs(step) <= 1e-6 * s) return s;
+    }
+  }
+  return root_radius_of_overlap(delta, a0, R);
 }
 
 double radius_of_overlap_newton(double delta, double a0, double R, double a_guess) {

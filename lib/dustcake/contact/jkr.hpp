@@ -41,6 +41,14 @@ double doverlap_dradius(double a, double a0, double R);
 double radius_of_overlap(double delta, double a0, double R);
 /// Same with Newton iterations only, from a starting guess a_guess (> 0); used as an independent check.
 double radius_of_overlap_newton(double delta, double a0, double R, double a_guess);
+/// sqrt(a) of radius_of_overlap (which returns its square): the closed form's own variable s = sqrt(a).
+double root_radius_of_overlap(double delta, double a0, double R);
+/// F(a) of force_of_radius in terms of s = sqrt(a): 4 Fc (t^2 - t) with t = x^(3/2) = s^3 / a0^(3/2)
+/// (PD08 eq. 4.13), given inv_a0_32 = a0^(-3/2) [N]. No square root.
+inline double force_of_root_radius(double s, double inv_a0_32, double Fc) {
+  const double t = s * s * s * inv_a0_32;
+  return 4.0 * Fc * (t * t - t);
+}
 
 /// Elastic energy stored along the JKR curve, U(a) = int F d delta, zero at a = 0 [J] (PD08 eq. 4.16):
 /// U = 4 Fc (a0^2/R) [(2/5) x^5 - (2/3) x^(7/2) + (1/6) x^2].
@@ -76,6 +84,24 @@ struct Jkr {
   double loaded_contact_radius(double F) const;
   /// Contact pressure profile p(r) under a contact of radius a (PD08 eq. 4.4) [Pa]; r < a.
   double pressure(double r, double a) const;
+};
+
+/// The JKR curve of one pair in the variable s = sqrt(a), for repeated solves along a trajectory (the N-body
+/// engine): delta(a) = (a0^2/R)[x^2 - (2/3) x^(1/2)] is f(s) = s^4 - p s - R delta = 0 with p = (2/3) a0^(3/2).
+/// `root` solves it by Halley iterations from a nearby start (the contact's previous s), and falls back to the
+/// closed form (root_radius_of_overlap) near the rupture point, where f'(s) -> 0, or when the start is far.
+/// Both converge to the same root within a few ulp (tests/physics/test_jkr.cpp).
+struct JkrCurve {
+  double a0 = 0, R = 0, Fc = 0;
+  double p = 0;          ///< (2/3) a0^(3/2) [m^(3/2)]
+  double inv_a0_32 = 0;  ///< a0^(-3/2) [m^(-3/2)]
+  double s_safe = 0;     ///< below this s (x < 0.4, f' < p/2) the closed form is used [m^(1/2)]
+  static JkrCurve of(const Jkr& j);
+  /// s = sqrt(a) on the stable branch for an overlap delta >= -delta_c, from a start s_start > 0 (e.g. the
+  /// previous step's s); s_start <= 0: the closed form.
+  double root(double delta, double s_start) const;
+  /// F [N] at s (force_of_root_radius).
+  double force(double s) const { return force_of_root_radius(s, inv_a0_32, Fc); }
 };
 
 /// Loaded contact radius a^3 = (3R/4E*)[F + 6 pi gamma R + sqrt((6 pi gamma R)^2 + 12 pi gamma R F)] [m]
