@@ -19,12 +19,9 @@ void store(std::vector<V>& v, int pt, V value) {
 // plastic_work(): models.hpp.
 
 // ---------------------------------------------------------------- normal
-void NormalJkr::precompute(int pt, const contact::PairProperties& p) { store(m_jkr, pt, p.jkr); }
-
-void NormalJkr::evaluate(int pt, double delta, double& a, double& Fn) const {
-  const auto& j = m_jkr[pt];
-  a = contact::radius_of_overlap(delta, j.a0, j.R);
-  Fn = contact::force_of_radius(a, j.a0, j.Fc);
+void NormalJkr::precompute(int pt, const contact::PairProperties& p) {
+  store(m_jkr, pt, p.jkr);
+  m_curve.push_back(contact::JkrCurve::of(p.jkr));
 }
 
 // ---------------------------------------------------------------- damping
@@ -49,22 +46,10 @@ void RollingWada::precompute(int pt, const contact::PairProperties& p) {
   store(m_k, pt, p.k_r);
   m_R.push_back(p.jkr.R);
   m_xi_crit.push_back(p.xi_roll);
+  m_xi_crit2.push_back(std::pow(p.xi_roll * (1.0 - 1e-12), 2));
 }
 
-double RollingWada::energy(int pt, const ContactGeometry&, const ContactState& s) const {
-  return 0.5 * m_k[pt] * displacement(pt, s).squaredNorm();
-}
-
-void RollingWada::compute(int pt, const ContactGeometry&, const ContactState& s, TangentialResult& out) const {
-  // U = 1/2 k_r R^2 |n1 + n2|^2; rotating grain i by d theta changes n1 by d theta x n1, so
-  // dU = k_r R^2 d theta . (n1 x n2) and M1 = -k_r R^2 (n1 x n2) = -M2 (physics.md section 3).
-  const double R = m_R[pt];
-  const Eigen::Vector3d M = -m_k[pt] * R * R * s.n1.cross(s.n2);
-  out.M1 += M;
-  out.M2 -= M;
-}
-
-double RollingWada::plastic_update(int pt, const ContactGeometry& g, ContactState& s) const {
+double RollingWada::update(int pt, const ContactGeometry& g, ContactState& s) const {
   const double R = m_R[pt], xc = m_xi_crit[pt];
   const Eigen::Vector3d u = 0.5 * (s.n1 + s.n2);  // xi = 2 R u
   const double xi = 2.0 * R * u.norm();
@@ -116,35 +101,10 @@ double RollingWada::plastic_update(int pt, const ContactGeometry& g, ContactStat
 void SlidingWada::precompute(int pt, const contact::PairProperties& p) {
   store(m_k, pt, p.k_s);
   m_crit.push_back(p.xi_slide);
+  m_crit2.push_back(std::pow(p.xi_slide * (1.0 - 1e-12), 2));
 }
 
-Eigen::Vector3d SlidingWada::displacement(const ContactGeometry& g, const ContactState& s, double* lever) const {
-  Eigen::Vector3d sv;
-  if (g.flat) {
-    sv = g.x1 + g.r1 * s.n1 - (g.wall_point + s.anchor);
-    if (lever) *lever = 1.0;
-  } else {
-    sv = g.r1 * s.n1 - g.r2 * s.n2;
-    if (lever) *lever = sv.dot(g.n) / g.d;
-  }
-  return sv - sv.dot(g.n) * g.n;
-}
-
-double SlidingWada::energy(int pt, const ContactGeometry& g, const ContactState& s) const {
-  return 0.5 * m_k[pt] * displacement(g, s).squaredNorm();
-}
-
-void SlidingWada::compute(int pt, const ContactGeometry& g, const ContactState& s, TangentialResult& out) const {
-  double lever = 1.0;
-  const Eigen::Vector3d z = displacement(g, s, &lever);
-  const double k = m_k[pt];
-  // Exact gradient of U = 1/2 k_s |zeta|^2 (docs/engine.md): d zeta/d x1 through n = (x2 - x1)/d.
-  out.F1 += -k * lever * z;
-  out.M1 += -k * g.r1 * s.n1.cross(z);
-  if (!g.flat) out.M2 += k * g.r2 * s.n2.cross(z);
-}
-
-double SlidingWada::plastic_update(int pt, const ContactGeometry& g, ContactState& s) const {
+double SlidingWada::update(int pt, const ContactGeometry& g, ContactState& s) const {
   const double xc = m_crit[pt];
   Eigen::Vector3d z = displacement(g, s);
   const double zn = z.norm();
@@ -177,29 +137,6 @@ void TwistingWada::precompute(int pt, const contact::PairProperties& p) {
   m_crit.push_back(p.phi_twist);
 }
 
-void TwistingWada::advance(const ContactGeometry& g, ContactState& s, double dt) const {
-  s.hist[m_offset] += (g.w1 - g.w2).dot(g.n) * dt;
-}
-
-double TwistingWada::energy(int pt, const ContactGeometry&, const ContactState& s) const {
-  const double phi = s.hist[m_offset];
-  return 0.5 * m_k[pt] * phi * phi;
-}
-
-void TwistingWada::compute(int pt, const ContactGeometry& g, const ContactState& s, TangentialResult& out) const {
-  const Eigen::Vector3d M = -m_k[pt] * s.hist[m_offset] * g.n;
-  out.M1 += M;
-  out.M2 -= M;
-}
-
-double TwistingWada::plastic_update(int pt, const ContactGeometry&, ContactState& s) const {
-  double& phi = s.hist[m_offset];
-  const double pc = m_crit[pt];
-  if (std::abs(phi) <= pc) return 0.0;
-  const double x = std::abs(phi);
-  phi = std::copysign(pc, phi);
-  return plastic_work(m_k[pt], pc, x, 0.5 * m_k[pt] * pc * pc);
-}
 
 // ---------------------------------------------------------------- asperity
 void AsperityPd08::precompute(int pt, const contact::PairProperties& p) {

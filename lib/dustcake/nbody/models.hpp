@@ -2,6 +2,10 @@
 // The concrete contact sub-models (registered by keyword in registry.cpp). Each one derives its constants
 // in precompute() from contact::PairProperties, i.e. from the closed-form layer; nothing here re-derives a
 // formula that exists in lib/dustcake/contact/. See docs/engine.md for the model and the equations.
+// The per-step methods are defined here (inline), so that the engine's specialised kernels (kernels.cpp), which
+// call them through the final classes, compile them into one loop; the generic path calls the same code
+// through the base classes. Rare branches (the inelastic updates themselves) live in models.cpp.
+#include <cmath>
 #include <vector>
 
 #include "dustcake/contact/jkr.hpp"
@@ -24,14 +28,28 @@ inline double plastic_work(double k, double x_crit, double x, double E_after) {
 
 /// `jkr`: JKR with hysteresis (PD08 eqs. 4.13, 4.15, 4.16; physics.md section 2). Forms at delta = 0 (snap
 /// onto the stable branch, F = -(8/9) Fc), breaks at delta = -delta_c (F = -(5/9) Fc). a(delta) from
-/// contact::radius_of_overlap, F from contact::force_of_radius, U from contact::Jkr::energy.
+/// contact::radius_of_overlap, F from contact::force_of_radius, U from contact::Jkr::energy. In the engine
+/// (evaluate_contact) a(delta) is contact::JkrCurve::root warm-started from the contact's previous s = sqrt(a),
+/// kept as 1 double of history, and F = contact::force_of_root_radius: the same curve to round-off.
 class NormalJkr final : public NormalModel {
  public:
   std::string_view keyword() const override { return "jkr"; }
+  int history_size() const override { return 1; }
   void precompute(int pt, const contact::PairProperties& p) override;
   double onset_overlap(int) const override { return 0.0; }
   double rupture_overlap(int pt) const override { return -m_jkr[pt].delta_c; }
-  void evaluate(int pt, double delta, double& a, double& Fn) const override;
+  void evaluate(int pt, double delta, double& a, double& Fn) const override {
+    const auto& j = m_jkr[pt];
+    a = contact::radius_of_overlap(delta, j.a0, j.R);
+    Fn = contact::force_of_radius(a, j.a0, j.Fc);
+  }
+  void evaluate_contact(int pt, double delta, double& a, double& Fn, ContactState& st) const override {
+    const auto& c = m_curve[pt];
+    double& s = st.hist[m_offset];
+    s = c.root(delta, s);
+    a = s * s;
+    Fn = c.force(s);
+  }
   double energy(int pt, double delta) const override { return m_jkr[pt].energy(delta); }
   double equilibrium_overlap(int pt) const override { return m_jkr[pt].delta0; }
   double stiffness(int pt) const override { return m_jkr[pt].k_n; }
@@ -39,6 +57,7 @@ class NormalJkr final : public NormalModel {
 
  private:
   std::vector<contact::Jkr> m_jkr;
+  std::vector<contact::JkrCurve> m_curve;
 };
 
 /// `none` damping.
@@ -104,13 +123,29 @@ class RollingWada final : public TangentialModel {
   Kind kind() const override { return Kind::rolling; }
   std::string_view keyword() const override { return "wada"; }
   void precompute(int pt, const contact::PairProperties& p) override;
-  double plastic_update(int pt, const ContactGeometry& g, ContactState& s) const override;
-  void compute(int pt, const ContactGeometry& g, const ContactState& s, TangentialResult& out) const override;
-  double energy(int pt, const ContactGeometry& g, const ContactState& s) const override;
+  double plastic_update(int pt, const ContactGeometry& g, ContactState& s) const override {
+    // |xi| <= xi_crit: nothing to do. Decided on |xi|^2 with a margin, the exact test in update().
+    const Eigen::Vector3d u = 0.5 * (s.n1 + s.n2);
+    const double R2 = 2.0 * m_R[pt];
+    if (R2 * R2 * u.squaredNorm() < m_xi_crit2[pt]) return 0.0;
+    return update(pt, g, s);
+  }
+  void compute(int pt, const ContactGeometry&, const ContactState& s, TangentialResult& out) const override {
+    // U = 1/2 k_r R^2 |n1 + n2|^2; rotating grain i by d theta changes n1 by d theta x n1, so
+    // dU = k_r R^2 d theta . (n1 x n2) and M1 = -k_r R^2 (n1 x n2) = -M2 (physics.md section 3).
+    const double R = m_R[pt];
+    const Eigen::Vector3d M = -m_k[pt] * R * R * s.n1.cross(s.n2);
+    out.M1 += M;
+    out.M2 -= M;
+  }
+  double energy(int pt, const ContactGeometry&, const ContactState& s) const override {
+    return 0.5 * m_k[pt] * displacement(pt, s).squaredNorm();
+  }
   Eigen::Vector3d displacement(int pt, const ContactState& s) const { return m_R[pt] * (s.n1 + s.n2); }
 
  private:
-  std::vector<double> m_k, m_R, m_xi_crit;
+  double update(int pt, const ContactGeometry& g, ContactState& s) const;  // the inelastic update (models.cpp)
+  std::vector<double> m_k, m_R, m_xi_crit, m_xi_crit2;  // m_xi_crit2: (xi_crit (1 - 1e-12))^2
 };
 
 /// `wada` sliding (Wada et al. 2007): zeta = s - (s.n) n with s = r1 n1 - r2 n2; U = 1/2 k_s |zeta|^2,
@@ -123,15 +158,39 @@ class SlidingWada final : public TangentialModel {
   Kind kind() const override { return Kind::sliding; }
   std::string_view keyword() const override { return "wada"; }
   void precompute(int pt, const contact::PairProperties& p) override;
-  double plastic_update(int pt, const ContactGeometry& g, ContactState& s) const override;
-  void compute(int pt, const ContactGeometry& g, const ContactState& s, TangentialResult& out) const override;
-  double energy(int pt, const ContactGeometry& g, const ContactState& s) const override;
+  double plastic_update(int pt, const ContactGeometry& g, ContactState& s) const override {
+    if (displacement(g, s).squaredNorm() < m_crit2[pt]) return 0.0;  // exact test in update()
+    return update(pt, g, s);
+  }
+  void compute(int pt, const ContactGeometry& g, const ContactState& s, TangentialResult& out) const override {
+    double lever = 1.0;
+    const Eigen::Vector3d z = displacement(g, s, &lever);
+    const double k = m_k[pt];
+    // Exact gradient of U = 1/2 k_s |zeta|^2 (docs/engine.md): d zeta/d x1 through n = (x2 - x1)/d.
+    out.F1 += -k * lever * z;
+    out.M1 += -k * g.r1 * s.n1.cross(z);
+    if (!g.flat) out.M2 += k * g.r2 * s.n2.cross(z);
+  }
+  double energy(int pt, const ContactGeometry& g, const ContactState& s) const override {
+    return 0.5 * m_k[pt] * displacement(g, s).squaredNorm();
+  }
   double stiffness(int pt) const override { return m_k[pt]; }
   /// zeta and the lever factor s.n/d (1 for a flat wall).
-  Eigen::Vector3d displacement(const ContactGeometry& g, const ContactState& s, double* lever = nullptr) const;
+  Eigen::Vector3d displacement(const ContactGeometry& g, const ContactState& s, double* lever = nullptr) const {
+    Eigen::Vector3d sv;
+    if (g.flat) {
+      sv = g.x1 + g.r1 * s.n1 - (g.wall_point + s.anchor);
+      if (lever) *lever = 1.0;
+    } else {
+      sv = g.r1 * s.n1 - g.r2 * s.n2;
+      if (lever) *lever = sv.dot(g.n) / g.d;
+    }
+    return sv - sv.dot(g.n) * g.n;
+  }
 
  private:
-  std::vector<double> m_k, m_crit;
+  double update(int pt, const ContactGeometry& g, ContactState& s) const;  // the inelastic update (models.cpp)
+  std::vector<double> m_k, m_crit, m_crit2;  // m_crit2: (xi_s,crit (1 - 1e-12))^2
 };
 
 /// `wada` twisting (Wada et al. 2007): phi integrates the relative spin about n, d phi/dt = (w1 - w2).n;
@@ -144,10 +203,26 @@ class TwistingWada final : public TangentialModel {
   int history_size() const override { return 1; }
   void precompute(int pt, const contact::PairProperties& p) override;
   void init_contact(ContactState& s) const override { s.hist[m_offset] = 0.0; }
-  double plastic_update(int pt, const ContactGeometry& g, ContactState& s) const override;
-  void compute(int pt, const ContactGeometry& g, const ContactState& s, TangentialResult& out) const override;
-  double energy(int pt, const ContactGeometry& g, const ContactState& s) const override;
-  void advance(const ContactGeometry& g, ContactState& s, double dt) const override;
+  double plastic_update(int pt, const ContactGeometry&, ContactState& s) const override {
+    double& phi = s.hist[m_offset];
+    const double pc = m_crit[pt];
+    if (std::abs(phi) <= pc) return 0.0;
+    const double x = std::abs(phi);
+    phi = std::copysign(pc, phi);
+    return plastic_work(m_k[pt], pc, x, 0.5 * m_k[pt] * pc * pc);
+  }
+  void compute(int pt, const ContactGeometry& g, const ContactState& s, TangentialResult& out) const override {
+    const Eigen::Vector3d M = -m_k[pt] * s.hist[m_offset] * g.n;
+    out.M1 += M;
+    out.M2 -= M;
+  }
+  double energy(int pt, const ContactGeometry&, const ContactState& s) const override {
+    const double phi = s.hist[m_offset];
+    return 0.5 * m_k[pt] * phi * phi;
+  }
+  void advance(const ContactGeometry& g, ContactState& s, double dt) const override {
+    s.hist[m_offset] += (g.w1 - g.w2).dot(g.n) * dt;
+  }
   double angle(const ContactState& s) const { return s.hist[m_offset]; }
 
  private:

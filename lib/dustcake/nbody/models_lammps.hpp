@@ -11,30 +11,77 @@
 // relrot = w_i - w_j; the histories are projected into the current tangent plane every step and rescaled to
 // their previous length, then advanced by the relative velocity times dt, then capped at
 // mu F_ncrit, F_ncrit = |F_ne + 2 Fc| (F_ne the elastic normal force, Fc = 3 pi gamma R).
+#include <cmath>
 #include <vector>
 
 #include "dustcake/contact/jkr.hpp"
+#include "dustcake/nbody/models.hpp"
 #include "dustcake/nbody/submodel.hpp"
 
 namespace dustcake::nbody {
 
+// The per-step methods are inline here for the engine's specialised kernels (see models.hpp).
+namespace lammps_detail {
+inline Eigen::Map<Eigen::Vector3d> vec(ContactState& s, int off) { return Eigen::Map<Eigen::Vector3d>(&s.hist[off]); }
+inline Eigen::Map<const Eigen::Vector3d> vec(const ContactState& s, int off) {
+  return Eigen::Map<const Eigen::Vector3d>(&s.hist[off]);
+}
+// LAMMPS's frame update: project the history into the current tangent plane and rescale it to its previous
+// length (pair_granular.cpp 2021, "rotate and update displacements").
+inline void project_rescale(Eigen::Map<Eigen::Vector3d> h, const Eigen::Vector3d& n) {
+  const double mag = h.norm();
+  if (!(mag > 0.0)) return;
+  h -= h.dot(n) * n;
+  const double pm = h.norm();
+  if (pm > 0.0)
+    h *= mag / pm;
+  else
+    h.setZero();
+}
+// Caps |k x| at F_cap: rescales x and returns the booked work k x_crit (|x| - x_crit) (models.hpp).
+template <class V>
+inline double cap_history(V h, double k, double F_cap) {
+  const double x = h.norm();
+  const double xc = F_cap / k;
+  if (!(k * x > F_cap)) return 0.0;
+  h *= xc / x;
+  return plastic_work(k, xc, x, 0.5 * k * xc * xc);
+}
+// F_ncrit = |F_ne + 2 Fc| (LAMMPS 2021 pair_granular.cpp, JKR branch).
+inline double f_ncrit(double fn, double Fc) { return std::abs(fn + 2.0 * Fc); }
+}  // namespace lammps_detail
+
 /// `jkr/lammps-2021`: the JKR curve of `jkr` (contact::radius_of_overlap, contact::force_of_radius,
 /// contact::Jkr::energy), formed only for r < R_i + R_j strictly (delta > 0: onset_overlap is the smallest
 /// positive double) and broken at r > R_i + R_j + delta_p, delta_p = a_p^2/(3R), a_p = a0 4^(-1/3)
-/// (lammps::lammps_pulloff_distance; the load-controlled pull-off point, F = -Fc there).
+/// (lammps::lammps_pulloff_distance; the load-controlled pull-off point, F = -Fc there). In the engine a(delta)
+/// is warm-started as for `jkr` (1 double of history).
 class NormalJkrLammps final : public NormalModel {
  public:
   std::string_view keyword() const override { return "jkr/lammps-2021"; }
+  int history_size() const override { return 1; }
   void precompute(int pt, const contact::PairProperties& p) override;
   double onset_overlap(int) const override;
   double rupture_overlap(int pt) const override { return -m_pulloff[pt]; }
-  void evaluate(int pt, double delta, double& a, double& Fn) const override;
+  void evaluate(int pt, double delta, double& a, double& Fn) const override {
+    const auto& j = m_jkr[pt];
+    a = contact::radius_of_overlap(delta, j.a0, j.R);
+    Fn = contact::force_of_radius(a, j.a0, j.Fc);
+  }
+  void evaluate_contact(int pt, double delta, double& a, double& Fn, ContactState& st) const override {
+    const auto& c = m_curve[pt];
+    double& s = st.hist[m_offset];
+    s = c.root(delta, s);
+    a = s * s;
+    Fn = c.force(s);
+  }
   double energy(int pt, double delta) const override { return m_jkr[pt].energy(delta); }
   double equilibrium_overlap(int pt) const override { return m_jkr[pt].delta0; }
   double stiffness(int pt) const override { return m_jkr[pt].k_n; }
 
  private:
   std::vector<contact::Jkr> m_jkr;
+  std::vector<contact::JkrCurve> m_curve;
   std::vector<double> m_pulloff;
 };
 
@@ -48,13 +95,31 @@ class SlidingLinearHistory final : public TangentialModel {
   std::string_view keyword() const override { return "linear_history"; }
   int history_size() const override { return 3; }
   void precompute(int pt, const contact::PairProperties& p) override;
-  double plastic_update(int pt, const ContactGeometry& g, ContactState& s) const override;
-  void compute(int pt, const ContactGeometry& g, const ContactState& s, TangentialResult& out) const override;
-  double energy(int pt, const ContactGeometry& g, const ContactState& s) const override;
-  void advance(const ContactGeometry& g, ContactState& s, double dt) const override;
+  double plastic_update(int pt, const ContactGeometry& g, ContactState& s) const override {
+    return lammps_detail::cap_history(lammps_detail::vec(s, m_offset), m_k[pt], cap(pt, g.fn));
+  }
+  void compute(int pt, const ContactGeometry& g, const ContactState& s, TangentialResult& out) const override {
+    const Eigen::Vector3d F = -m_k[pt] * lammps_detail::vec(s, m_offset);
+    const double delta = g.flat ? g.r1 - g.d : g.r1 + g.r2 - g.d;
+    const double l1 = g.flat ? g.r1 - delta : g.r1 - 0.5 * delta;
+    out.F1 += F;
+    out.M1 += l1 * g.n.cross(F);
+    if (!g.flat) out.M2 += (g.r2 - 0.5 * delta) * g.n.cross(F);
+  }
+  double energy(int pt, const ContactGeometry&, const ContactState& s) const override {
+    return 0.5 * m_k[pt] * lammps_detail::vec(s, m_offset).squaredNorm();
+  }
+  void advance(const ContactGeometry& g, ContactState& s, double dt) const override {
+    auto h = lammps_detail::vec(s, m_offset);
+    lammps_detail::project_rescale(h, g.n);
+    const Eigen::Vector3d wr = g.flat ? Eigen::Vector3d(g.r1 * g.w1) : Eigen::Vector3d(g.r1 * g.w1 + g.r2 * g.w2);
+    Eigen::Vector3d v = g.v1 - g.v2;
+    v -= v.dot(g.n) * g.n;
+    h += (v + wr.cross(g.n)) * dt;
+  }
   double stiffness(int pt) const override { return m_k[pt]; }
   /// The cap mu_s |F_ne + 2 Fc| [N] at elastic normal force fn.
-  double cap(int pt, double fn) const;
+  double cap(int pt, double fn) const { return m_mu[pt] * lammps_detail::f_ncrit(fn, m_Fc[pt]); }
 
  private:
   std::vector<double> m_k, m_mu, m_Fc;
@@ -69,11 +134,27 @@ class RollingSds final : public TangentialModel {
   std::string_view keyword() const override { return "sds"; }
   int history_size() const override { return 3; }
   void precompute(int pt, const contact::PairProperties& p) override;
-  double plastic_update(int pt, const ContactGeometry& g, ContactState& s) const override;
-  void compute(int pt, const ContactGeometry& g, const ContactState& s, TangentialResult& out) const override;
-  double energy(int pt, const ContactGeometry& g, const ContactState& s) const override;
-  void advance(const ContactGeometry& g, ContactState& s, double dt) const override;
-  double cap(int pt, double fn) const;  ///< mu_roll |F_ne + 2 Fc| [N]
+  double plastic_update(int pt, const ContactGeometry& g, ContactState& s) const override {
+    return lammps_detail::cap_history(lammps_detail::vec(s, m_offset), m_k[pt], cap(pt, g.fn));
+  }
+  void compute(int pt, const ContactGeometry& g, const ContactState& s, TangentialResult& out) const override {
+    const Eigen::Vector3d Fr = -m_k[pt] * lammps_detail::vec(s, m_offset);
+    const Eigen::Vector3d M = m_R[pt] * (-g.n).cross(Fr);
+    out.M1 += M;
+    out.M2 -= M;
+  }
+  double energy(int pt, const ContactGeometry&, const ContactState& s) const override {
+    return 0.5 * m_k[pt] * lammps_detail::vec(s, m_offset).squaredNorm();
+  }
+  void advance(const ContactGeometry& g, ContactState& s, double dt) const override {
+    // The pair type is not passed to advance(); R_eff is recomputed from the radii as LAMMPS does.
+    const double R = g.flat ? g.r1 : g.r1 * g.r2 / (g.r1 + g.r2);
+    auto h = lammps_detail::vec(s, m_offset);
+    lammps_detail::project_rescale(h, g.n);
+    const Eigen::Vector3d nL = -g.n;
+    h += R * (g.w1 - g.w2).cross(nL) * dt;
+  }
+  double cap(int pt, double fn) const { return m_mu[pt] * lammps_detail::f_ncrit(fn, m_Fc[pt]); }  ///< mu_roll |F_ne + 2 Fc| [N]
 
  private:
   std::vector<double> m_k, m_mu, m_Fc, m_R;
@@ -88,11 +169,23 @@ class TwistingSds final : public TangentialModel {
   std::string_view keyword() const override { return "sds"; }
   int history_size() const override { return 1; }
   void precompute(int pt, const contact::PairProperties& p) override;
-  double plastic_update(int pt, const ContactGeometry& g, ContactState& s) const override;
-  void compute(int pt, const ContactGeometry& g, const ContactState& s, TangentialResult& out) const override;
-  double energy(int pt, const ContactGeometry& g, const ContactState& s) const override;
-  void advance(const ContactGeometry& g, ContactState& s, double dt) const override;
-  double cap(int pt, double fn) const;  ///< mu_twist |F_ne + 2 Fc| [N m]
+  double plastic_update(int pt, const ContactGeometry& g, ContactState& s) const override {
+    Eigen::Map<Eigen::Matrix<double, 1, 1>> phi(&s.hist[m_offset]);
+    return lammps_detail::cap_history(phi, m_k[pt], cap(pt, g.fn));
+  }
+  void compute(int pt, const ContactGeometry& g, const ContactState& s, TangentialResult& out) const override {
+    const Eigen::Vector3d M = -m_k[pt] * s.hist[m_offset] * (-g.n);
+    out.M1 += M;
+    out.M2 -= M;
+  }
+  double energy(int pt, const ContactGeometry&, const ContactState& s) const override {
+    const double phi = s.hist[m_offset];
+    return 0.5 * m_k[pt] * phi * phi;
+  }
+  void advance(const ContactGeometry& g, ContactState& s, double dt) const override {
+    s.hist[m_offset] += (g.w1 - g.w2).dot(-g.n) * dt;
+  }
+  double cap(int pt, double fn) const { return m_mu[pt] * lammps_detail::f_ncrit(fn, m_Fc[pt]); }  ///< mu_twist |F_ne + 2 Fc| [N m]
 
  private:
   std::vector<double> m_k, m_mu, m_Fc;

@@ -1,8 +1,17 @@
 // System members for periodic boundaries (periodic.hpp).
+#include <algorithm>
+
 #include "dustcake/core/error.hpp"
+#include "dustcake/nbody/omp.hpp"
 #include "dustcake/nbody/system.hpp"
 
 namespace dustcake::nbody {
+
+namespace {
+// The virial is summed per block of this many grains or contacts, then over the blocks in order, so that it
+// does not depend on the number of threads.
+constexpr std::size_t kVirialBlock = 1024;
+}  // namespace
 
 void System::set_periodic_box(const PeriodicBox& b) {
   for (int k = 0; k < 3; ++k)
@@ -22,28 +31,65 @@ void System::scale_periodic_box(double factor) {
     const int d = static_cast<int>(k);
     m_box.lo[d] = c[d] + factor * (m_box.lo[d] - c[d]);
     m_box.hi[d] = c[d] + factor * (m_box.hi[d] - c[d]);
-    for (auto& x : m_x) x[d] = c[d] + factor * (x[d] - c[d]);
   }
-  for (auto& x : m_x) x = m_box.wrap(x);
+  // Positions remapped and wrapped; the displacement since the last neighbour build, in the same pass.
   // The candidate list is refreshed by the usual displacement check (m_x_build is not remapped, so the affine
   // displacement counts), and at once if the shrink alone could bring new pairs into range. An expansion
   // (factor > 1) only moves pairs apart, so it cannot bring a pair into range: the displacement check of the
   // next step() (which includes the affine part, conservatively) is enough (expansion probes, isotropic.hpp).
-  if (m_ready && factor < 1.0) {
-    double max_d2 = 0;
-    for (std::size_t i = 0; i < size(); ++i) max_d2 = std::max(max_d2, m_box.min_image(m_x[i] - m_x_build[i]).squaredNorm());
-    if (max_d2 > 0.25 * m_skin * m_skin) rebuild_neighbors();
-  }
+  const long n = static_cast<long>(size());
+  const bool check = m_ready && factor < 1.0;
+  const std::array<bool, 3> per = m_box.periodic;
+  const int T = threads_for(static_cast<std::size_t>(n));
+  std::vector<double> d2(static_cast<std::size_t>(T), 0.0);
+  team(T, [&](int t, int nt) {
+    const auto [b, e] = slice(static_cast<std::size_t>(n), t, nt);
+    double m = 0;
+    for (std::size_t i = b; i < e; ++i) {
+      Eigen::Vector3d& x = m_x[i];
+      for (int k = 0; k < 3; ++k)
+        if (per[static_cast<std::size_t>(k)]) x[k] = c[k] + factor * (x[k] - c[k]);
+      x = m_box.wrap(x);
+      if (check) m = std::max(m, m_box.min_image(x - m_x_build[i]).squaredNorm());
+    }
+    d2[static_cast<std::size_t>(t)] = m;
+  });
+  double max_d2 = 0;
+  for (double m : d2) max_d2 = std::max(max_d2, m);
+  m_view_valid = false;
+  if (check && max_d2 > 0.25 * m_skin * m_skin) rebuild_neighbors();
 }
 
 double System::virial_pressure() const {
-  double s = 0;
-  for (std::size_t i = 0; i < size(); ++i)
-    if (m_invm[i] > 0.0) s += m_m[i] * m_v[i].squaredNorm();
-  for (const auto& c : m_contacts)
-    if (!c.wall()) s += -separation(c.i, c.j).dot(c.F1);  // r_ij . F_ij with r_ij = x_i - x_j, F1 on i
   const double V = m_box.any() ? m_box.volume() : 0.0;
   if (!(V > 0.0)) throw Error("virial pressure: no periodic box (volume undefined)");
+  const std::size_t n = size(), nc = m_hc.size();
+  const long nbg = static_cast<long>((n + kVirialBlock - 1) / kVirialBlock);
+  const long nbc = static_cast<long>((nc + kVirialBlock - 1) / kVirialBlock);
+  std::vector<double> part(static_cast<std::size_t>(nbg + nbc), 0.0);
+  const int T = threads_for(n + nc);
+  team(T, [&](int t, int nt) {
+    const auto [gb, ge] = slice(static_cast<std::size_t>(nbg), t, nt);
+    for (std::size_t b = gb; b < ge; ++b) {
+      double s = 0;
+      const std::size_t e = std::min(n, (b + 1) * kVirialBlock);
+      for (std::size_t i = b * kVirialBlock; i < e; ++i)
+        if (m_invm[i] > 0.0) s += m_m[i] * m_v[i].squaredNorm();
+      part[b] = s;
+    }
+    const auto [cb, ce] = slice(static_cast<std::size_t>(nbc), t, nt);
+    for (std::size_t b = cb; b < ce; ++b) {
+      double s = 0;
+      const std::size_t e = std::min(nc, (b + 1) * kVirialBlock);
+      for (std::size_t k = b * kVirialBlock; k < e; ++k) {
+        const HotContact& c = m_hc[k];
+        if (c.j >= 0) s += -separation(c.i, c.j).dot(m_out[k].F1);  // r_ij . F_ij with r_ij = x_i - x_j, F1 on i
+      }
+      part[static_cast<std::size_t>(nbg) + b] = s;
+    }
+  });
+  double s = 0;
+  for (double p : part) s += p;
   return s / (3.0 * V);
 }
 

@@ -11,6 +11,7 @@
 #include "dustcake/nbody/registry.hpp"
 
 #include "dustcake/core/error.hpp"
+#include "dustcake/nbody/kernels.hpp"
 #include "dustcake/nbody/models.hpp"
 #include "dustcake/nbody/models_lammps.hpp"
 
@@ -144,13 +145,16 @@ ContactModel::ContactModel(const ModelConfig& cfg) : m_cfg(cfg) {
   m_sliding = create_as<TangentialModel>(Kind::sliding, cfg.sliding, cfg);
   m_twisting = create_as<TangentialModel>(Kind::twisting, cfg.twisting, cfg);
   m_asperity = create_as<AsperityModel>(Kind::asperity, cfg.asperity, cfg);
+  // History offsets in this order; the normal model's (a solver's warm start, not physics) comes last, so the
+  // tangential histories keep the offsets that checkpoints written without it have.
   int off = 0;
-  for (SubModel* s : {static_cast<SubModel*>(m_normal.get()), static_cast<SubModel*>(m_damping.get()),
-                      static_cast<SubModel*>(m_rolling.get()), static_cast<SubModel*>(m_sliding.get()),
-                      static_cast<SubModel*>(m_twisting.get()), static_cast<SubModel*>(m_asperity.get())}) {
+  for (SubModel* s : {static_cast<SubModel*>(m_damping.get()), static_cast<SubModel*>(m_rolling.get()),
+                      static_cast<SubModel*>(m_sliding.get()), static_cast<SubModel*>(m_twisting.get()),
+                      static_cast<SubModel*>(m_asperity.get()), static_cast<SubModel*>(m_normal.get())}) {
     s->set_history_offset(off);
     off += s->history_size();
   }
+  m_history_size = off;
   if (off > kMaxHistory) throw Error("contact model: sub-models need " + std::to_string(off) + " history doubles (max " +
                                      std::to_string(kMaxHistory) + ")");
 }
@@ -175,6 +179,39 @@ void ContactModel::init_contact(ContactState& s) const {
   m_sliding->init_contact(s);
   m_twisting->init_contact(s);
   m_asperity->init_contact(s);
+}
+
+// ------------------------------------------------------------------------------------------- force kernels
+// Sub-model combinations with a specialised (devirtualised) force kernel in the engine (kernels.hpp); every
+// other combination runs the generic path, which computes the same numbers.
+namespace {
+struct KernelRow {
+  const char *normal, *damping, *rolling, *sliding, *twisting;
+  ForceKernel kernel;
+};
+constexpr KernelRow kKernels[] = {
+    {"jkr", "none", "wada", "wada", "wada", ForceKernel::jkr_wada},
+    {"jkr", "pd08", "wada", "wada", "wada", ForceKernel::jkr_pd08_wada},
+    {"jkr/lammps-2021", "pd08", "sds", "linear_history", "sds", ForceKernel::lammps_2021},
+};
+}  // namespace
+
+ForceKernel force_kernel(const ModelConfig& c) {
+  for (const auto& r : kKernels)
+    if (c.normal == r.normal && c.damping == r.damping && c.rolling == r.rolling && c.sliding == r.sliding &&
+        c.twisting == r.twisting)
+      return r.kernel;
+  return ForceKernel::generic;
+}
+
+std::string_view to_string(ForceKernel k) {
+  switch (k) {
+    case ForceKernel::generic: return "generic";
+    case ForceKernel::jkr_wada: return "jkr+wada";
+    case ForceKernel::jkr_pd08_wada: return "jkr+pd08+wada";
+    case ForceKernel::lammps_2021: return "lammps-2021";
+  }
+  return "?";
 }
 
 std::string ContactModel::describe() const {

@@ -72,6 +72,8 @@ class ContactModel {
   const AsperityModel& asperity() const { return *m_asperity; }
   /// Initialises the sub-model history of a new contact.
   void init_contact(ContactState& s) const;
+  /// History doubles all sub-models use together (the engine stores this many per contact).
+  int history_size() const { return m_history_size; }
   /// "normal=jkr damping=none ..." for provenance.
   std::string describe() const;
 
@@ -82,6 +84,7 @@ class ContactModel {
   std::unique_ptr<TangentialModel> m_rolling, m_sliding, m_twisting;
   std::unique_ptr<AsperityModel> m_asperity;
   std::vector<contact::PairProperties> m_pairs;
+  int m_history_size = 0;
 };
 
 }  // namespace dustcake::nbody

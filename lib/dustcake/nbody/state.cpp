@@ -26,7 +26,7 @@ SystemState System::save_state() const {
   st.x_build = m_x_build;
   st.prescribed.resize(size());
   for (std::size_t i = 0; i < size(); ++i) st.prescribed[i] = m_invm[i] == 0.0 ? 1 : 0;
-  st.contacts = m_contacts;
+  st.contacts = contacts();
   st.walls = m_walls;
   st.box = m_box;
   for (auto& w : st.walls) w.history.clear();
@@ -69,9 +69,9 @@ void System::restore_state(const SystemState& st) {
   m_F = st.F;
   m_T = st.T;
   m_Fext = st.F_ext;
-  m_has_ext = false;
-  for (const auto& f : m_Fext)
-    if (f.squaredNorm() > 0.0) m_has_ext = true;
+  m_ext_grains.clear();
+  for (std::size_t i = 0; i < n; ++i)
+    if (m_Fext[i].squaredNorm() > 0.0) m_ext_grains.push_back(static_cast<int>(i));
   for (std::size_t i = 0; i < n; ++i) {
     if (st.prescribed[i]) {
       m_invm[i] = 0.0;
@@ -81,7 +81,8 @@ void System::restore_state(const SystemState& st) {
       m_invI[i] = 1.0 / m_I[i];
     }
   }
-  m_contacts.clear();
+  std::vector<Contact> contacts;
+  contacts.reserve(st.contacts.size());
   for (const auto& r : st.contacts) {
     if (r.i < 0 || r.i >= static_cast<int>(n) || r.j >= static_cast<int>(n) ||
         (r.j < 0 && -1 - r.j >= static_cast<int>(m_walls.size())))
@@ -91,8 +92,10 @@ void System::restore_state(const SystemState& st) {
     c.pt = r.j >= 0 ? pair_type(r.i, r.j) : wall_pair_type(r.i, -1 - r.j);
     c.cand = -1;  // set by rebuild_neighbors below
     if (c.wall()) m_wall_in_contact[c.wall_index()][c.i] = 1;
-    m_contacts.push_back(c);
+    contacts.push_back(c);
   }
+  m_view_out = false;
+  import_contacts(contacts);
   // The candidate list exactly as it was built (from the positions of the last build).
   const std::vector<Eigen::Vector3d> x_now = m_x;
   m_x = st.x_build;
@@ -101,6 +104,7 @@ void System::restore_state(const SystemState& st) {
   m_rebuilds = st.rebuilds;
   m_pending.clear();
   m_adj_valid = false;  // per-grain contact lists: rebuilt from the restored contacts
+  m_bsum_valid = false;
   m_ready = true;
 }
 

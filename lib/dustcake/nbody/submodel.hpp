@@ -90,6 +90,13 @@ class NormalModel : public SubModel {
   virtual double rupture_overlap(int pt) const = 0;
   /// Contact radius a(delta) [m] and force Fn(delta) [N] on the stable branch (delta >= rupture_overlap).
   virtual void evaluate(int pt, double delta, double& a, double& Fn) const = 0;
+  /// evaluate() for the contact with state `s`: a model may keep a warm start for its solver in its history
+  /// (history_size() doubles at history_offset(); zeros = none yet) and update it. The same a and Fn as
+  /// evaluate() to round-off. Default: evaluate().
+  virtual void evaluate_contact(int pt, double delta, double& a, double& Fn, ContactState& s) const {
+    (void)s;
+    evaluate(pt, delta, a, Fn);
+  }
   /// Elastic energy U(delta) [J] (zero for a = 0), so that dU/d delta = Fn.
   virtual double energy(int pt, double delta) const = 0;
   /// Equilibrium overlap (Fn = 0) [m], and the stiffness there [N/m] (for the time step).
@@ -106,6 +113,10 @@ class DampingModel : public SubModel {
 };
 
 /// Rolling, sliding or twisting spring with an inelastic (pointer-update) limit.
+/// Velocities (g.v1, g.v2, and g.w1, g.w2) may enter only through advance(): plastic_update() and compute()
+/// see the pointers, the history and the geometry at the current positions. (The engine relies on it: a rupture
+/// in the step changes the velocities of its grains after their other contacts were evaluated, and only the
+/// damping force of those contacts is re-evaluated.)
 class TangentialModel : public SubModel {
  public:
   /// Inelastic update beyond the critical displacement (modifies the state); returns the energy

@@ -13,9 +13,14 @@ namespace dustcake::nbody {
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
-// Below this many grains/contacts a loop runs serially: thread start-up would cost more than the work.
-constexpr long kParallelMin = 4096;
-}
+// Below this many items a phase runs on one thread: waking a team would cost more than the work (a barrier
+// is ~1 us, a grain's kick and drift ~10 ns, a contact's evaluation ~50 ns).
+constexpr std::size_t kGrainsParallelMin = 4096;
+// Dissipation is summed per block of this many contacts (then the blocks in order): thread-count independent.
+constexpr std::size_t kBlock = 256;
+// Dense (species, species) -> pair-type table up to this many species (else the map).
+constexpr int kDenseSpecies = 64;
+}  // namespace
 
 Eigen::Vector3d rotate(const Eigen::Vector3d& v, const Eigen::Vector3d& theta) {
   const double ang = theta.norm();
@@ -24,6 +29,8 @@ Eigen::Vector3d rotate(const Eigen::Vector3d& v, const Eigen::Vector3d& theta) {
   const double c = std::cos(ang), s = std::sin(ang);
   return v * c + k.cross(v) * s + k * (k.dot(v) * (1.0 - c));
 }
+
+int System::threads_for(std::size_t items) const { return team_size(items, kGrainsParallelMin); }
 
 // ------------------------------------------------------------------------------------------- set-up
 System::System(const aggregate::Aggregate& agg, std::vector<Material> materials, const EngineOptions& opt)
@@ -49,6 +56,8 @@ void System::init_from(const aggregate::Aggregate& agg) {
   if (agg.radius.size() != n || agg.material.size() != n)
     throw InputError("aggregate", std::to_string(n) + " positions", "as many radii and material indices");
   for (auto& m : m_materials) m.validate();
+  m_H = m_model.history_size();
+  select_kernel();
   m_x = agg.position;
   if (agg.any_periodic()) {  // periodic aggregate: the engine uses its box (periodic.hpp)
     m_box.lo = agg.box_lo;
@@ -60,6 +69,7 @@ void System::init_from(const aggregate::Aggregate& agg) {
   m_mat = agg.material;
   m_v.assign(n, Eigen::Vector3d::Zero());
   m_w = m_F = m_T = m_Fext = m_v_sync = m_v;
+  m_q.assign(n, Eigen::Vector4d(1.0, 0.0, 0.0, 0.0));
   m_m.resize(n);
   m_I.resize(n);
   m_invm.resize(n);
@@ -81,14 +91,19 @@ void System::init_from(const aggregate::Aggregate& agg) {
       throw InputError("aggregate contact", std::to_string(i) + "-" + std::to_string(j), "two distinct grain indices");
     form_contact(std::min(i, j), std::max(i, j), -1, true);
   }
-  std::sort(m_contacts.begin(), m_contacts.end(),
-            [](const Contact& a, const Contact& b) { return std::tie(a.i, a.j) < std::tie(b.i, b.j); });
+  // Contacts in (i, j) order.
+  std::vector<Contact> v;
+  v.reserve(m_hc.size());
+  for (std::size_t k = 0; k < m_hc.size(); ++k) v.push_back(contact_record(k));
+  std::sort(v.begin(), v.end(), [](const Contact& a, const Contact& b) { return std::tie(a.i, a.j) < std::tie(b.i, b.j); });
+  import_contacts(v);
 }
 
 int System::species_of(int material, double radius) {
   for (std::size_t s = 0; s < m_species_def.size(); ++s)
     if (m_species_def[s].first == material && m_species_def[s].second == radius) return static_cast<int>(s);
   m_species_def.emplace_back(material, radius);
+  m_pt_table.clear();  // resized on demand
   return static_cast<int>(m_species_def.size()) - 1;
 }
 
@@ -107,6 +122,7 @@ int System::add_wall(const Wall& w) {
   ww.normal /= nn;
   m_walls.push_back(ww);
   m_wall_in_contact.emplace_back(size(), 0);
+  if (m_anchor.size() != m_hc.size()) m_anchor.assign(m_hc.size(), Eigen::Vector3d::Zero());
   m_ready = false;
   return static_cast<int>(m_walls.size()) - 1;
 }
@@ -116,6 +132,7 @@ void System::set_prescribed(int i, const Eigen::Vector3d& v) {
   m_invI[i] = 0.0;
   m_v[i] = v;
   m_w[i].setZero();
+  m_adj_valid = false;  // the list of contacts with prescribed grains
 }
 
 void System::set_position(int i, const Eigen::Vector3d& x) {
@@ -125,19 +142,36 @@ void System::set_position(int i, const Eigen::Vector3d& x) {
 
 void System::set_external_force(int i, const Eigen::Vector3d& f) {
   m_Fext[i] = f;
-  if (f.squaredNorm() > 0.0) m_has_ext = true;
+  const auto it = std::lower_bound(m_ext_grains.begin(), m_ext_grains.end(), i);
+  const bool listed = it != m_ext_grains.end() && *it == i;
+  if (f.squaredNorm() > 0.0 && !listed) m_ext_grains.insert(it, i);
+  // (a force set back to zero stays listed: its work is then exactly zero)
 }
 
 int System::pair_type(int i, int j) {
   int si = m_species[i], sj = m_species[j];
   if (si > sj) std::swap(si, sj);
+  const int S = static_cast<int>(m_species_def.size());
+  const bool dense = S <= kDenseSpecies;
+  if (dense) {
+    if (m_pt_table.size() != static_cast<std::size_t>(S * S)) m_pt_table.assign(static_cast<std::size_t>(S * S), -1);
+    const int pt = m_pt_table[static_cast<std::size_t>(si * S + sj)];
+    if (pt >= 0) return pt;
+  }
+  int pt;
   auto it = m_pair_type.find({si, sj});
-  if (it != m_pair_type.end()) return it->second;
-  const auto& [mi, ri] = m_species_def[si];
-  const auto& [mj, rj] = m_species_def[sj];
-  const int pt = m_model.add_pair_type(
-      contact::pair_properties(m_materials[mi], ri, m_materials[mj], rj, m_opt.model.pair_options));
-  m_pair_type[{si, sj}] = pt;
+  if (it != m_pair_type.end()) {
+    pt = it->second;
+  } else {
+    const auto& [mi, ri] = m_species_def[si];
+    const auto& [mj, rj] = m_species_def[sj];
+    pt = m_model.add_pair_type(
+        contact::pair_properties(m_materials[mi], ri, m_materials[mj], rj, m_opt.model.pair_options));
+    m_onset.push_back(m_model.normal().onset_overlap(pt));
+    m_rupt.push_back(m_model.normal().rupture_overlap(pt));
+    m_pair_type[{si, sj}] = pt;
+  }
+  if (dense) m_pt_table[static_cast<std::size_t>(si * S + sj)] = pt;
   return pt;
 }
 
@@ -148,6 +182,8 @@ int System::wall_pair_type(int i, int w) {
   const auto& [mi, ri] = m_species_def[s];
   const int pt = m_model.add_pair_type(contact::pair_properties(m_materials[mi], ri, m_materials[wm], kInf,
                                                                 m_opt.model.pair_options));
+  m_onset.push_back(m_model.normal().onset_overlap(pt));
+  m_rupt.push_back(m_model.normal().rupture_overlap(pt));
   m_wall_pair_type[{s, wm}] = pt;
   return pt;
 }
@@ -195,6 +231,7 @@ void System::compute_time_step() {
 }
 
 void System::finalize_setup() {
+  sync_view();
   if (m_opt.skin > 0.0) {
     m_skin = m_opt.skin;
   } else {
@@ -226,7 +263,7 @@ void System::finalize_setup() {
       }
     }
   m_ready = true;
-  compute_forces();
+  contact_pass(0.0);
   reduce_forces(0.0);
 }
 
@@ -235,15 +272,18 @@ void System::refresh_forces() {
     finalize_setup();
     return;
   }
-  compute_forces();
+  sync_view();
+  contact_pass(0.0);
   reduce_forces(0.0);
 }
 
 void System::rebuild_neighbors() {
   m_cand = m_box.any() ? find_pairs_periodic(m_x, m_r, m_skin, m_box) : find_pairs(m_x, m_r, m_skin);
   m_cand_in_contact.assign(m_cand.size(), 0);
-  for (auto& c : m_contacts) {
-    if (c.wall()) continue;
+  m_cand_pt.resize(m_cand.size());
+  for (std::size_t k = 0; k < m_cand.size(); ++k) m_cand_pt[k] = pair_type(m_cand[k].first, m_cand[k].second);
+  for (auto& c : m_hc) {
+    if (c.j < 0) continue;
     auto it = std::lower_bound(m_cand.begin(), m_cand.end(), std::make_pair(c.i, c.j));
     if (it == m_cand.end() || *it != std::make_pair(c.i, c.j))
       throw Error("neighbour list: contact " + std::to_string(c.i) + "-" + std::to_string(c.j) +
@@ -253,6 +293,142 @@ void System::rebuild_neighbors() {
   }
   m_x_build = m_x;
   ++m_rebuilds;
+  m_view_valid = false;
+}
+
+// ------------------------------------------------------------------------------------------- contacts
+Contact System::contact_record(std::size_t k) const {
+  const HotContact& h = m_hc[k];
+  const ContactCache& cc = m_cc[k];
+  const ContactOut& o = m_out[k];
+  Contact c;
+  c.i = h.i;
+  c.j = h.j;
+  c.pt = h.pt;
+  c.cand = h.cand;
+  c.s = state_of(k);
+  c.asperity_taken = m_asp_taken[k] != 0;
+  c.delta = cc.delta;
+  c.a = cc.a;
+  c.fn_el = cc.fn_el;
+  c.fn_damp = cc.fn_damp;
+  if (h.pt >= 0) overlap_of(k, &c.n);
+  c.F1 = o.F1;
+  c.M1 = o.M1;
+  c.M2 = o.M2;
+  c.d_roll = cc.d_roll;
+  c.d_slide = cc.d_slide;
+  c.d_twist = cc.d_twist;
+  c.p_damp = cc.p_damp;
+  c.Ft = cc.Ft;
+  c.u_roll = cc.u_roll;
+  c.u_slide = cc.u_slide;
+  c.u_twist = cc.u_twist;
+  return c;
+}
+
+ContactState System::state_of(std::size_t k) const {
+  ContactState s;
+  s.n1 = m_hc[k].n1;
+  s.n2 = m_hc[k].n2;
+  if (!m_anchor.empty()) s.anchor = m_anchor[k];
+  for (int q = 0; q < m_H; ++q) s.hist[static_cast<std::size_t>(q)] = m_hist[k * static_cast<std::size_t>(m_H) + q];
+  return s;
+}
+
+void System::append_contact(const Contact& c) {
+  m_hc.push_back(HotContact{c.i, c.j, c.pt, c.cand, c.s.n1, c.s.n2});
+  for (int q = 0; q < m_H; ++q) m_hist.push_back(c.s.hist[static_cast<std::size_t>(q)]);
+  m_out.push_back(ContactOut{c.F1, c.M1, c.M2});
+  ContactCache cc;
+  cc.delta = c.delta;
+  cc.fn_el = c.fn_el;
+  cc.Ft = c.Ft;
+  cc.u_roll = c.u_roll;
+  cc.u_slide = c.u_slide;
+  cc.u_twist = c.u_twist;
+  cc.a = c.a;
+  cc.fn_damp = c.fn_damp;
+  cc.p_damp = c.p_damp;
+  cc.d_roll = c.d_roll;
+  cc.d_slide = c.d_slide;
+  cc.d_twist = c.d_twist;
+  m_cc.push_back(cc);
+  if (!m_walls.empty() || c.wall()) {
+    if (m_anchor.size() + 1 != m_hc.size()) m_anchor.resize(m_hc.size() - 1, Eigen::Vector3d::Zero());
+    m_anchor.push_back(c.s.anchor);
+  }
+  m_asp_taken.push_back(c.asperity_taken ? 1 : 0);
+  m_adj_valid = false;
+  m_view_valid = false;
+  m_bsum_valid = false;
+}
+
+void System::import_contacts(const std::vector<Contact>& v) {
+  m_hc.clear();
+  m_hist.clear();
+  m_out.clear();
+  m_cc.clear();
+  m_anchor.clear();
+  m_asp_taken.clear();
+  m_hc.reserve(v.size());
+  m_hist.reserve(v.size() * static_cast<std::size_t>(m_H));
+  m_out.reserve(v.size());
+  m_cc.reserve(v.size());
+  m_asp_taken.reserve(v.size());
+  for (const auto& c : v) append_contact(c);
+  if (!m_walls.empty()) m_anchor.resize(m_hc.size(), Eigen::Vector3d::Zero());
+}
+
+const std::vector<Contact>& System::contacts() const {
+  if (!m_view_valid) {
+    m_view.resize(m_hc.size());
+    for (std::size_t k = 0; k < m_hc.size(); ++k) m_view[k] = contact_record(k);
+    m_view_valid = true;
+  }
+  return m_view;
+}
+
+std::vector<Contact>& System::contacts_mutable() {
+  contacts();
+  m_view_out = true;
+  return m_view;
+}
+
+void System::sync_view() {
+  if (!m_view_out) return;
+  m_view_out = false;
+  const std::vector<Contact> v = m_view;
+  import_contacts(v);
+}
+
+void System::remove_marked_contacts(std::vector<int>& new_index) {
+  const std::size_t nc = m_hc.size();
+  new_index.assign(nc, -1);
+  std::size_t w = 0;
+  const std::size_t H = static_cast<std::size_t>(m_H);
+  for (std::size_t k = 0; k < nc; ++k) {
+    if (m_hc[k].pt == -2) continue;
+    new_index[k] = static_cast<int>(w);
+    if (w != k) {
+      m_hc[w] = m_hc[k];
+      for (std::size_t q = 0; q < H; ++q) m_hist[w * H + q] = m_hist[k * H + q];
+      m_out[w] = m_out[k];
+      m_cc[w] = m_cc[k];
+      if (!m_anchor.empty()) m_anchor[w] = m_anchor[k];
+      m_asp_taken[w] = m_asp_taken[k];
+    }
+    ++w;
+  }
+  m_hc.resize(w);
+  m_hist.resize(w * H);
+  m_out.resize(w);
+  m_cc.resize(w);
+  if (!m_anchor.empty()) m_anchor.resize(w);
+  m_asp_taken.resize(w);
+  m_adj_valid = false;
+  m_view_valid = false;
+  m_bsum_valid = false;
 }
 
 // ------------------------------------------------------------------------------------------- helpers
@@ -283,9 +459,10 @@ ContactGeometry System::geometry(const Contact& c) const {
   return g;
 }
 
-double System::overlap_of(const Contact& c, Eigen::Vector3d* n) const {
-  if (c.wall()) {
-    const Wall& W = m_walls[c.wall_index()];
+double System::overlap_of(std::size_t k, Eigen::Vector3d* n) const {
+  const HotContact& c = m_hc[k];
+  if (c.j < 0) {
+    const Wall& W = m_walls[static_cast<std::size_t>(-1 - c.j)];
     if (n) *n = -W.normal;
     return m_r[c.i] - (m_x[c.i] - W.point(m_t)).dot(W.normal);
   }
@@ -295,23 +472,16 @@ double System::overlap_of(const Contact& c, Eigen::Vector3d* n) const {
   return m_r[c.i] + m_r[c.j] - d;
 }
 
-Eigen::Vector3d System::partner_velocity(const Contact& c) const {
-  return c.wall() ? m_walls[c.wall_index()].velocity : m_v[c.j];
+Eigen::Vector3d System::partner_velocity(std::size_t k) const {
+  const int j = m_hc[k].j;
+  return j < 0 ? m_walls[static_cast<std::size_t>(-1 - j)].velocity : m_v[j];
 }
 
-double System::inv_mass_partner(const Contact& c) const { return c.wall() ? 0.0 : m_invm[c.j]; }
-
-void System::normal_eval(int pt, double delta, double& a, double& Fn) const {
-  const NormalModel& nm = m_model.normal();
-  const double rupt = nm.rupture_overlap(pt);
-  // Beyond the rupture point the contact only survives inside a step whose pair energy cannot reach it
-  // (event resolution): continue F linearly (constant F(rupture)), so dU/d delta = F stays exact.
-  nm.evaluate(pt, std::max(delta, rupt), a, Fn);
-}
+double System::inv_mass_partner(int j) const { return j < 0 ? 0.0 : m_invm[j]; }
 
 double System::normal_energy(int pt, double delta) const {
   const NormalModel& nm = m_model.normal();
-  const double rupt = nm.rupture_overlap(pt);
+  const double rupt = m_rupt[pt];
   if (delta >= rupt) return nm.energy(pt, delta);
   double a, Fr;
   nm.evaluate(pt, rupt, a, Fr);
@@ -325,285 +495,347 @@ void System::form_contact(int i, int j, int cand, bool initial) {
   c.cand = cand;
   c.pt = j >= 0 ? pair_type(i, j) : wall_pair_type(i, -1 - j);
   Eigen::Vector3d n;
-  c.delta = overlap_of(c, &n);
+  if (j < 0) {
+    const Wall& W = m_walls[static_cast<std::size_t>(-1 - j)];
+    n = -W.normal;
+    c.delta = m_r[i] - (m_x[i] - W.point(m_t)).dot(W.normal);
+  } else {
+    const Eigen::Vector3d dx = separation(i, j);
+    const double d = dx.norm();
+    n = dx / d;
+    c.delta = m_r[i] + m_r[j] - d;
+  }
   c.n = n;
   c.s.n1 = n;
   c.s.n2 = -n;
   if (c.wall()) c.s.anchor = m_x[i] + m_r[i] * n - m_walls[c.wall_index()].point(m_t);
   m_model.init_contact(c.s);
   c.asperity_taken = initial || !m_model.asperity().active();
-  m_contacts.push_back(c);
-  m_adj_valid = false;
+  append_contact(c);
 }
 
 // ------------------------------------------------------------------------------------------- stepping
+namespace {
+// The rotation of one step, q = (cos(|t|/2), sin(|t|/2) t/|t|) for the rotation vector t = w dt. For
+// |t| < 1e-2 (all but the fastest spins) cos and sin(x)/x come from their series in y = |t|^2/4, truncated
+// where the next term is below 1e-29: no square root, no sine.
+inline Eigen::Vector4d step_rotation(const Eigen::Vector3d& t) {
+  const double t2 = t.squaredNorm();
+  double c, sh;  // cos(|t|/2), sin(|t|/2)/|t|
+  if (t2 < 1e-4) {
+    const double y = 0.25 * t2;
+    c = 1.0 - 0.5 * y * (1.0 - y / 12.0 * (1.0 - y / 30.0 * (1.0 - y / 56.0)));
+    sh = 0.5 * (1.0 - y / 6.0 * (1.0 - y / 20.0 * (1.0 - y / 42.0 * (1.0 - y / 72.0))));
+  } else {
+    const double a = std::sqrt(t2);
+    c = std::cos(0.5 * a);
+    sh = std::sin(0.5 * a) / a;
+  }
+  return Eigen::Vector4d(c, sh * t.x(), sh * t.y(), sh * t.z());
+}
+}  // namespace
+
 void System::step() {
   if (!m_ready) finalize_setup();
+  sync_view();
   const double dt = m_dt, h = 0.5 * dt;
   const long n = static_cast<long>(size());
-  m_v_sync = m_v;
-DUSTCAKE_OMP(omp parallel for schedule(static) if (n > kParallelMin))
-  for (long i = 0; i < n; ++i) {
-    if (m_invm[i] > 0.0) {
-      m_v[i] += h * m_invm[i] * m_F[i];
-      m_w[i] += h * m_invI[i] * m_T[i];
-    }
-    m_x[i] += dt * m_v[i];
-    if (m_box.any()) m_x[i] = m_box.wrap(m_x[i]);
-  }
-  if (m_has_ext) {  // exact work of the (constant) external forces over the drift; serial, so deterministic
-    for (long i = 0; i < n; ++i)
-      if (m_invm[i] > 0.0) m_ext_work += m_Fext[i].dot(dt * m_v[i]);
-  }
-  m_t += dt;
-  // Contact pointers are attached to the grains: rotate them with the drift angular velocities; integrate
-  // the twisting angle (sub-model history) over the same interval.
-  const long nc = static_cast<long>(m_contacts.size());
-DUSTCAKE_OMP(omp parallel for schedule(static) if (nc > kParallelMin))
-  for (long k = 0; k < nc; ++k) {
-    Contact& c = m_contacts[k];
-    c.s.n1 = rotate(c.s.n1, dt * m_w[c.i]).normalized();
-    if (!c.wall()) c.s.n2 = rotate(c.s.n2, dt * m_w[c.j]).normalized();
-    const ContactGeometry g = geometry(c);
-    m_model.rolling().advance(g, c.s, dt);
-    m_model.sliding().advance(g, c.s, dt);
-    m_model.twisting().advance(g, c.s, dt);
-  }
-  // Neighbour list: rebuild when any grain moved more than half the skin since the last build.
+  const bool box = m_box.any();
+  // Grains: half kick, drift, the displacement since the last neighbour build, and each grain's rotation of
+  // this step (the contact pointers attached to it turn with it in the contact pass).
   double max_d2 = 0.0;
-DUSTCAKE_OMP(omp parallel for schedule(static) reduction(max : max_d2) if (n > kParallelMin))
-  for (long i = 0; i < n; ++i) max_d2 = std::max(max_d2, m_box.min_image(m_x[i] - m_x_build[i]).squaredNorm());
-  if (max_d2 > 0.25 * m_skin * m_skin) rebuild_neighbors();
-  detect_events();
-  compute_forces();
-  reduce_forces(dt);
-DUSTCAKE_OMP(omp parallel for schedule(static) if (n > kParallelMin))
-  for (long i = 0; i < n; ++i) {
-    if (m_invm[i] > 0.0) {
-      m_v[i] += h * m_invm[i] * m_F[i];
-      m_w[i] += h * m_invI[i] * m_T[i];
-    }
+  {
+    const int T = threads_for(static_cast<std::size_t>(n));
+    std::vector<double> d2(static_cast<std::size_t>(T), 0.0);
+    team(T, [&](int t, int nt) {
+      const auto [b, e] = slice(static_cast<std::size_t>(n), t, nt);
+      double m = 0.0;
+      for (std::size_t i = b; i < e; ++i) {
+        m_v_sync[i] = m_v[i];
+        if (m_invm[i] > 0.0) {
+          m_v[i] += h * m_invm[i] * m_F[i];
+          m_w[i] += h * m_invI[i] * m_T[i];
+        }
+        m_x[i] += dt * m_v[i];
+        if (box) m_x[i] = m_box.wrap(m_x[i]);
+        m = std::max(m, m_box.min_image(m_x[i] - m_x_build[i]).squaredNorm());
+        m_q[i] = step_rotation(dt * m_w[i]);
+      }
+      d2[static_cast<std::size_t>(t)] = m;
+    });
+    for (double m : d2) max_d2 = std::max(max_d2, m);
   }
+  // exact work of the (constant) external forces over the drift; serial, so deterministic
+  for (int i : m_ext_grains)
+    if (m_invm[i] > 0.0) m_ext_work += m_Fext[i].dot(dt * m_v[i]);
+  m_t += dt;
+  // Neighbour list: rebuild when any grain moved more than half the skin since the last build.
+  if (max_d2 > 0.25 * m_skin * m_skin) rebuild_neighbors();
+  // Contacts: pointers turned, histories advanced, forces evaluated; rupture and onset candidates flagged.
+  contact_pass(dt);
+  process_events(dt);
+  reduce_forces(dt);
   apply_event_corrections();
   for (auto& W : m_walls)
     if (W.record) W.history.emplace_back(m_t, W.force);
 }
 
-void System::detect_events() {
+void System::process_events(double dt_weight) {
+  (void)dt_weight;
+  std::size_t n_rupt = 0, n_onset = 0, n_wall = 0;
+  for (const auto& te : m_tev) {
+    n_rupt += te.rupt.size();
+    n_onset += te.onset.size();
+    n_wall += te.wall_onset.size();
+  }
   m_pending.clear();
+  if (n_rupt + n_onset + n_wall == 0) return;
   const NormalModel& nm = m_model.normal();
   // 1. Ruptures. The pair's normal energy at the start of the step, E = 1/2 mu u^2 + U(delta_old), decides
-  // whether the exact trajectory reaches delta = -delta_c inside the step; if so the contact breaks and the
-  // pair leaves with exactly E - U(-delta_c) (applied in apply_event_corrections).
-  bool removed = false;
-  const long nc = static_cast<long>(m_contacts.size());
-  m_scratch.resize(std::max<std::size_t>(m_contacts.size(), m_cand.size()));
-DUSTCAKE_OMP(omp parallel for schedule(static) if (nc > kParallelMin))
-  for (long k = 0; k < nc; ++k) m_scratch[k] = overlap_of(m_contacts[k]) - nm.rupture_overlap(m_contacts[k].pt);
-  for (long k = 0; k < nc; ++k) {
-    if (!(m_scratch[k] < 0.0)) continue;
-    Contact& c = m_contacts[k];
+  // whether the exact trajectory reaches the rupture overlap inside the step; if so the contact breaks and the
+  // pair leaves with exactly E - U(rupture) (applied in apply_event_corrections). The contact pass left these
+  // contacts as they were after the last step (pointers, history, cached values).
+  struct Rupture {
+    int k;
+    double scratch;
+    bool breaks;
     Eigen::Vector3d n;
-    overlap_of(c, &n);
-    const double rupt = nm.rupture_overlap(c.pt);
-    const double invsum = m_invm[c.i] + inv_mass_partner(c);
-    const Eigen::Vector3d vj = c.wall() ? m_walls[c.wall_index()].velocity : m_v_sync[c.j];
-    const double u = (vj - m_v_sync[c.i]).dot(n);
-    const double mu = invsum > 0.0 ? 1.0 / invsum : kInf;
-    const double E = (invsum > 0.0 ? 0.5 * mu * u * u : 0.0) + normal_energy(c.pt, c.delta);
-    const double U_r = nm.energy(c.pt, rupt);
+    double u, mu, E, U_r, invsum;
+  };
+  std::vector<Rupture> rupt;
+  rupt.reserve(n_rupt);
+  for (const auto& te : m_tev)
+    for (const auto& [k, sc] : te.rupt) rupt.push_back(Rupture{k, sc, false, Eigen::Vector3d::Zero(), 0, 0, 0, 0, 0});
+  std::vector<int> survivors;
+  for (auto& r : rupt) {
+    const HotContact& c = m_hc[static_cast<std::size_t>(r.k)];
+    overlap_of(static_cast<std::size_t>(r.k), &r.n);
+    const double rupt_overlap = m_rupt[c.pt];
+    r.invsum = m_invm[c.i] + inv_mass_partner(c.j);
+    const Eigen::Vector3d vj = c.j < 0 ? m_walls[static_cast<std::size_t>(-1 - c.j)].velocity : m_v_sync[c.j];
+    r.u = (vj - m_v_sync[c.i]).dot(r.n);
+    r.mu = r.invsum > 0.0 ? 1.0 / r.invsum : kInf;
+    r.E = (r.invsum > 0.0 ? 0.5 * r.mu * r.u * r.u : 0.0) + normal_energy(c.pt, m_cc[static_cast<std::size_t>(r.k)].delta);
+    r.U_r = nm.energy(c.pt, rupt_overlap);
     // Turns round before rupture: stays on the continued branch. Safety net: a contact pulled far beyond
     // rupture by other forces breaks anyway (the energy mismatch goes to the event channel), which also keeps
     // every live contact inside the neighbour-list skin.
-    if (invsum > 0.0 && E < U_r && m_scratch[k] > -0.25 * m_skin) continue;
+    r.breaks = !(r.invsum > 0.0 && r.E < r.U_r && r.scratch > -0.25 * m_skin);
+    if (!r.breaks) {
+      // Turn its pointers and advance its histories now, with the velocities of the drift (as every other
+      // contact was in the pass); its forces follow the take-backs below.
+      survivors.push_back(r.k);
+      m_eval_fn(*this, static_cast<std::size_t>(r.k), kEvalAdvance);
+    }
+  }
+  std::vector<int> moved;  // grains whose velocities the take-backs changed
+  for (const auto& r : rupt) {
+    if (!r.breaks) continue;
+    HotContact& c = m_hc[static_cast<std::size_t>(r.k)];
+    const ContactCache& cc = m_cc[static_cast<std::size_t>(r.k)];
+    const ContactOut& o = m_out[static_cast<std::size_t>(r.k)];
     // Break. The JKR energy at rupture is dissipated. The tangential springs are released at the start of the
     // step: their energies at the last evaluation are dissipated and the half kick their forces gave at the
     // start of this step is taken back, so that no spring energy appears or vanishes unbooked.
-    m_diss.breaking += U_r;
-    m_diss.rolling += c.u_roll;
-    m_diss.sliding += c.u_slide;
-    m_diss.twisting += c.u_twist;
+    m_diss.breaking += r.U_r;
+    m_diss.rolling += cc.u_roll;
+    m_diss.sliding += cc.u_slide;
+    m_diss.twisting += cc.u_twist;
     if (m_opt.resolve_events) {
       const double h = 0.5 * m_dt;
-      m_v[c.i] -= h * m_invm[c.i] * c.Ft;
-      m_w[c.i] -= h * m_invI[c.i] * c.M1;
-      if (!c.wall()) {
-        m_v[c.j] += h * m_invm[c.j] * c.Ft;
-        m_w[c.j] -= h * m_invI[c.j] * c.M2;
+      m_v[c.i] -= h * m_invm[c.i] * cc.Ft;
+      m_w[c.i] -= h * m_invI[c.i] * o.M1;
+      moved.push_back(c.i);
+      if (c.j >= 0) {
+        m_v[c.j] += h * m_invm[c.j] * cc.Ft;
+        m_w[c.j] -= h * m_invI[c.j] * o.M2;
+        moved.push_back(c.j);
       }
     }
-    if (invsum > 0.0) m_pending.push_back(Event{false, -1, c.i, c.j, n, u, E - U_r, c.fn_el, mu});
-    if (c.wall())
-      m_wall_in_contact[c.wall_index()][c.i] = 0;
+    if (r.invsum > 0.0) m_pending.push_back(Event{false, -1, c.i, c.j, r.n, r.u, r.E - r.U_r, cc.fn_el, r.mu});
+    if (c.j < 0)
+      m_wall_in_contact[static_cast<std::size_t>(-1 - c.j)][static_cast<std::size_t>(c.i)] = 0;
     else if (c.cand >= 0)
-      m_cand_in_contact[c.cand] = 0;
+      m_cand_in_contact[static_cast<std::size_t>(c.cand)] = 0;
     c.pt = -2;  // marks removal
-    removed = true;
     ++m_events.ruptures;
   }
-  if (removed) {
-    m_contacts.erase(std::remove_if(m_contacts.begin(), m_contacts.end(), [](const Contact& c) { return c.pt == -2; }),
-                     m_contacts.end());
-    m_adj_valid = false;
+  // The contacts evaluated in the pass before the take-backs: only their damping force reads velocities.
+  std::vector<char> fresh(m_hc.size(), 0);  // evaluated after the take-backs (survivors)
+  for (int k : survivors) fresh[static_cast<std::size_t>(k)] = 1;
+  if (!moved.empty() && m_model.damping().active()) {
+    std::vector<char> mark(size(), 0);
+    for (int g : moved) mark[static_cast<std::size_t>(g)] = 1;
+    for (std::size_t k = 0; k < m_hc.size(); ++k) {
+      const HotContact& c = m_hc[k];
+      if (c.pt == -2 || fresh[k]) continue;
+      if (mark[static_cast<std::size_t>(c.i)] || (c.j >= 0 && mark[static_cast<std::size_t>(c.j)])) refresh_damping(k);
+    }
   }
-  // 2. Formations (delta >= onset overlap, i.e. touching for JKR).
-  auto onset_event = [&](Contact& c, int index) {
-    const double invsum = m_invm[c.i] + inv_mass_partner(c);
-    const double U_touch = nm.energy(c.pt, nm.onset_overlap(c.pt));
+  for (int k : survivors) m_eval_fn(*this, static_cast<std::size_t>(k), kEvalForces);
+  if (std::any_of(rupt.begin(), rupt.end(), [](const Rupture& r) { return r.breaks; })) {
+    std::vector<int> new_index;
+    remove_marked_contacts(new_index);
+  }
+  m_bsum_valid = false;
+  // 2. Formations (delta >= onset overlap, i.e. touching for JKR): candidates in order, then flat walls.
+  auto onset_event = [&](std::size_t index) {
+    const HotContact& c = m_hc[index];
+    const double invsum = m_invm[c.i] + inv_mass_partner(c.j);
+    const double U_touch = nm.energy(c.pt, m_onset[c.pt]);
     m_diss.onset -= U_touch;  // snap-in: U jumps from 0 (apart) to U(touch) < 0
     ++m_events.onsets;
     if (!(invsum > 0.0)) return;
     const double mu = 1.0 / invsum;
-    const Eigen::Vector3d vj = c.wall() ? m_walls[c.wall_index()].velocity : m_v_sync[c.j];
-    const double u = (vj - m_v_sync[c.i]).dot(c.n);
+    Eigen::Vector3d n;
+    const double delta = overlap_of(index, &n);
+    const Eigen::Vector3d vj = c.j < 0 ? m_walls[static_cast<std::size_t>(-1 - c.j)].velocity : m_v_sync[c.j];
+    const double u = (vj - m_v_sync[c.i]).dot(n);
     const double E_kin = 0.5 * mu * u * u;
     double E_asp = 0.0;
     if (m_model.asperity().active() && u < 0.0) {
       // PD08: E_asp comes out of the relative (normal) kinetic energy at first contact, at most all of it.
       E_asp = std::min(m_model.asperity().energy(c.pt, E_kin), E_kin);
       m_diss.asperity += E_asp;
-      c.asperity_taken = true;
+      m_asp_taken[index] = 1;
     }
     // The pair must have exactly the energy it had at the threshold: E_kin - E_asp + U(touch) = K + U(delta).
     m_pending.push_back(
-        Event{true, index, c.i, c.j, c.n, u, E_kin - E_asp + U_touch - normal_energy(c.pt, c.delta), 0.0, mu});
+        Event{true, static_cast<int>(index), c.i, c.j, n, u, E_kin - E_asp + U_touch - normal_energy(c.pt, delta), 0.0, mu});
   };
-  const long ncand = static_cast<long>(m_cand.size());
-  m_scratch.resize(std::max<std::size_t>(m_scratch.size(), m_cand.size()));
-DUSTCAKE_OMP(omp parallel for schedule(static) if (ncand > kParallelMin))
-  for (long k = 0; k < ncand; ++k) {
-    const auto [i, j] = m_cand[k];
-    m_scratch[k] = m_cand_in_contact[k] ? -kInf : m_r[i] + m_r[j] - separation(i, j).norm();
+  std::vector<int> onsets;
+  onsets.reserve(n_onset);
+  for (const auto& te : m_tev) onsets.insert(onsets.end(), te.onset.begin(), te.onset.end());
+  for (int k : onsets) {
+    const auto [i, j] = m_cand[static_cast<std::size_t>(k)];
+    form_contact(i, j, k, false);
+    m_cand_in_contact[static_cast<std::size_t>(k)] = 1;
+    const std::size_t index = m_hc.size() - 1;
+    onset_event(index);
+    m_eval_fn(*this, index, kEvalForces);
   }
-  for (long k = 0; k < ncand; ++k) {
-    const double delta = m_scratch[k];
-    if (delta < -m_skin) continue;
-    const auto [i, j] = m_cand[k];
-    const int pt = pair_type(i, j);
-    if (delta < nm.onset_overlap(pt)) continue;
-    form_contact(i, j, static_cast<int>(k), false);
-    m_cand_in_contact[k] = 1;
-    m_adj_valid = false;
-    onset_event(m_contacts.back(), static_cast<int>(m_contacts.size()) - 1);
+  std::vector<std::pair<int, int>> wall_onsets;
+  for (const auto& te : m_tev) wall_onsets.insert(wall_onsets.end(), te.wall_onset.begin(), te.wall_onset.end());
+  std::sort(wall_onsets.begin(), wall_onsets.end());
+  for (const auto& [w, i] : wall_onsets) {
+    form_contact(i, -1 - w, -1, false);
+    m_wall_in_contact[static_cast<std::size_t>(w)][static_cast<std::size_t>(i)] = 1;
+    const std::size_t index = m_hc.size() - 1;
+    onset_event(index);
+    m_eval_fn(*this, index, kEvalForces);
   }
-  for (int w = 0; w < static_cast<int>(m_walls.size()); ++w) {
-    const Wall& W = m_walls[w];
-    const Eigen::Vector3d p = W.point(m_t);
-    for (int i = 0; i < static_cast<int>(size()); ++i) {
-      if (m_wall_in_contact[w][i]) continue;
-      const double delta = m_r[i] - (m_x[i] - p).dot(W.normal);
-      if (delta < -m_skin) continue;
-      const int pt = wall_pair_type(i, w);
-      if (delta < nm.onset_overlap(pt)) continue;
-      form_contact(i, -1 - w, -1, false);
-      m_wall_in_contact[w][i] = 1;
-      m_adj_valid = false;
-      onset_event(m_contacts.back(), static_cast<int>(m_contacts.size()) - 1);
-    }
+  for (auto& te : m_tev) {
+    te.rupt.clear();
+    te.onset.clear();
+    te.wall_onset.clear();
   }
 }
 
-void System::compute_forces() {
-  const long nc = static_cast<long>(m_contacts.size());
-  const DampingModel& damp = m_model.damping();
-  const TangentialModel& roll = m_model.rolling();
-  const TangentialModel& slide = m_model.sliding();
-  const TangentialModel& twist = m_model.twisting();
-DUSTCAKE_OMP(omp parallel for schedule(static) if (nc > kParallelMin))
-  for (long k = 0; k < nc; ++k) {
-    Contact& c = m_contacts[k];
-    ContactGeometry g = geometry(c);
-    c.n = g.n;
-    c.delta = g.flat ? g.r1 - g.d : g.r1 + g.r2 - g.d;
-    normal_eval(c.pt, c.delta, c.a, c.fn_el);
-    g.fn = c.fn_el;
-    const double ddelta_dt = -(partner_velocity(c) - m_v[c.i]).dot(g.n);
-    c.fn_damp = damp.force(c.pt, ddelta_dt, c.a);
-    c.p_damp = c.fn_damp * ddelta_dt;
-    // Inelastic pointer updates first, so the springs act at (at most) the critical displacement.
-    // A pointer update of one spring can change the energy of another one that shares the pointers (rolling
-    // and sliding, for unequal radii); that change is booked to the channel of the update, so the sum closes.
-    {
-      const ContactState before = c.s;
-      c.d_roll = roll.plastic_update(c.pt, g, c.s);
-      if (c.d_roll != 0.0) c.d_roll -= slide.energy(c.pt, g, c.s) - slide.energy(c.pt, g, before);
-    }
-    {
-      const ContactState before = c.s;
-      c.d_slide = slide.plastic_update(c.pt, g, c.s);
-      if (c.d_slide != 0.0) c.d_slide -= roll.energy(c.pt, g, c.s) - roll.energy(c.pt, g, before);
-    }
-    c.d_twist = twist.plastic_update(c.pt, g, c.s);
-    TangentialResult t;
-    roll.compute(c.pt, g, c.s, t);
-    slide.compute(c.pt, g, c.s, t);
-    twist.compute(c.pt, g, c.s, t);
-    c.F1 = -(c.fn_el + c.fn_damp) * g.n + t.F1;
-    c.Ft = t.F1;
-    c.M1 = t.M1;
-    c.M2 = t.M2;
-    c.u_roll = roll.active() ? roll.energy(c.pt, g, c.s) : 0.0;
-    c.u_slide = slide.active() ? slide.energy(c.pt, g, c.s) : 0.0;
-    c.u_twist = twist.active() ? twist.energy(c.pt, g, c.s) : 0.0;
-  }
+void System::refresh_damping(std::size_t k) {
+  // The damping force of contact k at the current velocities (the rest of its evaluation stands).
+  const HotContact& c = m_hc[k];
+  Eigen::Vector3d n;
+  overlap_of(k, &n);
+  ContactCache& cc = m_cc[k];
+  const double ddelta_dt = -(partner_velocity(k) - m_v[c.i]).dot(n);
+  cc.fn_damp = m_model.damping().force(c.pt, ddelta_dt, cc.a);
+  cc.p_damp = cc.fn_damp * ddelta_dt;
+  m_out[k].F1 = -(cc.fn_el + cc.fn_damp) * n + cc.Ft;
 }
 
 void System::build_adjacency() {
   const int n = static_cast<int>(size());
   m_adj_start.assign(n + 1, 0);
-  for (const auto& c : m_contacts) {
+  for (const auto& c : m_hc) {
     ++m_adj_start[c.i + 1];
-    if (!c.wall()) ++m_adj_start[c.j + 1];
+    if (c.j >= 0) ++m_adj_start[c.j + 1];
   }
   for (int i = 0; i < n; ++i) m_adj_start[i + 1] += m_adj_start[i];
   m_adj.resize(m_adj_start[n]);
   std::vector<int> fill(m_adj_start.begin(), m_adj_start.end() - 1);
-  for (int k = 0; k < static_cast<int>(m_contacts.size()); ++k) {  // contact order within each grain's list
-    const auto& c = m_contacts[k];
+  m_special.clear();
+  for (int k = 0; k < static_cast<int>(m_hc.size()); ++k) {  // contact order within each grain's list
+    const auto& c = m_hc[k];
     m_adj[fill[c.i]++] = 2 * k;
-    if (!c.wall()) m_adj[fill[c.j]++] = 2 * k + 1;
+    if (c.j >= 0) m_adj[fill[c.j]++] = 2 * k + 1;
+    if (c.j < 0 || m_invm[c.j] == 0.0 || m_invm[c.i] == 0.0) m_special.push_back(k);
   }
   m_adj_valid = true;
 }
 
 void System::reduce_forces(double dt_weight) {
-  if (!m_adj_valid) build_adjacency();
+  build_adjacency_if_needed();
   const long n = static_cast<long>(size());
-  // Per grain, in contact order: the same sums as a serial loop over the contacts, bitwise, for any number
-  // of threads.
-DUSTCAKE_OMP(omp parallel for schedule(static) if (n > kParallelMin))
-  for (long i = 0; i < n; ++i) {
-    Eigen::Vector3d F = m_Fext[i], T = Eigen::Vector3d::Zero();
-    for (int a = m_adj_start[i]; a < m_adj_start[i + 1]; ++a) {
-      const Contact& c = m_contacts[m_adj[a] >> 1];
-      if ((m_adj[a] & 1) == 0) {
-        F += c.F1;
-        T += c.M1;
-      } else {
-        F -= c.F1;
-        T += c.M2;
+  const std::size_t nc = m_hc.size();
+  const long nb = static_cast<long>((nc + kBlock - 1) / kBlock);
+  const bool kick = dt_weight > 0.0;
+  const double h = 0.5 * dt_weight;
+  const bool sums = !m_bsum_valid;
+  if (sums) m_bsum.resize(static_cast<std::size_t>(nb));
+  // Per grain, in contact order: the same sums as a serial loop over the contacts, bitwise, for any number of
+  // threads; then the second half kick.
+  const int T = threads_for(static_cast<std::size_t>(n) + nc);
+  team(T, [&](int t, int nt) {
+    const auto [b0, e0] = slice(static_cast<std::size_t>(n), t, nt);
+    for (std::size_t i = b0; i < e0; ++i) {
+      Eigen::Vector3d F = m_Fext[i], Tq = Eigen::Vector3d::Zero();
+      for (int a = m_adj_start[i]; a < m_adj_start[i + 1]; ++a) {
+        const ContactOut& c = m_out[static_cast<std::size_t>(m_adj[a] >> 1)];
+        if ((m_adj[a] & 1) == 0) {
+          F += c.F1;
+          Tq += c.M1;
+        } else {
+          F -= c.F1;
+          Tq += c.M2;
+        }
+      }
+      m_F[i] = F;
+      m_T[i] = Tq;
+      if (kick && m_invm[i] > 0.0) {
+        m_v[i] += h * m_invm[i] * F;
+        m_w[i] += h * m_invI[i] * Tq;
       }
     }
-    m_F[i] = F;
-    m_T[i] = T;
-  }
+    if (sums) {
+      const auto [bb, eb] = slice(static_cast<std::size_t>(nb), t, nt);
+      for (std::size_t b = bb; b < eb; ++b) {
+        BlockSum s;
+        const std::size_t k1 = std::min(nc, (b + 1) * kBlock);
+        for (std::size_t k = b * kBlock; k < k1; ++k) {
+          const ContactCache& cc = m_cc[k];
+          s.roll += cc.d_roll;
+          s.slide += cc.d_slide;
+          s.twist += cc.d_twist;
+          s.damp += cc.p_damp * dt_weight;
+        }
+        m_bsum[b] = s;
+      }
+    }
+  });
+  // Walls and prescribed grains (serial, in contact order).
   for (auto& W : m_walls) W.force.setZero();
   double P_presc = 0.0;
-  for (const auto& c : m_contacts) {
-    if (c.wall()) {
-      Wall& W = m_walls[c.wall_index()];
-      W.force -= c.F1;
-      P_presc += c.F1.dot(W.velocity);
+  for (int k : m_special) {
+    const HotContact& c = m_hc[static_cast<std::size_t>(k)];
+    const Eigen::Vector3d& F1 = m_out[static_cast<std::size_t>(k)].F1;
+    if (c.j < 0) {
+      Wall& W = m_walls[static_cast<std::size_t>(-1 - c.j)];
+      W.force -= F1;
+      P_presc += F1.dot(W.velocity);
     } else {
-      if (m_invm[c.j] == 0.0 && m_invm[c.i] > 0.0) P_presc += c.F1.dot(m_v[c.j]);
-      if (m_invm[c.i] == 0.0 && m_invm[c.j] > 0.0) P_presc -= c.F1.dot(m_v[c.i]);
+      if (m_invm[c.j] == 0.0 && m_invm[c.i] > 0.0) P_presc += F1.dot(m_v[c.j]);
+      if (m_invm[c.i] == 0.0 && m_invm[c.j] > 0.0) P_presc -= F1.dot(m_v[c.i]);
     }
-    m_diss.rolling += c.d_roll;
-    m_diss.sliding += c.d_slide;
-    m_diss.twisting += c.d_twist;
-    m_diss.damping += c.p_damp * dt_weight;
   }
+  for (const auto& s : m_bsum) {
+    m_diss.rolling += s.roll;
+    m_diss.sliding += s.slide;
+    m_diss.twisting += s.twist;
+    m_diss.damping += s.damp;
+  }
+  m_bsum_valid = false;  // used once
   m_ext_work += P_presc * dt_weight;
+  m_view_valid = false;
 }
 
 void System::apply_event_corrections() {
@@ -619,8 +851,8 @@ void System::apply_event_corrections() {
     double fn_new = 0.0;
     Eigen::Vector3d n = e.n;
     if (e.onset) {
-      fn_new = m_contacts[e.contact].fn_el;
-      n = m_contacts[e.contact].n;
+      fn_new = m_cc[static_cast<std::size_t>(e.contact)].fn_el;
+      overlap_of(static_cast<std::size_t>(e.contact), &n);
     }
     const double u_pair_only = e.u_n + 0.5 * m_dt * (e.fn_old + fn_new) / e.mu;
     double K = e.K_target, u_target = 0.0;
@@ -646,13 +878,18 @@ Energies System::energies() const {
     E.kinetic_translational += 0.5 * m_m[i] * m_v[i].squaredNorm();
     E.kinetic_rotational += 0.5 * m_I[i] * m_w[i].squaredNorm();
   }
-  for (const auto& c : m_contacts) {
+  Contact c;
+  for (std::size_t k = 0; k < m_hc.size(); ++k) {
+    c.i = m_hc[k].i;
+    c.j = m_hc[k].j;
+    const int pt = m_hc[k].pt;
+    const ContactState s = state_of(k);
     const ContactGeometry g = geometry(c);
     const double delta = g.flat ? g.r1 - g.d : g.r1 + g.r2 - g.d;
-    E.normal_elastic += normal_energy(c.pt, delta);
-    E.rolling_elastic += m_model.rolling().energy(c.pt, g, c.s);
-    E.sliding_elastic += m_model.sliding().energy(c.pt, g, c.s);
-    E.twisting_elastic += m_model.twisting().energy(c.pt, g, c.s);
+    E.normal_elastic += normal_energy(pt, delta);
+    E.rolling_elastic += m_model.rolling().energy(pt, g, s);
+    E.sliding_elastic += m_model.sliding().energy(pt, g, s);
+    E.twisting_elastic += m_model.twisting().energy(pt, g, s);
   }
   E.dissipated = m_diss;
   E.external_work = m_ext_work;

@@ -3,9 +3,10 @@
 // and PD08 wall grains, velocity Verlet with contact events resolved inside the step, energy bookkeeping per
 // dissipation channel. See docs/engine.md. SI units throughout.
 //
-// Threading: per-contact forces are computed in parallel (OpenMP) and stored; they are reduced onto the
-// grains serially in contact order, so results are bitwise independent of the thread count and identical
-// for identical input. Events (contact formation, rupture) are processed serially in a fixed order.
+// Threading: per-contact forces are computed in parallel (OpenMP) and stored; each grain sums its contacts'
+// forces in contact order, and the dissipation is summed over fixed blocks of contacts, so results are bitwise
+// independent of the thread count and identical for identical input. Events (contact formation, rupture) are
+// detected in parallel and processed serially in a fixed order. Layout and kernels: docs/performance.md.
 #include <Eigen/Core>
 #include <map>
 #include <string>
@@ -14,6 +15,7 @@
 
 #include "dustcake/aggregate/aggregate.hpp"
 #include "dustcake/core/material.hpp"
+#include "dustcake/nbody/kernels.hpp"
 #include "dustcake/nbody/neighbors.hpp"
 #include "dustcake/nbody/periodic.hpp"
 #include "dustcake/nbody/registry.hpp"
@@ -21,6 +23,8 @@
 namespace dustcake::nbody {
 
 struct SystemState;  // state.hpp (checkpoints)
+template <class Models>
+struct ContactKernel;  // kernels.cpp
 
 /// A true flat wall: the half-space behind the plane through point(t) with unit `normal` pointing into the
 /// domain. Sphere-flat JKR (contact::pair_properties with r2 = inf) and the same tangential model.
@@ -73,12 +77,16 @@ struct EngineOptions {
   /// Resolve contact formation/rupture inside the step (docs/engine.md). false only to demonstrate the
   /// step-phase dependence of an unresolved scheme (the energy balance then does not close).
   bool resolve_events = true;
+  /// Use the generic (virtual) force kernel even where the registry has a specialised one (for tests and
+  /// benchmarks of the kernels; the numbers are the same).
+  bool generic_kernel = false;
 };
 
 inline constexpr double kDtWarnFraction = 1.0 / 10.0;  ///< see docs/engine.md "Time step"
 inline constexpr double kDtMaxFraction = 1.0 / 3.0;
 
-/// One contact (sphere-sphere or sphere-wall) and its cached per-step values.
+/// One contact (sphere-sphere or sphere-wall) and its cached per-step values. The engine stores its contacts
+/// in a compact layout of its own; System::contacts() and save_state() give them as these records.
 struct Contact {
   int i = -1, j = -1;  ///< grains; j < 0 means flat wall number (-1 - j)
   int pt = -1;         ///< pair type
@@ -89,7 +97,7 @@ struct Contact {
   double a = 0;                ///< contact radius [m]
   double fn_el = 0;            ///< elastic normal force [N] (> 0 repulsive)
   double fn_damp = 0;          ///< damping normal force [N]
-  Eigen::Vector3d n = Eigen::Vector3d::UnitX();
+  Eigen::Vector3d n = Eigen::Vector3d::UnitX();  ///< unit normal from i to j at the current positions
   Eigen::Vector3d F1 = Eigen::Vector3d::Zero(), M1 = Eigen::Vector3d::Zero(), M2 = Eigen::Vector3d::Zero();
   double d_roll = 0, d_slide = 0, d_twist = 0, p_damp = 0;  ///< this step's dissipation [J] / damping power [W]
   Eigen::Vector3d Ft = Eigen::Vector3d::Zero();  ///< tangential (spring) part of F1 [N]
@@ -144,8 +152,15 @@ class System {
   double mass(int i) const { return m_m[i]; }
   double inertia(int i) const { return m_I[i]; }
   bool prescribed(int i) const { return m_invm[i] == 0.0; }
-  const std::vector<Contact>& contacts() const { return m_contacts; }
-  std::vector<Contact>& contacts_mutable() { return m_contacts; }
+  /// The contacts as records (built from the engine's layout on the first call after a step: O(contacts)).
+  const std::vector<Contact>& contacts() const;
+  /// The records for modification; the engine takes them back before its next step or evaluation.
+  std::vector<Contact>& contacts_mutable();
+  /// Number of contacts, and the grains of contact k (j < 0: flat wall -1 - j), without building records.
+  std::size_t contact_count() const { return m_hc.size(); }
+  std::pair<int, int> contact_grains(std::size_t k) const { return {m_hc[k].i, m_hc[k].j}; }
+  /// The force kernel the registry chose for this model (kernels.hpp).
+  ForceKernel force_kernel() const { return m_kernel; }
   const std::vector<Wall>& walls() const { return m_walls; }
   std::vector<Wall>& walls_mutable() { return m_walls; }
   const std::vector<Material>& materials() const { return m_materials; }
@@ -195,50 +210,116 @@ class System {
     double fn_old;    ///< elastic normal force at the start of the step
     double mu;
   };
+  // Contacts, hot/cold split (docs/performance.md "Layout"): what the contact pass reads and writes every step
+  // in one 64-byte record, the sub-model history beside it, the forces the per-grain reduction reads, and the
+  // values of the last evaluation that only events, energies and the records read.
+  struct HotContact {
+    int i, j;  ///< grains; j < 0: flat wall -1 - j
+    int pt;    ///< pair type (-2: marked for removal)
+    int cand;  ///< index in the candidate list (sphere-sphere), else -1
+    Eigen::Vector3d n1, n2;
+  };
+  struct ContactOut {
+    Eigen::Vector3d F1, M1, M2;
+  };
+  struct ContactCache {
+    double delta = 0, fn_el = 0;
+    Eigen::Vector3d Ft = Eigen::Vector3d::Zero();
+    double u_roll = 0, u_slide = 0, u_twist = 0;
+    double a = 0, fn_damp = 0, p_damp = 0, d_roll = 0, d_slide = 0, d_twist = 0;
+  };
+  /// Per-thread event candidates of one contact pass (merged in thread order = index order).
+  struct ThreadEvents {
+    std::vector<std::pair<int, double>> rupt;      ///< (contact, overlap - rupture overlap < 0)
+    std::vector<int> onset;                        ///< candidate pairs that touch
+    std::vector<std::pair<int, int>> wall_onset;   ///< (wall, grain)
+  };
+  struct BlockSum {
+    double roll = 0, slide = 0, twist = 0, damp = 0;
+  };
+  template <class K>
+  friend struct ContactKernel;
 
   void init_from(const aggregate::Aggregate& agg);
   void finalize_setup();
   void compute_time_step();
   int species_of(int material, double radius);
   void rebuild_neighbors();
-  void detect_events();
-  void compute_forces();
+  void form_contact(int i, int j, int cand, bool initial);
+  void append_contact(const Contact& c);
+  Contact contact_record(std::size_t k) const;
+  void import_contacts(const std::vector<Contact>& v);
+  void sync_view();  // takes back records handed out by contacts_mutable()
+  void remove_marked_contacts(std::vector<int>& keep_index);
+  ContactState state_of(std::size_t k) const;
+  // The contact pass (kernels.cpp): moving (dt_weight > 0, in step()) turns the pointers, advances the
+  // histories and flags rupture and onset candidates; otherwise it only evaluates the forces.
+  void contact_pass(double dt_weight);
+  void refresh_damping(std::size_t k);
+  void select_kernel();
+  void process_events(double dt_weight);
   void reduce_forces(double dt_weight);
   void apply_event_corrections();
-  void form_contact(int i, int j, int cand, bool initial);
-  Eigen::Vector3d partner_velocity(const Contact& c) const;
-  double inv_mass_partner(const Contact& c) const;
-  // normal force/energy with a linear continuation beyond rupture (docs/engine.md, event resolution)
-  void normal_eval(int pt, double delta, double& a, double& Fn) const;
+  void build_adjacency();
+  Eigen::Vector3d partner_velocity(std::size_t k) const;
+  double inv_mass_partner(int j) const;
+  double overlap_of(std::size_t k, Eigen::Vector3d* n = nullptr) const;
+  // normal energy with a linear continuation beyond rupture (docs/engine.md, event resolution)
   double normal_energy(int pt, double delta) const;
-  double overlap_of(const Contact& c, Eigen::Vector3d* n = nullptr) const;
+  int threads_for(std::size_t items) const;
 
   EngineOptions m_opt;
   ContactModel m_model;
   std::vector<Material> m_materials;
   // grains (SoA)
   std::vector<Eigen::Vector3d> m_x, m_v, m_w, m_F, m_T, m_Fext, m_v_sync, m_x_build;
+  std::vector<Eigen::Vector4d> m_q;  // this step's rotation of each grain (unit quaternion w, x, y, z)
   std::vector<double> m_r, m_m, m_I, m_invm, m_invI;
   std::vector<int> m_mat, m_species;
+  std::vector<int> m_ext_grains;  // grains with a non-zero external force (ascending)
   std::vector<std::pair<int, double>> m_species_def;  // (material, radius)
   std::map<std::pair<int, int>, int> m_pair_type;       // (species, species) -> pt
   std::map<std::pair<int, int>, int> m_wall_pair_type;  // (species, wall material) -> pt
+  std::vector<int> m_pt_table;                          // dense (species, species) -> pt for few species (-1: none)
+  // per pair type: onset and rupture overlaps of the normal model
+  std::vector<double> m_onset, m_rupt;
   // contacts
-  std::vector<Contact> m_contacts;
+  std::vector<HotContact> m_hc;
+  std::vector<double> m_hist;         // m_H doubles per contact
+  int m_H = 0;
+  std::vector<ContactOut> m_out;
+  std::vector<ContactCache> m_cc;
+  std::vector<Eigen::Vector3d> m_anchor;  // per contact while the system has flat walls (else empty)
+  std::vector<char> m_asp_taken;
+  mutable std::vector<Contact> m_view;
+  mutable bool m_view_valid = false;
+  bool m_view_out = false;  // contacts_mutable() handed the records out
   PairList m_cand;
+  std::vector<int> m_cand_pt;
   std::vector<char> m_cand_in_contact;
   std::vector<std::vector<char>> m_wall_in_contact;  // [wall][grain]
   std::vector<Wall> m_walls;
   std::vector<Event> m_pending;
   // per-grain contact lists (CSR, in contact order) for the parallel force reduction; rebuilt on change
   std::vector<int> m_adj_start, m_adj;  // m_adj: 2 * contact + side (0: grain i, 1: grain j)
+  std::vector<int> m_special;           // contacts with a wall or a prescribed grain (power, wall forces)
   bool m_adj_valid = false;
-  std::vector<double> m_scratch;        // per-contact / per-candidate overlaps of the parallel pre-pass
-  void build_adjacency();
+  // the contact pass: kernel, per-thread events, per-block dissipation
+  ForceKernel m_kernel = ForceKernel::generic;
+  void (*m_pass_fn)(System&, double) = nullptr;
+  // one contact outside the pass: kEvalAdvance turns its pointers and advances its histories (nothing else),
+  // kEvalForces evaluates its forces at the current state
+  static constexpr int kEvalForces = 0, kEvalAdvance = 1;
+  void (*m_eval_fn)(System&, std::size_t, int) = nullptr;
+  std::vector<ThreadEvents> m_tev;
+  std::vector<BlockSum> m_bsum;
+  bool m_bsum_valid = false;
+  void build_adjacency_if_needed() {
+    if (!m_adj_valid) build_adjacency();
+  }
   // integration
   double m_t = 0, m_dt = 0, m_T_min = 0, m_skin = 0;
   bool m_ready = false;
-  bool m_has_ext = false;
   long m_rebuilds = 0;
   EventCounts m_events;
   Dissipation m_diss;
