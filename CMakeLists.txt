@@ -16,12 +16,17 @@ option(DUSTCAKE_BUILD_BENCH "Build the benchmarks (target 'bench')" ON)
 option(DUSTCAKE_WITH_OPENMP "Use OpenMP threads in the N-body engine" ON)
 # Portable by default (x86-64 baseline). ON: -march=native -mtune=native for this machine's vector units
 # (AVX2/FMA on the development machine); the binaries then need a CPU like the build machine's. Floating-point
-# contraction stays off (ISO C++), so the native build computes the same numbers. dustcake_bench prints which.
+# contraction stays off (below), so the native build computes the same numbers. dustcake_bench prints which.
 option(DUSTCAKE_NATIVE "Build for this machine's CPU (-march=native) instead of the portable baseline" OFF)
 
 # Warnings: on and clean, for our own targets only.
 add_library(dustcake_warnings INTERFACE)
 target_compile_options(dustcake_warnings INTERFACE -Wall -Wextra -Wpedantic)
+# No floating-point contraction (a * b + c stays two roundings): the engine's vectorised and scalar paths, and the
+# portable and native builds, then compute bitwise the same numbers.
+add_compile_options(-ffp-contract=off)
+# The engine's four-lane vectors (nbody/simd.hpp) never cross an ABI boundary; GCC's note on it is noise.
+add_compile_options(-Wno-psabi)
 if(DUSTCAKE_NATIVE)
   add_compile_options(-march=native -mtune=native)
   set(DUSTCAKE_BUILD_FLAVOUR "native")

@@ -135,14 +135,11 @@ double JkrCurve::root(double delta, double s) const {
   // from one time step to the next starts within ~1e-2 and needs two iterations.
   if (s >= s_safe) {
     const double q = R * delta;
-    for (int it = 0; it < 4; ++it) {
-      const double s2 = s * s;
-      const double f = s2 * s2 - p * s - q;
-      const double df = 4.0 * s2 * s - p;
-      const double step = f * df / (df * df - 6.0 * f * s2);
+    for (int it = 0; it < kMaxSteps; ++it) {
+      const double step = halley_step(s, q);
       s -= step;
       if (!(s >= s_safe)) break;  // left the well-conditioned part (or NaN): closed form
-      if (std::abs(step) <= 1e-6 * s) return s;
+      if (std::abs(step) <= kConverged * s) return s;
     }
   }
   return root_radius_of_overlap(delta, a0, R);

@@ -101,7 +101,23 @@ struct JkrCurve {
   /// previous step's s); s_start <= 0: the closed form.
   double root(double delta, double s_start) const;
   /// F [N] at s (force_of_root_radius).
-  double force(double s) const { return force_of_root_radius(s, inv_a0_32, Fc); }
+  double force(double s) const { return force_of(s); }
+  /// One Halley step of root() (T: double, or a vector of doubles for the engine's vectorised kernels).
+  template <class T>
+  inline __attribute__((always_inline)) T halley_step(const T& s, const T& q) const {
+    const T s2 = s * s;
+    const T f = s2 * s2 - p * s - q;
+    const T df = 4.0 * s2 * s - p;
+    return f * df / (df * df - 6.0 * f * s2);
+  }
+  template <class T>
+  inline __attribute__((always_inline)) T force_of(const T& s) const {
+    const T t = s * s * s * inv_a0_32;
+    return 4.0 * Fc * (t * t - t);
+  }
+  /// root()'s criteria: iterate while s >= s_safe; converged when |step| <= kConverged s.
+  static constexpr double kConverged = 1e-6;
+  static constexpr int kMaxSteps = 4;
 };
 
 /// Loaded contact radius a^3 = (3R/4E*)[F + 6 pi gamma R + sqrt((6 pi gamma R)^2 + 12 pi gamma R F)] [m]

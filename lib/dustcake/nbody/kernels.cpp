@@ -1,23 +1,29 @@
-// The engine's contact pass (kernels.hpp): one function template over the sub-model types, instantiated for the
-// generic path (base classes, virtual calls) and for the registry's specialised combinations (final classes,
-// devirtualised and inlined). Per contact it does what System::step's contact phase needs:
+// The engine's contact pass (kernels.hpp). Per contact it does what System::step's contact phase needs:
 //   1. the geometry at the new positions (minimum image in a periodic box); a contact beyond its rupture
 //      overlap is only flagged, and left as it was, for the serial event phase (System::process_events);
 //   2. the contact pointers turned with each grain's rotation of the step (a unit quaternion per grain, so no
 //      sine per contact), the sub-model histories advanced;
 //   3. the normal force (warm-started a(delta)), damping, inelastic updates, spring forces and energies,
 //      stored per contact for the per-grain reduction and the events.
-// Contacts are processed in fixed blocks (the dissipation is summed per block), candidates and wall grains are
+// ContactKernel<Set> is that pass over the sub-model types of Set: with the base classes it is the generic path
+// (virtual calls); with the final classes of a registry combination it is devirtualised. For the specialised
+// combinations the contacts of a system with one pair type and no flat walls go four at a time through the
+// vectorised groups below (VecGroup), which evaluate the same formula templates (formulas.hpp) on four lanes; a
+// lane that needs what they do not do (a rupture candidate, an inelastic Wada update, the closed-form a(delta))
+// is handed back to the scalar path, so every contact gets bitwise the numbers of the generic path.
+// Contacts are processed in fixed blocks (the dissipation is summed per block); candidates and wall grains are
 // checked for onsets in the same parallel region.
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
 #include "dustcake/core/error.hpp"
+#include "dustcake/nbody/formulas.hpp"
 #include "dustcake/nbody/kernels.hpp"
 #include "dustcake/nbody/models.hpp"
 #include "dustcake/nbody/models_lammps.hpp"
 #include "dustcake/nbody/omp.hpp"
+#include "dustcake/nbody/simd.hpp"
 #include "dustcake/nbody/system.hpp"
 
 namespace dustcake::nbody {
@@ -32,20 +38,72 @@ struct ModelSet {
 };
 
 namespace {
-constexpr std::size_t kBlock = 256;  // as in system.cpp
+constexpr std::size_t kBlock = 256;  // as in system.cpp (a multiple of 4)
 // Below this much work (contacts + candidates/4) the pass runs on one thread.
 constexpr std::size_t kPassParallelMin = 2048;
 constexpr double kInf = std::numeric_limits<double>::infinity();
+using F = ContactStore;
+using simd::Vd4;
+using simd::Vm4;
+using V3d = fm::V3<double>;
+using V3v = fm::V3<Vd4>;
 
-// v turned by the unit quaternion q = (w, x, y, z): v + w t + q_v x t with t = 2 q_v x v; then brought back
-// to unit length by one Newton step of 1/sqrt (the rotation keeps |v| = 1 to a few ulp).
-inline Eigen::Vector3d turn(const Eigen::Vector4d& q, const Eigen::Vector3d& v) {
-  const Eigen::Vector3d qv(q[1], q[2], q[3]);
-  const Eigen::Vector3d t = 2.0 * qv.cross(v);
-  const Eigen::Vector3d r = v + q[0] * t + qv.cross(t);
-  return r * (1.5 - 0.5 * r.squaredNorm());
+// Dissipation accumulators of one block: four partial sums by contact index mod 4 (System::BlockSum).
+struct LaneSums {
+  Vd4 roll{0, 0, 0, 0}, slide{0, 0, 0, 0}, twist{0, 0, 0, 0}, damp{0, 0, 0, 0};
+  static double total(const Vd4& v) { return (v[0] + v[1]) + (v[2] + v[3]); }
+};
+
+DUSTCAKE_INLINE V3v gather3(const std::vector<Eigen::Vector3d>& a, const int* idx) {
+  const Eigen::Vector3d &p0 = a[static_cast<std::size_t>(idx[0])], &p1 = a[static_cast<std::size_t>(idx[1])],
+                        &p2 = a[static_cast<std::size_t>(idx[2])], &p3 = a[static_cast<std::size_t>(idx[3])];
+  return {Vd4{p0.x(), p1.x(), p2.x(), p3.x()}, Vd4{p0.y(), p1.y(), p2.y(), p3.y()}, Vd4{p0.z(), p1.z(), p2.z(), p3.z()}};
+}
+DUSTCAKE_INLINE V3v load3(const ContactStore& C, int field, std::size_t k) {
+  return {simd::load4(C.p(field) + k), simd::load4(C.p(field + 1) + k), simd::load4(C.p(field + 2) + k)};
+}
+DUSTCAKE_INLINE void store3(ContactStore& C, int field, std::size_t k, const V3v& v) {
+  simd::store4(C.p(field) + k, v.x);
+  simd::store4(C.p(field + 1) + k, v.y);
+  simd::store4(C.p(field + 2) + k, v.z);
+}
+DUSTCAKE_INLINE void store3_lane(ContactStore& C, int field, std::size_t k, int l, const V3v& v) {
+  C.at(field, k) = v.x[l];
+  C.at(field + 1, k) = v.y[l];
+  C.at(field + 2, k) = v.z[l];
+}
+DUSTCAKE_INLINE Eigen::Vector3d lane3(const V3v& v, int l) { return {v.x[l], v.y[l], v.z[l]}; }
+// (x, y, z) of four lanes as four padded (x_l, y_l, z_l, 0) rows: a 4 x 4 transpose.
+DUSTCAKE_INLINE void rows(const V3v& v, Vd4 r[4]) {
+  typedef std::int64_t I4 __attribute__((vector_size(32)));
+  const Vd4 zero{0, 0, 0, 0};
+  const Vd4 t0 = __builtin_shuffle(v.x, v.y, I4{0, 4, 2, 6}), t1 = __builtin_shuffle(v.x, v.y, I4{1, 5, 3, 7});
+  const Vd4 t2 = __builtin_shuffle(v.z, zero, I4{0, 4, 2, 6}), t3 = __builtin_shuffle(v.z, zero, I4{1, 5, 3, 7});
+  r[0] = __builtin_shuffle(t0, t2, I4{0, 1, 4, 5});
+  r[1] = __builtin_shuffle(t1, t3, I4{0, 1, 4, 5});
+  r[2] = __builtin_shuffle(t0, t2, I4{2, 3, 6, 7});
+  r[3] = __builtin_shuffle(t1, t3, I4{2, 3, 6, 7});
+}
+// The forces of four contacts into their padded records.
+DUSTCAKE_INLINE void store_out4(ContactOut* o, const V3v& F1, const V3v& M1, const V3v& M2) {
+  Vd4 r[4];
+  rows(F1, r);
+  for (int l = 0; l < 4; ++l) simd::store4(o[l].F1, r[l]);
+  rows(M1, r);
+  for (int l = 0; l < 4; ++l) simd::store4(o[l].M1, r[l]);
+  rows(M2, r);
+  for (int l = 0; l < 4; ++l) simd::store4(o[l].M2, r[l]);
+}
+// This step's rotations (c, qv) of four grains spinning at w; `big` lanes need the exact sine (scalar path).
+DUSTCAKE_INLINE void spins(const V3v& w, double dt, Vd4& c, V3v& qv, Vm4& big) {
+  fm::step_rotation_series(w, dt, c, qv, big);
 }
 }  // namespace
+
+template <class Set>
+struct VecGroup {
+  static constexpr bool available = false;
+};
 
 template <class Set>
 struct ContactKernel {
@@ -69,11 +127,12 @@ struct ContactKernel {
   }
   enum Mode { pass, forces, advance_only };
 
-  /// One contact. pass: flags (te) and returns false for a contact beyond rupture, else turns, advances and
-  /// evaluates it; forces: evaluates at the current state; advance_only: turns and advances.
-  static inline bool eval(System& S, const Models& m, std::size_t k, Mode mode, System::ThreadEvents* te) {
-    System::HotContact& h = S.m_hc[k];
-    const int i = h.i, j = h.j, pt = h.pt;
+  /// One contact through the sub-model classes. pass: flags (te) and returns false for a contact beyond rupture,
+  /// else turns, advances and evaluates it; forces: evaluates at the current state; advance_only: turns and
+  /// advances.
+  static bool eval(System& S, const Models& m, std::size_t k, Mode mode, System::ThreadEvents* te) {
+    ContactStore& C = S.m_c;
+    const int i = C.i[k], j = C.j[k], pt = C.pt[k];
     ContactGeometry g;
     g.r1 = S.m_r[i];
     g.x1 = S.m_x[i];
@@ -91,9 +150,9 @@ struct ContactKernel {
       g.v2 = W.velocity;
       delta = g.r1 - g.d;
     } else {
-      const Eigen::Vector3d dx = S.m_box.min_image(S.m_x[j] - g.x1);
-      g.d = dx.norm();
-      g.n = dx / g.d;
+      V3d n;
+      fm::normal_of(fm::v3(S.m_box.min_image(S.m_x[j] - g.x1)), g.d, n);
+      g.n = fm::eig(n);
       g.r2 = S.m_r[j];
       g.w2 = S.m_w[j];
       g.v2 = S.m_v[j];
@@ -108,27 +167,19 @@ struct ContactKernel {
         return false;
       }
     }
-    const std::size_t H = static_cast<std::size_t>(S.m_H);
-    double* hist = S.m_hist.data() + k * H;
-    ContactState s;
-    s.n1 = h.n1;
-    s.n2 = h.n2;
-    if (j < 0) s.anchor = S.m_anchor[k];
-    for (std::size_t q = 0; q < H; ++q) s.hist[q] = hist[q];
+    ContactState s = S.state_of(k);
     if (mode != forces) {
-      s.n1 = turn(S.m_q[i], s.n1);
-      if (j >= 0) s.n2 = turn(S.m_q[j], s.n2);
+      s.n1 = fm::eig(fm::turn_spin(fm::v3(g.w1), S.m_dt, fm::v3(s.n1)));
+      if (j >= 0) s.n2 = fm::eig(fm::turn_spin(fm::v3(g.w2), S.m_dt, fm::v3(s.n2)));
       m.rm.advance(g, s, S.m_dt);
       m.sm.advance(g, s, S.m_dt);
       m.tm.advance(g, s, S.m_dt);
     }
     if (mode != advance_only) {
-      System::ContactCache& cc = S.m_cc[k];
-      cc.delta = delta;
       double a, fn;
       m.nm.evaluate_contact(pt, std::max(delta, rupt), a, fn, s);
       g.fn = fn;
-      const double ddelta_dt = -(g.v2 - g.v1).dot(g.n);
+      const double ddelta_dt = -fm::dot(fm::v3(g.v2 - g.v1), fm::v3(g.n));
       const double fd = m.dm.force(pt, ddelta_dt, a);
       // Inelastic pointer updates first, so the springs act at (at most) the critical displacement. A pointer
       // update of one spring can change the energy of another one that shares the pointers (rolling and
@@ -149,26 +200,24 @@ struct ContactKernel {
       m.rm.compute(pt, g, s, t);
       m.sm.compute(pt, g, s, t);
       m.tm.compute(pt, g, s, t);
-      System::ContactOut& o = S.m_out[k];
-      o.F1 = -(fn + fd) * g.n + t.F1;
-      o.M1 = t.M1;
-      o.M2 = t.M2;
-      cc.fn_el = fn;
-      cc.a = a;
-      cc.fn_damp = fd;
-      cc.p_damp = fd * ddelta_dt;
-      cc.Ft = t.F1;
-      cc.d_roll = d_roll;
-      cc.d_slide = d_slide;
-      cc.d_twist = d_twist;
-      cc.u_roll = m.rm.active() ? m.rm.energy(pt, g, s) : 0.0;
-      cc.u_slide = m.sm.active() ? m.sm.energy(pt, g, s) : 0.0;
-      cc.u_twist = m.tm.active() ? m.tm.energy(pt, g, s) : 0.0;
+      C.out[k] = ContactOut(fm::eig(fm::v3(g.n) * (-(fn + fd)) + fm::v3(t.F1)), t.M1, t.M2);
+      C.at(F::delta, k) = delta;
+      C.at(F::fn, k) = fn;
+      C.at(F::a, k) = a;
+      C.at(F::fd, k) = fd;
+      C.at(F::pd, k) = fd * ddelta_dt;
+      C.set_vec(F::ftx, k, t.F1);
+      C.at(F::d_roll, k) = d_roll;
+      C.at(F::d_slide, k) = d_slide;
+      C.at(F::d_twist, k) = d_twist;
+      C.at(F::u_roll, k) = m.rm.active() ? m.rm.energy(pt, g, s) : 0.0;
+      C.at(F::u_slide, k) = m.sm.active() ? m.sm.energy(pt, g, s) : 0.0;
+      C.at(F::u_twist, k) = m.tm.active() ? m.tm.energy(pt, g, s) : 0.0;
     }
-    h.n1 = s.n1;
-    h.n2 = s.n2;
-    if (j < 0) S.m_anchor[k] = s.anchor;
-    for (std::size_t q = 0; q < H; ++q) hist[q] = s.hist[q];
+    C.set_vec(F::n1x, k, s.n1);
+    C.set_vec(F::n2x, k, s.n2);
+    if (j < 0) C.anchor[k] = s.anchor;
+    for (int q = 0; q < C.H; ++q) C.at(F::hist0 + q, k) = s.hist[static_cast<std::size_t>(q)];
     return true;
   }
 
@@ -176,10 +225,22 @@ struct ContactKernel {
     eval(S, models(S), k, what == System::kEvalAdvance ? advance_only : forces, nullptr);
   }
 
+  // One contact of the scalar path inside a block: evaluated, its dissipation added to lane k mod 4.
+  static void scalar_in_block(System& S, const Models& m, std::size_t k, Mode mode, System::ThreadEvents& te,
+                              double dtw, LaneSums& acc) {
+    if (!eval(S, m, k, mode, &te)) return;
+    const ContactStore& C = S.m_c;
+    const int l = static_cast<int>(k & 3);
+    acc.roll[l] += C.at(F::d_roll, k);
+    acc.slide[l] += C.at(F::d_slide, k);
+    acc.twist[l] += C.at(F::d_twist, k);
+    acc.damp[l] += C.at(F::pd, k) * dtw;
+  }
+
   static void run(System& S, double dtw) {
     const Models m = models(S);
     const bool moving = dtw > 0.0;
-    const std::size_t nc = S.m_hc.size();
+    const std::size_t nc = S.m_c.size();
     const long nb = static_cast<long>((nc + kBlock - 1) / kBlock);
     S.m_bsum.resize(static_cast<std::size_t>(nb));
     const long ncand = moving ? static_cast<long>(S.m_cand.size()) : 0;
@@ -194,28 +255,33 @@ struct ContactKernel {
     }
     const Mode mode = moving ? pass : forces;
     const double skin = S.m_skin;
+    const bool vec = VecGroup<Set>::available && S.m_uniform && !S.m_opt.generic_kernel;
     team(T, [&](int t, int nt) {
       System::ThreadEvents& te = S.m_tev[static_cast<std::size_t>(t)];
       const auto [bb, eb] = slice(static_cast<std::size_t>(nb), t, nt);
       for (std::size_t b = bb; b < eb; ++b) {
-        System::BlockSum bs;
-        const std::size_t k1 = std::min(nc, (b + 1) * kBlock);
-        for (std::size_t k = b * kBlock; k < k1; ++k) {
-          if (!eval(S, m, k, mode, &te)) continue;
-          const System::ContactCache& cc = S.m_cc[k];
-          bs.roll += cc.d_roll;
-          bs.slide += cc.d_slide;
-          bs.twist += cc.d_twist;
-          bs.damp += cc.p_damp * dtw;
+        LaneSums acc;
+        const std::size_t k0 = b * kBlock, k1 = std::min(nc, (b + 1) * kBlock);
+        std::size_t k = k0;
+        if constexpr (VecGroup<Set>::available) {
+          if (vec) {
+            typename VecGroup<Set>::Constants c(S, m);
+            for (; k + 4 <= k1; k += 4) VecGroup<Set>::group(S, m, c, k, moving, te, dtw, acc);
+          }
         }
-        S.m_bsum[b] = bs;
+        for (; k < k1; ++k) scalar_in_block(S, m, k, mode, te, dtw, acc);
+        S.m_bsum[b] = System::BlockSum{LaneSums::total(acc.roll), LaneSums::total(acc.slide), LaneSums::total(acc.twist),
+                                       LaneSums::total(acc.damp)};
       }
       // Onsets: candidate pairs not in contact whose overlap reaches the onset overlap.
       const auto [cb, ce] = slice(static_cast<std::size_t>(ncand), t, nt);
       for (std::size_t c = cb; c < ce; ++c) {
         if (S.m_cand_in_contact[c]) continue;
         const auto [i, j] = S.m_cand[c];
-        const double delta = S.m_r[i] + S.m_r[j] - S.m_box.min_image(S.m_x[j] - S.m_x[i]).norm();
+        double d;
+        V3d nn;
+        fm::normal_of(fm::v3(S.m_box.min_image(S.m_x[j] - S.m_x[i])), d, nn);
+        const double delta = S.m_r[i] + S.m_r[j] - d;
         if (delta < -skin) continue;
         if (delta < S.m_onset[S.m_cand_pt[c]]) continue;
         te.onset.push_back(static_cast<int>(c));
@@ -245,6 +311,322 @@ struct ContactKernel {
               v.end());
     }
     S.m_bsum_valid = true;
+  }
+};
+
+// ------------------------------------------------------------------------------------------- vector groups
+// Common to the groups: geometry, rupture test, pointer turns and the warm-started JKR root of four contacts
+// (one pair type: the constants are scalars).
+struct VecCommon {
+  double rr, rupt, dt;  // r1 + r2, rupture overlap
+  double L[3];
+  bool per[3];
+  const contact::JkrCurve* curve;
+  VecCommon(const System& S, const contact::JkrCurve& c, double r1, double r2, double rupture)
+      : rr(r1 + r2), rupt(rupture), dt(S.dt()), curve(&c) {
+    const auto& box = S.periodic_box();
+    for (int d = 0; d < 3; ++d) {
+      per[d] = box.periodic[static_cast<std::size_t>(d)];
+      L[d] = box.hi[d] - box.lo[d];
+    }
+  }
+  // dx, d, n, delta of four contacts
+  void geometry(const System& S, const int* I, const int* J, V3v& n, Vd4& d, Vd4& delta) const;
+  // s = sqrt(a) from the start s0 (JkrCurve::root's first two Halley steps); lanes where root() would go on
+  // (or fall back to the closed form) are set in `bad`.
+  DUSTCAKE_INLINE Vd4 jkr_root(const Vd4& delta, const Vd4& s0, Vm4& bad) const {
+    const contact::JkrCurve& c = *curve;
+    const Vd4 q = c.R * delta;
+    const Vm4 ok0 = s0 >= c.s_safe;
+    const Vd4 st1 = c.halley_step(s0, q);
+    const Vd4 s1 = s0 - st1;
+    const Vm4 v1 = s1 >= c.s_safe;
+    const Vm4 c1 = simd::vabs(st1) <= contact::JkrCurve::kConverged * s1;
+    const Vd4 st2 = c.halley_step(s1, q);
+    const Vd4 s2 = s1 - st2;
+    const Vm4 v2 = s2 >= c.s_safe;
+    const Vm4 c2 = simd::vabs(st2) <= contact::JkrCurve::kConverged * s2;
+    bad |= ~(ok0 & v1 & (c1 | (v2 & c2)));
+    return c1 ? s1 : s2;
+  }
+};
+
+DUSTCAKE_INLINE void VecCommon::geometry(const System& S, const int* I, const int* J, V3v& n, Vd4& d, Vd4& delta) const {
+  const V3v xi = gather3(S.positions(), I), xj = gather3(S.positions(), J);
+  V3v dx = xj - xi;
+  if (per[0]) dx.x = fm::min_image(dx.x, L[0]);
+  if (per[1]) dx.y = fm::min_image(dx.y, L[1]);
+  if (per[2]) dx.z = fm::min_image(dx.z, L[2]);
+  fm::normal_of(dx, d, n);
+  delta = rr - d;
+}
+
+// The Wada sets: jkr, damping none or pd08, wada rolling, sliding and twisting.
+template <class DM>
+struct VecGroup<ModelSet<NormalJkr, DM, RollingWada, SlidingWada, TwistingWada>> {
+  using Set = ModelSet<NormalJkr, DM, RollingWada, SlidingWada, TwistingWada>;
+  using K = ContactKernel<Set>;
+  static constexpr bool available = true;
+  static constexpr bool damped = std::is_same_v<DM, DampingPd08>;
+  struct Constants : VecCommon {
+    fm::RollingWadaP pr;
+    fm::SlidingWadaP ps;
+    fm::TwistingWadaP pt;
+    double r1, r2, c_damp;
+    int off_t, off_n;
+    Constants(const System& S, const typename K::Models& m)
+        : VecCommon(S, m.nm.curve(0), S.radii()[static_cast<std::size_t>(S.contact_grains(0).first)],
+                    S.radii()[static_cast<std::size_t>(S.contact_grains(0).first)], m.nm.rupture_overlap(0)),
+          pr(m.rm.params(0)), ps(m.sm.params(0)), pt(m.tm.params(0)),
+          r1(S.radii()[static_cast<std::size_t>(S.contact_grains(0).first)]), r2(r1), c_damp(0),
+          off_t(m.tm.history_offset()), off_n(m.nm.history_offset()) {
+      if constexpr (damped) c_damp = m.dm.constant(0);
+    }
+  };
+
+  static DUSTCAKE_INLINE void group(System& S, const typename K::Models& m, const Constants& c, std::size_t k, bool moving,
+                    System::ThreadEvents& te, double dtw, LaneSums& acc) {
+    ContactStore& C = S.m_c;
+    const int* I = C.i.data() + k;
+    const int* J = C.j.data() + k;
+    V3v n;
+    Vd4 d, delta;
+    c.geometry(S, I, J, n, d, delta);
+    Vm4 bad = simd::Traits<Vd4>::no();
+    if (moving) bad |= (delta - c.rupt) < 0.0;
+    V3v n1 = load3(C, F::n1x, k), n2 = load3(C, F::n2x, k);
+    Vd4 phi = simd::load4(C.p(F::hist0 + c.off_t) + k);
+    const Vd4 s0 = simd::load4(C.p(F::hist0 + c.off_n) + k);
+    if (moving) {
+      const V3v w1 = gather3(S.m_w, I), w2 = gather3(S.m_w, J);
+      Vd4 qw;
+      V3v qv;
+      Vm4 big;
+      spins(w1, c.dt, qw, qv, big);
+      bad |= big;
+      n1 = fm::turn(qw, qv, n1);
+      spins(w2, c.dt, qw, qv, big);
+      bad |= big;
+      n2 = fm::turn(qw, qv, n2);
+      phi = phi + fm::twist_rate_dt(w1, w2, n, c.dt);
+    }
+    const Vd4 dcl = delta < c.rupt ? simd::splat(c.rupt) : delta;  // std::max(delta, rupt)
+    const Vd4 s = c.jkr_root(dcl, s0, bad);
+    const Vd4 a = s * s;
+    const Vd4 fn = c.curve->force_of(s);
+    Vd4 fd = simd::splat(0.0), pd = simd::splat(0.0);
+    if constexpr (damped) {
+      const V3v v1 = gather3(S.velocities(), I), v2 = gather3(S.velocities(), J);
+      const Vd4 dd = -fm::dot(v2 - v1, n);
+      fd = c.c_damp * dd;
+      pd = fd * dd;
+    }
+    bad |= fm::rolling_wada_may_slip(c.pr, n1, n2);
+    Vd4 lever;
+    const V3v z = fm::sliding_wada_zeta(n1, n2, simd::splat(c.r1), simd::splat(c.r2), n, d, &lever);
+    bad |= fm::sliding_wada_may_slip(c.ps, z);
+    bad |= fm::twisting_wada_may_slip(c.pt, phi);
+    const V3v zero{simd::splat(0.0), simd::splat(0.0), simd::splat(0.0)};
+    const V3v Mr = fm::rolling_wada_torque(c.pr, n1, n2);
+    V3v M1 = zero + Mr, M2 = zero - Mr, Ft = zero;
+    fm::sliding_wada_forces(c.ps, z, lever, n1, n2, simd::splat(c.r1), simd::splat(c.r2), Ft, M1, M2);
+    const V3v Mt = fm::twisting_wada_torque(c.pt, phi, n);
+    M1 = M1 + Mt;
+    M2 = M2 - Mt;
+    const V3v F1 = n * (-(fn + fd)) + Ft;
+    const Vd4 u_roll = fm::rolling_wada_energy(c.pr, n1, n2);
+    const Vd4 u_slide = fm::sliding_wada_energy(c.ps, z);
+    const Vd4 u_twist = fm::twisting_energy(c.pt.half_k, phi);
+    const bool any_bad = simd::any(bad);
+    auto store_lane = [&](int l) {
+      const std::size_t kk = k + static_cast<std::size_t>(l);
+      C.out[kk] = ContactOut(lane3(F1, l), lane3(M1, l), lane3(M2, l));
+      store3_lane(C, F::n1x, kk, l, n1);
+      store3_lane(C, F::n2x, kk, l, n2);
+      C.at(F::hist0 + c.off_t, kk) = phi[l];
+      C.at(F::hist0 + c.off_n, kk) = s[l];
+      C.at(F::delta, kk) = delta[l];
+      C.at(F::fn, kk) = fn[l];
+      C.at(F::a, kk) = a[l];
+      C.at(F::fd, kk) = fd[l];
+      C.at(F::pd, kk) = pd[l];
+      store3_lane(C, F::ftx, kk, l, Ft);
+      C.at(F::d_roll, kk) = 0.0;
+      C.at(F::d_slide, kk) = 0.0;
+      C.at(F::d_twist, kk) = 0.0;
+      C.at(F::u_roll, kk) = u_roll[l];
+      C.at(F::u_slide, kk) = u_slide[l];
+      C.at(F::u_twist, kk) = u_twist[l];
+    };
+    if (!any_bad) {
+      store_out4(C.out.data() + k, F1, M1, M2);
+      store3(C, F::n1x, k, n1);
+      store3(C, F::n2x, k, n2);
+      simd::store4(C.p(F::hist0 + c.off_t) + k, phi);
+      simd::store4(C.p(F::hist0 + c.off_n) + k, s);
+      simd::store4(C.p(F::delta) + k, delta);
+      simd::store4(C.p(F::fn) + k, fn);
+      simd::store4(C.p(F::a) + k, a);
+      simd::store4(C.p(F::fd) + k, fd);
+      simd::store4(C.p(F::pd) + k, pd);
+      store3(C, F::ftx, k, Ft);
+      const Vd4 z4 = simd::splat(0.0);
+      simd::store4(C.p(F::d_roll) + k, z4);
+      simd::store4(C.p(F::d_slide) + k, z4);
+      simd::store4(C.p(F::d_twist) + k, z4);
+      simd::store4(C.p(F::u_roll) + k, u_roll);
+      simd::store4(C.p(F::u_slide) + k, u_slide);
+      simd::store4(C.p(F::u_twist) + k, u_twist);
+      acc.damp += pd * dtw;
+      acc.roll += z4;
+      acc.slide += z4;
+      acc.twist += z4;
+      return;
+    }
+    for (int l = 0; l < 4; ++l) {
+      if (bad[l]) {
+        K::scalar_in_block(S, m, k + static_cast<std::size_t>(l), moving ? K::pass : K::forces, te, dtw, acc);
+      } else {
+        store_lane(l);
+        acc.damp[l] += pd[l] * dtw;
+        acc.roll[l] += 0.0;
+        acc.slide[l] += 0.0;
+        acc.twist[l] += 0.0;
+      }
+    }
+  }
+};
+
+// The lammps-2021 set: jkr/lammps-2021, pd08, sds rolling, linear_history sliding, sds twisting.
+template <>
+struct VecGroup<ModelSet<NormalJkrLammps, DampingPd08, RollingSds, SlidingLinearHistory, TwistingSds>> {
+  using Set = ModelSet<NormalJkrLammps, DampingPd08, RollingSds, SlidingLinearHistory, TwistingSds>;
+  using K = ContactKernel<Set>;
+  static constexpr bool available = true;
+  struct Constants : VecCommon {
+    fm::CapP pr, ps, pt;
+    double r1, r2, Reff, R, c_damp;
+    int off_r, off_s, off_t, off_n;
+    Constants(const System& S, const K::Models& m)
+        : VecCommon(S, m.nm.curve(0), S.radii()[static_cast<std::size_t>(S.contact_grains(0).first)],
+                    S.radii()[static_cast<std::size_t>(S.contact_grains(0).first)], m.nm.rupture_overlap(0)),
+          pr(m.rm.params(0)), ps(m.sm.params(0)), pt(m.tm.params(0)),
+          r1(S.radii()[static_cast<std::size_t>(S.contact_grains(0).first)]), r2(r1), Reff(r1 * r2 / (r1 + r2)),
+          R(m.rm.lever(0)), c_damp(m.dm.constant(0)), off_r(m.rm.history_offset()), off_s(m.sm.history_offset()),
+          off_t(m.tm.history_offset()), off_n(m.nm.history_offset()) {}
+  };
+
+  static DUSTCAKE_INLINE void group(System& S, const K::Models& m, const Constants& c, std::size_t k, bool moving,
+                    System::ThreadEvents& te, double dtw, LaneSums& acc) {
+    ContactStore& C = S.m_c;
+    const int* I = C.i.data() + k;
+    const int* J = C.j.data() + k;
+    V3v n;
+    Vd4 d, delta;
+    c.geometry(S, I, J, n, d, delta);
+    Vm4 bad = simd::Traits<Vd4>::no();
+    if (moving) bad |= (delta - c.rupt) < 0.0;
+    V3v n1 = load3(C, F::n1x, k), n2 = load3(C, F::n2x, k);
+    V3v hr = load3(C, F::hist0 + c.off_r, k), hs = load3(C, F::hist0 + c.off_s, k);
+    Vd4 phi = simd::load4(C.p(F::hist0 + c.off_t) + k);
+    const Vd4 s0 = simd::load4(C.p(F::hist0 + c.off_n) + k);
+    const V3v v1 = gather3(S.velocities(), I), v2 = gather3(S.velocities(), J);
+    if (moving) {
+      const V3v w1 = gather3(S.m_w, I), w2 = gather3(S.m_w, J);
+      Vd4 qw;
+      V3v qv;
+      Vm4 big;
+      spins(w1, c.dt, qw, qv, big);
+      bad |= big;
+      n1 = fm::turn(qw, qv, n1);
+      spins(w2, c.dt, qw, qv, big);
+      bad |= big;
+      n2 = fm::turn(qw, qv, n2);
+      const Vd4 rv1 = simd::splat(c.r1), rv2 = simd::splat(c.r2), Rv = simd::splat(c.Reff);
+      hr = fm::rolling_sds_advance(hr, w1, w2, n, Rv, c.dt);
+      hs = fm::sliding_lh_advance(hs, v1, v2, w1, w2, rv1, rv2, n, c.dt);
+      phi = phi + fm::twist_rate_dt(w1, w2, -n, c.dt);
+    }
+    const Vd4 dcl = delta < c.rupt ? simd::splat(c.rupt) : delta;  // std::max(delta, rupt)
+    const Vd4 s = c.jkr_root(dcl, s0, bad);
+    const Vd4 a = s * s;
+    const Vd4 fn = c.curve->force_of(s);
+    const Vd4 dd = -fm::dot(v2 - v1, n);
+    const Vd4 fd = c.c_damp * dd;
+    const Vd4 pd = fd * dd;
+    const Vd4 d_roll = fm::cap_history(c.pr, hr, fn);
+    const Vd4 d_slide = fm::cap_history(c.ps, hs, fn);
+    const Vd4 d_twist = fm::cap_scalar(c.pt, phi, fn);
+    const V3v zero{simd::splat(0.0), simd::splat(0.0), simd::splat(0.0)};
+    const V3v Mr = fm::rolling_sds_torque(c.pr, c.R, hr, n);
+    V3v M1 = zero + Mr, M2 = zero - Mr, Ft = zero;
+    fm::sliding_lh_forces(c.ps, hs, simd::splat(c.r1), simd::splat(c.r2), d, n, Ft, M1, M2);
+    const V3v Mt = fm::twisting_sds_torque(c.pt, phi, n);
+    M1 = M1 + Mt;
+    M2 = M2 - Mt;
+    const V3v F1 = n * (-(fn + fd)) + Ft;
+    const Vd4 u_roll = c.pr.half_k * fm::norm2(hr);
+    const Vd4 u_slide = c.ps.half_k * fm::norm2(hs);
+    const Vd4 u_twist = fm::twisting_energy(c.pt.half_k, phi);
+    auto store_lane = [&](int l) {
+      const std::size_t kk = k + static_cast<std::size_t>(l);
+      C.out[kk] = ContactOut(lane3(F1, l), lane3(M1, l), lane3(M2, l));
+      store3_lane(C, F::n1x, kk, l, n1);
+      store3_lane(C, F::n2x, kk, l, n2);
+      store3_lane(C, F::hist0 + c.off_r, kk, l, hr);
+      store3_lane(C, F::hist0 + c.off_s, kk, l, hs);
+      C.at(F::hist0 + c.off_t, kk) = phi[l];
+      C.at(F::hist0 + c.off_n, kk) = s[l];
+      C.at(F::delta, kk) = delta[l];
+      C.at(F::fn, kk) = fn[l];
+      C.at(F::a, kk) = a[l];
+      C.at(F::fd, kk) = fd[l];
+      C.at(F::pd, kk) = pd[l];
+      store3_lane(C, F::ftx, kk, l, Ft);
+      C.at(F::d_roll, kk) = d_roll[l];
+      C.at(F::d_slide, kk) = d_slide[l];
+      C.at(F::d_twist, kk) = d_twist[l];
+      C.at(F::u_roll, kk) = u_roll[l];
+      C.at(F::u_slide, kk) = u_slide[l];
+      C.at(F::u_twist, kk) = u_twist[l];
+    };
+    if (!simd::any(bad)) {
+      store_out4(C.out.data() + k, F1, M1, M2);
+      store3(C, F::n1x, k, n1);
+      store3(C, F::n2x, k, n2);
+      store3(C, F::hist0 + c.off_r, k, hr);
+      store3(C, F::hist0 + c.off_s, k, hs);
+      simd::store4(C.p(F::hist0 + c.off_t) + k, phi);
+      simd::store4(C.p(F::hist0 + c.off_n) + k, s);
+      simd::store4(C.p(F::delta) + k, delta);
+      simd::store4(C.p(F::fn) + k, fn);
+      simd::store4(C.p(F::a) + k, a);
+      simd::store4(C.p(F::fd) + k, fd);
+      simd::store4(C.p(F::pd) + k, pd);
+      store3(C, F::ftx, k, Ft);
+      simd::store4(C.p(F::d_roll) + k, d_roll);
+      simd::store4(C.p(F::d_slide) + k, d_slide);
+      simd::store4(C.p(F::d_twist) + k, d_twist);
+      simd::store4(C.p(F::u_roll) + k, u_roll);
+      simd::store4(C.p(F::u_slide) + k, u_slide);
+      simd::store4(C.p(F::u_twist) + k, u_twist);
+      acc.roll += d_roll;
+      acc.slide += d_slide;
+      acc.twist += d_twist;
+      acc.damp += pd * dtw;
+      return;
+    }
+    for (int l = 0; l < 4; ++l) {
+      if (bad[l]) {
+        K::scalar_in_block(S, m, k + static_cast<std::size_t>(l), moving ? K::pass : K::forces, te, dtw, acc);
+      } else {
+        store_lane(l);
+        acc.roll[l] += d_roll[l];
+        acc.slide[l] += d_slide[l];
+        acc.twist[l] += d_twist[l];
+        acc.damp[l] += pd[l] * dtw;
+      }
+    }
   }
 };
 
@@ -286,6 +668,10 @@ void System::select_kernel() {
   }
 }
 
-void System::contact_pass(double dt_weight) { m_pass_fn(*this, dt_weight); }
+void System::contact_pass(double dt_weight) {
+  // The vectorised groups need one pair type (constants as scalars) and no flat walls.
+  m_uniform = m_model.pair_type_count() == 1 && m_walls.empty() && m_c.size() > 0;
+  m_pass_fn(*this, dt_weight);
+}
 
 }  // namespace dustcake::nbody

@@ -46,7 +46,8 @@ void RollingWada::precompute(int pt, const contact::PairProperties& p) {
   store(m_k, pt, p.k_r);
   m_R.push_back(p.jkr.R);
   m_xi_crit.push_back(p.xi_roll);
-  m_xi_crit2.push_back(std::pow(p.xi_roll * (1.0 - 1e-12), 2));
+  const double R = p.jkr.R, R2 = 2.0 * R;
+  m_p.push_back(fm::RollingWadaP{-p.k_r * R * R, R2 * R2, std::pow(p.xi_roll * (1.0 - 1e-12), 2), 0.5 * p.k_r, R});
 }
 
 double RollingWada::update(int pt, const ContactGeometry& g, ContactState& s) const {
@@ -101,7 +102,7 @@ double RollingWada::update(int pt, const ContactGeometry& g, ContactState& s) co
 void SlidingWada::precompute(int pt, const contact::PairProperties& p) {
   store(m_k, pt, p.k_s);
   m_crit.push_back(p.xi_slide);
-  m_crit2.push_back(std::pow(p.xi_slide * (1.0 - 1e-12), 2));
+  m_p.push_back(fm::SlidingWadaP{p.k_s, -p.k_s, std::pow(p.xi_slide * (1.0 - 1e-12), 2), 0.5 * p.k_s});
 }
 
 double SlidingWada::update(int pt, const ContactGeometry& g, ContactState& s) const {
@@ -135,6 +136,7 @@ double SlidingWada::update(int pt, const ContactGeometry& g, ContactState& s) co
 void TwistingWada::precompute(int pt, const contact::PairProperties& p) {
   store(m_k, pt, p.k_t);
   m_crit.push_back(p.phi_twist);
+  m_p.push_back(fm::TwistingWadaP{-p.k_t, 0.5 * p.k_t, p.phi_twist});
 }
 
 

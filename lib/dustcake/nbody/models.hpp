@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "dustcake/contact/jkr.hpp"
+#include "dustcake/nbody/formulas.hpp"
 #include "dustcake/nbody/registry.hpp"
 #include "dustcake/nbody/submodel.hpp"
 
@@ -54,6 +55,7 @@ class NormalJkr final : public NormalModel {
   double equilibrium_overlap(int pt) const override { return m_jkr[pt].delta0; }
   double stiffness(int pt) const override { return m_jkr[pt].k_n; }
   const contact::Jkr& jkr(int pt) const { return m_jkr[pt]; }
+  const contact::JkrCurve& curve(int pt) const { return m_curve[pt]; }
 
  private:
   std::vector<contact::Jkr> m_jkr;
@@ -125,27 +127,26 @@ class RollingWada final : public TangentialModel {
   void precompute(int pt, const contact::PairProperties& p) override;
   double plastic_update(int pt, const ContactGeometry& g, ContactState& s) const override {
     // |xi| <= xi_crit: nothing to do. Decided on |xi|^2 with a margin, the exact test in update().
-    const Eigen::Vector3d u = 0.5 * (s.n1 + s.n2);
-    const double R2 = 2.0 * m_R[pt];
-    if (R2 * R2 * u.squaredNorm() < m_xi_crit2[pt]) return 0.0;
+    if (!fm::rolling_wada_may_slip(m_p[pt], fm::v3(s.n1), fm::v3(s.n2))) return 0.0;
     return update(pt, g, s);
   }
   void compute(int pt, const ContactGeometry&, const ContactState& s, TangentialResult& out) const override {
     // U = 1/2 k_r R^2 |n1 + n2|^2; rotating grain i by d theta changes n1 by d theta x n1, so
     // dU = k_r R^2 d theta . (n1 x n2) and M1 = -k_r R^2 (n1 x n2) = -M2 (physics.md section 3).
-    const double R = m_R[pt];
-    const Eigen::Vector3d M = -m_k[pt] * R * R * s.n1.cross(s.n2);
+    const Eigen::Vector3d M = fm::eig(fm::rolling_wada_torque(m_p[pt], fm::v3(s.n1), fm::v3(s.n2)));
     out.M1 += M;
     out.M2 -= M;
   }
   double energy(int pt, const ContactGeometry&, const ContactState& s) const override {
-    return 0.5 * m_k[pt] * displacement(pt, s).squaredNorm();
+    return fm::rolling_wada_energy(m_p[pt], fm::v3(s.n1), fm::v3(s.n2));
   }
+  const fm::RollingWadaP& params(int pt) const { return m_p[pt]; }
   Eigen::Vector3d displacement(int pt, const ContactState& s) const { return m_R[pt] * (s.n1 + s.n2); }
 
  private:
   double update(int pt, const ContactGeometry& g, ContactState& s) const;  // the inelastic update (models.cpp)
-  std::vector<double> m_k, m_R, m_xi_crit, m_xi_crit2;  // m_xi_crit2: (xi_crit (1 - 1e-12))^2
+  std::vector<double> m_k, m_R, m_xi_crit;
+  std::vector<fm::RollingWadaP> m_p;
 };
 
 /// `wada` sliding (Wada et al. 2007): zeta = s - (s.n) n with s = r1 n1 - r2 n2; U = 1/2 k_s |zeta|^2,
@@ -159,38 +160,47 @@ class SlidingWada final : public TangentialModel {
   std::string_view keyword() const override { return "wada"; }
   void precompute(int pt, const contact::PairProperties& p) override;
   double plastic_update(int pt, const ContactGeometry& g, ContactState& s) const override {
-    if (displacement(g, s).squaredNorm() < m_crit2[pt]) return 0.0;  // exact test in update()
+    if (!fm::sliding_wada_may_slip(m_p[pt], fm::v3(displacement(g, s)))) return 0.0;  // exact test in update()
     return update(pt, g, s);
   }
   void compute(int pt, const ContactGeometry& g, const ContactState& s, TangentialResult& out) const override {
-    double lever = 1.0;
-    const Eigen::Vector3d z = displacement(g, s, &lever);
-    const double k = m_k[pt];
     // Exact gradient of U = 1/2 k_s |zeta|^2 (docs/engine.md): d zeta/d x1 through n = (x2 - x1)/d.
-    out.F1 += -k * lever * z;
-    out.M1 += -k * g.r1 * s.n1.cross(z);
-    if (!g.flat) out.M2 += k * g.r2 * s.n2.cross(z);
+    const double k = m_k[pt];
+    if (g.flat) {
+      double lever = 1.0;
+      const Eigen::Vector3d z = displacement(g, s, &lever);
+      out.F1 += -k * lever * z;
+      out.M1 += -k * g.r1 * s.n1.cross(z);
+      return;
+    }
+    double lever;
+    const fm::V3<double> n1 = fm::v3(s.n1), n2 = fm::v3(s.n2);
+    const fm::V3<double> z = fm::sliding_wada_zeta(n1, n2, g.r1, g.r2, fm::v3(g.n), g.d, &lever);
+    fm::V3<double> F1 = fm::v3(out.F1), M1 = fm::v3(out.M1), M2 = fm::v3(out.M2);
+    fm::sliding_wada_forces(m_p[pt], z, lever, n1, n2, g.r1, g.r2, F1, M1, M2);
+    out.F1 = fm::eig(F1);
+    out.M1 = fm::eig(M1);
+    out.M2 = fm::eig(M2);
   }
   double energy(int pt, const ContactGeometry& g, const ContactState& s) const override {
-    return 0.5 * m_k[pt] * displacement(g, s).squaredNorm();
+    return fm::sliding_wada_energy(m_p[pt], fm::v3(displacement(g, s)));
   }
+  const fm::SlidingWadaP& params(int pt) const { return m_p[pt]; }
   double stiffness(int pt) const override { return m_k[pt]; }
   /// zeta and the lever factor s.n/d (1 for a flat wall).
   Eigen::Vector3d displacement(const ContactGeometry& g, const ContactState& s, double* lever = nullptr) const {
-    Eigen::Vector3d sv;
     if (g.flat) {
-      sv = g.x1 + g.r1 * s.n1 - (g.wall_point + s.anchor);
+      const Eigen::Vector3d sv = g.x1 + g.r1 * s.n1 - (g.wall_point + s.anchor);
       if (lever) *lever = 1.0;
-    } else {
-      sv = g.r1 * s.n1 - g.r2 * s.n2;
-      if (lever) *lever = sv.dot(g.n) / g.d;
+      return sv - sv.dot(g.n) * g.n;
     }
-    return sv - sv.dot(g.n) * g.n;
+    return fm::eig(fm::sliding_wada_zeta(fm::v3(s.n1), fm::v3(s.n2), g.r1, g.r2, fm::v3(g.n), g.d, lever));
   }
 
  private:
   double update(int pt, const ContactGeometry& g, ContactState& s) const;  // the inelastic update (models.cpp)
-  std::vector<double> m_k, m_crit, m_crit2;  // m_crit2: (xi_s,crit (1 - 1e-12))^2
+  std::vector<double> m_k, m_crit;
+  std::vector<fm::SlidingWadaP> m_p;
 };
 
 /// `wada` twisting (Wada et al. 2007): phi integrates the relative spin about n, d phi/dt = (w1 - w2).n;
@@ -205,28 +215,29 @@ class TwistingWada final : public TangentialModel {
   void init_contact(ContactState& s) const override { s.hist[m_offset] = 0.0; }
   double plastic_update(int pt, const ContactGeometry&, ContactState& s) const override {
     double& phi = s.hist[m_offset];
+    if (!fm::twisting_wada_may_slip(m_p[pt], phi)) return 0.0;
     const double pc = m_crit[pt];
-    if (std::abs(phi) <= pc) return 0.0;
     const double x = std::abs(phi);
     phi = std::copysign(pc, phi);
     return plastic_work(m_k[pt], pc, x, 0.5 * m_k[pt] * pc * pc);
   }
   void compute(int pt, const ContactGeometry& g, const ContactState& s, TangentialResult& out) const override {
-    const Eigen::Vector3d M = -m_k[pt] * s.hist[m_offset] * g.n;
+    const Eigen::Vector3d M = fm::eig(fm::twisting_wada_torque(m_p[pt], s.hist[m_offset], fm::v3(g.n)));
     out.M1 += M;
     out.M2 -= M;
   }
   double energy(int pt, const ContactGeometry&, const ContactState& s) const override {
-    const double phi = s.hist[m_offset];
-    return 0.5 * m_k[pt] * phi * phi;
+    return fm::twisting_energy(m_p[pt].half_k, s.hist[m_offset]);
   }
   void advance(const ContactGeometry& g, ContactState& s, double dt) const override {
-    s.hist[m_offset] += (g.w1 - g.w2).dot(g.n) * dt;
+    s.hist[m_offset] += fm::twist_rate_dt(fm::v3(g.w1), fm::v3(g.w2), fm::v3(g.n), dt);
   }
+  const fm::TwistingWadaP& params(int pt) const { return m_p[pt]; }
   double angle(const ContactState& s) const { return s.hist[m_offset]; }
 
  private:
   std::vector<double> m_k, m_crit;
+  std::vector<fm::TwistingWadaP> m_p;
 };
 
 /// `none` asperity model.

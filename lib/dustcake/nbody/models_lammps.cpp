@@ -35,6 +35,7 @@ void SlidingLinearHistory::precompute(int pt, const contact::PairProperties& p) 
   m_k.push_back(p.k_s);
   m_mu.push_back(lammps::coulomb_coefficients(p).mu_s);
   m_Fc.push_back(p.jkr.Fc);
+  m_p.push_back(fm::CapP{p.k_s, m_mu.back(), 2.0 * p.jkr.Fc, -p.k_s, 0.5 * p.k_s, 1.0 / p.k_s});
 }
 
 // ---------------------------------------------------------------- rolling: sds
@@ -44,6 +45,7 @@ void RollingSds::precompute(int pt, const contact::PairProperties& p) {
   m_mu.push_back(lammps::coulomb_coefficients(p).mu_roll);
   m_Fc.push_back(p.jkr.Fc);
   m_R.push_back(p.jkr.R);
+  m_p.push_back(fm::CapP{p.k_r, m_mu.back(), 2.0 * p.jkr.Fc, -p.k_r, 0.5 * p.k_r, 1.0 / p.k_r});
 }
 
 // ---------------------------------------------------------------- twisting: sds
@@ -52,6 +54,7 @@ void TwistingSds::precompute(int pt, const contact::PairProperties& p) {
   m_k.push_back(p.k_t);
   m_mu.push_back(lammps::coulomb_coefficients(p).mu_twist);
   m_Fc.push_back(p.jkr.Fc);
+  m_p.push_back(fm::CapP{p.k_t, m_mu.back(), 2.0 * p.jkr.Fc, -p.k_t, 0.5 * p.k_t, 1.0 / p.k_t});
 }
 
 }  // namespace dustcake::nbody

@@ -26,26 +26,13 @@ inline Eigen::Map<Eigen::Vector3d> vec(ContactState& s, int off) { return Eigen:
 inline Eigen::Map<const Eigen::Vector3d> vec(const ContactState& s, int off) {
   return Eigen::Map<const Eigen::Vector3d>(&s.hist[off]);
 }
-// LAMMPS's frame update: project the history into the current tangent plane and rescale it to its previous
-// length (pair_granular.cpp 2021, "rotate and update displacements").
-inline void project_rescale(Eigen::Map<Eigen::Vector3d> h, const Eigen::Vector3d& n) {
-  const double mag = h.norm();
-  if (!(mag > 0.0)) return;
-  h -= h.dot(n) * n;
-  const double pm = h.norm();
-  if (pm > 0.0)
-    h *= mag / pm;
-  else
-    h.setZero();
+inline fm::V3<double> get(const ContactState& s, int off) {
+  return {s.hist[static_cast<std::size_t>(off)], s.hist[static_cast<std::size_t>(off) + 1], s.hist[static_cast<std::size_t>(off) + 2]};
 }
-// Caps |k x| at F_cap: rescales x and returns the booked work k x_crit (|x| - x_crit) (models.hpp).
-template <class V>
-inline double cap_history(V h, double k, double F_cap) {
-  const double x = h.norm();
-  const double xc = F_cap / k;
-  if (!(k * x > F_cap)) return 0.0;
-  h *= xc / x;
-  return plastic_work(k, xc, x, 0.5 * k * xc * xc);
+inline void put(ContactState& s, int off, const fm::V3<double>& h) {
+  s.hist[static_cast<std::size_t>(off)] = h.x;
+  s.hist[static_cast<std::size_t>(off) + 1] = h.y;
+  s.hist[static_cast<std::size_t>(off) + 2] = h.z;
 }
 // F_ncrit = |F_ne + 2 Fc| (LAMMPS 2021 pair_granular.cpp, JKR branch).
 inline double f_ncrit(double fn, double Fc) { return std::abs(fn + 2.0 * Fc); }
@@ -78,6 +65,7 @@ class NormalJkrLammps final : public NormalModel {
   double energy(int pt, double delta) const override { return m_jkr[pt].energy(delta); }
   double equilibrium_overlap(int pt) const override { return m_jkr[pt].delta0; }
   double stiffness(int pt) const override { return m_jkr[pt].k_n; }
+  const contact::JkrCurve& curve(int pt) const { return m_curve[pt]; }
 
  private:
   std::vector<contact::Jkr> m_jkr;
@@ -96,33 +84,47 @@ class SlidingLinearHistory final : public TangentialModel {
   int history_size() const override { return 3; }
   void precompute(int pt, const contact::PairProperties& p) override;
   double plastic_update(int pt, const ContactGeometry& g, ContactState& s) const override {
-    return lammps_detail::cap_history(lammps_detail::vec(s, m_offset), m_k[pt], cap(pt, g.fn));
+    fm::V3<double> h = lammps_detail::get(s, m_offset);
+    const double w = fm::cap_history(m_p[pt], h, g.fn);
+    lammps_detail::put(s, m_offset, h);
+    return w;
   }
   void compute(int pt, const ContactGeometry& g, const ContactState& s, TangentialResult& out) const override {
-    const Eigen::Vector3d F = -m_k[pt] * lammps_detail::vec(s, m_offset);
-    const double delta = g.flat ? g.r1 - g.d : g.r1 + g.r2 - g.d;
-    const double l1 = g.flat ? g.r1 - delta : g.r1 - 0.5 * delta;
-    out.F1 += F;
-    out.M1 += l1 * g.n.cross(F);
-    if (!g.flat) out.M2 += (g.r2 - 0.5 * delta) * g.n.cross(F);
+    if (g.flat) {  // lever r1 - delta, delta = r1 - d
+      const Eigen::Vector3d F = -m_k[pt] * lammps_detail::vec(s, m_offset);
+      const double delta = g.r1 - g.d;
+      out.F1 += F;
+      out.M1 += (g.r1 - delta) * g.n.cross(F);
+      return;
+    }
+    fm::V3<double> F1 = fm::v3(out.F1), M1 = fm::v3(out.M1), M2 = fm::v3(out.M2);
+    fm::sliding_lh_forces(m_p[pt], lammps_detail::get(s, m_offset), g.r1, g.r2, g.d, fm::v3(g.n), F1, M1, M2);
+    out.F1 = fm::eig(F1);
+    out.M1 = fm::eig(M1);
+    out.M2 = fm::eig(M2);
   }
   double energy(int pt, const ContactGeometry&, const ContactState& s) const override {
-    return 0.5 * m_k[pt] * lammps_detail::vec(s, m_offset).squaredNorm();
+    return m_p[pt].half_k * fm::norm2(lammps_detail::get(s, m_offset));
   }
   void advance(const ContactGeometry& g, ContactState& s, double dt) const override {
-    auto h = lammps_detail::vec(s, m_offset);
-    lammps_detail::project_rescale(h, g.n);
-    const Eigen::Vector3d wr = g.flat ? Eigen::Vector3d(g.r1 * g.w1) : Eigen::Vector3d(g.r1 * g.w1 + g.r2 * g.w2);
-    Eigen::Vector3d v = g.v1 - g.v2;
-    v -= v.dot(g.n) * g.n;
-    h += (v + wr.cross(g.n)) * dt;
+    const fm::V3<double> h = lammps_detail::get(s, m_offset);
+    if (g.flat) {
+      const fm::V3<double> z{0.0, 0.0, 0.0};
+      lammps_detail::put(s, m_offset, fm::sliding_lh_advance(h, fm::v3(g.v1), fm::v3(g.v2), fm::v3(g.w1), z, g.r1, 0.0,
+                                                             fm::v3(g.n), dt));
+      return;
+    }
+    lammps_detail::put(s, m_offset, fm::sliding_lh_advance(h, fm::v3(g.v1), fm::v3(g.v2), fm::v3(g.w1), fm::v3(g.w2),
+                                                           g.r1, g.r2, fm::v3(g.n), dt));
   }
+  const fm::CapP& params(int pt) const { return m_p[pt]; }
   double stiffness(int pt) const override { return m_k[pt]; }
   /// The cap mu_s |F_ne + 2 Fc| [N] at elastic normal force fn.
   double cap(int pt, double fn) const { return m_mu[pt] * lammps_detail::f_ncrit(fn, m_Fc[pt]); }
 
  private:
   std::vector<double> m_k, m_mu, m_Fc;
+  std::vector<fm::CapP> m_p;
 };
 
 /// `sds` rolling (gamma_roll = 0): xi_r += R_eff (relrot x n_L) dt, pseudo-force F_r = -k_roll xi_r with
@@ -135,29 +137,32 @@ class RollingSds final : public TangentialModel {
   int history_size() const override { return 3; }
   void precompute(int pt, const contact::PairProperties& p) override;
   double plastic_update(int pt, const ContactGeometry& g, ContactState& s) const override {
-    return lammps_detail::cap_history(lammps_detail::vec(s, m_offset), m_k[pt], cap(pt, g.fn));
+    fm::V3<double> h = lammps_detail::get(s, m_offset);
+    const double w = fm::cap_history(m_p[pt], h, g.fn);
+    lammps_detail::put(s, m_offset, h);
+    return w;
   }
   void compute(int pt, const ContactGeometry& g, const ContactState& s, TangentialResult& out) const override {
-    const Eigen::Vector3d Fr = -m_k[pt] * lammps_detail::vec(s, m_offset);
-    const Eigen::Vector3d M = m_R[pt] * (-g.n).cross(Fr);
+    const Eigen::Vector3d M = fm::eig(fm::rolling_sds_torque(m_p[pt], m_R[pt], lammps_detail::get(s, m_offset), fm::v3(g.n)));
     out.M1 += M;
     out.M2 -= M;
   }
   double energy(int pt, const ContactGeometry&, const ContactState& s) const override {
-    return 0.5 * m_k[pt] * lammps_detail::vec(s, m_offset).squaredNorm();
+    return m_p[pt].half_k * fm::norm2(lammps_detail::get(s, m_offset));
   }
   void advance(const ContactGeometry& g, ContactState& s, double dt) const override {
     // The pair type is not passed to advance(); R_eff is recomputed from the radii as LAMMPS does.
     const double R = g.flat ? g.r1 : g.r1 * g.r2 / (g.r1 + g.r2);
-    auto h = lammps_detail::vec(s, m_offset);
-    lammps_detail::project_rescale(h, g.n);
-    const Eigen::Vector3d nL = -g.n;
-    h += R * (g.w1 - g.w2).cross(nL) * dt;
+    lammps_detail::put(s, m_offset, fm::rolling_sds_advance(lammps_detail::get(s, m_offset), fm::v3(g.w1), fm::v3(g.w2),
+                                                            fm::v3(g.n), R, dt));
   }
+  const fm::CapP& params(int pt) const { return m_p[pt]; }
+  double lever(int pt) const { return m_R[pt]; }
   double cap(int pt, double fn) const { return m_mu[pt] * lammps_detail::f_ncrit(fn, m_Fc[pt]); }  ///< mu_roll |F_ne + 2 Fc| [N]
 
  private:
   std::vector<double> m_k, m_mu, m_Fc, m_R;
+  std::vector<fm::CapP> m_p;
 };
 
 /// `sds` twisting (gamma_twist = 0): phi += (relrot . n_L) dt, M = -k_twist phi n_L on i (opposite on j),
@@ -170,25 +175,25 @@ class TwistingSds final : public TangentialModel {
   int history_size() const override { return 1; }
   void precompute(int pt, const contact::PairProperties& p) override;
   double plastic_update(int pt, const ContactGeometry& g, ContactState& s) const override {
-    Eigen::Map<Eigen::Matrix<double, 1, 1>> phi(&s.hist[m_offset]);
-    return lammps_detail::cap_history(phi, m_k[pt], cap(pt, g.fn));
+    return fm::cap_scalar(m_p[pt], s.hist[m_offset], g.fn);
   }
   void compute(int pt, const ContactGeometry& g, const ContactState& s, TangentialResult& out) const override {
-    const Eigen::Vector3d M = -m_k[pt] * s.hist[m_offset] * (-g.n);
+    const Eigen::Vector3d M = fm::eig(fm::twisting_sds_torque(m_p[pt], s.hist[m_offset], fm::v3(g.n)));
     out.M1 += M;
     out.M2 -= M;
   }
   double energy(int pt, const ContactGeometry&, const ContactState& s) const override {
-    const double phi = s.hist[m_offset];
-    return 0.5 * m_k[pt] * phi * phi;
+    return fm::twisting_energy(m_p[pt].half_k, s.hist[m_offset]);
   }
   void advance(const ContactGeometry& g, ContactState& s, double dt) const override {
-    s.hist[m_offset] += (g.w1 - g.w2).dot(-g.n) * dt;
+    s.hist[m_offset] += fm::twist_rate_dt(fm::v3(g.w1), fm::v3(g.w2), -fm::v3(g.n), dt);
   }
+  const fm::CapP& params(int pt) const { return m_p[pt]; }
   double cap(int pt, double fn) const { return m_mu[pt] * lammps_detail::f_ncrit(fn, m_Fc[pt]); }  ///< mu_twist |F_ne + 2 Fc| [N m]
 
  private:
   std::vector<double> m_k, m_mu, m_Fc;
+  std::vector<fm::CapP> m_p;
 };
 
 }  // namespace dustcake::nbody

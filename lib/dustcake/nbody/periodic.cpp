@@ -63,7 +63,7 @@ void System::scale_periodic_box(double factor) {
 double System::virial_pressure() const {
   const double V = m_box.any() ? m_box.volume() : 0.0;
   if (!(V > 0.0)) throw Error("virial pressure: no periodic box (volume undefined)");
-  const std::size_t n = size(), nc = m_hc.size();
+  const std::size_t n = size(), nc = m_c.size();
   const long nbg = static_cast<long>((n + kVirialBlock - 1) / kVirialBlock);
   const long nbc = static_cast<long>((nc + kVirialBlock - 1) / kVirialBlock);
   std::vector<double> part(static_cast<std::size_t>(nbg + nbc), 0.0);
@@ -82,8 +82,7 @@ double System::virial_pressure() const {
       double s = 0;
       const std::size_t e = std::min(nc, (b + 1) * kVirialBlock);
       for (std::size_t k = b * kVirialBlock; k < e; ++k) {
-        const HotContact& c = m_hc[k];
-        if (c.j >= 0) s += -separation(c.i, c.j).dot(m_out[k].F1);  // r_ij . F_ij with r_ij = x_i - x_j, F1 on i
+        if (m_c.j[k] >= 0) s += -separation(m_c.i[k], m_c.j[k]).dot(m_c.out[k].f1());  // r_ij . F_ij, r_ij = x_i - x_j, F1 on i
       }
       part[static_cast<std::size_t>(nbg) + b] = s;
     }

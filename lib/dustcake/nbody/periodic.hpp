@@ -19,12 +19,14 @@ struct PeriodicBox {
   bool any() const { return periodic[0] || periodic[1] || periodic[2]; }
   Eigen::Vector3d length() const { return hi - lo; }
   double volume() const { return (hi - lo).prod(); }  ///< [m^3]
-  /// Minimum image of a separation vector.
+  /// Minimum image of a separation vector whose components are below 1.5 L in magnitude (positions are kept
+  /// wrapped into the box, so their differences are below L): one image shift of L where |d| > L/2. The engine's
+  /// vectorised kernels use the same compare-and-select (formulas.hpp, fm::min_image), so both agree bitwise.
   Eigen::Vector3d min_image(Eigen::Vector3d d) const {
     for (int k = 0; k < 3; ++k)
       if (periodic[static_cast<std::size_t>(k)]) {
-        const double L = hi[k] - lo[k];
-        d[k] -= L * std::nearbyint(d[k] / L);
+        const double L = hi[k] - lo[k], h = 0.5 * L;
+        d[k] = d[k] > h ? d[k] - L : (d[k] < -h ? d[k] + L : d[k]);
       }
     return d;
   }

@@ -7,7 +7,9 @@
 
 #include "dustcake/contact/waves.hpp"
 #include "dustcake/core/error.hpp"
+#include "dustcake/nbody/formulas.hpp"
 #include "dustcake/nbody/omp.hpp"
+#include "dustcake/nbody/simd.hpp"
 
 namespace dustcake::nbody {
 
@@ -56,7 +58,7 @@ void System::init_from(const aggregate::Aggregate& agg) {
   if (agg.radius.size() != n || agg.material.size() != n)
     throw InputError("aggregate", std::to_string(n) + " positions", "as many radii and material indices");
   for (auto& m : m_materials) m.validate();
-  m_H = m_model.history_size();
+  m_c.H = m_model.history_size();
   select_kernel();
   m_x = agg.position;
   if (agg.any_periodic()) {  // periodic aggregate: the engine uses its box (periodic.hpp)
@@ -69,7 +71,6 @@ void System::init_from(const aggregate::Aggregate& agg) {
   m_mat = agg.material;
   m_v.assign(n, Eigen::Vector3d::Zero());
   m_w = m_F = m_T = m_Fext = m_v_sync = m_v;
-  m_q.assign(n, Eigen::Vector4d(1.0, 0.0, 0.0, 0.0));
   m_m.resize(n);
   m_I.resize(n);
   m_invm.resize(n);
@@ -91,12 +92,30 @@ void System::init_from(const aggregate::Aggregate& agg) {
       throw InputError("aggregate contact", std::to_string(i) + "-" + std::to_string(j), "two distinct grain indices");
     form_contact(std::min(i, j), std::max(i, j), -1, true);
   }
-  // Contacts in (i, j) order.
-  std::vector<Contact> v;
-  v.reserve(m_hc.size());
-  for (std::size_t k = 0; k < m_hc.size(); ++k) v.push_back(contact_record(k));
-  std::sort(v.begin(), v.end(), [](const Contact& a, const Contact& b) { return std::tie(a.i, a.j) < std::tie(b.i, b.j); });
-  import_contacts(v);
+  // Contacts in (i, j) order (a permutation of the store, no temporary records).
+  std::vector<int> order(m_c.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = static_cast<int>(k);
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    return std::tie(m_c.i[static_cast<std::size_t>(a)], m_c.j[static_cast<std::size_t>(a)]) <
+           std::tie(m_c.i[static_cast<std::size_t>(b)], m_c.j[static_cast<std::size_t>(b)]);
+  });
+  ContactStore sorted;
+  sorted.H = m_c.H;
+  sorted.anchors = m_c.anchors;
+  sorted.resize(m_c.size());
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    ContactStore& src = m_c;
+    const std::size_t o = static_cast<std::size_t>(order[k]);
+    sorted.i[k] = src.i[o];
+    sorted.j[k] = src.j[o];
+    sorted.pt[k] = src.pt[o];
+    sorted.cand[k] = src.cand[o];
+    sorted.asp[k] = src.asp[o];
+    for (int q = 0; q < src.used_fields(); ++q) sorted.at(q, k) = src.at(q, o);
+    sorted.out[k] = src.out[o];
+    if (src.anchors) sorted.anchor[k] = src.anchor[o];
+  }
+  m_c = std::move(sorted);
 }
 
 int System::species_of(int material, double radius) {
@@ -122,7 +141,7 @@ int System::add_wall(const Wall& w) {
   ww.normal /= nn;
   m_walls.push_back(ww);
   m_wall_in_contact.emplace_back(size(), 0);
-  if (m_anchor.size() != m_hc.size()) m_anchor.assign(m_hc.size(), Eigen::Vector3d::Zero());
+  m_c.enable_anchors();
   m_ready = false;
   return static_cast<int>(m_walls.size()) - 1;
 }
@@ -282,14 +301,15 @@ void System::rebuild_neighbors() {
   m_cand_in_contact.assign(m_cand.size(), 0);
   m_cand_pt.resize(m_cand.size());
   for (std::size_t k = 0; k < m_cand.size(); ++k) m_cand_pt[k] = pair_type(m_cand[k].first, m_cand[k].second);
-  for (auto& c : m_hc) {
-    if (c.j < 0) continue;
-    auto it = std::lower_bound(m_cand.begin(), m_cand.end(), std::make_pair(c.i, c.j));
-    if (it == m_cand.end() || *it != std::make_pair(c.i, c.j))
-      throw Error("neighbour list: contact " + std::to_string(c.i) + "-" + std::to_string(c.j) +
+  for (std::size_t k = 0; k < m_c.size(); ++k) {
+    const int ci = m_c.i[k], cj = m_c.j[k];
+    if (cj < 0) continue;
+    auto it = std::lower_bound(m_cand.begin(), m_cand.end(), std::make_pair(ci, cj));
+    if (it == m_cand.end() || *it != std::make_pair(ci, cj))
+      throw Error("neighbour list: contact " + std::to_string(ci) + "-" + std::to_string(cj) +
                   " is not a candidate pair (skin too small?)");
-    c.cand = static_cast<int>(it - m_cand.begin());
-    m_cand_in_contact[c.cand] = 1;
+    m_c.cand[k] = static_cast<int>(it - m_cand.begin());
+    m_cand_in_contact[static_cast<std::size_t>(m_c.cand[k])] = 1;
   }
   m_x_build = m_x;
   ++m_rebuilds;
@@ -298,92 +318,88 @@ void System::rebuild_neighbors() {
 
 // ------------------------------------------------------------------------------------------- contacts
 Contact System::contact_record(std::size_t k) const {
-  const HotContact& h = m_hc[k];
-  const ContactCache& cc = m_cc[k];
-  const ContactOut& o = m_out[k];
+  using F = ContactStore;
   Contact c;
-  c.i = h.i;
-  c.j = h.j;
-  c.pt = h.pt;
-  c.cand = h.cand;
+  c.i = m_c.i[k];
+  c.j = m_c.j[k];
+  c.pt = m_c.pt[k];
+  c.cand = m_c.cand[k];
   c.s = state_of(k);
-  c.asperity_taken = m_asp_taken[k] != 0;
-  c.delta = cc.delta;
-  c.a = cc.a;
-  c.fn_el = cc.fn_el;
-  c.fn_damp = cc.fn_damp;
-  if (h.pt >= 0) overlap_of(k, &c.n);
-  c.F1 = o.F1;
-  c.M1 = o.M1;
-  c.M2 = o.M2;
-  c.d_roll = cc.d_roll;
-  c.d_slide = cc.d_slide;
-  c.d_twist = cc.d_twist;
-  c.p_damp = cc.p_damp;
-  c.Ft = cc.Ft;
-  c.u_roll = cc.u_roll;
-  c.u_slide = cc.u_slide;
-  c.u_twist = cc.u_twist;
+  c.asperity_taken = m_c.asp[k] != 0;
+  c.delta = m_c.at(F::delta, k);
+  c.a = m_c.at(F::a, k);
+  c.fn_el = m_c.at(F::fn, k);
+  c.fn_damp = m_c.at(F::fd, k);
+  if (c.pt >= 0) overlap_of(k, &c.n);
+  c.F1 = m_c.out[k].f1();
+  c.M1 = m_c.out[k].m1();
+  c.M2 = m_c.out[k].m2();
+  c.d_roll = m_c.at(F::d_roll, k);
+  c.d_slide = m_c.at(F::d_slide, k);
+  c.d_twist = m_c.at(F::d_twist, k);
+  c.p_damp = m_c.at(F::pd, k);
+  c.Ft = m_c.vec(F::ftx, k);
+  c.u_roll = m_c.at(F::u_roll, k);
+  c.u_slide = m_c.at(F::u_slide, k);
+  c.u_twist = m_c.at(F::u_twist, k);
   return c;
 }
 
 ContactState System::state_of(std::size_t k) const {
+  using F = ContactStore;
   ContactState s;
-  s.n1 = m_hc[k].n1;
-  s.n2 = m_hc[k].n2;
-  if (!m_anchor.empty()) s.anchor = m_anchor[k];
-  for (int q = 0; q < m_H; ++q) s.hist[static_cast<std::size_t>(q)] = m_hist[k * static_cast<std::size_t>(m_H) + q];
+  s.n1 = m_c.vec(F::n1x, k);
+  s.n2 = m_c.vec(F::n2x, k);
+  if (m_c.anchors) s.anchor = m_c.anchor[k];
+  for (int q = 0; q < m_c.H; ++q) s.hist[static_cast<std::size_t>(q)] = m_c.at(F::hist0 + q, k);
   return s;
 }
 
 void System::append_contact(const Contact& c) {
-  m_hc.push_back(HotContact{c.i, c.j, c.pt, c.cand, c.s.n1, c.s.n2});
-  for (int q = 0; q < m_H; ++q) m_hist.push_back(c.s.hist[static_cast<std::size_t>(q)]);
-  m_out.push_back(ContactOut{c.F1, c.M1, c.M2});
-  ContactCache cc;
-  cc.delta = c.delta;
-  cc.fn_el = c.fn_el;
-  cc.Ft = c.Ft;
-  cc.u_roll = c.u_roll;
-  cc.u_slide = c.u_slide;
-  cc.u_twist = c.u_twist;
-  cc.a = c.a;
-  cc.fn_damp = c.fn_damp;
-  cc.p_damp = c.p_damp;
-  cc.d_roll = c.d_roll;
-  cc.d_slide = c.d_slide;
-  cc.d_twist = c.d_twist;
-  m_cc.push_back(cc);
-  if (!m_walls.empty() || c.wall()) {
-    if (m_anchor.size() + 1 != m_hc.size()) m_anchor.resize(m_hc.size() - 1, Eigen::Vector3d::Zero());
-    m_anchor.push_back(c.s.anchor);
-  }
-  m_asp_taken.push_back(c.asperity_taken ? 1 : 0);
+  using F = ContactStore;
+  if (c.wall()) m_c.enable_anchors();
+  const std::size_t k = m_c.size();
+  m_c.resize(k + 1);
+  m_c.i[k] = c.i;
+  m_c.j[k] = c.j;
+  m_c.pt[k] = c.pt;
+  m_c.cand[k] = c.cand;
+  m_c.asp[k] = c.asperity_taken ? 1 : 0;
+  m_c.set_vec(F::n1x, k, c.s.n1);
+  m_c.set_vec(F::n2x, k, c.s.n2);
+  for (int q = 0; q < m_c.H; ++q) m_c.at(F::hist0 + q, k) = c.s.hist[static_cast<std::size_t>(q)];
+  if (m_c.anchors) m_c.anchor[k] = c.s.anchor;
+  m_c.out[k] = ContactOut{c.F1, c.M1, c.M2};
+  m_c.at(F::delta, k) = c.delta;
+  m_c.at(F::fn, k) = c.fn_el;
+  m_c.set_vec(F::ftx, k, c.Ft);
+  m_c.at(F::u_roll, k) = c.u_roll;
+  m_c.at(F::u_slide, k) = c.u_slide;
+  m_c.at(F::u_twist, k) = c.u_twist;
+  m_c.at(F::a, k) = c.a;
+  m_c.at(F::fd, k) = c.fn_damp;
+  m_c.at(F::pd, k) = c.p_damp;
+  m_c.at(F::d_roll, k) = c.d_roll;
+  m_c.at(F::d_slide, k) = c.d_slide;
+  m_c.at(F::d_twist, k) = c.d_twist;
   m_adj_valid = false;
   m_view_valid = false;
   m_bsum_valid = false;
 }
 
 void System::import_contacts(const std::vector<Contact>& v) {
-  m_hc.clear();
-  m_hist.clear();
-  m_out.clear();
-  m_cc.clear();
-  m_anchor.clear();
-  m_asp_taken.clear();
-  m_hc.reserve(v.size());
-  m_hist.reserve(v.size() * static_cast<std::size_t>(m_H));
-  m_out.reserve(v.size());
-  m_cc.reserve(v.size());
-  m_asp_taken.reserve(v.size());
+  const bool anchors = m_c.anchors || !m_walls.empty();
+  m_c.clear();
+  m_c.anchors = anchors;
+  m_c.anchor.clear();
+  m_c.reserve(v.size());
   for (const auto& c : v) append_contact(c);
-  if (!m_walls.empty()) m_anchor.resize(m_hc.size(), Eigen::Vector3d::Zero());
 }
 
 const std::vector<Contact>& System::contacts() const {
   if (!m_view_valid) {
-    m_view.resize(m_hc.size());
-    for (std::size_t k = 0; k < m_hc.size(); ++k) m_view[k] = contact_record(k);
+    m_view.resize(m_c.size());
+    for (std::size_t k = 0; k < m_c.size(); ++k) m_view[k] = contact_record(k);
     m_view_valid = true;
   }
   return m_view;
@@ -403,29 +419,16 @@ void System::sync_view() {
 }
 
 void System::remove_marked_contacts(std::vector<int>& new_index) {
-  const std::size_t nc = m_hc.size();
+  const std::size_t nc = m_c.size();
   new_index.assign(nc, -1);
   std::size_t w = 0;
-  const std::size_t H = static_cast<std::size_t>(m_H);
   for (std::size_t k = 0; k < nc; ++k) {
-    if (m_hc[k].pt == -2) continue;
+    if (m_c.pt[k] == -2) continue;
     new_index[k] = static_cast<int>(w);
-    if (w != k) {
-      m_hc[w] = m_hc[k];
-      for (std::size_t q = 0; q < H; ++q) m_hist[w * H + q] = m_hist[k * H + q];
-      m_out[w] = m_out[k];
-      m_cc[w] = m_cc[k];
-      if (!m_anchor.empty()) m_anchor[w] = m_anchor[k];
-      m_asp_taken[w] = m_asp_taken[k];
-    }
+    if (w != k) m_c.move(k, w);
     ++w;
   }
-  m_hc.resize(w);
-  m_hist.resize(w * H);
-  m_out.resize(w);
-  m_cc.resize(w);
-  if (!m_anchor.empty()) m_anchor.resize(w);
-  m_asp_taken.resize(w);
+  m_c.resize(w);
   m_adj_valid = false;
   m_view_valid = false;
   m_bsum_valid = false;
@@ -448,9 +451,9 @@ ContactGeometry System::geometry(const Contact& c) const {
     g.w2.setZero();
     g.v2 = W.velocity;
   } else {
-    const Eigen::Vector3d dx = separation(c.i, c.j);
-    g.d = dx.norm();
-    g.n = dx / g.d;
+    fm::V3<double> n;
+    fm::normal_of(fm::v3(separation(c.i, c.j)), g.d, n);
+    g.n = fm::eig(n);
     g.r2 = m_r[c.j];
     g.w2 = m_w[c.j];
     g.v2 = m_v[c.j];
@@ -460,20 +463,21 @@ ContactGeometry System::geometry(const Contact& c) const {
 }
 
 double System::overlap_of(std::size_t k, Eigen::Vector3d* n) const {
-  const HotContact& c = m_hc[k];
-  if (c.j < 0) {
-    const Wall& W = m_walls[static_cast<std::size_t>(-1 - c.j)];
+  const int i = m_c.i[k], j = m_c.j[k];
+  if (j < 0) {
+    const Wall& W = m_walls[static_cast<std::size_t>(-1 - j)];
     if (n) *n = -W.normal;
-    return m_r[c.i] - (m_x[c.i] - W.point(m_t)).dot(W.normal);
+    return m_r[i] - (m_x[i] - W.point(m_t)).dot(W.normal);
   }
-  const Eigen::Vector3d dx = separation(c.i, c.j);
-  const double d = dx.norm();
-  if (n) *n = dx / d;
-  return m_r[c.i] + m_r[c.j] - d;
+  double d;
+  fm::V3<double> nn;
+  fm::normal_of(fm::v3(separation(i, j)), d, nn);
+  if (n) *n = fm::eig(nn);
+  return m_r[i] + m_r[j] - d;
 }
 
 Eigen::Vector3d System::partner_velocity(std::size_t k) const {
-  const int j = m_hc[k].j;
+  const int j = m_c.j[k];
   return j < 0 ? m_walls[static_cast<std::size_t>(-1 - j)].velocity : m_v[j];
 }
 
@@ -500,9 +504,10 @@ void System::form_contact(int i, int j, int cand, bool initial) {
     n = -W.normal;
     c.delta = m_r[i] - (m_x[i] - W.point(m_t)).dot(W.normal);
   } else {
-    const Eigen::Vector3d dx = separation(i, j);
-    const double d = dx.norm();
-    n = dx / d;
+    double d;
+    fm::V3<double> nn;
+    fm::normal_of(fm::v3(separation(i, j)), d, nn);
+    n = fm::eig(nn);
     c.delta = m_r[i] + m_r[j] - d;
   }
   c.n = n;
@@ -515,34 +520,13 @@ void System::form_contact(int i, int j, int cand, bool initial) {
 }
 
 // ------------------------------------------------------------------------------------------- stepping
-namespace {
-// The rotation of one step, q = (cos(|t|/2), sin(|t|/2) t/|t|) for the rotation vector t = w dt. For
-// |t| < 1e-2 (all but the fastest spins) cos and sin(x)/x come from their series in y = |t|^2/4, truncated
-// where the next term is below 1e-29: no square root, no sine.
-inline Eigen::Vector4d step_rotation(const Eigen::Vector3d& t) {
-  const double t2 = t.squaredNorm();
-  double c, sh;  // cos(|t|/2), sin(|t|/2)/|t|
-  if (t2 < 1e-4) {
-    const double y = 0.25 * t2;
-    c = 1.0 - 0.5 * y * (1.0 - y / 12.0 * (1.0 - y / 30.0 * (1.0 - y / 56.0)));
-    sh = 0.5 * (1.0 - y / 6.0 * (1.0 - y / 20.0 * (1.0 - y / 42.0 * (1.0 - y / 72.0))));
-  } else {
-    const double a = std::sqrt(t2);
-    c = std::cos(0.5 * a);
-    sh = std::sin(0.5 * a) / a;
-  }
-  return Eigen::Vector4d(c, sh * t.x(), sh * t.y(), sh * t.z());
-}
-}  // namespace
-
 void System::step() {
   if (!m_ready) finalize_setup();
   sync_view();
   const double dt = m_dt, h = 0.5 * dt;
   const long n = static_cast<long>(size());
   const bool box = m_box.any();
-  // Grains: half kick, drift, the displacement since the last neighbour build, and each grain's rotation of
-  // this step (the contact pointers attached to it turn with it in the contact pass).
+  // Grains: half kick, drift, the displacement since the last neighbour build.
   double max_d2 = 0.0;
   {
     const int T = threads_for(static_cast<std::size_t>(n));
@@ -553,13 +537,21 @@ void System::step() {
       for (std::size_t i = b; i < e; ++i) {
         m_v_sync[i] = m_v[i];
         if (m_invm[i] > 0.0) {
-          m_v[i] += h * m_invm[i] * m_F[i];
-          m_w[i] += h * m_invI[i] * m_T[i];
+          const double a = h * m_invm[i], c = h * m_invI[i];
+          double* v = m_v[i].data();
+          double* w = m_w[i].data();
+          const double* f = m_F[i].data();
+          const double* q = m_T[i].data();
+          for (int d = 0; d < 3; ++d) {
+            v[d] += a * f[d];
+            w[d] += c * q[d];
+          }
         }
-        m_x[i] += dt * m_v[i];
+        double* x = m_x[i].data();
+        const double* v = m_v[i].data();
+        for (int d = 0; d < 3; ++d) x[d] += dt * v[d];
         if (box) m_x[i] = m_box.wrap(m_x[i]);
         m = std::max(m, m_box.min_image(m_x[i] - m_x_build[i]).squaredNorm());
-        m_q[i] = step_rotation(dt * m_w[i]);
       }
       d2[static_cast<std::size_t>(t)] = m;
     });
@@ -581,6 +573,7 @@ void System::step() {
 }
 
 void System::process_events(double dt_weight) {
+  using F = ContactStore;
   (void)dt_weight;
   std::size_t n_rupt = 0, n_onset = 0, n_wall = 0;
   for (const auto& te : m_tev) {
@@ -608,15 +601,15 @@ void System::process_events(double dt_weight) {
     for (const auto& [k, sc] : te.rupt) rupt.push_back(Rupture{k, sc, false, Eigen::Vector3d::Zero(), 0, 0, 0, 0, 0});
   std::vector<int> survivors;
   for (auto& r : rupt) {
-    const HotContact& c = m_hc[static_cast<std::size_t>(r.k)];
-    overlap_of(static_cast<std::size_t>(r.k), &r.n);
-    const double rupt_overlap = m_rupt[c.pt];
-    r.invsum = m_invm[c.i] + inv_mass_partner(c.j);
-    const Eigen::Vector3d vj = c.j < 0 ? m_walls[static_cast<std::size_t>(-1 - c.j)].velocity : m_v_sync[c.j];
-    r.u = (vj - m_v_sync[c.i]).dot(r.n);
+    const std::size_t k = static_cast<std::size_t>(r.k);
+    const int ci = m_c.i[k], cj = m_c.j[k], pt = m_c.pt[k];
+    overlap_of(k, &r.n);
+    r.invsum = m_invm[ci] + inv_mass_partner(cj);
+    const Eigen::Vector3d vj = cj < 0 ? m_walls[static_cast<std::size_t>(-1 - cj)].velocity : m_v_sync[cj];
+    r.u = (vj - m_v_sync[ci]).dot(r.n);
     r.mu = r.invsum > 0.0 ? 1.0 / r.invsum : kInf;
-    r.E = (r.invsum > 0.0 ? 0.5 * r.mu * r.u * r.u : 0.0) + normal_energy(c.pt, m_cc[static_cast<std::size_t>(r.k)].delta);
-    r.U_r = nm.energy(c.pt, rupt_overlap);
+    r.E = (r.invsum > 0.0 ? 0.5 * r.mu * r.u * r.u : 0.0) + normal_energy(pt, m_c.at(F::delta, k));
+    r.U_r = nm.energy(pt, m_rupt[pt]);
     // Turns round before rupture: stays on the continued branch. Safety net: a contact pulled far beyond
     // rupture by other forces breaks anyway (the energy mismatch goes to the event channel), which also keeps
     // every live contact inside the neighbour-list skin.
@@ -625,51 +618,51 @@ void System::process_events(double dt_weight) {
       // Turn its pointers and advance its histories now, with the velocities of the drift (as every other
       // contact was in the pass); its forces follow the take-backs below.
       survivors.push_back(r.k);
-      m_eval_fn(*this, static_cast<std::size_t>(r.k), kEvalAdvance);
+      m_eval_fn(*this, k, kEvalAdvance);
     }
   }
   std::vector<int> moved;  // grains whose velocities the take-backs changed
   for (const auto& r : rupt) {
     if (!r.breaks) continue;
-    HotContact& c = m_hc[static_cast<std::size_t>(r.k)];
-    const ContactCache& cc = m_cc[static_cast<std::size_t>(r.k)];
-    const ContactOut& o = m_out[static_cast<std::size_t>(r.k)];
+    const std::size_t k = static_cast<std::size_t>(r.k);
+    const int ci = m_c.i[k], cj = m_c.j[k];
     // Break. The JKR energy at rupture is dissipated. The tangential springs are released at the start of the
     // step: their energies at the last evaluation are dissipated and the half kick their forces gave at the
     // start of this step is taken back, so that no spring energy appears or vanishes unbooked.
     m_diss.breaking += r.U_r;
-    m_diss.rolling += cc.u_roll;
-    m_diss.sliding += cc.u_slide;
-    m_diss.twisting += cc.u_twist;
+    m_diss.rolling += m_c.at(F::u_roll, k);
+    m_diss.sliding += m_c.at(F::u_slide, k);
+    m_diss.twisting += m_c.at(F::u_twist, k);
     if (m_opt.resolve_events) {
       const double h = 0.5 * m_dt;
-      m_v[c.i] -= h * m_invm[c.i] * cc.Ft;
-      m_w[c.i] -= h * m_invI[c.i] * o.M1;
-      moved.push_back(c.i);
-      if (c.j >= 0) {
-        m_v[c.j] += h * m_invm[c.j] * cc.Ft;
-        m_w[c.j] -= h * m_invI[c.j] * o.M2;
-        moved.push_back(c.j);
+      const Eigen::Vector3d Ft = m_c.vec(F::ftx, k);
+      m_v[ci] -= h * m_invm[ci] * Ft;
+      m_w[ci] -= h * m_invI[ci] * m_c.out[k].m1();
+      moved.push_back(ci);
+      if (cj >= 0) {
+        m_v[cj] += h * m_invm[cj] * Ft;
+        m_w[cj] -= h * m_invI[cj] * m_c.out[k].m2();
+        moved.push_back(cj);
       }
     }
-    if (r.invsum > 0.0) m_pending.push_back(Event{false, -1, c.i, c.j, r.n, r.u, r.E - r.U_r, cc.fn_el, r.mu});
-    if (c.j < 0)
-      m_wall_in_contact[static_cast<std::size_t>(-1 - c.j)][static_cast<std::size_t>(c.i)] = 0;
-    else if (c.cand >= 0)
-      m_cand_in_contact[static_cast<std::size_t>(c.cand)] = 0;
-    c.pt = -2;  // marks removal
+    if (r.invsum > 0.0) m_pending.push_back(Event{false, -1, ci, cj, r.n, r.u, r.E - r.U_r, m_c.at(F::fn, k), r.mu});
+    if (cj < 0)
+      m_wall_in_contact[static_cast<std::size_t>(-1 - cj)][static_cast<std::size_t>(ci)] = 0;
+    else if (m_c.cand[k] >= 0)
+      m_cand_in_contact[static_cast<std::size_t>(m_c.cand[k])] = 0;
+    m_c.pt[k] = -2;  // marks removal
     ++m_events.ruptures;
   }
   // The contacts evaluated in the pass before the take-backs: only their damping force reads velocities.
-  std::vector<char> fresh(m_hc.size(), 0);  // evaluated after the take-backs (survivors)
-  for (int k : survivors) fresh[static_cast<std::size_t>(k)] = 1;
   if (!moved.empty() && m_model.damping().active()) {
+    std::vector<char> fresh(m_c.size(), 0);  // evaluated after the take-backs (survivors)
+    for (int k : survivors) fresh[static_cast<std::size_t>(k)] = 1;
     std::vector<char> mark(size(), 0);
     for (int g : moved) mark[static_cast<std::size_t>(g)] = 1;
-    for (std::size_t k = 0; k < m_hc.size(); ++k) {
-      const HotContact& c = m_hc[k];
-      if (c.pt == -2 || fresh[k]) continue;
-      if (mark[static_cast<std::size_t>(c.i)] || (c.j >= 0 && mark[static_cast<std::size_t>(c.j)])) refresh_damping(k);
+    for (std::size_t k = 0; k < m_c.size(); ++k) {
+      if (m_c.pt[k] == -2 || fresh[k]) continue;
+      if (mark[static_cast<std::size_t>(m_c.i[k])] || (m_c.j[k] >= 0 && mark[static_cast<std::size_t>(m_c.j[k])]))
+        refresh_damping(k);
     }
   }
   for (int k : survivors) m_eval_fn(*this, static_cast<std::size_t>(k), kEvalForces);
@@ -680,28 +673,28 @@ void System::process_events(double dt_weight) {
   m_bsum_valid = false;
   // 2. Formations (delta >= onset overlap, i.e. touching for JKR): candidates in order, then flat walls.
   auto onset_event = [&](std::size_t index) {
-    const HotContact& c = m_hc[index];
-    const double invsum = m_invm[c.i] + inv_mass_partner(c.j);
-    const double U_touch = nm.energy(c.pt, m_onset[c.pt]);
+    const int ci = m_c.i[index], cj = m_c.j[index], pt = m_c.pt[index];
+    const double invsum = m_invm[ci] + inv_mass_partner(cj);
+    const double U_touch = nm.energy(pt, m_onset[pt]);
     m_diss.onset -= U_touch;  // snap-in: U jumps from 0 (apart) to U(touch) < 0
     ++m_events.onsets;
     if (!(invsum > 0.0)) return;
     const double mu = 1.0 / invsum;
     Eigen::Vector3d n;
     const double delta = overlap_of(index, &n);
-    const Eigen::Vector3d vj = c.j < 0 ? m_walls[static_cast<std::size_t>(-1 - c.j)].velocity : m_v_sync[c.j];
-    const double u = (vj - m_v_sync[c.i]).dot(n);
+    const Eigen::Vector3d vj = cj < 0 ? m_walls[static_cast<std::size_t>(-1 - cj)].velocity : m_v_sync[cj];
+    const double u = (vj - m_v_sync[ci]).dot(n);
     const double E_kin = 0.5 * mu * u * u;
     double E_asp = 0.0;
     if (m_model.asperity().active() && u < 0.0) {
       // PD08: E_asp comes out of the relative (normal) kinetic energy at first contact, at most all of it.
-      E_asp = std::min(m_model.asperity().energy(c.pt, E_kin), E_kin);
+      E_asp = std::min(m_model.asperity().energy(pt, E_kin), E_kin);
       m_diss.asperity += E_asp;
-      m_asp_taken[index] = 1;
+      m_c.asp[index] = 1;
     }
     // The pair must have exactly the energy it had at the threshold: E_kin - E_asp + U(touch) = K + U(delta).
     m_pending.push_back(
-        Event{true, static_cast<int>(index), c.i, c.j, n, u, E_kin - E_asp + U_touch - normal_energy(c.pt, delta), 0.0, mu});
+        Event{true, static_cast<int>(index), ci, cj, n, u, E_kin - E_asp + U_touch - normal_energy(pt, delta), 0.0, mu});
   };
   std::vector<int> onsets;
   onsets.reserve(n_onset);
@@ -710,7 +703,7 @@ void System::process_events(double dt_weight) {
     const auto [i, j] = m_cand[static_cast<std::size_t>(k)];
     form_contact(i, j, k, false);
     m_cand_in_contact[static_cast<std::size_t>(k)] = 1;
-    const std::size_t index = m_hc.size() - 1;
+    const std::size_t index = m_c.size() - 1;
     onset_event(index);
     m_eval_fn(*this, index, kEvalForces);
   }
@@ -720,7 +713,7 @@ void System::process_events(double dt_weight) {
   for (const auto& [w, i] : wall_onsets) {
     form_contact(i, -1 - w, -1, false);
     m_wall_in_contact[static_cast<std::size_t>(w)][static_cast<std::size_t>(i)] = 1;
-    const std::size_t index = m_hc.size() - 1;
+    const std::size_t index = m_c.size() - 1;
     onset_event(index);
     m_eval_fn(*this, index, kEvalForces);
   }
@@ -733,40 +726,48 @@ void System::process_events(double dt_weight) {
 
 void System::refresh_damping(std::size_t k) {
   // The damping force of contact k at the current velocities (the rest of its evaluation stands).
-  const HotContact& c = m_hc[k];
+  using F = ContactStore;
   Eigen::Vector3d n;
   overlap_of(k, &n);
-  ContactCache& cc = m_cc[k];
-  const double ddelta_dt = -(partner_velocity(k) - m_v[c.i]).dot(n);
-  cc.fn_damp = m_model.damping().force(c.pt, ddelta_dt, cc.a);
-  cc.p_damp = cc.fn_damp * ddelta_dt;
-  m_out[k].F1 = -(cc.fn_el + cc.fn_damp) * n + cc.Ft;
+  const double ddelta_dt = -fm::dot(fm::v3(partner_velocity(k) - m_v[m_c.i[k]]), fm::v3(n));
+  const double fd = m_model.damping().force(m_c.pt[k], ddelta_dt, m_c.at(F::a, k));
+  m_c.at(F::fd, k) = fd;
+  m_c.at(F::pd, k) = fd * ddelta_dt;
+  const Eigen::Vector3d F1 = fm::eig(fm::v3(n) * (-(m_c.at(F::fn, k) + fd)) + fm::v3(m_c.vec(F::ftx, k)));
+  m_c.out[k] = ContactOut(F1, m_c.out[k].m1(), m_c.out[k].m2());
 }
 
 void System::build_adjacency() {
   const int n = static_cast<int>(size());
+  const int nc = static_cast<int>(m_c.size());
   m_adj_start.assign(n + 1, 0);
-  for (const auto& c : m_hc) {
-    ++m_adj_start[c.i + 1];
-    if (c.j >= 0) ++m_adj_start[c.j + 1];
+  for (int k = 0; k < nc; ++k) {
+    ++m_adj_start[m_c.i[k] + 1];
+    if (m_c.j[k] >= 0) ++m_adj_start[m_c.j[k] + 1];
   }
   for (int i = 0; i < n; ++i) m_adj_start[i + 1] += m_adj_start[i];
   m_adj.resize(m_adj_start[n]);
   std::vector<int> fill(m_adj_start.begin(), m_adj_start.end() - 1);
   m_special.clear();
-  for (int k = 0; k < static_cast<int>(m_hc.size()); ++k) {  // contact order within each grain's list
-    const auto& c = m_hc[k];
-    m_adj[fill[c.i]++] = 2 * k;
-    if (c.j >= 0) m_adj[fill[c.j]++] = 2 * k + 1;
-    if (c.j < 0 || m_invm[c.j] == 0.0 || m_invm[c.i] == 0.0) m_special.push_back(k);
+  for (int k = 0; k < nc; ++k) {  // contact order within each grain's list
+    const int ci = m_c.i[k], cj = m_c.j[k];
+    m_adj[fill[ci]++] = 2 * k;
+    if (cj >= 0) m_adj[fill[cj]++] = 2 * k + 1;
+    if (cj < 0 || m_invm[cj] == 0.0 || m_invm[ci] == 0.0) m_special.push_back(k);
   }
   m_adj_valid = true;
 }
 
+namespace {
+// Sums of one block (see System::BlockSum): four partial sums by k mod 4, then (p0 + p1) + (p2 + p3).
+inline double lanes_sum(const double p[4]) { return (p[0] + p[1]) + (p[2] + p[3]); }
+}  // namespace
+
 void System::reduce_forces(double dt_weight) {
+  using F = ContactStore;
   build_adjacency_if_needed();
   const long n = static_cast<long>(size());
-  const std::size_t nc = m_hc.size();
+  const std::size_t nc = m_c.size();
   const long nb = static_cast<long>((nc + kBlock - 1) / kBlock);
   const bool kick = dt_weight > 0.0;
   const double h = 0.5 * dt_weight;
@@ -777,38 +778,40 @@ void System::reduce_forces(double dt_weight) {
   const int T = threads_for(static_cast<std::size_t>(n) + nc);
   team(T, [&](int t, int nt) {
     const auto [b0, e0] = slice(static_cast<std::size_t>(n), t, nt);
+    using simd::Vd4;
+    using simd::Vm4;
+    const Vm4 flip[2] = {Vm4{0, 0, 0, 0}, Vm4{INT64_MIN, INT64_MIN, INT64_MIN, INT64_MIN}};  // sign bits: -F1 on j
+    const ContactOut* out = m_c.out.data();
     for (std::size_t i = b0; i < e0; ++i) {
-      Eigen::Vector3d F = m_Fext[i], Tq = Eigen::Vector3d::Zero();
+      const Eigen::Vector3d& fe = m_Fext[i];
+      Vd4 Fi{fe.x(), fe.y(), fe.z(), 0.0}, Tq{0.0, 0.0, 0.0, 0.0};
       for (int a = m_adj_start[i]; a < m_adj_start[i + 1]; ++a) {
-        const ContactOut& c = m_out[static_cast<std::size_t>(m_adj[a] >> 1)];
-        if ((m_adj[a] & 1) == 0) {
-          F += c.F1;
-          Tq += c.M1;
-        } else {
-          F -= c.F1;
-          Tq += c.M2;
-        }
+        const int side = m_adj[a] & 1;
+        const ContactOut& c = out[static_cast<std::size_t>(m_adj[a] >> 1)];
+        Fi += reinterpret_cast<Vd4>(reinterpret_cast<Vm4>(simd::load4(c.F1)) ^ flip[side]);
+        Tq += simd::load4(side ? c.M2 : c.M1);
       }
-      m_F[i] = F;
-      m_T[i] = Tq;
+      m_F[i] = Eigen::Vector3d(Fi[0], Fi[1], Fi[2]);
+      m_T[i] = Eigen::Vector3d(Tq[0], Tq[1], Tq[2]);
       if (kick && m_invm[i] > 0.0) {
-        m_v[i] += h * m_invm[i] * F;
-        m_w[i] += h * m_invI[i] * Tq;
+        m_v[i] += h * m_invm[i] * m_F[i];
+        m_w[i] += h * m_invI[i] * m_T[i];
       }
     }
     if (sums) {
       const auto [bb, eb] = slice(static_cast<std::size_t>(nb), t, nt);
+      const double *dr = m_c.p(F::d_roll), *ds = m_c.p(F::d_slide), *dtw = m_c.p(F::d_twist), *pd = m_c.p(F::pd);
       for (std::size_t b = bb; b < eb; ++b) {
-        BlockSum s;
+        double r[4] = {0, 0, 0, 0}, sl[4] = {0, 0, 0, 0}, tw[4] = {0, 0, 0, 0}, dm[4] = {0, 0, 0, 0};
         const std::size_t k1 = std::min(nc, (b + 1) * kBlock);
         for (std::size_t k = b * kBlock; k < k1; ++k) {
-          const ContactCache& cc = m_cc[k];
-          s.roll += cc.d_roll;
-          s.slide += cc.d_slide;
-          s.twist += cc.d_twist;
-          s.damp += cc.p_damp * dt_weight;
+          const std::size_t l = k & 3;
+          r[l] += dr[k];
+          sl[l] += ds[k];
+          tw[l] += dtw[k];
+          dm[l] += pd[k] * dt_weight;
         }
-        m_bsum[b] = s;
+        m_bsum[b] = BlockSum{lanes_sum(r), lanes_sum(sl), lanes_sum(tw), lanes_sum(dm)};
       }
     }
   });
@@ -816,22 +819,23 @@ void System::reduce_forces(double dt_weight) {
   for (auto& W : m_walls) W.force.setZero();
   double P_presc = 0.0;
   for (int k : m_special) {
-    const HotContact& c = m_hc[static_cast<std::size_t>(k)];
-    const Eigen::Vector3d& F1 = m_out[static_cast<std::size_t>(k)].F1;
-    if (c.j < 0) {
-      Wall& W = m_walls[static_cast<std::size_t>(-1 - c.j)];
+    const std::size_t kk = static_cast<std::size_t>(k);
+    const int ci = m_c.i[kk], cj = m_c.j[kk];
+    const Eigen::Vector3d F1 = m_c.out[kk].f1();
+    if (cj < 0) {
+      Wall& W = m_walls[static_cast<std::size_t>(-1 - cj)];
       W.force -= F1;
       P_presc += F1.dot(W.velocity);
     } else {
-      if (m_invm[c.j] == 0.0 && m_invm[c.i] > 0.0) P_presc += F1.dot(m_v[c.j]);
-      if (m_invm[c.i] == 0.0 && m_invm[c.j] > 0.0) P_presc -= F1.dot(m_v[c.i]);
+      if (m_invm[cj] == 0.0 && m_invm[ci] > 0.0) P_presc += F1.dot(m_v[cj]);
+      if (m_invm[ci] == 0.0 && m_invm[cj] > 0.0) P_presc -= F1.dot(m_v[ci]);
     }
   }
-  for (const auto& s : m_bsum) {
-    m_diss.rolling += s.roll;
-    m_diss.sliding += s.slide;
-    m_diss.twisting += s.twist;
-    m_diss.damping += s.damp;
+  for (const auto& bs : m_bsum) {
+    m_diss.rolling += bs.roll;
+    m_diss.sliding += bs.slide;
+    m_diss.twisting += bs.twist;
+    m_diss.damping += bs.damp;
   }
   m_bsum_valid = false;  // used once
   m_ext_work += P_presc * dt_weight;
@@ -851,7 +855,7 @@ void System::apply_event_corrections() {
     double fn_new = 0.0;
     Eigen::Vector3d n = e.n;
     if (e.onset) {
-      fn_new = m_cc[static_cast<std::size_t>(e.contact)].fn_el;
+      fn_new = m_c.at(ContactStore::fn, static_cast<std::size_t>(e.contact));
       overlap_of(static_cast<std::size_t>(e.contact), &n);
     }
     const double u_pair_only = e.u_n + 0.5 * m_dt * (e.fn_old + fn_new) / e.mu;
@@ -879,10 +883,10 @@ Energies System::energies() const {
     E.kinetic_rotational += 0.5 * m_I[i] * m_w[i].squaredNorm();
   }
   Contact c;
-  for (std::size_t k = 0; k < m_hc.size(); ++k) {
-    c.i = m_hc[k].i;
-    c.j = m_hc[k].j;
-    const int pt = m_hc[k].pt;
+  for (std::size_t k = 0; k < m_c.size(); ++k) {
+    c.i = m_c.i[k];
+    c.j = m_c.j[k];
+    const int pt = m_c.pt[k];
     const ContactState s = state_of(k);
     const ContactGeometry g = geometry(c);
     const double delta = g.flat ? g.r1 - g.d : g.r1 + g.r2 - g.d;

@@ -15,6 +15,7 @@
 
 #include "dustcake/aggregate/aggregate.hpp"
 #include "dustcake/core/material.hpp"
+#include "dustcake/nbody/contact_store.hpp"
 #include "dustcake/nbody/kernels.hpp"
 #include "dustcake/nbody/neighbors.hpp"
 #include "dustcake/nbody/periodic.hpp"
@@ -25,6 +26,8 @@ namespace dustcake::nbody {
 struct SystemState;  // state.hpp (checkpoints)
 template <class Models>
 struct ContactKernel;  // kernels.cpp
+template <class Models>
+struct VecGroup;  // kernels.cpp
 
 /// A true flat wall: the half-space behind the plane through point(t) with unit `normal` pointing into the
 /// domain. Sphere-flat JKR (contact::pair_properties with r2 = inf) and the same tangential model.
@@ -157,8 +160,8 @@ class System {
   /// The records for modification; the engine takes them back before its next step or evaluation.
   std::vector<Contact>& contacts_mutable();
   /// Number of contacts, and the grains of contact k (j < 0: flat wall -1 - j), without building records.
-  std::size_t contact_count() const { return m_hc.size(); }
-  std::pair<int, int> contact_grains(std::size_t k) const { return {m_hc[k].i, m_hc[k].j}; }
+  std::size_t contact_count() const { return m_c.size(); }
+  std::pair<int, int> contact_grains(std::size_t k) const { return {m_c.i[k], m_c.j[k]}; }
   /// The force kernel the registry chose for this model (kernels.hpp).
   ForceKernel force_kernel() const { return m_kernel; }
   const std::vector<Wall>& walls() const { return m_walls; }
@@ -210,35 +213,21 @@ class System {
     double fn_old;    ///< elastic normal force at the start of the step
     double mu;
   };
-  // Contacts, hot/cold split (docs/performance.md "Layout"): what the contact pass reads and writes every step
-  // in one 64-byte record, the sub-model history beside it, the forces the per-grain reduction reads, and the
-  // values of the last evaluation that only events, energies and the records read.
-  struct HotContact {
-    int i, j;  ///< grains; j < 0: flat wall -1 - j
-    int pt;    ///< pair type (-2: marked for removal)
-    int cand;  ///< index in the candidate list (sphere-sphere), else -1
-    Eigen::Vector3d n1, n2;
-  };
-  struct ContactOut {
-    Eigen::Vector3d F1, M1, M2;
-  };
-  struct ContactCache {
-    double delta = 0, fn_el = 0;
-    Eigen::Vector3d Ft = Eigen::Vector3d::Zero();
-    double u_roll = 0, u_slide = 0, u_twist = 0;
-    double a = 0, fn_damp = 0, p_damp = 0, d_roll = 0, d_slide = 0, d_twist = 0;
-  };
   /// Per-thread event candidates of one contact pass (merged in thread order = index order).
   struct ThreadEvents {
     std::vector<std::pair<int, double>> rupt;      ///< (contact, overlap - rupture overlap < 0)
     std::vector<int> onset;                        ///< candidate pairs that touch
     std::vector<std::pair<int, int>> wall_onset;   ///< (wall, grain)
   };
+  /// Dissipation of one block of contacts: per channel, four partial sums over the contacts k = 0, 1, 2, 3
+  /// (mod 4) in order, then (p0 + p1) + (p2 + p3) (the vectorised pass sums four lanes alike).
   struct BlockSum {
     double roll = 0, slide = 0, twist = 0, damp = 0;
   };
   template <class K>
   friend struct ContactKernel;
+  template <class K>
+  friend struct VecGroup;
 
   void init_from(const aggregate::Aggregate& agg);
   void finalize_setup();
@@ -273,7 +262,6 @@ class System {
   std::vector<Material> m_materials;
   // grains (SoA)
   std::vector<Eigen::Vector3d> m_x, m_v, m_w, m_F, m_T, m_Fext, m_v_sync, m_x_build;
-  std::vector<Eigen::Vector4d> m_q;  // this step's rotation of each grain (unit quaternion w, x, y, z)
   std::vector<double> m_r, m_m, m_I, m_invm, m_invI;
   std::vector<int> m_mat, m_species;
   std::vector<int> m_ext_grains;  // grains with a non-zero external force (ascending)
@@ -283,17 +271,12 @@ class System {
   std::vector<int> m_pt_table;                          // dense (species, species) -> pt for few species (-1: none)
   // per pair type: onset and rupture overlaps of the normal model
   std::vector<double> m_onset, m_rupt;
-  // contacts
-  std::vector<HotContact> m_hc;
-  std::vector<double> m_hist;         // m_H doubles per contact
-  int m_H = 0;
-  std::vector<ContactOut> m_out;
-  std::vector<ContactCache> m_cc;
-  std::vector<Eigen::Vector3d> m_anchor;  // per contact while the system has flat walls (else empty)
-  std::vector<char> m_asp_taken;
+  // contacts (contact_store.hpp)
+  ContactStore m_c;
   mutable std::vector<Contact> m_view;
   mutable bool m_view_valid = false;
   bool m_view_out = false;  // contacts_mutable() handed the records out
+  bool m_uniform = false;   // one pair type, no flat walls: the vectorised pass applies
   PairList m_cand;
   std::vector<int> m_cand_pt;
   std::vector<char> m_cand_in_contact;
