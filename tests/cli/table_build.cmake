@@ -8,8 +8,9 @@ set(_tiny --quality quick --seeds 2 --grains 60 --strain-rate 3e4/s --max-fillin
 string(REPLACE ";" "|" _tinyq "${_tiny}")
 string(REPLACE ";" " " _tinysp "${_tiny}")
 
+# A fresh directory: run files of an earlier build (another engine revision) must not be reused here.
 add_test(NAME cli.table_build.tiny
-         COMMAND ${CMAKE_COMMAND} -E make_directory ${_bdir})
+         COMMAND sh -c "rm -rf \"$1\" && mkdir -p \"$1\"" sh ${_bdir})
 add_test(NAME cli.table_build.tiny_run
          COMMAND sh -c "\"$1\" table build ${_tinysp} --threads 2 -o \"$2/tiny.h5\" --csv \"$2/tiny.csv\" --plot-prefix \"$2/tiny.\" --json > \"$2/tiny.json\""
                  sh ${_cli} ${_bdir})

@@ -47,7 +47,7 @@ constexpr double sigma_ln_floor = 0.01;         // smallest relative error given
 // Part of every run key with the dustcake version: bump it when the set-up or the content of a run changes, so
 // that old run files are recomputed. (The git sha is recorded in each file but not keyed, so that a rebuild
 // after an unrelated commit still resumes.)
-constexpr int campaign_revision = 3;
+constexpr int campaign_revision = 4;
 constexpr double probe_max_strain = 0.02;  // expansion probes stop at this linear strain (cost: ~5 % of a run each)
 // Window of the unloading modulus: the elastic (affine normal) response of a cake lasts ~1e-4 of linear strain,
 // then rolling relaxes the network and -dP/dlnV turns negative; the probes' default 2e-3 measures that relaxation.
