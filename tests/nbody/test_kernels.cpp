@@ -39,7 +39,7 @@ Run run(const std::string& preset, const std::string& damping, bool generic, boo
   if (two_radii) agg.radius[7] *= 0.999;  // a second species: two more pair types, the scalar specialised path
   EngineOptions opt;
   apply_preset(preset, opt.model);
-  if (!damping.empty()) opt.model.damping = damping;
+  if (!damping.empty()) opt.model[Kind::damping] = damping;
   opt.generic_kernel = generic;
   System sys(agg, opt);
   std::mt19937_64 rng(7);
@@ -67,13 +67,15 @@ void same(const Run& a, const Run& b) {
 }  // namespace
 
 TEST_CASE("force kernels: the registry names the specialised combinations, anything else is generic") {
-  ModelConfig c;
+  ModelConfig c;  // the elastic preset
   CHECK(force_kernel(c) == ForceKernel::jkr_wada);
-  c.damping = "pd08";
+  c[Kind::damping] = "pd08";
+  CHECK(force_kernel(c) == ForceKernel::jkr_pd08_wada);
+  apply_preset("default", c);  // the paper's model: the asperities act at onsets only, no kernel of their own
   CHECK(force_kernel(c) == ForceKernel::jkr_pd08_wada);
   apply_preset("lammps-2021", c);
   CHECK(force_kernel(c) == ForceKernel::lammps_2021);
-  c.damping = "viscoelastic";
+  c[Kind::damping] = "viscoelastic";
   CHECK(force_kernel(c) == ForceKernel::generic);
   CHECK(force_kernel(ModelConfig::normal_only()) == ForceKernel::generic);
 }
@@ -83,7 +85,8 @@ TEST_CASE("force kernels: specialised and vectorised kernels give bitwise the ge
     std::string preset, damping;
     ForceKernel kernel;
   };
-  for (const Case& c : {Case{"default", "", ForceKernel::jkr_wada}, Case{"default", "pd08", ForceKernel::jkr_pd08_wada},
+  for (const Case& c : {Case{"elastic", "", ForceKernel::jkr_wada}, Case{"elastic", "pd08", ForceKernel::jkr_pd08_wada},
+                        Case{"default", "", ForceKernel::jkr_pd08_wada},
                         Case{"lammps-2021", "", ForceKernel::lammps_2021}}) {
     for (bool periodic : {false, true})
       for (bool two : {false, true}) {
@@ -98,7 +101,7 @@ TEST_CASE("force kernels: specialised and vectorised kernels give bitwise the ge
         // the run exercises the event and slip paths
         CHECK(s.ev.ruptures > 0);
         CHECK(s.ev.onsets > 0);
-        if (c.preset == "default") CHECK(s.E.dissipated.rolling + s.E.dissipated.sliding > 0);
+        if (c.preset != "lammps-2021") CHECK(s.E.dissipated.rolling + s.E.dissipated.sliding > 0);
         same(g, s);
       }
   }

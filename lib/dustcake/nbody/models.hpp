@@ -233,7 +233,7 @@ class TwistingWada final : public TangentialModel {
     s.hist[m_offset] += fm::twist_rate_dt(fm::v3(g.w1), fm::v3(g.w2), fm::v3(g.n), dt);
   }
   const fm::TwistingWadaP& params(int pt) const { return m_p[pt]; }
-  double angle(const ContactState& s) const { return s.hist[m_offset]; }
+  double angle(const ContactState& s) const override { return s.hist[m_offset]; }
 
  private:
   std::vector<double> m_k, m_crit;

@@ -4,7 +4,7 @@
 #include <limits>
 
 #include "dustcake/core/error.hpp"
-#include "dustcake/lammps/mapping.hpp"
+#include "dustcake/contact/pair.hpp"
 #include "dustcake/nbody/models.hpp"
 
 namespace dustcake::nbody {
@@ -20,7 +20,7 @@ void NormalJkrLammps::precompute(int pt, const contact::PairProperties& p) {
   check_order(m_jkr.size(), pt);
   m_jkr.push_back(p.jkr);
   m_curve.push_back(contact::JkrCurve::of(p.jkr));
-  m_pulloff.push_back(lammps::lammps_pulloff_distance(p.jkr));
+  m_pulloff.push_back(contact::pulloff_overlap_load_controlled(p.jkr));
 }
 
 double NormalJkrLammps::onset_overlap(int) const {
@@ -33,7 +33,7 @@ double NormalJkrLammps::onset_overlap(int) const {
 void SlidingLinearHistory::precompute(int pt, const contact::PairProperties& p) {
   check_order(m_k.size(), pt);
   m_k.push_back(p.k_s);
-  m_mu.push_back(lammps::coulomb_coefficients(p).mu_s);
+  m_mu.push_back(contact::coulomb_coefficients(p).mu_s);
   m_Fc.push_back(p.jkr.Fc);
   m_p.push_back(fm::CapP{p.k_s, m_mu.back(), 2.0 * p.jkr.Fc, -p.k_s, 0.5 * p.k_s, 1.0 / p.k_s});
 }
@@ -42,7 +42,7 @@ void SlidingLinearHistory::precompute(int pt, const contact::PairProperties& p) 
 void RollingSds::precompute(int pt, const contact::PairProperties& p) {
   check_order(m_k.size(), pt);
   m_k.push_back(p.k_r);
-  m_mu.push_back(lammps::coulomb_coefficients(p).mu_roll);
+  m_mu.push_back(contact::coulomb_coefficients(p).mu_roll);
   m_Fc.push_back(p.jkr.Fc);
   m_R.push_back(p.jkr.R);
   m_p.push_back(fm::CapP{p.k_r, m_mu.back(), 2.0 * p.jkr.Fc, -p.k_r, 0.5 * p.k_r, 1.0 / p.k_r});
@@ -52,7 +52,7 @@ void RollingSds::precompute(int pt, const contact::PairProperties& p) {
 void TwistingSds::precompute(int pt, const contact::PairProperties& p) {
   check_order(m_k.size(), pt);
   m_k.push_back(p.k_t);
-  m_mu.push_back(lammps::coulomb_coefficients(p).mu_twist);
+  m_mu.push_back(contact::coulomb_coefficients(p).mu_twist);
   m_Fc.push_back(p.jkr.Fc);
   m_p.push_back(fm::CapP{p.k_t, m_mu.back(), 2.0 * p.jkr.Fc, -p.k_t, 0.5 * p.k_t, 1.0 / p.k_t});
 }

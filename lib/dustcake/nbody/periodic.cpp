@@ -23,22 +23,25 @@ void System::set_periodic_box(const PeriodicBox& b) {
   m_ready = false;
 }
 
-void System::scale_periodic_box(double factor) {
-  require_in_range("box scale factor", factor, 0.0, 10.0);
+void System::scale_periodic_box(double factor) { scale_periodic_box(Eigen::Vector3d::Constant(factor)); }
+
+void System::scale_periodic_box(const Eigen::Vector3d& factors) {
+  for (int k = 0; k < 3; ++k) require_in_range("box scale factor", factors[k], 0.0, 10.0);
   const Eigen::Vector3d c = 0.5 * (m_box.lo + m_box.hi);
   for (std::size_t k = 0; k < 3; ++k) {
     if (!m_box.periodic[k]) continue;
     const int d = static_cast<int>(k);
+    const double factor = factors[d];
     m_box.lo[d] = c[d] + factor * (m_box.lo[d] - c[d]);
     m_box.hi[d] = c[d] + factor * (m_box.hi[d] - c[d]);
   }
   // Positions remapped and wrapped; the displacement since the last neighbour build, in the same pass.
   // The candidate list is refreshed by the usual displacement check (m_x_build is not remapped, so the affine
   // displacement counts), and at once if the shrink alone could bring new pairs into range. An expansion
-  // (factor > 1) only moves pairs apart, so it cannot bring a pair into range: the displacement check of the
+  // (all factors > 1) only moves pairs apart, so it cannot bring a pair into range: the displacement check of the
   // next step() (which includes the affine part, conservatively) is enough (expansion probes, isotropic.hpp).
   const long n = static_cast<long>(size());
-  const bool check = m_ready && factor < 1.0;
+  const bool check = m_ready && factors.minCoeff() < 1.0;
   const std::array<bool, 3> per = m_box.periodic;
   const int T = threads_for(static_cast<std::size_t>(n));
   std::vector<double> d2(static_cast<std::size_t>(T), 0.0);
@@ -48,7 +51,7 @@ void System::scale_periodic_box(double factor) {
     for (std::size_t i = b; i < e; ++i) {
       Eigen::Vector3d& x = m_x[i];
       for (int k = 0; k < 3; ++k)
-        if (per[static_cast<std::size_t>(k)]) x[k] = c[k] + factor * (x[k] - c[k]);
+        if (per[static_cast<std::size_t>(k)]) x[k] = c[k] + factors[k] * (x[k] - c[k]);
       x = m_box.wrap(x);
       if (check) m = std::max(m, m_box.min_image(x - m_x_build[i]).squaredNorm());
     }
@@ -90,6 +93,17 @@ double System::virial_pressure() const {
   double s = 0;
   for (double p : part) s += p;
   return s / (3.0 * V);
+}
+
+Eigen::Vector3d System::virial_stress() const {
+  Eigen::Vector3d s = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < size(); ++i)
+    if (m_invm[i] > 0.0) s += m_m[i] * m_v[i].cwiseProduct(m_v[i]);
+  for (std::size_t k = 0; k < m_c.size(); ++k)  // r_ij,k F_ij,k with r_ij = x_i - x_j, F1 on i
+    if (m_c.j[k] >= 0) s -= separation(m_c.i[k], m_c.j[k]).cwiseProduct(m_c.out[k].f1());
+  const double V = m_box.any() ? m_box.volume() : 0.0;
+  if (!(V > 0.0)) throw Error("virial stress: no periodic box (volume undefined)");
+  return s / V;
 }
 
 }  // namespace dustcake::nbody

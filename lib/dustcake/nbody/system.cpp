@@ -32,6 +32,18 @@ Eigen::Vector3d rotate(const Eigen::Vector3d& v, const Eigen::Vector3d& theta) {
   return v * c + k.cross(v) * s + k * (k.dot(v) * (1.0 - c));
 }
 
+Eigen::Vector3d turn_pointer(const Eigen::Vector3d& n, const Eigen::Vector3d& w, double dt) {
+  return fm::eig(fm::turn_spin(fm::v3(w), dt, fm::v3(n)));
+}
+
+double contact_normal(const Eigen::Vector3d& dx, Eigen::Vector3d& n) {
+  double d;
+  fm::V3<double> nn;
+  fm::normal_of(fm::v3(dx), d, nn);
+  n = fm::eig(nn);
+  return d;
+}
+
 int System::threads_for(std::size_t items) const { return team_size(items, kGrainsParallelMin); }
 
 // ------------------------------------------------------------------------------------------- set-up
