@@ -401,7 +401,7 @@ std::string write_lammps_deck(const Case& cs, double dt, long steps, const std::
     lammps::IsotropicSpec spec;
     spec.box_lo = cs.agg.box_lo;
     spec.box_hi = cs.agg.box_hi;
-    spec.edge_speed = cs.strain_rate * (cs.agg.box_hi - cs.agg.box_lo).mean();
+    spec.erate = Eigen::Vector3d::Constant(-cs.strain_rate);  // engineering rate: the mean edge shrinks by rate L0 dt per step
     spec.sample_steps = steps;
     spec.steps = steps;
     spec.max_pressure = 1e12;

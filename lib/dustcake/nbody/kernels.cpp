@@ -48,6 +48,19 @@ using simd::Vm4;
 using V3d = fm::V3<double>;
 using V3v = fm::V3<Vd4>;
 
+// The portable (x86-64 baseline) build has no 32-byte registers: GCC keeps four-lane vectors on the stack there.
+// Its vectorised contact blocks are therefore compiled a second time for AVX and chosen at run time where the CPU
+// has it. Same IEEE operations lane by lane, no contraction: the same bits on either path (tests/nbody/test_kernels).
+#if defined(__x86_64__) && !defined(__AVX__) && defined(__GNUC__)
+#define DUSTCAKE_AVX_DISPATCH 1
+bool cpu_has_avx() {
+  static const bool yes = __builtin_cpu_supports("avx");
+  return yes;
+}
+#else
+#define DUSTCAKE_AVX_DISPATCH 0
+#endif
+
 // Dissipation accumulators of one block: four partial sums by contact index mod 4 (System::BlockSum).
 struct LaneSums {
   Vd4 roll{0, 0, 0, 0}, slide{0, 0, 0, 0}, twist{0, 0, 0, 0}, damp{0, 0, 0, 0};
@@ -237,6 +250,37 @@ struct ContactKernel {
     acc.damp[l] += C.at(F::pd, k) * dtw;
   }
 
+  // The contacts of blocks [bb, eb): four at a time through the vector groups where `vec`, the rest on the scalar
+  // path; the dissipation of each block into S.m_bsum.
+  static DUSTCAKE_INLINE void blocks_body(System& S, const Models& m, std::size_t bb, std::size_t eb, std::size_t nc,
+                                          bool vec, bool moving, Mode mode, double dtw, System::ThreadEvents& te) {
+    for (std::size_t b = bb; b < eb; ++b) {
+      LaneSums acc;
+      const std::size_t k0 = b * kBlock, k1 = std::min(nc, (b + 1) * kBlock);
+      std::size_t k = k0;
+      if constexpr (VecGroup<Set>::available) {
+        if (vec) {
+          typename VecGroup<Set>::Constants c(S, m);
+          for (; k + 4 <= k1; k += 4) VecGroup<Set>::group(S, m, c, k, moving, te, dtw, acc);
+        }
+      }
+      for (; k < k1; ++k) scalar_in_block(S, m, k, mode, te, dtw, acc);
+      S.m_bsum[b] = System::BlockSum{LaneSums::total(acc.roll), LaneSums::total(acc.slide), LaneSums::total(acc.twist),
+                                     LaneSums::total(acc.damp)};
+    }
+  }
+  static void blocks(System& S, const Models& m, std::size_t bb, std::size_t eb, std::size_t nc, bool vec, bool moving,
+                     Mode mode, double dtw, System::ThreadEvents& te) {
+    blocks_body(S, m, bb, eb, nc, vec, moving, mode, dtw, te);
+  }
+#if DUSTCAKE_AVX_DISPATCH
+  __attribute__((target("avx"))) static void blocks_avx(System& S, const Models& m, std::size_t bb, std::size_t eb,
+                                                        std::size_t nc, bool vec, bool moving, Mode mode, double dtw,
+                                                        System::ThreadEvents& te) {
+    blocks_body(S, m, bb, eb, nc, vec, moving, mode, dtw, te);
+  }
+#endif
+
   static void run(System& S, double dtw) {
     const Models m = models(S);
     const bool moving = dtw > 0.0;
@@ -256,23 +300,18 @@ struct ContactKernel {
     const Mode mode = moving ? pass : forces;
     const double skin = S.m_skin;
     const bool vec = VecGroup<Set>::available && S.m_uniform && !S.m_opt.generic_kernel;
+#if DUSTCAKE_AVX_DISPATCH
+    const bool avx = vec && cpu_has_avx();
+#endif
     team(T, [&](int t, int nt) {
       System::ThreadEvents& te = S.m_tev[static_cast<std::size_t>(t)];
       const auto [bb, eb] = slice(static_cast<std::size_t>(nb), t, nt);
-      for (std::size_t b = bb; b < eb; ++b) {
-        LaneSums acc;
-        const std::size_t k0 = b * kBlock, k1 = std::min(nc, (b + 1) * kBlock);
-        std::size_t k = k0;
-        if constexpr (VecGroup<Set>::available) {
-          if (vec) {
-            typename VecGroup<Set>::Constants c(S, m);
-            for (; k + 4 <= k1; k += 4) VecGroup<Set>::group(S, m, c, k, moving, te, dtw, acc);
-          }
-        }
-        for (; k < k1; ++k) scalar_in_block(S, m, k, mode, te, dtw, acc);
-        S.m_bsum[b] = System::BlockSum{LaneSums::total(acc.roll), LaneSums::total(acc.slide), LaneSums::total(acc.twist),
-                                       LaneSums::total(acc.damp)};
-      }
+#if DUSTCAKE_AVX_DISPATCH
+      if (avx)
+        blocks_avx(S, m, bb, eb, nc, vec, moving, mode, dtw, te);
+      else
+#endif
+        blocks(S, m, bb, eb, nc, vec, moving, mode, dtw, te);
       // Onsets: candidate pairs not in contact whose overlap reaches the onset overlap.
       const auto [cb, ce] = slice(static_cast<std::size_t>(ncand), t, nt);
       for (std::size_t c = cb; c < ce; ++c) {

@@ -790,21 +790,31 @@ void System::reduce_forces(double dt_weight) {
   const int T = threads_for(static_cast<std::size_t>(n) + nc);
   team(T, [&](int t, int nt) {
     const auto [b0, e0] = slice(static_cast<std::size_t>(n), t, nt);
-    using simd::Vd4;
-    using simd::Vm4;
-    const Vm4 flip[2] = {Vm4{0, 0, 0, 0}, Vm4{INT64_MIN, INT64_MIN, INT64_MIN, INT64_MIN}};  // sign bits: -F1 on j
+    // Two-lane vectors (one SSE2 register each, in every build): (x, y) and (z, pad) of F and of the torque.
+    typedef double V2 __attribute__((vector_size(16)));
+    typedef std::int64_t M2 __attribute__((vector_size(16)));
+    auto ld2 = [](const double* p) {
+      V2 v;
+      __builtin_memcpy(&v, p, sizeof v);
+      return v;
+    };
+    const M2 flip[2] = {M2{0, 0}, M2{INT64_MIN, INT64_MIN}};  // sign bits: -F1 on j
     const ContactOut* out = m_c.out.data();
     for (std::size_t i = b0; i < e0; ++i) {
       const Eigen::Vector3d& fe = m_Fext[i];
-      Vd4 Fi{fe.x(), fe.y(), fe.z(), 0.0}, Tq{0.0, 0.0, 0.0, 0.0};
+      V2 F01{fe.x(), fe.y()}, F23{fe.z(), 0.0}, T01{0.0, 0.0}, T23{0.0, 0.0};
       for (int a = m_adj_start[i]; a < m_adj_start[i + 1]; ++a) {
         const int side = m_adj[a] & 1;
         const ContactOut& c = out[static_cast<std::size_t>(m_adj[a] >> 1)];
-        Fi += reinterpret_cast<Vd4>(reinterpret_cast<Vm4>(simd::load4(c.F1)) ^ flip[side]);
-        Tq += simd::load4(side ? c.M2 : c.M1);
+        const M2 fl = flip[side];
+        F01 += reinterpret_cast<V2>(reinterpret_cast<M2>(ld2(c.F1)) ^ fl);
+        F23 += reinterpret_cast<V2>(reinterpret_cast<M2>(ld2(c.F1 + 2)) ^ fl);
+        const double* M = side ? c.M2 : c.M1;
+        T01 += ld2(M);
+        T23 += ld2(M + 2);
       }
-      m_F[i] = Eigen::Vector3d(Fi[0], Fi[1], Fi[2]);
-      m_T[i] = Eigen::Vector3d(Tq[0], Tq[1], Tq[2]);
+      m_F[i] = Eigen::Vector3d(F01[0], F01[1], F23[0]);
+      m_T[i] = Eigen::Vector3d(T01[0], T01[1], T23[0]);
       if (kick && m_invm[i] > 0.0) {
         m_v[i] += h * m_invm[i] * m_F[i];
         m_w[i] += h * m_invI[i] * m_T[i];
