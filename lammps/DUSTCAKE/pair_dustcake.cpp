@@ -5,8 +5,9 @@
    happens here. Velocity Verlet is fix nve/sphere's:
      1. v_sync = v                                   FixDustcakeEvents::end_of_step / setup (previous step)
      2. half kick, drift                             fix nve/sphere initial_integrate
-     3. rotate the contact pointers by dt w_half,    compute(), pass A
-        advance the rate histories (twisting angle)
+     3. rotate the contact pointers by dt w_half     compute(), pass A (nb::turn_pointer, nb::contact_normal:
+        (per-grain quaternion), advance the rate       the engine's own arithmetic)
+        histories (twisting angle)
      4. ruptures: the pair's normal energy at the    compute(), pass A (velocity take-backs accumulated in
         start of the step decides; take back the       the fix, summed onto the owners and sent to the
         half kick of the tangential springs            ghosts in pass B)
@@ -150,7 +151,7 @@ struct PairDustcake::Impl {
     Forces r;
     r.delta = g.flat ? g.r1 - g.d : g.r1 + g.r2 - g.d;
     double ca, fn_el;
-    normal_eval(pt, r.delta, ca, fn_el);
+    normal_eval(pt, r.delta, ca, fn_el, s);
     g.fn = fn_el;
     const double ddelta_dt = -(g.v2 - g.v1).dot(g.n);
     const double fn_damp = M.damping().force(pt, ddelta_dt, ca);
@@ -210,11 +211,12 @@ struct PairDustcake::Impl {
     return pt;
   }
 
-  // System::normal_eval / normal_energy: the linear continuation beyond rupture.
-  void normal_eval(int pt, double delta, double &a, double &Fn) const
+  // The engine's contact evaluation (the normal model's solver warm-started from the contact's history) and
+  // System::normal_energy: the linear continuation beyond rupture.
+  void normal_eval(int pt, double delta, double &a, double &Fn, nb::ContactState &s) const
   {
     const nb::NormalModel &nm = model->normal();
-    nm.evaluate(pt, std::max(delta, nm.rupture_overlap(pt)), a, Fn);
+    nm.evaluate_contact(pt, std::max(delta, nm.rupture_overlap(pt)), a, Fn, s);
   }
   double normal_energy(int pt, double delta) const
   {
@@ -561,14 +563,14 @@ void PairDustcake::compute(int eflag, int vflag)
   int **firsttouch = fix_history->firstflag;
   double **firsthistory = fix_history->firstvalue;
 
-  auto geometry = [&](int a, int b, const Eigen::Vector3d &dx, double d) {
+  auto geometry = [&](int a, int b, const Eigen::Vector3d &n, double d) {
     nb::ContactGeometry g;    // System::geometry for a sphere-sphere contact
     g.r1 = radius[a];
     g.x1 = vec(x[a]);
     g.w1 = vec(omega[a]);
     g.v1 = vec(v[a]);
     g.d = d;
-    g.n = dx / d;
+    g.n = n;
     g.r2 = radius[b];
     g.w2 = vec(omega[b]);
     g.v2 = vec(v[b]);
@@ -608,16 +610,17 @@ void PairDustcake::compute(int eflag, int vflag)
         if (tag[j] < tag[i]) std::swap(a, b);
         double *hh = &allhist[dnum * jj];
         const Eigen::Vector3d dx = vec(x[b]) - vec(x[a]);
-        const double d = dx.norm();
+        Eigen::Vector3d n;    // distance and normal as the engine's contact pass computes them
+        const double d = nb::contact_normal(dx, n);
         const int pt = I.pair_type(type[a], radius[a], type[b], radius[b]);
         const bool count = newton || a < nlocal;
         if (touch[jj]) {
           if (setup) continue;
           nb::ContactState s;
           I.load(hh, s);
-          s.n1 = nb::rotate(s.n1, dt * vec(omega[a])).normalized();
-          s.n2 = nb::rotate(s.n2, dt * vec(omega[b])).normalized();
-          const nb::ContactGeometry g = geometry(a, b, dx, d);
+          s.n1 = nb::turn_pointer(s.n1, vec(omega[a]), dt);
+          s.n2 = nb::turn_pointer(s.n2, vec(omega[b]), dt);
+          const nb::ContactGeometry g = geometry(a, b, n, d);
           roll.advance(g, s, dt);
           slide.advance(g, s, dt);
           twist.advance(g, s, dt);
@@ -625,7 +628,6 @@ void PairDustcake::compute(int eflag, int vflag)
           const double rupt = nm.rupture_overlap(pt);
           const double beyond = (radius[a] + radius[b] - d) - rupt;
           if (!(beyond < 0.0)) continue;
-          const Eigen::Vector3d n = dx / d;
           const double ima = invm(a), imb = invm(b);
           const double invsum = ima + imb;
           const double u = (vec(vsync[b]) - vec(vsync[a])).dot(n);
@@ -667,7 +669,6 @@ void PairDustcake::compute(int eflag, int vflag)
           if (delta < -skin) continue;
           if (delta < nm.onset_overlap(pt)) continue;
           // formation (System::form_contact; at set-up without an event, as System::finalize_setup)
-          const Eigen::Vector3d n = dx / d;
           nb::ContactState s;
           s.n1 = n;
           s.n2 = -n;
@@ -715,7 +716,7 @@ void PairDustcake::compute(int eflag, int vflag)
           nb::ContactState s;
           I.load(hh, s);
           s.anchor = vec(st + 1);
-          s.n1 = nb::rotate(s.n1, dt * vec(omega[i])).normalized();
+          s.n1 = nb::turn_pointer(s.n1, vec(omega[i]), dt);
           const nb::ContactGeometry g = wall_geometry(i, P, Nw, Vw);
           roll.advance(g, s, dt);
           slide.advance(g, s, dt);
@@ -799,10 +800,11 @@ void PairDustcake::compute(int eflag, int vflag)
         if (tag[j] < tag[i]) std::swap(a, b);
         double *hh = &allhist[dnum * jj];
         const Eigen::Vector3d dx = vec(x[b]) - vec(x[a]);
-        const double d = dx.norm();
+        Eigen::Vector3d n;    // distance and normal as the engine's contact pass computes them
+        const double d = nb::contact_normal(dx, n);
         const int pt = I.pair_type(type[a], radius[a], type[b], radius[b]);
         const bool count = newton || a < nlocal;
-        nb::ContactGeometry g = geometry(a, b, dx, d);
+        nb::ContactGeometry g = geometry(a, b, n, d);
         nb::ContactState s;
         I.load(hh, s);
         const Impl::Forces cf = I.contact_forces(pt, g, s, hh);

@@ -2,9 +2,14 @@
 // The concrete contact sub-models (registered by keyword in registry.cpp). Each one derives its constants
 // in precompute() from contact::PairProperties, i.e. from the closed-form layer; nothing here re-derives a
 // formula that exists in lib/dustcake/contact/. See docs/engine.md for the model and the equations.
+// The per-step methods are defined here (inline), so that the engine's specialised kernels (kernels.cpp), which
+// call them through the final classes, compile them into one loop; the generic path calls the same code
+// through the base classes. Rare branches (the inelastic updates themselves) live in models.cpp.
+#include <cmath>
 #include <vector>
 
 #include "dustcake/contact/jkr.hpp"
+#include "dustcake/nbody/formulas.hpp"
 #include "dustcake/nbody/registry.hpp"
 #include "dustcake/nbody/submodel.hpp"
 
@@ -24,21 +29,37 @@ inline double plastic_work(double k, double x_crit, double x, double E_after) {
 
 /// `jkr`: JKR with hysteresis (PD08 eqs. 4.13, 4.15, 4.16; physics.md section 2). Forms at delta = 0 (snap
 /// onto the stable branch, F = -(8/9) Fc), breaks at delta = -delta_c (F = -(5/9) Fc). a(delta) from
-/// contact::radius_of_overlap, F from contact::force_of_radius, U from contact::Jkr::energy.
+/// contact::radius_of_overlap, F from contact::force_of_radius, U from contact::Jkr::energy. In the engine
+/// (evaluate_contact) a(delta) is contact::JkrCurve::root warm-started from the contact's previous s = sqrt(a),
+/// kept as 1 double of history, and F = contact::force_of_root_radius: the same curve to round-off.
 class NormalJkr final : public NormalModel {
  public:
   std::string_view keyword() const override { return "jkr"; }
+  int history_size() const override { return 1; }
   void precompute(int pt, const contact::PairProperties& p) override;
   double onset_overlap(int) const override { return 0.0; }
   double rupture_overlap(int pt) const override { return -m_jkr[pt].delta_c; }
-  void evaluate(int pt, double delta, double& a, double& Fn) const override;
+  void evaluate(int pt, double delta, double& a, double& Fn) const override {
+    const auto& j = m_jkr[pt];
+    a = contact::radius_of_overlap(delta, j.a0, j.R);
+    Fn = contact::force_of_radius(a, j.a0, j.Fc);
+  }
+  void evaluate_contact(int pt, double delta, double& a, double& Fn, ContactState& st) const override {
+    const auto& c = m_curve[pt];
+    double& s = st.hist[m_offset];
+    s = c.root(delta, s);
+    a = s * s;
+    Fn = c.force(s);
+  }
   double energy(int pt, double delta) const override { return m_jkr[pt].energy(delta); }
   double equilibrium_overlap(int pt) const override { return m_jkr[pt].delta0; }
   double stiffness(int pt) const override { return m_jkr[pt].k_n; }
   const contact::Jkr& jkr(int pt) const { return m_jkr[pt]; }
+  const contact::JkrCurve& curve(int pt) const { return m_curve[pt]; }
 
  private:
   std::vector<contact::Jkr> m_jkr;
+  std::vector<contact::JkrCurve> m_curve;
 };
 
 /// `none` damping.
@@ -104,13 +125,28 @@ class RollingWada final : public TangentialModel {
   Kind kind() const override { return Kind::rolling; }
   std::string_view keyword() const override { return "wada"; }
   void precompute(int pt, const contact::PairProperties& p) override;
-  double plastic_update(int pt, const ContactGeometry& g, ContactState& s) const override;
-  void compute(int pt, const ContactGeometry& g, const ContactState& s, TangentialResult& out) const override;
-  double energy(int pt, const ContactGeometry& g, const ContactState& s) const override;
+  double plastic_update(int pt, const ContactGeometry& g, ContactState& s) const override {
+    // |xi| <= xi_crit: nothing to do. Decided on |xi|^2 with a margin, the exact test in update().
+    if (!fm::rolling_wada_may_slip(m_p[pt], fm::v3(s.n1), fm::v3(s.n2))) return 0.0;
+    return update(pt, g, s);
+  }
+  void compute(int pt, const ContactGeometry&, const ContactState& s, TangentialResult& out) const override {
+    // U = 1/2 k_r R^2 |n1 + n2|^2; rotating grain i by d theta changes n1 by d theta x n1, so
+    // dU = k_r R^2 d theta . (n1 x n2) and M1 = -k_r R^2 (n1 x n2) = -M2 (physics.md section 3).
+    const Eigen::Vector3d M = fm::eig(fm::rolling_wada_torque(m_p[pt], fm::v3(s.n1), fm::v3(s.n2)));
+    out.M1 += M;
+    out.M2 -= M;
+  }
+  double energy(int pt, const ContactGeometry&, const ContactState& s) const override {
+    return fm::rolling_wada_energy(m_p[pt], fm::v3(s.n1), fm::v3(s.n2));
+  }
+  const fm::RollingWadaP& params(int pt) const { return m_p[pt]; }
   Eigen::Vector3d displacement(int pt, const ContactState& s) const { return m_R[pt] * (s.n1 + s.n2); }
 
  private:
+  double update(int pt, const ContactGeometry& g, ContactState& s) const;  // the inelastic update (models.cpp)
   std::vector<double> m_k, m_R, m_xi_crit;
+  std::vector<fm::RollingWadaP> m_p;
 };
 
 /// `wada` sliding (Wada et al. 2007): zeta = s - (s.n) n with s = r1 n1 - r2 n2; U = 1/2 k_s |zeta|^2,
@@ -123,15 +159,48 @@ class SlidingWada final : public TangentialModel {
   Kind kind() const override { return Kind::sliding; }
   std::string_view keyword() const override { return "wada"; }
   void precompute(int pt, const contact::PairProperties& p) override;
-  double plastic_update(int pt, const ContactGeometry& g, ContactState& s) const override;
-  void compute(int pt, const ContactGeometry& g, const ContactState& s, TangentialResult& out) const override;
-  double energy(int pt, const ContactGeometry& g, const ContactState& s) const override;
+  double plastic_update(int pt, const ContactGeometry& g, ContactState& s) const override {
+    if (!fm::sliding_wada_may_slip(m_p[pt], fm::v3(displacement(g, s)))) return 0.0;  // exact test in update()
+    return update(pt, g, s);
+  }
+  void compute(int pt, const ContactGeometry& g, const ContactState& s, TangentialResult& out) const override {
+    // Exact gradient of U = 1/2 k_s |zeta|^2 (docs/engine.md): d zeta/d x1 through n = (x2 - x1)/d.
+    const double k = m_k[pt];
+    if (g.flat) {
+      double lever = 1.0;
+      const Eigen::Vector3d z = displacement(g, s, &lever);
+      out.F1 += -k * lever * z;
+      out.M1 += -k * g.r1 * s.n1.cross(z);
+      return;
+    }
+    double lever;
+    const fm::V3<double> n1 = fm::v3(s.n1), n2 = fm::v3(s.n2);
+    const fm::V3<double> z = fm::sliding_wada_zeta(n1, n2, g.r1, g.r2, fm::v3(g.n), g.d, &lever);
+    fm::V3<double> F1 = fm::v3(out.F1), M1 = fm::v3(out.M1), M2 = fm::v3(out.M2);
+    fm::sliding_wada_forces(m_p[pt], z, lever, n1, n2, g.r1, g.r2, F1, M1, M2);
+    out.F1 = fm::eig(F1);
+    out.M1 = fm::eig(M1);
+    out.M2 = fm::eig(M2);
+  }
+  double energy(int pt, const ContactGeometry& g, const ContactState& s) const override {
+    return fm::sliding_wada_energy(m_p[pt], fm::v3(displacement(g, s)));
+  }
+  const fm::SlidingWadaP& params(int pt) const { return m_p[pt]; }
   double stiffness(int pt) const override { return m_k[pt]; }
   /// zeta and the lever factor s.n/d (1 for a flat wall).
-  Eigen::Vector3d displacement(const ContactGeometry& g, const ContactState& s, double* lever = nullptr) const;
+  Eigen::Vector3d displacement(const ContactGeometry& g, const ContactState& s, double* lever = nullptr) const {
+    if (g.flat) {
+      const Eigen::Vector3d sv = g.x1 + g.r1 * s.n1 - (g.wall_point + s.anchor);
+      if (lever) *lever = 1.0;
+      return sv - sv.dot(g.n) * g.n;
+    }
+    return fm::eig(fm::sliding_wada_zeta(fm::v3(s.n1), fm::v3(s.n2), g.r1, g.r2, fm::v3(g.n), g.d, lever));
+  }
 
  private:
+  double update(int pt, const ContactGeometry& g, ContactState& s) const;  // the inelastic update (models.cpp)
   std::vector<double> m_k, m_crit;
+  std::vector<fm::SlidingWadaP> m_p;
 };
 
 /// `wada` twisting (Wada et al. 2007): phi integrates the relative spin about n, d phi/dt = (w1 - w2).n;
@@ -144,14 +213,31 @@ class TwistingWada final : public TangentialModel {
   int history_size() const override { return 1; }
   void precompute(int pt, const contact::PairProperties& p) override;
   void init_contact(ContactState& s) const override { s.hist[m_offset] = 0.0; }
-  double plastic_update(int pt, const ContactGeometry& g, ContactState& s) const override;
-  void compute(int pt, const ContactGeometry& g, const ContactState& s, TangentialResult& out) const override;
-  double energy(int pt, const ContactGeometry& g, const ContactState& s) const override;
-  void advance(const ContactGeometry& g, ContactState& s, double dt) const override;
+  double plastic_update(int pt, const ContactGeometry&, ContactState& s) const override {
+    double& phi = s.hist[m_offset];
+    if (!fm::twisting_wada_may_slip(m_p[pt], phi)) return 0.0;
+    const double pc = m_crit[pt];
+    const double x = std::abs(phi);
+    phi = std::copysign(pc, phi);
+    return plastic_work(m_k[pt], pc, x, 0.5 * m_k[pt] * pc * pc);
+  }
+  void compute(int pt, const ContactGeometry& g, const ContactState& s, TangentialResult& out) const override {
+    const Eigen::Vector3d M = fm::eig(fm::twisting_wada_torque(m_p[pt], s.hist[m_offset], fm::v3(g.n)));
+    out.M1 += M;
+    out.M2 -= M;
+  }
+  double energy(int pt, const ContactGeometry&, const ContactState& s) const override {
+    return fm::twisting_energy(m_p[pt].half_k, s.hist[m_offset]);
+  }
+  void advance(const ContactGeometry& g, ContactState& s, double dt) const override {
+    s.hist[m_offset] += fm::twist_rate_dt(fm::v3(g.w1), fm::v3(g.w2), fm::v3(g.n), dt);
+  }
+  const fm::TwistingWadaP& params(int pt) const { return m_p[pt]; }
   double angle(const ContactState& s) const override { return s.hist[m_offset]; }
 
  private:
   std::vector<double> m_k, m_crit;
+  std::vector<fm::TwistingWadaP> m_p;
 };
 
 /// `none` asperity model.

@@ -11,30 +11,65 @@
 // relrot = w_i - w_j; the histories are projected into the current tangent plane every step and rescaled to
 // their previous length, then advanced by the relative velocity times dt, then capped at
 // mu F_ncrit, F_ncrit = |F_ne + 2 Fc| (F_ne the elastic normal force, Fc = 3 pi gamma R).
+#include <cmath>
 #include <vector>
 
 #include "dustcake/contact/jkr.hpp"
+#include "dustcake/nbody/models.hpp"
 #include "dustcake/nbody/submodel.hpp"
 
 namespace dustcake::nbody {
 
+// The per-step methods are inline here for the engine's specialised kernels (see models.hpp).
+namespace lammps_detail {
+inline Eigen::Map<Eigen::Vector3d> vec(ContactState& s, int off) { return Eigen::Map<Eigen::Vector3d>(&s.hist[off]); }
+inline Eigen::Map<const Eigen::Vector3d> vec(const ContactState& s, int off) {
+  return Eigen::Map<const Eigen::Vector3d>(&s.hist[off]);
+}
+inline fm::V3<double> get(const ContactState& s, int off) {
+  return {s.hist[static_cast<std::size_t>(off)], s.hist[static_cast<std::size_t>(off) + 1], s.hist[static_cast<std::size_t>(off) + 2]};
+}
+inline void put(ContactState& s, int off, const fm::V3<double>& h) {
+  s.hist[static_cast<std::size_t>(off)] = h.x;
+  s.hist[static_cast<std::size_t>(off) + 1] = h.y;
+  s.hist[static_cast<std::size_t>(off) + 2] = h.z;
+}
+// F_ncrit = |F_ne + 2 Fc| (LAMMPS 2021 pair_granular.cpp, JKR branch).
+inline double f_ncrit(double fn, double Fc) { return std::abs(fn + 2.0 * Fc); }
+}  // namespace lammps_detail
+
 /// `jkr/lammps-2021`: the JKR curve of `jkr` (contact::radius_of_overlap, contact::force_of_radius,
 /// contact::Jkr::energy), formed only for r < R_i + R_j strictly (delta > 0: onset_overlap is the smallest
 /// positive double) and broken at r > R_i + R_j + delta_p, delta_p = a_p^2/(3R), a_p = a0 4^(-1/3)
-/// (contact::pulloff_overlap_load_controlled; the load-controlled pull-off point, F = -Fc there).
+/// (contact::pulloff_overlap_load_controlled; the load-controlled pull-off point, F = -Fc there). In the engine a(delta)
+/// is warm-started as for `jkr` (1 double of history).
 class NormalJkrLammps final : public NormalModel {
  public:
   std::string_view keyword() const override { return "jkr/lammps-2021"; }
+  int history_size() const override { return 1; }
   void precompute(int pt, const contact::PairProperties& p) override;
   double onset_overlap(int) const override;
   double rupture_overlap(int pt) const override { return -m_pulloff[pt]; }
-  void evaluate(int pt, double delta, double& a, double& Fn) const override;
+  void evaluate(int pt, double delta, double& a, double& Fn) const override {
+    const auto& j = m_jkr[pt];
+    a = contact::radius_of_overlap(delta, j.a0, j.R);
+    Fn = contact::force_of_radius(a, j.a0, j.Fc);
+  }
+  void evaluate_contact(int pt, double delta, double& a, double& Fn, ContactState& st) const override {
+    const auto& c = m_curve[pt];
+    double& s = st.hist[m_offset];
+    s = c.root(delta, s);
+    a = s * s;
+    Fn = c.force(s);
+  }
   double energy(int pt, double delta) const override { return m_jkr[pt].energy(delta); }
   double equilibrium_overlap(int pt) const override { return m_jkr[pt].delta0; }
   double stiffness(int pt) const override { return m_jkr[pt].k_n; }
+  const contact::JkrCurve& curve(int pt) const { return m_curve[pt]; }
 
  private:
   std::vector<contact::Jkr> m_jkr;
+  std::vector<contact::JkrCurve> m_curve;
   std::vector<double> m_pulloff;
 };
 
@@ -48,16 +83,48 @@ class SlidingLinearHistory final : public TangentialModel {
   std::string_view keyword() const override { return "linear_history"; }
   int history_size() const override { return 3; }
   void precompute(int pt, const contact::PairProperties& p) override;
-  double plastic_update(int pt, const ContactGeometry& g, ContactState& s) const override;
-  void compute(int pt, const ContactGeometry& g, const ContactState& s, TangentialResult& out) const override;
-  double energy(int pt, const ContactGeometry& g, const ContactState& s) const override;
-  void advance(const ContactGeometry& g, ContactState& s, double dt) const override;
+  double plastic_update(int pt, const ContactGeometry& g, ContactState& s) const override {
+    fm::V3<double> h = lammps_detail::get(s, m_offset);
+    const double w = fm::cap_history(m_p[pt], h, g.fn);
+    lammps_detail::put(s, m_offset, h);
+    return w;
+  }
+  void compute(int pt, const ContactGeometry& g, const ContactState& s, TangentialResult& out) const override {
+    if (g.flat) {  // lever r1 - delta, delta = r1 - d
+      const Eigen::Vector3d F = -m_k[pt] * lammps_detail::vec(s, m_offset);
+      const double delta = g.r1 - g.d;
+      out.F1 += F;
+      out.M1 += (g.r1 - delta) * g.n.cross(F);
+      return;
+    }
+    fm::V3<double> F1 = fm::v3(out.F1), M1 = fm::v3(out.M1), M2 = fm::v3(out.M2);
+    fm::sliding_lh_forces(m_p[pt], lammps_detail::get(s, m_offset), g.r1, g.r2, g.d, fm::v3(g.n), F1, M1, M2);
+    out.F1 = fm::eig(F1);
+    out.M1 = fm::eig(M1);
+    out.M2 = fm::eig(M2);
+  }
+  double energy(int pt, const ContactGeometry&, const ContactState& s) const override {
+    return m_p[pt].half_k * fm::norm2(lammps_detail::get(s, m_offset));
+  }
+  void advance(const ContactGeometry& g, ContactState& s, double dt) const override {
+    const fm::V3<double> h = lammps_detail::get(s, m_offset);
+    if (g.flat) {
+      const fm::V3<double> z{0.0, 0.0, 0.0};
+      lammps_detail::put(s, m_offset, fm::sliding_lh_advance(h, fm::v3(g.v1), fm::v3(g.v2), fm::v3(g.w1), z, g.r1, 0.0,
+                                                             fm::v3(g.n), dt));
+      return;
+    }
+    lammps_detail::put(s, m_offset, fm::sliding_lh_advance(h, fm::v3(g.v1), fm::v3(g.v2), fm::v3(g.w1), fm::v3(g.w2),
+                                                           g.r1, g.r2, fm::v3(g.n), dt));
+  }
+  const fm::CapP& params(int pt) const { return m_p[pt]; }
   double stiffness(int pt) const override { return m_k[pt]; }
   /// The cap mu_s |F_ne + 2 Fc| [N] at elastic normal force fn.
-  double cap(int pt, double fn) const;
+  double cap(int pt, double fn) const { return m_mu[pt] * lammps_detail::f_ncrit(fn, m_Fc[pt]); }
 
  private:
   std::vector<double> m_k, m_mu, m_Fc;
+  std::vector<fm::CapP> m_p;
 };
 
 /// `sds` rolling (gamma_roll = 0): xi_r += R_eff (relrot x n_L) dt, pseudo-force F_r = -k_roll xi_r with
@@ -69,14 +136,33 @@ class RollingSds final : public TangentialModel {
   std::string_view keyword() const override { return "sds"; }
   int history_size() const override { return 3; }
   void precompute(int pt, const contact::PairProperties& p) override;
-  double plastic_update(int pt, const ContactGeometry& g, ContactState& s) const override;
-  void compute(int pt, const ContactGeometry& g, const ContactState& s, TangentialResult& out) const override;
-  double energy(int pt, const ContactGeometry& g, const ContactState& s) const override;
-  void advance(const ContactGeometry& g, ContactState& s, double dt) const override;
-  double cap(int pt, double fn) const;  ///< mu_roll |F_ne + 2 Fc| [N]
+  double plastic_update(int pt, const ContactGeometry& g, ContactState& s) const override {
+    fm::V3<double> h = lammps_detail::get(s, m_offset);
+    const double w = fm::cap_history(m_p[pt], h, g.fn);
+    lammps_detail::put(s, m_offset, h);
+    return w;
+  }
+  void compute(int pt, const ContactGeometry& g, const ContactState& s, TangentialResult& out) const override {
+    const Eigen::Vector3d M = fm::eig(fm::rolling_sds_torque(m_p[pt], m_R[pt], lammps_detail::get(s, m_offset), fm::v3(g.n)));
+    out.M1 += M;
+    out.M2 -= M;
+  }
+  double energy(int pt, const ContactGeometry&, const ContactState& s) const override {
+    return m_p[pt].half_k * fm::norm2(lammps_detail::get(s, m_offset));
+  }
+  void advance(const ContactGeometry& g, ContactState& s, double dt) const override {
+    // The pair type is not passed to advance(); R_eff is recomputed from the radii as LAMMPS does.
+    const double R = g.flat ? g.r1 : g.r1 * g.r2 / (g.r1 + g.r2);
+    lammps_detail::put(s, m_offset, fm::rolling_sds_advance(lammps_detail::get(s, m_offset), fm::v3(g.w1), fm::v3(g.w2),
+                                                            fm::v3(g.n), R, dt));
+  }
+  const fm::CapP& params(int pt) const { return m_p[pt]; }
+  double lever(int pt) const { return m_R[pt]; }
+  double cap(int pt, double fn) const { return m_mu[pt] * lammps_detail::f_ncrit(fn, m_Fc[pt]); }  ///< mu_roll |F_ne + 2 Fc| [N]
 
  private:
   std::vector<double> m_k, m_mu, m_Fc, m_R;
+  std::vector<fm::CapP> m_p;
 };
 
 /// `sds` twisting (gamma_twist = 0): phi += (relrot . n_L) dt, M = -k_twist phi n_L on i (opposite on j),
@@ -88,14 +174,26 @@ class TwistingSds final : public TangentialModel {
   std::string_view keyword() const override { return "sds"; }
   int history_size() const override { return 1; }
   void precompute(int pt, const contact::PairProperties& p) override;
-  double plastic_update(int pt, const ContactGeometry& g, ContactState& s) const override;
-  void compute(int pt, const ContactGeometry& g, const ContactState& s, TangentialResult& out) const override;
-  double energy(int pt, const ContactGeometry& g, const ContactState& s) const override;
-  void advance(const ContactGeometry& g, ContactState& s, double dt) const override;
-  double cap(int pt, double fn) const;  ///< mu_twist |F_ne + 2 Fc| [N m]
+  double plastic_update(int pt, const ContactGeometry& g, ContactState& s) const override {
+    return fm::cap_scalar(m_p[pt], s.hist[m_offset], g.fn);
+  }
+  void compute(int pt, const ContactGeometry& g, const ContactState& s, TangentialResult& out) const override {
+    const Eigen::Vector3d M = fm::eig(fm::twisting_sds_torque(m_p[pt], s.hist[m_offset], fm::v3(g.n)));
+    out.M1 += M;
+    out.M2 -= M;
+  }
+  double energy(int pt, const ContactGeometry&, const ContactState& s) const override {
+    return fm::twisting_energy(m_p[pt].half_k, s.hist[m_offset]);
+  }
+  void advance(const ContactGeometry& g, ContactState& s, double dt) const override {
+    s.hist[m_offset] += fm::twist_rate_dt(fm::v3(g.w1), fm::v3(g.w2), -fm::v3(g.n), dt);
+  }
+  const fm::CapP& params(int pt) const { return m_p[pt]; }
+  double cap(int pt, double fn) const { return m_mu[pt] * lammps_detail::f_ncrit(fn, m_Fc[pt]); }  ///< mu_twist |F_ne + 2 Fc| [N m]
 
  private:
   std::vector<double> m_k, m_mu, m_Fc;
+  std::vector<fm::CapP> m_p;
 };
 
 }  // namespace dustcake::nbody

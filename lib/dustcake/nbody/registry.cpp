@@ -14,6 +14,7 @@
 
 #include "dustcake/contact/sticking.hpp"
 #include "dustcake/core/error.hpp"
+#include "dustcake/nbody/kernels.hpp"
 #include "dustcake/core/keywords.hpp"
 #include "dustcake/core/material.hpp"
 #include "dustcake/nbody/models.hpp"
@@ -210,11 +211,16 @@ ContactModel::ContactModel(const ModelConfig& cfg) : m_cfg(cfg) {
   m_sliding = create_as<TangentialModel>(Kind::sliding, cfg[Kind::sliding], cfg);
   m_twisting = create_as<TangentialModel>(Kind::twisting, cfg[Kind::twisting], cfg);
   m_asperity = create_as<AsperityModel>(Kind::asperity, cfg[Kind::asperity], cfg);
+  // History offsets in slot order, except that the normal model's (a solver's warm start, not physics) comes
+  // last, so that the tangential histories keep the offsets that checkpoints written without it have.
   int off = 0;
-  for (SubModel* s : slots()) {
+  for (SubModel* s : {static_cast<SubModel*>(m_damping.get()), static_cast<SubModel*>(m_rolling.get()),
+                      static_cast<SubModel*>(m_sliding.get()), static_cast<SubModel*>(m_twisting.get()),
+                      static_cast<SubModel*>(m_asperity.get()), static_cast<SubModel*>(m_normal.get())}) {
     s->set_history_offset(off);
     off += s->history_size();
   }
+  m_history_size = off;
   if (off > kMaxHistory) throw Error("contact model: sub-models need " + std::to_string(off) + " history doubles (max " +
                                      std::to_string(kMaxHistory) + ")");
 }
@@ -233,6 +239,39 @@ int ContactModel::add_pair_type(const contact::PairProperties& p) {
 void ContactModel::init_contact(ContactState& s) const {
   s.hist.fill(0.0);
   for (const SubModel* m : slots()) m->init_contact(s);
+}
+
+// ------------------------------------------------------------------------------------------- force kernels
+// Sub-model combinations with a specialised (devirtualised) force kernel in the engine (kernels.hpp); every
+// other combination runs the generic path, which computes the same numbers.
+namespace {
+struct KernelRow {
+  const char *normal, *damping, *rolling, *sliding, *twisting;
+  ForceKernel kernel;
+};
+constexpr KernelRow kKernels[] = {
+    {"jkr", "none", "wada", "wada", "wada", ForceKernel::jkr_wada},
+    {"jkr", "pd08", "wada", "wada", "wada", ForceKernel::jkr_pd08_wada},
+    {"jkr/lammps-2021", "pd08", "sds", "linear_history", "sds", ForceKernel::lammps_2021},
+};
+}  // namespace
+
+ForceKernel force_kernel(const ModelConfig& c) {
+  for (const auto& r : kKernels)
+    if (c[Kind::normal] == r.normal && c[Kind::damping] == r.damping && c[Kind::rolling] == r.rolling &&
+        c[Kind::sliding] == r.sliding && c[Kind::twisting] == r.twisting)
+      return r.kernel;
+  return ForceKernel::generic;
+}
+
+std::string_view to_string(ForceKernel k) {
+  switch (k) {
+    case ForceKernel::generic: return "generic";
+    case ForceKernel::jkr_wada: return "jkr+wada";
+    case ForceKernel::jkr_pd08_wada: return "jkr+pd08+wada";
+    case ForceKernel::lammps_2021: return "lammps-2021";
+  }
+  return "?";
 }
 
 }  // namespace dustcake::nbody

@@ -7,15 +7,22 @@
 
 #include "dustcake/contact/waves.hpp"
 #include "dustcake/core/error.hpp"
+#include "dustcake/nbody/formulas.hpp"
 #include "dustcake/nbody/omp.hpp"
+#include "dustcake/nbody/simd.hpp"
 
 namespace dustcake::nbody {
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
-// Below this many grains/contacts a loop runs serially: thread start-up would cost more than the work.
-constexpr long kParallelMin = 4096;
-}
+// Below this many items a phase runs on one thread: waking a team would cost more than the work (a barrier
+// is ~1 us, a grain's kick and drift ~10 ns, a contact's evaluation ~50 ns).
+constexpr std::size_t kGrainsParallelMin = 4096;
+// Dissipation is summed per block of this many contacts (then the blocks in order): thread-count independent.
+constexpr std::size_t kBlock = 256;
+// Dense (species, species) -> pair-type table up to this many species (else the map).
+constexpr int kDenseSpecies = 64;
+}  // namespace
 
 Eigen::Vector3d rotate(const Eigen::Vector3d& v, const Eigen::Vector3d& theta) {
   const double ang = theta.norm();
@@ -24,6 +31,20 @@ Eigen::Vector3d rotate(const Eigen::Vector3d& v, const Eigen::Vector3d& theta) {
   const double c = std::cos(ang), s = std::sin(ang);
   return v * c + k.cross(v) * s + k * (k.dot(v) * (1.0 - c));
 }
+
+Eigen::Vector3d turn_pointer(const Eigen::Vector3d& n, const Eigen::Vector3d& w, double dt) {
+  return fm::eig(fm::turn_spin(fm::v3(w), dt, fm::v3(n)));
+}
+
+double contact_normal(const Eigen::Vector3d& dx, Eigen::Vector3d& n) {
+  double d;
+  fm::V3<double> nn;
+  fm::normal_of(fm::v3(dx), d, nn);
+  n = fm::eig(nn);
+  return d;
+}
+
+int System::threads_for(std::size_t items) const { return team_size(items, kGrainsParallelMin); }
 
 // ------------------------------------------------------------------------------------------- set-up
 System::System(const aggregate::Aggregate& agg, std::vector<Material> materials, const EngineOptions& opt)
@@ -49,6 +70,8 @@ void System::init_from(const aggregate::Aggregate& agg) {
   if (agg.radius.size() != n || agg.material.size() != n)
     throw InputError("aggregate", std::to_string(n) + " positions", "as many radii and material indices");
   for (auto& m : m_materials) m.validate();
+  m_c.H = m_model.history_size();
+  select_kernel();
   m_x = agg.position;
   if (agg.any_periodic()) {  // periodic aggregate: the engine uses its box (periodic.hpp)
     m_box.lo = agg.box_lo;
@@ -81,14 +104,37 @@ void System::init_from(const aggregate::Aggregate& agg) {
       throw InputError("aggregate contact", std::to_string(i) + "-" + std::to_string(j), "two distinct grain indices");
     form_contact(std::min(i, j), std::max(i, j), -1, true);
   }
-  std::sort(m_contacts.begin(), m_contacts.end(),
-            [](const Contact& a, const Contact& b) { return std::tie(a.i, a.j) < std::tie(b.i, b.j); });
+  // Contacts in (i, j) order (a permutation of the store, no temporary records).
+  std::vector<int> order(m_c.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = static_cast<int>(k);
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    return std::tie(m_c.i[static_cast<std::size_t>(a)], m_c.j[static_cast<std::size_t>(a)]) <
+           std::tie(m_c.i[static_cast<std::size_t>(b)], m_c.j[static_cast<std::size_t>(b)]);
+  });
+  ContactStore sorted;
+  sorted.H = m_c.H;
+  sorted.anchors = m_c.anchors;
+  sorted.resize(m_c.size());
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    ContactStore& src = m_c;
+    const std::size_t o = static_cast<std::size_t>(order[k]);
+    sorted.i[k] = src.i[o];
+    sorted.j[k] = src.j[o];
+    sorted.pt[k] = src.pt[o];
+    sorted.cand[k] = src.cand[o];
+    sorted.asp[k] = src.asp[o];
+    for (int q = 0; q < src.used_fields(); ++q) sorted.at(q, k) = src.at(q, o);
+    sorted.out[k] = src.out[o];
+    if (src.anchors) sorted.anchor[k] = src.anchor[o];
+  }
+  m_c = std::move(sorted);
 }
 
 int System::species_of(int material, double radius) {
   for (std::size_t s = 0; s < m_species_def.size(); ++s)
     if (m_species_def[s].first == material && m_species_def[s].second == radius) return static_cast<int>(s);
   m_species_def.emplace_back(material, radius);
+  m_pt_table.clear();  // resized on demand
   return static_cast<int>(m_species_def.size()) - 1;
 }
 
@@ -107,6 +153,7 @@ int System::add_wall(const Wall& w) {
   ww.normal /= nn;
   m_walls.push_back(ww);
   m_wall_in_contact.emplace_back(size(), 0);
+  m_c.enable_anchors();
   m_ready = false;
   return static_cast<int>(m_walls.size()) - 1;
 }
@@ -116,6 +163,7 @@ void System::set_prescribed(int i, const Eigen::Vector3d& v) {
   m_invI[i] = 0.0;
   m_v[i] = v;
   m_w[i].setZero();
+  m_adj_valid = false;  // the list of contacts with prescribed grains
 }
 
 void System::set_position(int i, const Eigen::Vector3d& x) {
@@ -125,19 +173,36 @@ void System::set_position(int i, const Eigen::Vector3d& x) {
 
 void System::set_external_force(int i, const Eigen::Vector3d& f) {
   m_Fext[i] = f;
-  if (f.squaredNorm() > 0.0) m_has_ext = true;
+  const auto it = std::lower_bound(m_ext_grains.begin(), m_ext_grains.end(), i);
+  const bool listed = it != m_ext_grains.end() && *it == i;
+  if (f.squaredNorm() > 0.0 && !listed) m_ext_grains.insert(it, i);
+  // (a force set back to zero stays listed: its work is then exactly zero)
 }
 
 int System::pair_type(int i, int j) {
   int si = m_species[i], sj = m_species[j];
   if (si > sj) std::swap(si, sj);
+  const int S = static_cast<int>(m_species_def.size());
+  const bool dense = S <= kDenseSpecies;
+  if (dense) {
+    if (m_pt_table.size() != static_cast<std::size_t>(S * S)) m_pt_table.assign(static_cast<std::size_t>(S * S), -1);
+    const int pt = m_pt_table[static_cast<std::size_t>(si * S + sj)];
+    if (pt >= 0) return pt;
+  }
+  int pt;
   auto it = m_pair_type.find({si, sj});
-  if (it != m_pair_type.end()) return it->second;
-  const auto& [mi, ri] = m_species_def[si];
-  const auto& [mj, rj] = m_species_def[sj];
-  const int pt = m_model.add_pair_type(
-      contact::pair_properties(m_materials[mi], ri, m_materials[mj], rj, m_opt.model.pair_options));
-  m_pair_type[{si, sj}] = pt;
+  if (it != m_pair_type.end()) {
+    pt = it->second;
+  } else {
+    const auto& [mi, ri] = m_species_def[si];
+    const auto& [mj, rj] = m_species_def[sj];
+    pt = m_model.add_pair_type(
+        contact::pair_properties(m_materials[mi], ri, m_materials[mj], rj, m_opt.model.pair_options));
+    m_onset.push_back(m_model.normal().onset_overlap(pt));
+    m_rupt.push_back(m_model.normal().rupture_overlap(pt));
+    m_pair_type[{si, sj}] = pt;
+  }
+  if (dense) m_pt_table[static_cast<std::size_t>(si * S + sj)] = pt;
   return pt;
 }
 
@@ -148,6 +213,8 @@ int System::wall_pair_type(int i, int w) {
   const auto& [mi, ri] = m_species_def[s];
   const int pt = m_model.add_pair_type(contact::pair_properties(m_materials[mi], ri, m_materials[wm], kInf,
                                                                 m_opt.model.pair_options));
+  m_onset.push_back(m_model.normal().onset_overlap(pt));
+  m_rupt.push_back(m_model.normal().rupture_overlap(pt));
   m_wall_pair_type[{s, wm}] = pt;
   return pt;
 }
@@ -195,6 +262,7 @@ void System::compute_time_step() {
 }
 
 void System::finalize_setup() {
+  sync_view();
   if (m_opt.skin > 0.0) {
     m_skin = m_opt.skin;
   } else {
@@ -226,7 +294,7 @@ void System::finalize_setup() {
       }
     }
   m_ready = true;
-  compute_forces();
+  contact_pass(0.0);
   reduce_forces(0.0);
 }
 
@@ -235,24 +303,147 @@ void System::refresh_forces() {
     finalize_setup();
     return;
   }
-  compute_forces();
+  sync_view();
+  contact_pass(0.0);
   reduce_forces(0.0);
 }
 
 void System::rebuild_neighbors() {
   m_cand = m_box.any() ? find_pairs_periodic(m_x, m_r, m_skin, m_box) : find_pairs(m_x, m_r, m_skin);
   m_cand_in_contact.assign(m_cand.size(), 0);
-  for (auto& c : m_contacts) {
-    if (c.wall()) continue;
-    auto it = std::lower_bound(m_cand.begin(), m_cand.end(), std::make_pair(c.i, c.j));
-    if (it == m_cand.end() || *it != std::make_pair(c.i, c.j))
-      throw Error("neighbour list: contact " + std::to_string(c.i) + "-" + std::to_string(c.j) +
+  m_cand_pt.resize(m_cand.size());
+  for (std::size_t k = 0; k < m_cand.size(); ++k) m_cand_pt[k] = pair_type(m_cand[k].first, m_cand[k].second);
+  for (std::size_t k = 0; k < m_c.size(); ++k) {
+    const int ci = m_c.i[k], cj = m_c.j[k];
+    if (cj < 0) continue;
+    auto it = std::lower_bound(m_cand.begin(), m_cand.end(), std::make_pair(ci, cj));
+    if (it == m_cand.end() || *it != std::make_pair(ci, cj))
+      throw Error("neighbour list: contact " + std::to_string(ci) + "-" + std::to_string(cj) +
                   " is not a candidate pair (skin too small?)");
-    c.cand = static_cast<int>(it - m_cand.begin());
-    m_cand_in_contact[c.cand] = 1;
+    m_c.cand[k] = static_cast<int>(it - m_cand.begin());
+    m_cand_in_contact[static_cast<std::size_t>(m_c.cand[k])] = 1;
   }
   m_x_build = m_x;
   ++m_rebuilds;
+  m_view_valid = false;
+}
+
+// ------------------------------------------------------------------------------------------- contacts
+Contact System::contact_record(std::size_t k) const {
+  using F = ContactStore;
+  Contact c;
+  c.i = m_c.i[k];
+  c.j = m_c.j[k];
+  c.pt = m_c.pt[k];
+  c.cand = m_c.cand[k];
+  c.s = state_of(k);
+  c.asperity_taken = m_c.asp[k] != 0;
+  c.delta = m_c.at(F::delta, k);
+  c.a = m_c.at(F::a, k);
+  c.fn_el = m_c.at(F::fn, k);
+  c.fn_damp = m_c.at(F::fd, k);
+  if (c.pt >= 0) overlap_of(k, &c.n);
+  c.F1 = m_c.out[k].f1();
+  c.M1 = m_c.out[k].m1();
+  c.M2 = m_c.out[k].m2();
+  c.d_roll = m_c.at(F::d_roll, k);
+  c.d_slide = m_c.at(F::d_slide, k);
+  c.d_twist = m_c.at(F::d_twist, k);
+  c.p_damp = m_c.at(F::pd, k);
+  c.Ft = m_c.vec(F::ftx, k);
+  c.u_roll = m_c.at(F::u_roll, k);
+  c.u_slide = m_c.at(F::u_slide, k);
+  c.u_twist = m_c.at(F::u_twist, k);
+  return c;
+}
+
+ContactState System::state_of(std::size_t k) const {
+  using F = ContactStore;
+  ContactState s;
+  s.n1 = m_c.vec(F::n1x, k);
+  s.n2 = m_c.vec(F::n2x, k);
+  if (m_c.anchors) s.anchor = m_c.anchor[k];
+  for (int q = 0; q < m_c.H; ++q) s.hist[static_cast<std::size_t>(q)] = m_c.at(F::hist0 + q, k);
+  return s;
+}
+
+void System::append_contact(const Contact& c) {
+  using F = ContactStore;
+  if (c.wall()) m_c.enable_anchors();
+  const std::size_t k = m_c.size();
+  m_c.resize(k + 1);
+  m_c.i[k] = c.i;
+  m_c.j[k] = c.j;
+  m_c.pt[k] = c.pt;
+  m_c.cand[k] = c.cand;
+  m_c.asp[k] = c.asperity_taken ? 1 : 0;
+  m_c.set_vec(F::n1x, k, c.s.n1);
+  m_c.set_vec(F::n2x, k, c.s.n2);
+  for (int q = 0; q < m_c.H; ++q) m_c.at(F::hist0 + q, k) = c.s.hist[static_cast<std::size_t>(q)];
+  if (m_c.anchors) m_c.anchor[k] = c.s.anchor;
+  m_c.out[k] = ContactOut{c.F1, c.M1, c.M2};
+  m_c.at(F::delta, k) = c.delta;
+  m_c.at(F::fn, k) = c.fn_el;
+  m_c.set_vec(F::ftx, k, c.Ft);
+  m_c.at(F::u_roll, k) = c.u_roll;
+  m_c.at(F::u_slide, k) = c.u_slide;
+  m_c.at(F::u_twist, k) = c.u_twist;
+  m_c.at(F::a, k) = c.a;
+  m_c.at(F::fd, k) = c.fn_damp;
+  m_c.at(F::pd, k) = c.p_damp;
+  m_c.at(F::d_roll, k) = c.d_roll;
+  m_c.at(F::d_slide, k) = c.d_slide;
+  m_c.at(F::d_twist, k) = c.d_twist;
+  m_adj_valid = false;
+  m_view_valid = false;
+  m_bsum_valid = false;
+}
+
+void System::import_contacts(const std::vector<Contact>& v) {
+  const bool anchors = m_c.anchors || !m_walls.empty();
+  m_c.clear();
+  m_c.anchors = anchors;
+  m_c.anchor.clear();
+  m_c.reserve(v.size());
+  for (const auto& c : v) append_contact(c);
+}
+
+const std::vector<Contact>& System::contacts() const {
+  if (!m_view_valid) {
+    m_view.resize(m_c.size());
+    for (std::size_t k = 0; k < m_c.size(); ++k) m_view[k] = contact_record(k);
+    m_view_valid = true;
+  }
+  return m_view;
+}
+
+std::vector<Contact>& System::contacts_mutable() {
+  contacts();
+  m_view_out = true;
+  return m_view;
+}
+
+void System::sync_view() {
+  if (!m_view_out) return;
+  m_view_out = false;
+  const std::vector<Contact> v = m_view;
+  import_contacts(v);
+}
+
+void System::remove_marked_contacts(std::vector<int>& new_index) {
+  const std::size_t nc = m_c.size();
+  new_index.assign(nc, -1);
+  std::size_t w = 0;
+  for (std::size_t k = 0; k < nc; ++k) {
+    if (m_c.pt[k] == -2) continue;
+    new_index[k] = static_cast<int>(w);
+    if (w != k) m_c.move(k, w);
+    ++w;
+  }
+  m_c.resize(w);
+  m_adj_valid = false;
+  m_view_valid = false;
+  m_bsum_valid = false;
 }
 
 // ------------------------------------------------------------------------------------------- helpers
@@ -272,9 +463,9 @@ ContactGeometry System::geometry(const Contact& c) const {
     g.w2.setZero();
     g.v2 = W.velocity;
   } else {
-    const Eigen::Vector3d dx = separation(c.i, c.j);
-    g.d = dx.norm();
-    g.n = dx / g.d;
+    fm::V3<double> n;
+    fm::normal_of(fm::v3(separation(c.i, c.j)), g.d, n);
+    g.n = fm::eig(n);
     g.r2 = m_r[c.j];
     g.w2 = m_w[c.j];
     g.v2 = m_v[c.j];
@@ -283,35 +474,30 @@ ContactGeometry System::geometry(const Contact& c) const {
   return g;
 }
 
-double System::overlap_of(const Contact& c, Eigen::Vector3d* n) const {
-  if (c.wall()) {
-    const Wall& W = m_walls[c.wall_index()];
+double System::overlap_of(std::size_t k, Eigen::Vector3d* n) const {
+  const int i = m_c.i[k], j = m_c.j[k];
+  if (j < 0) {
+    const Wall& W = m_walls[static_cast<std::size_t>(-1 - j)];
     if (n) *n = -W.normal;
-    return m_r[c.i] - (m_x[c.i] - W.point(m_t)).dot(W.normal);
+    return m_r[i] - (m_x[i] - W.point(m_t)).dot(W.normal);
   }
-  const Eigen::Vector3d dx = separation(c.i, c.j);
-  const double d = dx.norm();
-  if (n) *n = dx / d;
-  return m_r[c.i] + m_r[c.j] - d;
+  double d;
+  fm::V3<double> nn;
+  fm::normal_of(fm::v3(separation(i, j)), d, nn);
+  if (n) *n = fm::eig(nn);
+  return m_r[i] + m_r[j] - d;
 }
 
-Eigen::Vector3d System::partner_velocity(const Contact& c) const {
-  return c.wall() ? m_walls[c.wall_index()].velocity : m_v[c.j];
+Eigen::Vector3d System::partner_velocity(std::size_t k) const {
+  const int j = m_c.j[k];
+  return j < 0 ? m_walls[static_cast<std::size_t>(-1 - j)].velocity : m_v[j];
 }
 
-double System::inv_mass_partner(const Contact& c) const { return c.wall() ? 0.0 : m_invm[c.j]; }
-
-void System::normal_eval(int pt, double delta, double& a, double& Fn) const {
-  const NormalModel& nm = m_model.normal();
-  const double rupt = nm.rupture_overlap(pt);
-  // Beyond the rupture point the contact only survives inside a step whose pair energy cannot reach it
-  // (event resolution): continue F linearly (constant F(rupture)), so dU/d delta = F stays exact.
-  nm.evaluate(pt, std::max(delta, rupt), a, Fn);
-}
+double System::inv_mass_partner(int j) const { return j < 0 ? 0.0 : m_invm[j]; }
 
 double System::normal_energy(int pt, double delta) const {
   const NormalModel& nm = m_model.normal();
-  const double rupt = nm.rupture_overlap(pt);
+  const double rupt = m_rupt[pt];
   if (delta >= rupt) return nm.energy(pt, delta);
   double a, Fr;
   nm.evaluate(pt, rupt, a, Fr);
@@ -325,285 +511,357 @@ void System::form_contact(int i, int j, int cand, bool initial) {
   c.cand = cand;
   c.pt = j >= 0 ? pair_type(i, j) : wall_pair_type(i, -1 - j);
   Eigen::Vector3d n;
-  c.delta = overlap_of(c, &n);
+  if (j < 0) {
+    const Wall& W = m_walls[static_cast<std::size_t>(-1 - j)];
+    n = -W.normal;
+    c.delta = m_r[i] - (m_x[i] - W.point(m_t)).dot(W.normal);
+  } else {
+    double d;
+    fm::V3<double> nn;
+    fm::normal_of(fm::v3(separation(i, j)), d, nn);
+    n = fm::eig(nn);
+    c.delta = m_r[i] + m_r[j] - d;
+  }
   c.n = n;
   c.s.n1 = n;
   c.s.n2 = -n;
   if (c.wall()) c.s.anchor = m_x[i] + m_r[i] * n - m_walls[c.wall_index()].point(m_t);
   m_model.init_contact(c.s);
   c.asperity_taken = initial || !m_model.asperity().active();
-  m_contacts.push_back(c);
-  m_adj_valid = false;
+  append_contact(c);
 }
 
 // ------------------------------------------------------------------------------------------- stepping
 void System::step() {
   if (!m_ready) finalize_setup();
+  sync_view();
   const double dt = m_dt, h = 0.5 * dt;
   const long n = static_cast<long>(size());
-  m_v_sync = m_v;
-DUSTCAKE_OMP(omp parallel for schedule(static) if (n > kParallelMin))
-  for (long i = 0; i < n; ++i) {
-    if (m_invm[i] > 0.0) {
-      m_v[i] += h * m_invm[i] * m_F[i];
-      m_w[i] += h * m_invI[i] * m_T[i];
-    }
-    m_x[i] += dt * m_v[i];
-    if (m_box.any()) m_x[i] = m_box.wrap(m_x[i]);
-  }
-  if (m_has_ext) {  // exact work of the (constant) external forces over the drift; serial, so deterministic
-    for (long i = 0; i < n; ++i)
-      if (m_invm[i] > 0.0) m_ext_work += m_Fext[i].dot(dt * m_v[i]);
-  }
-  m_t += dt;
-  // Contact pointers are attached to the grains: rotate them with the drift angular velocities; integrate
-  // the twisting angle (sub-model history) over the same interval.
-  const long nc = static_cast<long>(m_contacts.size());
-DUSTCAKE_OMP(omp parallel for schedule(static) if (nc > kParallelMin))
-  for (long k = 0; k < nc; ++k) {
-    Contact& c = m_contacts[k];
-    c.s.n1 = rotate(c.s.n1, dt * m_w[c.i]).normalized();
-    if (!c.wall()) c.s.n2 = rotate(c.s.n2, dt * m_w[c.j]).normalized();
-    const ContactGeometry g = geometry(c);
-    m_model.rolling().advance(g, c.s, dt);
-    m_model.sliding().advance(g, c.s, dt);
-    m_model.twisting().advance(g, c.s, dt);
-  }
-  // Neighbour list: rebuild when any grain moved more than half the skin since the last build.
+  const bool box = m_box.any();
+  // Grains: half kick, drift, the displacement since the last neighbour build.
   double max_d2 = 0.0;
-DUSTCAKE_OMP(omp parallel for schedule(static) reduction(max : max_d2) if (n > kParallelMin))
-  for (long i = 0; i < n; ++i) max_d2 = std::max(max_d2, m_box.min_image(m_x[i] - m_x_build[i]).squaredNorm());
-  if (max_d2 > 0.25 * m_skin * m_skin) rebuild_neighbors();
-  detect_events();
-  compute_forces();
-  reduce_forces(dt);
-DUSTCAKE_OMP(omp parallel for schedule(static) if (n > kParallelMin))
-  for (long i = 0; i < n; ++i) {
-    if (m_invm[i] > 0.0) {
-      m_v[i] += h * m_invm[i] * m_F[i];
-      m_w[i] += h * m_invI[i] * m_T[i];
-    }
+  {
+    const int T = threads_for(static_cast<std::size_t>(n));
+    std::vector<double> d2(static_cast<std::size_t>(T), 0.0);
+    team(T, [&](int t, int nt) {
+      const auto [b, e] = slice(static_cast<std::size_t>(n), t, nt);
+      double m = 0.0;
+      for (std::size_t i = b; i < e; ++i) {
+        m_v_sync[i] = m_v[i];
+        if (m_invm[i] > 0.0) {
+          const double a = h * m_invm[i], c = h * m_invI[i];
+          double* v = m_v[i].data();
+          double* w = m_w[i].data();
+          const double* f = m_F[i].data();
+          const double* q = m_T[i].data();
+          for (int d = 0; d < 3; ++d) {
+            v[d] += a * f[d];
+            w[d] += c * q[d];
+          }
+        }
+        double* x = m_x[i].data();
+        const double* v = m_v[i].data();
+        for (int d = 0; d < 3; ++d) x[d] += dt * v[d];
+        if (box) m_x[i] = m_box.wrap(m_x[i]);
+        m = std::max(m, m_box.min_image(m_x[i] - m_x_build[i]).squaredNorm());
+      }
+      d2[static_cast<std::size_t>(t)] = m;
+    });
+    for (double m : d2) max_d2 = std::max(max_d2, m);
   }
+  // exact work of the (constant) external forces over the drift; serial, so deterministic
+  for (int i : m_ext_grains)
+    if (m_invm[i] > 0.0) m_ext_work += m_Fext[i].dot(dt * m_v[i]);
+  m_t += dt;
+  // Neighbour list: rebuild when any grain moved more than half the skin since the last build.
+  if (max_d2 > 0.25 * m_skin * m_skin) rebuild_neighbors();
+  // Contacts: pointers turned, histories advanced, forces evaluated; rupture and onset candidates flagged.
+  contact_pass(dt);
+  process_events(dt);
+  reduce_forces(dt);
   apply_event_corrections();
   for (auto& W : m_walls)
     if (W.record) W.history.emplace_back(m_t, W.force);
 }
 
-void System::detect_events() {
+void System::process_events(double dt_weight) {
+  using F = ContactStore;
+  (void)dt_weight;
+  std::size_t n_rupt = 0, n_onset = 0, n_wall = 0;
+  for (const auto& te : m_tev) {
+    n_rupt += te.rupt.size();
+    n_onset += te.onset.size();
+    n_wall += te.wall_onset.size();
+  }
   m_pending.clear();
+  if (n_rupt + n_onset + n_wall == 0) return;
   const NormalModel& nm = m_model.normal();
   // 1. Ruptures. The pair's normal energy at the start of the step, E = 1/2 mu u^2 + U(delta_old), decides
-  // whether the exact trajectory reaches delta = -delta_c inside the step; if so the contact breaks and the
-  // pair leaves with exactly E - U(-delta_c) (applied in apply_event_corrections).
-  bool removed = false;
-  const long nc = static_cast<long>(m_contacts.size());
-  m_scratch.resize(std::max<std::size_t>(m_contacts.size(), m_cand.size()));
-DUSTCAKE_OMP(omp parallel for schedule(static) if (nc > kParallelMin))
-  for (long k = 0; k < nc; ++k) m_scratch[k] = overlap_of(m_contacts[k]) - nm.rupture_overlap(m_contacts[k].pt);
-  for (long k = 0; k < nc; ++k) {
-    if (!(m_scratch[k] < 0.0)) continue;
-    Contact& c = m_contacts[k];
+  // whether the exact trajectory reaches the rupture overlap inside the step; if so the contact breaks and the
+  // pair leaves with exactly E - U(rupture) (applied in apply_event_corrections). The contact pass left these
+  // contacts as they were after the last step (pointers, history, cached values).
+  struct Rupture {
+    int k;
+    double scratch;
+    bool breaks;
     Eigen::Vector3d n;
-    overlap_of(c, &n);
-    const double rupt = nm.rupture_overlap(c.pt);
-    const double invsum = m_invm[c.i] + inv_mass_partner(c);
-    const Eigen::Vector3d vj = c.wall() ? m_walls[c.wall_index()].velocity : m_v_sync[c.j];
-    const double u = (vj - m_v_sync[c.i]).dot(n);
-    const double mu = invsum > 0.0 ? 1.0 / invsum : kInf;
-    const double E = (invsum > 0.0 ? 0.5 * mu * u * u : 0.0) + normal_energy(c.pt, c.delta);
-    const double U_r = nm.energy(c.pt, rupt);
+    double u, mu, E, U_r, invsum;
+  };
+  std::vector<Rupture> rupt;
+  rupt.reserve(n_rupt);
+  for (const auto& te : m_tev)
+    for (const auto& [k, sc] : te.rupt) rupt.push_back(Rupture{k, sc, false, Eigen::Vector3d::Zero(), 0, 0, 0, 0, 0});
+  std::vector<int> survivors;
+  for (auto& r : rupt) {
+    const std::size_t k = static_cast<std::size_t>(r.k);
+    const int ci = m_c.i[k], cj = m_c.j[k], pt = m_c.pt[k];
+    overlap_of(k, &r.n);
+    r.invsum = m_invm[ci] + inv_mass_partner(cj);
+    const Eigen::Vector3d vj = cj < 0 ? m_walls[static_cast<std::size_t>(-1 - cj)].velocity : m_v_sync[cj];
+    r.u = (vj - m_v_sync[ci]).dot(r.n);
+    r.mu = r.invsum > 0.0 ? 1.0 / r.invsum : kInf;
+    r.E = (r.invsum > 0.0 ? 0.5 * r.mu * r.u * r.u : 0.0) + normal_energy(pt, m_c.at(F::delta, k));
+    r.U_r = nm.energy(pt, m_rupt[pt]);
     // Turns round before rupture: stays on the continued branch. Safety net: a contact pulled far beyond
     // rupture by other forces breaks anyway (the energy mismatch goes to the event channel), which also keeps
     // every live contact inside the neighbour-list skin.
-    if (invsum > 0.0 && E < U_r && m_scratch[k] > -0.25 * m_skin) continue;
+    r.breaks = !(r.invsum > 0.0 && r.E < r.U_r && r.scratch > -0.25 * m_skin);
+    if (!r.breaks) {
+      // Turn its pointers and advance its histories now, with the velocities of the drift (as every other
+      // contact was in the pass); its forces follow the take-backs below.
+      survivors.push_back(r.k);
+      m_eval_fn(*this, k, kEvalAdvance);
+    }
+  }
+  std::vector<int> moved;  // grains whose velocities the take-backs changed
+  for (const auto& r : rupt) {
+    if (!r.breaks) continue;
+    const std::size_t k = static_cast<std::size_t>(r.k);
+    const int ci = m_c.i[k], cj = m_c.j[k];
     // Break. The JKR energy at rupture is dissipated. The tangential springs are released at the start of the
     // step: their energies at the last evaluation are dissipated and the half kick their forces gave at the
     // start of this step is taken back, so that no spring energy appears or vanishes unbooked.
-    m_diss.breaking += U_r;
-    m_diss.rolling += c.u_roll;
-    m_diss.sliding += c.u_slide;
-    m_diss.twisting += c.u_twist;
+    m_diss.breaking += r.U_r;
+    m_diss.rolling += m_c.at(F::u_roll, k);
+    m_diss.sliding += m_c.at(F::u_slide, k);
+    m_diss.twisting += m_c.at(F::u_twist, k);
     if (m_opt.resolve_events) {
       const double h = 0.5 * m_dt;
-      m_v[c.i] -= h * m_invm[c.i] * c.Ft;
-      m_w[c.i] -= h * m_invI[c.i] * c.M1;
-      if (!c.wall()) {
-        m_v[c.j] += h * m_invm[c.j] * c.Ft;
-        m_w[c.j] -= h * m_invI[c.j] * c.M2;
+      const Eigen::Vector3d Ft = m_c.vec(F::ftx, k);
+      m_v[ci] -= h * m_invm[ci] * Ft;
+      m_w[ci] -= h * m_invI[ci] * m_c.out[k].m1();
+      moved.push_back(ci);
+      if (cj >= 0) {
+        m_v[cj] += h * m_invm[cj] * Ft;
+        m_w[cj] -= h * m_invI[cj] * m_c.out[k].m2();
+        moved.push_back(cj);
       }
     }
-    if (invsum > 0.0) m_pending.push_back(Event{false, -1, c.i, c.j, n, u, E - U_r, c.fn_el, mu});
-    if (c.wall())
-      m_wall_in_contact[c.wall_index()][c.i] = 0;
-    else if (c.cand >= 0)
-      m_cand_in_contact[c.cand] = 0;
-    c.pt = -2;  // marks removal
-    removed = true;
+    if (r.invsum > 0.0) m_pending.push_back(Event{false, -1, ci, cj, r.n, r.u, r.E - r.U_r, m_c.at(F::fn, k), r.mu});
+    if (cj < 0)
+      m_wall_in_contact[static_cast<std::size_t>(-1 - cj)][static_cast<std::size_t>(ci)] = 0;
+    else if (m_c.cand[k] >= 0)
+      m_cand_in_contact[static_cast<std::size_t>(m_c.cand[k])] = 0;
+    m_c.pt[k] = -2;  // marks removal
     ++m_events.ruptures;
   }
-  if (removed) {
-    m_contacts.erase(std::remove_if(m_contacts.begin(), m_contacts.end(), [](const Contact& c) { return c.pt == -2; }),
-                     m_contacts.end());
-    m_adj_valid = false;
+  // The contacts evaluated in the pass before the take-backs: only their damping force reads velocities.
+  if (!moved.empty() && m_model.damping().active()) {
+    std::vector<char> fresh(m_c.size(), 0);  // evaluated after the take-backs (survivors)
+    for (int k : survivors) fresh[static_cast<std::size_t>(k)] = 1;
+    std::vector<char> mark(size(), 0);
+    for (int g : moved) mark[static_cast<std::size_t>(g)] = 1;
+    for (std::size_t k = 0; k < m_c.size(); ++k) {
+      if (m_c.pt[k] == -2 || fresh[k]) continue;
+      if (mark[static_cast<std::size_t>(m_c.i[k])] || (m_c.j[k] >= 0 && mark[static_cast<std::size_t>(m_c.j[k])]))
+        refresh_damping(k);
+    }
   }
-  // 2. Formations (delta >= onset overlap, i.e. touching for JKR).
-  auto onset_event = [&](Contact& c, int index) {
-    const double invsum = m_invm[c.i] + inv_mass_partner(c);
-    const double U_touch = nm.energy(c.pt, nm.onset_overlap(c.pt));
+  for (int k : survivors) m_eval_fn(*this, static_cast<std::size_t>(k), kEvalForces);
+  if (std::any_of(rupt.begin(), rupt.end(), [](const Rupture& r) { return r.breaks; })) {
+    std::vector<int> new_index;
+    remove_marked_contacts(new_index);
+  }
+  m_bsum_valid = false;
+  // 2. Formations (delta >= onset overlap, i.e. touching for JKR): candidates in order, then flat walls.
+  auto onset_event = [&](std::size_t index) {
+    const int ci = m_c.i[index], cj = m_c.j[index], pt = m_c.pt[index];
+    const double invsum = m_invm[ci] + inv_mass_partner(cj);
+    const double U_touch = nm.energy(pt, m_onset[pt]);
     m_diss.onset -= U_touch;  // snap-in: U jumps from 0 (apart) to U(touch) < 0
     ++m_events.onsets;
     if (!(invsum > 0.0)) return;
     const double mu = 1.0 / invsum;
-    const Eigen::Vector3d vj = c.wall() ? m_walls[c.wall_index()].velocity : m_v_sync[c.j];
-    const double u = (vj - m_v_sync[c.i]).dot(c.n);
+    Eigen::Vector3d n;
+    const double delta = overlap_of(index, &n);
+    const Eigen::Vector3d vj = cj < 0 ? m_walls[static_cast<std::size_t>(-1 - cj)].velocity : m_v_sync[cj];
+    const double u = (vj - m_v_sync[ci]).dot(n);
     const double E_kin = 0.5 * mu * u * u;
     double E_asp = 0.0;
     if (m_model.asperity().active() && u < 0.0) {
       // PD08: E_asp comes out of the relative (normal) kinetic energy at first contact, at most all of it.
-      E_asp = std::min(m_model.asperity().energy(c.pt, E_kin), E_kin);
+      E_asp = std::min(m_model.asperity().energy(pt, E_kin), E_kin);
       m_diss.asperity += E_asp;
-      c.asperity_taken = true;
+      m_c.asp[index] = 1;
     }
     // The pair must have exactly the energy it had at the threshold: E_kin - E_asp + U(touch) = K + U(delta).
     m_pending.push_back(
-        Event{true, index, c.i, c.j, c.n, u, E_kin - E_asp + U_touch - normal_energy(c.pt, c.delta), 0.0, mu});
+        Event{true, static_cast<int>(index), ci, cj, n, u, E_kin - E_asp + U_touch - normal_energy(pt, delta), 0.0, mu});
   };
-  const long ncand = static_cast<long>(m_cand.size());
-  m_scratch.resize(std::max<std::size_t>(m_scratch.size(), m_cand.size()));
-DUSTCAKE_OMP(omp parallel for schedule(static) if (ncand > kParallelMin))
-  for (long k = 0; k < ncand; ++k) {
-    const auto [i, j] = m_cand[k];
-    m_scratch[k] = m_cand_in_contact[k] ? -kInf : m_r[i] + m_r[j] - separation(i, j).norm();
+  std::vector<int> onsets;
+  onsets.reserve(n_onset);
+  for (const auto& te : m_tev) onsets.insert(onsets.end(), te.onset.begin(), te.onset.end());
+  for (int k : onsets) {
+    const auto [i, j] = m_cand[static_cast<std::size_t>(k)];
+    form_contact(i, j, k, false);
+    m_cand_in_contact[static_cast<std::size_t>(k)] = 1;
+    const std::size_t index = m_c.size() - 1;
+    onset_event(index);
+    m_eval_fn(*this, index, kEvalForces);
   }
-  for (long k = 0; k < ncand; ++k) {
-    const double delta = m_scratch[k];
-    if (delta < -m_skin) continue;
-    const auto [i, j] = m_cand[k];
-    const int pt = pair_type(i, j);
-    if (delta < nm.onset_overlap(pt)) continue;
-    form_contact(i, j, static_cast<int>(k), false);
-    m_cand_in_contact[k] = 1;
-    m_adj_valid = false;
-    onset_event(m_contacts.back(), static_cast<int>(m_contacts.size()) - 1);
+  std::vector<std::pair<int, int>> wall_onsets;
+  for (const auto& te : m_tev) wall_onsets.insert(wall_onsets.end(), te.wall_onset.begin(), te.wall_onset.end());
+  std::sort(wall_onsets.begin(), wall_onsets.end());
+  for (const auto& [w, i] : wall_onsets) {
+    form_contact(i, -1 - w, -1, false);
+    m_wall_in_contact[static_cast<std::size_t>(w)][static_cast<std::size_t>(i)] = 1;
+    const std::size_t index = m_c.size() - 1;
+    onset_event(index);
+    m_eval_fn(*this, index, kEvalForces);
   }
-  for (int w = 0; w < static_cast<int>(m_walls.size()); ++w) {
-    const Wall& W = m_walls[w];
-    const Eigen::Vector3d p = W.point(m_t);
-    for (int i = 0; i < static_cast<int>(size()); ++i) {
-      if (m_wall_in_contact[w][i]) continue;
-      const double delta = m_r[i] - (m_x[i] - p).dot(W.normal);
-      if (delta < -m_skin) continue;
-      const int pt = wall_pair_type(i, w);
-      if (delta < nm.onset_overlap(pt)) continue;
-      form_contact(i, -1 - w, -1, false);
-      m_wall_in_contact[w][i] = 1;
-      m_adj_valid = false;
-      onset_event(m_contacts.back(), static_cast<int>(m_contacts.size()) - 1);
-    }
+  for (auto& te : m_tev) {
+    te.rupt.clear();
+    te.onset.clear();
+    te.wall_onset.clear();
   }
 }
 
-void System::compute_forces() {
-  const long nc = static_cast<long>(m_contacts.size());
-  const DampingModel& damp = m_model.damping();
-  const TangentialModel& roll = m_model.rolling();
-  const TangentialModel& slide = m_model.sliding();
-  const TangentialModel& twist = m_model.twisting();
-DUSTCAKE_OMP(omp parallel for schedule(static) if (nc > kParallelMin))
-  for (long k = 0; k < nc; ++k) {
-    Contact& c = m_contacts[k];
-    ContactGeometry g = geometry(c);
-    c.n = g.n;
-    c.delta = g.flat ? g.r1 - g.d : g.r1 + g.r2 - g.d;
-    normal_eval(c.pt, c.delta, c.a, c.fn_el);
-    g.fn = c.fn_el;
-    const double ddelta_dt = -(partner_velocity(c) - m_v[c.i]).dot(g.n);
-    c.fn_damp = damp.force(c.pt, ddelta_dt, c.a);
-    c.p_damp = c.fn_damp * ddelta_dt;
-    // Inelastic pointer updates first, so the springs act at (at most) the critical displacement.
-    // A pointer update of one spring can change the energy of another one that shares the pointers (rolling
-    // and sliding, for unequal radii); that change is booked to the channel of the update, so the sum closes.
-    {
-      const ContactState before = c.s;
-      c.d_roll = roll.plastic_update(c.pt, g, c.s);
-      if (c.d_roll != 0.0) c.d_roll -= slide.energy(c.pt, g, c.s) - slide.energy(c.pt, g, before);
-    }
-    {
-      const ContactState before = c.s;
-      c.d_slide = slide.plastic_update(c.pt, g, c.s);
-      if (c.d_slide != 0.0) c.d_slide -= roll.energy(c.pt, g, c.s) - roll.energy(c.pt, g, before);
-    }
-    c.d_twist = twist.plastic_update(c.pt, g, c.s);
-    TangentialResult t;
-    roll.compute(c.pt, g, c.s, t);
-    slide.compute(c.pt, g, c.s, t);
-    twist.compute(c.pt, g, c.s, t);
-    c.F1 = -(c.fn_el + c.fn_damp) * g.n + t.F1;
-    c.Ft = t.F1;
-    c.M1 = t.M1;
-    c.M2 = t.M2;
-    c.u_roll = roll.active() ? roll.energy(c.pt, g, c.s) : 0.0;
-    c.u_slide = slide.active() ? slide.energy(c.pt, g, c.s) : 0.0;
-    c.u_twist = twist.active() ? twist.energy(c.pt, g, c.s) : 0.0;
-  }
+void System::refresh_damping(std::size_t k) {
+  // The damping force of contact k at the current velocities (the rest of its evaluation stands).
+  using F = ContactStore;
+  Eigen::Vector3d n;
+  overlap_of(k, &n);
+  const double ddelta_dt = -fm::dot(fm::v3(partner_velocity(k) - m_v[m_c.i[k]]), fm::v3(n));
+  const double fd = m_model.damping().force(m_c.pt[k], ddelta_dt, m_c.at(F::a, k));
+  m_c.at(F::fd, k) = fd;
+  m_c.at(F::pd, k) = fd * ddelta_dt;
+  const Eigen::Vector3d F1 = fm::eig(fm::v3(n) * (-(m_c.at(F::fn, k) + fd)) + fm::v3(m_c.vec(F::ftx, k)));
+  m_c.out[k] = ContactOut(F1, m_c.out[k].m1(), m_c.out[k].m2());
 }
 
 void System::build_adjacency() {
   const int n = static_cast<int>(size());
+  const int nc = static_cast<int>(m_c.size());
   m_adj_start.assign(n + 1, 0);
-  for (const auto& c : m_contacts) {
-    ++m_adj_start[c.i + 1];
-    if (!c.wall()) ++m_adj_start[c.j + 1];
+  for (int k = 0; k < nc; ++k) {
+    ++m_adj_start[m_c.i[k] + 1];
+    if (m_c.j[k] >= 0) ++m_adj_start[m_c.j[k] + 1];
   }
   for (int i = 0; i < n; ++i) m_adj_start[i + 1] += m_adj_start[i];
   m_adj.resize(m_adj_start[n]);
   std::vector<int> fill(m_adj_start.begin(), m_adj_start.end() - 1);
-  for (int k = 0; k < static_cast<int>(m_contacts.size()); ++k) {  // contact order within each grain's list
-    const auto& c = m_contacts[k];
-    m_adj[fill[c.i]++] = 2 * k;
-    if (!c.wall()) m_adj[fill[c.j]++] = 2 * k + 1;
+  m_special.clear();
+  for (int k = 0; k < nc; ++k) {  // contact order within each grain's list
+    const int ci = m_c.i[k], cj = m_c.j[k];
+    m_adj[fill[ci]++] = 2 * k;
+    if (cj >= 0) m_adj[fill[cj]++] = 2 * k + 1;
+    if (cj < 0 || m_invm[cj] == 0.0 || m_invm[ci] == 0.0) m_special.push_back(k);
   }
   m_adj_valid = true;
 }
 
+namespace {
+// Sums of one block (see System::BlockSum): four partial sums by k mod 4, then (p0 + p1) + (p2 + p3).
+inline double lanes_sum(const double p[4]) { return (p[0] + p[1]) + (p[2] + p[3]); }
+}  // namespace
+
 void System::reduce_forces(double dt_weight) {
-  if (!m_adj_valid) build_adjacency();
+  using F = ContactStore;
+  build_adjacency_if_needed();
   const long n = static_cast<long>(size());
-  // Per grain, in contact order: the same sums as a serial loop over the contacts, bitwise, for any number
-  // of threads.
-DUSTCAKE_OMP(omp parallel for schedule(static) if (n > kParallelMin))
-  for (long i = 0; i < n; ++i) {
-    Eigen::Vector3d F = m_Fext[i], T = Eigen::Vector3d::Zero();
-    for (int a = m_adj_start[i]; a < m_adj_start[i + 1]; ++a) {
-      const Contact& c = m_contacts[m_adj[a] >> 1];
-      if ((m_adj[a] & 1) == 0) {
-        F += c.F1;
-        T += c.M1;
-      } else {
-        F -= c.F1;
-        T += c.M2;
+  const std::size_t nc = m_c.size();
+  const long nb = static_cast<long>((nc + kBlock - 1) / kBlock);
+  const bool kick = dt_weight > 0.0;
+  const double h = 0.5 * dt_weight;
+  const bool sums = !m_bsum_valid;
+  if (sums) m_bsum.resize(static_cast<std::size_t>(nb));
+  // Per grain, in contact order: the same sums as a serial loop over the contacts, bitwise, for any number of
+  // threads; then the second half kick.
+  const int T = threads_for(static_cast<std::size_t>(n) + nc);
+  team(T, [&](int t, int nt) {
+    const auto [b0, e0] = slice(static_cast<std::size_t>(n), t, nt);
+    // Two-lane vectors (one SSE2 register each, in every build): (x, y) and (z, pad) of F and of the torque.
+    typedef double V2 __attribute__((vector_size(16)));
+    typedef std::int64_t M2 __attribute__((vector_size(16)));
+    auto ld2 = [](const double* p) {
+      V2 v;
+      __builtin_memcpy(&v, p, sizeof v);
+      return v;
+    };
+    const M2 flip[2] = {M2{0, 0}, M2{INT64_MIN, INT64_MIN}};  // sign bits: -F1 on j
+    const ContactOut* out = m_c.out.data();
+    for (std::size_t i = b0; i < e0; ++i) {
+      const Eigen::Vector3d& fe = m_Fext[i];
+      V2 F01{fe.x(), fe.y()}, F23{fe.z(), 0.0}, T01{0.0, 0.0}, T23{0.0, 0.0};
+      for (int a = m_adj_start[i]; a < m_adj_start[i + 1]; ++a) {
+        const int side = m_adj[a] & 1;
+        const ContactOut& c = out[static_cast<std::size_t>(m_adj[a] >> 1)];
+        const M2 fl = flip[side];
+        F01 += reinterpret_cast<V2>(reinterpret_cast<M2>(ld2(c.F1)) ^ fl);
+        F23 += reinterpret_cast<V2>(reinterpret_cast<M2>(ld2(c.F1 + 2)) ^ fl);
+        const double* M = side ? c.M2 : c.M1;
+        T01 += ld2(M);
+        T23 += ld2(M + 2);
+      }
+      m_F[i] = Eigen::Vector3d(F01[0], F01[1], F23[0]);
+      m_T[i] = Eigen::Vector3d(T01[0], T01[1], T23[0]);
+      if (kick && m_invm[i] > 0.0) {
+        m_v[i] += h * m_invm[i] * m_F[i];
+        m_w[i] += h * m_invI[i] * m_T[i];
       }
     }
-    m_F[i] = F;
-    m_T[i] = T;
-  }
+    if (sums) {
+      const auto [bb, eb] = slice(static_cast<std::size_t>(nb), t, nt);
+      const double *dr = m_c.p(F::d_roll), *ds = m_c.p(F::d_slide), *dtw = m_c.p(F::d_twist), *pd = m_c.p(F::pd);
+      for (std::size_t b = bb; b < eb; ++b) {
+        double r[4] = {0, 0, 0, 0}, sl[4] = {0, 0, 0, 0}, tw[4] = {0, 0, 0, 0}, dm[4] = {0, 0, 0, 0};
+        const std::size_t k1 = std::min(nc, (b + 1) * kBlock);
+        for (std::size_t k = b * kBlock; k < k1; ++k) {
+          const std::size_t l = k & 3;
+          r[l] += dr[k];
+          sl[l] += ds[k];
+          tw[l] += dtw[k];
+          dm[l] += pd[k] * dt_weight;
+        }
+        m_bsum[b] = BlockSum{lanes_sum(r), lanes_sum(sl), lanes_sum(tw), lanes_sum(dm)};
+      }
+    }
+  });
+  // Walls and prescribed grains (serial, in contact order).
   for (auto& W : m_walls) W.force.setZero();
   double P_presc = 0.0;
-  for (const auto& c : m_contacts) {
-    if (c.wall()) {
-      Wall& W = m_walls[c.wall_index()];
-      W.force -= c.F1;
-      P_presc += c.F1.dot(W.velocity);
+  for (int k : m_special) {
+    const std::size_t kk = static_cast<std::size_t>(k);
+    const int ci = m_c.i[kk], cj = m_c.j[kk];
+    const Eigen::Vector3d F1 = m_c.out[kk].f1();
+    if (cj < 0) {
+      Wall& W = m_walls[static_cast<std::size_t>(-1 - cj)];
+      W.force -= F1;
+      P_presc += F1.dot(W.velocity);
     } else {
-      if (m_invm[c.j] == 0.0 && m_invm[c.i] > 0.0) P_presc += c.F1.dot(m_v[c.j]);
-      if (m_invm[c.i] == 0.0 && m_invm[c.j] > 0.0) P_presc -= c.F1.dot(m_v[c.i]);
+      if (m_invm[cj] == 0.0 && m_invm[ci] > 0.0) P_presc += F1.dot(m_v[cj]);
+      if (m_invm[ci] == 0.0 && m_invm[cj] > 0.0) P_presc -= F1.dot(m_v[ci]);
     }
-    m_diss.rolling += c.d_roll;
-    m_diss.sliding += c.d_slide;
-    m_diss.twisting += c.d_twist;
-    m_diss.damping += c.p_damp * dt_weight;
   }
+  for (const auto& bs : m_bsum) {
+    m_diss.rolling += bs.roll;
+    m_diss.sliding += bs.slide;
+    m_diss.twisting += bs.twist;
+    m_diss.damping += bs.damp;
+  }
+  m_bsum_valid = false;  // used once
   m_ext_work += P_presc * dt_weight;
+  m_view_valid = false;
 }
 
 void System::apply_event_corrections() {
@@ -619,8 +877,8 @@ void System::apply_event_corrections() {
     double fn_new = 0.0;
     Eigen::Vector3d n = e.n;
     if (e.onset) {
-      fn_new = m_contacts[e.contact].fn_el;
-      n = m_contacts[e.contact].n;
+      fn_new = m_c.at(ContactStore::fn, static_cast<std::size_t>(e.contact));
+      overlap_of(static_cast<std::size_t>(e.contact), &n);
     }
     const double u_pair_only = e.u_n + 0.5 * m_dt * (e.fn_old + fn_new) / e.mu;
     double K = e.K_target, u_target = 0.0;
@@ -646,13 +904,18 @@ Energies System::energies() const {
     E.kinetic_translational += 0.5 * m_m[i] * m_v[i].squaredNorm();
     E.kinetic_rotational += 0.5 * m_I[i] * m_w[i].squaredNorm();
   }
-  for (const auto& c : m_contacts) {
+  Contact c;
+  for (std::size_t k = 0; k < m_c.size(); ++k) {
+    c.i = m_c.i[k];
+    c.j = m_c.j[k];
+    const int pt = m_c.pt[k];
+    const ContactState s = state_of(k);
     const ContactGeometry g = geometry(c);
     const double delta = g.flat ? g.r1 - g.d : g.r1 + g.r2 - g.d;
-    E.normal_elastic += normal_energy(c.pt, delta);
-    E.rolling_elastic += m_model.rolling().energy(c.pt, g, c.s);
-    E.sliding_elastic += m_model.sliding().energy(c.pt, g, c.s);
-    E.twisting_elastic += m_model.twisting().energy(c.pt, g, c.s);
+    E.normal_elastic += normal_energy(pt, delta);
+    E.rolling_elastic += m_model.rolling().energy(pt, g, s);
+    E.sliding_elastic += m_model.sliding().energy(pt, g, s);
+    E.twisting_elastic += m_model.twisting().energy(pt, g, s);
   }
   E.dissipated = m_diss;
   E.external_work = m_ext_work;
