@@ -26,9 +26,11 @@
 #include <cmath>
 #include <cstring>
 #include <exception>
+#include <fstream>
 #include <limits>
 #include <memory>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -104,7 +106,10 @@ inline void put(double *p, const Eigen::Vector3d &v)
 struct PairDustcake::Impl {
   nb::ModelConfig cfg;
   std::unique_ptr<nb::ContactModel> model;
-  std::vector<std::string> settings_args;     // as given, for restarts
+  std::vector<std::string> settings_args;     // as given, for restarts (without `contacts FILE`)
+  // `contacts FILE`: listed contacts (atom ID pairs, lower first) formed at the next set-up when within the
+  // rupture reach, stretched ones included (System's listed contacts); used once, then cleared.
+  std::set<std::pair<long, long>> listed;
   std::vector<std::optional<dc::Material>> material;    // per type 1..ntypes
   std::vector<std::vector<std::string>> coeff_args;     // per type, for restarts
   std::string prescribed_group;
@@ -299,7 +304,29 @@ void PairDustcake::allocate()
 
 void PairDustcake::settings(int narg, char **arg)
 {
-  impl->settings_args.assign(arg, arg + narg);
+  impl->settings_args.clear();
+  impl->listed.clear();
+  for (int k = 0; k < narg; ++k) {
+    if (std::strcmp(arg[k], "contacts") != 0 || k + 1 >= narg) {
+      impl->settings_args.emplace_back(arg[k]);
+      continue;
+    }
+    // contacts FILE: lines "id1 id2" ('#' comments); read by every rank (the pairs of any rank may be listed).
+    const std::string path = arg[++k];
+    std::ifstream in(path);
+    if (!in) error->all(FLERR, "pair_style dustcake: cannot read contacts file {}", path);
+    std::string line;
+    while (std::getline(in, line)) {
+      const auto h = line.find('#');
+      if (h != std::string::npos) line.erase(h);
+      std::istringstream ls(line);
+      long a = 0, b = 0;
+      if (!(ls >> a)) continue;
+      if (!(ls >> b) || a < 1 || b < 1 || a == b)
+        error->all(FLERR, "pair_style dustcake: contacts file {}: bad line '{}' (expected two atom IDs)", path, line);
+      impl->listed.insert({std::min(a, b), std::max(a, b)});
+    }
+  }
   apply_settings();
 }
 
@@ -665,7 +692,11 @@ void PairDustcake::compute(int eflag, int vflag)
         } else {
           const double delta = radius[a] + radius[b] - d;
           if (delta < -skin) continue;
-          if (delta < nm.onset_overlap(pt)) continue;
+          // At set-up, listed contacts (contacts FILE) form down to the rupture overlap: System forms the
+          // aggregate's listed contacts whatever their overlap, stretched ones included.
+          const bool listed = setup && !I.listed.empty() && delta >= nm.rupture_overlap(pt) &&
+              I.listed.count({std::min<long>(tag[a], tag[b]), std::max<long>(tag[a], tag[b])}) > 0;
+          if (delta < nm.onset_overlap(pt) && !listed) continue;
           // formation (System::form_contact; at set-up without an event, as System::finalize_setup)
           const Eigen::Vector3d n = dx / d;
           nb::ContactState s;
@@ -888,6 +919,7 @@ void PairDustcake::compute(int eflag, int vflag)
       put(fw.wall_force, Fwall);
     }
     fix_events->finish_counts();
+    if (setup) I.listed.clear();    // the listed contacts are the initial state of the first run only
     for (int k = 0; k < kElastic; k++) pvector[k] = elastic[k];
     for (int k = 0; k < T_COUNT; k++) pvector[kElastic + k] = I.tallies[k];
     pvector[kElastic + T_COUNT] = ncontacts;

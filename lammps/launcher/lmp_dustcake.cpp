@@ -33,6 +33,17 @@ template <class T> Fix *make_fix(LAMMPS *lmp, int narg, char **arg) { return new
 int main(int argc, char **argv)
 {
   MPI_Init(&argc, &argv);
+  // `lmp -h` (LAMMPS prints its help and exits inside the constructor): say first that the package's styles
+  // are here, since the help's style lists are the library's own (dustcake finds the package this way).
+  for (int k = 1; k < argc; ++k)
+    if (std::strcmp(argv[k], "-h") == 0 || std::strcmp(argv[k], "-help") == 0) {
+      int me = 0;
+      MPI_Comm_rank(MPI_COMM_WORLD, &me);
+      if (me == 0)
+        std::printf("DUSTCAKE package registered at start-up: pair_style dustcake, fix wall/dustcake "
+                    "(not in the style lists below)\n\n");
+      break;
+    }
   LAMMPS *lmp = new LAMMPS(argc, argv, MPI_COMM_WORLD);
   if (std::strcmp(lmp->version, LAMMPS_VERSION) != 0) {
     int me = 0;

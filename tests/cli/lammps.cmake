@@ -82,10 +82,18 @@ dustcake_lammps_cli_test(engine.bad_engine_rc ARGS collide --engine gromacs --no
 dustcake_lammps_cli_test(engine.ranks_needs_lammps ARGS collide --ranks 2 --no-vcrit REGEX "--ranks = 2.*only with --engine lammps")
 dustcake_lammps_cli_test(engine.flat_refused ARGS collide --engine lammps --target flat --no-vcrit REGEX "trap 11")
 dustcake_lammps_cli_test(engine.flat_refused_rc ARGS collide --engine lammps --target flat --no-vcrit FAIL)
-dustcake_lammps_cli_test(engine.asperity_refused ARGS collide --engine lammps --asperity pd08 --no-vcrit
-  REGEX "--asperity = pd08")
-dustcake_lammps_cli_test(engine.sliding_none_refused ARGS wave chain --engine lammps --sliding none --grains 5
-  REGEX "--sliding = none")
+# Models that are not LAMMPS's pair_style granular run on pair_style dustcake (the DUSTCAKE package); without
+# the package's binary the command says how to build it (DUSTCAKE_PKG_LMP names a missing one here).
+dustcake_lammps_cli_test(engine.asperity_needs_package ARGS collide --engine lammps --asperity pd08 --no-vcrit
+  REGEX "DUSTCAKE package not found.*scripts/build-lammps.sh.*--model lammps-2021")
+dustcake_lammps_cli_test(engine.asperity_needs_package_rc ARGS collide --engine lammps --asperity pd08 --no-vcrit FAIL)
+dustcake_lammps_cli_test(engine.sliding_none_needs_package ARGS wave chain --engine lammps --sliding none --grains 5
+  REGEX "DUSTCAKE package not found.*scripts/build-lammps.sh")
+dustcake_lammps_cli_test(engine.default_needs_package ARGS wave chain --engine lammps --grains 5
+  REGEX "DUSTCAKE package not found.*the model normal=jkr")
+set_tests_properties(cli.lammps.engine.asperity_needs_package cli.lammps.engine.asperity_needs_package_rc
+                     cli.lammps.engine.sliding_none_needs_package cli.lammps.engine.default_needs_package
+                     PROPERTIES ENVIRONMENT DUSTCAKE_PKG_LMP=/nonexistent/lmp)
 # ... and runs with the real lmp: same JSON keys as the embedded engine, plus engine/lammps_dir/not_mapped.
 if(DUSTCAKE_LMP_FOR_TESTS)
   dustcake_lammps_cli_test(engine.collide_scan

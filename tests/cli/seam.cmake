@@ -7,9 +7,21 @@ set(_seam_dir ${CMAKE_CURRENT_BINARY_DIR}/seam)
 file(MAKE_DIRECTORY ${_seam_dir})
 set(_seam_dc $<TARGET_FILE:dustcake_cli>)
 
-# dustcake_seam_test(NAME ARGS command... [FILES name...] [DEPENDS fixture]): @OUT@ in ARGS is the variant's prefix.
+# The DUSTCAKE package's lmp (scripts/build-lammps.sh); the PKG tests skip at run time when it is absent (it is
+# built after dustcake, so it may not exist when CMake configures).
+set(_seam_pkg_lmp ${CMAKE_SOURCE_DIR}/build/lammps/lmp)
+if(DEFINED ENV{DUSTCAKE_PKG_LMP})
+  set(_seam_pkg_lmp $ENV{DUSTCAKE_PKG_LMP})
+endif()
+find_package(Python3 COMPONENTS Interpreter QUIET)
+
+# dustcake_seam_test(NAME ARGS command... [FILES name...] [DEPENDS fixture] [PKG] [AGREE tol] [FLOOR f]
+#                    [SKIP key...]): @OUT@ in ARGS is the variant's prefix. PKG: the model runs on LAMMPS through
+# pair_style dustcake (the package's lmp, found as the CLI finds it: $DUSTCAKE_PKG_LMP); AGREE: a test
+# cli.seam.NAME.agree that every number of the JSON is the embedded engine's to `tol` (seam_agree.py; SKIP: keys
+# left out, e.g. those sampled at other steps).
 function(dustcake_seam_test name)
-  cmake_parse_arguments(T "" "DEPENDS" "ARGS;FILES" ${ARGN})
+  cmake_parse_arguments(T "PKG" "DEPENDS;AGREE;FLOOR" "ARGS;FILES;SKIP" ${ARGN})
   set(out ${_seam_dir}/${name})
   set(variants embedded lammps parsed)
   set(extra_embedded "")
@@ -22,9 +34,15 @@ function(dustcake_seam_test name)
     if(extra_${v})
       set(cmd "${cmd}|${extra_${v}}")
     endif()
+    set(pkg_args "")
+    if(T_PKG)
+      set(pkg_args -DPKG_LMP=${_seam_pkg_lmp})
+    endif()
     add_test(NAME cli.seam.${name}.${v}
-             COMMAND ${CMAKE_COMMAND} -DCMD=${cmd} -DOUTDIR=${out} -DVARIANT=${v} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/scripts/seam_run.cmake)
-    set_tests_properties(cli.seam.${name}.${v} PROPERTIES LABELS unit FIXTURES_SETUP seam_${name})
+             COMMAND ${CMAKE_COMMAND} -DCMD=${cmd} -DOUTDIR=${out} -DVARIANT=${v} ${pkg_args}
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/scripts/seam_run.cmake)
+    set_tests_properties(cli.seam.${name}.${v} PROPERTIES LABELS unit FIXTURES_SETUP seam_${name}
+                         SKIP_REGULAR_EXPRESSION "SKIPPED: ")
     if(T_DEPENDS)
       set_tests_properties(cli.seam.${name}.${v} PROPERTIES FIXTURES_REQUIRED ${T_DEPENDS})
     endif()
@@ -35,8 +53,26 @@ function(dustcake_seam_test name)
   endforeach()
   string(REPLACE ";" "|" files "${T_FILES}")
   add_test(NAME cli.seam.${name}.compare
-           COMMAND ${CMAKE_COMMAND} -DOUTDIR=${out} -DFILES=${files} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/scripts/seam_compare.cmake)
-  set_tests_properties(cli.seam.${name}.compare PROPERTIES LABELS unit FIXTURES_REQUIRED seam_${name} DEPENDS ${prev})
+           COMMAND ${CMAKE_COMMAND} -DOUTDIR=${out} -DFILES=${files} ${pkg_args}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/scripts/seam_compare.cmake)
+  set_tests_properties(cli.seam.${name}.compare PROPERTIES LABELS unit FIXTURES_REQUIRED seam_${name} DEPENDS ${prev}
+                       SKIP_REGULAR_EXPRESSION "SKIPPED: ")
+  if(T_AGREE AND Python3_Interpreter_FOUND)
+    string(REPLACE ";" "," skip "${T_SKIP}")
+    set(agree_args ${out} ${T_AGREE})
+    if(T_FLOOR)
+      list(APPEND agree_args --floor ${T_FLOOR})
+    endif()
+    if(skip)
+      list(APPEND agree_args --skip ${skip})
+    endif()
+    add_test(NAME cli.seam.${name}.agree
+             COMMAND ${CMAKE_COMMAND} -DPKG_LMP=${_seam_pkg_lmp} -DOUTDIR=${out}
+                     "-DAGREE=${Python3_EXECUTABLE}|${CMAKE_CURRENT_SOURCE_DIR}/cli/scripts/seam_agree.py|${agree_args}"
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/scripts/seam_compare.cmake)
+    set_tests_properties(cli.seam.${name}.agree PROPERTIES LABELS unit FIXTURES_REQUIRED seam_${name}
+                         DEPENDS cli.seam.${name}.compare SKIP_REGULAR_EXPRESSION "SKIPPED: ")
+  endif()
 endfunction()
 
 if(DUSTCAKE_LMP_FOR_SEAM)
@@ -64,3 +100,36 @@ if(DUSTCAKE_LMP_FOR_SEAM)
   dustcake_seam_test(shear ARGS tensile ${_seam_dir}/lattice.h5 --mode shear --axis x ${_l2021} ${_slow}
                      --max-strain 1e-4 -o @OUT@.csv --json FILES .csv DEPENDS seam_lattice)
 endif()
+
+# The paper's model (the `default` preset) on LAMMPS through pair_style dustcake, the DUSTCAKE package: the same
+# protocol, the same time step, the engine's own contact model, so the numbers are the embedded engine's to
+# round-off (AGREE) but where LAMMPS samples otherwise (SKIP, with the reason). Skipped without build/lammps/lmp.
+add_test(NAME cli.seam.setup.pkg_block COMMAND ${_seam_dc} aggregate build sc --grains 27 -q -o ${_seam_dir}/pkg_block.h5)
+add_test(NAME cli.seam.setup.pkg_lattice COMMAND ${_seam_dc} aggregate build sc --grains 64 --periodic -q
+         -o ${_seam_dir}/pkg_lattice.h5)
+set_tests_properties(cli.seam.setup.pkg_block PROPERTIES FIXTURES_SETUP seam_pkg_block LABELS unit)
+set_tests_properties(cli.seam.setup.pkg_lattice PROPERTIES FIXTURES_SETUP seam_pkg_lattice LABELS unit)
+# collide: contact_time_s is measured from the output rows on LAMMPS (every tenth of a period), from the
+# resolved events on the engine; verdicts, speeds, restitution and the v_crit bisection agree.
+dustcake_seam_test(collide_pkg PKG ARGS collide --velocity 0.5:2 --samples 2 --precision 0.05 --json AGREE 1e-9
+                   SKIP contact_time_s)
+dustcake_seam_test(chain_pkg PKG ARGS wave chain --grains 12 --amplitude 0.1 0.2 --json AGREE 1e-9)
+dustcake_seam_test(vibrate_pkg PKG ARGS vibrate --periods 20 -o @OUT@.csv --json FILES .csv AGREE 1e-9)
+dustcake_seam_test(wave_pkg PKG ARGS wave ${_seam_dir}/pkg_block.h5 --force 5e-8N --csv @OUT@.csv --json FILES .csv
+                   DEPENDS seam_pkg_block AGREE 1e-9)
+# compress between wall grains: same keys and columns, parsed back exactly, but no AGREE: lammps::run_compress
+# samples at position frames up to a quarter sample interval after the engine's sample step and halts on a
+# window mean of the wall force (its protocol for pair granular), so the curves differ by more than round-off.
+dustcake_seam_test(compress_pkg PKG ARGS compress ${_seam_dir}/pkg_block.h5 --speed 1m/s --max-pressure 3e6Pa
+                   -o @OUT@.csv --json FILES .csv DEPENDS seam_pkg_block)
+dustcake_seam_test(compress_periodic_pkg PKG ARGS compress ${_seam_dir}/pkg_lattice.h5 --periodic --speed 1m/s
+                   --max-filling-factor 0.55 --max-pressure 1e9Pa -o @OUT@.csv --json FILES .csv
+                   DEPENDS seam_pkg_lattice AGREE 1e-9)
+set(_pslow --damping none --speed 3e-3m/s --sample-steps 20)
+dustcake_seam_test(tensile_pkg PKG ARGS tensile ${_seam_dir}/pkg_lattice.h5 ${_pslow} --max-strain 2e-4
+                   --modulus-strain 1e-4 --smoothing-strain 0 -o @OUT@.csv --json FILES .csv DEPENDS seam_pkg_lattice
+                   AGREE 1e-9)
+dustcake_seam_test(uniaxial_pkg PKG ARGS tensile ${_seam_dir}/pkg_lattice.h5 --mode uniaxial ${_pslow} --max-strain 1e-4
+                   -o @OUT@.csv --json FILES .csv DEPENDS seam_pkg_lattice AGREE 1e-9)
+dustcake_seam_test(shear_pkg PKG ARGS tensile ${_seam_dir}/pkg_lattice.h5 --mode shear --axis x ${_pslow}
+                   --max-strain 1e-4 -o @OUT@.csv --json FILES .csv DEPENDS seam_pkg_lattice AGREE 1e-9)

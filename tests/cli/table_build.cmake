@@ -76,7 +76,9 @@ dustcake_tbuild_test(bad_engine FAIL CMD ${_cli} table build --engine gromacs -o
 add_test(NAME cli.table_build.lammps_run
          COMMAND sh -c "\"$1\" table build --quality quick --seeds 1 --grains 60 --strain-rate 3e4/s --max-filling-factor 0.45 --engine lammps --threads 1 -o \"$2/lmp.h5\" --json > \"$2/lmp.json\""
                  sh ${_cli} ${_bdir})
-set_tests_properties(cli.table_build.lammps_run PROPERTIES FIXTURES_SETUP tbuild_lmp FIXTURES_REQUIRED tbuild_dir LABELS unit)
+# (The campaign's model, the paper's, runs on pair_style dustcake: skipped without the DUSTCAKE package.)
+set_tests_properties(cli.table_build.lammps_run PROPERTIES FIXTURES_SETUP tbuild_lmp FIXTURES_REQUIRED tbuild_dir LABELS unit
+                     SKIP_REGULAR_EXPRESSION "DUSTCAKE package not found")
 add_test(NAME cli.table_build.lammps_check COMMAND ${_cli} table eval ${_bdir}/lmp.h5 -q compressive_strength --phi 0.3 --json)
 set_tests_properties(cli.table_build.lammps_check PROPERTIES FIXTURES_REQUIRED tbuild_lmp LABELS unit
                      PASS_REGULAR_EXPRESSION "\"unit\": \"Pa\"")

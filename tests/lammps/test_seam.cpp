@@ -12,6 +12,8 @@
 #include "dustcake/core/error.hpp"
 #include "dustcake/experiments/embedded.hpp"
 #include "dustcake/lammps/engine.hpp"
+#include "dustcake/lammps/experiments.hpp"
+#include "dustcake/lammps/runner.hpp"
 #include "lammps/lammps_probe.hpp"
 #include "support/approx.hpp"
 
@@ -61,19 +63,32 @@ TEST_CASE("seam: the engines' features and models") {
   CHECK(e.features().flat_walls);
   CHECK_FALSE(l.features().flat_walls);
   CHECK_FALSE(l.features().checkpoints);
-  // The paper's model on LAMMPS: JKR and the Wada springs become their lammps-2021 forms; the asperities are
-  // refused (choose_model drops them when not asked for, refuses them when asked for).
+  // The paper's model runs on LAMMPS as it is, through pair_style dustcake (the DUSTCAKE package); the
+  // lammps-2021 family on stock pair_style granular. Without the package's binary the paper's model is an error
+  // saying how to build it. map_model still says what pair_style granular would make of the paper's model.
   nbody::ModelConfig paper;
   nbody::apply_preset("default", paper);
-  const auto use = l.use_model(paper);
-  CHECK(use.runs == lammps_model("pd08"));
-  CHECK(use.substituted.size() == 4);
-  REQUIRE(use.refused.size() == 1);
-  CHECK(use.refused.front().kind == nbody::Kind::asperity);
-  const auto dropped = experiments::choose_model(l, paper, {});
-  CHECK(dropped.config[nbody::Kind::asperity] == "none");
-  CHECK(dropped.dropped.size() == 1);
-  CHECK_THROWS_AS(experiments::choose_model(l, paper, {nbody::Kind::asperity}), InputError);
+  CHECK(lammps::LammpsEngine::uses_package(paper));
+  CHECK(lammps::LammpsEngine::uses_package(nbody::ModelConfig{}));
+  CHECK_FALSE(lammps::LammpsEngine::uses_package(lammps_model("pd08")));
+  const auto stock = l.use_model(lammps_model("pd08"));
+  CHECK(stock.runs == lammps_model("pd08"));
+  CHECK(stock.substituted.empty());
+  CHECK(stock.refused.empty());
+  if (lammps::find_package_lmp()) {
+    const auto use = l.use_model(paper);
+    CHECK(use.runs == paper);
+    CHECK(use.substituted.empty());
+    CHECK(use.refused.empty());
+    CHECK(experiments::choose_model(l, paper, {nbody::Kind::asperity}).config == paper);
+  } else {
+    CHECK_THROWS_AS(l.use_model(paper), Error);
+  }
+  const auto mm = lammps::map_model(paper);
+  CHECK(mm.runs == lammps_model("pd08"));
+  CHECK(mm.substituted.size() == 4);
+  REQUIRE(mm.refused_kinds.size() == 1);
+  CHECK(mm.refused_kinds.front().kind == nbody::Kind::asperity);
   CHECK(experiments::choose_model(e, paper, {nbody::Kind::asperity}).config == paper);
   // The prediction follows the model the engine runs: LAMMPS's load-controlled rupture.
   experiments::CollideSetup s;
@@ -81,9 +96,10 @@ TEST_CASE("seam: the engines' features and models") {
   s.radius = r0;
   s.model = nbody::ModelConfig{};
   const auto pair = experiments::collision_pair(s);
+  CHECK_REL(experiments::predicted_critical_velocity(e, s), contact::v_crit_energy(pair.E_cycle, pair.mu), 1e-12);
+  s.model = lammps_model("none");  // stock pair granular: LAMMPS's load-controlled rupture
   CHECK_REL(experiments::predicted_critical_velocity(l, s),
             contact::v_crit_energy(contact::cycle_energy_load_controlled(pair.jkr), pair.mu), 1e-12);
-  CHECK_REL(experiments::predicted_critical_velocity(e, s), contact::v_crit_energy(pair.E_cycle, pair.mu), 1e-12);
 }
 
 TEST_CASE("seam: collide, chain and vibrate on both engines, and parsed back") {

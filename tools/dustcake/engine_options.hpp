@@ -27,15 +27,18 @@ struct EngineOptions {
 
   void bind(CLI::App* cmd) {
     engine_opt = cmd->add_option("--engine", engine,
-                                 "embedded (dustcake's N-body engine) or lammps (the same protocol on LAMMPS pair_style "
-                                 "granular, `lmp`; docs/lammps.md)")
+                                 "embedded (dustcake's N-body engine) or lammps (the same protocol on LAMMPS: the model "
+                                 "through pair_style dustcake, the DUSTCAKE package of scripts/build-lammps.sh; "
+                                 "--model lammps-2021 on stock pair_style granular; docs/lammps.md)")
                      ->capture_default_str();
     ranks_opt = cmd->add_option("--ranks", ranks, "--engine lammps: MPI ranks (1: lmp; N > 1: mpirun -np N lmp)")
                     ->capture_default_str();
     dir_opt = cmd->add_option("--lammps-dir", lammps_dir,
                               "--engine lammps: directory for the decks and LAMMPS's output (default: a fresh "
                               "<output>-lammps-XXXXXX beside the output, kept)");
-    cmd->add_option("--lmp", lmp, "--engine lammps: LAMMPS binary (default $DUSTCAKE_LMP or lmp on the PATH)");
+    cmd->add_option("--lmp", lmp, "--engine lammps: LAMMPS binary (default: pair_style dustcake runs on "
+                                   "build/lammps/lmp or $DUSTCAKE_PKG_LMP, pair_style granular on $DUSTCAKE_LMP or lmp "
+                                   "on the PATH)");
     cmd->add_option("--parse-only", parse_only,
                     "Parse the LAMMPS runs in DIR (the --lammps-dir of a run made elsewhere, e.g. on a cluster) "
                     "through the same analysis, writing and running nothing; implies --engine lammps");

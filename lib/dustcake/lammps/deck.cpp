@@ -44,6 +44,7 @@ struct Common {
   double period = inf;        // shortest normal period of any pair [s]
   double skin = 0;
   double r_min = 0, r_max = 0;
+  bool pkg = false;            // pair_style dustcake (DeckOptions::dustcake_style)
   std::string boundary = "m m m";
   bool fixed_box = false;          // use box_lo/box_hi (periodic decks) instead of the grains' box + padding
   Eigen::Vector3d box_lo{0, 0, 0}, box_hi{0, 0, 0};
@@ -72,7 +73,25 @@ void make_common(Common& c, const aggregate::Aggregate& agg, const std::vector<M
   require_in_range("--skin", opt.skin_fraction, 0.0, 1.0, "", false, true);
   Deck& d = c.deck;
   d.experiment = exp;
-  d.grains = prepare_grains(agg, materials, opt.touch, opt.mapping);
+  c.pkg = !opt.dustcake_style.empty();
+  if (c.pkg) {
+    // pair_style dustcake forms contacts at touching (delta >= 0, no trap 2) and the listed ones from the
+    // contacts file (down to rupture), as the engine does: grains are written where they are.
+    aggregate::Aggregate open = agg;
+    open.contacts.clear();
+    open.contact_n1.clear();
+    open.contact_n2.clear();
+    open.contact_twist.clear();
+    d.grains = prepare_grains(open, materials, TouchPolicy::warn, opt.mapping);
+    std::ostringstream cf;
+    if (!agg.contacts.empty()) {
+      cf << "# listed contacts of the aggregate: atom IDs (formed at set-up down to the rupture overlap)\n";
+      for (const auto& [i, j] : agg.contacts) cf << std::min(i, j) + 1 << ' ' << std::max(i, j) + 1 << "\n";
+    }
+    d.contacts = cf.str();
+  } else {
+    d.grains = prepare_grains(agg, materials, opt.touch, opt.mapping);
+  }
   GrainSet& g = d.grains;
   c.n_grains = static_cast<int>(g.position.size());
   c.lo = g.lo;
@@ -157,6 +176,58 @@ void make_common(Common& c, const aggregate::Aggregate& agg, const std::vector<M
     << fmt_short(c.period) << " s" << (opt.timestep > 0 ? " (the embedded engine's timestep)" : "") << ".\n\n";
 
   auto& s = c.setup;
+  const int ngt = c.wall_type ? c.wall_type - 1 : nt;  // grain types 1..ngt
+  const std::string grain_types = ngt == 1 ? "1" : "1*" + std::to_string(ngt);
+  if (c.pkg) {
+    // The DUSTCAKE package: dustcake's own contact model (lammps/DUSTCAKE/README.md). Brick communication (the
+    // package is tested with it), no load balancing: the engine's step on LAMMPS, to round-off.
+    // Only the binning of radii applies here (the trap-2 notes of prepare_grains are about pair granular).
+    d.warnings.clear();
+    for (const auto& x : g.warnings)
+      if (x.find("classes") != std::string::npos) d.warnings.push_back(x);
+    h.str("");
+    h << "# dustcake " << version_string << " (" << git_sha << "): LAMMPS deck, experiment '" << to_string(exp) << "'\n";
+    h << "# For LAMMPS 29 Sep 2021 with the DUSTCAKE package (pair_style dustcake: dustcake's own contact model;\n"
+         "# build/lammps/lmp of scripts/build-lammps.sh). Run: lmp -in " << kInputFile << "  or  mpirun -np N lmp -in "
+      << kInputFile << "\n";
+    if (!opt.command_line.empty()) h << "# Command: " << opt.command_line << "\n";
+    h << "# Grains: " << c.n_grains << (c.wall_type ? " + " + std::to_string(n_walls) + " prescribed wall grains" : std::string())
+      << ", types: " << nt << ", listed contacts: " << agg.contacts.size()
+      << (agg.contacts.empty() ? "" : std::string(" (") + kContactsFile + ")") << "\n";
+    for (const auto& x : d.warnings) h << "#   - " << x << "\n";
+    h << "# Timestep " << fmt_short(d.timestep) << " s" << (opt.timestep > 0 ? " (the embedded engine's timestep)" : "")
+      << ".\n\n";
+    s << "units si\natom_style sphere\natom_modify map array\ndimension 3\nboundary " << c.boundary
+      << "\nnewton off\ncomm_modify vel yes\n";
+    s << "read_data " << kDataFile << "\n\n";
+    // Masses as the engine's (4/3 pi r^3 rho of the material, contact::sphere_mass) where a type has one radius.
+    if (g.radii_exact)
+      for (int t = 0; t < nt; ++t)
+        if (!(c.wall_type && t + 1 == c.wall_type))
+          s << "set type " << t + 1 << " mass "
+            << fmt(contact::sphere_mass(g.types[t].radius, g.materials[g.types[t].material].density)) << "\n";
+    s << "group grains type " << grain_types << "\n";
+    if (c.wall_type) s << "group walls type " << c.wall_type << "\n";
+    s << "pair_style dustcake " << opt.dustcake_style << (c.wall_type ? " prescribed walls" : "")
+      << (d.contacts.empty() ? "" : std::string(" contacts ") + kContactsFile) << "\n";
+    for (int t = 0; t < nt; ++t) {
+      const Material& m = g.materials[g.types[t].material];
+      s << "pair_coeff " << t + 1 << ' ' << t + 1 << ' ' << m.name << " asperity_epsilon " << fmt(m.asperity_epsilon)
+        << " xi_crit " << fmt(m.xi_crit) << "\n";
+    }
+    s << "\nneighbor " << fmt(c.skin) << " bin\nneigh_modify delay 0 every 1 check yes\n";
+    s << "fix integrate grains nve/sphere\n";
+    if (c.wall_type) s << "fix wallmove walls nve/noforce\n";  // prescribed: x += dt v, as the engine
+    s << "timestep " << fmt(d.timestep) << "\n";
+    s << "thermo_style custom step time atoms ke\nthermo_modify norm no\n";
+    add_meta(d, "experiment", std::string(to_string(exp)));
+    add_meta(d, "n_grains", std::to_string(c.n_grains));
+    add_meta(d, "timestep", d.timestep);
+    add_meta(d, "period", c.period);
+    add_meta(d, "pair_style", "dustcake");
+    if (c.wall_type) add_meta(d, "wall_radius", c.wall_radius);
+    return;
+  }
   s << "units si\natom_style sphere\natom_modify map array\ndimension 3\nboundary " << c.boundary << "\nnewton off\n"
        "comm_style tiled\ncomm_modify vel yes\n";
   s << "read_data " << kDataFile << "\n";
@@ -166,8 +237,6 @@ void make_common(Common& c, const aggregate::Aggregate& agg, const std::vector<M
   k = 0;
   for (int i = 0; i < nt; ++i)
     for (int j = i; j < nt; ++j) s << "pair_coeff " << i + 1 << ' ' << j + 1 << ' ' << d.coefficients[k++].coefficient_args() << "\n";
-  const int ngt = c.wall_type ? c.wall_type - 1 : nt;  // grain types 1..ngt
-  const std::string grain_types = ngt == 1 ? "1" : "1*" + std::to_string(ngt);
   // With wall grains the bins are as large as the wall grains (a few bins: O(N^2) neighbour builds, and every
   // rank ghosts everything). `neighbor multi` would bin per size, but its stencils for the wall-grain collection
   // in small-grain bins take ~1 s per build, and reduce/multi comm needs newton on (trap 9). docs/scaling.md.
@@ -302,8 +371,15 @@ Deck build_collide_deck(const aggregate::Aggregate& agg, const std::vector<Mater
   }
   const double duration = spec.duration > 0 ? spec.duration : 2.0 * approach + 40.0 * c.period;
   const long steps = steps_for(duration, d.timestep);
-  b << "fix out all print " << every << " \"$(step) $(time) $(v_sep) $(v_vn) $(v_fn)\" file " << kCollideOut
-    << " screen no title \"# step time sep v_n f_n\"\n";
+  if (c.pkg) {
+    // The package's own contact count (its rupture rule, not LAMMPS's delta_p) decides stick or bounce.
+    b << "compute pk all pair dustcake\n";
+    b << "fix out all print " << every << " \"$(step) $(time) $(v_sep) $(v_vn) $(v_fn) $(c_pk[16])\" file " << kCollideOut
+      << " screen no title \"# step time sep v_n f_n contacts\"\n";
+  } else {
+    b << "fix out all print " << every << " \"$(step) $(time) $(v_sep) $(v_vn) $(v_fn)\" file " << kCollideOut
+      << " screen no title \"# step time sep v_n f_n\"\n";
+  }
   b << "run " << steps << "\n";
   add_meta(d, "v_in", spec.velocity);
   add_meta(d, "output_every", std::to_string(every));
@@ -337,8 +413,12 @@ Deck build_compress_deck(const aggregate::Aggregate& agg, const std::vector<Mate
   b << "# Uniaxial compression between wall grains " << wb << " (fixed, below) and " << wt << " (piston, moving down at "
     << fmt_short(spec.speed) << " m/s for " << fmt_short(spec.strain) << " of the gap " << fmt_short(height) << " m)\n";
   b << "group piston id " << wt << "\n";
-  b << "fix piston piston move linear 0 0 " << fmt(-spec.speed) << "\n";
-  b << "fix bal all balance 1000 1.1 rcb\n";
+  if (c.pkg) {  // a prescribed wall grain: fix nve/noforce moves it at its velocity
+    b << "velocity piston set 0 0 " << fmt(-spec.speed) << " units box\n";
+  } else {
+    b << "fix piston piston move linear 0 0 " << fmt(-spec.speed) << "\n";
+    b << "fix bal all balance 1000 1.1 rcb\n";
+  }
   // Forces of the grains on the walls: the cake pushes the bottom wall down (fz < 0) and the piston up (fz > 0);
   // both reported as compressive forces > 0. Per-atom forces are right in tension too (unlike pair/local, trap 3).
   b << "variable zb equal z[" << wb << "]+" << fmt(Rw) << "\nvariable zt equal z[" << wt << "]-" << fmt(Rw) << "\n";
@@ -524,20 +604,39 @@ Deck build_isotropic_deck(const aggregate::Aggregate& agg, const std::vector<Mat
     << fmt_short(e.z()) << ") 1/s, L0 = " << fmt_short(L0) << " m\n";
   b << "fix shrink all deform 1 x erate " << fmt(e.x()) << " y erate " << fmt(e.y()) << " z erate " << fmt(e.z())
     << " remap x\n";
-  b << "fix bal all balance 1000 1.1 rcb\n";
+  if (!c.pkg) b << "fix bal all balance 1000 1.1 rcb\n";
   // compute pressure: (2 KE_trans + sum r_ij . F_ij) / (3 V) and its diagonal, the pair virial of pair granular
   // (ev_tally_xyz with the full contact force), i.e. the embedded engine's System::virial_pressure/_stress.
   b << "compute p all pressure thermo_temp\n";
   b << "variable e equal (lx+ly+lz)/" << fmt(3.0 * L0) << "-1\n";
   b << "variable ex equal lx/" << fmt(L.x()) << "-1\nvariable ey equal ly/" << fmt(L.y()) << "-1\nvariable ez equal lz/"
     << fmt(L.z()) << "-1\n";
-  b << "fix pav all ave/time 1 " << S << ' ' << S << " c_p c_p[1] c_p[2] c_p[3] v_e v_ex v_ey v_ez\n";
-  b << "compute cn all contact/atom\ncompute csum all reduce sum c_cn\n";
+  if (c.pkg) {
+    // The engine's virial (System::virial_stress after scale_periodic_box): the step's pair forces times the
+    // separations AFTER the step's box change, sum m v_k^2 + f_k sum r_ij,k F_ij,k over V, with f_k the edge
+    // ratio of the step, L_k(n)/L_k(n-1) (fix deform runs before fix ave/time). compute pressure alone takes the
+    // separations before it: a difference of v dt/L per sample.
+    b << "compute pk all pressure thermo_temp ke\ncompute pv all pressure NULL virial\n";
+    const char* ax[3] = {"x", "y", "z"};
+    for (int k = 0; k < 3; ++k) {
+      b << "variable f" << ax[k] << " equal (elaplong==0)+(elaplong>0)*l" << ax[k] << "/(" << fmt(L[k]) << "*(1+"
+        << fmt(e[k]) << "*(elaplong-1)*dt))\n";
+      b << "variable p" << ax[k] << ax[k] << " equal c_pk[" << k + 1 << "]+v_f" << ax[k] << "*c_pv[" << k + 1 << "]\n";
+    }
+    b << "variable ptot equal (v_pxx+v_pyy+v_pzz)/3\n";
+    b << "fix pav all ave/time 1 " << S << ' ' << S << " v_ptot v_pxx v_pyy v_pzz v_e v_ex v_ey v_ez\n";
+  } else {
+    b << "fix pav all ave/time 1 " << S << ' ' << S << " c_p c_p[1] c_p[2] c_p[3] v_e v_ex v_ey v_ez\n";
+  }
+  // Contacts: with the package the JKR contacts (stretched ones included, the engine's coordination); with pair
+  // granular the overlapping pairs.
+  b << (c.pkg ? "compute csum all reduce sum f_DUSTCAKE_EVENTS[1]\n" : "compute cn all contact/atom\ncompute csum all reduce sum c_cn\n");
   b << "variable pav equal f_pav[1]\n";
   b << "fix out all print " << S << " \"$(step) $(time:%.17g) $(lx:%.17g) $(ly:%.17g) $(lz:%.17g) $(vol:%.17g)";
   for (int k = 1; k <= 8; ++k) b << " $(f_pav[" << k << "]:%.17g)";
-  b << " $(c_csum)\" file " << kIsotropicOut
-    << " screen no title \"# step time lx ly lz vol pressure pxx pyy pzz strain ex ey ez contact_sum\"\n";
+  b << " $(c_csum)" << (c.pkg ? " $(v_ptot:%.17g)" : "") << "\" file " << kIsotropicOut
+    << " screen no title \"# step time lx ly lz vol pressure pxx pyy pzz strain ex ey ez contact_sum"
+    << (c.pkg ? " pressure_now" : "") << "\"\n";
   if (spec.max_pressure > 0)
     b << "fix halt all halt " << S << " v_pav >= " << fmt(spec.max_pressure) << " error continue\n";
   b << "run " << spec.steps << "\n";
@@ -565,24 +664,34 @@ Deck build_walls_deck(const aggregate::Aggregate& agg, const std::vector<Materia
   b << "# Compression between wall grains " << wb << " (fixed) and " << wt << " (moving down at " << fmt_short(spec.speed)
     << " m/s), placed as dustcake's embedded compress places them\n";
   b << "group piston id " << wt << "\n";
-  b << "fix piston piston move linear 0 0 " << fmt(-spec.speed) << "\n";
-  b << "fix bal all balance 1000 1.1 rcb\n";
-  b << "compute cn all contact/atom\n";
+  if (c.pkg) {  // a prescribed wall grain: fix nve/noforce moves it at its velocity
+    b << "velocity piston set 0 0 " << fmt(-spec.speed) << " units box\n";
+  } else {
+    b << "fix piston piston move linear 0 0 " << fmt(-spec.speed) << "\n";
+    b << "fix bal all balance 1000 1.1 rcb\n";
+  }
+  // Contacts per grain: JKR contacts, stretched ones included, with the package (the engine's count);
+  // overlapping pairs with pair granular.
+  b << (c.pkg ? "variable cn atom f_DUSTCAKE_EVENTS[1]\n" : "compute cn all contact/atom\n");
   b << "variable zb equal z[" << wb << "]+" << fmt(Rw) << "\nvariable zt equal z[" << wt << "]-" << fmt(Rw) << "\n";
   b << "variable Fb equal -fz[" << wb << "]\nvariable Ft equal fz[" << wt << "]\n";
   // Wall contacts: grains within delta_p of a wall grain's surface (LAMMPS keeps a contact until delta_p; compute
   // contact/atom would count overlaps only and miss the stretched contacts of grains stuck to a receding wall).
   double dpw = 0;
   for (int t = 1; t < c.wall_type; ++t) dpw = std::max(dpw, c.coeff(t, c.wall_type).delta_pulloff);
+  if (c.pkg) {  // the wall grains' own JKR contacts
+    b << "compute nwc walls reduce sum f_DUSTCAKE_EVENTS[1]\n";
+  } else {
   b << "compute wrad all property/atom radius\n";
   b << "variable dwb atom sqrt((x-x[" << wb << "])^2+(y-y[" << wb << "])^2+(z-z[" << wb << "])^2)-c_wrad-" << fmt(Rw) << "\n";
   b << "variable dwt atom sqrt((x-x[" << wt << "])^2+(y-y[" << wt << "])^2+(z-z[" << wt << "])^2)-c_wrad-" << fmt(Rw) << "\n";
   b << "variable inw atom (v_dwb<" << fmt(dpw) << ")+(v_dwt<" << fmt(dpw) << ")\n";
   b << "compute nwc grains reduce sum v_inw\n";
+  }
   b << "variable wc equal c_nwc\n";
   b << "fix out all print 1 \"$(step) $(time:%.17g) $(v_zb:%.17g) $(v_zt:%.17g) $(v_Fb:%.17g) $(v_Ft:%.17g) $(v_wc)\" file "
     << kCompressOut << " screen no title \"# step time z_bottom z_top F_bottom F_top wall_contacts\"\n";
-  b << "dump fr grains custom " << spec.dump_every << ' ' << kFramesDump << " id x y z c_cn\n";
+  b << "dump fr grains custom " << spec.dump_every << ' ' << kFramesDump << " id x y z " << (c.pkg ? "v_cn" : "c_cn") << "\n";
   b << "dump_modify fr sort id format float %.17g\n";
   if (spec.halt_pressure > 0 && spec.halt_area > 0) {
     b << "variable F equal 0.5*(v_Fb+v_Ft)\n";
@@ -607,6 +716,7 @@ void write_deck(const Deck& deck, const std::string& dir) {
   std::string meta = "# dustcake LAMMPS deck metadata (key value, SI)\n";
   for (const auto& [k, v] : deck.meta) meta += k + " " + v + "\n";
   io::write_file_atomic(dir + "/" + kMetaFile, meta);
+  if (!deck.contacts.empty()) io::write_file_atomic(dir + "/" + kContactsFile, deck.contacts);
   io::write_file_atomic(dir + "/" + kInputFile, deck.input);
 }
 

@@ -78,13 +78,22 @@ struct DeckOptions {
   double wall_radius = 1e-4;        ///< radius of the wall grains standing in for walls [m] (PD08: diameter 2e-2 cm)
   double skin_fraction = 0.05;      ///< neighbour skin as a fraction of the smallest diameter (>= 10 delta_p)
   std::string command_line;         ///< recorded in the header
+  /// Non-empty: the deck runs dustcake's own model with the DUSTCAKE package (`pair_style dustcake` + these
+  /// arguments, `pair_coeff I I MATERIAL ...` per type; wall grains prescribed, moved by fix nve/noforce;
+  /// contact counts from DUSTCAKE_EVENTS; grains written where they are, no trap-2 fix; the listed contacts
+  /// in kContactsFile). Empty: pair_style granular with the mapping above.
+  std::string dustcake_style;
 };
+
+/// Listed contacts of a package deck (`pair_style dustcake ... contacts FILE`): "id1 id2" per line.
+inline constexpr const char* kContactsFile = "contacts.txt";
 
 /// An exported deck, in memory.
 struct Deck {
   Experiment experiment = Experiment::collide;
   std::string data;    ///< grains.data text
   std::string input;   ///< in.dustcake text
+  std::string contacts;  ///< kContactsFile text (package decks with listed contacts; empty otherwise)
   std::vector<std::pair<std::string, std::string>> meta;  ///< dustcake.meta (key value), read by the parsers
   GrainSet grains;
   std::vector<GranularCoefficients> coefficients;  ///< per type pair, in pair_coeff order

@@ -25,7 +25,30 @@ experiments::EngineFeatures LammpsEngine::features() const {
   return f;
 }
 
+bool LammpsEngine::uses_package(const nbody::ModelConfig& model) { return !maps_exactly(model); }
+
+RunOptions LammpsEngine::run_options(const nbody::ModelConfig& model) const {
+  RunOptions ro = m_opt.run;
+  if (!uses_package(model)) return ro;
+  ro.package = true;
+  if (ro.parse_only) return ro;
+  std::call_once(m_pkg->once, [&] { m_pkg->path = find_package_lmp(m_opt.run.lmp); });
+  if (!m_pkg->path)
+    throw Error(package_missing_message(
+        (m_opt.run.lmp.empty() ? std::string() : "--lmp " + m_opt.run.lmp + " has no pair_style dustcake; ") +
+        "the model " + nbody::describe(model) + " is not LAMMPS's pair_style granular and runs on pair_style dustcake"));
+  ro.lmp = *m_pkg->path;
+  return ro;
+}
+
 experiments::ModelUse LammpsEngine::use_model(const nbody::ModelConfig& requested) const {
+  if (uses_package(requested)) {  // pair_style dustcake runs every sub-model of the registry as it is
+    run_options(requested);       // no package: the error, before any work
+    experiments::ModelUse u;
+    u.requested = requested;
+    u.runs = requested;
+    return u;
+  }
   const ModelMapping m = map_model(requested);
   experiments::ModelUse u;
   u.requested = requested;
@@ -50,20 +73,20 @@ std::string LammpsEngine::run_dir(const std::string& run) const {
 }
 
 experiments::CollisionResult LammpsEngine::collide(const experiments::CollideSetup& s, double v, const std::string& run) {
-  return run_collision(s, v, m_opt.run, run_dir(run));
+  return run_collision(s, v, run_options(s.model), run_dir(run));
 }
 
 experiments::ReleaseRecord LammpsEngine::release(const experiments::ReleasePlan& p, const std::string& run) {
-  return run_release(p, m_opt.run, run_dir(run));
+  return run_release(p, run_options(p.model), run_dir(run));
 }
 
 experiments::PairRecord LammpsEngine::vibrate(const experiments::VibratePlan& p, const std::string& run) {
-  return run_pair(p, m_opt.run, run_dir(run));
+  return run_pair(p, run_options(p.model), run_dir(run));
 }
 
 experiments::WaveResult LammpsEngine::push(const aggregate::Aggregate& agg, const experiments::WavePlan& plan,
                                            const experiments::WaveSetup& s, const std::string& run) {
-  return run_push(agg, plan, s, m_opt.run, run_dir(run), true);
+  return run_push(agg, plan, s, run_options(s.model), run_dir(run), true);
 }
 
 experiments::WallRun LammpsEngine::compress_walls(const aggregate::Aggregate& cake, const experiments::CompressSetup& s,
@@ -71,19 +94,19 @@ experiments::WallRun LammpsEngine::compress_walls(const aggregate::Aggregate& ca
                                                   const std::function<void(const experiments::CompressSnapshot&)>&,
                                                   const std::string& run) {
   experiments::require_run_control(*this, rc);
-  return run_compress(cake, s, m_opt.run, run_dir(run));
+  return run_compress(cake, s, run_options(s.model), run_dir(run));
 }
 
 experiments::BoxRun LammpsEngine::compress_box(const aggregate::Aggregate& agg, const experiments::IsotropicSetup& s,
                                                const experiments::RunControl& rc, const experiments::BoxHooks& hooks,
                                                const std::string& run) {
   experiments::require_run_control(*this, rc);
-  return {s, run_isotropic(agg, s, m_opt.run, run_dir(run), hooks.on_sample), true};
+  return {s, run_isotropic(agg, s, run_options(s.model), run_dir(run), hooks.on_sample), true};
 }
 
 experiments::DeformRecord LammpsEngine::deform(const aggregate::Aggregate& snap, const experiments::DeformPlan& plan,
                                                const std::string& run) {
-  return run_deform(snap, plan, m_opt.run, run_dir(run));
+  return run_deform(snap, plan, run_options(plan.model), run_dir(run));
 }
 
 }  // namespace dustcake::lammps

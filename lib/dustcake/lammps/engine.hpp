@@ -2,9 +2,18 @@
 // LAMMPS behind the Engine seam (experiments/engine.hpp): every method writes the matched deck of the experiment
 // into <root>/<run> (the root itself for the run ""), runs `lmp` (or `mpirun -np N lmp`) and parses the output into
 // the record the experiment's finish step reads (lammps/experiments.hpp). Parse-only mode reads the output of
-// decks run elsewhere (the same directories) through the same finish steps. The model is mapped onto
-// pair_style granular (lammps::map_model; the registry's LAMMPS forms): sub-models LAMMPS has no form for are
-// refused by experiments::choose_model, or by the run itself.
+// decks run elsewhere (the same directories) through the same finish steps. Which pair style runs the model:
+//   * a model LAMMPS's pair_style granular has exactly (every sub-model of the lammps-2021 family:
+//     lammps::maps_exactly, `--model lammps-2021`) runs on stock pair_style granular, mapped by
+//     lammps::map_model, on any `lmp`;
+//   * every other model (the paper's `default` first of all) runs as it is through pair_style dustcake, the
+//     DUSTCAKE package (lammps/DUSTCAKE/), on a binary that has it (lammps::find_package_lmp: build/lammps/lmp
+//     of scripts/build-lammps.sh, --lmp, $DUSTCAKE_PKG_LMP); without one, use_model throws an Error saying how
+//     to build it.
+// The choice depends on the model only (not on what is installed), so a parse-only run reads the same decks.
+#include <memory>
+#include <mutex>
+#include <optional>
 #include <string>
 
 #include "dustcake/experiments/engine.hpp"
@@ -32,6 +41,11 @@ class LammpsEngine final : public experiments::Engine {
   /// <root>/<run> (created unless parse-only), or a fresh temporary directory when root is "".
   std::string run_dir(const std::string& run) const;
   const EngineOptions& options() const { return m_opt; }
+  /// Whether `model` runs on pair_style dustcake (the package) rather than the stock pair_style granular.
+  static bool uses_package(const nbody::ModelConfig& model);
+  /// The run options of a run of `model`: RunOptions::package and the package's binary when it needs it
+  /// (throws Error with package_missing_message when there is none, unless parse-only).
+  RunOptions run_options(const nbody::ModelConfig& model) const;
 
   experiments::CollisionResult collide(const experiments::CollideSetup& s, double v, const std::string& run) override;
   experiments::ReleaseRecord release(const experiments::ReleasePlan& p, const std::string& run) override;
@@ -50,6 +64,11 @@ class LammpsEngine final : public experiments::Engine {
 
  private:
   EngineOptions m_opt;
+  struct PackageBinary {  // looked up once, on first need (a `lmp -h` probe); shared by copies
+    std::once_flag once;
+    std::optional<std::string> path;
+  };
+  std::shared_ptr<PackageBinary> m_pkg = std::make_shared<PackageBinary>();
 };
 
 }  // namespace dustcake::lammps

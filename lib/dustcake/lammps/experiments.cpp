@@ -49,7 +49,33 @@ ModelMapping map_model(const nbody::ModelConfig& c) {
   return m;
 }
 
-DeckOptions deck_options(const nbody::ModelConfig& cfg, double dt_fraction, bool strict, const std::string& command_line) {
+std::string dustcake_style_args(const nbody::ModelConfig& c) {
+  std::string a;
+  for (nbody::Kind k : nbody::kKinds) a += std::string(a.empty() ? "" : " ") + std::string(nbody::to_string(k)) + " " + c[k];
+  a += " twisting_modulus " + std::string(contact::to_string(c.pair_options.twisting_modulus));
+  a += " rolling_critical " + std::string(contact::to_string(c.pair_options.rolling_critical));
+  a += " hertz_prefactor " + std::string(contact::to_string(c.pair_options.hertz_prefactor));
+  a += " damping_decay " + fmt(c.damping_decay) + " damping_periods " + fmt(c.damping_periods);
+  return a;
+}
+
+bool maps_exactly(const nbody::ModelConfig& cfg) {
+  const ModelMapping m = map_model(cfg);
+  return m.substituted.empty() && m.refused.empty();
+}
+
+DeckOptions deck_options(const nbody::ModelConfig& cfg, double dt_fraction, bool strict, const std::string& command_line,
+                         bool package) {
+  if (package) {
+    DeckOptions d;
+    d.mapping.pair = cfg.pair_options;
+    d.mapping.damping_decay = cfg.damping_decay;
+    d.mapping.damping_periods = cfg.damping_periods;
+    d.dt_fraction = dt_fraction;
+    d.command_line = command_line;
+    d.dustcake_style = dustcake_style_args(cfg);
+    return d;
+  }
   const ModelMapping mm = map_model(cfg);
   if (strict && !mm.refused.empty())
     throw InputError(mm.refused.front().substr(0, mm.refused.front().find(' ')),
@@ -166,7 +192,7 @@ experiments::CollisionResult run_collision(const experiments::CollideSetup& s, d
                                            const std::string& dir, bool strict) {
   check_collision(s);
   s.validate(v);
-  DeckOptions d = deck_options(s.model, s.dt_fraction, strict);
+  DeckOptions d = deck_options(s.model, s.dt_fraction, strict, "", ro.package);
   d.wall_radius = s.wall_grain_radius;
   const auto pair = experiments::collision_pair(s);
   // The embedded time step of the grain classes (the grain, and the wall grain).
@@ -212,7 +238,7 @@ experiments::CollisionResult run_collision(const experiments::CollideSetup& s, d
 // ------------------------------------------------------------------------------------------- release
 experiments::ReleaseRecord run_release(const experiments::ReleasePlan& p, const RunOptions& ro, const std::string& dir,
                                        bool strict) {
-  DeckOptions d = deck_options(p.model, p.dt_fraction, strict);
+  DeckOptions d = deck_options(p.model, p.dt_fraction, strict, "", ro.package);
   d.timestep = experiments::engine_timestep(p.grains, p.model, p.dt_fraction, p.materials);
   ReleaseSpec rs;
   rs.record = {p.record};
@@ -241,10 +267,10 @@ experiments::PairRecord run_pair(const experiments::VibratePlan& p, const RunOpt
   // LAMMPS forms the listed contact only at r < R_i + R_j (trap 2): the pair must start overlapping.
   const double r0 = (p.grains.position[1] - p.grains.position[0]).norm();
   const double rs = p.grains.radius[0] + p.grains.radius[1];
-  if (!(r0 < rs))
+  if (!ro.package && !(r0 < rs))
     throw InputError("--amplitude", fmt_short((rs - r0) / p.pair.jkr.delta0 - 1.0) + " delta0",
                      "> -1 with --engine lammps (LAMMPS forms a contact only for overlapping grains)");
-  DeckOptions d = deck_options(p.model, p.dt_fraction, strict);
+  DeckOptions d = deck_options(p.model, p.dt_fraction, strict, "", ro.package);
   d.timestep = experiments::engine_timestep(p.grains, p.model, p.dt_fraction, p.materials);
   d.touch = TouchPolicy::warn;  // the pair is displaced from equilibrium on purpose
   ReleaseSpec spec;
@@ -292,7 +318,7 @@ experiments::ChainResult run_chain(const experiments::ChainSetup& s, const RunOp
 experiments::WaveResult run_push(const aggregate::Aggregate& agg, const experiments::WavePlan& plan,
                                  const experiments::WaveSetup& s, const RunOptions& ro, const std::string& dir,
                                  bool strict) {
-  DeckOptions d = deck_options(s.model, s.dt_fraction, strict);
+  DeckOptions d = deck_options(s.model, s.dt_fraction, strict, "", ro.package);
   d.timestep = experiments::engine_timestep(agg, s.model, s.dt_fraction, plan.materials);
   ResponseSpec rs;
   rs.pushed = plan.pushed;
@@ -345,7 +371,7 @@ experiments::WaveResult run_wave(const aggregate::Aggregate& agg, const experime
 
 // ------------------------------------------------------------------------------------------- periodic boxes
 PeriodicGrains prepare_periodic(const aggregate::Aggregate& agg_in, const std::vector<Material>& mats,
-                                const contact::PairOptions& pair, double margin_in) {
+                                const contact::PairOptions& pair, double margin_in, bool package) {
   PeriodicGrains out;
   aggregate::Aggregate& agg = out.grains;
   agg = agg_in;
@@ -355,7 +381,16 @@ PeriodicGrains prepare_periodic(const aggregate::Aggregate& agg_in, const std::v
   // The embedded box: open directions bounding box (centres +- r) + margin, periodic ones the aggregate's box.
   const nbody::PeriodicBox box = experiments::isotropic_initial_box(agg_in, margin_in);
   Eigen::Vector3d lo = box.lo, hi = box.hi;
-  if (agg.any_periodic()) {
+  if (package && agg.any_periodic()) {
+    // pair_style dustcake: the engine's box and positions (wrapped as the engine wraps them); listed contacts
+    // go to the contacts file (by atom ID: LAMMPS finds the image across the boundary).
+    nbody::PeriodicBox wrap;
+    wrap.lo = lo;
+    wrap.hi = hi;
+    wrap.periodic = agg.periodic;
+    for (auto& x : agg.position) x = wrap.wrap(x);
+    agg.periodic = {false, false, false};
+  } else if (agg.any_periodic()) {
     // Trap 2 for periodic aggregates: contract positions and box about the box centre so that every listed
     // contact (minimum image) is at R_i + R_j - delta0 or closer; LAMMPS then forms all of them, also across
     // the boundary. Contacts are not listed in the data file, so the list is dropped (prepare_grains would
@@ -437,8 +472,8 @@ experiments::IsotropicResult run_isotropic(const aggregate::Aggregate& agg_in, c
   check_isotropic(s);
   if (agg_in.size() < 2) throw InputError("aggregate", std::to_string(agg_in.size()) + " grains", ">= 2 grains");
   const std::vector<Material> mats = resolve_materials(agg_in);
-  DeckOptions d = deck_options(s.model, s.dt_fraction, false);
-  const PeriodicGrains pg = prepare_periodic(agg_in, mats, d.mapping.pair, s.margin);
+  DeckOptions d = deck_options(s.model, s.dt_fraction, false, "", ro.package);
+  const PeriodicGrains pg = prepare_periodic(agg_in, mats, d.mapping.pair, s.margin, ro.package);
   if (pg.contracted) d.touch = TouchPolicy::warn;
   const double vol = experiments::grain_volume(agg_in.radius);
   double r0 = 0;
@@ -480,7 +515,8 @@ experiments::IsotropicResult run_isotropic(const aggregate::Aggregate& agg_in, c
     if (!res.stop_reason.empty()) break;
   }
   if (res.stop_reason.empty()) res.stop_reason = "end of the LAMMPS run (" + std::to_string(res.steps) + " steps)";
-  res.note = ", engine lammps (coordination: overlapping pairs, compute contact/atom)";
+  res.note = ro.package ? ", engine lammps (pair_style dustcake)"
+                        : ", engine lammps (coordination: overlapping pairs, compute contact/atom)";
   return res;
 }
 
@@ -489,8 +525,8 @@ experiments::DeformRecord run_deform(const aggregate::Aggregate& snap, const exp
   plan.validate();
   experiments::require_periodic_snapshot(snap);
   const std::vector<Material> mats = resolve_materials(snap);
-  DeckOptions d = deck_options(plan.model, plan.dt_fraction, false);
-  const PeriodicGrains pg = prepare_periodic(snap, mats, d.mapping.pair, 0.0);
+  DeckOptions d = deck_options(plan.model, plan.dt_fraction, false, "", ro.package);
+  const PeriodicGrains pg = prepare_periodic(snap, mats, d.mapping.pair, 0.0, ro.package);
   d.touch = TouchPolicy::warn;
   d.timestep = experiments::engine_timestep(snap, plan.model, plan.dt_fraction, mats);
   const double dt = d.timestep;
@@ -517,6 +553,15 @@ experiments::DeformRecord run_deform(const aggregate::Aggregate& snap, const exp
   experiments::DeformRecord rec;
   rec.dt = deck.timestep;
   rec.filling_factor = vol / L.prod();
+  if (ro.package) {  // the start state: the row of step 0 (the engine's pressure and JKR contacts there)
+    const Table t = read_print_file(dir + "/" + kIsotropicOut);
+    const int cs = t.column("step"), cp = t.column("pressure_now"), cc = t.column("contact_sum");
+    for (const auto& row : t.rows)
+      if (row[cs] == 0) {
+        rec.pressure = row[cp];
+        rec.coordination = row[cc] / static_cast<double>(snap.size());
+      }
+  }
   experiments::DeformStopRule stop(plan);
   for (const auto& b : read_box_rows(dir, vol, snap.size())) {
     rec.samples.push_back(b.x);
@@ -524,7 +569,7 @@ experiments::DeformRecord run_deform(const aggregate::Aggregate& snap, const exp
     const double control = plan.control_axis < 0 ? b.x.edge / L0 - 1.0 : b.x.lengths[plan.control_axis] / L[plan.control_axis] - 1.0;
     // compute contact/atom counts overlapping pairs only, not the stretched bonds (0 < r - R_i - R_j < delta_p)
     // that hold a stretched sample together: "no contacts left" cannot be told, the run ends at max strain.
-    rec.stop_reason = stop.after(b.x, control, -1);
+    rec.stop_reason = stop.after(b.x, control, ro.package ? b.contacts : -1);
     if (!rec.stop_reason.empty()) break;
   }
   if (rec.stop_reason.empty()) rec.stop_reason = "end of the LAMMPS run (" + std::to_string(rec.steps) + " steps)";
@@ -554,7 +599,7 @@ experiments::WallRun run_compress(const aggregate::Aggregate& cake, const experi
     throw InputError("aggregate", "periodic", "an open (non-periodic) cake for compression between walls");
   const experiments::WallPlan plan = experiments::plan_walls(cake, s);
   const std::vector<Material> mats = resolve_materials(cake);
-  DeckOptions d = deck_options(s.model, s.dt_fraction, true);
+  DeckOptions d = deck_options(s.model, s.dt_fraction, true, "", ro.package);
   d.wall_radius = s.wall_radius;
   // The embedded time step of the cake's classes and the wall grains (of the first grain's material).
   aggregate::Aggregate classes = cake;
@@ -664,7 +709,7 @@ experiments::WallRun run_compress(const aggregate::Aggregate& cake, const experi
   }
   out.info.setup = s;
   out.info.engine = "lammps";
-  out.info.model = nbody::describe(map_model(s.model).runs);  // the sub-models LAMMPS runs
+  out.info.model = nbody::describe(ro.package ? s.model : map_model(s.model).runs);  // the sub-models LAMMPS runs
   out.info.dt = deck.timestep;
   out.info.grains = n;
   out.info.monomer_radius = r0;

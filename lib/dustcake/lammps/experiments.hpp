@@ -41,8 +41,17 @@ struct ModelMapping {
 ModelMapping map_model(const nbody::ModelConfig& cfg);
 
 /// Deck options for a model: the mapping, dt fraction and the command line for the header. Throws InputError
-/// naming the first refused sub-model when `strict`.
-DeckOptions deck_options(const nbody::ModelConfig& cfg, double dt_fraction, bool strict, const std::string& command_line = "");
+/// naming the first refused sub-model when `strict`. With `package` the deck runs the model itself through
+/// pair_style dustcake (DeckOptions::dustcake_style; nothing is refused or substituted).
+DeckOptions deck_options(const nbody::ModelConfig& cfg, double dt_fraction, bool strict, const std::string& command_line = "",
+                         bool package = false);
+
+/// The pair_style dustcake arguments of a model: every sub-model keyword and option (lammps/DUSTCAKE/README.md).
+std::string dustcake_style_args(const nbody::ModelConfig& cfg);
+
+/// Whether a model runs on pair_style granular as it is (every sub-model of the lammps-2021 family, nothing
+/// substituted or refused: map_model). Other models need the DUSTCAKE package (LammpsEngine).
+bool maps_exactly(const nbody::ModelConfig& cfg);
 
 /// What the runs below refuse (InputError naming the option and why): flat targets and walls (trap 11),
 /// oblique impacts, unresolved events, snapshots and probes of a running compression.
@@ -81,8 +90,10 @@ struct PeriodicGrains {
   Eigen::Vector3d lo{0, 0, 0}, hi{0, 0, 0};
   bool contracted = false;      ///< periodic input: the touch policy of the deck is `warn`
 };
+/// With `package` (pair_style dustcake forms contacts at touching and the listed ones from the contacts file)
+/// nothing is contracted: the grains are wrapped into the box and the contact list is kept.
 PeriodicGrains prepare_periodic(const aggregate::Aggregate& agg, const std::vector<Material>& materials,
-                                const contact::PairOptions& pair, double margin);
+                                const contact::PairOptions& pair, double margin, bool package = false);
 
 /// The periodic-box compression. coordination counts overlapping pairs (compute contact/atom), not the stretched
 /// JKR contacts (0 < r - R_i - R_j < delta_p) the embedded engine counts too. `on_sample` is called for every

@@ -92,22 +92,27 @@ CollideResult analyse_collide(const std::string& dir) {
   CollideResult r;
   r.v_in = meta_number(meta, "v_in", dir);
   const double dp = meta_number(meta, "delta_pulloff", dir);
+  // Package decks (pair_style dustcake) print the pair's contact count: in contact = a contact exists.
+  int cc = -1;
+  for (std::size_t k = 0; k < t.columns.size(); ++k)
+    if (t.columns[k] == "contacts") cc = static_cast<int>(k);
+  const auto in_contact = [&](const std::vector<double>& row) { return cc >= 0 ? row[cc] > 0 : row[cs] <= dp; };
   bool touched = false;
   double t_first = 0, t_last = 0;
   for (const auto& row : t.rows) {
     const double sep = row[cs];
-    if (sep < 0) {
+    if (sep < 0 || (cc >= 0 && row[cc] > 0)) {
       if (!touched) t_first = row[ct];
       touched = true;
-      r.max_overlap = std::max(r.max_overlap, -sep);
     }
-    if (touched && sep <= dp) t_last = row[ct];
+    if (sep < 0) r.max_overlap = std::max(r.max_overlap, -sep);
+    if (touched && in_contact(row)) t_last = row[ct];
   }
   const auto& last = t.rows.back();
   r.v_out = last[cv];
   if (!touched) {
     r.verdict = "incomplete";
-  } else if (last[cs] > dp && r.v_out > 0) {
+  } else if (!in_contact(last) && r.v_out > 0) {
     r.verdict = "bounce";
     r.restitution = r.v_out / r.v_in;
     r.contact_time = t_last - t_first;

@@ -43,6 +43,75 @@ std::optional<std::string> find_lmp() {
   return which("lmp");
 }
 
+bool has_package(const std::string& lmp) {
+  int fds[2];
+  if (::pipe(fds) != 0) return false;
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    ::close(fds[0]);
+    ::close(fds[1]);
+    return false;
+  }
+  if (pid == 0) {
+    ::close(fds[0]);
+    ::dup2(fds[1], 1);
+    ::dup2(fds[1], 2);
+    ::close(fds[1]);
+    const int nul = ::open("/dev/null", O_RDONLY);
+    if (nul >= 0) ::dup2(nul, 0);
+    ::setenv("OMP_NUM_THREADS", "1", 0);
+    if (::geteuid() == 0) {
+      ::setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
+      ::setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
+    }
+    ::execl(lmp.c_str(), lmp.c_str(), "-h", static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  ::close(fds[1]);
+  std::string out;
+  char buf[4096];
+  for (;;) {
+    const ssize_t n = ::read(fds[0], buf, sizeof buf);
+    if (n > 0) out.append(buf, static_cast<std::size_t>(n));
+    else if (n == 0 || errno != EINTR) break;
+  }
+  ::close(fds[0]);
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0)
+    if (errno != EINTR) break;
+  // The full build lists "dustcake" among the pair styles (and DUSTCAKE among the installed packages).
+  return out.find("pair_style dustcake") != std::string::npos || out.find(" dustcake ") != std::string::npos ||
+         out.find("DUSTCAKE") != std::string::npos;
+}
+
+std::optional<std::string> find_package_lmp(const std::string& explicit_lmp) {
+  namespace fs = std::filesystem;
+  if (!explicit_lmp.empty()) {
+    const auto p = which(explicit_lmp);
+    if (p && has_package(*p)) return p;
+    return std::nullopt;
+  }
+  if (const char* e = std::getenv("DUSTCAKE_PKG_LMP"); e && *e) {
+    if (::access(e, X_OK) == 0) return std::string(e);
+    return std::nullopt;
+  }
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec)
+    for (const fs::path& cand : {exe.parent_path().parent_path().parent_path() / "lammps" / "lmp",
+                                 exe.parent_path().parent_path() / "lammps" / "lmp"})
+      if (::access(cand.c_str(), X_OK) == 0) return cand.string();
+  if (const auto p = find_lmp(); p && has_package(*p)) return p;
+  return std::nullopt;
+}
+
+std::string package_missing_message(const std::string& why) {
+  return "LAMMPS with the DUSTCAKE package not found (" + why +
+         "): build it with `bash scripts/build-lammps.sh` (-> build/lammps/lmp, found by dustcake in its build "
+         "tree), or name it with --lmp or $DUSTCAKE_PKG_LMP; or run the stock pair_style granular mapping with "
+         "--model lammps-2021 (docs/lammps.md)";
+}
+
 std::string lammps_error_text(const std::string& output) {
   std::istringstream is(output);
   std::string line, err, last;

@@ -17,6 +17,9 @@ struct RunOptions {
   /// they check that each run directory holds the deck they would write (its commands; comments may differ)
   /// and read its output.
   bool parse_only = false;
+  /// The decks use pair_style dustcake (the DUSTCAKE package, lammps/DUSTCAKE/) instead of the stock
+  /// pair_style granular mapping; `lmp` must then be a binary with the package (find_package_lmp).
+  bool package = false;
 };
 
 struct RunResult {
@@ -28,6 +31,19 @@ struct RunResult {
 
 /// Path of the LAMMPS binary ($DUSTCAKE_LMP or `lmp` on the PATH), or nothing when there is none.
 std::optional<std::string> find_lmp();
+
+/// Whether the binary has the DUSTCAKE package: `lmp -h` names pair_style dustcake (the full build lists it
+/// among the pair styles; build/lammps/lmp of scripts/build-lammps.sh --mode debian says so in its first line).
+bool has_package(const std::string& lmp);
+
+/// A LAMMPS binary with the DUSTCAKE package, the first of: `explicit_lmp` (--lmp) if it has the package;
+/// $DUSTCAKE_PKG_LMP (authoritative when set: nothing if it does not exist); build/lammps/lmp of the build tree
+/// the running program is in (<exe>/../../lammps/lmp, or <exe>/../lammps/lmp); $DUSTCAKE_LMP or `lmp` on the
+/// PATH if it has the package. Nothing when none is found.
+std::optional<std::string> find_package_lmp(const std::string& explicit_lmp = "");
+
+/// The message of the error raised when a model needs the package and there is none (how to build it).
+std::string package_missing_message(const std::string& why);
 
 /// The "ERROR..." lines of LAMMPS output (with its "Last command:" line), empty when there are none.
 std::string lammps_error_text(const std::string& output);

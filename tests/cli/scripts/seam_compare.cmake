@@ -4,6 +4,21 @@
 #   OUTDIR/parsed.json (the LAMMPS run parsed back) is OUTDIR/lammps.json but for "parse_only";
 #   every file in FILES ('|'-separated names under OUTDIR/<variant>*) is the same for lammps and parsed, and its
 #   header line(s) (lines starting with a letter before the first number) the same for embedded and lammps.
+#   AGREE ('|'-separated command): instead of the above, runs it (seam_agree.py: the numbers agree) and fails
+#   when it fails. With PKG_LMP set and missing, both print SKIPPED (the package tests).
+if(PKG_LMP AND NOT EXISTS ${PKG_LMP})
+  message(STATUS "SKIPPED: ${PKG_LMP} (LAMMPS with the DUSTCAKE package, scripts/build-lammps.sh) not found")
+  return()
+endif()
+if(AGREE)
+  string(REPLACE "|" ";" agree "${AGREE}")
+  execute_process(COMMAND ${agree} OUTPUT_VARIABLE out ERROR_VARIABLE err RESULT_VARIABLE rc)
+  message(STATUS "${out}${err}")
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "the embedded engine and LAMMPS (pair_style dustcake) disagree:\n${out}${err}")
+  endif()
+  return()
+endif()
 function(keys_of path out)
   file(READ ${path} text)
   string(REGEX MATCHALL "\"[A-Za-z0-9_ -]+\": " ks "${text}")
