@@ -7,3 +7,11 @@ if(DUSTCAKE_BENCH_SOURCES)
   add_custom_target(bench COMMAND $<TARGET_FILE:dustcake_bench> DEPENDS dustcake_bench USES_TERMINAL
                     COMMENT "Running dustcake benchmarks")
 endif()
+
+# pair_style dustcake (the DUSTCAKE package) against stock pair_style granular on the same deck: throughput per
+# rank, 1 -> 2 rank scaling, memory per grain (bench/lammps_package.sh; needs build/lammps/lmp of
+# scripts/build-lammps.sh). `cmake --build build --target bench_lammps`; `dustcake_bench --lammps` can call the
+# same script (DUSTCAKE_SOURCE_DIR/bench/lammps_package.sh with the build directory).
+add_custom_target(bench_lammps COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lammps_package.sh ${CMAKE_BINARY_DIR}
+                  DEPENDS dustcake_cli USES_TERMINAL WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                  COMMENT "pair dustcake vs pair granular (bench/lammps_package.sh)")
