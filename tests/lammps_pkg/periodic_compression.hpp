@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <unistd.h>
 
@@ -92,7 +93,9 @@ inline void run_periodic_compression_check(const std::string& lmp, std::size_t g
     MESSAGE(ranks << " rank(s): LAMMPS - engine: dP " << d.pressure << ", d sigma " << d.stress << ", d edge "
                   << d.edge << ", dZ " << d.coordination << " (bound " << bound << ")");
     CHECK(d.pressure <= bound);
-    CHECK(d.edge <= 1e-13);
+    // The engine's edge is L <- L (L - v dt)/L, one rounding per step; LAMMPS's L0 (1 + e n dt) has none that
+    // accumulates: the edges part by at most a rounding per step.
+    CHECK(d.edge <= static_cast<double>(E.steps) * std::numeric_limits<double>::epsilon());
     CHECK(d.coordination <= std::max(10.0 * dc.coordination, 0.0));
     if (ranks == 1) {
       L1 = L;
