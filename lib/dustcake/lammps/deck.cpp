@@ -220,38 +220,33 @@ void make_common(Common& c, const aggregate::Aggregate& agg, const std::vector<M
     if (c.wall_type) s << "fix wallmove walls nve/noforce\n";  // prescribed: x += dt v, as the engine
     s << "timestep " << fmt(d.timestep) << "\n";
     s << "thermo_style custom step time atoms ke\nthermo_modify norm no\n";
-    add_meta(d, "experiment", std::string(to_string(exp)));
-    add_meta(d, "n_grains", std::to_string(c.n_grains));
-    add_meta(d, "timestep", d.timestep);
-    add_meta(d, "period", c.period);
-    add_meta(d, "pair_style", "dustcake");
-    if (c.wall_type) add_meta(d, "wall_radius", c.wall_radius);
-    return;
+  } else {
+    s << "units si\natom_style sphere\natom_modify map array\ndimension 3\nboundary " << c.boundary << "\nnewton off\n"
+         "comm_style tiled\ncomm_modify vel yes\n";
+    s << "read_data " << kDataFile << "\n";
+    s << "\n";
+    s << "pair_style granular\n";
+    s << "pair_coeff * * " << d.coefficients[0].coefficient_args() << "\n";
+    k = 0;
+    for (int i = 0; i < nt; ++i)
+      for (int j = i; j < nt; ++j) s << "pair_coeff " << i + 1 << ' ' << j + 1 << ' ' << d.coefficients[k++].coefficient_args() << "\n";
+    // With wall grains the bins are as large as the wall grains (a few bins: O(N^2) neighbour builds, and every
+    // rank ghosts everything). `neighbor multi` would bin per size, but its stencils for the wall-grain collection
+    // in small-grain bins take ~1 s per build, and reduce/multi comm needs newton on (trap 9). docs/scaling.md.
+    s << "\nneighbor " << fmt(c.skin) << " bin\nneigh_modify delay 0 every 1 check yes\n";
+    s << "balance 1.1 rcb\n";  // after pair and neighbor settings, so the comm cutoff is known
+    s << "group grains type " << grain_types << "\n";
+    if (c.wall_type) s << "group walls type " << c.wall_type << "\n";
+    s << "fix integrate grains nve/sphere\n";
+    s << "timestep " << fmt(d.timestep) << "\n";
+    s << "thermo_style custom step time atoms ke\nthermo_modify norm no\n";
   }
-  s << "units si\natom_style sphere\natom_modify map array\ndimension 3\nboundary " << c.boundary << "\nnewton off\n"
-       "comm_style tiled\ncomm_modify vel yes\n";
-  s << "read_data " << kDataFile << "\n";
-  s << "\n";
-  s << "pair_style granular\n";
-  s << "pair_coeff * * " << d.coefficients[0].coefficient_args() << "\n";
-  k = 0;
-  for (int i = 0; i < nt; ++i)
-    for (int j = i; j < nt; ++j) s << "pair_coeff " << i + 1 << ' ' << j + 1 << ' ' << d.coefficients[k++].coefficient_args() << "\n";
-  // With wall grains the bins are as large as the wall grains (a few bins: O(N^2) neighbour builds, and every
-  // rank ghosts everything). `neighbor multi` would bin per size, but its stencils for the wall-grain collection
-  // in small-grain bins take ~1 s per build, and reduce/multi comm needs newton on (trap 9). docs/scaling.md.
-  s << "\nneighbor " << fmt(c.skin) << " bin\nneigh_modify delay 0 every 1 check yes\n";
-  s << "balance 1.1 rcb\n";  // after pair and neighbor settings, so the comm cutoff is known
-  s << "group grains type " << grain_types << "\n";
-  if (c.wall_type) s << "group walls type " << c.wall_type << "\n";
-  s << "fix integrate grains nve/sphere\n";
-  s << "timestep " << fmt(d.timestep) << "\n";
-  s << "thermo_style custom step time atoms ke\nthermo_modify norm no\n";
 
   add_meta(d, "experiment", std::string(to_string(exp)));
   add_meta(d, "n_grains", std::to_string(c.n_grains));
   add_meta(d, "timestep", d.timestep);
   add_meta(d, "period", c.period);
+  if (c.pkg) add_meta(d, "pair_style", "dustcake");
   if (c.wall_type) add_meta(d, "wall_radius", c.wall_radius);
 }
 

@@ -36,6 +36,21 @@ std::optional<std::string> which(const std::string& name) {
   return std::nullopt;
 }
 
+// In a forked child before exec: stdout and stderr to `out_fd` (closed), stdin from /dev/null, one OpenMP
+// thread, and the environment Open MPI needs to run as root (together with --allow-run-as-root).
+void child_setup(int out_fd) {
+  ::dup2(out_fd, 1);
+  ::dup2(out_fd, 2);
+  ::close(out_fd);
+  const int nul = ::open("/dev/null", O_RDONLY);
+  if (nul >= 0) ::dup2(nul, 0);
+  ::setenv("OMP_NUM_THREADS", "1", 0);
+  if (::geteuid() == 0) {
+    ::setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
+    ::setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
+  }
+}
+
 }  // namespace
 
 std::optional<std::string> find_lmp() {
@@ -54,16 +69,7 @@ bool has_package(const std::string& lmp) {
   }
   if (pid == 0) {
     ::close(fds[0]);
-    ::dup2(fds[1], 1);
-    ::dup2(fds[1], 2);
-    ::close(fds[1]);
-    const int nul = ::open("/dev/null", O_RDONLY);
-    if (nul >= 0) ::dup2(nul, 0);
-    ::setenv("OMP_NUM_THREADS", "1", 0);
-    if (::geteuid() == 0) {
-      ::setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
-      ::setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
-    }
+    child_setup(fds[1]);
     ::execl(lmp.c_str(), lmp.c_str(), "-h", static_cast<char*>(nullptr));
     ::_exit(127);
   }
@@ -159,16 +165,7 @@ RunResult run_lammps(const std::string& dir, const RunOptions& opt, const std::s
     if (::chdir(dir.c_str()) != 0) ::_exit(126);
     const int fd = ::open(kScreenFile, O_WRONLY | O_CREAT | O_TRUNC, 0644);
     if (fd < 0) ::_exit(126);
-    ::dup2(fd, 1);
-    ::dup2(fd, 2);
-    ::close(fd);
-    const int nul = ::open("/dev/null", O_RDONLY);
-    if (nul >= 0) ::dup2(nul, 0);
-    ::setenv("OMP_NUM_THREADS", "1", 0);
-    if (::geteuid() == 0) {
-      ::setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
-      ::setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
-    }
+    child_setup(fd);
     std::vector<char*> args;
     for (auto& s : res.command) args.push_back(const_cast<char*>(s.c_str()));
     args.push_back(nullptr);
