@@ -24,7 +24,8 @@ namespace {
 
 struct TensileCli {
   std::string file, output, speed = "0.05m/s", max_strain = "0.08", modulus_strain = "2e-3", smoothing_strain = "2e-3";
-  std::string mode = "isotropic", axis = "z", stress_fraction = "0";
+  std::string mode = "isotropic", axis = "z", stress_fraction = "0", amplitude = "5e-4", strain_rate = "1e3";
+  bool no_convergence = false;
   long sample_steps = 0;
   bool json = false;
   ModelOptions model;
@@ -38,7 +39,43 @@ int parse_axis(const std::string& a) {
   throw InputError("--axis", a, "x, y or z");
 }
 
+void run_moduli(TensileCli& o) {
+  const auto snap = aggregate::read_aggregate(o.file);
+  experiments::require_periodic_snapshot(snap);
+  const auto engine = o.engine.make(o.output, "tensile");
+  const auto choice = experiments::choose_model(*engine, o.model.config(snap.materials), o.model.explicit_kinds());
+  experiments::ModulusSetup s;
+  s.model = choice.config;
+  s.dt_fraction = o.model.dt_fraction;
+  s.amplitude = quantity(o.amplitude, units::dim::dimensionless, "--amplitude");
+  s.strain_rate = std::stod(o.strain_rate);
+  s.axis = parse_axis(o.axis);
+  s.convergence = !o.no_convergence;
+  s.uniaxial = true;
+  const auto r = experiments::moduli(*engine, snap, s, "");
+  if (o.json) {
+    Json j = experiments::moduli_json(r);
+    j["grains"] = static_cast<unsigned long>(snap.size());
+    merge_json(j, o.engine.json(*engine, choice.not_mapped(), {}));
+    std::cout << j.dump() << "\n";
+    return;
+  }
+  std::cout << "tensile --mode moduli: " << snap.size() << " grains, phi " << format_number(r.filling_factor)
+            << ", amplitude " << format_number(r.amplitude) << " at " << format_number(r.strain_rate) << " /s (probe "
+            << format_number(r.duration) << " s): K " << format_number(r.bulk.modulus) << " +- " << format_number(r.bulk.sigma)
+            << " Pa, G " << format_number(r.shear.modulus) << " +- " << format_number(r.shear.sigma) << " Pa, M "
+            << format_number(r.uniaxial.modulus) << " Pa (K + 4G/3 = " << format_number(r.bulk.modulus + 4.0 / 3.0 * r.shear.modulus)
+            << "); drift/response K " << format_number(r.bulk.drift / r.bulk.response) << ", G "
+            << format_number(r.shear.drift / r.shear.response);
+  if (s.convergence)
+    std::cout << "; halved: K " << format_number(r.bulk_half.modulus) << " (" << format_number(100 * r.bulk_change)
+              << " %), G " << format_number(r.shear_half.modulus) << " (" << format_number(100 * r.shear_change) << " %)"
+              << (r.converged ? ", converged" : ", NOT converged (> 10 %)");
+  std::cout << " (" << r.steps << " steps)\n";
+}
+
 void run_tensile(TensileCli& o) {
+  if (o.mode == "moduli") return run_moduli(o);
   const auto mode = experiments::parse_deform_mode(o.mode);
   if (o.sample_steps < 0) throw InputError("--sample-steps", std::to_string(o.sample_steps), ">= 0 (0 = automatic)");
   const double speed = quantity(o.speed, units::dim::velocity, "--speed");
@@ -127,8 +164,12 @@ void setup_tensile(CLI::App& app) {
       ->required();
   cmd->add_option("--output,-o", o->output, "Write the curve (isotropic: P(strain); else the stress diagonal) as CSV");
   cmd->add_option("--mode", o->mode, "isotropic (expansion probe), uniaxial (one axis stretched, the others fixed) or "
-                                     "shear (pure shear: --axis stretched, the next axis shrunk, volume kept)")
+                                     "shear (pure shear: --axis stretched, the next axis shrunk, volume kept); moduli (K, G, M from +/- "
+                                     "small-amplitude probes, with the halved-amplitude-and-rate check)")
       ->capture_default_str();
+  cmd->add_option("--amplitude", o->amplitude, "moduli: linear strain of each +/- probe")->capture_default_str();
+  cmd->add_option("--strain-rate", o->strain_rate, "moduli: strain rate of the probes [1/s]")->capture_default_str();
+  cmd->add_flag("--no-convergence", o->no_convergence, "moduli: skip the repeat with amplitude and rate halved");
   cmd->add_option("--axis", o->axis, "uniaxial/shear: the stretched axis (x, y, z)")->capture_default_str();
   cmd->add_option("--speed", o->speed, "Speed of the moving edges (mean-edge units; strain rate = speed / edge)")
       ->capture_default_str();

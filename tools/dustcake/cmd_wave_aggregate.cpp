@@ -28,7 +28,7 @@ struct WaveAggOptions {
   std::string direction = "z", push_depth, criterion = "displacement", threshold, duration;
   double far_fraction = 0.1, rolling_multiplier = 1;
   std::string csv, plot, plot_speeds;
-  bool json = false;
+  bool json = false, control = false;
   ModelOptions model;
   EngineOptions engine;
 };
@@ -62,6 +62,8 @@ void run_wave_aggregate(WaveAggOptions& o) {
   s.far_fraction = o.far_fraction;
   s.rolling_multiplier = o.rolling_multiplier;
   s.dt_fraction = o.model.dt_fraction;
+  if (o.control && s.direction != Eigen::Vector3d::UnitZ())
+    throw InputError("--direction", o.direction, "z with --control (a periodic snapshot opened along z, pushed along +z)");
   if (o.forces.empty()) throw InputError("--force", "(none)", "one or more forces with unit, e.g. 5e-8N");
   std::vector<double> forces;
   for (const auto& f : o.forces) forces.push_back(quantity(f, units::dim::force, "--force"));
@@ -98,7 +100,9 @@ void run_wave_aggregate(WaveAggOptions& o) {
     auto agg = cakes[kf];
     s.model = choices[kf].config;
     const double phi = cake_filling_factor(agg);
-    for (int d = 0; d < 3; ++d)
+    if (o.control && !agg.periodic[2])
+      throw InputError("AGGREGATE", file, "a snapshot periodic along z with --control (compress --periodic --snapshot)");
+    for (int d = 0; d < 3 && !o.control; ++d)
       if (agg.periodic[static_cast<std::size_t>(d)] && s.direction[d] != 0.0) {
         // A periodic snapshot (compress --periodic --snapshot): a slab open along the push axis, periodic across.
         agg = experiments::open_slab(agg, d);
@@ -108,10 +112,17 @@ void run_wave_aggregate(WaveAggOptions& o) {
       const double F = forces[k];
       s.force = F;
       const std::string run = "run" + std::to_string(run_no++);
-      const auto r = experiments::wave(*engine, agg, s, run);
+      experiments::PulseResult pulse;
+      if (o.control) {
+        experiments::PulseSetup ps;
+        ps.wave = s;
+        pulse = experiments::measure_pulse(*engine, agg, ps, run);
+      }
+      const auto r = o.control ? pulse.wave : experiments::wave(*engine, agg, s, run);
       const auto ref = experiments::reference_speeds(find_material(agg.materials.front()), r.monomer_radius,
                                                      s.model.pair_options);
       Json j = experiments::wave_run_json(file, agg.size(), phi, F, r, ref);
+      if (o.control) merge_json(j, experiments::pulse_json(pulse));
       merge_json(j, o.engine.run_json(*engine, run));
       io::Series ser;
       ser.label = file + ", F = " + format_number(F) + " N";
@@ -132,7 +143,16 @@ void run_wave_aggregate(WaveAggOptions& o) {
       c["far_mean_speed_m_per_s"] = r.far_mean_speed;
       curve.push_back(c);
       runs.push_back(j);
-      if (!o.json)
+      if (!o.json && o.control)
+        std::cout << file << " (" << agg.size() << " grains, phi " << format_number(phi) << "), F = " << format_number(F)
+                  << " N, paired zero-push control: "
+                  << (pulse.measured ? "pulse speed " + format_number(pulse.speed) + " +- " + format_number(pulse.speed_sigma) +
+                                           " m/s (time of flight over " + std::to_string(pulse.bins_arrived - pulse.outliers) + " depth bins, " +
+                                           std::to_string(pulse.outliers) + " off the line)"
+                                     : "no pulse speed (" + pulse.note + ")")
+                  << "; " << r.responded << "/" << r.grains.size() << " grains reached by the pushed signal (chain "
+                  << format_number(ref.chain) << " m/s analytic)\n";
+      else if (!o.json)
         std::cout << file << " (" << agg.size() << " grains, phi " << format_number(phi) << "), F = " << format_number(F)
                   << " N: far-end mean speed " << format_number(r.far_mean_speed) << " m/s, front fit "
                   << format_number(r.front_speed) << " m/s (" << r.responded << "/" << r.grains.size()
@@ -190,6 +210,9 @@ void setup_wave_aggregate(CLI::App* wave) {
   wave->add_option("--plot", o->plot, "SVG plot of speed versus distance");
   wave->add_option("--plot-speeds", o->plot_speeds,
                    "SVG of the far-end speed versus filling factor with the analytic rolling and chain speeds");
+  wave->add_flag("--control", o->control,
+                 "Periodic snapshots: the pulse speed with a paired zero-push control (the arrival on the pushed signal, "
+                 "time of flight over depth bins; embedded engine)");
   wave->add_flag("--json", o->json, "Print JSON (SI units)");
   o->model.bind(wave);
   o->engine.bind(wave);

@@ -182,6 +182,105 @@ StrengthResult strength(Engine& engine, const aggregate::Aggregate& snap, const 
   return finish_strength(s, plan, engine.deform(snap, plan, run));
 }
 
+// ----------------------------------------------------------------------------------- elastic moduli
+ModulusSetup::ModulusSetup() { nbody::apply_preset("default", model); }
+
+DeformPlan modulus_plan(const ModulusSetup& s, DeformMode mode, double sign, double amplitude, double rate, double L0,
+                        double dt) {
+  require_in_range("--amplitude", amplitude, 0.0, 0.05, "", false, true);
+  require_in_range("--strain-rate", rate, 0.0, 1e9, "1/s");
+  if (s.samples < 2) throw InputError("modulus samples", std::to_string(s.samples), ">= 2");
+  if (s.axis < 0 || s.axis > 2) throw InputError("--axis", std::to_string(s.axis), "0, 1 or 2 (x, y, z)");
+  DeformPlan p;
+  p.model = s.model;
+  p.dt_fraction = s.dt_fraction;
+  p.max_strain = amplitude;
+  p.strain_reason = "probe amplitude reached";
+  const double v = sign * rate * L0;
+  switch (mode) {
+    case DeformMode::isotropic:
+      p.edge_speed = Eigen::Vector3d::Constant(v);
+      p.control_axis = -1;
+      break;
+    case DeformMode::uniaxial:
+      p.edge_speed[s.axis] = v;
+      p.control_axis = s.axis;
+      break;
+    case DeformMode::pure_shear:
+      p.edge_speed[s.axis] = v;
+      p.edge_speed[(s.axis + 1) % 3] = -v;
+      p.control_axis = s.axis;
+      break;
+  }
+  const double steps = amplitude / (rate * dt);
+  p.sample_steps = std::max(1L, static_cast<long>(std::floor(steps / static_cast<double>(s.samples))));
+  p.validate();
+  return p;
+}
+
+ModulusPair finish_modulus_pair(DeformMode mode, const DeformPlan& plan, DeformRecord plus, DeformRecord minus) {
+  ModulusPair r;
+  const std::size_t n = std::min(plus.samples.size(), minus.samples.size());
+  if (n < 2) throw DomainError("modulus probe: fewer than 2 samples in a +/- pair");
+  // Both runs' response with the plus plan's weights (the same stress combination), sample by sample (the same
+  // steps per sample, so the samples are at the same times).
+  std::vector<double> xs, ys;
+  auto strain = [&](const IsotropicSample& x) {
+    if (mode == DeformMode::isotropic) return 3.0 * std::log1p(x.strain);
+    return x.axis_strain[plan.control_axis];
+  };
+  double first = 0;  // the symmetric part of the first sample: the drift is its change over the probe
+  for (std::size_t k = 0; k < n; ++k) {
+    const double Sp = tensile_response(plan, plus.samples[k]), Sm = tensile_response(plan, minus.samples[k]);
+    xs.push_back(0.5 * (strain(plus.samples[k]) - strain(minus.samples[k])));
+    ys.push_back(0.5 * (Sp - Sm));
+    if (k == 0) first = 0.5 * (Sp + Sm);
+    if (k + 1 == n) {
+      r.response = 0.5 * (Sp - Sm);
+      r.drift = 0.5 * (Sp + Sm) - first;
+    }
+  }
+  const LineFit f = fit_line(xs, ys);
+  const double scale = mode == DeformMode::pure_shear ? 0.5 : 1.0;
+  r.modulus = scale * f.slope;
+  r.sigma = scale * f.slope_sigma;
+  r.plus = std::move(plus);
+  r.minus = std::move(minus);
+  return r;
+}
+
+ModulusResult moduli(Engine& engine, const aggregate::Aggregate& snap, const ModulusSetup& s, const std::string& run) {
+  require_periodic_snapshot(snap);
+  const double dt = engine_timestep(snap, s.model, s.dt_fraction);
+  const double L0 = (snap.box_hi - snap.box_lo).mean();
+  ModulusResult r;
+  r.amplitude = s.amplitude;
+  r.strain_rate = s.strain_rate;
+  r.duration = s.amplitude / s.strain_rate;
+  auto pair = [&](DeformMode mode, double amp, double rate, const std::string& tag) {
+    const DeformPlan pp = modulus_plan(s, mode, +1.0, amp, rate, L0, dt);
+    const DeformPlan pm = modulus_plan(s, mode, -1.0, amp, rate, L0, dt);
+    DeformRecord a = engine.deform(snap, pp, run + tag + "p");
+    DeformRecord b = engine.deform(snap, pm, run + tag + "m");
+    r.steps += a.steps + b.steps;
+    r.filling_factor = a.filling_factor;
+    r.pressure = a.pressure;
+    return finish_modulus_pair(mode, pp, std::move(a), std::move(b));
+  };
+  r.bulk = pair(DeformMode::isotropic, s.amplitude, s.strain_rate, "-bulk");
+  r.shear = pair(DeformMode::pure_shear, s.amplitude, s.strain_rate, "-shear");
+  if (s.uniaxial) r.uniaxial = pair(DeformMode::uniaxial, s.amplitude, s.strain_rate, "-uniaxial");
+  if (s.convergence) {
+    r.bulk_half = pair(DeformMode::isotropic, 0.5 * s.amplitude, 0.5 * s.strain_rate, "-bulk-half");
+    r.shear_half = pair(DeformMode::pure_shear, 0.5 * s.amplitude, 0.5 * s.strain_rate, "-shear-half");
+    auto change = [](double half, double full) { return full != 0 ? std::abs(half / full - 1.0) : 1e300; };
+    r.bulk_change = change(r.bulk_half.modulus, r.bulk.modulus);
+    r.shear_change = change(r.shear_half.modulus, r.shear.modulus);
+    r.converged = r.bulk_change < 0.1 && r.shear_change < 0.1;
+  }
+  return r;
+}
+
 double engine_timestep(const aggregate::Aggregate& agg, const nbody::ModelConfig& model, double dt_fraction,
                        const std::vector<Material>& materials) {
   // One grain per (material, radius) class, far apart: nbody::System's time step covers every class pair.

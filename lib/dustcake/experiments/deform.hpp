@@ -121,6 +121,56 @@ StrengthResult finish_strength(const StrengthSetup& s, const DeformPlan& plan, D
 StrengthResult strength(Engine& engine, const aggregate::Aggregate& periodic_snapshot, const StrengthSetup& s,
                         const std::string& run);
 
+// ----------------------------------------------------------------------------------- elastic moduli
+/// Bulk and shear modulus of a periodic snapshot from small-amplitude strain probes (docs/experiments.md "Moduli"),
+/// each a +/- pair from the same start state: the box is deformed by +e and by -e at the same rate, and the
+/// response is the antisymmetric part R = (S(+) - S(-)) / 2 against the antisymmetric strain; the symmetric part
+/// (S(+) + S(-)) / 2 - S(start) is what the sample does without the stimulus to first order (its relaxation
+/// after the box stopped shrinking, reported as `drift`), and cancels from R. Least squares over all samples:
+///   isotropic:   K = dR / d(3 ln(1 + e))     (R = -P: the bulk modulus -dP/dlnV)
+///   pure shear:  G = dR / de / 2            (+axis / -(axis+1): R = (sigma_xx - sigma_zz)/2 = 2 G e)
+///   uniaxial:    M = dR / de                 (R = -sigma_zz = (K + 4G/3) e: the P-wave modulus; optional)
+/// The probe lasts amplitude / strain_rate; with `convergence` it is repeated with amplitude and rate both halved
+/// (the same duration: a linear response gives the same modulus) and the relative change is reported.
+struct ModulusSetup {
+  double amplitude = 5e-4;      ///< linear strain of each probe [1]
+  double strain_rate = 1e3;     ///< engineering strain rate [1/s] (edge speed = rate x mean edge)
+  long samples = 20;            ///< samples over the probe (steps per sample = steps / samples, >= 1)
+  bool convergence = true;      ///< repeat with amplitude and rate halved
+  bool uniaxial = false;        ///< also the P-wave (constrained) modulus M from a uniaxial +/- pair
+  int axis = 2;                 ///< the stretched axis of shear and uniaxial probes
+  nbody::ModelConfig model;     ///< default: the `default` preset
+  double dt_fraction = 1.0 / 50.0;
+  ModulusSetup();
+};
+
+/// One +/- pair.
+struct ModulusPair {
+  double modulus = 0, sigma = 0;  ///< [Pa], regression 1-sigma [Pa]
+  double drift = 0;               ///< change of the symmetric part over the probe (the sample on its own) [Pa]
+  double response = 0;            ///< antisymmetric part at the end [Pa]
+  DeformRecord plus, minus;
+};
+
+struct ModulusResult {
+  double amplitude = 0, strain_rate = 0, duration = 0;  ///< as run [1], [1/s], [s]
+  double filling_factor = 0, pressure = 0;              ///< start state [1], [Pa]
+  ModulusPair bulk, shear, uniaxial;                    ///< K, G, (M when asked)
+  ModulusPair bulk_half, shear_half;                    ///< amplitude and rate halved (when asked)
+  double bulk_change = 0, shear_change = 0;             ///< |half / full - 1| [1]
+  bool converged = false;                               ///< both changes < 10 % (convergence asked)
+  long steps = 0;                                       ///< all runs together
+};
+
+/// The plan of one probe of a +/- pair: mode isotropic / pure_shear / uniaxial, sign +1 or -1.
+DeformPlan modulus_plan(const ModulusSetup& s, DeformMode mode, double sign, double amplitude, double rate, double L0,
+                        double dt);
+/// The modulus of a +/- pair (records of modulus_plan(+1) and (-1)).
+ModulusPair finish_modulus_pair(DeformMode mode, const DeformPlan& plus_plan, DeformRecord plus, DeformRecord minus);
+/// The measurement on `engine`.
+ModulusResult moduli(Engine& engine, const aggregate::Aggregate& periodic_snapshot, const ModulusSetup& s,
+                     const std::string& run);
+
 /// The time step the engines use for the grains of `agg` under `model` (nbody::System's rule over every pair of
 /// its (material, radius) classes; `materials` = the aggregate's, resolved by name when empty) [s].
 double engine_timestep(const aggregate::Aggregate& agg, const nbody::ModelConfig& model, double dt_fraction,

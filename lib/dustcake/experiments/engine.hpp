@@ -37,6 +37,7 @@ struct EngineFeatures {
   bool probes = true;             ///< expansion probes on the running periodic compression (--probe-phi)
   bool snapshots = true;          ///< aggregate snapshots of a running compression (--snapshot)
   bool energy_balance = true;     ///< energy bookkeeping (collide energy_balance_error, the vibrate balance)
+  bool paired_control = true;     ///< a push stepped in lockstep with its zero-push copy (WaveSetup::paired_control)
 };
 
 /// What an engine runs for a requested contact model.

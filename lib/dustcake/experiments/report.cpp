@@ -119,6 +119,34 @@ ReferenceSpeeds reference_speeds(const Material& mat, double r0, const contact::
   return s;
 }
 
+Json pulse_json(const PulseResult& r) {
+  Json j = Json::object();
+  j["paired_control"] = true;
+  j["pulse_measured"] = r.measured;
+  j["pulse_speed_m_per_s"] = r.speed;
+  j["pulse_speed_sigma_m_per_s"] = r.speed_sigma;
+  j["pulse_intercept_s"] = r.intercept;
+  j["pulse_note"] = r.note;
+  j["pulse_bins_arrived"] = r.bins_arrived;
+  j["pulse_bins_outliers"] = r.outliers;
+  Json bins = Json::array();
+  for (const auto& b : r.bins) {
+    if (!b.grains) continue;
+    Json x = Json::object();
+    x["distance_m"] = b.distance;
+    if (b.time >= 0)
+      x["arrival_time_s"] = b.time;
+    else
+      x["arrival_time_s"] = nullptr;
+    x["grains"] = b.grains;
+    x["arrived"] = b.arrived;
+    x["fitted"] = b.fitted;
+    bins.push_back(x);
+  }
+  j["pulse_bins"] = bins;
+  return j;
+}
+
 Json wave_run_json(const std::string& file, std::size_t grains, double phi, double force, const WaveResult& r,
                    const ReferenceSpeeds& ref) {
   Json j = Json::object();
@@ -336,6 +364,29 @@ std::string probe_csv(const ProbeResult& p, const std::string& comment) {
     csv << x.time << "," << x.edge << "," << x.strain << "," << x.volume << "," << x.pressure << "," << x.filling_factor
         << "," << x.coordination << "\n";
   return csv.str();
+}
+
+Json moduli_json(const ModulusResult& r) {
+  Json j = Json::object();
+  j["filling_factor"] = r.filling_factor;
+  j["pressure_Pa"] = r.pressure;
+  j["amplitude"] = r.amplitude;
+  j["strain_rate_per_s"] = r.strain_rate;
+  j["duration_s"] = r.duration;
+  j["bulk_modulus_Pa"] = r.bulk.modulus;
+  j["bulk_modulus_sigma_Pa"] = r.bulk.sigma;
+  j["shear_modulus_Pa"] = r.shear.modulus;
+  j["shear_modulus_sigma_Pa"] = r.shear.sigma;
+  j["p_wave_modulus_Pa"] = r.uniaxial.modulus;
+  j["bulk_drift_Pa"] = r.bulk.drift;
+  j["shear_drift_Pa"] = r.shear.drift;
+  j["bulk_modulus_halved_Pa"] = r.bulk_half.modulus;
+  j["shear_modulus_halved_Pa"] = r.shear_half.modulus;
+  j["bulk_change"] = r.bulk_change;
+  j["shear_change"] = r.shear_change;
+  j["converged"] = r.converged;
+  j["steps"] = r.steps;
+  return j;
 }
 
 Json strength_json(const StrengthResult& r) {

@@ -48,6 +48,10 @@ ReferenceSpeeds reference_speeds(const Material& m, double r0, const contact::Pa
 /// _speed_analytic_m_per_s, steps, dt_s, profile: [{distance_m, speed_m_per_s, response_time_s, grains}]}.
 Json wave_run_json(const std::string& file, std::size_t grains, double filling_factor, double force,
                    const WaveResult& r, const ReferenceSpeeds& ref);
+/// The controlled pulse speed (measure_pulse): {paired_control: true, pulse_measured, pulse_speed_m_per_s,
+/// pulse_speed_sigma_m_per_s, pulse_intercept_s, pulse_note, pulse_bins_arrived, pulse_bins_outliers, pulse_bins: [{distance_m,
+/// arrival_time_s (null: not arrived), grains, arrived, fitted}]}, merged into wave_run_json's object.
+Json pulse_json(const PulseResult& r);
 /// Per-grain rows "file,force_N,grain,distance_m,response_time_s,speed_m_per_s" (the header: wave_csv_header()).
 std::string wave_csv_header();
 std::string wave_csv_rows(const std::string& file, double force, const WaveResult& r);
@@ -85,6 +89,10 @@ std::string probe_csv(const ProbeResult& p, const std::string& comment);
 /// {mode, axis, peak_stress_Pa, peak_strain, peak_passed, modulus_Pa, filling_factor, pressure_Pa, coordination,
 ///  dt_s, steps, stop_reason, samples}.
 Json strength_json(const StrengthResult& r);
+/// The moduli probes: {filling_factor, pressure_Pa, amplitude, strain_rate_per_s, duration_s, bulk_modulus_Pa,
+/// bulk_modulus_sigma_Pa, shear_modulus_Pa, shear_modulus_sigma_Pa, p_wave_modulus_Pa, bulk_drift_Pa,
+/// shear_drift_Pa, bulk_modulus_halved_Pa, shear_modulus_halved_Pa, bulk_change, shear_change, converged, steps}.
+Json moduli_json(const ModulusResult& r);
 /// time_s,strain_x,strain_y,strain_z,stress_xx_Pa,stress_yy_Pa,stress_zz_Pa,pressure_Pa,response_Pa,
 /// filling_factor,coordination after a comment.
 std::string strength_csv(const StrengthResult& r, const std::string& comment);

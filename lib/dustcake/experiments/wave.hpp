@@ -34,6 +34,10 @@ struct WaveSetup {
   double rolling_multiplier = 1;                  ///< extra factor on k_r (blocked rolling: large) [1]
   nbody::ModelConfig model;                       ///< default: the `default` preset (the paper's model)
   double dt_fraction = 1.0 / 50.0;
+  /// Paired zero-push control: a second copy of the grains is stepped alongside without the push, and a grain's
+  /// response is its displacement (velocity) along `direction` relative to its copy, i.e. the pushed signal alone
+  /// (a relaxing sample moves both copies alike). Allows force = 0 (the control: no signal). Embedded engine only.
+  bool paired_control = false;
   WaveSetup();
 };
 
@@ -72,6 +76,10 @@ struct WavePlan {
   std::vector<Material> materials;    ///< the aggregate's, with rolling_multiplier applied
   WaveResult result;                  ///< grains (watched, distances), length, pushed, isolated, threshold, r0
   double t_max = 0;                   ///< simulated time limit [s]
+  bool paired_control = false;        ///< WaveSetup::paired_control
+  /// Optional stop rule (no --duration): per watched grain its depth bin (>= 0); the run stops once in every bin
+  /// the lower median (ceil(n/2) of its n grains) has responded. Empty: until every grain responded.
+  std::vector<int> bin_of;
 };
 WavePlan plan_wave(const aggregate::Aggregate& agg, const WaveSetup& s);
 /// The statistics of simulate_wave (responded, far-end mean, front fit, profile) from res.grains' times.
@@ -105,5 +113,46 @@ WaveResult measure_sound_speed(const aggregate::Aggregate& periodic_snapshot, do
 /// The same on `engine`.
 WaveResult measure_sound_speed(Engine& engine, const aggregate::Aggregate& periodic_snapshot, double force,
                                const WaveSetup& base, const std::string& run);
+
+// ----------------------------------------------------------------------------------- the controlled pulse speed
+/// The pulse speed of a periodic snapshot that a relaxing sample cannot fool (docs/experiments.md "Pulse speed"):
+/// the snapshot opened along z (open_slab), pushed on its bottom layer with a paired zero-push control
+/// (WaveSetup::paired_control: the arrival is defined on the pushed signal, pushed minus control), the watched
+/// grains binned in depth (bins of `bin`, default 2 r0); per bin the arrival time is the lower median of its grains'
+/// arrivals (defined once half of them arrived, and unchanged by any longer run), and the speed is the inverse
+/// slope of a time-of-flight line t = d / c + b over the bins (the offset b absorbs the threshold's delay): a
+/// Theil-Sen line, then least squares over the bins within 3 robust sigma of it (a bin reached late through a
+/// poorly connected corner is an outlier, counted). The run stops once every bin's median arrived (or at `wave.duration` / the default L / (1 m/s)), so
+/// the result does not depend on the duration once it is long enough; bins whose median did not arrive are left
+/// out and counted; the last bin (the far free face, where the reflection doubles the displacement) is not fitted.
+struct PulseSetup {
+  WaveSetup wave;                ///< force, threshold, criterion, model; paired_control is set by the measurement
+  double bin = 0;                ///< depth bin width; 0 = 2 r0 [m]
+  int min_bins = 3;              ///< fewer arrived bins: no speed
+  PulseSetup();
+};
+struct PulseBin {
+  double distance = 0;           ///< mean depth of the bin's grains [m]
+  double time = -1;              ///< lower-median arrival (< 0: not arrived) [s]
+  int grains = 0, arrived = 0;
+  bool fitted = false;           ///< in the time-of-flight fit (the far-face bin is not)
+};
+struct PulseResult {
+  double speed = 0, speed_sigma = 0;  ///< 1 / slope of the time-of-flight line and its 1-sigma [m/s]
+  double intercept = 0;               ///< b [s]
+  bool measured = false;              ///< >= min_bins bins arrived and slope > 2 sigma
+  std::string note;                   ///< why not measured ("" when measured)
+  std::vector<PulseBin> bins;
+  int bins_arrived = 0;               ///< bins whose median arrived (the far-face bin not counted)
+  int outliers = 0;                   ///< of those, bins off the robust time-of-flight line (not fitted)
+  double force = 0;                   ///< [N]
+  WaveResult wave;                    ///< the per-grain arrivals on the pushed signal (finish_wave statistics)
+};
+/// The analysis of a paired-control push (bins, medians, the time-of-flight fit).
+PulseResult finish_pulse(WaveResult w, const PulseSetup& s, double bin);
+/// The measurement on `engine` (needs EngineFeatures::paired_control).
+PulseResult measure_pulse(Engine& engine, const aggregate::Aggregate& periodic_snapshot, const PulseSetup& s,
+                          const std::string& run);
+PulseResult measure_pulse(const aggregate::Aggregate& periodic_snapshot, const PulseSetup& s = PulseSetup());
 
 }  // namespace dustcake::experiments

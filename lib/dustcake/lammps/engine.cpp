@@ -22,6 +22,7 @@ experiments::EngineFeatures LammpsEngine::features() const {
   f.probes = false;
   f.snapshots = false;
   f.energy_balance = false;
+  f.paired_control = false;
   return f;
 }
 
@@ -63,6 +64,8 @@ experiments::PairRecord LammpsEngine::vibrate(const experiments::VibratePlan& p,
 
 experiments::WaveResult LammpsEngine::push(const aggregate::Aggregate& agg, const experiments::WavePlan& plan,
                                            const experiments::WaveSetup& s, const std::string& run) {
+  if (plan.paired_control)
+    throw InputError("paired zero-push control", "requested", "the embedded engine (LAMMPS runs one push per deck)");
   return run_push(agg, plan, s, m_opt.run, run_dir(run), true);
 }
 

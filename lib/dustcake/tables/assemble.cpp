@@ -79,12 +79,13 @@ void scale_covariance(FitRecord& f, const std::vector<double>& phi, const std::v
 }
 
 /// Scales, assesses and stores the quality of a fit; a degenerate one adds a warning.
-void finish_fit(FitRecord& f, const std::vector<double>& phi, const std::vector<double>& q, const std::vector<double>& sl,
+bool finish_fit(FitRecord& f, const std::vector<double>& phi, const std::vector<double>& q, const std::vector<double>& sl,
                 std::vector<std::string>& warnings) {
   scale_covariance(f, phi, q, sl);
   const FitQuality fq = assess_fit(f, phi, q, sl);
   store_quality(f, fq);
   if (fq.degenerate) warnings.push_back("fit " + f.name + " is degenerate: " + fq.summary());
+  return fq.degenerate;
 }
 
 struct Points {
@@ -106,7 +107,8 @@ Points subset(const std::vector<double>& phi, const std::vector<double>& q, cons
 // ---------------------------------------------------------------------------------------------------------
 // Curves on a grid
 
-double curve_value(const MeasuredCurve& c, double phi, const ExtrapolationMargin& m) {
+double curve_value(const MeasuredCurve& c, double phi, const ExtrapolationMargin& m_in) {
+  const ExtrapolationMargin m = c.no_margin ? ExtrapolationMargin{0.0} : m_in;
   if (c.phi.empty()) throw InputError("curve " + c.name, "no nodes", ">= 1 node");
   const double lo = c.phi.front(), hi = c.phi.back();
   if (phi < lo) {
@@ -120,7 +122,8 @@ double curve_value(const MeasuredCurve& c, double phi, const ExtrapolationMargin
   return pchip_inside(c, phi);
 }
 
-Quantity tabulate(const MeasuredCurve& c, const std::vector<double>& grid, const ExtrapolationMargin& m) {
+Quantity tabulate(const MeasuredCurve& c, const std::vector<double>& grid, const ExtrapolationMargin& m_in) {
+  const ExtrapolationMargin m = c.no_margin ? ExtrapolationMargin{0.0} : m_in;
   const std::size_t n = c.phi.size();
   if (n < 2) throw InputError("curve " + c.name + " nodes", std::to_string(n), ">= 2");
   if (c.value.size() != n || c.sigma.size() != n || (!c.bound.empty() && c.bound.size() != n))
@@ -474,9 +477,33 @@ SampleNodes sample_nodes(const SampleSet& s) {
 }
 
 std::optional<MeasuredCurve> probe_curve(const SampleSet& s, const QuantitySpec& spec) {
-  const SampleNodes nodes = sample_nodes(s);
+  SampleNodes nodes = sample_nodes(s);
+  // A node whose error is larger than its value is not a result: left out (and said so).
+  std::vector<std::string> dropped;
+  {
+    SampleNodes kept = nodes;
+    kept.phi.clear();
+    kept.value.clear();
+    kept.sigma_ln.clear();
+    kept.count.clear();
+    kept.bound.clear();
+    for (std::size_t i = 0; i < nodes.phi.size(); ++i) {
+      if (nodes.sigma_ln[i] >= 1.0) {
+        dropped.push_back(num(nodes.phi[i]));
+        continue;
+      }
+      kept.phi.push_back(nodes.phi[i]);
+      kept.value.push_back(nodes.value[i]);
+      kept.sigma_ln.push_back(nodes.sigma_ln[i]);
+      kept.count.push_back(nodes.count[i]);
+      kept.bound.push_back(nodes.bound[i]);
+    }
+    nodes = kept;
+  }
   if (nodes.phi.size() < 2) return std::nullopt;
   MeasuredCurve c;
+  for (const auto& d : dropped)
+    c.warnings.push_back(spec.name + ": the node at phi " + d + " has a 1-sigma error larger than its value; left out");
   c.name = spec.name;
   c.unit = spec.unit;
   c.symbol = spec.symbol;
@@ -501,10 +528,15 @@ std::optional<MeasuredCurve> probe_curve(const SampleSet& s, const QuantitySpec&
     o.sigma_ln = sl;
     FitRecord f = fit_power_law(c.phi, c.data, spec.name + "_power_law", spec.name, spec.unit, 0, o);
     set_extra_text(f, "note", "weighted power-law fit to the nodes (seed means); its exponent continues the table into the margins");
-    finish_fit(f, c.phi, c.data, sl, c.warnings);
+    const bool degenerate = finish_fit(f, c.phi, c.data, sl, c.warnings);
     c.slope_low = c.slope_high = std::max(0.0, f.value("n"));
     c.slope_low_sigma = c.slope_high_sigma = f.sigma("n");
     fit_text = "power-law fit " + f.name + " (n = " + num(f.value("n")) + " +- " + num(f.sigma("n")) + ")";
+    if (degenerate) {
+      // A degenerate fit is not a result: nothing is extrapolated with it (the end values are held, flagged bounds).
+      c.no_margin = true;
+      fit_text = "no extrapolation (the power-law fit " + f.name + " is degenerate; the end values are held, flagged bounds)";
+    }
     c.fits.push_back(f);
   } else {
     const double n = std::log(c.value.back() / c.value.front()) / std::log(c.phi.back() / c.phi.front());

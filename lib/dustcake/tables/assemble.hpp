@@ -49,6 +49,7 @@ struct MeasuredCurve {
   std::vector<std::uint8_t> bound;      ///< BoundFlag per node (all 0: estimates)
   double slope_low = 0, slope_low_sigma = 0;    ///< d ln q / d ln phi continued into the lower margin
   double slope_high = 0, slope_high_sigma = 0;  ///< ... and into the upper margin
+  bool no_margin = false;                       ///< true: no extrapolation margin (its fit is degenerate)
   std::function<double(double phi)> cap;        ///< upper limit from physics [unit]; empty = none
   std::string cap_text;                         ///< what the cap is, for the method text
   RangePolicy below = RangePolicy::clamp, above = RangePolicy::clamp;  ///< outside the grid
