@@ -368,3 +368,58 @@ TEST_CASE("table build: --initial rbd|bpca|bcca samples, the periodic cube, the 
   c.initial = "dla";
   CHECK_THROWS_AS(assemble_from_runs(c, runs), InputError);
 }
+
+TEST_CASE("table build: uniaxial tension and pure shear past the peak (probe records) give tensile_strength and shear_strength, "
+          "a run stopped before the stress fell a lower bound; the new probe fields round-trip") {
+  const sirono::StrengthParams sp{1000.0, 0.05, 0.6, 0.8, 1.0};
+  std::vector<RunRecord> runs;
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (std::uint64_t s = 1; s <= 3; ++s) {
+    RunRecord r = synthetic_run(s, sp, 0.05);
+    for (auto& q : r.probes) {
+      if (!campaign_strength_probe(q.phi)) continue;
+      // T = 2e3 Pa (phi/0.3)^2, Y = 1e3 Pa (phi/0.3)^2 with 3 % scatter; at phi 0.4 the runs reached their strain
+      // limit with the stress still above half its peak.
+      q.tensile_uniaxial = 2e3 * std::pow(q.phi / 0.3, 2.0) * std::exp(0.03 * n(rng));
+      q.tensile_uniaxial_strain = 0.06;
+      q.tensile_peak_passed = q.phi > 0.35 ? 0 : 1;
+      q.shear_peak = 1e3 * std::pow(q.phi / 0.3, 2.0) * std::exp(0.03 * n(rng));
+      q.shear_peak_strain = 0.08;
+      q.shear_peak_passed = q.phi > 0.35 ? 0 : 1;
+      q.sound_speed_sigma = 1.0;
+      q.sound_far_mean = 2e3;
+    }
+    runs.push_back(r);
+  }
+  // The run file keeps the new fields bit for bit.
+  RunRecord back;
+  REQUIRE(run_from_text(run_to_text(runs[0], "k"), "k", back));
+  REQUIRE(back.probes.size() == runs[0].probes.size());
+  for (std::size_t i = 0; i < back.probes.size(); ++i) {
+    CHECK(back.probes[i].tensile_uniaxial == runs[0].probes[i].tensile_uniaxial);
+    CHECK(back.probes[i].tensile_peak_passed == runs[0].probes[i].tensile_peak_passed);
+    CHECK(back.probes[i].shear_peak == runs[0].probes[i].shear_peak);
+    CHECK(back.probes[i].shear_peak_passed == runs[0].probes[i].shear_peak_passed);
+    CHECK(back.probes[i].sound_far_mean == runs[0].probes[i].sound_far_mean);
+  }
+  BuildConfig c;
+  c.seeds = 3;
+  c.grains = 100;
+  const Table t = assemble_from_runs(c, runs).table;
+  const Quantity& T = t.at("tensile_strength");
+  const Quantity& Y = t.at("shear_strength");
+  CHECK(T.valid_phi_min == doctest::Approx(0.2).scale(0).epsilon(1e-12));
+  CHECK(T.valid_phi_max == doctest::Approx(0.4).scale(0).epsilon(1e-12));
+  for (double phi : {0.2, 0.3}) {
+    CHECK_REL(evaluate(t, T, phi).value, 2e3 * std::pow(phi / 0.3, 2.0), 0.06);  // 3 seeds, 3 % scatter: 3 sigma
+    CHECK_REL(evaluate(t, Y, phi).value, 1e3 * std::pow(phi / 0.3, 2.0), 0.06);
+    CHECK((evaluate(t, T, phi).flags & DUSTCAKE_FLAG_LOWER_BOUND) == 0);
+  }
+  // The node at 0.4 was taken before the stress fell: a lower bound, and so is everything between 0.3 and 0.4.
+  CHECK((evaluate(t, T, 0.4).flags & DUSTCAKE_FLAG_LOWER_BOUND) != 0);
+  CHECK((evaluate(t, Y, 0.35).flags & DUSTCAKE_FLAG_LOWER_BOUND) != 0);
+  // The von Mises form now takes the uniaxial T.
+  CHECK(t.at("shear_strength_von_mises").method.find("from the tensile_strength ") != std::string::npos);
+  CHECK(t.find("tensile_strength_isotropic") != nullptr);
+}

@@ -24,7 +24,7 @@ namespace {
 
 struct TensileCli {
   std::string file, output, speed = "0.05m/s", max_strain = "0.08", modulus_strain = "2e-3", smoothing_strain = "2e-3";
-  std::string mode = "isotropic", axis = "z", stress_fraction = "0", amplitude = "5e-4", strain_rate = "1e3";
+  std::string mode = "isotropic", axis = "z", stress_fraction = "0", amplitude = "5e-4", strain_rate = "1e3", min_strain = "0";
   bool no_convergence = false;
   long sample_steps = 0;
   bool json = false;
@@ -128,6 +128,8 @@ void run_tensile(TensileCli& o) {
   s.edge_speed = speed;
   s.max_strain = max_strain;
   s.stress_fraction = quantity(o.stress_fraction, units::dim::dimensionless, "--stress-fraction");
+  s.min_strain = quantity(o.min_strain, units::dim::dimensionless, "--min-strain");
+  require_in_range("--min-strain", s.min_strain, 0.0, max_strain, "", true, false);
   s.sample_steps = o.sample_steps;
   s.model = choice.config;
   s.dt_fraction = o.model.dt_fraction;
@@ -166,6 +168,9 @@ void setup_tensile(CLI::App& app) {
   cmd->add_option("--mode", o->mode, "isotropic (expansion probe), uniaxial (one axis stretched, the others fixed) or "
                                      "shear (pure shear: --axis stretched, the next axis shrunk, volume kept); moduli (K, G, M from +/- "
                                      "small-amplitude probes, with the halved-amplitude-and-rate check)")
+      ->capture_default_str();
+  cmd->add_option("--min-strain", o->min_strain,
+                  "uniaxial/shear: seek the peak (and apply --stress-fraction) only from this strain on (0 = from the start)")
       ->capture_default_str();
   cmd->add_option("--amplitude", o->amplitude, "moduli: linear strain of each +/- probe")->capture_default_str();
   cmd->add_option("--strain-rate", o->strain_rate, "moduli: strain rate of the probes [1/s]")->capture_default_str();

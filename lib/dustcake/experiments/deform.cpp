@@ -20,6 +20,7 @@ void DeformPlan::validate() const {
   if (control_axis < -1 || control_axis > 2) throw InputError("control axis", std::to_string(control_axis), "-1, 0, 1, 2");
   require_in_range("--max-strain", max_strain, 0.0, 1.0, "", false, true);
   require_in_range("--stress-fraction", stress_fraction, 0.0, 1.0, "", true, false);
+  require_in_range("--min-strain", min_strain, 0.0, max_strain, "", true, false);
 }
 
 Eigen::Vector3d DeformPlan::direction() const { return edge_speed / edge_speed.cwiseAbs().maxCoeff(); }
@@ -31,9 +32,10 @@ double tensile_response(const DeformPlan& plan, const IsotropicSample& x) {
 
 std::string DeformStopRule::after(const IsotropicSample& x, double control, long contacts) {
   const double resp = tensile_response(m_plan, x);
-  m_peak = std::max(m_peak, resp);
+  if (std::abs(control) >= m_plan.min_strain) m_peak = std::max(m_peak, resp);
   if (std::abs(control) >= m_plan.max_strain) return m_plan.strain_reason;
-  if (m_plan.stress_fraction > 0 && m_peak > 0 && resp < m_plan.stress_fraction * m_peak)
+  if (m_plan.stress_fraction > 0 && m_peak > 0 && std::abs(control) >= m_plan.min_strain &&
+      resp < m_plan.stress_fraction * m_peak)
     return "stress fell below --stress-fraction of its peak";
   if (contacts == 0) return "no contacts left";  // contacts < 0: unknown to the engine, not applied
   return "";
@@ -125,6 +127,7 @@ DeformPlan strength_plan(const StrengthSetup& s, double L0, double dt) {
   p.dt_fraction = s.dt_fraction;
   p.max_strain = s.max_strain;
   p.stress_fraction = s.stress_fraction;
+  p.min_strain = s.min_strain;
   p.strain_reason = "strain reached --max-strain";
   switch (s.mode) {
     case DeformMode::isotropic:
@@ -153,12 +156,14 @@ StrengthResult finish_strength(const StrengthSetup& s, const DeformPlan& plan, D
   r.mode = s.mode;
   r.axis = s.axis;
   std::vector<double> xs, ys;
-  std::size_t kpeak = 0;
+  constexpr std::size_t npos = static_cast<std::size_t>(-1);
+  std::size_t kpeak = npos;
   for (std::size_t k = 0; k < rec.samples.size(); ++k) {
     const auto& x = rec.samples[k];
     const double e = plan.control_axis < 0 ? x.strain : x.axis_strain[plan.control_axis];
     const double S = tensile_response(plan, x);
-    if (k == 0 || S > r.peak_stress) {
+    const bool eligible = std::abs(e) >= plan.min_strain;
+    if (eligible && (kpeak == npos || S > r.peak_stress)) {
       r.peak_stress = S;
       r.peak_strain = e;
       kpeak = k;
@@ -168,7 +173,7 @@ StrengthResult finish_strength(const StrengthSetup& s, const DeformPlan& plan, D
       ys.push_back(S);
     }
   }
-  r.peak_passed = !rec.samples.empty() && kpeak + 1 < rec.samples.size();
+  r.peak_passed = kpeak != npos && kpeak + 1 < rec.samples.size();
   if (xs.size() >= 2) r.modulus = fit_line(xs, ys).slope;
   r.plan = plan;
   r.record = std::move(rec);

@@ -42,6 +42,9 @@ struct DeformPlan {
   int control_axis = -1;
   double max_strain = 0.08;     ///< stop when |control strain| reaches this [1]
   double stress_fraction = 0;   ///< stop when S has fallen below this fraction of its peak (> 0); 0 = off [1]
+  /// The peak (of the stop rule and of finish_strength) is sought only from this |control strain| on: a snapshot
+  /// released from rest rings in its first samples, and that spike is not the strength [1]; 0 = from the start.
+  double min_strain = 0;
   std::string strain_reason = "strain reached --max-strain";  ///< the stop reason of max_strain
   nbody::ModelConfig model;
   double dt_fraction = 1.0 / 50.0;
@@ -96,6 +99,7 @@ struct StrengthSetup {
   long sample_steps = 0;        ///< steps per sample; 0 = automatic (200 samples up to max_strain, at most 200)
   double max_strain = 0.1;      ///< stop at this strain of the stretched axis [1]
   double stress_fraction = 0;   ///< stop when S fell below this fraction of its peak (0 = off) [1]
+  double min_strain = 0;        ///< the peak is sought from this strain on (DeformPlan::min_strain) [1]
   nbody::ModelConfig model;     ///< default: the `default` preset
   double dt_fraction = 1.0 / 50.0;
   StrengthSetup();

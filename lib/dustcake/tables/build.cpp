@@ -44,7 +44,7 @@ constexpr double bin_width = 0.01;
 // Part of every run key with the dustcake version: bump it when the set-up or the content of a run changes, so
 // that old run files are recomputed. (The git sha is recorded in each file but not keyed, so that a rebuild
 // after an unrelated commit still resumes.)
-constexpr int campaign_revision = 4;
+constexpr int campaign_revision = 5;  // 5: pulse speed with control, uniaxial tension, shear
 constexpr double probe_max_strain = 0.02;  // expansion probes stop at this linear strain (cost: ~5 % of a run each)
 // Window of the unloading modulus: the elastic (affine normal) response of a cake lasts ~1e-4 of linear strain,
 // then rolling relaxes the network and -dP/dlnV turns negative; the probes' default 2e-3 measures that relaxation.
@@ -112,6 +112,12 @@ const std::vector<double>& campaign_probe_phi() {
   return v;
 }
 
+bool campaign_strength_probe(double phi) {
+  for (double q : {0.2, 0.3, 0.4})
+    if (std::fabs(phi - q) < 0.02) return true;
+  return false;
+}
+
 double campaign_sound_force(const Material& m, double r0) {
   const Material ref = find_material("silica-pd08");
   const double fc_ref = contact::pair_properties(ref, reference_radius, contact::Geometry::sphere_sphere).jkr.Fc;
@@ -142,7 +148,10 @@ std::string run_to_text(const RunRecord& r, const std::string& key) {
   for (const auto& q : r.probes)
     os << "# probe: " << fmt(q.phi) << " " << fmt(q.pressure) << " " << fmt(q.bulk_modulus) << " "
        << fmt(q.bulk_modulus_sigma) << " " << fmt(q.tensile_strength) << " " << fmt(q.tensile_strain) << " "
-       << fmt(q.coordination) << " " << fmt(q.sound_speed) << " " << q.sound_responded << "\n";
+       << fmt(q.coordination) << " " << fmt(q.sound_speed) << " " << q.sound_responded << " " << fmt(q.sound_speed_sigma)
+       << " " << fmt(q.sound_far_mean) << " " << fmt(q.tensile_uniaxial) << " " << fmt(q.tensile_uniaxial_strain) << " "
+       << q.tensile_peak_passed << " " << fmt(q.shear_peak) << " " << fmt(q.shear_peak_strain) << " " << q.shear_peak_passed
+       << "\n";
   os << "# end\n";
   return os.str();
 }
@@ -162,7 +171,7 @@ bool run_from_text(const std::string& text, const std::string& key, RunRecord& r
       if (line.rfind("# probe: ", 0) == 0) {
         std::istringstream ps(line.substr(9));
         ProbeRecord q;
-        std::string f[9];
+        std::string f[17];
         for (auto& v : f)
           if (!(ps >> v)) return false;
         q.phi = std::stod(f[0]);
@@ -174,6 +183,14 @@ bool run_from_text(const std::string& text, const std::string& key, RunRecord& r
         q.coordination = std::stod(f[6]);
         q.sound_speed = std::stod(f[7]);
         q.sound_responded = std::stoi(f[8]);
+        q.sound_speed_sigma = std::stod(f[9]);
+        q.sound_far_mean = std::stod(f[10]);
+        q.tensile_uniaxial = std::stod(f[11]);
+        q.tensile_uniaxial_strain = std::stod(f[12]);
+        q.tensile_peak_passed = std::stoi(f[13]);
+        q.shear_peak = std::stod(f[14]);
+        q.shear_peak_strain = std::stod(f[15]);
+        q.shear_peak_passed = std::stoi(f[16]);
         out.probes.push_back(q);
         continue;
       }
@@ -383,9 +400,39 @@ RunRecord compute_run(const BuildConfig& c, const Plan& p, std::uint64_t seed, e
     q.tensile_strength = pr.tensile_strength;
     q.tensile_strain = pr.tensile_strain;
     q.coordination = pr.coordination;
-    const auto w = experiments::measure_sound_speed(engine, pr.snapshot, force, ws, run + "-sound" + std::to_string(r.probes.size()));
-    q.sound_speed = w.far_mean_speed;
-    q.sound_responded = w.responded;
+    const std::string k = std::to_string(r.probes.size());
+    // The pulse speed with its paired zero-push control (experiments::measure_pulse).
+    experiments::PulseSetup ps;
+    ps.wave = ws;
+    ps.wave.force = force;
+    const auto pu = experiments::measure_pulse(engine, pr.snapshot, ps, run + "-pulse" + k);
+    q.sound_speed = pu.measured ? pu.speed : 0.0;
+    q.sound_speed_sigma = pu.measured ? pu.speed_sigma : 0.0;
+    q.sound_responded = pu.wave.responded;
+    q.sound_far_mean = pu.wave.far_mean_speed;
+    if (campaign_runs_strength && campaign_strength_probe(q.phi)) {
+      // Uniaxial tension and pure shear of the snapshot past the peak (stress below half its peak).
+      experiments::StrengthSetup ts;
+      ts.model = s.model;
+      ts.axis = 2;
+      ts.edge_speed = strength_rate_factor * p.strain_rate * (pr.snapshot.box_hi - pr.snapshot.box_lo).mean();
+      ts.max_strain = strength_max_strain;
+      ts.stress_fraction = strength_stress_fraction;
+      ts.min_strain = strength_min_strain;
+      auto passed = [](const experiments::StrengthResult& x) {
+        return x.record.stop_reason.find("stress fell") != std::string::npos ? 1 : 0;
+      };
+      ts.mode = experiments::DeformMode::uniaxial;
+      const auto tr = experiments::strength(engine, pr.snapshot, ts, run + "-tension" + k);
+      q.tensile_uniaxial = tr.peak_stress;
+      q.tensile_uniaxial_strain = tr.peak_strain;
+      q.tensile_peak_passed = passed(tr);
+      ts.mode = experiments::DeformMode::pure_shear;
+      const auto sr = experiments::strength(engine, pr.snapshot, ts, run + "-shear" + k);
+      q.shear_peak = sr.peak_stress;
+      q.shear_peak_strain = sr.peak_strain;
+      q.shear_peak_passed = passed(sr);
+    }
     r.probes.push_back(q);
   }
   r.wall_seconds = wall_now() - t0;
@@ -398,6 +445,7 @@ RunRecord compute_run(const BuildConfig& c, const Plan& p, std::uint64_t seed, e
 /// wave experiment's far-end mean speed on the probe start state).
 std::vector<SampleSet> probe_samples(const std::vector<RunRecord>& runs) {
   SampleSet sT{"tensile_strength_isotropic", {}, {}, {}, {}}, sK{"bulk_modulus", {}, {}, {}, {}}, sC{"sound_speed", {}, {}, {}, {}};
+  SampleSet sU{"tensile_strength", {}, {}, {}, {}}, sY{"shear_strength", {}, {}, {}, {}};
   const double peak_strain = std::cbrt(2.0) - 1.0;
   for (const auto& r : runs)
     for (const auto& q : r.probes) {
@@ -418,8 +466,22 @@ std::vector<SampleSet> probe_samples(const std::vector<RunRecord>& runs) {
         sC.value.push_back(q.sound_speed);
         sC.seed.push_back(r.seed);
       }
+      // Tension and shear past the peak: a run that stopped at its strain limit with the stress still above half
+      // its peak gives a lower bound.
+      if (q.tensile_peak_passed >= 0 && q.tensile_uniaxial > 0) {
+        sU.phi.push_back(q.phi);
+        sU.value.push_back(q.tensile_uniaxial);
+        sU.seed.push_back(r.seed);
+        sU.bound.push_back(static_cast<std::uint8_t>(q.tensile_peak_passed ? BoundFlag::value : BoundFlag::lower));
+      }
+      if (q.shear_peak_passed >= 0 && q.shear_peak > 0) {
+        sY.phi.push_back(q.phi);
+        sY.value.push_back(q.shear_peak);
+        sY.seed.push_back(r.seed);
+        sY.bound.push_back(static_cast<std::uint8_t>(q.shear_peak_passed ? BoundFlag::value : BoundFlag::lower));
+      }
     }
-  return {sT, sK, sC};
+  return {sU, sT, sY, sK, sC};
 }
 
 std::string probe_phi_text() {
@@ -455,11 +517,25 @@ Table assemble_table(const BuildConfig& c, const Plan& p, BuildResult& br) {
       spec.method = "unloading bulk modulus K = -dP/dlnV over the first " + format_number(probe_modulus_strain) +
                     " of linear strain of the expansion at the compression's edge speed (probes with K < 2 sigma_K left out), " +
                     probe_text;
+    else if (ss.quantity == "tensile_strength")
+      spec.method = "uniaxial tension of the probe start state (Tatsuuma et al. 2019's protocol; experiments::strength: z "
+                    "stretched at " + format_number(strength_rate_factor) + " x the compression's strain rate, x and y fixed) "
+                    "until -sigma_zz fell below " + format_number(strength_stress_fraction) + " of its peak (sought from a strain of " +
+                    format_number(strength_min_strain) + " on: the snapshot released from rest rings first) or the strain "
+                    "reached " + format_number(strength_max_strain) + "; the peak of -sigma_zz, a lower bound where the run "
+                    "stopped before the stress fell (the samples' bound flags), at the probe phis 0.2, 0.3, 0.4";
+    else if (ss.quantity == "shear_strength")
+      spec.method = "pure shear of the probe start state (experiments::strength: z stretched and x shrunk at " +
+                    format_number(strength_rate_factor) + " x the compression's strain rate) until (sigma_xx - sigma_zz)/2 "
+                    "fell below " + format_number(strength_stress_fraction) + " of its peak or the strain reached " +
+                    format_number(strength_max_strain) + "; its peak, a lower bound where the run stopped before the stress "
+                    "fell, at the probe phis 0.2, 0.3, 0.4";
     else
-      spec.method = "far-end mean speed of the wave experiment (experiments::measure_sound_speed: the probe start state "
-                    "opened along z, a total force of " + format_number(campaign_sound_force(p.material, p.r0)) +
-                    " N = PD08's 5e-8 N scaled with Fc, on the bottom layer, displacement threshold 0.1 nm; no zero-push "
-                    "control) at the probe phis";
+      spec.method = "pulse speed with a paired zero-push control (experiments::measure_pulse: the probe start state opened "
+                    "along z, a total force of " + format_number(campaign_sound_force(p.material, p.r0)) +
+                    " N = PD08's 5e-8 N scaled with Fc on the bottom layer, the same slab stepped alongside without the push; "
+                    "a grain arrives when its displacement relative to its unpushed copy exceeds 0.1 nm; per depth bin of 2 r0 "
+                    "the median arrival, speed = 1/slope of a robust time-of-flight line over the bins) at the probe phis";
     if (auto pc = probe_curve(ss, spec)) curves.push_back(std::move(*pc));
   }
   std::vector<const MeasuredCurve*> cptr;
@@ -542,8 +618,11 @@ Table assemble_table(const BuildConfig& c, const Plan& p, BuildResult& br) {
       in << "probe seed=" << r.seed << " phi=" << fmt(q.phi) << " pressure_Pa=" << fmt(q.pressure)
          << " bulk_modulus_Pa=" << fmt(q.bulk_modulus) << " +- " << fmt(q.bulk_modulus_sigma)
          << " tensile_strength_Pa=" << fmt(q.tensile_strength) << " tensile_strain=" << fmt(q.tensile_strain)
-         << " coordination=" << fmt(q.coordination) << " sound_speed_m_per_s=" << fmt(q.sound_speed)
-         << " responded=" << q.sound_responded << "\n";
+         << " coordination=" << fmt(q.coordination) << " sound_speed_m_per_s=" << fmt(q.sound_speed) << " +- "
+         << fmt(q.sound_speed_sigma) << " reached=" << q.sound_responded << " far_mean_speed_m_per_s=" << fmt(q.sound_far_mean)
+         << " tensile_uniaxial_Pa=" << fmt(q.tensile_uniaxial) << " at " << fmt(q.tensile_uniaxial_strain)
+         << " peak_passed=" << q.tensile_peak_passed << " shear_peak_Pa=" << fmt(q.shear_peak) << " at "
+         << fmt(q.shear_peak_strain) << " peak_passed=" << q.shear_peak_passed << "\n";
   for (const auto& w : br.warnings) in << "warning: " << w << "\n";
   t.provenance.input = in.str();
   t.validate();

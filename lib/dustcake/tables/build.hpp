@@ -51,6 +51,19 @@ double campaign_strain_rate(const Material& m, double r0);
 double rolling_sound_speed(const Material& m, double r0);
 /// Probe filling factors of the campaign (where reached): 0.2, 0.25, 0.3, 0.35, 0.4.
 const std::vector<double>& campaign_probe_phi();
+/// The probes at which the snapshot is also stretched (uniaxial tension) and sheared past the peak: 0.2, 0.3, 0.4.
+bool campaign_strength_probe(double phi);
+/// Whether the campaign runs tension and shear (false today: on a probe snapshot released from rest the response is
+/// dominated by the release transient -- silica phi 0.3: the stress falls from its value at the 0.01 strain on and
+/// the stop rule fires there, 1.05 kPa at 10x and 0.61 kPa at 5x the compression rate -- so the runs need a relaxed
+/// start state first; docs/tables.md). The assembly of their samples is in place and tested.
+inline constexpr bool campaign_runs_strength = false;
+/// The strain rate of the tension and shear runs: 10 x the compression's (docs/validation.md: its rate study) [1/s].
+inline constexpr double strength_rate_factor = 10.0;
+/// They run until the stress fell below this fraction of its peak, or to this strain of the stretched axis.
+inline constexpr double strength_stress_fraction = 0.5, strength_max_strain = 0.3;
+/// The peak is sought from this strain on (the snapshot, released from rest, rings in its first 1e-3).
+inline constexpr double strength_min_strain = 0.01;
 /// Total push force of the sound-speed measurement: PD08's weak force 5e-8 N (at silica 0.6 um) scaled with the
 /// pull-off force Fc of the material and radius (contact::pair_properties) [N].
 double campaign_sound_force(const Material& m, double r0);
@@ -80,8 +93,19 @@ struct ProbeRecord {
   double bulk_modulus = 0, bulk_modulus_sigma = 0;  ///< unloading K and its regression 1-sigma [Pa]
   double tensile_strength = 0, tensile_strain = 0;  ///< max -P over the expansion [Pa], strain there [1]
   double coordination = 0;
-  double sound_speed = 0;                     ///< far-end mean speed of the wave experiment on the snapshot [m/s]
-  int sound_responded = 0;                    ///< grains that responded
+  /// The pulse speed of the snapshot (experiments::measure_pulse: paired zero-push control, time of flight over
+  /// depth bins) [m/s]; 0 = not measured (campaign revision >= 5; before: the far-end mean speed, no control).
+  double sound_speed = 0;
+  int sound_responded = 0;                    ///< grains the pushed signal reached
+  double sound_speed_sigma = 0;               ///< the time-of-flight fit's 1-sigma [m/s]
+  double sound_far_mean = 0;                  ///< the old far-end mean speed of the same pushed signal, for the record [m/s]
+  /// Uniaxial tension of the snapshot past its peak (experiments::strength, Tatsuuma et al. 2019): peak tensile
+  /// stress [Pa], strain there [1], 1 when the stress fell below half its peak (else a lower bound), -1 not run.
+  double tensile_uniaxial = 0, tensile_uniaxial_strain = 0;
+  int tensile_peak_passed = -1;
+  /// Pure shear of the snapshot: peak of (sigma_xx - sigma_zz)/2 [Pa], strain there, passed as above.
+  double shear_peak = 0, shear_peak_strain = 0;
+  int shear_peak_passed = -1;
 };
 
 /// One finished compression (as saved in the work dir).
