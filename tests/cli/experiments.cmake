@@ -92,6 +92,16 @@ add_test(NAME cli.experiments.tensile_json
                  --sample-steps 1 --smoothing-strain 0 -o ${_exp_dir}/sc_tensile.csv --json)
 set_tests_properties(cli.experiments.tensile_json PROPERTIES LABELS unit FIXTURES_REQUIRED exp_sc
   PASS_REGULAR_EXPRESSION "\"bulk_modulus_Pa\": 1[12][0-9][0-9][0-9][0-9][0-9][0-9][0-9][.0-9]*,.*\"tensile_strength_Pa\": 4[89][0-9][0-9][0-9][.0-9]*,.*\"stop_reason\": \"linear strain reached --probe-strain\"")
+# The +/- moduli probes of the sc lattice (K = k_n/(3 d0) ~ 1.22e8 Pa, linear: converged) and the pulse speed's
+# zero-push control (no push: no grain reached, no speed).
+add_test(NAME cli.experiments.tensile_moduli_json
+         COMMAND ${_dc} tensile ${_exp_dir}/sc.h5 --mode moduli --amplitude 2e-5 --strain-rate 2e4 --json)
+set_tests_properties(cli.experiments.tensile_moduli_json PROPERTIES LABELS unit FIXTURES_REQUIRED exp_sc
+  PASS_REGULAR_EXPRESSION "\"bulk_modulus_Pa\": 1[12][0-9][0-9][0-9][0-9][0-9][0-9][0-9][.0-9]*,.*\"converged\": true")
+add_test(NAME cli.experiments.wave_control_zero_push
+         COMMAND ${_dc} wave ${_exp_dir}/sc.h5 --control --force 0N --duration 1e-8s --json)
+set_tests_properties(cli.experiments.wave_control_zero_push PROPERTIES LABELS unit FIXTURES_REQUIRED exp_sc
+  PASS_REGULAR_EXPRESSION "\"responded_grains\": 0,.*\"paired_control\": true,.*\"pulse_measured\": false")
 add_test(NAME cli.experiments.tensile_not_periodic COMMAND ${_dc} tensile ${_exp_dir}/cake.h5)
 set_tests_properties(cli.experiments.tensile_not_periodic PROPERTIES LABELS unit FIXTURES_REQUIRED exp_cake
   PASS_REGULAR_EXPRESSION "invalid snapshot = not periodic; allowed: periodic in x, y and z")
