@@ -45,7 +45,7 @@ void check_material(const std::string& material, double r0) {
     const double bound = tables::chain_sound_speed_bound(m, r0, snap.filling_factor);
     MESSAGE(material << " phi " << snap.filling_factor << ": pulse speed " << p.speed << " +- " << p.speed_sigma
                      << " m/s (" << p.bins_arrived - p.outliers << " bins, " << p.outliers << " outliers), chain bound " << bound
-                     << " m/s, old far-end speed " << p.wave.far_mean_speed);
+                     << " m/s, far-end mean of the pushed signal " << p.wave.far_mean_speed);
     REQUIRE(p.measured);
     CHECK(p.speed <= bound);
     CHECK(p.speed <= 1.3 * tables::chain_sound_speed_bound(m, r0, 0.3));
