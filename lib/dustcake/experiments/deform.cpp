@@ -20,6 +20,7 @@ void DeformPlan::validate() const {
   if (control_axis < -1 || control_axis > 2) throw InputError("control axis", std::to_string(control_axis), "-1, 0, 1, 2");
   require_in_range("--max-strain", max_strain, 0.0, 1.0, "", false, true);
   require_in_range("--stress-fraction", stress_fraction, 0.0, 1.0, "", true, false);
+  require_in_range("--min-strain", min_strain, 0.0, max_strain, "", true, false);
 }
 
 Eigen::Vector3d DeformPlan::direction() const { return edge_speed / edge_speed.cwiseAbs().maxCoeff(); }
@@ -31,9 +32,10 @@ double tensile_response(const DeformPlan& plan, const IsotropicSample& x) {
 
 std::string DeformStopRule::after(const IsotropicSample& x, double control, long contacts) {
   const double resp = tensile_response(m_plan, x);
-  m_peak = std::max(m_peak, resp);
+  if (std::abs(control) >= m_plan.min_strain) m_peak = std::max(m_peak, resp);
   if (std::abs(control) >= m_plan.max_strain) return m_plan.strain_reason;
-  if (m_plan.stress_fraction > 0 && m_peak > 0 && resp < m_plan.stress_fraction * m_peak)
+  if (m_plan.stress_fraction > 0 && m_peak > 0 && std::abs(control) >= m_plan.min_strain &&
+      resp < m_plan.stress_fraction * m_peak)
     return "stress fell below --stress-fraction of its peak";
   if (contacts == 0) return "no contacts left";  // contacts < 0: unknown to the engine, not applied
   return "";
@@ -125,6 +127,7 @@ DeformPlan strength_plan(const StrengthSetup& s, double L0, double dt) {
   p.dt_fraction = s.dt_fraction;
   p.max_strain = s.max_strain;
   p.stress_fraction = s.stress_fraction;
+  p.min_strain = s.min_strain;
   p.strain_reason = "strain reached --max-strain";
   switch (s.mode) {
     case DeformMode::isotropic:
@@ -153,12 +156,14 @@ StrengthResult finish_strength(const StrengthSetup& s, const DeformPlan& plan, D
   r.mode = s.mode;
   r.axis = s.axis;
   std::vector<double> xs, ys;
-  std::size_t kpeak = 0;
+  constexpr std::size_t npos = static_cast<std::size_t>(-1);
+  std::size_t kpeak = npos;
   for (std::size_t k = 0; k < rec.samples.size(); ++k) {
     const auto& x = rec.samples[k];
     const double e = plan.control_axis < 0 ? x.strain : x.axis_strain[plan.control_axis];
     const double S = tensile_response(plan, x);
-    if (k == 0 || S > r.peak_stress) {
+    const bool eligible = std::abs(e) >= plan.min_strain;
+    if (eligible && (kpeak == npos || S > r.peak_stress)) {
       r.peak_stress = S;
       r.peak_strain = e;
       kpeak = k;
@@ -168,7 +173,7 @@ StrengthResult finish_strength(const StrengthSetup& s, const DeformPlan& plan, D
       ys.push_back(S);
     }
   }
-  r.peak_passed = !rec.samples.empty() && kpeak + 1 < rec.samples.size();
+  r.peak_passed = kpeak != npos && kpeak + 1 < rec.samples.size();
   if (xs.size() >= 2) r.modulus = fit_line(xs, ys).slope;
   r.plan = plan;
   r.record = std::move(rec);
@@ -180,6 +185,105 @@ StrengthResult strength(Engine& engine, const aggregate::Aggregate& snap, const 
   const double dt = engine_timestep(snap, s.model, s.dt_fraction);
   const DeformPlan plan = strength_plan(s, (snap.box_hi - snap.box_lo).mean(), dt);
   return finish_strength(s, plan, engine.deform(snap, plan, run));
+}
+
+// ----------------------------------------------------------------------------------- elastic moduli
+ModulusSetup::ModulusSetup() { nbody::apply_preset("default", model); }
+
+DeformPlan modulus_plan(const ModulusSetup& s, DeformMode mode, double sign, double amplitude, double rate, double L0,
+                        double dt) {
+  require_in_range("--amplitude", amplitude, 0.0, 0.05, "", false, true);
+  require_in_range("--strain-rate", rate, 0.0, 1e9, "1/s");
+  if (s.samples < 2) throw InputError("modulus samples", std::to_string(s.samples), ">= 2");
+  if (s.axis < 0 || s.axis > 2) throw InputError("--axis", std::to_string(s.axis), "0, 1 or 2 (x, y, z)");
+  DeformPlan p;
+  p.model = s.model;
+  p.dt_fraction = s.dt_fraction;
+  p.max_strain = amplitude;
+  p.strain_reason = "probe amplitude reached";
+  const double v = sign * rate * L0;
+  switch (mode) {
+    case DeformMode::isotropic:
+      p.edge_speed = Eigen::Vector3d::Constant(v);
+      p.control_axis = -1;
+      break;
+    case DeformMode::uniaxial:
+      p.edge_speed[s.axis] = v;
+      p.control_axis = s.axis;
+      break;
+    case DeformMode::pure_shear:
+      p.edge_speed[s.axis] = v;
+      p.edge_speed[(s.axis + 1) % 3] = -v;
+      p.control_axis = s.axis;
+      break;
+  }
+  const double steps = amplitude / (rate * dt);
+  p.sample_steps = std::max(1L, static_cast<long>(std::floor(steps / static_cast<double>(s.samples))));
+  p.validate();
+  return p;
+}
+
+ModulusPair finish_modulus_pair(DeformMode mode, const DeformPlan& plan, DeformRecord plus, DeformRecord minus) {
+  ModulusPair r;
+  const std::size_t n = std::min(plus.samples.size(), minus.samples.size());
+  if (n < 2) throw DomainError("modulus probe: fewer than 2 samples in a +/- pair");
+  // Both runs' response with the plus plan's weights (the same stress combination), sample by sample (the same
+  // steps per sample, so the samples are at the same times).
+  std::vector<double> xs, ys;
+  auto strain = [&](const IsotropicSample& x) {
+    if (mode == DeformMode::isotropic) return 3.0 * std::log1p(x.strain);
+    return x.axis_strain[plan.control_axis];
+  };
+  double first = 0;  // the symmetric part of the first sample: the drift is its change over the probe
+  for (std::size_t k = 0; k < n; ++k) {
+    const double Sp = tensile_response(plan, plus.samples[k]), Sm = tensile_response(plan, minus.samples[k]);
+    xs.push_back(0.5 * (strain(plus.samples[k]) - strain(minus.samples[k])));
+    ys.push_back(0.5 * (Sp - Sm));
+    if (k == 0) first = 0.5 * (Sp + Sm);
+    if (k + 1 == n) {
+      r.response = 0.5 * (Sp - Sm);
+      r.drift = 0.5 * (Sp + Sm) - first;
+    }
+  }
+  const LineFit f = fit_line(xs, ys);
+  const double scale = mode == DeformMode::pure_shear ? 0.5 : 1.0;
+  r.modulus = scale * f.slope;
+  r.sigma = scale * f.slope_sigma;
+  r.plus = std::move(plus);
+  r.minus = std::move(minus);
+  return r;
+}
+
+ModulusResult moduli(Engine& engine, const aggregate::Aggregate& snap, const ModulusSetup& s, const std::string& run) {
+  require_periodic_snapshot(snap);
+  const double dt = engine_timestep(snap, s.model, s.dt_fraction);
+  const double L0 = (snap.box_hi - snap.box_lo).mean();
+  ModulusResult r;
+  r.amplitude = s.amplitude;
+  r.strain_rate = s.strain_rate;
+  r.duration = s.amplitude / s.strain_rate;
+  auto pair = [&](DeformMode mode, double amp, double rate, const std::string& tag) {
+    const DeformPlan pp = modulus_plan(s, mode, +1.0, amp, rate, L0, dt);
+    const DeformPlan pm = modulus_plan(s, mode, -1.0, amp, rate, L0, dt);
+    DeformRecord a = engine.deform(snap, pp, run + tag + "p");
+    DeformRecord b = engine.deform(snap, pm, run + tag + "m");
+    r.steps += a.steps + b.steps;
+    r.filling_factor = a.filling_factor;
+    r.pressure = a.pressure;
+    return finish_modulus_pair(mode, pp, std::move(a), std::move(b));
+  };
+  r.bulk = pair(DeformMode::isotropic, s.amplitude, s.strain_rate, "-bulk");
+  r.shear = pair(DeformMode::pure_shear, s.amplitude, s.strain_rate, "-shear");
+  if (s.uniaxial) r.uniaxial = pair(DeformMode::uniaxial, s.amplitude, s.strain_rate, "-uniaxial");
+  if (s.convergence) {
+    r.bulk_half = pair(DeformMode::isotropic, 0.5 * s.amplitude, 0.5 * s.strain_rate, "-bulk-half");
+    r.shear_half = pair(DeformMode::pure_shear, 0.5 * s.amplitude, 0.5 * s.strain_rate, "-shear-half");
+    auto change = [](double half, double full) { return full != 0 ? std::abs(half / full - 1.0) : 1e300; };
+    r.bulk_change = change(r.bulk_half.modulus, r.bulk.modulus);
+    r.shear_change = change(r.shear_half.modulus, r.shear.modulus);
+    r.converged = r.bulk_change < 0.1 && r.shear_change < 0.1;
+  }
+  return r;
 }
 
 double engine_timestep(const aggregate::Aggregate& agg, const nbody::ModelConfig& model, double dt_fraction,

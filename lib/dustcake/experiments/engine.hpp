@@ -40,6 +40,7 @@ struct EngineFeatures {
   bool energy_balance = true;     ///< energy bookkeeping (collide energy_balance_error, the vibrate balance)
   bool resolved_events = true;    ///< contact formation and rupture resolved inside the step (else at the steps)
   bool two_grain_drive = true;    ///< drive(): two grains along prescribed paths (the checks of `validate`)
+  bool paired_control = true;     ///< a push stepped in lockstep with its zero-push copy (WaveSetup::paired_control)
 };
 
 /// What an engine runs for a requested contact model.
