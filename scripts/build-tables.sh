@@ -68,5 +68,14 @@ for m in "${materials[@]}"; do
     "$D" table show "$out/table.h5" --no-plot | sed "s#$outdir/##"
     echo '```'
   } > "$out/RECIPE.md"
-  echo "wrote $out/" >&2
+  # A short summary (files written, headline values, warnings); the full one is `dustcake table show`.
+  nwarn=$(sed -n '/"warnings": \[/,/\]/p' "$out/build.json" | grep -c '^ *"' || true)
+  secs=$(grep -o '"wall_seconds": [0-9.e+]*' "$out/build.json" | tail -1 | sed 's/.*: //')
+  echo "== $m ($quality quality): table built in ${secs:-?} s"
+  echo "  files: $(cd "$out" && ls -1 | grep -v '\.svg$' | tr '\n' ' ')+ $(ls -1 "$out" | grep -c '\.svg$') plots (*.svg)"
+  for q in compressive_strength tensile_strength sound_speed; do
+    line=$("$D" table eval "$out/table.h5" -q "$q" --phi 0.3 2>/dev/null | head -1) && echo "  $line"
+  done
+  [ -f "$out/miluphcuda.cfg" ] && echo "  miluphcuda snippet: $out/miluphcuda.cfg" || echo "  miluphcuda snippet: not written (see RECIPE.md)"
+  echo "  warnings: ${nwarn:-0} (listed above and in $out/build.json); details: $D table show $out/table.h5"
 done

@@ -44,8 +44,9 @@ dustcake_table_test(eval_unknown_quantity FAIL CMD ${_cli} table eval ${_tdir}/d
 dustcake_table_test(eval_bad_phi FAIL CMD ${_cli} table eval ${_tdir}/demo.h5 -q compressive_strength --phi -0.2 MATCH "phi")
 dustcake_table_test(show CMD ${_cli} table show ${_tdir}/demo.h5 --plot ${_tdir}/demo_plot.svg
                     MATCH "fit sirono_geretshauser" FILE ${_tdir}/demo_plot.svg)
-dustcake_table_test(show_default_plot CMD ${_cli} table show ${_tdir}/demo.csv --quantity bulk_modulus
-                    FILE ${_tdir}/demo.bulk_modulus.svg)
+dustcake_table_test(show_quantity_plot CMD ${_cli} table show ${_tdir}/demo.csv --quantity bulk_modulus
+                    --plot ${_tdir}/demo.bulk_modulus.svg FILE ${_tdir}/demo.bulk_modulus.svg)
+# (without --plot, `table show` writes no file: cli.usage.show.no_file)
 dustcake_table_test(miluphcuda CMD ${_cli} table miluphcuda ${_tdir}/demo.h5 --sml 1mm -o ${_tdir}/demo.cfg
                     FILE ${_tdir}/demo.cfg)
 dustcake_table_test(consumer_h5 CMD $<TARGET_FILE:dustcake_example_consumer> ${_tdir}/demo.h5 MATCH "ok")

@@ -85,6 +85,13 @@ TEST_CASE("TOML errors: unknown keys, missing keys, missing units, out of range"
                                           "poisson_ratio = 0.7\ndensity = \"2650 kg/m^3\"\nxi_crit = \"2 nm\"\n"),
                        doctest::Contains("poisson_ratio"), InputError);
   CHECK_THROWS_AS(material_from_toml("this is not toml"), IoError);
+  // A text key that is not a string is named with the value as written (never read as "").
+  const std::string rest = "youngs_modulus = \"54 GPa\"\npoisson_ratio = 0.17\ndensity = \"2650 kg/m^3\"\n"
+                           "xi_crit = \"2 nm\"\nsurface_energy = \"25 mJ/m^2\"\n";
+  CHECK_THROWS_WITH_AS(material_from_toml("name = 5\n" + rest), doctest::Contains("name = 5; allowed: a string"),
+                       InputError);
+  CHECK_THROWS_WITH_AS(material_from_toml("name = \"x\"\ndescription = true\n" + rest),
+                       doctest::Contains("description = true"), InputError);
 }
 
 TEST_CASE("materials load from a .toml path") {

@@ -1,5 +1,8 @@
 #pragma once
 // Small helpers shared by the subcommands: quantity options with units, output to stdout or a file.
+#include <CLI/CLI.hpp>
+#include <cerrno>
+#include <cstdlib>
 #include <iostream>
 #include <string>
 
@@ -38,6 +41,21 @@ inline std::pair<double, double> quantity_range(const std::string& text, units::
     lo += hi.substr(k);
   }
   return {q(lo), q(hi)};
+}
+
+/// A validator for unsigned 64-bit options (seeds): digits only, at most 2^64 - 1. (CLI11 alone wraps "-1"
+/// around and saturates "18446744073709551616" to 2^64 - 1.)
+inline CLI::Validator fits_uint64() {
+  return CLI::Validator(
+      [](std::string& v) -> std::string {
+        if (v.empty() || v.find_first_not_of("0123456789") != std::string::npos)
+          return "must be an integer 0 .. 18446744073709551615 (2^64 - 1), got " + v;
+        errno = 0;
+        (void)std::strtoull(v.c_str(), nullptr, 10);
+        if (errno == ERANGE) return "must be at most 18446744073709551615 (2^64 - 1), got " + v;
+        return "";
+      },
+      "INTEGER 0 .. 2^64-1");
 }
 
 }  // namespace dustcake::cli

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "cli_util.hpp"
+#include "cli_paths.hpp"
 #include "commands.hpp"
 #include "dustcake/aggregate/builders.hpp"
 #include "dustcake/aggregate/io.hpp"
@@ -35,6 +36,7 @@ struct BuildCli {
   bool periodic = false;
   std::string cut;
   double filling_factor = 0;
+  CLI::Option* filling_factor_opt = nullptr;
   int candidates = 64;
   std::string output, xyz;
   bool json = false, quiet = false;
@@ -181,6 +183,13 @@ bool ends_with(const std::string& s, const std::string& e) {
 }
 
 void run_build(const BuildCli& c) {
+  Files f;
+  if (ends_with(c.material, ".toml")) f.in("--material", c.material);
+  f.out("--output", c.output).out("--xyz", c.xyz).check();
+  if (c.filling_factor_opt && c.filling_factor_opt->count() > 0) {
+    if (c.cut.empty()) throw InputError("--filling-factor", format_number(c.filling_factor), "only with --cut");
+    require_in_range("--filling-factor", c.filling_factor, 0.0, 0.74, "", false, true);
+  }
   // Checked before building, so that a long build never ends in an unreadable file name.
   if (!ends_with(c.output, ".h5") && !ends_with(c.output, ".hdf5")) throw InputError("--output", c.output, "a .h5 or .hdf5 file");
   if (!c.xyz.empty() && !ends_with(c.xyz, ".xyz") && !ends_with(c.xyz, ".extxyz"))
@@ -216,7 +225,7 @@ void run_build(const BuildCli& c) {
     j["file"] = c.output;
     if (!c.xyz.empty()) j["xyz"] = c.xyz;
     j["kind"] = std::string(aggregate::to_string(o.kind));
-    j["seed"] = static_cast<double>(c.seed);
+    j["seed"] = static_cast<std::uint64_t>(c.seed);
     Json prov = Json::object();
     for (const auto& [k, v] : a.provenance) prov[k] = v;
     j["provenance"] = prov;
@@ -269,6 +278,11 @@ const char* palette(std::size_t k) {
 }
 
 void run_plot(const PlotCli& c) {
+  {
+    Files f;
+    for (const auto& x : c.files) f.in("FILES", x);
+    f.out("--output", c.output).check();
+  }
   io::PlotSpec spec;
   std::size_t file_no = 0;
   if (c.what == "fractal") {
@@ -389,13 +403,13 @@ void setup_aggregate(CLI::App& app) {
       ->check(non_negative);
   build->add_option("--radius,-r", b->radius, "Monomer radius with unit")->capture_default_str();
   build->add_option("--material,-m", b->material, "Built-in material or .toml file")->capture_default_str();
-  build->add_option("--seed,-s", b->seed, "Random seed (0 .. 2^64 - 1)")->capture_default_str()->check(non_negative);
+  build->add_option("--seed,-s", b->seed, "Random seed (0 .. 2^64 - 1)")->capture_default_str()->check(fits_uint64());
   build->add_option("--impact", b->impact, "PCA impact-parameter distribution: linear (b = b_max U) or area (b = b_max sqrt U)")
       ->capture_default_str();
   build->add_option("--width", b->width, "RBD substrate edge with unit (default 30 r0, or the cut + 4 r0)");
   build->add_flag("--periodic", b->periodic, "Periodic lateral boundaries (RBD) or a periodic lattice");
   build->add_option("--cut", b->cut, "Cut to cylinder:D:H[:cx:cy:cz] (axis z) or box:X:Y:Z[:cx:cy:cz]");
-  build->add_option("--filling-factor", b->filling_factor,
+  b->filling_factor_opt = build->add_option("--filling-factor", b->filling_factor,
                     "With --cut: choose among --candidates seeded cut centres the one closest to this filling factor");
   build->add_option("--candidates", b->candidates, "Cut centres tried with --filling-factor")->capture_default_str();
   build->add_option("--output,-o", b->output, "Output HDF5 file (.h5)")->required();

@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "cli_util.hpp"
+#include "cli_paths.hpp"
 #include "commands.hpp"
 #include "dustcake/contact/report.hpp"
 
@@ -27,6 +28,7 @@ struct AnalyticOptions {
 };
 
 void run_analytic(const AnalyticOptions& o) {
+  Files().out("--plot", o.plot).check();
   contact::AnalyticRequest req;
   req.material = find_material(o.material);
   req.radius = o.radius.empty() ? req.material.default_radius : quantity(o.radius, units::dim::length, "--radius");

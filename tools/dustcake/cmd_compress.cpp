@@ -1,15 +1,18 @@
 // `dustcake compress`: the PD08 compression of a cake between two walls, or the isotropic compression in a
 // shrinking periodic box (docs/experiments.md). Library: experiments/compress.hpp, experiments/isotropic.hpp.
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
 #include <optional>
 #include <sstream>
 
+#include "cli_paths.hpp"
 #include "cli_util.hpp"
 #include "commands.hpp"
 #include "dustcake/aggregate/io.hpp"
+#include "dustcake/aggregate/view.hpp"
 #include "dustcake/core/json.hpp"
 #include "dustcake/experiments/compress.hpp"
 #include "dustcake/experiments/isotropic.hpp"
@@ -37,8 +40,11 @@ struct CompressCli {
   std::vector<double> snapshots, probe_phi;
   std::string snapshot_prefix, log;
   std::string probe_speed, probe_strain = "0.08", modulus_strain = "2e-3", smoothing_strain = "2e-3";
+  std::string trajectory;  ///< viewer frames: .xyz/.extxyz (OVITO) or .pvd (ParaView)
   ModelOptions model;
   EngineOptions engine;
+  CLI::App* cmd = nullptr;
+  bool given(const std::string& name) const { return cmd && cmd->get_option(name)->count() > 0; }
 };
 
 std::string fixed3(double v) {
@@ -117,12 +123,19 @@ void run_periodic(CompressCli& o, experiments::Engine& engine, const experiments
     log->flush();
   };
   const std::string snap_prefix = o.snapshot_prefix.empty() ? o.output + ".phi" : o.snapshot_prefix;
+  std::unique_ptr<aggregate::Trajectory> traj;
+  if (!o.trajectory.empty()) {
+    traj = std::make_unique<aggregate::Trajectory>(o.trajectory);
+    if (!resume) traj->add(agg);
+  }
   hooks.on_snapshot = [&](const experiments::IsotropicSnapshot& x) {
     const std::string name = snap_prefix + fixed3(x.filling_factor) + ".h5";
     aggregate::write_hdf5(x.cake, name);
+    if (traj) traj->add(x.cake);
     if (!o.quiet && !o.json) std::cerr << "snapshot phi = " << x.filling_factor << " -> " << name << "\n";
   };
   const auto run = engine.compress_box(agg, s, run_control(o, resume), hooks, "");
+  if (traj) traj->finish();
   const auto& r = run.result;
   const double speed = run.setup.edge_speed;
   io::write_file_atomic(o.output, experiments::isotropic_csv(r, speed));
@@ -186,15 +199,22 @@ void run_walls(CompressCli& o, experiments::Engine& engine, const experiments::C
   std::vector<std::string> not_mapped;
   if (!resume) not_mapped = prepare(o, engine, wall_setup(o), s, cake);
   std::function<void(const experiments::CompressSnapshot&)> on_snapshot;
+  std::unique_ptr<aggregate::Trajectory> traj;
+  if (!o.trajectory.empty()) {
+    traj = std::make_unique<aggregate::Trajectory>(o.trajectory);
+    if (!resume) traj->add(cake);
+  }
   if (!o.snapshots.empty() || !o.snapshot_prefix.empty()) {
     const std::string prefix = o.snapshot_prefix.empty() ? o.output + ".phi" : o.snapshot_prefix;
-    on_snapshot = [prefix, &o](const experiments::CompressSnapshot& x) {
+    on_snapshot = [prefix, &o, &traj](const experiments::CompressSnapshot& x) {
       const std::string name = prefix + fixed3(x.filling_factor) + ".h5";
       aggregate::write_hdf5(x.cake, name);
+      if (traj) traj->add(x.cake);
       if (!o.quiet && !o.json) std::cerr << "snapshot phi = " << x.filling_factor << " -> " << name << "\n";
     };
   }
   const auto r = engine.compress_walls(cake, s, run_control(o, resume), on_snapshot, "");
+  if (traj) traj->finish();
   io::write_file_atomic(o.output, experiments::wall_csv(r));
   if (!o.h5.empty()) experiments::write_compress_hdf5(r.info, r.samples, o.h5, process_command_line());
   if (!o.plot.empty()) experiments::plot_walls(r, o.plot);
@@ -219,13 +239,56 @@ void run_walls(CompressCli& o, experiments::Engine& engine, const experiments::C
   std::cout << "  " << (r.complete ? "finished: " + r.info.stop_reason : stopped_text(false, "", o.checkpoint)) << "\n";
 }
 
+/// The options that --periodic or the walls ignore, the counts and times of the run control: refused before any
+/// work (docs/cli.md).
+void check_options(const CompressCli& o) {
+  Files f;
+  f.in("AGGREGATE", o.file).in("--resume", o.resume);
+  f.out("--output", o.output).out("--h5", o.h5).out("--plot", o.plot).out("--log", o.log);
+  if (o.checkpoint != o.resume) f.out("--checkpoint", o.checkpoint);  // resuming into the same checkpoint is allowed
+  f.out("--trajectory", o.trajectory).out_dir("--lammps-dir", o.engine.lammps_dir);
+  f.check();
+  if (o.stop_after < 0) throw InputError("--stop-after", std::to_string(o.stop_after), ">= 0 steps (0 = off)");
+  if (o.checkpoint_every < 0)
+    throw InputError("--checkpoint-every", std::to_string(o.checkpoint_every), ">= 0 steps (0 = off)");
+  if (!(o.checkpoint_seconds > 0) || !std::isfinite(o.checkpoint_seconds))
+    throw InputError("--checkpoint-seconds", format_number(o.checkpoint_seconds), "> 0 s and finite");
+  if (!o.trajectory.empty()) {
+    const auto ext = std::filesystem::path(o.trajectory).extension().string();
+    if (ext != ".xyz" && ext != ".extxyz" && ext != ".pvd")
+      throw InputError("--trajectory", o.trajectory, "a .xyz/.extxyz (OVITO) or .pvd (ParaView) path");
+  }
+  if (!o.max_time.empty()) require_positive("--max-time", quantity(o.max_time, units::dim::time, "--max-time"), "s");
+  if (!(o.max_compression > 0 && o.max_compression < 1))
+    throw InputError("--max-compression", format_number(o.max_compression), "0 < fraction < 1");
+  const double phi_max = quantity(o.max_filling_factor, units::dim::dimensionless, "--max-filling-factor");
+  require_in_range("--max-filling-factor", phi_max, 0.0, 0.74, "", false, true);
+}
+
+/// The options of the other mode: refused once the mode is known (--periodic, or the checkpoint's).
+void check_mode(const CompressCli& o, bool periodic) {
+  if (periodic) {
+    // Options of the wall compression that the periodic box has no use for: an error, never silently ignored.
+    for (const char* name : {"--h5", "--walls", "--wall-radius", "--gap", "--inner-radius", "--filter", "--area",
+                             "--pressure", "--start-contacts", "--max-compression", "--sample"})
+      if (o.given(name)) throw InputError(name, "(given)", "only without --periodic (the wall compression)");
+  } else {
+    for (const char* name : {"--max-filling-factor", "--log", "--probe-speed", "--probe-strain", "--smoothing-strain",
+                             "--modulus-strain"})
+      if (o.given(name)) throw InputError(name, "(given)", "only with --periodic");
+  }
+}
+
 void run_compress(CompressCli& o) {
+  check_options(o);
   const auto engine = o.engine.make(o.output, "compress");
   std::optional<experiments::Checkpoint> ck;
   experiments::require_run_control(*engine, run_control(o, nullptr), o.resume);
   if (!o.resume.empty()) ck = experiments::read_checkpoint(o.resume);
   const experiments::Checkpoint* resume = ck ? &*ck : nullptr;
-  if (o.periodic || (ck && experiments::is_periodic_checkpoint(*ck)))
+  const bool periodic = o.periodic || (ck && experiments::is_periodic_checkpoint(*ck));
+  check_mode(o, periodic);
+  if (periodic)
     run_periodic(o, *engine, resume);
   else
     run_walls(o, *engine, resume);
@@ -236,6 +299,7 @@ void run_compress(CompressCli& o) {
 void setup_compress(CLI::App& app) {
   auto o = std::make_shared<CompressCli>();
   auto* cmd = app.add_subcommand("compress", "Compress a cake between two walls (PD08 sec. 4.3.1): phi(P) curve");
+  o->cmd = cmd;
   cmd->add_option("AGGREGATE", o->file, "Cake file (.h5 or .xyz; axis z)");
   cmd->add_option("--output,-o", o->output, "Output CSV of the phi(P) curve")->required();
   cmd->add_option("--h5", o->h5, "Also write the curve and the run's parameters as HDF5");
@@ -278,6 +342,9 @@ void setup_compress(CLI::App& app) {
   cmd->add_option("--sample", o->sample, "Wall travel between samples (default: initial height / 500)");
   cmd->add_option("--max-time", o->max_time, "Stop after this simulated time");
   cmd->add_option("--snapshot", o->snapshots, "Write the cake when phi first reaches each of these values (--periodic: periodic snapshot with its box)")->delimiter(',');
+  cmd->add_option("--trajectory", o->trajectory,
+                  "Viewer frames of the cake (per-grain coordination): the start and every --snapshot; .xyz/.extxyz "
+                  "(extended XYZ, OVITO) or .pvd (ParaView collection of .vtp frames beside it)");
   cmd->add_option("--snapshot-prefix", o->snapshot_prefix, "Snapshot file prefix (default: OUTPUT.phi); files PREFIX<phi>.h5");
   cmd->add_option("--checkpoint", o->checkpoint, "Checkpoint file (HDF5, written atomically)");
   cmd->add_option("--checkpoint-every", o->checkpoint_every, "Checkpoint every N steps (0 = off)")->capture_default_str();

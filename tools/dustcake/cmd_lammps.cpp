@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "cli_util.hpp"
+#include "cli_paths.hpp"
 #include "commands.hpp"
 #include "dustcake/aggregate/io.hpp"
 #include "dustcake/contact/sticking.hpp"
@@ -26,6 +27,7 @@ struct ExportCli {
   std::string output;
   bool two_grains = false;
   int chain = 0;
+  CLI::Option* chain_opt = nullptr;
   std::string block;  // "NXxNYxNZ"
   std::string material = "silica-pd08";
   std::string radius;
@@ -58,6 +60,8 @@ struct RunCli {
 };
 
 aggregate::Aggregate load_aggregate(const ExportCli& o, const lammps::MappingOptions& mo) {
+  if (o.chain_opt && o.chain_opt->count() > 0 && o.chain < 2)
+    throw InputError("--chain", std::to_string(o.chain), ">= 2 grains");
   const int shapes = (o.aggregate.empty() ? 0 : 1) + (o.two_grains ? 1 : 0) + (o.chain > 0 ? 1 : 0) + (o.block.empty() ? 0 : 1);
   if (shapes != 1)
     throw InputError("AGGREGATE", shapes == 0 ? "none" : "several",
@@ -81,6 +85,7 @@ aggregate::Aggregate load_aggregate(const ExportCli& o, const lammps::MappingOpt
 
 void run_export(const ExportCli& o) {
   if (o.output.empty()) throw InputError("-o", "(missing)", "an output directory");
+  Files().in("AGGREGATE", o.aggregate).out_dir("--output", o.output).check();
   const auto exp = lammps::parse_experiment(o.experiment);
   if (exp != lammps::Experiment::collide && exp != lammps::Experiment::compress && exp != lammps::Experiment::wave)
     throw InputError("--experiment", o.experiment,
@@ -269,7 +274,7 @@ void setup_lammps(CLI::App& app) {
   ex->add_option("--experiment,-e", o->experiment, "compress, wave or collide")->required();
   ex->add_option("-o,--output", o->output, "Output directory")->required();
   ex->add_flag("--two-grains", o->two_grains, "Built-in: two equal grains along z (collide)");
-  ex->add_option("--chain", o->chain, "Built-in: a straight chain of N grains along z at 2r - delta0 (wave)");
+  o->chain_opt = ex->add_option("--chain", o->chain, "Built-in: a straight chain of N grains along z at 2r - delta0 (wave)");
   ex->add_option("--block", o->block, "Built-in: a simple-cubic block NXxNYxNZ at 2r - delta0 (compress, scaling)");
   ex->add_option("--material,-m", o->material, "Material of built-in shapes / fallback")->capture_default_str();
   ex->add_option("--radius,-r", o->radius, "Grain radius of built-in shapes (default: the material's), e.g. 0.6um");

@@ -2,11 +2,14 @@
 // ('#' lines are comments, the first other line names the columns). Used to regenerate docs/figures from the
 // CSV files other subcommands write.
 #include <algorithm>
+#include <cmath>
+#include <stdexcept>
 #include <fstream>
 #include <iostream>
 #include <memory>
 #include <sstream>
 
+#include "cli_paths.hpp"
 #include "commands.hpp"
 #include "dustcake/core/error.hpp"
 #include "dustcake/io/atomic_file.hpp"
@@ -35,19 +38,28 @@ std::vector<std::string> split(const std::string& line) {
 }
 
 void run_plot(const PlotOptions& o) {
+  Files().in("FILE", o.file).out("--output", o.out).check();
   std::istringstream in(io::read_file(o.file));
   std::string line;
   std::vector<std::string> header;
   std::vector<std::vector<std::string>> rows;
+  std::size_t line_no = 0;
   while (std::getline(in, line)) {
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty() || line[0] == '#') continue;
     if (header.empty()) {
       header = split(line);
       continue;
     }
     rows.push_back(split(line));
+    // A ragged row (more or fewer cells than the header) is an error, never skipped or misread.
+    if (rows.back().size() != header.size())
+      throw IoError(o.file + ":" + std::to_string(line_no) + ": " + std::to_string(rows.back().size()) +
+                    " cells where the header has " + std::to_string(header.size()));
   }
   if (header.empty()) throw IoError(o.file + ": no header line");
+  if (rows.empty()) throw IoError(o.file + ": no data rows after the header");
   auto col = [&](const std::string& name) -> std::size_t {
     for (std::size_t k = 0; k < header.size(); ++k)
       if (header[k] == name) return k;
@@ -66,7 +78,11 @@ void run_plot(const PlotOptions& o) {
     try {
       std::size_t pos = 0;
       const double v = std::stod(s, &pos);
+      if (pos != s.size()) throw std::invalid_argument(s);
+      if (!std::isfinite(v)) throw IoError(o.file + ": non-finite " + what + " \"" + s + "\"");
       return v;
+    } catch (const IoError&) {
+      throw;
     } catch (const std::exception&) {
       throw IoError(o.file + ": non-numeric " + what + " \"" + s + "\"");
     }
@@ -102,6 +118,16 @@ void run_plot(const PlotOptions& o) {
     }
   }
   if (spec.ylabel.empty() && o.y.size() == 1) spec.ylabel = o.y[0];
+  // A logarithmic axis has no place for zero or negative values: refused, never dropped silently.
+  for (const auto& ser : spec.series)
+    for (std::size_t k = 0; k < ser.x.size(); ++k) {
+      if (o.logx && !(ser.x[k] > 0))
+        throw InputError("--logx", o.x + " = " + format_number(ser.x[k]), "x > 0 on a logarithmic axis (row " +
+                                                                        std::to_string(k + 1) + " of " + ser.label + ")");
+      if (o.logy && !(ser.y[k] > 0))
+        throw InputError("--logy", ser.label + " = " + format_number(ser.y[k]), "y > 0 on a logarithmic axis (row " +
+                                                                              std::to_string(k + 1) + ")");
+    }
   io::write_svg(spec, o.out);
 }
 }  // namespace

@@ -1,11 +1,13 @@
 // `dustcake table check|show|eval|demo|miluphcuda`: validate, summarise, plot and evaluate
 // porous-aggregate-table files (HDF5 or CSV). `table build` is in cmd_table_build.cpp.
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 
+#include "cli_paths.hpp"
 #include "cli_util.hpp"
 #include "table_cli.hpp"
 #include "commands.hpp"
@@ -166,20 +168,22 @@ void setup_table(CLI::App& app) {
   }
   // show
   {
-    auto* c = cmd->add_subcommand("show", "Print a summary of a table and write an SVG plot");
+    auto* c = cmd->add_subcommand("show", "Print a summary of a table (and with --plot, write an SVG plot)");
     auto file = std::make_shared<std::string>(), plot = std::make_shared<std::string>(), qname = std::make_shared<std::string>();
     auto json = std::make_shared<bool>(false), noplot = std::make_shared<bool>(false);
     c->add_option("FILE", *file, "Table file (.h5 or .csv)")->required();
-    c->add_option("--plot", *plot, "SVG path (default: FILE with .<quantity>.svg)");
+    c->add_option("--plot", *plot, "Write an SVG plot of --quantity here (no file is written without it)");
     c->add_option("--quantity", *qname, "Quantity to plot (default: compressive_strength, else the first)");
-    c->add_flag("--no-plot", *noplot, "Do not write the plot");
+    c->add_flag("--no-plot", *noplot, "Do not write the plot (the default; kept for scripts)");
     c->add_flag("--json", *json, "Print JSON");
     c->callback([=] {
+      if (*noplot && !plot->empty()) throw InputError("--no-plot", "(given)", "not with --plot");
+      Files().in("FILE", *file).out("--plot", *plot).check();
+      *noplot = plot->empty();
       const Table t = tables::read_table(*file);
       const tables::Quantity& q = !qname->empty() ? t.at(*qname)
                                   : (t.find("compressive_strength") ? *t.find("compressive_strength") : t.quantities.front());
-      std::string out = *plot;
-      if (out.empty()) out = std::filesystem::path(*file).replace_extension("").string() + "." + q.name + ".svg";
+      const std::string out = *plot;
       if (!*noplot) tables::plot_quantity(t, q, out);
       if (*json) {
         Json o = summary_json(t, *file);
@@ -213,7 +217,12 @@ void setup_table(CLI::App& app) {
       } else {
         phi = units::parse_quantity(*rho_s, units::dim::density, "--rho", true) / t.material.matrix_density;
       }
-      if (!(phi > 0) || !std::isfinite(phi)) throw InputError("--phi", format_number(phi), "> 0 and finite");
+      // A filling factor is a volume fraction: 0 < phi <= 1 (named as the option the user gave).
+      if (!phi_s->empty()) require_in_range("--phi", phi, 0.0, 1.0, "", false, true);
+      else if (!(phi > 0 && phi <= 1))
+        throw InputError("--rho", format_number(phi * t.material.matrix_density) + " kg m-3",
+                         "0 < rho <= rho_s = " + format_number(t.material.matrix_density) + " kg m-3 (the material's " +
+                             "matrix density; phi = rho / rho_s = " + format_number(phi) + ")");
       const auto e = tables::evaluate(t, q, phi);
       if (*json) {
         Json o = Json::object();
@@ -248,8 +257,9 @@ void setup_table(CLI::App& app) {
     auto seed = std::make_shared<std::uint64_t>(12345);
     c->add_option("-o,--output", *out, "HDF5 output")->required();
     c->add_option("--csv", *csv, "Also write CSV here");
-    c->add_option("--seed", *seed, "Seed of the synthetic samples");
+    c->add_option("--seed", *seed, "Seed of the synthetic samples")->check(fits_uint64());
     c->callback([=] {
+      Files().out("--output", *out).out("--csv", *csv).check();
       const Table t = tables::synthetic_demo_table(*seed, "dustcake table demo -o " + *out + (csv->empty() ? "" : " --csv " + *csv));
       tables::write_hdf5(t, *out);
       if (!csv->empty()) tables::write_csv(t, *csv);
@@ -277,15 +287,28 @@ void setup_table(CLI::App& app) {
     c->add_flag("--force", *force_q,
                 "Write even from a degenerate fit or a set whose Sigma drops at phi = 0.125 (WARNING lines in the comment)");
     c->callback([=] {
+      Files().in("FILE", *file).out("--output", *out).check();
+      // The name goes into a libconfig string of the .cfg: letters, digits and _ - . + only (no quote, no
+      // semicolon, no comment character can reach the file).
+      auto check_name = [](const std::string& option, const std::string& n) {
+        const bool ok = !n.empty() && n.size() <= 64 && std::all_of(n.begin(), n.end(), [](char ch) {
+          return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' || ch == '.' || ch == '+';
+        });
+        if (!ok) throw InputError(option, "\"" + n + "\"", "1 to 64 letters, digits and _ - . + (a libconfig string)");
+      };
+      if (!name->empty()) check_name("--name", *name);
+      const double sml_si = sml->empty() ? 0.0 : quantity(*sml, units::dim::length, "--sml");
+      if (!sml->empty()) require_positive("--sml", sml_si, "m");
       const Table t = tables::read_table(*file);
       tables::MiluphcudaTableOptions mo;
       mo.strength_fit = *fit_name;
       mo.k_fit = *kfit;
       mo.force = *force_q;
       mo.cfg.material_name = name->empty() ? t.material.name : *name;
+      if (name->empty()) check_name("the table's material name (choose one with --name)", t.material.name);
       mo.cfg.source = *file;
       mo.cfg.allow_nan_region = *force;
-      if (!sml->empty()) mo.cfg.sml = quantity(*sml, units::dim::length, "--sml");
+      if (!sml->empty()) mo.cfg.sml = sml_si;
       std::string cfg = tables::miluphcuda_from_table(t, mo);
       if (!ic_rho->empty()) {
         const tables::FitRecord* sf = find_fit(t, *fit_name);

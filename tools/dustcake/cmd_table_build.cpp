@@ -5,6 +5,7 @@
 #include <iostream>
 #include <memory>
 
+#include "cli_paths.hpp"
 #include "cli_util.hpp"
 #include "table_cli.hpp"
 #include "commands.hpp"
@@ -31,6 +32,8 @@ struct BuildCli {
   long grains = 0;
   bool resume = false, json = false, quiet = false, miluphcuda_force = false;
   EngineOptions engine;
+  CLI::App* cmd = nullptr;
+  bool given(const std::string& name) const { return cmd && cmd->get_option(name)->count() > 0; }
 };
 
 std::vector<std::string> write_plots(const tables::BuildResult& r, const std::string& prefix) {
@@ -75,26 +78,62 @@ std::vector<std::string> write_plots(const tables::BuildResult& r, const std::st
 
 void run_build(BuildCli& o) {
   if (o.output.empty()) throw InputError("-o", "(missing)", "an output .h5 path");
+  // Every option and every output path is checked here, before any work (the library's 0 = "the preset's" is
+  // never reached by a value the user gave).
+  const std::string work_dir = o.work_dir.empty() ? o.output + ".work" : o.work_dir;
+  Files f;
+  if (o.material.find(".toml") != std::string::npos) f.in("--material", o.material);
+  f.out("--output", o.output).out("--csv", o.csv).out("--miluphcuda", o.miluphcuda).out_dir("--work-dir", work_dir);
+  f.out_dir("--lammps-dir", o.engine.lammps_dir);
+  if (!o.plot_prefix.empty()) f.out("--plot-prefix", o.plot_prefix + "compressive_strength.svg");
+  f.check();
   tables::BuildConfig c;
   c.material = o.material;
-  if (!o.radius.empty()) c.radius = quantity(o.radius, units::dim::length, "--radius");
+  (void)find_material(o.material);  // a bad name or TOML file: refused now
+  if (!o.radius.empty()) {
+    c.radius = quantity(o.radius, units::dim::length, "--radius");
+    require_in_range("--radius", c.radius, 1e-8, 1e-4, "m", true, true);
+  }
   c.quality = tables::parse_quality(o.quality);
-  if (o.seeds < 0 || o.seeds > 1000) throw InputError("--seeds", std::to_string(o.seeds), "1 .. 1000");
+  if (o.given("--seeds") && (o.seeds < 1 || o.seeds > 1000))
+    throw InputError("--seeds", std::to_string(o.seeds), "1 .. 1000 (omit it for the --quality preset's)");
   c.seeds = o.seeds;
-  if (o.grains < 0) throw InputError("--grains", std::to_string(o.grains), "50 .. 1e7");
+  if (o.given("--grains") && (o.grains < 50 || o.grains > 10000000))
+    throw InputError("--grains", std::to_string(o.grains), "50 .. 1e7 (omit it for the --quality preset's)");
   c.grains = static_cast<std::size_t>(o.grains);
+  if (o.threads < 1 || o.threads > 256) throw InputError("--threads", std::to_string(o.threads), "1 .. 256");
   c.threads = o.threads;
-  c.work_dir = o.work_dir.empty() ? o.output + ".work" : o.work_dir;
+  if (o.stop_after < 0) throw InputError("--stop-after-runs", std::to_string(o.stop_after), ">= 0 (0 = off)");
+  c.work_dir = work_dir;
   c.require_resume = o.resume;
   c.stop_after_runs = o.stop_after;
-  if (!o.strain_rate.empty()) c.strain_rate = quantity(o.strain_rate, units::Dimension{0, 0, -1}, "--strain-rate");
-  if (!o.max_phi.empty()) c.max_filling_factor = quantity(o.max_phi, units::dim::dimensionless, "--max-filling-factor");
-  if (!o.max_pressure.empty()) c.max_pressure = quantity(o.max_pressure, units::dim::pressure, "--max-pressure");
+  if (!o.strain_rate.empty()) {
+    c.strain_rate = quantity(o.strain_rate, units::Dimension{0, 0, -1}, "--strain-rate");
+    require_in_range("--strain-rate", c.strain_rate, 0.0, 1e12, "/s");
+  }
+  if (!o.max_phi.empty()) {
+    c.max_filling_factor = quantity(o.max_phi, units::dim::dimensionless, "--max-filling-factor");
+    require_in_range("--max-filling-factor", c.max_filling_factor, 0.2, 0.74, "", true, true);
+  }
+  if (!o.max_pressure.empty()) {
+    c.max_pressure = quantity(o.max_pressure, units::dim::pressure, "--max-pressure");
+    require_in_range("--max-pressure", c.max_pressure, 1.0, 1e12, "Pa", true, true);
+  }
   c.initial = o.initial;
   c.command_line = process_command_line();
-  c.progress = !o.quiet && !o.json;
+  c.progress = !o.quiet;  // drawn on stderr whenever it is a terminal (experiments::Progress), also with --json
   const auto engine = o.engine.make("", "");  // LAMMPS: each run in a fresh temporary directory (or --lammps-dir/seedN)
-  const auto r = tables::build_table(c, *engine);
+  tables::BuildResult r;
+  try {
+    r = tables::build_table(c, *engine);
+  } catch (const InputError& e) {
+    // The campaign's expansion probes run at the compression's edge speed: a probe that is too fast for its
+    // modulus window is the user's --strain-rate (the probe speed is no option of table build).
+    if (e.parameter() != "--probe-speed") throw;
+    throw InputError("--strain-rate", o.strain_rate.empty() ? "(the default)" : o.strain_rate,
+                     "a slower compression: the expansion probes run at the compression's edge speed, which is " +
+                         e.value() + " here; allowed " + e.allowed());
+  }
   if (!r.complete) {
     std::cerr << "table build: stopped after " << o.stop_after << " new run(s) (--stop-after-runs); " << r.runs.size()
               << " of " << r.seeds << " runs are finished in " << c.work_dir << "; run the same command again (--resume) to finish\n";
@@ -141,7 +180,7 @@ void run_build(BuildCli& o) {
     Json runs = Json::array();
     for (const auto& x : r.runs) {
       Json rj = Json::object();
-      rj["seed"] = static_cast<long>(x.seed);
+      rj["seed"] = static_cast<std::uint64_t>(x.seed);
       rj["grains"] = static_cast<long>(x.grains);
       rj["steps"] = x.steps;
       rj["dt_s"] = x.dt;
@@ -205,6 +244,7 @@ void run_build(BuildCli& o) {
 void setup_table_build(CLI::App& table) {
   auto o = std::make_shared<BuildCli>();
   auto* c = table.add_subcommand("build", "Run the compression campaign (N-body, periodic box) and write the material table");
+  o->cmd = c;
   c->add_option("--material", o->material, "Built-in material or .toml path (default silica-pd08)");
   c->add_option("--radius", o->radius, "Monomer radius with unit (default: the material's, e.g. 0.6um)");
   c->add_option("--quality", o->quality, "quick (2 seeds x 250 grains), standard (5 x 400, default), high (8 x 1e4)");

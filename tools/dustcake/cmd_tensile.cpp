@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "cli_util.hpp"
+#include "cli_paths.hpp"
 #include "commands.hpp"
 #include "dustcake/aggregate/io.hpp"
 #include "dustcake/core/error.hpp"
@@ -39,6 +40,7 @@ int parse_axis(const std::string& a) {
 }
 
 void run_tensile(TensileCli& o) {
+  Files().in("SNAPSHOT", o.file).out("--output", o.output).out_dir("--lammps-dir", o.engine.lammps_dir).check();
   const auto mode = experiments::parse_deform_mode(o.mode);
   if (o.sample_steps < 0) throw InputError("--sample-steps", std::to_string(o.sample_steps), ">= 0 (0 = automatic)");
   const double speed = quantity(o.speed, units::dim::velocity, "--speed");

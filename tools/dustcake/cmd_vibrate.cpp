@@ -7,6 +7,7 @@
 #include <tuple>
 
 #include "cli_util.hpp"
+#include "cli_paths.hpp"
 #include "commands.hpp"
 #include "dustcake/core/json.hpp"
 #include "dustcake/experiments/report.hpp"
@@ -30,6 +31,7 @@ struct VibrateOptions {
 };
 
 void run_vibrate(VibrateOptions& o) {
+  Files().out("--output", o.csv).out("--svg", o.svg).out_dir("--lammps-dir", o.engine.lammps_dir).check();
   experiments::VibrateSetup s;
   std::tie(s.material, s.radius) = o.grain.resolve();
   s.amplitude = o.amplitude;

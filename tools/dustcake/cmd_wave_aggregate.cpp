@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "cli_util.hpp"
+#include "cli_paths.hpp"
 #include "commands.hpp"
 #include "dustcake/aggregate/io.hpp"
 #include "dustcake/aggregate/stats.hpp"
@@ -50,6 +51,12 @@ double cake_filling_factor(const aggregate::Aggregate& a) {
 }
 
 void run_wave_aggregate(WaveAggOptions& o) {
+  {
+    Files f;
+    for (const auto& x : o.files) f.in("AGGREGATE", x);
+    f.out("--csv", o.csv).out("--plot", o.plot).out("--plot-speeds", o.plot_speeds);
+    f.out_dir("--lammps-dir", o.engine.lammps_dir).check();
+  }
   experiments::WaveSetup s;
   s.direction = parse_direction(o.direction);
   if (!o.push_depth.empty()) s.push_depth = quantity(o.push_depth, units::dim::length, "--push-depth");

@@ -4,7 +4,9 @@
 // the one place of the CLI that names an engine: make() turns the options into an experiments::Engine once, and
 // the commands run the same code path on whichever it is (docs/lammps.md, docs/ARCHITECTURE.md "Engines").
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <memory>
+#include <system_error>
 #include <string>
 #include <vector>
 
@@ -24,6 +26,16 @@ struct EngineOptions {
   CLI::Option* ranks_opt = nullptr;
   CLI::Option* dir_opt = nullptr;
   std::string dir;  ///< the LAMMPS run root actually used (set by make)
+  /// Removes a temporary run root when the last copy of the options goes (the end of the command).
+  struct TempDir {
+    std::string path;
+    explicit TempDir(std::string p) : path(std::move(p)) {}
+    ~TempDir() {
+      std::error_code ec;
+      std::filesystem::remove_all(path, ec);
+    }
+  };
+  std::shared_ptr<TempDir> temporary;  ///< set when `dir` is temporary
 
   void bind(CLI::App* cmd) {
     engine_opt = cmd->add_option("--engine", engine,
@@ -33,8 +45,9 @@ struct EngineOptions {
     ranks_opt = cmd->add_option("--ranks", ranks, "--engine lammps: MPI ranks (1: lmp; N > 1: mpirun -np N lmp)")
                     ->capture_default_str();
     dir_opt = cmd->add_option("--lammps-dir", lammps_dir,
-                              "--engine lammps: directory for the decks and LAMMPS's output (default: a fresh "
-                              "<output>-lammps-XXXXXX beside the output, kept)");
+                              "--engine lammps: directory for the decks and LAMMPS's output, kept (default: a fresh "
+                              "<output>-lammps-XXXXXX beside the output, kept; commands without an output file: a "
+                              "temporary directory, removed at the end)");
     cmd->add_option("--lmp", lmp, "--engine lammps: LAMMPS binary (default $DUSTCAKE_LMP or lmp on the PATH)");
     cmd->add_option("--parse-only", parse_only,
                     "Parse the LAMMPS runs in DIR (the --lammps-dir of a run made elsewhere, e.g. on a cluster) "
@@ -64,7 +77,12 @@ struct EngineOptions {
     o.run.parse_only = !parse_only.empty();
     if (!parse_only.empty()) dir = parse_only;
     else if (!lammps_dir.empty()) dir = lammps_dir;
-    else if (!stem.empty()) dir = lammps::fresh_deck_dir(beside.empty() ? "./x" : beside, stem);
+    else if (!stem.empty() && beside.empty()) {
+      // No output file to put the runs beside: a temporary directory, removed when the command ends.
+      dir = lammps::fresh_deck_dir((std::filesystem::temp_directory_path() / "x").string(), "dustcake-" + stem);
+      temporary = std::make_shared<TempDir>(dir);
+    } else if (!stem.empty())
+      dir = lammps::fresh_deck_dir(beside, stem);
     o.root = dir;
     return std::make_unique<lammps::LammpsEngine>(o);
   }
@@ -77,6 +95,7 @@ struct EngineOptions {
     out["engine"] = e.name();
     if (e.name() == "embedded") return out;
     out["lammps_dir"] = dir;
+    out["lammps_dir_kept"] = !temporary;  // false: a temporary directory, removed at the end (--lammps-dir keeps it)
     out["ranks"] = ranks;
     out["parse_only"] = !parse_only.empty();
     Json nm = Json::array(), u = Json::array();
@@ -96,7 +115,8 @@ struct EngineOptions {
   std::string describe(const experiments::Engine& e) const {
     if (e.name() == "embedded") return "";
     return "engine: LAMMPS (" + std::to_string(ranks) + " rank" + (ranks > 1 ? "s" : "") + "), runs in " + dir +
-           (parse_only.empty() ? "" : " (parsed only)");
+           (parse_only.empty() ? "" : " (parsed only)") +
+           (temporary ? " (temporary, removed at the end; keep them with --lammps-dir DIR)" : "");
   }
 };
 

@@ -71,6 +71,8 @@ void Json::dump_to(std::string& out, int indent, int level) const {
   } else if (auto d = std::get_if<double>(&m_v)) {
     if (!std::isfinite(*d)) throw Error("JSON output: refusing to write a non-finite number");
     out += format_number(*d);
+  } else if (auto u = std::get_if<std::uint64_t>(&m_v)) {
+    out += std::to_string(*u);
   } else if (auto s = std::get_if<std::string>(&m_v)) {
     escape(out, *s);
   } else if (auto a = std::get_if<Array>(&m_v)) {

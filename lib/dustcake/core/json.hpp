@@ -2,6 +2,7 @@
 // A small JSON value for the CLI's --json output (write-only, insertion-ordered objects).
 // Numbers are printed in shortest round-trip form; NaN/Inf are refused (they are not JSON).
 #include <initializer_list>
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <string>
@@ -23,7 +24,9 @@ class Json {
   Json(int i) : m_v(static_cast<double>(i)) {}
   Json(long i) : m_v(static_cast<double>(i)) {}
   Json(long long i) : m_v(static_cast<double>(i)) {}
-  Json(unsigned long i) : m_v(static_cast<double>(i)) {}
+  /// Unsigned integers are kept exact (seeds up to 2^64 - 1 print as integers, not as doubles).
+  Json(unsigned long i) : m_v(static_cast<std::uint64_t>(i)) {}
+  Json(unsigned long long i) : m_v(static_cast<std::uint64_t>(i)) {}
   Json(unsigned i) : m_v(static_cast<double>(i)) {}
   Json(const char* s) : m_v(std::string(s)) {}
   Json(std::string s) : m_v(std::move(s)) {}
@@ -40,8 +43,11 @@ class Json {
 
   bool is_object() const { return std::holds_alternative<Object>(m_v); }
   bool is_array() const { return std::holds_alternative<Array>(m_v); }
-  bool is_number() const { return std::holds_alternative<double>(m_v); }
-  double as_number() const { return std::get<double>(m_v); }
+  bool is_number() const { return std::holds_alternative<double>(m_v) || std::holds_alternative<std::uint64_t>(m_v); }
+  double as_number() const {
+    if (auto u = std::get_if<std::uint64_t>(&m_v)) return static_cast<double>(*u);
+    return std::get<double>(m_v);
+  }
   const Object& as_object() const { return std::get<Object>(m_v); }
   const Array& as_array() const { return std::get<Array>(m_v); }
   const Json* find(const std::string& key) const;
@@ -51,7 +57,7 @@ class Json {
 
  private:
   void dump_to(std::string& out, int indent, int level) const;
-  std::variant<std::nullptr_t, bool, double, std::string, Array, Object> m_v;
+  std::variant<std::nullptr_t, bool, double, std::uint64_t, std::string, Array, Object> m_v;
 };
 
 }  // namespace dustcake

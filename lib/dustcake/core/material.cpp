@@ -156,18 +156,25 @@ Material material_from_toml(const std::string& text, const std::string& source_n
   Material m;
   m.asperity_epsilon = 0.0;
   std::set<std::string> seen;
+  // A text key holds a string: `name = 5` is refused with the value as written, never read as "".
+  auto as_text = [&source_name](const toml::node& node, const std::string& key) {
+    if (const auto* v = node.as_string()) return v->get();
+    std::ostringstream shown;
+    node.visit([&shown](auto&& v) { shown << v; });
+    throw InputError(source_name + ": " + key, shown.str(), "a string in quotes");
+  };
   for (auto&& [k, node] : tbl) {
     const std::string key(k.str());
     seen.insert(key);
     if (key == "name") {
-      m.name = node.value_or(std::string{});
+      m.name = as_text(node, key);
     } else if (key == "description") {
-      m.description = node.value_or(std::string{});
+      m.description = as_text(node, key);
     } else if (key == "notes") {
-      m.notes = node.value_or(std::string{});
+      m.notes = as_text(node, key);
     } else if (key == "references") {
       if (auto arr = node.as_array()) {
-        for (auto& e : *arr) m.references.push_back(e.value_or(std::string{}));
+        for (auto& e : *arr) m.references.push_back(as_text(e, key));
       } else {
         throw InputError(source_name + ": references", "(not an array)", "an array of strings");
       }
