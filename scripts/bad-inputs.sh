@@ -37,7 +37,7 @@ while IFS= read -r line; do
   out=$(timeout 60 "$D" "${args[@]}" 2>&1 </dev/null)
   rc=$?
   after=$(sha256sum cake.h5 T.h5 in.csv | sha256sum)
-  msg=$(printf '%s\n' "$out" | grep -m1 -E 'error|Error|required|not expected|did you mean' || printf '%s\n' "$out" | head -1)
+  msg=$(grep -m1 -E 'error|Error|required|not expected|did you mean' <<< "$out" || head -1 <<< "$out")
   msg=${msg//|/\\|}
   note=""
   [ "$before" != "$after" ] && note=" **(an input changed)**"

@@ -93,6 +93,9 @@ dustcake_usage_test(build.material_unknown RC 2 ARGS table build -o ${_u}/b7.h5 
                     MATCH "material = \"unobtainium\"" ABSENT ${_u}/b7.h5.work)
 dustcake_usage_test(build.max_phi RC 2 ARGS table build -o ${_u}/b8.h5 --max-filling-factor 0.9
                     MATCH "--max-filling-factor = 0.9" ABSENT ${_u}/b8.h5.work)
+dustcake_usage_test(build.strain_rate_too_fast RC 2 ARGS table build -o ${_u}/b10.h5 --quality quick --strain-rate 3.5e5/s
+                    --seeds 1 --grains 60 --threads 1 --quiet
+                    MATCH "invalid --strain-rate = 3.5e5/s; allowed: at most [0-9.e+]+ /s: the expansion probes" ABSENT ${_u}/b10.h5)
 dustcake_usage_test(compress.max_time_negative RC 2 ARGS compress ${_u}/cake.h5 --periodic -o ${_u}/p.csv --max-time=-1s
                     MATCH "--max-time = -1 s" ABSENT ${_u}/p.csv)
 dustcake_usage_test(compress.stop_after_negative RC 2 ARGS compress ${_u}/cake.h5 --periodic -o ${_u}/p.csv --stop-after=-5
@@ -176,6 +179,13 @@ dustcake_usage_test(view.compress_pvd RC 0 ARGS compress ${_u}/cake.h5 --walls f
 add_test(NAME cli.usage.view.xyz_coordination COMMAND ${CMAKE_COMMAND} -E cat ${_u}/v.xyz)
 set_tests_properties(cli.usage.view.xyz_coordination PROPERTIES LABELS unit FIXTURES_REQUIRED cli_usage
   DEPENDS cli.usage.view.compress_xyz PASS_REGULAR_EXPRESSION "^40\n[^\n]*coordination")
+
+dustcake_usage_test(view.wave_xyz RC 0 ARGS wave ${_u}/cake.h5 --force 5e-8N --duration 2e-7s --json
+                    --trajectory ${_u}/wv.xyz PRESENT ${_u}/wv.xyz)
+add_test(NAME cli.usage.view.wave_xyz_fields COMMAND ${CMAKE_COMMAND} -E cat ${_u}/wv.xyz)
+set_tests_properties(cli.usage.view.wave_xyz_fields PROPERTIES LABELS unit FIXTURES_REQUIRED cli_usage
+  DEPENDS cli.usage.view.wave_xyz PASS_REGULAR_EXPRESSION "coordination[^\n]*response_time[^\n]*distance|response_time[^\n]*distance[^\n]*coordination")
+dustcake_usage_test(view.wave_bad_extension RC 2 ARGS wave ${_u}/cake.h5 --trajectory ${_u}/wv.txt MATCH "xyz")
 
 # --- 4. LAMMPS runs of commands without an output file leave nothing in the working directory ------------------
 if(DUSTCAKE_LMP_FOR_TESTS)

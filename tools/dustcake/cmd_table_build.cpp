@@ -130,9 +130,18 @@ void run_build(BuildCli& o) {
     // The campaign's expansion probes run at the compression's edge speed: a probe that is too fast for its
     // modulus window is the user's --strain-rate (the probe speed is no option of table build).
     if (e.parameter() != "--probe-speed") throw;
+    // e: value "V m/s", allowed "at most VMAX m/s (...)": the same bound as a strain rate.
+    std::string bound;
+    try {
+      const double v = std::stod(e.value());
+      const auto at = e.allowed().find("at most ");
+      const double vmax = at == std::string::npos ? 0.0 : std::stod(e.allowed().substr(at + 8));
+      if (v > 0 && vmax > 0 && c.strain_rate > 0) bound = "at most " + format_number(c.strain_rate * vmax / v) + " /s: ";
+    } catch (const std::exception&) {
+    }
     throw InputError("--strain-rate", o.strain_rate.empty() ? "(the default)" : o.strain_rate,
-                     "a slower compression: the expansion probes run at the compression's edge speed, which is " +
-                         e.value() + " here; allowed " + e.allowed());
+                     bound + "the expansion probes run at the compression's edge speed (" + e.value() +
+                         " here), and each must take 3 samples over its modulus window (" + e.allowed() + ")");
   }
   if (!r.complete) {
     std::cerr << "table build: stopped after " << o.stop_after << " new run(s) (--stop-after-runs); " << r.runs.size()

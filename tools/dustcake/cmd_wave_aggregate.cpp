@@ -9,6 +9,7 @@
 
 #include "cli_util.hpp"
 #include "cli_paths.hpp"
+#include "dustcake/aggregate/view.hpp"
 #include "commands.hpp"
 #include "dustcake/aggregate/io.hpp"
 #include "dustcake/aggregate/stats.hpp"
@@ -29,6 +30,7 @@ struct WaveAggOptions {
   std::string direction = "z", push_depth, criterion = "displacement", threshold, duration;
   double far_fraction = 0.1, rolling_multiplier = 1;
   std::string csv, plot, plot_speeds;
+  std::string trajectory;  ///< viewer frames, one per run: .xyz/.extxyz or .pvd
   bool json = false;
   ModelOptions model;
   EngineOptions engine;
@@ -54,7 +56,7 @@ void run_wave_aggregate(WaveAggOptions& o) {
   {
     Files f;
     for (const auto& x : o.files) f.in("AGGREGATE", x);
-    f.out("--csv", o.csv).out("--plot", o.plot).out("--plot-speeds", o.plot_speeds);
+    f.out("--csv", o.csv).out("--plot", o.plot).out("--plot-speeds", o.plot_speeds).out("--trajectory", o.trajectory);
     f.out_dir("--lammps-dir", o.engine.lammps_dir).check();
   }
   experiments::WaveSetup s;
@@ -72,6 +74,8 @@ void run_wave_aggregate(WaveAggOptions& o) {
   if (o.forces.empty()) throw InputError("--force", "(none)", "one or more forces with unit, e.g. 5e-8N");
   std::vector<double> forces;
   for (const auto& f : o.forces) forces.push_back(quantity(f, units::dim::force, "--force"));
+  std::unique_ptr<aggregate::Trajectory> traj;
+  if (!o.trajectory.empty()) traj = std::make_unique<aggregate::Trajectory>(o.trajectory);  // checks the extension
   std::vector<aggregate::Aggregate> cakes;
   for (const auto& file : o.files) cakes.push_back(aggregate::read_aggregate(file));
   const auto engine = o.engine.make(o.csv, "wave");
@@ -116,6 +120,18 @@ void run_wave_aggregate(WaveAggOptions& o) {
       s.force = F;
       const std::string run = "run" + std::to_string(run_no++);
       const auto r = experiments::wave(*engine, agg, s, run);
+      if (traj) {
+        // One frame per run: the cake as pushed, with each grain's response time [s] (-1: pushed, isolated or no
+        // response) and its distance from the pushed side [m]; the viewer adds the coordination.
+        aggregate::GrainFields fields;
+        std::vector<double> t(agg.size(), -1.0), dist(agg.size(), 0.0);
+        for (const auto& g : r.grains) {
+          t[static_cast<std::size_t>(g.index)] = g.time;
+          dist[static_cast<std::size_t>(g.index)] = g.distance;
+        }
+        fields.scalars = {{"response_time", t}, {"distance", dist}};
+        traj->add(agg, fields);
+      }
       const auto ref = experiments::reference_speeds(find_material(agg.materials.front()), r.monomer_radius,
                                                      s.model.pair_options);
       Json j = experiments::wave_run_json(file, agg.size(), phi, F, r, ref);
@@ -151,6 +167,7 @@ void run_wave_aggregate(WaveAggOptions& o) {
   out["runs"] = runs;
   out["speed_vs_filling_factor"] = curve;
   if (!o.csv.empty()) io::write_file_atomic(o.csv, csv);
+  if (traj) traj->finish();
   if (!o.plot.empty()) io::write_svg(spec, o.plot);
   if (!o.plot_speeds.empty()) {
     // The three-speed picture (PD08 conclusions): analytic rolling and chain speeds against the measured ones.
@@ -194,6 +211,9 @@ void setup_wave_aggregate(CLI::App* wave) {
   wave->add_option("--rolling-multiplier", o->rolling_multiplier, "Extra factor on the rolling stiffness (blocked rolling: e.g. 100)")
       ->capture_default_str();
   wave->add_option("--csv", o->csv, "Per-grain response times as CSV");
+  wave->add_option("--trajectory", o->trajectory,
+                   "Viewer frames, one per run (file x force): each grain's response_time [s] (-1: none) and "
+                   "distance [m], with its coordination; .xyz/.extxyz (OVITO) or .pvd (ParaView)");
   wave->add_option("--plot", o->plot, "SVG plot of speed versus distance");
   wave->add_option("--plot-speeds", o->plot_speeds,
                    "SVG of the far-end speed versus filling factor with the analytic rolling and chain speeds");
