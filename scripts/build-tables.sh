@@ -30,6 +30,34 @@ done
 [ ${#materials[@]} -gt 0 ] || materials=(silica-pd08 ice-wada)
 [ -x "$D" ] || { echo "build-tables.sh: $D not found; build first (scripts/build.sh)" >&2; exit 1; }
 
+# One value of a table at phi = 0.3 with 3 significant digits (table eval --json keeps every digit).
+headline() {
+  local j v sg u
+  j=$("$D" table eval "$1" -q "$2" --phi 0.3 --json 2>/dev/null) || return 0
+  v=$(sed -n 's/^ *"value": \([-0-9.e+]*\),*$/\1/p' <<< "$j")
+  sg=$(sed -n 's/^ *"sigma": \([-0-9.e+]*\),*$/\1/p' <<< "$j")
+  u=$(sed -n 's/^ *"unit": "\(.*\)",*$/\1/p' <<< "$j")
+  [ -n "$v" ] || return 0
+  if [ -n "$sg" ]; then printf '  %s(phi = 0.3) = %.3g +- %.2g %s\n' "$2" "$v" "$sg" "$u"
+  else printf '  %s(phi = 0.3) = %.3g %s\n' "$2" "$v" "$u"; fi
+}
+
+# The end of the job for one material: files written, headline values, warnings.
+summary() {
+  local m=$1 out=$2 secs nwarn
+  secs=$(grep -o '"wall_seconds": [0-9.e+]*' "$out/build.json" | tail -1 | sed 's/.*: //')
+  if grep -q '"warnings": \[\]' "$out/build.json"; then nwarn=0
+  else nwarn=$(sed -n '/"warnings": \[/,/^ *\]/p' "$out/build.json" | grep -c '^    "' || true); fi
+  printf '== %s (%s quality): table built in %.0f s\n' "$m" "$quality" "${secs:-0}"
+  echo "  files in $out/: $(cd "$out" && ls -1 | grep -v '\.svg$' | tr '\n' ' ')+ $(ls -1 "$out" | grep -c '\.svg$') plots (*.svg)"
+  for q in compressive_strength tensile_strength_isotropic tensile_strength bulk_modulus sound_speed; do
+    headline "$out/table.h5" "$q"
+  done
+  if [ -f "$out/miluphcuda.cfg" ]; then echo "  miluphcuda snippet: $out/miluphcuda.cfg"
+  else echo "  miluphcuda snippet: not written (why: $out/RECIPE.md)"; fi
+  echo "  warnings: ${nwarn:-0} (in $out/build.json); everything: $D table show $out/table.h5"
+}
+
 for m in "${materials[@]}"; do
   out="$outdir/$m"
   work="$workroot/$m-$quality-$initial"
@@ -69,13 +97,5 @@ for m in "${materials[@]}"; do
     echo '```'
   } > "$out/RECIPE.md"
   # A short summary (files written, headline values, warnings); the full one is `dustcake table show`.
-  nwarn=$(sed -n '/"warnings": \[/,/\]/p' "$out/build.json" | grep -c '^ *"' || true)
-  secs=$(grep -o '"wall_seconds": [0-9.e+]*' "$out/build.json" | tail -1 | sed 's/.*: //')
-  echo "== $m ($quality quality): table built in ${secs:-?} s"
-  echo "  files: $(cd "$out" && ls -1 | grep -v '\.svg$' | tr '\n' ' ')+ $(ls -1 "$out" | grep -c '\.svg$') plots (*.svg)"
-  for q in compressive_strength tensile_strength sound_speed; do
-    line=$("$D" table eval "$out/table.h5" -q "$q" --phi 0.3 2>/dev/null | head -1) && echo "  $line"
-  done
-  [ -f "$out/miluphcuda.cfg" ] && echo "  miluphcuda snippet: $out/miluphcuda.cfg" || echo "  miluphcuda snippet: not written (see RECIPE.md)"
-  echo "  warnings: ${nwarn:-0} (listed above and in $out/build.json); details: $D table show $out/table.h5"
+  summary "$m" "$out"
 done

@@ -185,7 +185,8 @@ dustcake_usage_test(view.wave_xyz RC 0 ARGS wave ${_u}/cake.h5 --force 5e-8N --d
 add_test(NAME cli.usage.view.wave_xyz_fields COMMAND ${CMAKE_COMMAND} -E cat ${_u}/wv.xyz)
 set_tests_properties(cli.usage.view.wave_xyz_fields PROPERTIES LABELS unit FIXTURES_REQUIRED cli_usage
   DEPENDS cli.usage.view.wave_xyz PASS_REGULAR_EXPRESSION "coordination[^\n]*response_time[^\n]*distance|response_time[^\n]*distance[^\n]*coordination")
-dustcake_usage_test(view.wave_bad_extension RC 2 ARGS wave ${_u}/cake.h5 --trajectory ${_u}/wv.txt MATCH "xyz")
+dustcake_usage_test(view.wave_bad_extension RC 2 ARGS wave ${_u}/cake.h5 --trajectory ${_u}/wv.txt
+                    MATCH "invalid --trajectory = .*wv.txt; allowed: a .xyz")
 
 # --- 4. LAMMPS runs of commands without an output file leave nothing in the working directory ------------------
 if(DUSTCAKE_LMP_FOR_TESTS)

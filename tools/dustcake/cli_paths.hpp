@@ -113,4 +113,12 @@ class Files {
   std::vector<Entry> m_in, m_out;
 };
 
+/// A viewer-frames path (--trajectory): .xyz/.extxyz (extended XYZ, OVITO) or .pvd (ParaView collection).
+inline void check_trajectory_path(const std::string& option, const std::string& path) {
+  if (path.empty()) return;
+  const auto ext = std::filesystem::path(path).extension().string();
+  if (ext != ".xyz" && ext != ".extxyz" && ext != ".pvd")
+    throw InputError(option, path, "a .xyz/.extxyz (OVITO) or .pvd (ParaView) path");
+}
+
 }  // namespace dustcake::cli

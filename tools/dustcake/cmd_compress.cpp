@@ -253,11 +253,7 @@ void check_options(const CompressCli& o) {
     throw InputError("--checkpoint-every", std::to_string(o.checkpoint_every), ">= 0 steps (0 = off)");
   if (!(o.checkpoint_seconds > 0) || !std::isfinite(o.checkpoint_seconds))
     throw InputError("--checkpoint-seconds", format_number(o.checkpoint_seconds), "> 0 s and finite");
-  if (!o.trajectory.empty()) {
-    const auto ext = std::filesystem::path(o.trajectory).extension().string();
-    if (ext != ".xyz" && ext != ".extxyz" && ext != ".pvd")
-      throw InputError("--trajectory", o.trajectory, "a .xyz/.extxyz (OVITO) or .pvd (ParaView) path");
-  }
+  check_trajectory_path("--trajectory", o.trajectory);
   if (!o.max_time.empty()) require_positive("--max-time", quantity(o.max_time, units::dim::time, "--max-time"), "s");
   if (!(o.max_compression > 0 && o.max_compression < 1))
     throw InputError("--max-compression", format_number(o.max_compression), "0 < fraction < 1");

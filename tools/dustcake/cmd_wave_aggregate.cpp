@@ -58,6 +58,7 @@ void run_wave_aggregate(WaveAggOptions& o) {
     for (const auto& x : o.files) f.in("AGGREGATE", x);
     f.out("--csv", o.csv).out("--plot", o.plot).out("--plot-speeds", o.plot_speeds).out("--trajectory", o.trajectory);
     f.out_dir("--lammps-dir", o.engine.lammps_dir).check();
+    check_trajectory_path("--trajectory", o.trajectory);
   }
   experiments::WaveSetup s;
   s.direction = parse_direction(o.direction);
@@ -75,7 +76,7 @@ void run_wave_aggregate(WaveAggOptions& o) {
   std::vector<double> forces;
   for (const auto& f : o.forces) forces.push_back(quantity(f, units::dim::force, "--force"));
   std::unique_ptr<aggregate::Trajectory> traj;
-  if (!o.trajectory.empty()) traj = std::make_unique<aggregate::Trajectory>(o.trajectory);  // checks the extension
+  if (!o.trajectory.empty()) traj = std::make_unique<aggregate::Trajectory>(o.trajectory);
   std::vector<aggregate::Aggregate> cakes;
   for (const auto& file : o.files) cakes.push_back(aggregate::read_aggregate(file));
   const auto engine = o.engine.make(o.csv, "wave");
