@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "cli_util.hpp"
+#include "cli_paths.hpp"
 #include "commands.hpp"
 #include "dustcake/aggregate/io.hpp"
 #include "dustcake/core/error.hpp"
@@ -75,6 +76,7 @@ void run_moduli(TensileCli& o) {
 }
 
 void run_tensile(TensileCli& o) {
+  Files().in("SNAPSHOT", o.file).out("--output", o.output).out_dir("--lammps-dir", o.engine.lammps_dir).check();
   if (o.mode == "moduli") return run_moduli(o);
   const auto mode = experiments::parse_deform_mode(o.mode);
   if (o.sample_steps < 0) throw InputError("--sample-steps", std::to_string(o.sample_steps), ">= 0 (0 = automatic)");
