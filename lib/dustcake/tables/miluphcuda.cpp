@@ -216,7 +216,9 @@ std::string miluphcuda_from_table(const Table& t, const MiluphcudaTableOptions& 
   }
   if (!sf) throw InputError("fit", o.strength_fit, "a Sirono fit of the table (/fits/" + o.strength_fit + ")");
   if (!kf)
-    throw InputError("--k-fit", o.k_fit, "a power-law bulk-modulus fit of the table (none: no probe gave a positive bulk modulus)");
+    throw InputError("--k-fit", o.k_fit,
+                     "a power-law bulk-modulus fit of the table (this table has none: the fit needs >= 3 bulk-modulus "
+                     "nodes with K > 2 sigma_K, see the bulk_modulus method; a higher --quality gives more probes)");
   MiluphcudaOptions mo = o.cfg;
   std::vector<std::string> refusals;
   auto check = [&](const FitRecord& f, const char* what) {
