@@ -108,3 +108,9 @@ set_tests_properties(cli.experiments.tensile_not_periodic PROPERTIES LABELS unit
 add_test(NAME cli.experiments.tensile_bad_strain COMMAND ${_dc} tensile ${_exp_dir}/sc.h5 --max-strain 2)
 set_tests_properties(cli.experiments.tensile_bad_strain PROPERTIES LABELS unit FIXTURES_REQUIRED exp_sc
   PASS_REGULAR_EXPRESSION "--max-strain = 2")
+# tensile --snapshot/--trajectory in every mode (the final state as a snapshot that wave/aggregate stats read,
+# frames with per-grain coordination, a ParaView collection) and its bad paths (exit 2, nothing written).
+add_test(NAME cli.experiments.tensile_frames
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/scripts/tensile_frames.sh $<TARGET_FILE:dustcake_cli> ${_exp_dir})
+set_tests_properties(cli.experiments.tensile_frames PROPERTIES LABELS unit FIXTURES_REQUIRED exp_sc
+  PASS_REGULAR_EXPRESSION "tensile frames: all checks passed")

@@ -117,6 +117,15 @@ if(DUSTCAKE_LMP_FOR_TESTS)
     DEPENDS lammps_sc125 REGEX "\"stop_reason\": \"filling factor reached.*\"engine\": \"lammps\"")
   dustcake_lammps_cli_test(engine.wave_block_error
     ARGS wave ${DCL_OUT}/sc125.h5 --engine lammps --force 5e-8N DEPENDS lammps_sc125 REGEX "periodic")
+  # tensile --snapshot/--trajectory on LAMMPS: frames from its dump of every sample (start, every 5 samples, final).
+  dustcake_lammps_cli_test(engine.tensile_frames
+    ARGS tensile ${DCL_OUT}/sc125.h5 --engine lammps --model lammps-2021 --mode uniaxial --speed 0.01m/s
+         --max-strain 1e-4 --sample-steps 20 --frame-every 5 --snapshot ${DCL_OUT}/sc125_final.h5
+         --trajectory ${DCL_OUT}/sc125_frames.xyz --json --lammps-dir ${DCL_OUT}/sc125_tensile
+    DEPENDS lammps_sc125 REGEX "\"samples\": ([0-9]+),.*\"snapshot\": \"[^\"]*sc125_final.h5\",.*\"trajectory_frames\": [1-9][0-9]*")
+  add_test(NAME cli.lammps.engine.tensile_frames_snapshot COMMAND ${DCL} aggregate stats ${DCL_OUT}/sc125_final.h5 --json)
+  set_tests_properties(cli.lammps.engine.tensile_frames_snapshot PROPERTIES LABELS unit FIXTURES_REQUIRED lammps_sc125
+    DEPENDS cli.lammps.engine.tensile_frames PASS_REGULAR_EXPRESSION "\"grains\": 125,\n *\"contacts\": 375")
 endif()
 if(DUSTCAKE_LMP_FOR_TESTS)
   # Wall compression on LAMMPS: the embedded CSV columns, a curve, the LAMMPS engine keys.

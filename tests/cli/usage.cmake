@@ -93,9 +93,20 @@ dustcake_usage_test(build.material_unknown RC 2 ARGS table build -o ${_u}/b7.h5 
                     MATCH "material = \"unobtainium\"" ABSENT ${_u}/b7.h5.work)
 dustcake_usage_test(build.max_phi RC 2 ARGS table build -o ${_u}/b8.h5 --max-filling-factor 0.9
                     MATCH "--max-filling-factor = 0.9" ABSENT ${_u}/b8.h5.work)
+# A rate too fast for the campaign's probes: refused from the plan before any work (no work directory made).
 dustcake_usage_test(build.strain_rate_too_fast RC 2 ARGS table build -o ${_u}/b10.h5 --quality quick --strain-rate 3.5e5/s
                     --seeds 1 --grains 60 --threads 1 --quiet
-                    MATCH "invalid --strain-rate = 3.5e5/s; allowed: at most [0-9.e+]+ /s: the expansion probes" ABSENT ${_u}/b10.h5)
+                    MATCH "invalid --strain-rate = 3.5e5/s; allowed: 0 < rate <= [0-9.e+]+ /s for this plan .*each expansion probe"
+                    ABSENT ${_u}/b10.h5 ${_u}/b10.h5.work)
+# The issue's own command (the standard preset, 5 seeds x 400 grains), with its work directory given.
+dustcake_usage_test(build.strain_rate_too_fast_standard RC 2 ARGS table build -o ${_u}/b11.h5 --strain-rate 3.5e5/s
+                    --work-dir ${_u}/b11.work --csv ${_u}/b11.csv
+                    MATCH "invalid --strain-rate = 3.5e5/s; allowed: 0 < rate <= [0-9.e+]+ /s for this plan \\(silica-pd08, r0 [0-9.e-]+ m, 400 grains, 5 seeds\\)"
+                    ABSENT ${_u}/b11.h5 ${_u}/b11.work ${_u}/b11.csv)
+# Far too fast (the compression's edge speed alone would be 1e11/s x L0 ~ 7e5 m/s): the same up-front refusal.
+dustcake_usage_test(build.strain_rate_far_too_fast RC 2 ARGS table build -o ${_u}/b12.h5 --quality quick --strain-rate 1e11/s
+                    --seeds 1 --grains 60 --quiet
+                    MATCH "invalid --strain-rate = 1e11/s; allowed: 0 < rate <= [0-9.e+]+ /s for this plan" ABSENT ${_u}/b12.h5.work)
 dustcake_usage_test(compress.max_time_negative RC 2 ARGS compress ${_u}/cake.h5 --periodic -o ${_u}/p.csv --max-time=-1s
                     MATCH "--max-time = -1 s" ABSENT ${_u}/p.csv)
 dustcake_usage_test(compress.stop_after_negative RC 2 ARGS compress ${_u}/cake.h5 --periodic -o ${_u}/p.csv --stop-after=-5
@@ -164,6 +175,15 @@ dustcake_usage_test(exit.json_usage_error RC 2 ARGS table eval ${_u}/T.h5 -q com
 dustcake_usage_test(exit.json_runtime_error RC 1 ARGS table check ${_u}/nonexistent.h5 --json
                     STDOUT "\"kind\": \"runtime\",\n  \"exit_code\": 1")
 dustcake_usage_test(exit.json_parse_error RC 2 ARGS table check --json --bogus ${_u}/T.h5 STDOUT "\"kind\": \"usage\"")
+
+# Progress on a terminal whatever the output format: `table build --json` under a pseudo-terminal (script(1))
+# draws its progress line on stderr and still prints the JSON summary.
+find_program(DUSTCAKE_SCRIPT_PROGRAM script)
+if(DUSTCAKE_SCRIPT_PROGRAM)
+  dustcake_usage_test(progress.table_build_json_terminal RC 0
+    SH "${DUSTCAKE_SCRIPT_PROGRAM} -qec \"'$DC' table build --quality quick --seeds 2 --grains 60 --strain-rate 3e4/s --max-filling-factor 0.45 --threads 2 -o ${_u}/prog.h5 --work-dir ${_u}/prog.work --json\" /dev/null"
+    MATCH "table build silica-pd08 \\(2 runs of 60 grains\\): +[0-9.]+ %.*\"output\": \"[^\"]*prog.h5\"" PRESENT ${_u}/prog.h5)
+endif()
 
 # --- 5. `table show` writes no file unless asked ------------------------------------------------------------------
 dustcake_usage_test(show.no_file RC 0 ARGS table show ${_u}/T.csv --quantity bulk_modulus MATCH "bulk_modulus"

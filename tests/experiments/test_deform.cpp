@@ -6,12 +6,16 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <vector>
 
 #include "dustcake/aggregate/builders.hpp"
+#include "dustcake/aggregate/io.hpp"
 #include "dustcake/contact/pair.hpp"
 #include "dustcake/core/error.hpp"
 #include "dustcake/experiments/deform.hpp"
 #include "dustcake/experiments/embedded.hpp"
+#include "dustcake/experiments/engine.hpp"
 #include "dustcake/experiments/isotropic.hpp"
 #include "dustcake/nbody/system.hpp"
 #include "support/approx.hpp"
@@ -156,4 +160,72 @@ TEST_CASE("deform: an isotropic expansion plan is the probe's (bitwise the expan
   CHECK(a.bulk_modulus == b.bulk_modulus);
   // The isotropic response is -P: the sample mean of the diagonal, P = trace/3 to round-off.
   for (const auto& x : b.curve) CHECK_REL(x.stress.mean(), x.pressure, 1e-12);
+}
+
+TEST_CASE("deform: frames (DeformHooks): the start, every frame_every samples and the final state, the record unchanged") {
+  // The sc lattice stretched along z: every grain stays at its affinely moved lattice site (no net force), so
+  // each frame is the start lattice scaled per axis by the box of that step, with all 3 N bonds.
+  const Material m = find_material("silica-pd08");
+  const double d0 = aggregate::contact_distance(m, r0, r0);
+  const int n = 5;
+  const auto snap = sc_lattice(n, d0);
+  const auto s = setup(experiments::DeformMode::uniaxial, 1e-4);
+  experiments::EmbeddedEngine engine;
+  const auto plain = experiments::strength(engine, snap, s, "");
+  std::vector<experiments::DeformFrame> frames;
+  experiments::DeformHooks hooks;
+  hooks.frame_every = 7;
+  hooks.on_frame = [&](const experiments::DeformFrame& f) { frames.push_back(f); };
+  const auto r = experiments::strength(engine, snap, s, hooks, "");
+  // The hooks only observe: the same record to the bit.
+  REQUIRE(r.record.samples.size() == plain.record.samples.size());
+  for (std::size_t k = 0; k < r.record.samples.size(); ++k) {
+    CHECK(r.record.samples[k].stress == plain.record.samples[k].stress);
+    CHECK(r.record.samples[k].lengths == plain.record.samples[k].lengths);
+  }
+  CHECK(r.record.steps == plain.record.steps);
+  // Frames at samples 0, 7, 14, ... and the last one (once, final).
+  const auto ns = static_cast<long>(r.record.samples.size());
+  std::vector<long> want;
+  for (long k = 0; k <= ns; k += 7) want.push_back(k);
+  if (want.back() != ns) want.push_back(ns);
+  REQUIRE(frames.size() == want.size());
+  const Eigen::Vector3d L0 = snap.box_hi - snap.box_lo;
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    const auto& f = frames[i];
+    CHECK(f.sample == want[i]);
+    CHECK(f.step == f.sample * s.sample_steps);
+    CHECK(f.final == (i + 1 == frames.size()));
+    REQUIRE(f.grains.size() == snap.size());
+    CHECK(f.grains.contacts.size() == 3 * snap.size());
+    CHECK(f.grains.contact_n1.size() == f.grains.contacts.size());
+    CHECK((f.grains.periodic[0] && f.grains.periodic[1] && f.grains.periodic[2]));
+    const Eigen::Vector3d L = f.grains.box_hi - f.grains.box_lo;
+    if (f.sample > 0) CHECK(L == r.record.samples[static_cast<std::size_t>(f.sample - 1)].lengths);
+    if (f.step > 0) CHECK_REL(f.time, static_cast<double>(f.step) * r.record.dt, 1e-12);
+    // Positions: the affine image of the start lattice (minimum image: a grain may have been wrapped).
+    for (std::size_t g = 0; g < snap.size(); ++g)
+      for (int a = 0; a < 3; ++a) {
+        const double want_x = (snap.position[g][a] - snap.box_lo[a]) * L[a] / L0[a];
+        double d = (f.grains.position[g][a] - f.grains.box_lo[a]) - want_x;
+        d -= std::round(d / L[a]) * L[a];
+        CHECK(std::abs(d) <= 1e-9 * d0);
+      }
+  }
+  // The final state round-trips through the snapshot file (what `tensile --snapshot` writes).
+  const std::string path = (std::filesystem::temp_directory_path() / "dustcake_deform_final.h5").string();
+  aggregate::write_hdf5(frames.back().grains, path);
+  const auto back = aggregate::read_hdf5(path);
+  std::filesystem::remove(path);
+  REQUIRE(back.size() == snap.size());
+  CHECK(back.position == frames.back().grains.position);
+  CHECK(back.contacts == frames.back().grains.contacts);
+  CHECK(back.box_hi == frames.back().grains.box_hi);
+  // frame_every 0: the start and the final state only; a negative interval is refused.
+  frames.clear();
+  hooks.frame_every = 0;
+  experiments::strength(engine, snap, s, hooks, "");
+  CHECK(frames.size() == 2);
+  hooks.frame_every = -1;
+  CHECK_THROWS_AS(experiments::strength(engine, snap, s, hooks, ""), InputError);
 }

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <vector>
 
 #include "dustcake/aggregate/builders.hpp"
 #include "dustcake/contact/pair.hpp"
@@ -204,6 +205,51 @@ TEST_CASE("seam: wave, periodic compression and the deformations on both engines
     CHECK_REL(a.modulus, pair.jkr.k_n / d0, 0.02);
     CHECK(p.peak_stress == b.peak_stress);
     CHECK(p.record.samples.size() == b.record.samples.size());
+  }
+  // Frames of a LAMMPS deformation (Engine::deform hooks: `tensile --snapshot/--trajectory`): parsed from a dump
+  // of every sample, the same samples as the embedded engine's frames; the lattice moves affinely, so the final
+  // frame is the start frame scaled by the box; every pair still overlaps (3 N contacts); parse-only the same.
+  {
+    experiments::StrengthSetup s;
+    s.mode = experiments::DeformMode::uniaxial;
+    s.model = lammps_model("none");
+    s.edge_speed = 3e-3;
+    s.max_strain = 1e-4;
+    s.sample_steps = 20;
+    auto collect = [](std::vector<experiments::DeformFrame>& v) {
+      experiments::DeformHooks h;
+      h.frame_every = 4;
+      h.on_frame = [&v](const experiments::DeformFrame& f) { v.push_back(f); };
+      return h;
+    };
+    std::vector<experiments::DeformFrame> fe, fl, fp;
+    const auto a = experiments::strength(en.embedded, snap, s, collect(fe), "frames");
+    const auto b = experiments::strength(en.lmp, snap, s, collect(fl), "frames");
+    experiments::strength(en.parsed, snap, s, collect(fp), "frames");
+    REQUIRE(fl.size() == fe.size());
+    REQUIRE(fp.size() == fl.size());
+    REQUIRE(fl.size() >= 3);
+    const auto& f0 = fl.front();
+    const auto& f1 = fl.back();
+    CHECK(f1.final);
+    CHECK(f1.sample == static_cast<long>(b.record.samples.size()));
+    for (std::size_t i = 0; i < fl.size(); ++i) {
+      CHECK(fl[i].sample == fe[i].sample);
+      CHECK(fl[i].step == fe[i].step);
+      CHECK(fl[i].grains.size() == snap.size());
+      CHECK(fl[i].grains.contacts.size() == 3 * snap.size());
+      CHECK(fp[i].grains.position == fl[i].grains.position);
+    }
+    const Eigen::Vector3d Ls = f0.grains.box_hi - f0.grains.box_lo, Lf = f1.grains.box_hi - f1.grains.box_lo;
+    for (int k = 0; k < 3; ++k) CHECK_REL(Lf[k], b.record.samples.back().lengths[k], 1e-12);
+    for (std::size_t g = 0; g < snap.size(); ++g)
+      for (int k = 0; k < 3; ++k) {
+        double d = (f1.grains.position[g][k] - f1.grains.box_lo[k]) -
+                   (f0.grains.position[g][k] - f0.grains.box_lo[k]) * Lf[k] / Ls[k];
+        d -= std::round(d / Lf[k]) * Lf[k];
+        CHECK(std::abs(d) <= 1e-9 * d0);
+      }
+    (void)a;
   }
   // The isotropic expansion probe (`tensile`) on both engines: the same unloading modulus.
   experiments::ProbeSetup pr;

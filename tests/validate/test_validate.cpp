@@ -182,3 +182,20 @@ TEST_CASE("validate: the report's JSON keys, and the files it writes") {
   CHECK(ss.str().find("<svg") != std::string::npos);  // the plot inline: self-contained
   std::filesystem::remove_all(dir);
 }
+
+TEST_CASE("seam: an engine without deformation frames refuses the hooks before any work") {
+  // FaultyEngine overrides only the plain deform(): the seam's default deform(..., DeformHooks, ...) must refuse
+  // frames (tensile --snapshot/--trajectory) with an InputError naming them, never drop them silently.
+  FaultyEngine faulty;
+  experiments::Engine& e = faulty;
+  aggregate::Aggregate none;  // never read: the refusal comes first
+  experiments::DeformPlan plan;
+  experiments::DeformHooks hooks;
+  bool called = false;
+  hooks.on_frame = [&](const experiments::DeformFrame&) { called = true; };
+  CHECK_THROWS_WITH_AS(e.deform(none, plan, hooks, ""),
+                       doctest::Contains("invalid deformation frames (--snapshot, --trajectory) = requested; allowed: an "
+                                         "engine that gives them (the faulty engine gives no frames"),
+                       InputError);
+  CHECK_FALSE(called);
+}

@@ -127,6 +127,8 @@ void run_build(BuildCli& o) {
   try {
     r = tables::build_table(c, *engine);
   } catch (const InputError& e) {
+    // The rates are checked from the plan before any work (tables::build_table): the value as the user spelled it.
+    if (e.parameter() == "--strain-rate" && !o.strain_rate.empty()) throw InputError("--strain-rate", o.strain_rate, e.allowed());
     // The campaign's expansion probes run at the compression's edge speed: a probe that is too fast for its
     // modulus window is the user's --strain-rate (the probe speed is no option of table build).
     if (e.parameter() != "--probe-speed") throw;

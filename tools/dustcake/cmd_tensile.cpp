@@ -2,6 +2,7 @@
 // box"): --mode isotropic (the expansion probe: unloading bulk modulus and tensile strength; the default),
 // uniaxial (one axis stretched, the other two fixed) or shear (pure shear: one axis stretched, the next one
 // shrunk), each until its stop rule. Library: experiments/isotropic.hpp (probe), experiments/deform.hpp.
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -10,9 +11,11 @@
 #include "cli_paths.hpp"
 #include "commands.hpp"
 #include "dustcake/aggregate/io.hpp"
+#include "dustcake/aggregate/view.hpp"
 #include "dustcake/core/error.hpp"
 #include "dustcake/core/json.hpp"
 #include "dustcake/experiments/deform.hpp"
+#include "dustcake/experiments/engine.hpp"
 #include "dustcake/experiments/isotropic.hpp"
 #include "dustcake/experiments/report.hpp"
 #include "dustcake/io/atomic_file.hpp"
@@ -28,6 +31,8 @@ struct TensileCli {
   std::string mode = "isotropic", axis = "z", stress_fraction = "0", amplitude = "5e-4", strain_rate = "1e3", min_strain = "0";
   bool no_convergence = false;
   long sample_steps = 0;
+  std::string snapshot, trajectory;  ///< the final state (HDF5 snapshot); viewer frames (.xyz/.extxyz, .pvd)
+  long frame_every = 20;             ///< samples between trajectory frames
   bool json = false;
   ModelOptions model;
   EngineOptions engine;
@@ -75,8 +80,67 @@ void run_moduli(TensileCli& o) {
   std::cout << " (" << r.steps << " steps)\n";
 }
 
+/// The frames of a deformation: --trajectory gets every one, --snapshot the final state (written when the run
+/// has ended, atomically).
+struct FrameOutputs {
+  std::unique_ptr<aggregate::Trajectory> traj;
+  aggregate::Aggregate final_state;
+  bool have_final = false;
+  experiments::DeformHooks hooks;
+
+  FrameOutputs(const TensileCli& o) {
+    if (o.snapshot.empty() && o.trajectory.empty()) return;
+    if (!o.trajectory.empty()) traj = std::make_unique<aggregate::Trajectory>(o.trajectory);
+    hooks.frame_every = o.trajectory.empty() ? 0 : o.frame_every;
+    hooks.on_frame = [this](const experiments::DeformFrame& f) {
+      if (traj) {
+        aggregate::GrainFields g;
+        g.time = f.time;
+        traj->add(f.grains, g);
+      }
+      if (f.final) {
+        final_state = f.grains;
+        have_final = true;
+      }
+    };
+  }
+  /// After the run: the trajectory renamed to its name, the snapshot written.
+  void finish(const TensileCli& o, const std::string& what) {
+    if (traj) traj->finish();
+    if (o.snapshot.empty()) return;
+    if (!have_final) throw Error("tensile: the engine gave no final state for --snapshot");
+    final_state.set_provenance("deform_source", o.file);
+    final_state.set_provenance("deform_mode", what);
+    aggregate::write_hdf5(final_state, o.snapshot);
+  }
+  /// JSON keys "snapshot", "trajectory", "trajectory_frames" (when written).
+  void json(const TensileCli& o, Json& j) const {
+    if (!o.snapshot.empty()) j["snapshot"] = o.snapshot;
+    if (traj) {
+      j["trajectory"] = o.trajectory;
+      j["trajectory_frames"] = static_cast<unsigned long>(traj->frames());
+    }
+  }
+};
+
 void run_tensile(TensileCli& o) {
-  Files().in("SNAPSHOT", o.file).out("--output", o.output).out_dir("--lammps-dir", o.engine.lammps_dir).check();
+  Files()
+      .in("SNAPSHOT", o.file)
+      .out("--output", o.output)
+      .out("--snapshot", o.snapshot)
+      .out("--trajectory", o.trajectory)
+      .out_dir("--lammps-dir", o.engine.lammps_dir)
+      .check();
+  check_trajectory_path("--trajectory", o.trajectory);
+  if (!o.snapshot.empty()) {
+    const auto ext = std::filesystem::path(o.snapshot).extension().string();
+    if (ext != ".h5" && ext != ".hdf5") throw InputError("--snapshot", o.snapshot, "a .h5/.hdf5 path (an aggregate snapshot)");
+  }
+  if (o.frame_every < 1) throw InputError("--frame-every", std::to_string(o.frame_every), ">= 1 sample");
+  if (o.mode == "moduli" && (!o.snapshot.empty() || !o.trajectory.empty()))
+    throw InputError(!o.snapshot.empty() ? "--snapshot" : "--trajectory", !o.snapshot.empty() ? o.snapshot : o.trajectory,
+                     "not with --mode moduli (its +/- probes each start from SNAPSHOT and end at a small strain: there is "
+                     "no one final state; use --mode isotropic, uniaxial or shear)");
   if (o.mode == "moduli") return run_moduli(o);
   const auto mode = experiments::parse_deform_mode(o.mode);
   if (o.sample_steps < 0) throw InputError("--sample-steps", std::to_string(o.sample_steps), ">= 0 (0 = automatic)");
@@ -101,7 +165,9 @@ void run_tensile(TensileCli& o) {
     require_in_range("--smoothing-strain", p.smoothing_strain, 0.0, p.max_strain, "", true, false);
     p.sample_steps = o.sample_steps;
     s.sample_steps = 200;
-    const auto r = experiments::probe(*engine, snap, p, s, "");
+    FrameOutputs frames(o);
+    const auto r = experiments::probe(*engine, snap, p, s, frames.hooks, "");
+    frames.finish(o, "isotropic");
     if (!o.output.empty()) {
       std::ostringstream comment;
       comment.precision(10);
@@ -113,6 +179,7 @@ void run_tensile(TensileCli& o) {
       Json j = experiments::probe_json(r);
       j["grains"] = static_cast<unsigned long>(snap.size());
       j["mode"] = experiments::to_string(mode);
+      frames.json(o, j);
       merge_json(j, engine_keys);
       std::cout << j.dump() << "\n";
     } else {
@@ -135,7 +202,9 @@ void run_tensile(TensileCli& o) {
   s.sample_steps = o.sample_steps;
   s.model = choice.config;
   s.dt_fraction = o.model.dt_fraction;
-  const auto r = experiments::strength(*engine, snap, s, "");
+  FrameOutputs frames(o);
+  const auto r = experiments::strength(*engine, snap, s, frames.hooks, "");
+  frames.finish(o, experiments::to_string(mode));
   if (!o.output.empty()) {
     std::ostringstream comment;
     comment.precision(10);
@@ -147,6 +216,7 @@ void run_tensile(TensileCli& o) {
   if (o.json) {
     Json j = experiments::strength_json(r);
     j["grains"] = static_cast<unsigned long>(snap.size());
+    frames.json(o, j);
     merge_json(j, engine_keys);
     std::cout << j.dump() << "\n";
   } else {
@@ -194,6 +264,13 @@ void setup_tensile(CLI::App& app) {
                   "Steps per sample (stresses averaged over them); 0 = automatic (isotropic: 20 samples over "
                   "--modulus-strain, at most 200; else 200 samples up to --max-strain, at most 200 steps)")
       ->capture_default_str();
+  cmd->add_option("--snapshot", o->snapshot,
+                  "Write the final state (the grains where the run stopped) as a periodic aggregate snapshot (.h5: "
+                  "`dustcake wave`, `tensile`, `aggregate stats` read it); not with --mode moduli");
+  cmd->add_option("--trajectory", o->trajectory,
+                  "Viewer frames with per-grain coordination: the start, every --frame-every samples and the final "
+                  "state; .xyz/.extxyz (extended XYZ, OVITO) or .pvd (ParaView collection of .vtp frames)");
+  cmd->add_option("--frame-every", o->frame_every, "Samples between --trajectory frames")->capture_default_str();
   cmd->add_flag("--json", o->json, "Print a JSON summary");
   o->model.bind(cmd);
   o->engine.bind(cmd);

@@ -41,7 +41,8 @@ std::string DeformStopRule::after(const IsotropicSample& x, double control, long
   return "";
 }
 
-DeformRecord deform_system(nbody::System& sys, double vol, const DeformPlan& plan) {
+DeformRecord deform_system(nbody::System& sys, double vol, const DeformPlan& plan,
+                           const std::function<void(const DeformRecord&)>& after_sample) {
   plan.validate();
   DeformRecord rec;
   rec.dt = sys.dt();
@@ -100,6 +101,7 @@ DeformRecord deform_system(nbody::System& sys, double vol, const DeformPlan& pla
     k = 0;
     // The stop rule: on the strain at this step (not the sample mean), the response of the sample, the contacts.
     rec.stop_reason = stop.after(x, plan.control_axis < 0 ? e : ek[plan.control_axis], cc);
+    if (after_sample) after_sample(rec);
     if (!rec.stop_reason.empty()) break;
   }
   return rec;
@@ -181,10 +183,15 @@ StrengthResult finish_strength(const StrengthSetup& s, const DeformPlan& plan, D
 }
 
 StrengthResult strength(Engine& engine, const aggregate::Aggregate& snap, const StrengthSetup& s, const std::string& run) {
+  return strength(engine, snap, s, DeformHooks{}, run);
+}
+
+StrengthResult strength(Engine& engine, const aggregate::Aggregate& snap, const StrengthSetup& s,
+                        const DeformHooks& hooks, const std::string& run) {
   require_periodic_snapshot(snap);
   const double dt = engine_timestep(snap, s.model, s.dt_fraction);
   const DeformPlan plan = strength_plan(s, (snap.box_hi - snap.box_lo).mean(), dt);
-  return finish_strength(s, plan, engine.deform(snap, plan, run));
+  return finish_strength(s, plan, engine.deform(snap, plan, hooks, run));
 }
 
 // ----------------------------------------------------------------------------------- elastic moduli

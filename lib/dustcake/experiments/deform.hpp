@@ -19,6 +19,7 @@
 // embedded engine's deform_system, LAMMPS's deform deck), and the finish steps finish_probe / finish_strength.
 // SI units.
 #include <Eigen/Core>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,7 @@ class System;
 namespace dustcake::experiments {
 
 class Engine;
+struct DeformHooks;
 struct IsotropicSample;
 
 /// The stop rule and rate of one deformation run.
@@ -83,8 +85,10 @@ class DeformStopRule {
 
 /// The embedded engine's deformation of a running system (advanced by the run): every step one engine step,
 /// then the box scaled by the law above; `vol` the grain volume for the filling factor. Fills everything of the
-/// record but the start state.
-DeformRecord deform_system(nbody::System& sys, double vol, const DeformPlan& plan);
+/// record but the start state. `after_sample` (optional) is called after each sample with the record so far
+/// (its stop_reason set on the last one), the system in the state of that sample's last step.
+DeformRecord deform_system(nbody::System& sys, double vol, const DeformPlan& plan,
+                           const std::function<void(const DeformRecord&)>& after_sample = {});
 
 // ----------------------------------------------------------------------------------- tension and shear
 enum class DeformMode { isotropic, uniaxial, pure_shear };
@@ -124,6 +128,9 @@ StrengthResult finish_strength(const StrengthSetup& s, const DeformPlan& plan, D
 /// The strength test on `engine`.
 StrengthResult strength(Engine& engine, const aggregate::Aggregate& periodic_snapshot, const StrengthSetup& s,
                         const std::string& run);
+/// The same, with frames of the grains (engine.hpp DeformHooks: `tensile --snapshot/--trajectory`).
+StrengthResult strength(Engine& engine, const aggregate::Aggregate& periodic_snapshot, const StrengthSetup& s,
+                        const DeformHooks& hooks, const std::string& run);
 
 // ----------------------------------------------------------------------------------- elastic moduli
 /// Bulk and shear modulus of a periodic snapshot from small-amplitude strain probes (docs/experiments.md "Moduli"),

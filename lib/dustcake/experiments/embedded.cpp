@@ -2,6 +2,7 @@
 
 #include <memory>
 
+#include "dustcake/core/error.hpp"
 #include "dustcake/experiments/common.hpp"
 #include "dustcake/nbody/system.hpp"
 
@@ -50,7 +51,13 @@ BoxRun EmbeddedEngine::compress_box(const aggregate::Aggregate& agg, const Isotr
   return {r->setup(), r->result(), r->done()};
 }
 
-DeformRecord EmbeddedEngine::deform(const aggregate::Aggregate& snap, const DeformPlan& plan, const std::string&) {
+DeformRecord EmbeddedEngine::deform(const aggregate::Aggregate& snap, const DeformPlan& plan, const std::string& run) {
+  return deform(snap, plan, DeformHooks{}, run);
+}
+
+DeformRecord EmbeddedEngine::deform(const aggregate::Aggregate& snap, const DeformPlan& plan, const DeformHooks& hooks,
+                                    const std::string&) {
+  if (hooks.frame_every < 0) throw InputError("frame interval", std::to_string(hooks.frame_every), ">= 0 samples");
   nbody::EngineOptions opt;
   opt.model = plan.model;
   opt.dt_fraction = plan.dt_fraction;
@@ -60,7 +67,31 @@ DeformRecord EmbeddedEngine::deform(const aggregate::Aggregate& snap, const Defo
   const double phi = vol / sys.periodic_box().volume();
   const double P = sys.virial_pressure();
   const double coord = 2.0 * static_cast<double>(grain_contacts(sys)) / static_cast<double>(sys.size());
-  DeformRecord rec = deform_system(sys, vol, plan);
+  const double L0 = sys.periodic_box().length().mean();
+  // A frame: the system as a periodic snapshot (contacts with their pointers and twist), as the compression's.
+  const double t0 = sys.time();
+  const auto frame = [&](long sample, long step, bool final) {
+    const double phi_now = vol / sys.periodic_box().volume();
+    DeformFrame f;
+    f.grains = periodic_snapshot(sys, snap, phi_now, sys.virial_pressure());
+    f.grains.set_provenance("deform_strain", format_number(sys.periodic_box().length().mean() / L0 - 1.0));
+    f.grains.set_provenance("deform_step", std::to_string(step));
+    f.sample = sample;
+    f.step = step;
+    f.time = sys.time() - t0;
+    f.final = final;
+    hooks.on_frame(f);
+  };
+  std::function<void(const DeformRecord&)> after;
+  if (!hooks.empty()) {
+    frame(0, 0, false);
+    after = [&](const DeformRecord& r) {
+      const auto n = static_cast<long>(r.samples.size());
+      const bool final = !r.stop_reason.empty();
+      if (hooks.due(n, final)) frame(n, r.steps, final);
+    };
+  }
+  DeformRecord rec = deform_system(sys, vol, plan, after);
   rec.filling_factor = phi;
   rec.pressure = P;
   rec.coordination = coord;

@@ -25,6 +25,8 @@ class EmbeddedEngine final : public Engine {
                       const BoxHooks& hooks, const std::string& run) override;
   DeformRecord deform(const aggregate::Aggregate& periodic_snapshot, const DeformPlan& plan,
                       const std::string& run) override;
+  DeformRecord deform(const aggregate::Aggregate& periodic_snapshot, const DeformPlan& plan, const DeformHooks& hooks,
+                      const std::string& run) override;
   DriveRecord drive(const DrivePlan& plan, const std::string& run) override;
 };
 

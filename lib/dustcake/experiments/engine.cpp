@@ -11,6 +11,18 @@ DriveRecord Engine::drive(const DrivePlan&, const std::string&) {
               name() + " engine");
 }
 
+DeformRecord Engine::deform(const aggregate::Aggregate& snap, const DeformPlan& plan, const DeformHooks& hooks,
+                            const std::string& run) {
+  if (!hooks.empty())
+    throw InputError("deformation frames (--snapshot, --trajectory)", "requested",
+                     "an engine that gives them (the " + name() + " engine gives no frames of a deformation)");
+  return deform(snap, plan, run);
+}
+
+bool DeformHooks::due(long sample, bool final) const {
+  return final || sample == 0 || (frame_every > 0 && sample % frame_every == 0);
+}
+
 std::vector<std::string> ModelChoice::not_mapped() const {
   std::vector<std::string> v = dropped;
   v.insert(v.end(), use.substituted.begin(), use.substituted.end());

@@ -65,6 +65,30 @@ struct BoxHooks {
   std::function<void(const ProbeResult&)> on_probe;           ///< when a probe has finished
 };
 
+/// One frame of a deformation run: the grains at a sample boundary (DeformHooks).
+struct DeformFrame {
+  /// Periodic in x, y, z with the box of that step, positions, radii and materials of the snapshot; contacts:
+  /// the grain-grain contacts of that step (embedded: the engine's contacts with their pointers and twist, as
+  /// a `compress --periodic --snapshot` file; LAMMPS: the overlapping pairs, compute contact/atom's count,
+  /// without contact state). Provenance: snapshot_filling_factor, deform_strain, deform_step.
+  aggregate::Aggregate grains;
+  long sample = 0;       ///< samples done when it was taken (0: the start state)
+  long step = 0;         ///< engine steps done
+  double time = 0;       ///< [s] since the start of the deformation
+  bool final = false;    ///< the state the run ended in (at its stop rule)
+};
+
+/// Observers of a deformation (Engine::deform with hooks). With on_frame set, the engine gives the start state,
+/// the state after every `frame_every`-th sample and the final state (one frame when the last sample is also a
+/// multiple of frame_every; final = true). The record is the same as without hooks.
+struct DeformHooks {
+  std::function<void(const DeformFrame&)> on_frame;
+  long frame_every = 0;  ///< samples between frames (0: the start and the final state only; >= 0)
+  bool empty() const { return !on_frame; }
+  /// Whether the state after `sample` samples is a frame (the rule of both engines).
+  bool due(long sample, bool final) const;
+};
+
 /// A wall compression as run: what the curve files record, the samples, the snapshots.
 struct WallRun {
   CompressRunInfo info;
@@ -116,6 +140,10 @@ class Engine {
   /// shear): the samples until the plan's stop rule.
   virtual DeformRecord deform(const aggregate::Aggregate& periodic_snapshot, const DeformPlan& plan,
                               const std::string& run) = 0;
+  /// The same run, with frames of the grains (DeformHooks). Default: without hooks the run above; with them an
+  /// InputError (before any work) saying that this engine gives no frames.
+  virtual DeformRecord deform(const aggregate::Aggregate& periodic_snapshot, const DeformPlan& plan,
+                              const DeformHooks& hooks, const std::string& run);
   /// Two grains driven along a prescribed path or by a constant force (experiments/drive.hpp; the contact-law
   /// checks of `dustcake validate`). Default: refused (dustcake::Error saying which engine lacks the protocol).
   virtual DriveRecord drive(const DrivePlan& plan, const std::string& run);

@@ -579,6 +579,11 @@ ProbeResult run_probe(const aggregate::Aggregate& snap, const ProbeSetup& p, con
 
 ProbeResult probe(Engine& engine, const aggregate::Aggregate& snap, const ProbeSetup& p, const IsotropicSetup& s,
                   const std::string& run) {
+  return probe(engine, snap, p, s, DeformHooks{}, run);
+}
+
+ProbeResult probe(Engine& engine, const aggregate::Aggregate& snap, const ProbeSetup& p, const IsotropicSetup& s,
+                  const DeformHooks& hooks, const std::string& run) {
   validate_probe(p);
   require_in_range("--speed", s.edge_speed, 0.0, 100.0, "m/s");
   if (s.sample_steps < 1) throw InputError("sample steps", std::to_string(s.sample_steps), ">= 1");
@@ -586,7 +591,7 @@ ProbeResult probe(Engine& engine, const aggregate::Aggregate& snap, const ProbeS
   const double dt = engine_timestep(snap, s.model, s.dt_fraction);
   const DeformPlan plan =
       probe_plan(p, (snap.box_hi - snap.box_lo).mean(), dt, s.sample_steps, s.edge_speed, s.model, s.dt_fraction);
-  ProbeResult pr = finish_probe(p, plan, engine.deform(snap, plan, run));
+  ProbeResult pr = finish_probe(p, plan, engine.deform(snap, plan, hooks, run));
   pr.snapshot = snap;
   return pr;
 }

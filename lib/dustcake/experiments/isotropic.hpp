@@ -36,6 +36,7 @@ class System;
 namespace dustcake::experiments {
 
 class Engine;
+struct DeformHooks;
 
 struct ProbeSetup {
   double edge_speed = 0;        ///< expansion speed of the mean edge [m/s]; 0 = the compression's edge_speed
@@ -188,6 +189,9 @@ void require_periodic_snapshot(const aggregate::Aggregate& snap);
 /// The stand-alone probe (`dustcake tensile`) on `engine`.
 ProbeResult probe(Engine& engine, const aggregate::Aggregate& periodic_snapshot, const ProbeSetup& probe,
                   const IsotropicSetup& s, const std::string& run);
+/// The same, with frames of the grains (engine.hpp DeformHooks: `tensile --snapshot/--trajectory`).
+ProbeResult probe(Engine& engine, const aggregate::Aggregate& periodic_snapshot, const ProbeSetup& probe,
+                  const IsotropicSetup& s, const DeformHooks& hooks, const std::string& run);
 
 /// One expansion probe on a periodic snapshot (x, y, z periodic with its box: ProbeResult::snapshot, a
 /// `compress --periodic --snapshot` file or a periodic lattice): the stand-alone pull-apart experiment

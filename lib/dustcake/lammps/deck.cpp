@@ -634,6 +634,10 @@ Deck build_isotropic_deck(const aggregate::Aggregate& agg, const std::vector<Mat
     << (c.pkg ? " pressure_now" : "") << "\"\n";
   if (spec.max_pressure > 0)
     b << "fix halt all halt " << S << " v_pav >= " << fmt(spec.max_pressure) << " error continue\n";
+  if (spec.frame_every > 0) {  // the grains for the viewer frames and the final state (Engine::deform hooks)
+    b << "dump fr all custom " << spec.frame_every << ' ' << kDeformFramesDump << " id x y z\n";
+    b << "dump_modify fr sort id format float %.17g\n";
+  }
   b << "run " << spec.steps << "\n";
   add_meta(d, "erate", fmt(e.x()) + " " + fmt(e.y()) + " " + fmt(e.z()));
   add_meta(d, "sample_steps", std::to_string(S));

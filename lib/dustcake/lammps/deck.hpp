@@ -153,7 +153,10 @@ struct IsotropicSpec {
   long steps = 0;             ///< maximum number of steps
   double max_pressure = 1e6;  ///< [Pa]; 0 = no halt
   Experiment experiment = Experiment::isotropic;  ///< isotropic (compression) or deform (the header tag)
+  /// Steps between frames of kDeformFramesDump (id x y z, box bounds; from step 0); 0: no dump.
+  long frame_every = 0;
 };
+inline constexpr const char* kDeformFramesDump = "deform_frames.dump";
 Deck build_isotropic_deck(const aggregate::Aggregate& agg, const std::vector<Material>& materials,
                           const IsotropicSpec& spec, const DeckOptions& opt = {});
 

@@ -114,4 +114,9 @@ experiments::DeformRecord LammpsEngine::deform(const aggregate::Aggregate& snap,
   return run_deform(snap, plan, run_options(plan.model), run_dir(run));
 }
 
+experiments::DeformRecord LammpsEngine::deform(const aggregate::Aggregate& snap, const experiments::DeformPlan& plan,
+                                               const experiments::DeformHooks& hooks, const std::string& run) {
+  return run_deform(snap, plan, run_options(plan.model), run_dir(run), hooks);
+}
+
 }  // namespace dustcake::lammps

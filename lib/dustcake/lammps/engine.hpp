@@ -61,6 +61,9 @@ class LammpsEngine final : public experiments::Engine {
                                    const std::string& run) override;
   experiments::DeformRecord deform(const aggregate::Aggregate& periodic_snapshot, const experiments::DeformPlan& plan,
                                    const std::string& run) override;
+  /// Frames from a dump of every sample (run_deform): positions and box; contacts the overlapping pairs.
+  experiments::DeformRecord deform(const aggregate::Aggregate& periodic_snapshot, const experiments::DeformPlan& plan,
+                                   const experiments::DeformHooks& hooks, const std::string& run) override;
 
  private:
   EngineOptions m_opt;

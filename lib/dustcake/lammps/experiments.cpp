@@ -520,9 +520,82 @@ experiments::IsotropicResult run_isotropic(const aggregate::Aggregate& agg_in, c
   return res;
 }
 
+namespace {
+
+/// The frames of kDeformFramesDump: step -> box and positions (id order).
+struct DumpFrame {
+  Eigen::Vector3d lo{0, 0, 0}, hi{0, 0, 0};
+  std::vector<Eigen::Vector3d> x;
+};
+std::map<long, DumpFrame> read_deform_frames(const std::string& path, std::size_t n) {
+  std::ifstream in(path);
+  if (!in) throw IoError("cannot read " + path + " (the frames of the deformation)");
+  std::map<long, DumpFrame> frames;
+  std::string line;
+  long step = -1;
+  DumpFrame f;
+  while (std::getline(in, line)) {
+    if (line.rfind("ITEM: TIMESTEP", 0) == 0) {
+      if (!std::getline(in, line)) break;
+      step = std::atol(line.c_str());
+    } else if (line.rfind("ITEM: BOX BOUNDS", 0) == 0) {
+      for (int k = 0; k < 3 && std::getline(in, line); ++k) {
+        std::istringstream ls(line);
+        ls >> f.lo[k] >> f.hi[k];
+      }
+    } else if (line.rfind("ITEM: ATOMS", 0) == 0) {
+      f.x.assign(n, Eigen::Vector3d::Zero());
+      std::size_t got = 0;
+      for (std::size_t k = 0; k < n && std::getline(in, line); ++k) {
+        std::istringstream ls(line);
+        long id = 0;
+        double x = 0, y = 0, z = 0;
+        if (!(ls >> id >> x >> y >> z) || id < 1 || id > static_cast<long>(n)) break;
+        f.x[static_cast<std::size_t>(id - 1)] = {x, y, z};
+        ++got;
+      }
+      if (got == n) frames[step] = f;  // a frame cut off at the end is dropped
+    }
+  }
+  return frames;
+}
+
+/// A dumped frame as a periodic snapshot of `snap`'s grains: positions wrapped into the box, contacts the
+/// overlapping pairs (minimum image), no contact state.
+aggregate::Aggregate frame_aggregate(const aggregate::Aggregate& snap, const DumpFrame& f) {
+  aggregate::Aggregate a = snap;
+  a.box_lo = f.lo;
+  a.box_hi = f.hi;
+  a.periodic = {true, true, true};
+  const Eigen::Vector3d L = f.hi - f.lo;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    for (int k = 0; k < 3; ++k) {
+      double v = f.x[i][k] - f.lo[k];
+      v -= std::floor(v / L[k]) * L[k];
+      if (!(v < L[k])) v = 0;  // round-off at the upper edge
+      a.position[i][k] = f.lo[k] + v;
+    }
+  a.contacts.clear();
+  a.contact_n1.clear();
+  a.contact_n2.clear();
+  a.contact_twist.clear();
+  for (std::size_t i = 0; i < a.size(); ++i)
+    for (std::size_t j = i + 1; j < a.size(); ++j) {
+      Eigen::Vector3d d = a.position[j] - a.position[i];
+      for (int k = 0; k < 3; ++k) d[k] -= std::round(d[k] / L[k]) * L[k];
+      const double R = a.radius[i] + a.radius[j];
+      if (d.squaredNorm() < R * R) a.contacts.emplace_back(static_cast<int>(i), static_cast<int>(j));
+    }
+  return a;
+}
+
+}  // namespace
+
 experiments::DeformRecord run_deform(const aggregate::Aggregate& snap, const experiments::DeformPlan& plan,
-                                     const RunOptions& ro, const std::string& dir) {
+                                     const RunOptions& ro, const std::string& dir,
+                                     const experiments::DeformHooks& hooks) {
   plan.validate();
+  if (hooks.frame_every < 0) throw InputError("frame interval", std::to_string(hooks.frame_every), ">= 0 samples");
   experiments::require_periodic_snapshot(snap);
   const std::vector<Material> mats = resolve_materials(snap);
   DeckOptions d = deck_options(plan.model, plan.dt_fraction, false, "", ro.package);
@@ -547,6 +620,7 @@ experiments::DeformRecord run_deform(const aggregate::Aggregate& snap, const exp
   is.steps = samples * S;
   is.max_pressure = 0;
   is.experiment = Experiment::deform;
+  if (!hooks.empty()) is.frame_every = S;  // every sample: the final state is the sample the stop rule cuts at
   const Deck deck = build_isotropic_deck(pg.grains, mats, is, d);
   run_deck(deck, dir, ro);
   const double vol = experiments::grain_volume(snap.radius);
@@ -573,6 +647,30 @@ experiments::DeformRecord run_deform(const aggregate::Aggregate& snap, const exp
     if (!rec.stop_reason.empty()) break;
   }
   if (rec.stop_reason.empty()) rec.stop_reason = "end of the LAMMPS run (" + std::to_string(rec.steps) + " steps)";
+  if (!hooks.empty()) {
+    const auto frames = read_deform_frames(dir + "/" + kDeformFramesDump, snap.size());
+    const auto n = static_cast<long>(rec.samples.size());
+    for (long k = 0; k <= n; ++k) {
+      const bool final = k == n;
+      if (!hooks.due(k, final)) continue;
+      const long step = k * S;  // rows are every S steps from step S on
+      const auto it = frames.find(step);
+      if (it == frames.end())
+        throw Error("LAMMPS deformation in " + dir + ": no frame of step " + std::to_string(step) + " in " + kDeformFramesDump);
+      experiments::DeformFrame f;
+      f.grains = frame_aggregate(snap, it->second);
+      const double strain = (it->second.hi - it->second.lo).mean() / L0 - 1.0;
+      f.grains.set_provenance("snapshot_filling_factor", fmt_short(vol / (it->second.hi - it->second.lo).prod()));
+      f.grains.set_provenance("deform_strain", fmt_short(strain));
+      f.grains.set_provenance("deform_step", std::to_string(step));
+      f.grains.set_provenance("contacts", "overlapping pairs of the LAMMPS dump (no contact state)");
+      f.sample = k;
+      f.step = step;
+      f.time = static_cast<double>(step) * dt;
+      f.final = final;
+      hooks.on_frame(f);
+    }
+  }
   return rec;
 }
 

@@ -104,8 +104,13 @@ experiments::IsotropicResult run_isotropic(const aggregate::Aggregate& agg, cons
 /// A diagonal deformation of a periodic snapshot (x, y, z periodic), run to the plan's maximum strain and cut at
 /// its stop rule (experiments::DeformStopRule) but for "no contacts left": the coordination counts overlapping
 /// pairs as in run_isotropic, which a stretched sample loses long before its bonds break.
+/// With hooks (Engine::deform's frames) the deck dumps the grains every sample (kDeformFramesDump) and the frames
+/// of the samples kept are given after the run: positions and box of that step, contacts the overlapping pairs
+/// (LAMMPS exports no pair list: the stretched bonds pair_style dustcake still holds are not among them), no
+/// contact state.
 experiments::DeformRecord run_deform(const aggregate::Aggregate& snapshot, const experiments::DeformPlan& plan,
-                                     const RunOptions& ro, const std::string& dir);
+                                     const RunOptions& ro, const std::string& dir,
+                                     const experiments::DeformHooks& hooks = {});
 
 /// Wall compression (experiments::Compression's protocol, wall grains only: flat walls are refused, trap 11):
 /// the same wall positions (experiments::plan_walls), speed, max-of-N filter, interval-mean force, start at

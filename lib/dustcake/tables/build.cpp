@@ -7,6 +7,7 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <numbers>
@@ -665,6 +666,60 @@ BuildConfig with_limits(const BuildConfig& c, const Plan& p) {
   return r;
 }
 
+/// The rates of every run, checked before any work from the plan (the seeds' initial aggregates, the engine's
+/// time step), as the runs would check them: the compression's edge speed rate x L0 (at most 100 m/s), the
+/// expansion probes at that speed (3 samples over their modulus window, in the box where the densest probe
+/// starts: at most one sample after phi reached it), the strength tests at strength_rate_factor x that rate.
+/// A rate out of range is an InputError naming --strain-rate, its value and the largest rate allowed.
+void check_rates(const BuildConfig& c, const Plan& p, experiments::Engine& engine) {
+  const std::string value = format_number(p.strain_rate) + " /s" + (c.strain_rate > 0 ? "" : " (the default)");
+  const nbody::ModelConfig model = experiments::choose_model(engine, campaign_model(p.material), {}).config;
+  double rate_max = std::numeric_limits<double>::infinity();
+  std::string why;
+  for (int k = 0; k < p.seeds; ++k) {
+    const auto seed = static_cast<std::uint64_t>(k + 1);
+    const aggregate::Aggregate agg = campaign_aggregate(p.initial, c.material, p.r0, p.grains, seed);
+    const nbody::PeriodicBox box = experiments::isotropic_initial_box(agg);
+    const double L0 = box.length().mean();
+    const double phi0 = experiments::grain_volume(agg.radius) / box.volume();
+    experiments::IsotropicSetup s;
+    if (100.0 / L0 < rate_max) {
+      rate_max = 100.0 / L0;
+      why = "the compression's edge speed rate x L0 (L0 = " + format_number(L0) + " m) is at most 100 m/s";
+    }
+    if (!engine.features().probes) continue;
+    const double dt = experiments::engine_timestep(agg, model, s.dt_fraction);
+    for (double q : campaign_probe_phi()) {
+      if (!(q > phi0 + 0.02 && q < p.max_filling_factor)) continue;
+      // experiments::probe_plan: 3 samples of >= 1 step over the modulus window m, n = m L / (v dt) >= 3, with
+      // v = rate L0. The probe starts at the first sample with phi >= q: its edge L is at least L0 c - v dt S
+      // (c = (phi0/q)^(1/3), one sample of S steps later), so every probe passes if
+      //   m (c - rate dt S) >= 3 rate dt,  i.e.  rate <= m c / (dt (3 + m S)).
+      const double cq = std::cbrt(phi0 / q), S = static_cast<double>(s.sample_steps);
+      const double r = probe_modulus_strain * cq / (dt * (3.0 + probe_modulus_strain * S));
+      if (r < rate_max) {
+        rate_max = r;
+        why = "each expansion probe (at phi " + format_number(q) + ", seed " + std::to_string(seed) +
+              ") runs at the compression's edge speed and must take 3 samples over its modulus window (linear "
+              "strain " + format_number(probe_modulus_strain) + ", time step " + format_number(dt) + " s)";
+      }
+      if (campaign_runs_strength && campaign_strength_probe(q)) {
+        const double rs = 100.0 / (strength_rate_factor * L0 * std::cbrt(phi0 / q));
+        if (rs < rate_max) {
+          rate_max = rs;
+          why = "the strength tests run at " + format_number(strength_rate_factor) +
+                " x the rate, at most 100 m/s of edge speed";
+        }
+      }
+    }
+  }
+  if (p.strain_rate > rate_max)
+    throw InputError("--strain-rate", value,
+                     "0 < rate <= " + format_number(rate_max) + " /s for this plan (" + p.material.name + ", r0 " +
+                         format_number(p.r0) + " m, " + std::to_string(p.grains) + " grains, " +
+                         std::to_string(p.seeds) + " seeds): " + why);
+}
+
 }  // namespace
 
 BuildResult assemble_from_runs(const BuildConfig& c0, std::vector<RunRecord> runs) {
@@ -692,6 +747,7 @@ BuildResult build_table(const BuildConfig& c_in, experiments::Engine& engine) {
   const BuildConfig c = with_limits(c0, p);
   if (c.require_resume && !std::filesystem::is_directory(p.work_dir))
     throw InputError("--resume", p.work_dir, "an existing work directory of an earlier build (none found)");
+  check_rates(c, p, engine);  // before the work directory exists
   std::filesystem::create_directories(p.work_dir);
 
   BuildResult br;
