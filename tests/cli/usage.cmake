@@ -103,6 +103,11 @@ dustcake_usage_test(build.strain_rate_too_fast_standard RC 2 ARGS table build -o
                     --work-dir ${_u}/b11.work --csv ${_u}/b11.csv
                     MATCH "invalid --strain-rate = 3.5e5/s; allowed: 0 < rate <= [0-9.e+]+ /s for this plan \\(silica-pd08, r0 [0-9.e-]+ m, 400 grains, 5 seeds\\)"
                     ABSENT ${_u}/b11.h5 ${_u}/b11.work ${_u}/b11.csv)
+# The bound is the plan's: a rate 1 % under the printed bound runs every probe of the campaign (none fails mid-run;
+# the mid-run check of the probes, which the bound anticipates by one sample, is 0.3-0.5 % above it).
+dustcake_usage_test(build.strain_rate_just_under_bound RC 0
+  SH "A='--quality quick --seeds 1 --grains 60 --max-filling-factor 0.45 --threads 1 --quiet'\nB=$(\"$DC\" table build $A --strain-rate 1e6/s -o ${_u}/b13.h5 2>&1 | sed -n 's/.*rate <= \\([0-9.e+]*\\) .*/\\1/p')\necho \"bound $B\"\n[ -n \"$B\" ] || exit 9\nR=$(awk -v b=\"$B\" 'BEGIN { printf \"%.6g\", 0.99 * b }')\n\"$DC\" table build $A --strain-rate \"$R/s\" -o ${_u}/b13.h5 --work-dir ${_u}/b13.work --json"
+  MATCH "bound [0-9.e+]+.*\"output\": \"[^\"]*b13.h5\"" PRESENT ${_u}/b13.h5)
 # Far too fast (the compression's edge speed alone would be 1e11/s x L0 ~ 7e5 m/s): the same up-front refusal.
 dustcake_usage_test(build.strain_rate_far_too_fast RC 2 ARGS table build -o ${_u}/b12.h5 --quality quick --strain-rate 1e11/s
                     --seeds 1 --grains 60 --quiet
