@@ -4,6 +4,7 @@
 //
 // Cases (all silica-pd08, r0 = 0.6 um, random velocities N(0, 0.01 m/s) per component, seed 1):
 //   sc-block-1e4, sc-block-1e5  simple-cubic blocks (22^3, 46^3) bonded at 1.3 delta0 (3 bonds per grain)
+//   sc-block-64                 the same, 4^3 (a tiny case for the test of the JSON keys; not run by default)
 //   bpca-1e4                    a loose BPCA aggregate of 10^4 grains (~2 contacts per grain)
 //   dense-1e4                   a dense random packing in a periodic box (~6 contacts per grain), compressed
 //                               isotropically every step with the virial pressure sampled every step (the
@@ -14,6 +15,13 @@
 // through LAMMPS 2021 (pair granular jkr + linear_history + sds + sds, the engine's time step, the same initial
 // velocities) on 1 and 2 MPI ranks; its rate is N x steps / "Loop time". ratio_per_core = dustcake 1 thread /
 // LAMMPS 1 rank; thread_speedup = dustcake 2 threads / 1 thread.
+// With --lammps and a LAMMPS with the DUSTCAKE package (lammps::find_package_lmp: $DUSTCAKE_PKG_LMP, or
+// build/lammps/lmp of scripts/build-lammps.sh) each case also runs, in the same run and interleaved, two decks
+// that differ only in the pair style, on that one binary, on 1 and 2 MPI ranks: pair_style dustcake (the package,
+// the default model) and stock pair_style granular (the lammps-2021 mapping above); the same grains, velocities,
+// time step and steps. Keys package_<dustcake|granular>_*: particle-steps/s on 1 and 2 ranks and per rank, the
+// 1 -> 2 rank speed-up and parallel efficiency, peak RSS per grain (largest process); package_dustcake_vs_granular
+// the throughput ratio. The binary's build time is read from its BUILD-INFO (top-level key lammps_build).
 // Benchmarks are never tests: `cmake --build build --target bench` runs the plain table.
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -151,8 +159,8 @@ aggregate::Aggregate dense_packing(int n, double phi, std::uint64_t seed) {
 Case make_case(const std::string& name) {
   Case c;
   c.name = name;
-  if (name == "sc-block-1e4" || name == "sc-block-1e5") {
-    const int side = name == "sc-block-1e4" ? 22 : 46;
+  if (name == "sc-block-1e4" || name == "sc-block-1e5" || name == "sc-block-64") {
+    const int side = name == "sc-block-1e4" ? 22 : name == "sc-block-64" ? 4 : 46;
     c.system = "sc-block";
     c.agg = aggregate::bonded_cubic_block(side, side, side, 2 * kR0 - 1.3 * delta0(), kR0, kMaterial);
   } else if (name == "bpca-1e4") {
@@ -170,7 +178,7 @@ Case make_case(const std::string& name) {
     c.compress = true;
     c.strain_rate = 3.5e3;
   } else {
-    throw std::runtime_error("unknown case '" + name + "' (sc-block-1e4, sc-block-1e5, bpca-1e4, dense-1e4)");
+    throw std::runtime_error("unknown case '" + name + "' (sc-block-1e4, sc-block-1e5, sc-block-64, bpca-1e4, dense-1e4)");
   }
   return c;
 }
@@ -385,11 +393,13 @@ double loop_time(const std::string& dir) {
 
 // A deck of the case: the engine's grains as they are (no trap-2 move: the bench wants the same overlaps),
 // the engine's time step and the same initial velocities; `run steps` with nothing else per step, or, for the
-// periodic case, the isotropic deck's fix deform + pressure every step.
-std::string write_lammps_deck(const Case& cs, double dt, long steps, const std::string& dir) {
+// periodic case, the isotropic deck's fix deform + pressure every step. `package`: the same deck on
+// pair_style dustcake with the default model (the DUSTCAKE package; the listed contacts in its contacts file)
+// instead of the lammps-2021 mapping on pair_style granular.
+std::string write_lammps_deck(const Case& cs, double dt, long steps, const std::string& dir, bool package = false) {
   ModelConfig cfg;
-  apply_preset("lammps-2021", cfg);
-  lammps::DeckOptions dopt = lammps::deck_options(cfg, 1.0 / 50.0, true);
+  apply_preset(package ? "default" : "lammps-2021", cfg);
+  lammps::DeckOptions dopt = lammps::deck_options(cfg, 1.0 / 50.0, true, "", package);
   dopt.timestep = dt;
   dopt.touch = lammps::TouchPolicy::warn;
   std::vector<Material> mats = {find_material(kMaterial)};
@@ -425,6 +435,47 @@ std::string write_lammps_deck(const Case& cs, double dt, long steps, const std::
   return dir;
 }
 
+// LAMMPS's own per-rank memory estimate ("Per MPI rank memory allocation (min/avg/max) = a | b | c Mbytes": max).
+double lammps_mb_per_rank(const std::string& dir) {
+  std::ifstream f(dir + "/screen.txt");
+  std::string line;
+  double mb = 0;
+  while (std::getline(f, line))
+    if (line.find("Per MPI rank memory allocation") != std::string::npos) {
+      const auto m = line.rfind(" Mbytes");
+      const auto b = line.rfind(' ', m - 1);
+      if (m != std::string::npos && b != std::string::npos) mb = std::stod(line.substr(b + 1, m - b - 1));
+    }
+  return mb;
+}
+
+std::vector<std::string> lammps_argv(const std::string& lmp, int ranks) {
+  std::vector<std::string> argv;
+  if (ranks > 1) {
+    argv = {"mpirun", "-np", std::to_string(ranks)};
+    if (geteuid() == 0) argv.push_back("--allow-run-as-root");
+    argv.push_back("--oversubscribe");
+  }
+  argv.push_back(lmp);
+  for (const char* s : {"-nocite", "-in", lammps::kInputFile, "-log", "log.lammps"}) argv.emplace_back(s);
+  return argv;
+}
+
+// One deck run repeatedly on 1 and 2 ranks.
+struct DeckRuns {
+  std::string dir;
+  std::vector<double> all1, all2;  // particle-steps/s
+  double rss1 = 0, rss2 = 0;       // peak RSS of the largest process [B] (wait4 on mpirun: the largest of its tree)
+  double mb1 = 0, mb2 = 0;         // LAMMPS's per-rank estimate [MB]
+  void run(const std::string& lmp, int ranks, double n, long steps) {
+    const long rss = run_process(lammps_argv(lmp, ranks), dir);
+    const double rate = n * static_cast<double>(steps) / loop_time(dir);
+    (ranks == 1 ? all1 : all2).push_back(rate);
+    (ranks == 1 ? rss1 : rss2) = std::max(ranks == 1 ? rss1 : rss2, static_cast<double>(rss));
+    (ranks == 1 ? mb1 : mb2) = lammps_mb_per_rank(dir);
+  }
+};
+
 LammpsResult run_lammps_case(const Case& cs, double dt, const Options& o, double expected_rate) {
   LammpsResult r;
   const auto lmp = lammps::find_lmp();
@@ -438,21 +489,13 @@ LammpsResult run_lammps_case(const Case& cs, double dt, const Options& o, double
   std::filesystem::create_directories(dir);
   try {
     write_lammps_deck(cs, dt, r.steps, dir);
+    DeckRuns runs;
+    runs.dir = dir;
     for (int rep = 0; rep < o.repeats; ++rep)
-      for (int ranks : {1, 2}) {
-        std::vector<std::string> argv;
-        if (ranks > 1) {
-          argv = {"mpirun", "-np", std::to_string(ranks)};
-          if (geteuid() == 0) argv.push_back("--allow-run-as-root");
-          argv.push_back("--oversubscribe");
-        }
-        argv.push_back(*lmp);
-        for (const char* s : {"-nocite", "-in", lammps::kInputFile, "-log", "log.lammps"}) argv.emplace_back(s);
-        const long rss = run_process(argv, dir);
-        const double rate = n * static_cast<double>(r.steps) / loop_time(dir);
-        (ranks == 1 ? r.all1 : r.all2).push_back(rate);
-        if (ranks == 1) r.rss_per_grain = std::max(r.rss_per_grain, static_cast<double>(rss) / n);
-      }
+      for (int ranks : {1, 2}) runs.run(*lmp, ranks, n, r.steps);
+    r.all1 = runs.all1;
+    r.all2 = runs.all2;
+    r.rss_per_grain = runs.rss1 / n;
     r.rate1 = median(r.all1);
     r.rate2 = median(r.all2);
     r.ran = true;
@@ -462,6 +505,88 @@ LammpsResult run_lammps_case(const Case& cs, double dt, const Options& o, double
   std::error_code ec;
   std::filesystem::remove_all(dir, ec);
   return r;
+}
+
+// pair_style dustcake (the package) against stock pair_style granular: the same case, one binary (the package's
+// lmp, which runs both), the two decks interleaved in every repeat (1 rank, then 2) so that a load change on a
+// shared machine hits both.
+struct PackageResult {
+  bool ran = false;
+  std::string lmp, error;
+  long steps = 0;
+  double grains = 0;
+  DeckRuns dustcake, granular;
+};
+
+PackageResult run_package_case(const Case& cs, double dt, const Options& o, double expected_rate) {
+  PackageResult r;
+  const auto lmp = lammps::find_package_lmp();
+  if (!lmp) {
+    r.error = "no LAMMPS with the DUSTCAKE package (scripts/build-lammps.sh, or $DUSTCAKE_PKG_LMP)";
+    return r;
+  }
+  r.lmp = *lmp;
+  const double n = static_cast<double>(cs.agg.size());
+  r.grains = n;
+  r.steps = std::max(20L, static_cast<long>(o.seconds * expected_rate / n));
+  const std::string base = (std::filesystem::temp_directory_path() / ("dustcake-bench-pkg-" + cs.name + "-" + std::to_string(getpid()))).string();
+  r.dustcake.dir = base + "/dustcake";
+  r.granular.dir = base + "/granular";
+  try {
+    std::filesystem::create_directories(r.dustcake.dir);
+    std::filesystem::create_directories(r.granular.dir);
+    write_lammps_deck(cs, dt, r.steps, r.dustcake.dir, true);
+    write_lammps_deck(cs, dt, r.steps, r.granular.dir, false);
+    for (int rep = 0; rep < o.repeats; ++rep)
+      for (int ranks : {1, 2})
+        for (DeckRuns* d : {&r.dustcake, &r.granular}) d->run(*lmp, ranks, n, r.steps);
+    r.ran = true;
+  } catch (const std::exception& e) {
+    r.error = e.what();
+  }
+  std::error_code ec;
+  std::filesystem::remove_all(base, ec);
+  return r;
+}
+
+// The package's figures of one pair style into the case's JSON: package_<style>_*.
+void put_package(Json& c, const std::string& style, const DeckRuns& d, double n) {
+  const std::string k = "package_" + style + "_";
+  const double r1 = median(d.all1), r2 = median(d.all2);
+  c[k + "1r_particle_steps_per_s"] = r1;
+  c[k + "2r_particle_steps_per_s"] = r2;
+  c[k + "2r_per_rank_particle_steps_per_s"] = r2 / 2.0;
+  c[k + "1r_all"] = Json::Array(d.all1.begin(), d.all1.end());
+  c[k + "2r_all"] = Json::Array(d.all2.begin(), d.all2.end());
+  c[k + "speedup_2r"] = r1 > 0 ? r2 / r1 : 0.0;
+  c[k + "parallel_efficiency_2r"] = r1 > 0 ? r2 / (2.0 * r1) : 0.0;
+  c[k + "peak_bytes_per_grain_1r"] = d.rss1 / n;
+  c[k + "peak_bytes_per_grain_2r"] = d.rss2 / n;
+  c[k + "lammps_mb_per_rank_1r"] = d.mb1;
+  c[k + "lammps_mb_per_rank_2r"] = d.mb2;
+}
+
+// BUILD-INFO of scripts/build-lammps.sh next to the package's lmp ("key value" lines); empty when there is none.
+std::map<std::string, std::string> read_build_info(const std::string& lmp) {
+  std::map<std::string, std::string> b;
+  std::ifstream f((std::filesystem::path(lmp).parent_path() / "BUILD-INFO").string());
+  std::string line;
+  while (std::getline(f, line)) {
+    const auto sp = line.find(' ');
+    if (sp != std::string::npos) b[line.substr(0, sp)] = line.substr(sp + 1);
+  }
+  return b;
+}
+
+// As JSON: seconds_* and jobs as numbers, the rest as text; null when there is none.
+Json build_info_json(const std::map<std::string, std::string>& b) {
+  if (b.empty()) return nullptr;
+  Json j = Json::object();
+  for (const auto& [k, v] : b) {
+    if (k.rfind("seconds_", 0) == 0 || k == "jobs") j[k] = std::atof(v.c_str());
+    else j[k] = v;
+  }
+  return j;
 }
 
 std::string hostinfo() {
@@ -495,7 +620,7 @@ int main(int argc, char** argv) {
     else if (a == "--profile") o.profile_steps = std::atol(next().c_str());
     else if (a == "-h" || a == "--help") {
       std::printf("usage: dustcake_bench [--json] [--lammps] [--quick] [--cases LIST] [--models LIST] [--repeats N] "
-                  "[--seconds S] [--profile STEPS]\n  cases: sc-block-1e4,sc-block-1e5,bpca-1e4,dense-1e4; models: default,lammps-2021\n");
+                  "[--seconds S] [--profile STEPS]\n  cases: sc-block-1e4,sc-block-1e5,bpca-1e4,dense-1e4 (and sc-block-64); models: default,lammps-2021\n");
       return 0;
     } else {
       std::fprintf(stderr, "dustcake_bench: unknown option %s (--help)\n", a.c_str());
@@ -534,6 +659,8 @@ int main(int argc, char** argv) {
                 "dc_2t", "lmp_1r", "lmp_2r", "ratio/c", "2t/1t", "dc_B/gr", "lmp_B/gr");
   }
   int rc = 0;
+  std::map<std::string, std::string> build_info;               // BUILD-INFO of the package's lmp
+  std::vector<std::pair<std::string, PackageResult>> package_rows;  // the plain table's second part
   for (const auto& name : o.cases) {
     Case cs;
     try {
@@ -543,6 +670,7 @@ int main(int argc, char** argv) {
       return 2;
     }
     LammpsResult lr;
+    PackageResult pr;
     bool lammps_done = false;
     for (const auto& model : o.models) {
       EngineResult er;
@@ -555,8 +683,12 @@ int main(int argc, char** argv) {
       }
       if (o.lammps && !lammps_done) {
         lr = run_lammps_case(cs, er.dt, o, 2.5e6);
-        lammps_done = true;
         if (!lr.ran) std::fprintf(stderr, "dustcake_bench: LAMMPS: %s\n", lr.error.c_str());
+        pr = run_package_case(cs, er.dt, o, 2.5e6);
+        if (!pr.ran) std::fprintf(stderr, "dustcake_bench: LAMMPS package: %s\n", pr.error.c_str());
+        else if (build_info.empty()) build_info = read_build_info(pr.lmp);
+        if (pr.ran) package_rows.emplace_back(cs.name, pr);
+        lammps_done = true;
       }
       const double n = static_cast<double>(cs.agg.size());
       Json c = Json::object();
@@ -589,6 +721,18 @@ int main(int argc, char** argv) {
         c["lammps_2r_particle_steps_per_s"] = nullptr;
         c["ratio_per_core"] = nullptr;
       }
+      if (o.lammps) {
+        c["package_lmp"] = pr.ran ? Json(pr.lmp) : Json(nullptr);
+        if (pr.ran) {
+          c["package_steps"] = pr.steps;
+          c["package_dt_s"] = er.dt;
+          put_package(c, "dustcake", pr.dustcake, n);
+          put_package(c, "granular", pr.granular, n);
+          const double g1 = median(pr.granular.all1), g2 = median(pr.granular.all2);
+          c["package_dustcake_vs_granular_1r"] = g1 > 0 ? median(pr.dustcake.all1) / g1 : 0.0;
+          c["package_dustcake_vs_granular_2r"] = g2 > 0 ? median(pr.dustcake.all2) / g2 : 0.0;
+        }
+      }
       if (!o.json) {
         std::printf("%-14s %-12s %7zu %6.2f %10.4g %10.4g %10s %10s %8s %8.2f %9.0f %9s\n", cs.name.c_str(), model.c_str(),
                     cs.agg.size(), 2.0 * er.contacts / n, er.rate1, er.rate2,
@@ -602,6 +746,30 @@ int main(int argc, char** argv) {
     }
   }
   out["cases"] = cases;
+  if (o.lammps) {
+    out["lammps_build"] = build_info_json(build_info);
+    out["lammps_build_seconds"] =
+        build_info.count("seconds_build") ? Json(std::atof(build_info["seconds_build"].c_str())) : Json(nullptr);
+  }
+  if (!o.json && !package_rows.empty()) {
+    std::printf("\npair_style dustcake (package, default model) vs pair_style granular (lammps-2021 mapping): one lmp, "
+                "the same deck, interleaved; particle-steps/s\n");
+    std::printf("%-14s %-9s %7s %10s %10s %10s %8s %7s %9s %9s\n", "case", "pair", "steps", "1r", "2r", "2r/rank",
+                "speedup", "effic", "B/gr_1r", "B/gr_2r");
+    for (const auto& [name, p] : package_rows) {
+      const double n = p.grains;
+      for (const DeckRuns* d : {&p.dustcake, &p.granular}) {
+        const double r1 = median(d->all1), r2 = median(d->all2);
+        std::printf("%-14s %-9s %7ld %10.4g %10.4g %10.4g %8.2f %7.2f %9.0f %9.0f\n", name.c_str(),
+                    d == &p.dustcake ? "dustcake" : "granular", p.steps, r1, r2, r2 / 2, r2 / r1, r2 / (2 * r1),
+                    d->rss1 / n, d->rss2 / n);
+      }
+    }
+    if (!build_info.empty())
+      std::printf("LAMMPS binary %s: %s mode, LAMMPS part built in %s s (%s s in all; ccache %s)\n",
+                  package_rows.front().second.lmp.c_str(), build_info["mode"].c_str(), build_info["seconds_build"].c_str(),
+                  build_info["seconds_total"].c_str(), build_info.count("ccache") ? build_info["ccache"].c_str() : "unknown");
+  }
   if (o.json) std::printf("%s\n", out.dump(2).c_str());
   return rc;
 }

@@ -14,8 +14,9 @@
 # source: `apt-get source lammps` into build/lammps-src (DUSTCAKE_LAMMPS_SRC overrides; a deb-src entry for
 # bookworm is added to /etc/apt/sources.list.d/ when apt has none), checked to be the version of the
 # installed liblammps0 (20220106.git7586adbb6a+ds1-2 = 29 Sep 2021 - Update 2); (3) configure and build;
-# (4) DIR/lmp and DIR/BUILD-INFO (mode, versions, build seconds; DIR = build/lammps, where the tests look
-# for it; scripts/lammps-full-check.sh installs the full build elsewhere). Heavy steps run under
+# (4) DIR/lmp and DIR/BUILD-INFO (mode, versions, build seconds, whether ccache served the compiles; DIR =
+# build/lammps, where the tests look for it; scripts/lammps-full-check.sh installs the full build elsewhere).
+# `dustcake_bench --lammps` reports BUILD-INFO's seconds as the binary's build time (docs/performance.md). Heavy steps run under
 # `nice -n 10`. The LAMMPS source (GPL) stays in build/, which git ignores.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -118,6 +119,8 @@ mv -f "$INSTALL/lmp.tmp" "$INSTALL/lmp"
   echo "seconds_build $((T3 - T2))"
   echo "seconds_total $((T3 - T0))"
   echo "jobs $JOBS"
+  echo "ccache $([ ${#LAUNCHER[@]} -gt 0 ] && echo yes || echo no)"
+  echo "built_utc $(date -u +%Y-%m-%dT%H:%M:%SZ)"
 } > "$INSTALL/BUILD-INFO.tmp"
 mv -f "$INSTALL/BUILD-INFO.tmp" "$INSTALL/BUILD-INFO"
 echo "build-lammps: $INSTALL/lmp ($MODE) in $((T3 - T0)) s (LAMMPS build $((T3 - T2)) s)"

@@ -141,3 +141,16 @@ if(DUSTCAKE_LMP_FOR_TESTS)
          --lammps-dir ${DCL_OUT}/sc_block_wave
     DEPENDS lammps_sc_block REGEX "\"engine\": \"lammps\".*\"responded_grains\": 48.*\"far_mean_speed_m_per_s\": 140\\.98")
 endif()
+
+# `dustcake_bench --lammps`: pair_style dustcake against stock pair_style granular on the same deck, 1 and 2 ranks,
+# with the build time of the package's lmp (JSON keys, on the tiny case; skipped without build/lammps/lmp).
+if(DUSTCAKE_BUILD_BENCH)
+  set(_bench_pkg_lmp ${CMAKE_SOURCE_DIR}/build/lammps/lmp)
+  if(DEFINED ENV{DUSTCAKE_PKG_LMP})
+    set(_bench_pkg_lmp $ENV{DUSTCAKE_PKG_LMP})
+  endif()
+  add_test(NAME cli.lammps.bench_package_json
+           COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:dustcake_bench> -DPKG_LMP=${_bench_pkg_lmp}
+                   -DOUT=${DCL_OUT}/bench_package.json -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/scripts/bench_lammps_json.cmake)
+  set_tests_properties(cli.lammps.bench_package_json PROPERTIES LABELS unit SKIP_REGULAR_EXPRESSION "SKIPPED: " TIMEOUT 300)
+endif()
