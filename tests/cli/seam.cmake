@@ -117,11 +117,11 @@ dustcake_seam_test(chain_pkg PKG ARGS wave chain --grains 12 --amplitude 0.1 0.2
 dustcake_seam_test(vibrate_pkg PKG ARGS vibrate --periods 20 -o @OUT@.csv --json FILES .csv AGREE 1e-9)
 dustcake_seam_test(wave_pkg PKG ARGS wave ${_seam_dir}/pkg_block.h5 --force 5e-8N --csv @OUT@.csv --json FILES .csv
                    DEPENDS seam_pkg_block AGREE 1e-9)
-# compress between wall grains: same keys and columns, parsed back exactly, but no AGREE: lammps::run_compress
-# samples at position frames up to a quarter sample interval after the engine's sample step and halts on a
-# window mean of the wall force (its protocol for pair granular), so the curves differ by more than round-off.
+# compress between wall grains: the deck writes a frame at each step the embedded sampling rule picks and
+# lammps::run_compress applies the embedded stop rule (the deck's halt only bounds the run), so the samples are
+# the engine's (a 60-grain BPCA cake against a one-ulp control: tests/lammps_pkg/test_walls_compression.cpp).
 dustcake_seam_test(compress_pkg PKG ARGS compress ${_seam_dir}/pkg_block.h5 --speed 1m/s --max-pressure 3e6Pa
-                   -o @OUT@.csv --json FILES .csv DEPENDS seam_pkg_block)
+                   -o @OUT@.csv --json FILES .csv DEPENDS seam_pkg_block AGREE 1e-9)
 dustcake_seam_test(compress_periodic_pkg PKG ARGS compress ${_seam_dir}/pkg_lattice.h5 --periodic --speed 1m/s
                    --max-filling-factor 0.55 --max-pressure 1e9Pa -o @OUT@.csv --json FILES .csv
                    DEPENDS seam_pkg_lattice AGREE 1e-9)

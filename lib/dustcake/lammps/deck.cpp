@@ -646,7 +646,9 @@ Deck build_walls_deck(const aggregate::Aggregate& agg, const std::vector<Materia
                       const DeckOptions& opt) {
   require_in_range("--speed", spec.speed, 0.0, 1e3, "m/s");
   if (spec.steps < 1) throw InputError("steps", std::to_string(spec.steps), ">= 1");
-  if (spec.dump_every < 1) throw InputError("dump interval", std::to_string(spec.dump_every), ">= 1");
+  if (spec.halt_every < 1) throw InputError("halt interval", std::to_string(spec.halt_every), ">= 1 steps");
+  if (!(spec.sample_travel > 0)) throw InputError("sample travel", fmt_short(spec.sample_travel) + " m", "> 0");
+  if (spec.start_contacts < 0) throw InputError("--start-contacts", std::to_string(spec.start_contacts), ">= 0");
   Common c;
   make_common(c, agg, materials, opt, Experiment::compress, 2);
   Deck& d = c.deck;
@@ -686,19 +688,43 @@ Deck build_walls_deck(const aggregate::Aggregate& agg, const std::vector<Materia
   b << "variable wc equal c_nwc\n";
   b << "fix out all print 1 \"$(step) $(time:%.17g) $(v_zb:%.17g) $(v_zt:%.17g) $(v_Fb:%.17g) $(v_Ft:%.17g) $(v_wc)\" file "
     << kCompressOut << " screen no title \"# step time z_bottom z_top F_bottom F_top wall_contacts\"\n";
-  b << "dump fr grains custom " << spec.dump_every << ' ' << kFramesDump << " id x y z " << (c.pkg ? "v_cn" : "c_cn") << "\n";
-  b << "dump_modify fr sort id format float %.17g\n";
+  // Frames at the embedded sample steps (experiments::wall_sample_due). dcstart latches the start (its running
+  // mean of the hit flag is > 0 from the start step s0 on); dcpre counts the steps 0 .. s0-1 before it, so
+  // s0 = its running mean x (step + 1). At a sample step the next one is the first whose travel reaches
+  // tr0 + (m + 1) ds, m = the ds completed since the start; before the start a frame every step, written
+  // without atoms. With ds < 2 speed dt (a sample every step or nearly) every step has a frame.
+  const double vdt = spec.speed * d.timestep, ds = spec.sample_travel;
+  b << "variable dchit equal (step>0)*(v_wc>=" << spec.start_contacts << ")\n";
+  b << "fix dcstart all ave/time 1 1 1 v_dchit ave running\n";
+  b << "variable dcpre equal f_dcstart==0\n";
+  b << "fix dcpre all ave/time 1 1 1 v_dcpre ave running\n";
+  b << "variable dcgo atom f_dcstart>0\n";
+  if (ds < 2.0 * vdt) {
+    b << "dump fr grains custom 1 " << kFramesDump;
+  } else {
+    b << "variable dcs0 equal round(f_dcpre*(step+1))\n";
+    // start_contacts 0: started before step 1 with target 0 (the embedded next_travel), not the travel of step 1
+    if (spec.start_contacts == 0) b << "variable dctr0 equal 0\n";
+    else b << "variable dctr0 equal " << fmt(spec.speed) << "*(v_dcs0*dt)\n";
+    b << "variable dcm equal floor((" << fmt(spec.speed) << "*time-v_dctr0)/" << fmt(ds) << ")\n";
+    b << "variable dck equal ceil((v_dctr0+(v_dcm+1)*" << fmt(ds) << ")/(" << fmt(spec.speed) << "*dt))\n";
+    b << "variable dcnext equal (f_dcstart==0)*(step+1)+(f_dcstart>0)*((v_dck>step)*v_dck+(v_dck<=step)*(step+1))\n";
+    b << "dump fr grains custom 1 " << kFramesDump;
+  }
+  b << " id x y z " << (c.pkg ? "v_cn" : "c_cn") << "\n";
+  b << "dump_modify fr sort id format float %.17g thresh v_dcgo == 1" << (ds < 2.0 * vdt ? "" : " every v_dcnext") << "\n";
   if (spec.halt_pressure > 0 && spec.halt_area > 0) {
     b << "variable F equal 0.5*(v_Fb+v_Ft)\n";
-    // Mean over the last 8 dump intervals (two sample intervals of lammps::run_compress): the halt comes after
-    // the sample whose interval mean crossed the limit on a rising curve.
-    b << "fix fav all ave/time 1 " << spec.dump_every << ' ' << spec.dump_every << " v_F ave window 8\n";
+    // A bound on the embedded stop (the interval mean of the sample reaching halt_pressure): the mean over the
+    // last halt_every steps at twice the pressure; the reader stops at the embedded rule's sample.
+    b << "fix fav all ave/time 1 " << spec.halt_every << ' ' << spec.halt_every << " v_F\n";
     b << "variable Pm equal f_fav/" << fmt(spec.halt_area) << "\n";
-    b << "fix halt all halt " << spec.dump_every << " v_Pm >= " << fmt(spec.halt_pressure) << " error continue\n";
+    b << "fix halt all halt " << spec.halt_every << " v_Pm >= " << fmt(2.0 * spec.halt_pressure) << " error continue\n";
   }
   b << "run " << spec.steps << "\n";
   add_meta(d, "speed", spec.speed);
-  add_meta(d, "dump_every", std::to_string(spec.dump_every));
+  add_meta(d, "sample_travel", spec.sample_travel);
+  add_meta(d, "start_contacts", std::to_string(spec.start_contacts));
   finish(c, b.str(), spec.steps, static_cast<int>(std::max<long>(1, spec.steps / 20)));
   return c.deck;
 }

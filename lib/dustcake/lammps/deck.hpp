@@ -160,16 +160,22 @@ Deck build_isotropic_deck(const aggregate::Aggregate& agg, const std::vector<Mat
 /// Compression between two wall grains placed as the embedded `compress` places them (experiments/compress.hpp):
 /// bottom wall grain fixed at (axis, z_bottom), top one at (axis, z_top) moving down at `speed`. Every step a row
 /// of kCompressOut: step time z_bottom z_top F_bottom F_top wall_contacts (wall surfaces, forces > 0
-/// compressive, contacts by compute contact/atom); every `dump_every` steps a frame of kFramesDump (id x y z
-/// contacts). fix halt stops the run when the mean of (F_bottom + F_top)/2 over the last 8 dump_every steps,
-/// divided by halt_area, reaches halt_pressure (0: no halt).
+/// compressive, contacts by compute contact/atom, or the package's JKR contacts). A frame of kFramesDump (id x y z
+/// contacts) at exactly the steps the embedded sampling rule picks (experiments::wall_sample_due): the curve
+/// starts at the first step > 0 with >= start_contacts wall contacts, a sample there, then one at the first step
+/// whose wall travel (speed x time) reaches the previous target + sample_travel; before the start, frames with no
+/// atoms (dump_modify thresh). The run is a bound on the embedded one: fix halt stops it when the mean of
+/// (F_bottom + F_top)/2 over the last halt_every steps, divided by halt_area, reaches 2 halt_pressure (0: no
+/// halt), so the reader (lammps::run_compress) applies the embedded stop rule itself, at its sample.
 inline constexpr const char* kFramesDump = "frames.dump";
 struct WallsSpec {
   double axis_x = 0, axis_y = 0;     ///< [m]
   double z_bottom = 0, z_top = 0;    ///< wall-grain centres [m]
   double speed = 0.05;               ///< [m/s]
   long steps = 0;
-  long dump_every = 100;
+  double sample_travel = 0;          ///< wall travel between samples [m] (> 0)
+  int start_contacts = 5;            ///< wall contacts that start the curve (>= 0; 0: at step 1)
+  long halt_every = 100;             ///< steps of the halt's force mean (and between its checks)
   double halt_pressure = 0, halt_area = 0;  ///< [Pa], [m^2]
 };
 Deck build_walls_deck(const aggregate::Aggregate& agg, const std::vector<Material>& materials, const WallsSpec& spec,

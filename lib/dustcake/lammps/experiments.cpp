@@ -611,9 +611,8 @@ experiments::WallRun run_compress(const aggregate::Aggregate& cake, const experi
   const double Rw = s.wall_radius, r0 = plan.r0, S0 = plan.S0;
   const double h0 = plan.z_top0 - plan.z_bottom0 - 2.0 * Rw;
   const double ds = s.sample_travel > 0 ? s.sample_travel : h0 / 500.0;
-  // Positions every K steps, a quarter of the sample interval: a sample lands at most ds/4 of travel after the
-  // step the embedded rule picks.
-  const long K = std::max(1L, static_cast<long>(std::floor(0.25 * ds / (s.wall_speed * dt))));
+  // The sample interval in steps: the halt's force mean runs over it.
+  const long K = std::max(1L, static_cast<long>(std::floor(ds / (s.wall_speed * dt))));
   double travel_max = s.max_compression * h0;
   travel_max = std::min(travel_max, h0 - 4.0 * r0);
   double t_max = travel_max / s.wall_speed;
@@ -625,88 +624,131 @@ experiments::WallRun run_compress(const aggregate::Aggregate& cake, const experi
   w.z_top = plan.z_top0;
   w.speed = s.wall_speed;
   w.steps = static_cast<long>(std::ceil(t_max / dt)) + K;
-  w.dump_every = K;
+  w.sample_travel = ds;
+  w.start_contacts = s.start_contacts;
+  w.halt_every = K;
   if (s.area == experiments::AreaMode::initial) {
     w.halt_pressure = s.max_pressure;
     w.halt_area = S0;
   }
-  const Deck deck = build_walls_deck(cake, mats, w, d);
-  run_deck(deck, dir, ro);
-  const Table t = read_print_file(dir + "/" + kCompressOut);
-  const int cstep = t.column("step"), ctime = t.column("time"), czb = t.column("z_bottom"), czt = t.column("z_top"),
-            cfb = t.column("F_bottom"), cft = t.column("F_top"), cwc = t.column("wall_contacts");
-  // Frames: step -> (positions, contact counts) of the cake grains, in id order.
+  // The run and its reading; the reader applies the embedded sampling and stop rules to the rows of every step
+  // and takes each sample's positions from the frame of that step (the deck writes frames at exactly those
+  // steps). The deck's halt is a bound (2 x --max-pressure): when it still stopped LAMMPS before the embedded
+  // rule did, the run is made again without it.
   const std::size_t n = cake.size();
-  struct Frame {
-    std::vector<Eigen::Vector3d> x;
-    double contact_sum = 0;
-  };
-  std::map<long, Frame> frames;
-  {
-    const std::string path = dir + "/" + kFramesDump;
-    std::ifstream in(path);
-    if (!in) throw IoError("cannot read " + path);
-    std::string line;
-    long step = -1;
-    while (std::getline(in, line)) {
-      if (line.rfind("ITEM: TIMESTEP", 0) == 0) {
-        if (!std::getline(in, line)) break;
-        step = std::atol(line.c_str());
-      } else if (line.rfind("ITEM: ATOMS", 0) == 0) {
-        Frame f;
-        f.x.assign(n, Eigen::Vector3d::Zero());
-        std::size_t got = 0;
-        for (std::size_t k = 0; k < n && std::getline(in, line); ++k) {
-          std::istringstream ls(line);
-          long id = 0;
-          double x = 0, y = 0, z = 0, cn = 0;
-          if (!(ls >> id >> x >> y >> z >> cn) || id < 1 || id > static_cast<long>(n)) break;
-          f.x[static_cast<std::size_t>(id - 1)] = {x, y, z};
-          f.contact_sum += cn;
-          ++got;
+  experiments::WallRun out;
+  std::string stop;
+  long last_step = 0, late = 0;
+  Deck deck;
+  auto run_and_read = [&](bool halt) {
+    WallsSpec ws = w;
+    if (!halt) ws.halt_pressure = 0;
+    deck = build_walls_deck(cake, mats, ws, d);
+    if (ro.parse_only && halt && ws.halt_pressure > 0) {  // a run made elsewhere may be the rerun without the halt
+      WallsSpec nh = w;
+      nh.halt_pressure = 0;
+      const Deck d2 = build_walls_deck(cake, mats, nh, d);
+      std::string have;
+      try {
+        have = io::read_file(dir + "/" + kInputFile);
+      } catch (const IoError&) {
+      }
+      if (!have.empty() && deck_commands(have) == deck_commands(d2.input)) deck = d2, ws = nh;
+    }
+    run_deck(deck, dir, ro);
+    const Table t = read_print_file(dir + "/" + kCompressOut);
+    const int cstep = t.column("step"), ctime = t.column("time"), czb = t.column("z_bottom"), czt = t.column("z_top"),
+              cfb = t.column("F_bottom"), cft = t.column("F_top"), cwc = t.column("wall_contacts");
+    // Frames: step -> (positions, contact counts) of the cake grains, in id order; frames before the start have
+    // no atoms, a frame cut off at the end is dropped.
+    struct Frame {
+      std::vector<Eigen::Vector3d> x;
+      double contact_sum = 0;
+    };
+    std::map<long, Frame> frames;
+    {
+      const std::string path = dir + "/" + kFramesDump;
+      std::ifstream in(path);
+      if (!in) throw IoError("cannot read " + path);
+      std::string line;
+      long step = -1, natoms = -1;
+      while (std::getline(in, line)) {
+        if (line.rfind("ITEM: TIMESTEP", 0) == 0) {
+          if (!std::getline(in, line)) break;
+          step = std::atol(line.c_str());
+          natoms = -1;
+        } else if (line.rfind("ITEM: NUMBER OF ATOMS", 0) == 0) {
+          if (!std::getline(in, line)) break;
+          natoms = std::atol(line.c_str());
+        } else if (line.rfind("ITEM: ATOMS", 0) == 0) {
+          if (natoms != static_cast<long>(n)) continue;  // before the start (no atoms)
+          Frame f;
+          f.x.assign(n, Eigen::Vector3d::Zero());
+          std::size_t got = 0;
+          for (std::size_t k = 0; k < n && std::getline(in, line); ++k) {
+            std::istringstream ls(line);
+            long id = 0;
+            double x = 0, y = 0, z = 0, cn = 0;
+            if (!(ls >> id >> x >> y >> z >> cn) || id < 1 || id > static_cast<long>(n)) break;
+            f.x[static_cast<std::size_t>(id - 1)] = {x, y, z};
+            f.contact_sum += cn;
+            ++got;
+          }
+          if (got == n) frames.emplace(step, std::move(f));
         }
-        if (got == n) frames.emplace(step, std::move(f));  // a frame cut off at the end is dropped
       }
     }
-  }
-  experiments::WallRun out;
-  experiments::MaxFilter window(s.filter_steps);
-  double sum_F = 0;
-  long n_F = 0;
-  bool started = s.start_contacts == 0, pending = false;
-  double next_travel = 0;
-  std::string stop;
-  long last_step = 0;
-  for (const auto& row : t.rows) {
-    const long step = static_cast<long>(row[cstep]);
-    if (step <= 0) continue;
-    last_step = step;
-    const double time = row[ctime];
-    const double Fb = row[cfb], Ft = row[cft];
-    const double travel = s.wall_speed * time;
-    if (experiments::wall_sample_due(s, ds, 0.5 * (Fb + Ft), travel, static_cast<long>(row[cwc]), window, sum_F, n_F,
-                                     started, next_travel))
-      pending = true;
-    const double z_lo = row[czb], z_hi = row[czt];
-    auto fr = frames.find(step);
-    if (pending && fr != frames.end()) {
-      pending = false;
-      experiments::WallFrame f;
-      f.time = time;
-      f.z_lo = z_lo;
-      f.z_hi = z_hi;
-      f.force_top = Ft;
-      f.force_bottom = Fb;
-      f.positions = &fr->second.x;
-      f.radii = &cake.radius;
-      f.wall_contacts = static_cast<long>(row[cwc]);
-      f.contacts = static_cast<long>(std::lround((fr->second.contact_sum - row[cwc]) / 2.0));
-      out.samples.push_back(experiments::wall_sample(s, plan, f, window, sum_F, n_F));
-      stop = experiments::wall_sample_stop(s, out.samples.back(), h0);
+    out = experiments::WallRun{};
+    experiments::MaxFilter window(s.filter_steps);
+    double sum_F = 0;
+    long n_F = 0;
+    bool started = s.start_contacts == 0, pending = false;
+    double next_travel = 0;
+    stop.clear();
+    last_step = 0;
+    late = 0;
+    for (const auto& row : t.rows) {
+      const long step = static_cast<long>(row[cstep]);
+      if (step <= last_step) continue;  // step 0, or a row printed twice
+      last_step = step;
+      const double time = row[ctime];
+      const double Fb = row[cfb], Ft = row[cft];
+      const double travel = s.wall_speed * time;
+      if (experiments::wall_sample_due(s, ds, 0.5 * (Fb + Ft), travel, static_cast<long>(row[cwc]), window, sum_F, n_F,
+                                       started, next_travel))
+        pending = true;
+      const double z_lo = row[czb], z_hi = row[czt];
+      auto fr = frames.find(step);
+      if (pending && fr == frames.end()) ++late;  // no frame at the due step (a tie of the deck's step arithmetic)
+      if (pending && fr != frames.end()) {
+        pending = false;
+        experiments::WallFrame f;
+        f.time = time;
+        f.z_lo = z_lo;
+        f.z_hi = z_hi;
+        f.force_top = Ft;
+        f.force_bottom = Fb;
+        f.positions = &fr->second.x;
+        f.radii = &cake.radius;
+        f.wall_contacts = static_cast<long>(row[cwc]);
+        f.contacts = static_cast<long>(std::lround((fr->second.contact_sum - row[cwc]) / 2.0));
+        out.samples.push_back(experiments::wall_sample(s, plan, f, window, sum_F, n_F));
+        stop = experiments::wall_sample_stop(s, out.samples.back(), h0);
+      }
+      if (stop.empty()) stop = experiments::wall_step_stop(s, time, z_hi - z_lo, r0);
+      if (!stop.empty()) break;
     }
-    if (stop.empty()) stop = experiments::wall_step_stop(s, time, z_hi - z_lo, r0);
-    if (!stop.empty()) break;
+    return ws.halt_pressure > 0 && stop.empty() && last_step < ws.steps;  // halted before the embedded stop
+  };
+  if (run_and_read(true)) {
+    if (ro.parse_only)
+      throw Error("--parse-only: the LAMMPS run in " + dir + " halted (fix halt) at step " + std::to_string(last_step) +
+                  " before the embedded stop rule; run the deck without its fix halt (what --engine lammps does then)");
+    run_and_read(false);
   }
+  if (late > 0)
+    throw Error("LAMMPS compression in " + dir + ": " + std::to_string(late) +
+                " sample step(s) without a frame (the deck's sample steps differ from the embedded rule's)");
   out.info.setup = s;
   out.info.engine = "lammps";
   out.info.model = nbody::describe(ro.package ? s.model : map_model(s.model).runs);  // the sub-models LAMMPS runs
