@@ -476,6 +476,21 @@ struct DeckRuns {
   }
 };
 
+// A run directory under $TMPDIR, removed with everything in it when the bench is done with it.
+struct TempDir {
+  std::string path;
+  explicit TempDir(const std::string& stem)
+      : path((std::filesystem::temp_directory_path() / (stem + "-" + std::to_string(getpid()))).string()) {
+    std::filesystem::create_directories(path);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+};
+
 LammpsResult run_lammps_case(const Case& cs, double dt, const Options& o, double expected_rate) {
   LammpsResult r;
   const auto lmp = lammps::find_lmp();
@@ -485,8 +500,8 @@ LammpsResult run_lammps_case(const Case& cs, double dt, const Options& o, double
   }
   const double n = static_cast<double>(cs.agg.size());
   r.steps = std::max(20L, static_cast<long>(o.seconds * expected_rate / n));
-  const std::string dir = (std::filesystem::temp_directory_path() / ("dustcake-bench-" + cs.name + "-" + std::to_string(getpid()))).string();
-  std::filesystem::create_directories(dir);
+  const TempDir tmp("dustcake-bench-" + cs.name);
+  const std::string& dir = tmp.path;
   try {
     write_lammps_deck(cs, dt, r.steps, dir);
     DeckRuns runs;
@@ -502,8 +517,6 @@ LammpsResult run_lammps_case(const Case& cs, double dt, const Options& o, double
   } catch (const std::exception& e) {
     r.error = e.what();
   }
-  std::error_code ec;
-  std::filesystem::remove_all(dir, ec);
   return r;
 }
 
@@ -529,9 +542,9 @@ PackageResult run_package_case(const Case& cs, double dt, const Options& o, doub
   const double n = static_cast<double>(cs.agg.size());
   r.grains = n;
   r.steps = std::max(20L, static_cast<long>(o.seconds * expected_rate / n));
-  const std::string base = (std::filesystem::temp_directory_path() / ("dustcake-bench-pkg-" + cs.name + "-" + std::to_string(getpid()))).string();
-  r.dustcake.dir = base + "/dustcake";
-  r.granular.dir = base + "/granular";
+  const TempDir tmp("dustcake-bench-pkg-" + cs.name);
+  r.dustcake.dir = tmp.path + "/dustcake";
+  r.granular.dir = tmp.path + "/granular";
   try {
     std::filesystem::create_directories(r.dustcake.dir);
     std::filesystem::create_directories(r.granular.dir);
@@ -544,8 +557,6 @@ PackageResult run_package_case(const Case& cs, double dt, const Options& o, doub
   } catch (const std::exception& e) {
     r.error = e.what();
   }
-  std::error_code ec;
-  std::filesystem::remove_all(base, ec);
   return r;
 }
 
