@@ -93,3 +93,20 @@ add_test(NAME validation.table_build_quick_vs_shipped
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/scripts/table_build_validate.cmake)
 set_tests_properties(validation.table_build_quick_vs_shipped PROPERTIES LABELS validation TIMEOUT 3600)
 dustcake_tbuild_test(bad_initial FAIL CMD ${_cli} table build --initial dla -o ${_bdir}/x.h5 MATCH "--initial.*rbd, bpca, bcca")
+
+# The table of the paper's model on LAMMPS (pair_style dustcake) within the band of the embedded one, node by node
+# (docs/validation.md, "table build --engine lammps"): 2 seeds x 60 grains at 3e4/s to phi 0.45, ~2.5 min.
+find_package(Python3 COMPONENTS Interpreter QUIET)
+if(Python3_Interpreter_FOUND)
+  set(_te_lmp ${CMAKE_SOURCE_DIR}/build/lammps/lmp)
+  if(DEFINED ENV{DUSTCAKE_PKG_LMP})
+    set(_te_lmp $ENV{DUSTCAKE_PKG_LMP})
+  endif()
+  add_test(NAME validation.table_build.engines
+           COMMAND ${CMAKE_COMMAND} -DDC=$<TARGET_FILE:dustcake_cli> -DPKG_LMP=${_te_lmp} -DPY=${Python3_EXECUTABLE}
+                   -DCOMPARE=${CMAKE_CURRENT_SOURCE_DIR}/cli/scripts/table_engines_compare.py -DOUT=${_bdir}/engines
+                   "-DARGS=--material|silica-pd08|--quality|quick|--seeds|2|--grains|60|--strain-rate|3e4/s|--max-filling-factor|0.45|--threads|1"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/scripts/table_engines.cmake)
+  set_tests_properties(validation.table_build.engines PROPERTIES LABELS validation TIMEOUT 1800
+                       SKIP_REGULAR_EXPRESSION "SKIPPED: ")
+endif()
