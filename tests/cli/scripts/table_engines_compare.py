@@ -6,8 +6,10 @@ distance |B - A| in units of A's band (sigma_A: the seed scatter) and of the com
 sqrt(sigma_A^2 + sigma_B^2), and writes the nodes as CSV (--csv FILE).
 
 Pass (exit 0) when, for every quantity compared, at least --min-within (default 0.9) of the nodes lie within 2
-sigma_A and none lies beyond 3 combined sigmas; exit 1 otherwise. With two seeds sigma_A is a two-sample scatter
-and nearly vanishes where the two seeds' curves cross, hence a fraction, not every node.
+sigma_A; exit 1 otherwise. With two seeds sigma_A is a two-sample scatter and nearly vanishes where the two seeds'
+curves cross, hence a fraction, not every node: the same build on LAMMPS with 1 and with 2 ranks (round-off
+alone) parts from itself beyond 2 sigma_A at 7 % of the nodes and beyond 3 combined sigmas at some
+(docs/validation.md), so the combined band is reported, not required.
 
 usage: table_engines_compare.py A.csv B.csv [--csv OUT] [--min-within F]
 """
@@ -62,7 +64,7 @@ def main():
         zc = [n[6] for n in nodes]
         w1, w2 = sum(z <= 1 for z in za), sum(z <= 2 for z in za)
         frac = w2 / len(nodes)
-        good = frac >= min_within and max(zc) <= 3
+        good = frac >= min_within
         ok = ok and good
         print(f"{q}: {len(nodes)} nodes, phi {nodes[0][0]:.4g}..{nodes[-1][0]:.4g}: within 1 sigma_A {w1}, within 2 "
               f"sigma_A {w2} ({frac:.2f}), max |dB-A|/sigma_A {max(za):.3g}, max over the combined band "
