@@ -24,5 +24,7 @@ set_target_properties(lmp PROPERTIES CXX_STANDARD 20 CXX_STANDARD_REQUIRED ON CX
 # LAMMPS_SMALLBIG: Debian's build (`lmp -h`: "Active compile time flags"); the layouts of the classes the
 # package uses must be the library's.
 target_compile_definitions(lmp PRIVATE LAMMPS_SMALLBIG)
+# No floating-point contraction, as in dustcake's build (DUSTCAKE/DUSTCAKE.cmake says why).
+target_compile_options(lmp PRIVATE -ffp-contract=off)
 target_include_directories(lmp PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/DUSTCAKE ${LAMMPS_SOURCE_DIR})
 target_link_libraries(lmp PRIVATE ${LAMMPS_LIBRARY} MPI::MPI_CXX dustcake::physics)

@@ -5,4 +5,7 @@
 include(${LAMMPS_SOURCE_DIR}/DUSTCAKE/dustcake-deps.cmake)
 target_link_libraries(lammps PRIVATE dustcake::physics)
 file(GLOB _dustcake_package_sources ${LAMMPS_SOURCE_DIR}/DUSTCAKE/[^.]*.cpp)
-set_source_files_properties(${_dustcake_package_sources} PROPERTIES COMPILE_OPTIONS "-std=c++20")
+# -ffp-contract=off as in dustcake's own build: the engine's formulas the package inlines (nbody/formulas.hpp) must
+# round as the engine does, also where the cluster's LAMMPS is built with -march=native (FMA contraction would
+# otherwise change the last digits and break the bitwise equality with the engine).
+set_source_files_properties(${_dustcake_package_sources} PROPERTIES COMPILE_OPTIONS "-std=c++20;-ffp-contract=off")
