@@ -223,14 +223,16 @@ void set_threads(int t) {
 #endif
 }
 
-// One step of a case: for the periodic case as IsotropicRun::advance does it (step, shrink the mean edge by
+// One step of a case: for the periodic case as IsotropicRun::advance does it (step and shrink the mean edge by
 // v dt, sample the virial pressure).
 struct Stepper {
   const Case& cs;
   System& sys;
   double L0 = 0;
   Stepper(const Case& c, System& s) : cs(c), sys(s) {
-    if (cs.compress) L0 = sys.periodic_box().length().mean();
+    if (!cs.compress) return;
+    L0 = sys.periodic_box().length().mean();
+    sys.refresh_forces();  // the set-up, as IsotropicRun's: dt() is known before the first step
   }
   void operator()() {
     if (!cs.compress) {
@@ -238,8 +240,7 @@ struct Stepper {
       return;
     }
     const double L = sys.periodic_box().length().mean();
-    sys.step();
-    sys.scale_periodic_box((L - cs.strain_rate * L0 * sys.dt()) / L);
+    sys.step_scaled(Eigen::Vector3d::Constant((L - cs.strain_rate * L0 * sys.dt()) / L));
     volatile double p = sys.virial_pressure();
     (void)p;
   }

@@ -22,11 +22,17 @@ struct Run {
   Energies E;
   EventCounts ev;
   ForceKernel kernel;
+  std::vector<double> P;  // the virial pressure after every step (with a box rescaling per step)
+  long rebuilds = 0;
 };
+
+// How a run rescales its periodic box after every step (none; step() then scale_periodic_box(); step_scaled()).
+enum class Scaling { none, separate, fused };
 
 // A bonded simple-cubic block (optionally periodic, optionally with a second radius) with violent random
 // velocities and spins, so that contacts slip, break and form within the run.
-Run run(const std::string& preset, const std::string& damping, bool generic, bool periodic, bool two_radii, int steps) {
+Run run(const std::string& preset, const std::string& damping, bool generic, bool periodic, bool two_radii, int steps,
+        Scaling scaling = Scaling::none, const Vector3d& factors = Vector3d::Ones()) {
   const auto p = contact::pair_properties(find_material("silica-pd08"), r0, contact::Geometry::sphere_sphere);
   auto agg = aggregate::bonded_cubic_block(7, 7, 7, 2 * r0 - 1.3 * p.jkr.delta0, r0, "silica-pd08");
   if (periodic) {
@@ -48,8 +54,22 @@ Run run(const std::string& preset, const std::string& damping, bool generic, boo
     sys.set_velocity(i, Vector3d(N(rng), N(rng), N(rng)));
     sys.set_angular_velocity(i, Vector3d(N(rng), N(rng), N(rng)) / r0);
   }
-  sys.run(steps);
-  return Run{sys.positions(), sys.velocities(), sys.angular_velocities(), sys.energies(), sys.events(), sys.force_kernel()};
+  std::vector<double> P;
+  for (int k = 0; k < steps; ++k) {
+    if (scaling == Scaling::none) {
+      sys.step();
+      continue;
+    }
+    if (scaling == Scaling::fused) {
+      sys.step_scaled(factors);
+    } else {
+      sys.step();
+      sys.scale_periodic_box(factors);
+    }
+    P.push_back(sys.virial_pressure());
+  }
+  return Run{sys.positions(), sys.velocities(), sys.angular_velocities(), sys.energies(), sys.events(), sys.force_kernel(),
+             P, sys.neighbor_rebuilds()};
 }
 
 void same(const Run& a, const Run& b) {
@@ -105,4 +125,27 @@ TEST_CASE("force kernels: specialised and vectorised kernels give bitwise the ge
         same(g, s);
       }
   }
+}
+
+TEST_CASE("periodic box: step_scaled is bitwise step() followed by scale_periodic_box()") {
+  // Shrinks fast enough that the rescaling alone triggers neighbour rebuilds, an anisotropic one, and an
+  // expansion; with the violent velocities of the block, contacts form and break in the same steps
+  // as the box moves (in the anisotropic and expanding runs).
+  long ruptures = 0, onsets = 0;
+  for (const Vector3d& f : std::vector<Vector3d>{Vector3d::Constant(0.9995), Vector3d(0.9990, 1.0, 1.0004),
+                                                 Vector3d::Constant(1.0005)})
+    for (const std::string preset : {"default", "lammps-2021"}) {
+      CAPTURE(preset);
+      CAPTURE(f.transpose());
+      const Run a = run(preset, "", false, true, false, 60, Scaling::separate, f);
+      const Run b = run(preset, "", false, true, false, 60, Scaling::fused, f);
+      ruptures += b.ev.ruptures;
+      onsets += b.ev.onsets;
+      same(a, b);
+      CHECK(a.P == b.P);
+      CHECK(a.rebuilds == b.rebuilds);
+      if (f.minCoeff() < 1.0) CHECK(b.rebuilds > 1);
+    }
+  CHECK(ruptures > 0);
+  CHECK(onsets > 0);
 }

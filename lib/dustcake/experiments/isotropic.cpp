@@ -295,8 +295,7 @@ void IsotropicRun::take_sample() {
 void IsotropicRun::advance(long max_steps) {
   for (long k = 0; !m_done && (max_steps <= 0 || k < max_steps); ++k) {
     const double L = m_sys->periodic_box().length().mean();
-    m_sys->step();
-    m_sys->scale_periodic_box((L - m_setup.edge_speed * m_sys->dt()) / L);
+    m_sys->step_scaled(Eigen::Vector3d::Constant((L - m_setup.edge_speed * m_sys->dt()) / L));  // step, then shrink
     ++m_res.steps;
     m_sumP += m_sys->virial_pressure();
     ++m_nP;

@@ -317,9 +317,8 @@ struct ContactKernel {
       for (std::size_t c = cb; c < ce; ++c) {
         if (S.m_cand_in_contact[c]) continue;
         const auto [i, j] = S.m_cand[c];
-        double d;
-        V3d nn;
-        fm::normal_of(fm::v3(S.m_box.min_image(S.m_x[j] - S.m_x[i])), d, nn);
+        // the distance of fm::normal_of (the same bits), without the normal's division
+        const double d = fm::vsqrt(fm::norm2(fm::v3(S.m_box.min_image(S.m_x[j] - S.m_x[i]))));
         const double delta = S.m_r[i] + S.m_r[j] - d;
         if (delta < -skin) continue;
         if (delta < S.m_onset[S.m_cand_pt[c]]) continue;
@@ -400,6 +399,84 @@ DUSTCAKE_INLINE void VecCommon::geometry(const System& S, const int* I, const in
   delta = rr - d;
 }
 
+// What a vector group has computed for four contacts: the fields the scalar path stores (ContactKernel::eval).
+// (References to the group's locals: nothing is copied.)
+struct GroupOut {
+  const V3v &F1, &M1, &M2, &n1, &n2, &Ft;
+  const Vd4 &phi, &s, &delta, &fn, &a, &fd, &pd, &d_roll, &d_slide, &d_twist, &u_roll, &u_slide, &u_twist;
+  int off_t, off_n;  // history offsets of the twist angle and the JKR root
+  int n_h3 = 0;      // 3-vector histories (the lammps-2021 set's rolling and sliding springs)
+  const V3v* h3[2] = {nullptr, nullptr};
+  int off_h3[2] = {0, 0};
+};
+// All four lanes into the store.
+DUSTCAKE_INLINE void store_group(ContactStore& C, std::size_t k, const GroupOut& o) {
+  store_out4(C.out.data() + k, o.F1, o.M1, o.M2);
+  store3(C, F::n1x, k, o.n1);
+  store3(C, F::n2x, k, o.n2);
+  for (int q = 0; q < o.n_h3; ++q) store3(C, F::hist0 + o.off_h3[q], k, *o.h3[q]);
+  simd::store4(C.p(F::hist0 + o.off_t) + k, o.phi);
+  simd::store4(C.p(F::hist0 + o.off_n) + k, o.s);
+  simd::store4(C.p(F::delta) + k, o.delta);
+  simd::store4(C.p(F::fn) + k, o.fn);
+  simd::store4(C.p(F::a) + k, o.a);
+  simd::store4(C.p(F::fd) + k, o.fd);
+  simd::store4(C.p(F::pd) + k, o.pd);
+  store3(C, F::ftx, k, o.Ft);
+  simd::store4(C.p(F::d_roll) + k, o.d_roll);
+  simd::store4(C.p(F::d_slide) + k, o.d_slide);
+  simd::store4(C.p(F::d_twist) + k, o.d_twist);
+  simd::store4(C.p(F::u_roll) + k, o.u_roll);
+  simd::store4(C.p(F::u_slide) + k, o.u_slide);
+  simd::store4(C.p(F::u_twist) + k, o.u_twist);
+}
+// Lane l into contact kk = k + l.
+DUSTCAKE_INLINE void store_group_lane(ContactStore& C, std::size_t kk, int l, const GroupOut& o) {
+  C.out[kk] = ContactOut(lane3(o.F1, l), lane3(o.M1, l), lane3(o.M2, l));
+  store3_lane(C, F::n1x, kk, l, o.n1);
+  store3_lane(C, F::n2x, kk, l, o.n2);
+  for (int q = 0; q < o.n_h3; ++q) store3_lane(C, F::hist0 + o.off_h3[q], kk, l, *o.h3[q]);
+  C.at(F::hist0 + o.off_t, kk) = o.phi[l];
+  C.at(F::hist0 + o.off_n, kk) = o.s[l];
+  C.at(F::delta, kk) = o.delta[l];
+  C.at(F::fn, kk) = o.fn[l];
+  C.at(F::a, kk) = o.a[l];
+  C.at(F::fd, kk) = o.fd[l];
+  C.at(F::pd, kk) = o.pd[l];
+  store3_lane(C, F::ftx, kk, l, o.Ft);
+  C.at(F::d_roll, kk) = o.d_roll[l];
+  C.at(F::d_slide, kk) = o.d_slide[l];
+  C.at(F::d_twist, kk) = o.d_twist[l];
+  C.at(F::u_roll, kk) = o.u_roll[l];
+  C.at(F::u_slide, kk) = o.u_slide[l];
+  C.at(F::u_twist, kk) = o.u_twist[l];
+}
+// The end of a group: the four lanes stored and their dissipation added to the block's lanes, or, where a lane is
+// `bad`, that contact evaluated again on the scalar path (K::scalar_in_block) and the others stored one by one.
+template <class K, class Events>  // Events: System::ThreadEvents
+DUSTCAKE_INLINE void finish_group(System& S, ContactStore& C, const typename K::Models& m, std::size_t k, bool moving,
+                                  const Vm4& bad, const GroupOut& o, Events& te, double dtw, LaneSums& acc) {
+  if (!simd::any(bad)) {
+    store_group(C, k, o);
+    acc.roll += o.d_roll;
+    acc.slide += o.d_slide;
+    acc.twist += o.d_twist;
+    acc.damp += o.pd * dtw;
+    return;
+  }
+  for (int l = 0; l < 4; ++l) {
+    if (bad[l]) {
+      K::scalar_in_block(S, m, k + static_cast<std::size_t>(l), moving ? K::pass : K::forces, te, dtw, acc);
+    } else {
+      store_group_lane(C, k + static_cast<std::size_t>(l), l, o);
+      acc.roll[l] += o.d_roll[l];
+      acc.slide[l] += o.d_slide[l];
+      acc.twist[l] += o.d_twist[l];
+      acc.damp[l] += o.pd[l] * dtw;
+    }
+  }
+}
+
 // The Wada sets: jkr, damping none or pd08, wada rolling, sliding and twisting.
 template <class DM>
 struct VecGroup<ModelSet<NormalJkr, DM, RollingWada, SlidingWada, TwistingWada>> {
@@ -476,63 +553,10 @@ struct VecGroup<ModelSet<NormalJkr, DM, RollingWada, SlidingWada, TwistingWada>>
     const Vd4 u_roll = fm::rolling_wada_energy(c.pr, n1, n2);
     const Vd4 u_slide = fm::sliding_wada_energy(c.ps, z);
     const Vd4 u_twist = fm::twisting_energy(c.pt.half_k, phi);
-    const bool any_bad = simd::any(bad);
-    auto store_lane = [&](int l) {
-      const std::size_t kk = k + static_cast<std::size_t>(l);
-      C.out[kk] = ContactOut(lane3(F1, l), lane3(M1, l), lane3(M2, l));
-      store3_lane(C, F::n1x, kk, l, n1);
-      store3_lane(C, F::n2x, kk, l, n2);
-      C.at(F::hist0 + c.off_t, kk) = phi[l];
-      C.at(F::hist0 + c.off_n, kk) = s[l];
-      C.at(F::delta, kk) = delta[l];
-      C.at(F::fn, kk) = fn[l];
-      C.at(F::a, kk) = a[l];
-      C.at(F::fd, kk) = fd[l];
-      C.at(F::pd, kk) = pd[l];
-      store3_lane(C, F::ftx, kk, l, Ft);
-      C.at(F::d_roll, kk) = 0.0;
-      C.at(F::d_slide, kk) = 0.0;
-      C.at(F::d_twist, kk) = 0.0;
-      C.at(F::u_roll, kk) = u_roll[l];
-      C.at(F::u_slide, kk) = u_slide[l];
-      C.at(F::u_twist, kk) = u_twist[l];
-    };
-    if (!any_bad) {
-      store_out4(C.out.data() + k, F1, M1, M2);
-      store3(C, F::n1x, k, n1);
-      store3(C, F::n2x, k, n2);
-      simd::store4(C.p(F::hist0 + c.off_t) + k, phi);
-      simd::store4(C.p(F::hist0 + c.off_n) + k, s);
-      simd::store4(C.p(F::delta) + k, delta);
-      simd::store4(C.p(F::fn) + k, fn);
-      simd::store4(C.p(F::a) + k, a);
-      simd::store4(C.p(F::fd) + k, fd);
-      simd::store4(C.p(F::pd) + k, pd);
-      store3(C, F::ftx, k, Ft);
-      const Vd4 z4 = simd::splat(0.0);
-      simd::store4(C.p(F::d_roll) + k, z4);
-      simd::store4(C.p(F::d_slide) + k, z4);
-      simd::store4(C.p(F::d_twist) + k, z4);
-      simd::store4(C.p(F::u_roll) + k, u_roll);
-      simd::store4(C.p(F::u_slide) + k, u_slide);
-      simd::store4(C.p(F::u_twist) + k, u_twist);
-      acc.damp += pd * dtw;
-      acc.roll += z4;
-      acc.slide += z4;
-      acc.twist += z4;
-      return;
-    }
-    for (int l = 0; l < 4; ++l) {
-      if (bad[l]) {
-        K::scalar_in_block(S, m, k + static_cast<std::size_t>(l), moving ? K::pass : K::forces, te, dtw, acc);
-      } else {
-        store_lane(l);
-        acc.damp[l] += pd[l] * dtw;
-        acc.roll[l] += 0.0;
-        acc.slide[l] += 0.0;
-        acc.twist[l] += 0.0;
-      }
-    }
+    const Vd4 z4 = simd::splat(0.0);  // no inelastic update on the vector path
+    const GroupOut o{F1, M1, M2, n1, n2, Ft, phi, s, delta, fn, a, fd, pd, z4, z4, z4, u_roll, u_slide, u_twist,
+                     c.off_t, c.off_n};
+    finish_group<K>(S, C, m, k, moving, bad, o, te, dtw, acc);
   }
 };
 
@@ -607,65 +631,14 @@ struct VecGroup<ModelSet<NormalJkrLammps, DampingPd08, RollingSds, SlidingLinear
     const Vd4 u_roll = c.pr.half_k * fm::norm2(hr);
     const Vd4 u_slide = c.ps.half_k * fm::norm2(hs);
     const Vd4 u_twist = fm::twisting_energy(c.pt.half_k, phi);
-    auto store_lane = [&](int l) {
-      const std::size_t kk = k + static_cast<std::size_t>(l);
-      C.out[kk] = ContactOut(lane3(F1, l), lane3(M1, l), lane3(M2, l));
-      store3_lane(C, F::n1x, kk, l, n1);
-      store3_lane(C, F::n2x, kk, l, n2);
-      store3_lane(C, F::hist0 + c.off_r, kk, l, hr);
-      store3_lane(C, F::hist0 + c.off_s, kk, l, hs);
-      C.at(F::hist0 + c.off_t, kk) = phi[l];
-      C.at(F::hist0 + c.off_n, kk) = s[l];
-      C.at(F::delta, kk) = delta[l];
-      C.at(F::fn, kk) = fn[l];
-      C.at(F::a, kk) = a[l];
-      C.at(F::fd, kk) = fd[l];
-      C.at(F::pd, kk) = pd[l];
-      store3_lane(C, F::ftx, kk, l, Ft);
-      C.at(F::d_roll, kk) = d_roll[l];
-      C.at(F::d_slide, kk) = d_slide[l];
-      C.at(F::d_twist, kk) = d_twist[l];
-      C.at(F::u_roll, kk) = u_roll[l];
-      C.at(F::u_slide, kk) = u_slide[l];
-      C.at(F::u_twist, kk) = u_twist[l];
-    };
-    if (!simd::any(bad)) {
-      store_out4(C.out.data() + k, F1, M1, M2);
-      store3(C, F::n1x, k, n1);
-      store3(C, F::n2x, k, n2);
-      store3(C, F::hist0 + c.off_r, k, hr);
-      store3(C, F::hist0 + c.off_s, k, hs);
-      simd::store4(C.p(F::hist0 + c.off_t) + k, phi);
-      simd::store4(C.p(F::hist0 + c.off_n) + k, s);
-      simd::store4(C.p(F::delta) + k, delta);
-      simd::store4(C.p(F::fn) + k, fn);
-      simd::store4(C.p(F::a) + k, a);
-      simd::store4(C.p(F::fd) + k, fd);
-      simd::store4(C.p(F::pd) + k, pd);
-      store3(C, F::ftx, k, Ft);
-      simd::store4(C.p(F::d_roll) + k, d_roll);
-      simd::store4(C.p(F::d_slide) + k, d_slide);
-      simd::store4(C.p(F::d_twist) + k, d_twist);
-      simd::store4(C.p(F::u_roll) + k, u_roll);
-      simd::store4(C.p(F::u_slide) + k, u_slide);
-      simd::store4(C.p(F::u_twist) + k, u_twist);
-      acc.roll += d_roll;
-      acc.slide += d_slide;
-      acc.twist += d_twist;
-      acc.damp += pd * dtw;
-      return;
-    }
-    for (int l = 0; l < 4; ++l) {
-      if (bad[l]) {
-        K::scalar_in_block(S, m, k + static_cast<std::size_t>(l), moving ? K::pass : K::forces, te, dtw, acc);
-      } else {
-        store_lane(l);
-        acc.roll[l] += d_roll[l];
-        acc.slide[l] += d_slide[l];
-        acc.twist[l] += d_twist[l];
-        acc.damp[l] += pd[l] * dtw;
-      }
-    }
+    GroupOut o{F1, M1, M2, n1, n2, Ft, phi, s, delta, fn, a, fd, pd, d_roll, d_slide, d_twist, u_roll, u_slide, u_twist,
+               c.off_t, c.off_n};
+    o.n_h3 = 2;
+    o.h3[0] = &hr;
+    o.h3[1] = &hs;
+    o.off_h3[0] = c.off_r;
+    o.off_h3[1] = c.off_s;
+    finish_group<K>(S, C, m, k, moving, bad, o, te, dtw, acc);
   }
 };
 

@@ -19,7 +19,7 @@ void store(std::vector<V>& v, int pt, V value) {
 // plastic_work(): models.hpp.
 
 // ---------------------------------------------------------------- normal
-void NormalJkr::precompute(int pt, const contact::PairProperties& p) {
+void NormalJkrCurve::add_curve(int pt, const contact::PairProperties& p) {
   store(m_jkr, pt, p.jkr);
   m_curve.push_back(contact::JkrCurve::of(p.jkr));
 }

@@ -27,39 +27,50 @@ inline double plastic_work(double k, double x_crit, double x, double E_after) {
 }
 
 
-/// `jkr`: JKR with hysteresis (PD08 eqs. 4.13, 4.15, 4.16; physics.md section 2). Forms at delta = 0 (snap
-/// onto the stable branch, F = -(8/9) Fc), breaks at delta = -delta_c (F = -(5/9) Fc). a(delta) from
-/// contact::radius_of_overlap, F from contact::force_of_radius, U from contact::Jkr::energy. In the engine
-/// (evaluate_contact) a(delta) is contact::JkrCurve::root warm-started from the contact's previous s = sqrt(a),
-/// kept as 1 double of history, and F = contact::force_of_root_radius: the same curve to round-off.
-class NormalJkr final : public NormalModel {
+/// The JKR curve shared by `jkr` and `jkr/lammps-2021` (they differ only in where a contact forms and breaks):
+/// a(delta) from contact::radius_of_overlap, F from contact::force_of_radius, U from contact::Jkr::energy. In the
+/// engine (evaluate_contact) a(delta) is contact::JkrCurve::root warm-started from the contact's previous
+/// s = sqrt(a), kept as 1 double of history, and F = contact::force_of_root_radius: the same curve to round-off.
+/// The per-step methods are final, so the specialised kernels' calls through NormalJkr / NormalJkrLammps are direct.
+class NormalJkrCurve : public NormalModel {
  public:
-  std::string_view keyword() const override { return "jkr"; }
-  int history_size() const override { return 1; }
-  void precompute(int pt, const contact::PairProperties& p) override;
-  double onset_overlap(int) const override { return 0.0; }
-  double rupture_overlap(int pt) const override { return -m_jkr[pt].delta_c; }
-  void evaluate(int pt, double delta, double& a, double& Fn) const override {
+  int history_size() const final { return 1; }
+  void evaluate(int pt, double delta, double& a, double& Fn) const final {
     const auto& j = m_jkr[pt];
     a = contact::radius_of_overlap(delta, j.a0, j.R);
     Fn = contact::force_of_radius(a, j.a0, j.Fc);
   }
-  void evaluate_contact(int pt, double delta, double& a, double& Fn, ContactState& st) const override {
+  void evaluate_contact(int pt, double delta, double& a, double& Fn, ContactState& st) const final {
     const auto& c = m_curve[pt];
     double& s = st.hist[m_offset];
     s = c.root(delta, s);
     a = s * s;
     Fn = c.force(s);
   }
-  double energy(int pt, double delta) const override { return m_jkr[pt].energy(delta); }
-  double equilibrium_overlap(int pt) const override { return m_jkr[pt].delta0; }
-  double stiffness(int pt) const override { return m_jkr[pt].k_n; }
+  double energy(int pt, double delta) const final { return m_jkr[pt].energy(delta); }
+  double equilibrium_overlap(int pt) const final { return m_jkr[pt].delta0; }
+  double stiffness(int pt) const final { return m_jkr[pt].k_n; }
   const contact::Jkr& jkr(int pt) const { return m_jkr[pt]; }
   const contact::JkrCurve& curve(int pt) const { return m_curve[pt]; }
+
+ protected:
+  /// The curve of pair type pt (types are precomputed in order).
+  void add_curve(int pt, const contact::PairProperties& p);
 
  private:
   std::vector<contact::Jkr> m_jkr;
   std::vector<contact::JkrCurve> m_curve;
+};
+
+/// `jkr`: JKR with hysteresis (PD08 eqs. 4.13, 4.15, 4.16; physics.md section 2). Forms at delta = 0 (snap
+/// onto the stable branch, F = -(8/9) Fc), breaks at delta = -delta_c (F = -(5/9) Fc); the curve of
+/// NormalJkrCurve.
+class NormalJkr final : public NormalJkrCurve {
+ public:
+  std::string_view keyword() const override { return "jkr"; }
+  void precompute(int pt, const contact::PairProperties& p) override { add_curve(pt, p); }
+  double onset_overlap(int) const override { return 0.0; }
+  double rupture_overlap(int pt) const override { return -jkr(pt).delta_c; }
 };
 
 /// `none` damping.

@@ -17,9 +17,8 @@ void check_order(std::size_t size, int pt) {
 
 // ---------------------------------------------------------------- normal
 void NormalJkrLammps::precompute(int pt, const contact::PairProperties& p) {
-  check_order(m_jkr.size(), pt);
-  m_jkr.push_back(p.jkr);
-  m_curve.push_back(contact::JkrCurve::of(p.jkr));
+  check_order(m_pulloff.size(), pt);
+  add_curve(pt, p);
   m_pulloff.push_back(contact::pulloff_overlap_load_controlled(p.jkr));
 }
 

@@ -41,35 +41,16 @@ inline double f_ncrit(double fn, double Fc) { return std::abs(fn + 2.0 * Fc); }
 /// `jkr/lammps-2021`: the JKR curve of `jkr` (contact::radius_of_overlap, contact::force_of_radius,
 /// contact::Jkr::energy), formed only for r < R_i + R_j strictly (delta > 0: onset_overlap is the smallest
 /// positive double) and broken at r > R_i + R_j + delta_p, delta_p = a_p^2/(3R), a_p = a0 4^(-1/3)
-/// (contact::pulloff_overlap_load_controlled; the load-controlled pull-off point, F = -Fc there). In the engine a(delta)
-/// is warm-started as for `jkr` (1 double of history).
-class NormalJkrLammps final : public NormalModel {
+/// (contact::pulloff_overlap_load_controlled; the load-controlled pull-off point, F = -Fc there). The curve and its
+/// warm-started a(delta) are `jkr`'s (NormalJkrCurve).
+class NormalJkrLammps final : public NormalJkrCurve {
  public:
   std::string_view keyword() const override { return "jkr/lammps-2021"; }
-  int history_size() const override { return 1; }
   void precompute(int pt, const contact::PairProperties& p) override;
   double onset_overlap(int) const override;
   double rupture_overlap(int pt) const override { return -m_pulloff[pt]; }
-  void evaluate(int pt, double delta, double& a, double& Fn) const override {
-    const auto& j = m_jkr[pt];
-    a = contact::radius_of_overlap(delta, j.a0, j.R);
-    Fn = contact::force_of_radius(a, j.a0, j.Fc);
-  }
-  void evaluate_contact(int pt, double delta, double& a, double& Fn, ContactState& st) const override {
-    const auto& c = m_curve[pt];
-    double& s = st.hist[m_offset];
-    s = c.root(delta, s);
-    a = s * s;
-    Fn = c.force(s);
-  }
-  double energy(int pt, double delta) const override { return m_jkr[pt].energy(delta); }
-  double equilibrium_overlap(int pt) const override { return m_jkr[pt].delta0; }
-  double stiffness(int pt) const override { return m_jkr[pt].k_n; }
-  const contact::JkrCurve& curve(int pt) const { return m_curve[pt]; }
 
  private:
-  std::vector<contact::Jkr> m_jkr;
-  std::vector<contact::JkrCurve> m_curve;
   std::vector<double> m_pulloff;
 };
 

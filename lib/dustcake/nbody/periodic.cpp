@@ -25,7 +25,7 @@ void System::set_periodic_box(const PeriodicBox& b) {
 
 void System::scale_periodic_box(double factor) { scale_periodic_box(Eigen::Vector3d::Constant(factor)); }
 
-void System::scale_periodic_box(const Eigen::Vector3d& factors) {
+System::GrainScale System::scale_box_edges(const Eigen::Vector3d& factors) {
   for (int k = 0; k < 3; ++k) require_in_range("box scale factor", factors[k], 0.0, 10.0);
   const Eigen::Vector3d c = 0.5 * (m_box.lo + m_box.hi);
   for (std::size_t k = 0; k < 3; ++k) {
@@ -35,32 +35,30 @@ void System::scale_periodic_box(const Eigen::Vector3d& factors) {
     m_box.lo[d] = c[d] + factor * (m_box.lo[d] - c[d]);
     m_box.hi[d] = c[d] + factor * (m_box.hi[d] - c[d]);
   }
+  // The displacement since the last neighbour build is measured only for a shrink: an expansion (all factors > 1)
+  // only moves pairs apart, so it cannot bring a pair into range, and the displacement check of the next step()
+  // (which includes the affine part, conservatively) is enough (expansion probes, isotropic.hpp).
+  return GrainScale{c, factors, m_box.periodic, m_ready && factors.minCoeff() < 1.0};
+}
+
+void System::scale_periodic_box(const Eigen::Vector3d& factors) {
+  const GrainScale s = scale_box_edges(factors);
   // Positions remapped and wrapped; the displacement since the last neighbour build, in the same pass.
   // The candidate list is refreshed by the usual displacement check (m_x_build is not remapped, so the affine
-  // displacement counts), and at once if the shrink alone could bring new pairs into range. An expansion
-  // (all factors > 1) only moves pairs apart, so it cannot bring a pair into range: the displacement check of the
-  // next step() (which includes the affine part, conservatively) is enough (expansion probes, isotropic.hpp).
-  const long n = static_cast<long>(size());
-  const bool check = m_ready && factors.minCoeff() < 1.0;
-  const std::array<bool, 3> per = m_box.periodic;
-  const int T = threads_for(static_cast<std::size_t>(n));
+  // displacement counts), and at once if the shrink alone could bring new pairs into range.
+  const std::size_t n = size();
+  const int T = threads_for(n);
   std::vector<double> d2(static_cast<std::size_t>(T), 0.0);
   team(T, [&](int t, int nt) {
-    const auto [b, e] = slice(static_cast<std::size_t>(n), t, nt);
+    const auto [b, e] = slice(n, t, nt);
     double m = 0;
-    for (std::size_t i = b; i < e; ++i) {
-      Eigen::Vector3d& x = m_x[i];
-      for (int k = 0; k < 3; ++k)
-        if (per[static_cast<std::size_t>(k)]) x[k] = c[k] + factors[k] * (x[k] - c[k]);
-      x = m_box.wrap(x);
-      if (check) m = std::max(m, m_box.min_image(x - m_x_build[i]).squaredNorm());
-    }
+    for (std::size_t i = b; i < e; ++i) m = std::max(m, scale_grain(i, s));
     d2[static_cast<std::size_t>(t)] = m;
   });
   double max_d2 = 0;
-  for (double m : d2) max_d2 = std::max(max_d2, m);
+  for (int t = 0; t < T; ++t) max_d2 = std::max(max_d2, d2[static_cast<std::size_t>(t)]);
   m_view_valid = false;
-  if (check && max_d2 > 0.25 * m_skin * m_skin) rebuild_neighbors();
+  if (s.check && max_d2 > 0.25 * m_skin * m_skin) rebuild_neighbors();
 }
 
 double System::virial_pressure() const {

@@ -33,11 +33,18 @@ struct PeriodicBox {
   /// Position wrapped into [lo, hi) in the periodic directions.
   Eigen::Vector3d wrap(Eigen::Vector3d x) const {
     for (int k = 0; k < 3; ++k)
-      if (periodic[static_cast<std::size_t>(k)]) {
-        const double L = hi[k] - lo[k];
-        x[k] -= L * std::floor((x[k] - lo[k]) / L);
-        if (x[k] >= hi[k]) x[k] -= L;  // round-off at the upper edge
-      }
+      if (periodic[static_cast<std::size_t>(k)]) x[k] = wrap1(x[k], lo[k], hi[k]);
+    return x;
+  }
+  /// One component of wrap(): x - L floor((x - lo) / L), then one L off where round-off left x at hi. A grain
+  /// inside the box (0 <= x - lo < L, every grain but the few that crossed an edge this step) has floor(...) = 0
+  /// (x - lo < L gives a quotient below 1 after rounding), so it is returned as it is without the division:
+  /// the same bits as the full formula.
+  static double wrap1(double x, double lo, double hi) {
+    const double L = hi - lo, u = x - lo;
+    if (u >= 0.0 && u < L) return x;
+    x -= L * std::floor(u / L);
+    if (x >= hi) x -= L;  // round-off at the upper edge
     return x;
   }
 };

@@ -532,7 +532,14 @@ void System::form_contact(int i, int j, int cand, bool initial) {
 }
 
 // ------------------------------------------------------------------------------------------- stepping
-void System::step() {
+void System::step() { advance(nullptr); }
+
+void System::step_scaled(const Eigen::Vector3d& factors) {
+  for (int k = 0; k < 3; ++k) require_in_range("box scale factor", factors[k], 0.0, 10.0);  // before the step
+  advance(&factors);
+}
+
+void System::advance(const Eigen::Vector3d* scale) {
   if (!m_ready) finalize_setup();
   sync_view();
   const double dt = m_dt, h = 0.5 * dt;
@@ -578,8 +585,19 @@ void System::step() {
   // Contacts: pointers turned, histories advanced, forces evaluated; rupture and onset candidates flagged.
   contact_pass(dt);
   process_events(dt);
-  reduce_forces(dt);
-  apply_event_corrections();
+  if (!scale) {
+    reduce_forces(dt);
+    apply_event_corrections();
+  } else {
+    // The rescaling of scale_periodic_box after the step, in the reduction's pass over the grains: nothing after
+    // it in the step reads positions or the box (the event corrections use the normals kept in the events).
+    const GrainScale gs = scale_box_edges(*scale);
+    double scaled_d2 = 0.0;
+    reduce_forces(dt, &gs, &scaled_d2);
+    apply_event_corrections();
+    m_view_valid = false;
+    if (gs.check && scaled_d2 > 0.25 * m_skin * m_skin) rebuild_neighbors();
+  }
   for (auto& W : m_walls)
     if (W.record) W.history.emplace_back(m_t, W.force);
 }
@@ -750,23 +768,56 @@ void System::refresh_damping(std::size_t k) {
 }
 
 void System::build_adjacency() {
-  const int n = static_cast<int>(size());
-  const int nc = static_cast<int>(m_c.size());
+  // A counting sort of the contact ends by grain, in parallel over contiguous slices of the contacts: thread t
+  // counts the ends of its slice per grain, the grain's list gives each thread its place after the threads
+  // before it, and thread t fills its slice in order; so every grain's list is in contact order, as a serial
+  // pass would build it, for any number of threads.
+  const std::size_t n = size(), nc = m_c.size();
+  const int T = threads_for(n + nc);
+  std::vector<std::vector<int>> count(static_cast<std::size_t>(T));  // per thread: ends per grain, then fill offsets
+  std::vector<std::vector<int>> special(static_cast<std::size_t>(T));
   m_adj_start.assign(n + 1, 0);
-  for (int k = 0; k < nc; ++k) {
-    ++m_adj_start[m_c.i[k] + 1];
-    if (m_c.j[k] >= 0) ++m_adj_start[m_c.j[k] + 1];
-  }
-  for (int i = 0; i < n; ++i) m_adj_start[i + 1] += m_adj_start[i];
-  m_adj.resize(m_adj_start[n]);
-  std::vector<int> fill(m_adj_start.begin(), m_adj_start.end() - 1);
+  team(T, [&](int t, int nt) {
+    const std::size_t ut = static_cast<std::size_t>(t);
+    std::vector<int>& cnt = count[ut];
+    cnt.assign(n, 0);
+    const auto [cb, ce] = slice(nc, t, nt);
+    for (std::size_t k = cb; k < ce; ++k) {
+      ++cnt[static_cast<std::size_t>(m_c.i[k])];
+      if (m_c.j[k] >= 0) ++cnt[static_cast<std::size_t>(m_c.j[k])];
+    }
+    DUSTCAKE_OMP(omp barrier)
+    // per grain: the list's length, and each thread's start inside the list (relative)
+    const auto [gb, ge] = slice(n, t, nt);
+    for (std::size_t g = gb; g < ge; ++g) {
+      int s = 0;
+      for (int q = 0; q < nt; ++q) {
+        const int c = count[static_cast<std::size_t>(q)][g];
+        count[static_cast<std::size_t>(q)][g] = s;
+        s += c;
+      }
+      m_adj_start[g + 1] = s;
+    }
+    DUSTCAKE_OMP(omp barrier)
+    DUSTCAKE_OMP(omp single)
+    {
+      for (std::size_t g = 0; g < n; ++g) m_adj_start[g + 1] += m_adj_start[g];
+      m_adj.resize(static_cast<std::size_t>(m_adj_start[n]));
+    }  // (implicit barrier)
+    for (std::size_t k = cb; k < ce; ++k) {  // contact order within each grain's list
+      const int ci = m_c.i[k], cj = m_c.j[k];
+      const std::size_t ui = static_cast<std::size_t>(ci);
+      m_adj[static_cast<std::size_t>(m_adj_start[ui] + cnt[ui]++)] = 2 * static_cast<int>(k);
+      if (cj >= 0) {
+        const std::size_t uj = static_cast<std::size_t>(cj);
+        m_adj[static_cast<std::size_t>(m_adj_start[uj] + cnt[uj]++)] = 2 * static_cast<int>(k) + 1;
+      }
+      if (cj < 0 || m_invm[static_cast<std::size_t>(cj)] == 0.0 || m_invm[ui] == 0.0)
+        special[ut].push_back(static_cast<int>(k));
+    }
+  });
   m_special.clear();
-  for (int k = 0; k < nc; ++k) {  // contact order within each grain's list
-    const int ci = m_c.i[k], cj = m_c.j[k];
-    m_adj[fill[ci]++] = 2 * k;
-    if (cj >= 0) m_adj[fill[cj]++] = 2 * k + 1;
-    if (cj < 0 || m_invm[cj] == 0.0 || m_invm[ci] == 0.0) m_special.push_back(k);
-  }
+  for (const auto& sp : special) m_special.insert(m_special.end(), sp.begin(), sp.end());
   m_adj_valid = true;
 }
 
@@ -775,7 +826,7 @@ namespace {
 inline double lanes_sum(const double p[4]) { return (p[0] + p[1]) + (p[2] + p[3]); }
 }  // namespace
 
-void System::reduce_forces(double dt_weight) {
+void System::reduce_forces(double dt_weight, const GrainScale* scale, double* max_d2) {
   using F = ContactStore;
   build_adjacency_if_needed();
   const long n = static_cast<long>(size());
@@ -788,8 +839,10 @@ void System::reduce_forces(double dt_weight) {
   // Per grain, in contact order: the same sums as a serial loop over the contacts, bitwise, for any number of
   // threads; then the second half kick.
   const int T = threads_for(static_cast<std::size_t>(n) + nc);
+  std::vector<double> d2(scale ? static_cast<std::size_t>(T) : 0, 0.0);
   team(T, [&](int t, int nt) {
     const auto [b0, e0] = slice(static_cast<std::size_t>(n), t, nt);
+    double dmax = 0.0;
     // Two-lane vectors (one SSE2 register each, in every build): (x, y) and (z, pad) of F and of the torque.
     typedef double V2 __attribute__((vector_size(16)));
     typedef std::int64_t M2 __attribute__((vector_size(16)));
@@ -819,7 +872,9 @@ void System::reduce_forces(double dt_weight) {
         m_v[i] += h * m_invm[i] * m_F[i];
         m_w[i] += h * m_invI[i] * m_T[i];
       }
+      if (scale) dmax = std::max(dmax, scale_grain(i, *scale));
     }
+    if (scale) d2[static_cast<std::size_t>(t)] = dmax;
     if (sums) {
       const auto [bb, eb] = slice(static_cast<std::size_t>(nb), t, nt);
       const double *dr = m_c.p(F::d_roll), *ds = m_c.p(F::d_slide), *dtw = m_c.p(F::d_twist), *pd = m_c.p(F::pd);
@@ -860,6 +915,7 @@ void System::reduce_forces(double dt_weight) {
     m_diss.damping += bs.damp;
   }
   m_bsum_valid = false;  // used once
+  if (max_d2) *max_d2 = d2.empty() ? 0.0 : *std::max_element(d2.begin(), d2.end());
   m_ext_work += P_presc * dt_weight;
   m_view_valid = false;
 }
@@ -874,12 +930,10 @@ void System::apply_event_corrections() {
     return;
   }
   for (const Event& e : m_pending) {
-    double fn_new = 0.0;
-    Eigen::Vector3d n = e.n;
-    if (e.onset) {
-      fn_new = m_c.at(ContactStore::fn, static_cast<std::size_t>(e.contact));
-      overlap_of(static_cast<std::size_t>(e.contact), &n);
-    }
+    // n: the normal at the positions of the step's events (kept in the event; the grains may have been rescaled
+    // since, step_scaled)
+    const Eigen::Vector3d& n = e.n;
+    const double fn_new = e.onset ? m_c.at(ContactStore::fn, static_cast<std::size_t>(e.contact)) : 0.0;
     const double u_pair_only = e.u_n + 0.5 * m_dt * (e.fn_old + fn_new) / e.mu;
     double K = e.K_target, u_target = 0.0;
     if (K < 0.0) {

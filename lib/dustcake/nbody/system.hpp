@@ -8,6 +8,7 @@
 // independent of the thread count and identical for identical input. Events (contact formation, rupture) are
 // detected in parallel and processed serially in a fixed order. Layout and kernels: docs/performance.md.
 #include <Eigen/Core>
+#include <array>
 #include <map>
 #include <string>
 #include <utility>
@@ -135,6 +136,10 @@ class System {
 
   // -- integration
   void step();
+  /// step() followed by scale_periodic_box(factors), with the rescaling done in the step's last pass over the
+  /// grains (the force reduction and second half kick) instead of a pass of its own: the same numbers as the two
+  /// calls (the isotropic compression and the bench call it once per step).
+  void step_scaled(const Eigen::Vector3d& factors);
   void run(long steps) {
     for (long k = 0; k < steps; ++k) step();
   }
@@ -254,7 +259,26 @@ class System {
   void refresh_damping(std::size_t k);
   void select_kernel();
   void process_events(double dt_weight);
-  void reduce_forces(double dt_weight);
+  // The affine rescaling of the grains that scale_periodic_box does after the box edges moved (`check`: the
+  // displacement since the last neighbour build is measured, for the rebuild test).
+  struct GrainScale {
+    Eigen::Vector3d c, f;
+    std::array<bool, 3> per;
+    bool check;
+  };
+  GrainScale scale_box_edges(const Eigen::Vector3d& factors);
+  /// Grain i remapped and wrapped; returns its squared displacement since the last build (0 unless s.check).
+  double scale_grain(std::size_t i, const GrainScale& s) {
+    Eigen::Vector3d& x = m_x[i];
+    for (int k = 0; k < 3; ++k)
+      if (s.per[static_cast<std::size_t>(k)]) x[k] = s.c[k] + s.f[k] * (x[k] - s.c[k]);
+    x = m_box.wrap(x);
+    return s.check ? m_box.min_image(x - m_x_build[i]).squaredNorm() : 0.0;
+  }
+  void advance(const Eigen::Vector3d* scale);
+  // the per-grain force sums and the second half kick; with `scale`, the grains rescaled in the same pass (the
+  // largest squared displacement since the last build into *max_d2)
+  void reduce_forces(double dt_weight, const GrainScale* scale = nullptr, double* max_d2 = nullptr);
   void apply_event_corrections();
   void build_adjacency();
   Eigen::Vector3d partner_velocity(std::size_t k) const;
