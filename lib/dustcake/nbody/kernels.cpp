@@ -370,6 +370,19 @@ struct VecCommon {
   }
   // dx, d, n, delta of four contacts
   void geometry(const System& S, const int* I, const int* J, V3v& n, Vd4& d, Vd4& delta) const;
+  // The pointers n1, n2 turned with their grains' rotations of the step (spins w1, w2); lanes whose spin is too
+  // fast for the rotation series are set in `bad`.
+  DUSTCAKE_INLINE void turn_pointers(const V3v& w1, const V3v& w2, V3v& n1, V3v& n2, Vm4& bad) const {
+    Vd4 qw;
+    V3v qv;
+    Vm4 big;
+    spins(w1, dt, qw, qv, big);
+    bad |= big;
+    n1 = fm::turn(qw, qv, n1);
+    spins(w2, dt, qw, qv, big);
+    bad |= big;
+    n2 = fm::turn(qw, qv, n2);
+  }
   // s = sqrt(a) from the start s0 (JkrCurve::root's first two Halley steps); lanes where root() would go on
   // (or fall back to the closed form) are set in `bad`.
   DUSTCAKE_INLINE Vd4 jkr_root(const Vd4& delta, const Vd4& s0, Vm4& bad) const {
@@ -515,15 +528,7 @@ struct VecGroup<ModelSet<NormalJkr, DM, RollingWada, SlidingWada, TwistingWada>>
     const Vd4 s0 = simd::load4(C.p(F::hist0 + c.off_n) + k);
     if (moving) {
       const V3v w1 = gather3(S.m_w, I), w2 = gather3(S.m_w, J);
-      Vd4 qw;
-      V3v qv;
-      Vm4 big;
-      spins(w1, c.dt, qw, qv, big);
-      bad |= big;
-      n1 = fm::turn(qw, qv, n1);
-      spins(w2, c.dt, qw, qv, big);
-      bad |= big;
-      n2 = fm::turn(qw, qv, n2);
+      c.turn_pointers(w1, w2, n1, n2, bad);
       phi = phi + fm::twist_rate_dt(w1, w2, n, c.dt);
     }
     const Vd4 dcl = delta < c.rupt ? simd::splat(c.rupt) : delta;  // std::max(delta, rupt)
@@ -596,15 +601,7 @@ struct VecGroup<ModelSet<NormalJkrLammps, DampingPd08, RollingSds, SlidingLinear
     const V3v v1 = gather3(S.velocities(), I), v2 = gather3(S.velocities(), J);
     if (moving) {
       const V3v w1 = gather3(S.m_w, I), w2 = gather3(S.m_w, J);
-      Vd4 qw;
-      V3v qv;
-      Vm4 big;
-      spins(w1, c.dt, qw, qv, big);
-      bad |= big;
-      n1 = fm::turn(qw, qv, n1);
-      spins(w2, c.dt, qw, qv, big);
-      bad |= big;
-      n2 = fm::turn(qw, qv, n2);
+      c.turn_pointers(w1, w2, n1, n2, bad);
       const Vd4 rv1 = simd::splat(c.r1), rv2 = simd::splat(c.r2), Rv = simd::splat(c.Reff);
       hr = fm::rolling_sds_advance(hr, w1, w2, n, Rv, c.dt);
       hs = fm::sliding_lh_advance(hs, v1, v2, w1, w2, rv1, rv2, n, c.dt);
