@@ -25,5 +25,6 @@ void setup_lammps(CLI::App& app);
 void setup_plot(CLI::App& app);
 void setup_tensile(CLI::App& app);  // cmd_tensile.cpp (experiments)
 void setup_validate(CLI::App& app);  // cmd_validate.cpp (lib/dustcake/validate)
+void setup_calibrate(CLI::App& app);  // cmd_calibrate.cpp (tables/calibrate.hpp)
 
 }  // namespace dustcake::cli

@@ -123,6 +123,7 @@ int main(int argc, char** argv) {
   dustcake::cli::setup_plot(app);
   dustcake::cli::setup_tensile(app);
   dustcake::cli::setup_validate(app);
+  dustcake::cli::setup_calibrate(app);
   refuse_empty_values(app);
   try {
     app.parse(argc, argv);
