@@ -119,6 +119,9 @@ TEST_CASE("shipped material files equal the built-ins") {
     CHECK(f.asperity_epsilon == b.asperity_epsilon);
     CHECK(f.pair_effective_modulus() == b.pair_effective_modulus());
     CHECK(f.default_radius == b.default_radius);
+    CHECK(f.rolling_multiplier == b.rolling_multiplier);
+    CHECK(f.sliding_multiplier == b.sliding_multiplier);
+    CHECK(f.twisting_multiplier == b.twisting_multiplier);
     CHECK(f.references == b.references);
   }
 }

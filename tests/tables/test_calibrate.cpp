@@ -232,7 +232,7 @@ TEST_CASE("calibrate: recovers the factors of a synthetic target made by the mod
   c.refine = 1;
   const auto r = calibrate(c, synth, engine);
   std::filesystem::remove_all(c.work_dir);
-  CHECK_REL(r.rolling, 3.0, 1e-12);
+  CHECK(r.rolling == 3.0);  // the grid value itself
   CHECK(r.sliding == 1.0);
   CHECK(r.rms_residual == 0.0);
   CHECK(r.runs == 4);  // 3 grid trials + 1 refinement (the refined point is worse than the exact one)

@@ -476,6 +476,15 @@ void model_at(const CompressionCurve& cc, double phi, double& value, double& sig
 
 }  // namespace
 
+namespace {
+/// exp(u), or the grid value it came from exactly (exp(log(5)) is 4.999999999999999).
+double factor_of(double u, const std::vector<double>& grid) {
+  for (double g : grid)
+    if (std::abs(std::log(g) - u) < 1e-12) return g;
+  return std::exp(u);
+}
+}  // namespace
+
 CalibrationResult calibrate(const CalibrationConfig& c, const CalibrationTarget& target, experiments::Engine& engine) {
   const double t0 = wall_now();
   if (c.work_dir.empty()) throw InputError("work_dir", "\"\"", "a directory for the trial materials");
@@ -517,7 +526,7 @@ CalibrationResult calibrate(const CalibrationConfig& c, const CalibrationTarget&
   int trial = 0;
   std::vector<CompressionCurve> curves;  // per trial, for the report at the best point
   auto residuals = [&](double u, double v) {
-    const double fr = std::exp(u), fs = std::exp(v);
+    const double fr = factor_of(u, c.rolling_grid), fs = factor_of(v, c.sliding_grid);
     const Material m = calibrated_material(base, fr, fs, base.name + "-trial" + std::to_string(trial));
     const std::string path = (std::filesystem::path(c.work_dir) / (m.name + ".toml")).string();
     io::write_file_atomic(path, material_to_toml(m));
@@ -610,13 +619,14 @@ CalibrationResult calibrate(const CalibrationConfig& c, const CalibrationTarget&
   lo.u_min = lo.v_min = std::log(1e-2);
   lo.u_max = lo.v_max = std::log(1e4);
   auto on_point = [&](const GridPoint& p) {
-    if (c.on_trial) c.on_trial(CalibrationTrial{std::exp(p.u), std::exp(p.v), p.objective, p.used, p.stage});
+    if (c.on_trial)
+      c.on_trial(CalibrationTrial{factor_of(p.u, c.rolling_grid), factor_of(p.v, c.sliding_grid), p.objective, p.used, p.stage});
   };
   const LogGridResult g = minimise_log_grid(residuals, lo, on_point);
   bar.finish();
 
-  out.rolling = std::exp(g.u);
-  out.sliding = std::exp(g.v);
+  out.rolling = factor_of(g.u, c.rolling_grid);
+  out.sliding = factor_of(g.v, c.sliding_grid);
   out.rolling_sigma = out.rolling * g.sigma_u;
   out.sliding_sigma = out.sliding * g.sigma_v;
   out.correlation = g.correlation;
@@ -627,7 +637,7 @@ CalibrationResult calibrate(const CalibrationConfig& c, const CalibrationTarget&
   std::size_t ib = 0;
   for (std::size_t k = 0; k < g.points.size(); ++k) {
     const auto& p = g.points[k];
-    out.trials.push_back({std::exp(p.u), std::exp(p.v), p.objective, p.used, p.stage});
+    out.trials.push_back({factor_of(p.u, c.rolling_grid), factor_of(p.v, c.sliding_grid), p.objective, p.used, p.stage});
     if (std::abs(p.u - g.u) < 1e-12 && std::abs(p.v - g.v) < 1e-12) ib = k;
   }
   const CompressionCurve& cc = curves[ib];
