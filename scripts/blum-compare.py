@@ -20,6 +20,8 @@ LAW_MIN, LAW_MAX = 0.16, 0.33
 
 
 def law(phi):
+    if phi >= PHI2:
+        return float("inf")
     x = (PHI2 - PHI1) / (PHI2 - phi) - 1.0
     return PM * x ** (DELTA * K) if 0 < x else 0.0
 
@@ -68,8 +70,8 @@ def main(argv):
         for l in labels:
             if l in table[b]:
                 phi, p = table[b][l]
-                r = p / law(phi) if law(phi) > 0 else float("nan")
-                cells.append(f"{p:.3g} | {r:.2f}")
+                r = p / law(phi) if 0 < law(phi) < float("inf") else float("nan")
+                cells.append(f"{p:.3g} | " + (f"{r:.2f}" if r == r else "—"))
             else:
                 cells.append("— | —")
         inside = LAW_MIN <= b <= LAW_MAX

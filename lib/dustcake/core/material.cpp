@@ -67,6 +67,32 @@ const std::vector<Material>& builtin_materials() {
       v.push_back(m);
     }
     {
+      // silica-pd08 with the rolling and sliding factors of `dustcake calibrate` against the omnidirectional
+      // laboratory curve (docs/tables.md section 8, docs/validation.md "A laboratory-calibrated silica"), at the
+      // laboratory grains' radius 0.75 um. Provenance (target, command, seed) in notes.
+      Material m = v.front();
+      m.name = "silica-lab";
+      m.description = "silica-pd08 calibrated to the omnidirectional laboratory compression curve (rolling x 80, "
+                      "sliding x 0.16; provisional: the fit is flagged), r0 = 0.75 um";
+      m.default_radius = 0.75 * u::micron;
+      m.rolling_multiplier = 80;
+      m.sliding_multiplier = 0.15999999999999998;  // = 2.5^-2, the grid point itself
+      m.references.push_back(
+          "calibration target: the omnidirectional laboratory compression curve miluphcuda's Sirono model defaults to "
+          "(Sigma = 13 kPa ((0.58 - 0.12)/(0.58 - phi) - 1)^(0.58 ln 10), r0 = 0.75 um; attributed to Guettler et al. "
+          "2009, ApJ 701, 130, used by Geretshauser et al. 2010, A&A 513, A58)");
+      m.references.push_back("Seizinger, A., Speith, R. & Kley, W. 2012, A&A 541, A59 (rolling and sliding raised to match "
+                             "laboratory compression curves)");
+      m.notes = "Calibrated by `dustcake calibrate --material silica-pd08 --rolling-grid 20,40,80 --sliding-grid 1,2.5 "
+          "--refine 1 --seeds 1 --threads 1 --grains 64 --seed 1` (17 isotropic compressions of one 64-grain RBD cake, "
+          "seed 1, r0 = 0.75 um, strain rate 2504 /s = table build's) against the default target, the omnidirectional "
+          "laboratory curve at phi = 0.15 .. 0.45: rms ln(model/lab) = 0.24 (ratios 0.84 .. 1.68). FLAGGED, provisional: "
+          "the sliding factor lies on the edge of the searched grid (the objective still fell towards weaker "
+          "sliding), and the rolling factor is not jointly constrained (80 +- 28 with the sliding factor held); "
+          "one seed of 64 grains. Other values as silica-pd08.";
+      v.push_back(m);
+    }
+    {
       Material m;
       m.name = "silica-seizinger";
       m.description = "Silica of the Seizinger/Lumajord DustSimulation code (gamma = 20 mJ/m^2), xi_crit = 20 A";
