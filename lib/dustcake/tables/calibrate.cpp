@@ -24,7 +24,6 @@
 #include "dustcake/experiments/engine.hpp"
 #include "dustcake/experiments/isotropic.hpp"
 #include "dustcake/io/atomic_file.hpp"
-#include "dustcake/nbody/registry.hpp"
 #include "dustcake/tables/assemble.hpp"
 #include "dustcake/tables/build.hpp"
 #include "dustcake/tables/initial.hpp"
