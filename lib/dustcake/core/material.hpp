@@ -35,7 +35,7 @@ struct Material {
   void validate() const;
 };
 
-/// The built-in materials (silica-pd08, silica-seizinger, ice-dt97, ice-wada).
+/// The built-in materials (silica-pd08, silica-lab, silica-seizinger, ice-dt97, ice-wada).
 const std::vector<Material>& builtin_materials();
 
 /// A built-in by name, or a TOML file when `name_or_path` ends in ".toml".
