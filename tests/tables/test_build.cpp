@@ -387,6 +387,15 @@ TEST_CASE("table build: uniaxial tension and pure shear past the peak (probe rec
       q.shear_peak = 1e3 * std::pow(q.phi / 0.3, 2.0) * std::exp(0.03 * n(rng));
       q.shear_peak_strain = 0.08;
       q.shear_peak_passed = q.phi > 0.35 ? 0 : 1;
+      // The checks: the half-rate tension within 3 %, the control's change 1 % of the rise; seed 3 at phi 0.3 fails
+      // both (20 % and 30 %) and the held sample pulls on its own there.
+      const bool bad = s == 3 && std::abs(q.phi - 0.3) < 0.01;
+      q.tensile_half = q.tensile_uniaxial * (bad ? 1.2 : 0.97);
+      q.tensile_half_passed = q.tensile_peak_passed;
+      q.control_signal = q.tensile_uniaxial + 500.0;
+      q.control_change = (bad ? -0.3 : -0.01) * q.control_signal;
+      q.control_peak = bad ? 10.0 : -500.0;
+      q.strength_rate = 3.5e4;
       q.sound_speed_sigma = 1.0;
       q.sound_far_mean = 2e3;
     }
@@ -402,11 +411,29 @@ TEST_CASE("table build: uniaxial tension and pure shear past the peak (probe rec
     CHECK(back.probes[i].shear_peak == runs[0].probes[i].shear_peak);
     CHECK(back.probes[i].shear_peak_passed == runs[0].probes[i].shear_peak_passed);
     CHECK(back.probes[i].sound_far_mean == runs[0].probes[i].sound_far_mean);
+    CHECK(back.probes[i].tensile_half == runs[0].probes[i].tensile_half);
+    CHECK(back.probes[i].tensile_half_passed == runs[0].probes[i].tensile_half_passed);
+    CHECK(back.probes[i].control_change == runs[0].probes[i].control_change);
+    CHECK(back.probes[i].control_peak == runs[0].probes[i].control_peak);
+    CHECK(back.probes[i].control_signal == runs[0].probes[i].control_signal);
+    CHECK(back.probes[i].strength_rate == runs[0].probes[i].strength_rate);
   }
   BuildConfig c;
   c.seeds = 3;
   c.grains = 100;
-  const Table t = assemble_from_runs(c, runs).table;
+  const BuildResult br = assemble_from_runs(c, runs);
+  const Table& t = br.table;
+  // The failed checks of seed 3 at phi 0.3 are warnings (and in the recipe), the others pass silently.
+  int rate_w = 0, control_w = 0, pull_w = 0;
+  for (const auto& w : br.warnings) {
+    if (w.find("halving the strain rate moves the peak by 20 %") != std::string::npos) ++rate_w;
+    if (w.find("zero-strain control changes -sigma_zz by") != std::string::npos) ++control_w;
+    if (w.find("the held sample reaches a tensile stress of 10 Pa") != std::string::npos) ++pull_w;
+  }
+  CHECK(rate_w == 1);
+  CHECK(control_w == 1);
+  CHECK(pull_w == 1);
+  CHECK(t.provenance.input.find("control_change_Pa=") != std::string::npos);
   const Quantity& T = t.at("tensile_strength");
   const Quantity& Y = t.at("shear_strength");
   CHECK(T.valid_phi_min == doctest::Approx(0.2).scale(0).epsilon(1e-12));

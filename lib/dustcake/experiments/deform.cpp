@@ -14,8 +14,13 @@
 namespace dustcake::experiments {
 
 void DeformPlan::validate() const {
-  if (!(edge_speed.cwiseAbs().maxCoeff() > 0.0)) throw InputError("deformation edge speed", "0 on every axis", "non-zero");
-  require_in_range("--speed", edge_speed.cwiseAbs().maxCoeff(), 0.0, 100.0, "m/s");
+  if (max_steps < 0) throw InputError("deformation max steps", std::to_string(max_steps), ">= 0 (0 = off)");
+  const bool held = !(edge_speed.cwiseAbs().maxCoeff() > 0.0);
+  if (held && max_steps == 0)
+    throw InputError("deformation edge speed", "0 on every axis", "non-zero (0 only for a control with max steps > 0)");
+  if (held && !(response_weights.cwiseAbs().maxCoeff() > 0.0))
+    throw InputError("control response weights", "0 on every axis", "the weights of the run it controls");
+  require_in_range("--speed", edge_speed.cwiseAbs().maxCoeff(), 0.0, 100.0, "m/s", held);
   if (sample_steps < 1) throw InputError("sample steps", std::to_string(sample_steps), ">= 1");
   if (control_axis < -1 || control_axis > 2) throw InputError("control axis", std::to_string(control_axis), "-1, 0, 1, 2");
   require_in_range("--max-strain", max_strain, 0.0, 1.0, "", false, true);
@@ -23,7 +28,10 @@ void DeformPlan::validate() const {
   require_in_range("--min-strain", min_strain, 0.0, max_strain, "", true, false);
 }
 
-Eigen::Vector3d DeformPlan::direction() const { return edge_speed / edge_speed.cwiseAbs().maxCoeff(); }
+Eigen::Vector3d DeformPlan::direction() const {
+  if (response_weights.cwiseAbs().maxCoeff() > 0.0) return response_weights / response_weights.cwiseAbs().maxCoeff();
+  return edge_speed / edge_speed.cwiseAbs().maxCoeff();
+}
 
 double tensile_response(const DeformPlan& plan, const IsotropicSample& x) {
   const Eigen::Vector3d n = plan.direction();
@@ -34,6 +42,7 @@ std::string DeformStopRule::after(const IsotropicSample& x, double control, long
   const double resp = tensile_response(m_plan, x);
   if (std::abs(control) >= m_plan.min_strain) m_peak = std::max(m_peak, resp);
   if (std::abs(control) >= m_plan.max_strain) return m_plan.strain_reason;
+  if (m_plan.max_steps > 0 && m_steps_done >= m_plan.max_steps) return "steps reached the control's length";
   if (m_plan.stress_fraction > 0 && m_peak > 0 && std::abs(control) >= m_plan.min_strain &&
       resp < m_plan.stress_fraction * m_peak)
     return "stress fell below --stress-fraction of its peak";
@@ -99,6 +108,7 @@ DeformRecord deform_system(nbody::System& sys, double vol, const DeformPlan& pla
     sumEk.setZero();
     k = 0;
     // The stop rule: on the strain at this step (not the sample mean), the response of the sample, the contacts.
+    stop.set_steps(rec.steps);
     rec.stop_reason = stop.after(x, plan.control_axis < 0 ? e : ek[plan.control_axis], cc);
     if (!rec.stop_reason.empty()) break;
   }
@@ -185,6 +195,85 @@ StrengthResult strength(Engine& engine, const aggregate::Aggregate& snap, const 
   const double dt = engine_timestep(snap, s.model, s.dt_fraction);
   const DeformPlan plan = strength_plan(s, (snap.box_hi - snap.box_lo).mean(), dt);
   return finish_strength(s, plan, engine.deform(snap, plan, run));
+}
+
+// ----------------------------------------------------------------------------------- strength of the live state
+void LiveStrengthSetup::validate() const {
+  for (double p : phi) require_in_range("strength phi", p, 0.0, 0.74);
+  require_in_range("strength strain rate", strain_rate, 0.0, 1e9, "1/s", true);
+  if (axis < 0 || axis > 2) throw InputError("strength axis", std::to_string(axis), "0, 1 or 2 (x, y, z)");
+  require_in_range("strength max strain", max_strain, 0.0, 1.0, "", false, true);
+  require_in_range("strength stress fraction", stress_fraction, 0.0, 1.0, "", true, false);
+}
+
+StrengthControl finish_control(const StrengthResult& tension, DeformRecord control) {
+  StrengthControl c;
+  const auto& ts = tension.record.samples;
+  if (ts.empty() || control.samples.empty()) throw DomainError("strength control: an empty record");
+  // The tension's peak sample (the first sample with the peak stress).
+  std::size_t kpeak = 0;
+  for (std::size_t k = 0; k < ts.size(); ++k)
+    if (tensile_response(tension.plan, ts[k]) == tension.peak_stress) {
+      kpeak = k;
+      break;
+    }
+  c.start = tensile_response(tension.plan, control.samples.front());
+  const std::size_t kc = std::min(kpeak, control.samples.size() - 1);
+  c.change = tensile_response(tension.plan, control.samples[kc]) - c.start;
+  c.peak = c.start;
+  for (const auto& x : control.samples) c.peak = std::max(c.peak, tensile_response(tension.plan, x));
+  c.signal = tension.peak_stress - tensile_response(tension.plan, ts.front());
+  c.record = std::move(control);
+  return c;
+}
+
+LiveStrengthResult live_strength(const std::function<std::unique_ptr<nbody::System>()>& fork, double vol,
+                                 const LiveStrengthSetup& ls, double compression_rate, const nbody::ModelConfig& model,
+                                 double dt_fraction, double phi, double pressure, double coordination) {
+  ls.validate();
+  LiveStrengthResult r;
+  r.run = true;
+  r.strain_rate = ls.strain_rate > 0 ? ls.strain_rate : 10.0 * compression_rate;
+  auto start = [&](DeformRecord& rec) {
+    rec.filling_factor = phi;
+    rec.pressure = pressure;
+    rec.coordination = coordination;
+  };
+  auto one = [&](DeformMode mode, double rate) {
+    auto sys = fork();
+    const double L0 = sys->periodic_box().length().mean();
+    StrengthSetup s;
+    s.mode = mode;
+    s.axis = ls.axis;
+    s.edge_speed = rate * L0;
+    s.max_strain = ls.max_strain;
+    s.stress_fraction = ls.stress_fraction;
+    s.min_strain = 0;  // the live state does not ring: the peak is sought from the start
+    s.model = model;
+    s.dt_fraction = dt_fraction;
+    const DeformPlan plan = strength_plan(s, L0, sys->dt());
+    DeformRecord rec = deform_system(*sys, vol, plan);
+    start(rec);
+    return finish_strength(s, plan, std::move(rec));
+  };
+  r.tension = one(DeformMode::uniaxial, r.strain_rate);
+  if (ls.shear) r.shear = one(DeformMode::pure_shear, r.strain_rate);
+  if (ls.rate_check) {
+    r.tension_half = one(DeformMode::uniaxial, 0.5 * r.strain_rate);
+    r.rate_change = r.tension.peak_stress != 0 ? std::abs(r.tension_half.peak_stress / r.tension.peak_stress - 1.0) : 1e300;
+  }
+  if (ls.control) {
+    auto sys = fork();
+    DeformPlan plan = r.tension.plan;
+    plan.edge_speed.setZero();
+    plan.response_weights = r.tension.plan.direction();
+    plan.stress_fraction = 0;
+    plan.max_steps = r.tension.record.steps;
+    DeformRecord rec = deform_system(*sys, vol, plan);
+    start(rec);
+    r.control = finish_control(r.tension, std::move(rec));
+  }
+  return r;
 }
 
 // ----------------------------------------------------------------------------------- elastic moduli

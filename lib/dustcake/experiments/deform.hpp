@@ -19,6 +19,9 @@
 // embedded engine's deform_system, LAMMPS's deform deck), and the finish steps finish_probe / finish_strength.
 // SI units.
 #include <Eigen/Core>
+#include <cmath>
+#include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -46,10 +49,16 @@ struct DeformPlan {
   /// released from rest rings in its first samples, and that spike is not the strength [1]; 0 = from the start.
   double min_strain = 0;
   std::string strain_reason = "strain reached --max-strain";  ///< the stop reason of max_strain
+  /// Stop after this many steps (at the end of a sample; 0 = off). The zero-strain control runs with edge_speed 0
+  /// and stops only here (and at no contacts left).
+  long max_steps = 0;
+  /// The weights n of the response S when edge_speed is 0 (the control: the weights of the run it controls);
+  /// zero: n = s / max |s_k|.
+  Eigen::Vector3d response_weights = Eigen::Vector3d::Zero();
   nbody::ModelConfig model;
   double dt_fraction = 1.0 / 50.0;
   void validate() const;
-  /// n = s / max |s_k| (the weights of the response S).
+  /// n = s / max |s_k| (the weights of the response S), or response_weights normalised the same way.
   Eigen::Vector3d direction() const;
 };
 
@@ -75,10 +84,13 @@ class DeformStopRule {
   explicit DeformStopRule(const DeformPlan& plan) : m_plan(plan) {}
   /// "" = go on.
   std::string after(const IsotropicSample& x, double control_strain, long contacts);
+  /// Steps run so far (for max_steps; engines that do not call it never stop on max_steps).
+  void set_steps(long steps) { m_steps_done = steps; }
 
  private:
   const DeformPlan& m_plan;
   double m_peak = 0;
+  long m_steps_done = 0;
 };
 
 /// The embedded engine's deformation of a running system (advanced by the run): every step one engine step,
@@ -124,6 +136,59 @@ StrengthResult finish_strength(const StrengthSetup& s, const DeformPlan& plan, D
 /// The strength test on `engine`.
 StrengthResult strength(Engine& engine, const aggregate::Aggregate& periodic_snapshot, const StrengthSetup& s,
                         const std::string& run);
+
+// ----------------------------------------------------------------------------------- strength of the live state
+/// Tension and shear forked from the live state of a running compression (IsotropicSetup::strength; docs/experiments.md
+/// "Strength of the live state"). At each listed probe phi the running engine state -- positions, velocities,
+/// spins, every contact's history, the box -- is copied (the compression itself goes on untouched) and
+///   tension       axis stretched at strain_rate, the other two fixed (Tatsuuma et al. 2019's protocol),
+///   shear         axis stretched, axis + 1 shrunk at the same rate (pure shear, volume-preserving to first order),
+///   control       the same state stepped as long as the tension with the box held (stimulus off): what the sample
+///                 does on its own, e.g. the relaxation of the compression's rate-dependent stress,
+///   tension_half  the tension at half the rate (the rate check),
+/// each until S fell below stress_fraction of its peak or the stretched axis reached max_strain. The start state is
+/// the state under compression (no release from rest): it does not ring, so the peak is sought from the start.
+struct LiveStrengthSetup {
+  std::vector<double> phi;      ///< at these probe phis (each one of IsotropicSetup::probe_phi); empty = off [1]
+  double strain_rate = 0;       ///< engineering strain rate of the stretched axis [1/s]; 0 = 10x the compression's
+  int axis = 2;                 ///< the stretched axis
+  double max_strain = 0.3;      ///< stop at this strain of the stretched axis [1]
+  double stress_fraction = 0.5; ///< ... or when S fell below this fraction of its peak [1]
+  bool shear = true;            ///< run the pure shear
+  bool control = true;          ///< run the zero-strain control
+  bool rate_check = true;       ///< run the tension again at half the rate
+  void validate() const;
+};
+
+/// The zero-strain control of a tension run: S of the fork stepped with the box held, against the tension's S.
+struct StrengthControl {
+  double start = 0;    ///< S of the control's first sample [Pa]
+  double change = 0;   ///< S(control) at the sample of the tension's peak minus start [Pa]
+  double peak = 0;     ///< the largest S of the control [Pa] (> 0: the sample pulls on its own)
+  double signal = 0;   ///< the tension's S at its peak minus S of the tension's first sample [Pa]
+  /// |change| / signal: what of the measured rise the sample would have done without the stretch [1].
+  double ratio() const { return signal > 0 ? std::abs(change) / signal : 1e300; }
+  DeformRecord record;
+};
+
+struct LiveStrengthResult {
+  bool run = false;               ///< the forks ran at this probe
+  double strain_rate = 0;         ///< as run [1/s]
+  StrengthResult tension, shear, tension_half;  ///< shear / tension_half: record empty when not run
+  StrengthControl control;        ///< record empty when not run
+  /// |T(half rate) / T - 1| (rate_check) [1]; -1 not run.
+  double rate_change = -1;
+  /// Whether a run's peak was passed by the stop rule (S fell below stress_fraction of its peak).
+  static bool passed(const StrengthResult& r) { return r.record.stop_reason.find("stress fell") != std::string::npos; }
+};
+
+/// The forks on the embedded engine: `fork()` returns a fresh copy of the live System each call, `vol` the grain
+/// volume, phi / pressure / coordination the start state for the records.
+LiveStrengthResult live_strength(const std::function<std::unique_ptr<nbody::System>()>& fork, double vol,
+                                 const LiveStrengthSetup& s, double compression_rate, const nbody::ModelConfig& model,
+                                 double dt_fraction, double phi, double pressure, double coordination);
+/// The control's numbers from its record and the tension it controls.
+StrengthControl finish_control(const StrengthResult& tension, DeformRecord control);
 
 // ----------------------------------------------------------------------------------- elastic moduli
 /// Bulk and shear modulus of a periodic snapshot from small-amplitude strain probes (docs/experiments.md "Moduli"),

@@ -64,6 +64,10 @@ void IsotropicSetup::validate() const {
   require_in_range("--max-pressure", max_pressure, 0.0, 1e12, "Pa");
   if (sample_steps < 1) throw InputError("sample steps", std::to_string(sample_steps), ">= 1");
   validate_probe(probe);
+  strength.validate();
+  for (double q : strength.phi)
+    if (std::find(probe_phi.begin(), probe_phi.end(), q) == probe_phi.end())
+      throw InputError("strength phi", format_number(q), "one of the probe phis (--probe-phi)");
 }
 
 std::string isotropic_stop(const IsotropicSetup& s, const IsotropicSample& x, double r0) {
@@ -242,7 +246,7 @@ aggregate::Aggregate IsotropicRun::cake() const {
   return periodic_snapshot(*m_sys, base, m_vol / V, P);
 }
 
-void IsotropicRun::do_probe(double phi, double pressure, double coordination) {
+void IsotropicRun::do_probe(double target_phi, double phi, double pressure, double coordination) {
   nbody::EngineOptions opt;
   opt.model = m_setup.model;
   opt.dt_fraction = m_setup.dt_fraction;
@@ -260,6 +264,18 @@ void IsotropicRun::do_probe(double phi, double pressure, double coordination) {
   aggregate::Aggregate base = m_grains;
   base.provenance = m_provenance;
   pr.snapshot = periodic_snapshot(*m_sys, base, phi, pressure);
+  const auto& sp = m_setup.strength.phi;
+  if (std::find(sp.begin(), sp.end(), target_phi) != sp.end()) {
+    // Tension, shear and the control, each on its own copy of the live state (velocities, spins, contact history).
+    auto fork = [&] {
+      auto sys = std::make_unique<nbody::System>(m_grains, opt);
+      sys->restore_state(m_sys->save_state());
+      return sys;
+    };
+    const double rate = m_setup.edge_speed / m_sys->periodic_box().length().mean();
+    pr.strength = live_strength(fork, m_vol, m_setup.strength, rate, m_setup.model, m_setup.dt_fraction, phi, pressure,
+                                coordination);
+  }
   m_res.probes.push_back(std::move(pr));
   if (on_probe) on_probe(m_res.probes.back());
 }
@@ -285,7 +301,7 @@ void IsotropicRun::take_sample() {
     ++m_next_snapshot;
   }
   while (m_next_probe < m_setup.probe_phi.size() && x.filling_factor >= m_setup.probe_phi[m_next_probe]) {
-    do_probe(x.filling_factor, x.pressure, x.coordination);
+    do_probe(m_setup.probe_phi[m_next_probe], x.filling_factor, x.pressure, x.coordination);
     ++m_next_probe;
   }
   m_res.stop_reason = isotropic_stop(m_setup, x, m_r0);
@@ -399,6 +415,51 @@ aggregate::Aggregate load_aggregate(const Checkpoint& c, const std::string& pref
 }
 }  // namespace
 
+namespace {
+
+bool has_array(const Checkpoint& c, const std::string& key) {
+  return std::any_of(c.arrays.begin(), c.arrays.end(), [&](const auto& a) { return a.first == key; });
+}
+
+// The figures of a probe's strength forks (not their records): rate, rate change, then per run (tension, shear,
+// tension_half) peak, strain, passed flag, steps, and the control's start, change, peak, signal.
+constexpr std::size_t strength_value_count = 2 + 3 * 4 + 4;
+
+std::vector<double> strength_values(const LiveStrengthResult& r) {
+  std::vector<double> v{r.strain_rate, r.rate_change};
+  for (const StrengthResult* x : {&r.tension, &r.shear, &r.tension_half}) {
+    v.push_back(x->peak_stress);
+    v.push_back(x->peak_strain);
+    v.push_back(LiveStrengthResult::passed(*x) ? 1.0 : 0.0);
+    v.push_back(static_cast<double>(x->record.steps));
+  }
+  for (double y : {r.control.start, r.control.change, r.control.peak, r.control.signal}) v.push_back(y);
+  return v;
+}
+
+LiveStrengthResult strength_from_values(const std::vector<double>& v) {
+  if (v.size() != strength_value_count) throw IoError("checkpoint: probe strength values of the wrong length");
+  LiveStrengthResult r;
+  r.run = true;
+  r.strain_rate = v[0];
+  r.rate_change = v[1];
+  std::size_t k = 2;
+  for (StrengthResult* x : {&r.tension, &r.shear, &r.tension_half}) {
+    x->peak_stress = v[k++];
+    x->peak_strain = v[k++];
+    x->peak_passed = v[k++] != 0;
+    if (x->peak_passed) x->record.stop_reason = "stress fell below --stress-fraction of its peak";
+    x->record.steps = static_cast<long>(v[k++]);
+  }
+  r.control.start = v[k++];
+  r.control.change = v[k++];
+  r.control.peak = v[k++];
+  r.control.signal = v[k++];
+  return r;
+}
+
+}  // namespace
+
 Checkpoint IsotropicRun::checkpoint() const {
   Checkpoint c;
   c.kind = "compress-periodic";
@@ -420,6 +481,11 @@ Checkpoint IsotropicRun::checkpoint() const {
   c.set("probe.modulus_strain", s.probe.modulus_strain);
   c.set("probe.sample_steps", static_cast<double>(s.probe.sample_steps));
   c.set("probe.smoothing_strain", s.probe.smoothing_strain);
+  c.set("strength.phi", s.strength.phi);
+  c.set("strength.values", std::vector<double>{s.strength.strain_rate, static_cast<double>(s.strength.axis),
+                                               s.strength.max_strain, s.strength.stress_fraction,
+                                               s.strength.shear ? 1.0 : 0.0, s.strength.control ? 1.0 : 0.0,
+                                               s.strength.rate_check ? 1.0 : 0.0});
   c.set("vol", m_vol);
   c.set("r0", m_r0);
   c.set("sumP", m_sumP);
@@ -445,6 +511,7 @@ Checkpoint IsotropicRun::checkpoint() const {
                                               static_cast<double>(p.sample_steps),
                                               static_cast<double>(p.modulus_samples), static_cast<double>(p.steps)});
     c.set(pre + "stop", p.stop_reason);
+    if (p.strength.run) c.set(pre + "strength", strength_values(p.strength));
     store_samples(c, pre + "curve.", p.curve);
     store_aggregate(c, pre + "snapshot.", p.snapshot);
   }
@@ -476,6 +543,18 @@ IsotropicRun::IsotropicRun(const Checkpoint& c) {
   s.probe.modulus_strain = c.scalar("probe.modulus_strain");
   s.probe.sample_steps = static_cast<long>(c.scalar("probe.sample_steps"));
   s.probe.smoothing_strain = c.scalar("probe.smoothing_strain");
+  if (has_array(c, "strength.phi")) {  // checkpoints of earlier versions have no strength forks
+    s.strength.phi = c.array("strength.phi");
+    const auto& v = c.array("strength.values");
+    if (v.size() != 7) throw IoError("checkpoint: strength.values of the wrong length");
+    s.strength.strain_rate = v[0];
+    s.strength.axis = static_cast<int>(v[1]);
+    s.strength.max_strain = v[2];
+    s.strength.stress_fraction = v[3];
+    s.strength.shear = v[4] != 0;
+    s.strength.control = v[5] != 0;
+    s.strength.rate_check = v[6] != 0;
+  }
   s.validate();
   m_grains = c.grains;
   m_vol = c.scalar("vol");
@@ -514,6 +593,7 @@ IsotropicRun::IsotropicRun(const Checkpoint& c) {
     p.modulus_samples = static_cast<int>(v[9]);
     p.steps = static_cast<long>(v[10]);
     p.stop_reason = c.string(pre + "stop");
+    if (has_array(c, pre + "strength")) p.strength = strength_from_values(c.array(pre + "strength"));
     p.curve = load_samples(c, pre + "curve.");
     p.snapshot = load_aggregate(c, pre + "snapshot.", m_grains, m_provenance, p.filling_factor, p.pressure);
     m_res.probes.push_back(std::move(p));

@@ -63,6 +63,9 @@ struct IsotropicSetup {
   ProbeSetup probe;
   /// Periodic snapshots (as ProbeResult::snapshot) when phi first reaches each of these (same range) [1].
   std::vector<double> snapshot_phi;
+  /// Tension, shear, their zero-strain control and the half-rate tension forked from the live state at the probes
+  /// listed in strength.phi (each one of probe_phi; experiments/deform.hpp); ProbeResult::strength.
+  LiveStrengthSetup strength;
   IsotropicSetup();
 };
 
@@ -101,6 +104,9 @@ struct ProbeResult {
   int modulus_samples = 0;      ///< samples in the modulus fit
   long steps = 0;               ///< expansion steps
   std::string stop_reason;
+  /// The forks of IsotropicSetup::strength at this probe (run = false: none). A checkpoint keeps their peaks,
+  /// strains, pass flags and control figures, not their records.
+  LiveStrengthResult strength;
 };
 
 /// A periodic snapshot of the compression (setup.snapshot_phi).
@@ -150,7 +156,7 @@ class IsotropicRun {
 
  private:
   void take_sample();
-  void do_probe(double phi, double pressure, double coordination);
+  void do_probe(double target_phi, double phi, double pressure, double coordination);
 
   IsotropicSetup m_setup;
   aggregate::Aggregate m_grains;  ///< what the System is built from (positions, radii, materials; no contacts)

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <exception>
 #include <filesystem>
@@ -44,7 +45,7 @@ constexpr double bin_width = 0.01;
 // Part of every run key with the dustcake version: bump it when the set-up or the content of a run changes, so
 // that old run files are recomputed. (The git sha is recorded in each file but not keyed, so that a rebuild
 // after an unrelated commit still resumes.)
-constexpr int campaign_revision = 5;  // 5: pulse speed with control, uniaxial tension, shear
+constexpr int campaign_revision = 6;  // 5: pulse speed with control; 6: tension and shear forked from the live state
 constexpr double probe_max_strain = 0.02;  // expansion probes stop at this linear strain (cost: ~5 % of a run each)
 // Window of the unloading modulus: the elastic (affine normal) response of a cake lasts ~1e-4 of linear strain,
 // then rolling relaxes the network and -dP/dlnV turns negative; the probes' default 2e-3 measures that relaxation.
@@ -55,6 +56,13 @@ double wall_now() {
 }
 
 std::string fmt(double v) { return format_exact(v); }
+
+/// A fraction as a percentage with 3 significant digits ("20", "3.46").
+std::string percent(double fraction) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", 100.0 * fraction);
+  return buf;
+}
 
 std::string radius_tag(double r0) {
   std::ostringstream os;
@@ -151,8 +159,21 @@ std::string run_to_text(const RunRecord& r, const std::string& key) {
        << fmt(q.coordination) << " " << fmt(q.sound_speed) << " " << q.sound_responded << " " << fmt(q.sound_speed_sigma)
        << " " << fmt(q.sound_far_mean) << " " << fmt(q.tensile_uniaxial) << " " << fmt(q.tensile_uniaxial_strain) << " "
        << q.tensile_peak_passed << " " << fmt(q.shear_peak) << " " << fmt(q.shear_peak_strain) << " " << q.shear_peak_passed
-       << "\n";
+       << " " << fmt(q.tensile_half) << " " << q.tensile_half_passed << " " << fmt(q.control_change) << " "
+       << fmt(q.control_peak) << " " << fmt(q.control_signal) << " " << fmt(q.strength_rate) << "\n";
   os << "# end\n";
+  return os.str();
+}
+
+std::string strength_curves_to_text(const RunRecord& r) {
+  std::ostringstream os;
+  os << "# dustcake table build strength curves (seed " << r.seed << "): the response S of each fork of the live "
+        "state against the stretched axis' strain; control: the box held, strain = the tension's at the same time\n"
+     << "phi,test,time_s,strain,stress_Pa\n";
+  for (const auto& c : r.strength_curves)
+    for (std::size_t k = 0; k < c.time.size(); ++k)
+      os << fmt(c.phi) << "," << c.test << "," << fmt(c.time[k]) << "," << fmt(c.strain[k]) << "," << fmt(c.stress[k])
+         << "\n";
   return os.str();
 }
 
@@ -171,7 +192,7 @@ bool run_from_text(const std::string& text, const std::string& key, RunRecord& r
       if (line.rfind("# probe: ", 0) == 0) {
         std::istringstream ps(line.substr(9));
         ProbeRecord q;
-        std::string f[17];
+        std::string f[23];
         for (auto& v : f)
           if (!(ps >> v)) return false;
         q.phi = std::stod(f[0]);
@@ -191,6 +212,12 @@ bool run_from_text(const std::string& text, const std::string& key, RunRecord& r
         q.shear_peak = std::stod(f[14]);
         q.shear_peak_strain = std::stod(f[15]);
         q.shear_peak_passed = std::stoi(f[16]);
+        q.tensile_half = std::stod(f[17]);
+        q.tensile_half_passed = std::stoi(f[18]);
+        q.control_change = std::stod(f[19]);
+        q.control_peak = std::stod(f[20]);
+        q.control_signal = std::stod(f[21]);
+        q.strength_rate = std::stod(f[22]);
         out.probes.push_back(q);
         continue;
       }
@@ -368,6 +395,13 @@ RunRecord compute_run(const BuildConfig& c, const Plan& p, std::uint64_t seed, e
       if (q > phi0 + 0.02 && q < c.max_filling_factor) s.probe_phi.push_back(q);
   s.probe.max_strain = probe_max_strain;
   s.probe.modulus_strain = probe_modulus_strain;
+  if (campaign_runs_strength)
+    for (double q : s.probe_phi)
+      if (campaign_strength_probe(q)) s.strength.phi.push_back(q);
+  s.strength.strain_rate = strength_rate_factor * p.strain_rate;
+  s.strength.axis = 2;
+  s.strength.max_strain = strength_max_strain;
+  s.strength.stress_fraction = strength_stress_fraction;
   // Progress: the edge shrinks linearly in time; it ends (at the latest) where phi = max_filling_factor.
   const double L_end = L0 * std::cbrt(vol / box.volume() / c.max_filling_factor);
   auto observer = [&](const experiments::IsotropicSample& x) {
@@ -410,28 +444,43 @@ RunRecord compute_run(const BuildConfig& c, const Plan& p, std::uint64_t seed, e
     q.sound_speed_sigma = pu.measured ? pu.speed_sigma : 0.0;
     q.sound_responded = pu.wave.responded;
     q.sound_far_mean = pu.wave.far_mean_speed;
-    if (campaign_runs_strength && campaign_strength_probe(q.phi)) {
-      // Uniaxial tension and pure shear of the snapshot past the peak (stress below half its peak).
-      experiments::StrengthSetup ts;
-      ts.model = s.model;
-      ts.axis = 2;
-      ts.edge_speed = strength_rate_factor * p.strain_rate * (pr.snapshot.box_hi - pr.snapshot.box_lo).mean();
-      ts.max_strain = strength_max_strain;
-      ts.stress_fraction = strength_stress_fraction;
-      ts.min_strain = strength_min_strain;
-      auto passed = [](const experiments::StrengthResult& x) {
-        return x.record.stop_reason.find("stress fell") != std::string::npos ? 1 : 0;
+    if (pr.strength.run) {
+      const auto& st = pr.strength;
+      auto passed = [](const experiments::StrengthResult& x) { return experiments::LiveStrengthResult::passed(x) ? 1 : 0; };
+      q.strength_rate = st.strain_rate;
+      q.tensile_uniaxial = st.tension.peak_stress;
+      q.tensile_uniaxial_strain = st.tension.peak_strain;
+      q.tensile_peak_passed = passed(st.tension);
+      q.shear_peak = st.shear.peak_stress;
+      q.shear_peak_strain = st.shear.peak_strain;
+      q.shear_peak_passed = passed(st.shear);
+      q.tensile_half = st.tension_half.peak_stress;
+      q.tensile_half_passed = passed(st.tension_half);
+      q.control_change = st.control.change;
+      q.control_peak = st.control.peak;
+      q.control_signal = st.control.signal;
+      auto curve = [&](const std::string& test, const experiments::StrengthResult* x, const experiments::DeformRecord& rec) {
+        StrengthCurve c;
+        c.phi = q.phi;
+        c.test = test;
+        const auto& ts = st.tension.record.samples;
+        const long steps_per_sample = (x ? x->plan : st.tension.plan).sample_steps;
+        // The fork's time: the first sample ends steps_per_sample steps after it.
+        const double t_fork =
+            rec.samples.empty() ? 0.0 : rec.samples.front().time - static_cast<double>(steps_per_sample) * rec.dt;
+        for (std::size_t k = 0; k < rec.samples.size(); ++k) {
+          const auto& y = rec.samples[k];
+          c.time.push_back(y.time - t_fork);
+          c.strain.push_back(x ? y.axis_strain[x->plan.control_axis]
+                               : (k < ts.size() ? ts[k].axis_strain[st.tension.plan.control_axis] : 0.0));
+          c.stress.push_back(experiments::tensile_response(x ? x->plan : st.tension.plan, y));
+        }
+        r.strength_curves.push_back(std::move(c));
       };
-      ts.mode = experiments::DeformMode::uniaxial;
-      const auto tr = experiments::strength(engine, pr.snapshot, ts, run + "-tension" + k);
-      q.tensile_uniaxial = tr.peak_stress;
-      q.tensile_uniaxial_strain = tr.peak_strain;
-      q.tensile_peak_passed = passed(tr);
-      ts.mode = experiments::DeformMode::pure_shear;
-      const auto sr = experiments::strength(engine, pr.snapshot, ts, run + "-shear" + k);
-      q.shear_peak = sr.peak_stress;
-      q.shear_peak_strain = sr.peak_strain;
-      q.shear_peak_passed = passed(sr);
+      curve("tension", &st.tension, st.tension.record);
+      if (!st.shear.record.samples.empty()) curve("shear", &st.shear, st.shear.record);
+      if (!st.tension_half.record.samples.empty()) curve("tension-half", &st.tension_half, st.tension_half.record);
+      if (!st.control.record.samples.empty()) curve("control", nullptr, st.control.record);
     }
     r.probes.push_back(q);
   }
@@ -484,6 +533,32 @@ std::vector<SampleSet> probe_samples(const std::vector<RunRecord>& runs) {
   return {sU, sT, sY, sK, sC};
 }
 
+/// The checks of the strength forks, one warning per failed check: the half-rate tension moves the peak by more
+/// than strength_rate_tolerance, the zero-strain control changes -sigma_zz by more than strength_control_tolerance
+/// of the tension's rise, or the held sample pulls on its own (control peak > 0).
+std::vector<std::string> strength_checks(const std::vector<RunRecord>& runs) {
+  std::vector<std::string> w;
+  for (const auto& r : runs)
+    for (const auto& q : r.probes) {
+      if (q.tensile_peak_passed < 0) continue;
+      const std::string at = "seed " + std::to_string(r.seed) + " phi " + format_number(q.phi);
+      if (q.tensile_half_passed >= 0 && q.tensile_uniaxial > 0) {
+        const double change = std::abs(q.tensile_half / q.tensile_uniaxial - 1.0);
+        if (change > strength_rate_tolerance)
+          w.push_back("tensile_strength " + at + ": halving the strain rate moves the peak by " +
+                      percent(change) + " % (> " + percent(strength_rate_tolerance) + " %)");
+      }
+      if (q.control_signal > 0 && std::abs(q.control_change) > strength_control_tolerance * q.control_signal)
+        w.push_back("tensile_strength " + at + ": the zero-strain control changes -sigma_zz by " +
+                    format_number(q.control_change) + " Pa, " + percent(std::abs(q.control_change) / q.control_signal) +
+                    " % of the tension's rise " + format_number(q.control_signal) + " Pa");
+      if (q.control_peak > 0)
+        w.push_back("tensile_strength " + at + ": the held sample reaches a tensile stress of " +
+                    format_number(q.control_peak) + " Pa on its own");
+    }
+  return w;
+}
+
 std::string probe_phi_text() {
   std::string x;
   for (double v : campaign_probe_phi()) x += (x.empty() ? "" : ", ") + format_number(v);
@@ -507,6 +582,7 @@ Table assemble_table(const BuildConfig& c, const Plan& p, BuildResult& br) {
       cc, "N-body isotropic compression in a periodic box (virial pressure), " + std::to_string(p.seeds) + " seeds x " +
               std::to_string(p.grains) + " grains, initial structure " + p.initial));
   const auto probes = probe_samples(br.runs);
+  for (auto& w : strength_checks(br.runs)) br.warnings.push_back(std::move(w));
   const std::string probe_text = probe_phi_text();
   for (const auto& ss : probes) {
     QuantitySpec spec = quantity_spec(ss.quantity, p.material, p.r0);
@@ -518,14 +594,17 @@ Table assemble_table(const BuildConfig& c, const Plan& p, BuildResult& br) {
                     " of linear strain of the expansion at the compression's edge speed (probes with K < 2 sigma_K left out), " +
                     probe_text;
     else if (ss.quantity == "tensile_strength")
-      spec.method = "uniaxial tension of the probe start state (Tatsuuma et al. 2019's protocol; experiments::strength: z "
-                    "stretched at " + format_number(strength_rate_factor) + " x the compression's strain rate, x and y fixed) "
-                    "until -sigma_zz fell below " + format_number(strength_stress_fraction) + " of its peak (sought from a strain of " +
-                    format_number(strength_min_strain) + " on: the snapshot released from rest rings first) or the strain "
-                    "reached " + format_number(strength_max_strain) + "; the peak of -sigma_zz, a lower bound where the run "
-                    "stopped before the stress fell (the samples' bound flags), at the probe phis 0.2, 0.3, 0.4";
+      spec.method = "uniaxial tension of the live compression state (Tatsuuma et al. 2019's protocol; "
+                    "experiments::live_strength: the running state -- velocities, spins, contact history, box -- forked "
+                    "at the probe phis 0.2, 0.3, 0.4, z stretched at " + format_number(strength_rate_factor) +
+                    " x the compression's strain rate, x and y fixed) until -sigma_zz fell below " +
+                    format_number(strength_stress_fraction) + " of its peak or the strain reached " +
+                    format_number(strength_max_strain) + "; the peak of -sigma_zz, a lower bound where the run stopped "
+                    "before the stress fell (the samples' bound flags); checked by a zero-strain control (the same fork, "
+                    "box held) and a half-rate tension (the recipe's probe lines, warnings beyond " +
+                    percent(strength_control_tolerance) + " % / " + percent(strength_rate_tolerance) + " %)";
     else if (ss.quantity == "shear_strength")
-      spec.method = "pure shear of the probe start state (experiments::strength: z stretched and x shrunk at " +
+      spec.method = "pure shear of the live compression state (experiments::live_strength: z stretched and x shrunk at " +
                     format_number(strength_rate_factor) + " x the compression's strain rate) until (sigma_xx - sigma_zz)/2 "
                     "fell below " + format_number(strength_stress_fraction) + " of its peak or the strain reached " +
                     format_number(strength_max_strain) + "; its peak, a lower bound where the run stopped before the stress "
@@ -622,7 +701,10 @@ Table assemble_table(const BuildConfig& c, const Plan& p, BuildResult& br) {
          << fmt(q.sound_speed_sigma) << " reached=" << q.sound_responded << " far_mean_speed_m_per_s=" << fmt(q.sound_far_mean)
          << " tensile_uniaxial_Pa=" << fmt(q.tensile_uniaxial) << " at " << fmt(q.tensile_uniaxial_strain)
          << " peak_passed=" << q.tensile_peak_passed << " shear_peak_Pa=" << fmt(q.shear_peak) << " at "
-         << fmt(q.shear_peak_strain) << " peak_passed=" << q.shear_peak_passed << "\n";
+         << fmt(q.shear_peak_strain) << " peak_passed=" << q.shear_peak_passed
+         << " strength_rate_per_s=" << fmt(q.strength_rate) << " tensile_half_rate_Pa=" << fmt(q.tensile_half)
+         << " peak_passed=" << q.tensile_half_passed << " control_change_Pa=" << fmt(q.control_change)
+         << " control_peak_Pa=" << fmt(q.control_peak) << " tension_rise_Pa=" << fmt(q.control_signal) << "\n";
   for (const auto& w : br.warnings) in << "warning: " << w << "\n";
   t.provenance.input = in.str();
   t.validate();
@@ -744,6 +826,8 @@ BuildResult build_table(const BuildConfig& c_in, experiments::Engine& engine) {
         RunRecord r = compute_run(c, p, seed, engine, frac[i]);
         r.file = run_file(p, seed);
         io::write_file_atomic(r.file, run_to_text(r, run_key(c, p, seed)));
+        if (!r.strength_curves.empty())
+          io::write_file_atomic(r.file.substr(0, r.file.size() - 4) + ".strength.csv", strength_curves_to_text(r));
         br.runs[k] = std::move(r);
       } catch (...) {
         std::lock_guard<std::mutex> lock(error_mutex);

@@ -53,17 +53,17 @@ double rolling_sound_speed(const Material& m, double r0);
 const std::vector<double>& campaign_probe_phi();
 /// The probes at which the snapshot is also stretched (uniaxial tension) and sheared past the peak: 0.2, 0.3, 0.4.
 bool campaign_strength_probe(double phi);
-/// Whether the campaign runs tension and shear (false today: on a probe snapshot released from rest the response is
-/// dominated by the release transient -- silica phi 0.3: the stress falls from its value at the 0.01 strain on and
-/// the stop rule fires there, 1.05 kPa at 10x and 0.61 kPa at 5x the compression rate -- so the runs need a relaxed
-/// start state first; docs/tables.md). The assembly of their samples is in place and tested.
-inline constexpr bool campaign_runs_strength = false;
-/// The strain rate of the tension and shear runs: 10 x the compression's (docs/validation.md: its rate study) [1/s].
+/// Whether the campaign runs tension and shear: forked from the live compression state at the strength probes
+/// (experiments::live_strength: positions, velocities, spins, contact history and box copied from the running
+/// compression, so no release from rest and no ringing), each with its zero-strain control and a half-rate tension.
+inline constexpr bool campaign_runs_strength = true;
+/// The strain rate of the tension and shear runs: 10 x the compression's (the half-rate tension checks it) [1/s].
 inline constexpr double strength_rate_factor = 10.0;
 /// They run until the stress fell below this fraction of its peak, or to this strain of the stretched axis.
 inline constexpr double strength_stress_fraction = 0.5, strength_max_strain = 0.3;
-/// The peak is sought from this strain on (the snapshot, released from rest, rings in its first 1e-3).
-inline constexpr double strength_min_strain = 0.01;
+/// The checks of a strength value (assembly warnings): the half-rate tension within this of the full-rate peak,
+/// the zero-strain control's stress change within this fraction of the tension's rise [1].
+inline constexpr double strength_rate_tolerance = 0.1, strength_control_tolerance = 0.1;
 /// Total push force of the sound-speed measurement: PD08's weak force 5e-8 N (at silica 0.6 um) scaled with the
 /// pull-off force Fc of the material and radius (contact::pair_properties) [N].
 double campaign_sound_force(const Material& m, double r0);
@@ -106,6 +106,21 @@ struct ProbeRecord {
   /// Pure shear of the snapshot: peak of (sigma_xx - sigma_zz)/2 [Pa], strain there, passed as above.
   double shear_peak = 0, shear_peak_strain = 0;
   int shear_peak_passed = -1;
+  /// (revision >= 6: the runs above are forked from the live state) the tension at half the rate: peak [Pa], passed.
+  double tensile_half = 0;
+  int tensile_half_passed = -1;
+  /// The zero-strain control of the tension: the change of -sigma_zz of the held fork over the time the tension
+  /// took to its peak, its largest -sigma_zz, and the tension's rise from its first sample to its peak [Pa].
+  double control_change = 0, control_peak = 0, control_signal = 0;
+  double strength_rate = 0;  ///< strain rate of the tension and shear [1/s]
+};
+
+/// A stress-strain curve of a strength fork (the work dir's <run>.strength.csv, for plots): test "tension",
+/// "shear", "tension-half" or "control" (strain: the tension's at the same time after the fork; the box is held).
+struct StrengthCurve {
+  double phi = 0;
+  std::string test;
+  std::vector<double> time, strain, stress;  ///< since the fork [s], [1], the response S [Pa]
 };
 
 /// One finished compression (as saved in the work dir).
@@ -120,6 +135,7 @@ struct RunRecord {
   std::string stop_reason;
   std::vector<experiments::IsotropicSample> samples;
   std::vector<ProbeRecord> probes;
+  std::vector<StrengthCurve> strength_curves;  ///< computed runs only (not in the run file; its own CSV beside it)
   bool reused = false;       ///< loaded from the work dir, not computed now
   std::string file;
 };
@@ -161,6 +177,8 @@ std::vector<StrengthBin> bin_strength(const std::vector<RunRecord>& runs, double
 
 /// Serialisation of a run (the work-dir file; %.17g, so a reloaded run is bit-identical).
 std::string run_to_text(const RunRecord& r, const std::string& key);
+/// The strength curves of a run as CSV (phi,test,time_s,strain,stress_Pa; `dustcake plot --group test`).
+std::string strength_curves_to_text(const RunRecord& r);
 /// Parses a run file; returns false when the key differs or the file is malformed.
 bool run_from_text(const std::string& text, const std::string& key, RunRecord& r);
 
