@@ -53,6 +53,7 @@ ProbeResult lattice_probe(double max_strain) {
   s.strength.phi = s.probe_phi;
   s.strength.strain_rate = 2e4;  // the z bonds break at a strain ~6e-4: ~500 steps
   s.strength.max_strain = max_strain;
+  s.strength.smoothing_strain = 1.5e-5;  // 200 samples over 3e-3: 40 up to rupture
   s.strength.stress_fraction = 0.5;
   IsotropicRun run(agg, s);
   while (!run.done() && run.result().probes.empty()) run.advance(10);

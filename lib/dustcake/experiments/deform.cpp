@@ -204,6 +204,7 @@ void LiveStrengthSetup::validate() const {
   if (axis < 0 || axis > 2) throw InputError("strength axis", std::to_string(axis), "0, 1 or 2 (x, y, z)");
   require_in_range("strength max strain", max_strain, 0.0, 1.0, "", false, true);
   require_in_range("strength stress fraction", stress_fraction, 0.0, 1.0, "", true, false);
+  require_in_range("strength smoothing strain", smoothing_strain, 0.0, max_strain, "", false, false);
 }
 
 StrengthControl finish_control(const StrengthResult& tension, DeformRecord control) {
@@ -251,6 +252,7 @@ LiveStrengthResult live_strength(const std::function<std::unique_ptr<nbody::Syst
     s.min_strain = 0;  // the live state does not ring: the peak is sought from the start
     s.model = model;
     s.dt_fraction = dt_fraction;
+    s.sample_steps = std::max(1L, std::lround(ls.smoothing_strain * L0 / (s.edge_speed * sys->dt())));
     const DeformPlan plan = strength_plan(s, L0, sys->dt());
     DeformRecord rec = deform_system(*sys, vol, plan);
     start(rec);

@@ -154,6 +154,10 @@ struct LiveStrengthSetup {
   int axis = 2;                 ///< the stretched axis
   double max_strain = 0.3;      ///< stop at this strain of the stretched axis [1]
   double stress_fraction = 0.5; ///< ... or when S fell below this fraction of its peak [1]
+  /// Each sample spans this strain of the stretched axis (steps per sample = smoothing_strain L0 / (edge speed dt),
+  /// >= 1), so S, its peak and the stop rule are averages over it: the live stress fluctuates by about the
+  /// compression pressure from one 200-step sample to the next (contact vibrations, contacts snapping in) [1].
+  double smoothing_strain = 2e-3;
   bool shear = true;            ///< run the pure shear
   bool control = true;          ///< run the zero-strain control
   bool rate_check = true;       ///< run the tension again at half the rate

@@ -485,7 +485,7 @@ Checkpoint IsotropicRun::checkpoint() const {
   c.set("strength.values", std::vector<double>{s.strength.strain_rate, static_cast<double>(s.strength.axis),
                                                s.strength.max_strain, s.strength.stress_fraction,
                                                s.strength.shear ? 1.0 : 0.0, s.strength.control ? 1.0 : 0.0,
-                                               s.strength.rate_check ? 1.0 : 0.0});
+                                               s.strength.rate_check ? 1.0 : 0.0, s.strength.smoothing_strain});
   c.set("vol", m_vol);
   c.set("r0", m_r0);
   c.set("sumP", m_sumP);
@@ -546,7 +546,7 @@ IsotropicRun::IsotropicRun(const Checkpoint& c) {
   if (has_array(c, "strength.phi")) {  // checkpoints of earlier versions have no strength forks
     s.strength.phi = c.array("strength.phi");
     const auto& v = c.array("strength.values");
-    if (v.size() != 7) throw IoError("checkpoint: strength.values of the wrong length");
+    if (v.size() != 8) throw IoError("checkpoint: strength.values of the wrong length");
     s.strength.strain_rate = v[0];
     s.strength.axis = static_cast<int>(v[1]);
     s.strength.max_strain = v[2];
@@ -554,6 +554,7 @@ IsotropicRun::IsotropicRun(const Checkpoint& c) {
     s.strength.shear = v[4] != 0;
     s.strength.control = v[5] != 0;
     s.strength.rate_check = v[6] != 0;
+    s.strength.smoothing_strain = v[7];
   }
   s.validate();
   m_grains = c.grains;

@@ -1,0 +1,60 @@
+// Long validation run of the strength forks of the live compression state (docs/validation.md "Tensile and shear
+// strength of the live state"): the campaign's 100-grain periodic PD08 silica RBD cake (seed 1) compressed at the
+// campaign rate, forked at phi 0.3 into uniaxial tension, pure shear, a half-rate tension and the zero-strain control,
+// as `table build` does. Minutes of CPU.
+#include <doctest/doctest.h>
+
+#include <cmath>
+
+#include "dustcake/core/material.hpp"
+#include "dustcake/experiments/isotropic.hpp"
+#include "dustcake/tables/build.hpp"
+#include "dustcake/tables/initial.hpp"
+#include "dustcake/tables/laws.hpp"
+#include "support/approx.hpp"
+
+using namespace dustcake;
+using namespace dustcake::experiments;
+
+TEST_CASE("live strength: silica at phi 0.3 passes its peak; the control and the rate check hold") {
+  const Material m = find_material("silica-pd08");
+  const double r0 = m.default_radius;
+  const auto cake = tables::campaign_aggregate("rbd", "silica-pd08", r0, 100, 1);
+  const double rate = tables::campaign_strain_rate(m, r0);
+  IsotropicSetup s;
+  s.model = nbody::preset_for("default", m);
+  s.edge_speed = rate * isotropic_initial_box(cake).length().mean();
+  s.probe_phi = {0.3};
+  s.probe.max_strain = 0.02;
+  s.probe.modulus_strain = 1e-4;
+  s.strength.phi = {0.3};
+  s.strength.strain_rate = tables::strength_rate_factor * rate;
+  s.strength.max_strain = tables::strength_max_strain;
+  s.strength.stress_fraction = tables::strength_stress_fraction;
+  s.max_filling_factor = 0.305;
+  const auto r = run_isotropic(cake, s, false);
+  REQUIRE(r.probes.size() == 1);
+  const auto& st = r.probes.front().strength;
+  REQUIRE(st.run);
+  const double T = st.tension.peak_stress;
+  const double lit = tables::tatsuuma2019_tensile(m, r0).value(r.probes.front().filling_factor);
+  MESSAGE("silica phi ", r.probes.front().filling_factor, ": P ", r.probes.front().pressure, " Pa; tension peak ", T,
+          " Pa at ", st.tension.peak_strain, " (", st.tension.record.stop_reason, "); half rate ",
+          st.tension_half.peak_stress, " Pa (change ", st.rate_change, "); shear peak ", st.shear.peak_stress, " Pa at ",
+          st.shear.peak_strain, " (", st.shear.record.stop_reason, "); control change ", st.control.change,
+          " Pa of a rise ", st.control.signal, " Pa, control peak ", st.control.peak, " Pa; T / Tatsuuma 2019 = ",
+          T / lit);
+  // Past the peak: the stress fell below half of it before the strain limit, and the peak lies inside the run.
+  CHECK(LiveStrengthResult::passed(st.tension));
+  CHECK(st.tension.peak_strain < 0.9 * tables::strength_max_strain);
+  CHECK(LiveStrengthResult::passed(st.shear));
+  // The checks of the measurement: halving the rate moves the peak < 10 %; the held sample's stress change over the
+  // time to the peak is < 10 % of the tension's rise, and it never pulls on its own.
+  CHECK(st.rate_change < tables::strength_rate_tolerance);
+  CHECK(st.control.ratio() < tables::strength_control_tolerance);
+  CHECK(st.control.peak <= 0.0);
+  // Order of magnitude against the published law (Tatsuuma et al. 2019, for ice BCCA; the ratio is reported in
+  // docs/validation.md, this is not a fit).
+  CHECK(T / lit > 0.1);
+  CHECK(T / lit < 10.0);
+}
