@@ -53,7 +53,8 @@ ProbeResult lattice_probe(double max_strain) {
   s.strength.phi = s.probe_phi;
   s.strength.strain_rate = 2e4;  // the z bonds break at a strain ~6e-4: ~500 steps
   s.strength.max_strain = max_strain;
-  s.strength.smoothing_strain = 1.5e-5;  // 200 samples over 3e-3: 40 up to rupture
+  s.strength.smoothing_strain = 1.5e-5;
+  s.strength.min_strain = 0;  // no rolling network: no reversal spike to skip  // 200 samples over 3e-3: 40 up to rupture
   s.strength.stress_fraction = 0.5;
   IsotropicRun run(agg, s);
   while (!run.done() && run.result().probes.empty()) run.advance(10);
@@ -149,7 +150,9 @@ TEST_CASE("live strength on a random aggregate: the control sees the relaxation,
   const auto& snap = forked.probes.front().snapshot;
   CHECK_REL(st.strain_rate, 10.0 * s.edge_speed / (snap.box_hi - snap.box_lo).mean(), 1e-12);
   // A state compressed at 5 m/s carries a rate-dependent stress that relaxes once the box is held: the control moves.
-  CHECK(st.control.change != 0.0);
+  REQUIRE(st.control.record.samples.size() >= 2);
+  CHECK(tensile_response(st.tension.plan, st.control.record.samples.front()) !=
+        tensile_response(st.tension.plan, st.control.record.samples.back()));
   CHECK(st.control.record.steps == st.tension.record.steps);
   // Checkpointed after the forks, resumed: the same figures.
   const std::string path = "test_live_strength_ckpt.h5";

@@ -387,9 +387,9 @@ TEST_CASE("table build: uniaxial tension and pure shear past the peak (probe rec
       q.shear_peak = 1e3 * std::pow(q.phi / 0.3, 2.0) * std::exp(0.03 * n(rng));
       q.shear_peak_strain = 0.08;
       q.shear_peak_passed = q.phi > 0.35 ? 0 : 1;
-      // The checks: the half-rate tension within 3 %, the control's change 1 % of the rise; seed 3 at phi 0.3 fails
-      // both (20 % and 30 %) and the held sample pulls on its own there.
-      const bool bad = s == 3 && std::abs(q.phi - 0.3) < 0.01;
+      // The checks: the half-rate tension within 3 %, the control's change 1 % of the rise; seed 3 at phi 0.4 fails
+      // both (20 % and 30 %) and is left out of the table.
+      const bool bad = s == 3 && std::abs(q.phi - 0.4) < 0.01;
       q.tensile_half = q.tensile_uniaxial * (bad ? 1.2 : 0.97);
       q.tensile_half_passed = q.tensile_peak_passed;
       q.control_signal = q.tensile_uniaxial + 500.0;
@@ -424,16 +424,19 @@ TEST_CASE("table build: uniaxial tension and pure shear past the peak (probe rec
   const BuildResult br = assemble_from_runs(c, runs);
   const Table& t = br.table;
   // The failed checks of seed 3 at phi 0.3 are warnings (and in the recipe), the others pass silently.
-  int rate_w = 0, control_w = 0, pull_w = 0;
+  int rate_w = 0, control_w = 0;
   for (const auto& w : br.warnings) {
     if (w.find("halving the strain rate moves the peak by 20 %") != std::string::npos) ++rate_w;
     if (w.find("zero-strain control changes -sigma_zz by") != std::string::npos) ++control_w;
-    if (w.find("the held sample reaches a tensile stress of 10 Pa") != std::string::npos) ++pull_w;
   }
   CHECK(rate_w == 1);
   CHECK(control_w == 1);
-  CHECK(pull_w == 1);
   CHECK(t.provenance.input.find("control_change_Pa=") != std::string::npos);
+  std::size_t at04 = 0;
+  for (const auto& ss : t.provenance.samples)
+    if (ss.quantity == "tensile_strength")
+      for (double phi : ss.phi) at04 += std::abs(phi - 0.4) < 0.01 ? 1 : 0;
+  CHECK(at04 == 2);  // seeds 1 and 2; seed 3's failed point left out
   const Quantity& T = t.at("tensile_strength");
   const Quantity& Y = t.at("shear_strength");
   CHECK(T.valid_phi_min == doctest::Approx(0.2).scale(0).epsilon(1e-12));

@@ -205,25 +205,29 @@ void LiveStrengthSetup::validate() const {
   require_in_range("strength max strain", max_strain, 0.0, 1.0, "", false, true);
   require_in_range("strength stress fraction", stress_fraction, 0.0, 1.0, "", true, false);
   require_in_range("strength smoothing strain", smoothing_strain, 0.0, max_strain, "", false, false);
+  require_in_range("strength min strain", min_strain, 0.0, max_strain, "", true, false);
 }
 
 StrengthControl finish_control(const StrengthResult& tension, DeformRecord control) {
   StrengthControl c;
   const auto& ts = tension.record.samples;
   if (ts.empty() || control.samples.empty()) throw DomainError("strength control: an empty record");
-  // The tension's peak sample (the first sample with the peak stress).
-  std::size_t kpeak = 0;
-  for (std::size_t k = 0; k < ts.size(); ++k)
+  const int ax = tension.plan.control_axis < 0 ? 2 : tension.plan.control_axis;
+  // The window: from the first tension sample at min_strain to the tension's peak sample (the first with the peak).
+  std::size_t k0 = 0, kpeak = 0;
+  while (k0 + 1 < ts.size() && std::abs(ts[k0].axis_strain[ax]) < tension.plan.min_strain) ++k0;
+  for (std::size_t k = k0; k < ts.size(); ++k)
     if (tensile_response(tension.plan, ts[k]) == tension.peak_stress) {
       kpeak = k;
       break;
     }
-  c.start = tensile_response(tension.plan, control.samples.front());
-  const std::size_t kc = std::min(kpeak, control.samples.size() - 1);
-  c.change = tensile_response(tension.plan, control.samples[kc]) - c.start;
-  c.peak = c.start;
+  kpeak = std::max(kpeak, k0);
+  const std::size_t last = control.samples.size() - 1;
+  c.start = tensile_response(tension.plan, control.samples[std::min(k0, last)]);
+  c.change = tensile_response(tension.plan, control.samples[std::min(kpeak, last)]) - c.start;
+  c.peak = tensile_response(tension.plan, control.samples.front());
   for (const auto& x : control.samples) c.peak = std::max(c.peak, tensile_response(tension.plan, x));
-  c.signal = tension.peak_stress - tensile_response(tension.plan, ts.front());
+  c.signal = tension.peak_stress - tensile_response(tension.plan, ts[k0]);
   c.record = std::move(control);
   return c;
 }
@@ -248,15 +252,26 @@ LiveStrengthResult live_strength(const std::function<std::unique_ptr<nbody::Syst
     s.axis = ls.axis;
     s.edge_speed = rate * L0;
     s.max_strain = ls.max_strain;
-    s.stress_fraction = ls.stress_fraction;
-    s.min_strain = 0;  // the live state does not ring: the peak is sought from the start
+    s.stress_fraction = 0;  // run to max_strain; passed is decided on the whole curve below
+    s.min_strain = ls.min_strain;
     s.model = model;
     s.dt_fraction = dt_fraction;
     s.sample_steps = std::max(1L, std::lround(ls.smoothing_strain * L0 / (s.edge_speed * sys->dt())));
     const DeformPlan plan = strength_plan(s, L0, sys->dt());
     DeformRecord rec = deform_system(*sys, vol, plan);
     start(rec);
-    return finish_strength(s, plan, std::move(rec));
+    StrengthResult r = finish_strength(s, plan, std::move(rec));
+    // Passed: a sample after the peak (the first sample with the peak stress, from min_strain on) fell below
+    // stress_fraction of it.
+    r.peak_passed = false;
+    bool after = false;
+    for (const auto& x : r.record.samples) {
+      const double S = tensile_response(plan, x);
+      if (after && S < ls.stress_fraction * r.peak_stress) r.peak_passed = true;
+      if (std::abs(x.axis_strain[plan.control_axis]) >= ls.min_strain && S == r.peak_stress) after = true;
+    }
+    if (!(r.peak_stress > 0)) r.peak_passed = false;
+    return r;
   };
   r.tension = one(DeformMode::uniaxial, r.strain_rate);
   if (ls.shear) r.shear = one(DeformMode::pure_shear, r.strain_rate);

@@ -146,30 +146,37 @@ StrengthResult strength(Engine& engine, const aggregate::Aggregate& periodic_sna
 ///   control       the same state stepped as long as the tension with the box held (stimulus off): what the sample
 ///                 does on its own, e.g. the relaxation of the compression's rate-dependent stress,
 ///   tension_half  the tension at half the rate (the rate check),
-/// each until S fell below stress_fraction of its peak or the stretched axis reached max_strain. The start state is
-/// the state under compression (no release from rest): it does not ring, so the peak is sought from the start.
+/// each to max_strain of the stretched axis: the stress of a live cake is not monotone (the box reversal's elastic
+/// spike, a trough, a slow rise to the failure peak, the collapse), so a stop rule on the first fall would stop in the
+/// trough. The peak is the largest S from min_strain on; it is passed (a strength, not a lower bound) when a later
+/// sample fell below stress_fraction of it.
 struct LiveStrengthSetup {
   std::vector<double> phi;      ///< at these probe phis (each one of IsotropicSetup::probe_phi); empty = off [1]
   double strain_rate = 0;       ///< engineering strain rate of the stretched axis [1/s]; 0 = 10x the compression's
   int axis = 2;                 ///< the stretched axis
   double max_strain = 0.3;      ///< stop at this strain of the stretched axis [1]
-  double stress_fraction = 0.5; ///< ... or when S fell below this fraction of its peak [1]
+  double stress_fraction = 0.5; ///< the peak is passed when a later sample fell below this fraction of it [1]
   /// Each sample spans this strain of the stretched axis (steps per sample = smoothing_strain L0 / (edge speed dt),
   /// >= 1), so S, its peak and the stop rule are averages over it: the live stress fluctuates by about the
   /// compression pressure from one 200-step sample to the next (contact vibrations, contacts snapping in) [1].
   double smoothing_strain = 2e-3;
+  /// The peak (and the stop rule) is sought from this strain on: when the box switches from shrinking to
+  /// stretching the live state answers with a rate-dependent elastic spike (silica, 100 grains, phi 0.3 at 10x the
+  /// compression rate: 1.2-1.4 kPa in the first 2e-3, half that at half the rate) that has decayed by 0.02 [1].
+  double min_strain = 0.02;
   bool shear = true;            ///< run the pure shear
   bool control = true;          ///< run the zero-strain control
   bool rate_check = true;       ///< run the tension again at half the rate
   void validate() const;
 };
 
-/// The zero-strain control of a tension run: S of the fork stepped with the box held, against the tension's S.
+/// The zero-strain control of a tension run: S of the fork stepped with the box held, against the tension's S, over
+/// the window where the peak is sought (from the first sample at the tension's min_strain to its peak sample).
 struct StrengthControl {
-  double start = 0;    ///< S of the control's first sample [Pa]
+  double start = 0;    ///< S of the control at the window's first sample [Pa]
   double change = 0;   ///< S(control) at the sample of the tension's peak minus start [Pa]
-  double peak = 0;     ///< the largest S of the control [Pa] (> 0: the sample pulls on its own)
-  double signal = 0;   ///< the tension's S at its peak minus S of the tension's first sample [Pa]
+  double peak = 0;     ///< the largest S of the control over the whole run, its first samples included [Pa]
+  double signal = 0;   ///< the tension's rise over the window: its peak minus its S at the window's first sample [Pa]
   /// |change| / signal: what of the measured rise the sample would have done without the stretch [1].
   double ratio() const { return signal > 0 ? std::abs(change) / signal : 1e300; }
   DeformRecord record;
@@ -182,8 +189,9 @@ struct LiveStrengthResult {
   StrengthControl control;        ///< record empty when not run
   /// |T(half rate) / T - 1| (rate_check) [1]; -1 not run.
   double rate_change = -1;
-  /// Whether a run's peak was passed by the stop rule (S fell below stress_fraction of its peak).
-  static bool passed(const StrengthResult& r) { return r.record.stop_reason.find("stress fell") != std::string::npos; }
+  /// Whether a run's peak was passed: S fell below stress_fraction of its peak after the peak (live_strength sets
+  /// StrengthResult::peak_passed so).
+  static bool passed(const StrengthResult& r) { return r.peak_passed; }
 };
 
 /// The forks on the embedded engine: `fork()` returns a fresh copy of the live System each call, `vol` the grain

@@ -448,7 +448,6 @@ LiveStrengthResult strength_from_values(const std::vector<double>& v) {
     x->peak_stress = v[k++];
     x->peak_strain = v[k++];
     x->peak_passed = v[k++] != 0;
-    if (x->peak_passed) x->record.stop_reason = "stress fell below --stress-fraction of its peak";
     x->record.steps = static_cast<long>(v[k++]);
   }
   r.control.start = v[k++];
@@ -485,7 +484,8 @@ Checkpoint IsotropicRun::checkpoint() const {
   c.set("strength.values", std::vector<double>{s.strength.strain_rate, static_cast<double>(s.strength.axis),
                                                s.strength.max_strain, s.strength.stress_fraction,
                                                s.strength.shear ? 1.0 : 0.0, s.strength.control ? 1.0 : 0.0,
-                                               s.strength.rate_check ? 1.0 : 0.0, s.strength.smoothing_strain});
+                                               s.strength.rate_check ? 1.0 : 0.0, s.strength.smoothing_strain,
+                                               s.strength.min_strain});
   c.set("vol", m_vol);
   c.set("r0", m_r0);
   c.set("sumP", m_sumP);
@@ -546,7 +546,7 @@ IsotropicRun::IsotropicRun(const Checkpoint& c) {
   if (has_array(c, "strength.phi")) {  // checkpoints of earlier versions have no strength forks
     s.strength.phi = c.array("strength.phi");
     const auto& v = c.array("strength.values");
-    if (v.size() != 8) throw IoError("checkpoint: strength.values of the wrong length");
+    if (v.size() != 9) throw IoError("checkpoint: strength.values of the wrong length");
     s.strength.strain_rate = v[0];
     s.strength.axis = static_cast<int>(v[1]);
     s.strength.max_strain = v[2];
@@ -555,6 +555,7 @@ IsotropicRun::IsotropicRun(const Checkpoint& c) {
     s.strength.control = v[5] != 0;
     s.strength.rate_check = v[6] != 0;
     s.strength.smoothing_strain = v[7];
+    s.strength.min_strain = v[8];
   }
   s.validate();
   m_grains = c.grains;

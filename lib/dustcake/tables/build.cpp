@@ -402,6 +402,8 @@ RunRecord compute_run(const BuildConfig& c, const Plan& p, std::uint64_t seed, e
   s.strength.axis = 2;
   s.strength.max_strain = strength_max_strain;
   s.strength.stress_fraction = strength_stress_fraction;
+  s.strength.min_strain = strength_min_strain;
+  s.strength.smoothing_strain = strength_smoothing_strain;
   // Progress: the edge shrinks linearly in time; it ends (at the latest) where phi = max_filling_factor.
   const double L_end = L0 * std::cbrt(vol / box.volume() / c.max_filling_factor);
   auto observer = [&](const experiments::IsotropicSample& x) {
@@ -488,6 +490,15 @@ RunRecord compute_run(const BuildConfig& c, const Plan& p, std::uint64_t seed, e
   return r;
 }
 
+/// Whether a probe's tension passes its checks: the half-rate peak within strength_rate_tolerance (when run), the
+/// control's change within strength_control_tolerance of the rise.
+bool strength_checks_pass(const ProbeRecord& q) {
+  const bool rate_ok = q.tensile_half_passed < 0 || !(q.tensile_uniaxial > 0) ||
+                       std::abs(q.tensile_half / q.tensile_uniaxial - 1.0) <= strength_rate_tolerance;
+  const bool control_ok = !(q.control_signal > 0) || std::abs(q.control_change) <= strength_control_tolerance * q.control_signal;
+  return rate_ok && control_ok;
+}
+
 /// The probe sample sets of the runs: tensile_strength_isotropic (max -P of the isotropic expansion; a lower bound
 /// unless the expansion ran past the strain where Tatsuuma et al. 2019 find the peak, phi halved: linear strain
 /// 2^(1/3) - 1, and the maximum lies before its end), bulk_modulus (unloading K > 2 sigma_K), sound_speed (the
@@ -515,9 +526,9 @@ std::vector<SampleSet> probe_samples(const std::vector<RunRecord>& runs) {
         sC.value.push_back(q.sound_speed);
         sC.seed.push_back(r.seed);
       }
-      // Tension and shear past the peak: a run that stopped at its strain limit with the stress still above half
-      // its peak gives a lower bound.
-      if (q.tensile_peak_passed >= 0 && q.tensile_uniaxial > 0) {
+      // Tension and shear past the peak: a run whose stress never fell below half its peak gives a lower bound; a
+      // tension that fails its rate check or its control is left out (strength_checks warns).
+      if (q.tensile_peak_passed >= 0 && q.tensile_uniaxial > 0 && strength_checks_pass(q)) {
         sU.phi.push_back(q.phi);
         sU.value.push_back(q.tensile_uniaxial);
         sU.seed.push_back(r.seed);
@@ -534,8 +545,8 @@ std::vector<SampleSet> probe_samples(const std::vector<RunRecord>& runs) {
 }
 
 /// The checks of the strength forks, one warning per failed check: the half-rate tension moves the peak by more
-/// than strength_rate_tolerance, the zero-strain control changes -sigma_zz by more than strength_control_tolerance
-/// of the tension's rise, or the held sample pulls on its own (control peak > 0).
+/// than strength_rate_tolerance, or the zero-strain control changes -sigma_zz by more than strength_control_tolerance
+/// of the tension's rise over the window where the peak is sought (experiments::StrengthControl).
 std::vector<std::string> strength_checks(const std::vector<RunRecord>& runs) {
   std::vector<std::string> w;
   for (const auto& r : runs)
@@ -546,15 +557,12 @@ std::vector<std::string> strength_checks(const std::vector<RunRecord>& runs) {
         const double change = std::abs(q.tensile_half / q.tensile_uniaxial - 1.0);
         if (change > strength_rate_tolerance)
           w.push_back("tensile_strength " + at + ": halving the strain rate moves the peak by " +
-                      percent(change) + " % (> " + percent(strength_rate_tolerance) + " %)");
+                      percent(change) + " % (> " + percent(strength_rate_tolerance) + " %): left out of the table");
       }
       if (q.control_signal > 0 && std::abs(q.control_change) > strength_control_tolerance * q.control_signal)
         w.push_back("tensile_strength " + at + ": the zero-strain control changes -sigma_zz by " +
                     format_number(q.control_change) + " Pa, " + percent(std::abs(q.control_change) / q.control_signal) +
-                    " % of the tension's rise " + format_number(q.control_signal) + " Pa");
-      if (q.control_peak > 0)
-        w.push_back("tensile_strength " + at + ": the held sample reaches a tensile stress of " +
-                    format_number(q.control_peak) + " Pa on its own");
+                    " % of the tension's rise " + format_number(q.control_signal) + " Pa: left out of the table");
     }
   return w;
 }
@@ -597,8 +605,10 @@ Table assemble_table(const BuildConfig& c, const Plan& p, BuildResult& br) {
       spec.method = "uniaxial tension of the live compression state (Tatsuuma et al. 2019's protocol; "
                     "experiments::live_strength: the running state -- velocities, spins, contact history, box -- forked "
                     "at the probe phis 0.2, 0.3, 0.4, z stretched at " + format_number(strength_rate_factor) +
-                    " x the compression's strain rate, x and y fixed) until -sigma_zz fell below " +
-                    format_number(strength_stress_fraction) + " of its peak or the strain reached " +
+                    " x the compression's strain rate, x and y fixed, samples of " + format_number(strength_smoothing_strain) +
+                    " of strain) until -sigma_zz fell below " + format_number(strength_stress_fraction) +
+                    " of its peak (sought from a strain of " + format_number(strength_min_strain) +
+                    " on: the box reversal's elastic spike) or the strain reached " +
                     format_number(strength_max_strain) + "; the peak of -sigma_zz, a lower bound where the run stopped "
                     "before the stress fell (the samples' bound flags); checked by a zero-strain control (the same fork, "
                     "box held) and a half-rate tension (the recipe's probe lines, warnings beyond " +

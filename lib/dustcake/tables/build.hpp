@@ -61,6 +61,9 @@ inline constexpr bool campaign_runs_strength = true;
 inline constexpr double strength_rate_factor = 10.0;
 /// They run until the stress fell below this fraction of its peak, or to this strain of the stretched axis.
 inline constexpr double strength_stress_fraction = 0.5, strength_max_strain = 0.3;
+/// Samples of this strain (the live stress fluctuates from one 200-step sample to the next by about P), and the
+/// peak sought from this strain on (the elastic spike of the box reversal has decayed; experiments::LiveStrengthSetup).
+inline constexpr double strength_smoothing_strain = 2e-3, strength_min_strain = 0.02;
 /// The checks of a strength value (assembly warnings): the half-rate tension within this of the full-rate peak,
 /// the zero-strain control's stress change within this fraction of the tension's rise [1].
 inline constexpr double strength_rate_tolerance = 0.1, strength_control_tolerance = 0.1;
