@@ -42,7 +42,7 @@ TEST_CASE("live strength: silica at phi 0.3 passes its peak; the points that pas
     const auto& st = r.probes.front().strength;
     REQUIRE(st.run);
     const double T = st.tension.peak_stress;
-    const double lit = tables::tatsuuma2019_tensile(m, r0).value(r.probes.front().filling_factor);
+    const double lit = tables::laws::tatsuuma2019_tensile(m, r0).value(r.probes.front().filling_factor);
     MESSAGE("silica seed ", seed, " phi ", r.probes.front().filling_factor, ": P ", r.probes.front().pressure,
             " Pa; tension peak ", T, " Pa at ", st.tension.peak_strain, " (passed ", st.tension.peak_passed,
             "); half rate ", st.tension_half.peak_stress, " Pa (change ", st.rate_change, "); shear peak ",
