@@ -2,8 +2,10 @@
 # Regenerates the shipped material tables (docs/tables.md):
 #   OUT/<material>/{table.h5,table.csv,miluphcuda.cfg (when `table miluphcuda` accepts the table),RECIPE.md,*.svg,build.json}
 # Usage: scripts/build-tables.sh [--quality quick|standard|high] [--initial rbd|bpca|bcca] [--threads N]
-#                                [--out-dir DIR] [--work-dir DIR] [MATERIAL ...]
+#                                [--out-dir DIR] [--work-dir DIR] [--build-args "OPTIONS"] [MATERIAL ...]
 #                                (default: silica-pd08 ice-wada, initial rbd; OUT default tables/)
+# --build-args: more options for `dustcake table build`, split at spaces (e.g. "--seeds 2 --grains 60"); they are
+# written into RECIPE.md with the rest of the command.
 # Finished simulations are kept in the work dir (default build/table-work/<material>-<quality>): running the
 # script again after an interruption resumes where it stopped and gives the same table.
 set -euo pipefail
@@ -15,6 +17,7 @@ threads=2
 outdir=tables
 workroot=build/table-work
 materials=()
+build_args=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --quality) quality=$2; shift 2 ;;
@@ -22,7 +25,8 @@ while [ $# -gt 0 ]; do
     --threads) threads=$2; shift 2 ;;
     --out-dir) outdir=$2; shift 2 ;;
     --work-dir) workroot=$2; shift 2 ;;
-    -h|--help) sed -n 2,9p "$0"; exit 0 ;;
+    --build-args) read -r -a build_args <<< "$2"; shift 2 ;;
+    -h|--help) sed -n 2,11p "$0"; exit 0 ;;
     -*) echo "build-tables.sh: unknown option $1" >&2; exit 2 ;;
     *) materials+=("$1"); shift ;;
   esac
@@ -63,7 +67,7 @@ for m in "${materials[@]}"; do
   work="$workroot/$m-$quality-$initial"
   mkdir -p "$out"
   cmd=("$D" table build --material "$m" --quality "$quality" --initial "$initial" --threads "$threads" -o "$out/table.h5"
-       --csv "$out/table.csv" --plot-prefix "$out/" --work-dir "$work")
+       --csv "$out/table.csv" --plot-prefix "$out/" --work-dir "$work" ${build_args[@]+"${build_args[@]}"})
   echo "== ${cmd[*]}" >&2
   start=$(date -u +%Y-%m-%dT%H:%M:%SZ)
   "${cmd[@]}" --json > "$out/build.json.tmp"
