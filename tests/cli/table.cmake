@@ -33,8 +33,9 @@ dustcake_table_test(check_not_a_table FAIL CMD ${_cli} table check ${CMAKE_CURRE
                     MATCH "schema")
 dustcake_table_test(check_missing FAIL CMD ${_cli} table check ${_tdir}/nonexistent.h5 MATCH "cannot open")
 dustcake_table_test(eval_text CMD ${_cli} table eval ${_tdir}/demo.h5 -q compressive_strength --phi 0.32
-                    MATCH "compressive_strength\\(phi = 0.32000000000000001\\) = 999.9999[0-9]* Pa \\+- 100.0[0-9]* Pa")
-# (model value 1000 Pa exactly at phi = 0.32; PCHIP between nodes is within 1e-7 of it)
+                    MATCH "compressive_strength\\(phi = 0.32\\) = 1000 Pa \\+- 100 Pa\n  d/dphi = [0-9.]+ Pa\n  rho = 640 kg m-3; inside")
+# (model value 1000 Pa exactly at phi = 0.32; PCHIP between nodes is within 1e-7 of it; human output has 6 digits,
+# the uncertainty 3; eval_rho_json keeps every digit)
 dustcake_table_test(eval_rho_json CMD ${_cli} table eval ${_tdir}/demo.csv -q sound_speed --rho 0.64g/cm^3 --json
                     MATCH "\"unit\": \"m s-1\".*\"phi\": 0.3199999.*\"in_valid_range\": true")
 dustcake_table_test(eval_above_grid CMD ${_cli} table eval ${_tdir}/demo.h5 -q compressive_strength --phi 0.7 --json
@@ -54,9 +55,10 @@ dustcake_table_test(consumer_csv CMD $<TARGET_FILE:dustcake_example_consumer> ${
 dustcake_table_test(consumer_bad FAIL CMD $<TARGET_FILE:dustcake_example_consumer>
                     ${CMAKE_CURRENT_SOURCE_DIR}/cli/data/bad_grid.csv MATCH "strictly increasing")
 
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
 foreach(q compressive_strength sound_speed)
   add_test(NAME cli.table.eval_same_as_reader_${q}
-           COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} -DCONSUMER=$<TARGET_FILE:dustcake_example_consumer>
+           COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} -DCONSUMER=$<TARGET_FILE:dustcake_example_consumer> -DPYTHON=${Python3_EXECUTABLE}
                    -DTABLE=${_tdir}/demo.h5 -DQ=${q} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/scripts/table_same_numbers.cmake)
   set_tests_properties(cli.table.eval_same_as_reader_${q} PROPERTIES FIXTURES_REQUIRED table_demo LABELS unit)
 endforeach()

@@ -12,6 +12,7 @@
 #include "table_cli.hpp"
 #include "commands.hpp"
 #include "dustcake/core/error.hpp"
+#include "dustcake/core/format.hpp"
 #include "dustcake/core/json.hpp"
 #include "dustcake/io/atomic_file.hpp"
 #include "dustcake/io/plot.hpp"
@@ -242,11 +243,11 @@ void setup_table(CLI::App& app) {
         o["range_note"] = flag_text(e.flags);
         std::cout << o.dump() << "\n";
       } else {
-        std::cout << q.name << "(phi = " << tables::format_exact(phi) << ") = " << tables::format_exact(e.value) << " "
-                  << q.unit;
-        if (e.has_sigma) std::cout << " +- " << tables::format_exact(e.sigma) << " " << q.unit;
-        std::cout << "\n  d/dphi = " << tables::format_exact(e.dvalue) << " " << q.unit << "\n  rho = "
-                  << tables::format_exact(phi * t.material.matrix_density) << " kg m-3; " << flag_text(e.flags) << "\n";
+        // Human output: 6 significant digits, the uncertainty 3 (--json keeps every digit).
+        std::cout << q.name << "(phi = " << format_human(phi) << ") = " << format_human(e.value) << " " << q.unit;
+        if (e.has_sigma) std::cout << " +- " << format_human(e.sigma, 3) << " " << q.unit;
+        std::cout << "\n  d/dphi = " << format_human(e.dvalue) << " " << q.unit << "\n  rho = "
+                  << format_human(phi * t.material.matrix_density) << " kg m-3; " << flag_text(e.flags) << "\n";
       }
     });
   }

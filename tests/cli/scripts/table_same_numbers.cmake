@@ -1,18 +1,27 @@
 # (helper script, run with cmake -P; tests/cli/*.cmake are include()d, scripts/ are not)
-# `dustcake table eval` and the reader API (via the example consumer) print the same value and derivative.
+# `dustcake table eval --json` and the reader API (via the example consumer, which prints %.17g) give the same value
+# and derivative, bit for bit: the two decimal strings are compared as doubles (PYTHON), since JSON prints the
+# shortest round-trip form.
 foreach(phi 0.01 0.05 0.137 0.2 0.3333 0.45 0.58 0.6 0.9)
-  execute_process(COMMAND ${CLI} table eval ${TABLE} -q ${Q} --phi ${phi} RESULT_VARIABLE rc1 OUTPUT_VARIABLE a)
+  execute_process(COMMAND ${CLI} table eval ${TABLE} -q ${Q} --phi ${phi} --json RESULT_VARIABLE rc1 OUTPUT_VARIABLE a)
   execute_process(COMMAND ${CONSUMER} ${TABLE} --eval ${Q} ${phi} RESULT_VARIABLE rc2 OUTPUT_VARIABLE b)
   if(NOT rc1 EQUAL 0 OR NOT rc2 EQUAL 0)
     message(FATAL_ERROR "phi ${phi}: exit ${rc1} / ${rc2}\n${a}\n${b}")
   endif()
-  string(REGEX MATCH "\\) = ([^ ]+) " m "${a}")
+  string(REGEX MATCH "\"value\": ([^,\n]+)" m "${a}")
   set(va "${CMAKE_MATCH_1}")
-  string(REGEX MATCH "d/dphi = ([^ ]+) " m "${a}")
+  string(REGEX MATCH "\"dvalue_dphi\": ([^,\n]+)" m "${a}")
   set(da "${CMAKE_MATCH_1}")
   string(REGEX MATCH "^([^ ]+) ([^ ]+) " m "${b}")
-  if(NOT va STREQUAL CMAKE_MATCH_1 OR NOT da STREQUAL CMAKE_MATCH_2)
-    message(FATAL_ERROR "phi ${phi}: CLI ${va} ${da} vs reader ${CMAKE_MATCH_1} ${CMAKE_MATCH_2}")
+  set(vb "${CMAKE_MATCH_1}")
+  set(db "${CMAKE_MATCH_2}")
+  if(va STREQUAL "" OR da STREQUAL "" OR vb STREQUAL "" OR db STREQUAL "")
+    message(FATAL_ERROR "phi ${phi}: could not read the numbers\n${a}\n${b}")
+  endif()
+  execute_process(COMMAND ${PYTHON} -c "import sys; a=[float(x.strip(chr(34))) for x in sys.argv[1:]]; sys.exit(0 if a[0]==a[2] and a[1]==a[3] else 1)"
+                          ${va} ${da} ${vb} ${db} RESULT_VARIABLE same)
+  if(NOT same EQUAL 0)
+    message(FATAL_ERROR "phi ${phi}: CLI ${va} ${da} vs reader ${vb} ${db}")
   endif()
   message("phi ${phi}: ${va} ${da} (same)")
 endforeach()
