@@ -114,7 +114,7 @@ endif()
 # The main job's script ends with a short summary (files written, headline values at phi 0.3, the snippet, the
 # warning count) and writes RECIPE.md: run on a tiny campaign passed through --build-args.
 add_test(NAME cli.build_tables.summary
-         COMMAND sh -c "rm -rf \"$2/bt\" && DUSTCAKE=\"$1\" bash \"$3/scripts/build-tables.sh\" --quality quick --threads 2 --out-dir \"$2/bt\" --work-dir \"$2/bt-work\" --build-args \"--seeds 2 --grains 60 --strain-rate 3e4/s --max-filling-factor 0.35\" silica-pd08 2>&1 && test -s \"$2/bt/silica-pd08/RECIPE.md\" && grep -q -- '--grains 60' \"$2/bt/silica-pd08/RECIPE.md\" && echo RECIPE-OK"
+         COMMAND sh -c "rm -rf \"$2/bt\" \"$2/bt-work\" && DUSTCAKE=\"$1\" bash \"$3/scripts/build-tables.sh\" --quality quick --threads 2 --out-dir \"$2/bt\" --work-dir \"$2/bt-work\" --build-args \"--seeds 2 --grains 60 --strain-rate 3e4/s --max-filling-factor 0.35\" silica-pd08 2>&1 && test -s \"$2/bt/silica-pd08/RECIPE.md\" && grep -q -- '--grains 60' \"$2/bt/silica-pd08/RECIPE.md\" && echo RECIPE-OK"
                  sh ${_cli} ${_bdir} ${CMAKE_SOURCE_DIR})
 set_tests_properties(cli.build_tables.summary PROPERTIES FIXTURES_REQUIRED tbuild_dir LABELS unit
   PASS_REGULAR_EXPRESSION "== silica-pd08 \\(quick quality\\): table built in [0-9]+ s.*files in .*compressive_strength\\(phi = 0.3\\) = [0-9.e+-]+ .* Pa.*miluphcuda snippet: .*warnings: [0-9]+ .*RECIPE-OK")

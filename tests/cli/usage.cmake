@@ -185,8 +185,9 @@ dustcake_usage_test(exit.json_parse_error RC 2 ARGS table check --json --bogus $
 # draws its progress line on stderr and still prints the JSON summary.
 find_program(DUSTCAKE_SCRIPT_PROGRAM script)
 if(DUSTCAKE_SCRIPT_PROGRAM)
+  # (a fresh work directory each run: a finished one would be resumed without a progress line)
   dustcake_usage_test(progress.table_build_json_terminal RC 0
-    SH "${DUSTCAKE_SCRIPT_PROGRAM} -qec \"'$DC' table build --quality quick --seeds 2 --grains 60 --strain-rate 3e4/s --max-filling-factor 0.45 --threads 2 -o ${_u}/prog.h5 --work-dir ${_u}/prog.work --json\" /dev/null"
+    SH "rm -rf ${_u}/prog.work ${_u}/prog.h5 && ${DUSTCAKE_SCRIPT_PROGRAM} -qec \"'$DC' table build --quality quick --seeds 2 --grains 60 --strain-rate 3e4/s --max-filling-factor 0.45 --threads 2 -o ${_u}/prog.h5 --work-dir ${_u}/prog.work --json\" /dev/null"
     MATCH "table build silica-pd08 \\(2 runs of 60 grains\\): +[0-9.]+ %.*\"output\": \"[^\"]*prog.h5\"" PRESENT ${_u}/prog.h5)
 endif()
 
