@@ -87,9 +87,10 @@ dustcake_table_test(eval_lower_bound CMD ${_cli} table eval ${_tdir}/demo.h5 -q 
                     MATCH "\"lower_bound\": true")
 dustcake_table_test(eval_not_bound CMD ${_cli} table eval ${_tdir}/demo.h5 -q tensile_strength --phi 0.3 --json
                     MATCH "\"lower_bound\": false")
-# The shipped tables as they were written (schema 1.0.0): still read, checked by both readers, quantities under
-# their 2.x names, the initial structure from /material preparation.
-set(_shipped ${CMAKE_CURRENT_SOURCE_DIR}/../tables)
+# The formerly shipped tables as they were written (schema 1.0.0, kept in tests/data/tables-1.0.0/ since the shipped
+# tables were rebuilt): still read, checked by both readers, quantities under their 2.x names, the initial structure
+# from /material preparation.
+set(_shipped ${CMAKE_CURRENT_SOURCE_DIR}/data/tables-1.0.0)
 foreach(m silica-pd08 ice-wada)
   dustcake_table_test(old_${m}_check CMD ${_cli} table check ${_shipped}/${m}/table.h5
                       MATCH "OK, readable by dustcake_table \\(porous-aggregate-table 1.0.0")
@@ -105,7 +106,7 @@ foreach(m silica-pd08 ice-wada)
   dustcake_table_test(old_${m}_compare_absent FAIL CMD ${_cli} table compare ${_shipped}/${m}/table.h5 --law tatsuuma2019
                       MATCH "--quantity")
 endforeach()
-# The shipped silica snippet's Sigma drops 8x at miluphcuda's plateau and its fit sits on its bound: refused, with
+# The old shipped silica snippet's Sigma drops 8x at miluphcuda's plateau and its fit sits on its bound: refused, with
 # the size of the jump; the ice fit (re-assessed against the file's own samples) is written.
 dustcake_table_test(old_silica_miluphcuda_refused FAIL CMD ${_cli} table miluphcuda ${_shipped}/silica-pd08/table.h5
                     MATCH "degenerate.*phimax.*at its upper bound.*drops at miluphcuda's plateau.*ratio 0.128")

@@ -33,9 +33,9 @@ TEST_CASE("isolate: ok, exception, crash and hang of the child are told apart") 
 }
 
 TEST_CASE("isolate: a corrupt unsealed table on which libhdf5 crashes is an IoError") {
-  // The shipped silica table (written before seals) with 29 bytes inserted into its dense link storage: libhdf5
+  // The formerly shipped silica table (schema 1.0.0, written before seals; tests/data/tables-1.0.0/) with 29 bytes inserted into its dense link storage: libhdf5
   // 1.10.8 frees a wild pointer iterating /properties (SIGSEGV/SIGABRT without the isolation).
-  const std::string shipped = std::string(DUSTCAKE_SOURCE_DIR) + "/tables/silica-pd08/table.h5";
+  const std::string shipped = std::string(DUSTCAKE_SOURCE_DIR) + "/tests/data/tables-1.0.0/silica-pd08/table.h5";
   std::string bytes = io::read_file(shipped);
   if (bytes.compare(0, 4, "\x89HDF") != 0 || bytes.size() != 542695) {
     MESSAGE("the shipped table was rewritten (sealed now?): this crash case no longer applies to it");

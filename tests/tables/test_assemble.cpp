@@ -1,6 +1,7 @@
-// Table assembly on real data: the shipped tables' own provenance samples (3 seeds x 400 grains each, silica-pd08
-// and ice-wada, schema 1.0.0 files as they are) re-assembled under the current rules; and the old files read as they
-// are. No simulation runs here.
+// Table assembly on real data: the formerly shipped tables' own provenance samples (3 seeds x 400 grains each,
+// silica-pd08 and ice-wada, schema 1.0.0 files as they were shipped, kept in tests/data/tables-1.0.0/ since the
+// shipped tables were rebuilt) re-assembled under the current rules; and the old files read as they are. No
+// simulation runs here.
 #include <doctest/doctest.h>
 #include <hdf5.h>
 
@@ -22,7 +23,7 @@ using namespace dustcake::tables;
 namespace {
 
 std::string shipped(const std::string& m, const std::string& file = "table.h5") {
-  return std::string(DUSTCAKE_SOURCE_DIR) + "/tables/" + m + "/" + file;
+  return std::string(DUSTCAKE_SOURCE_DIR) + "/tests/data/tables-1.0.0/" + m + "/" + file;
 }
 
 BuildResult reassemble(const Table& old) {

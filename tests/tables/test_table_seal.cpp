@@ -206,8 +206,8 @@ TEST_CASE("seal: a deliberate edit is refused until resealed; reseal refuses inv
 }
 
 TEST_CASE("seal: an unsealed (older) table still loads, with a note; the SPH reader says it is unverified") {
-  // The shipped tables were written before seals.
-  const std::string path = std::string(DUSTCAKE_SOURCE_DIR) + "/tables/silica-pd08/table.h5";
+  // The formerly shipped 1.0.0 tables were written before seals.
+  const std::string path = std::string(DUSTCAKE_SOURCE_DIR) + "/tests/data/tables-1.0.0/silica-pd08/table.h5";
   REQUIRE(io::read_file(path).compare(0, 4, "\x89HDF") == 0);
   tables::ReadReport report;
   const tables::Table t = tables::read_table(path, &report);
