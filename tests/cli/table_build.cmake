@@ -56,6 +56,9 @@ dustcake_tbuild_test(eval_sound_speed CMD ${_cli} table eval ${_bdir}/tiny.csv -
 dustcake_tbuild_test(eval_shear CMD ${_cli} table eval ${_bdir}/tiny.h5 -q shear_strength_von_mises --phi 0.3 MATCH "shear_strength_von_mises")
 dustcake_tbuild_test(no_uniaxial_yet FAIL CMD ${_cli} table eval ${_bdir}/tiny.h5 -q tensile_strength --phi 0.3 MATCH "tensile_strength_isotropic")
 dustcake_tbuild_test(initial_recorded CMD ${_cli} table show ${_bdir}/tiny.h5 --no-plot MATCH "initial       rbd: laterally periodic RBD cake")
+# The material's description travels into the table (a provisional material says so there) and `table show` prints it.
+dustcake_tbuild_test(description_recorded CMD ${_cli} table show ${_bdir}/tiny.csv --no-plot
+                     MATCH "description   Amorphous silica as used by Paszun & Dominik 2008")
 dustcake_tbuild_test(plot_written CMD ${_cli} table check ${_bdir}/tiny.h5 FILE ${_bdir}/tiny.compressive_strength.svg)
 dustcake_tbuild_test(reuse CMD ${_cli} table build ${_tiny} -o ${_bdir}/tiny.h5 --resume
                      MATCH "2 run\\(s\\) reused")

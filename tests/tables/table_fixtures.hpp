@@ -35,6 +35,7 @@ inline void check_same_table(const tables::Table& a, const tables::Table& b, boo
   CHECK(a.material.poisson_ratio == b.material.poisson_ratio);
   CHECK(a.material.xi_crit_rolling == b.material.xi_crit_rolling);
   CHECK(a.material.preparation == b.material.preparation);
+  CHECK(a.material.description == b.material.description);
   CHECK(a.material.references == b.material.references);
   CHECK(a.initial.structure == b.initial.structure);
   CHECK(a.initial.protocol == b.initial.protocol);

@@ -175,6 +175,21 @@ TEST_CASE("table: CSV round trip is exact and the text is stable") {
   dustcake::test::check_same_table(demo(), read_table(p.path), false);
 }
 
+TEST_CASE("table: the material description (a provisional material says so) survives HDF5 and CSV; absent stays absent") {
+  Table t = demo();
+  REQUIRE(t.material.description.empty());
+  CHECK(to_csv(t).find("material.description") == std::string::npos);  // files without one are unchanged
+  t.material.description = "PROVISIONAL, not a calibrated result: a test material";
+  TempPath h("desc.h5"), c("desc.csv");
+  write_hdf5(t, h.path);
+  write_csv(t, c.path);
+  CHECK(read_hdf5(h.path).material.description == t.material.description);
+  CHECK(read_table(c.path).material.description == t.material.description);
+  CHECK(io::read_file(c.path).find("# material.description: PROVISIONAL, not a calibrated result: a test material\n") !=
+        std::string::npos);
+  dustcake::test::check_same_table(t, read_hdf5(h.path), true);
+}
+
 TEST_CASE("table: CSV values that need 17 digits survive") {
   Table t = small();
   t.quantities[0].values = {0.1 + 0.2, 1.0 / 3.0, 2.0 / 3.0 * 1e3, std::nextafter(1e4, 2e4)};

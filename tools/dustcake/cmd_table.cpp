@@ -50,6 +50,7 @@ void print_summary(const Table& t, const std::string& path) {
   std::cout << path << ": " << tables::schema_name << " " << t.schema_version_read << "\n"
             << "  material      " << m.name << " (rho_s = " << format_number(m.matrix_density) << " kg m-3, r0 = "
             << format_number(m.monomer_radius) << " m, preparation " << (m.preparation.empty() ? "-" : m.preparation) << ")\n"
+            << (m.description.empty() ? "" : "  description   " + m.description + "\n")
             << "  generator     " << p.generator << ", created " << p.created_utc << "\n"
             << "  initial       " << (t.initial.structure.empty() ? "(not recorded)" : t.initial.structure)
             << (t.initial.protocol.empty() ? "" : ": " + t.initial.protocol) << "\n";

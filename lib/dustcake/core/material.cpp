@@ -72,8 +72,10 @@ const std::vector<Material>& builtin_materials() {
       // laboratory grains' radius 0.75 um. Provenance (target, command, seed) in notes.
       Material m = v.front();
       m.name = "silica-lab";
-      m.description = "silica-pd08 calibrated to the omnidirectional laboratory compression curve (rolling x 80, "
-                      "sliding x 0.16; provisional: the fit is flagged), r0 = 0.75 um";
+      m.description = "PROVISIONAL, not a calibrated result: silica-pd08 with rolling x 80, sliding x 0.16 fitted to "
+                      "the omnidirectional laboratory compression curve, the sliding factor on the edge of its "
+                      "calibration grid and the rolling factor not jointly constrained (one 64-grain seed), "
+                      "r0 = 0.75 um";
       m.default_radius = 0.75 * u::micron;
       m.rolling_multiplier = 80;
       m.sliding_multiplier = 0.15999999999999998;  // = 2.5^-2, the grid point itself

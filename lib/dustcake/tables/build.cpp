@@ -641,6 +641,7 @@ Table assemble_table(const BuildConfig& c, const Plan& p, BuildResult& br) {
   mi.poisson_ratio = p.material.poisson_ratio;
   mi.xi_crit_rolling = p.material.xi_crit;
   mi.preparation = p.initial == "rbd" ? "RBD" : p.initial == "bcca" ? "BCCA" : "BPCA";
+  mi.description = p.material.description;
   mi.references = p.material.references;
   mi.references.push_back("Paszun, D. & Dominik, C. 2008, A&A 484, 859 (contact model)");
   Table t = make_table(mi, grid, c.command_line);

@@ -87,6 +87,7 @@ std::string to_csv(const Table& t) {
   kn("material.poisson_ratio[1]", m.poisson_ratio);
   kn("material.xi_crit_rolling[m]", m.xi_crit_rolling);
   kv("material.preparation", m.preparation);
+  if (!m.description.empty()) kv("material.description", m.description);
   for (const auto& r : m.references) kv("material.reference", r);
   kv("grid.spacing", t.spacing);
   if (!t.initial.structure.empty()) {
@@ -223,6 +224,7 @@ Table from_csv(const std::string& text, const std::string& source) {
       else if (key == "material.poisson_ratio") m.poisson_ratio = number(val, key);
       else if (key == "material.xi_crit_rolling") m.xi_crit_rolling = number(val, key);
       else if (key == "material.preparation") m.preparation = val;
+      else if (key == "material.description") m.description = val;
       else if (key == "material.reference") m.references.push_back(val);
       else if (key == "grid.spacing") t.spacing = val;
       else if (key == "initial.structure") t.initial.structure = val;

@@ -118,6 +118,7 @@ void write_file(const Table& t, const FileRef& f) {
     put_double(g.id, "poisson_ratio", m.poisson_ratio);
     put_double(g.id, "xi_crit_rolling", m.xi_crit_rolling);
     put_string(g.id, "preparation", m.preparation);
+    if (!m.description.empty()) put_string(g.id, "description", m.description);
     put_string(g.id, "references", join(m.references, "\n"));
     put_string(g.id, "units", "monomer_radius: m; matrix_density: kg m-3; surface_energy: J m-2 (per surface); "
                               "youngs_modulus: Pa; poisson_ratio: 1; xi_crit_rolling: m");
@@ -406,6 +407,7 @@ Table read_file(const std::string& path, bool verify, ReadReport& report) {
     m.poisson_ratio = opt("poisson_ratio");
     m.xi_crit_rolling = opt("xi_crit_rolling");
     m.preparation = r.str_attr(g.id, "/material", "preparation", false);
+    m.description = r.str_attr(g.id, "/material", "description", false);
     const std::string refs = r.str_attr(g.id, "/material", "references", false);
     m.references = split(refs, '\n');
   }

@@ -74,6 +74,9 @@ struct MaterialInfo {
   double poisson_ratio = 0;     ///< [1]
   double xi_crit_rolling = 0;   ///< [m]
   std::string preparation;      ///< RBD | BPCA | PCA | cake
+  /// The material's one-line description as the build knew it (optional; "" in files without one). A provisional
+  /// material (silica-lab) says so here, so the table says it too.
+  std::string description;
   std::vector<std::string> references;
 };
 
