@@ -94,7 +94,8 @@ add_test(NAME validation.table_build_quick_vs_shipped
          COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} -DDIR=${CMAKE_BINARY_DIR}/test_table_validation
                  -DSHIPPED=${PROJECT_SOURCE_DIR}/tables/silica-pd08/table.h5
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/scripts/table_build_validate.cmake)
-set_tests_properties(validation.table_build_quick_vs_shipped PROPERTIES LABELS validation TIMEOUT 3600)
+set_tests_properties(validation.table_build_quick_vs_shipped PROPERTIES LABELS validation TIMEOUT 3600
+                     SKIP_REGULAR_EXPRESSION "SKIPPED: ")
 dustcake_tbuild_test(bad_initial FAIL CMD ${_cli} table build --initial dla -o ${_bdir}/x.h5 MATCH "--initial.*rbd, bpca, bcca")
 
 # The table of the paper's model on LAMMPS (pair_style dustcake) within the band of the embedded one, node by node

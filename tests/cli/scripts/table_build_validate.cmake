@@ -5,6 +5,16 @@
 if(NOT EXISTS ${SHIPPED})
   message(FATAL_ERROR "${SHIPPED} is missing: run scripts/build-tables.sh silica-pd08 first")
 endif()
+# A shipped table built at quick quality is the very table this script would rebuild (same seeds, grains and rate):
+# comparing the two could not fail, so the test is skipped (it says so) rather than passed.
+execute_process(COMMAND ${CLI} table show ${SHIPPED} --no-plot RESULT_VARIABLE rc OUTPUT_VARIABLE shown ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "table show ${SHIPPED} failed: ${err}")
+endif()
+if(shown MATCHES "command[ ]+[^\n]*--quality quick")
+  message("SKIPPED: ${SHIPPED} is itself a quick-quality build; a quick rebuild would be compared with itself")
+  return()
+endif()
 file(MAKE_DIRECTORY ${DIR})
 execute_process(COMMAND ${CLI} table build --material silica-pd08 --quality quick -o ${DIR}/quick.h5
                         --work-dir ${DIR}/quick.work --quiet RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
