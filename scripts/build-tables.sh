@@ -37,10 +37,15 @@ done
 [ ${#materials[@]} -gt 0 ] || materials=(silica-pd08 ice-wada)
 [ -x "$D" ] || { echo "build-tables.sh: $D not found; build first (scripts/build.sh)" >&2; exit 1; }
 
-# CPU seconds (user + sys) used so far by the finished children of this shell (bash's `times`, second line).
+# CPU seconds (user + sys) used so far by the finished children of this shell (bash's `times`, second line), into
+# the variable named $1. `times` must run in this shell: in a $(...) subshell it would report the subshell's children.
 children_cpu() {
-  times | tail -1 | awk '{n = 0; for (i = 1; i <= 2; i++) { split($i, a, "m"); sub("s", "", a[2]); n += a[1] * 60 + a[2] }
-                          printf "%.1f", n}'
+  local f
+  f=$(mktemp)
+  times > "$f"
+  printf -v "$1" '%s' "$(tail -1 "$f" | awk '{n = 0; for (i = 1; i <= 2; i++) { split($i, a, "m"); sub("s", "", a[2]);
+                                                n += a[1] * 60 + a[2] } printf "%.1f", n}')"
+  rm -f "$f"
 }
 loadavg() { cut -d' ' -f1-3 /proc/loadavg 2>/dev/null || echo unknown; }
 
@@ -80,9 +85,9 @@ for m in "${materials[@]}"; do
        --csv "$out/table.csv" --plot-prefix "$out/" --work-dir "$work" ${build_args[@]+"${build_args[@]}"})
   echo "== ${cmd[*]}" >&2
   start=$(date -u +%Y-%m-%dT%H:%M:%SZ)
-  load0=$(loadavg); cpu0=$(children_cpu); t0=$(date +%s.%N)
+  load0=$(loadavg); children_cpu cpu0; t0=$(date +%s.%N)
   "${cmd[@]}" --json > "$out/build.json.tmp"
-  t1=$(date +%s.%N); cpu1=$(children_cpu); load1=$(loadavg)
+  t1=$(date +%s.%N); children_cpu cpu1; load1=$(loadavg)
   mv "$out/build.json.tmp" "$out/build.json"
   wall=$(awk -v a="$t0" -v b="$t1" 'BEGIN{printf "%.0f", b - a}')
   cpu=$(awk -v a="$cpu0" -v b="$cpu1" 'BEGIN{printf "%.0f", b - a}')
