@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Ratio per phi of table quantities to the field's published laws, as one CSV for `dustcake plot`.
 
-Usage: scripts/law-ratios.py [--dustcake build/bin/dustcake] [--phi 0.02,0.03,...] [--valid-only] -o OUT.csv
+Usage: scripts/law-ratios.py [--dustcake build/bin/dustcake] [--phi 0.02,0.03,...] [--valid-only] [--law-range-only] -o OUT.csv
                              LABEL=TABLE.h5 ...
 
 For every table (LABEL=path) it runs `dustcake table compare TABLE --json` for
@@ -11,7 +11,8 @@ and writes one row per (label, law, phi) with the table value, the law, the rati
 flags (DUSTCAKE_FLAG_*), decoded: `bound` (1: the table value is a lower or upper bound, flags 16/32),
 `in_valid_range` (0: outside the quantity's simulated range, flags 1/2), and whether phi lies inside the law's
 stated range. The numbers are the reader's (`table compare`),
-nothing is recomputed here. --valid-only keeps only the rows inside the table's simulated range (for plots). Rows whose law is infinite (Kataoka et al. 2013 above phi = 0.33) are left out.
+nothing is recomputed here. --valid-only keeps only the rows inside the table's simulated range, --law-range-only only those inside the law's
+stated range (for plots). Rows whose law is infinite (Kataoka et al. 2013 above phi = 0.33) are left out.
 """
 import argparse
 import json
@@ -29,6 +30,7 @@ def main():
     ap.add_argument("--dustcake", default="build/bin/dustcake")
     ap.add_argument("--phi", default="0.02,0.03,0.04,0.05,0.07,0.1,0.12,0.15,0.2,0.25,0.3,0.35,0.4,0.45,0.5,0.55,0.6")
     ap.add_argument("--valid-only", action="store_true", help="only phi inside the table's simulated range")
+    ap.add_argument("--law-range-only", action="store_true", help="only phi inside the law's stated range")
     ap.add_argument("-o", "--output", required=True)
     ap.add_argument("tables", nargs="+", help="LABEL=TABLE.h5")
     a = ap.parse_args()
@@ -49,7 +51,7 @@ def main():
                     if not isinstance(law_v, (int, float)) or not math.isfinite(law_v):
                         continue
                     fl = int(row["flags"])
-                    if a.valid_only and fl & (1 | 2):
+                    if (a.valid_only and fl & (1 | 2)) or (a.law_range_only and not row["in_law_range"]):
                         continue
                     rows.append((label, law, quantity, row["phi"], row["table"], row["table_sigma"], law_v,
                                  row["ratio"], row["ratio_sigma"], fl, int(bool(fl & (16 | 32))),
