@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "dustcake/core/error.hpp"
+#include "dustcake/core/tasks.hpp"
 #include "dustcake/core/keywords.hpp"
 #include "dustcake/experiments/common.hpp"
 #include "dustcake/experiments/engine.hpp"
@@ -69,22 +70,23 @@ DeformRecord deform_system(nbody::System& sys, double vol, const DeformPlan& pla
   while (true) {
     const Eigen::Vector3d Lk = sys.periodic_box().length();
     const double L = Lk.mean();
-    sys.step();
+    // The step, then the box rescaled (System::step_scaled: the numbers of step() and scale_periodic_box(f)).
+    Eigen::Vector3d f;
     if (isotropic) {
-      sys.scale_periodic_box((L + s.x() * dt) / L);
+      f = Eigen::Vector3d::Constant((L + s.x() * dt) / L);
     } else {
       // lambda_k = L_k L0 / L_k0: edge k in mean-edge units; lambda_k(t) = L0 + s_k t.
-      Eigen::Vector3d f;
       for (int a = 0; a < 3; ++a) {
         const double lambda = Lk[a] * L0 / Lk0[a];
         f[a] = (lambda + s[a] * dt) / lambda;
       }
-      sys.scale_periodic_box(f);
     }
+    sys.step_scaled(f);
     ++rec.steps;
     ++k;
-    sumP += sys.virial_pressure();
-    sumS += sys.virial_stress();
+    const auto [P, sigma] = sys.virial_pressure_and_stress();
+    sumP += P;
+    sumS += sigma;
     const Eigen::Vector3d Lnow = sys.periodic_box().length();
     const double e = Lnow.mean() / L0 - 1.0;
     const Eigen::Vector3d ek = Lnow.cwiseQuotient(Lk0) - Eigen::Vector3d::Ones();
@@ -280,23 +282,28 @@ LiveStrengthResult live_strength(const std::function<std::unique_ptr<nbody::Syst
     if (!(r.peak_stress > 0)) r.peak_passed = false;
     return r;
   };
-  r.tension = one(DeformMode::uniaxial, r.strain_rate);
-  if (ls.shear) r.shear = one(DeformMode::pure_shear, r.strain_rate);
-  if (ls.rate_check) {
-    r.tension_half = one(DeformMode::uniaxial, 0.5 * r.strain_rate);
+  // Each run on its own fork, so they are independent tasks (core/tasks.hpp: in parallel inside the table build's
+  // pool, else one after the other); the control follows the tension it controls (as many steps).
+  TaskGroup forks;
+  forks.run([&] {
+    r.tension = one(DeformMode::uniaxial, r.strain_rate);
+    if (ls.control) {
+      auto sys = fork();
+      DeformPlan plan = r.tension.plan;
+      plan.edge_speed.setZero();
+      plan.response_weights = r.tension.plan.direction();
+      plan.stress_fraction = 0;
+      plan.max_steps = r.tension.record.steps;
+      DeformRecord rec = deform_system(*sys, vol, plan);
+      start(rec);
+      r.control = finish_control(r.tension, std::move(rec));
+    }
+  });
+  if (ls.shear) forks.run([&] { r.shear = one(DeformMode::pure_shear, r.strain_rate); });
+  if (ls.rate_check) forks.run([&] { r.tension_half = one(DeformMode::uniaxial, 0.5 * r.strain_rate); });
+  forks.wait();
+  if (ls.rate_check)
     r.rate_change = r.tension.peak_stress != 0 ? std::abs(r.tension_half.peak_stress / r.tension.peak_stress - 1.0) : 1e300;
-  }
-  if (ls.control) {
-    auto sys = fork();
-    DeformPlan plan = r.tension.plan;
-    plan.edge_speed.setZero();
-    plan.response_weights = r.tension.plan.direction();
-    plan.stress_fraction = 0;
-    plan.max_steps = r.tension.record.steps;
-    DeformRecord rec = deform_system(*sys, vol, plan);
-    start(rec);
-    r.control = finish_control(r.tension, std::move(rec));
-  }
   return r;
 }
 

@@ -266,10 +266,12 @@ void IsotropicRun::do_probe(double target_phi, double phi, double pressure, doub
   pr.snapshot = periodic_snapshot(*m_sys, base, phi, pressure);
   const auto& sp = m_setup.strength.phi;
   if (std::find(sp.begin(), sp.end(), target_phi) != sp.end()) {
-    // Tension, shear and the control, each on its own copy of the live state (velocities, spins, contact history).
+    // Tension, shear and the control, each on its own copy of the live state (velocities, spins, contact history),
+    // saved once (the forks may be made on several threads at once: they only read it).
+    const nbody::SystemState live = m_sys->save_state();
     auto fork = [&] {
       auto sys = std::make_unique<nbody::System>(m_grains, opt);
-      sys->restore_state(m_sys->save_state());
+      sys->restore_state(live);
       return sys;
     };
     const double rate = m_setup.edge_speed / m_sys->periodic_box().length().mean();

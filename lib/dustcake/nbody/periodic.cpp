@@ -93,6 +93,40 @@ double System::virial_pressure() const {
   return s / (3.0 * V);
 }
 
+std::pair<double, Eigen::Vector3d> System::virial_pressure_and_stress() const {
+  const std::size_t n = size(), nc = m_c.size();
+  if (threads_for(n + nc) > 1) return {virial_pressure(), virial_stress()};
+  const double V = m_box.any() ? m_box.volume() : 0.0;
+  if (!(V > 0.0)) throw Error("virial pressure: no periodic box (volume undefined)");
+  // The pressure's sums per block, then the blocks in order (virial_pressure on one thread); the stress's one sum
+  // in grain, then contact order (virial_stress): the same expressions on the same operands.
+  double p = 0;
+  Eigen::Vector3d st = Eigen::Vector3d::Zero();
+  for (std::size_t b = 0; b * kVirialBlock < n; ++b) {
+    double s = 0;
+    const std::size_t e = std::min(n, (b + 1) * kVirialBlock);
+    for (std::size_t i = b * kVirialBlock; i < e; ++i)
+      if (m_invm[i] > 0.0) {
+        s += m_m[i] * m_v[i].squaredNorm();
+        st += m_m[i] * m_v[i].cwiseProduct(m_v[i]);
+      }
+    p += s;
+  }
+  for (std::size_t b = 0; b * kVirialBlock < nc; ++b) {
+    double s = 0;
+    const std::size_t e = std::min(nc, (b + 1) * kVirialBlock);
+    for (std::size_t k = b * kVirialBlock; k < e; ++k) {
+      if (m_c.j[k] < 0) continue;
+      const Eigen::Vector3d r = separation(m_c.i[k], m_c.j[k]);
+      const Eigen::Vector3d f = m_c.out[k].f1();
+      s += -r.dot(f);
+      st -= r.cwiseProduct(f);
+    }
+    p += s;
+  }
+  return {p / (3.0 * V), st / V};
+}
+
 Eigen::Vector3d System::virial_stress() const {
   Eigen::Vector3d s = Eigen::Vector3d::Zero();
   for (std::size_t i = 0; i < size(); ++i)

@@ -213,6 +213,9 @@ class System {
   /// same grains and contacts (compressive positive, as LAMMPS's compute pressure; its trace / 3 is
   /// virial_pressure() up to round-off) [Pa].
   Eigen::Vector3d virial_stress() const;
+  /// virial_pressure() and virial_stress() together, bitwise the two calls' numbers, in one pass over the grains
+  /// and contacts where the pressure's reduction runs on one thread (otherwise the two calls).
+  std::pair<double, Eigen::Vector3d> virial_pressure_and_stress() const;
 
  private:
   struct Event {

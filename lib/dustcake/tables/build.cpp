@@ -10,6 +10,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <numbers>
 #include <random>
@@ -24,6 +25,7 @@
 #include "dustcake/contact/pair.hpp"
 #include "dustcake/contact/waves.hpp"
 #include "dustcake/core/error.hpp"
+#include "dustcake/core/tasks.hpp"
 #include "dustcake/core/version.hpp"
 #include "dustcake/experiments/checkpoint.hpp"
 #include "dustcake/experiments/common.hpp"
@@ -869,48 +871,55 @@ BuildResult build_table(const BuildConfig& c_in, experiments::Engine& engine) {
     todo.push_back(static_cast<std::size_t>(k));
   }
 
-  // Concurrent runs, each single-threaded; a run's numbers depend only on its seed and set-up.
+  // The runs as tasks on a pool of c.threads workers, each engine single-threaded (runs of a few hundred grains
+  // gain little from engine threads); inside a run the forks of a probe are tasks of their own
+  // (experiments::live_strength), so a worker with no run left helps the runs in flight. A run's numbers depend
+  // only on its seed and set-up, not on the schedule.
   const std::size_t n_todo = todo.size();
   std::vector<std::atomic<double>> frac(n_todo);  // value-initialised: 0
   std::vector<std::atomic<int>> state(n_todo);     // 0 waiting, 1 running, 2 done
-  std::atomic<std::size_t> next{0};
   std::atomic<bool> failed{false};
-  std::exception_ptr error;
-  std::mutex error_mutex;
   const std::size_t limit = c.stop_after_runs > 0 ? std::min<std::size_t>(n_todo, static_cast<std::size_t>(c.stop_after_runs)) : n_todo;
-  auto worker = [&] {
-#ifdef DUSTCAKE_WITH_OPENMP
-    omp_set_num_threads(1);
-#endif
-    while (!failed) {
-      const std::size_t i = next.fetch_add(1);
-      if (i >= limit) return;
-      state[i] = 1;
-      try {
-        const std::size_t k = todo[i];
-        const auto seed = static_cast<std::uint64_t>(k + 1);
-        RunRecord r = compute_run(c, p, seed, engine, frac[i]);
-        r.file = run_file(p, seed);
-        io::write_file_atomic(r.file, run_to_text(r, run_key(c, p, seed)));
-        if (!r.strength_curves.empty())
-          io::write_file_atomic(r.file.substr(0, r.file.size() - 4) + ".strength.csv", strength_curves_to_text(r));
-        br.runs[k] = std::move(r);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(error_mutex);
-        if (!error) error = std::current_exception();
-        failed = true;
-      }
+  auto one_run = [&](std::size_t i) {
+    if (failed) return;  // after a failure the runs not yet started are left
+    state[i] = 1;
+    try {
+      const std::size_t k = todo[i];
+      const auto seed = static_cast<std::uint64_t>(k + 1);
+      RunRecord r = compute_run(c, p, seed, engine, frac[i]);
+      r.file = run_file(p, seed);
+      io::write_file_atomic(r.file, run_to_text(r, run_key(c, p, seed)));
+      if (!r.strength_curves.empty())
+        io::write_file_atomic(r.file.substr(0, r.file.size() - 4) + ".strength.csv", strength_curves_to_text(r));
+      br.runs[k] = std::move(r);
+    } catch (...) {
+      failed = true;
       frac[i] = 1;
       state[i] = 2;
+      throw;  // the group keeps the first
     }
+    frac[i] = 1;
+    state[i] = 2;
   };
+  std::exception_ptr error;
   {
     experiments::Progress bar("table build " + p.material.name + " (" + std::to_string(limit) + " runs of " +
                                   std::to_string(p.grains) + " grains)",
                               c.progress && limit > 0);
-    std::vector<std::thread> pool;
     const std::size_t nt = std::min<std::size_t>(static_cast<std::size_t>(c.threads), std::max<std::size_t>(limit, 1));
-    for (std::size_t t = 0; t < nt && limit > 0; ++t) pool.emplace_back(worker);
+    std::unique_ptr<TaskPool> pool;
+    if (limit > 0)
+      pool = std::make_unique<TaskPool>(static_cast<int>(nt), [] {
+#ifdef DUSTCAKE_WITH_OPENMP
+        omp_set_num_threads(1);
+#endif
+      });
+    std::unique_ptr<TaskGroup> runs;
+    if (pool) {
+      runs = std::make_unique<TaskGroup>(*pool);
+      // Submitted last seed first: the workers take the newest task first, so the runs start in seed order.
+      for (std::size_t i = limit; i-- > 0;) runs->run([&one_run, i] { one_run(i); });
+    }
     while (limit > 0) {
       int done = 0;
       double f = 0;
@@ -929,7 +938,13 @@ BuildResult build_table(const BuildConfig& c_in, experiments::Engine& engine) {
       if (done == static_cast<int>(limit) || failed) break;
       std::this_thread::sleep_for(std::chrono::milliseconds(200));
     }
-    for (auto& t : pool) t.join();
+    if (runs) {
+      try {
+        runs->wait(false);  // this thread draws the progress only
+      } catch (...) {
+        error = std::current_exception();
+      }
+    }
     bar.finish();
   }
   if (error) std::rethrow_exception(error);
