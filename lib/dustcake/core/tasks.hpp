@@ -1,7 +1,7 @@
 #pragma once
-// Tasks on a fixed pool of worker threads (the table build's campaign: docs/tables.md "How the build uses the
-// cores"). A TaskPool owns `threads` workers; a TaskGroup collects tasks and waits for them. A group made on a
-// worker (inside a task) submits to that worker's pool, so a task can spread its independent parts (the forks of
+// Tasks on a fixed pool of worker threads (the table build's campaign: docs/performance.md "The table build").
+// A TaskPool owns `threads` workers; a TaskGroup collects tasks and waits for them. A group made on a worker
+// (inside a task) submits to that worker's pool, so a task can spread its independent parts (the forks of
 // a probe) over the idle workers; a group made anywhere else runs every task at once, inline, in the order given:
 // the same work in the same order as without a pool. Results must not depend on which thread ran a task (each
 // task writes only its own outputs), so a pool changes wall time only.

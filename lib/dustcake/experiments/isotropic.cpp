@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "dustcake/core/error.hpp"
+#include "dustcake/core/tasks.hpp"
 #include "dustcake/experiments/common.hpp"
 #include "dustcake/experiments/embedded.hpp"
 #include "dustcake/nbody/state.hpp"
@@ -250,34 +251,42 @@ void IsotropicRun::do_probe(double target_phi, double phi, double pressure, doub
   nbody::EngineOptions opt;
   opt.model = m_setup.model;
   opt.dt_fraction = m_setup.dt_fraction;
-  // A second System restored from the state (the compression's own System is only read, so the compression
-  // continues exactly as without the probe).
-  nbody::System probe(m_grains, opt);
-  probe.restore_state(m_sys->save_state());
-  const DeformPlan plan = probe_plan(m_setup.probe, probe.periodic_box().length().mean(), probe.dt(),
-                                     m_setup.sample_steps, m_setup.edge_speed, m_setup.model, m_setup.dt_fraction);
-  DeformRecord rec = deform_system(probe, m_vol, plan);
-  rec.filling_factor = phi;
-  rec.pressure = pressure;
-  rec.coordination = coordination;
-  ProbeResult pr = finish_probe(m_setup.probe, plan, rec);
-  aggregate::Aggregate base = m_grains;
-  base.provenance = m_provenance;
-  pr.snapshot = periodic_snapshot(*m_sys, base, phi, pressure);
+  // The probe and the forks run on Systems restored from the live state, saved once (the compression's own System
+  // is only read, so the compression continues exactly as without them). They are tasks (core/tasks.hpp): in
+  // parallel inside the table build's pool, else one after the other in this order.
+  const nbody::SystemState live = m_sys->save_state();
+  const double L = m_sys->periodic_box().length().mean();
+  const DeformPlan plan = probe_plan(m_setup.probe, L, m_sys->dt(), m_setup.sample_steps, m_setup.edge_speed,
+                                     m_setup.model, m_setup.dt_fraction);
+  ProbeResult pr;
+  TaskGroup expansion;
+  expansion.run([&] {
+    nbody::System probe(m_grains, opt);
+    probe.restore_state(live);
+    DeformRecord rec = deform_system(probe, m_vol, plan);
+    rec.filling_factor = phi;
+    rec.pressure = pressure;
+    rec.coordination = coordination;
+    pr = finish_probe(m_setup.probe, plan, rec);
+  });
+  LiveStrengthResult strength;
   const auto& sp = m_setup.strength.phi;
   if (std::find(sp.begin(), sp.end(), target_phi) != sp.end()) {
-    // Tension, shear and the control, each on its own copy of the live state (velocities, spins, contact history),
-    // saved once (the forks may be made on several threads at once: they only read it).
-    const nbody::SystemState live = m_sys->save_state();
+    // Tension, shear and the control, each on its own copy of the live state (velocities, spins, contact history).
     auto fork = [&] {
       auto sys = std::make_unique<nbody::System>(m_grains, opt);
       sys->restore_state(live);
       return sys;
     };
-    const double rate = m_setup.edge_speed / m_sys->periodic_box().length().mean();
-    pr.strength = live_strength(fork, m_vol, m_setup.strength, rate, m_setup.model, m_setup.dt_fraction, phi, pressure,
-                                coordination);
+    const double rate = m_setup.edge_speed / L;
+    strength = live_strength(fork, m_vol, m_setup.strength, rate, m_setup.model, m_setup.dt_fraction, phi, pressure,
+                             coordination);
   }
+  expansion.wait();
+  pr.strength = std::move(strength);
+  aggregate::Aggregate base = m_grains;
+  base.provenance = m_provenance;
+  pr.snapshot = periodic_snapshot(*m_sys, base, phi, pressure);
   m_res.probes.push_back(std::move(pr));
   if (on_probe) on_probe(m_res.probes.back());
 }
