@@ -9,6 +9,7 @@
    Otherwise this is LAMMPS's own main(): MPI, one LAMMPS instance on MPI_COMM_WORLD, read the input.
 ------------------------------------------------------------------------- */
 
+#include "compute_dustcake_box.h"
 #include "fix_dustcake_events.h"
 #include "fix_wall_dustcake.h"
 #include "force.h"
@@ -28,6 +29,7 @@ using namespace LAMMPS_NS;
 namespace {
 template <class T> Pair *make_pair(LAMMPS *lmp) { return new T(lmp); }
 template <class T> Fix *make_fix(LAMMPS *lmp, int narg, char **arg) { return new T(lmp, narg, arg); }
+template <class T> Compute *make_compute(LAMMPS *lmp, int narg, char **arg) { return new T(lmp, narg, arg); }
 }    // namespace
 
 int main(int argc, char **argv)
@@ -40,8 +42,8 @@ int main(int argc, char **argv)
       int me = 0;
       MPI_Comm_rank(MPI_COMM_WORLD, &me);
       if (me == 0)
-        std::printf("DUSTCAKE package registered at start-up: pair_style dustcake, fix wall/dustcake "
-                    "(not in the style lists below)\n\n");
+        std::printf("DUSTCAKE package registered at start-up: pair_style dustcake, fix wall/dustcake, "
+                    "compute dustcake/box (not in the style lists below)\n\n");
       break;
     }
   LAMMPS *lmp = new LAMMPS(argc, argv, MPI_COMM_WORLD);
@@ -58,6 +60,7 @@ int main(int argc, char **argv)
   (*lmp->force->pair_map)["dustcake"] = &make_pair<PairDustcake>;
   (*lmp->modify->fix_map)["DUSTCAKE_EVENTS"] = &make_fix<FixDustcakeEvents>;
   (*lmp->modify->fix_map)["wall/dustcake"] = &make_fix<FixWallDustcake>;
+  (*lmp->modify->compute_map)["dustcake/box"] = &make_compute<ComputeDustcakeBox>;
   lmp->input->file();
   delete lmp;
   Python::finalize();

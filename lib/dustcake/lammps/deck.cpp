@@ -610,16 +610,16 @@ Deck build_isotropic_deck(const aggregate::Aggregate& agg, const std::vector<Mat
     // The engine's virial (System::virial_stress after scale_periodic_box): the step's pair forces times the
     // separations AFTER the step's box change, sum m v_k^2 + f_k sum r_ij,k F_ij,k over V, with f_k the edge
     // ratio of the step, L_k(n)/L_k(n-1) (fix deform runs before fix ave/time). compute pressure alone takes the
-    // separations before it: a difference of v dt/L per sample.
+    // separations before it: a difference of v dt/L per sample. compute dustcake/box (the package) combines the
+    // two pressure computes with f_k = (n==0)+(n>0)*l_k/(L_k0*(1+e_k*(n-1)*dt)), n = elaplong, and gives the
+    // strains: the arithmetic of equal-style variables, without their parsing every step (a quarter of a
+    // 250-grain run's time; docs/lammps.md, "Speed of a table build").
     b << "compute pk all pressure thermo_temp ke\ncompute pv all pressure NULL virial\n";
-    const char* ax[3] = {"x", "y", "z"};
-    for (int k = 0; k < 3; ++k) {
-      b << "variable f" << ax[k] << " equal (elaplong==0)+(elaplong>0)*l" << ax[k] << "/(" << fmt(L[k]) << "*(1+"
-        << fmt(e[k]) << "*(elaplong-1)*dt))\n";
-      b << "variable p" << ax[k] << ax[k] << " equal c_pk[" << k + 1 << "]+v_f" << ax[k] << "*c_pv[" << k + 1 << "]\n";
-    }
-    b << "variable ptot equal (v_pxx+v_pyy+v_pzz)/3\n";
-    b << "fix pav all ave/time 1 " << S << ' ' << S << " v_ptot v_pxx v_pyy v_pzz v_e v_ex v_ey v_ez\n";
+    b << "compute dcbox all dustcake/box pk pv " << fmt(L.x()) << ' ' << fmt(L.y()) << ' ' << fmt(L.z()) << ' '
+      << fmt(e.x()) << ' ' << fmt(e.y()) << ' ' << fmt(e.z()) << ' ' << fmt(3.0 * L0) << "\n";
+    b << "fix pav all ave/time 1 " << S << ' ' << S;
+    for (int k = 1; k <= 8; ++k) b << " c_dcbox[" << k << "]";
+    b << "\n";
   } else {
     b << "fix pav all ave/time 1 " << S << ' ' << S << " c_p c_p[1] c_p[2] c_p[3] v_e v_ex v_ey v_ez\n";
   }
@@ -629,7 +629,7 @@ Deck build_isotropic_deck(const aggregate::Aggregate& agg, const std::vector<Mat
   b << "variable pav equal f_pav[1]\n";
   b << "fix out all print " << S << " \"$(step) $(time:%.17g) $(lx:%.17g) $(ly:%.17g) $(lz:%.17g) $(vol:%.17g)";
   for (int k = 1; k <= 8; ++k) b << " $(f_pav[" << k << "]:%.17g)";
-  b << " $(c_csum)" << (c.pkg ? " $(v_ptot:%.17g)" : "") << "\" file " << kIsotropicOut
+  b << " $(c_csum)" << (c.pkg ? " $(c_dcbox[1]:%.17g)" : "") << "\" file " << kIsotropicOut
     << " screen no title \"# step time lx ly lz vol pressure pxx pyy pzz strain ex ey ez contact_sum"
     << (c.pkg ? " pressure_now" : "") << "\"\n";
   if (spec.max_pressure > 0)
