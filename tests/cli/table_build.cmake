@@ -109,6 +109,15 @@ if(Python3_Interpreter_FOUND)
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/scripts/table_engines.cmake)
   set_tests_properties(validation.table_build.engines PROPERTIES LABELS validation TIMEOUT 1800
                        SKIP_REGULAR_EXPRESSION "SKIPPED: ")
+  # The `quick` preset itself (2 seeds x 250 grains at the campaign's strain rate, to phi 0.5): ~10 min embedded
+  # and ~25 min LAMMPS on the loaded 2 cores (docs/validation.md, "the quick preset").
+  add_test(NAME validation.table_build.engines_quick
+           COMMAND ${CMAKE_COMMAND} -DDC=$<TARGET_FILE:dustcake_cli> -DPKG_LMP=${_te_lmp} -DPY=${Python3_EXECUTABLE}
+                   -DCOMPARE=${CMAKE_CURRENT_SOURCE_DIR}/cli/scripts/table_engines_compare.py -DOUT=${_bdir}/engines_quick
+                   "-DARGS=--material|silica-pd08|--quality|quick|--threads|2"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/scripts/table_engines.cmake)
+  set_tests_properties(validation.table_build.engines_quick PROPERTIES LABELS validation TIMEOUT 5400
+                       SKIP_REGULAR_EXPRESSION "SKIPPED: ")
 endif()
 
 # The main job's script ends with a short summary (files written, headline values at phi 0.3, the snippet, the
