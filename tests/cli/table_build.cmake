@@ -109,8 +109,10 @@ if(Python3_Interpreter_FOUND)
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/scripts/table_engines.cmake)
   set_tests_properties(validation.table_build.engines PROPERTIES LABELS validation TIMEOUT 1800
                        SKIP_REGULAR_EXPRESSION "SKIPPED: ")
-  # The `quick` preset itself (2 seeds x 250 grains at the campaign's strain rate, to phi 0.5): ~10 min embedded
-  # and ~25 min LAMMPS on the loaded 2 cores (docs/validation.md, "the quick preset").
+  # The `quick` preset itself (2 seeds x 250 grains at the campaign's strain rate, to phi 0.5), with the same rule:
+  # 853 s embedded and 1643 s LAMMPS on the loaded 2 cores (before compute dustcake/box; ~0.74x the LAMMPS CPU since).
+  # Fails today on the coordination number (0.67 within 2 sigma), as does a one-ulp control of LAMMPS alone
+  # (0.80-0.83): docs/validation.md, "The quick preset itself".
   add_test(NAME validation.table_build.engines_quick
            COMMAND ${CMAKE_COMMAND} -DDC=$<TARGET_FILE:dustcake_cli> -DPKG_LMP=${_te_lmp} -DPY=${Python3_EXECUTABLE}
                    -DCOMPARE=${CMAKE_CURRENT_SOURCE_DIR}/cli/scripts/table_engines_compare.py -DOUT=${_bdir}/engines_quick
