@@ -271,7 +271,7 @@ void setup_table(CLI::App& app) {
   {
     auto* c = cmd->add_subcommand("miluphcuda", "Write the miluphcuda Sirono (eos.type = 10) material snippet from a table's fits");
     auto file = std::make_shared<std::string>(), out = std::make_shared<std::string>(), name = std::make_shared<std::string>();
-    auto kfit = std::make_shared<std::string>("bulk_modulus_power_law");
+    auto kfit = std::make_shared<std::string>();
     auto sml = std::make_shared<std::string>();
     auto force = std::make_shared<bool>(false);
     auto ic_rho = std::make_shared<std::string>();
@@ -279,7 +279,9 @@ void setup_table(CLI::App& app) {
     c->add_option("--initial-rho", *ic_rho, "Also print the Sirono initial-state columns for a stress-free start at this density");
     c->add_option("-o,--output", *out, "Output .cfg (default: stdout)");
     c->add_option("--name", *name, "Material name (default: the table's)");
-    c->add_option("--k-fit", *kfit, "Name of the power-law bulk-modulus fit");
+    c->add_option("--k-fit", *kfit,
+                  "Name of the power-law bulk-modulus fit (default: bulk_modulus_relaxed_power_law where the table has it, "
+                  "else bulk_modulus_power_law)");
     c->add_option("--sml", *sml, "Smoothing length with unit (e.g. 1mm)");
     c->add_flag("--allow-nan-region", *force, "Write parameters for which miluphcuda computes NaN in part of 0.125 < phi < 0.58");
     auto fit_name = std::make_shared<std::string>("sirono_geretshauser");

@@ -280,11 +280,18 @@ LiveStrengthResult live_strength(const std::function<std::unique_ptr<nbody::Syst
     if (!(r.peak_stress > 0)) r.peak_passed = false;
     return r;
   };
+  auto change = [](const StrengthResult& half, const StrengthResult& full) {
+    return full.peak_stress != 0 ? std::abs(half.peak_stress / full.peak_stress - 1.0) : 1e300;
+  };
   r.tension = one(DeformMode::uniaxial, r.strain_rate);
   if (ls.shear) r.shear = one(DeformMode::pure_shear, r.strain_rate);
   if (ls.rate_check) {
     r.tension_half = one(DeformMode::uniaxial, 0.5 * r.strain_rate);
-    r.rate_change = r.tension.peak_stress != 0 ? std::abs(r.tension_half.peak_stress / r.tension.peak_stress - 1.0) : 1e300;
+    r.rate_change = change(r.tension_half, r.tension);
+    if (ls.shear) {
+      r.shear_half = one(DeformMode::pure_shear, 0.5 * r.strain_rate);
+      r.shear_rate_change = change(r.shear_half, r.shear);
+    }
   }
   if (ls.control) {
     auto sys = fork();
@@ -292,10 +299,142 @@ LiveStrengthResult live_strength(const std::function<std::unique_ptr<nbody::Syst
     plan.edge_speed.setZero();
     plan.response_weights = r.tension.plan.direction();
     plan.stress_fraction = 0;
-    plan.max_steps = r.tension.record.steps;
+    // As long as the longer of tension and shear (both run to max_strain at the same rate: the same steps).
+    plan.max_steps = std::max(r.tension.record.steps, r.shear.record.steps);
     DeformRecord rec = deform_system(*sys, vol, plan);
     start(rec);
+    // The shear's control: the same held fork, read with the shear's weights (the same steps per sample).
+    if (ls.shear) {
+      r.shear_control = finish_control(r.shear, rec);
+      r.shear_control.record = DeformRecord{};
+    }
     r.control = finish_control(r.tension, std::move(rec));
+  }
+  return r;
+}
+
+// ----------------------------------------------------------------------------------- moduli of the live state
+void LiveModulusSetup::validate() const {
+  for (double p : phi) require_in_range("moduli phi", p, 0.0, 0.74);
+  require_in_range("moduli amplitude", amplitude, 0.0, 0.05, "", false, true);
+  require_in_range("moduli strain rate", strain_rate, 0.0, 1e9, "1/s", true);
+  if (samples < 2) throw InputError("moduli samples", std::to_string(samples), ">= 2");
+  if (axis < 0 || axis > 2) throw InputError("moduli axis", std::to_string(axis), "0, 1 or 2 (x, y, z)");
+  require_in_range("moduli solid bulk modulus", solid_bulk, 0.0, 1e15, "Pa", true);
+  require_in_range("moduli solid shear modulus", solid_shear, 0.0, 1e15, "Pa", true);
+}
+
+LiveModulusPair finish_live_modulus(DeformMode mode, const DeformPlan& plan, DeformRecord plus, DeformRecord minus,
+                                    const DeformRecord& control, double solid) {
+  LiveModulusPair r;
+  const std::size_t n = std::min({plus.samples.size(), minus.samples.size(), control.samples.size()});
+  if (n < 2) throw DomainError("live modulus: fewer than 2 samples in a +/- pair or its control");
+  auto strain = [&](const IsotropicSample& x) {
+    if (mode == DeformMode::isotropic) return 3.0 * std::log1p(x.strain);
+    return x.axis_strain[plan.control_axis];
+  };
+  // Every sample relative to the control's at the same time (the same steps per sample): the drift subtracted.
+  std::vector<double> xa, ya, xp, yp, xm, ym;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double S0 = tensile_response(plan, control.samples[k]);
+    const double Sp = tensile_response(plan, plus.samples[k]) - S0, Sm = tensile_response(plan, minus.samples[k]) - S0;
+    const double ep = strain(plus.samples[k]), em = strain(minus.samples[k]);
+    xp.push_back(ep);
+    yp.push_back(Sp);
+    xm.push_back(em);
+    ym.push_back(Sm);
+    xa.push_back(ep);
+    ya.push_back(Sp);
+    xa.push_back(em);
+    ya.push_back(Sm);
+    if (k + 1 == n) {
+      r.response = 0.5 * (Sp - Sm);
+      r.asymmetry = 0.5 * (Sp + Sm);
+      r.drift = S0 - tensile_response(plan, control.samples.front());
+    }
+  }
+  const double scale = mode == DeformMode::pure_shear ? 0.5 : 1.0;
+  const LineFit f = fit_line(xa, ya);
+  r.modulus = scale * f.slope;
+  r.sigma = scale * f.slope_sigma;
+  const LineFit fp = fit_line(xp, yp);
+  r.plus = scale * fp.slope;
+  r.plus_sigma = scale * fp.slope_sigma;
+  r.minus = scale * fit_line(xm, ym).slope;
+  r.above_solid = solid > 0 && std::max({r.modulus, r.plus, r.minus}) > solid;
+  r.plan = plan;
+  r.plus_record = std::move(plus);
+  r.minus_record = std::move(minus);
+  return r;
+}
+
+LiveModulusResult live_moduli(const std::function<std::unique_ptr<nbody::System>()>& fork, double vol,
+                              const LiveModulusSetup& ms, double compression_rate, const nbody::ModelConfig& model,
+                              double dt_fraction, double phi, double pressure, double coordination) {
+  ms.validate();
+  LiveModulusResult r;
+  r.run = true;
+  r.amplitude = ms.amplitude;
+  r.strain_rate = ms.strain_rate > 0 ? ms.strain_rate : compression_rate;
+  r.duration = r.amplitude / r.strain_rate;
+  auto start = [&](DeformRecord& rec) {
+    rec.filling_factor = phi;
+    rec.pressure = pressure;
+    rec.coordination = coordination;
+  };
+  ModulusSetup s;
+  s.samples = ms.samples;
+  s.axis = ms.axis;
+  s.model = model;
+  s.dt_fraction = dt_fraction;
+  // One plan per run; the halved set has the same duration and, by the floor in modulus_plan, the same steps per
+  // sample (so the one control serves both).
+  auto run = [&](const DeformPlan& plan) {
+    auto sys = fork();
+    DeformRecord rec = deform_system(*sys, vol, plan);
+    start(rec);
+    r.steps += rec.steps;
+    return rec;
+  };
+  double L0 = 0, dt = 0;
+  {
+    auto sys = fork();
+    L0 = sys->periodic_box().length().mean();
+    dt = sys->dt();
+  }
+  auto plan = [&](DeformMode mode, double sign, double amp, double rate) {
+    return modulus_plan(s, mode, sign, amp, rate, L0, dt);
+  };
+  const DeformPlan bp = plan(DeformMode::isotropic, 1, r.amplitude, r.strain_rate);
+  const DeformPlan sp = plan(DeformMode::pure_shear, 1, r.amplitude, r.strain_rate);
+  DeformRecord bplus = run(bp), bminus = run(plan(DeformMode::isotropic, -1, r.amplitude, r.strain_rate));
+  DeformRecord splus = run(sp), sminus = run(plan(DeformMode::pure_shear, -1, r.amplitude, r.strain_rate));
+  // The control: the box held for as long as the longest probe, sampled like them.
+  DeformPlan cp = bp;
+  cp.edge_speed.setZero();
+  cp.response_weights = Eigen::Vector3d::Ones();
+  cp.max_steps = std::max({bplus.steps, bminus.steps, splus.steps, sminus.steps});
+  cp.max_strain = 1.0;
+  r.control = run(cp);
+  r.bulk = finish_live_modulus(DeformMode::isotropic, bp, std::move(bplus), std::move(bminus), r.control, ms.solid_bulk);
+  r.shear = finish_live_modulus(DeformMode::pure_shear, sp, std::move(splus), std::move(sminus), r.control, ms.solid_shear);
+  if (ms.convergence) {
+    const double a = 0.5 * r.amplitude, v = 0.5 * r.strain_rate;
+    // The same duration, so the same steps per sample as the control (set, not left to the rounding).
+    auto half = [&](DeformMode mode, double sign) {
+      DeformPlan h = plan(mode, sign, a, v);
+      h.sample_steps = cp.sample_steps;
+      return h;
+    };
+    const DeformPlan bh = half(DeformMode::isotropic, 1), sh = half(DeformMode::pure_shear, 1);
+    DeformRecord b1 = run(bh), b2 = run(half(DeformMode::isotropic, -1));
+    DeformRecord s1 = run(sh), s2 = run(half(DeformMode::pure_shear, -1));
+    r.bulk_half = finish_live_modulus(DeformMode::isotropic, bh, std::move(b1), std::move(b2), r.control, ms.solid_bulk);
+    r.shear_half = finish_live_modulus(DeformMode::pure_shear, sh, std::move(s1), std::move(s2), r.control, ms.solid_shear);
+    auto change = [](double half, double full) { return full != 0 ? std::abs(half / full - 1.0) : 1e300; };
+    r.bulk_change = change(r.bulk_half.modulus, r.bulk.modulus);
+    r.shear_change = change(r.shear_half.modulus, r.shear.modulus);
+    r.unloading_change = change(r.bulk_half.plus, r.bulk.plus);
   }
   return r;
 }

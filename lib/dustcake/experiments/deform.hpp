@@ -172,7 +172,7 @@ struct LiveStrengthSetup {
   double min_strain = 0.02;
   bool shear = true;            ///< run the pure shear
   bool control = true;          ///< run the zero-strain control
-  bool rate_check = true;       ///< run the tension again at half the rate
+  bool rate_check = true;       ///< run the tension (and, with shear, the shear) again at half the rate
   void validate() const;
 };
 
@@ -191,10 +191,14 @@ struct StrengthControl {
 struct LiveStrengthResult {
   bool run = false;               ///< the forks ran at this probe
   double strain_rate = 0;         ///< as run [1/s]
-  StrengthResult tension, shear, tension_half;  ///< shear / tension_half: record empty when not run
-  StrengthControl control;        ///< record empty when not run
-  /// |T(half rate) / T - 1| (rate_check) [1]; -1 not run.
-  double rate_change = -1;
+  /// shear / tension_half / shear_half: record empty when not run
+  StrengthResult tension, shear, tension_half, shear_half;
+  StrengthControl control;        ///< of the tension; record empty when not run
+  /// The same held fork read with the shear's weights, (sigma_xx - sigma_zz)/2, over the shear's window (the shear
+  /// runs as many steps in samples as long as the tension: the same rate and strain limit); record empty.
+  StrengthControl shear_control;
+  /// |T(half rate) / T - 1|, |Y(half rate) / Y - 1| (rate_check) [1]; -1 not run.
+  double rate_change = -1, shear_rate_change = -1;
   /// Whether a run's peak was passed: S fell below stress_fraction of its peak after the peak (live_strength sets
   /// StrengthResult::peak_passed so).
   static bool passed(const StrengthResult& r) { return r.peak_passed; }
@@ -207,6 +211,73 @@ LiveStrengthResult live_strength(const std::function<std::unique_ptr<nbody::Syst
                                  double dt_fraction, double phi, double pressure, double coordination);
 /// The control's numbers from its record and the tension it controls.
 StrengthControl finish_control(const StrengthResult& tension, DeformRecord control);
+
+// ----------------------------------------------------------------------------------- moduli of the live state
+/// Bulk and shear modulus forked from the live state of a running compression (IsotropicSetup::moduli;
+/// docs/experiments.md "Moduli of the live state"). At each listed probe phi the running engine state is copied
+/// (as for the strength forks) and from the copies
+///   bulk +/-      the box expanded / compressed isotropically by `amplitude` of linear strain at strain_rate,
+///   shear +/-     pure shear (axis stretched, axis + 1 shrunk; and the reverse) by `amplitude` at strain_rate,
+///   control       the same state stepped as long with the box held (stimulus off: the live stress relaxes once
+///                 the box stops shrinking -- the drift),
+///   half          all four again with amplitude and rate both halved (the same duration: a linear response gives
+///                 the same modulus; the control serves both),
+/// each sample's response taken relative to the control's at the same time (the drift subtracted sample by sample):
+///   K = d(S_bulk - S_control) / d(3 ln(1 + e))  (S = -P: K = -dP/dlnV),  G = d(S_shear - S_control) / de / 2,
+/// least squares over the +/- samples together; one-sided slopes of + alone and - alone beside it (bulk +:
+/// unloading, the elastic branch; bulk -: continued loading, which restructures). The duration amplitude / rate
+/// decides which modulus is measured: a short probe gives the unrelaxed (contact-network, affine) modulus, a long one
+/// lets the network relax non-affinely (docs/tables.md "Which modulus").
+struct LiveModulusSetup {
+  std::vector<double> phi;      ///< at these probe phis (each one of IsotropicSetup::probe_phi); empty = off [1]
+  double amplitude = 1e-4;      ///< linear strain of each probe [1]
+  double strain_rate = 0;       ///< engineering strain rate [1/s]; 0 = the compression's current strain rate
+  long samples = 20;            ///< samples over each probe (>= 2)
+  int axis = 2;                 ///< the stretched axis of the shear
+  bool convergence = true;      ///< run the halved set (amplitude and rate both halved)
+  /// The solid's bulk and shear modulus (the physics bound: no porous modulus above them); 0 = not checked [Pa].
+  double solid_bulk = 0, solid_shear = 0;
+  void validate() const;
+};
+
+/// One modulus from a +/- pair and the control.
+struct LiveModulusPair {
+  double modulus = 0, sigma = 0;  ///< both signs together, the control subtracted [Pa], regression 1-sigma [Pa]
+  double plus = 0, minus = 0;     ///< the one-sided slopes of + alone and - alone, the control subtracted [Pa]
+  double plus_sigma = 0;          ///< the regression 1-sigma of `plus` [Pa]
+  double response = 0;            ///< (S(+) - S(-)) / 2 at the last sample [Pa]
+  /// (S(+) + S(-)) / 2 - S(control) at the last sample: what is not odd in the strain (loading and unloading
+  /// differ, non-linearity) [Pa].
+  double asymmetry = 0;
+  double drift = 0;               ///< the control's change of S over the probe (the sample on its own) [Pa]
+  bool above_solid = false;       ///< modulus above the solid's (LiveModulusSetup::solid_*): not a porous modulus
+  DeformPlan plan;                ///< the + plan as run
+  DeformRecord plus_record, minus_record;
+  /// |drift| / |response|: how large the sample's own change is against the stimulus' [1] (1e300 no response).
+  double drift_ratio() const { return response != 0 ? std::abs(drift) / std::abs(response) : 1e300; }
+};
+
+struct LiveModulusResult {
+  bool run = false;               ///< the forks ran at this probe
+  double amplitude = 0, strain_rate = 0, duration = 0;  ///< as run [1], [1/s], [s]
+  LiveModulusPair bulk, shear, bulk_half, shear_half;   ///< halved: record empty when not run
+  /// |half / full - 1| of the +/- moduli and of the bulk's unloading (+) side [1]; -1 not run.
+  double bulk_change = -1, shear_change = -1, unloading_change = -1;
+  DeformRecord control;           ///< the held fork (record empty in a restored checkpoint)
+  long steps = 0;                 ///< all forks together
+  /// The checks of one modulus: the halved set within `tolerance` (0.1 by default), not above the solid's.
+  static bool converged(double change, double tolerance = 0.1) { return change >= 0 && change < tolerance; }
+};
+
+/// The forks on the embedded engine (`fork()` a fresh copy of the live System each call, `vol` the grain volume,
+/// phi / pressure / coordination the start state for the records).
+LiveModulusResult live_moduli(const std::function<std::unique_ptr<nbody::System>()>& fork, double vol,
+                              const LiveModulusSetup& s, double compression_rate, const nbody::ModelConfig& model,
+                              double dt_fraction, double phi, double pressure, double coordination);
+/// The modulus of a +/- pair against its control (records of the + plan, the - plan and the held control, the
+/// same steps per sample) [Pa].
+LiveModulusPair finish_live_modulus(DeformMode mode, const DeformPlan& plus_plan, DeformRecord plus, DeformRecord minus,
+                                    const DeformRecord& control, double solid);
 
 // ----------------------------------------------------------------------------------- elastic moduli
 /// Bulk and shear modulus of a periodic snapshot from small-amplitude strain probes (docs/experiments.md "Moduli"),

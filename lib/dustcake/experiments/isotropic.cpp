@@ -68,6 +68,10 @@ void IsotropicSetup::validate() const {
   for (double q : strength.phi)
     if (std::find(probe_phi.begin(), probe_phi.end(), q) == probe_phi.end())
       throw InputError("strength phi", format_number(q), "one of the probe phis (--probe-phi)");
+  moduli.validate();
+  for (double q : moduli.phi)
+    if (std::find(probe_phi.begin(), probe_phi.end(), q) == probe_phi.end())
+      throw InputError("moduli phi", format_number(q), "one of the probe phis (--probe-phi)");
 }
 
 std::string isotropic_stop(const IsotropicSetup& s, const IsotropicSample& x, double r0) {
@@ -276,6 +280,18 @@ void IsotropicRun::do_probe(double target_phi, double phi, double pressure, doub
     pr.strength = live_strength(fork, m_vol, m_setup.strength, rate, m_setup.model, m_setup.dt_fraction, phi, pressure,
                                 coordination);
   }
+  const auto& mp = m_setup.moduli.phi;
+  if (std::find(mp.begin(), mp.end(), target_phi) != mp.end()) {
+    // The +/- modulus probes and their held control, each on its own copy of the live state.
+    auto fork = [&] {
+      auto sys = std::make_unique<nbody::System>(m_grains, opt);
+      sys->restore_state(m_sys->save_state());
+      return sys;
+    };
+    const double rate = m_setup.edge_speed / m_sys->periodic_box().length().mean();
+    pr.moduli = live_moduli(fork, m_vol, m_setup.moduli, rate, m_setup.model, m_setup.dt_fraction, phi, pressure,
+                            coordination);
+  }
   m_res.probes.push_back(std::move(pr));
   if (on_probe) on_probe(m_res.probes.back());
 }
@@ -422,37 +438,96 @@ bool has_array(const Checkpoint& c, const std::string& key) {
 
 // The figures of a probe's strength forks (not their records): rate, rate change, then per run (tension, shear,
 // tension_half) peak, strain, passed flag, steps, and the control's start, change, peak, signal.
-constexpr std::size_t strength_value_count = 2 + 3 * 4 + 4;
+// Then (since the shear's own rate check and control) the shear_half run, the shear rate change and the shear
+// control's four figures; checkpoints of earlier versions end before them.
+constexpr std::size_t strength_value_count_v1 = 2 + 3 * 4 + 4, strength_value_count = strength_value_count_v1 + 4 + 1 + 4;
 
 std::vector<double> strength_values(const LiveStrengthResult& r) {
   std::vector<double> v{r.strain_rate, r.rate_change};
-  for (const StrengthResult* x : {&r.tension, &r.shear, &r.tension_half}) {
-    v.push_back(x->peak_stress);
-    v.push_back(x->peak_strain);
-    v.push_back(LiveStrengthResult::passed(*x) ? 1.0 : 0.0);
-    v.push_back(static_cast<double>(x->record.steps));
-  }
-  for (double y : {r.control.start, r.control.change, r.control.peak, r.control.signal}) v.push_back(y);
+  auto run = [&](const StrengthResult& x) {
+    v.push_back(x.peak_stress);
+    v.push_back(x.peak_strain);
+    v.push_back(LiveStrengthResult::passed(x) ? 1.0 : 0.0);
+    v.push_back(static_cast<double>(x.record.steps));
+  };
+  auto control = [&](const StrengthControl& c) {
+    for (double y : {c.start, c.change, c.peak, c.signal}) v.push_back(y);
+  };
+  for (const StrengthResult* x : {&r.tension, &r.shear, &r.tension_half}) run(*x);
+  control(r.control);
+  run(r.shear_half);
+  v.push_back(r.shear_rate_change);
+  control(r.shear_control);
   return v;
 }
 
 LiveStrengthResult strength_from_values(const std::vector<double>& v) {
-  if (v.size() != strength_value_count) throw IoError("checkpoint: probe strength values of the wrong length");
+  if (v.size() != strength_value_count && v.size() != strength_value_count_v1)
+    throw IoError("checkpoint: probe strength values of the wrong length");
   LiveStrengthResult r;
   r.run = true;
   r.strain_rate = v[0];
   r.rate_change = v[1];
   std::size_t k = 2;
-  for (StrengthResult* x : {&r.tension, &r.shear, &r.tension_half}) {
-    x->peak_stress = v[k++];
-    x->peak_strain = v[k++];
-    x->peak_passed = v[k++] != 0;
-    x->record.steps = static_cast<long>(v[k++]);
+  auto run = [&](StrengthResult& x) {
+    x.peak_stress = v[k++];
+    x.peak_strain = v[k++];
+    x.peak_passed = v[k++] != 0;
+    x.record.steps = static_cast<long>(v[k++]);
+  };
+  auto control = [&](StrengthControl& c) {
+    c.start = v[k++];
+    c.change = v[k++];
+    c.peak = v[k++];
+    c.signal = v[k++];
+  };
+  for (StrengthResult* x : {&r.tension, &r.shear, &r.tension_half}) run(*x);
+  control(r.control);
+  if (v.size() == strength_value_count) {
+    run(r.shear_half);
+    r.shear_rate_change = v[k++];
+    control(r.shear_control);
   }
-  r.control.start = v[k++];
-  r.control.change = v[k++];
-  r.control.peak = v[k++];
-  r.control.signal = v[k++];
+  return r;
+}
+
+// The figures of a probe's modulus forks (not their records): amplitude, rate, duration, steps, the changes, then
+// per pair (bulk, shear, bulk_half, shear_half) modulus, sigma, plus, minus, response, asymmetry, drift, above_solid.
+constexpr std::size_t moduli_value_count = 7 + 4 * 9;
+
+std::vector<double> moduli_values(const LiveModulusResult& r) {
+  std::vector<double> v{r.amplitude, r.strain_rate, r.duration, static_cast<double>(r.steps), r.bulk_change, r.shear_change,
+                        r.unloading_change};
+  for (const LiveModulusPair* x : {&r.bulk, &r.shear, &r.bulk_half, &r.shear_half})
+    for (double y : {x->modulus, x->sigma, x->plus, x->minus, x->response, x->asymmetry, x->drift, x->above_solid ? 1.0 : 0.0,
+                     x->plus_sigma})
+      v.push_back(y);
+  return v;
+}
+
+LiveModulusResult moduli_from_values(const std::vector<double>& v) {
+  if (v.size() != moduli_value_count) throw IoError("checkpoint: probe moduli values of the wrong length");
+  LiveModulusResult r;
+  r.run = true;
+  r.amplitude = v[0];
+  r.strain_rate = v[1];
+  r.duration = v[2];
+  r.steps = static_cast<long>(v[3]);
+  r.bulk_change = v[4];
+  r.shear_change = v[5];
+  r.unloading_change = v[6];
+  std::size_t k = 7;
+  for (LiveModulusPair* x : {&r.bulk, &r.shear, &r.bulk_half, &r.shear_half}) {
+    x->modulus = v[k++];
+    x->sigma = v[k++];
+    x->plus = v[k++];
+    x->minus = v[k++];
+    x->response = v[k++];
+    x->asymmetry = v[k++];
+    x->drift = v[k++];
+    x->above_solid = v[k++] != 0;
+    x->plus_sigma = v[k++];
+  }
   return r;
 }
 
@@ -485,6 +560,12 @@ Checkpoint IsotropicRun::checkpoint() const {
                                                s.strength.shear ? 1.0 : 0.0, s.strength.control ? 1.0 : 0.0,
                                                s.strength.rate_check ? 1.0 : 0.0, s.strength.smoothing_strain,
                                                s.strength.min_strain});
+  if (!s.moduli.phi.empty()) {  // absent: no modulus forks (and the checkpoints of earlier versions)
+    c.set("moduli.phi", s.moduli.phi);
+    c.set("moduli.values", std::vector<double>{s.moduli.amplitude, s.moduli.strain_rate, static_cast<double>(s.moduli.samples),
+                                               static_cast<double>(s.moduli.axis), s.moduli.convergence ? 1.0 : 0.0,
+                                               s.moduli.solid_bulk, s.moduli.solid_shear});
+  }
   c.set("vol", m_vol);
   c.set("r0", m_r0);
   c.set("sumP", m_sumP);
@@ -511,6 +592,7 @@ Checkpoint IsotropicRun::checkpoint() const {
                                               static_cast<double>(p.modulus_samples), static_cast<double>(p.steps)});
     c.set(pre + "stop", p.stop_reason);
     if (p.strength.run) c.set(pre + "strength", strength_values(p.strength));
+    if (p.moduli.run) c.set(pre + "moduli", moduli_values(p.moduli));
     store_samples(c, pre + "curve.", p.curve);
     store_aggregate(c, pre + "snapshot.", p.snapshot);
   }
@@ -556,6 +638,18 @@ IsotropicRun::IsotropicRun(const Checkpoint& c) {
     s.strength.smoothing_strain = v[7];
     s.strength.min_strain = v[8];
   }
+  if (has_array(c, "moduli.phi")) {
+    s.moduli.phi = c.array("moduli.phi");
+    const auto& v = c.array("moduli.values");
+    if (v.size() != 7) throw IoError("checkpoint: moduli.values of the wrong length");
+    s.moduli.amplitude = v[0];
+    s.moduli.strain_rate = v[1];
+    s.moduli.samples = static_cast<long>(v[2]);
+    s.moduli.axis = static_cast<int>(v[3]);
+    s.moduli.convergence = v[4] != 0;
+    s.moduli.solid_bulk = v[5];
+    s.moduli.solid_shear = v[6];
+  }
   s.validate();
   m_grains = c.grains;
   m_vol = c.scalar("vol");
@@ -595,6 +689,7 @@ IsotropicRun::IsotropicRun(const Checkpoint& c) {
     p.steps = static_cast<long>(v[10]);
     p.stop_reason = c.string(pre + "stop");
     if (has_array(c, pre + "strength")) p.strength = strength_from_values(c.array(pre + "strength"));
+    if (has_array(c, pre + "moduli")) p.moduli = moduli_from_values(c.array(pre + "moduli"));
     p.curve = load_samples(c, pre + "curve.");
     p.snapshot = load_aggregate(c, pre + "snapshot.", m_grains, m_provenance, p.filling_factor, p.pressure);
     m_res.probes.push_back(std::move(p));

@@ -67,6 +67,9 @@ struct IsotropicSetup {
   /// Tension, shear, their zero-strain control and the half-rate tension forked from the live state at the probes
   /// listed in strength.phi (each one of probe_phi; experiments/deform.hpp); ProbeResult::strength.
   LiveStrengthSetup strength;
+  /// Bulk and shear modulus from +/- small-amplitude probes and a zero-strain control forked from the live state at
+  /// the probes listed in moduli.phi (each one of probe_phi; experiments/deform.hpp); ProbeResult::moduli.
+  LiveModulusSetup moduli;
   IsotropicSetup();
 };
 
@@ -108,6 +111,9 @@ struct ProbeResult {
   /// The forks of IsotropicSetup::strength at this probe (run = false: none). A checkpoint keeps their peaks,
   /// strains, pass flags and control figures, not their records.
   LiveStrengthResult strength;
+  /// The modulus forks of IsotropicSetup::moduli at this probe (run = false: none). A checkpoint keeps their figures,
+  /// not their records.
+  LiveModulusResult moduli;
 };
 
 /// A periodic snapshot of the compression (setup.snapshot_phi).

@@ -397,13 +397,14 @@ QuantitySpec quantity_spec(const std::string& name, const Material& m, double r0
   } else if (name == "shear_strength") {
     s.unit = "Pa";
     s.symbol = "Y";
-  } else if (name == "bulk_modulus" || name == "shear_modulus") {
+  } else if (name == "bulk_modulus" || name == "bulk_modulus_relaxed" || name == "shear_modulus") {
+    const bool bulk = name != "shear_modulus";
     s.unit = "Pa";
-    s.symbol = name == "bulk_modulus" ? "K" : "G";
-    const double cap = name == "bulk_modulus" ? solid_bulk_modulus(m) : solid_shear_modulus(m);
+    s.symbol = name == "bulk_modulus" ? "K" : bulk ? "K_rel" : "G";
+    const double cap = bulk ? solid_bulk_modulus(m) : solid_shear_modulus(m);
     if (cap > 0) {
       s.cap = [cap](double) { return cap; };
-      s.cap_text = std::string("the solid's ") + (name == "bulk_modulus" ? "bulk modulus E/(3(1 - 2 nu))" : "shear modulus E/(2(1 + nu))") +
+      s.cap_text = std::string("the solid's ") + (bulk ? "bulk modulus E/(3(1 - 2 nu))" : "shear modulus E/(2(1 + nu))") +
                    " = " + num(cap) + " Pa";
     }
   } else if (name == "sound_speed" || name == "sound_speed_moduli") {
@@ -415,8 +416,8 @@ QuantitySpec quantity_spec(const std::string& name, const Material& m, double r0
                  "1.3 times it (" + num(c2) + " m/s) above";
   } else {
     throw InputError("quantity", name,
-                     "tensile_strength, tensile_strength_isotropic, shear_strength, bulk_modulus, shear_modulus, sound_speed, "
-                     "sound_speed_moduli");
+                     "tensile_strength, tensile_strength_isotropic, shear_strength, bulk_modulus, bulk_modulus_relaxed, "
+                     "shear_modulus, sound_speed, sound_speed_moduli");
   }
   return s;
 }
@@ -604,14 +605,18 @@ std::optional<Quantity> von_mises_quantity(const Table& t) {
 }
 
 std::optional<Quantity> sound_speed_moduli_quantity(const Table& t, const Material& m, double r0) {
-  const Quantity* qk = t.find("bulk_modulus");
+  // K and G of the same probe: the relaxed bulk modulus of the live moduli probe when the table has it (shear_modulus
+  // comes from that probe), else bulk_modulus.
+  const Quantity* qk = t.find("bulk_modulus_relaxed");
+  const std::string kname = qk ? "bulk_modulus_relaxed" : "bulk_modulus";
+  if (!qk) qk = t.find("bulk_modulus");
   const Quantity* qg = t.find("shear_modulus");
   if (!qk || !qg) return std::nullopt;
   Quantity c;
   c.name = "sound_speed_moduli";
   c.unit = "m s-1";
   c.symbol = "c_M";
-  c.method = "c = sqrt((K + 4G/3) / rho) from the bulk_modulus and shear_modulus of this table (the longitudinal speed of "
+  c.method = "c = sqrt((K + 4G/3) / rho) from the " + kname + " and shear_modulus of this table (the longitudinal speed of "
              "the moduli), rho = phi rho_s; capped at the chain bound (normal chain speed up to phi = 0.45, 1.3 times it above)";
   c.interpolation = Interpolation::pchip_loglog;
   c.valid_phi_min = std::max(qk->valid_phi_min, qg->valid_phi_min);

@@ -111,7 +111,7 @@ double chain_sound_speed_bound(const Material& m, double r0, double phi);
 double solid_bulk_modulus(const Material& m);
 double solid_shear_modulus(const Material& m);
 /// Specs of the quantities table build knows (name -> unit, symbol, cap): tensile_strength,
-/// tensile_strength_isotropic, shear_strength, bulk_modulus, shear_modulus, sound_speed, sound_speed_moduli.
+/// tensile_strength_isotropic, shear_strength, bulk_modulus, bulk_modulus_relaxed, shear_modulus, sound_speed, sound_speed_moduli.
 /// `method` is left for the caller. Throws InputError for another name.
 QuantitySpec quantity_spec(const std::string& name, const Material& m, double r0);
 
@@ -142,7 +142,7 @@ std::optional<MeasuredCurve> probe_curve(const SampleSet& samples, const Quantit
 /// tensile_strength, else its tensile_strength_isotropic, and its compressive_strength; 1-sigma from both (relative
 /// errors in quadrature, halved); a lower bound where T is one; nullopt when either is absent.
 std::optional<Quantity> von_mises_quantity(const Table& t);
-/// c = sqrt((K + 4G/3) / rho) on the grid from the table's bulk_modulus and shear_modulus (the longitudinal speed of
+/// c = sqrt((K + 4G/3) / rho) on the grid from the table's bulk_modulus_relaxed (else bulk_modulus) and shear_modulus (the longitudinal speed of
 /// the moduli), capped at the chain bound; nullopt when either is absent.
 std::optional<Quantity> sound_speed_moduli_quantity(const Table& t, const Material& m, double r0);
 /// The analytic infinite-chain speeds with the PD08 rolling spring 6 pi gamma and the JKR k_n (PD08 eqs. 4.33,

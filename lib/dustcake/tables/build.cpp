@@ -46,7 +46,8 @@ constexpr double bin_width = 0.01;
 // Part of every run key with the dustcake version: bump it when the set-up or the content of a run changes, so
 // that old run files are recomputed. (The git sha is recorded in each file but not keyed, so that a rebuild
 // after an unrelated commit still resumes.)
-constexpr int campaign_revision = 6;  // 5: pulse speed with control; 6: tension and shear forked from the live state
+constexpr int campaign_revision = 7;  // 5: pulse speed with control; 6: tension and shear forked from the live state;
+                                      // 7: moduli forked from the live state, the shear's own rate check and control
 constexpr double probe_max_strain = 0.02;  // expansion probes stop at this linear strain (cost: ~5 % of a run each)
 // Window of the unloading modulus: the elastic (affine normal) response of a cake lasts ~1e-4 of linear strain,
 // then rolling relaxes the network and -dP/dlnV turns negative; the probes' default 2e-3 measures that relaxation.
@@ -161,7 +162,12 @@ std::string run_to_text(const RunRecord& r, const std::string& key) {
        << " " << fmt(q.sound_far_mean) << " " << fmt(q.tensile_uniaxial) << " " << fmt(q.tensile_uniaxial_strain) << " "
        << q.tensile_peak_passed << " " << fmt(q.shear_peak) << " " << fmt(q.shear_peak_strain) << " " << q.shear_peak_passed
        << " " << fmt(q.tensile_half) << " " << q.tensile_half_passed << " " << fmt(q.control_change) << " "
-       << fmt(q.control_peak) << " " << fmt(q.control_signal) << " " << fmt(q.strength_rate) << "\n";
+       << fmt(q.control_peak) << " " << fmt(q.control_signal) << " " << fmt(q.strength_rate) << " " << fmt(q.shear_half)
+       << " " << q.shear_half_passed << " " << fmt(q.shear_control_change) << " " << fmt(q.shear_control_signal) << " "
+       << fmt(q.K_live) << " " << fmt(q.K_live_sigma) << " " << fmt(q.K_live_unloading) << " " << fmt(q.K_live_change)
+       << " " << fmt(q.K_live_drift) << " " << fmt(q.K_live_response) << " " << fmt(q.G_live) << " " << fmt(q.G_live_sigma)
+       << " " << fmt(q.G_live_change) << " " << fmt(q.G_live_drift) << " " << fmt(q.G_live_response) << " "
+       << q.moduli_flags << " " << fmt(q.K_live_unloading_sigma) << " " << fmt(q.K_live_unloading_change) << "\n";
   os << "# end\n";
   return os.str();
 }
@@ -219,6 +225,31 @@ bool run_from_text(const std::string& text, const std::string& key, RunRecord& r
         q.control_peak = std::stod(f[20]);
         q.control_signal = std::stod(f[21]);
         q.strength_rate = std::stod(f[22]);
+        // Revision 7's fields (a line of an earlier revision ends here; its key differs, so it is not reused).
+        std::string g[18];
+        int ng = 0;
+        while (ng < 18 && (ps >> g[ng])) ++ng;
+        if (ng != 0 && ng != 18) return false;
+        if (ng == 18) {
+          q.shear_half = std::stod(g[0]);
+          q.shear_half_passed = std::stoi(g[1]);
+          q.shear_control_change = std::stod(g[2]);
+          q.shear_control_signal = std::stod(g[3]);
+          q.K_live = std::stod(g[4]);
+          q.K_live_sigma = std::stod(g[5]);
+          q.K_live_unloading = std::stod(g[6]);
+          q.K_live_change = std::stod(g[7]);
+          q.K_live_drift = std::stod(g[8]);
+          q.K_live_response = std::stod(g[9]);
+          q.G_live = std::stod(g[10]);
+          q.G_live_sigma = std::stod(g[11]);
+          q.G_live_change = std::stod(g[12]);
+          q.G_live_drift = std::stod(g[13]);
+          q.G_live_response = std::stod(g[14]);
+          q.moduli_flags = std::stoi(g[15]);
+          q.K_live_unloading_sigma = std::stod(g[16]);
+          q.K_live_unloading_change = std::stod(g[17]);
+        }
         out.probes.push_back(q);
         continue;
       }
@@ -405,6 +436,12 @@ RunRecord compute_run(const BuildConfig& c, const Plan& p, std::uint64_t seed, e
   s.strength.stress_fraction = strength_stress_fraction;
   s.strength.min_strain = strength_min_strain;
   s.strength.smoothing_strain = strength_smoothing_strain;
+  // The moduli of the live state at every probe.
+  s.moduli.phi = s.probe_phi;
+  s.moduli.amplitude = moduli_amplitude;
+  s.moduli.strain_rate = moduli_rate_factor * p.strain_rate;
+  s.moduli.solid_bulk = solid_bulk_modulus(p.material);
+  s.moduli.solid_shear = solid_shear_modulus(p.material);
   // Progress: the edge shrinks linearly in time; it ends (at the latest) where phi = max_filling_factor.
   const double L_end = L0 * std::cbrt(vol / box.volume() / c.max_filling_factor);
   auto observer = [&](const experiments::IsotropicSample& x) {
@@ -462,6 +499,12 @@ RunRecord compute_run(const BuildConfig& c, const Plan& p, std::uint64_t seed, e
       q.control_change = st.control.change;
       q.control_peak = st.control.peak;
       q.control_signal = st.control.signal;
+      if (!st.shear_half.record.samples.empty()) {
+        q.shear_half = st.shear_half.peak_stress;
+        q.shear_half_passed = passed(st.shear_half);
+      }
+      q.shear_control_change = st.shear_control.change;
+      q.shear_control_signal = st.shear_control.signal;
       auto curve = [&](const std::string& test, const experiments::StrengthResult* x, const experiments::DeformRecord& rec) {
         StrengthCurve c;
         c.phi = q.phi;
@@ -483,7 +526,25 @@ RunRecord compute_run(const BuildConfig& c, const Plan& p, std::uint64_t seed, e
       curve("tension", &st.tension, st.tension.record);
       if (!st.shear.record.samples.empty()) curve("shear", &st.shear, st.shear.record);
       if (!st.tension_half.record.samples.empty()) curve("tension-half", &st.tension_half, st.tension_half.record);
+      if (!st.shear_half.record.samples.empty()) curve("shear-half", &st.shear_half, st.shear_half.record);
       if (!st.control.record.samples.empty()) curve("control", nullptr, st.control.record);
+    }
+    if (pr.moduli.run) {
+      const auto& mo = pr.moduli;
+      q.K_live = mo.bulk.modulus;
+      q.K_live_sigma = mo.bulk.sigma;
+      q.K_live_unloading = mo.bulk.plus;
+      q.K_live_unloading_sigma = mo.bulk.plus_sigma;
+      q.K_live_unloading_change = mo.unloading_change;
+      q.K_live_change = mo.bulk_change;
+      q.K_live_drift = mo.bulk.drift;
+      q.K_live_response = mo.bulk.response;
+      q.G_live = mo.shear.modulus;
+      q.G_live_sigma = mo.shear.sigma;
+      q.G_live_change = mo.shear_change;
+      q.G_live_drift = mo.shear.drift;
+      q.G_live_response = mo.shear.response;
+      q.moduli_flags = (mo.bulk.above_solid ? 1 : 0) | (mo.shear.above_solid ? 2 : 0);
     }
     r.probes.push_back(q);
   }
@@ -500,6 +561,22 @@ bool strength_checks_pass(const ProbeRecord& q) {
   return rate_ok && control_ok;
 }
 
+/// The same for the shear (revision >= 7: its own half-rate run and control; before, no checks).
+bool shear_checks_pass(const ProbeRecord& q) {
+  const bool rate_ok = q.shear_half_passed < 0 || !(q.shear_peak > 0) ||
+                       std::abs(q.shear_half / q.shear_peak - 1.0) <= strength_rate_tolerance;
+  const bool control_ok = !(q.shear_control_signal > 0) ||
+                          std::abs(q.shear_control_change) <= strength_control_tolerance * q.shear_control_signal;
+  return rate_ok && control_ok;
+}
+
+/// Whether a live modulus passes its checks: measured and significant (> 2 sigma), the halved set within
+/// moduli_tolerance, not above the solid's (flag bit `bit` of moduli_flags).
+bool modulus_checks_pass(const ProbeRecord& q, double value, double sigma, double change, int bit) {
+  return q.moduli_flags >= 0 && value > 2.0 * sigma && change >= 0 && change <= moduli_tolerance &&
+         (q.moduli_flags & bit) == 0;
+}
+
 /// The probe sample sets of the runs: tensile_strength_isotropic (max -P of the isotropic expansion; a lower bound
 /// unless the expansion ran past the strain where Tatsuuma et al. 2019 find the peak, phi halved: linear strain
 /// 2^(1/3) - 1, and the maximum lies before its end), bulk_modulus (unloading K > 2 sigma_K), sound_speed (the
@@ -507,6 +584,7 @@ bool strength_checks_pass(const ProbeRecord& q) {
 std::vector<SampleSet> probe_samples(const std::vector<RunRecord>& runs) {
   SampleSet sT{"tensile_strength_isotropic", {}, {}, {}, {}}, sK{"bulk_modulus", {}, {}, {}, {}}, sC{"sound_speed", {}, {}, {}, {}};
   SampleSet sU{"tensile_strength", {}, {}, {}, {}}, sY{"shear_strength", {}, {}, {}, {}};
+  SampleSet sKr{relaxed_bulk_modulus_name, {}, {}, {}, {}}, sG{"shear_modulus", {}, {}, {}, {}};
   const double peak_strain = std::cbrt(2.0) - 1.0;
   for (const auto& r : runs)
     for (const auto& q : r.probes) {
@@ -535,14 +613,26 @@ std::vector<SampleSet> probe_samples(const std::vector<RunRecord>& runs) {
         sU.seed.push_back(r.seed);
         sU.bound.push_back(static_cast<std::uint8_t>(q.tensile_peak_passed ? BoundFlag::value : BoundFlag::lower));
       }
-      if (q.shear_peak_passed >= 0 && q.shear_peak > 0) {
+      if (q.shear_peak_passed >= 0 && q.shear_peak > 0 && shear_checks_pass(q)) {
         sY.phi.push_back(q.phi);
         sY.value.push_back(q.shear_peak);
         sY.seed.push_back(r.seed);
         sY.bound.push_back(static_cast<std::uint8_t>(q.shear_peak_passed ? BoundFlag::value : BoundFlag::lower));
       }
+      // The live moduli: left out when not significant, not converged under halving, or above the solid's
+      // (moduli_checks warns).
+      if (modulus_checks_pass(q, q.K_live, q.K_live_sigma, q.K_live_change, 1)) {
+        sKr.phi.push_back(q.phi);
+        sKr.value.push_back(q.K_live);
+        sKr.seed.push_back(r.seed);
+      }
+      if (modulus_checks_pass(q, q.G_live, q.G_live_sigma, q.G_live_change, 2)) {
+        sG.phi.push_back(q.phi);
+        sG.value.push_back(q.G_live);
+        sG.seed.push_back(r.seed);
+      }
     }
-  return {sU, sT, sY, sK, sC};
+  return {sU, sT, sY, sK, sKr, sG, sC};
 }
 
 /// The checks of the strength forks, one warning per failed check: the half-rate tension moves the peak by more
@@ -564,8 +654,58 @@ std::vector<std::string> strength_checks(const std::vector<RunRecord>& runs) {
         w.push_back("tensile_strength " + at + ": the zero-strain control changes -sigma_zz by " +
                     format_number(q.control_change) + " Pa, " + percent(std::abs(q.control_change) / q.control_signal) +
                     " % of the tension's rise " + format_number(q.control_signal) + " Pa: left out of the table");
+      if (q.shear_half_passed >= 0 && q.shear_peak > 0) {
+        const double change = std::abs(q.shear_half / q.shear_peak - 1.0);
+        if (change > strength_rate_tolerance)
+          w.push_back("shear_strength " + at + ": halving the strain rate moves the peak by " + percent(change) + " % (> " +
+                      percent(strength_rate_tolerance) + " %): left out of the table");
+      }
+      if (q.shear_control_signal > 0 && std::abs(q.shear_control_change) > strength_control_tolerance * q.shear_control_signal)
+        w.push_back("shear_strength " + at + ": the zero-strain control changes (sigma_xx - sigma_zz)/2 by " +
+                    format_number(q.shear_control_change) + " Pa, " +
+                    percent(std::abs(q.shear_control_change) / q.shear_control_signal) + " % of the shear's rise " +
+                    format_number(q.shear_control_signal) + " Pa: left out of the table");
     }
   return w;
+}
+
+/// The checks of the live moduli, one warning per failed check: the halved set (amplitude and rate both halved)
+/// moves the modulus by more than moduli_tolerance, the modulus lies above the solid's, or it is not significant.
+std::vector<std::string> moduli_checks(const std::vector<RunRecord>& runs) {
+  std::vector<std::string> w;
+  for (const auto& r : runs)
+    for (const auto& q : r.probes) {
+      if (q.moduli_flags < 0) continue;
+      const std::string at = "seed " + std::to_string(r.seed) + " phi " + format_number(q.phi);
+      auto check = [&](const std::string& name, double v, double sigma, double change, int bit, const std::string& solid) {
+        if (!(v > 2.0 * sigma))
+          w.push_back(name + " " + at + ": " + format_number(v) + " +- " + format_number(sigma) +
+                      " Pa is not significant (< 2 sigma): left out of the table");
+        else if (!(change >= 0 && change <= moduli_tolerance))
+          w.push_back(name + " " + at + ": halving amplitude and rate moves it by " + percent(change) + " % (> " +
+                      percent(moduli_tolerance) + " %): left out of the table");
+        if (q.moduli_flags & bit)
+          w.push_back(name + " " + at + ": " + format_number(v) + " Pa lies above the solid's " + solid +
+                      ": not a porous modulus, left out of the table");
+      };
+      check(relaxed_bulk_modulus_name, q.K_live, q.K_live_sigma, q.K_live_change, 1, "bulk modulus");
+      check("shear_modulus", q.G_live, q.G_live_sigma, q.G_live_change, 2, "shear modulus");
+    }
+  return w;
+}
+
+/// How the live moduli are measured (the table's method text).
+std::string moduli_method(bool shear) {
+  const std::string what = shear ? "shear modulus G = d((sigma_xx - sigma_zz)/2)/de / 2 from +/- pure shear (z stretched, x "
+                                   "shrunk, and the reverse)"
+                                 : "bulk modulus K = -dP/dlnV from +/- isotropic expansion and compression";
+  return "relaxed " + what + " of the live compression state (experiments::live_moduli: the running state -- velocities, "
+         "spins, contact history, box -- forked), amplitude " + format_number(moduli_amplitude) + " of linear strain at " +
+         format_number(moduli_rate_factor) + " x the compression's strain rate (a probe of " +
+         format_number(moduli_amplitude / moduli_rate_factor) + " / rate), least squares over both signs with the held "
+         "zero-strain control subtracted sample by sample (the drift of the relaxing live stress); left out where halving "
+         "amplitude and rate (the same duration) moves it > " + percent(moduli_tolerance) + " %, where it is below 2 sigma or "
+         "above the solid's";
 }
 
 std::string probe_phi_text() {
@@ -592,6 +732,7 @@ Table assemble_table(const BuildConfig& c, const Plan& p, BuildResult& br) {
               std::to_string(p.grains) + " grains, initial structure " + p.initial));
   const auto probes = probe_samples(br.runs);
   for (auto& w : strength_checks(br.runs)) br.warnings.push_back(std::move(w));
+  for (auto& w : moduli_checks(br.runs)) br.warnings.push_back(std::move(w));
   const std::string probe_text = probe_phi_text();
   for (const auto& ss : probes) {
     QuantitySpec spec = quantity_spec(ss.quantity, p.material, p.r0);
@@ -619,7 +760,11 @@ Table assemble_table(const BuildConfig& c, const Plan& p, BuildResult& br) {
                     format_number(strength_rate_factor) + " x the compression's strain rate) until (sigma_xx - sigma_zz)/2 "
                     "fell below " + format_number(strength_stress_fraction) + " of its peak or the strain reached " +
                     format_number(strength_max_strain) + "; its peak, a lower bound where the run stopped before the stress "
-                    "fell, at the probe phis 0.2, 0.3, 0.4";
+                    "fell, at the probe phis 0.2, 0.3, 0.4; checked by the held control read as (sigma_xx - sigma_zz)/2 and a "
+                    "half-rate shear (warnings beyond " + percent(strength_control_tolerance) + " % / " +
+                    percent(strength_rate_tolerance) + " %)";
+    else if (ss.quantity == relaxed_bulk_modulus_name || ss.quantity == "shear_modulus")
+      spec.method = moduli_method(ss.quantity == "shear_modulus") + ", " + probe_text;
     else
       spec.method = "pulse speed with a paired zero-push control (experiments::measure_pulse: the probe start state opened "
                     "along z, a total force of " + format_number(campaign_sound_force(p.material, p.r0)) +
@@ -664,6 +809,7 @@ Table assemble_table(const BuildConfig& c, const Plan& p, BuildResult& br) {
   {
     const std::vector<std::string> order{"compressive_strength",   "tensile_strength",    "tensile_strength_isotropic",
                                          "shear_strength",         "shear_strength_von_mises", "bulk_modulus",
+                                         "bulk_modulus_relaxed",
                                          "shear_modulus",          "sound_speed",         "sound_speed_moduli",
                                          "sound_speed_rolling",    "sound_speed_normal",  "coordination_number"};
     auto rank = [&](const Quantity& q) {
@@ -715,7 +861,15 @@ Table assemble_table(const BuildConfig& c, const Plan& p, BuildResult& br) {
          << fmt(q.shear_peak_strain) << " peak_passed=" << q.shear_peak_passed
          << " strength_rate_per_s=" << fmt(q.strength_rate) << " tensile_half_rate_Pa=" << fmt(q.tensile_half)
          << " peak_passed=" << q.tensile_half_passed << " control_change_Pa=" << fmt(q.control_change)
-         << " control_peak_Pa=" << fmt(q.control_peak) << " tension_rise_Pa=" << fmt(q.control_signal) << "\n";
+         << " control_peak_Pa=" << fmt(q.control_peak) << " tension_rise_Pa=" << fmt(q.control_signal)
+         << " shear_half_rate_Pa=" << fmt(q.shear_half) << " peak_passed=" << q.shear_half_passed
+         << " shear_control_change_Pa=" << fmt(q.shear_control_change) << " shear_rise_Pa=" << fmt(q.shear_control_signal)
+         << " moduli_flags=" << q.moduli_flags << " bulk_modulus_live_Pa=" << fmt(q.K_live) << " +- " << fmt(q.K_live_sigma)
+         << " bulk_halved_change=" << fmt(q.K_live_change) << " bulk_modulus_unloading_Pa=" << fmt(q.K_live_unloading)
+         << " +- " << fmt(q.K_live_unloading_sigma) << " unloading_halved_change=" << fmt(q.K_live_unloading_change)
+         << " bulk_drift_Pa=" << fmt(q.K_live_drift) << " bulk_response_Pa=" << fmt(q.K_live_response)
+         << " shear_modulus_Pa=" << fmt(q.G_live) << " +- " << fmt(q.G_live_sigma) << " shear_halved_change=" << fmt(q.G_live_change)
+         << " shear_drift_Pa=" << fmt(q.G_live_drift) << " shear_response_Pa=" << fmt(q.G_live_response) << "\n";
   for (const auto& w : br.warnings) in << "warning: " << w << "\n";
   t.provenance.input = in.str();
   t.validate();

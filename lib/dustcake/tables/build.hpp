@@ -67,6 +67,17 @@ inline constexpr double strength_smoothing_strain = 2e-3, strength_min_strain = 
 /// The checks of a strength value (assembly warnings): the half-rate tension within this of the full-rate peak,
 /// the zero-strain control's stress change within this fraction of the tension's rise [1].
 inline constexpr double strength_rate_tolerance = 0.1, strength_control_tolerance = 0.1;
+/// The moduli probes (experiments::live_moduli, at every probe phi): +/- isotropic and pure shear of this linear
+/// strain at this factor x the campaign's strain rate (a probe of 5e-4 / (0.05 x 3.5e3 /s) = 2.9 us for silica at
+/// 0.6 um, long past the fall of the unrelaxed response, which is ~17x stiffer at 20 ns; docs/validation.md "Moduli
+/// of the live state"), with the held control and the halved set
+/// (amplitude and rate both halved: the same duration); a modulus whose halved set moves it more than
+/// moduli_tolerance, or above the solid's, is left out of the table with a warning. At 1e-3 the response is no longer
+/// linear (silica phi 0.3: halving moves K by 43 %), below 2e-4 the live stress' fluctuation is as large as it.
+inline constexpr double moduli_amplitude = 5e-4, moduli_rate_factor = 0.05, moduli_tolerance = 0.1;
+/// The table's name of the live probe's bulk modulus (bulk_modulus keeps its meaning: the unloading modulus of the
+/// expansion probe's first 1e-4 of strain at the compression rate, the unrelaxed modulus).
+inline constexpr const char* relaxed_bulk_modulus_name = "bulk_modulus_relaxed";
 /// Total push force of the sound-speed measurement: PD08's weak force 5e-8 N (at silica 0.6 um) scaled with the
 /// pull-off force Fc of the material and radius (contact::pair_properties) [N].
 double campaign_sound_force(const Material& m, double r0);
@@ -116,6 +127,19 @@ struct ProbeRecord {
   /// took to its peak, its largest -sigma_zz, and the tension's rise from its first sample to its peak [Pa].
   double control_change = 0, control_peak = 0, control_signal = 0;
   double strength_rate = 0;  ///< strain rate of the tension and shear [1/s]
+  /// (revision >= 7) The shear's own checks, as the tension's: the shear at half the rate (peak [Pa], passed) and
+  /// the held control read with the shear's weights (change over the shear's window, the shear's rise) [Pa].
+  double shear_half = 0;
+  int shear_half_passed = -1;
+  double shear_control_change = 0, shear_control_signal = 0;
+  /// (revision >= 7) The moduli of the live state (experiments::live_moduli with the campaign's probe): K from the
+  /// +/- isotropic pair and its unloading (+) side alone, G from the +/- pure shear, each with the held control
+  /// subtracted [Pa]; their regression 1-sigma, the halved set's relative change (-1 not run), the control's drift
+  /// and the response at the end [Pa]. moduli_flags: -1 not run, else bit 0 K above the solid's, bit 1 G above it.
+  double K_live = 0, K_live_sigma = 0, K_live_unloading = 0, K_live_change = -1, K_live_drift = 0, K_live_response = 0;
+  double K_live_unloading_sigma = 0, K_live_unloading_change = -1;
+  double G_live = 0, G_live_sigma = 0, G_live_change = -1, G_live_drift = 0, G_live_response = 0;
+  int moduli_flags = -1;
 };
 
 /// A stress-strain curve of a strength fork (the work dir's <run>.strength.csv, for plots): test "tension",

@@ -109,7 +109,7 @@ std::string miluphcuda_sirono_cfg(const SironoParameters& p, const MiluphcudaOpt
   if (kf)
     if (const auto q = stored_quality(*kf)) c << "# K fit quality: " << q->summary() << ".\n";
   if (kf)
-    c << "# K fit: " << kf->n_points << " points, phi in [" << format_number(kf->phi_min) << ", "
+    c << "# K fit (" << kf->name << "): " << kf->n_points << " points, phi in [" << format_number(kf->phi_min) << ", "
       << format_number(kf->phi_max) << "], rms of ln(K/fit) = " << format_number(kf->rms_dlog) << ".\n";
   if (!(o.sml > 0)) c << "# sml (smoothing length [m]) is a property of the run, not of the table: add it below.\n";
   const auto f = libconfig_float;
@@ -210,13 +210,19 @@ std::optional<FitQuality> assess_power_law_from_samples(const Table& t, const Fi
 std::string miluphcuda_from_table(const Table& t, const MiluphcudaTableOptions& o) {
   const FitRecord* sf = nullptr;
   const FitRecord* kf = nullptr;
+  std::string k_fit = o.k_fit;
+  if (k_fit.empty()) {
+    k_fit = "bulk_modulus_power_law";
+    for (const auto& f : t.fits)
+      if (f.name == "bulk_modulus_relaxed_power_law") k_fit = f.name;
+  }
   for (const auto& f : t.fits) {
     if (f.name == o.strength_fit) sf = &f;
-    if (f.name == o.k_fit) kf = &f;
+    if (f.name == k_fit) kf = &f;
   }
   if (!sf) throw InputError("fit", o.strength_fit, "a Sirono fit of the table (/fits/" + o.strength_fit + ")");
   if (!kf)
-    throw InputError("--k-fit", o.k_fit,
+    throw InputError("--k-fit", k_fit,
                      "a power-law bulk-modulus fit of the table (this table has none: the fit needs >= 3 bulk-modulus "
                      "nodes with K > 2 sigma_K, see the bulk_modulus method; a higher --quality gives more probes)");
   MiluphcudaOptions mo = o.cfg;

@@ -55,7 +55,10 @@ inline constexpr double plateau_drop_tolerance = 1e-6;
 /// What `dustcake table miluphcuda` and `table build --miluphcuda` write from a table.
 struct MiluphcudaTableOptions {
   std::string strength_fit = "sirono_geretshauser";    ///< the Sirono fit to write
-  std::string k_fit = "bulk_modulus_power_law";        ///< the power-law bulk-modulus fit
+  /// The power-law bulk-modulus fit; "" = bulk_modulus_relaxed_power_law where the table has it (the relaxed
+  /// modulus of the live moduli probe: what an SPH step sees, docs/tables.md "Which modulus"), else
+  /// bulk_modulus_power_law (the unloading modulus of the expansion probe).
+  std::string k_fit;
   /// Write even from a degenerate fit or a set whose Sigma drops at phi = 0.125 (WARNING lines in the comment).
   bool force = false;
   MiluphcudaOptions cfg;                                ///< name, sml, source, allow_nan_region

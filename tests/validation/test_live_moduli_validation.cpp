@@ -1,0 +1,102 @@
+// Long validation run of the moduli forks of the live compression state (docs/validation.md "Moduli of the live
+// state"): the campaign's 100-grain periodic PD08 silica RBD cake compressed at the campaign rate and forked at
+// phi 0.3 into +/- isotropic and pure-shear probes with their held control (experiments::live_moduli), at the
+// table's probe (tables::moduli_amplitude at tables::moduli_rate_factor x the campaign's strain rate) and at shorter
+// and longer durations and a larger amplitude, beside the expansion probe's unloading modulus. Minutes of CPU.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "dustcake/core/material.hpp"
+#include "dustcake/experiments/isotropic.hpp"
+#include "dustcake/nbody/system.hpp"
+#include "dustcake/tables/assemble.hpp"
+#include "dustcake/tables/build.hpp"
+#include "dustcake/tables/initial.hpp"
+#include "support/approx.hpp"
+
+using namespace dustcake;
+using namespace dustcake::experiments;
+
+TEST_CASE("live moduli: silica at phi 0.3, the table's probe converges, is below the solid's, and the drift is "
+          "subtracted; the duration scan") {
+  const Material m = find_material("silica-pd08");
+  const double r0 = m.default_radius;
+  const double rate = tables::campaign_strain_rate(m, r0);
+  const auto cake = tables::campaign_aggregate("rbd", "silica-pd08", r0, 100, 1);
+  IsotropicSetup s;
+  s.model = nbody::preset_for("default", m);
+  s.edge_speed = rate * isotropic_initial_box(cake).length().mean();
+  s.probe_phi = {0.3};
+  s.probe.max_strain = 0.02;
+  s.probe.modulus_strain = 1e-4;
+  s.max_filling_factor = 0.305;
+  aggregate::Aggregate grains;
+  grains.position = cake.position;
+  grains.radius = cake.radius;
+  grains.material = cake.material;
+  grains.materials = cake.materials;
+  nbody::EngineOptions opt;
+  opt.model = s.model;
+  opt.dt_fraction = s.dt_fraction;
+  double vol = 0;
+  for (double r : cake.radius) vol += 4.0 / 3.0 * M_PI * r * r * r;
+  IsotropicRun run(cake, s);
+  struct Row {
+    double amplitude, rate_factor;
+    LiveModulusResult r;
+  };
+  std::vector<Row> rows;
+  double K_unloading = 0;
+  run.on_probe = [&](const ProbeResult& pr) {
+    K_unloading = pr.bulk_modulus;
+    auto fork = [&] {
+      auto sys = std::make_unique<nbody::System>(grains, opt);
+      sys->restore_state(run.system().save_state());
+      return sys;
+    };
+    const double now = s.edge_speed / run.system().periodic_box().length().mean();
+    const std::vector<std::pair<double, double>> scan{{tables::moduli_amplitude, tables::moduli_rate_factor},
+                                                      {1e-4, 1.0}, {1e-4, 0.1}, {1e-3, 0.1}, {2e-4, 0.005}};
+    for (const auto& [a, f] : scan) {
+      LiveModulusSetup ms;
+      ms.amplitude = a;
+      ms.strain_rate = f * rate;  // the table's rule: a factor x the campaign's strain rate
+      ms.solid_bulk = tables::solid_bulk_modulus(m);
+      ms.solid_shear = tables::solid_shear_modulus(m);
+      rows.push_back({a, f, live_moduli(fork, vol, ms, now, s.model, s.dt_fraction, pr.filling_factor, pr.pressure, pr.coordination)});
+      const auto& r = rows.back().r;
+      std::printf("live moduli phi %.4f P %.4g Pa: amplitude %.3g rate %.3g x (%.4g /s; now %.4g /s) duration %.4g s: K %.4g +- %.2g Pa "
+                  "(+ %.4g, - %.4g; halved %.4g, change %.3f, unloading change %.3f; drift %.4g Pa, response %.4g Pa, asymmetry %.4g Pa), G %.4g "
+                  "+- %.2g Pa (+ %.4g, - %.4g; halved %.4g, change %.3f; drift %.4g Pa, response %.4g Pa); K+4G/3 %.4g Pa; "
+                  "unloading probe K %.4g Pa\n",
+                  pr.filling_factor, pr.pressure, a, f, rate, now, r.duration, r.bulk.modulus, r.bulk.sigma, r.bulk.plus,
+                  r.bulk.minus, r.bulk_half.modulus, r.bulk_change, r.unloading_change, r.bulk.drift, r.bulk.response, r.bulk.asymmetry,
+                  r.shear.modulus, r.shear.sigma, r.shear.plus, r.shear.minus, r.shear_half.modulus, r.shear_change,
+                  r.shear.drift, r.shear.response, r.bulk.modulus + 4.0 * r.shear.modulus / 3.0, pr.bulk_modulus);
+      std::fflush(stdout);
+    }
+  };
+  while (!run.done()) run.advance(1000);
+  REQUIRE(rows.size() == 5);
+  const auto& t = rows.front().r;  // the table's probe
+  CHECK(t.bulk.modulus > 0);
+  CHECK(t.shear.modulus > 0);
+  CHECK_FALSE(t.bulk.above_solid);
+  CHECK_FALSE(t.shear.above_solid);
+  CHECK(LiveModulusResult::converged(t.bulk_change));
+  CHECK(LiveModulusResult::converged(t.shear_change));
+  // The drift of the live state (the held control) is subtracted; on the table's probe it is well below the response.
+  CHECK(t.bulk.drift_ratio() < 0.5);
+  CHECK(t.shear.drift_ratio() < 0.5);
+  // The unrelaxed response (20 ns) is an order of magnitude stiffer than the relaxed one, as is the expansion
+  // probe's unloading K (the table's bulk_modulus).
+  const auto& fast = rows[1].r;
+  CHECK(fast.duration < 0.02 * t.duration);
+  CHECK(fast.bulk.modulus > 5.0 * t.bulk.modulus);
+  CHECK(fast.shear.modulus > 5.0 * t.shear.modulus);
+  CHECK(K_unloading > 5.0 * t.bulk.modulus);
+  // At 1e-3 the response is not linear any more: halving moves K by more than the tolerance.
+  CHECK_FALSE(LiveModulusResult::converged(rows[3].r.bulk_change));
+}
