@@ -453,3 +453,132 @@ TEST_CASE("table build: uniaxial tension and pure shear past the peak (probe rec
   CHECK(t.at("shear_strength_von_mises").method.find("from the tensile_strength ") != std::string::npos);
   CHECK(t.find("tensile_strength_isotropic") != nullptr);
 }
+
+TEST_CASE("table build: live moduli (probe records) give bulk_modulus_relaxed, shear_modulus and sound_speed_moduli; a "
+          "point failing the halving check or above the solid's is left out with a warning; the shear's own checks; "
+          "the revision-7 fields round-trip") {
+  const sirono::StrengthParams sp{1000.0, 0.05, 0.6, 0.8, 1.0};
+  const Material si = find_material("silica-pd08");
+  std::vector<RunRecord> runs;
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (std::uint64_t s = 1; s <= 3; ++s) {
+    RunRecord r = synthetic_run(s, sp, 0.05);
+    for (auto& q : r.probes) {
+      // K_rel = 5e5 Pa (phi/0.3)^4, G = 3.5e5 Pa (phi/0.3)^4 with 3 % scatter, halved within 2 %.
+      q.K_live = 5e5 * std::pow(q.phi / 0.3, 4.0) * std::exp(0.03 * n(rng));
+      q.K_live_sigma = 0.02 * q.K_live;
+      q.K_live_unloading = 1.1 * q.K_live;
+      q.K_live_unloading_sigma = 0.03 * q.K_live;
+      q.K_live_change = 0.02;
+      q.K_live_unloading_change = 0.03;
+      q.K_live_drift = -80;
+      q.K_live_response = 900;
+      q.G_live = 3.5e5 * std::pow(q.phi / 0.3, 4.0) * std::exp(0.03 * n(rng));
+      q.G_live_sigma = 0.02 * q.G_live;
+      q.G_live_change = 0.01;
+      q.G_live_drift = -120;
+      q.G_live_response = 400;
+      q.moduli_flags = 0;
+      // Seed 3 at phi 0.25: halving moves K by 40 % (left out); at phi 0.35: G above the solid's (flag bit 1).
+      if (s == 3 && std::abs(q.phi - 0.25) < 0.01) q.K_live_change = 0.4;
+      if (s == 3 && std::abs(q.phi - 0.35) < 0.01) {
+        q.G_live = 2.0 * solid_shear_modulus(si);
+        q.moduli_flags = 2;
+      }
+      // The shear strength with its own checks at the strength probes: seed 2 at phi 0.3 fails its half rate (25 %).
+      if (campaign_strength_probe(q.phi)) {
+        q.tensile_uniaxial = 2e3;
+        q.tensile_peak_passed = 1;
+        q.shear_peak = 1e3 * std::pow(q.phi / 0.3, 2.0);
+        q.shear_peak_passed = 1;
+        q.shear_half = q.shear_peak * (s == 2 && std::abs(q.phi - 0.3) < 0.01 ? 1.25 : 0.98);
+        q.shear_half_passed = 1;
+        q.shear_control_signal = q.shear_peak + 300;
+        q.shear_control_change = 0.01 * q.shear_control_signal;
+      }
+    }
+    runs.push_back(r);
+  }
+  RunRecord back;
+  REQUIRE(run_from_text(run_to_text(runs[2], "k"), "k", back));
+  REQUIRE(back.probes.size() == runs[2].probes.size());
+  for (std::size_t i = 0; i < back.probes.size(); ++i) {
+    const auto &a = back.probes[i], &b = runs[2].probes[i];
+    CHECK(a.K_live == b.K_live);
+    CHECK(a.K_live_sigma == b.K_live_sigma);
+    CHECK(a.K_live_unloading == b.K_live_unloading);
+    CHECK(a.K_live_unloading_sigma == b.K_live_unloading_sigma);
+    CHECK(a.K_live_change == b.K_live_change);
+    CHECK(a.K_live_unloading_change == b.K_live_unloading_change);
+    CHECK(a.K_live_drift == b.K_live_drift);
+    CHECK(a.K_live_response == b.K_live_response);
+    CHECK(a.G_live == b.G_live);
+    CHECK(a.G_live_change == b.G_live_change);
+    CHECK(a.G_live_drift == b.G_live_drift);
+    CHECK(a.G_live_response == b.G_live_response);
+    CHECK(a.moduli_flags == b.moduli_flags);
+    CHECK(a.shear_half == b.shear_half);
+    CHECK(a.shear_half_passed == b.shear_half_passed);
+    CHECK(a.shear_control_change == b.shear_control_change);
+    CHECK(a.shear_control_signal == b.shear_control_signal);
+  }
+  BuildConfig c;
+  c.seeds = 3;
+  c.grains = 100;
+  const BuildResult br = assemble_from_runs(c, runs);
+  const Table& t = br.table;
+  int halved_w = 0, solid_w = 0, shear_rate_w = 0;
+  for (const auto& w : br.warnings) {
+    if (w.find("bulk_modulus_relaxed seed 3 phi 0.25: halving amplitude and rate moves it by 40 %") != std::string::npos) ++halved_w;
+    if (w.find("shear_modulus seed 3 phi 0.35") != std::string::npos && w.find("above the solid's shear modulus") != std::string::npos)
+      ++solid_w;
+    if (w.find("shear_strength seed 2 phi 0.3: halving the strain rate moves the peak by 25 %") != std::string::npos) ++shear_rate_w;
+  }
+  CHECK(halved_w == 1);
+  CHECK(solid_w == 1);
+  CHECK(shear_rate_w == 1);
+  auto samples_at = [&](const std::string& q, double phi) {
+    std::size_t k = 0;
+    for (const auto& ss : t.provenance.samples)
+      if (ss.quantity == q)
+        for (double p : ss.phi) k += std::abs(p - phi) < 0.01 ? 1 : 0;
+    return k;
+  };
+  CHECK(samples_at("bulk_modulus_relaxed", 0.25) == 2);
+  CHECK(samples_at("bulk_modulus_relaxed", 0.3) == 3);
+  CHECK(samples_at("shear_modulus", 0.35) == 2);
+  CHECK(samples_at("shear_strength", 0.3) == 2);
+  const Quantity& K = t.at("bulk_modulus_relaxed");
+  const Quantity& G = t.at("shear_modulus");
+  CHECK(K.symbol == "K_rel");
+  CHECK(K.method.find("held zero-strain control subtracted") != std::string::npos);
+  for (double phi : {0.2, 0.3, 0.4}) {
+    CHECK_REL(evaluate(t, K, phi).value, 5e5 * std::pow(phi / 0.3, 4.0), 0.06);
+    CHECK_REL(evaluate(t, G, phi).value, 3.5e5 * std::pow(phi / 0.3, 4.0), 0.06);
+  }
+  // bulk_modulus keeps its meaning (the expansion probe's unloading K) beside the relaxed one.
+  CHECK_REL(evaluate(t, t.at("bulk_modulus"), 0.3).value, 1e5, 0.06);
+  // sound_speed_moduli from the relaxed K and G of the same probe.
+  const Quantity& cm = t.at("sound_speed_moduli");
+  CHECK(cm.method.find("bulk_modulus_relaxed") != std::string::npos);
+  const double rho = 0.3 * si.density;
+  CHECK_REL(evaluate(t, cm, 0.3).value, std::sqrt((evaluate(t, K, 0.3).value + 4.0 / 3.0 * evaluate(t, G, 0.3).value) / rho),
+            1e-3);
+  // The recipe keeps every figure.
+  CHECK(t.provenance.input.find("bulk_modulus_unloading_Pa=") != std::string::npos);
+  CHECK(t.provenance.input.find("shear_control_change_Pa=") != std::string::npos);
+  const FitRecord* kr = nullptr;
+  for (const auto& f : t.fits)
+    if (f.name == "bulk_modulus_relaxed_power_law") kr = &f;
+  REQUIRE(kr != nullptr);
+  CHECK_REL(kr->value("n"), 4.0, 0.1);
+  // The snippet takes the relaxed K law by default and the measured G at rho_0; --k-fit picks the unrelaxed one.
+  const std::string cfg = miluphcuda_from_table(t, MiluphcudaTableOptions{});
+  CHECK(cfg.find("# K fit (bulk_modulus_relaxed_power_law)") != std::string::npos);
+  CHECK(cfg.find("porsirono_K_0 = " + libconfig_float(kr->value("a")) + ";") != std::string::npos);
+  CHECK(cfg.find("shear_modulus = " + libconfig_float(evaluate(t, G, kr->value("phi_ref")).value) + ";") != std::string::npos);
+  MiluphcudaTableOptions unrelaxed;
+  unrelaxed.k_fit = "bulk_modulus_power_law";
+  CHECK(miluphcuda_from_table(t, unrelaxed).find("# K fit (bulk_modulus_power_law)") != std::string::npos);
+}
