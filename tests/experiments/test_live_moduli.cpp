@@ -87,13 +87,13 @@ TEST_CASE("live moduli of the sc lattice: K = k_n/(3 d0), G = k_n/(2 d0); the co
   const LiveModulusResult& m = p.moduli;
   REQUIRE(m.run);
   const double d0 = (p.snapshot.box_hi.x() - p.snapshot.box_lo.x()) / 4.0;
-  CHECK_REL(d0, 2 * r0 - j.delta0, 1e-9);
+  CHECK_REL(d0, 2 * r0 - j.delta0, 1e-6);  // caught after a strain of ~2e-8: the bonds at delta0 (to 3e-14 m)
   const double tol = stiffness_tolerance(d0, s.moduli.amplitude);
   const double K0 = j.k_n / (3 * d0), G0 = j.k_n / (2 * d0);
   MESSAGE("live sc lattice: K ", m.bulk.modulus, " Pa (+ ", m.bulk.plus, ", - ", m.bulk.minus, "; k_n/3d0 = ", K0,
           "), G ", m.shear.modulus, " Pa (k_n/2d0 = ", G0, "); halved ", m.bulk_half.modulus, " / ", m.shear_half.modulus,
           "; drift ", m.bulk.drift, " / ", m.shear.drift, " Pa against responses ", m.bulk.response, " / ", m.shear.response,
-          " Pa; tolerance ", tol);
+          " Pa; tolerance ", tol, "; steps ", m.bulk.plus_record.steps, " in ", m.bulk.plus_record.samples.size(), " samples");
   CHECK_REL(m.bulk.modulus, K0, tol);
   CHECK_REL(m.shear.modulus, G0, tol);
   // Unloading (+) and loading (-) alone: the bonds' stiffness on either side of delta0.

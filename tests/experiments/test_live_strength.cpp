@@ -153,7 +153,8 @@ TEST_CASE("live strength on a random aggregate: the control sees the relaxation,
   REQUIRE(st.control.record.samples.size() >= 2);
   CHECK(tensile_response(st.tension.plan, st.control.record.samples.front()) !=
         tensile_response(st.tension.plan, st.control.record.samples.back()));
-  CHECK(st.control.record.steps == st.tension.record.steps);
+  // The control runs as long as the longer of tension and shear (it is the shear's control too).
+  CHECK(st.control.record.steps == std::max(st.tension.record.steps, st.shear.record.steps));
   // Checkpointed after the forks, resumed: the same figures.
   const std::string path = "test_live_strength_ckpt.h5";
   IsotropicRun first(agg, s);

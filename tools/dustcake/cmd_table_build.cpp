@@ -262,7 +262,8 @@ void setup_table_build(CLI::App& table) {
   c->add_option("-o,--output", o->output, "HDF5 table to write")->required();
   c->add_option("--csv", o->csv, "Also write the CSV table here");
   c->add_option("--miluphcuda", o->miluphcuda,
-                 "Also write the miluphcuda Sirono snippet (fits sirono_geretshauser, bulk_modulus_power_law); refused for a "
+                 "Also write the miluphcuda Sirono snippet (fits sirono_geretshauser and bulk_modulus_relaxed_power_law, else "
+                 "bulk_modulus_power_law); refused for a "
                  "degenerate fit or a Sigma that drops at phi = 0.125");
   c->add_flag("--miluphcuda-force", o->miluphcuda_force,
               "Write the --miluphcuda snippet even from a degenerate fit or with a Sigma drop at phi = 0.125 (WARNING lines)");

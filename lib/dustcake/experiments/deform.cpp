@@ -334,6 +334,9 @@ LiveModulusPair finish_live_modulus(DeformMode mode, const DeformPlan& plan, Def
     return x.axis_strain[plan.control_axis];
   };
   // Every sample relative to the control's at the same time (the same steps per sample): the drift subtracted.
+  // The +/- modulus from the antisymmetric part sample by sample, (S+ - S-)/2 against (e+ - e-)/2 (the control
+  // cancels exactly; a response offset odd in the rate, e.g. a one-step lag of the stress behind the box or a
+  // viscous stress, goes into the intercept instead of biasing a pooled fit's slope).
   std::vector<double> xa, ya, xp, yp, xm, ym;
   for (std::size_t k = 0; k < n; ++k) {
     const double S0 = tensile_response(plan, control.samples[k]);
@@ -343,10 +346,8 @@ LiveModulusPair finish_live_modulus(DeformMode mode, const DeformPlan& plan, Def
     yp.push_back(Sp);
     xm.push_back(em);
     ym.push_back(Sm);
-    xa.push_back(ep);
-    ya.push_back(Sp);
-    xa.push_back(em);
-    ya.push_back(Sm);
+    xa.push_back(0.5 * (ep - em));
+    ya.push_back(0.5 * (Sp - Sm));
     if (k + 1 == n) {
       r.response = 0.5 * (Sp - Sm);
       r.asymmetry = 0.5 * (Sp + Sm);

@@ -224,7 +224,8 @@ StrengthControl finish_control(const StrengthResult& tension, DeformRecord contr
 ///                 the same modulus; the control serves both),
 /// each sample's response taken relative to the control's at the same time (the drift subtracted sample by sample):
 ///   K = d(S_bulk - S_control) / d(3 ln(1 + e))  (S = -P: K = -dP/dlnV),  G = d(S_shear - S_control) / de / 2,
-/// least squares over the +/- samples together; one-sided slopes of + alone and - alone beside it (bulk +:
+/// least squares of the antisymmetric part (S+ - S-)/2 against (e+ - e-)/2 sample by sample (the control cancels
+/// there exactly); one-sided slopes of + alone and - alone, the control subtracted, beside it (bulk +:
 /// unloading, the elastic branch; bulk -: continued loading, which restructures). The duration amplitude / rate
 /// decides which modulus is measured: a short probe gives the unrelaxed (contact-network, affine) modulus, a long one
 /// lets the network relax non-affinely (docs/tables.md "Which modulus").
@@ -242,7 +243,7 @@ struct LiveModulusSetup {
 
 /// One modulus from a +/- pair and the control.
 struct LiveModulusPair {
-  double modulus = 0, sigma = 0;  ///< both signs together, the control subtracted [Pa], regression 1-sigma [Pa]
+  double modulus = 0, sigma = 0;  ///< from the antisymmetric part of the +/- pair [Pa], regression 1-sigma [Pa]
   double plus = 0, minus = 0;     ///< the one-sided slopes of + alone and - alone, the control subtracted [Pa]
   double plus_sigma = 0;          ///< the regression 1-sigma of `plus` [Pa]
   double response = 0;            ///< (S(+) - S(-)) / 2 at the last sample [Pa]
