@@ -328,7 +328,10 @@ LiveModulusPair finish_live_modulus(DeformMode mode, const DeformPlan& plan, Def
                                     const DeformRecord& control, double solid) {
   LiveModulusPair r;
   const std::size_t n = std::min({plus.samples.size(), minus.samples.size(), control.samples.size()});
-  if (n < 2) throw DomainError("live modulus: fewer than 2 samples in a +/- pair or its control");
+  r.plan = plan;
+  // A run that stopped after its first sample (the sample lost its last contact: the stop rule's "no contacts
+  // left") measures nothing: modulus and sigma 0, which the table's significance check leaves out.
+  if (n < 2) return r;
   auto strain = [&](const IsotropicSample& x) {
     if (mode == DeformMode::isotropic) return 3.0 * std::log1p(x.strain);
     return x.axis_strain[plan.control_axis];

@@ -243,7 +243,9 @@ struct LiveModulusSetup {
 
 /// One modulus from a +/- pair and the control.
 struct LiveModulusPair {
-  double modulus = 0, sigma = 0;  ///< from the antisymmetric part of the +/- pair [Pa], regression 1-sigma [Pa]
+  /// From the antisymmetric part of the +/- pair [Pa], its regression 1-sigma [Pa]; both 0 when a run of the pair
+  /// or the control stopped after one sample (no contacts left): not measured.
+  double modulus = 0, sigma = 0;
   double plus = 0, minus = 0;     ///< the one-sided slopes of + alone and - alone, the control subtracted [Pa]
   double plus_sigma = 0;          ///< the regression 1-sigma of `plus` [Pa]
   double response = 0;            ///< (S(+) - S(-)) / 2 at the last sample [Pa]
