@@ -86,9 +86,14 @@ for m in "${materials[@]}"; do
   echo "== ${cmd[*]}" >&2
   start=$(date -u +%Y-%m-%dT%H:%M:%SZ)
   load0=$(loadavg); children_cpu cpu0; t0=$(date +%s.%N)
+  marker="$out/.build-start.$$"
+  : > "$marker"
   "${cmd[@]}" --json > "$out/build.json.tmp"
   t1=$(date +%s.%N); children_cpu cpu1; load1=$(loadavg)
   mv "$out/build.json.tmp" "$out/build.json"
+  # Plots of an earlier build that this one did not write (a quantity it no longer has) would pass for its own.
+  find "$out" -maxdepth 1 -name '*.svg' ! -newer "$marker" -delete
+  rm -f "$marker"
   wall=$(awk -v a="$t0" -v b="$t1" 'BEGIN{printf "%.0f", b - a}')
   cpu=$(awk -v a="$cpu0" -v b="$cpu1" 'BEGIN{printf "%.0f", b - a}')
   reused=$(grep -c '"reused": true' "$out/build.json" || true)
