@@ -19,6 +19,7 @@
 #include "dustcake/experiments/isotropic.hpp"
 #include "dustcake/nbody/system.hpp"
 #include "support/approx.hpp"
+#include "support/lattices.hpp"
 
 using namespace dustcake;
 
@@ -26,15 +27,7 @@ namespace {
 constexpr double r0 = 0.6e-6;
 
 // A periodic n^3 sc lattice at the equilibrium distance d0 (edge n d0).
-aggregate::Aggregate sc_lattice(int n, double d0) {
-  auto agg = aggregate::bonded_cubic_block(n, n, n, d0, r0, "silica-pd08");
-  Eigen::Vector3d lo = agg.position[0];
-  for (const auto& x : agg.position) lo = lo.cwiseMin(x);
-  agg.periodic = {true, true, true};
-  agg.box_lo = lo - Eigen::Vector3d::Constant(0.5 * d0);
-  agg.box_hi = agg.box_lo + Eigen::Vector3d::Constant(n * d0);
-  return agg;
-}
+aggregate::Aggregate sc_lattice(int n, double d0) { return test::periodic_bonded_block(n, d0, r0, "silica-pd08"); }
 
 experiments::StrengthSetup setup(experiments::DeformMode mode, double max_strain) {
   experiments::StrengthSetup s;

@@ -17,6 +17,7 @@
 #include "dustcake/experiments/deform.hpp"
 #include "dustcake/experiments/isotropic.hpp"
 #include "support/approx.hpp"
+#include "support/lattices.hpp"
 
 using namespace dustcake;
 using namespace dustcake::experiments;
@@ -24,14 +25,7 @@ using namespace dustcake::experiments;
 namespace {
 constexpr double r0 = 0.6e-6;
 
-aggregate::Aggregate sc_lattice() {
-  aggregate::BuildOptions o;
-  o.kind = aggregate::Kind::simple_cubic;
-  o.grains = 64;
-  o.radius = r0;
-  o.periodic = true;
-  return aggregate::build(o);
-}
+aggregate::Aggregate sc_lattice() { return test::periodic_sc(64, r0); }
 
 contact::Jkr jkr() {
   return contact::pair_properties(find_material("silica-pd08"), r0, contact::Geometry::sphere_sphere).jkr;

@@ -18,6 +18,7 @@
 #include "dustcake/experiments/deform.hpp"
 #include "dustcake/experiments/isotropic.hpp"
 #include "support/approx.hpp"
+#include "support/lattices.hpp"
 
 using namespace dustcake;
 using namespace dustcake::experiments;
@@ -25,14 +26,7 @@ using namespace dustcake::experiments;
 namespace {
 constexpr double r0 = 0.6e-6;
 
-aggregate::Aggregate sc_lattice() {
-  aggregate::BuildOptions o;
-  o.kind = aggregate::Kind::simple_cubic;
-  o.grains = 125;
-  o.radius = r0;
-  o.periodic = true;
-  return aggregate::build(o);
-}
+aggregate::Aggregate sc_lattice() { return test::periodic_sc(125, r0); }
 
 /// The compressed sc lattice's first probe with strength forks up to `max_strain` of z.
 ProbeResult lattice_probe(double max_strain) {

@@ -17,6 +17,7 @@
 #include "dustcake/lammps/runner.hpp"
 #include "lammps/lammps_probe.hpp"
 #include "support/approx.hpp"
+#include "support/lattices.hpp"
 
 using namespace dustcake;
 
@@ -47,15 +48,7 @@ struct Engines {
   }
 };
 
-aggregate::Aggregate sc_lattice(int n, double d0) {
-  auto agg = aggregate::bonded_cubic_block(n, n, n, d0, r0, "silica-pd08");
-  Eigen::Vector3d lo = agg.position[0];
-  for (const auto& x : agg.position) lo = lo.cwiseMin(x);
-  agg.periodic = {true, true, true};
-  agg.box_lo = lo - Eigen::Vector3d::Constant(0.5 * d0);
-  agg.box_hi = agg.box_lo + Eigen::Vector3d::Constant(n * d0);
-  return agg;
-}
+aggregate::Aggregate sc_lattice(int n, double d0) { return test::periodic_bonded_block(n, d0, r0, "silica-pd08"); }
 }  // namespace
 
 TEST_CASE("seam: the engines' features and models") {
