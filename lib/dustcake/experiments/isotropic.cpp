@@ -273,29 +273,24 @@ void IsotropicRun::do_probe(double target_phi, double phi, double pressure, doub
     rec.coordination = coordination;
     pr = finish_probe(m_setup.probe, plan, rec);
   });
+  // Every fork (strength and moduli) runs on its own copy of the live state (velocities, spins, contact history).
+  auto fork = [&] {
+    auto sys = std::make_unique<nbody::System>(m_grains, opt);
+    sys->restore_state(live);
+    return sys;
+  };
+  const double rate = m_setup.edge_speed / L;
   LiveStrengthResult strength;
   const auto& sp = m_setup.strength.phi;
   if (std::find(sp.begin(), sp.end(), target_phi) != sp.end()) {
-    // Tension, shear and the control, each on its own copy of the live state (velocities, spins, contact history).
-    auto fork = [&] {
-      auto sys = std::make_unique<nbody::System>(m_grains, opt);
-      sys->restore_state(live);
-      return sys;
-    };
-    const double rate = m_setup.edge_speed / L;
+    // Tension, shear, their half-rate runs and the control.
     strength = live_strength(fork, m_vol, m_setup.strength, rate, m_setup.model, m_setup.dt_fraction, phi, pressure,
                              coordination);
   }
   LiveModulusResult moduli;
   const auto& mp = m_setup.moduli.phi;
   if (std::find(mp.begin(), mp.end(), target_phi) != mp.end()) {
-    // The +/- modulus probes and their held control, each on its own copy of the live state.
-    auto fork = [&] {
-      auto sys = std::make_unique<nbody::System>(m_grains, opt);
-      sys->restore_state(live);
-      return sys;
-    };
-    const double rate = m_setup.edge_speed / L;
+    // The +/- modulus probes, their halved set and their held control.
     moduli = live_moduli(fork, m_vol, m_setup.moduli, rate, m_setup.model, m_setup.dt_fraction, phi, pressure,
                          coordination);
   }
