@@ -174,3 +174,34 @@ TEST_CASE("moduli: +/- strain probes of the sc lattice give K = k_n/(3 d0), G = 
   bad.strain_rate = 0;
   CHECK_THROWS_WITH_AS(moduli(engine, agg, bad, ""), doctest::Contains("--strain-rate"), InputError);
 }
+
+TEST_CASE("pulse against moduli: on the sc lattice c^2 rho = K + 4G/3 (the M check of docs/validation.md)") {
+  // The table's diagnostic c_s^2 rho / (K + 4G/3) must be 1 where the pulse is the long wave of the moduli: on the
+  // sc lattice c_n^2 rho = (d0^2 k_n / m) (m / d0^3) = k_n / d0 = C11 = K + 4G/3 (K = k_n/(3 d0), G = k_n/(2 d0)).
+  // Both measurements on the same lattice (the pulse's, 3 x 3 x 16 at d0).
+  const Material m = find_material("silica-pd08");
+  const auto pair = contact::pair_properties(m, r0, contact::Geometry::sphere_sphere);
+  const double d0 = aggregate::contact_distance(m, r0, r0);
+  const auto agg = lattice(3, 3, 16, d0);
+  auto ps = pulse_setup(9 * 1e-9);
+  ps.wave.threshold = 2e-12;
+  const auto pulse = measure_pulse(agg, ps);
+  REQUIRE(pulse.measured);
+  ModulusSetup s;
+  s.model = nbody::ModelConfig{};
+  s.amplitude = 2e-5;
+  s.strain_rate = 2e4;
+  EmbeddedEngine engine;
+  const auto mo = moduli(engine, agg, s, "");
+  const double volume = (agg.box_hi - agg.box_lo).prod();
+  const double rho = static_cast<double>(agg.size()) * contact::sphere_mass(r0, m.density) / volume;
+  const double M = mo.bulk.modulus + 4.0 / 3.0 * mo.shear.modulus;
+  const double ratio = pulse.speed * pulse.speed * rho / M;
+  // Tolerances: the pulse lies within 1 % below c_n (the first pulse test: the front's broadening), the moduli
+  // within the JKR stiffness range over the amplitude (the moduli test: ~ 1e-3).
+  MESSAGE("c " << pulse.speed << " m/s, rho " << rho << " kg/m3, K " << mo.bulk.modulus << ", G " << mo.shear.modulus
+               << " Pa: c^2 rho / (K + 4G/3) = " << ratio << "; k_n/d0 / M = " << pair.jkr.k_n / d0 / M);
+  CHECK_REL(M, pair.jkr.k_n / d0, 3e-3);
+  CHECK(ratio > 0.98 * (1 - 3e-3));
+  CHECK(ratio < (1 + 2 * pulse.speed_sigma / pulse.speed) * (1 + 2 * pulse.speed_sigma / pulse.speed) * (1 + 3e-3));
+}

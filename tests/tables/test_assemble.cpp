@@ -183,3 +183,33 @@ TEST_CASE("assemble: sound_speed_moduli = sqrt((K + 4G/3)/rho) when both moduli 
   CHECK(c->bounds[3] == static_cast<std::uint8_t>(BoundFlag::upper));
   CHECK(c->bounds[0] == 0);
 }
+
+TEST_CASE("assemble: the shipped 2.x silica table re-assembled from its provenance keeps its live strengths and moduli") {
+  // tables/silica-pd08 (campaign revision 7): its probe quantities come back from the stored samples, node for node
+  // (before, runs_from_provenance dropped tensile_strength, shear_strength, bulk_modulus_relaxed and shear_modulus).
+  const Table old = read_table(std::string(DUSTCAKE_SOURCE_DIR) + "/tables/silica-pd08/table.h5");
+  REQUIRE(old.schema_version_read.rfind("2.", 0) == 0);
+  const Table t = reassemble(old).table;
+  int compared = 0;
+  for (const std::string q : {"tensile_strength", "shear_strength", "bulk_modulus_relaxed", "shear_modulus",
+                              "tensile_strength_isotropic", "bulk_modulus", "sound_speed", "sound_speed_moduli"}) {
+    CAPTURE(q);
+    const Quantity* a = old.find(q);
+    const Quantity* b = t.find(q);
+    CHECK((a == nullptr) == (b == nullptr));
+    if (!a || !b) continue;
+    ++compared;
+    CHECK(b->valid_phi_min == a->valid_phi_min);
+    CHECK(b->valid_phi_max == a->valid_phi_max);
+    for (double phi : {0.2, 0.25, 0.3, 0.35, 0.4}) {
+      CAPTURE(phi);
+      const auto ea = evaluate(old, *a, phi), eb = evaluate(t, *b, phi);
+      CHECK_REL(eb.value, ea.value, 1e-9);
+      CHECK(eb.flags == ea.flags);
+    }
+  }
+  CHECK(compared >= 6);
+  CHECK(t.find("tensile_strength") != nullptr);
+  CHECK(t.find("bulk_modulus_relaxed") != nullptr);
+  CHECK(t.find("shear_modulus") != nullptr);
+}

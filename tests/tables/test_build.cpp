@@ -4,6 +4,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <numbers>
 #include <random>
 
@@ -14,6 +15,7 @@
 #include "dustcake/tables/assemble.hpp"
 #include "dustcake/tables/build.hpp"
 #include "dustcake/tables/fits.hpp"
+#include "dustcake/tables/io.hpp"
 #include "dustcake/tables/miluphcuda.hpp"
 #include "dustcake/tables/quality.hpp"
 #include "support/approx.hpp"
@@ -581,4 +583,84 @@ TEST_CASE("table build: live moduli (probe records) give bulk_modulus_relaxed, s
   MiluphcudaTableOptions unrelaxed;
   unrelaxed.k_fit = "bulk_modulus_power_law";
   CHECK(miluphcuda_from_table(t, unrelaxed).find("# K fit (bulk_modulus_power_law)") != std::string::npos);
+}
+
+TEST_CASE("table build: re-assembly from a table's provenance recovers the live strengths and moduli (revisions 6, 7)") {
+  // A build's table stores the probe samples that passed their checks; runs_from_provenance must give them back to
+  // the assembly, so that re-assembling the written file gives the same tensile_strength, shear_strength,
+  // bulk_modulus_relaxed and shear_modulus (before: only T_iso, K and c_s came back, and these four were absent).
+  const sirono::StrengthParams sp{1000.0, 0.05, 0.6, 0.8, 1.0};
+  std::vector<RunRecord> runs;
+  std::mt19937_64 rng(23);
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (std::uint64_t s = 1; s <= 3; ++s) {
+    RunRecord r = synthetic_run(s, sp, 0.05);
+    for (auto& q : r.probes) {
+      q.K_live = 5e5 * std::pow(q.phi / 0.3, 4.0) * std::exp(0.03 * n(rng));
+      q.K_live_sigma = 0.02 * q.K_live;
+      q.K_live_change = s == 2 && std::abs(q.phi - 0.25) < 0.01 ? 0.3 : 0.02;  // one K point fails halving
+      q.G_live = 3.5e5 * std::pow(q.phi / 0.3, 4.0) * std::exp(0.03 * n(rng));
+      q.G_live_sigma = 0.02 * q.G_live;
+      q.G_live_change = 0.01;
+      q.moduli_flags = 0;
+      if (!campaign_strength_probe(q.phi)) continue;
+      q.tensile_uniaxial = 2e3 * std::pow(q.phi / 0.3, 2.0) * std::exp(0.03 * n(rng));
+      q.tensile_peak_passed = q.phi > 0.35 ? 0 : 1;  // phi 0.4: stopped before the fall, a lower bound
+      q.tensile_half = 0.97 * q.tensile_uniaxial;
+      q.tensile_half_passed = q.tensile_peak_passed;
+      q.control_signal = q.tensile_uniaxial;
+      q.control_change = (s == 3 && q.phi < 0.25 ? 0.4 : 0.01) * q.control_signal;  // one T point fails its control
+      q.shear_peak = 1e3 * std::pow(q.phi / 0.3, 2.0) * std::exp(0.03 * n(rng));
+      q.shear_peak_passed = 1;
+      q.shear_half = 0.98 * q.shear_peak;
+      q.shear_half_passed = 1;
+      q.shear_control_signal = q.shear_peak;
+      q.shear_control_change = 0.01 * q.shear_peak;
+    }
+    runs.push_back(r);
+  }
+  BuildConfig c;
+  c.seeds = 3;
+  c.grains = 100;
+  const BuildResult first = assemble_from_runs(c, runs);
+  const auto dir = std::filesystem::temp_directory_path() / "dustcake-test-reassemble";
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "t.h5").string();
+  write_hdf5(first.table, path);
+  const Table stored = read_table(path);
+  const auto back = runs_from_provenance(stored);
+  REQUIRE(back.size() == 3);
+  const BuildResult again = assemble_from_runs(c, back);
+  for (const std::string q : {"tensile_strength", "shear_strength", "bulk_modulus_relaxed", "shear_modulus",
+                              "tensile_strength_isotropic", "bulk_modulus", "sound_speed", "sound_speed_moduli"}) {
+    CAPTURE(q);
+    const Quantity* a = first.table.find(q);
+    const Quantity* b = again.table.find(q);
+    REQUIRE(a != nullptr);
+    REQUIRE(b != nullptr);
+    CHECK(b->valid_phi_min == a->valid_phi_min);
+    CHECK(b->valid_phi_max == a->valid_phi_max);
+    for (double phi : {0.2, 0.25, 0.3, 0.35, 0.4}) {
+      CAPTURE(phi);
+      const auto ea = evaluate(first.table, *a, phi), eb = evaluate(again.table, *b, phi);
+      CHECK_REL(eb.value, ea.value, 1e-12);
+      CHECK(eb.flags == ea.flags);  // the lower bound at 0.4 included
+    }
+  }
+  CHECK((evaluate(again.table, again.table.at("tensile_strength"), 0.4).flags & DUSTCAKE_FLAG_LOWER_BOUND) != 0);
+  // The failed points stay out (they were never stored), and the checks are not warned again: the first build
+  // warned once for the K point and once for the T point.
+  auto count = [](const std::vector<std::string>& w, const std::string& what) {
+    int k = 0;
+    for (const auto& x : w) k += x.find(what) != std::string::npos ? 1 : 0;
+    return k;
+  };
+  CHECK(count(first.warnings, "left out of the table") == 2);
+  CHECK(count(again.warnings, "left out of the table") == 0);
+  // A sample set whose bound flags do not match its samples is refused, naming it.
+  Table broken = stored;
+  for (auto& ss : broken.provenance.samples)
+    if (ss.quantity == "tensile_strength") ss.bound.pop_back();
+  CHECK_THROWS_WITH_AS(runs_from_provenance(broken), doctest::Contains("tensile_strength"), DomainError);
+  std::filesystem::remove_all(dir);
 }

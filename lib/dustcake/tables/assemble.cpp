@@ -701,8 +701,19 @@ std::vector<RunRecord> runs_from_provenance(const Table& t) {
       }
       continue;
     }
-    const bool T = s.quantity == "tensile_strength_isotropic", K = s.quantity == "bulk_modulus", C = s.quantity == "sound_speed";
-    if (!T && !K && !C) continue;
+    // The probe quantities a build stores as samples (assemble_table: those with a table quantity), each back into
+    // the record field probe_samples reads it from. Only the samples that passed their checks were stored, so the
+    // check figures are set to "passed" (from_provenance: not checked or warned again); the bound flags give
+    // whether a strength run went past its peak.
+    const std::string& n = s.quantity;
+    const bool known = n == "tensile_strength_isotropic" || n == "bulk_modulus" || n == "sound_speed" ||
+                       n == "tensile_strength" || n == "shear_strength" || n == relaxed_bulk_modulus_name ||
+                       n == "shear_modulus";
+    if (!known) continue;
+    if (!s.bound.empty() && s.bound.size() != s.phi.size())
+      throw DomainError("runs_from_provenance: the provenance samples of " + n + " have " +
+                        std::to_string(s.bound.size()) + " bound flags for " + std::to_string(s.phi.size()) +
+                        " samples");
     for (std::size_t i = 0; i < s.phi.size(); ++i) {
       RunRecord& r = run_of(s.seed[i]);
       ProbeRecord* pr = nullptr;
@@ -712,12 +723,28 @@ std::vector<RunRecord> runs_from_provenance(const Table& t) {
         r.probes.emplace_back();
         pr = &r.probes.back();
         pr->phi = s.phi[i];
+        pr->from_provenance = true;
       }
-      if (T) pr->tensile_strength = s.value[i];
-      if (K) pr->bulk_modulus = s.value[i];
-      if (C) {
-        pr->sound_speed = s.value[i];
+      const double v = s.value[i];
+      const int passed = s.bound.empty() || s.bound[i] != static_cast<std::uint8_t>(BoundFlag::lower) ? 1 : 0;
+      if (n == "tensile_strength_isotropic") pr->tensile_strength = v;
+      if (n == "bulk_modulus") pr->bulk_modulus = v;
+      if (n == "sound_speed") {
+        pr->sound_speed = v;
         pr->sound_responded = 1;
+      }
+      if (n == "tensile_strength") {
+        pr->tensile_uniaxial = v;
+        pr->tensile_peak_passed = passed;
+      }
+      if (n == "shear_strength") {
+        pr->shear_peak = v;
+        pr->shear_peak_passed = passed;
+      }
+      if (n == relaxed_bulk_modulus_name || n == "shear_modulus") {
+        pr->moduli_flags = 0;
+        (n == "shear_modulus" ? pr->G_live : pr->K_live) = v;
+        (n == "shear_modulus" ? pr->G_live_change : pr->K_live_change) = 0.0;
       }
     }
   }

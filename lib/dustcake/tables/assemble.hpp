@@ -151,9 +151,13 @@ std::vector<Quantity> chain_speed_quantities(const Material& m, double r0, const
 
 /// Runs rebuilt from a table's provenance samples: the compressive-strength samples of each seed (filling factor,
 /// pressure), and the probe samples (tensile_strength_isotropic -- tensile_strength in 1.x files --, bulk_modulus,
-/// sound_speed) as ProbeRecords per seed and phi. For re-assembling an existing table under the current rules
-/// without new simulations (tests, and tables built before a rule changed). Not in the provenance, hence 0: the
-/// coordination numbers, times, steps, the probes' tensile strain and K regression error.
+/// sound_speed, and from 2.x files tensile_strength and shear_strength with their bound flags, bulk_modulus_relaxed
+/// and shear_modulus) as ProbeRecords per seed and phi, marked from_provenance: they are the samples that passed
+/// their checks in the build that stored them, so re-assembly takes them without checking again. For re-assembling
+/// an existing table under the current rules without new simulations (tests, and tables built before a rule
+/// changed). Not in the provenance, hence 0: the coordination numbers, the samples with P <= 0, times, steps, the
+/// probes' strains, regression errors and check figures. DomainError when a sample set's bound flags do not match
+/// its samples.
 std::vector<RunRecord> runs_from_provenance(const Table& t);
 
 }  // namespace dustcake::tables

@@ -379,6 +379,7 @@ struct Plan {
   double max_filling_factor = 0, max_pressure = 0;  ///< the stop limits (preset or option)
   std::string initial = "rbd";
   std::string work_dir;
+  double probe_scale = 1;  ///< BuildConfig::probe_scale
 };
 
 /// The PD08 model (the registry's `default` preset, nbody::preset_for); without the plastic asperities for
@@ -397,6 +398,7 @@ std::string run_key(const BuildConfig& c, const Plan& p, std::uint64_t seed) {
      << ";seed=" << seed << ";grains=" << p.grains << ";strain_rate=" << fmt(p.strain_rate)
      << ";model=" << model_text(campaign_model(p.material)) << ";max_phi=" << fmt(c.max_filling_factor) << ";max_pressure=" << fmt(c.max_pressure) << ";engine=" << c.engine
      << ";initial=" << p.initial << ";dustcake=" << version_string << ";campaign_revision=" << campaign_revision;
+  if (p.probe_scale != 1.0) os << ";probe_scale=" << fmt(p.probe_scale);  // the campaign's keys stay as they were
   return os.str();
 }
 
@@ -440,8 +442,8 @@ RunRecord compute_run(const BuildConfig& c, const Plan& p, std::uint64_t seed, e
   s.strength.smoothing_strain = strength_smoothing_strain;
   // The moduli of the live state at every probe.
   s.moduli.phi = s.probe_phi;
-  s.moduli.amplitude = moduli_amplitude;
-  s.moduli.strain_rate = moduli_rate_factor * p.strain_rate;
+  s.moduli.amplitude = moduli_amplitude * p.probe_scale;
+  s.moduli.strain_rate = moduli_rate_factor * p.strain_rate * p.probe_scale;
   s.moduli.solid_bulk = solid_bulk_modulus(p.material);
   s.moduli.solid_shear = solid_shear_modulus(p.material);
   // Progress: the edge shrinks linearly in time; it ends (at the latest) where phi = max_filling_factor.
@@ -466,7 +468,7 @@ RunRecord compute_run(const BuildConfig& c, const Plan& p, std::uint64_t seed, e
   r.samples = res.samples;
   experiments::WaveSetup ws;
   ws.model = s.model;
-  const double force = campaign_sound_force(p.material, p.r0);
+  const double force = campaign_sound_force(p.material, p.r0) * p.probe_scale;
   for (const auto& pr : res.probes) {
     ProbeRecord q;
     q.phi = pr.filling_factor;
@@ -644,7 +646,7 @@ std::vector<std::string> strength_checks(const std::vector<RunRecord>& runs) {
   std::vector<std::string> w;
   for (const auto& r : runs)
     for (const auto& q : r.probes) {
-      if (q.tensile_peak_passed < 0) continue;
+      if (q.tensile_peak_passed < 0 || q.from_provenance) continue;
       const std::string at = "seed " + std::to_string(r.seed) + " phi " + format_number(q.phi);
       if (q.tensile_half_passed >= 0 && q.tensile_uniaxial > 0) {
         const double change = std::abs(q.tensile_half / q.tensile_uniaxial - 1.0);
@@ -677,7 +679,7 @@ std::vector<std::string> moduli_checks(const std::vector<RunRecord>& runs) {
   std::vector<std::string> w;
   for (const auto& r : runs)
     for (const auto& q : r.probes) {
-      if (q.moduli_flags < 0) continue;
+      if (q.moduli_flags < 0 || q.from_provenance) continue;  // not run; or checked in the build that stored it
       const std::string at = "seed " + std::to_string(r.seed) + " phi " + format_number(q.phi);
       auto check = [&](const std::string& name, double v, double sigma, double change, int bit, const std::string& solid) {
         if (!(v > 2.0 * sigma))
@@ -697,13 +699,13 @@ std::vector<std::string> moduli_checks(const std::vector<RunRecord>& runs) {
 }
 
 /// How the live moduli are measured (the table's method text).
-std::string moduli_method(bool shear) {
+std::string moduli_method(bool shear, double scale) {
   const std::string what = shear ? "shear modulus G = d((sigma_xx - sigma_zz)/2)/de / 2 from +/- pure shear (z stretched, x "
                                    "shrunk, and the reverse)"
                                  : "bulk modulus K = -dP/dlnV from +/- isotropic expansion and compression";
   return "relaxed " + what + " of the live compression state (experiments::live_moduli: the running state -- velocities, "
-         "spins, contact history, box -- forked), amplitude " + format_number(moduli_amplitude) + " of linear strain at " +
-         format_number(moduli_rate_factor) + " x the compression's strain rate (a probe of " +
+         "spins, contact history, box -- forked), amplitude " + format_number(moduli_amplitude * scale) + " of linear strain at " +
+         format_number(moduli_rate_factor * scale) + " x the compression's strain rate (a probe of " +
          format_number(moduli_amplitude / moduli_rate_factor) + " / rate), least squares over both signs with the held "
          "zero-strain control subtracted sample by sample (the drift of the relaxing live stress); left out where halving "
          "amplitude and rate (the same duration) moves it > " + percent(moduli_tolerance) + " %, where it is below 2 sigma or "
@@ -766,11 +768,12 @@ Table assemble_table(const BuildConfig& c, const Plan& p, BuildResult& br) {
                     "half-rate shear (warnings beyond " + percent(strength_control_tolerance) + " % / " +
                     percent(strength_rate_tolerance) + " %)";
     else if (ss.quantity == relaxed_bulk_modulus_name || ss.quantity == "shear_modulus")
-      spec.method = moduli_method(ss.quantity == "shear_modulus") + ", " + probe_text;
+      spec.method = moduli_method(ss.quantity == "shear_modulus", p.probe_scale) + ", " + probe_text;
     else
       spec.method = "pulse speed with a paired zero-push control (experiments::measure_pulse: the probe start state opened "
-                    "along z, a total force of " + format_number(campaign_sound_force(p.material, p.r0)) +
-                    " N = PD08's 5e-8 N scaled with Fc on the bottom layer, the same slab stepped alongside without the push; "
+                    "along z, a total force of " + format_number(campaign_sound_force(p.material, p.r0) * p.probe_scale) +
+                    " N = PD08's 5e-8 N scaled with Fc" + (p.probe_scale != 1.0 ? " x the probe scale " + format_number(p.probe_scale) : std::string()) +
+                    " on the bottom layer, the same slab stepped alongside without the push; "
                     "a grain arrives when its displacement relative to its unpushed copy exceeds 0.1 nm; per depth bin of 2 r0 "
                     "the median arrival, speed = 1/slope of a robust time-of-flight line over the bins) at the probe phis";
     if (auto pc = probe_curve(ss, spec)) curves.push_back(std::move(*pc));
@@ -848,6 +851,9 @@ Table assemble_table(const BuildConfig& c, const Plan& p, BuildResult& br) {
      << "\nextrapolation_margin: " << fmt(margin.relative) << " (relative, in phi, beyond each end of a quantity's range)"
      << "\nmodel: " << model_text(campaign_model(p.material))
      << " (the preset default, the paper's model; plastic asperities only where the material has asperity_epsilon)\n";
+  if (p.probe_scale != 1.0)
+    in << "probe_scale: " << fmt(p.probe_scale)
+       << " (a convergence study: the moduli probes' amplitude and rate and the pulse force x this)\n";
   for (const auto& r : br.runs)
     in << "run seed=" << r.seed << " grains=" << r.grains << " steps=" << r.steps << " dt_s=" << fmt(r.dt)
        << " edge_speed_m_per_s=" << fmt(r.edge_speed) << " initial_edge_m=" << fmt(r.initial_edge)
@@ -903,6 +909,8 @@ Plan resolve_plan(const BuildConfig& c) {
   require_in_range("--max-filling-factor", p.max_filling_factor, 0.2, 0.74, "", true, true);
   require_in_range("--max-pressure", p.max_pressure, 1.0, 1e12, "Pa", true, true);
   p.strain_rate = c.strain_rate > 0 ? c.strain_rate : campaign_strain_rate(p.material, p.r0);
+  require_in_range("--probe-scale", c.probe_scale, 0.01, 10.0, "", true, true);
+  p.probe_scale = c.probe_scale;
   p.work_dir = c.work_dir;
   return p;
 }

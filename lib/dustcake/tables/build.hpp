@@ -97,6 +97,10 @@ struct BuildConfig {
   double max_filling_factor = 0;         ///< stop each compression here [1]; 0 = the preset's
   double max_pressure = 0;               ///< or here [Pa]; 0 = the preset's
   double strain_rate = 0;                ///< [1/s]; 0 = campaign_strain_rate(material, radius)
+  /// Convergence studies: the moduli probes' amplitude and strain rate (so their duration stays) and the pulse's push
+  /// force x this; 1 = the campaign's (moduli_amplitude, moduli_rate_factor, campaign_sound_force). Keyed in the
+  /// run files and stated in the methods and the recipe only when it is not 1.
+  double probe_scale = 1;
   std::string command_line;
   bool progress = true;                  ///< progress line on a terminal (stderr)
 };
@@ -140,6 +144,9 @@ struct ProbeRecord {
   double K_live_unloading_sigma = 0, K_live_unloading_change = -1;
   double G_live = 0, G_live_sigma = 0, G_live_change = -1, G_live_drift = 0, G_live_response = 0;
   int moduli_flags = -1;
+  /// Rebuilt from a table's provenance samples (runs_from_provenance): its values are the samples that passed their
+  /// checks in the build that stored them, without the check figures, so the checks are not run (or warned) again.
+  bool from_provenance = false;
 };
 
 /// A stress-strain curve of a strength fork (the work dir's <run>.strength.csv, for plots): test "tension",
