@@ -27,7 +27,7 @@ namespace {
 
 struct BuildCli {
   std::string material = "silica-pd08", radius, quality = "standard", output, csv, miluphcuda;
-  std::string work_dir, plot_prefix, strain_rate, max_phi, max_pressure, initial = "rbd";
+  std::string work_dir, plot_prefix, strain_rate, max_phi, max_pressure, probe_scale, initial = "rbd";
   int seeds = 0, threads = 2, stop_after = 0;
   long grains = 0;
   bool resume = false, json = false, quiet = false, miluphcuda_force = false;
@@ -119,6 +119,7 @@ void run_build(BuildCli& o) {
     c.max_pressure = quantity(o.max_pressure, units::dim::pressure, "--max-pressure");
     require_in_range("--max-pressure", c.max_pressure, 1.0, 1e12, "Pa", true, true);
   }
+  if (!o.probe_scale.empty()) c.probe_scale = quantity(o.probe_scale, units::dim::dimensionless, "--probe-scale");
   c.initial = o.initial;
   c.command_line = process_command_line();
   c.progress = !o.quiet;  // drawn on stderr whenever it is a terminal (experiments::Progress), also with --json
@@ -282,6 +283,9 @@ void setup_table_build(CLI::App& table) {
   c->add_option("--strain-rate", o->strain_rate,
                  "Compression strain rate, e.g. 3.5e3/s (default: 3.5e3/s scaled with c_roll/r0; faster is less quasi-static)");
   c->add_option("--max-filling-factor", o->max_phi, "Stop each compression at this phi (default: the preset's, 0.5 quick, 0.62 standard)");
+  c->add_option("--probe-scale", o->probe_scale,
+                 "Convergence studies: the moduli probes' amplitude and rate and the pulse force x this (default 1, "
+                 "the campaign's; 0.01 .. 10)");
   c->add_option("--max-pressure", o->max_pressure, "Or at this pressure (default: the preset's, 1e6Pa quick, 1e8Pa standard)");
   c->add_option("--stop-after-runs", o->stop_after, "Testing: stop after this many new runs")->group("");
   c->callback([o] { run_build(*o); });
