@@ -328,7 +328,7 @@ def main():
         within2 = sum(1 for y, e in zip(ys, es) if abs(y - 1) < tol or abs(y - 1) - tol < 2 * e)
         worst = max(range(len(ys)), key=lambda i: abs(ys[i] - 1)) if ys else None
         p(f"* {dict((x[0], x[1]) for x in VARIATIONS)[v]}: {inside} of {len(ys)} bins (φ {xs[0]:.3f}–{xs[-1]:.3f}) within "
-          f"{100 * tol:.0f} %, {within2} within it or 2σ of it; the largest departure {ys[worst]:.3f} ± {es[worst]:.3f} "
+          f"{100 * tol:.0f} %, {within2} within it or 2σ of it; the largest departure: a ratio of {ys[worst]:.3f} ± {es[worst]:.3f} "
           f"at φ {xs[worst]:.3f}")
     if sig_matched:
         ks = sorted(k for k in sig_matched if k * 0.01 >= 0.15 and sig_matched[k][2] == nref)
@@ -425,17 +425,20 @@ def main():
 
     # The checks inside each run.
     p()
-    p("**The checks each run makes itself** (reference runs; per seed, then mean ± SE over seeds): the half-rate "
+    p("**The checks each run makes itself** (the ref and n400 runs; per seed, then mean ± SE over seeds): the half-rate "
       "tension and shear forks (peak ratio), the moduli's halved set (amplitude and rate halved, the same duration: the absolute relative change):")
     p()
-    p("| φ | T half rate / T | Y half rate / Y | K_rel halved: abs. change | G halved: abs. change |")
-    p("|---|---|---|---|---|")
-    bc = builtin_checks(runs["ref"])
-    for phi in sorted(bc):
-        d = bc[phi]
-        cell = lambda x: "–" if x[2] == 0 else ("%.2f" % x[0] if x[2] == 1 else "%.2f ± %.2f (%d)" % x)
-        cellp = lambda x: "–" if x[2] == 0 else ("%.0f %%" % (100 * x[0]) if x[2] == 1 else "%.0f ± %.0f %% (%d)" % (100 * x[0], 100 * x[1], x[2]))
-        p(f"| {phi:.2f} | {cell(d['T_half'])} | {cell(d['Y_half'])} | {cellp(d['K_halved'])} | {cellp(d['G_halved'])} |")
+    p("| runs | φ | T half rate / T | Y half rate / Y | K_rel halved: abs. change | G halved: abs. change |")
+    p("|---|---|---|---|---|---|")
+    for v in ("ref", "n400"):
+        if v not in runs:
+            continue
+        bc = builtin_checks(runs[v])
+        for phi in sorted(bc):
+            d = bc[phi]
+            cell = lambda x: "–" if x[2] == 0 else ("%.2f" % x[0] if x[2] == 1 else "%.2f ± %.2f (%d)" % x)
+            cellp = lambda x: "–" if x[2] == 0 else ("%.0f %%" % (100 * x[0]) if x[2] == 1 else "%.0f ± %.0f %% (%d)" % (100 * x[0], 100 * x[1], x[2]))
+            p(f"| {v} | {phi:.2f} | {cell(d['T_half'])} | {cell(d['Y_half'])} | {cellp(d['K_halved'])} | {cellp(d['G_halved'])} |")
 
     # M = K + 4G/3.
     p()
@@ -459,6 +462,22 @@ def main():
                 c += " [" + ("%.2f ± %.2f, %d" % xp if xp[2] > 1 else "%.2f, 1" % xp[0]) + "]"
             cells.append(c)
             rows.append(["c2rho_over_M", v, "%.2f" % phi, "", "", "", "", repr(x[0]) if x else "", repr(x[1]) if x else ""])
+        p(f"| {phi:.2f} | " + " | ".join(cells) + " |")
+    p()
+    p("For comparison, **c_s² ρ / K_unloading** (the table's `bulk_modulus`: the expansion probe's first 1e-4 of strain at "
+      "the compression's edge speed, the unrelaxed modulus; only where it is > 2σ; per seed, then mean ± SE):")
+    p()
+    p("| φ | " + " | ".join(v for v in order if v in runs) + " |")
+    p("|---|" + "---|" * sum(1 for v in order if v in runs))
+    for phi in allphi:
+        cells = []
+        for v in order:
+            if v not in runs:
+                continue
+            xs = [q["sound_speed"] ** 2 * q["phi"] * RHO_S / q["bulk_modulus"] for r in runs[v] for q in r["probes"]
+                  if probe_phi(q["phi"]) == phi and q["sound_speed"] > 0 and q["bulk_modulus"] > 2 * q["bulk_modulus_sigma"]]
+            x = mean_se(xs)
+            cells.append("–" if x[2] == 0 else ("%.2f ± %.2f (%d)" % x if x[2] > 1 else "%.2f (1)" % x[0]))
         p(f"| {phi:.2f} | " + " | ".join(cells) + " |")
     body = []
     colours = {"ref": "black", "rate": "#d62728", "probe": "#2ca02c", "n400": "#1f77b4"}
