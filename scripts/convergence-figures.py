@@ -210,14 +210,15 @@ def fmt_tick(v):
     return ("%.2f" % v).rstrip("0").rstrip(".")
 
 
-def panel(svg, x0, y0, w, h, title, xr, yr, series, hlines, xlabel="filling factor", ylabel="ratio", legend=True):
+def panel(svg, x0, y0, w, h, title, xr, yr, series, hlines, xlabel="filling factor", ylabel="ratio", legend=True,
+          legend_right=False):
     """Log-y panel: series = [(label, colour, xs, ys, errs)], hlines = [(y, colour, dash)]."""
     lo, hi = math.log10(yr[0]), math.log10(yr[1])
     X = lambda x: x0 + (x - xr[0]) / (xr[1] - xr[0]) * w
     Y = lambda y: y0 + (hi - math.log10(min(max(y, yr[0]), yr[1]))) / (hi - lo) * h
     svg.append(f'<rect x="{x0}" y="{y0}" width="{w}" height="{h}" fill="none" stroke="black"/>')
     svg.append(f'<text x="{x0 + w / 2}" y="{y0 - 6}" text-anchor="middle" font-weight="bold">{title}</text>')
-    ticks = (0.5, 1.0, 2.0, 4.0, 8.0, 16.0, 32.0, 64.0) if yr[1] / yr[0] > 20 else (0.25, 0.5, 0.8, 1.0, 1.25, 2.0, 4.0)
+    ticks = (0.5, 1.0, 2.0, 4.0, 8.0, 16.0, 32.0, 64.0, 128.0, 256.0, 512.0) if yr[1] / yr[0] > 20 else (0.25, 0.5, 0.8, 1.0, 1.25, 2.0, 4.0)
     for t in ticks:
         if yr[0] <= t <= yr[1]:
             svg.append(f'<line x1="{x0 - 4}" y1="{Y(t):.1f}" x2="{x0}" y2="{Y(t):.1f}" stroke="black"/>')
@@ -245,8 +246,9 @@ def panel(svg, x0, y0, w, h, title, xr, yr, series, hlines, xlabel="filling fact
                        % (colour, " ".join(f"{X(x):.1f},{Y(y):.1f}" for x, y, _ in pts)))
         if legend:
             ly = y0 + 14 + 15 * k
-            svg.append(f'<circle cx="{x0 + 12}" cy="{ly - 4}" r="3" fill="{colour}"/>')
-            svg.append(f'<text x="{x0 + 20}" y="{ly}">{label}</text>')
+            lx = x0 + w - 250 if legend_right else x0 + 12
+            svg.append(f'<circle cx="{lx}" cy="{ly - 4}" r="3" fill="{colour}"/>')
+            svg.append(f'<text x="{lx + 8}" y="{ly}">{label}</text>')
 
 
 def write_svg(path, width, height, body):
@@ -481,7 +483,7 @@ def main():
         p(f"| {phi:.2f} | " + " | ".join(cells) + " |")
     body = []
     colours = {"ref": "black", "rate": "#d62728", "probe": "#2ca02c", "n400": "#1f77b4"}
-    labels = {"ref": "3 x 100 grains (reference)", "rate": "3 x 100, strain rate halved", "probe": "3 x 100, probe halved",
+    labels = {"ref": "2 x 100 grains (reference)", "rate": "2 x 100, strain rate halved", "probe": "2 x 100, probe amplitude halved",
               "n400": "5 x 400 grains (the shipped build's runs)"}
     series = []
     for v in order:
@@ -489,7 +491,7 @@ def main():
             ph = sorted(mc[v][0])
             series.append((labels[v], colours[v], ph, [mc[v][0][x][0] for x in ph], [mc[v][0][x][1] for x in ph]))
     panel(body, 70, 30, 560, 300, "Pulse against moduli: c_s² ρ / (K_rel + 4G/3) (silica-pd08)", (0.175, 0.425),
-          (0.5, 100.0), series, [(1.0, "black", "5,3")], ylabel="c_s² ρ / M")
+          (0.5, 1000.0), series, [(1.0, "black", "5,3")], ylabel="c_s² ρ / M", legend_right=True)
     body.append('<text x="70" y="385">per seed at each probe, mean ± SE over the seeds; 1 = the pulse travels at the</text>')
     body.append('<text x="70" y="399">longitudinal speed of the relaxed moduli, sqrt((K_rel + 4G/3)/ρ), ρ = φ ρ_s</text>')
     write_svg(os.path.join(a.figures, "convergence_longitudinal_modulus.svg"), 680, 405, body)
