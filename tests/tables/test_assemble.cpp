@@ -113,10 +113,14 @@ TEST_CASE("assemble: the shipped silica samples under the current rules") {
   CHECK(k01.value > 0.1 * evaluate(t, k, k.valid_phi_min).value);
   CHECK((k01.flags & DUSTCAKE_FLAG_UPPER_BOUND) != 0);
   CHECK(evaluate(old, old.at("bulk_modulus"), 0.01).value < 10.0);
-  // The sound speed measured at phi = 0.4 (861 m/s in the old table) is above the chain bound, 514 m/s: capped.
-  const auto c4 = evaluate(t, t.at("sound_speed"), 0.4);
-  CHECK(c4.value <= chain_sound_speed_bound(find_material("silica-pd08"), 0.6e-6, 0.4) * (1 + 1e-12));
-  CHECK((c4.flags & DUSTCAKE_FLAG_UPPER_BOUND) != 0);
+  // The old table's sound speed (861 m/s at phi = 0.4, above the 514 m/s chain bound) is the far-end mean speed
+  // without a control (before campaign revision 5): not re-assembled under the pulse speed's name.
+  CHECK(evaluate(old, old.at("sound_speed"), 0.4).value > chain_sound_speed_bound(find_material("silica-pd08"), 0.6e-6, 0.4));
+  CHECK(t.find("sound_speed") == nullptr);
+  bool far_mean = false;
+  for (const auto& r : runs_from_provenance(old))
+    for (const auto& q : r.probes) far_mean = far_mean || (q.sound_far_mean > 0 && q.sound_speed == 0);
+  CHECK(far_mean);
 }
 
 TEST_CASE("assemble: the shipped ice samples, the plateau fit, against Kataoka et al. 2013") {
@@ -138,10 +142,10 @@ TEST_CASE("assemble: the shipped ice samples, the plateau fit, against Kataoka e
     CHECK(r.ratio > 1.0 / 16.0);
     CHECK(r.ratio < 1.0 / 6.0);
   }
-  // Every sound speed the old table measured (2.3 km/s at 0.3) is above the 724 m/s chain bound.
-  const auto c3 = evaluate(t, t.at("sound_speed"), 0.3);
-  CHECK_REL(c3.value, chain_sound_speed_bound(ice, 0.1e-6, 0.3), 1e-12);
-  CHECK((c3.flags & DUSTCAKE_FLAG_UPPER_BOUND) != 0);
+  // Every sound speed the old table measured (2.3 km/s at 0.3) is above the 724 m/s chain bound: the far-end mean
+  // speed without a control, not re-assembled as the pulse speed.
+  CHECK(evaluate(old, old.at("sound_speed"), 0.3).value > chain_sound_speed_bound(ice, 0.1e-6, 0.3));
+  CHECK(t.find("sound_speed") == nullptr);
 }
 
 TEST_CASE("assemble: sound_speed_moduli = sqrt((K + 4G/3)/rho) when both moduli are measured, capped at the chain bound") {

@@ -690,6 +690,10 @@ std::vector<RunRecord> runs_from_provenance(const Table& t) {
     runs.back().seed = seed;
     return runs.back();
   };
+  // Before campaign revision 5 the table's sound_speed was the far-end mean speed of the wave experiment without a
+  // control (the 1.x files): those samples go back into the record's sound_far_mean, not under the pulse's name.
+  const Quantity* cs = t.find("sound_speed");
+  const bool pulse = cs && cs->method.find("paired zero-push control") != std::string::npos;
   for (const auto& s : t.provenance.samples) {
     if (s.seed.size() != s.phi.size()) continue;
     if (s.quantity == "compressive_strength") {
@@ -729,10 +733,11 @@ std::vector<RunRecord> runs_from_provenance(const Table& t) {
       const int passed = s.bound.empty() || s.bound[i] != static_cast<std::uint8_t>(BoundFlag::lower) ? 1 : 0;
       if (n == "tensile_strength_isotropic") pr->tensile_strength = v;
       if (n == "bulk_modulus") pr->bulk_modulus = v;
-      if (n == "sound_speed") {
+      if (n == "sound_speed" && pulse) {
         pr->sound_speed = v;
         pr->sound_responded = 1;
       }
+      if (n == "sound_speed" && !pulse) pr->sound_far_mean = v;
       if (n == "tensile_strength") {
         pr->tensile_uniaxial = v;
         pr->tensile_peak_passed = passed;

@@ -156,8 +156,10 @@ std::vector<Quantity> chain_speed_quantities(const Material& m, double r0, const
 /// their checks in the build that stored them, so re-assembly takes them without checking again. For re-assembling
 /// an existing table under the current rules without new simulations (tests, and tables built before a rule
 /// changed). Not in the provenance, hence 0: the coordination numbers, the samples with P <= 0, times, steps, the
-/// probes' strains, regression errors and check figures. DomainError when a sample set's bound flags do not match
-/// its samples.
+/// probes' strains, regression errors and check figures. A table whose sound_speed is not the pulse speed with its
+/// paired control (campaign revision < 5, the 1.x files: the far-end mean speed without a control) gives its samples
+/// back as sound_far_mean, so re-assembly has no sound_speed rather than old numbers under the pulse's name.
+/// DomainError when a sample set's bound flags do not match its samples.
 std::vector<RunRecord> runs_from_provenance(const Table& t);
 
 }  // namespace dustcake::tables
