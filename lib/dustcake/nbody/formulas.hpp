@@ -109,6 +109,14 @@ DUSTCAKE_INLINE V3<double> turn_spin(const V3<double>& w, double dt, const V3<do
   return turn(c, qv, v);
 }
 
+/// Eigen's normalized(): v / |v| with one division per component, v itself for v = 0 (the same bits).
+template <class T>
+DUSTCAKE_INLINE V3<T> normalized(const V3<T>& v) {
+  const T z = norm2(v);
+  const T q = vsqrt(z);
+  return sel3(z > 0.0, V3<T>{v.x / q, v.y / q, v.z / q}, v);
+}
+
 // ----------------------------------------------------------------------------------------- wada springs
 /// Energy booked for capping |x| > x_crit at x_crit (models.hpp: plastic_work).
 template <class T>
@@ -116,12 +124,20 @@ DUSTCAKE_INLINE T capped_work(double k, const T& x_crit, const T& x) {
   const T E_crit = 0.5 * k * x_crit * x_crit;
   return k * x_crit * (x - x_crit) + (E_crit - E_crit);
 }
+/// Energy booked for an inelastic update from |x| > x_crit to a spring energy E_after (models.hpp: plastic_work,
+/// the equation and why).
+template <class T>
+DUSTCAKE_INLINE T plastic_work(double k, double x_crit, const T& x, const T& E_after) {
+  const double E_crit = 0.5 * k * x_crit * x_crit;
+  return k * x_crit * (x - x_crit) + (E_crit - E_after);
+}
 
 struct RollingWadaP {
   double mkR2;   ///< -k_r R^2
   double c4R2;   ///< (2R)^2
   double crit2;  ///< (xi_crit (1 - 1e-12))^2
   double half_k, R;
+  double k, xc;  ///< k_r, xi_crit
 };
 /// Whether the pointers may be beyond xi_crit (then the exact test and the update follow).
 template <class T>
@@ -137,9 +153,32 @@ template <class T>
 DUSTCAKE_INLINE T rolling_wada_energy(const RollingWadaP& p, const V3<T>& n1, const V3<T>& n2) {
   return p.half_k * norm2((n1 + n2) * p.R);
 }
+/// Wada07's inelastic rolling update for equal radii (appendix; RollingWada::update, models.cpp, and the vector
+/// groups of kernels.cpp): with u = (n1 + n2)/2 and w = (n1 - n2)/2 (u perpendicular to w) and |xi| = 2R|u| beyond
+/// xi_crit, u is scaled to |u| = xi_crit / 2R and w to keep the pointers unit vectors, n1 = u + w, n2 = u - w,
+/// renormalised. Only where `active` (the caller's may-slip test); `moved` is set where the pointers changed
+/// (|xi| > xi_crit and n1 != n2). Returns the booked work (plastic_work), 0 where nothing moved.
+template <class T, class M>
+DUSTCAKE_INLINE T rolling_wada_slip(const RollingWadaP& p, const M& active, V3<T>& n1, V3<T>& n2, M& moved) {
+  const V3<T> u = (n1 + n2) * 0.5;  // xi = 2 R u
+  const T xi = 2.0 * p.R * vsqrt(norm2(u));
+  V3<T> w = (n1 - n2) * 0.5;
+  const T wn = vsqrt(norm2(w));
+  // (wn = 0: n1 == n2, xi = 2R, only possible for xi_crit >= 2R: no finite update)
+  moved = active & !(xi <= p.xc) & (wn > 0.0);
+  const V3<T> u_new = u * (p.xc / xi);
+  const T v = 1.0 - norm2(u_new);
+  const T w_len = vsqrt(sel(v > 0.0, v, cst<T>(0.0)));  // sqrt(max(0, v))
+  w = w * (w_len / wn);
+  n1 = sel3(moved, normalized(u_new + w), n1);
+  n2 = sel3(moved, normalized(u_new - w), n2);
+  const T E_after = 0.5 * p.k * norm2((n1 + n2) * p.R);
+  return sel(moved, plastic_work(p.k, p.xc, xi, E_after), cst<T>(0.0));
+}
 
 struct SlidingWadaP {
   double k, mk, crit2, half_k;
+  double xc;  ///< xi_s,crit
 };
 /// zeta = s - (s.n) n, s = r1 n1 - r2 n2, and the lever s.n/d (sphere-sphere).
 template <class T>
@@ -166,9 +205,33 @@ template <class T>
 DUSTCAKE_INLINE T sliding_wada_energy(const SlidingWadaP& p, const V3<T>& z) {
   return p.half_k * norm2(z);
 }
+/// Wada07's inelastic sliding update between two spheres (SlidingWada::update, models.cpp, and the vector groups):
+/// where |zeta| > xi_s,crit the pointers are shifted by opposite angles, dn1 = -dn2 = -excess / (r1 + r2), and
+/// renormalised; the (second order) correction is repeated until |zeta| = xi_s,crit to round-off (at most 8 times).
+/// Only where `active`; `moved` is set where |zeta| > xi_s,crit. Returns the booked work, 0 where nothing moved.
+template <class T, class M>
+DUSTCAKE_INLINE T sliding_wada_slip(const SlidingWadaP& p, const M& active, const T& r1, const T& r2, const V3<T>& n,
+                                    const T& d, V3<T>& n1, V3<T>& n2, M& moved) {
+  V3<T> z = sliding_wada_zeta(n1, n2, r1, r2, n, d, static_cast<T*>(nullptr));
+  const T zn = vsqrt(norm2(z));
+  moved = active & !(zn <= p.xc);
+  const T inv_sum = 1.0 / (r1 + r2);
+  M go = moved;
+  for (int it = 0; it < 8; ++it) {
+    const T x = vsqrt(norm2(z));
+    go = go & !(vabs(x - p.xc) <= 1e-13 * p.xc);
+    if (!simd::any(go)) break;
+    const V3<T> excess = z * (1.0 - p.xc / x);
+    n1 = sel3(go, normalized(n1 - excess * inv_sum), n1);
+    n2 = sel3(go, normalized(n2 + excess * inv_sum), n2);
+    z = sliding_wada_zeta(n1, n2, r1, r2, n, d, static_cast<T*>(nullptr));
+  }
+  return sel(moved, plastic_work(p.k, p.xc, zn, sliding_wada_energy(p, z)), cst<T>(0.0));
+}
 
 struct TwistingWadaP {
   double mk, half_k, crit;
+  double k;  ///< k_t
 };
 template <class T>
 DUSTCAKE_INLINE T twist_rate_dt(const V3<T>& w1, const V3<T>& w2, const V3<T>& n, double dt) {
@@ -185,6 +248,20 @@ DUSTCAKE_INLINE V3<T> twisting_wada_torque(const TwistingWadaP& p, const T& phi,
 template <class T>
 DUSTCAKE_INLINE T twisting_energy(double half_k, const T& phi) {
   return half_k * phi * phi;
+}
+/// The inelastic twisting update: |phi| capped at phi_crit (sign kept) where `active` (the may-slip test); returns
+/// the booked work, 0 elsewhere.
+DUSTCAKE_INLINE double copysign_of(double x, double s) { return std::copysign(x, s); }
+DUSTCAKE_INLINE simd::Vd4 copysign_of(double x, const simd::Vd4& s) {
+  typedef std::int64_t I4 __attribute__((vector_size(32)));
+  const I4 sign = reinterpret_cast<I4>(s) & I4{INT64_MIN, INT64_MIN, INT64_MIN, INT64_MIN};
+  return reinterpret_cast<simd::Vd4>(sign | reinterpret_cast<I4>(simd::splat(std::abs(x))));
+}
+template <class T, class M>
+DUSTCAKE_INLINE T twisting_wada_slip(const TwistingWadaP& p, const M& active, T& phi) {
+  const T x = vabs(phi);
+  phi = sel(active, copysign_of(p.crit, phi), phi);
+  return sel(active, plastic_work(p.k, p.crit, x, cst<T>(0.5 * p.k * p.crit * p.crit)), cst<T>(0.0));
 }
 
 // ----------------------------------------------------------------------------------------- LAMMPS 2021 springs

@@ -8,9 +8,9 @@
 // ContactKernel<Set> is that pass over the sub-model types of Set: with the base classes it is the generic path
 // (virtual calls); with the final classes of a registry combination it is devirtualised. For the specialised
 // combinations the contacts of a system with one pair type and no flat walls go four at a time through the
-// vectorised groups below (VecGroup), which evaluate the same formula templates (formulas.hpp) on four lanes; a
-// lane that needs what they do not do (a rupture candidate, an inelastic Wada update, the closed-form a(delta))
-// is handed back to the scalar path, so every contact gets bitwise the numbers of the generic path.
+// vectorised groups below (VecGroup), which evaluate the same formula templates (formulas.hpp) on four lanes,
+// the inelastic Wada updates included; a lane that needs what they do not do (a rupture candidate, the
+// closed-form a(delta), a spin too fast for the rotation series) is handed back to the scalar path, so every contact gets bitwise the numbers of the generic path.
 // Contacts are processed in fixed blocks (the dissipation is summed per block); candidates and wall grains are
 // checked for onsets in the same parallel region.
 #include <algorithm>
@@ -542,15 +542,35 @@ struct VecGroup<ModelSet<NormalJkr, DM, RollingWada, SlidingWada, TwistingWada>>
       fd = c.c_damp * dd;
       pd = fd * dd;
     }
-    bad |= fm::rolling_wada_may_slip(c.pr, n1, n2);
+    // The inelastic updates in the scalar path's order (ContactKernel::eval): rolling, then sliding (each booking
+    // the change of the other spring's energy to its own channel), then twisting; skipped where no lane may slip.
+    const Vd4 z4 = simd::splat(0.0);
+    const Vd4 r1v = simd::splat(c.r1), r2v = simd::splat(c.r2);
+    Vd4 d_roll = z4, d_slide = z4, d_twist = z4;
     Vd4 lever;
-    const V3v z = fm::sliding_wada_zeta(n1, n2, simd::splat(c.r1), simd::splat(c.r2), n, d, &lever);
-    bad |= fm::sliding_wada_may_slip(c.ps, z);
-    bad |= fm::twisting_wada_may_slip(c.pt, phi);
+    V3v z = fm::sliding_wada_zeta(n1, n2, r1v, r2v, n, d, &lever);
+    const Vm4 slip_r = fm::rolling_wada_may_slip(c.pr, n1, n2);
+    if (simd::any(slip_r)) {
+      Vm4 moved;
+      d_roll = fm::rolling_wada_slip(c.pr, slip_r, n1, n2, moved);
+      const Vd4 u_before = fm::sliding_wada_energy(c.ps, z);
+      z = fm::sliding_wada_zeta(n1, n2, r1v, r2v, n, d, &lever);
+      d_roll = d_roll != 0.0 ? d_roll - (fm::sliding_wada_energy(c.ps, z) - u_before) : d_roll;
+    }
+    const Vm4 slip_s = fm::sliding_wada_may_slip(c.ps, z);
+    if (simd::any(slip_s)) {
+      const Vd4 u_before = fm::rolling_wada_energy(c.pr, n1, n2);
+      Vm4 moved;
+      d_slide = fm::sliding_wada_slip(c.ps, slip_s, r1v, r2v, n, d, n1, n2, moved);
+      z = fm::sliding_wada_zeta(n1, n2, r1v, r2v, n, d, &lever);
+      d_slide = d_slide != 0.0 ? d_slide - (fm::rolling_wada_energy(c.pr, n1, n2) - u_before) : d_slide;
+    }
+    const Vm4 slip_t = fm::twisting_wada_may_slip(c.pt, phi);
+    if (simd::any(slip_t)) d_twist = fm::twisting_wada_slip(c.pt, slip_t, phi);
     const V3v zero{simd::splat(0.0), simd::splat(0.0), simd::splat(0.0)};
     const V3v Mr = fm::rolling_wada_torque(c.pr, n1, n2);
     V3v M1 = zero + Mr, M2 = zero - Mr, Ft = zero;
-    fm::sliding_wada_forces(c.ps, z, lever, n1, n2, simd::splat(c.r1), simd::splat(c.r2), Ft, M1, M2);
+    fm::sliding_wada_forces(c.ps, z, lever, n1, n2, r1v, r2v, Ft, M1, M2);
     const V3v Mt = fm::twisting_wada_torque(c.pt, phi, n);
     M1 = M1 + Mt;
     M2 = M2 - Mt;
@@ -558,8 +578,7 @@ struct VecGroup<ModelSet<NormalJkr, DM, RollingWada, SlidingWada, TwistingWada>>
     const Vd4 u_roll = fm::rolling_wada_energy(c.pr, n1, n2);
     const Vd4 u_slide = fm::sliding_wada_energy(c.ps, z);
     const Vd4 u_twist = fm::twisting_energy(c.pt.half_k, phi);
-    const Vd4 z4 = simd::splat(0.0);  // no inelastic update on the vector path
-    const GroupOut o{F1, M1, M2, n1, n2, Ft, phi, s, delta, fn, a, fd, pd, z4, z4, z4, u_roll, u_slide, u_twist,
+    const GroupOut o{F1, M1, M2, n1, n2, Ft, phi, s, delta, fn, a, fd, pd, d_roll, d_slide, d_twist, u_roll, u_slide, u_twist,
                      c.off_t, c.off_n};
     finish_group<K>(S, C, m, k, moving, bad, o, te, dtw, acc);
   }

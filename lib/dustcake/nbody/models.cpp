@@ -42,10 +42,21 @@ void RollingWada::precompute(int pt, const contact::PairProperties& p) {
   m_R.push_back(p.jkr.R);
   m_xi_crit.push_back(p.xi_roll);
   const double R = p.jkr.R, R2 = 2.0 * R;
-  m_p.push_back(fm::RollingWadaP{-p.k_r * R * R, R2 * R2, std::pow(p.xi_roll * (1.0 - 1e-12), 2), 0.5 * p.k_r, R});
+  m_p.push_back(fm::RollingWadaP{-p.k_r * R * R, R2 * R2, std::pow(p.xi_roll * (1.0 - 1e-12), 2), 0.5 * p.k_r, R, p.k_r,
+                                  p.xi_roll});
 }
 
 double RollingWada::update(int pt, const ContactGeometry& g, ContactState& s) const {
+  if (!g.flat && g.r1 == g.r2) {
+    // Wada07 appendix: move both pointers back until |xi| = xi_crit, exactly (fm::rolling_wada_slip; the vector
+    // groups call the same formula).
+    fm::V3<double> n1 = fm::v3(s.n1), n2 = fm::v3(s.n2);
+    bool moved;
+    const double work = fm::rolling_wada_slip(m_p[pt], true, n1, n2, moved);
+    s.n1 = fm::eig(n1);
+    s.n2 = fm::eig(n2);
+    return work;
+  }
   const double R = m_R[pt], xc = m_xi_crit[pt];
   const Eigen::Vector3d u = 0.5 * (s.n1 + s.n2);  // xi = 2 R u
   const double xi = 2.0 * R * u.norm();
@@ -61,35 +72,22 @@ double RollingWada::update(int pt, const ContactGeometry& g, ContactState& s) co
     s.n2 = (-std::cos(b) * s.n1 + std::sin(b) * e).normalized();
     return plastic_work(m_k[pt], xc, xi, 0.5 * m_k[pt] * displacement(pt, s).squaredNorm());
   }
-  if (g.r1 != g.r2) {
-    // Unequal radii (e.g. a cake grain on a PD08 wall grain): Wada07's symmetric update below would move both
-    // contact points by different distances r_i |dn| and so change the sliding displacement r1 n1 - r2 n2 by
-    // (r1 - r2) dn, an unbooked jump of the sliding spring energy (it heated cakes between wall grains). Instead
-    // each pointer moves so that its contact point moves by the same vector: dn_i = -excess / r_i, which leaves
-    // r1 n1 - r2 n2 unchanged and reduces xi = R (n1 + n2) by R (1/r1 + 1/r2) excess = excess. Renormalising is
-    // second order, so the correction is repeated until |xi| = xi_crit to round-off. For r1 = r2 it is the same
-    // displacement, to first order, as the exact symmetric update (kept below, bit for bit).
-    Eigen::Vector3d xiv = 2.0 * R * u;
-    for (int it = 0; it < 8; ++it) {
-      const double n = xiv.norm();
-      if (std::abs(n - xc) <= 1e-13 * xc) break;
-      const Eigen::Vector3d excess = (1.0 - xc / n) * xiv;
-      s.n1 = (s.n1 - excess / g.r1).normalized();
-      s.n2 = (s.n2 - excess / g.r2).normalized();
-      xiv = displacement(pt, s);
-    }
-    return plastic_work(m_k[pt], xc, xi, 0.5 * m_k[pt] * displacement(pt, s).squaredNorm());
+  // Unequal radii (e.g. a cake grain on a PD08 wall grain): Wada07.s symmetric update (above) would move both
+  // contact points by different distances r_i |dn| and so change the sliding displacement r1 n1 - r2 n2 by
+  // (r1 - r2) dn, an unbooked jump of the sliding spring energy (it heated cakes between wall grains). Instead
+  // each pointer moves so that its contact point moves by the same vector: dn_i = -excess / r_i, which leaves
+  // r1 n1 - r2 n2 unchanged and reduces xi = R (n1 + n2) by R (1/r1 + 1/r2) excess = excess. Renormalising is
+  // second order, so the correction is repeated until |xi| = xi_crit to round-off. For r1 = r2 it is the same
+  // displacement, to first order, as the exact symmetric update (fm::rolling_wada_slip, above).
+  Eigen::Vector3d xiv = 2.0 * R * u;
+  for (int it = 0; it < 8; ++it) {
+    const double n = xiv.norm();
+    if (std::abs(n - xc) <= 1e-13 * xc) break;
+    const Eigen::Vector3d excess = (1.0 - xc / n) * xiv;
+    s.n1 = (s.n1 - excess / g.r1).normalized();
+    s.n2 = (s.n2 - excess / g.r2).normalized();
+    xiv = displacement(pt, s);
   }
-  // Wada07 appendix: move both pointers back until |xi| = xi_crit. Done exactly: n1 = u + w, n2 = u - w with
-  // u perpendicular to w; scale u to |u| = xi_crit / 2R and w to keep the pointers unit vectors.
-  Eigen::Vector3d w = 0.5 * (s.n1 - s.n2);
-  const double wn = w.norm();
-  if (!(wn > 0.0)) return 0.0;  // n1 == n2: xi = 2R, only possible for xi_crit >= 2R (no finite update)
-  const Eigen::Vector3d u_new = u * (xc / xi);
-  const double w_len = std::sqrt(std::max(0.0, 1.0 - u_new.squaredNorm()));
-  w *= w_len / wn;
-  s.n1 = (u_new + w).normalized();
-  s.n2 = (u_new - w).normalized();
   return plastic_work(m_k[pt], xc, xi, 0.5 * m_k[pt] * displacement(pt, s).squaredNorm());
 }
 
@@ -97,33 +95,29 @@ double RollingWada::update(int pt, const ContactGeometry& g, ContactState& s) co
 void SlidingWada::precompute(int pt, const contact::PairProperties& p) {
   store(m_k, pt, p.k_s);
   m_crit.push_back(p.xi_slide);
-  m_p.push_back(fm::SlidingWadaP{p.k_s, -p.k_s, std::pow(p.xi_slide * (1.0 - 1e-12), 2), 0.5 * p.k_s});
+  m_p.push_back(fm::SlidingWadaP{p.k_s, -p.k_s, std::pow(p.xi_slide * (1.0 - 1e-12), 2), 0.5 * p.k_s, p.xi_slide});
 }
 
 double SlidingWada::update(int pt, const ContactGeometry& g, ContactState& s) const {
-  const double xc = m_crit[pt];
-  Eigen::Vector3d z = displacement(g, s);
-  const double zn = z.norm();
-  if (zn <= xc) return 0.0;
-  if (g.flat) {
-    // The anchor is a point on the wall: shifting it by the excess gives |zeta| = xi_crit exactly.
-    s.anchor += (1.0 - xc / zn) * z;
-  } else {
+  if (!g.flat) {
     // Wada07: shift the pointers by opposite angles, dn1 = -dn2 = -excess / (r1 + r2), so that r1 n1 - r2 n2
     // loses the excess while n1 + n2 (the rolling displacement) is unchanged; for r1 = r2 this is Wada07's
     // "half the excess divided by the radius" (bit for bit: 1/(r + r) = 0.5/r exactly). The older form
     // 0.5 excess / r_i changed the rolling displacement for unequal radii. Renormalise; repeat the (second
-    // order) correction until |zeta| = xi_crit to round-off.
-    const double inv_sum = 1.0 / (g.r1 + g.r2);
-    for (int it = 0; it < 8; ++it) {
-      const double n = z.norm();
-      if (std::abs(n - xc) <= 1e-13 * xc) break;
-      const Eigen::Vector3d excess = (1.0 - xc / n) * z;
-      s.n1 = (s.n1 - inv_sum * excess).normalized();
-      s.n2 = (s.n2 + inv_sum * excess).normalized();
-      z = displacement(g, s);
-    }
+    // order) correction until |zeta| = xi_crit to round-off (fm::sliding_wada_slip; the vector groups call it too).
+    fm::V3<double> n1 = fm::v3(s.n1), n2 = fm::v3(s.n2);
+    bool moved;
+    const double work = fm::sliding_wada_slip(m_p[pt], true, g.r1, g.r2, fm::v3(g.n), g.d, n1, n2, moved);
+    s.n1 = fm::eig(n1);
+    s.n2 = fm::eig(n2);
+    return work;
   }
+  const double xc = m_crit[pt];
+  const Eigen::Vector3d z = displacement(g, s);
+  const double zn = z.norm();
+  if (zn <= xc) return 0.0;
+  // The anchor is a point on the wall: shifting it by the excess gives |zeta| = xi_crit exactly.
+  s.anchor += (1.0 - xc / zn) * z;
   return plastic_work(m_k[pt], xc, zn, energy(pt, g, s));
 }
 
@@ -131,7 +125,7 @@ double SlidingWada::update(int pt, const ContactGeometry& g, ContactState& s) co
 void TwistingWada::precompute(int pt, const contact::PairProperties& p) {
   store(m_k, pt, p.k_t);
   m_crit.push_back(p.phi_twist);
-  m_p.push_back(fm::TwistingWadaP{-p.k_t, 0.5 * p.k_t, p.phi_twist});
+  m_p.push_back(fm::TwistingWadaP{-p.k_t, 0.5 * p.k_t, p.phi_twist, p.k_t});
 }
 
 

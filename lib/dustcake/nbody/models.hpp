@@ -22,8 +22,7 @@ namespace dustcake::nbody {
 // keeps the energy balance second order in dt. If the update did not land exactly on x_crit (iterated
 // sliding correction), the residual of the spring energy is added.
 inline double plastic_work(double k, double x_crit, double x, double E_after) {
-  const double E_crit = 0.5 * k * x_crit * x_crit;
-  return k * x_crit * (x - x_crit) + (E_crit - E_after);
+  return fm::plastic_work(k, x_crit, x, E_after);
 }
 
 
@@ -227,10 +226,7 @@ class TwistingWada final : public TangentialModel {
   double plastic_update(int pt, const ContactGeometry&, ContactState& s) const override {
     double& phi = s.hist[m_offset];
     if (!fm::twisting_wada_may_slip(m_p[pt], phi)) return 0.0;
-    const double pc = m_crit[pt];
-    const double x = std::abs(phi);
-    phi = std::copysign(pc, phi);
-    return plastic_work(m_k[pt], pc, x, 0.5 * m_k[pt] * pc * pc);
+    return fm::twisting_wada_slip(m_p[pt], true, phi);
   }
   void compute(int pt, const ContactGeometry& g, const ContactState& s, TangentialResult& out) const override {
     const Eigen::Vector3d M = fm::eig(fm::twisting_wada_torque(m_p[pt], s.hist[m_offset], fm::v3(g.n)));
