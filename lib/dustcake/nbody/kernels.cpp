@@ -164,7 +164,7 @@ struct ContactKernel {
       delta = g.r1 - g.d;
     } else {
       V3d n;
-      fm::normal_of(fm::v3(S.m_box.min_image(S.m_x[j] - g.x1)), g.d, n);
+      fm::normal_of(S.m_box.image_of(g.x1, S.m_x[j]), g.d, n);
       g.n = fm::eig(n);
       g.r2 = S.m_r[j];
       g.w2 = S.m_w[j];
@@ -318,7 +318,7 @@ struct ContactKernel {
         if (S.m_cand_in_contact[c]) continue;
         const auto [i, j] = S.m_cand[c];
         // the distance of fm::normal_of (the same bits), without the normal's division
-        const double d = fm::vsqrt(fm::norm2(fm::v3(S.m_box.min_image(S.m_x[j] - S.m_x[i]))));
+        const double d = fm::vsqrt(fm::norm2(S.m_box.image_of(S.m_x[i], S.m_x[j])));
         const double delta = S.m_r[i] + S.m_r[j] - d;
         if (delta < -skin) continue;
         if (delta < S.m_onset[S.m_cand_pt[c]]) continue;

@@ -13,7 +13,7 @@ PairList find_pairs_brute_force_periodic(const std::vector<Eigen::Vector3d>& x, 
   for (int i = 0; i < n; ++i)
     for (int j = i + 1; j < n; ++j) {
       const double c = r[static_cast<std::size_t>(i)] + r[static_cast<std::size_t>(j)] + skin;
-      if (box.min_image(x[static_cast<std::size_t>(j)] - x[static_cast<std::size_t>(i)]).squaredNorm() < c * c)
+      if (fm::norm2(box.image_of(x[static_cast<std::size_t>(i)], x[static_cast<std::size_t>(j)])) < c * c)
         out.emplace_back(i, j);
     }
   return out;
@@ -98,7 +98,7 @@ PairList find_pairs_periodic(const std::vector<Eigen::Vector3d>& x, const std::v
             const int j = members[static_cast<std::size_t>(m)];
             if (j <= static_cast<int>(i)) continue;
             const double lim = r[i] + r[static_cast<std::size_t>(j)] + skin;
-            if (box.min_image(x[static_cast<std::size_t>(j)] - x[i]).squaredNorm() < lim * lim)
+            if (fm::norm2(box.image_of(x[i], x[static_cast<std::size_t>(j)])) < lim * lim)
               out.emplace_back(static_cast<int>(i), j);
           }
         }

@@ -83,7 +83,7 @@ double System::virial_pressure() const {
       double s = 0;
       const std::size_t e = std::min(nc, (b + 1) * kVirialBlock);
       for (std::size_t k = b * kVirialBlock; k < e; ++k) {
-        if (m_c.j[k] >= 0) s += -separation(m_c.i[k], m_c.j[k]).dot(m_c.out[k].f1());  // r_ij . F_ij, r_ij = x_i - x_j, F1 on i
+        if (m_c.j[k] >= 0) s += -fm::dot(image(k), out_f1(k));  // r_ij . F_ij, r_ij = x_i - x_j, F1 on i
       }
       part[static_cast<std::size_t>(nbg) + b] = s;
     }
@@ -117,10 +117,12 @@ std::pair<double, Eigen::Vector3d> System::virial_pressure_and_stress() const {
     const std::size_t e = std::min(nc, (b + 1) * kVirialBlock);
     for (std::size_t k = b * kVirialBlock; k < e; ++k) {
       if (m_c.j[k] < 0) continue;
-      const Eigen::Vector3d r = separation(m_c.i[k], m_c.j[k]);
-      const Eigen::Vector3d f = m_c.out[k].f1();
-      s += -r.dot(f);
-      st -= r.cwiseProduct(f);
+      const fm::V3<double> r = image(k), f = out_f1(k);
+      const double px = r.x * f.x, py = r.y * f.y, pz = r.z * f.z;  // Eigen's dot: (px + py) + pz
+      s += -((px + py) + pz);
+      st.x() -= px;
+      st.y() -= py;
+      st.z() -= pz;
     }
     p += s;
   }
@@ -132,7 +134,12 @@ Eigen::Vector3d System::virial_stress() const {
   for (std::size_t i = 0; i < size(); ++i)
     if (m_invm[i] > 0.0) s += m_m[i] * m_v[i].cwiseProduct(m_v[i]);
   for (std::size_t k = 0; k < m_c.size(); ++k)  // r_ij,k F_ij,k with r_ij = x_i - x_j, F1 on i
-    if (m_c.j[k] >= 0) s -= separation(m_c.i[k], m_c.j[k]).cwiseProduct(m_c.out[k].f1());
+    if (m_c.j[k] >= 0) {
+      const fm::V3<double> r = image(k), f = out_f1(k);
+      s.x() -= r.x * f.x;
+      s.y() -= r.y * f.y;
+      s.z() -= r.z * f.z;
+    }
   const double V = m_box.any() ? m_box.volume() : 0.0;
   if (!(V > 0.0)) throw Error("virial stress: no periodic box (volume undefined)");
   return s / V;

@@ -9,6 +9,8 @@
 #include <utility>
 #include <vector>
 
+#include "dustcake/nbody/formulas.hpp"
+
 namespace dustcake::nbody {
 
 struct PeriodicBox {
@@ -28,6 +30,16 @@ struct PeriodicBox {
         const double L = hi[k] - lo[k], h = 0.5 * L;
         d[k] = d[k] > h ? d[k] - L : (d[k] < -h ? d[k] + L : d[k]);
       }
+    return d;
+  }
+  /// min_image(b - a) as three doubles, the same bits. The hot loops use it: it keeps the components in
+  /// registers, where min_image's Eigen result is written component by component and then read as one 16-byte
+  /// packet (its dot products and norms), a load the store forwarding cannot serve (a stall of ~10 cycles).
+  DUSTCAKE_INLINE fm::V3<double> image_of(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
+    fm::V3<double> d{b.x() - a.x(), b.y() - a.y(), b.z() - a.z()};
+    if (periodic[0]) d.x = fm::min_image(d.x, hi[0] - lo[0]);
+    if (periodic[1]) d.y = fm::min_image(d.y, hi[1] - lo[1]);
+    if (periodic[2]) d.z = fm::min_image(d.z, hi[2] - lo[2]);
     return d;
   }
   /// Position wrapped into [lo, hi) in the periodic directions.

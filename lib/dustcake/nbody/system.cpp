@@ -570,7 +570,7 @@ void System::advance(const Eigen::Vector3d* scale) {
         const double* v = m_v[i].data();
         for (int d = 0; d < 3; ++d) x[d] += dt * v[d];
         if (box) m_x[i] = m_box.wrap(m_x[i]);
-        m = std::max(m, m_box.min_image(m_x[i] - m_x_build[i]).squaredNorm());
+        m = std::max(m, fm::norm2(m_box.image_of(m_x_build[i], m_x[i])));
       }
       d2[static_cast<std::size_t>(t)] = m;
     });

@@ -206,6 +206,14 @@ class System {
   void scale_periodic_box(const Eigen::Vector3d& factors);
   /// x_j - x_i, minimum image in periodic directions [m].
   Eigen::Vector3d separation(int i, int j) const { return m_box.min_image(m_x[j] - m_x[i]); }
+  // separation(i, j) of contact k as three doubles (PeriodicBox::image_of: the same bits, kept in registers)
+  fm::V3<double> image(std::size_t k) const {
+    return m_box.image_of(m_x[static_cast<std::size_t>(m_c.i[k])], m_x[static_cast<std::size_t>(m_c.j[k])]);
+  }
+  fm::V3<double> out_f1(std::size_t k) const {
+    const double* f = m_c.out[k].F1;
+    return {f[0], f[1], f[2]};
+  }
   /// Virial pressure P = (1/3V) [sum m v^2 + sum_contacts r_ij . F_ij] over the free grains and grain-grain
   /// contacts (r_ij = x_i - x_j minimum image, F_ij the force on i), V = the box volume [Pa].
   double virial_pressure() const;
@@ -276,7 +284,7 @@ class System {
     for (int k = 0; k < 3; ++k)
       if (s.per[static_cast<std::size_t>(k)]) x[k] = s.c[k] + s.f[k] * (x[k] - s.c[k]);
     x = m_box.wrap(x);
-    return s.check ? m_box.min_image(x - m_x_build[i]).squaredNorm() : 0.0;
+    return s.check ? fm::norm2(m_box.image_of(m_x_build[i], x)) : 0.0;
   }
   void advance(const Eigen::Vector3d* scale);
   // the per-grain force sums and the second half kick; with `scale`, the grains rescaled in the same pass (the
