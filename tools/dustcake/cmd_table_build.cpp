@@ -28,7 +28,8 @@ namespace {
 struct BuildCli {
   std::string material = "silica-pd08", radius, quality = "standard", output, csv, miluphcuda;
   std::string work_dir, plot_prefix, strain_rate, max_phi, max_pressure, initial = "rbd";
-  int seeds = 0, threads = 2, stop_after = 0;
+  int seeds = 0, threads = 2, stop_after = 0, perturb = 0;
+  bool compression_only = false;
   long grains = 0;
   bool resume = false, json = false, quiet = false, miluphcuda_force = false;
   EngineOptions engine;
@@ -107,6 +108,9 @@ void run_build(BuildCli& o) {
   c.work_dir = work_dir;
   c.require_resume = o.resume;
   c.stop_after_runs = o.stop_after;
+  if (o.perturb < 0) throw InputError("--perturb", std::to_string(o.perturb), ">= 0 (0 = off)");
+  c.perturb = o.perturb;
+  c.compression_only = o.compression_only;
   if (!o.strain_rate.empty()) {
     c.strain_rate = quantity(o.strain_rate, units::Dimension{0, 0, -1}, "--strain-rate");
     require_in_range("--strain-rate", c.strain_rate, 0.0, 1e12, "/s");
@@ -284,6 +288,12 @@ void setup_table_build(CLI::App& table) {
   c->add_option("--max-filling-factor", o->max_phi, "Stop each compression at this phi (default: the preset's, 0.5 quick, 0.62 standard)");
   c->add_option("--max-pressure", o->max_pressure, "Or at this pressure (default: the preset's, 1e6Pa quick, 1e8Pa standard)");
   c->add_option("--stop-after-runs", o->stop_after, "Testing: stop after this many new runs")->group("");
+  c->add_flag("--compression-only", o->compression_only,
+              "Run the compressions alone (no expansion probes, pulses or forks): a table of the compressive strength "
+              "and the coordination number, for engine comparisons and their controls");
+  c->add_option("--perturb", o->perturb,
+                "Round-off control J >= 1: move every coordinate of each initial cake by one ulp, up or down with signs "
+                "drawn from J and the seed (0 = off)");
   c->callback([o] { run_build(*o); });
 }
 

@@ -293,6 +293,27 @@ bool run_from_text(const std::string& text, const std::string& key, RunRecord& r
   return true;
 }
 
+void perturb_cake(aggregate::Aggregate& a, int perturb, std::uint64_t seed) {
+  if (perturb == 0) return;
+  if (perturb < 0) throw InputError("--perturb", std::to_string(perturb), ">= 0 (0 = off)");
+  std::mt19937_64 bits(static_cast<std::uint64_t>(perturb) * 0x9E3779B97F4A7C15ull ^ seed);
+  std::uint64_t word = 0;
+  int left = 0;
+  for (auto& x : a.position)
+    for (int k = 0; k < 3; ++k) {
+      if (left == 0) {
+        word = bits();
+        left = 64;
+      }
+      const bool up = (word & 1u) != 0;
+      word >>= 1;
+      --left;
+      double y = std::nextafter(x[k], up ? 1e300 : -1e300);
+      if (a.periodic[k] && (y < a.box_lo[k] || y >= a.box_hi[k])) y = std::nextafter(x[k], up ? -1e300 : 1e300);
+      x[k] = y;
+    }
+}
+
 // ---------------------------------------------------------------------------------------------------------
 // Binning
 
@@ -397,6 +418,8 @@ std::string run_key(const BuildConfig& c, const Plan& p, std::uint64_t seed) {
      << ";seed=" << seed << ";grains=" << p.grains << ";strain_rate=" << fmt(p.strain_rate)
      << ";model=" << model_text(campaign_model(p.material)) << ";max_phi=" << fmt(c.max_filling_factor) << ";max_pressure=" << fmt(c.max_pressure) << ";engine=" << c.engine
      << ";initial=" << p.initial << ";dustcake=" << version_string << ";campaign_revision=" << campaign_revision;
+  if (c.compression_only) os << ";compression_only=1";
+  if (c.perturb != 0) os << ";perturb=" << c.perturb;
   return os.str();
 }
 
@@ -411,7 +434,8 @@ std::string run_file(const Plan& p, std::uint64_t seed) {
 RunRecord compute_run(const BuildConfig& c, const Plan& p, std::uint64_t seed, experiments::Engine& engine,
                       std::atomic<double>& fraction) {
   const double t0 = wall_now();
-  const aggregate::Aggregate agg = campaign_aggregate(p.initial, c.material, p.r0, p.grains, seed);
+  aggregate::Aggregate agg = campaign_aggregate(p.initial, c.material, p.r0, p.grains, seed);
+  perturb_cake(agg, c.perturb, seed);
   const nbody::PeriodicBox box = experiments::isotropic_initial_box(agg);
   const double L0 = box.length().mean();
   double vol = 0;
@@ -424,7 +448,7 @@ RunRecord compute_run(const BuildConfig& c, const Plan& p, std::uint64_t seed, e
   s.max_pressure = c.max_pressure;
   const double phi0 = vol / box.volume();
   // Expansion probes where the engine has them (LAMMPS: compressive strength and coordination only).
-  if (engine.features().probes)
+  if (engine.features().probes && !c.compression_only)
     for (double q : campaign_probe_phi())
       if (q > phi0 + 0.02 && q < c.max_filling_factor) s.probe_phi.push_back(q);
   s.probe.max_strain = probe_max_strain;
@@ -848,6 +872,8 @@ Table assemble_table(const BuildConfig& c, const Plan& p, BuildResult& br) {
      << "\nextrapolation_margin: " << fmt(margin.relative) << " (relative, in phi, beyond each end of a quantity's range)"
      << "\nmodel: " << model_text(campaign_model(p.material))
      << " (the preset default, the paper's model; plastic asperities only where the material has asperity_epsilon)\n";
+  if (c.compression_only) in << "compression_only: yes (no expansion probes, pulses or forks)\n";
+  if (c.perturb != 0) in << "perturb: " << c.perturb << " (every initial coordinate moved by one ulp, signs from this and the seed)\n";
   for (const auto& r : br.runs)
     in << "run seed=" << r.seed << " grains=" << r.grains << " steps=" << r.steps << " dt_s=" << fmt(r.dt)
        << " edge_speed_m_per_s=" << fmt(r.edge_speed) << " initial_edge_m=" << fmt(r.initial_edge)
@@ -936,7 +962,7 @@ void check_rates(const BuildConfig& c, const Plan& p, experiments::Engine& engin
       rate_max = 100.0 / L0;
       why = "the compression's edge speed rate x L0 (L0 = " + format_number(L0) + " m) is at most 100 m/s";
     }
-    if (!engine.features().probes) continue;
+    if (!engine.features().probes || c.compression_only) continue;
     const double dt = experiments::engine_timestep(agg, model, s.dt_fraction);
     for (double q : campaign_probe_phi()) {
       if (!(q > phi0 + 0.02 && q < p.max_filling_factor)) continue;

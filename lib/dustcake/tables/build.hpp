@@ -35,6 +35,11 @@ std::string to_string(Quality q);
 /// "quick" | "standard" | "high"; throws InputError naming --quality and the keywords.
 Quality parse_quality(const std::string& s);
 
+/// The round-off control of --perturb J: every coordinate of `a` moved by one ulp (std::nextafter), up or down by
+/// the bits of a std::mt19937_64 seeded with J and the seed; in a periodic direction a move that would leave
+/// [box_lo, box_hi) goes the other way. J = 0 leaves `a` unchanged.
+void perturb_cake(aggregate::Aggregate& a, int perturb, std::uint64_t seed);
+
 /// Seeds and grains of a quality preset (docs/tables.md "Quality presets").
 struct QualityPreset {
   int seeds = 0;
@@ -94,6 +99,13 @@ struct BuildConfig {
   std::string work_dir;                  ///< required: where finished runs are kept
   bool require_resume = false;           ///< --resume: the work dir must exist (finished runs are always reused)
   int stop_after_runs = 0;               ///< testing: stop after this many newly computed runs (0 = off)
+  /// --compression-only (engine comparisons, controls): the compressions alone, no expansion probes, pulses or
+  /// forks; the table then holds the compressive strength and the coordination number (as on LAMMPS), which the
+  /// compression alone decides. Keyed in the run files (";compression_only=1") only when set.
+  bool compression_only = false;
+  /// --perturb J (round-off controls): every coordinate of each seed's initial cake moved by one ulp, up or down
+  /// with signs drawn from J and the seed (perturb_cake); 0 = off. Keyed (";perturb=J") only when set.
+  int perturb = 0;
   double max_filling_factor = 0;         ///< stop each compression here [1]; 0 = the preset's
   double max_pressure = 0;               ///< or here [Pa]; 0 = the preset's
   double strain_rate = 0;                ///< [1/s]; 0 = campaign_strain_rate(material, radius)
