@@ -149,6 +149,54 @@ TEST_CASE("table build: phi bins average per seed, then over seeds") {
   CHECK_REL(bins[0].phi, 0.304, 1e-14);
 }
 
+TEST_CASE("table build: the coordination number's sigma is pooled over five bins") {
+  // Two seeds whose curves cross at the middle bin: its own standard error is 0, the pooled one is not.
+  std::vector<StrengthBin> used(7);
+  const double own[7] = {0.05, 0.04, 0.02, 0.0, 0.02, 0.04, 0.05};
+  for (int k = 0; k < 7; ++k) used[k].coordination_sigma = own[k];
+  const auto pooled = coordination_pooled_sigma(used);
+  REQUIRE(pooled.size() == 7);
+  CHECK_REL(pooled[3], std::sqrt((0.04 * 0.04 + 0.02 * 0.02 + 0.0 + 0.02 * 0.02 + 0.04 * 0.04) / 5.0), 1e-14);
+  CHECK_REL(pooled[0], std::sqrt((0.05 * 0.05 + 0.04 * 0.04 + 0.02 * 0.02) / 3.0), 1e-14);  // clipped window
+  CHECK_REL(pooled[6], pooled[0], 1e-14);
+  // Equal per-bin errors are left as they are (the pool changes no band that is already steady).
+  for (auto& b : used) b.coordination_sigma = 0.03;
+  for (double s : coordination_pooled_sigma(used)) CHECK_REL(s, 0.03, 1e-14);
+}
+
+TEST_CASE("table build: --perturb moves every coordinate by one ulp, signs from J and the seed") {
+  aggregate::Aggregate a;
+  for (int i = 0; i < 40; ++i) a.position.emplace_back(1e-6 * (i + 0.5), -2e-6 * i - 1e-7, 3e-7 * (i % 7) + 1e-8);
+  a.radius.assign(a.position.size(), 6e-7);
+  // A grain at the upper edge of a periodic x: it may only move down.
+  a.periodic = {true, false, false};
+  a.box_lo = {0.0, 0.0, 0.0};
+  a.box_hi = {std::nextafter(a.position[3][0], 1e300), 0.0, 0.0};
+  aggregate::Aggregate same = a;
+  perturb_cake(same, 0, 1);
+  CHECK(same.position == a.position);
+  auto moved = [&](int J, std::uint64_t seed) {
+    aggregate::Aggregate b = a;
+    perturb_cake(b, J, seed);
+    return b;
+  };
+  const auto b = moved(1, 1);
+  int up = 0, down = 0;
+  for (std::size_t i = 0; i < a.position.size(); ++i)
+    for (int k = 0; k < 3; ++k) {
+      const double x = a.position[i][k], y = b.position[i][k];
+      CHECK((y == std::nextafter(x, 1e300) || y == std::nextafter(x, -1e300)));
+      (y > x ? up : down) += 1;
+    }
+  CHECK(up > 20);
+  CHECK(down > 20);
+  CHECK(b.position[3][0] < a.position[3][0]);          // stayed inside [box_lo, box_hi)
+  CHECK(moved(1, 1).position == b.position);           // a fixed J and seed give the same cake
+  CHECK(moved(2, 1).position != b.position);           // another control
+  CHECK(moved(1, 2).position != b.position);           // another seed
+  CHECK_THROWS_AS(perturb_cake(same, -1, 1), InputError);
+}
+
 TEST_CASE("table build: assembled table recovers a known Sigma(phi) within its band") {
   const sirono::StrengthParams sp{1000.0, 0.05, 0.6, 0.8, 1.0};
   std::vector<RunRecord> runs;

@@ -348,14 +348,28 @@ MeasuredCurve compressive_strength_curve(const CompressionCurve& cc, const std::
   return c;
 }
 
+std::vector<double> coordination_pooled_sigma(const std::vector<StrengthBin>& used) {
+  const long n = static_cast<long>(used.size());
+  std::vector<double> out(used.size(), 0.0);
+  for (long j = 0; j < n; ++j) {
+    const long a = std::max(0L, j - coordination_pool_bins), b = std::min(n - 1, j + coordination_pool_bins);
+    double v = 0;
+    for (long k = a; k <= b; ++k) v += used[k].coordination_sigma * used[k].coordination_sigma;
+    out[j] = std::sqrt(v / static_cast<double>(b - a + 1));
+  }
+  return out;
+}
+
 Quantity coordination_quantity(const CompressionCurve& cc, const std::vector<double>& grid) {
   const auto& used = cc.used;
+  const std::vector<double> pooled = coordination_pooled_sigma(used);
   Quantity qc;
   qc.name = "coordination_number";
   qc.unit = "1";
   qc.symbol = "C";
   qc.method = "mean number of grain-grain contacts per grain in the compressed samples (phi-binned seed means, linear "
-              "between bins; clamped outside the simulated range)";
+              "between bins; clamped outside the simulated range); 1-sigma = the standard error over seeds, its variance "
+              "pooled over the " + std::to_string(2 * coordination_pool_bins + 1) + " bins centred on each bin";
   qc.interpolation = Interpolation::pchip_linear;
   qc.valid_phi_min = cc.lo;
   qc.valid_phi_max = cc.hi;
@@ -369,7 +383,7 @@ Quantity coordination_quantity(const CompressionCurve& cc, const std::vector<dou
     const auto& b = used[j + 1];
     const double w = std::clamp((x - a.phi) / (b.phi - a.phi), 0.0, 1.0);
     qc.values.push_back(a.coordination + w * (b.coordination - a.coordination));
-    qc.sigma.push_back(a.coordination_sigma + w * (b.coordination_sigma - a.coordination_sigma));
+    qc.sigma.push_back(pooled[j] + w * (pooled[j + 1] - pooled[j]));
     qc.flags.push_back(static_cast<std::uint8_t>(phi < cc.lo || phi > cc.hi ? PointFlag::extrapolated : PointFlag::interpolated));
   }
   return qc;

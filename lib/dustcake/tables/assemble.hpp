@@ -91,8 +91,18 @@ CompressionCurve compression_curve(const std::vector<RunRecord>& runs, int seeds
 /// `what` opens the method text (the campaign: seeds, grains, initial structure).
 MeasuredCurve compressive_strength_curve(const CompressionCurve& cc, const std::string& what);
 
-/// The coordination number: bin means, linear in phi between them inside the range, clamped outside.
+/// The coordination number: bin means, linear in phi between them inside the range, clamped outside. Its 1-sigma
+/// at a bin is the pooled standard error coordination_pooled_sigma (not the bin's own: with few seeds that is a
+/// one- or few-degree-of-freedom estimate that falls to ~0 wherever the seeds' curves cross).
 Quantity coordination_quantity(const CompressionCurve& cc, const std::vector<double>& grid);
+
+/// Bins on each side over which the coordination number's variance of the seed mean is pooled (2: five bins,
+/// 0.05 in phi; nominally 5 (seeds - 1) degrees of freedom, fewer in effect as neighbouring bins of a run are
+/// correlated).
+inline constexpr int coordination_pool_bins = 2;
+/// sqrt of the mean of coordination_sigma^2 over the bins used[j - coordination_pool_bins .. j + coordination_pool_bins]
+/// (clipped to the range), per bin j of `used`.
+std::vector<double> coordination_pooled_sigma(const std::vector<StrengthBin>& used);
 
 // ---- probe quantities (a value per seed at a few phi) ----------------------------------------------------
 
