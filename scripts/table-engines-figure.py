@@ -11,7 +11,7 @@ import sys
 
 nodes, q, label, out = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4]
 log = "--linear" not in sys.argv
-rows = [r for r in csv.DictReader(open(nodes)) if r["quantity"] == q]
+rows = [r for r in csv.DictReader(open(nodes)) if r["quantity"] == q and r.get("table", "B") == "B"]
 phi = [float(r["phi"]) for r in rows]
 series = {k: [float(r[k]) for r in rows] for k in ("a", "a_sigma", "b", "b_sigma")}
 W, H, L, R, T, B = 840, 440, 80, 260, 20, 50

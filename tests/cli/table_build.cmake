@@ -98,30 +98,36 @@ set_tests_properties(validation.table_build_quick_vs_shipped PROPERTIES LABELS v
                      SKIP_REGULAR_EXPRESSION "SKIPPED: ")
 dustcake_tbuild_test(bad_initial FAIL CMD ${_cli} table build --initial dla -o ${_bdir}/x.h5 MATCH "--initial.*rbd, bpca, bcca")
 
-# The table of the paper's model on LAMMPS (pair_style dustcake) within the band of the embedded one, node by node
-# (docs/validation.md, "table build --engine lammps"): 2 seeds x 60 grains at 3e4/s to phi 0.45, ~2.5 min.
+# The table of the paper's model on LAMMPS (pair_style dustcake) against the embedded one, node by node
+# (docs/validation.md, "table build --engine lammps"): each side's compressions alone (--compression-only: Sigma and
+# the coordination number), plus three embedded builds with --perturb 1..3 (one ulp per initial coordinate) as the
+# null of round-off growth; table_engines_compare.py: the Welch band at every node and the controls' null bound.
+# 2 seeds x 60 grains at 3e4/s to phi 0.45, ~3 min.
 find_package(Python3 COMPONENTS Interpreter QUIET)
 if(Python3_Interpreter_FOUND)
   set(_te_lmp ${CMAKE_SOURCE_DIR}/build/lammps/lmp)
   if(DEFINED ENV{DUSTCAKE_PKG_LMP})
     set(_te_lmp $ENV{DUSTCAKE_PKG_LMP})
   endif()
+  # The comparison rule itself on synthetic tables (t quantiles, the null bound, pass and fail).
+  add_test(NAME cli.table_build.engines_compare_rule
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/scripts/table_engines_compare_test.py
+                   ${CMAKE_CURRENT_SOURCE_DIR}/cli/scripts/table_engines_compare.py ${_bdir}/engines_rule)
+  set_tests_properties(cli.table_build.engines_compare_rule PROPERTIES LABELS unit)
   add_test(NAME validation.table_build.engines
            COMMAND ${CMAKE_COMMAND} -DDC=$<TARGET_FILE:dustcake_cli> -DPKG_LMP=${_te_lmp} -DPY=${Python3_EXECUTABLE}
                    -DCOMPARE=${CMAKE_CURRENT_SOURCE_DIR}/cli/scripts/table_engines_compare.py -DOUT=${_bdir}/engines
                    "-DARGS=--material|silica-pd08|--quality|quick|--seeds|2|--grains|60|--strain-rate|3e4/s|--max-filling-factor|0.45|--threads|1"
-                   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/scripts/table_engines.cmake)
+                   -DCONTROLS=3 -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/scripts/table_engines.cmake)
   set_tests_properties(validation.table_build.engines PROPERTIES LABELS validation TIMEOUT 1800
                        SKIP_REGULAR_EXPRESSION "SKIPPED: ")
-  # The `quick` preset itself (2 seeds x 250 grains at the campaign's strain rate, to phi 0.5), with the same rule:
-  # 853 s embedded and 1643 s LAMMPS on the loaded 2 cores (before compute dustcake/box; ~0.74x the LAMMPS CPU since).
-  # Fails today on the coordination number (0.67 within 2 sigma), as does a one-ulp control of LAMMPS alone
-  # (0.80-0.83): docs/validation.md, "The quick preset itself".
+  # The `quick` preset itself (2 seeds x 250 grains at the campaign's strain rate, to phi 0.5), with the same rule
+  # and three controls (docs/validation.md, "The quick preset itself": times there).
   add_test(NAME validation.table_build.engines_quick
            COMMAND ${CMAKE_COMMAND} -DDC=$<TARGET_FILE:dustcake_cli> -DPKG_LMP=${_te_lmp} -DPY=${Python3_EXECUTABLE}
                    -DCOMPARE=${CMAKE_CURRENT_SOURCE_DIR}/cli/scripts/table_engines_compare.py -DOUT=${_bdir}/engines_quick
                    "-DARGS=--material|silica-pd08|--quality|quick|--threads|2"
-                   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/scripts/table_engines.cmake)
+                   -DCONTROLS=3 -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/scripts/table_engines.cmake)
   set_tests_properties(validation.table_build.engines_quick PROPERTIES LABELS validation TIMEOUT 5400
                        SKIP_REGULAR_EXPRESSION "SKIPPED: ")
 endif()
