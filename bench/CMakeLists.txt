@@ -9,10 +9,13 @@ if(DUSTCAKE_BENCH_SOURCES)
                     COMMENT "Running dustcake benchmarks")
 endif()
 
-# pair_style dustcake (the DUSTCAKE package) against stock pair_style granular on the same deck: throughput per
-# rank, 1 -> 2 rank scaling, memory per grain (bench/lammps_package.sh; needs build/lammps/lmp of
-# scripts/build-lammps.sh). `cmake --build build --target bench_lammps`; `dustcake_bench --lammps` can call the
-# same script (DUSTCAKE_SOURCE_DIR/bench/lammps_package.sh with the build directory).
-add_custom_target(bench_lammps COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/lammps_package.sh ${CMAKE_BINARY_DIR}
-                  DEPENDS dustcake_cli USES_TERMINAL WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                  COMMENT "pair dustcake vs pair granular (bench/lammps_package.sh)")
+# pair_style dustcake (the DUSTCAKE package) against stock pair_style granular on the same deck: per case,
+# throughput on 1 and 2 ranks and per rank, 1 -> 2 rank scaling, memory per grain, in one run of dustcake_bench
+# --lammps (needs build/lammps/lmp of scripts/build-lammps.sh; the default model only: the engine's own rows of
+# the plain table come with it). `cmake --build build --target bench_lammps`. bench/lammps_package.sh is the
+# older shell form on `dustcake lammps export` decks (memory per grain from two sizes), kept for that.
+if(DUSTCAKE_BENCH_SOURCES)
+  add_custom_target(bench_lammps COMMAND $<TARGET_FILE:dustcake_bench> --lammps --models default
+                    DEPENDS dustcake_bench USES_TERMINAL WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                    COMMENT "pair dustcake vs pair granular (dustcake_bench --lammps)")
+endif()

@@ -97,6 +97,7 @@ add_test(NAME validation.table_build_quick_vs_shipped
 set_tests_properties(validation.table_build_quick_vs_shipped PROPERTIES LABELS validation TIMEOUT 3600
                      SKIP_REGULAR_EXPRESSION "SKIPPED: ")
 dustcake_tbuild_test(bad_initial FAIL CMD ${_cli} table build --initial dla -o ${_bdir}/x.h5 MATCH "--initial.*rbd, bpca, bcca")
+dustcake_tbuild_test(bad_perturb FAIL CMD ${_cli} table build --perturb -1 -o ${_bdir}/x.h5 MATCH "--perturb = -1.*>= 0")
 
 # The table of the paper's model on LAMMPS (pair_style dustcake) against the embedded one, node by node
 # (docs/validation.md, "table build --engine lammps"): each side's compressions alone (--compression-only: Sigma and
