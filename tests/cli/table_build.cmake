@@ -123,7 +123,8 @@ if(Python3_Interpreter_FOUND)
   set_tests_properties(validation.table_build.engines PROPERTIES LABELS validation TIMEOUT 1800
                        SKIP_REGULAR_EXPRESSION "SKIPPED: ")
   # The `quick` preset itself (2 seeds x 250 grains at the campaign's strain rate, to phi 0.5), with the same rule
-  # and five controls (docs/validation.md, "The quick preset itself": times there).
+  # and five controls (docs/validation.md, "The quick preset itself": times there). Fails today: rms_z of Sigma and
+  # Z lies beyond the embedded one-ulp null (rms_rel within); the LAMMPS-side null is not measured yet.
   add_test(NAME validation.table_build.engines_quick
            COMMAND ${CMAKE_COMMAND} -DDC=$<TARGET_FILE:dustcake_cli> -DPKG_LMP=${_te_lmp} -DPY=${Python3_EXECUTABLE}
                    -DCOMPARE=${CMAKE_CURRENT_SOURCE_DIR}/cli/scripts/table_engines_compare.py -DOUT=${_bdir}/engines_quick
