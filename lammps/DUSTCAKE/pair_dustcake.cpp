@@ -571,6 +571,10 @@ void PairDustcake::compute(int eflag, int vflag)
   const nb::AsperityModel &asp = M.asperity();
 
   const bool setup = update->setupflag != 0;
+  // The set-up of a run resumed from a restart (fix dustcake/resume): the history stays as the restart holds it,
+  // no contact forms (the restart's run forms them at its next step, with their events), no tally is booked; the
+  // forces are evaluated for the set-up's output only (the fix puts the restart's forces back after it).
+  const bool resume = setup && resume_setup;
   const double dt = update->dt, h = 0.5 * dt;
   const double skin = neighbor->skin;
   double **x = atom->x, **v = atom->v, **f = atom->f, **omega = atom->omega, **torque = atom->torque;
@@ -692,6 +696,7 @@ void PairDustcake::compute(int eflag, int vflag)
           touch[jj] = 0;
           for (int k = 0; k < dnum; k++) hh[k] = 0.0;
         } else {
+          if (resume) continue;
           const double delta = radius[a] + radius[b] - d;
           if (delta < -skin) continue;
           // At set-up, listed contacts (contacts FILE) form down to the rupture overlap: System forms the
@@ -778,6 +783,7 @@ void PairDustcake::compute(int eflag, int vflag)
           if (invsum > 0.0) I.pending.push_back({false, i, -1, n, u, E - U_r, hh[H_FN], mu, nullptr, true});
           for (int k = 0; k < fw.dnum; k++) st[k] = 0.0;
         } else {
+          if (resume) continue;
           const double delta = radius[i] - dist;
           if (delta < -skin) continue;
           if (delta < nm.onset_overlap(pt)) continue;
@@ -815,6 +821,7 @@ void PairDustcake::compute(int eflag, int vflag)
     if (!setup) fix_events->apply_increments(any, true);
 
     // ---------------------------------------------------------------- pass C: forces
+    std::vector<double> scratch;
     double elastic[kElastic] = {0.0, 0.0, 0.0, 0.0};
     double ncontacts = 0.0;
     const double dt_weight = setup ? 0.0 : dt;
@@ -838,6 +845,10 @@ void PairDustcake::compute(int eflag, int vflag)
         nb::ContactGeometry g = geometry(a, b, n, d);
         nb::ContactState s;
         I.load(hh, s);
+        if (resume) {    // evaluated on a copy: the history stays the restart's
+          scratch.assign(hh, hh + dnum);
+          hh = scratch.data();
+        }
         const Impl::Forces cf = I.contact_forces(pt, g, s, hh);
         const Eigen::Vector3d &F1 = cf.F1;
         const nb::TangentialResult &t = cf.t;
@@ -857,10 +868,12 @@ void PairDustcake::compute(int eflag, int vflag)
           acc[b][0] += 1.0;
         }
         if (count) {
-          I.tallies[T_ROLLING] += cf.d_roll;
-          I.tallies[T_SLIDING] += cf.d_slide;
-          I.tallies[T_TWISTING] += cf.d_twist;
-          I.tallies[T_DAMPING] += cf.p_damp * dt_weight;
+          if (!resume) {
+            I.tallies[T_ROLLING] += cf.d_roll;
+            I.tallies[T_SLIDING] += cf.d_slide;
+            I.tallies[T_TWISTING] += cf.d_twist;
+            I.tallies[T_DAMPING] += cf.p_damp * dt_weight;
+          }
           ncontacts += 1.0;
         }
         if (evflag) {
@@ -889,6 +902,11 @@ void PairDustcake::compute(int eflag, int vflag)
       for (int i = 0; i < nlocal; i++) {
         double *st = fw.state[i], *hh = st + 4;
         if (st[0] == 0.0) continue;
+        if (resume) {    // evaluated on a copy: the wall contact's state stays the restart's
+          scratch.assign(st, st + fw.dnum);
+          st = scratch.data();
+          hh = st + 4;
+        }
         const int pt = I.wall_pair_type(W, type[i], radius[i]);
         nb::ContactGeometry g = wall_geometry(i, P, Nw, Vw);
         nb::ContactState s;
@@ -902,10 +920,12 @@ void PairDustcake::compute(int eflag, int vflag)
         }
         Fwall -= cf.F1;
         acc[i][0] += 1.0;
-        I.tallies[T_ROLLING] += cf.d_roll;
-        I.tallies[T_SLIDING] += cf.d_slide;
-        I.tallies[T_TWISTING] += cf.d_twist;
-        I.tallies[T_DAMPING] += cf.p_damp * dt_weight;
+        if (!resume) {
+          I.tallies[T_ROLLING] += cf.d_roll;
+          I.tallies[T_SLIDING] += cf.d_slide;
+          I.tallies[T_TWISTING] += cf.d_twist;
+          I.tallies[T_DAMPING] += cf.p_damp * dt_weight;
+        }
         ncontacts += 1.0;
         if (evflag) {
           const double U_n = I.normal_energy(pt, cf.delta);
@@ -922,6 +942,7 @@ void PairDustcake::compute(int eflag, int vflag)
     }
     fix_events->finish_counts();
     if (setup) I.listed.clear();    // the listed contacts are the initial state of the first run only
+    if (setup) resume_setup = false;
     for (int k = 0; k < kElastic; k++) pvector[k] = elastic[k];
     for (int k = 0; k < T_COUNT; k++) pvector[kElastic + k] = I.tallies[k];
     pvector[kElastic + T_COUNT] = ncontacts;

@@ -44,6 +44,9 @@ class PairDustcake : public Pair {
   double tally(int k) const;           // cumulative tallies (see pvector in the README)
   void set_tally(int k, double value);
   static int tally_count();
+  // Set by fix dustcake/resume for the first set-up after read_restart: that set-up's evaluation leaves the
+  // per-contact history as the restart holds it and forms no contact (cleared after it).
+  bool resume_setup = false;
 
   struct Impl;
 

@@ -11,6 +11,7 @@
 
 #include "compute_dustcake_box.h"
 #include "fix_dustcake_events.h"
+#include "fix_dustcake_resume.h"
 #include "fix_wall_dustcake.h"
 #include "force.h"
 #include "input.h"
@@ -42,7 +43,7 @@ int main(int argc, char **argv)
       int me = 0;
       MPI_Comm_rank(MPI_COMM_WORLD, &me);
       if (me == 0)
-        std::printf("DUSTCAKE package registered at start-up: pair_style dustcake, fix wall/dustcake, "
+        std::printf("DUSTCAKE package registered at start-up: pair_style dustcake, fix wall/dustcake, fix dustcake/resume, "
                     "compute dustcake/box (not in the style lists below)\n\n");
       break;
     }
@@ -60,6 +61,7 @@ int main(int argc, char **argv)
   (*lmp->force->pair_map)["dustcake"] = &make_pair<PairDustcake>;
   (*lmp->modify->fix_map)["DUSTCAKE_EVENTS"] = &make_fix<FixDustcakeEvents>;
   (*lmp->modify->fix_map)["wall/dustcake"] = &make_fix<FixWallDustcake>;
+  (*lmp->modify->fix_map)["dustcake/resume"] = &make_fix<FixDustcakeResume>;
   (*lmp->modify->compute_map)["dustcake/box"] = &make_compute<ComputeDustcakeBox>;
   lmp->input->file();
   delete lmp;

@@ -253,3 +253,69 @@ TEST_CASE("pair dustcake: a restart carries the contact history and the tallies"
   CHECK(dw <= 1e-9 * wmax);
   CHECK(Bt.back()[15] == 1);  // the contact survived the restart
 }
+
+TEST_CASE("pair dustcake: fix dustcake/resume continues a restart as the run that wrote it, bit for bit") {
+  DUSTCAKE_REQUIRE_PKG_LMP(lmp);
+  const auto p = silica_pair();
+  // The rolling grain of the test above. With fix dustcake/resume in both runs (the same ID) the restart carries
+  // the forces and the set-up of the run that reads it leaves the contact history as written: the second half
+  // equals the uninterrupted `run 2N` bit for bit (without the fix it differs by the set-up recomputation).
+  test::PkgSetup s;
+  s.name = "resume";
+  s.skin = 0.12 * r0;
+  s.grains.resize(2);
+  s.grains[0].prescribed = true;
+  s.grains[1].x = Vector3d(2 * r0 - p.jkr.delta0, 0, 0);
+  s.grains[1].fext = Vector3d(0, 3 * p.k_r * p.jkr.R * p.xi_roll / r0, 0);
+  s.grains[1].w = Vector3d(3e4, 0, 0);
+  s.dt = engine_dt(s);
+  const long N = 4000;
+  s.steps = 2 * N;
+  s.lammps_extra = "fix dcresume all dustcake/resume\n";
+  const auto whole = test::run_pkg_lmp(s, lmp);
+  REQUIRE(whole.tallies[N][6] > 0.0);  // rolling at its cap at the restart
+  auto first = s;
+  first.name = "resume-a";
+  first.steps = N;
+  const std::string rfile = (std::filesystem::temp_directory_path() /
+                             ("dustcake-pkg-" + std::to_string(::getpid()) + "-resume.restart")).string();
+  first.run_command = "run " + std::to_string(N) + "\nwrite_restart " + rfile;
+  const auto A = test::run_pkg_lmp(first, lmp);
+  REQUIRE(A.atoms.size() == static_cast<std::size_t>(N + 1));
+  const auto dir = std::filesystem::temp_directory_path() / ("dustcake-pkg-" + std::to_string(::getpid()) + "-resume-b");
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  std::string in = "read_restart " + rfile + "\ncomm_modify vel yes\nfix dcresume all dustcake/resume\n";
+  in += "neighbor " + lammps::fmt(s.skin) + " bin\nneigh_modify delay 0 every 1 check yes\n";
+  in += "group walls id 1\ngroup free id 2\nfix nve free nve/sphere\nfix walls walls nve/noforce\n";
+  in += "fix ext2 free addforce " + lammps::fmt(s.grains[1].fext.x()) + " " + lammps::fmt(s.grains[1].fext.y()) + " " +
+        lammps::fmt(s.grains[1].fext.z()) + "\n";
+  in += test::output_commands() + "thermo 0\nrun " + std::to_string(N) + "\n";
+  io::write_file_atomic((dir / "in.pkg").string(), in);
+  lammps::RunOptions ro;
+  ro.lmp = lmp;
+  lammps::run_lammps(dir.string(), ro, "in.pkg");
+  const auto B = test::read_dump((dir / "traj.dump").string(), 2);
+  const auto Bt = test::read_tallies((dir / "tallies.out").string());
+  if (!std::getenv("DUSTCAKE_KEEP_PROBES")) std::filesystem::remove_all(dir);
+  std::filesystem::remove(rfile);
+  REQUIRE(B.size() == static_cast<std::size_t>(N + 1));
+  REQUIRE(Bt.size() == static_cast<std::size_t>(N + 1));
+  long differ = 0;
+  std::string first_diff;
+  // Every step from the restart's on: positions, velocities, spins, forces, torques, contacts (0..15; 16, 17 are
+  // the per-atom formed/broken counts since the run began; at the restart's own step the forces, torques and
+  // energies 0..3 are the set-up's output, evaluated on a copy of the history: compared from the next step on).
+  for (long k = 0; k <= N; ++k) {
+    for (int g = 0; g < 2; ++g)
+      for (int c = 0; c < 16; ++c)
+        if ((k > 0 || c < 9 || c == 15) && B[k][g][c] != whole.atoms[N + k][g][c] && ++differ == 1)
+          first_diff = "step +" + std::to_string(k) + " atom " + std::to_string(g) + " column " + std::to_string(c);
+    for (int c = k > 0 ? 0 : 4; c < 16; ++c)
+      if (Bt[k][c] != whole.tallies[N + k][c] && ++differ == 1)
+        first_diff = "step +" + std::to_string(k) + " tally " + std::to_string(c);
+  }
+  INFO("first difference: " << first_diff);
+  CHECK(differ == 0);
+  CHECK(Bt.back()[15] == 1);
+}
