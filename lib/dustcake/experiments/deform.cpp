@@ -241,9 +241,29 @@ StrengthControl finish_control(const StrengthResult& tension, DeformRecord contr
   return c;
 }
 
+LiveFork embedded_fork(const std::function<std::unique_ptr<nbody::System>()>& fork, double vol) {
+  LiveFork f;
+  {
+    auto sys = fork();
+    f.edge = sys->periodic_box().length().mean();
+    f.dt = sys->dt();
+  }
+  f.deform = [fork, vol](const DeformPlan& plan, const std::string&) {
+    auto sys = fork();
+    return deform_system(*sys, vol, plan);
+  };
+  return f;
+}
+
 LiveStrengthResult live_strength(const std::function<std::unique_ptr<nbody::System>()>& fork, double vol,
                                  const LiveStrengthSetup& ls, double compression_rate, const nbody::ModelConfig& model,
                                  double dt_fraction, double phi, double pressure, double coordination) {
+  return live_strength(embedded_fork(fork, vol), ls, compression_rate, model, dt_fraction, phi, pressure, coordination);
+}
+
+LiveStrengthResult live_strength(const LiveFork& fork, const LiveStrengthSetup& ls, double compression_rate,
+                                 const nbody::ModelConfig& model, double dt_fraction, double phi, double pressure,
+                                 double coordination) {
   ls.validate();
   LiveStrengthResult r;
   r.run = true;
@@ -253,9 +273,8 @@ LiveStrengthResult live_strength(const std::function<std::unique_ptr<nbody::Syst
     rec.pressure = pressure;
     rec.coordination = coordination;
   };
-  auto one = [&](DeformMode mode, double rate) {
-    auto sys = fork();
-    const double L0 = sys->periodic_box().length().mean();
+  auto one = [&](DeformMode mode, double rate, const std::string& tag) {
+    const double L0 = fork.edge, dt = fork.dt;
     StrengthSetup s;
     s.mode = mode;
     s.axis = ls.axis;
@@ -265,9 +284,9 @@ LiveStrengthResult live_strength(const std::function<std::unique_ptr<nbody::Syst
     s.min_strain = ls.min_strain;
     s.model = model;
     s.dt_fraction = dt_fraction;
-    s.sample_steps = std::max(1L, std::lround(ls.smoothing_strain * L0 / (s.edge_speed * sys->dt())));
-    const DeformPlan plan = strength_plan(s, L0, sys->dt());
-    DeformRecord rec = deform_system(*sys, vol, plan);
+    s.sample_steps = std::max(1L, std::lround(ls.smoothing_strain * L0 / (s.edge_speed * dt)));
+    const DeformPlan plan = strength_plan(s, L0, dt);
+    DeformRecord rec = fork.deform(plan, tag);
     start(rec);
     StrengthResult r = finish_strength(s, plan, std::move(rec));
     // Passed: a sample after the peak (the first sample with the peak stress, from min_strain on) fell below
@@ -288,11 +307,11 @@ LiveStrengthResult live_strength(const std::function<std::unique_ptr<nbody::Syst
   // Each run on its own fork, so they are independent tasks (core/tasks.hpp: in parallel inside the table build's
   // pool, else one after the other in this order).
   TaskGroup forks;
-  forks.run([&] { r.tension = one(DeformMode::uniaxial, r.strain_rate); });
-  if (ls.shear) forks.run([&] { r.shear = one(DeformMode::pure_shear, r.strain_rate); });
+  forks.run([&] { r.tension = one(DeformMode::uniaxial, r.strain_rate, "tension"); });
+  if (ls.shear) forks.run([&] { r.shear = one(DeformMode::pure_shear, r.strain_rate, "shear"); });
   if (ls.rate_check) {
-    forks.run([&] { r.tension_half = one(DeformMode::uniaxial, 0.5 * r.strain_rate); });
-    if (ls.shear) forks.run([&] { r.shear_half = one(DeformMode::pure_shear, 0.5 * r.strain_rate); });
+    forks.run([&] { r.tension_half = one(DeformMode::uniaxial, 0.5 * r.strain_rate, "tension-half"); });
+    if (ls.shear) forks.run([&] { r.shear_half = one(DeformMode::pure_shear, 0.5 * r.strain_rate, "shear-half"); });
   }
   forks.wait();
   if (ls.rate_check) {
@@ -301,13 +320,12 @@ LiveStrengthResult live_strength(const std::function<std::unique_ptr<nbody::Syst
   }
   if (ls.control) {
     // After tension and shear: it runs as long as the longer of the two (each stops when its stress has fallen).
-    auto sys = fork();
     DeformPlan plan = r.tension.plan;
     plan.edge_speed.setZero();
     plan.response_weights = r.tension.plan.direction();
     plan.stress_fraction = 0;
     plan.max_steps = std::max(r.tension.record.steps, r.shear.record.steps);
-    DeformRecord rec = deform_system(*sys, vol, plan);
+    DeformRecord rec = fork.deform(plan, "control");
     start(rec);
     // The shear's control: the same held fork, read with the shear's weights (the same steps per sample).
     if (ls.shear) {
@@ -381,6 +399,12 @@ LiveModulusPair finish_live_modulus(DeformMode mode, const DeformPlan& plan, Def
 LiveModulusResult live_moduli(const std::function<std::unique_ptr<nbody::System>()>& fork, double vol,
                               const LiveModulusSetup& ms, double compression_rate, const nbody::ModelConfig& model,
                               double dt_fraction, double phi, double pressure, double coordination) {
+  return live_moduli(embedded_fork(fork, vol), ms, compression_rate, model, dt_fraction, phi, pressure, coordination);
+}
+
+LiveModulusResult live_moduli(const LiveFork& fork, const LiveModulusSetup& ms, double compression_rate,
+                              const nbody::ModelConfig& model, double dt_fraction, double phi, double pressure,
+                              double coordination) {
   ms.validate();
   LiveModulusResult r;
   r.run = true;
@@ -399,33 +423,27 @@ LiveModulusResult live_moduli(const std::function<std::unique_ptr<nbody::System>
   s.dt_fraction = dt_fraction;
   // One plan per run; the halved set has the same duration and, by the floor in modulus_plan, the same steps per
   // sample (so the one control serves both).
-  auto run = [&](const DeformPlan& plan) {
-    auto sys = fork();
-    DeformRecord rec = deform_system(*sys, vol, plan);
+  auto run = [&](const DeformPlan& plan, const std::string& tag) {
+    DeformRecord rec = fork.deform(plan, tag);
     start(rec);
     r.steps += rec.steps;
     return rec;
   };
-  double L0 = 0, dt = 0;
-  {
-    auto sys = fork();
-    L0 = sys->periodic_box().length().mean();
-    dt = sys->dt();
-  }
+  const double L0 = fork.edge, dt = fork.dt;
   auto plan = [&](DeformMode mode, double sign, double amp, double rate) {
     return modulus_plan(s, mode, sign, amp, rate, L0, dt);
   };
   const DeformPlan bp = plan(DeformMode::isotropic, 1, r.amplitude, r.strain_rate);
   const DeformPlan sp = plan(DeformMode::pure_shear, 1, r.amplitude, r.strain_rate);
-  DeformRecord bplus = run(bp), bminus = run(plan(DeformMode::isotropic, -1, r.amplitude, r.strain_rate));
-  DeformRecord splus = run(sp), sminus = run(plan(DeformMode::pure_shear, -1, r.amplitude, r.strain_rate));
+  DeformRecord bplus = run(bp, "bulk-plus"), bminus = run(plan(DeformMode::isotropic, -1, r.amplitude, r.strain_rate), "bulk-minus");
+  DeformRecord splus = run(sp, "shear-plus"), sminus = run(plan(DeformMode::pure_shear, -1, r.amplitude, r.strain_rate), "shear-minus");
   // The control: the box held for as long as the longest probe, sampled like them.
   DeformPlan cp = bp;
   cp.edge_speed.setZero();
   cp.response_weights = Eigen::Vector3d::Ones();
   cp.max_steps = std::max({bplus.steps, bminus.steps, splus.steps, sminus.steps});
   cp.max_strain = 1.0;
-  r.control = run(cp);
+  r.control = run(cp, "moduli-control");
   r.bulk = finish_live_modulus(DeformMode::isotropic, bp, std::move(bplus), std::move(bminus), r.control, ms.solid_bulk);
   r.shear = finish_live_modulus(DeformMode::pure_shear, sp, std::move(splus), std::move(sminus), r.control, ms.solid_shear);
   if (ms.convergence) {
@@ -437,8 +455,8 @@ LiveModulusResult live_moduli(const std::function<std::unique_ptr<nbody::System>
       return h;
     };
     const DeformPlan bh = half(DeformMode::isotropic, 1), sh = half(DeformMode::pure_shear, 1);
-    DeformRecord b1 = run(bh), b2 = run(half(DeformMode::isotropic, -1));
-    DeformRecord s1 = run(sh), s2 = run(half(DeformMode::pure_shear, -1));
+    DeformRecord b1 = run(bh, "bulk-half-plus"), b2 = run(half(DeformMode::isotropic, -1), "bulk-half-minus");
+    DeformRecord s1 = run(sh, "shear-half-plus"), s2 = run(half(DeformMode::pure_shear, -1), "shear-half-minus");
     r.bulk_half = finish_live_modulus(DeformMode::isotropic, bh, std::move(b1), std::move(b2), r.control, ms.solid_bulk);
     r.shear_half = finish_live_modulus(DeformMode::pure_shear, sh, std::move(s1), std::move(s2), r.control, ms.solid_shear);
     auto change = [](double half, double full) { return full != 0 ? std::abs(half / full - 1.0) : 1e300; };

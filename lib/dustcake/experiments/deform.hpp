@@ -143,6 +143,24 @@ StrengthResult strength(Engine& engine, const aggregate::Aggregate& periodic_sna
 StrengthResult strength(Engine& engine, const aggregate::Aggregate& periodic_snapshot, const StrengthSetup& s,
                         const DeformHooks& hooks, const std::string& run);
 
+// ----------------------------------------------------------------------------------- the live state as a fork
+/// The live state of a running compression as an engine hands it to the forks below (the engine seam of the forks:
+/// one analysis, two engines). `deform` runs one deformation plan from a fresh copy of that state and returns its
+/// record (each call independent of the others, so the forks can be tasks); `tag` names the run ("tension",
+/// "shear-half", "bulk-plus", ...: the LAMMPS engine's run directory of that fork, ignored by the embedded engine).
+///   embedded  a copy of the live nbody::System (save_state / restore_state: positions, velocities, spins, forces,
+///             every contact's history), stepped by deform_system (embedded_fork);
+///   LAMMPS    a run that reads the restart the compression wrote at the fork's sample (positions, velocities,
+///             spins, the package's per-contact history; the forces through fix dustcake/resume) and deforms the
+///             box by the same law (lammps::run_isotropic).
+struct LiveFork {
+  double edge = 0;  ///< mean box edge of the state [m]
+  double dt = 0;    ///< the engine's time step [s]
+  std::function<DeformRecord(const DeformPlan& plan, const std::string& tag)> deform;
+};
+/// The embedded fork: `fork()` returns a fresh copy of the live System each call, `vol` the grain volume.
+LiveFork embedded_fork(const std::function<std::unique_ptr<nbody::System>()>& fork, double vol);
+
 // ----------------------------------------------------------------------------------- strength of the live state
 /// Tension and shear forked from the live state of a running compression (IsotropicSetup::strength; docs/experiments.md
 /// "Strength of the live state"). At each listed probe phi the running engine state -- positions, velocities,
@@ -204,8 +222,11 @@ struct LiveStrengthResult {
   static bool passed(const StrengthResult& r) { return r.peak_passed; }
 };
 
-/// The forks on the embedded engine: `fork()` returns a fresh copy of the live System each call, `vol` the grain
-/// volume, phi / pressure / coordination the start state for the records.
+/// The forks from a live state (`fork`: either engine), phi / pressure / coordination the start state for the records.
+LiveStrengthResult live_strength(const LiveFork& fork, const LiveStrengthSetup& s, double compression_rate,
+                                 const nbody::ModelConfig& model, double dt_fraction, double phi, double pressure,
+                                 double coordination);
+/// The same on the embedded engine: `fork()` returns a fresh copy of the live System each call, `vol` the grain volume.
 LiveStrengthResult live_strength(const std::function<std::unique_ptr<nbody::System>()>& fork, double vol,
                                  const LiveStrengthSetup& s, double compression_rate, const nbody::ModelConfig& model,
                                  double dt_fraction, double phi, double pressure, double coordination);
@@ -272,8 +293,11 @@ struct LiveModulusResult {
   static bool converged(double change, double tolerance = 0.1) { return change >= 0 && change < tolerance; }
 };
 
-/// The forks on the embedded engine (`fork()` a fresh copy of the live System each call, `vol` the grain volume,
-/// phi / pressure / coordination the start state for the records).
+/// The forks from a live state (`fork`: either engine), phi / pressure / coordination the start state for the records.
+LiveModulusResult live_moduli(const LiveFork& fork, const LiveModulusSetup& s, double compression_rate,
+                              const nbody::ModelConfig& model, double dt_fraction, double phi, double pressure,
+                              double coordination);
+/// The same on the embedded engine (`fork()` a fresh copy of the live System each call, `vol` the grain volume).
 LiveModulusResult live_moduli(const std::function<std::unique_ptr<nbody::System>()>& fork, double vol,
                               const LiveModulusSetup& s, double compression_rate, const nbody::ModelConfig& model,
                               double dt_fraction, double phi, double pressure, double coordination);

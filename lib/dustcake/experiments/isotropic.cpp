@@ -251,53 +251,59 @@ aggregate::Aggregate IsotropicRun::cake() const {
   return periodic_snapshot(*m_sys, base, m_vol / V, P);
 }
 
-void IsotropicRun::do_probe(double target_phi, double phi, double pressure, double coordination) {
-  nbody::EngineOptions opt;
-  opt.model = m_setup.model;
-  opt.dt_fraction = m_setup.dt_fraction;
-  // The probe and the forks run on Systems restored from the live state, saved once (the compression's own System
-  // is only read, so the compression continues exactly as without them). They are tasks (core/tasks.hpp): in
+ProbeResult fork_probe(const LiveFork& fork, const IsotropicSetup& s, double target_phi, double phi, double pressure,
+                       double coordination) {
+  // The probe and the forks each run from their own copy of the live state. They are tasks (core/tasks.hpp): in
   // parallel inside the table build's pool, else one after the other in this order.
-  const nbody::SystemState live = m_sys->save_state();
-  const double L = m_sys->periodic_box().length().mean();
-  const DeformPlan plan = probe_plan(m_setup.probe, L, m_sys->dt(), m_setup.sample_steps, m_setup.edge_speed,
-                                     m_setup.model, m_setup.dt_fraction);
+  const double L = fork.edge;
+  const DeformPlan plan = probe_plan(s.probe, L, fork.dt, s.sample_steps, s.edge_speed, s.model, s.dt_fraction);
   ProbeResult pr;
   TaskGroup expansion;
   expansion.run([&] {
-    nbody::System probe(m_grains, opt);
-    probe.restore_state(live);
-    DeformRecord rec = deform_system(probe, m_vol, plan);
+    DeformRecord rec = fork.deform(plan, "expansion");
     rec.filling_factor = phi;
     rec.pressure = pressure;
     rec.coordination = coordination;
-    pr = finish_probe(m_setup.probe, plan, rec);
+    pr = finish_probe(s.probe, plan, rec);
   });
-  // Every fork (strength and moduli) runs on its own copy of the live state (velocities, spins, contact history).
-  auto fork = [&] {
-    auto sys = std::make_unique<nbody::System>(m_grains, opt);
-    sys->restore_state(live);
-    return sys;
-  };
-  const double rate = m_setup.edge_speed / L;
+  const double rate = s.edge_speed / L;
   LiveStrengthResult strength;
-  const auto& sp = m_setup.strength.phi;
+  const auto& sp = s.strength.phi;
   if (std::find(sp.begin(), sp.end(), target_phi) != sp.end()) {
     // Tension, shear, their half-rate runs and the control.
-    strength = live_strength(fork, m_vol, m_setup.strength, rate, m_setup.model, m_setup.dt_fraction, phi, pressure,
-                             coordination);
+    strength = live_strength(fork, s.strength, rate, s.model, s.dt_fraction, phi, pressure, coordination);
   }
   LiveModulusResult moduli;
-  const auto& mp = m_setup.moduli.phi;
+  const auto& mp = s.moduli.phi;
   if (std::find(mp.begin(), mp.end(), target_phi) != mp.end()) {
     // The +/- modulus probes, their halved set and their held control.
-    moduli = live_moduli(fork, m_vol, m_setup.moduli, rate, m_setup.model, m_setup.dt_fraction, phi, pressure,
-                         coordination);
+    moduli = live_moduli(fork, s.moduli, rate, s.model, s.dt_fraction, phi, pressure, coordination);
   }
   expansion.wait();
   // The expansion task assigns pr wholesale: the forks' results go in after it.
   pr.strength = std::move(strength);
   pr.moduli = std::move(moduli);
+  return pr;
+}
+
+void IsotropicRun::do_probe(double target_phi, double phi, double pressure, double coordination) {
+  nbody::EngineOptions opt;
+  opt.model = m_setup.model;
+  opt.dt_fraction = m_setup.dt_fraction;
+  // The probe and the forks run on Systems restored from the live state, saved once (the compression's own System
+  // is only read, so the compression continues exactly as without them).
+  const nbody::SystemState live = m_sys->save_state();
+  LiveFork fork;
+  fork.edge = m_sys->periodic_box().length().mean();
+  fork.dt = m_sys->dt();
+  // Every run (the expansion, strength and moduli forks) on its own copy of the live state (velocities, spins,
+  // forces, contact history).
+  fork.deform = [&](const DeformPlan& plan, const std::string&) {
+    nbody::System sys(m_grains, opt);
+    sys.restore_state(live);
+    return deform_system(sys, m_vol, plan);
+  };
+  ProbeResult pr = fork_probe(fork, m_setup, target_phi, phi, pressure, coordination);
   aggregate::Aggregate base = m_grains;
   base.provenance = m_provenance;
   pr.snapshot = periodic_snapshot(*m_sys, base, phi, pressure);

@@ -189,6 +189,13 @@ void run(IsotropicRun& r, const RunControl& rc);
 /// Whether a checkpoint is one of IsotropicRun (else of Compression).
 bool is_periodic_checkpoint(const Checkpoint& c);
 
+/// The expansion probe and the forks at the probe `target_phi` (one of s.probe_phi) from a live state (`fork`: either
+/// engine, experiments/deform.hpp LiveFork): the expansion (probe_plan, finish_probe), and where s.strength.phi /
+/// s.moduli.phi list target_phi, live_strength and live_moduli; phi / pressure / coordination the compression's
+/// sample there. ProbeResult::snapshot is left empty (the engine's to fill).
+ProbeResult fork_probe(const LiveFork& fork, const IsotropicSetup& s, double target_phi, double phi, double pressure,
+                       double coordination);
+
 /// The expansion of a probe as a deformation plan, for a box of mean edge L0 and time step dt: isotropic at
 /// probe.edge_speed (0: default_speed), sample_steps automatic (0) = min(default_sample_steps, steps over
 /// modulus_strain / 20), >= 1; InputError when the modulus window would hold fewer than 3 samples.

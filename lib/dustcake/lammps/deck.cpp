@@ -197,24 +197,37 @@ void make_common(Common& c, const aggregate::Aggregate& agg, const std::vector<M
     for (const auto& x : d.warnings) h << "#   - " << x << "\n";
     h << "# Timestep " << fmt_short(d.timestep) << " s" << (opt.timestep > 0 ? " (the embedded engine's timestep)" : "")
       << ".\n\n";
-    s << "units si\natom_style sphere\natom_modify map array\ndimension 3\nboundary " << c.boundary
-      << "\nnewton off\ncomm_modify vel yes\n";
-    s << "read_data " << kDataFile << "\n\n";
-    // Masses as the engine's (4/3 pi r^3 rho of the material, contact::sphere_mass) where a type has one radius.
-    if (g.radii_exact)
-      for (int t = 0; t < nt; ++t)
-        if (!(c.wall_type && t + 1 == c.wall_type))
-          s << "set type " << t + 1 << " mass "
-            << fmt(contact::sphere_mass(g.types[t].radius, g.materials[g.types[t].material].density)) << "\n";
-    s << "group grains type " << grain_types << "\n";
-    if (c.wall_type) s << "group walls type " << c.wall_type << "\n";
-    s << "pair_style dustcake " << opt.dustcake_style << (c.wall_type ? " prescribed walls" : "")
-      << (d.contacts.empty() ? "" : std::string(" contacts ") + kContactsFile) << "\n";
-    for (int t = 0; t < nt; ++t) {
-      const Material& m = g.materials[g.types[t].material];
-      s << "pair_coeff " << t + 1 << ' ' << t + 1 << ' ' << m.name << " asperity_epsilon " << fmt(m.asperity_epsilon)
-        << " xi_crit " << fmt(m.xi_crit) << "\n";
+    if (!opt.restart_file.empty()) {
+      // A fork of the live state: atoms (masses, velocities, spins), box, groups, timestep, pair_style dustcake
+      // with its coefficients and the contact history come from the restart; the steps count from 0 again (the
+      // time goes on: LAMMPS's time is the restart's step x dt). fix dustcake/resume (below) brings the forces.
+      if (exp != Experiment::isotropic && exp != Experiment::deform)
+        throw Error("internal: a restart deck is a periodic-box deck");
+      d.contacts.clear();
+      s << "read_restart " << opt.restart_file << "\nreset_timestep 0\ncomm_modify vel yes\n";
+    } else {
+      s << "units si\natom_style sphere\natom_modify map array\ndimension 3\nboundary " << c.boundary
+        << "\nnewton off\ncomm_modify vel yes\n";
+      s << "read_data " << kDataFile << "\n\n";
+      // Masses as the engine's (4/3 pi r^3 rho of the material, contact::sphere_mass) where a type has one radius.
+      if (g.radii_exact)
+        for (int t = 0; t < nt; ++t)
+          if (!(c.wall_type && t + 1 == c.wall_type))
+            s << "set type " << t + 1 << " mass "
+              << fmt(contact::sphere_mass(g.types[t].radius, g.materials[g.types[t].material].density)) << "\n";
+      s << "group grains type " << grain_types << "\n";
+      if (c.wall_type) s << "group walls type " << c.wall_type << "\n";
+      s << "pair_style dustcake " << opt.dustcake_style << (c.wall_type ? " prescribed walls" : "")
+        << (d.contacts.empty() ? "" : std::string(" contacts ") + kContactsFile) << "\n";
+      for (int t = 0; t < nt; ++t) {
+        const Material& m = g.materials[g.types[t].material];
+        s << "pair_coeff " << t + 1 << ' ' << t + 1 << ' ' << m.name << " asperity_epsilon " << fmt(m.asperity_epsilon)
+          << " xi_crit " << fmt(m.xi_crit) << "\n";
+      }
     }
+    // (After read_restart with the ID it had in the run that wrote the restart: its per-atom data, the forces,
+    // come back.)
+    if (opt.resume_fix || !opt.restart_file.empty()) s << "fix dcresume all dustcake/resume\n";
     s << "\nneighbor " << fmt(c.skin) << " bin\nneigh_modify delay 0 every 1 check yes\n";
     s << "fix integrate grains nve/sphere\n";
     if (c.wall_type) s << "fix wallmove walls nve/noforce\n";  // prescribed: x += dt v, as the engine
@@ -574,8 +587,10 @@ Deck build_response_deck(const aggregate::Aggregate& agg, const std::vector<Mate
 
 Deck build_isotropic_deck(const aggregate::Aggregate& agg, const std::vector<Material>& materials,
                           const IsotropicSpec& spec, const DeckOptions& opt) {
-  if (!(spec.erate.cwiseAbs().maxCoeff() > 0)) throw InputError("strain rate", "0 on every axis", "non-zero");
-  require_in_range("strain rate", spec.erate.cwiseAbs().maxCoeff(), 0.0, 1e12, "1/s");
+  // A held box (every rate 0) only for a fork's zero-strain control (a restart deck): no fix deform.
+  const bool held = !(spec.erate.cwiseAbs().maxCoeff() > 0);
+  if (held && opt.restart_file.empty()) throw InputError("strain rate", "0 on every axis", "non-zero");
+  require_in_range("strain rate", spec.erate.cwiseAbs().maxCoeff(), 0.0, 1e12, "1/s", held);
   if (spec.sample_steps < 1) throw InputError("sample steps", std::to_string(spec.sample_steps), ">= 1");
   if (spec.steps < 1) throw InputError("steps", std::to_string(spec.steps), ">= 1");
   const Eigen::Vector3d L = spec.box_hi - spec.box_lo;
@@ -587,18 +602,31 @@ Deck build_isotropic_deck(const aggregate::Aggregate& agg, const std::vector<Mat
   c.box_hi = spec.box_hi;
   make_common(c, agg, materials, opt, spec.experiment, 0);
   Deck& d = c.deck;
-  for (std::size_t i = 0; i < d.grains.position.size(); ++i)
-    for (int k = 0; k < 3; ++k)
-      if (d.grains.position[i][k] < spec.box_lo[k] || d.grains.position[i][k] >= spec.box_hi[k])
-        throw InputError("grain " + std::to_string(i + 1), "outside the periodic box", "positions inside [box_lo, box_hi)");
+  const bool from_restart = !opt.restart_file.empty();
+  if (!from_restart)  // (a restart deck's grains and box are the restart's; box_lo/box_hi give its edges only)
+    for (std::size_t i = 0; i < d.grains.position.size(); ++i)
+      for (int k = 0; k < 3; ++k)
+        if (d.grains.position[i][k] < spec.box_lo[k] || d.grains.position[i][k] >= spec.box_hi[k])
+          throw InputError("grain " + std::to_string(i + 1), "outside the periodic box", "positions inside [box_lo, box_hi)");
+  if (!spec.restart_steps.empty()) {
+    if (!c.pkg || !opt.resume_fix)
+      throw Error("internal: fork restarts need a package deck with fix dustcake/resume");
+    for (std::size_t k = 0; k < spec.restart_steps.size(); ++k)
+      if (spec.restart_steps[k] < 1 || spec.restart_steps[k] > spec.steps ||
+          (k > 0 && spec.restart_steps[k] <= spec.restart_steps[k - 1]))
+        throw InputError("fork restart steps", std::to_string(spec.restart_steps[k]), "increasing, in 1 .. the run's steps");
+  }
   const double L0 = L.mean();
   const long S = spec.sample_steps;
   const Eigen::Vector3d& e = spec.erate;
   std::ostringstream b;
   b << "# Box deformation: L_k(t) = L_k0 (1 + e_k t), e = (" << fmt_short(e.x()) << ", " << fmt_short(e.y()) << ", "
     << fmt_short(e.z()) << ") 1/s, L0 = " << fmt_short(L0) << " m\n";
-  b << "fix shrink all deform 1 x erate " << fmt(e.x()) << " y erate " << fmt(e.y()) << " z erate " << fmt(e.z())
-    << " remap x\n";
+  if (held)
+    b << "# (held: no fix deform, the box and the positions stay as they are)\n";
+  else
+    b << "fix shrink all deform 1 x erate " << fmt(e.x()) << " y erate " << fmt(e.y()) << " z erate " << fmt(e.z())
+      << " remap x\n";
   if (!c.pkg) b << "fix bal all balance 1000 1.1 rcb\n";
   // compute pressure: (2 KE_trans + sum r_ij . F_ij) / (3 V) and its diagonal, the pair virial of pair granular
   // (ev_tally_xyz with the full contact force), i.e. the embedded engine's System::virial_pressure/_stress.
@@ -634,6 +662,18 @@ Deck build_isotropic_deck(const aggregate::Aggregate& agg, const std::vector<Mat
     << (c.pkg ? " pressure_now" : "") << "\"\n";
   if (spec.max_pressure > 0)
     b << "fix halt all halt " << S << " v_pav >= " << fmt(spec.max_pressure) << " error continue\n";
+  if (!spec.restart_steps.empty()) {
+    // The live state of the forks: a restart at the end of each listed step (the next one from the variable; past
+    // the last, a step the run never reaches), with the forces (fix dustcake/resume).
+    b << "variable dcfork equal ";
+    long prev = 0;
+    for (long st : spec.restart_steps) {
+      b << "(step>=" << prev << ")*(step<" << st << ")*" << st << "+";
+      prev = st;
+    }
+    b << "(step>=" << prev << ")*" << 2 * spec.steps + 1 << "\n";
+    b << "restart v_dcfork fork.*.restart\n";
+  }
   if (spec.frame_every > 0) {  // the grains for the viewer frames and the final state (Engine::deform hooks)
     b << "dump fr all custom " << spec.frame_every << ' ' << kDeformFramesDump << " id x y z\n";
     b << "dump_modify fr sort id format float %.17g\n";
@@ -643,8 +683,14 @@ Deck build_isotropic_deck(const aggregate::Aggregate& agg, const std::vector<Mat
   add_meta(d, "sample_steps", std::to_string(S));
   add_meta(d, "max_pressure", spec.max_pressure);
   finish(c, b.str(), spec.steps, static_cast<int>(std::max<long>(1, spec.steps / 20)));
+  if (from_restart) {
+    c.deck.data.clear();  // the grains are the restart's
+    add_meta(c.deck, "restart", opt.restart_file);
+  }
   return c.deck;
 }
+
+std::string fork_restart_name(long step) { return "fork." + std::to_string(step) + ".restart"; }
 
 Deck build_walls_deck(const aggregate::Aggregate& agg, const std::vector<Material>& materials, const WallsSpec& spec,
                       const DeckOptions& opt) {
@@ -737,7 +783,7 @@ void write_deck(const Deck& deck, const std::string& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw IoError("cannot create directory " + dir + ": " + ec.message());
-  io::write_file_atomic(dir + "/" + kDataFile, deck.data);
+  if (!deck.data.empty()) io::write_file_atomic(dir + "/" + kDataFile, deck.data);  // (restart decks have none)
   std::string meta = "# dustcake LAMMPS deck metadata (key value, SI)\n";
   for (const auto& [k, v] : deck.meta) meta += k + " " + v + "\n";
   io::write_file_atomic(dir + "/" + kMetaFile, meta);

@@ -83,6 +83,14 @@ struct DeckOptions {
   /// contact counts from DUSTCAKE_EVENTS; grains written where they are, no trap-2 fix; the listed contacts
   /// in kContactsFile). Empty: pair_style granular with the mapping above.
   std::string dustcake_style;
+  /// Package decks (build_isotropic_deck): non-empty, the run continues from this restart file (`read_restart`,
+  /// `reset_timestep 0`) instead of a data file: grains, box, groups, pair style, coefficients and the contact
+  /// history come from it; no data file is written. The fork decks of the live state (lammps::run_isotropic).
+  std::string restart_file;
+  /// Package decks: define `fix dcresume all dustcake/resume`, so that restarts the run writes carry the forces and
+  /// a run read from one continues as the run that wrote it (lammps/DUSTCAKE/fix_dustcake_resume.h). Set in the
+  /// compression that writes the fork restarts and in every fork deck (restart_file).
+  bool resume_fix = false;
 };
 
 /// Listed contacts of a package deck (`pair_style dustcake ... contacts FILE`): "id1 id2" per line.
@@ -155,7 +163,12 @@ struct IsotropicSpec {
   Experiment experiment = Experiment::isotropic;  ///< isotropic (compression) or deform (the header tag)
   /// Steps between frames of kDeformFramesDump (id x y z, box bounds; from step 0); 0: no dump.
   long frame_every = 0;
+  /// Package decks: a restart file fork_restart_name(step) at the end of each of these steps (`restart v_dcfork`,
+  /// one run: the live state of the forks; sorted, > 0). Needs DeckOptions::resume_fix.
+  std::vector<long> restart_steps;
 };
+/// The restart the compression writes at `step` for the forks (in its deck directory).
+std::string fork_restart_name(long step);
 inline constexpr const char* kDeformFramesDump = "deform_frames.dump";
 Deck build_isotropic_deck(const aggregate::Aggregate& agg, const std::vector<Material>& materials,
                           const IsotropicSpec& spec, const DeckOptions& opt = {});

@@ -19,7 +19,7 @@ experiments::EngineFeatures LammpsEngine::features() const {
   f.oblique_impacts = false;
   f.unresolved_events = false;
   f.checkpoints = false;
-  f.probes = false;
+  f.probes = true;  // with the package (check refuses them on stock pair granular): the forks from restarts
   f.snapshots = false;
   f.energy_balance = false;
   f.resolved_events = false;  // lmp forms and breaks contacts at its steps
@@ -63,7 +63,7 @@ experiments::ModelUse LammpsEngine::use_model(const nbody::ModelConfig& requeste
 
 void LammpsEngine::check(const experiments::CollideSetup& s) const { check_collision(s); }
 void LammpsEngine::check(const experiments::CompressSetup& s) const { check_compress(s); }
-void LammpsEngine::check(const experiments::IsotropicSetup& s) const { check_isotropic(s); }
+void LammpsEngine::check(const experiments::IsotropicSetup& s) const { check_isotropic(s, uses_package(s.model)); }
 
 std::string LammpsEngine::run_dir(const std::string& run) const {
   namespace fs = std::filesystem;

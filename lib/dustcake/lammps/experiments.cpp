@@ -142,7 +142,7 @@ void run_deck(const Deck& deck, const std::string& dir, const RunOptions& ro) {
   };
   differ(deck_commands(read(kInputFile)), deck_commands(deck.input), kInputFile);
   const auto body = [](const std::string& s) { return s.substr(std::min(s.size(), s.find('\n'))); };
-  differ(body(read(kDataFile)), body(deck.data), kDataFile);
+  if (!deck.data.empty()) differ(body(read(kDataFile)), body(deck.data), kDataFile);  // (restart decks have none)
 }
 
 // Total steps run, from the "Loop time of X on N procs for M steps" lines of the screen output.
@@ -469,7 +469,7 @@ experiments::IsotropicResult run_isotropic(const aggregate::Aggregate& agg_in, c
                                            const RunOptions& ro, const std::string& dir,
                                            const std::function<void(const experiments::IsotropicSample&)>& on_sample) {
   s.validate();
-  check_isotropic(s);
+  check_isotropic(s, ro.package);
   if (agg_in.size() < 2) throw InputError("aggregate", std::to_string(agg_in.size()) + " grains", ">= 2 grains");
   const std::vector<Material> mats = resolve_materials(agg_in);
   DeckOptions d = deck_options(s.model, s.dt_fraction, false, "", ro.package);
@@ -500,21 +500,78 @@ experiments::IsotropicResult run_isotropic(const aggregate::Aggregate& agg_in, c
   is.sample_steps = S;
   is.steps = std::max(1L, samples) * S;
   is.max_pressure = s.max_pressure;
+  std::vector<double> probe_phi = s.probe_phi;
+  std::sort(probe_phi.begin(), probe_phi.end());
+  if (!probe_phi.empty()) {
+    // The live state of each probe: a restart at the sample where phi first reaches it (the embedded rule), known
+    // in advance from the box law; where the predicted phi of a sample lies within 1e-9 of the probe's, its
+    // neighbour samples get one too (LAMMPS's box rounds differently), and the rows say which one is the probe's.
+    d.resume_fix = true;
+    auto phi_at = [&](long m) {  // the box of fix deform erate at step m S: L_k0 (1 + e m S dt)
+      const double t = static_cast<double>(m * S) * dt;
+      double V = 1;
+      for (int k = 0; k < 3; ++k) V *= L[k] * (1.0 + is.erate[k] * t);
+      return vol / V;
+    };
+    const long m_max = is.steps / S;
+    std::vector<long> steps;
+    for (double q : probe_phi) {
+      long m = 1;
+      while (m < m_max && phi_at(m) < q) ++m;
+      for (long c : {m - 1, m, m + 1})
+        if (c >= 1 && c <= m_max && (c == m || std::abs(phi_at(c) / q - 1.0) < 1e-9 || std::abs(phi_at(m) / q - 1.0) < 1e-9))
+          steps.push_back(c * S);
+    }
+    std::sort(steps.begin(), steps.end());
+    steps.erase(std::unique(steps.begin(), steps.end()), steps.end());
+    is.restart_steps = steps;
+  }
   const Deck deck = build_isotropic_deck(pg.grains, mats, is, d);
   run_deck(deck, dir, ro);
   experiments::IsotropicResult res;
   res.grains = agg_in.size();
   res.dt = deck.timestep;
   res.initial_filling_factor = vol / V0;
+  struct ForkAt {
+    double target;
+    BoxRow row;
+  };
+  std::vector<ForkAt> forks;
+  std::size_t next_probe = 0;
   for (const auto& b : read_box_rows(dir, vol, agg_in.size())) {
     res.samples.push_back(b.x);
     res.steps = b.step;
     if (on_sample) on_sample(b.x);
-    // The embedded run's stopping rules, in its order.
+    // The embedded run's probes (after the sample, before its stop rule) and stopping rules, in its order.
+    while (next_probe < probe_phi.size() && b.x.filling_factor >= probe_phi[next_probe]) forks.push_back({probe_phi[next_probe++], b});
     res.stop_reason = experiments::isotropic_stop(s, b.x, r0);
     if (!res.stop_reason.empty()) break;
   }
   if (res.stop_reason.empty()) res.stop_reason = "end of the LAMMPS run (" + std::to_string(res.steps) + " steps)";
+  // The probes and the forks of the live state, each a LAMMPS run from the restart of its sample, analysed by the
+  // embedded engine's code (experiments::fork_probe: the expansion, live_strength, live_moduli).
+  for (std::size_t k = 0; k < forks.size(); ++k) {
+    const ForkAt& fa = forks[k];
+    const std::string restart = fork_restart_name(fa.row.step);
+    if (std::find(is.restart_steps.begin(), is.restart_steps.end(), fa.row.step) == is.restart_steps.end() ||
+        (!ro.parse_only && !std::filesystem::exists(std::filesystem::path(dir) / restart)))
+      throw Error("LAMMPS compression in " + dir + ": no restart " + restart + " for the probe at phi " +
+                  fmt_short(fa.target) + " (its sample is at step " + std::to_string(fa.row.step) +
+                  "; the deck wrote restarts at the predicted sample steps)");
+    experiments::LiveFork f;
+    f.edge = fa.row.x.lengths.mean();
+    f.dt = dt;
+    const std::string pre = "probe" + std::to_string(k) + "-";
+    f.deform = [&, pre, restart, lengths = fa.row.x.lengths](const experiments::DeformPlan& plan, const std::string& tag) {
+      ForkStart start;
+      start.restart = "../" + restart;
+      start.lengths = lengths;
+      return run_deform_from(pg.grains, mats, plan, ro, (std::filesystem::path(dir) / (pre + tag)).string(), {}, &start);
+    };
+    experiments::ProbeResult pr =
+        experiments::fork_probe(f, s, fa.target, fa.row.x.filling_factor, fa.row.x.pressure, fa.row.x.coordination);
+    res.probes.push_back(std::move(pr));  // (no snapshot: the pulse, which needs one, is not run on LAMMPS)
+  }
   res.note = ro.package ? ", engine lammps (pair_style dustcake)"
                         : ", engine lammps (coordination: overlapping pairs, compute contact/atom)";
   return res;
@@ -594,23 +651,43 @@ aggregate::Aggregate frame_aggregate(const aggregate::Aggregate& snap, const Dum
 experiments::DeformRecord run_deform(const aggregate::Aggregate& snap, const experiments::DeformPlan& plan,
                                      const RunOptions& ro, const std::string& dir,
                                      const experiments::DeformHooks& hooks) {
-  plan.validate();
   if (hooks.frame_every < 0) throw InputError("frame interval", std::to_string(hooks.frame_every), ">= 0 samples");
   experiments::require_periodic_snapshot(snap);
-  const std::vector<Material> mats = resolve_materials(snap);
+  return run_deform_from(snap, resolve_materials(snap), plan, ro, dir, hooks, nullptr);
+}
+
+experiments::DeformRecord run_deform_from(const aggregate::Aggregate& snap, const std::vector<Material>& mats,
+                                          const experiments::DeformPlan& plan, const RunOptions& ro,
+                                          const std::string& dir, const experiments::DeformHooks& hooks,
+                                          const ForkStart* fork) {
+  plan.validate();
+  if (fork && !ro.package)
+    throw Error("internal: a fork of the live state needs pair_style dustcake (fix dustcake/resume)");
+  if (fork && !hooks.empty()) throw Error("internal: no frames of a fork of the live state");
   DeckOptions d = deck_options(plan.model, plan.dt_fraction, false, "", ro.package);
-  const PeriodicGrains pg = prepare_periodic(snap, mats, d.mapping.pair, 0.0, ro.package);
+  PeriodicGrains pg;
+  if (fork) {  // the grains of the compression's deck (types, coefficients); box and state from the restart
+    pg.grains = snap;
+    pg.lo.setZero();
+    pg.hi = fork->lengths;
+    d.restart_file = fork->restart;
+  } else {
+    pg = prepare_periodic(snap, mats, d.mapping.pair, 0.0, ro.package);
+  }
   d.touch = TouchPolicy::warn;
   d.timestep = experiments::engine_timestep(snap, plan.model, plan.dt_fraction, mats);
   const double dt = d.timestep;
   const Eigen::Vector3d L = pg.hi - pg.lo;
   const double L0 = L.mean();
-  // Run until the control strain reaches max_strain, plus one sample; the stop rule cuts the record.
+  // Run until the control strain reaches max_strain, plus one sample; the stop rule cuts the record. A held
+  // control (edge speed 0) runs max_steps, plus one sample.
   const Eigen::Vector3d erate = plan.edge_speed / L0;
   const double e_rate = plan.control_axis < 0 ? std::abs(plan.edge_speed.mean()) / L0 : std::abs(erate[plan.control_axis]);
-  if (!(e_rate > 0)) throw InputError("deformation", "no strain on the control axis", "a non-zero rate there");
+  const bool held = !(plan.edge_speed.cwiseAbs().maxCoeff() > 0.0);
+  if (!held && !(e_rate > 0)) throw InputError("deformation", "no strain on the control axis", "a non-zero rate there");
   const long S = plan.sample_steps;
-  const long samples = static_cast<long>(std::ceil(plan.max_strain / e_rate / (dt * static_cast<double>(S)))) + 1;
+  const long samples = held ? (plan.max_steps + S - 1) / S + 1
+                            : static_cast<long>(std::ceil(plan.max_strain / e_rate / (dt * static_cast<double>(S)))) + 1;
   if (samples > 2000000000L / S) throw InputError("--max-strain", fmt_short(plan.max_strain), "a run of at most 2e9 steps");
   IsotropicSpec is;
   is.box_lo = pg.lo;
@@ -640,6 +717,7 @@ experiments::DeformRecord run_deform(const aggregate::Aggregate& snap, const exp
   for (const auto& b : read_box_rows(dir, vol, snap.size())) {
     rec.samples.push_back(b.x);
     rec.steps = b.step;
+    stop.set_steps(b.step);
     const double control = plan.control_axis < 0 ? b.x.edge / L0 - 1.0 : b.x.lengths[plan.control_axis] / L[plan.control_axis] - 1.0;
     // compute contact/atom counts overlapping pairs only, not the stretched bonds (0 < r - R_i - R_j < delta_p)
     // that hold a stretched sample together: "no contacts left" cannot be told, the run ends at max strain.
@@ -684,8 +762,12 @@ void check_compress(const experiments::CompressSetup& s) {
     throw InputError("--snapshot", "set", "not with --engine lammps (no snapshots of LAMMPS runs yet)");
 }
 
-void check_isotropic(const experiments::IsotropicSetup& s) {
-  if (!s.probe_phi.empty()) throw InputError("--probe-phi", "(given)", "not with --engine lammps (probes run on the embedded engine)");
+void check_isotropic(const experiments::IsotropicSetup& s, bool package) {
+  if (!s.probe_phi.empty() && !package)
+    throw InputError("--probe-phi", "(given)",
+                     "not with --engine lammps on stock pair_style granular (the probes and forks of the live state "
+                     "continue the compression's restarts with fix dustcake/resume: the paper's model on pair_style "
+                     "dustcake)");
   if (!s.snapshot_phi.empty()) throw InputError("--snapshot", "(given)", "not with --engine lammps");
 }
 

@@ -57,7 +57,8 @@ bool maps_exactly(const nbody::ModelConfig& cfg);
 /// oblique impacts, unresolved events, snapshots and probes of a running compression.
 void check_collision(const experiments::CollideSetup& s);
 void check_compress(const experiments::CompressSetup& s);
-void check_isotropic(const experiments::IsotropicSetup& s);
+/// Probes (and the forks of the live state) need the package (`package`: the model runs on pair_style dustcake).
+void check_isotropic(const experiments::IsotropicSetup& s, bool package = false);
 
 /// One head-on collision at relative speed v (experiments::CollideSetup validated). restitution and contact_time
 /// by analyse_collide (LAMMPS's contact rule), steps from the deck; energy_balance_error and final_energies are
@@ -98,6 +99,11 @@ PeriodicGrains prepare_periodic(const aggregate::Aggregate& agg, const std::vect
 /// The periodic-box compression. coordination counts overlapping pairs (compute contact/atom), not the stretched
 /// JKR contacts (0 < r - R_i - R_j < delta_p) the embedded engine counts too. `on_sample` is called for every
 /// sample kept, after the run.
+/// Probes (s.probe_phi, with s.strength and s.moduli: the package only): the deck writes a restart (with fix
+/// dustcake/resume: the forces too) at the sample step where phi first reaches each probe phi (predicted from the
+/// box law), and after the compression every run of experiments::fork_probe -- the expansion, the strength forks,
+/// the moduli forks -- is a LAMMPS run from that restart (run_deform_from, in <dir>/probe<k>-<tag>), its records
+/// analysed by the embedded engine's code. ProbeResult::snapshot stays empty (no pulse on LAMMPS).
 experiments::IsotropicResult run_isotropic(const aggregate::Aggregate& agg, const experiments::IsotropicSetup& s,
                                            const RunOptions& ro, const std::string& dir,
                                            const std::function<void(const experiments::IsotropicSample&)>& on_sample = {});
@@ -111,6 +117,20 @@ experiments::IsotropicResult run_isotropic(const aggregate::Aggregate& agg, cons
 experiments::DeformRecord run_deform(const aggregate::Aggregate& snapshot, const experiments::DeformPlan& plan,
                                      const RunOptions& ro, const std::string& dir,
                                      const experiments::DeformHooks& hooks = {});
+
+/// Where a fork of the live state starts: the restart the compression wrote (a path as the fork deck's
+/// read_restart gives it, relative to its directory) and the box edges there (the compression's row, 17 digits).
+struct ForkStart {
+  std::string restart;
+  Eigen::Vector3d lengths{0, 0, 0};
+};
+/// run_deform on the grains `snap` with materials `mats`; with `fork`, the run continues the restart (a deck from
+/// read_restart with fix dustcake/resume: the package only; `snap` the compression deck's grains, for the types and
+/// the time step) instead of starting from the snapshot.
+experiments::DeformRecord run_deform_from(const aggregate::Aggregate& snap, const std::vector<Material>& mats,
+                                          const experiments::DeformPlan& plan, const RunOptions& ro,
+                                          const std::string& dir, const experiments::DeformHooks& hooks,
+                                          const ForkStart* fork);
 
 /// Wall compression (experiments::Compression's protocol, wall grains only: flat walls are refused, trap 11):
 /// the same wall positions (experiments::plan_walls), speed, max-of-N filter, interval-mean force, start at

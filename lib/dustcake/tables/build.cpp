@@ -423,7 +423,7 @@ RunRecord compute_run(const BuildConfig& c, const Plan& p, std::uint64_t seed, e
   s.max_filling_factor = c.max_filling_factor;
   s.max_pressure = c.max_pressure;
   const double phi0 = vol / box.volume();
-  // Expansion probes where the engine has them (LAMMPS: compressive strength and coordination only).
+  // Expansion probes where the engine has them (LAMMPS with the package: the probe and the forks from restarts).
   if (engine.features().probes)
     for (double q : campaign_probe_phi())
       if (q > phi0 + 0.02 && q < c.max_filling_factor) s.probe_phi.push_back(q);
@@ -477,15 +477,18 @@ RunRecord compute_run(const BuildConfig& c, const Plan& p, std::uint64_t seed, e
     q.tensile_strain = pr.tensile_strain;
     q.coordination = pr.coordination;
     const std::string k = std::to_string(r.probes.size());
-    // The pulse speed with its paired zero-push control (experiments::measure_pulse).
-    experiments::PulseSetup ps;
-    ps.wave = ws;
-    ps.wave.force = force;
-    const auto pu = experiments::measure_pulse(engine, pr.snapshot, ps, run + "-pulse" + k);
-    q.sound_speed = pu.measured ? pu.speed : 0.0;
-    q.sound_speed_sigma = pu.measured ? pu.speed_sigma : 0.0;
-    q.sound_responded = pu.wave.responded;
-    q.sound_far_mean = pu.wave.far_mean_speed;
+    // The pulse speed with its paired zero-push control (experiments::measure_pulse), on the snapshot at the probe
+    // (none from LAMMPS, whose forks continue restarts: not measured there, sound_speed 0).
+    if (pr.snapshot.size() > 0) {
+      experiments::PulseSetup ps;
+      ps.wave = ws;
+      ps.wave.force = force;
+      const auto pu = experiments::measure_pulse(engine, pr.snapshot, ps, run + "-pulse" + k);
+      q.sound_speed = pu.measured ? pu.speed : 0.0;
+      q.sound_speed_sigma = pu.measured ? pu.speed_sigma : 0.0;
+      q.sound_responded = pu.wave.responded;
+      q.sound_far_mean = pu.wave.far_mean_speed;
+    }
     if (pr.strength.run) {
       const auto& st = pr.strength;
       auto passed = [](const experiments::StrengthResult& x) { return experiments::LiveStrengthResult::passed(x) ? 1 : 0; };

@@ -1,0 +1,193 @@
+#pragma once
+// The forks of the live state (the expansion probe, tension, shear, their half-rate runs and zero-strain control,
+// the +/- moduli probes, their halved set and held control) on LAMMPS against the embedded engine, from the same
+// periodic-box compression: tests/lammps_pkg/test_live_forks.cpp (default suite, ~100 grains, short forks) and
+// tests/validation/test_lammps_pkg_forks.cpp (longer). LAMMPS writes a restart at the probe's sample (fix
+// dustcake/resume: with the forces), each fork is a LAMMPS run from it, and its record goes through the same
+// analysis as the embedded fork's (experiments::fork_probe). The two compressions part by round-off growth before
+// the fork, so the forks are compared against a control: the embedded engine from the same cake with every
+// coordinate moved by one ulp; LAMMPS must stay within 10 x the control's difference, quantity by quantity.
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+#include <string>
+#include <tuple>
+#include <unistd.h>
+
+#include "dustcake/experiments/common.hpp"
+#include "dustcake/experiments/embedded.hpp"
+#include "dustcake/lammps/engine.hpp"
+#include "dustcake/lammps/experiments.hpp"
+#include "dustcake/tables/build.hpp"
+#include "dustcake/tables/initial.hpp"
+
+namespace dustcake::test {
+
+/// Largest differences between two probes' forks: the stress series of every fork record (max |d sigma_kk| over
+/// the samples, relative to the compression pressure at the fork) and the measured figures (relative).
+/// The peaks are samples of the series (bounded with it); the moduli are slopes of differences of two series over
+/// a small amplitude, so their round-off is larger than the series' and pooled over the five moduli.
+struct ForkDiff {
+  double series = 0;    ///< stress diagonal of every record, / |P| at the fork
+  double tension = 0, shear = 0, tension_half = 0, shear_half = 0;  ///< peak stresses, / |P| at the fork
+  double bulk = 0, shear_modulus = 0, bulk_half = 0, unloading = 0;  ///< K, G, K(half), K unloading, relative
+  double expansion_K = 0;  ///< the expansion probe's unloading K, relative
+  double peaks() const { return std::max({tension, shear, tension_half, shear_half}); }
+  double moduli() const { return std::max({bulk, shear_modulus, bulk_half, unloading, expansion_K}); }
+  std::size_t records = 0, samples = 0;
+  bool flags_equal = true;  ///< the peak-passed (strength, not lower bound) flags and sample counts agree
+};
+
+inline double rel(double a, double b) {
+  const double s = std::max(std::abs(a), std::abs(b));
+  return s > 0 ? std::abs(a - b) / s : 0.0;
+}
+
+inline ForkDiff fork_diff(const experiments::ProbeResult& a, const experiments::ProbeResult& b) {
+  ForkDiff d;
+  const double P = std::abs(a.pressure);
+  REQUIRE(P > 0);
+  auto series = [&](const experiments::DeformRecord& x, const experiments::DeformRecord& y) {
+    if (x.samples.size() != y.samples.size()) d.flags_equal = false;
+    const std::size_t n = std::min(x.samples.size(), y.samples.size());
+    for (std::size_t k = 0; k < n; ++k)
+      for (int i = 0; i < 3; ++i) d.series = std::max(d.series, std::abs(x.samples[k].stress[i] - y.samples[k].stress[i]) / P);
+    ++d.records;
+    d.samples += n;
+  };
+  {
+    experiments::DeformRecord x, y;
+    x.samples = a.curve;
+    y.samples = b.curve;
+    series(x, y);
+  }
+  d.expansion_K = rel(a.bulk_modulus, b.bulk_modulus);
+  const auto &sa = a.strength, &sb = b.strength;
+  REQUIRE(sa.run);
+  REQUIRE(sb.run);
+  for (auto [x, y, out] : {std::tuple{&sa.tension, &sb.tension, &d.tension}, std::tuple{&sa.shear, &sb.shear, &d.shear},
+                           std::tuple{&sa.tension_half, &sb.tension_half, &d.tension_half},
+                           std::tuple{&sa.shear_half, &sb.shear_half, &d.shear_half}}) {
+    series(x->record, y->record);
+    *out = std::abs(x->peak_stress - y->peak_stress) / P;
+    if (x->peak_passed != y->peak_passed) d.flags_equal = false;
+  }
+  series(sa.control.record, sb.control.record);
+  const auto &ma = a.moduli, &mb = b.moduli;
+  REQUIRE(ma.run);
+  REQUIRE(mb.run);
+  for (auto [x, y] : {std::pair{&ma.bulk, &mb.bulk}, std::pair{&ma.shear, &mb.shear}, std::pair{&ma.bulk_half, &mb.bulk_half},
+                      std::pair{&ma.shear_half, &mb.shear_half}}) {
+    series(x->plus_record, y->plus_record);
+    series(x->minus_record, y->minus_record);
+  }
+  series(ma.control, mb.control);
+  d.bulk = rel(ma.bulk.modulus, mb.bulk.modulus);
+  d.shear_modulus = rel(ma.shear.modulus, mb.shear.modulus);
+  d.bulk_half = rel(ma.bulk_half.modulus, mb.bulk_half.modulus);
+  d.unloading = rel(ma.bulk.plus, mb.bulk.plus);
+  return d;
+}
+
+inline std::string describe(const ForkDiff& d) {
+  std::ostringstream os;
+  os << "series " << d.series << " (" << d.records << " records, " << d.samples << " samples), T " << d.tension << ", Y "
+     << d.shear << ", T/2 " << d.tension_half << ", Y/2 " << d.shear_half << ", K " << d.bulk << ", G " << d.shear_modulus
+     << ", K/2 " << d.bulk_half << ", K+ " << d.unloading << ", K(expansion) " << d.expansion_K << " (peaks "
+     << d.peaks() << ", moduli " << d.moduli() << ")";
+  return os.str();
+}
+
+/// A `grains`-grain RBD cake of the campaign (silica-pd08, 0.6 um, seed 1, the paper's model) compressed at
+/// `rate_factor` x the campaign's strain rate in samples of `sample_steps` steps; one probe at the filling factor of
+/// about `probe_sample` samples in, with every fork at `fork_rate_factor` x the compression's strain rate, each to
+/// `fork_strain` (strength; the expansion to 4 x it) / `amplitude` (moduli).
+/// The compression stops two samples after the probe.
+inline void run_live_fork_check(const std::string& lmp, std::size_t grains, long sample_steps, double rate_factor,
+                                int probe_sample, double fork_strain, double amplitude, double fork_rate_factor) {
+  const Material mat = find_material("silica-pd08");
+  const double r0 = 0.6e-6;
+  const aggregate::Aggregate cake = tables::campaign_aggregate("rbd", mat.name, r0, grains, 1);
+  const nbody::PeriodicBox box = experiments::isotropic_initial_box(cake);
+  const double L0 = box.length().mean();
+  const double vol = experiments::grain_volume(cake.radius);
+  experiments::IsotropicSetup s;
+  s.model = nbody::preset_for("default", mat);
+  const double rate = rate_factor * tables::campaign_strain_rate(mat, r0);
+  s.edge_speed = rate * L0;
+  s.sample_steps = sample_steps;
+  s.max_filling_factor = 0.7;
+  s.max_pressure = 1e11;
+  const double dt = experiments::engine_timestep(cake, s.model, s.dt_fraction, {mat});
+  // The probe half a sample before the sample probe_sample ends (the fork's sample is probe_sample either way).
+  const double t_probe = dt * static_cast<double>(sample_steps) * (probe_sample - 0.5);
+  const double q = vol / (box.volume() * std::pow(1.0 - s.edge_speed * t_probe / L0, 3));
+  s.max_time = dt * static_cast<double>((probe_sample + 2) * sample_steps) * (1.0 - 1e-9);
+  s.probe_phi = {q};
+  s.probe.max_strain = 4.0 * fork_strain;
+  s.probe.modulus_strain = fork_strain;
+  s.probe.sample_steps = 0;
+  s.probe.smoothing_strain = 0;
+  s.strength.phi = {q};
+  s.strength.strain_rate = fork_rate_factor * rate;
+  s.strength.max_strain = fork_strain;
+  s.strength.min_strain = 0.25 * fork_strain;
+  s.strength.smoothing_strain = 0.05 * fork_strain;
+  s.moduli.phi = {q};
+  s.moduli.amplitude = amplitude;
+  s.moduli.strain_rate = fork_rate_factor * rate;
+  s.moduli.samples = 10;
+  experiments::RunControl rc;
+  rc.progress = false;
+  experiments::EmbeddedEngine emb;
+  const auto E = emb.compress_box(cake, s, rc, {}, "").result;
+  REQUIRE(E.probes.size() == 1);
+  aggregate::Aggregate moved = cake;
+  for (auto& x : moved.position)
+    for (int k = 0; k < 3; ++k) x[k] = std::nextafter(x[k], 1e300);
+  const auto C = emb.compress_box(moved, s, rc, {}, "").result;
+  REQUIRE(C.probes.size() == 1);
+  const ForkDiff dc = fork_diff(E.probes[0], C.probes[0]);
+  const auto& ep = E.probes[0];
+  MESSAGE(grains << " grains, probe at phi " << ep.filling_factor << " (P " << ep.pressure << " Pa, Z " << ep.coordination
+                 << "): T " << ep.strength.tension.peak_stress << " Pa (passed " << ep.strength.tension.peak_passed << "), Y "
+                 << ep.strength.shear.peak_stress << " Pa, K " << ep.moduli.bulk.modulus << " Pa, G "
+                 << ep.moduli.shear.modulus << " Pa, K(expansion) " << ep.bulk_modulus << " Pa, fork steps "
+                 << ep.strength.tension.record.steps << " / " << ep.moduli.steps);
+  MESSAGE("control (engine, one ulp moved): " << describe(dc));
+  const auto dir = std::filesystem::temp_directory_path() / ("dustcake-pkg-forks-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  lammps::EngineOptions eo;
+  eo.run.lmp = lmp;
+  eo.root = dir.string();
+  lammps::LammpsEngine lam(eo);
+  const auto L = lam.compress_box(cake, s, rc, {}, "seed1").result;
+  REQUIRE(L.probes.size() == 1);
+  CHECK(L.samples.size() == E.samples.size());
+  const ForkDiff d = fork_diff(E.probes[0], L.probes[0]);
+  MESSAGE("LAMMPS - engine: " << describe(d));
+  auto bound = [](double control) { return std::max(10.0 * control, 1e-12); };
+  CHECK(d.flags_equal);
+  CHECK(d.records == dc.records);
+  CHECK(d.series <= bound(dc.series));
+  CHECK(d.peaks() <= bound(dc.series));
+  CHECK(d.moduli() <= bound(dc.moduli()));
+  // The same runs read back by the parse-only mode (runs made elsewhere): the same result, bit for bit.
+  lammps::EngineOptions po = eo;
+  po.run.parse_only = true;
+  lammps::LammpsEngine parsed(po);
+  const auto R = parsed.compress_box(cake, s, rc, {}, "seed1").result;
+  REQUIRE(R.probes.size() == 1);
+  const ForkDiff dp = fork_diff(L.probes[0], R.probes[0]);
+  CHECK(dp.flags_equal);
+  CHECK(dp.series == 0.0);
+  CHECK(dp.tension == 0.0);
+  CHECK(dp.bulk == 0.0);
+  CHECK(dp.shear_modulus == 0.0);
+  if (!std::getenv("DUSTCAKE_KEEP_PROBES")) std::filesystem::remove_all(dir);
+}
+
+}  // namespace dustcake::test
