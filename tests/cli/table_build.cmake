@@ -75,8 +75,8 @@ dustcake_tbuild_test(bad_material FAIL CMD ${_cli} table build --material unobta
                      MATCH "material.*silica-pd08")
 dustcake_tbuild_test(bad_radius FAIL CMD ${_cli} table build --radius 1m -o ${_bdir}/x.h5 MATCH "--radius")
 dustcake_tbuild_test(bad_engine FAIL CMD ${_cli} table build --engine gromacs -o ${_bdir}/x.h5 MATCH "--engine.*embedded or lammps")
-# The strength points on LAMMPS: one tiny seed through lammps::run_isotropic; the table has the compressive
-# strength (no probes on LAMMPS) and passes the load rules.
+# The strength points on LAMMPS: one tiny seed through lammps::run_isotropic (the compression, and the probes and
+# forks of the live state from its restarts); the table has the compressive strength and passes the load rules.
 add_test(NAME cli.table_build.lammps_run
          COMMAND sh -c "\"$1\" table build --quality quick --seeds 1 --grains 60 --strain-rate 3e4/s --max-filling-factor 0.45 --engine lammps --threads 1 -o \"$2/lmp.h5\" --json > \"$2/lmp.json\""
                  sh ${_cli} ${_bdir})

@@ -54,7 +54,7 @@ std::string dustcake_style_args(const nbody::ModelConfig& cfg);
 bool maps_exactly(const nbody::ModelConfig& cfg);
 
 /// What the runs below refuse (InputError naming the option and why): flat targets and walls (trap 11),
-/// oblique impacts, unresolved events, snapshots and probes of a running compression.
+/// oblique impacts, unresolved events, snapshots of a running compression, and probes without the package.
 void check_collision(const experiments::CollideSetup& s);
 void check_compress(const experiments::CompressSetup& s);
 /// Probes (and the forks of the live state) need the package (`package`: the model runs on pair_style dustcake).
