@@ -15,6 +15,7 @@
 #include <sstream>
 #include <string>
 #include <tuple>
+#include <vector>
 #include <unistd.h>
 
 #include "dustcake/experiments/common.hpp"
@@ -28,8 +29,8 @@ namespace dustcake::test {
 
 /// Largest differences between two probes' forks: the stress series of every fork record (max |d sigma_kk| over
 /// the samples, relative to the compression pressure at the fork) and the measured figures (relative).
-/// The peaks are samples of the series (bounded with it); the moduli are slopes of differences of two series over
-/// a small amplitude, so their round-off is larger than the series' and pooled over the five moduli.
+/// The peaks are samples of the series (bounded with it); the moduli are least-squares slopes of the series (the
+/// series' bound carried through each slope: moduli_gain).
 struct ForkDiff {
   double series = 0;    ///< stress diagonal of every record, / |P| at the fork
   double tension = 0, shear = 0, tension_half = 0, shear_half = 0;  ///< peak stresses, / |P| at the fork
@@ -44,6 +45,54 @@ struct ForkDiff {
 inline double rel(double a, double b) {
   const double s = std::max(std::abs(a), std::abs(b));
   return s > 0 ? std::abs(a - b) / s : 0.0;
+}
+
+/// How much a least-squares slope over the abscissae x can move when every ordinate moves by at most 1:
+/// |db| <= sum |x_i - mean x| / sum (x_i - mean x)^2.
+inline double slope_gain(const std::vector<double>& x) {
+  if (x.size() < 2) return 0;
+  double m = 0;
+  for (double v : x) m += v;
+  m /= static_cast<double>(x.size());
+  double a = 0, q = 0;
+  for (double v : x) {
+    a += std::abs(v - m);
+    q += (v - m) * (v - m);
+  }
+  return q > 0 ? a / q : 0;
+}
+
+/// The moduli's bounds from the series': a stress series within dS per sample moves a modulus by at most
+/// dS x slope_gain of its abscissae (the expansion's 3 ln(1 + e) over the modulus window; a +/- pair's antisymmetric
+/// strain, x 1/2 for the shear), relative to the modulus.
+struct ModuliGain {
+  double bulk = 0, shear = 0, bulk_half = 0, unloading = 0, expansion = 0;  ///< [1/Pa] relative change per Pa of dS
+};
+inline ModuliGain moduli_gain(const experiments::ProbeResult& a, double modulus_strain) {
+  ModuliGain g;
+  std::vector<double> xe;
+  for (const auto& c : a.curve)
+    if (c.strain <= modulus_strain) xe.push_back(3.0 * std::log1p(c.strain));
+  g.expansion = slope_gain(xe) / std::abs(a.bulk_modulus);
+  auto pair = [](const experiments::LiveModulusPair& p, bool shear, bool antisymmetric) {
+    const auto& P = p.plus_record.samples;
+    const auto& M = p.minus_record.samples;
+    std::vector<double> x;
+    for (std::size_t k = 0; k < std::min(P.size(), M.size()); ++k) {
+      auto e = [&](const experiments::IsotropicSample& s) {
+        return shear ? s.axis_strain[p.plan.control_axis] : 3.0 * std::log1p(s.strain);
+      };
+      x.push_back(antisymmetric ? 0.5 * (e(P[k]) - e(M[k])) : e(P[k]));
+    }
+    const double m = antisymmetric ? p.modulus : p.plus;
+    // antisymmetric: y = (dS+ - dS-)/2, within dS; one-sided: dS+ minus the control's, within 2 dS
+    return (antisymmetric ? 1.0 : 2.0) * (shear ? 0.5 : 1.0) * slope_gain(x) / std::abs(m);
+  };
+  g.bulk = pair(a.moduli.bulk, false, true);
+  g.shear = pair(a.moduli.shear, true, true);
+  g.bulk_half = pair(a.moduli.bulk_half, false, true);
+  g.unloading = pair(a.moduli.bulk, false, false);
+  return g;
 }
 
 inline ForkDiff fork_diff(const experiments::ProbeResult& a, const experiments::ProbeResult& b) {
@@ -174,7 +223,16 @@ inline void run_live_fork_check(const std::string& lmp, std::size_t grains, long
   CHECK(d.records == dc.records);
   CHECK(d.series <= bound(dc.series));
   CHECK(d.peaks() <= bound(dc.series));
-  CHECK(d.moduli() <= bound(dc.moduli()));
+  // The moduli are least-squares slopes of the series: the series' bound (in Pa) carried through each slope.
+  const ModuliGain g = moduli_gain(E.probes[0], s.probe.modulus_strain);
+  const double dS = bound(dc.series) * std::abs(ep.pressure);
+  MESSAGE("moduli bounds from the series: K " << dS * g.bulk << ", G " << dS * g.shear << ", K/2 " << dS * g.bulk_half
+                                              << ", K+ " << dS * g.unloading << ", K(expansion) " << dS * g.expansion);
+  CHECK(d.bulk <= std::max(dS * g.bulk, 1e-12));
+  CHECK(d.shear_modulus <= std::max(dS * g.shear, 1e-12));
+  CHECK(d.bulk_half <= std::max(dS * g.bulk_half, 1e-12));
+  CHECK(d.unloading <= std::max(dS * g.unloading, 1e-12));
+  CHECK(d.expansion_K <= std::max(dS * g.expansion, 1e-12));
   // The same runs read back by the parse-only mode (runs made elsewhere): the same result, bit for bit.
   lammps::EngineOptions po = eo;
   po.run.parse_only = true;
