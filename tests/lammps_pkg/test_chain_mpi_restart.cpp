@@ -3,8 +3,13 @@
 // restart in the middle of a run (the contact history through NEIGH_HISTORY and the tallies).
 #include <doctest/doctest.h>
 
+#include <array>
 #include <cmath>
+#include <filesystem>
 #include <numbers>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "dustcake/contact/pair.hpp"
 #include "lammps_pkg/pkg_run.hpp"
@@ -77,6 +82,46 @@ void check_equal(const test::TraceDiff& d, double tol) {
   for (int c = 12; c < 16; ++c) CHECK(d.tally[c] == 0.0);
   CHECK(d.contact_count_mismatch == 0);
 }
+// A grain rolling round a fixed one (rolling spring at its cap, sliding and twisting loaded): the restart tests.
+test::PkgSetup rolling_setup(const std::string& name, long steps) {
+  const auto p = silica_pair();
+  test::PkgSetup s;
+  s.name = name;
+  s.skin = 0.12 * r0;
+  s.grains.resize(2);
+  s.grains[0].prescribed = true;
+  s.grains[1].x = Eigen::Vector3d(2 * r0 - p.jkr.delta0, 0, 0);
+  s.grains[1].fext = Eigen::Vector3d(0, 3 * p.k_r * p.jkr.R * p.xi_roll / r0, 0);
+  s.grains[1].w = Eigen::Vector3d(3e4, 0, 0);  // and some twist
+  s.dt = engine_dt(s);
+  s.steps = steps;
+  return s;
+}
+
+/// The second half of a restart test: a new lmp reads `rfile` (`after_read`: commands right after read_restart)
+/// and runs `steps` more with the set-up's fixes and outputs; its dump and tallies.
+std::pair<std::vector<std::vector<std::array<double, 18>>>, std::vector<std::array<double, 16>>> run_from_restart(
+    const test::PkgSetup& s, const std::string& rfile, const std::string& after_read, long steps, const std::string& lmp,
+    const std::string& tag) {
+  const auto dir = std::filesystem::temp_directory_path() / ("dustcake-pkg-" + std::to_string(::getpid()) + "-" + tag);
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  std::string in = "read_restart " + rfile + "\n" + after_read;
+  in += "neighbor " + lammps::fmt(s.skin) + " bin\nneigh_modify delay 0 every 1 check yes\n";
+  in += "group walls id 1\ngroup free id 2\nfix nve free nve/sphere\nfix walls walls nve/noforce\n";
+  in += "fix ext2 free addforce " + lammps::fmt(s.grains[1].fext.x()) + " " + lammps::fmt(s.grains[1].fext.y()) + " " +
+        lammps::fmt(s.grains[1].fext.z()) + "\n";
+  in += test::output_commands() + "thermo 0\nrun " + std::to_string(steps) + "\n";
+  io::write_file_atomic((dir / "in.pkg").string(), in);
+  lammps::RunOptions ro;
+  ro.lmp = lmp;
+  lammps::run_lammps(dir.string(), ro, "in.pkg");
+  auto B = test::read_dump((dir / "traj.dump").string(), 2);
+  auto Bt = test::read_tallies((dir / "tallies.out").string());
+  if (!std::getenv("DUSTCAKE_KEEP_PROBES")) std::filesystem::remove_all(dir);
+  return {std::move(B), std::move(Bt)};
+}
+
 }  // namespace
 
 TEST_CASE("pair dustcake vs engine: a 50-grain chain wave, equal to 1e-12") {
@@ -172,17 +217,8 @@ TEST_CASE("pair dustcake: a restart carries the contact history and the tallies"
   // `run N` + `run N` in one lmp; the restart (write_restart after N, a new lmp that reads it and runs N)
   // must give the same run bit for bit. An uninterrupted `run 2N` differs by the set-up recomputation
   // (pointer updates landing on the caps again: round-off), reported and bounded.
-  test::PkgSetup s;
-  s.name = "restart";
-  s.skin = 0.12 * r0;
-  s.grains.resize(2);
-  s.grains[0].prescribed = true;
-  s.grains[1].x = Vector3d(2 * r0 - p.jkr.delta0, 0, 0);
-  s.grains[1].fext = Vector3d(0, 3 * p.k_r * p.jkr.R * p.xi_roll / r0, 0);
-  s.grains[1].w = Vector3d(3e4, 0, 0);  // and some twist
-  s.dt = engine_dt(s);
   const long N = 4000;
-  s.steps = 2 * N;
+  const test::PkgSetup s = rolling_setup("restart", 2 * N);
   const auto whole = test::run_pkg_lmp(s, lmp);
   auto two = s;
   two.name = "restart-two-runs";
@@ -199,22 +235,7 @@ TEST_CASE("pair dustcake: a restart carries the contact history and the tallies"
   first.run_command = "run " + std::to_string(N) + "\nwrite_restart " + rfile;
   const auto A = test::run_pkg_lmp(first, lmp);
   // second half: read_restart brings the atoms, pair_style/pair_coeff, the contact history and the tallies
-  const auto dir = std::filesystem::temp_directory_path() / ("dustcake-pkg-" + std::to_string(::getpid()) + "-restart-b");
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  std::string in = "read_restart " + rfile + "\natom_modify sort 0 0\ncomm_modify vel yes\n";
-  in += "neighbor " + lammps::fmt(s.skin) + " bin\nneigh_modify delay 0 every 1 check yes\n";
-  in += "group walls id 1\ngroup free id 2\nfix nve free nve/sphere\nfix walls walls nve/noforce\n";
-  in += "fix ext2 free addforce " + lammps::fmt(s.grains[1].fext.x()) + " " + lammps::fmt(s.grains[1].fext.y()) + " " +
-        lammps::fmt(s.grains[1].fext.z()) + "\n";
-  in += test::output_commands() + "thermo 0\nrun " + std::to_string(N) + "\n";
-  io::write_file_atomic((dir / "in.pkg").string(), in);
-  lammps::RunOptions ro;
-  ro.lmp = lmp;
-  lammps::run_lammps(dir.string(), ro, "in.pkg");
-  const auto B = test::read_dump((dir / "traj.dump").string(), 2);
-  const auto Bt = test::read_tallies((dir / "tallies.out").string());
-  if (!std::getenv("DUSTCAKE_KEEP_PROBES")) std::filesystem::remove_all(dir);
+  const auto [B, Bt] = run_from_restart(s, rfile, "atom_modify sort 0 0\ncomm_modify vel yes\n", N, lmp, "restart-b");
   std::filesystem::remove(rfile);
   REQUIRE(A.atoms.size() == static_cast<std::size_t>(N + 1));
   REQUIRE(B.size() == static_cast<std::size_t>(N + 1));
@@ -256,21 +277,11 @@ TEST_CASE("pair dustcake: a restart carries the contact history and the tallies"
 
 TEST_CASE("pair dustcake: fix dustcake/resume continues a restart as the run that wrote it, bit for bit") {
   DUSTCAKE_REQUIRE_PKG_LMP(lmp);
-  const auto p = silica_pair();
   // The rolling grain of the test above. With fix dustcake/resume in both runs (the same ID) the restart carries
   // the forces and the set-up of the run that reads it leaves the contact history as written: the second half
   // equals the uninterrupted `run 2N` bit for bit (without the fix it differs by the set-up recomputation).
-  test::PkgSetup s;
-  s.name = "resume";
-  s.skin = 0.12 * r0;
-  s.grains.resize(2);
-  s.grains[0].prescribed = true;
-  s.grains[1].x = Vector3d(2 * r0 - p.jkr.delta0, 0, 0);
-  s.grains[1].fext = Vector3d(0, 3 * p.k_r * p.jkr.R * p.xi_roll / r0, 0);
-  s.grains[1].w = Vector3d(3e4, 0, 0);
-  s.dt = engine_dt(s);
   const long N = 4000;
-  s.steps = 2 * N;
+  test::PkgSetup s = rolling_setup("resume", 2 * N);
   s.lammps_extra = "fix dcresume all dustcake/resume\n";
   const auto whole = test::run_pkg_lmp(s, lmp);
   REQUIRE(whole.tallies[N][6] > 0.0);  // rolling at its cap at the restart
@@ -282,22 +293,7 @@ TEST_CASE("pair dustcake: fix dustcake/resume continues a restart as the run tha
   first.run_command = "run " + std::to_string(N) + "\nwrite_restart " + rfile;
   const auto A = test::run_pkg_lmp(first, lmp);
   REQUIRE(A.atoms.size() == static_cast<std::size_t>(N + 1));
-  const auto dir = std::filesystem::temp_directory_path() / ("dustcake-pkg-" + std::to_string(::getpid()) + "-resume-b");
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  std::string in = "read_restart " + rfile + "\ncomm_modify vel yes\nfix dcresume all dustcake/resume\n";
-  in += "neighbor " + lammps::fmt(s.skin) + " bin\nneigh_modify delay 0 every 1 check yes\n";
-  in += "group walls id 1\ngroup free id 2\nfix nve free nve/sphere\nfix walls walls nve/noforce\n";
-  in += "fix ext2 free addforce " + lammps::fmt(s.grains[1].fext.x()) + " " + lammps::fmt(s.grains[1].fext.y()) + " " +
-        lammps::fmt(s.grains[1].fext.z()) + "\n";
-  in += test::output_commands() + "thermo 0\nrun " + std::to_string(N) + "\n";
-  io::write_file_atomic((dir / "in.pkg").string(), in);
-  lammps::RunOptions ro;
-  ro.lmp = lmp;
-  lammps::run_lammps(dir.string(), ro, "in.pkg");
-  const auto B = test::read_dump((dir / "traj.dump").string(), 2);
-  const auto Bt = test::read_tallies((dir / "tallies.out").string());
-  if (!std::getenv("DUSTCAKE_KEEP_PROBES")) std::filesystem::remove_all(dir);
+  const auto [B, Bt] = run_from_restart(s, rfile, "comm_modify vel yes\nfix dcresume all dustcake/resume\n", N, lmp, "resume-b");
   std::filesystem::remove(rfile);
   REQUIRE(B.size() == static_cast<std::size_t>(N + 1));
   REQUIRE(Bt.size() == static_cast<std::size_t>(N + 1));
