@@ -125,6 +125,14 @@ dustcake_seam_test(compress_pkg PKG ARGS compress ${_seam_dir}/pkg_block.h5 --sp
 dustcake_seam_test(compress_periodic_pkg PKG ARGS compress ${_seam_dir}/pkg_lattice.h5 --periodic --speed 1m/s
                    --max-filling-factor 0.55 --max-pressure 1e9Pa -o @OUT@.csv --json FILES .csv
                    DEPENDS seam_pkg_lattice AGREE 1e-9)
+# The expansion probe of the live state: on LAMMPS a run from the restart the compression wrote at the probe's
+# sample (fix dustcake/resume), analysed by the same finish_probe (125 grains: a 64-grain box stops at 8 r0).
+add_test(NAME cli.seam.setup.pkg_lattice125 COMMAND ${_seam_dc} aggregate build sc --grains 125 --periodic -q
+         -o ${_seam_dir}/pkg_lattice125.h5)
+set_tests_properties(cli.seam.setup.pkg_lattice125 PROPERTIES FIXTURES_SETUP seam_pkg_lattice125 LABELS unit)
+dustcake_seam_test(compress_periodic_probe_pkg PKG ARGS compress ${_seam_dir}/pkg_lattice125.h5 --periodic --speed 1m/s
+                   --max-filling-factor 0.55 --max-pressure 1e9Pa --probe-phi 0.53 -o @OUT@.csv --json FILES .csv
+                   DEPENDS seam_pkg_lattice125 AGREE 1e-9)
 set(_pslow --damping none --speed 3e-3m/s --sample-steps 20)
 dustcake_seam_test(tensile_pkg PKG ARGS tensile ${_seam_dir}/pkg_lattice.h5 ${_pslow} --max-strain 2e-4
                    --modulus-strain 1e-4 --smoothing-strain 0 -o @OUT@.csv --json FILES .csv DEPENDS seam_pkg_lattice
