@@ -83,8 +83,13 @@ add_test(NAME cli.table_build.lammps_run
 # (The campaign's model, the paper's, runs on pair_style dustcake: skipped without the DUSTCAKE package.)
 set_tests_properties(cli.table_build.lammps_run PROPERTIES FIXTURES_SETUP tbuild_lmp FIXTURES_REQUIRED tbuild_dir LABELS unit
                      SKIP_REGULAR_EXPRESSION "DUSTCAKE package not found")
-add_test(NAME cli.table_build.lammps_check COMMAND ${_cli} table eval ${_bdir}/lmp.h5 -q compressive_strength --phi 0.3 --json)
-set_tests_properties(cli.table_build.lammps_check PROPERTIES FIXTURES_REQUIRED tbuild_lmp LABELS unit
+# A skipped lammps_run (no package) still counts as the fixture's set-up in CTest, so the check would run on a
+# table never written: it skips itself then (exit 77). A lammps_run that fails marks this one "Not Run", and one
+# that passes has written lmp.h5, so the skip cannot hide a failure.
+add_test(NAME cli.table_build.lammps_check
+         COMMAND sh -c "[ -f \"$2/lmp.h5\" ] || { echo \"lmp.h5 absent: cli.table_build.lammps_run was skipped (no DUSTCAKE package)\"; exit 77; }; exec \"$1\" table eval \"$2/lmp.h5\" -q compressive_strength --phi 0.3 --json"
+                 sh ${_cli} ${_bdir})
+set_tests_properties(cli.table_build.lammps_check PROPERTIES FIXTURES_REQUIRED tbuild_lmp LABELS unit SKIP_RETURN_CODE 77
                      PASS_REGULAR_EXPRESSION "\"unit\": \"Pa\"")
 dustcake_tbuild_test(bad_ranks FAIL CMD ${_cli} table build --ranks 4 -o ${_bdir}/x.h5 MATCH "--ranks")
 dustcake_tbuild_test(bad_resume FAIL CMD ${_cli} table build --resume -o ${_bdir}/none.h5 MATCH "--resume.*none found")
