@@ -127,15 +127,15 @@ if(Python3_Interpreter_FOUND)
                    -DCONTROLS=3 -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/scripts/table_engines.cmake)
   set_tests_properties(validation.table_build.engines PROPERTIES LABELS validation TIMEOUT 1800
                        SKIP_REGULAR_EXPRESSION "SKIPPED: ")
-  # The `quick` preset itself (2 seeds x 250 grains at the campaign's strain rate, to phi 0.5), with the same rule
-  # and five controls (docs/validation.md, "The quick preset itself": times there). Fails today: rms_z of Sigma and
-  # Z lies beyond the embedded one-ulp null (rms_rel within); the LAMMPS-side null is not measured yet.
+  # The `quick` preset itself (2 seeds x 250 grains at the campaign's strain rate, to phi 0.5), with the same rule,
+  # five controls and four LAMMPS draws (unperturbed and --perturb 1..3: one run of a chaotic compaction is one
+  # draw; docs/validation.md, "The quick preset itself": times and the last result there).
   add_test(NAME validation.table_build.engines_quick
            COMMAND ${CMAKE_COMMAND} -DDC=$<TARGET_FILE:dustcake_cli> -DPKG_LMP=${_te_lmp} -DPY=${Python3_EXECUTABLE}
                    -DCOMPARE=${CMAKE_CURRENT_SOURCE_DIR}/cli/scripts/table_engines_compare.py -DOUT=${_bdir}/engines_quick
                    "-DARGS=--material|silica-pd08|--quality|quick|--threads|2"
-                   -DCONTROLS=5 -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/scripts/table_engines.cmake)
-  set_tests_properties(validation.table_build.engines_quick PROPERTIES LABELS validation TIMEOUT 5400
+                   -DCONTROLS=5 -DLAMMPS_DRAWS=4 -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/scripts/table_engines.cmake)
+  set_tests_properties(validation.table_build.engines_quick PROPERTIES LABELS validation TIMEOUT 9000
                        SKIP_REGULAR_EXPRESSION "SKIPPED: ")
 endif()
 

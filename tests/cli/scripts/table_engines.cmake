@@ -4,7 +4,8 @@
 # (pair_style dustcake, the package's lmp) with the same campaign, then the node-by-node comparison of the LAMMPS
 # table against the embedded one: the Welch band at each phi and the controls' null (table_engines_compare.py).
 # DC: dustcake; PKG_LMP: the package's lmp (SKIPPED when absent); PY: python3; COMPARE: the script; OUT: a work
-# directory; ARGS: the table build options ('|'-separated); CONTROLS: the number of controls (default 3).
+# directory; ARGS: the table build options ('|'-separated); CONTROLS: the number of controls (default 3);
+# LAMMPS_DRAWS: the LAMMPS runs in all (default 1): the others with --perturb 1..LAMMPS_DRAWS-1, passed as --draws.
 if(NOT EXISTS "${PKG_LMP}")
   message(STATUS "SKIPPED: ${PKG_LMP} (LAMMPS with the DUSTCAKE package, scripts/build-lammps.sh) not found")
   return()
@@ -16,7 +17,19 @@ set(ENV{DUSTCAKE_PKG_LMP} "${PKG_LMP}")
 string(REPLACE "|" ";" args "${ARGS}")
 file(REMOVE_RECURSE "${OUT}")
 file(MAKE_DIRECTORY "${OUT}")
+if(NOT LAMMPS_DRAWS)
+  set(LAMMPS_DRAWS 1)
+endif()
 set(tables embedded lammps)
+set(draw_args "")
+if(LAMMPS_DRAWS GREATER 1)
+  math(EXPR last "${LAMMPS_DRAWS} - 1")
+  list(APPEND draw_args --draws)
+  foreach(j RANGE 1 ${last})
+    list(APPEND tables lammps_p${j})
+    list(APPEND draw_args ${OUT}/lammps_p${j}.csv)
+  endforeach()
+endif()
 set(control_csv "")
 foreach(j RANGE 1 ${CONTROLS})
   list(APPEND tables control${j})
@@ -26,6 +39,8 @@ foreach(name IN LISTS tables)
   set(extra "")
   if(name STREQUAL "lammps")
     set(extra --engine lammps --lammps-dir ${OUT}/decks)
+  elseif(name MATCHES "^lammps_p([0-9]+)$")
+    set(extra --engine lammps --perturb ${CMAKE_MATCH_1} --lammps-dir ${OUT}/decks_p${CMAKE_MATCH_1})
   elseif(name MATCHES "^control([0-9]+)$")
     set(extra --perturb ${CMAKE_MATCH_1})
   endif()
@@ -40,7 +55,7 @@ foreach(name IN LISTS tables)
     message(FATAL_ERROR "table build (${name}) failed (${rc}): ${err}")
   endif()
 endforeach()
-execute_process(COMMAND "${PY}" "${COMPARE}" ${OUT}/embedded.csv ${OUT}/lammps.csv --control ${control_csv}
+execute_process(COMMAND "${PY}" "${COMPARE}" ${OUT}/embedded.csv ${OUT}/lammps.csv ${draw_args} --control ${control_csv}
                         --csv ${OUT}/nodes.csv
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out)
 message("${out}")

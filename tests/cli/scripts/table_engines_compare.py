@@ -18,10 +18,16 @@ The null of rms_z and rms_rel is the controls' values: B passes a metric when it
 prediction bound exp(mean + t_level(m-1) sd sqrt(1 + 1/m)) of the controls' log metric (m >= 3 controls; a new
 draw of the null lies below it with probability `level`).
 
+--draws B2.csv ...: more draws of B's own ensemble (B's build again with `--perturb j`). One run of a chaotic
+compaction is one draw; with k draws in all (B and these), B's metric is the geometric mean of the k draws' and
+its bound the prediction bound of the mean of k new null draws, exp(mean + t_level(m-1) sd sqrt(1/k + 1/m)), so
+a single tail draw of B neither fails nor passes the rule by itself. Each draw's `within` must hold.
+
 Pass (exit 0) when, for every quantity compared, B's `within` >= --min-within (default 0.9) and, with controls,
 B's rms_z and rms_rel lie below their null bounds; exit 1 otherwise; exit 2 on bad input.
 
-usage: table_engines_compare.py A.csv B.csv [--control C1.csv C2.csv C3.csv ...] [--csv OUT] [--min-within F]
+usage: table_engines_compare.py A.csv B.csv [--draws B2.csv ...] [--control C1.csv C2.csv C3.csv ...] [--csv OUT]
+                                [--min-within F]
                                 [--level L]
 """
 import csv
@@ -122,13 +128,28 @@ def compare(A, B, ha, hb, nu_a, nu_b, q, level):
             "rms_rel": math.sqrt(r2 / n), "max_z": max(r[5] for r in rows), "rows": rows}
 
 
-def null_bound(values, level):
-    """One-sided prediction bound of a new draw from the log-normal null of `values` (>= 3)."""
+def null_bound(values, level, k=1):
+    """One-sided prediction bound of the geometric mean of k new draws from the log-normal null of `values` (>= 3)."""
     logs = [math.log(max(v, 1e-300)) for v in values]
     m = len(logs)
     mu = sum(logs) / m
     sd = math.sqrt(sum((x - mu) ** 2 for x in logs) / (m - 1))
-    return math.exp(mu + t_quantile(level, m - 1) * sd * math.sqrt(1 + 1 / m))
+    return math.exp(mu + t_quantile(level, m - 1) * sd * math.sqrt(1 / k + 1 / m))
+
+
+def geometric_mean(values):
+    return math.exp(sum(math.log(max(v, 1e-300)) for v in values) / len(values))
+
+
+def listed(args, flag):
+    """The file names after `flag` up to the next option."""
+    out = []
+    if flag in args:
+        for x in args[args.index(flag) + 1:]:
+            if x.startswith("--"):
+                break
+            out.append(x)
+    return out
 
 
 def main():
@@ -140,18 +161,19 @@ def main():
     out = args[args.index("--csv") + 1] if "--csv" in args else None
     min_within = float(args[args.index("--min-within") + 1]) if "--min-within" in args else 0.9
     level = float(args[args.index("--level") + 1]) if "--level" in args else 0.95
-    controls = []
+    controls = listed(args, "--control")
+    draws = listed(args, "--draws")
+    if "--draws" in args and not draws:
+        print("--draws: no table given; allowed: one or more CSV tables of B's build with --perturb j")
+        return 2
     if "--control" in args:
-        for x in args[args.index("--control") + 1:]:
-            if x.startswith("--"):
-                break
-            controls.append(x)
         if len(controls) < 3:
             print(f"--control: {len(controls)} control table(s); allowed: >= 3 (a null distribution)")
             return 2
     ha, A, sa = load(a_path)
     hb, B, sb = load(b_path)
     C = [load(p) for p in controls]
+    D = [load(p) for p in draws]
     names = [c.split("[")[0] for c in hb if c.split("[")[0] + "_sigma" in [x.split("[")[0] for x in hb]]
     ok, compared, csv_rows = True, 0, []
     for q in names:
@@ -160,6 +182,17 @@ def main():
             continue
         compared += 1
         good = res["within"] >= min_within
+        extra = []
+        for j, (hd, Dj, sd_) in enumerate(D):
+            rd = compare(A, Dj, ha, hd, max(sa - 1, 1), max(sd_ - 1, 1), q, level)
+            if rd is None:
+                print(f"{q}: draw {draws[j]} has no node in common with {a_path}")
+                return 2
+            extra.append(rd)
+            good = good and rd["within"] >= min_within
+            for r in rd["rows"]:
+                csv_rows.append((q, f"B{j + 2}") + r)
+        k = 1 + len(extra)
         line = (f"{q}: {res['n']} nodes, phi {res['phi'][0]:.4g}..{res['phi'][1]:.4g}: within the Welch {level:g} "
                 f"band {res['within']:.3f} (>= {min_within:g}), rms_z {res['rms_z']:.3g}, rms_rel {res['rms_rel']:.3g}, "
                 f"max_z {res['max_z']:.3g}")
@@ -177,10 +210,14 @@ def main():
                     csv_rows.append((q, f"C{j + 1}") + r)
             for metric in ("rms_z", "rms_rel"):
                 vals = [c[metric] for c in ctl]
-                bound = null_bound(vals, level)
-                inside = res[metric] <= bound
+                bound = null_bound(vals, level, k)
+                bvals = [res[metric]] + [e[metric] for e in extra]
+                bm = geometric_mean(bvals)
+                inside = bm <= bound
                 good = good and inside
-                line += (f"\n    {metric}: B {res[metric]:.3g}, controls " + " ".join(f"{v:.3g}" for v in vals) +
+                what = (f"B {bm:.3g}" if k == 1 else
+                        f"B (geometric mean of {k} draws: " + " ".join(f"{v:.3g}" for v in bvals) + f") {bm:.3g}")
+                line += (f"\n    {metric}: {what}, controls " + " ".join(f"{v:.3g}" for v in vals) +
                          f", null bound {bound:.3g}: {'within' if inside else 'BEYOND'}")
             line += "\n    controls within the Welch band: " + " ".join(f"{c['within']:.3f}" for c in ctl)
         ok = ok and good

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Tests of table_engines_compare.py (label unit): the Student t quantiles against tabulated values, the null
 bound, and the rule end to end on synthetic tables: B equal to A up to noise of the controls' size passes, B
-shifted by 3x that noise fails on the null, B shifted by 10x the band fails on the Welch band too.
+shifted by 3x that noise fails on the null, B shifted by 10x the band fails on the Welch band too; with --draws, four draws within the null pass and four
+shifted ones fail.
 
 usage: table_engines_compare_test.py SCRIPT WORKDIR
 """
@@ -67,5 +68,15 @@ check(rc(f"{work}/B_shift.csv", ["--control", *ctl]) == 1, "B shifted by 3 noise
 check(rc(f"{work}/B_shift.csv") == 0, "the same B passes the Welch band alone (two seeds: a weak test)")
 check(rc(f"{work}/B_far.csv") == 1, "B shifted by 10 Welch half-widths fails the band")
 check(rc(f"{work}/B_ok.csv", ["--control", ctl[0], ctl[1]]) == 2, "fewer than 3 controls: refused")
+# --draws: more draws of B's ensemble. The geometric mean's bound narrows with k (prediction of a mean).
+check(m.null_bound([1.0, 2.0, 3.0], 0.95, 4) < m.null_bound([1.0, 2.0, 3.0], 0.95, 1), "the bound of a mean of 4 is tighter")
+for j in range(3):
+    write(f"{work}/B_ok{j}.csv", [v + rng.gauss(0, noise) for v in base], sig)
+    write(f"{work}/B_shift{j}.csv", [v + 3 * noise for v in base], sig)
+ok_draws = [f"{work}/B_ok{j}.csv" for j in range(3)]
+check(rc(f"{work}/B_ok.csv", ["--draws", *ok_draws, "--control", *ctl]) == 0, "four draws within the null pass")
+check(rc(f"{work}/B_shift.csv", ["--draws", *[f"{work}/B_shift{j}.csv" for j in range(3)], "--control", *ctl]) == 1,
+      "four shifted draws fail on the null")
+check(rc(f"{work}/B_ok.csv", ["--draws", "--control", *ctl]) == 2, "--draws without a table: refused")
 print("ok" if not fails else f"{len(fails)} failed")
 sys.exit(1 if fails else 0)
