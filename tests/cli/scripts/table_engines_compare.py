@@ -177,21 +177,27 @@ def main():
     names = [c.split("[")[0] for c in hb if c.split("[")[0] + "_sigma" in [x.split("[")[0] for x in hb]]
     ok, compared, csv_rows = True, 0, []
     for q in names:
+        def against_a(tables, paths, what, tag, first):
+            """Each table against A for quantity q (rows into the CSV as tag + number); None when one has no node."""
+            out = []
+            for j, (hx, X, sx) in enumerate(tables):
+                rx = compare(A, X, ha, hx, max(sa - 1, 1), max(sx - 1, 1), q, level)
+                if rx is None:
+                    print(f"{q}: {what} {paths[j]} has no node in common with {a_path}")
+                    return None
+                out.append(rx)
+                csv_rows.extend((q, f"{tag}{j + first}") + r for r in rx["rows"])
+            return out
+
         res = compare(A, B, ha, hb, max(sa - 1, 1), max(sb - 1, 1), q, level)
         if res is None:
             continue
         compared += 1
         good = res["within"] >= min_within
-        extra = []
-        for j, (hd, Dj, sd_) in enumerate(D):
-            rd = compare(A, Dj, ha, hd, max(sa - 1, 1), max(sd_ - 1, 1), q, level)
-            if rd is None:
-                print(f"{q}: draw {draws[j]} has no node in common with {a_path}")
-                return 2
-            extra.append(rd)
-            good = good and rd["within"] >= min_within
-            for r in rd["rows"]:
-                csv_rows.append((q, f"B{j + 2}") + r)
+        extra = against_a(D, draws, "draw", "B", 2)
+        if extra is None:
+            return 2
+        good = good and all(e["within"] >= min_within for e in extra)
         k = 1 + len(extra)
         line = (f"{q}: {res['n']} nodes, phi {res['phi'][0]:.4g}..{res['phi'][1]:.4g}: within the Welch {level:g} "
                 f"band {res['within']:.3f} (>= {min_within:g}), rms_z {res['rms_z']:.3g}, rms_rel {res['rms_rel']:.3g}, "
@@ -199,15 +205,9 @@ def main():
         for r in res["rows"]:
             csv_rows.append((q, "B") + r)
         if C:
-            ctl = []
-            for j, (hc, Cj, sc) in enumerate(C):
-                rc = compare(A, Cj, ha, hc, max(sa - 1, 1), max(sc - 1, 1), q, level)
-                if rc is None:
-                    print(f"{q}: control {controls[j]} has no node in common with {a_path}")
-                    return 2
-                ctl.append(rc)
-                for r in rc["rows"]:
-                    csv_rows.append((q, f"C{j + 1}") + r)
+            ctl = against_a(C, controls, "control", "C", 1)
+            if ctl is None:
+                return 2
             for metric in ("rms_z", "rms_rel"):
                 vals = [c[metric] for c in ctl]
                 bound = null_bound(vals, level, k)
