@@ -104,6 +104,18 @@ RunRecord synthetic_run(std::uint64_t seed, const sirono::StrengthParams& sp, do
   return r;
 }
 
+// Live moduli with known laws and 3 % scatter, K_rel = 5e5 Pa (phi/0.3)^4 and G = 3.5e5 Pa (phi/0.3)^4, each with a
+// 2 % sigma and a halving check that passes (K moves 2 %, G 1 %); the tests set what they probe on top.
+void set_live_moduli(ProbeRecord& q, std::mt19937_64& rng, std::normal_distribution<double>& n) {
+  q.K_live = 5e5 * std::pow(q.phi / 0.3, 4.0) * std::exp(0.03 * n(rng));
+  q.K_live_sigma = 0.02 * q.K_live;
+  q.K_live_change = 0.02;
+  q.G_live = 3.5e5 * std::pow(q.phi / 0.3, 4.0) * std::exp(0.03 * n(rng));
+  q.G_live_sigma = 0.02 * q.G_live;
+  q.G_live_change = 0.01;
+  q.moduli_flags = 0;
+}
+
 }  // namespace
 
 TEST_CASE("table build: run files round-trip bit-exactly and check their key") {
@@ -515,21 +527,14 @@ TEST_CASE("table build: live moduli (probe records) give bulk_modulus_relaxed, s
   for (std::uint64_t s = 1; s <= 3; ++s) {
     RunRecord r = synthetic_run(s, sp, 0.05);
     for (auto& q : r.probes) {
-      // K_rel = 5e5 Pa (phi/0.3)^4, G = 3.5e5 Pa (phi/0.3)^4 with 3 % scatter, halved within 2 %.
-      q.K_live = 5e5 * std::pow(q.phi / 0.3, 4.0) * std::exp(0.03 * n(rng));
-      q.K_live_sigma = 0.02 * q.K_live;
+      set_live_moduli(q, rng, n);
       q.K_live_unloading = 1.1 * q.K_live;
       q.K_live_unloading_sigma = 0.03 * q.K_live;
-      q.K_live_change = 0.02;
       q.K_live_unloading_change = 0.03;
       q.K_live_drift = -80;
       q.K_live_response = 900;
-      q.G_live = 3.5e5 * std::pow(q.phi / 0.3, 4.0) * std::exp(0.03 * n(rng));
-      q.G_live_sigma = 0.02 * q.G_live;
-      q.G_live_change = 0.01;
       q.G_live_drift = -120;
       q.G_live_response = 400;
-      q.moduli_flags = 0;
       // Seed 3 at phi 0.25: halving moves K by 40 % (left out); at phi 0.35: G above the solid's (flag bit 1).
       if (s == 3 && std::abs(q.phi - 0.25) < 0.01) q.K_live_change = 0.4;
       if (s == 3 && std::abs(q.phi - 0.35) < 0.01) {
@@ -644,13 +649,8 @@ TEST_CASE("table build: re-assembly from a table's provenance recovers the live 
   for (std::uint64_t s = 1; s <= 3; ++s) {
     RunRecord r = synthetic_run(s, sp, 0.05);
     for (auto& q : r.probes) {
-      q.K_live = 5e5 * std::pow(q.phi / 0.3, 4.0) * std::exp(0.03 * n(rng));
-      q.K_live_sigma = 0.02 * q.K_live;
-      q.K_live_change = s == 2 && std::abs(q.phi - 0.25) < 0.01 ? 0.3 : 0.02;  // one K point fails halving
-      q.G_live = 3.5e5 * std::pow(q.phi / 0.3, 4.0) * std::exp(0.03 * n(rng));
-      q.G_live_sigma = 0.02 * q.G_live;
-      q.G_live_change = 0.01;
-      q.moduli_flags = 0;
+      set_live_moduli(q, rng, n);
+      if (s == 2 && std::abs(q.phi - 0.25) < 0.01) q.K_live_change = 0.3;  // one K point fails halving
       if (!campaign_strength_probe(q.phi)) continue;
       q.tensile_uniaxial = 2e3 * std::pow(q.phi / 0.3, 2.0) * std::exp(0.03 * n(rng));
       q.tensile_peak_passed = q.phi > 0.35 ? 0 : 1;  // phi 0.4: stopped before the fall, a lower bound
