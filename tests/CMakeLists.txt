@@ -7,7 +7,12 @@ list(FILTER DUSTCAKE_TEST_SOURCES EXCLUDE REGEX "/tests/(validation|cli|reader|f
 add_executable(dustcake_tests ${DUSTCAKE_TEST_SOURCES})
 target_include_directories(dustcake_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(dustcake_tests PRIVATE dustcake::dustcake doctest::doctest dustcake_warnings)
-target_compile_definitions(dustcake_tests PRIVATE DUSTCAKE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+# The source tree's path, for the few tests that read shipped files (DUSTCAKE_SOURCE_DIR), comes from one generated
+# header that only they include: as a -D on every test's compile line it made each checkout recompile all tests
+# (ccache keys on the line), and its value is only needed where it is used.
+configure_file(${CMAKE_CURRENT_SOURCE_DIR}/support/source_dir.hpp.in
+               ${CMAKE_CURRENT_BINARY_DIR}/generated/dustcake_test_source_dir.hpp @ONLY)
+target_include_directories(dustcake_tests PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 # The HDF5 C API, for tests that write deliberately malformed files (tests/aggregate/test_io_hdf5_faults.cpp).
 target_link_libraries(dustcake_tests PRIVATE hdf5::hdf5)
 doctest_discover_tests(dustcake_tests PROPERTIES LABELS "unit")
@@ -15,10 +20,11 @@ doctest_discover_tests(dustcake_tests PROPERTIES LABELS "unit")
 # Long validation runs: `ctest -L validation`.
 file(GLOB DUSTCAKE_VALIDATION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/validation/*.cpp)
 if(DUSTCAKE_VALIDATION_SOURCES)
-  add_executable(dustcake_validation ${DUSTCAKE_VALIDATION_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/support/doctest_main.cpp)
+  add_executable(dustcake_validation ${DUSTCAKE_VALIDATION_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/support/doctest_main.cpp
+                                     ${CMAKE_CURRENT_SOURCE_DIR}/lammps_pkg/pkg_lmp.cpp)
   target_include_directories(dustcake_validation PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(dustcake_validation PRIVATE dustcake::dustcake doctest::doctest dustcake_warnings)
-  target_compile_definitions(dustcake_validation PRIVATE DUSTCAKE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  target_include_directories(dustcake_validation PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
   doctest_discover_tests(dustcake_validation PROPERTIES LABELS "validation")
 endif()
 

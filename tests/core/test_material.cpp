@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <fstream>
 
+#include "dustcake_test_source_dir.hpp"
 #include "dustcake/core/error.hpp"
 #include "dustcake/core/material.hpp"
 #include "support/approx.hpp"

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <string>
 
+#include "dustcake_test_source_dir.hpp"
 #include "dustcake/core/error.hpp"
 #include "dustcake/io/atomic_file.hpp"
 #include "dustcake/io/isolate.hpp"

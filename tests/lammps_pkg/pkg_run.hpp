@@ -33,15 +33,8 @@
 namespace dustcake::test {
 
 /// The package's lmp: $DUSTCAKE_PKG_LMP, else build/lammps/lmp of the source tree; nothing when absent.
-inline std::optional<std::string> pkg_lmp() {
-  if (const char* e = std::getenv("DUSTCAKE_PKG_LMP")) {
-    if (std::filesystem::exists(e)) return std::string(e);
-    return std::nullopt;
-  }
-  const std::string p = std::string(DUSTCAKE_SOURCE_DIR) + "/build/lammps/lmp";
-  if (std::filesystem::exists(p)) return p;
-  return std::nullopt;
-}
+/// (Defined in pkg_lmp.cpp, the one file of these tests that needs the source tree's path.)
+std::optional<std::string> pkg_lmp();
 
 struct PkgGrain {
   Eigen::Vector3d x = Eigen::Vector3d::Zero(), v = Eigen::Vector3d::Zero(), w = Eigen::Vector3d::Zero();

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <string>
 
+#include "dustcake_test_source_dir.hpp"
 #include "dustcake/core/error.hpp"
 #include "dustcake/tables/assemble.hpp"
 #include "dustcake/tables/build.hpp"

@@ -9,6 +9,7 @@
 #include <random>
 #include <string>
 
+#include "dustcake_test_source_dir.hpp"
 #include "dustcake/core/error.hpp"
 #include "dustcake/io/atomic_file.hpp"
 #include "dustcake/reader/dustcake_table.h"
