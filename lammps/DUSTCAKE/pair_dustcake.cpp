@@ -42,6 +42,7 @@
 #include "dustcake/contact/waves.hpp"
 #include "dustcake/core/error.hpp"
 #include "dustcake/core/material.hpp"
+#include "dustcake/nbody/formulas.hpp"
 #include "dustcake/nbody/registry.hpp"
 #include "dustcake/nbody/system.hpp"
 
@@ -197,6 +198,20 @@ struct PairDustcake::Impl {
     bool count;                // this copy of the pair books tallies
   };
   std::vector<Event> pending;
+  // The contacts of this step gathered by pass A in neighbour-list order (survivors and formations), so that
+  // pass C visits the touching pairs only and reuses their geometry (positions do not change between passes).
+  struct Live {
+    int i, j, a, b, pt;
+    double *hh;
+    double d;
+    Eigen::Vector3d n;
+    bool count;
+  };
+  std::vector<Live> live;
+  // This step's rotation (c, qv) of every atom, owned and ghost (fm::step_rotation, the factors of turn_spin):
+  // each contact pointer is turned by its grain's quaternion, as the engine does, instead of one series per pointer.
+  std::vector<double> rot_c;
+  std::vector<nb::fm::V3<double>> rot_q;
   double tallies[T_COUNT] = {};
   double maxrad_type_max = 0;
   std::vector<double> maxrad;    // per type, all ranks
@@ -627,6 +642,17 @@ void PairDustcake::compute(int eflag, int vflag)
   try {
     // ---------------------------------------------------------------- pass A: pointers, events
     bool any = false;
+    I.live.clear();
+    {    // (at set-up too: a flat-wall contact's pointer is turned in its set-up pass A)
+      const int nall = nlocal + atom->nghost;
+      I.rot_c.resize(nall);
+      I.rot_q.resize(nall);
+      for (int k = 0; k < nall; k++)
+        nb::fm::step_rotation(nb::fm::V3<double>{omega[k][0], omega[k][1], omega[k][2]}, dt, I.rot_c[k], I.rot_q[k]);
+    }
+    auto turned = [&](const Eigen::Vector3d &p, int k) {    // nb::turn_pointer(p, omega[k], dt), the same bits
+      return nb::fm::eig(nb::fm::turn(I.rot_c[k], I.rot_q[k], nb::fm::v3(p)));
+    };
     if (!setup) fix_events->forward_vsync();
     double **vsync = fix_events->vsync, **dvw = fix_events->dvw, **acc = fix_events->acc;
     for (int ii = 0; ii < inum; ii++) {
@@ -643,14 +669,17 @@ void PairDustcake::compute(int eflag, int vflag)
         const Eigen::Vector3d dx = vec(x[b]) - vec(x[a]);
         Eigen::Vector3d n;    // distance and normal as the engine's contact pass computes them
         const double d = nb::contact_normal(dx, n);
-        const int pt = I.pair_type(type[a], radius[a], type[b], radius[b]);
         const bool count = newton || a < nlocal;
         if (touch[jj]) {
-          if (setup) continue;
+          const int pt = I.pair_type(type[a], radius[a], type[b], radius[b]);
+          if (setup) {
+            I.live.push_back({i, j, a, b, pt, hh, d, n, count});
+            continue;
+          }
           nb::ContactState s;
           I.load(hh, s);
-          s.n1 = nb::turn_pointer(s.n1, vec(omega[a]), dt);
-          s.n2 = nb::turn_pointer(s.n2, vec(omega[b]), dt);
+          s.n1 = turned(s.n1, a);
+          s.n2 = turned(s.n2, b);
           const nb::ContactGeometry g = geometry(a, b, n, d);
           roll.advance(g, s, dt);
           slide.advance(g, s, dt);
@@ -658,14 +687,20 @@ void PairDustcake::compute(int eflag, int vflag)
           I.store(hh, s);
           const double rupt = nm.rupture_overlap(pt);
           const double beyond = (radius[a] + radius[b] - d) - rupt;
-          if (!(beyond < 0.0)) continue;
+          if (!(beyond < 0.0)) {
+            I.live.push_back({i, j, a, b, pt, hh, d, n, count});
+            continue;
+          }
           const double ima = invm(a), imb = invm(b);
           const double invsum = ima + imb;
           const double u = (vec(vsync[b]) - vec(vsync[a])).dot(n);
           const double mu = invsum > 0.0 ? 1.0 / invsum : kInf;
           const double E = (invsum > 0.0 ? 0.5 * mu * u * u : 0.0) + I.normal_energy(pt, hh[H_DELTA]);
           const double U_r = nm.energy(pt, rupt);
-          if (invsum > 0.0 && E < U_r && beyond > -0.25 * skin) continue;
+          if (invsum > 0.0 && E < U_r && beyond > -0.25 * skin) {
+            I.live.push_back({i, j, a, b, pt, hh, d, n, count});
+            continue;
+          }
           // rupture (System::detect_events)
           if (count) {
             I.tallies[T_BREAKING] += U_r;
@@ -699,6 +734,7 @@ void PairDustcake::compute(int eflag, int vflag)
           if (resume) continue;
           const double delta = radius[a] + radius[b] - d;
           if (delta < -skin) continue;
+          const int pt = I.pair_type(type[a], radius[a], type[b], radius[b]);
           // At set-up, listed contacts (contacts FILE) form down to the rupture overlap: System forms the
           // aggregate's listed contacts whatever their overlap, stretched ones included.
           const bool listed = setup && !I.listed.empty() && delta >= nm.rupture_overlap(pt) &&
@@ -713,6 +749,7 @@ void PairDustcake::compute(int eflag, int vflag)
           I.store(hh, s);
           hh[H_DELTA] = delta;
           touch[jj] = 1;
+          I.live.push_back({i, j, a, b, pt, hh, d, n, count});
           if (setup) continue;
           const double U_touch = nm.energy(pt, nm.onset_overlap(pt));
           if (count) {
@@ -752,7 +789,7 @@ void PairDustcake::compute(int eflag, int vflag)
           nb::ContactState s;
           I.load(hh, s);
           s.anchor = vec(st + 1);
-          s.n1 = nb::turn_pointer(s.n1, vec(omega[i]), dt);
+          s.n1 = turned(s.n1, i);
           const nb::ContactGeometry g = wall_geometry(i, P, Nw, Vw);
           roll.advance(g, s, dt);
           slide.advance(g, s, dt);
@@ -825,24 +862,12 @@ void PairDustcake::compute(int eflag, int vflag)
     double elastic[kElastic] = {0.0, 0.0, 0.0, 0.0};
     double ncontacts = 0.0;
     const double dt_weight = setup ? 0.0 : dt;
-    for (int ii = 0; ii < inum; ii++) {
-      const int i = ilist[ii];
-      int *touch = firsttouch[i];
-      double *allhist = firsthistory[i];
-      int *jlist = firstneigh[i];
-      const int jnum = numneigh[i];
-      for (int jj = 0; jj < jnum; jj++) {
-        if (!touch[jj]) continue;
-        const int j = jlist[jj] & NEIGHMASK;
-        int a = i, b = j;
-        if (tag[j] < tag[i]) std::swap(a, b);
-        double *hh = &allhist[dnum * jj];
-        const Eigen::Vector3d dx = vec(x[b]) - vec(x[a]);
-        Eigen::Vector3d n;    // distance and normal as the engine's contact pass computes them
-        const double d = nb::contact_normal(dx, n);
-        const int pt = I.pair_type(type[a], radius[a], type[b], radius[b]);
-        const bool count = newton || a < nlocal;
-        nb::ContactGeometry g = geometry(a, b, n, d);
+    for (const Impl::Live &c : I.live) {
+      {
+        const int i = c.i, j = c.j, a = c.a, b = c.b, pt = c.pt;
+        const bool count = c.count;
+        double *hh = c.hh;
+        nb::ContactGeometry g = geometry(a, b, c.n, c.d);
         nb::ContactState s;
         I.load(hh, s);
         if (resume) {    // evaluated on a copy: the history stays the restart's
@@ -877,18 +902,23 @@ void PairDustcake::compute(int eflag, int vflag)
           ncontacts += 1.0;
         }
         if (evflag) {
-          // energy of this contact: the engine's Energies (normal_energy + the three springs)
-          const double U_n = I.normal_energy(pt, delta);
-          const double U_r = roll.energy(pt, g, s), U_s = slide.energy(pt, g, s), U_t = twist.energy(pt, g, s);
-          if (count) {
-            elastic[0] += U_n;
-            elastic[1] += U_r;
-            elastic[2] += U_s;
-            elastic[3] += U_t;
+          // Energy of this contact, on energy steps only (the virial of every step does not need it, and the
+          // normal energy solves a(delta) from scratch): the engine's Energies (normal_energy + the three springs).
+          double U = 0.0;
+          if (eflag) {
+            const double U_n = I.normal_energy(pt, delta);
+            const double U_r = roll.energy(pt, g, s), U_s = slide.energy(pt, g, s), U_t = twist.energy(pt, g, s);
+            if (count) {
+              elastic[0] += U_n;
+              elastic[1] += U_r;
+              elastic[2] += U_s;
+              elastic[3] += U_t;
+            }
+            U = U_n + U_r + U_s + U_t;
           }
           const double sgn = (a == i) ? 1.0 : -1.0;    // force on i, separation x_i - x_j
-          ev_tally_xyz(i, j, nlocal, newton, eflag ? U_n + U_r + U_s + U_t : 0.0, 0.0, sgn * F1[0], sgn * F1[1],
-                       sgn * F1[2], x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]);
+          ev_tally_xyz(i, j, nlocal, newton, U, 0.0, sgn * F1[0], sgn * F1[1], sgn * F1[2], x[i][0] - x[j][0],
+                       x[i][1] - x[j][1], x[i][2] - x[j][2]);
         }
       }
     }
@@ -927,7 +957,7 @@ void PairDustcake::compute(int eflag, int vflag)
           I.tallies[T_DAMPING] += cf.p_damp * dt_weight;
         }
         ncontacts += 1.0;
-        if (evflag) {
+        if (eflag) {
           const double U_n = I.normal_energy(pt, cf.delta);
           const double U_r = roll.energy(pt, g, s), U_s = slide.energy(pt, g, s), U_t = twist.energy(pt, g, s);
           elastic[0] += U_n;
