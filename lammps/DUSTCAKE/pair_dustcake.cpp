@@ -42,6 +42,7 @@
 #include "dustcake/contact/waves.hpp"
 #include "dustcake/core/error.hpp"
 #include "dustcake/core/material.hpp"
+#include "dustcake/nbody/contact_eval.hpp"
 #include "dustcake/nbody/formulas.hpp"
 #include "dustcake/nbody/registry.hpp"
 #include "dustcake/nbody/system.hpp"
@@ -108,6 +109,8 @@ inline void put(double *p, const Eigen::Vector3d &v)
 struct PairDustcake::Impl {
   nb::ModelConfig cfg;
   std::unique_ptr<nb::ContactModel> model;
+  // The engine's per-contact code for this model (the registry's kernel for its sub-models, else generic).
+  nb::ContactFunctions fns;
   std::vector<std::string> settings_args;     // as given, for restarts (without `contacts FILE`)
   // `contacts FILE`: listed contacts (atom ID pairs, lower first) formed at the next set-up when within the
   // rupture reach, stretched ones included (System's listed contacts); used once, then cleared.
@@ -150,42 +153,29 @@ struct PairDustcake::Impl {
     nb::TangentialResult t;
     double delta, d_roll, d_slide, d_twist, p_damp;
   };
+  // (nb::ContactFunctions::evaluate: ContactKernel<Set>'s own per-contact code, devirtualised for the
+  // registry's combinations.)
   Forces contact_forces(int pt, nb::ContactGeometry &g, nb::ContactState &s, double *hh) const
   {
-    const nb::ContactModel &M = *model;
-    const nb::TangentialModel &roll = M.rolling(), &slide = M.sliding(), &twist = M.twisting();
     Forces r;
     r.delta = g.flat ? g.r1 - g.d : g.r1 + g.r2 - g.d;
-    double ca, fn_el;
-    normal_eval(pt, r.delta, ca, fn_el, s);
-    g.fn = fn_el;
-    const double ddelta_dt = -(g.v2 - g.v1).dot(g.n);
-    const double fn_damp = M.damping().force(pt, ddelta_dt, ca);
-    r.p_damp = fn_damp * ddelta_dt;
-    {
-      const nb::ContactState before = s;
-      r.d_roll = roll.plastic_update(pt, g, s);
-      if (r.d_roll != 0.0) r.d_roll -= slide.energy(pt, g, s) - slide.energy(pt, g, before);
-    }
-    {
-      const nb::ContactState before = s;
-      r.d_slide = slide.plastic_update(pt, g, s);
-      if (r.d_slide != 0.0) r.d_slide -= roll.energy(pt, g, s) - roll.energy(pt, g, before);
-    }
-    r.d_twist = twist.plastic_update(pt, g, s);
-    roll.compute(pt, g, s, r.t);
-    slide.compute(pt, g, s, r.t);
-    twist.compute(pt, g, s, r.t);
-    r.F1 = -(fn_el + fn_damp) * g.n + r.t.F1;
+    nb::ContactEval e;
+    fns.evaluate(*model, pt, r.delta, model->normal().rupture_overlap(pt), g, s, e);
+    r.F1 = e.F1;
+    r.t = e.t;
+    r.d_roll = e.d_roll;
+    r.d_slide = e.d_slide;
+    r.d_twist = e.d_twist;
+    r.p_damp = e.pd;
     store(hh, s);
     put(hh + H_FT, r.t.F1);
     put(hh + H_M1, r.t.M1);
     put(hh + H_M2, r.t.M2);
     hh[H_DELTA] = r.delta;
-    hh[H_FN] = fn_el;
-    hh[H_UR] = roll.active() ? roll.energy(pt, g, s) : 0.0;
-    hh[H_US] = slide.active() ? slide.energy(pt, g, s) : 0.0;
-    hh[H_UT] = twist.active() ? twist.energy(pt, g, s) : 0.0;
+    hh[H_FN] = e.fn;
+    hh[H_UR] = e.u_roll;
+    hh[H_US] = e.u_slide;
+    hh[H_UT] = e.u_twist;
     return r;
   }
 
@@ -231,13 +221,7 @@ struct PairDustcake::Impl {
     return pt;
   }
 
-  // The engine's contact evaluation (the normal model's solver warm-started from the contact's history) and
   // System::normal_energy: the linear continuation beyond rupture.
-  void normal_eval(int pt, double delta, double &a, double &Fn, nb::ContactState &s) const
-  {
-    const nb::NormalModel &nm = model->normal();
-    nm.evaluate_contact(pt, std::max(delta, nm.rupture_overlap(pt)), a, Fn, s);
-  }
   double normal_energy(int pt, double delta) const
   {
     const nb::NormalModel &nm = model->normal();
@@ -373,6 +357,7 @@ void PairDustcake::apply_settings()
     }
     impl->cfg = cfg;
     impl->model = std::make_unique<nb::ContactModel>(cfg);
+    impl->fns = nb::contact_functions(*impl->model);
   } catch (const std::exception &e) {
     error->all(FLERR, "pair_style dustcake: {}", e.what());
   }
@@ -681,9 +666,7 @@ void PairDustcake::compute(int eflag, int vflag)
           s.n1 = turned(s.n1, a);
           s.n2 = turned(s.n2, b);
           const nb::ContactGeometry g = geometry(a, b, n, d);
-          roll.advance(g, s, dt);
-          slide.advance(g, s, dt);
-          twist.advance(g, s, dt);
+          I.fns.advance(M, g, s, dt);
           I.store(hh, s);
           const double rupt = nm.rupture_overlap(pt);
           const double beyond = (radius[a] + radius[b] - d) - rupt;
@@ -791,9 +774,7 @@ void PairDustcake::compute(int eflag, int vflag)
           s.anchor = vec(st + 1);
           s.n1 = turned(s.n1, i);
           const nb::ContactGeometry g = wall_geometry(i, P, Nw, Vw);
-          roll.advance(g, s, dt);
-          slide.advance(g, s, dt);
-          twist.advance(g, s, dt);
+          I.fns.advance(M, g, s, dt);
           I.store(hh, s);
           put(st + 1, s.anchor);
           const double rupt = nm.rupture_overlap(pt);

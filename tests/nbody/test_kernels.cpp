@@ -7,6 +7,7 @@
 
 #include "dustcake/aggregate/builders.hpp"
 #include "dustcake/contact/pair.hpp"
+#include "dustcake/nbody/contact_eval.hpp"
 #include "dustcake/nbody/kernels.hpp"
 #include "dustcake/nbody/system.hpp"
 
@@ -124,6 +125,80 @@ TEST_CASE("force kernels: specialised and vectorised kernels give bitwise the ge
         if (c.preset != "lammps-2021") CHECK(s.E.dissipated.rolling + s.E.dissipated.sliding > 0);
         same(g, s);
       }
+  }
+}
+
+TEST_CASE("force kernels: the per-contact functions for a host's own contacts (the LAMMPS pair style) are bitwise generic") {
+  // Random contacts (overlaps from near rupture to 3 delta0, pointers turned off their rest so that the Wada
+  // springs slip, random relative motion), each evaluated twice (the second time from the first one's warm
+  // start) by contact_functions(m) and by the generic path contact_functions(m, true).
+  struct Case {
+    std::string preset, damping;
+    ForceKernel kernel;
+  };
+  for (const Case& c : {Case{"elastic", "", ForceKernel::jkr_wada}, Case{"default", "", ForceKernel::jkr_pd08_wada},
+                        Case{"lammps-2021", "", ForceKernel::lammps_2021}, Case{"default", "viscoelastic", ForceKernel::generic}}) {
+    CAPTURE(c.preset);
+    CAPTURE(c.damping);
+    ModelConfig cfg;
+    apply_preset(c.preset, cfg);
+    if (!c.damping.empty()) cfg[Kind::damping] = c.damping;
+    Material mat = find_material("silica-pd08");
+    if (c.damping == "viscoelastic") mat.viscoelastic_time = 1e-12;
+    ContactModel m(cfg);
+    const int pt = m.add_pair_type(contact::pair_properties(mat, r0, mat, r0, cfg.pair_options));
+    const ContactFunctions fs = contact_functions(m), fg = contact_functions(m, true);
+    CHECK(fs.kernel == c.kernel);
+    CHECK(fg.kernel == ForceKernel::generic);
+    const double rupt = m.normal().rupture_overlap(pt), d0 = m.normal().equilibrium_overlap(pt);
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> U(0.0, 1.0);
+    std::normal_distribution<double> N(0.0, 1.0);
+    auto unit = [&]() { return Vector3d(N(rng), N(rng), N(rng)).normalized(); };
+    int slips = 0;
+    for (int k = 0; k < 400; ++k) {
+      ContactGeometry g;
+      g.n = unit();
+      g.r1 = g.r2 = r0;
+      const double delta = rupt + (3.0 * d0 - rupt) * U(rng) * U(rng);
+      g.d = 2.0 * r0 - delta;
+      g.x1 = Vector3d(N(rng), N(rng), N(rng)) * r0;
+      g.wall_point.setZero();
+      g.v1 = Vector3d(N(rng), N(rng), N(rng)) * 0.1;
+      g.v2 = Vector3d(N(rng), N(rng), N(rng)) * 0.1;
+      g.w1 = Vector3d(N(rng), N(rng), N(rng)) * 1e5;
+      g.w2 = Vector3d(N(rng), N(rng), N(rng)) * 1e5;
+      ContactState s;
+      s.n1 = (g.n + 0.05 * U(rng) * unit()).normalized();
+      s.n2 = (-g.n + 0.05 * U(rng) * unit()).normalized();
+      m.init_contact(s);
+      ContactState ss = s, sg = s;
+      ContactGeometry gs = g, gg = g;
+      for (int rep = 0; rep < 2; ++rep) {
+        fs.advance(m, gs, ss, 2e-10);
+        fg.advance(m, gg, sg, 2e-10);
+        ContactEval es, eg;
+        fs.evaluate(m, pt, delta, rupt, gs, ss, es);
+        fg.evaluate(m, pt, delta, rupt, gg, sg, eg);
+        for (int q = 0; q < 3; ++q) {
+          CHECK(es.F1[q] == eg.F1[q]);
+          CHECK(es.t.F1[q] == eg.t.F1[q]);
+          CHECK(es.t.M1[q] == eg.t.M1[q]);
+          CHECK(es.t.M2[q] == eg.t.M2[q]);
+          CHECK(ss.n1[q] == sg.n1[q]);
+          CHECK(ss.n2[q] == sg.n2[q]);
+        }
+        for (int q = 0; q < kMaxHistory; ++q) CHECK(ss.hist[static_cast<std::size_t>(q)] == sg.hist[static_cast<std::size_t>(q)]);
+        CHECK(gs.fn == gg.fn);
+        for (const auto& [x, y] : {std::pair{es.a, eg.a}, {es.fn, eg.fn}, {es.fd, eg.fd}, {es.pd, eg.pd}, {es.d_roll, eg.d_roll},
+                                   {es.d_slide, eg.d_slide}, {es.d_twist, eg.d_twist}, {es.u_roll, eg.u_roll},
+                                   {es.u_slide, eg.u_slide}, {es.u_twist, eg.u_twist}})
+          CHECK(x == y);
+        CHECK(std::isfinite(es.F1.norm()));
+        if (es.d_roll + es.d_slide > 0.0) ++slips;
+      }
+    }
+    if (c.preset != "lammps-2021") CHECK(slips > 0);  // the inelastic updates were exercised
   }
 }
 

@@ -18,6 +18,7 @@
 #include <limits>
 
 #include "dustcake/core/error.hpp"
+#include "dustcake/nbody/contact_eval.hpp"
 #include "dustcake/nbody/formulas.hpp"
 #include "dustcake/nbody/kernels.hpp"
 #include "dustcake/nbody/models.hpp"
@@ -132,11 +133,67 @@ struct ContactKernel {
     const SM& sm;
     const TM& tm;
   };
-  static Models models(const System& S) {
-    // The types were checked by dynamic_cast when the kernel was chosen (select_kernel).
-    return Models{static_cast<const NM&>(S.m_model.normal()), static_cast<const DM&>(S.m_model.damping()),
-                  static_cast<const RM&>(S.m_model.rolling()), static_cast<const SM&>(S.m_model.sliding()),
-                  static_cast<const TM&>(S.m_model.twisting())};
+  static Models models(const ContactModel& M) {
+    // The types were checked by dynamic_cast when the kernel was chosen (select_kernel, contact_functions).
+    return Models{static_cast<const NM&>(M.normal()), static_cast<const DM&>(M.damping()),
+                  static_cast<const RM&>(M.rolling()), static_cast<const SM&>(M.sliding()),
+                  static_cast<const TM&>(M.twisting())};
+  }
+  static Models models(const System& S) { return models(S.m_model); }
+
+  /// The history advance of one contact after its pointer turns.
+  static DUSTCAKE_INLINE void advance_of(const Models& m, const ContactGeometry& g, ContactState& s, double dt) {
+    m.rm.advance(g, s, dt);
+    m.sm.advance(g, s, dt);
+    m.tm.advance(g, s, dt);
+  }
+  /// The evaluation of one contact at overlap delta: normal force, damping, inelastic updates, springs, energies.
+  static DUSTCAKE_INLINE void forces_of(const Models& m, int pt, double delta, double rupt, ContactGeometry& g,
+                                        ContactState& s, ContactEval& r) {
+    double a, fn;
+    m.nm.evaluate_contact(pt, std::max(delta, rupt), a, fn, s);
+    g.fn = fn;
+    const double ddelta_dt = -fm::dot(fm::v3(g.v2 - g.v1), fm::v3(g.n));
+    const double fd = m.dm.force(pt, ddelta_dt, a);
+    // Inelastic pointer updates first, so the springs act at (at most) the critical displacement. A pointer
+    // update of one spring can change the energy of another one that shares the pointers (rolling and
+    // sliding, for unequal radii); that change is booked to the channel of the update, so the sum closes.
+    double d_roll, d_slide;
+    {
+      const ContactState before = s;
+      d_roll = m.rm.plastic_update(pt, g, s);
+      if (d_roll != 0.0) d_roll -= m.sm.energy(pt, g, s) - m.sm.energy(pt, g, before);
+    }
+    {
+      const ContactState before = s;
+      d_slide = m.sm.plastic_update(pt, g, s);
+      if (d_slide != 0.0) d_slide -= m.rm.energy(pt, g, s) - m.rm.energy(pt, g, before);
+    }
+    const double d_twist = m.tm.plastic_update(pt, g, s);
+    TangentialResult& t = r.t;
+    t = TangentialResult{};
+    m.rm.compute(pt, g, s, t);
+    m.sm.compute(pt, g, s, t);
+    m.tm.compute(pt, g, s, t);
+    r.F1 = fm::eig(fm::v3(g.n) * (-(fn + fd)) + fm::v3(t.F1));
+    r.a = a;
+    r.fn = fn;
+    r.fd = fd;
+    r.pd = fd * ddelta_dt;
+    r.d_roll = d_roll;
+    r.d_slide = d_slide;
+    r.d_twist = d_twist;
+    r.u_roll = m.rm.active() ? m.rm.energy(pt, g, s) : 0.0;
+    r.u_slide = m.sm.active() ? m.sm.energy(pt, g, s) : 0.0;
+    r.u_twist = m.tm.active() ? m.tm.energy(pt, g, s) : 0.0;
+  }
+  // contact_functions(): the two for a host's own contacts.
+  static void host_advance(const ContactModel& M, const ContactGeometry& g, ContactState& s, double dt) {
+    advance_of(models(M), g, s, dt);
+  }
+  static void host_evaluate(const ContactModel& M, int pt, double delta, double rupt, ContactGeometry& g,
+                            ContactState& s, ContactEval& r) {
+    forces_of(models(M), pt, delta, rupt, g, s, r);
   }
   enum Mode { pass, forces, advance_only };
 
@@ -184,48 +241,24 @@ struct ContactKernel {
     if (mode != forces) {
       s.n1 = fm::eig(fm::turn_spin(fm::v3(g.w1), S.m_dt, fm::v3(s.n1)));
       if (j >= 0) s.n2 = fm::eig(fm::turn_spin(fm::v3(g.w2), S.m_dt, fm::v3(s.n2)));
-      m.rm.advance(g, s, S.m_dt);
-      m.sm.advance(g, s, S.m_dt);
-      m.tm.advance(g, s, S.m_dt);
+      advance_of(m, g, s, S.m_dt);
     }
     if (mode != advance_only) {
-      double a, fn;
-      m.nm.evaluate_contact(pt, std::max(delta, rupt), a, fn, s);
-      g.fn = fn;
-      const double ddelta_dt = -fm::dot(fm::v3(g.v2 - g.v1), fm::v3(g.n));
-      const double fd = m.dm.force(pt, ddelta_dt, a);
-      // Inelastic pointer updates first, so the springs act at (at most) the critical displacement. A pointer
-      // update of one spring can change the energy of another one that shares the pointers (rolling and
-      // sliding, for unequal radii); that change is booked to the channel of the update, so the sum closes.
-      double d_roll, d_slide;
-      {
-        const ContactState before = s;
-        d_roll = m.rm.plastic_update(pt, g, s);
-        if (d_roll != 0.0) d_roll -= m.sm.energy(pt, g, s) - m.sm.energy(pt, g, before);
-      }
-      {
-        const ContactState before = s;
-        d_slide = m.sm.plastic_update(pt, g, s);
-        if (d_slide != 0.0) d_slide -= m.rm.energy(pt, g, s) - m.rm.energy(pt, g, before);
-      }
-      const double d_twist = m.tm.plastic_update(pt, g, s);
-      TangentialResult t;
-      m.rm.compute(pt, g, s, t);
-      m.sm.compute(pt, g, s, t);
-      m.tm.compute(pt, g, s, t);
-      C.out[k] = ContactOut(fm::eig(fm::v3(g.n) * (-(fn + fd)) + fm::v3(t.F1)), t.M1, t.M2);
+      ContactEval r;
+      forces_of(m, pt, delta, rupt, g, s, r);
+      C.out[k] = ContactOut(r.F1, r.t.M1, r.t.M2);
       C.at(F::delta, k) = delta;
-      C.at(F::fn, k) = fn;
-      C.at(F::a, k) = a;
-      C.at(F::fd, k) = fd;
-      C.at(F::pd, k) = fd * ddelta_dt;
-      C.set_vec(F::ftx, k, t.F1);
-      C.at(F::d_roll, k) = d_roll;
-      C.at(F::d_slide, k) = d_slide;
-      C.at(F::d_twist, k) = d_twist;
-      C.at(F::u_roll, k) = m.rm.active() ? m.rm.energy(pt, g, s) : 0.0;
-      C.at(F::u_slide, k) = m.sm.active() ? m.sm.energy(pt, g, s) : 0.0;
-      C.at(F::u_twist, k) = m.tm.active() ? m.tm.energy(pt, g, s) : 0.0;
+      C.at(F::fn, k) = r.fn;
+      C.at(F::a, k) = r.a;
+      C.at(F::fd, k) = r.fd;
+      C.at(F::pd, k) = r.pd;
+      C.set_vec(F::ftx, k, r.t.F1);
+      C.at(F::d_roll, k) = r.d_roll;
+      C.at(F::d_slide, k) = r.d_slide;
+      C.at(F::d_twist, k) = r.d_twist;
+      C.at(F::u_roll, k) = r.u_roll;
+      C.at(F::u_slide, k) = r.u_slide;
+      C.at(F::u_twist, k) = r.u_twist;
     }
     C.set_vec(F::n1x, k, s.n1);
     C.set_vec(F::n2x, k, s.n2);
@@ -671,29 +704,46 @@ bool matches(const ContactModel& m) {
          dynamic_cast<const typename Set::Sliding*>(&m.sliding()) &&
          dynamic_cast<const typename Set::Twisting*>(&m.twisting());
 }
-}  // namespace
 
-void System::select_kernel() {
-  m_kernel = m_opt.generic_kernel ? ForceKernel::generic : nbody::force_kernel(m_model.config());
-  auto use = [&](auto set) {
-    using Set = decltype(set);
-    if (!matches<Set>(m_model)) return false;
-    m_pass_fn = &ContactKernel<Set>::run;
-    m_eval_fn = &ContactKernel<Set>::eval_one;
+// The model set of kernel k, handed to use(Set{}) when m's sub-models are its classes; else use(GenericSet{}).
+// Returns the kernel used.
+template <class Use>
+ForceKernel with_kernel_set(ForceKernel k, const ContactModel& m, Use&& use) {
+  auto pick = [&](auto set) {
+    if (!matches<decltype(set)>(m)) return false;
+    use(set);
     return true;
   };
   bool ok = false;
-  switch (m_kernel) {
-    case ForceKernel::jkr_wada: ok = use(JkrWadaSet{}); break;
-    case ForceKernel::jkr_pd08_wada: ok = use(JkrPd08WadaSet{}); break;
-    case ForceKernel::lammps_2021: ok = use(Lammps2021Set{}); break;
+  switch (k) {
+    case ForceKernel::jkr_wada: ok = pick(JkrWadaSet{}); break;
+    case ForceKernel::jkr_pd08_wada: ok = pick(JkrPd08WadaSet{}); break;
+    case ForceKernel::lammps_2021: ok = pick(Lammps2021Set{}); break;
     case ForceKernel::generic: break;
   }
-  if (!ok) {  // the generic path (also if a registry row and the kernel table ever disagreed)
-    m_kernel = ForceKernel::generic;
-    m_pass_fn = &ContactKernel<GenericSet>::run;
-    m_eval_fn = &ContactKernel<GenericSet>::eval_one;
-  }
+  if (ok) return k;
+  use(GenericSet{});  // the generic path (also if a registry row and the kernel table ever disagreed)
+  return ForceKernel::generic;
+}
+}  // namespace
+
+void System::select_kernel() {
+  m_kernel = with_kernel_set(m_opt.generic_kernel ? ForceKernel::generic : nbody::force_kernel(m_model.config()),
+                             m_model, [&](auto set) {
+                               using Set = decltype(set);
+                               m_pass_fn = &ContactKernel<Set>::run;
+                               m_eval_fn = &ContactKernel<Set>::eval_one;
+                             });
+}
+
+ContactFunctions contact_functions(const ContactModel& m, bool generic) {
+  ContactFunctions f;
+  f.kernel = with_kernel_set(generic ? ForceKernel::generic : force_kernel(m.config()), m, [&](auto set) {
+    using Set = decltype(set);
+    f.advance = &ContactKernel<Set>::host_advance;
+    f.evaluate = &ContactKernel<Set>::host_evaluate;
+  });
+  return f;
 }
 
 void System::contact_pass(double dt_weight) {
