@@ -5,15 +5,17 @@
    happens here. Velocity Verlet is fix nve/sphere's:
      1. v_sync = v                                   FixDustcakeEvents::end_of_step / setup (previous step)
      2. half kick, drift                             fix nve/sphere initial_integrate
-     3. rotate the contact pointers by dt w_half     compute(), pass A (nb::turn_pointer, nb::contact_normal:
-        (per-grain quaternion), advance the rate       the engine's own arithmetic)
-        histories (twisting angle)
+     3. rotate the contact pointers by dt w_half     compute(), pass A (fm::step_rotation once per atom and
+        (per-grain quaternion), advance the rate       step, fm::turn, fm::normal_of, ContactFunctions::advance:
+        histories (twisting angle)                     the engine's own arithmetic); the contacts of the step
+                                                       are gathered for pass C
      4. ruptures: the pair's normal energy at the    compute(), pass A (velocity take-backs accumulated in
         start of the step decides; take back the       the fix, summed onto the owners and sent to the
         half kick of the tangential springs            ghosts in pass B)
      5. formations (delta >= onset), asperity energy compute(), pass A
-     6. forces: plastic pointer updates first, then  compute(), pass C (the same sub-model calls, in the
-        the springs, normal force and damping          engine's order)
+     6. forces: plastic pointer updates first, then  compute(), pass C over the gathered contacts
+        the springs, normal force and damping          (nb::ContactFunctions::evaluate: the per-contact code of
+                                                       the engine's ContactKernel<Set>, from the registry)
      7. second half kick                             fix nve/sphere final_integrate
      8. event impulses (pair energy at threshold)    end_of_step_events(), from FixDustcakeEvents::end_of_step
    Every contact is evaluated with the grain of the lower atom ID as grain 1 (the engine's i < j), so the
@@ -198,10 +200,13 @@ struct PairDustcake::Impl {
     bool count;
   };
   std::vector<Live> live;
-  // This step's rotation (c, qv) of every atom, owned and ghost (fm::step_rotation, the factors of turn_spin):
-  // each contact pointer is turned by its grain's quaternion, as the engine does, instead of one series per pointer.
+  // This step's rotation (c, qv) of the atoms in contact, owned and ghost (fm::step_rotation, the factors of
+  // turn_spin), formed at an atom's first contact of the step (rot_step[k] == step_stamp): each contact pointer
+  // is turned by its grain's quaternion, as the engine does, instead of one series per pointer.
   std::vector<double> rot_c;
   std::vector<nb::fm::V3<double>> rot_q;
+  std::vector<long> rot_step;
+  long step_stamp = 0;
   double tallies[T_COUNT] = {};
   double maxrad_type_max = 0;
   std::vector<double> maxrad;    // per type, all ranks
@@ -629,13 +634,19 @@ void PairDustcake::compute(int eflag, int vflag)
     bool any = false;
     I.live.clear();
     {    // (at set-up too: a flat-wall contact's pointer is turned in its set-up pass A)
-      const int nall = nlocal + atom->nghost;
-      I.rot_c.resize(nall);
-      I.rot_q.resize(nall);
-      for (int k = 0; k < nall; k++)
-        nb::fm::step_rotation(nb::fm::V3<double>{omega[k][0], omega[k][1], omega[k][2]}, dt, I.rot_c[k], I.rot_q[k]);
+      const std::size_t nall = static_cast<std::size_t>(nlocal + atom->nghost);
+      if (I.rot_step.size() < nall) {
+        I.rot_c.resize(nall);
+        I.rot_q.resize(nall);
+        I.rot_step.resize(nall, I.step_stamp);
+      }
+      ++I.step_stamp;
     }
     auto turned = [&](const Eigen::Vector3d &p, int k) {    // nb::turn_pointer(p, omega[k], dt), the same bits
+      if (I.rot_step[k] != I.step_stamp) {
+        nb::fm::step_rotation(nb::fm::V3<double>{omega[k][0], omega[k][1], omega[k][2]}, dt, I.rot_c[k], I.rot_q[k]);
+        I.rot_step[k] = I.step_stamp;
+      }
       return nb::fm::eig(nb::fm::turn(I.rot_c[k], I.rot_q[k], nb::fm::v3(p)));
     };
     if (!setup) fix_events->forward_vsync();
@@ -651,9 +662,11 @@ void PairDustcake::compute(int eflag, int vflag)
         int a = i, b = j;
         if (tag[j] < tag[i]) std::swap(a, b);
         double *hh = &allhist[dnum * jj];
-        const Eigen::Vector3d dx = vec(x[b]) - vec(x[a]);
-        Eigen::Vector3d n;    // distance and normal as the engine's contact pass computes them
-        const double d = nb::contact_normal(dx, n);
+        // distance and normal as the engine's contact pass computes them (fm::normal_of, inline)
+        double d;
+        nb::fm::V3<double> nv;
+        nb::fm::normal_of(nb::fm::V3<double>{x[b][0] - x[a][0], x[b][1] - x[a][1], x[b][2] - x[a][2]}, d, nv);
+        const Eigen::Vector3d n = nb::fm::eig(nv);
         const bool count = newton || a < nlocal;
         if (touch[jj]) {
           const int pt = I.pair_type(type[a], radius[a], type[b], radius[b]);
