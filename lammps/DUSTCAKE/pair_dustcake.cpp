@@ -200,13 +200,38 @@ struct PairDustcake::Impl {
     bool count;
   };
   std::vector<Live> live;
-  // This step's rotation (c, qv) of the atoms in contact, owned and ghost (fm::step_rotation, the factors of
-  // turn_spin), formed at an atom's first contact of the step (rot_step[k] == step_stamp): each contact pointer
+  // This step's rotation (c, qv) of every atom, owned and ghost (the factors of turn_spin): each contact pointer
   // is turned by its grain's quaternion, as the engine does, instead of one series per pointer.
   std::vector<double> rot_c;
   std::vector<nb::fm::V3<double>> rot_q;
-  std::vector<long> rot_step;
-  long step_stamp = 0;
+  // fm::step_rotation of atoms 0..n-1 spinning at w: four at a time through the series on four lanes (the same
+  // bits lane by lane, as the engine's `spins`), the exact sine and cosine for the lanes beyond its range.
+  void step_rotations(double **w, int n, double dt)
+  {
+    namespace fm = nb::fm;
+    using nb::simd::Vd4;
+    rot_c.resize(n);
+    rot_q.resize(n);
+    int k = 0;
+    for (; k + 4 <= n; k += 4) {
+      const fm::V3<Vd4> w4{Vd4{w[k][0], w[k + 1][0], w[k + 2][0], w[k + 3][0]},
+                           Vd4{w[k][1], w[k + 1][1], w[k + 2][1], w[k + 3][1]},
+                           Vd4{w[k][2], w[k + 1][2], w[k + 2][2], w[k + 3][2]}};
+      Vd4 c;
+      fm::V3<Vd4> qv;
+      nb::simd::Vm4 big;
+      fm::step_rotation_series(w4, dt, c, qv, big);
+      for (int l = 0; l < 4; ++l) {
+        if (big[l]) {
+          fm::step_rotation(fm::V3<double>{w[k + l][0], w[k + l][1], w[k + l][2]}, dt, rot_c[k + l], rot_q[k + l]);
+        } else {
+          rot_c[k + l] = c[l];
+          rot_q[k + l] = fm::V3<double>{qv.x[l], qv.y[l], qv.z[l]};
+        }
+      }
+    }
+    for (; k < n; ++k) fm::step_rotation(fm::V3<double>{w[k][0], w[k][1], w[k][2]}, dt, rot_c[k], rot_q[k]);
+  }
   double tallies[T_COUNT] = {};
   double maxrad_type_max = 0;
   std::vector<double> maxrad;    // per type, all ranks
@@ -633,21 +658,12 @@ void PairDustcake::compute(int eflag, int vflag)
     // ---------------------------------------------------------------- pass A: pointers, events
     bool any = false;
     I.live.clear();
-    {    // (at set-up too: a flat-wall contact's pointer is turned in its set-up pass A)
-      const std::size_t nall = static_cast<std::size_t>(nlocal + atom->nghost);
-      if (I.rot_step.size() < nall) {
-        I.rot_c.resize(nall);
-        I.rot_q.resize(nall);
-        I.rot_step.resize(nall, I.step_stamp);
-      }
-      ++I.step_stamp;
-    }
-    auto turned = [&](const Eigen::Vector3d &p, int k) {    // nb::turn_pointer(p, omega[k], dt), the same bits
-      if (I.rot_step[k] != I.step_stamp) {
-        nb::fm::step_rotation(nb::fm::V3<double>{omega[k][0], omega[k][1], omega[k][2]}, dt, I.rot_c[k], I.rot_q[k]);
-        I.rot_step[k] = I.step_stamp;
-      }
-      return nb::fm::eig(nb::fm::turn(I.rot_c[k], I.rot_q[k], nb::fm::v3(p)));
+    // (at set-up too: a flat-wall contact's pointer is turned in its set-up pass A)
+    I.step_rotations(omega, nlocal + atom->nghost, dt);
+    // nb::turn_pointer(p, omega[k], dt), the same bits, for the pointer p[0..2] as stored (read from the history
+    // itself: a copy just written would stall the load)
+    auto turned = [&](const double *p, int k) {
+      return nb::fm::eig(nb::fm::turn(I.rot_c[k], I.rot_q[k], nb::fm::V3<double>{p[0], p[1], p[2]}));
     };
     if (!setup) fix_events->forward_vsync();
     double **vsync = fix_events->vsync, **dvw = fix_events->dvw, **acc = fix_events->acc;
@@ -676,8 +692,8 @@ void PairDustcake::compute(int eflag, int vflag)
           }
           nb::ContactState s;
           I.load(hh, s);
-          s.n1 = turned(s.n1, a);
-          s.n2 = turned(s.n2, b);
+          s.n1 = turned(hh + H_N1, a);
+          s.n2 = turned(hh + H_N2, b);
           const nb::ContactGeometry g = geometry(a, b, n, d);
           I.fns.advance(M, g, s, dt);
           I.store(hh, s);
@@ -785,7 +801,7 @@ void PairDustcake::compute(int eflag, int vflag)
           nb::ContactState s;
           I.load(hh, s);
           s.anchor = vec(st + 1);
-          s.n1 = turned(s.n1, i);
+          s.n1 = turned(hh + H_N1, i);
           const nb::ContactGeometry g = wall_geometry(i, P, Nw, Vw);
           I.fns.advance(M, g, s, dt);
           I.store(hh, s);
