@@ -5,15 +5,17 @@
    happens here. Velocity Verlet is fix nve/sphere's:
      1. v_sync = v                                   FixDustcakeEvents::end_of_step / setup (previous step)
      2. half kick, drift                             fix nve/sphere initial_integrate
-     3. rotate the contact pointers by dt w_half     compute(), pass A (nb::turn_pointer, nb::contact_normal:
-        (per-grain quaternion), advance the rate       the engine's own arithmetic)
-        histories (twisting angle)
+     3. rotate the contact pointers by dt w_half     compute(), pass A (fm::step_rotation once per atom and
+        (per-grain quaternion), advance the rate       step, fm::turn, fm::normal_of, ContactFunctions::advance:
+        histories (twisting angle)                     the engine's own arithmetic); the contacts of the step
+                                                       are gathered for pass C
      4. ruptures: the pair's normal energy at the    compute(), pass A (velocity take-backs accumulated in
         start of the step decides; take back the       the fix, summed onto the owners and sent to the
         half kick of the tangential springs            ghosts in pass B)
      5. formations (delta >= onset), asperity energy compute(), pass A
-     6. forces: plastic pointer updates first, then  compute(), pass C (the same sub-model calls, in the
-        the springs, normal force and damping          engine's order)
+     6. forces: plastic pointer updates first, then  compute(), pass C over the gathered contacts
+        the springs, normal force and damping          (nb::ContactFunctions::evaluate: the per-contact code of
+                                                       the engine's ContactKernel<Set>, from the registry)
      7. second half kick                             fix nve/sphere final_integrate
      8. event impulses (pair energy at threshold)    end_of_step_events(), from FixDustcakeEvents::end_of_step
    Every contact is evaluated with the grain of the lower atom ID as grain 1 (the engine's i < j), so the
@@ -42,6 +44,8 @@
 #include "dustcake/contact/waves.hpp"
 #include "dustcake/core/error.hpp"
 #include "dustcake/core/material.hpp"
+#include "dustcake/nbody/contact_eval.hpp"
+#include "dustcake/nbody/formulas.hpp"
 #include "dustcake/nbody/registry.hpp"
 #include "dustcake/nbody/system.hpp"
 
@@ -107,6 +111,8 @@ inline void put(double *p, const Eigen::Vector3d &v)
 struct PairDustcake::Impl {
   nb::ModelConfig cfg;
   std::unique_ptr<nb::ContactModel> model;
+  // The engine's per-contact code for this model (the registry's kernel for its sub-models, else generic).
+  nb::ContactFunctions fns;
   std::vector<std::string> settings_args;     // as given, for restarts (without `contacts FILE`)
   // `contacts FILE`: listed contacts (atom ID pairs, lower first) formed at the next set-up when within the
   // rupture reach, stretched ones included (System's listed contacts); used once, then cleared.
@@ -149,42 +155,29 @@ struct PairDustcake::Impl {
     nb::TangentialResult t;
     double delta, d_roll, d_slide, d_twist, p_damp;
   };
+  // (nb::ContactFunctions::evaluate: ContactKernel<Set>'s own per-contact code, devirtualised for the
+  // registry's combinations.)
   Forces contact_forces(int pt, nb::ContactGeometry &g, nb::ContactState &s, double *hh) const
   {
-    const nb::ContactModel &M = *model;
-    const nb::TangentialModel &roll = M.rolling(), &slide = M.sliding(), &twist = M.twisting();
     Forces r;
     r.delta = g.flat ? g.r1 - g.d : g.r1 + g.r2 - g.d;
-    double ca, fn_el;
-    normal_eval(pt, r.delta, ca, fn_el, s);
-    g.fn = fn_el;
-    const double ddelta_dt = -(g.v2 - g.v1).dot(g.n);
-    const double fn_damp = M.damping().force(pt, ddelta_dt, ca);
-    r.p_damp = fn_damp * ddelta_dt;
-    {
-      const nb::ContactState before = s;
-      r.d_roll = roll.plastic_update(pt, g, s);
-      if (r.d_roll != 0.0) r.d_roll -= slide.energy(pt, g, s) - slide.energy(pt, g, before);
-    }
-    {
-      const nb::ContactState before = s;
-      r.d_slide = slide.plastic_update(pt, g, s);
-      if (r.d_slide != 0.0) r.d_slide -= roll.energy(pt, g, s) - roll.energy(pt, g, before);
-    }
-    r.d_twist = twist.plastic_update(pt, g, s);
-    roll.compute(pt, g, s, r.t);
-    slide.compute(pt, g, s, r.t);
-    twist.compute(pt, g, s, r.t);
-    r.F1 = -(fn_el + fn_damp) * g.n + r.t.F1;
+    nb::ContactEval e;
+    fns.evaluate(*model, pt, r.delta, model->normal().rupture_overlap(pt), g, s, e);
+    r.F1 = e.F1;
+    r.t = e.t;
+    r.d_roll = e.d_roll;
+    r.d_slide = e.d_slide;
+    r.d_twist = e.d_twist;
+    r.p_damp = e.pd;
     store(hh, s);
     put(hh + H_FT, r.t.F1);
     put(hh + H_M1, r.t.M1);
     put(hh + H_M2, r.t.M2);
     hh[H_DELTA] = r.delta;
-    hh[H_FN] = fn_el;
-    hh[H_UR] = roll.active() ? roll.energy(pt, g, s) : 0.0;
-    hh[H_US] = slide.active() ? slide.energy(pt, g, s) : 0.0;
-    hh[H_UT] = twist.active() ? twist.energy(pt, g, s) : 0.0;
+    hh[H_FN] = e.fn;
+    hh[H_UR] = e.u_roll;
+    hh[H_US] = e.u_slide;
+    hh[H_UT] = e.u_twist;
     return r;
   }
 
@@ -197,6 +190,48 @@ struct PairDustcake::Impl {
     bool count;                // this copy of the pair books tallies
   };
   std::vector<Event> pending;
+  // The contacts of this step gathered by pass A in neighbour-list order (survivors and formations), so that
+  // pass C visits the touching pairs only and reuses their geometry (positions do not change between passes).
+  struct Live {
+    int i, j, a, b, pt;
+    double *hh;
+    double d;
+    Eigen::Vector3d n;
+    bool count;
+  };
+  std::vector<Live> live;
+  // This step's rotation (c, qv) of every atom, owned and ghost (the factors of turn_spin): each contact pointer
+  // is turned by its grain's quaternion, as the engine does, instead of one series per pointer.
+  std::vector<double> rot_c;
+  std::vector<nb::fm::V3<double>> rot_q;
+  // fm::step_rotation of atoms 0..n-1 spinning at w: four at a time through the series on four lanes (the same
+  // bits lane by lane, as the engine's `spins`), the exact sine and cosine for the lanes beyond its range.
+  void step_rotations(double **w, int n, double dt)
+  {
+    namespace fm = nb::fm;
+    using nb::simd::Vd4;
+    rot_c.resize(n);
+    rot_q.resize(n);
+    int k = 0;
+    for (; k + 4 <= n; k += 4) {
+      const fm::V3<Vd4> w4{Vd4{w[k][0], w[k + 1][0], w[k + 2][0], w[k + 3][0]},
+                           Vd4{w[k][1], w[k + 1][1], w[k + 2][1], w[k + 3][1]},
+                           Vd4{w[k][2], w[k + 1][2], w[k + 2][2], w[k + 3][2]}};
+      Vd4 c;
+      fm::V3<Vd4> qv;
+      nb::simd::Vm4 big;
+      fm::step_rotation_series(w4, dt, c, qv, big);
+      for (int l = 0; l < 4; ++l) {
+        if (big[l]) {
+          fm::step_rotation(fm::V3<double>{w[k + l][0], w[k + l][1], w[k + l][2]}, dt, rot_c[k + l], rot_q[k + l]);
+        } else {
+          rot_c[k + l] = c[l];
+          rot_q[k + l] = fm::V3<double>{qv.x[l], qv.y[l], qv.z[l]};
+        }
+      }
+    }
+    for (; k < n; ++k) fm::step_rotation(fm::V3<double>{w[k][0], w[k][1], w[k][2]}, dt, rot_c[k], rot_q[k]);
+  }
   double tallies[T_COUNT] = {};
   double maxrad_type_max = 0;
   std::vector<double> maxrad;    // per type, all ranks
@@ -216,13 +251,7 @@ struct PairDustcake::Impl {
     return pt;
   }
 
-  // The engine's contact evaluation (the normal model's solver warm-started from the contact's history) and
   // System::normal_energy: the linear continuation beyond rupture.
-  void normal_eval(int pt, double delta, double &a, double &Fn, nb::ContactState &s) const
-  {
-    const nb::NormalModel &nm = model->normal();
-    nm.evaluate_contact(pt, std::max(delta, nm.rupture_overlap(pt)), a, Fn, s);
-  }
   double normal_energy(int pt, double delta) const
   {
     const nb::NormalModel &nm = model->normal();
@@ -358,6 +387,7 @@ void PairDustcake::apply_settings()
     }
     impl->cfg = cfg;
     impl->model = std::make_unique<nb::ContactModel>(cfg);
+    impl->fns = nb::contact_functions(*impl->model);
   } catch (const std::exception &e) {
     error->all(FLERR, "pair_style dustcake: {}", e.what());
   }
@@ -627,6 +657,14 @@ void PairDustcake::compute(int eflag, int vflag)
   try {
     // ---------------------------------------------------------------- pass A: pointers, events
     bool any = false;
+    I.live.clear();
+    // (at set-up too: a flat-wall contact's pointer is turned in its set-up pass A)
+    I.step_rotations(omega, nlocal + atom->nghost, dt);
+    // nb::turn_pointer(p, omega[k], dt), the same bits, for the pointer p[0..2] as stored (read from the history
+    // itself: a copy just written would stall the load)
+    auto turned = [&](const double *p, int k) {
+      return nb::fm::eig(nb::fm::turn(I.rot_c[k], I.rot_q[k], nb::fm::V3<double>{p[0], p[1], p[2]}));
+    };
     if (!setup) fix_events->forward_vsync();
     double **vsync = fix_events->vsync, **dvw = fix_events->dvw, **acc = fix_events->acc;
     for (int ii = 0; ii < inum; ii++) {
@@ -640,32 +678,41 @@ void PairDustcake::compute(int eflag, int vflag)
         int a = i, b = j;
         if (tag[j] < tag[i]) std::swap(a, b);
         double *hh = &allhist[dnum * jj];
-        const Eigen::Vector3d dx = vec(x[b]) - vec(x[a]);
-        Eigen::Vector3d n;    // distance and normal as the engine's contact pass computes them
-        const double d = nb::contact_normal(dx, n);
-        const int pt = I.pair_type(type[a], radius[a], type[b], radius[b]);
+        // distance and normal as the engine's contact pass computes them (fm::normal_of, inline)
+        double d;
+        nb::fm::V3<double> nv;
+        nb::fm::normal_of(nb::fm::V3<double>{x[b][0] - x[a][0], x[b][1] - x[a][1], x[b][2] - x[a][2]}, d, nv);
+        const Eigen::Vector3d n = nb::fm::eig(nv);
         const bool count = newton || a < nlocal;
         if (touch[jj]) {
-          if (setup) continue;
+          const int pt = I.pair_type(type[a], radius[a], type[b], radius[b]);
+          if (setup) {
+            I.live.push_back({i, j, a, b, pt, hh, d, n, count});
+            continue;
+          }
           nb::ContactState s;
           I.load(hh, s);
-          s.n1 = nb::turn_pointer(s.n1, vec(omega[a]), dt);
-          s.n2 = nb::turn_pointer(s.n2, vec(omega[b]), dt);
+          s.n1 = turned(hh + H_N1, a);
+          s.n2 = turned(hh + H_N2, b);
           const nb::ContactGeometry g = geometry(a, b, n, d);
-          roll.advance(g, s, dt);
-          slide.advance(g, s, dt);
-          twist.advance(g, s, dt);
+          I.fns.advance(M, g, s, dt);
           I.store(hh, s);
           const double rupt = nm.rupture_overlap(pt);
           const double beyond = (radius[a] + radius[b] - d) - rupt;
-          if (!(beyond < 0.0)) continue;
+          if (!(beyond < 0.0)) {
+            I.live.push_back({i, j, a, b, pt, hh, d, n, count});
+            continue;
+          }
           const double ima = invm(a), imb = invm(b);
           const double invsum = ima + imb;
           const double u = (vec(vsync[b]) - vec(vsync[a])).dot(n);
           const double mu = invsum > 0.0 ? 1.0 / invsum : kInf;
           const double E = (invsum > 0.0 ? 0.5 * mu * u * u : 0.0) + I.normal_energy(pt, hh[H_DELTA]);
           const double U_r = nm.energy(pt, rupt);
-          if (invsum > 0.0 && E < U_r && beyond > -0.25 * skin) continue;
+          if (invsum > 0.0 && E < U_r && beyond > -0.25 * skin) {
+            I.live.push_back({i, j, a, b, pt, hh, d, n, count});
+            continue;
+          }
           // rupture (System::detect_events)
           if (count) {
             I.tallies[T_BREAKING] += U_r;
@@ -699,6 +746,7 @@ void PairDustcake::compute(int eflag, int vflag)
           if (resume) continue;
           const double delta = radius[a] + radius[b] - d;
           if (delta < -skin) continue;
+          const int pt = I.pair_type(type[a], radius[a], type[b], radius[b]);
           // At set-up, listed contacts (contacts FILE) form down to the rupture overlap: System forms the
           // aggregate's listed contacts whatever their overlap, stretched ones included.
           const bool listed = setup && !I.listed.empty() && delta >= nm.rupture_overlap(pt) &&
@@ -713,6 +761,7 @@ void PairDustcake::compute(int eflag, int vflag)
           I.store(hh, s);
           hh[H_DELTA] = delta;
           touch[jj] = 1;
+          I.live.push_back({i, j, a, b, pt, hh, d, n, count});
           if (setup) continue;
           const double U_touch = nm.energy(pt, nm.onset_overlap(pt));
           if (count) {
@@ -752,11 +801,9 @@ void PairDustcake::compute(int eflag, int vflag)
           nb::ContactState s;
           I.load(hh, s);
           s.anchor = vec(st + 1);
-          s.n1 = nb::turn_pointer(s.n1, vec(omega[i]), dt);
+          s.n1 = turned(hh + H_N1, i);
           const nb::ContactGeometry g = wall_geometry(i, P, Nw, Vw);
-          roll.advance(g, s, dt);
-          slide.advance(g, s, dt);
-          twist.advance(g, s, dt);
+          I.fns.advance(M, g, s, dt);
           I.store(hh, s);
           put(st + 1, s.anchor);
           const double rupt = nm.rupture_overlap(pt);
@@ -825,24 +872,12 @@ void PairDustcake::compute(int eflag, int vflag)
     double elastic[kElastic] = {0.0, 0.0, 0.0, 0.0};
     double ncontacts = 0.0;
     const double dt_weight = setup ? 0.0 : dt;
-    for (int ii = 0; ii < inum; ii++) {
-      const int i = ilist[ii];
-      int *touch = firsttouch[i];
-      double *allhist = firsthistory[i];
-      int *jlist = firstneigh[i];
-      const int jnum = numneigh[i];
-      for (int jj = 0; jj < jnum; jj++) {
-        if (!touch[jj]) continue;
-        const int j = jlist[jj] & NEIGHMASK;
-        int a = i, b = j;
-        if (tag[j] < tag[i]) std::swap(a, b);
-        double *hh = &allhist[dnum * jj];
-        const Eigen::Vector3d dx = vec(x[b]) - vec(x[a]);
-        Eigen::Vector3d n;    // distance and normal as the engine's contact pass computes them
-        const double d = nb::contact_normal(dx, n);
-        const int pt = I.pair_type(type[a], radius[a], type[b], radius[b]);
-        const bool count = newton || a < nlocal;
-        nb::ContactGeometry g = geometry(a, b, n, d);
+    for (const Impl::Live &c : I.live) {
+      {
+        const int i = c.i, j = c.j, a = c.a, b = c.b, pt = c.pt;
+        const bool count = c.count;
+        double *hh = c.hh;
+        nb::ContactGeometry g = geometry(a, b, c.n, c.d);
         nb::ContactState s;
         I.load(hh, s);
         if (resume) {    // evaluated on a copy: the history stays the restart's
@@ -877,18 +912,23 @@ void PairDustcake::compute(int eflag, int vflag)
           ncontacts += 1.0;
         }
         if (evflag) {
-          // energy of this contact: the engine's Energies (normal_energy + the three springs)
-          const double U_n = I.normal_energy(pt, delta);
-          const double U_r = roll.energy(pt, g, s), U_s = slide.energy(pt, g, s), U_t = twist.energy(pt, g, s);
-          if (count) {
-            elastic[0] += U_n;
-            elastic[1] += U_r;
-            elastic[2] += U_s;
-            elastic[3] += U_t;
+          // Energy of this contact, on energy steps only (the virial of every step does not need it, and the
+          // normal energy solves a(delta) from scratch): the engine's Energies (normal_energy + the three springs).
+          double U = 0.0;
+          if (eflag) {
+            const double U_n = I.normal_energy(pt, delta);
+            const double U_r = roll.energy(pt, g, s), U_s = slide.energy(pt, g, s), U_t = twist.energy(pt, g, s);
+            if (count) {
+              elastic[0] += U_n;
+              elastic[1] += U_r;
+              elastic[2] += U_s;
+              elastic[3] += U_t;
+            }
+            U = U_n + U_r + U_s + U_t;
           }
           const double sgn = (a == i) ? 1.0 : -1.0;    // force on i, separation x_i - x_j
-          ev_tally_xyz(i, j, nlocal, newton, eflag ? U_n + U_r + U_s + U_t : 0.0, 0.0, sgn * F1[0], sgn * F1[1],
-                       sgn * F1[2], x[i][0] - x[j][0], x[i][1] - x[j][1], x[i][2] - x[j][2]);
+          ev_tally_xyz(i, j, nlocal, newton, U, 0.0, sgn * F1[0], sgn * F1[1], sgn * F1[2], x[i][0] - x[j][0],
+                       x[i][1] - x[j][1], x[i][2] - x[j][2]);
         }
       }
     }
@@ -927,7 +967,7 @@ void PairDustcake::compute(int eflag, int vflag)
           I.tallies[T_DAMPING] += cf.p_damp * dt_weight;
         }
         ncontacts += 1.0;
-        if (evflag) {
+        if (eflag) {
           const double U_n = I.normal_energy(pt, cf.delta);
           const double U_r = roll.energy(pt, g, s), U_s = slide.energy(pt, g, s), U_t = twist.energy(pt, g, s);
           elastic[0] += U_n;
