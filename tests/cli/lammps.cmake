@@ -80,8 +80,15 @@ endif()
 dustcake_lammps_cli_test(engine.bad_engine ARGS collide --engine gromacs --no-vcrit REGEX "--engine = gromacs")
 dustcake_lammps_cli_test(engine.bad_engine_rc ARGS collide --engine gromacs --no-vcrit FAIL)
 dustcake_lammps_cli_test(engine.ranks_needs_lammps ARGS collide --ranks 2 --no-vcrit REGEX "--ranks = 2.*only with --engine lammps")
-dustcake_lammps_cli_test(engine.flat_refused ARGS collide --engine lammps --target flat --no-vcrit REGEX "trap 11")
-dustcake_lammps_cli_test(engine.flat_refused_rc ARGS collide --engine lammps --target flat --no-vcrit FAIL)
+# Flat walls and oblique impacts run on pair_style dustcake (tests/cli/seam.cmake); the stock pair_style granular
+# mapping refuses them before any run (no LAMMPS binary needed).
+dustcake_lammps_cli_test(engine.flat_refused ARGS collide --engine lammps --model lammps-2021 --target flat --no-vcrit
+  REGEX "--target = flat.*stock pair_style granular.*trap 11")
+dustcake_lammps_cli_test(engine.flat_refused_rc ARGS collide --engine lammps --model lammps-2021 --target flat --no-vcrit FAIL)
+dustcake_lammps_cli_test(engine.oblique_refused ARGS collide --engine lammps --model lammps-2021 --impact-parameter 0.3um
+  --no-vcrit REGEX "--impact-parameter = .*stock pair_style granular")
+dustcake_lammps_cli_test(engine.no_event_resolution_refused ARGS collide --engine lammps --model lammps-2021
+  --no-event-resolution --no-vcrit REGEX "--no-event-resolution = set")
 # Models that are not LAMMPS's pair_style granular run on pair_style dustcake (the DUSTCAKE package); without
 # the package's binary the command says how to build it (DUSTCAKE_PKG_LMP names a missing one here).
 dustcake_lammps_cli_test(engine.asperity_needs_package ARGS collide --engine lammps --asperity pd08 --no-vcrit
@@ -140,8 +147,8 @@ if(DUSTCAKE_LMP_FOR_TESTS)
     DEPENDS lammps_sc_block)
   set_tests_properties(cli.lammps.engine.compress_walls_csv PROPERTIES DEPENDS cli.lammps.engine.compress_walls)
 endif()
-dustcake_lammps_cli_test(engine.walls_flat_refused ARGS compress /nonexistent.h5 --engine lammps --walls flat -o x.csv
-  REGEX "--walls = flat.*trap 11")
+dustcake_lammps_cli_test(engine.walls_flat_refused ARGS compress /nonexistent.h5 --engine lammps --model lammps-2021
+  --walls flat -o x.csv REGEX "--walls = flat.*trap 11")
 if(DUSTCAKE_LMP_FOR_TESTS)
   # wave AGGREGATE on LAMMPS: the embedded keys; every grain of the 4x4x4 block beyond the pushed layer responds,
   # at the engine's far-end speed 140.98 m/s (--model lammps-2021, same protocol; tests/lammps/test_experiments.cpp).

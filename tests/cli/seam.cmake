@@ -109,10 +109,20 @@ add_test(NAME cli.seam.setup.pkg_lattice COMMAND ${_seam_dc} aggregate build sc 
          -o ${_seam_dir}/pkg_lattice.h5)
 set_tests_properties(cli.seam.setup.pkg_block PROPERTIES FIXTURES_SETUP seam_pkg_block LABELS unit)
 set_tests_properties(cli.seam.setup.pkg_lattice PROPERTIES FIXTURES_SETUP seam_pkg_lattice LABELS unit)
-# collide: contact_time_s is measured from the output rows on LAMMPS (every tenth of a period), from the
-# resolved events on the engine; verdicts, speeds, restitution and the v_crit bisection agree.
-dustcake_seam_test(collide_pkg PKG ARGS collide --velocity 0.5:2 --samples 2 --precision 0.05 --json AGREE 1e-9
-                   SKIP contact_time_s)
+# collide: the embedded protocol step for step (lammps::run_collision's impact deck: the same placement, time step
+# and verdict rules, read from every step's row): verdicts, restitution, contact times and the v_crit bisection.
+dustcake_seam_test(collide_pkg PKG ARGS collide --velocity 0.5:2 --samples 2 --precision 0.05 --json AGREE 1e-9)
+# Oblique impacts: a sphere at an impact parameter of r0/2 ...
+dustcake_seam_test(collide_oblique_pkg PKG ARGS collide --impact-parameter 0.3um --velocity 0.05:2 --samples 3
+                   --precision 0.01 --json AGREE 1e-9)
+# ... the flat wall (fix wall/dustcake): v_crit onto a flat with silica-pd08's asperities (its calibration,
+# 1.2 m/s), and an impact at 0.7 rad from the normal (sliding on the wall)
+dustcake_seam_test(collide_flat_pkg PKG ARGS collide --target flat --velocity 1:2 --samples 2 --precision 1e-3 --json
+                   AGREE 1e-9)
+dustcake_seam_test(collide_angle_pkg PKG ARGS collide --target flat --angle 0.7 --velocity 0.5:3 --samples 3
+                   --precision 0.01 --json AGREE 1e-9)
+dustcake_seam_test(collide_wall_grain_pkg PKG ARGS collide --target wall-grain --velocity 0.5:2 --samples 2
+                   --precision 0.05 --json AGREE 1e-9)
 dustcake_seam_test(chain_pkg PKG ARGS wave chain --grains 12 --amplitude 0.1 0.2 --json AGREE 1e-9)
 dustcake_seam_test(vibrate_pkg PKG ARGS vibrate --periods 20 -o @OUT@.csv --json FILES .csv AGREE 1e-9)
 dustcake_seam_test(wave_pkg PKG ARGS wave ${_seam_dir}/pkg_block.h5 --force 5e-8N --csv @OUT@.csv --json FILES .csv
@@ -122,6 +132,9 @@ dustcake_seam_test(wave_pkg PKG ARGS wave ${_seam_dir}/pkg_block.h5 --force 5e-8
 # the engine's (a 60-grain BPCA cake against a one-ulp control: tests/lammps_pkg/test_walls_compression.cpp).
 dustcake_seam_test(compress_pkg PKG ARGS compress ${_seam_dir}/pkg_block.h5 --speed 1m/s --max-pressure 3e6Pa
                    -o @OUT@.csv --json FILES .csv DEPENDS seam_pkg_block AGREE 1e-9)
+# compress between flat walls (fix wall/dustcake, the engine's nbody::Wall): the same deck and reader
+dustcake_seam_test(compress_flat_pkg PKG ARGS compress ${_seam_dir}/pkg_block.h5 --walls flat --speed 1m/s
+                   --max-pressure 3e6Pa -o @OUT@.csv --json FILES .csv DEPENDS seam_pkg_block AGREE 1e-9)
 dustcake_seam_test(compress_periodic_pkg PKG ARGS compress ${_seam_dir}/pkg_lattice.h5 --periodic --speed 1m/s
                    --max-filling-factor 0.55 --max-pressure 1e9Pa -o @OUT@.csv --json FILES .csv
                    DEPENDS seam_pkg_lattice AGREE 1e-9)

@@ -74,6 +74,7 @@ void run_collide(CollideOptions& o) {
   const auto engine = o.engine.make("", "collide");
   const auto choice = experiments::choose_model(*engine, s.model, o.model.explicit_kinds());
   s.model = choice.config;
+  engine->check(s);  // what the engine cannot run for this model (e.g. --target flat on stock LAMMPS), before any run
   {
     nbody::ContactModel check(s.model);  // sub-model parameter checks (e.g. asperity eps) before any output
     check.add_pair_type(experiments::collision_pair(s));

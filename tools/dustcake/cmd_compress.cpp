@@ -98,10 +98,12 @@ std::vector<std::string> prepare(const CompressCli& o, const experiments::Engine
                                  aggregate::Aggregate& cake) {
   if (o.file.empty()) throw InputError("AGGREGATE", "(none)", "an aggregate file (.h5 or .xyz), or --resume CHECKPOINT");
   s = setup;
+  s.model = o.model.requested();  // what the engine refuses for the model asked for (e.g. --walls flat on stock LAMMPS)
   engine.check(s);
   cake = aggregate::read_aggregate(o.file);
   const auto choice = experiments::choose_model(engine, o.model.config(cake.materials), o.model.explicit_kinds());
   s.model = choice.config;
+  engine.check(s);
   return choice.not_mapped();
 }
 

@@ -83,6 +83,16 @@ struct ModelOptions {
                 << " of the shortest contact period: energies and verdicts lose accuracy (default 0.02)\n";
     return c;
   }
+  /// The preset with the keywords given over it and the conventions, before any material's calibration is known
+  /// (which engine forms a model needs, e.g. an engine's refusals before an aggregate is read); unchecked.
+  nbody::ModelConfig requested() const {
+    nbody::ModelConfig c;
+    nbody::apply_preset(preset, c);
+    for (std::size_t k = 0; k < nbody::kKinds.size(); ++k)
+      if (kind_opts[k] && kind_opts[k]->count() > 0) c[nbody::kKinds[k]] = keywords[k];
+    c.pair_options = pair_options();
+    return c;
+  }
   /// The closed-form conventions (--twisting-modulus, --rolling-critical, --hertz-prefactor).
   contact::PairOptions pair_options() const {
     contact::PairOptions p;

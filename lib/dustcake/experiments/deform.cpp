@@ -567,7 +567,7 @@ ModulusResult moduli(Engine& engine, const aggregate::Aggregate& snap, const Mod
 }
 
 double engine_timestep(const aggregate::Aggregate& agg, const nbody::ModelConfig& model, double dt_fraction,
-                       const std::vector<Material>& materials) {
+                       const std::vector<Material>& materials, const std::vector<int>& flat_walls) {
   // One grain per (material, radius) class, far apart: nbody::System's time step covers every class pair.
   aggregate::Aggregate a;
   double rmax = 0;
@@ -590,6 +590,13 @@ double engine_timestep(const aggregate::Aggregate& agg, const nbody::ModelConfig
   if (mats.empty())
     for (const auto& name : agg.materials) mats.push_back(find_material(name));
   nbody::System sys(a, mats, opt);
+  for (int m : flat_walls) {  // far below the grains: a pair type of the rule, no contact
+    nbody::Wall w;
+    w.point0 = Eigen::Vector3d(0, 0, -100.0 * rmax);
+    w.normal = Eigen::Vector3d::UnitZ();
+    w.material = m;
+    sys.add_wall(w);
+  }
   sys.refresh_forces();  // finishes the set-up, which computes the time step
   return sys.dt();
 }

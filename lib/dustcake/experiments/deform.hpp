@@ -357,8 +357,9 @@ ModulusResult moduli(Engine& engine, const aggregate::Aggregate& periodic_snapsh
                      const std::string& run);
 
 /// The time step the engines use for the grains of `agg` under `model` (nbody::System's rule over every pair of
-/// its (material, radius) classes; `materials` = the aggregate's, resolved by name when empty) [s].
+/// its (material, radius) classes; `materials` = the aggregate's, resolved by name when empty; `flat_walls`: the
+/// material index of each flat wall of the run, whose sphere-flat pairs the rule covers too) [s].
 double engine_timestep(const aggregate::Aggregate& agg, const nbody::ModelConfig& model, double dt_fraction,
-                       const std::vector<Material>& materials = {});
+                       const std::vector<Material>& materials = {}, const std::vector<int>& flat_walls = {});
 
 }  // namespace dustcake::experiments

@@ -395,6 +395,47 @@ Deck build_collide_deck(const aggregate::Aggregate& agg, const std::vector<Mater
   return c.deck;
 }
 
+Deck build_impact_deck(const aggregate::Aggregate& agg, const std::vector<Material>& materials, const ImpactSpec& spec,
+                       const DeckOptions& opt) {
+  if (opt.dustcake_style.empty()) throw Error("internal: the matched impact deck runs pair_style dustcake");
+  if (spec.velocity.size() != agg.size() || agg.size() < 1 || agg.size() > 2 || (spec.flat_wall && spec.wall_grain))
+    throw Error("internal: an impact deck has one or two grains, a velocity each, and one target");
+  if (spec.steps < 1) throw InputError("impact steps", std::to_string(spec.steps), ">= 1");
+  Common c;
+  make_common(c, agg, materials, opt, Experiment::collide, spec.wall_grain ? 1 : 0);
+  Deck& d = c.deck;
+  GrainSet& g = d.grains;
+  if (spec.wall_grain) g.position[static_cast<std::size_t>(c.n_grains)] = spec.wall_grain_position;
+  const int atoms = static_cast<int>(g.position.size());
+  std::ostringstream b;
+  b << "# One impact as dustcake's embedded engine runs it (experiments::simulate_collision): "
+    << (spec.flat_wall ? "grain 1 onto the flat wall x = 0 (fix wall/dustcake)"
+                       : spec.wall_grain ? "grain 1 onto the prescribed wall grain " + std::to_string(atoms)
+                                         : std::string("grains 1 and 2"))
+    << "\n";
+  for (int k = 0; k < c.n_grains; ++k) {
+    const Eigen::Vector3d& v = spec.velocity[static_cast<std::size_t>(k)];
+    b << "group g" << k + 1 << " id " << k + 1 << "\nvelocity g" << k + 1 << " set " << fmt(v.x()) << ' ' << fmt(v.y())
+      << ' ' << fmt(v.z()) << " units box\n";
+  }
+  if (spec.flat_wall)
+    b << "fix wall1 all wall/dustcake point 0 0 0 normal 1 0 0 material " << g.materials[g.types[0].material].name << "\n";
+  b << "fix out all print 1 \"$(step)";
+  for (int k = 1; k <= atoms; ++k)
+    for (const char* q : {"x", "y", "z", "vx", "vy", "vz"}) b << " $(" << q << "[" << k << "]:%.17g)";
+  b << " $(f_DUSTCAKE_EVENTS[1][1]) $(f_DUSTCAKE_EVENTS[1][2]) $(f_DUSTCAKE_EVENTS[1][3])\" file " << kImpactOut
+    << " screen no title \"# step";
+  for (int k = 0; k < atoms; ++k)
+    for (const char* q : {"x", "y", "z", "vx", "vy", "vz"}) b << ' ' << q << k;
+  b << " contacts formed broken\"\n";
+  b << "variable dcdone equal (f_DUSTCAKE_EVENTS[1][3]>0)*(f_DUSTCAKE_EVENTS[1][1]==0)\n";
+  b << "fix halt all halt 1 v_dcdone > 0.5 error continue\n";
+  b << "run " << spec.steps << "\n";
+  add_meta(d, "target", spec.flat_wall ? "flat" : spec.wall_grain ? "wall-grain" : "sphere");
+  finish(c, b.str(), spec.steps, static_cast<int>(std::max<long>(1, spec.steps / 20)));
+  return c.deck;
+}
+
 Deck build_compress_deck(const aggregate::Aggregate& agg, const std::vector<Material>& materials,
                          const CompressSpec& spec, const DeckOptions& opt) {
   require_in_range("--speed", spec.speed, 0.0, 1e3, "m/s");
@@ -699,43 +740,64 @@ Deck build_walls_deck(const aggregate::Aggregate& agg, const std::vector<Materia
   if (spec.halt_every < 1) throw InputError("halt interval", std::to_string(spec.halt_every), ">= 1 steps");
   if (!(spec.sample_travel > 0)) throw InputError("sample travel", fmt_short(spec.sample_travel) + " m", "> 0");
   if (spec.start_contacts < 0) throw InputError("--start-contacts", std::to_string(spec.start_contacts), ">= 0");
+  if (spec.flat && opt.dustcake_style.empty())
+    throw Error("internal: flat walls (fix wall/dustcake) are package decks (pair_style granular's never break, trap 11)");
   Common c;
-  make_common(c, agg, materials, opt, Experiment::compress, 2);
+  make_common(c, agg, materials, opt, Experiment::compress, spec.flat ? 0 : 2);
   Deck& d = c.deck;
   GrainSet& g = d.grains;
   const int wb = c.n_grains + 1, wt = c.n_grains + 2;
-  g.position[wb - 1] = {spec.axis_x, spec.axis_y, spec.z_bottom};
-  g.position[wt - 1] = {spec.axis_x, spec.axis_y, spec.z_top};
   const double Rw = c.wall_radius;
   std::ostringstream b;
-  b << "# Compression between wall grains " << wb << " (fixed) and " << wt << " (moving down at " << fmt_short(spec.speed)
-    << " m/s), placed as dustcake's embedded compress places them\n";
-  b << "group piston id " << wt << "\n";
-  if (c.pkg) {  // a prescribed wall grain: fix nve/noforce moves it at its velocity
-    b << "velocity piston set 0 0 " << fmt(-spec.speed) << " units box\n";
+  if (spec.flat) {
+    // The engine's flat walls: the planes through the axis at z_bottom (normal +z, fixed) and z_top (normal -z,
+    // moving down); wall forces from the fixes, wall contacts = the pair's contacts less the grains' halves.
+    const std::string m = agg.materials.at(static_cast<std::size_t>(agg.material.empty() ? 0 : agg.material[0]));
+    b << "# Compression between flat walls (fix wall/dustcake) at z = " << fmt_short(spec.z_bottom) << " m (fixed) and "
+      << fmt_short(spec.z_top) << " m (moving down at " << fmt_short(spec.speed)
+      << " m/s), placed as dustcake's embedded compress places them\n";
+    b << "fix wallb all wall/dustcake point " << fmt(spec.axis_x) << ' ' << fmt(spec.axis_y) << ' ' << fmt(spec.z_bottom)
+      << " normal 0 0 1 material " << m << "\n";
+    b << "fix wallt all wall/dustcake point " << fmt(spec.axis_x) << ' ' << fmt(spec.axis_y) << ' ' << fmt(spec.z_top)
+      << " normal 0 0 -1 velocity 0 0 " << fmt(-spec.speed) << " material " << m << "\n";
+    b << "variable cn atom f_DUSTCAKE_EVENTS[1]\n";
+    b << "variable zb equal " << fmt(spec.z_bottom) << "\nvariable zt equal " << fmt(spec.z_top) << "-" << fmt(spec.speed)
+      << "*time\n";
+    b << "variable Fb equal -f_wallb[3]\nvariable Ft equal f_wallt[3]\n";
+    b << "compute pk all pair dustcake\ncompute cnsum grains reduce sum v_cn\n";
+    b << "variable wc equal 2*c_pk[16]-c_cnsum\n";
   } else {
-    b << "fix piston piston move linear 0 0 " << fmt(-spec.speed) << "\n";
-    b << "fix bal all balance 1000 1.1 rcb\n";
+    g.position[wb - 1] = {spec.axis_x, spec.axis_y, spec.z_bottom};
+    g.position[wt - 1] = {spec.axis_x, spec.axis_y, spec.z_top};
+    b << "# Compression between wall grains " << wb << " (fixed) and " << wt << " (moving down at " << fmt_short(spec.speed)
+      << " m/s), placed as dustcake's embedded compress places them\n";
+    b << "group piston id " << wt << "\n";
+    if (c.pkg) {  // a prescribed wall grain: fix nve/noforce moves it at its velocity
+      b << "velocity piston set 0 0 " << fmt(-spec.speed) << " units box\n";
+    } else {
+      b << "fix piston piston move linear 0 0 " << fmt(-spec.speed) << "\n";
+      b << "fix bal all balance 1000 1.1 rcb\n";
+    }
+    // Contacts per grain: JKR contacts, stretched ones included, with the package (the engine's count);
+    // overlapping pairs with pair granular.
+    b << (c.pkg ? "variable cn atom f_DUSTCAKE_EVENTS[1]\n" : "compute cn all contact/atom\n");
+    b << "variable zb equal z[" << wb << "]+" << fmt(Rw) << "\nvariable zt equal z[" << wt << "]-" << fmt(Rw) << "\n";
+    b << "variable Fb equal -fz[" << wb << "]\nvariable Ft equal fz[" << wt << "]\n";
+    // Wall contacts: grains within delta_p of a wall grain's surface (LAMMPS keeps a contact until delta_p; compute
+    // contact/atom would count overlaps only and miss the stretched contacts of grains stuck to a receding wall).
+    double dpw = 0;
+    for (int t = 1; t < c.wall_type; ++t) dpw = std::max(dpw, c.coeff(t, c.wall_type).delta_pulloff);
+    if (c.pkg) {  // the wall grains' own JKR contacts
+      b << "compute nwc walls reduce sum f_DUSTCAKE_EVENTS[1]\n";
+    } else {
+      b << "compute wrad all property/atom radius\n";
+      b << "variable dwb atom sqrt((x-x[" << wb << "])^2+(y-y[" << wb << "])^2+(z-z[" << wb << "])^2)-c_wrad-" << fmt(Rw) << "\n";
+      b << "variable dwt atom sqrt((x-x[" << wt << "])^2+(y-y[" << wt << "])^2+(z-z[" << wt << "])^2)-c_wrad-" << fmt(Rw) << "\n";
+      b << "variable inw atom (v_dwb<" << fmt(dpw) << ")+(v_dwt<" << fmt(dpw) << ")\n";
+      b << "compute nwc grains reduce sum v_inw\n";
+    }
+    b << "variable wc equal c_nwc\n";
   }
-  // Contacts per grain: JKR contacts, stretched ones included, with the package (the engine's count);
-  // overlapping pairs with pair granular.
-  b << (c.pkg ? "variable cn atom f_DUSTCAKE_EVENTS[1]\n" : "compute cn all contact/atom\n");
-  b << "variable zb equal z[" << wb << "]+" << fmt(Rw) << "\nvariable zt equal z[" << wt << "]-" << fmt(Rw) << "\n";
-  b << "variable Fb equal -fz[" << wb << "]\nvariable Ft equal fz[" << wt << "]\n";
-  // Wall contacts: grains within delta_p of a wall grain's surface (LAMMPS keeps a contact until delta_p; compute
-  // contact/atom would count overlaps only and miss the stretched contacts of grains stuck to a receding wall).
-  double dpw = 0;
-  for (int t = 1; t < c.wall_type; ++t) dpw = std::max(dpw, c.coeff(t, c.wall_type).delta_pulloff);
-  if (c.pkg) {  // the wall grains' own JKR contacts
-    b << "compute nwc walls reduce sum f_DUSTCAKE_EVENTS[1]\n";
-  } else {
-  b << "compute wrad all property/atom radius\n";
-  b << "variable dwb atom sqrt((x-x[" << wb << "])^2+(y-y[" << wb << "])^2+(z-z[" << wb << "])^2)-c_wrad-" << fmt(Rw) << "\n";
-  b << "variable dwt atom sqrt((x-x[" << wt << "])^2+(y-y[" << wt << "])^2+(z-z[" << wt << "])^2)-c_wrad-" << fmt(Rw) << "\n";
-  b << "variable inw atom (v_dwb<" << fmt(dpw) << ")+(v_dwt<" << fmt(dpw) << ")\n";
-  b << "compute nwc grains reduce sum v_inw\n";
-  }
-  b << "variable wc equal c_nwc\n";
   b << "fix out all print 1 \"$(step) $(time:%.17g) $(v_zb:%.17g) $(v_zt:%.17g) $(v_Fb:%.17g) $(v_Ft:%.17g) $(v_wc)\" file "
     << kCompressOut << " screen no title \"# step time z_bottom z_top F_bottom F_top wall_contacts\"\n";
   // Frames at the embedded sample steps (experiments::wall_sample_due). dcstart latches the start (its running

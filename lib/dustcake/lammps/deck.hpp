@@ -112,6 +112,25 @@ struct Deck {
 
 Deck build_collide_deck(const aggregate::Aggregate& agg, const std::vector<Material>& materials, const CollideSpec& spec,
                         const DeckOptions& opt = {});
+/// One impact as dustcake's embedded engine runs it (experiments::simulate_collision), for pair_style dustcake
+/// (package decks only, DeckOptions::dustcake_style): the grains of `agg` where they are with `velocity` (grain 1
+/// the projectile; a sphere target: grain 2); `wall_grain`: one prescribed wall grain of radius
+/// DeckOptions::wall_radius, at rest at `wall_grain_position`, appended as the last atom; `flat_wall`: a fix
+/// wall/dustcake through the origin with normal +x, of the first grain's material. Every step a row of kImpactOut:
+/// step, the position and velocity of every atom (x<k> y<k> z<k> vx<k> vy<k> vz<k>, k = 0, 1, ...) and grain 1's
+/// JKR contacts now, formed and broken (f_DUSTCAKE_EVENTS: contacts, formed, broken; the last two cumulative).
+/// fix halt ends the run at the embedded bounce rule (a contact broke, none is left); the reader applies the
+/// stick rule (lammps::run_collision).
+inline constexpr const char* kImpactOut = "impact.out";
+struct ImpactSpec {
+  std::vector<Eigen::Vector3d> velocity;  ///< per grain of the aggregate [m/s]
+  bool flat_wall = false;
+  bool wall_grain = false;
+  Eigen::Vector3d wall_grain_position{0, 0, 0};  ///< [m]
+  long steps = 0;                                ///< at most (> 0)
+};
+Deck build_impact_deck(const aggregate::Aggregate& agg, const std::vector<Material>& materials, const ImpactSpec& spec,
+                       const DeckOptions& opt);
 Deck build_compress_deck(const aggregate::Aggregate& agg, const std::vector<Material>& materials,
                          const CompressSpec& spec, const DeckOptions& opt = {});
 Deck build_wave_deck(const aggregate::Aggregate& agg, const std::vector<Material>& materials, const WaveSpec& spec,
@@ -193,6 +212,10 @@ struct WallsSpec {
   int start_contacts = 5;            ///< wall contacts that start the curve (>= 0; 0: at step 1)
   long halt_every = 100;             ///< steps of the halt's force mean (and between its checks)
   double halt_pressure = 0, halt_area = 0;  ///< [Pa], [m^2]
+  /// Package decks: the engine's flat walls (fix wall/dustcake) instead of wall grains: the planes z = z_bottom
+  /// (normal +z, fixed) and z = z_top (normal -z, moving down), of the first grain's material; z_bottom, z_top the
+  /// planes (columns z_bottom, z_top: the planes at that step), wall contacts the JKR contacts with the planes.
+  bool flat = false;
 };
 Deck build_walls_deck(const aggregate::Aggregate& agg, const std::vector<Material>& materials, const WallsSpec& spec,
                       const DeckOptions& opt = {});

@@ -15,8 +15,8 @@ LammpsEngine::LammpsEngine(EngineOptions o) : m_opt(std::move(o)) {
 
 experiments::EngineFeatures LammpsEngine::features() const {
   experiments::EngineFeatures f;
-  f.flat_walls = false;
-  f.oblique_impacts = false;
+  f.flat_walls = true;       // with the package (fix wall/dustcake; check refuses them on stock pair granular)
+  f.oblique_impacts = true;  // with the package (the embedded impact deck; check refuses them on stock pair granular)
   f.unresolved_events = false;
   f.checkpoints = false;
   f.probes = true;  // with the package (check refuses them on stock pair granular): the forks from restarts
@@ -61,8 +61,8 @@ experiments::ModelUse LammpsEngine::use_model(const nbody::ModelConfig& requeste
   return u;
 }
 
-void LammpsEngine::check(const experiments::CollideSetup& s) const { check_collision(s); }
-void LammpsEngine::check(const experiments::CompressSetup& s) const { check_compress(s); }
+void LammpsEngine::check(const experiments::CollideSetup& s) const { check_collision(s, uses_package(s.model)); }
+void LammpsEngine::check(const experiments::CompressSetup& s) const { check_compress(s, uses_package(s.model)); }
 void LammpsEngine::check(const experiments::IsotropicSetup& s) const { check_isotropic(s, uses_package(s.model)); }
 
 std::string LammpsEngine::run_dir(const std::string& run) const {

@@ -31,9 +31,10 @@ class LammpsEngine final : public experiments::Engine {
  public:
   explicit LammpsEngine(EngineOptions o);
   std::string name() const override { return "lammps"; }
-  /// No flat walls (trap 11), head-on impacts only, contact events at steps, no checkpoints or snapshots of a
-  /// running compression, no energy bookkeeping; probes and the forks of the live state from restarts (with the
-  /// package only: check refuses them on stock pair_style granular), no pulse (no snapshot at the probe).
+  /// With the package: flat walls (fix wall/dustcake), oblique impacts, probes and the forks of the live state
+  /// from restarts (check refuses these on stock pair_style granular: flat walls never break there, trap 11; head-on
+  /// decks only); contact events at steps (the stock mapping; the package resolves them inside the step), no
+  /// checkpoints or snapshots of a running compression, no energy bookkeeping, no pulse (no snapshot at the probe).
   experiments::EngineFeatures features() const override;
   experiments::ModelUse use_model(const nbody::ModelConfig& requested) const override;
   void check(const experiments::CollideSetup& s) const override;

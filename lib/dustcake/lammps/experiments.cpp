@@ -16,6 +16,7 @@
 #include "dustcake/io/atomic_file.hpp"
 #include "dustcake/lammps/format.hpp"
 #include "dustcake/lammps/output.hpp"
+#include "dustcake/nbody/system.hpp"
 
 namespace dustcake::lammps {
 
@@ -177,21 +178,137 @@ std::string fresh_deck_dir(const std::string& beside_path, const std::string& st
 }
 
 // ------------------------------------------------------------------------------------------- collisions
-void check_collision(const experiments::CollideSetup& s) {
+void check_collision(const experiments::CollideSetup& s, bool package) {
+  if (package) {  // pair_style dustcake: every target and impact of the engine (run_impact)
+    if (!s.resolve_events)
+      throw InputError("--no-event-resolution", "set",
+                       "not with --engine lammps (pair_style dustcake resolves contact formation and rupture inside "
+                       "the step, the engine's default; the plain scheme is the embedded engine's only)");
+    if (s.target == experiments::Target::flat) {
+      // fix wall/dustcake takes its material by name: the built-in's values, where pair_coeff carries the grain's.
+      const Material named = find_material(s.material.name);
+      if (named.asperity_epsilon != s.material.asperity_epsilon)
+        throw InputError("--asperity-epsilon", fmt_short(s.material.asperity_epsilon) + " J/m^2",
+                         "the material's own " + fmt_short(named.asperity_epsilon) + " J/m^2 with --target flat and "
+                         "--engine lammps (fix wall/dustcake takes the wall's material by name)");
+      if (named.xi_crit != s.material.xi_crit)
+        throw InputError("xi_crit", fmt_short(s.material.xi_crit) + " m",
+                         "the material's own " + fmt_short(named.xi_crit) + " m with --target flat and --engine lammps");
+    }
+    return;
+  }
+  const std::string stock = " with --engine lammps on stock pair_style granular (the lammps-2021 family; every other "
+                            "model runs on pair_style dustcake, which has them)";
   if (s.target == experiments::Target::flat)
-    throw InputError("--target", "flat", "sphere or wall-grain with --engine lammps (fix wall/gran's JKR contacts "
-                                         "never break in LAMMPS 29 Sep 2021, trap 11)");
+    throw InputError("--target", "flat",
+                     "sphere or wall-grain" + stock + ": fix wall/gran's JKR contacts never break in LAMMPS 29 Sep "
+                     "2021, trap 11");
   if (s.impact_parameter != 0.0)
-    throw InputError("--impact-parameter", fmt_short(s.impact_parameter), "0 with --engine lammps (head-on decks only)");
-  if (s.angle != 0.0) throw InputError("--angle", fmt_short(s.angle), "0 with --engine lammps (head-on decks only)");
+    throw InputError("--impact-parameter", fmt_short(s.impact_parameter), "0" + stock + ": head-on decks only");
+  if (s.angle != 0.0) throw InputError("--angle", fmt_short(s.angle), "0" + stock + ": head-on decks only");
   if (!s.resolve_events)
     throw InputError("--no-event-resolution", "set", "not with --engine lammps (LAMMPS samples contacts at steps)");
 }
 
+namespace {
+
+// One impact on pair_style dustcake, as experiments::simulate_collision runs it: the same bodies, placement (the
+// surfaces touch at (2 + phase) steps), time step and step budget; the verdict by the engine's rules, read from
+// every step's row: the onset at the first step with a formed contact (the impact normal then), bounce at the first
+// step a contact broke and none is left (restitution from the normal relative speed), stick once in contact for
+// stick_periods normal periods; the time accumulated step by step as the engine's.
+experiments::CollisionResult run_impact(const experiments::CollideSetup& s, double v, const RunOptions& ro,
+                                        const std::string& dir) {
+  using experiments::Target;
+  DeckOptions d = deck_options(s.model, s.dt_fraction, true, "", true);
+  d.wall_radius = s.wall_grain_radius;
+  const bool sphere = s.target == Target::sphere, big = s.target == Target::wall_grain, flat = s.target == Target::flat;
+  const double r = s.radius;
+  std::vector<Eigen::Vector3d> cls{Eigen::Vector3d::Zero()};
+  aggregate::Aggregate classes = experiments::equal_grains(cls, r, s.material.name);
+  if (big) {
+    classes.position.emplace_back(1, 0, 0);
+    classes.radius.push_back(s.wall_grain_radius);
+    classes.material.push_back(0);
+  }
+  d.timestep = experiments::engine_timestep(classes, s.model, s.dt_fraction, {s.material},
+                                            flat ? std::vector<int>{0} : std::vector<int>{});
+  const double dt = d.timestep;
+  std::vector<Eigen::Vector3d> x;
+  ImpactSpec spec;
+  if (sphere) {
+    const double b = s.impact_parameter;
+    const double sx = std::sqrt(4.0 * r * r - b * b) + v * dt * (2.0 + s.phase);
+    x = {Eigen::Vector3d(-0.5 * sx, -0.5 * b, 0), Eigen::Vector3d(0.5 * sx, 0.5 * b, 0)};
+    spec.velocity = {Eigen::Vector3d(0.5 * v, 0, 0), Eigen::Vector3d(-0.5 * v, 0, 0)};
+  } else if (big) {
+    x = {Eigen::Vector3d(r + s.wall_grain_radius + v * dt * (2.0 + s.phase), 0, 0)};
+    spec.velocity = {Eigen::Vector3d(-v, 0, 0)};
+    spec.wall_grain = true;
+  } else {
+    const double vn = v * std::cos(s.angle);
+    x = {Eigen::Vector3d(r + vn * dt * (2.0 + s.phase), 0, 0)};
+    spec.velocity = {Eigen::Vector3d(-vn, v * std::sin(s.angle), 0)};
+    spec.flat_wall = true;
+  }
+  const aggregate::Aggregate agg = experiments::equal_grains(x, r, s.material.name);
+  const auto pair = experiments::collision_pair(s);
+  spec.steps = 10 + static_cast<long>((s.stick_periods + 5.0) * pair.period / dt) + 1000;
+  const Deck deck = build_impact_deck(agg, {s.material}, spec, d);
+  run_deck(deck, dir, ro);
+  const Table t = read_print_file(dir + "/" + kImpactOut);
+  const int cstep = t.column("step"), cn = t.column("contacts"), cf = t.column("formed"), cb = t.column("broken");
+  int cx[2][3] = {}, cv[2][3] = {};
+  const int atoms = sphere || big ? 2 : 1;
+  for (int k = 0; k < atoms; ++k)
+    for (int a = 0; a < 3; ++a) {
+      cx[k][a] = t.column(std::string(1, "xyz"[a]) + std::to_string(k));
+      cv[k][a] = t.column("v" + std::string(1, "xyz"[a]) + std::to_string(k));
+    }
+  auto vec = [](const std::vector<double>& row, const int (&c)[3]) { return Eigen::Vector3d(row[c[0]], row[c[1]], row[c[2]]); };
+  experiments::CollisionResult res;
+  res.velocity = v;
+  double time = 0, t_onset = -1;
+  Eigen::Vector3d n_impact = Eigen::Vector3d::UnitX();
+  long last = 0;
+  for (const auto& row : t.rows) {
+    const long step = static_cast<long>(row[cstep]);
+    if (step <= last) continue;  // the set-up row, or a row printed twice
+    for (; last < step; ++last) time += dt;  // System::step: m_t += dt
+    res.steps = step;
+    if (t_onset < 0 && row[cf] > 0) {
+      t_onset = time;
+      if (atoms == 2) nbody::contact_normal(vec(row, cx[1]) - vec(row, cx[0]), n_impact);
+    }
+    if (t_onset >= 0 && row[cb] > 0 && row[cn] == 0) {
+      res.stuck = false;
+      res.contact_time = time - t_onset;
+      if (atoms == 2) {
+        const Eigen::Vector3d dx = vec(row, cx[1]) - vec(row, cx[0]);
+        res.restitution = (vec(row, cv[1]) - vec(row, cv[0])).dot(dx.normalized()) / std::abs(v * n_impact.x());
+      } else {
+        res.restitution = vec(row, cv[0]).x() / (v * std::cos(s.angle));  // the wall's normal is +x
+      }
+      return res;
+    }
+    if (t_onset >= 0 && time - t_onset > s.stick_periods * pair.period) {
+      res.stuck = true;
+      res.contact_time = time - t_onset;
+      return res;
+    }
+  }
+  throw Error("LAMMPS collide in " + dir + ": no verdict within the step budget (v = " + fmt_short(v) + " m/s, " +
+              std::to_string(last) + " of " + std::to_string(spec.steps) + " steps" +
+              (t_onset < 0 ? ", the grains never touched)" : ")"));
+}
+
+}  // namespace
+
 experiments::CollisionResult run_collision(const experiments::CollideSetup& s, double v, const RunOptions& ro,
                                            const std::string& dir, bool strict) {
-  check_collision(s);
+  check_collision(s, ro.package);
   s.validate(v);
+  if (ro.package) return run_impact(s, v, ro, dir);
   DeckOptions d = deck_options(s.model, s.dt_fraction, strict, "", ro.package);
   d.wall_radius = s.wall_grain_radius;
   const auto pair = experiments::collision_pair(s);
@@ -753,11 +870,12 @@ experiments::DeformRecord run_deform_from(const aggregate::Aggregate& snap, cons
 }
 
 // ------------------------------------------------------------------------------------------- walls
-void check_compress(const experiments::CompressSetup& s) {
-  if (s.walls != experiments::WallKind::grains)
+void check_compress(const experiments::CompressSetup& s, bool package) {
+  if (s.walls != experiments::WallKind::grains && !package)  // pair_style dustcake: fix wall/dustcake
     throw InputError("--walls", experiments::to_string(s.walls),
-                     "grains with --engine lammps (fix wall/gran's JKR contacts never break in LAMMPS 29 Sep 2021, "
-                     "trap 11)");
+                     "grains with --engine lammps on stock pair_style granular (the lammps-2021 family; every other "
+                     "model runs flat walls on pair_style dustcake): fix wall/gran's JKR contacts never break in "
+                     "LAMMPS 29 Sep 2021, trap 11");
   if (!s.snapshot_filling_factors.empty())
     throw InputError("--snapshot", "set", "not with --engine lammps (no snapshots of LAMMPS runs yet)");
 }
@@ -773,7 +891,7 @@ void check_isotropic(const experiments::IsotropicSetup& s, bool package) {
 
 experiments::WallRun run_compress(const aggregate::Aggregate& cake, const experiments::CompressSetup& s,
                                   const RunOptions& ro, const std::string& dir) {
-  check_compress(s);
+  check_compress(s, ro.package);
   if (cake.size() < 2) throw InputError("aggregate", std::to_string(cake.size()) + " grains", ">= 2 grains");
   if (cake.any_periodic())
     throw InputError("aggregate", "periodic", "an open (non-periodic) cake for compression between walls");
@@ -781,14 +899,19 @@ experiments::WallRun run_compress(const aggregate::Aggregate& cake, const experi
   const std::vector<Material> mats = resolve_materials(cake);
   DeckOptions d = deck_options(s.model, s.dt_fraction, true, "", ro.package);
   d.wall_radius = s.wall_radius;
-  // The embedded time step of the cake's classes and the wall grains (of the first grain's material).
+  // The embedded time step of the cake's classes and the wall grains or flat walls (of the first grain's material).
+  const bool flat = s.walls == experiments::WallKind::flat;
+  const int wall_material = cake.material.empty() ? 0 : cake.material[0];
   aggregate::Aggregate classes = cake;
-  classes.position.emplace_back(0, 0, 0);
-  classes.radius.push_back(s.wall_radius);
-  classes.material.push_back(cake.material.empty() ? 0 : cake.material[0]);
-  const double dt = experiments::engine_timestep(classes, s.model, s.dt_fraction, mats);
+  if (!flat) {
+    classes.position.emplace_back(0, 0, 0);
+    classes.radius.push_back(s.wall_radius);
+    classes.material.push_back(wall_material);
+  }
+  const double dt = experiments::engine_timestep(classes, s.model, s.dt_fraction, mats,
+                                                 flat ? std::vector<int>{wall_material, wall_material} : std::vector<int>{});
   d.timestep = dt;
-  const double Rw = s.wall_radius, r0 = plan.r0, S0 = plan.S0;
+  const double Rw = flat ? 0.0 : s.wall_radius, r0 = plan.r0, S0 = plan.S0;
   const double h0 = plan.z_top0 - plan.z_bottom0 - 2.0 * Rw;
   const double ds = s.sample_travel > 0 ? s.sample_travel : h0 / 500.0;
   // The sample interval in steps: the halt's force mean runs over it.
@@ -803,6 +926,7 @@ experiments::WallRun run_compress(const aggregate::Aggregate& cake, const experi
   w.z_bottom = plan.z_bottom0;
   w.z_top = plan.z_top0;
   w.speed = s.wall_speed;
+  w.flat = flat;
   w.steps = static_cast<long>(std::ceil(t_max / dt)) + K;
   w.sample_travel = ds;
   w.start_contacts = s.start_contacts;

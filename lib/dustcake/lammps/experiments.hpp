@@ -4,8 +4,10 @@
 // with lammps::run_lammps (`lmp`, or `mpirun -np N lmp`; with RunOptions::parse_only it only checks the deck in
 // `dir` and reads the output of a run made elsewhere) and parses the output into the SAME record the embedded
 // engine returns, so the experiment's own finish step analyses both:
-//   run_collision   one head-on impact (sphere, wall-grain; the flat wall is refused: fix wall/gran's JKR
-//                   contacts never break in this LAMMPS, trap 11) -> verdict, restitution, contact time
+//   run_collision   one impact -> verdict, restitution, contact time; on pair_style dustcake the embedded
+//                   protocol step for step (sphere with an impact parameter, flat wall at an angle, wall grain);
+//                   on stock pair_style granular head-on only (sphere, wall-grain; the flat wall is refused:
+//                   fix wall/gran's JKR contacts never break in this LAMMPS, trap 11)
 //   run_release     grains released from rest, the recorded grains every step (chain, vibrate)
 //   run_push        the pushed layer of the wave experiment, force per grain, threshold and in-step
 //                   interpolation of the response time
@@ -53,16 +55,19 @@ std::string dustcake_style_args(const nbody::ModelConfig& cfg);
 /// substituted or refused: map_model). Other models need the DUSTCAKE package (LammpsEngine).
 bool maps_exactly(const nbody::ModelConfig& cfg);
 
-/// What the runs below refuse (InputError naming the option and why): flat targets and walls (trap 11),
-/// oblique impacts, unresolved events, snapshots of a running compression, and probes without the package.
-void check_collision(const experiments::CollideSetup& s);
-void check_compress(const experiments::CompressSetup& s);
+/// What the runs below refuse (InputError naming the option and why): on stock pair_style granular (`package`
+/// false) flat targets and walls (trap 11) and oblique impacts; unresolved events; snapshots of a running
+/// compression; probes without the package; with the package a flat target of a material whose asperity_epsilon
+/// or xi_crit is not its built-in's (fix wall/dustcake names the wall's material).
+void check_collision(const experiments::CollideSetup& s, bool package = false);
+void check_compress(const experiments::CompressSetup& s, bool package = false);
 /// Probes (and the forks of the live state) need the package (`package`: the model runs on pair_style dustcake).
 void check_isotropic(const experiments::IsotropicSetup& s, bool package = false);
 
-/// One head-on collision at relative speed v (experiments::CollideSetup validated). restitution and contact_time
-/// by analyse_collide (LAMMPS's contact rule), steps from the deck; energy_balance_error and final_energies are
-/// not available (left 0).
+/// One collision at relative speed v (experiments::CollideSetup validated). With the package (RunOptions::package)
+/// the embedded protocol and verdict rules on every step's row (build_impact_deck); on stock pair_style granular a
+/// head-on deck, restitution and contact_time by analyse_collide (LAMMPS's contact rule), steps from the deck.
+/// energy_balance_error and final_energies are not available (left 0).
 experiments::CollisionResult run_collision(const experiments::CollideSetup& s, double v, const RunOptions& ro,
                                            const std::string& dir, bool strict = true);
 experiments::ReleaseRecord run_release(const experiments::ReleasePlan& p, const RunOptions& ro, const std::string& dir,
