@@ -54,9 +54,12 @@ inline WallDiff wall_diff(const experiments::WallRun& a, const experiments::Wall
 }
 
 /// Compresses a `grains`-grain BPCA cake (silica-pd08, 0.6 um, seed 3, the paper's model) at `speed` until
-/// `max_pressure` or `max_compression`; 1 rank.
+/// `max_pressure` or `max_compression`, between wall grains or flat walls (fix wall/dustcake), the curve started at
+/// `start_contacts` wall contacts, the walls `wall_gap` from the nearest grain surfaces; 1 rank.
 inline void run_walls_compression_check(const std::string& lmp, std::size_t grains, double speed, double max_pressure,
-                                        double max_compression) {
+                                        double max_compression,
+                                        experiments::WallKind walls = experiments::WallKind::grains,
+                                        int start_contacts = 5, double wall_gap = 0) {
   aggregate::BuildOptions o;
   o.kind = aggregate::Kind::bpca;
   o.grains = grains;
@@ -68,6 +71,9 @@ inline void run_walls_compression_check(const std::string& lmp, std::size_t grai
   s.wall_speed = speed;
   s.max_pressure = max_pressure;
   s.max_compression = max_compression;
+  s.walls = walls;
+  s.start_contacts = start_contacts;
+  s.wall_gap = wall_gap;
   experiments::RunControl rc;
   rc.progress = false;
   experiments::EmbeddedEngine emb;
@@ -79,7 +85,7 @@ inline void run_walls_compression_check(const std::string& lmp, std::size_t grai
     for (int k = 0; k < 3; ++k) x[k] = std::nextafter(x[k], 1e300);
   const auto C = emb.compress_walls(moved, s, rc, {}, "");
   const WallDiff dc = wall_diff(E, C);
-  MESSAGE(grains << " grains, " << E.samples.size() << " samples, " << E.info.steps << " steps (dt " << E.info.dt
+  MESSAGE(grains << " grains, " << experiments::to_string(walls) << " walls, " << E.samples.size() << " samples, " << E.info.steps << " steps (dt " << E.info.dt
                  << " s), phi " << E.samples.front().filling_factor << " .. " << E.samples.back().filling_factor
                  << ", P up to " << E.samples.back().pressure << " Pa, stop: " << E.info.stop_reason
                  << "; control (engine, one ulp moved): dP " << dc.pressure << ", dF_mean " << dc.force_mean
