@@ -55,8 +55,32 @@ TEST_CASE("seam: the engines' features and models") {
   experiments::EmbeddedEngine e;
   lammps::LammpsEngine l({});
   CHECK(e.features().flat_walls);
-  CHECK_FALSE(l.features().flat_walls);
+  // Flat walls and oblique impacts with the package; refused per model by check on stock pair_style granular.
+  CHECK(l.features().flat_walls);
+  CHECK(l.features().oblique_impacts);
   CHECK_FALSE(l.features().checkpoints);
+  {
+    experiments::CollideSetup cs;
+    cs.material = find_material("silica-pd08");
+    cs.radius = r0;
+    cs.target = experiments::Target::flat;
+    nbody::apply_preset("default", cs.model);
+    CHECK_NOTHROW(l.check(cs));  // the paper's model: fix wall/dustcake
+    cs.model = lammps_model("pd08");
+    CHECK_THROWS_AS(l.check(cs), InputError);  // stock pair granular: trap 11
+    cs.target = experiments::Target::sphere;
+    cs.impact_parameter = 0.3 * r0;
+    CHECK_THROWS_AS(l.check(cs), InputError);
+    nbody::apply_preset("default", cs.model);
+    CHECK_NOTHROW(l.check(cs));
+    cs.resolve_events = false;
+    CHECK_THROWS_AS(l.check(cs), InputError);  // no unresolved scheme on either
+    experiments::CompressSetup ws;
+    ws.walls = experiments::WallKind::flat;
+    CHECK_NOTHROW(l.check(ws));  // the default preset
+    ws.model = lammps_model("pd08");
+    CHECK_THROWS_AS(l.check(ws), InputError);
+  }
   // The paper's model runs on LAMMPS as it is, through pair_style dustcake (the DUSTCAKE package); the
   // lammps-2021 family on stock pair_style granular. Without the package's binary the paper's model is an error
   // saying how to build it. map_model still says what pair_style granular would make of the paper's model.

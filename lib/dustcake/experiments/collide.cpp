@@ -12,6 +12,7 @@
 #include "dustcake/core/keywords.hpp"
 #include "dustcake/experiments/common.hpp"
 #include "dustcake/experiments/engine.hpp"
+#include "dustcake/experiments/impact_rule.hpp"
 
 namespace dustcake::experiments {
 
@@ -110,11 +111,11 @@ CollisionResult simulate_collision(const CollideSetup& s, double v) {
   for (long k = 0; k < max_steps; ++k) {
     sys.step();
     ++res.steps;
-    if (t_onset < 0 && sys.events().onsets > 0) {
-      t_onset = sys.time();
-      n_impact = sys.contacts().front().n;
-    }
-    if (t_onset >= 0 && sys.events().ruptures > 0 && sys.contacts().empty()) {
+    const ImpactStep verdict = impact_step(sys.time(), sys.events().onsets > 0,
+                                           sys.events().ruptures > 0 && sys.contacts().empty(),
+                                           s.stick_periods * pair.period, t_onset);
+    if (verdict.onset) n_impact = sys.contacts().front().n;
+    if (verdict.bounce) {
       res.stuck = false;
       res.contact_time = sys.time() - t_onset;
       double u_after;
@@ -128,7 +129,7 @@ CollisionResult simulate_collision(const CollideSetup& s, double v) {
       }
       break;
     }
-    if (t_onset >= 0 && sys.time() - t_onset > s.stick_periods * pair.period) {
+    if (verdict.stick) {
       res.stuck = true;
       res.contact_time = sys.time() - t_onset;
       break;

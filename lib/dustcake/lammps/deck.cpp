@@ -308,6 +308,18 @@ void finish(Common& c, const std::string& body, long steps, int thermo_every) {
   add_meta(d, "steps", std::to_string(steps));
 }
 
+// The top wall grain (atom `wt`) moving down at `speed`: prescribed, moved by fix nve/noforce at its velocity with
+// the package; fix move (and load balancing) with pair granular.
+void move_piston(std::ostringstream& b, const Common& c, int wt, double speed) {
+  b << "group piston id " << wt << "\n";
+  if (c.pkg) {
+    b << "velocity piston set 0 0 " << fmt(-speed) << " units box\n";
+  } else {
+    b << "fix piston piston move linear 0 0 " << fmt(-speed) << "\n";
+    b << "fix bal all balance 1000 1.1 rcb\n";
+  }
+}
+
 long steps_for(double duration, double dt) {
   const double s = std::ceil(duration / dt);
   if (!(s >= 1) || s > 2e9) throw InputError("duration", fmt_short(duration) + " s", "1 .. 2e9 timesteps of " + fmt_short(dt) + " s");
@@ -461,13 +473,7 @@ Deck build_compress_deck(const aggregate::Aggregate& agg, const std::vector<Mate
   std::ostringstream b;
   b << "# Uniaxial compression between wall grains " << wb << " (fixed, below) and " << wt << " (piston, moving down at "
     << fmt_short(spec.speed) << " m/s for " << fmt_short(spec.strain) << " of the gap " << fmt_short(height) << " m)\n";
-  b << "group piston id " << wt << "\n";
-  if (c.pkg) {  // a prescribed wall grain: fix nve/noforce moves it at its velocity
-    b << "velocity piston set 0 0 " << fmt(-spec.speed) << " units box\n";
-  } else {
-    b << "fix piston piston move linear 0 0 " << fmt(-spec.speed) << "\n";
-    b << "fix bal all balance 1000 1.1 rcb\n";
-  }
+  move_piston(b, c, wt, spec.speed);
   // Forces of the grains on the walls: the cake pushes the bottom wall down (fz < 0) and the piston up (fz > 0);
   // both reported as compressive forces > 0. Per-atom forces are right in tension too (unlike pair/local, trap 3).
   b << "variable zb equal z[" << wb << "]+" << fmt(Rw) << "\nvariable zt equal z[" << wt << "]-" << fmt(Rw) << "\n";
@@ -771,13 +777,7 @@ Deck build_walls_deck(const aggregate::Aggregate& agg, const std::vector<Materia
     g.position[wt - 1] = {spec.axis_x, spec.axis_y, spec.z_top};
     b << "# Compression between wall grains " << wb << " (fixed) and " << wt << " (moving down at " << fmt_short(spec.speed)
       << " m/s), placed as dustcake's embedded compress places them\n";
-    b << "group piston id " << wt << "\n";
-    if (c.pkg) {  // a prescribed wall grain: fix nve/noforce moves it at its velocity
-      b << "velocity piston set 0 0 " << fmt(-spec.speed) << " units box\n";
-    } else {
-      b << "fix piston piston move linear 0 0 " << fmt(-spec.speed) << "\n";
-      b << "fix bal all balance 1000 1.1 rcb\n";
-    }
+    move_piston(b, c, wt, spec.speed);
     // Contacts per grain: JKR contacts, stretched ones included, with the package (the engine's count);
     // overlapping pairs with pair granular.
     b << (c.pkg ? "variable cn atom f_DUSTCAKE_EVENTS[1]\n" : "compute cn all contact/atom\n");

@@ -13,6 +13,7 @@
 #include "dustcake/contact/pair.hpp"
 #include "dustcake/core/error.hpp"
 #include "dustcake/experiments/common.hpp"
+#include "dustcake/experiments/impact_rule.hpp"
 #include "dustcake/io/atomic_file.hpp"
 #include "dustcake/lammps/format.hpp"
 #include "dustcake/lammps/output.hpp"
@@ -214,9 +215,9 @@ namespace {
 
 // One impact on pair_style dustcake, as experiments::simulate_collision runs it: the same bodies, placement (the
 // surfaces touch at (2 + phase) steps), time step and step budget; the verdict by the engine's rules, read from
-// every step's row: the onset at the first step with a formed contact (the impact normal then), bounce at the first
-// step a contact broke and none is left (restitution from the normal relative speed), stick once in contact for
-// stick_periods normal periods; the time accumulated step by step as the engine's.
+// every step's row (experiments::impact_step: the onset at the first step with a formed contact, the impact normal
+// then; bounce at the first step a contact broke and none is left, restitution from the normal relative speed;
+// stick once in contact for stick_periods normal periods); the time accumulated step by step as the engine's.
 experiments::CollisionResult run_impact(const experiments::CollideSetup& s, double v, const RunOptions& ro,
                                         const std::string& dir) {
   using experiments::Target;
@@ -276,11 +277,10 @@ experiments::CollisionResult run_impact(const experiments::CollideSetup& s, doub
     if (step <= last) continue;  // the set-up row, or a row printed twice
     for (; last < step; ++last) time += dt;  // System::step: m_t += dt
     res.steps = step;
-    if (t_onset < 0 && row[cf] > 0) {
-      t_onset = time;
-      if (atoms == 2) nbody::contact_normal(vec(row, cx[1]) - vec(row, cx[0]), n_impact);
-    }
-    if (t_onset >= 0 && row[cb] > 0 && row[cn] == 0) {
+    const experiments::ImpactStep verdict =
+        experiments::impact_step(time, row[cf] > 0, row[cb] > 0 && row[cn] == 0, s.stick_periods * pair.period, t_onset);
+    if (verdict.onset && atoms == 2) nbody::contact_normal(vec(row, cx[1]) - vec(row, cx[0]), n_impact);
+    if (verdict.bounce) {
       res.stuck = false;
       res.contact_time = time - t_onset;
       if (atoms == 2) {
@@ -291,7 +291,7 @@ experiments::CollisionResult run_impact(const experiments::CollideSetup& s, doub
       }
       return res;
     }
-    if (t_onset >= 0 && time - t_onset > s.stick_periods * pair.period) {
+    if (verdict.stick) {
       res.stuck = true;
       res.contact_time = time - t_onset;
       return res;
