@@ -86,7 +86,9 @@ inline void run_periodic_compression_check(const std::string& lmp, std::size_t g
     ro.lmp = lmp;
     ro.ranks = ranks;
     ro.package = true;
-    const auto L = lammps::run_isotropic(cake, s, ro, (dir / ("r" + std::to_string(ranks))).string());
+    std::string run_name = "r";  // (not "r" + std::to_string(ranks): GCC 12's false -Wrestrict, PR 105329)
+    run_name += std::to_string(ranks);
+    const auto L = lammps::run_isotropic(cake, s, ro, (dir / run_name).string());
     CHECK(L.samples.size() == E.samples.size());
     if (L.samples.size() != E.samples.size()) continue;
     const BoxDiff d = box_diff(E, L);
