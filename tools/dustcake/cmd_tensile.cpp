@@ -17,6 +17,7 @@
 #include "dustcake/experiments/deform.hpp"
 #include "dustcake/experiments/engine.hpp"
 #include "dustcake/experiments/isotropic.hpp"
+#include "dustcake/experiments/relax.hpp"
 #include "dustcake/experiments/report.hpp"
 #include "dustcake/io/atomic_file.hpp"
 #include "engine_options.hpp"
@@ -31,6 +32,11 @@ struct TensileCli {
   std::string mode = "isotropic", axis = "z", stress_fraction = "0", amplitude = "5e-4", strain_rate = "1e3", min_strain = "0";
   bool no_convergence = false;
   long sample_steps = 0;
+  // --mode relaxation
+  std::string amplitudes = "1e-4", rise_time = "10ns", hold_time = "10us", period = "0s", settle_time = "0s";
+  std::string relax_modes = "bulk,shear";
+  int samples_per_decade = 10;
+  bool no_slips = false;
   std::string snapshot, trajectory;  ///< the final state (HDF5 snapshot); viewer frames (.xyz/.extxyz, .pvd)
   long frame_every = 20;             ///< samples between trajectory frames
   bool json = false;
@@ -78,6 +84,76 @@ void run_moduli(TensileCli& o) {
               << " %), G " << format_number(r.shear_half.modulus) << " (" << format_number(100 * r.shear_change) << " %)"
               << (r.converged ? ", converged" : ", NOT converged (> 10 %)");
   std::cout << " (" << r.steps << " steps)\n";
+}
+
+std::vector<std::string> split_commas(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ','))
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+void run_relaxation(TensileCli& o) {
+  const auto snap = aggregate::read_aggregate(o.file);
+  experiments::require_periodic_snapshot(snap);
+  const auto engine = o.engine.make(o.output, "tensile");
+  if (engine->name() != "embedded")
+    throw InputError("--engine", engine->name(), "embedded (--mode relaxation reads the engine's per-channel "
+                                                 "dissipation and per-contact slips: embedded engine only)");
+  const auto choice = experiments::choose_model(*engine, o.model.config(snap.materials), o.model.explicit_kinds());
+  experiments::RelaxationSetup s;
+  s.model = choice.config;
+  s.dt_fraction = o.model.dt_fraction;
+  s.amplitudes.clear();
+  for (const auto& a : split_commas(o.amplitudes)) s.amplitudes.push_back(quantity(a, units::dim::dimensionless, "--amplitudes"));
+  s.bulk = s.shear = false;
+  for (const auto& m : split_commas(o.relax_modes)) {
+    if (m == "bulk") s.bulk = true;
+    else if (m == "shear") s.shear = true;
+    else throw InputError("--relaxation-modes", m, "bulk and/or shear, comma-separated");
+  }
+  s.axis = parse_axis(o.axis);
+  s.rise_time = quantity(o.rise_time, units::dim::time, "--rise-time");
+  s.hold_time = quantity(o.hold_time, units::dim::time, "--hold-time");
+  s.period = quantity(o.period, units::dim::time, "--period");
+  s.settle_time = quantity(o.settle_time, units::dim::time, "--settle-time");
+  s.samples_per_decade = o.samples_per_decade;
+  s.slips = !o.no_slips;
+  const auto r = experiments::relaxation(snap, s);
+  if (!o.output.empty()) {
+    std::ostringstream comment;
+    comment.precision(10);
+    comment << "dustcake tensile --mode relaxation " << o.file << ": phi " << r.filling_factor << ", P " << r.pressure
+            << " Pa, rise " << s.rise_time << " s, hold " << s.hold_time << " s, period " << s.period << " s, settle "
+            << s.settle_time << " s, dt " << r.dt << " s, volume " << r.volume << " m^3; modulus = K (bulk) or G (shear) "
+            << "from the +/- pair, the control subtracted; excess = beyond the control's, mean of + and -";
+    io::write_file_atomic(o.output, experiments::relaxation_csv(r, comment.str()));
+  }
+  if (o.json) {
+    Json j = experiments::relaxation_json(r);
+    merge_json(j, o.engine.json(*engine, choice.not_mapped(), {}));
+    std::cout << j.dump() << "\n";
+    return;
+  }
+  std::cout << "tensile --mode relaxation: " << r.grains << " grains, phi " << format_number(r.filling_factor) << ", P "
+            << format_number(r.pressure) << " Pa (settling moved it " << format_number(r.settle_drift) << " Pa), "
+            << r.steps << " steps\n";
+  for (const auto& c : r.curves) {
+    std::cout << "  " << (c.mode == experiments::DeformMode::isotropic ? "K" : "G") << " at amplitude "
+              << format_number(c.amplitude) << ": ";
+    if (s.period > 0)
+      std::cout << "storage " << format_number(c.storage) << " Pa, loss " << format_number(c.loss) << " Pa";
+    else
+      std::cout << "instant " << format_number(c.instant) << " Pa, final " << format_number(c.final)
+                << " Pa, half-way at " << format_number(c.half_time) << " s, released " << format_number(c.released) << " J";
+    const auto& d = c.excess.back();
+    std::cout << "; excess dissipation rolling " << format_number(d.rolling) << ", sliding " << format_number(d.sliding)
+              << ", twisting " << format_number(d.twisting) << ", damping " << format_number(d.damping)
+              << " J; slipped contacts " << format_number(c.slips_rolling.back()) << " / "
+              << format_number(c.slips_sliding.back()) << " / " << format_number(c.slips_twisting.back()) << "\n";
+  }
 }
 
 /// The frames of a deformation: --trajectory gets every one, --snapshot the final state (written when the run
@@ -142,6 +218,12 @@ void run_tensile(TensileCli& o) {
                      "not with --mode moduli (its +/- probes each start from SNAPSHOT and end at a small strain: there is "
                      "no one final state; use --mode isotropic, uniaxial or shear)");
   if (o.mode == "moduli") return run_moduli(o);
+  if (o.mode == "relaxation") {
+    if (!o.snapshot.empty() || !o.trajectory.empty())
+      throw InputError(!o.snapshot.empty() ? "--snapshot" : "--trajectory", !o.snapshot.empty() ? o.snapshot : o.trajectory,
+                       "not with --mode relaxation (its runs each start from the settled SNAPSHOT)");
+    return run_relaxation(o);
+  }
   const auto mode = experiments::parse_deform_mode(o.mode);
   if (o.sample_steps < 0) throw InputError("--sample-steps", std::to_string(o.sample_steps), ">= 0 (0 = automatic)");
   const double speed = quantity(o.speed, units::dim::velocity, "--speed");
@@ -239,13 +321,31 @@ void setup_tensile(CLI::App& app) {
   cmd->add_option("--output,-o", o->output, "Write the curve (isotropic: P(strain); else the stress diagonal) as CSV");
   cmd->add_option("--mode", o->mode, "isotropic (expansion probe), uniaxial (one axis stretched, the others fixed) or "
                                      "shear (pure shear: --axis stretched, the next axis shrunk, volume kept); moduli (K, G, M from +/- "
-                                     "small-amplitude probes, with the halved-amplitude-and-rate check)")
+                                     "small-amplitude probes, with the halved-amplitude-and-rate check); relaxation (a step or "
+                                     "oscillatory strain held, K(t) and G(t) against a held control, the dissipation per "
+                                     "channel and the contacts that slipped; embedded engine)")
       ->capture_default_str();
   cmd->add_option("--min-strain", o->min_strain,
                   "uniaxial/shear: seek the peak (and apply --stress-fraction) only from this strain on (0 = from the start)")
       ->capture_default_str();
   cmd->add_option("--amplitude", o->amplitude, "moduli: linear strain of each +/- probe")->capture_default_str();
   cmd->add_option("--strain-rate", o->strain_rate, "moduli: strain rate of the probes [1/s]")->capture_default_str();
+  cmd->add_option("--amplitudes", o->amplitudes, "relaxation: the step strains, comma-separated (a +/- pair each)")
+      ->capture_default_str();
+  cmd->add_option("--relaxation-modes", o->relax_modes, "relaxation: bulk and/or shear, comma-separated")
+      ->capture_default_str();
+  cmd->add_option("--rise-time", o->rise_time, "relaxation: the ramp of the step")->capture_default_str();
+  cmd->add_option("--hold-time", o->hold_time, "relaxation: the run after the ramp (with --period: the whole run)")
+      ->capture_default_str();
+  cmd->add_option("--period", o->period, "relaxation: > 0: an oscillatory strain of this period instead of a step "
+                                         "(storage and loss moduli over the periods after the first)")
+      ->capture_default_str();
+  cmd->add_option("--settle-time", o->settle_time, "relaxation: hold the box this long before the fork (a snapshot "
+                                                   "released from rest rings)")
+      ->capture_default_str();
+  cmd->add_option("--samples-per-decade", o->samples_per_decade, "relaxation: of the logarithmic time grid")
+      ->capture_default_str();
+  cmd->add_flag("--no-slips", o->no_slips, "relaxation: do not count the contacts that slipped (faster)");
   cmd->add_flag("--no-convergence", o->no_convergence, "moduli: skip the repeat with amplitude and rate halved");
   cmd->add_option("--axis", o->axis, "uniaxial/shear: the stretched axis (x, y, z)")->capture_default_str();
   cmd->add_option("--speed", o->speed, "Speed of the moving edges (mean-edge units; strain rate = speed / edge)")

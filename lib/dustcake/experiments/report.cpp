@@ -421,4 +421,92 @@ std::string strength_csv(const StrengthResult& r, const std::string& comment) {
   return csv.str();
 }
 
+namespace {
+Json dissipation_json(const nbody::Dissipation& d) {
+  Json j = Json::object();
+  j["rolling"] = d.rolling;
+  j["sliding"] = d.sliding;
+  j["twisting"] = d.twisting;
+  j["damping"] = d.damping;
+  j["asperity"] = d.asperity;
+  j["onset"] = d.onset;
+  j["breaking"] = d.breaking;
+  return j;
+}
+}  // namespace
+
+Json relaxation_json(const RelaxationResult& r) {
+  Json j = Json::object();
+  j["filling_factor"] = r.filling_factor;
+  j["pressure_Pa"] = r.pressure;
+  j["coordination"] = r.coordination;
+  j["settle_drift_Pa"] = r.settle_drift;
+  j["dt_s"] = r.dt;
+  j["grains"] = r.grains;
+  j["steps"] = r.steps;
+  j["rise_time_s"] = r.setup.rise_time;
+  j["hold_time_s"] = r.setup.hold_time;
+  j["period_s"] = r.setup.period;
+  j["settle_time_s"] = r.setup.settle_time;
+  Json curves = Json::array();
+  for (const auto& c : r.curves) {
+    Json k = Json::object();
+    k["mode"] = c.mode == DeformMode::isotropic ? std::string("bulk") : std::string("shear");
+    k["amplitude"] = c.amplitude;
+    if (r.setup.period > 0) {
+      k["storage_modulus_Pa"] = c.storage;
+      k["loss_modulus_Pa"] = c.loss;
+    } else {
+      k["instant_modulus_Pa"] = c.instant;
+      k["final_modulus_Pa"] = c.final;
+      k["half_time_s"] = c.half_time;
+      k["released_energy_J"] = c.released;
+    }
+    k["excess_dissipation_J"] = c.excess.empty() ? Json::object() : dissipation_json(c.excess.back());
+    Json s = Json::object();
+    s["rolling"] = c.slips_rolling.empty() ? 0.0 : c.slips_rolling.back();
+    s["sliding"] = c.slips_sliding.empty() ? 0.0 : c.slips_sliding.back();
+    s["twisting"] = c.slips_twisting.empty() ? 0.0 : c.slips_twisting.back();
+    k["slipped_contacts"] = s;
+    curves.push_back(k);
+  }
+  j["curves"] = curves;
+  const auto& cs = r.control.samples;
+  if (!cs.empty()) {
+    j["control_pressure_change_Pa"] = cs.back().stress.mean() - cs.front().stress.mean();
+    j["control_dissipation_J"] = dissipation_json(cs.back().dissipated);
+    Json s = Json::object();
+    s["rolling"] = cs.back().slipped_rolling;
+    s["sliding"] = cs.back().slipped_sliding;
+    s["twisting"] = cs.back().slipped_twisting;
+    j["control_slipped_contacts"] = s;
+  }
+  return j;
+}
+
+std::string relaxation_csv(const RelaxationResult& r, const std::string& comment) {
+  std::ostringstream csv;
+  csv.precision(10);
+  csv << "# " << comment << "\n";
+  csv << "run,mode,amplitude,time_s,modulus_Pa,plus_modulus_Pa,excess_rolling_J,excess_sliding_J,excess_twisting_J,"
+         "excess_damping_J,excess_events_J,slipped_rolling,slipped_sliding,slipped_twisting,pressure_Pa,contacts\n";
+  for (const auto& c : r.curves) {
+    const char* mode = c.mode == DeformMode::isotropic ? "bulk" : "shear";
+    for (std::size_t k = 0; k < c.time.size(); ++k) {
+      const auto& d = c.excess[k];
+      csv << "pair," << mode << "," << c.amplitude << "," << c.time[k] << "," << c.modulus[k] << "," << c.plus[k] << ","
+          << d.rolling << "," << d.sliding << "," << d.twisting << "," << d.damping << ","
+          << d.asperity + d.onset + d.breaking + d.event << "," << c.slips_rolling[k] << "," << c.slips_sliding[k] << ","
+          << c.slips_twisting[k] << ",,\n";
+    }
+  }
+  for (const auto& x : r.control.samples) {
+    const auto& d = x.dissipated;
+    csv << "control,,0," << x.time << ",,," << d.rolling << "," << d.sliding << "," << d.twisting << "," << d.damping << ","
+        << d.asperity + d.onset + d.breaking + d.event << "," << x.slipped_rolling << "," << x.slipped_sliding << ","
+        << x.slipped_twisting << "," << x.stress.mean() << "," << x.contacts << "\n";
+  }
+  return csv.str();
+}
+
 }  // namespace dustcake::experiments

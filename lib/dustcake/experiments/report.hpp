@@ -7,6 +7,7 @@
 
 #include "dustcake/core/json.hpp"
 #include "dustcake/experiments/engine.hpp"
+#include "dustcake/experiments/relax.hpp"
 
 namespace dustcake::experiments {
 
@@ -96,5 +97,16 @@ Json moduli_json(const ModulusResult& r);
 /// time_s,strain_x,strain_y,strain_z,stress_xx_Pa,stress_yy_Pa,stress_zz_Pa,pressure_Pa,response_Pa,
 /// filling_factor,coordination after a comment.
 std::string strength_csv(const StrengthResult& r, const std::string& comment);
+
+// ----------------------------------------------------------------------------------- stress relaxation (relax.hpp)
+/// {filling_factor, pressure_Pa, coordination, settle_drift_Pa, dt_s, grains, steps, rise_time_s, hold_time_s,
+///  period_s, settle_time_s, curves: [{mode, amplitude, instant_modulus_Pa, final_modulus_Pa, half_time_s,
+///  released_energy_J, storage_modulus_Pa, loss_modulus_Pa, excess_dissipation_J: {rolling, sliding, twisting,
+///  damping, asperity, onset, breaking}, slipped_contacts: {rolling, sliding, twisting}}]}: the last sample's
+/// dissipation and slips (beyond the control's).
+Json relaxation_json(const RelaxationResult& r);
+/// One row per curve and sample: mode, amplitude, time, modulus (+/-), one-sided modulus, the excess dissipation per
+/// channel, the excess slipped contacts per channel; then the control's rows (its pressure and contacts).
+std::string relaxation_csv(const RelaxationResult& r, const std::string& comment);
 
 }  // namespace dustcake::experiments
