@@ -98,6 +98,21 @@ add_test(NAME cli.experiments.tensile_moduli_json
          COMMAND ${_dc} tensile ${_exp_dir}/sc.h5 --mode moduli --amplitude 2e-5 --strain-rate 2e4 --json)
 set_tests_properties(cli.experiments.tensile_moduli_json PROPERTIES LABELS unit FIXTURES_REQUIRED exp_sc
   PASS_REGULAR_EXPRESSION "\"bulk_modulus_Pa\": 1[12][0-9][0-9][0-9][0-9][0-9][0-9][0-9][.0-9]*,.*\"converged\": true")
+# The stress relaxation of the sc lattice (K(t) = k_n/(3 d0) ~ 1.22e8 Pa at every time, nothing dissipated beyond
+# the control) and its refusals: an oscillation shorter than two periods, the LAMMPS engine.
+add_test(NAME cli.experiments.tensile_relaxation_json
+         COMMAND ${_dc} tensile ${_exp_dir}/sc.h5 --mode relaxation --amplitudes 2e-5 --rise-time 0.2ns --hold-time 2ns
+                 --relaxation-modes bulk -o ${_exp_dir}/sc_relax.csv --json)
+set_tests_properties(cli.experiments.tensile_relaxation_json PROPERTIES LABELS unit FIXTURES_REQUIRED exp_sc
+  PASS_REGULAR_EXPRESSION "\"affine_bulk_modulus_Pa\": 1[12][0-9][0-9][0-9][0-9][0-9][0-9][0-9][.0-9]*,.*\"curves\": \\[.*\"mode\": \"bulk\",.*\"instant_modulus_Pa\": 1[12][0-9][0-9][0-9][0-9][0-9][0-9][0-9][.0-9]*,.*\"final_modulus_Pa\": 1[12][0-9][0-9][0-9][0-9][0-9][0-9][0-9][.0-9]*,.*\"half_time_s\": 0,.*\"excess_dissipation_J\": {[^}]*\"rolling\": 0,[^}]*\"sliding\": 0,[^}]*\"twisting\": 0,")
+add_test(NAME cli.experiments.tensile_relaxation_short_oscillation
+         COMMAND ${_dc} tensile ${_exp_dir}/sc.h5 --mode relaxation --period 1ns --hold-time 1ns)
+set_tests_properties(cli.experiments.tensile_relaxation_short_oscillation PROPERTIES LABELS unit FIXTURES_REQUIRED exp_sc
+  PASS_REGULAR_EXPRESSION "invalid relaxation hold time = 1e-09 s; allowed: >= 2 periods")
+add_test(NAME cli.experiments.tensile_relaxation_lammps
+         COMMAND ${_dc} tensile ${_exp_dir}/sc.h5 --mode relaxation --engine lammps)
+set_tests_properties(cli.experiments.tensile_relaxation_lammps PROPERTIES LABELS unit FIXTURES_REQUIRED exp_sc
+  PASS_REGULAR_EXPRESSION "invalid --engine = lammps; allowed: embedded")
 add_test(NAME cli.experiments.wave_control_zero_push
          COMMAND ${_dc} wave ${_exp_dir}/sc.h5 --control --force 0N --duration 1e-8s --json)
 set_tests_properties(cli.experiments.wave_control_zero_push PROPERTIES LABELS unit FIXTURES_REQUIRED exp_sc

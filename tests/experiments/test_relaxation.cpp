@@ -77,6 +77,9 @@ TEST_CASE("relaxation of the bonded sc lattice: K(t) = k_n/(3 d0), G(t) = k_n/(2
   const RelaxationResult r = relaxation(agg, s);
   const double K0 = j.k_n / (3 * d0), G0 = j.k_n / (2 * d0);
   REQUIRE(r.curves.size() == 4);  // bulk and shear at two amplitudes
+  // The affine moduli of the normal springs: the lattice's own (at delta0 every bond has k_n).
+  CHECK_REL(r.affine_bulk, K0, 1e-6);
+  CHECK_REL(r.affine_shear, G0, 1e-6);
   for (const auto& c : r.curves) {
     const double tol = stiffness_tolerance(d0, c.amplitude);
     const double M0 = c.mode == DeformMode::isotropic ? K0 : G0;

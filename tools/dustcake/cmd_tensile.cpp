@@ -127,7 +127,8 @@ void run_relaxation(TensileCli& o) {
     comment.precision(10);
     comment << "dustcake tensile --mode relaxation " << o.file << ": phi " << r.filling_factor << ", P " << r.pressure
             << " Pa, rise " << s.rise_time << " s, hold " << s.hold_time << " s, period " << s.period << " s, settle "
-            << s.settle_time << " s, dt " << r.dt << " s, volume " << r.volume << " m^3; modulus = K (bulk) or G (shear) "
+            << s.settle_time << " s, dt " << r.dt << " s, volume " << r.volume << " m^3, affine K " << r.affine_bulk
+            << " Pa, affine G " << r.affine_shear << " Pa; modulus = K (bulk) or G (shear) "
             << "from the +/- pair, the control subtracted; excess = beyond the control's, mean of + and -";
     io::write_file_atomic(o.output, experiments::relaxation_csv(r, comment.str()));
   }
@@ -139,7 +140,8 @@ void run_relaxation(TensileCli& o) {
   }
   std::cout << "tensile --mode relaxation: " << r.grains << " grains, phi " << format_number(r.filling_factor) << ", P "
             << format_number(r.pressure) << " Pa (settling moved it " << format_number(r.settle_drift) << " Pa), "
-            << r.steps << " steps\n";
+            << r.steps << " steps; affine (normal springs) K " << format_number(r.affine_bulk) << " Pa, G "
+            << format_number(r.affine_shear) << " Pa\n";
   for (const auto& c : r.curves) {
     std::cout << "  " << (c.mode == experiments::DeformMode::isotropic ? "K" : "G") << " at amplitude "
               << format_number(c.amplitude) << ": ";

@@ -176,6 +176,22 @@ RelaxationResult relaxation(const aggregate::Aggregate& snap, const RelaxationSe
   R.filling_factor = vol / R.volume;
   R.pressure = base->virial_pressure();
   R.coordination = 2.0 * static_cast<double>(grain_contacts(*base)) / static_cast<double>(base->size());
+  {
+    const int a = s.axis, b = (s.axis + 1) % 3;
+    double sk = 0, sg = 0;
+    for (const auto& c : base->contacts()) {
+      if (c.wall()) continue;
+      const auto& jkr = base->pair_of(c).jkr;
+      const double h = 1e-4 * jkr.delta0;
+      const double k = (jkr.force(c.delta + h) - jkr.force(c.delta - h)) / (2 * h);
+      const double l = base->radii()[c.i] + base->radii()[c.j] - c.delta;
+      const double q = c.n[a] * c.n[a] - c.n[b] * c.n[b];
+      sk += k * l * l;
+      sg += k * l * l * q * q;
+    }
+    R.affine_bulk = sk / (9.0 * R.volume);
+    R.affine_shear = sg / (4.0 * R.volume);
+  }
   base.reset();
 
   const bool osc = s.period > 0;
@@ -246,7 +262,9 @@ RelaxationResult relaxation(const aggregate::Aggregate& snap, const RelaxationSe
         c.instant = c.modulus[first_hold];
         c.final = c.modulus.back();
         const double mid = 0.5 * (c.instant + c.final);
-        for (std::size_t k = first_hold; k < c.modulus.size(); ++k)
+        // A half-way time only where the modulus changed by more than 1 % (else round-off crossings).
+        const bool relaxed = std::abs(c.instant - c.final) > 0.01 * std::max(std::abs(c.instant), std::abs(c.final));
+        for (std::size_t k = first_hold; relaxed && k < c.modulus.size(); ++k)
           if ((c.instant > c.final && c.modulus[k] < mid) || (c.instant < c.final && c.modulus[k] > mid)) {
             c.half_time = c.time[k] - t_ramp;
             break;

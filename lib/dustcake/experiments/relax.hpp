@@ -90,7 +90,7 @@ struct RelaxationCurve {
   std::vector<double> slips_rolling, slips_sliding, slips_twisting;
   double storage = 0, loss = 0;          ///< oscillatory only [Pa]
   /// Step only: the modulus at the first sample after the ramp (the unrelaxed end) and at the last sample [Pa];
-  /// the time where it first fell below the mean of the two (0 if never) [s].
+  /// the time after the ramp where it first crossed the mean of the two (0 if never, or if they differ by < 1 %) [s].
   double instant = 0, final = 0, half_time = 0;
   /// (instant - final) x^2 V / 2: the elastic energy the relaxation gives up, x the strain measure [J].
   double released = 0;
@@ -101,6 +101,11 @@ struct RelaxationResult {
   double filling_factor = 0, pressure = 0, coordination = 0;  ///< the forked state [1], [Pa], [1]
   double settle_drift = 0;               ///< the virial pressure's change over the settling [Pa]
   double volume = 0;                     ///< box volume of the forked state [m^3]
+  /// The affine moduli of the normal springs at the forked state (every contact stretched by the box's strain, no
+  /// grain relaxing; the tangential springs and the pre-stress left out): K_aff = sum k l^2 / (9 V),
+  /// G_aff = sum k l^2 (n_a^2 - n_b^2)^2 / (4 V), k = dF/d(delta) of the JKR curve at the contact's overlap, l the
+  /// branch length, a the shear's stretched axis, b = a + 1 (the sc lattice: k_n / (3 d0), k_n / (2 d0)) [Pa].
+  double affine_bulk = 0, affine_shear = 0;
   double dt = 0;                         ///< [s]
   long grains = 0, steps = 0;            ///< grains; steps of every run together
   RelaxationRun control;

@@ -448,6 +448,8 @@ Json relaxation_json(const RelaxationResult& r) {
   j["hold_time_s"] = r.setup.hold_time;
   j["period_s"] = r.setup.period;
   j["settle_time_s"] = r.setup.settle_time;
+  j["affine_bulk_modulus_Pa"] = r.affine_bulk;
+  j["affine_shear_modulus_Pa"] = r.affine_shear;
   Json curves = Json::array();
   for (const auto& c : r.curves) {
     Json k = Json::object();
