@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# Stress relaxation of compressed silica-pd08 cakes (docs/validation.md "Stress relaxation: why the relaxed moduli are
+# softer than the pulse"): a 250-grain periodic RBD cake compressed at the campaign's rate (the snapshots of the pulse
+# validation: 0.045 m/s on an 11.47 um edge, ~3.9e3 /s) and caught at phi 0.2, 0.3, 0.4; on each snapshot
+#   step    `tensile --mode relaxation`: steps of 2e-5, 1e-4 and 5e-4 (bulk and shear, +/- pairs, one held control),
+#           1 ns rise, held 10 us: K(t), G(t), the dissipation per channel and the contacts that slipped;
+#   osc     oscillatory strain of 1e-4 at periods 10 ns .. 3 us (3 periods each, the last 2 analysed): storage and
+#           loss moduli against the period;
+#   nodamp  the 1e-4 step held 3 us with --damping none (does the modulus relax without the damping?);
+#   noroll  the same with --rolling none (what carries the relaxed modulus?);
+#   table   the table's probe on the same snapshot (`tensile --mode moduli`, 5e-4 at 175 /s: 2.9 us, and its halved set)
+#           and the long small probe (2e-4 at 17.5 /s: 11.4 us).
+# Then scripts/relaxation-figures.py writes docs/figures/relaxation_*.svg and the summary CSV.
+# Usage: bash scripts/relaxation-study.sh [--dustcake BIN] [--work DIR] [--figures-only]
+# Cost (CPU): ~150 s per phi on the shared machine (about 8 min for the three), one run at a time under nice -n 10.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+DC=build/bin/dustcake
+W=build/relaxation
+FIG=0
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --dustcake) DC="$2"; shift 2 ;;
+    --work) W="$2"; shift 2 ;;
+    --figures-only) FIG=1; shift ;;
+    *) echo "relaxation-study.sh: unknown argument '$1' (expected --dustcake BIN, --work DIR, --figures-only)" >&2; exit 2 ;;
+  esac
+done
+mkdir -p "$W"
+DC="$(realpath "$DC")"
+export OMP_NUM_THREADS=1
+run() { # name, then the command's arguments
+  local name="$1"; shift
+  echo "relaxation-study: $name (start $(date -u +%H:%M:%S), load $(cut -d' ' -f1-3 /proc/loadavg))" >&2
+  nice -n 10 /usr/bin/time -f "%U %S %e" -o "$W/$name.time" "$DC" "$@" --json > "$W/$name.json"
+}
+
+if [ $FIG -eq 0 ]; then
+  if [ ! -f "$W/si.phi0.400.h5" ]; then
+    "$DC" aggregate build rbd --periodic -n 250 --width 11.47um -s 1 -o "$W/si250.h5" > /dev/null
+    nice -n 10 "$DC" compress "$W/si250.h5" --periodic --speed 0.045m/s --max-filling-factor 0.41 --max-pressure 1e8Pa \
+      --snapshot 0.2,0.3,0.4 --snapshot-prefix "$W/si.phi" -o "$W/si.csv" > "$W/compress.log"
+  fi
+  for phi in 0.200 0.300 0.400; do
+    S="$W/si.phi$phi.h5"
+    run "step.$phi" tensile "$S" --mode relaxation --amplitudes 2e-5,1e-4,5e-4 --rise-time 1ns --hold-time 10us \
+      -o "$W/step.$phi.csv"
+    for T in 10ns 30ns 100ns 300ns 1us 3us; do
+      hold=$(python3 -c "import re; v,u=re.match(r'([0-9.]+)(ns|us)','$T').groups(); print(f'{3*float(v)}{u}')")
+      run "osc.$phi.$T" tensile "$S" --mode relaxation --amplitudes 1e-4 --period "$T" --hold-time "$hold" --no-slips \
+        -o "$W/osc.$phi.$T.csv"
+    done
+    run "nodamp.$phi" tensile "$S" --mode relaxation --amplitudes 1e-4 --rise-time 1ns --hold-time 3us --damping none \
+      -o "$W/nodamp.$phi.csv"
+    run "noroll.$phi" tensile "$S" --mode relaxation --amplitudes 1e-4 --rise-time 1ns --hold-time 3us --rolling none \
+      -o "$W/noroll.$phi.csv"
+    run "table.$phi" tensile "$S" --mode moduli --amplitude 5e-4 --strain-rate 175
+    run "long.$phi" tensile "$S" --mode moduli --amplitude 2e-4 --strain-rate 17.5
+  done
+fi
+python3 scripts/relaxation-figures.py --work "$W" --figures docs/figures
