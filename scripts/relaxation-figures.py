@@ -71,6 +71,16 @@ def at(curve, t, width=1.4):
     return sum(v) / len(v) if v else None
 
 
+def window_mean(curve, t0, t1, col=1):
+    v = [row[col] for row in curve if t0 <= row[0] <= t1]
+    return sum(v) / len(v) if v else None
+
+
+def sample_at(curve, t):
+    """The row of the sample nearest to t (log distance)."""
+    return min(curve, key=lambda r: abs(math.log(r[0] / t))) if curve else None
+
+
 def fmt(v, digits=3):
     if v is None:
         return "–"
@@ -145,19 +155,10 @@ def log_panel(body, x0, y0, w, h, title, xr, yr, series, hlines=(), vlines=(), p
 
 def legend(body, x, y, items, per_column=4):
     for k, (label, colour, dash) in enumerate(items):
-        x = x if k % per_column else x
         xx, yy = x + 150 * (k // per_column), y + 14 * (k % per_column)
         d = f' stroke-dasharray="{dash}"' if dash else ""
         body.append(f'<line x1="{xx}" y1="{yy}" x2="{xx + 22}" y2="{yy}" stroke="{colour}" stroke-width="1.5"{d}/>')
         body.append(f'<text x="{xx + 27}" y="{yy + 4}">{label}</text>')
-
-
-def _unused_legend(body, x, y, items):
-    for k, (label, colour, dash) in enumerate(items):
-        yy = y + 14 * k
-        d = f' stroke-dasharray="{dash}"' if dash else ""
-        body.append(f'<line x1="{x}" y1="{yy}" x2="{x + 22}" y2="{yy}" stroke="{colour}" stroke-width="1.5"{d}/>')
-        body.append(f'<text x="{x + 27}" y="{yy + 4}">{label}</text>')
 
 
 def write_svg(path, width, height, body):
@@ -184,12 +185,17 @@ def main():
              "nodamp": load_curves(f"{W}/nodamp.{phi}.csv"), "noroll": load_curves(f"{W}/noroll.{phi}.csv"),
              "nodamp_json": load_json(f"{W}/nodamp.{phi}.json"), "noroll_json": load_json(f"{W}/noroll.{phi}.json"),
              "table": load_json(f"{W}/table.{phi}.json"), "long": load_json(f"{W}/long.{phi}.json"),
-             "osc": {T: load_json(f"{W}/osc.{phi}.{T}.json") for T in PERIODS}}
+             "osc": {T: load_json(f"{W}/osc.{phi}.{T}.json") for T in PERIODS},
+             "ramp": load_curves(f"{W}/ramp.{phi}.csv"), "ramp_json": load_json(f"{W}/ramp.{phi}.json"),
+             "small": load_curves(f"{W}/small.{phi}.csv"), "small_json": load_json(f"{W}/small.{phi}.json")}
         pj = load_json(f"{W}/pulse.{phi}.json")
-        if pj and pj.get("pulse_speed_m_per_s"):
-            d["pulse"] = (pj["pulse_speed_m_per_s"], pj.get("pulse_speed_sigma_m_per_s", 0.0), "measured here")
+        pr = pj["runs"][0] if pj and pj.get("runs") else {}
+        if pr.get("pulse_measured"):
+            d["pulse"] = (pr["pulse_speed_m_per_s"], pr["pulse_speed_sigma_m_per_s"], "measured here")
+            d["pulse_length"] = pr["length_m"]
         else:
             d["pulse"] = PULSE_DOC[phi] + ("docs",)
+            d["pulse_length"] = None
         if d["step_json"] is None:
             continue
         data[phi] = d
@@ -212,8 +218,9 @@ def main():
                 rows.append([phi, mode, amp, aff] + vals)
     print("\n### M(t) = K + 4G/3 at 1e-4 against the pulse (c_s^2 rho, rho = phi rho_s) and the oscillatory M'\n")
     print("| phi | c_s [m/s] | c_s^2 rho [Pa] | M affine | M(10 ns) | M(0.1 us) | M(1 us) | M(10 us) | t where M(t) = c_s^2 rho | "
-          "M'(10 ns) | M'(100 ns) | M'(1 us) | M'(3 us) | table probe K + 4G/3 (2.9 us) | long probe (11.4 us) |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+          "M'(10 ns) | M'(100 ns) | M'(1 us) | M'(3 us) | table probe K + 4G/3 (2.9 us) | long probe (11.4 us) | "
+          "time of flight L / c_s |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     mrows = {}
     for phi, d in data.items():
         j = d["step_json"]
@@ -224,7 +231,9 @@ def main():
         cs, cs_sig, src = d["pulse"]
         Mp = cs * cs * rho
         Maff = j["affine_bulk_modulus_Pa"] + 4 / 3 * j["affine_shear_modulus_Pa"]
-        M = lambda t: (at(cK, t) + 4 / 3 * at(cG, t)) if at(cK, t) is not None and at(cG, t) is not None else None
+        def M(t, cK=cK, cG=cG):  # bound now: the figure calls it after the loop
+            k, g = at(cK, t), at(cG, t)
+            return k + 4 / 3 * g if k is not None and g is not None else None
         # The first time (log grid of the samples) after which the smoothed M(t) stays below c_s^2 rho.
         ts = sorted(set(r[0] for r in cK))
         cross = None
@@ -246,10 +255,10 @@ def main():
         Mt = tab["bulk_modulus_Pa"] + 4 / 3 * tab["shear_modulus_Pa"] if tab else None
         Ml = lng["bulk_modulus_Pa"] + 4 / 3 * lng["shear_modulus_Pa"] if lng else None
         mrows[phi] = dict(Mp=Mp, Maff=Maff, M=M, osc=osc, cross=cross, ts=ts, cK=cK, cG=cG)
-        print(f"| {phi} | {cs:g} ± {cs_sig:g} ({src}) | {fmt(Mp)} | {fmt(Maff)} | {fmt(M(1e-8))} | {fmt(M(1e-7))} | "
+        print(f"| {phi} | {cs:.3g} ± {cs_sig:.2g} ({src}) | {fmt(Mp)} | {fmt(Maff)} | {fmt(M(1e-8))} | {fmt(M(1e-7))} | "
               f"{fmt(M(1e-6))} | {fmt(M(1e-5))} | {fmt(cross)} | " +
               " | ".join(fmt(osc[T][0]) if T in osc else "–" for T in ("10ns", "100ns", "1us", "3us")) +
-              f" | {fmt(Mt)} | {fmt(Ml)} |")
+              f" | {fmt(Mt)} | {fmt(Ml)} | {fmt(d['pulse_length'] / cs if d['pulse_length'] else None)} |")
     print("\n### Oscillatory 1e-4: storage / loss of K and G per period\n")
     print("| phi | " + " | ".join(PERIODS) + " |")
     print("|---|" + "---|" * len(PERIODS))
@@ -313,6 +322,47 @@ def main():
                   f"{fmt(t['shear_modulus_Pa'])} ± {fmt(t['shear_modulus_sigma_Pa'], 2)} | {100 * t['shear_change']:.1f} % | "
                   f"{fmt(at(cK, min(dur, 1e-5)) if cK else None)} |")
 
+    print("\n### The table's probe as a relaxation run: a ramp at the table's rate (2.86 us), then held 1 us\n")
+    print("| phi | mode | amplitude | secant modulus at the ramp's end | after 1 us held | slipped contacts r / s / t at the "
+          "ramp's end (beyond the control) |")
+    print("|---|---|---|---|---|---|")
+    for phi, d in data.items():
+        for mode in ("bulk", "shear"):
+            for amp in (5e-4, 2.5e-4, 1e-4, 5e-5):
+                c = d["ramp"].get((mode, amp))
+                if not c:
+                    continue
+                r = sample_at(c, 2.86e-6)
+                print(f"| {phi} | {'K' if mode == 'bulk' else 'G'} | {amp:g} | {fmt(r[1])} | {fmt(c[-1][1])} | "
+                      f"{r[8]:g} / {r[9]:g} / {r[10]:g} |")
+    print("\n### Ramp and hold: the held modulus (after 1 us) halved, amplitude and rate together (the same 2.86 us ramp)\n")
+    print("| phi | mode | 5e-4 -> 2.5e-4 (the table's amplitude) | 1e-4 -> 5e-5 |")
+    print("|---|---|---|---|")
+    for phi, d in data.items():
+        for mode in ("bulk", "shear"):
+            f = {amp: d["ramp"][(mode, amp)][-1][1] for amp in (5e-4, 2.5e-4, 1e-4, 5e-5) if (mode, amp) in d["ramp"]}
+            if len(f) < 4:
+                continue
+            print(f"| {phi} | {'K' if mode == 'bulk' else 'G'} | {fmt(f[5e-4])} -> {fmt(f[2.5e-4])} "
+                  f"({100 * abs(f[2.5e-4] / f[5e-4] - 1):.1f} %) | {fmt(f[1e-4])} -> {fmt(f[5e-5])} "
+                  f"({100 * abs(f[5e-5] / f[1e-4] - 1):.1f} %) |")
+    print("\n### A small fast step: 2e-5 and 1e-5, held 3 us; the modulus = the mean over 1-3 us\n")
+    print("| phi | mode | 2e-5 | 1e-5 | halved: change | slipped contacts r / s / t (2e-5; 1e-5) | steps (all runs) |")
+    print("|---|---|---|---|---|---|---|")
+    prows = []
+    for phi, d in data.items():
+        sj = d["small_json"]
+        for mode in ("bulk", "shear"):
+            c2, c1 = d["small"].get((mode, 2e-5)), d["small"].get((mode, 1e-5))
+            if not c2 or not c1:
+                continue
+            m2, m1 = window_mean(c2, 1e-6, 3e-6), window_mean(c1, 1e-6, 3e-6)
+            ch = abs(m1 / m2 - 1) if m2 else None
+            prows.append([phi, mode, m2, m1, ch])
+            print(f"| {phi} | {'K' if mode == 'bulk' else 'G'} | {fmt(m2)} | {fmt(m1)} | "
+                  f"{100 * ch:.1f} % | {c2[-1][8]:g} / {c2[-1][9]:g} / {c2[-1][10]:g}; {c1[-1][8]:g} / {c1[-1][9]:g} / "
+                  f"{c1[-1][10]:g} | {sj['steps'] if sj else '–'} |")
+
     # ------------------------------------------------------------------ figures
     os.makedirs(a.figures, exist_ok=True)
     body = []
@@ -341,8 +391,8 @@ def main():
             pts.append((seconds(T) / (2 * math.pi), Mst, COL[phi], T))
         cs = data[phi]["pulse"][0]
         j = data[phi]["step_json"]
-        edge = (j["grains"] * 4 / 3 * math.pi * (0.6e-6) ** 3 / float(phi)) ** (1 / 3)
-        vl.append((edge / cs, COL[phi], ""))
+        length = data[phi]["pulse_length"] or (j["grains"] * 4 / 3 * math.pi * (0.6e-6) ** 3 / float(phi)) ** (1 / 3)
+        vl.append((length / cs, COL[phi], ""))
     log_panel(body, 70 + 2 * (pw + 75), 40, pw, ph, "M(t) = K + 4G/3 (1e-4: smoothed; raw dotted), pulse, M'(T)", xr, yr,
               series, hl, vl, pts)
     legend(body, 80, ph + 90, [(f"φ {float(p):.1f}", COL[p], "") for p in PHIS] + [("", "white", "")] +
@@ -350,7 +400,7 @@ def main():
     body.append(f'<text x="420" y="{ph + 80}">vertical axis: asinh(M / 1e4 Pa), linear within ±1e4 Pa and logarithmic '
                 'beyond, so the ringing (negative) shows</text>')
     body.append(f'<text x="420" y="{ph + 94}">dotted: the affine moduli of the normal springs (K, G) and the pulse c_s² ρ (M); '
-                'dashed verticals: the pulse\'s time to cross the box</text>')
+                'dashed verticals: the pulse\'s time of flight over the opened slab</text>')
     body.append(f'<text x="420" y="{ph + 108}">circles: the storage modulus M\'(T) of the oscillatory strain at t = T/2π '
                 '(T = 10 ns ... 3 us); 250-grain silica-pd08 RBD cake, seed 1</text>')
     write_svg(os.path.join(a.figures, "relaxation_moduli.svg"), 3 * (pw + 75) + 40, ph + 140, body)

@@ -9,23 +9,33 @@
 #   nodamp  the 1e-4 step held 3 us with --damping none (does the modulus relax without the damping?);
 #   noroll  the same with --rolling none (what carries the relaxed modulus?);
 #   table   the table's probe on the same snapshot (`tensile --mode moduli`, 5e-4 at 175 /s: 2.9 us, and its halved set)
-#           and the long small probe (2e-4 at 17.5 /s: 11.4 us).
+#           and the long small probe (2e-4 at 17.5 /s: 11.4 us);
+#   ramp    the table's probe as a relaxation run (`--rise-time 2.86us`: the same strain rate, 175 /s at 5e-4) at
+#           5e-4, 2.5e-4 (its halved set), 1e-4 and 5e-5, held 1 us: how many contacts slip in a slow probe;
+#   pulse   the pulse speed of the same snapshot (`wave --control --force 5e-8N`, the table's pulse);
+#   small   the proposed probe: steps of 2e-5 and its half 1e-5 (the halving check), 1 ns rise, held 3 us (the moduli
+#           the mean over 1-3 us).
 # Then scripts/relaxation-figures.py writes docs/figures/relaxation_*.svg and the summary CSV.
-# Usage: bash scripts/relaxation-study.sh [--dustcake BIN] [--work DIR] [--figures-only]
+# Usage: bash scripts/relaxation-study.sh [--dustcake BIN] [--work DIR] [--figures-only] [PART ...]
+#        (PART: step osc nodamp noroll table ramp pulse small; default all)
 # Cost (CPU): ~150 s per phi on the shared machine (about 8 min for the three), one run at a time under nice -n 10.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 DC=build/bin/dustcake
 W=build/relaxation
 FIG=0
+PARTS=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --dustcake) DC="$2"; shift 2 ;;
     --work) W="$2"; shift 2 ;;
     --figures-only) FIG=1; shift ;;
-    *) echo "relaxation-study.sh: unknown argument '$1' (expected --dustcake BIN, --work DIR, --figures-only)" >&2; exit 2 ;;
+    step|osc|nodamp|noroll|table|ramp|pulse|small) PARTS+=("$1"); shift ;;
+    *) echo "relaxation-study.sh: unknown argument '$1' (expected --dustcake BIN, --work DIR, --figures-only, PART: step osc nodamp noroll table ramp pulse small)" >&2; exit 2 ;;
   esac
 done
+[ ${#PARTS[@]} -eq 0 ] && PARTS=(step osc nodamp noroll table ramp pulse small)
+want() { [[ " ${PARTS[*]} " == *" $1 "* ]]; }
 mkdir -p "$W"
 DC="$(realpath "$DC")"
 export OMP_NUM_THREADS=1
@@ -43,19 +53,28 @@ if [ $FIG -eq 0 ]; then
   fi
   for phi in 0.200 0.300 0.400; do
     S="$W/si.phi$phi.h5"
-    run "step.$phi" tensile "$S" --mode relaxation --amplitudes 2e-5,1e-4,5e-4 --rise-time 1ns --hold-time 10us \
+    want step && run "step.$phi" tensile "$S" --mode relaxation --amplitudes 2e-5,1e-4,5e-4 --rise-time 1ns --hold-time 10us \
       -o "$W/step.$phi.csv"
-    for T in 10ns 30ns 100ns 300ns 1us 3us; do
-      hold=$(python3 -c "import re; v,u=re.match(r'([0-9.]+)(ns|us)','$T').groups(); print(f'{3*float(v)}{u}')")
-      run "osc.$phi.$T" tensile "$S" --mode relaxation --amplitudes 1e-4 --period "$T" --hold-time "$hold" --no-slips \
-        -o "$W/osc.$phi.$T.csv"
-    done
-    run "nodamp.$phi" tensile "$S" --mode relaxation --amplitudes 1e-4 --rise-time 1ns --hold-time 3us --damping none \
-      -o "$W/nodamp.$phi.csv"
-    run "noroll.$phi" tensile "$S" --mode relaxation --amplitudes 1e-4 --rise-time 1ns --hold-time 3us --rolling none \
-      -o "$W/noroll.$phi.csv"
-    run "table.$phi" tensile "$S" --mode moduli --amplitude 5e-4 --strain-rate 175
-    run "long.$phi" tensile "$S" --mode moduli --amplitude 2e-4 --strain-rate 17.5
+    if want osc; then
+      for T in 10ns 30ns 100ns 300ns 1us 3us; do
+        hold=$(python3 -c "import re; v,u=re.match(r'([0-9.]+)(ns|us)','$T').groups(); print(f'{3*float(v)}{u}')")
+        run "osc.$phi.$T" tensile "$S" --mode relaxation --amplitudes 1e-4 --period "$T" --hold-time "$hold" --no-slips \
+          -o "$W/osc.$phi.$T.csv"
+      done
+    fi
+    want nodamp && run "nodamp.$phi" tensile "$S" --mode relaxation --amplitudes 1e-4 --rise-time 1ns --hold-time 3us \
+      --damping none -o "$W/nodamp.$phi.csv"
+    want noroll && run "noroll.$phi" tensile "$S" --mode relaxation --amplitudes 1e-4 --rise-time 1ns --hold-time 3us \
+      --rolling none -o "$W/noroll.$phi.csv"
+    if want table; then
+      run "table.$phi" tensile "$S" --mode moduli --amplitude 5e-4 --strain-rate 175
+      run "long.$phi" tensile "$S" --mode moduli --amplitude 2e-4 --strain-rate 17.5
+    fi
+    want ramp && run "ramp.$phi" tensile "$S" --mode relaxation --amplitudes 5e-4,2.5e-4,1e-4,5e-5 --rise-time 2.86us \
+      --hold-time 1us -o "$W/ramp.$phi.csv"
+    want pulse && run "pulse.$phi" wave "$S" --control --force 5e-8N
+    want small && run "small.$phi" tensile "$S" --mode relaxation --amplitudes 2e-5,1e-5 --rise-time 1ns --hold-time 3us \
+      -o "$W/small.$phi.csv"
   done
 fi
 python3 scripts/relaxation-figures.py --work "$W" --figures docs/figures
