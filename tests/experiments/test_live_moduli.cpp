@@ -17,6 +17,7 @@
 #include "dustcake/experiments/deform.hpp"
 #include "dustcake/experiments/isotropic.hpp"
 #include "support/approx.hpp"
+#include "support/jkr.hpp"
 #include "support/lattices.hpp"
 
 using namespace dustcake;
@@ -61,16 +62,7 @@ ProbeResult first_probe(const aggregate::Aggregate& agg, const IsotropicSetup& s
 }
 
 /// The range of the JKR stiffness over the overlaps delta0 +- d0 e (the tolerance of the lattice moduli).
-double stiffness_tolerance(double d0, double e) {
-  const auto j = jkr();
-  auto k_at = [&](double delta) {
-    const double h = 1e-4 * j.delta0;
-    return -(j.force(delta + h) - j.force(delta - h)) / (2 * h);
-  };
-  const double de = d0 * e;
-  const double lo = std::min(k_at(j.delta0 - de), k_at(j.delta0 + de)), hi = std::max(k_at(j.delta0 - de), k_at(j.delta0 + de));
-  return (hi - lo) / j.k_n + 1e-3;
-}
+double stiffness_tolerance(double d0, double e) { return test::jkr_stiffness_tolerance(jkr(), d0, e); }
 }  // namespace
 
 TEST_CASE("live moduli of the sc lattice: K = k_n/(3 d0), G = k_n/(2 d0); the control at rest does not move; halved, "

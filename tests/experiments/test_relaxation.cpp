@@ -18,6 +18,7 @@
 #include "dustcake/experiments/relax.hpp"
 #include "dustcake/nbody/system.hpp"
 #include "support/approx.hpp"
+#include "support/jkr.hpp"
 #include "support/lattices.hpp"
 
 using namespace dustcake;
@@ -32,18 +33,8 @@ contact::Jkr jkr() {
 
 double contact_distance() { return aggregate::contact_distance(find_material("silica-pd08"), r0, r0); }
 
-/// The range of the JKR stiffness over the overlaps delta0 +- d0 e, relative to k_n (the tolerance of the moduli:
-/// to first order the +/- pair measures k_n at delta0 exactly), plus 1e-3.
-double stiffness_tolerance(double d0, double e) {
-  const auto j = jkr();
-  auto k_at = [&](double delta) {
-    const double h = 1e-4 * j.delta0;
-    return -(j.force(delta + h) - j.force(delta - h)) / (2 * h);
-  };
-  const double de = d0 * e;
-  const double a = k_at(j.delta0 - de), b = k_at(j.delta0 + de);
-  return std::abs(a - b) / j.k_n + 1e-3;
-}
+/// The range of the JKR stiffness over the overlaps delta0 +- d0 e (the tolerance of the lattice moduli).
+double stiffness_tolerance(double d0, double e) { return test::jkr_stiffness_tolerance(jkr(), d0, e); }
 
 RelaxationSetup lattice_setup() {
   RelaxationSetup s;
