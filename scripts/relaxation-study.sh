@@ -18,7 +18,8 @@
 # Then scripts/relaxation-figures.py writes docs/figures/relaxation_*.svg and the summary CSV.
 # Usage: bash scripts/relaxation-study.sh [--dustcake BIN] [--work DIR] [--figures-only] [PART ...]
 #        (PART: step osc nodamp noroll table ramp pulse small; default all)
-# Cost (CPU): ~150 s per phi on the shared machine (about 8 min for the three), one run at a time under nice -n 10.
+# Cost: ~10 min wall per phi on the shared machine at load 9-10 (the step set 63 s CPU), about 30 min for everything;
+# one run at a time under nice -n 10.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 DC=build/bin/dustcake
