@@ -16,7 +16,7 @@
 #   small   the proposed probe: steps of 2e-5 and its half 1e-5 (the halving check), 1 ns rise, held 3 us (the moduli
 #           the mean over 1-3 us).
 # Then scripts/relaxation-figures.py writes docs/figures/relaxation_*.svg and the summary CSV.
-# Usage: bash scripts/relaxation-study.sh [--dustcake BIN] [--work DIR] [--figures-only] [PART ...]
+# Usage: bash scripts/relaxation-study.sh [--dustcake BIN] [--work DIR] [--seed N] [--figures-only] [PART ...]
 #        (PART: step osc nodamp noroll table ramp pulse small; default all)
 # Cost: ~10 min wall per phi on the shared machine at load 9-10 (the step set 63 s CPU), about 30 min for everything;
 # one run at a time under nice -n 10.
@@ -25,14 +25,16 @@ cd "$(dirname "$0")/.."
 DC=build/bin/dustcake
 W=build/relaxation
 FIG=0
+SEED=1
 PARTS=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --dustcake) DC="$2"; shift 2 ;;
     --work) W="$2"; shift 2 ;;
+    --seed) SEED="$2"; shift 2 ;;
     --figures-only) FIG=1; shift ;;
     step|osc|nodamp|noroll|table|ramp|pulse|small) PARTS+=("$1"); shift ;;
-    *) echo "relaxation-study.sh: unknown argument '$1' (expected --dustcake BIN, --work DIR, --figures-only, PART: step osc nodamp noroll table ramp pulse small)" >&2; exit 2 ;;
+    *) echo "relaxation-study.sh: unknown argument '$1' (expected --dustcake BIN, --work DIR, --seed N, --figures-only, PART: step osc nodamp noroll table ramp pulse small)" >&2; exit 2 ;;
   esac
 done
 [ ${#PARTS[@]} -eq 0 ] && PARTS=(step osc nodamp noroll table ramp pulse small)
@@ -48,7 +50,7 @@ run() { # name, then the command's arguments
 
 if [ $FIG -eq 0 ]; then
   if [ ! -f "$W/si.phi0.400.h5" ]; then
-    "$DC" aggregate build rbd --periodic -n 250 --width 11.47um -s 1 -o "$W/si250.h5" > /dev/null
+    "$DC" aggregate build rbd --periodic -n 250 --width 11.47um -s "$SEED" -o "$W/si250.h5" > /dev/null
     nice -n 10 "$DC" compress "$W/si250.h5" --periodic --speed 0.045m/s --max-filling-factor 0.41 --max-pressure 1e8Pa \
       --snapshot 0.2,0.3,0.4 --snapshot-prefix "$W/si.phi" -o "$W/si.csv" > "$W/compress.log"
   fi
