@@ -26,5 +26,8 @@ set_target_properties(lmp PROPERTIES CXX_STANDARD 20 CXX_STANDARD_REQUIRED ON CX
 target_compile_definitions(lmp PRIVATE LAMMPS_SMALLBIG)
 # No floating-point contraction, as in dustcake's build (DUSTCAKE/DUSTCAKE.cmake says why).
 target_compile_options(lmp PRIVATE -ffp-contract=off)
+# The engine's four-lane vectors (nbody/simd.hpp) that the pair style inlines never cross an ABI boundary (as in
+# dustcake's build).
+target_compile_options(lmp PRIVATE -Wno-psabi)
 target_include_directories(lmp PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/DUSTCAKE ${LAMMPS_SOURCE_DIR})
 target_link_libraries(lmp PRIVATE ${LAMMPS_LIBRARY} MPI::MPI_CXX dustcake::physics)
