@@ -554,6 +554,26 @@ void PairDustcake::transfer_history(double *source, double *target)
 }
 
 int PairDustcake::history_size() const { return impl->dnum; }
+
+void PairDustcake::contact_tags(int groupbit, std::vector<tagint> &tags) const
+{
+  if (!list || !fix_history) error->all(FLERR, "compute dustcake/contacts: pair dustcake has no neighbour list yet (use it in a run)");
+  const tagint *tag = atom->tag;
+  const int *mask = atom->mask;
+  int **firsttouch = fix_history->firstflag;
+  for (int ii = 0; ii < list->inum; ii++) {
+    const int i = list->ilist[ii];
+    if (!(mask[i] & groupbit)) continue;
+    const int *touch = firsttouch[i];
+    const int *jlist = list->firstneigh[i];
+    for (int jj = 0; jj < list->numneigh[i]; jj++) {
+      if (!touch[jj]) continue;
+      const int j = jlist[jj] & NEIGHMASK;
+      tags.push_back(std::min(tag[i], tag[j]));
+      tags.push_back(std::max(tag[i], tag[j]));
+    }
+  }
+}
 int PairDustcake::tally_count() { return T_COUNT; }
 double PairDustcake::tally(int k) const { return impl->tallies[k]; }
 void PairDustcake::set_tally(int k, double value) { impl->tallies[k] = value; }

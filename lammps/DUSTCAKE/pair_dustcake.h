@@ -20,6 +20,8 @@ PairStyle(dustcake,PairDustcake);
 
 #include "pair.h"
 
+#include <vector>
+
 namespace LAMMPS_NS {
 
 class PairDustcake : public Pair {
@@ -44,6 +46,9 @@ class PairDustcake : public Pair {
   double tally(int k) const;           // cumulative tallies (see pvector in the README)
   void set_tally(int k, double value);
   static int tally_count();
+  // The JKR contacts held now (compute dustcake/contacts): (lower tag, higher tag) pairs appended to `tags` for
+  // every touching entry of the neighbour list whose atom i is in the group `groupbit` (i local).
+  void contact_tags(int groupbit, std::vector<tagint> &tags) const;
   // Set by fix dustcake/resume for the first set-up after read_restart: that set-up's evaluation leaves the
   // per-contact history as the restart holds it and forms no contact (cleared after it).
   bool resume_setup = false;

@@ -10,6 +10,7 @@
 ------------------------------------------------------------------------- */
 
 #include "compute_dustcake_box.h"
+#include "compute_dustcake_contacts.h"
 #include "fix_dustcake_events.h"
 #include "fix_dustcake_resume.h"
 #include "fix_wall_dustcake.h"
@@ -44,7 +45,7 @@ int main(int argc, char **argv)
       MPI_Comm_rank(MPI_COMM_WORLD, &me);
       if (me == 0)
         std::printf("DUSTCAKE package registered at start-up: pair_style dustcake, fix wall/dustcake, fix dustcake/resume, "
-                    "compute dustcake/box (not in the style lists below)\n\n");
+                    "compute dustcake/box, compute dustcake/contacts (not in the style lists below)\n\n");
       break;
     }
   LAMMPS *lmp = new LAMMPS(argc, argv, MPI_COMM_WORLD);
@@ -63,6 +64,7 @@ int main(int argc, char **argv)
   (*lmp->modify->fix_map)["wall/dustcake"] = &make_fix<FixWallDustcake>;
   (*lmp->modify->fix_map)["dustcake/resume"] = &make_fix<FixDustcakeResume>;
   (*lmp->modify->compute_map)["dustcake/box"] = &make_compute<ComputeDustcakeBox>;
+  (*lmp->modify->compute_map)["dustcake/contacts"] = &make_compute<ComputeDustcakeContacts>;
   lmp->input->file();
   delete lmp;
   Python::finalize();

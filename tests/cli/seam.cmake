@@ -117,6 +117,10 @@ dustcake_seam_test(chain_pkg PKG ARGS wave chain --grains 12 --amplitude 0.1 0.2
 dustcake_seam_test(vibrate_pkg PKG ARGS vibrate --periods 20 -o @OUT@.csv --json FILES .csv AGREE 1e-9)
 dustcake_seam_test(wave_pkg PKG ARGS wave ${_seam_dir}/pkg_block.h5 --force 5e-8N --csv @OUT@.csv --json FILES .csv
                    DEPENDS seam_pkg_block AGREE 1e-9)
+# The pulse with its paired zero-push control (--control) on the periodic lattice opened along z: on LAMMPS the
+# pushed grains and their unpushed twins in one deck, the engine's stop rule, the same analysis (finish_pulse).
+dustcake_seam_test(wave_control_pkg PKG ARGS wave ${_seam_dir}/pkg_lattice.h5 --control --force 1e-8N --threshold 2e-12m
+                   --csv @OUT@.csv --json FILES .csv DEPENDS seam_pkg_lattice AGREE 1e-9)
 # compress between wall grains: the deck writes a frame at each step the embedded sampling rule picks and
 # lammps::run_compress applies the embedded stop rule (the deck's halt only bounds the run), so the samples are
 # the engine's (a 60-grain BPCA cake against a one-ulp control: tests/lammps_pkg/test_walls_compression.cpp).

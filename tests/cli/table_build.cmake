@@ -91,6 +91,12 @@ add_test(NAME cli.table_build.lammps_check
                  sh ${_cli} ${_bdir})
 set_tests_properties(cli.table_build.lammps_check PROPERTIES FIXTURES_REQUIRED tbuild_lmp LABELS unit SKIP_RETURN_CODE 77
                      PASS_REGULAR_EXPRESSION "\"unit\": \"Pa\"")
+# The pulse on LAMMPS: the probe's frame from the compression deck, the pushed grains and their twins in one deck.
+add_test(NAME cli.table_build.lammps_sound_speed
+         COMMAND sh -c "[ -f \"$2/lmp.h5\" ] || { echo \"lmp.h5 absent: cli.table_build.lammps_run was skipped (no DUSTCAKE package)\"; exit 77; }; exec \"$1\" table eval \"$2/lmp.h5\" -q sound_speed --phi 0.3 --json"
+                 sh ${_cli} ${_bdir})
+set_tests_properties(cli.table_build.lammps_sound_speed PROPERTIES FIXTURES_REQUIRED tbuild_lmp LABELS unit SKIP_RETURN_CODE 77
+                     PASS_REGULAR_EXPRESSION "\"unit\": \"m s-1\"")
 dustcake_tbuild_test(bad_ranks FAIL CMD ${_cli} table build --ranks 4 -o ${_bdir}/x.h5 MATCH "--ranks")
 dustcake_tbuild_test(bad_resume FAIL CMD ${_cli} table build --resume -o ${_bdir}/none.h5 MATCH "--resume.*none found")
 

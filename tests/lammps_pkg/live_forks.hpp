@@ -218,6 +218,33 @@ inline void run_live_fork_check(const std::string& lmp, std::size_t grains, long
   CHECK(L.samples.size() == E.samples.size());
   const ForkDiff d = fork_diff(E.probes[0], L.probes[0]);
   MESSAGE("LAMMPS - engine: " << describe(d));
+  // The snapshot at the probe (the pulse's start): LAMMPS's frame written with the restart against the engine's
+  // periodic_snapshot: the same JKR contacts, positions (minimum image) within 10 x the control's.
+  {
+    const auto &es = E.probes[0].snapshot, &cs = C.probes[0].snapshot, &ls = L.probes[0].snapshot;
+    REQUIRE(ls.size() == es.size());
+    auto dx = [](const aggregate::Aggregate& a, const aggregate::Aggregate& b) {
+      double m = 0;
+      const Eigen::Vector3d Lb = a.box_hi - a.box_lo;
+      for (std::size_t i = 0; i < a.size(); ++i)
+        for (int k = 0; k < 3; ++k) {
+          double v = b.position[i][k] - a.position[i][k];
+          v -= Lb[k] * std::round(v / Lb[k]);
+          m = std::max(m, std::abs(v));
+        }
+      return m;
+    };
+    const double dpos = dx(es, ls), cpos = dx(es, cs);
+    MESSAGE("probe snapshot: " << ls.contacts.size() << " contacts (engine " << es.contacts.size() << "), positions "
+                               << dpos << " m (control " << cpos << " m), box " << (ls.box_hi - es.box_hi).norm() << " m");
+    CHECK(ls.contacts == es.contacts);
+    CHECK(ls.periodic == es.periodic);
+    CHECK(dpos <= std::max(10.0 * cpos, 1e-20));
+    for (int k = 0; k < 3; ++k) {
+      CHECK(std::abs(ls.box_lo[k] - es.box_lo[k]) <= 1e-12 * (es.box_hi[k] - es.box_lo[k]));
+      CHECK(std::abs(ls.box_hi[k] - es.box_hi[k]) <= 1e-12 * (es.box_hi[k] - es.box_lo[k]));
+    }
+  }
   auto bound = [](double control) { return std::max(10.0 * control, 1e-12); };
   CHECK(d.flags_equal);
   CHECK(d.records == dc.records);

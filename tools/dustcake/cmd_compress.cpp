@@ -148,7 +148,7 @@ void run_periodic(CompressCli& o, experiments::Engine& engine, const experiments
             << " Pa) at edge speed " << p.edge_speed << " m/s, " << p.sample_steps << " steps per sample; K "
             << p.bulk_modulus << " +- " << p.bulk_modulus_sigma << " Pa, T " << p.tensile_strength << " Pa";
     io::write_file_atomic(probe_prefix + fixed3(p.filling_factor) + ".csv", experiments::probe_csv(p, comment.str()));
-    if (p.snapshot.size() > 0)  // (LAMMPS: the forks continue restarts, no snapshot)
+    if (p.snapshot.size() > 0)  // (LAMMPS: the probe's frame, with the JKR contacts and no pointer state)
       aggregate::write_hdf5(p.snapshot, probe_prefix + fixed3(p.filling_factor) + ".h5");
   }
   if (!o.plot.empty())

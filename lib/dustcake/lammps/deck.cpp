@@ -48,6 +48,7 @@ struct Common {
   std::string boundary = "m m m";
   bool fixed_box = false;          // use box_lo/box_hi (periodic decks) instead of the grains' box + padding
   Eigen::Vector3d box_lo{0, 0, 0}, box_hi{0, 0, 0};
+  std::array<bool, 3> periodic_dims{false, false, false};  // box_lo/box_hi in these directions only (a slab)
   std::ostringstream header, setup;
   const GranularCoefficients& coeff(int ti, int tj) const {  // 1-based types
     if (ti > tj) std::swap(ti, tj);
@@ -300,6 +301,11 @@ void finish(Common& c, const std::string& body, long steps, int thermo_every) {
     lo = c.box_lo;
     hi = c.box_hi;
   }
+  for (int k = 0; k < 3; ++k)
+    if (c.periodic_dims[static_cast<std::size_t>(k)]) {
+      lo[k] = c.box_lo[k];
+      hi[k] = c.box_hi[k];
+    }
   d.steps = steps;
   d.data = data_file_text(d.grains, lo, hi, data_comment(c));
   std::ostringstream in;
@@ -543,8 +549,43 @@ Deck build_response_deck(const aggregate::Aggregate& agg, const std::vector<Mate
     if (i < 0 || i >= static_cast<int>(agg.size())) throw InputError("pushed grain", std::to_string(i), "a grain index");
   for (int i : spec.watched)
     if (i < 0 || i >= static_cast<int>(agg.size())) throw InputError("watched grain", std::to_string(i), "a grain index");
+  if (!spec.bin_of.empty() && spec.bin_of.size() != spec.watched.size())
+    throw Error("internal: response deck: bin_of does not match the watched grains");
+  const bool lateral = spec.periodic[0] || spec.periodic[1] || spec.periodic[2];
+  if ((spec.twins || lateral) && opt.dustcake_style.empty())
+    throw InputError(spec.twins ? "paired zero-push control" : "periodic slab", "on pair_style granular",
+                     "a package deck (pair_style dustcake)");
   Common c;
-  make_common(c, agg, materials, opt, Experiment::response, 0);
+  if (lateral) {
+    std::string bd;
+    for (std::size_t k = 0; k < 3; ++k) bd += std::string(k ? " " : "") + (spec.periodic[k] ? "p" : "m");
+    c.boundary = bd;
+    c.periodic_dims = spec.periodic;
+    c.box_lo = spec.box_lo;
+    c.box_hi = spec.box_hi;
+    for (std::size_t i = 0; i < agg.size(); ++i)
+      for (int k = 0; k < 3; ++k)
+        if (spec.periodic[static_cast<std::size_t>(k)] &&
+            !(agg.position[i][k] >= spec.box_lo[k] && agg.position[i][k] < spec.box_hi[k]))
+          throw InputError("grain " + std::to_string(i + 1), "outside the periodic box", "positions inside [box_lo, box_hi)");
+  }
+  const int N = static_cast<int>(agg.size());
+  if (spec.twins) {
+    // Copy B: the same grains and listed contacts, IDs N+1 .. 2N.
+    aggregate::Aggregate two = agg;
+    for (int i = 0; i < N; ++i) {
+      two.position.push_back(agg.position[static_cast<std::size_t>(i)]);
+      two.radius.push_back(agg.radius[static_cast<std::size_t>(i)]);
+      if (!agg.material.empty()) two.material.push_back(agg.material[static_cast<std::size_t>(i)]);
+    }
+    for (const auto& [i, j] : agg.contacts) two.contacts.emplace_back(i + N, j + N);
+    two.contact_n1.clear();
+    two.contact_n2.clear();
+    two.contact_twist.clear();
+    make_common(c, two, materials, opt, Experiment::response, 0);
+  } else {
+    make_common(c, agg, materials, opt, Experiment::response, 0);
+  }
   Deck& d = c.deck;
   const long steps = steps_for(spec.duration, d.timestep);
   const Eigen::Vector3d& n = spec.direction;
@@ -556,12 +597,27 @@ Deck build_response_deck(const aggregate::Aggregate& agg, const std::vector<Mate
     << fmt_short(n.y()) << ", " << fmt_short(n.z()) << ") >= " << fmt_short(spec.threshold) << "\n";
   b << group_by_ids("pushed", spec.pushed);
   b << group_by_ids("watched", spec.watched);
+  if (spec.twins) {
+    b << "# The paired zero-push control: copy B (IDs " << N + 1 << " .. " << 2 * N << ") is copy A unpushed; the copies do\n"
+         "# not interact, and the response is copy A's signal minus its twin's (per twin pair, +d - d: reduce/chunk).\n";
+    b << "group copyA id 1:" << N << "\ngroup copyB id " << N + 1 << ":" << 2 * N << "\n";
+    b << "neigh_modify exclude group copyA copyB\n";
+  }
   b << "fix push pushed addforce " << fmt(F.x()) << ' ' << fmt(F.y()) << ' ' << fmt(F.z()) << "\n";
+  const std::string y = spec.twins ? "d" : "y";  // the grain's own signal; with twins y is the difference
   if (spec.velocity_criterion) {
-    b << "variable y atom vx*" << fmt(n.x()) << "+vy*" << fmt(n.y()) << "+vz*" << fmt(n.z()) << "\n";
+    b << "variable " << y << " atom vx*" << fmt(n.x()) << "+vy*" << fmt(n.y()) << "+vz*" << fmt(n.z()) << "\n";
   } else {
     b << "compute d all displace/atom\n";
-    b << "variable y atom c_d[1]*" << fmt(n.x()) << "+c_d[2]*" << fmt(n.y()) << "+c_d[3]*" << fmt(n.z()) << "\n";
+    b << "variable " << y << " atom c_d[1]*" << fmt(n.x()) << "+c_d[2]*" << fmt(n.y()) << "+c_d[3]*" << fmt(n.z()) << "\n";
+  }
+  if (spec.twins) {
+    b << "variable twin atom id-(id>" << N << ")*" << N << "\n";
+    b << "variable sd atom v_d*(1-2*(id>" << N << "))\n";
+    b << "compute tw all chunk/atom v_twin compress no\n";
+    b << "compute ysum all reduce/chunk tw sum v_sd\n";
+    b << "compute yt all chunk/spread/atom tw c_ysum\n";
+    b << "variable y atom c_yt\n";
   }
   // Response time, kept per atom by fix store/state (t = 0: not yet). ta is evaluated before fix yp stores this
   // step's y, so f_yp is the previous step's value: linear interpolation inside the step, as the embedded engine.
@@ -576,7 +632,30 @@ Deck build_response_deck(const aggregate::Aggregate& agg, const std::vector<Mate
   b << "compute ndone watched reduce sum v_done\n";
   b << "variable waiting equal " << spec.watched.size() << "-c_ndone\n";
   b << "thermo_style custom step time c_ndone ke\n";
-  b << "fix halt all halt 1 v_waiting == 0 error continue\n";
+  if (!spec.bin_of.empty()) {
+    // The stop rule of the embedded engine (WavePlan::bin_of): every depth bin has its lower median responded.
+    // Per watched atom its bin + 1 (others 0: in no chunk), the responded counted per bin.
+    std::map<int, std::vector<int>> by_bin;
+    for (std::size_t k = 0; k < spec.watched.size(); ++k) {
+      if (spec.bin_of[k] < 0) throw Error("internal: response deck: negative depth bin");
+      by_bin[spec.bin_of[k]].push_back(spec.watched[k] + 1);
+    }
+    // (the bin numbers set per atom into a custom property, read by the variable through fix store/state: this
+    // LAMMPS's variables do not read i_ properties)
+    b << "fix dcbin all property/atom i_dcbin\n";
+    for (const auto& [bin, ids] : by_bin)
+      for (int id : ids) b << "set atom " << id << " i_dcbin " << bin + 1 << "\n";
+    b << "fix dcbins all store/state 0 i_dcbin\nvariable dcbin atom f_dcbins\n";
+    b << "compute bins all chunk/atom v_dcbin compress no\n";
+    b << "compute nbin all reduce/chunk bins sum v_done\n";
+    b << "variable binwait equal 0";
+    for (const auto& [bin, ids] : by_bin)
+      b << "+(c_nbin[" << bin + 1 << "]<" << (ids.size() + 1) / 2 << ")";
+    b << "\n";
+    if (spec.halt) b << "fix halt all halt 1 v_binwait == 0 error continue\n";
+  } else if (spec.halt) {
+    b << "fix halt all halt 1 v_waiting == 0 error continue\n";
+  }
   b << "run " << steps << "\n";
   b << "write_dump watched custom " << kResponseDump << " id f_ta modify sort id format float %.17g\n";
   add_meta(d, "threshold", spec.threshold);
@@ -673,6 +752,11 @@ Deck build_isotropic_deck(const aggregate::Aggregate& agg, const std::vector<Mat
     }
     b << "(step>=" << prev << ")*" << 2 * spec.steps + 1 << "\n";
     b << "restart v_dcfork fork.*.restart\n";
+    if (spec.restart_frames) {  // the frame of the probe's snapshot, at the same steps
+      b << "compute dccon all dustcake/contacts\n";
+      b << "dump dcfr all custom 1 fork.*.frame id x y z\ndump_modify dcfr sort id format float %.17g every v_dcfork\n";
+      b << "dump dccn all local 1 fork.*.contacts c_dccon[1] c_dccon[2]\ndump_modify dccn format float %.17g every v_dcfork\n";
+    }
   }
   if (spec.frame_every > 0) {  // the grains for the viewer frames and the final state (Engine::deform hooks)
     b << "dump fr all custom " << spec.frame_every << ' ' << kDeformFramesDump << " id x y z\n";
@@ -691,6 +775,8 @@ Deck build_isotropic_deck(const aggregate::Aggregate& agg, const std::vector<Mat
 }
 
 std::string fork_restart_name(long step) { return "fork." + std::to_string(step) + ".restart"; }
+std::string fork_frame_name(long step) { return "fork." + std::to_string(step) + ".frame"; }
+std::string fork_contacts_name(long step) { return "fork." + std::to_string(step) + ".contacts"; }
 
 Deck build_walls_deck(const aggregate::Aggregate& agg, const std::vector<Material>& materials, const WallsSpec& spec,
                       const DeckOptions& opt) {

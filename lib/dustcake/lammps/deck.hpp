@@ -13,6 +13,7 @@
 // every 1 check yes (8), newton off with comm_style tiled + balance rcb (9).
 // Output files have fixed names in the deck directory; see kFile* below and docs/lammps.md, "Outputs".
 #include <Eigen/Core>
+#include <array>
 #include <map>
 #include <string>
 #include <vector>
@@ -141,6 +142,20 @@ struct ResponseSpec {
   bool velocity_criterion = false;            ///< velocity instead of displacement along direction
   double threshold = 1e-10;                   ///< [m] or [m/s]
   double duration = 0;                        ///< simulated time limit [s] (> 0)
+  /// The paired zero-push control (WaveSetup::paired_control; package decks): the grains are written twice, copy
+  /// B (atom IDs N+1 .. 2N) on the same positions with the same listed contacts as copy A (IDs 1 .. N), and the
+  /// two copies do not interact (`neigh_modify exclude group`); the push acts on copy A only, and a watched
+  /// grain's response is its displacement (velocity) along `direction` minus its twin's, the sum over each
+  /// (i, i + N) pair of +-d (compute reduce/chunk): exactly the embedded engine's pushed-minus-control signal.
+  bool twins = false;
+  /// Periodic directions of a laterally periodic slab (package decks): boundary p there, box box_lo .. box_hi;
+  /// positions inside it. Open directions: the grains' bounding box + padding.
+  std::array<bool, 3> periodic{false, false, false};
+  Eigen::Vector3d box_lo{0, 0, 0}, box_hi{0, 0, 0};
+  /// The stop rule by depth bins (WavePlan::bin_of, one per watched grain, in `watched` order): stop once every
+  /// bin has ceil(n/2) of its n grains responded. Empty: stop when every watched grain responded.
+  std::vector<int> bin_of;
+  bool halt = true;                           ///< false: run the whole duration (WaveSetup::duration given)
 };
 Deck build_response_deck(const aggregate::Aggregate& agg, const std::vector<Material>& materials,
                          const ResponseSpec& spec, const DeckOptions& opt = {});
@@ -166,9 +181,16 @@ struct IsotropicSpec {
   /// Package decks: a restart file fork_restart_name(step) at the end of each of these steps (`restart v_dcfork`,
   /// one run: the live state of the forks; sorted, > 0). Needs DeckOptions::resume_fix.
   std::vector<long> restart_steps;
+  /// With restart_steps: at each of them also the probe's frame, the grains (fork_frame_name: id x y z, box) and
+  /// the JKR contacts pair_style dustcake holds (fork_contacts_name: compute dustcake/contacts, atom-ID pairs), for
+  /// the snapshot at the probe (ProbeResult::snapshot, the pulse's start).
+  bool restart_frames = false;
 };
 /// The restart the compression writes at `step` for the forks (in its deck directory).
 std::string fork_restart_name(long step);
+/// The probe's frame at `step` (IsotropicSpec::restart_frames): grains, and contacts.
+std::string fork_frame_name(long step);
+std::string fork_contacts_name(long step);
 inline constexpr const char* kDeformFramesDump = "deform_frames.dump";
 Deck build_isotropic_deck(const aggregate::Aggregate& agg, const std::vector<Material>& materials,
                           const IsotropicSpec& spec, const DeckOptions& opt = {});

@@ -24,7 +24,7 @@ experiments::EngineFeatures LammpsEngine::features() const {
   f.energy_balance = false;
   f.resolved_events = false;  // lmp forms and breaks contacts at its steps
   f.two_grain_drive = false;  // no deck for prescribed two-grain paths (Engine::drive refuses)
-  f.paired_control = false;
+  f.paired_control = true;   // with the package: the pushed grains and their unpushed twins in one deck (run_push)
   return f;
 }
 
@@ -89,8 +89,6 @@ experiments::PairRecord LammpsEngine::vibrate(const experiments::VibratePlan& p,
 
 experiments::WaveResult LammpsEngine::push(const aggregate::Aggregate& agg, const experiments::WavePlan& plan,
                                            const experiments::WaveSetup& s, const std::string& run) {
-  if (plan.paired_control)
-    throw InputError("paired zero-push control", "requested", "the embedded engine (LAMMPS runs one push per deck)");
   return run_push(agg, plan, s, run_options(s.model), run_dir(run), true);
 }
 

@@ -33,7 +33,8 @@ class LammpsEngine final : public experiments::Engine {
   std::string name() const override { return "lammps"; }
   /// No flat walls (trap 11), head-on impacts only, contact events at steps, no checkpoints or snapshots of a
   /// running compression, no energy bookkeeping; probes and the forks of the live state from restarts (with the
-  /// package only: check refuses them on stock pair_style granular), no pulse (no snapshot at the probe).
+  /// package only: check refuses them on stock pair_style granular); the pulse's paired zero-push control (the
+  /// package only: the pushed grains and their unpushed twins in one deck, lammps::run_push).
   experiments::EngineFeatures features() const override;
   experiments::ModelUse use_model(const nbody::ModelConfig& requested) const override;
   void check(const experiments::CollideSetup& s) const override;

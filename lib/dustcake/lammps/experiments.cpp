@@ -8,6 +8,7 @@
 #include <limits>
 #include <map>
 #include <numbers>
+#include <set>
 #include <sstream>
 
 #include "dustcake/contact/pair.hpp"
@@ -328,7 +329,33 @@ experiments::WaveResult run_push(const aggregate::Aggregate& agg, const experime
   rs.velocity_criterion = s.criterion == experiments::Response::velocity;
   rs.threshold = plan.result.threshold;
   rs.duration = plan.t_max;
-  const Deck deck = build_response_deck(agg, plan.materials, rs, d);
+  if (plan.paired_control) {
+    // The embedded engine's lockstep pair in one deck: an unpushed twin of every grain (ResponseSpec::twins), and
+    // its stop rule (the depth bins' medians, or the duration when one is given).
+    if (!ro.package)
+      throw InputError("paired zero-push control", "on pair_style granular (--model " + nbody::describe(s.model) + ")",
+                       "a model run by the DUSTCAKE package (pair_style dustcake)");
+    rs.twins = true;
+    rs.bin_of = plan.bin_of;
+    rs.halt = !(s.duration > 0);
+  }
+  aggregate::Aggregate grains = agg;
+  if (agg.any_periodic()) {
+    // A laterally periodic slab (open_slab): the box in its periodic directions, positions wrapped as the engine
+    // wraps them (nbody::PeriodicBox::wrap), listed contacts by atom ID (the package finds the image).
+    if (!ro.package)
+      throw InputError("aggregate", "periodic", "open boundaries on pair_style granular (a periodic slab runs on the DUSTCAKE package)");
+    nbody::PeriodicBox box;
+    box.lo = agg.box_lo;
+    box.hi = agg.box_hi;
+    box.periodic = agg.periodic;
+    for (auto& x : grains.position) x = box.wrap(x);
+    rs.periodic = agg.periodic;
+    rs.box_lo = agg.box_lo;
+    rs.box_hi = agg.box_hi;
+    grains.periodic = {false, false, false};
+  }
+  const Deck deck = build_response_deck(grains, plan.materials, rs, d);
   run_deck(deck, dir, ro);
   // response.dump: "ITEM: ATOMS id f_ta", then one line per watched grain; 0 = no response.
   const std::string path = dir + "/" + kResponseDump;
@@ -465,6 +492,11 @@ std::vector<BoxRow> read_box_rows(const std::string& dir, double grain_volume, s
 
 }  // namespace
 
+namespace {
+aggregate::Aggregate probe_snapshot(const aggregate::Aggregate& grains, const std::string& dir, long step, double phi,
+                                    double pressure);
+}  // namespace
+
 experiments::IsotropicResult run_isotropic(const aggregate::Aggregate& agg_in, const experiments::IsotropicSetup& s,
                                            const RunOptions& ro, const std::string& dir,
                                            const std::function<void(const experiments::IsotropicSample&)>& on_sample) {
@@ -525,6 +557,7 @@ experiments::IsotropicResult run_isotropic(const aggregate::Aggregate& agg_in, c
     std::sort(steps.begin(), steps.end());
     steps.erase(std::unique(steps.begin(), steps.end()), steps.end());
     is.restart_steps = steps;
+    is.restart_frames = true;  // and the probe's frame: the snapshot of the pulse
   }
   const Deck deck = build_isotropic_deck(pg.grains, mats, is, d);
   run_deck(deck, dir, ro);
@@ -570,7 +603,10 @@ experiments::IsotropicResult run_isotropic(const aggregate::Aggregate& agg_in, c
     };
     experiments::ProbeResult pr =
         experiments::fork_probe(f, s, fa.target, fa.row.x.filling_factor, fa.row.x.pressure, fa.row.x.coordination);
-    res.probes.push_back(std::move(pr));  // (no snapshot: the pulse, which needs one, is not run on LAMMPS)
+    // The snapshot at the probe (the embedded IsotropicRun::do_probe's periodic_snapshot): the frame the deck wrote
+    // with the restart, positions wrapped as the engine wraps them, the JKR contacts the package held.
+    pr.snapshot = probe_snapshot(agg_in, dir, fa.row.step, fa.row.x.filling_factor, fa.row.x.pressure);
+    res.probes.push_back(std::move(pr));
   }
   res.note = ro.package ? ", engine lammps (pair_style dustcake)"
                         : ", engine lammps (coordination: overlapping pairs, compute contact/atom)";
@@ -615,6 +651,53 @@ std::map<long, DumpFrame> read_deform_frames(const std::string& path, std::size_
     }
   }
   return frames;
+}
+
+aggregate::Aggregate probe_snapshot(const aggregate::Aggregate& grains, const std::string& dir, long step, double phi,
+                                    double pressure) {
+  const std::size_t n = grains.size();
+  const std::string fpath = dir + "/" + fork_frame_name(step);
+  const auto frames = read_deform_frames(fpath, n);
+  const auto it = frames.find(step);
+  if (it == frames.end()) throw IoError(fpath + ": no complete frame of step " + std::to_string(step));
+  const DumpFrame& f = it->second;
+  aggregate::Aggregate a;
+  a.materials = grains.materials;
+  a.material = grains.material;
+  a.radius = grains.radius;
+  a.provenance = grains.provenance;
+  nbody::PeriodicBox box;
+  box.lo = f.lo;
+  box.hi = f.hi;
+  box.periodic = {true, true, true};
+  for (const auto& x : f.x) a.position.push_back(box.wrap(x));
+  a.box_lo = f.lo;
+  a.box_hi = f.hi;
+  a.periodic = {true, true, true};
+  // The contacts: "ITEM: ENTRIES c_dccon[1] c_dccon[2]", one line per contact and side (atom IDs; a pair across
+  // ranks or periodic images may come twice).
+  const std::string cpath = dir + "/" + fork_contacts_name(step);
+  std::ifstream in(cpath);
+  if (!in) throw IoError("cannot read " + cpath + " (the JKR contacts at the probe)");
+  std::set<std::pair<int, int>> pairs;
+  std::string line;
+  bool entries = false;
+  while (std::getline(in, line)) {
+    if (line.rfind("ITEM:", 0) == 0) {
+      entries = line.rfind("ITEM: ENTRIES", 0) == 0;
+      continue;
+    }
+    if (!entries) continue;
+    std::istringstream ls(line);
+    double t1 = 0, t2 = 0;
+    if (!(ls >> t1 >> t2) || !(t1 >= 1 && t2 > t1 && t2 <= static_cast<double>(n)))
+      throw IoError(cpath + ": malformed line '" + line + "'");
+    pairs.insert({static_cast<int>(t1) - 1, static_cast<int>(t2) - 1});
+  }
+  for (const auto& p : pairs) a.contacts.push_back(p);
+  a.set_provenance("snapshot_filling_factor", format_number(phi));
+  a.set_provenance("snapshot_pressure_Pa", format_number(pressure));
+  return a;
 }
 
 /// A dumped frame as a periodic snapshot of `snap`'s grains: positions wrapped into the box, contacts the

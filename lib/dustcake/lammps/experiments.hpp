@@ -8,7 +8,8 @@
 //                   contacts never break in this LAMMPS, trap 11) -> verdict, restitution, contact time
 //   run_release     grains released from rest, the recorded grains every step (chain, vibrate)
 //   run_push        the pushed layer of the wave experiment, force per grain, threshold and in-step
-//                   interpolation of the response time
+//                   interpolation of the response time; with the paired zero-push control (the pulse) the
+//                   grains and their unpushed twins in one deck, laterally periodic slabs, the bins' stop rule
 //   run_isotropic   the periodic-box compression: the same box, shrink law, sample interval, virial pressure
 //   run_deform      a diagonal box deformation (probes, tension, shear): the same law, stress diagonal, stop rule
 //   run_compress    the wall compression: the same walls, sampling rule and analysis
@@ -103,7 +104,9 @@ PeriodicGrains prepare_periodic(const aggregate::Aggregate& agg, const std::vect
 /// dustcake/resume: the forces too) at the sample step where phi first reaches each probe phi (predicted from the
 /// box law), and after the compression every run of experiments::fork_probe -- the expansion, the strength forks,
 /// the moduli forks -- is a LAMMPS run from that restart (run_deform_from, in <dir>/probe<k>-<tag>), its records
-/// analysed by the embedded engine's code. ProbeResult::snapshot stays empty (no pulse on LAMMPS).
+/// analysed by the embedded engine's code. ProbeResult::snapshot: the frame the deck writes with the restart
+/// (IsotropicSpec::restart_frames: positions wrapped as the engine wraps them, the JKR contacts the package holds;
+/// no pointer state), the start of the pulse (experiments::measure_pulse).
 experiments::IsotropicResult run_isotropic(const aggregate::Aggregate& agg, const experiments::IsotropicSetup& s,
                                            const RunOptions& ro, const std::string& dir,
                                            const std::function<void(const experiments::IsotropicSample&)>& on_sample = {});

@@ -504,7 +504,8 @@ RunRecord compute_run(const BuildConfig& c, const Plan& p, std::uint64_t seed, e
     q.coordination = pr.coordination;
     const std::string k = std::to_string(r.probes.size());
     // The pulse speed with its paired zero-push control (experiments::measure_pulse), on the snapshot at the probe
-    // (none from LAMMPS, whose forks continue restarts: not measured there, sound_speed 0).
+    // (on LAMMPS the frame the compression deck wrote with the probe's restart, and the pushed grains and their
+    // unpushed twins in one deck).
     if (pr.snapshot.size() > 0) {
       experiments::PulseSetup ps;
       ps.wave = ws;
