@@ -36,7 +36,8 @@ struct WaveSetup {
   double dt_fraction = 1.0 / 50.0;
   /// Paired zero-push control: a second copy of the grains is stepped alongside without the push, and a grain's
   /// response is its displacement (velocity) along `direction` relative to its copy, i.e. the pushed signal alone
-  /// (a relaxing sample moves both copies alike). Allows force = 0 (the control: no signal). Embedded engine only.
+  /// (a relaxing sample moves both copies alike). Allows force = 0 (the control: no signal). On LAMMPS with the
+  /// package only (lammps::run_push: the grains and their unpushed twins in one deck).
   bool paired_control = false;
   WaveSetup();
 };
