@@ -19,6 +19,7 @@
 #include "dustcake/experiments/embedded.hpp"
 #include "dustcake/experiments/wave.hpp"
 #include "support/approx.hpp"
+#include "support/lattices.hpp"
 
 using namespace dustcake;
 using namespace dustcake::experiments;
@@ -28,13 +29,7 @@ constexpr double r0 = 0.6e-6;
 
 // A periodic nx x ny x nz sc lattice at spacing d (edges n d).
 aggregate::Aggregate lattice(int nx, int ny, int nz, double d) {
-  auto agg = aggregate::bonded_cubic_block(nx, ny, nz, d, r0, "silica-pd08");
-  Eigen::Vector3d lo = agg.position[0];
-  for (const auto& x : agg.position) lo = lo.cwiseMin(x);
-  agg.periodic = {true, true, true};
-  agg.box_lo = lo - Eigen::Vector3d::Constant(0.5 * d);
-  agg.box_hi = agg.box_lo + Eigen::Vector3d(nx * d, ny * d, nz * d);
-  return agg;
+  return test::periodic_bonded_block(nx, ny, nz, d, r0, "silica-pd08");
 }
 
 double normal_chain_speed() {

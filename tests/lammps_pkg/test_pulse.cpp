@@ -24,6 +24,7 @@
 #include "dustcake/tables/build.hpp"
 #include "dustcake/tables/initial.hpp"
 #include "lammps_pkg/pkg_run.hpp"
+#include "support/lattices.hpp"
 
 using namespace dustcake;
 using namespace dustcake::experiments;
@@ -93,13 +94,7 @@ std::filesystem::path fresh_dir(const std::string& stem) {
 
 // A periodic nx x ny x nz sc lattice at spacing d (as tests/experiments/test_pulse_moduli.cpp).
 aggregate::Aggregate lattice(int nx, int ny, int nz, double d) {
-  auto agg = aggregate::bonded_cubic_block(nx, ny, nz, d, r0, "silica-pd08");
-  Eigen::Vector3d lo = agg.position[0];
-  for (const auto& x : agg.position) lo = lo.cwiseMin(x);
-  agg.periodic = {true, true, true};
-  agg.box_lo = lo - Eigen::Vector3d::Constant(0.5 * d);
-  agg.box_hi = agg.box_lo + Eigen::Vector3d(nx * d, ny * d, nz * d);
-  return agg;
+  return test::periodic_bonded_block(nx, ny, nz, d, r0, "silica-pd08");
 }
 
 }  // namespace
@@ -217,4 +212,19 @@ TEST_CASE("pair dustcake: the opened sc lattice carries the pulse at the chain s
   CHECK(Z.wave.responded == 0);
   CHECK(Z.wave.steps > 50);
   if (!std::getenv("DUSTCAKE_KEEP_PROBES")) std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("LAMMPS engine: the paired zero-push control is refused on stock pair_style granular, naming it") {
+  // (No binary is run: the refusal comes before any deck is written.)
+  const double d0 = aggregate::contact_distance(find_material("silica-pd08"), r0, r0);
+  PulseSetup s;
+  nbody::apply_preset("lammps-2021", s.wave.model);
+  s.wave.force = 1e-8;
+  const auto dir = fresh_dir("dustcake-pkg-pulse-stock");
+  lammps::EngineOptions eo;
+  eo.root = dir.string();
+  lammps::LammpsEngine lam(eo);
+  CHECK_THROWS_WITH_AS(measure_pulse(lam, lattice(3, 3, 4, d0), s, "stock"),
+                       doctest::Contains("paired zero-push control"), InputError);
+  std::filesystem::remove_all(dir);
 }
