@@ -32,9 +32,10 @@ class LammpsEngine final : public experiments::Engine {
   explicit LammpsEngine(EngineOptions o);
   std::string name() const override { return "lammps"; }
   /// With the package: flat walls (fix wall/dustcake), oblique impacts, probes and the forks of the live state
-  /// from restarts (check refuses these on stock pair_style granular: flat walls never break there, trap 11; head-on
-  /// decks only); contact events at steps (the stock mapping; the package resolves them inside the step), no
-  /// checkpoints or snapshots of a running compression, no energy bookkeeping, no pulse (no snapshot at the probe).
+  /// from restarts, and the pulse's paired zero-push control (the pushed grains and their unpushed twins in one
+  /// deck, lammps::run_push); check refuses these on stock pair_style granular (flat walls never break there, trap
+  /// 11; head-on decks only). Contact events at steps (the stock mapping; the package resolves them inside the
+  /// step), no checkpoints or snapshots of a running compression, no energy bookkeeping.
   experiments::EngineFeatures features() const override;
   experiments::ModelUse use_model(const nbody::ModelConfig& requested) const override;
   void check(const experiments::CollideSetup& s) const override;
