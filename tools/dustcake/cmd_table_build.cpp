@@ -27,7 +27,7 @@ namespace {
 
 struct BuildCli {
   std::string material = "silica-pd08", radius, quality = "standard", output, csv, miluphcuda;
-  std::string work_dir, plot_prefix, strain_rate, max_phi, max_pressure, probe_scale, initial = "rbd";
+  std::string work_dir, plot_prefix, strain_rate, max_phi, max_pressure, probe_scale, strength_rate_scale, initial = "rbd";
   int seeds = 0, threads = 2, stop_after = 0, perturb = 0;
   bool compression_only = false;
   long grains = 0;
@@ -124,6 +124,8 @@ void run_build(BuildCli& o) {
     require_in_range("--max-pressure", c.max_pressure, 1.0, 1e12, "Pa", true, true);
   }
   if (!o.probe_scale.empty()) c.probe_scale = quantity(o.probe_scale, units::dim::dimensionless, "--probe-scale");
+  if (!o.strength_rate_scale.empty())
+    c.strength_rate_scale = quantity(o.strength_rate_scale, units::dim::dimensionless, "--strength-rate-scale");
   c.initial = o.initial;
   c.command_line = process_command_line();
   c.progress = !o.quiet;  // drawn on stderr whenever it is a terminal (experiments::Progress), also with --json
@@ -290,6 +292,9 @@ void setup_table_build(CLI::App& table) {
   c->add_option("--probe-scale", o->probe_scale,
                  "Convergence studies: the moduli probes' amplitude and rate and the pulse force x this (default 1, "
                  "the campaign's; 0.01 .. 10)");
+  c->add_option("--strength-rate-scale", o->strength_rate_scale,
+                 "Rate studies: the tension and shear forks' strain rate (10 x the compression's) and their half-rate "
+                 "checks x this (default 1, the campaign's; 0.01 .. 10)");
   c->add_option("--max-pressure", o->max_pressure, "Or at this pressure (default: the preset's, 1e6Pa quick, 1e8Pa standard)");
   c->add_option("--stop-after-runs", o->stop_after, "Testing: stop after this many new runs")->group("");
   c->add_flag("--compression-only", o->compression_only,

@@ -401,6 +401,9 @@ struct Plan {
   std::string initial = "rbd";
   std::string work_dir;
   double probe_scale = 1;  ///< BuildConfig::probe_scale
+  double strength_rate_scale = 1;  ///< BuildConfig::strength_rate_scale
+  /// The strength forks' strain rate as a factor of the compression's: strength_rate_factor x strength_rate_scale.
+  double strength_factor() const { return strength_rate_factor * strength_rate_scale; }
 };
 
 /// The PD08 model (the registry's `default` preset, nbody::preset_for); without the plastic asperities for
@@ -420,6 +423,7 @@ std::string run_key(const BuildConfig& c, const Plan& p, std::uint64_t seed) {
      << ";model=" << model_text(campaign_model(p.material)) << ";max_phi=" << fmt(c.max_filling_factor) << ";max_pressure=" << fmt(c.max_pressure) << ";engine=" << c.engine
      << ";initial=" << p.initial << ";dustcake=" << version_string << ";campaign_revision=" << campaign_revision;
   if (p.probe_scale != 1.0) os << ";probe_scale=" << fmt(p.probe_scale);  // the campaign's keys stay as they were
+  if (p.strength_rate_scale != 1.0) os << ";strength_rate_scale=" << fmt(p.strength_rate_scale);
   if (c.compression_only) os << ";compression_only=1";
   if (c.perturb != 0) os << ";perturb=" << c.perturb;
   return os.str();
@@ -458,7 +462,7 @@ RunRecord compute_run(const BuildConfig& c, const Plan& p, std::uint64_t seed, e
   if (campaign_runs_strength)
     for (double q : s.probe_phi)
       if (campaign_strength_probe(q)) s.strength.phi.push_back(q);
-  s.strength.strain_rate = strength_rate_factor * p.strain_rate;
+  s.strength.strain_rate = p.strength_factor() * p.strain_rate;
   s.strength.axis = 2;
   s.strength.max_strain = strength_max_strain;
   s.strength.stress_fraction = strength_stress_fraction;
@@ -777,7 +781,7 @@ Table assemble_table(const BuildConfig& c, const Plan& p, BuildResult& br) {
     else if (ss.quantity == "tensile_strength")
       spec.method = "uniaxial tension of the live compression state (Tatsuuma et al. 2019's protocol; "
                     "experiments::live_strength: the running state -- velocities, spins, contact history, box -- forked "
-                    "at the probe phis 0.2, 0.3, 0.4, z stretched at " + format_number(strength_rate_factor) +
+                    "at the probe phis 0.2, 0.3, 0.4, z stretched at " + format_number(p.strength_factor()) +
                     " x the compression's strain rate, x and y fixed, samples of " + format_number(strength_smoothing_strain) +
                     " of strain) until -sigma_zz fell below " + format_number(strength_stress_fraction) +
                     " of its peak (sought from a strain of " + format_number(strength_min_strain) +
@@ -788,7 +792,7 @@ Table assemble_table(const BuildConfig& c, const Plan& p, BuildResult& br) {
                     percent(strength_control_tolerance) + " % / " + percent(strength_rate_tolerance) + " %)";
     else if (ss.quantity == "shear_strength")
       spec.method = "pure shear of the live compression state (experiments::live_strength: z stretched and x shrunk at " +
-                    format_number(strength_rate_factor) + " x the compression's strain rate) until (sigma_xx - sigma_zz)/2 "
+                    format_number(p.strength_factor()) + " x the compression's strain rate) until (sigma_xx - sigma_zz)/2 "
                     "fell below " + format_number(strength_stress_fraction) + " of its peak or the strain reached " +
                     format_number(strength_max_strain) + "; its peak, a lower bound where the run stopped before the stress "
                     "fell, at the probe phis 0.2, 0.3, 0.4; checked by the held control read as (sigma_xx - sigma_zz)/2 and a "
@@ -881,6 +885,9 @@ Table assemble_table(const BuildConfig& c, const Plan& p, BuildResult& br) {
   if (p.probe_scale != 1.0)
     in << "probe_scale: " << fmt(p.probe_scale)
        << " (a convergence study: the moduli probes' amplitude and rate and the pulse force x this)\n";
+  if (p.strength_rate_scale != 1.0)
+    in << "strength_rate_scale: " << fmt(p.strength_rate_scale) << " (a rate study: the tension and shear forks at "
+       << fmt(p.strength_factor()) << " x the compression's strain rate, their half-rate checks at half that)\n";
   if (c.compression_only) in << "compression_only: yes (no expansion probes, pulses or forks)\n";
   if (c.perturb != 0) in << "perturb: " << c.perturb << " (every initial coordinate moved by one ulp, signs from this and the seed)\n";
   for (const auto& r : br.runs)
@@ -940,6 +947,8 @@ Plan resolve_plan(const BuildConfig& c) {
   p.strain_rate = c.strain_rate > 0 ? c.strain_rate : campaign_strain_rate(p.material, p.r0);
   require_in_range("--probe-scale", c.probe_scale, 0.01, 10.0, "", true, true);
   p.probe_scale = c.probe_scale;
+  require_in_range("--strength-rate-scale", c.strength_rate_scale, 0.01, 10.0, "", true, true);
+  p.strength_rate_scale = c.strength_rate_scale;
   p.work_dir = c.work_dir;
   return p;
 }
@@ -990,10 +999,10 @@ void check_rates(const BuildConfig& c, const Plan& p, experiments::Engine& engin
               "strain " + format_number(probe_modulus_strain) + ", time step " + format_number(dt) + " s)";
       }
       if (campaign_runs_strength && campaign_strength_probe(q)) {
-        const double rs = 100.0 / (strength_rate_factor * L0 * std::cbrt(phi0 / q));
+        const double rs = 100.0 / (p.strength_factor() * L0 * std::cbrt(phi0 / q));
         if (rs < rate_max) {
           rate_max = rs;
-          why = "the strength tests run at " + format_number(strength_rate_factor) +
+          why = "the strength tests run at " + format_number(p.strength_factor()) +
                 " x the rate, at most 100 m/s of edge speed";
         }
       }

@@ -113,6 +113,11 @@ struct BuildConfig {
   /// force x this; 1 = the campaign's (moduli_amplitude, moduli_rate_factor, campaign_sound_force). Keyed in the
   /// run files and stated in the methods and the recipe only when it is not 1.
   double probe_scale = 1;
+  /// Rate studies of the strengths: the strain rate of the tension and shear forks (strength_rate_factor x the
+  /// compression's) x this, their half-rate checks with them (so their duration grows as 1/F); 1 = the campaign's.
+  /// The compression, the expansion probes, the moduli probes and the pulse are unchanged. Keyed in the run files
+  /// (";strength_rate_scale=F") and stated in the methods and the recipe only when it is not 1.
+  double strength_rate_scale = 1;
   std::string command_line;
   bool progress = true;                  ///< progress line on a terminal (stderr)
 };
