@@ -62,6 +62,14 @@ dustcake_tbuild_test(description_recorded CMD ${_cli} table show ${_bdir}/tiny.c
 dustcake_tbuild_test(plot_written CMD ${_cli} table check ${_bdir}/tiny.h5 FILE ${_bdir}/tiny.compressive_strength.svg)
 dustcake_tbuild_test(reuse CMD ${_cli} table build ${_tiny} -o ${_bdir}/tiny.h5 --resume
                      MATCH "2 run\\(s\\) reused")
+# --strength-rate-scale (a rate study of the strength forks): F = 1 keys as the default (the tiny build's runs are
+# reused); F = 2 is keyed, doubles the forks' rate and leaves the compression bit for bit the default's.
+dustcake_tbuild_test(strength_rate_scale_one CMD ${_cli} table build ${_tiny} -o ${_bdir}/tiny_f1.h5
+                     --work-dir ${_bdir}/tiny.h5.work --strength-rate-scale 1 --resume MATCH "2 run\\(s\\) reused")
+add_test(NAME cli.table_build.strength_rate_scale
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/scripts/table_build_strength_rate.sh ${_cli} ${_bdir})
+set_tests_properties(cli.table_build.strength_rate_scale PROPERTIES FIXTURES_REQUIRED tbuild_tiny LABELS unit
+                     PASS_REGULAR_EXPRESSION "strength-rate-scale OK")
 add_test(NAME cli.table_build.resume_bitwise
          COMMAND ${CMAKE_COMMAND} -DCLI=${_cli} -DDIR=${_bdir} -DREF=${_bdir}/tiny.csv "-DARGS=${_tinyq}"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/scripts/table_build_resume.cmake)

@@ -95,6 +95,10 @@ dustcake_usage_test(build.max_phi RC 2 ARGS table build -o ${_u}/b8.h5 --max-fil
                     MATCH "--max-filling-factor = 0.9" ABSENT ${_u}/b8.h5.work)
 dustcake_usage_test(build.probe_scale RC 2 ARGS table build -o ${_u}/b9.h5 --probe-scale 0
                     MATCH "--probe-scale = 0; allowed: \\[0.01, 10\\]" ABSENT ${_u}/b9.h5.work)
+dustcake_usage_test(build.strength_rate_scale RC 2 ARGS table build -o ${_u}/b9s.h5 --strength-rate-scale 0
+                    MATCH "--strength-rate-scale = 0; allowed: \\[0.01, 10\\]" ABSENT ${_u}/b9s.h5.work)
+dustcake_usage_test(build.strength_rate_scale_high RC 2 ARGS table build -o ${_u}/b9t.h5 --strength-rate-scale 20
+                    MATCH "--strength-rate-scale = 20; allowed: \\[0.01, 10\\]" ABSENT ${_u}/b9t.h5.work)
 # A rate too fast for the campaign's probes: refused from the plan before any work (no work directory made).
 dustcake_usage_test(build.strain_rate_too_fast RC 2 ARGS table build -o ${_u}/b10.h5 --quality quick --strain-rate 3.5e5/s
                     --seeds 1 --grains 60 --threads 1 --quiet
