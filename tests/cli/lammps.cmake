@@ -122,20 +122,22 @@ if(DUSTCAKE_LMP_FOR_TESTS)
          --max-filling-factor 0.55 --max-pressure 1e9Pa -o ${DCL_OUT}/sc125_iso.csv --json
          --lammps-dir ${DCL_OUT}/sc125_iso
     DEPENDS lammps_sc125 REGEX "\"stop_reason\": \"filling factor reached.*\"engine\": \"lammps\"")
-  # wave of a periodic cake (opened into a slab, periodic across): refused by the decks (boundary m m m), on the
-  # stock mapping and, with the paper's model, on the package (skipped, exit 77, without build/lammps/lmp: the
-  # package's absence is the first error then).
-  dustcake_lammps_cli_test(engine.wave_block_error_stock
+  # wave of a periodic cake (opened into a slab, periodic across): refused on the stock mapping (its decks use
+  # boundary m m m); with the paper's model the package runs it as a laterally periodic slab (boundary p p m) and
+  # gives the embedded engine's numbers (here 133.2223494482 m/s far-end mean on both; skipped, exit 77, without
+  # build/lammps/lmp). The uncontrolled front fit of this compressed lattice exceeds the chain speed on both
+  # engines: the relaxation that `wave --control` subtracts (docs/experiments.md).
+  dustcake_lammps_cli_test(engine.wave_block_refused_stock
     ARGS wave ${DCL_OUT}/sc125.h5 --engine lammps --model lammps-2021 --force 5e-8N DEPENDS lammps_sc125 REGEX "periodic")
   set(_lcli_pkg_lmp ${CMAKE_SOURCE_DIR}/build/lammps/lmp)
   if(DEFINED ENV{DUSTCAKE_PKG_LMP})
     set(_lcli_pkg_lmp $ENV{DUSTCAKE_PKG_LMP})
   endif()
-  add_test(NAME cli.lammps.engine.wave_block_error
+  add_test(NAME cli.lammps.engine.wave_block_pkg
            COMMAND sh -c "[ -x \"$2\" ] || { echo \"$2 absent (the DUSTCAKE package, scripts/build-lammps.sh)\"; exit 77; }; DUSTCAKE_PKG_LMP=\"$2\" exec \"$1\" wave \"$3\" --engine lammps --force 5e-8N"
                    sh ${DCL} ${_lcli_pkg_lmp} ${DCL_OUT}/sc125.h5)
-  set_tests_properties(cli.lammps.engine.wave_block_error PROPERTIES LABELS unit FIXTURES_REQUIRED lammps_sc125
-                       SKIP_RETURN_CODE 77 PASS_REGULAR_EXPRESSION "invalid aggregate = periodic")
+  set_tests_properties(cli.lammps.engine.wave_block_pkg PROPERTIES LABELS unit FIXTURES_REQUIRED lammps_sc125
+                       SKIP_RETURN_CODE 77 PASS_REGULAR_EXPRESSION "opened into a slab.*far-end mean speed 133\\.22234944[0-9]* m/s.*100/100 grains responded")
   # tensile --snapshot/--trajectory on LAMMPS: frames from its dump of every sample (start, every 5 samples, final).
   dustcake_lammps_cli_test(engine.tensile_frames
     ARGS tensile ${DCL_OUT}/sc125.h5 --engine lammps --model lammps-2021 --mode uniaxial --speed 0.01m/s
