@@ -26,6 +26,9 @@ import os
 import re
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from svgfig import write_svg  # noqa: E402
+
 RHO_S = 2650.0  # silica-pd08 matrix density [kg m-3]
 FIELDS = ["phi", "pressure", "bulk_modulus", "bulk_modulus_sigma", "tensile_strength", "tensile_strain",
           "coordination", "sound_speed", "sound_responded", "sound_speed_sigma", "sound_far_mean",
@@ -251,14 +254,6 @@ def panel(svg, x0, y0, w, h, title, xr, yr, series, hlines, xlabel="filling fact
             svg.append(f'<text x="{lx + 8}" y="{ly}">{label}</text>')
 
 
-def write_svg(path, width, height, body):
-    tmp = path + ".tmp"
-    with open(tmp, "w") as f:
-        f.write(f'<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" '
-                f'font-family="sans-serif" font-size="11">\n<rect width="100%" height="100%" fill="white"/>\n')
-        f.write("\n".join(body))
-        f.write("\n</svg>\n")
-    os.replace(tmp, path)
 
 
 # ---------------------------------------------------------------------------------------------------------------

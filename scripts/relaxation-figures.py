@@ -22,6 +22,9 @@ import math
 import os
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from svgfig import write_svg  # noqa: E402
+
 RHO_S = 2650.0  # silica-pd08 [kg m-3]
 PULSE_DOC = {"0.200": (43.0, 3.0), "0.300": (86.0, 7.0), "0.400": (165.0, 6.0)}  # m/s, docs/validation.md
 PHIS = ["0.200", "0.300", "0.400"]
@@ -161,14 +164,6 @@ def legend(body, x, y, items, per_column=4):
         body.append(f'<text x="{xx + 27}" y="{yy + 4}">{label}</text>')
 
 
-def write_svg(path, width, height, body):
-    tmp = path + ".tmp"
-    with open(tmp, "w") as f:
-        f.write(f'<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" font-family="sans-serif" '
-                f'font-size="11">\n<rect width="100%" height="100%" fill="white"/>\n')
-        f.write("\n".join(body))
-        f.write("\n</svg>\n")
-    os.replace(tmp, path)
 
 
 # ------------------------------------------------------------------------------------------------ main

@@ -28,6 +28,9 @@ import os
 import re
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from svgfig import write_svg  # noqa: E402
+
 FIELDS = ["phi", "pressure", "bulk_modulus", "bulk_modulus_sigma", "tensile_strength", "tensile_strain",
           "coordination", "sound_speed", "sound_responded", "sound_speed_sigma", "sound_far_mean",
           "tensile_uniaxial", "tensile_uniaxial_strain", "tensile_peak_passed", "shear_peak", "shear_peak_strain",
@@ -177,14 +180,6 @@ def loglog_panel(svg, x0, y0, w, h, title, xr, yr, series, hlines=(), xlabel="",
             svg.append(f'<text x="{lx + 20}" y="{ly}">{label}</text>')
 
 
-def write_svg(path, width, height, body):
-    tmp = path + ".tmp"
-    with open(tmp, "w") as f:
-        f.write(f'<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" '
-                f'font-family="sans-serif" font-size="11">\n<rect width="100%" height="100%" fill="white"/>\n')
-        f.write("\n".join(body))
-        f.write("\n</svg>\n")
-    os.replace(tmp, path)
 
 
 def nice_range(vals, pad=1.3):
