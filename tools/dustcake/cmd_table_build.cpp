@@ -129,7 +129,10 @@ void run_build(BuildCli& o) {
   c.initial = o.initial;
   c.command_line = process_command_line();
   c.progress = !o.quiet;  // drawn on stderr whenever it is a terminal (experiments::Progress), also with --json
-  const auto engine = o.engine.make("", "");  // LAMMPS: each run in a fresh temporary directory (or --lammps-dir/seedN)
+  // LAMMPS: the runs in <root>/seedN, the root --lammps-dir (kept) or else a temporary $TMPDIR/dustcake-table-build-
+  // lammps-XXXXXX removed when the command ends (each run's decks, restarts and forks: ~12 MB a quick seed). Before,
+  // every run got its own temporary directory and none was ever removed.
+  const auto engine = o.engine.make("", "table-build");
   tables::BuildResult r;
   try {
     r = tables::build_table(c, *engine);
