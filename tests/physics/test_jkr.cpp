@@ -290,3 +290,13 @@ TEST_CASE("force_of_root_radius equals force_of_radius (PD08 eq. 4.13 in s = sqr
   CHECK_MESSAGE(worst <= 8.0 * std::numeric_limits<double>::epsilon(), "worst " << worst);
   CHECK_REL(c.force(std::sqrt(j.a0 * x_snap_in())), -8.0 / 9.0 * j.Fc, 1e-14);
 }
+
+TEST_CASE("Jkr::stiffness: k(delta0) = k_n = (6/5) E* a0 (PD08 eq. 4.25), and the central difference of F elsewhere") {
+  const contact::Jkr j = contact::Jkr::make(0.025, 0.3e-6, 3.4e10);
+  CHECK(std::abs(j.stiffness(j.delta0) / j.k_n - 1.0) < 1e-12);
+  for (double d : {-0.9 * j.delta_c, -0.5 * j.delta_c, 0.0, 0.5 * j.delta0, 2.0 * j.delta0, 5.0 * j.delta0}) {
+    const double h = 1e-5 * j.delta_c;
+    const double fd = (j.force(d + h) - j.force(d - h)) / (2 * h);
+    CHECK(std::abs(j.stiffness(d) / fd - 1.0) < 1e-6);  // the central difference's own error is O(h^2)
+  }
+}

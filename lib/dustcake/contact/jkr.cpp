@@ -195,6 +195,14 @@ Jkr Jkr::make(double gamma, double R, double E_star) {
 
 double Jkr::force(double delta) const { return force_of_radius(contact_radius(delta), a0, Fc); }
 
+double Jkr::stiffness(double delta) const {
+  const double x = contact_radius(delta) / a0;
+  const double rx = std::sqrt(x);
+  const double dF = 4.0 * Fc * (3.0 * x * x - 1.5 * rx);
+  const double dd = (a0 * a0 / R) * (2.0 * x - 1.0 / (3.0 * rx));
+  return dF / dd;
+}
+
 double Jkr::energy(double delta) const { return elastic_energy(contact_radius(delta), a0, R, Fc); }
 
 double Jkr::breaking_energy() const {

@@ -73,6 +73,10 @@ struct Jkr {
   static Jkr make(double gamma, double R, double E_star);
 
   double force(double delta) const;               ///< F(delta) on the stable branch [N]
+  /// Tangent stiffness dF/d(delta) on the stable branch [N/m]: with x = a/a0, F = 4 Fc (x^3 - x^(3/2)) and
+  /// delta = (a0^2/R)(x^2 - (2/3) x^(1/2)) (PD08 eq. 4.5, 4.7), k = 4 Fc (3x^2 - (3/2)x^(1/2)) / ((a0^2/R)(2x -
+  /// (1/3)x^(-1/2))); k(delta0) = k_n = (6/5) E* a0 (eq. 4.25). Diverges at the rupture point x = 6^(-2/3).
+  double stiffness(double delta) const;
   double contact_radius(double delta) const { return radius_of_overlap(delta, a0, R); }
   double energy(double delta) const;              ///< U(delta) [J]
   /// Energy to break a resting contact, U(x_rupture) - U(1) = 1.54259 Fc delta_c [J].

@@ -182,8 +182,7 @@ RelaxationResult relaxation(const aggregate::Aggregate& snap, const RelaxationSe
     for (const auto& c : base->contacts()) {
       if (c.wall()) continue;
       const auto& jkr = base->pair_of(c).jkr;
-      const double h = 1e-4 * jkr.delta0;
-      const double k = (jkr.force(c.delta + h) - jkr.force(c.delta - h)) / (2 * h);
+      const double k = jkr.stiffness(c.delta);
       const double l = base->radii()[c.i] + base->radii()[c.j] - c.delta;
       const double q = c.n[a] * c.n[a] - c.n[b] * c.n[b];
       sk += k * l * l;

@@ -127,11 +127,8 @@ struct Ctx {
 
 std::string num(double v) { return format_number(v); }
 
-/// dF/ddelta of the JKR curve at delta (central difference, h = 1e-4 delta_c) [N/m].
-double stiffness(const contact::Jkr& j, double delta) {
-  const double h = 1e-4 * j.delta_c;
-  return (j.force(delta + h) - j.force(delta - h)) / (2 * h);
-}
+/// dF/ddelta of the JKR curve at delta [N/m] (contact::Jkr::stiffness, the closed form).
+double stiffness(const contact::Jkr& j, double delta) { return j.stiffness(delta); }
 /// d2F/ddelta2 [N/m^2].
 double curvature(const contact::Jkr& j, double delta) {
   const double h = 1e-3 * j.delta_c;
