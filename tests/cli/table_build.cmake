@@ -151,6 +151,16 @@ if(Python3_Interpreter_FOUND)
                    -DCONTROLS=5 -DLAMMPS_DRAWS=4 -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/scripts/table_engines.cmake)
   set_tests_properties(validation.table_build.engines_quick PROPERTIES LABELS validation TIMEOUT 9000
                        SKIP_REGULAR_EXPRESSION "SKIPPED: ")
+  # The whole quick table, forks and pulses included (docs/lammps.md, "The whole quick table"): one LAMMPS build
+  # against the embedded one with three one-ulp controls; every quantity both tables carry, node by node (about
+  # 45 min wall: an lmp start per fork).
+  add_test(NAME validation.table_build.engines_full
+           COMMAND ${CMAKE_COMMAND} -DDC=$<TARGET_FILE:dustcake_cli> -DPKG_LMP=${_te_lmp} -DPY=${Python3_EXECUTABLE}
+                   -DCOMPARE=${CMAKE_CURRENT_SOURCE_DIR}/cli/scripts/table_engines_compare.py -DOUT=${_bdir}/engines_full
+                   "-DARGS=--material|silica-pd08|--quality|quick|--threads|2"
+                   -DCONTROLS=3 -DFULL=ON -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/scripts/table_engines.cmake)
+  set_tests_properties(validation.table_build.engines_full PROPERTIES LABELS validation TIMEOUT 9000
+                       SKIP_REGULAR_EXPRESSION "SKIPPED: ")
 endif()
 
 # The main job's script ends with a short summary (files written, headline values at phi 0.3, the snippet, the

@@ -6,6 +6,8 @@
 # DC: dustcake; PKG_LMP: the package's lmp (SKIPPED when absent); PY: python3; COMPARE: the script; OUT: a work
 # directory; ARGS: the table build options ('|'-separated); CONTROLS: the number of controls (default 3);
 # LAMMPS_DRAWS: the LAMMPS runs in all (default 1): the others with --perturb 1..LAMMPS_DRAWS-1, passed as --draws.
+# FULL: ON builds the whole table (the strength and moduli forks and the pulses too), not --compression-only; every
+# quantity both tables carry is then compared.
 if(NOT EXISTS "${PKG_LMP}")
   message(STATUS "SKIPPED: ${PKG_LMP} (LAMMPS with the DUSTCAKE package, scripts/build-lammps.sh) not found")
   return()
@@ -19,6 +21,10 @@ file(REMOVE_RECURSE "${OUT}")
 file(MAKE_DIRECTORY "${OUT}")
 if(NOT LAMMPS_DRAWS)
   set(LAMMPS_DRAWS 1)
+endif()
+set(only --compression-only)
+if(FULL)
+  set(only "")
 endif()
 set(tables embedded lammps)
 set(draw_args "")
@@ -45,7 +51,7 @@ foreach(name IN LISTS tables)
     set(extra --perturb ${CMAKE_MATCH_1})
   endif()
   string(TIMESTAMP t0 "%s")
-  execute_process(COMMAND "${DC}" table build ${args} --compression-only ${extra} -o ${OUT}/${name}.h5
+  execute_process(COMMAND "${DC}" table build ${args} ${only} ${extra} -o ${OUT}/${name}.h5
                           --csv ${OUT}/${name}.csv --quiet
                   RESULT_VARIABLE rc ERROR_VARIABLE err)
   string(TIMESTAMP t1 "%s")
