@@ -158,3 +158,30 @@ dustcake_seam_test(uniaxial_pkg PKG ARGS tensile ${_seam_dir}/pkg_lattice.h5 --m
                    -o @OUT@.csv --json FILES .csv DEPENDS seam_pkg_lattice AGREE 1e-9)
 dustcake_seam_test(shear_pkg PKG ARGS tensile ${_seam_dir}/pkg_lattice.h5 --mode shear --axis x ${_pslow}
                    --max-strain 1e-4 -o @OUT@.csv --json FILES .csv DEPENDS seam_pkg_lattice AGREE 1e-9)
+
+# The package on 2 MPI ranks (mpirun -np 2 lmp; the domain split along z, ghosts and reverse communication) gives
+# the 1-rank numbers (to 1e-9) and the same sample rows, for the decks added since the 2-rank runs of the bench:
+# the impact deck (flat, oblique, wall-grain), flat walls, the pulse's paired control, the periodic box.
+function(dustcake_ranks_test name)
+  cmake_parse_arguments(T "" "DEPENDS" "ARGS" ${ARGN})
+  add_test(NAME cli.lammps.ranks2.${name}
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/scripts/ranks_agree.sh ${_seam_dc} ${_seam_pkg_lmp}
+                   ${CMAKE_CURRENT_SOURCE_DIR}/cli/scripts/seam_agree.py ${_seam_dir}/ranks2_${name} 1e-9 -- ${T_ARGS})
+  set_tests_properties(cli.lammps.ranks2.${name} PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
+  if(T_DEPENDS)
+    set_tests_properties(cli.lammps.ranks2.${name} PROPERTIES FIXTURES_REQUIRED ${T_DEPENDS})
+  endif()
+endfunction()
+if(Python3_Interpreter_FOUND)
+  dustcake_ranks_test(collide_flat ARGS collide --target flat --velocity 1:2 --samples 2 --precision 1e-3 --json)
+  dustcake_ranks_test(collide_oblique ARGS collide --impact-parameter 0.3um --velocity 0.05:2 --samples 3
+                      --precision 0.01 --json)
+  dustcake_ranks_test(collide_wall_grain ARGS collide --target wall-grain --velocity 0.5:2 --samples 2 --precision 0.05
+                      --json)
+  dustcake_ranks_test(wave_control ARGS wave ${_seam_dir}/pkg_lattice.h5 --control --force 1e-8N --threshold 2e-12m
+                      --csv @OUT@.csv --json DEPENDS seam_pkg_lattice)
+  dustcake_ranks_test(compress_flat ARGS compress ${_seam_dir}/pkg_block.h5 --walls flat --speed 1m/s
+                      --max-pressure 3e6Pa -o @OUT@.csv --json DEPENDS seam_pkg_block)
+  dustcake_ranks_test(compress_periodic ARGS compress ${_seam_dir}/pkg_lattice.h5 --periodic --speed 1m/s
+                      --max-filling-factor 0.55 --max-pressure 1e9Pa -o @OUT@.csv --json DEPENDS seam_pkg_lattice)
+endif()
