@@ -173,10 +173,11 @@ function(dustcake_ranks_test name)
   endif()
 endfunction()
 if(Python3_Interpreter_FOUND)
-  dustcake_ranks_test(collide_flat ARGS collide --target flat --velocity 1:2 --samples 2 --precision 1e-3 --json)
-  dustcake_ranks_test(collide_oblique ARGS collide --impact-parameter 0.3um --velocity 0.05:2 --samples 3
-                      --precision 0.01 --json)
-  dustcake_ranks_test(collide_wall_grain ARGS collide --target wall-grain --velocity 0.5:2 --samples 2 --precision 0.05
+  # (impacts at two speeds each, no v_crit bisection: a bisection is a dozen mpirun starts)
+  dustcake_ranks_test(collide_flat ARGS collide --target flat --velocity 1:2 --samples 2 --no-vcrit --json)
+  dustcake_ranks_test(collide_oblique ARGS collide --impact-parameter 0.3um --velocity 0.05:2 --samples 2 --no-vcrit
+                      --json)
+  dustcake_ranks_test(collide_wall_grain ARGS collide --target wall-grain --velocity 0.5:2 --samples 2 --no-vcrit
                       --json)
   dustcake_ranks_test(wave_control ARGS wave ${_seam_dir}/pkg_lattice.h5 --control --force 1e-8N --threshold 2e-12m
                       --csv @OUT@.csv --json DEPENDS seam_pkg_lattice)
