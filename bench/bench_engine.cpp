@@ -1,6 +1,7 @@
 // dustcake_bench: the N-body engine against LAMMPS on the same systems, in the same run (docs/performance.md).
 //
-//   dustcake_bench [--json] [--lammps] [--quick] [--cases a,b] [--models a,b] [--repeats N] [--seconds S]
+//   dustcake_bench [--json] [--lammps] [--quick] [--cases a,b|none] [--models a,b] [--repeats N] [--seconds S]
+//                  [--vcrit|--no-vcrit] [--vcrit-steps 5,10,...] [--vcrit-tolerance 0.01]
 //
 // Cases (all silica-pd08, r0 = 0.6 um, random velocities N(0, 0.01 m/s) per component, seed 1):
 //   sc-block-1e4, sc-block-1e5  simple-cubic blocks (22^3, 46^3) bonded at 1.3 delta0 (3 bonds per grain)
@@ -22,6 +23,12 @@
 // time step and steps. Keys package_<dustcake|granular>_*: particle-steps/s on 1 and 2 ranks and per rank, the
 // 1 -> 2 rank speed-up and parallel efficiency, peak RSS per grain (largest process); package_dustcake_vs_granular
 // the throughput ratio. The binary's build time is read from its BUILD-INFO (top-level key lammps_build).
+// Time to solution (--vcrit; on with --lammps when --cases is not given): the two-grain head-on sticking threshold
+// v_crit by bisection to --vcrit-tolerance at dt = T_min / n for each n of --vcrit-steps, on the embedded engine
+// and on LAMMPS (stock pair granular for lammps-2021, pair dustcake of the package for the default model); the
+// converged step of each engine (experiments::converged_step_index) and the wall time of the whole bisection there
+// (top-level key vcrit: vcrit_<engine>_m_per_s, dt_converged_<engine>_s, time_to_vcrit_<engine>_s,
+// time_to_vcrit_ratio = LAMMPS / dustcake, the sequences, and the control vcrit_engines_agree).
 // Benchmarks are never tests: `cmake --build build --target bench` runs the plain table.
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -48,7 +55,10 @@
 #include "dustcake/contact/pair.hpp"
 #include "dustcake/core/json.hpp"
 #include "dustcake/core/material.hpp"
+#include "dustcake/experiments/embedded.hpp"
+#include "dustcake/experiments/vcrit_scan.hpp"
 #include "dustcake/lammps/deck.hpp"
+#include "dustcake/lammps/engine.hpp"
 #include "dustcake/lammps/experiments.hpp"
 #include "dustcake/lammps/runner.hpp"
 #include "dustcake/nbody/system.hpp"
@@ -72,6 +82,11 @@ struct Options {
   std::vector<std::string> models = {"default", "lammps-2021"};
   int repeats = 3;
   double seconds = 1.0;  // per timed segment
+  bool cases_given = false;
+  int vcrit = -1;        // the time-to-v_crit case: 1 on, 0 off, -1 = with --lammps when --cases is not given
+  std::vector<int> vcrit_steps = {5, 10, 20, 50, 100, 200, 500, 1000};  // dt = T_min / n
+  double vcrit_tolerance = 0.01;
+  double vcrit_precision = -1;  // of each bisection; default a quarter of the tolerance
 };
 
 std::vector<std::string> split(const std::string& s) {
@@ -436,6 +451,16 @@ std::string write_lammps_deck(const Case& cs, double dt, long steps, const std::
   return dir;
 }
 
+// The "Loop time" of a LAMMPS log (0 when there is none: a run that failed before its loop).
+double loop_time_log(const std::string& path) {
+  std::ifstream f(path);
+  std::string line;
+  double t = 0;
+  while (std::getline(f, line))
+    if (line.rfind("Loop time of ", 0) == 0) t = std::stod(line.substr(13));
+  return t;
+}
+
 // LAMMPS's own per-rank memory estimate ("Per MPI rank memory allocation (min/avg/max) = a | b | c Mbytes": max).
 double lammps_mb_per_rank(const std::string& dir) {
   std::ifstream f(dir + "/screen.txt");
@@ -601,6 +626,221 @@ Json build_info_json(const std::map<std::string, std::string>& b) {
   return j;
 }
 
+// ------------------------------------------------------------------------------------------- time to v_crit
+// The two-grain head-on sticking threshold (silica-pd08, r0 = 0.6 um) by bisection to vcrit_tolerance, at
+// dt = T_min / n for each n of vcrit_steps, on the embedded engine (contacts resolved at their events inside the
+// step) and on LAMMPS (the stock pair granular for the lammps-2021 model: contacts at steps; the package's pair
+// dustcake for any other model, which resolves events in the step as the engine does). The converged step of an
+// engine: experiments::converged_step_index (the largest step whose v_crit and every finer one's lie within the
+// tolerance of the finest step's). Time to solution: the wall time of the whole bisection at that step.
+experiments::CollideSetup vcrit_setup(const std::string& model) {
+  experiments::CollideSetup s;
+  s.material = find_material(kMaterial);
+  s.radius = kR0;
+  s.target = experiments::Target::sphere;
+  s.model = preset_for(model, s.material);
+  return s;
+}
+
+Json step_point_json(const experiments::StepPoint& p) {
+  Json j = Json::object();
+  j["n"] = p.n;
+  j["dt_s"] = p.dt;
+  j["ok"] = p.ok;
+  j["v_crit_m_per_s"] = p.ok ? Json(p.vc.v_crit) : Json(nullptr);
+  if (p.ok) j["bracket_m_per_s"] = Json(Json::Array{p.vc.v_stick, p.vc.v_bounce});
+  j["impacts"] = p.vc.simulations;
+  j["steps"] = p.steps;
+  j["wall_s"] = p.wall_s;
+  if (!p.ok) j["error"] = p.error;
+  return j;
+}
+
+struct VcritRow {
+  std::string model;
+  experiments::StepScan dc, lmp;
+  std::vector<double> lammps_loop_s;
+  std::vector<double> dc_repeat_s;    // wall times of the repeated embedded bisections at its converged step  // per point of lmp: the sum of LAMMPS's "Loop time" over the bisection's runs
+  bool lammps_ran = false;
+  std::string lammps_error, lammps_pair;
+};
+
+void print_point(const char* engine, const experiments::StepPoint& p) {
+  if (p.ok)
+    std::printf("  %-9s n = %5d  dt = %-10.4g s  v_crit = %-10.6g m/s  %3d impacts %9ld steps %10.4g s\n", engine, p.n,
+                p.dt, p.vc.v_crit, p.vc.simulations, p.steps, p.wall_s);
+  else
+    std::printf("  %-9s n = %5d  dt = %-10.4g failed: %s\n", engine, p.n, p.dt, p.error.c_str());
+  std::fflush(stdout);
+}
+
+VcritRow run_vcrit(const std::string& model, const Options& o, bool text) {
+  VcritRow row;
+  row.model = model;
+  const std::vector<int>& ns = o.vcrit_steps;
+  const double tol = o.vcrit_tolerance, prec = o.vcrit_precision;
+  const experiments::CollideSetup s = vcrit_setup(model);
+  auto show = [&](const char* engine) {
+    return [engine, text](const experiments::StepPoint& p) {
+      if (text) print_point(engine, p);
+    };
+  };
+  experiments::EmbeddedEngine embedded;
+  row.dc = experiments::scan_critical_velocity(embedded, s, ns, tol, prec, show("dustcake"));
+  // The embedded bisection takes milliseconds: its time to solution is the median of repeats of the bisection at
+  // the converged step (at least --repeats, and until 0.5 s in all), each giving the same v_crit.
+  if (const auto* c = row.dc.converged_point()) {
+    double total = 0;
+    for (int k = 0; k < std::max(3, o.repeats) || (total < 0.5 && k < 1000); ++k) {
+      const auto again = experiments::scan_critical_velocity(embedded, s, {c->n}, tol, prec);
+      if (!again.points[0].ok || again.points[0].vc.v_crit != c->vc.v_crit)
+        throw std::runtime_error("the embedded bisection at n = " + std::to_string(c->n) + " is not reproducible");
+      row.dc_repeat_s.push_back(again.points[0].wall_s);
+      total += again.points[0].wall_s;
+    }
+  }
+  if (!o.lammps) return row;
+  const TempDir tmp("dustcake-bench-vcrit-" + model);
+  lammps::EngineOptions eo;
+  eo.root = tmp.path;
+  lammps::LammpsEngine engine(eo);
+  row.lammps_pair = lammps::LammpsEngine::uses_package(s.model) ? "dustcake" : "granular";
+  try {
+    if (!lammps::find_lmp()) throw std::runtime_error("lmp not found");
+    engine.check(s);
+    row.lmp = experiments::scan_critical_velocity(engine, s, ns, tol, prec, show("lammps"));
+    row.lammps_ran = true;
+    // LAMMPS's own integration time of each bisection (the runs n<N>-vcrit<k> under the root): the wall time
+    // less the process start-ups, deck writing and parsing.
+    for (const auto& p : row.lmp.points) {
+      double sum = 0;
+      for (int k = 0; k < p.vc.simulations; ++k) {
+        char name[48];
+        std::snprintf(name, sizeof name, "/n%d-vcrit%03d", p.n, k);
+        sum += loop_time_log(tmp.path + name + "/log.lammps");
+      }
+      row.lammps_loop_s.push_back(sum);
+    }
+  } catch (const std::exception& e) {
+    row.lammps_error = e.what();
+  }
+  return row;
+}
+
+// The figures of one engine's scan: the sequence and, at the converged step, v_crit, dt, wall time and steps.
+void put_scan(Json& c, const std::string& engine, const experiments::StepScan& scan) {
+  Json seq = Json::array();
+  const experiments::StepPoint* last = scan.points.empty() ? nullptr : &scan.points.back();
+  for (const auto& p : scan.points) {
+    Json j = step_point_json(p);
+    j["rel_to_finest"] = p.ok && last && last->ok ? Json(p.vc.v_crit / last->vc.v_crit - 1.0) : Json(nullptr);
+    seq.push_back(j);
+  }
+  c["vcrit_sequence_" + engine] = seq;
+  c["t_min_" + engine + "_s"] = scan.t_min;
+  const experiments::StepPoint* p = scan.converged_point();
+  const experiments::StepPoint* fine = scan.points.empty() ? nullptr : &scan.points.back();
+  c["vcrit_finest_" + engine + "_m_per_s"] = fine && fine->ok ? Json(fine->vc.v_crit) : Json(nullptr);
+  c["vcrit_" + engine + "_m_per_s"] = p ? Json(p->vc.v_crit) : Json(nullptr);
+  c["dt_converged_" + engine + "_s"] = p ? Json(p->dt) : Json(nullptr);
+  c["n_converged_" + engine] = p ? Json(p->n) : Json(nullptr);
+  c["time_to_vcrit_" + engine + "_s"] = p ? Json(p->wall_s) : Json(nullptr);
+  c["steps_to_vcrit_" + engine] = p ? Json(p->steps) : Json(nullptr);
+  c["impacts_to_vcrit_" + engine] = p ? Json(p->vc.simulations) : Json(nullptr);
+}
+
+Json vcrit_json(const VcritRow& r, const Options& o) {
+  const std::vector<int>& ns = o.vcrit_steps;
+  const double tol = o.vcrit_tolerance;
+  Json c = Json::object();
+  c["case"] = "vcrit-pair";
+  c["system"] = "two-grain head-on impact";
+  c["material"] = kMaterial;
+  c["radius_m"] = kR0;
+  c["model"] = r.model;
+  c["tolerance"] = tol;
+  c["bisection_precision"] = o.vcrit_precision;
+  c["steps_per_period"] = Json::Array(ns.begin(), ns.end());
+  c["convergence_rule"] =
+      "the largest dt = T_min/n whose v_crit and every finer step's lie within the tolerance of the finest step's";
+  put_scan(c, "dustcake", r.dc);
+  // The embedded time to solution: the median of the repeated bisections at the converged step.
+  const double dc_time = r.dc_repeat_s.empty() ? 0.0 : median(r.dc_repeat_s);
+  if (r.dc.converged_point()) {
+    c["time_to_vcrit_dustcake_s"] = dc_time;
+    c["time_to_vcrit_dustcake_all"] = Json::Array(r.dc_repeat_s.begin(), r.dc_repeat_s.end());
+  }
+  c["lammps_pair_style"] = r.lammps_pair.empty() ? Json(nullptr) : Json(r.lammps_pair);
+  if (r.lammps_ran) {
+    put_scan(c, "lammps", r.lmp);
+    const auto* a = r.dc.converged_point();
+    const auto* b = r.lmp.converged_point();
+    c["time_to_vcrit_ratio"] = a && b && dc_time > 0 ? Json(b->wall_s / dc_time) : Json(nullptr);
+    Json loops = Json::array();
+    for (double x : r.lammps_loop_s) loops.push_back(x);
+    c["lammps_loop_s_per_point"] = loops;
+    const double loop = b ? r.lammps_loop_s[static_cast<std::size_t>(r.lmp.converged)] : 0.0;
+    c["time_to_vcrit_lammps_loop_s"] = b ? Json(loop) : Json(nullptr);
+    c["time_to_vcrit_loop_ratio"] = a && b && dc_time > 0 ? Json(loop / dc_time) : Json(nullptr);
+    c["steps_to_vcrit_ratio"] = a && b && a->steps > 0 ? Json(static_cast<double>(b->steps) / a->steps) : Json(nullptr);
+    c["dt_converged_ratio"] = a && b ? Json(a->dt / b->dt) : Json(nullptr);
+    // The control: the same model on both engines gives the same converged v_crit within the tolerance.
+    if (a && b) {
+      const double d = std::abs(a->vc.v_crit - b->vc.v_crit) / b->vc.v_crit;
+      c["vcrit_engines_rel_diff"] = d;
+      c["vcrit_engines_agree"] = d <= tol;
+    } else {
+      c["vcrit_engines_rel_diff"] = nullptr;
+      c["vcrit_engines_agree"] = nullptr;
+    }
+    const auto& fa = r.dc.points.back();
+    const auto& fb = r.lmp.points.back();
+    c["vcrit_finest_engines_rel_diff"] =
+        fa.ok && fb.ok ? Json(std::abs(fa.vc.v_crit - fb.vc.v_crit) / fb.vc.v_crit) : Json(nullptr);
+  } else {
+    c["vcrit_lammps_m_per_s"] = nullptr;
+    c["time_to_vcrit_lammps_s"] = nullptr;
+    c["time_to_vcrit_ratio"] = nullptr;
+    if (!r.lammps_error.empty()) c["lammps_error"] = r.lammps_error;
+  }
+  return c;
+}
+
+void print_vcrit(const VcritRow& r) {
+  auto line = [](const char* engine, const experiments::StepScan& s) {
+    const auto& fine = s.points.back();
+    std::printf("  %-9s v_crit / finest - 1 [%%]:", engine);
+    for (const auto& q : s.points) {
+      if (q.ok && fine.ok) std::printf("  n=%d %+.2f", q.n, 100.0 * (q.vc.v_crit / fine.vc.v_crit - 1.0));
+      else std::printf("  n=%d failed", q.n);
+    }
+    std::printf("\n");
+    const auto* p = s.converged_point();
+    if (!p) {
+      std::printf("  %-9s no converged step\n", engine);
+      return;
+    }
+    std::printf("  %-9s converged at n = %d (dt = %.4g s): v_crit = %.6g m/s in %.4g s (%d impacts, %ld steps)\n", engine,
+                p->n, p->dt, p->vc.v_crit, p->wall_s, p->vc.simulations, p->steps);
+  };
+  const double dc_time = r.dc_repeat_s.empty() ? 0.0 : median(r.dc_repeat_s);
+  std::printf("v_crit %s:\n", r.model.c_str());
+  line("dustcake", r.dc);
+  if (!r.dc_repeat_s.empty())
+    std::printf("  dustcake  the bisection at that step again, %zu times: median %.4g s\n", r.dc_repeat_s.size(), dc_time);
+  if (r.lammps_ran) {
+    line("lammps", r.lmp);
+    const auto *a = r.dc.converged_point(), *b = r.lmp.converged_point();
+    if (a && b)
+      std::printf("  time to v_crit: LAMMPS / dustcake = %.3g (LAMMPS's loop time only: %.3g); v_crit differ by %.3g %%\n",
+                  b->wall_s / dc_time, r.lammps_loop_s[static_cast<std::size_t>(r.lmp.converged)] / dc_time,
+                  100.0 * std::abs(a->vc.v_crit - b->vc.v_crit) / b->vc.v_crit);
+  } else if (!r.lammps_error.empty()) {
+    std::printf("  lammps    not run: %s\n", r.lammps_error.c_str());
+  }
+  std::fflush(stdout);
+}
+
 std::string hostinfo() {
   std::ifstream f("/proc/cpuinfo");
   std::string line;
@@ -625,14 +865,29 @@ int main(int argc, char** argv) {
     if (a == "--json") o.json = true;
     else if (a == "--lammps") o.lammps = true;
     else if (a == "--quick") o.quick = true;
-    else if (a == "--cases") o.cases = split(next());
+    else if (a == "--cases") {
+      o.cases = split(next());
+      o.cases_given = true;
+      if (o.cases.size() == 1 && o.cases[0] == "none") o.cases.clear();
+    } else if (a == "--vcrit") o.vcrit = 1;
+    else if (a == "--no-vcrit") o.vcrit = 0;
+    else if (a == "--vcrit-steps") {
+      o.vcrit_steps.clear();
+      for (const auto& t : split(next())) o.vcrit_steps.push_back(std::atoi(t.c_str()));
+    } else if (a == "--vcrit-tolerance") o.vcrit_tolerance = std::atof(next().c_str());
+    else if (a == "--vcrit-precision") o.vcrit_precision = std::atof(next().c_str());
     else if (a == "--models") o.models = split(next());
     else if (a == "--repeats") o.repeats = std::max(1, std::atoi(next().c_str()));
     else if (a == "--seconds") o.seconds = std::atof(next().c_str());
     else if (a == "--profile") o.profile_steps = std::atol(next().c_str());
     else if (a == "-h" || a == "--help") {
-      std::printf("usage: dustcake_bench [--json] [--lammps] [--quick] [--cases LIST] [--models LIST] [--repeats N] "
-                  "[--seconds S] [--profile STEPS]\n  cases: sc-block-1e4,sc-block-1e5,bpca-1e4,dense-1e4 (and sc-block-64); models: default,lammps-2021\n");
+      std::printf("usage: dustcake_bench [--json] [--lammps] [--quick] [--cases LIST|none] [--models LIST] [--repeats N] "
+                  "[--seconds S] [--profile STEPS]\n"
+                  "                      [--vcrit|--no-vcrit] [--vcrit-steps N1,N2,...] [--vcrit-tolerance REL] [--vcrit-precision REL]\n"
+                  "  cases: sc-block-1e4,sc-block-1e5,bpca-1e4,dense-1e4 (and sc-block-64); models: default,lammps-2021\n"
+                  "  --vcrit: the time to a converged v_crit (two grains, dt = T_min/n for n in --vcrit-steps, default\n"
+                  "  5,10,20,50,100,200,500,1000; tolerance default 0.01, bisection precision default tolerance/4);\n"
+                  "  on with --lammps unless --cases is given\n");
       return 0;
     } else {
       std::fprintf(stderr, "dustcake_bench: unknown option %s (--help)\n", a.c_str());
@@ -642,6 +897,27 @@ int main(int argc, char** argv) {
   if (o.quick) {
     o.repeats = 1;
     o.seconds = std::min(o.seconds, 0.3);
+  }
+  if (o.vcrit < 0) o.vcrit = o.lammps && !o.cases_given ? 1 : 0;
+  if (o.vcrit) {
+    const bool steps_ok = !o.vcrit_steps.empty() &&
+                          std::all_of(o.vcrit_steps.begin(), o.vcrit_steps.end(), [](int n) { return n >= 3; }) &&
+                          std::is_sorted(o.vcrit_steps.begin(), o.vcrit_steps.end()) &&
+                          std::adjacent_find(o.vcrit_steps.begin(), o.vcrit_steps.end()) == o.vcrit_steps.end();
+    if (!steps_ok) {
+      std::fprintf(stderr, "dustcake_bench: --vcrit-steps: integers >= 3, strictly increasing (dt = T_min / n)\n");
+      return 2;
+    }
+    if (!(o.vcrit_tolerance >= 1e-6 && o.vcrit_tolerance <= 0.1)) {
+      std::fprintf(stderr, "dustcake_bench: --vcrit-tolerance %g: allowed 1e-6 .. 0.1\n", o.vcrit_tolerance);
+      return 2;
+    }
+    if (o.vcrit_precision < 0) o.vcrit_precision = 0.25 * o.vcrit_tolerance;
+    if (!(o.vcrit_precision >= 1e-7 && o.vcrit_precision <= o.vcrit_tolerance)) {
+      std::fprintf(stderr, "dustcake_bench: --vcrit-precision %g: allowed 1e-7 .. the tolerance %g\n", o.vcrit_precision,
+                   o.vcrit_tolerance);
+      return 2;
+    }
   }
   if (o.profile_steps > 0) {  // in-process, one thread: for callgrind / perf
     const Case cs = make_case(o.cases.at(0));
@@ -758,6 +1034,27 @@ int main(int argc, char** argv) {
     }
   }
   out["cases"] = cases;
+  if (o.vcrit) {
+    Json rows = Json::array();
+    if (!o.json)
+      std::printf("\ntime to a converged v_crit (two grains, %s, r0 = %g m, tolerance %g, bisection to %g; dt = T_min/n)\n",
+                  kMaterial, kR0, o.vcrit_tolerance, o.vcrit_precision);
+    // The lammps-2021 model first: the same physics on both engines, the control.
+    std::vector<std::string> models = o.models;
+    std::stable_partition(models.begin(), models.end(), [](const std::string& m) { return m == "lammps-2021"; });
+    for (const auto& model : models) {
+      try {
+        if (!o.json) std::printf("model %s\n", model.c_str());
+        const VcritRow r = run_vcrit(model, o, !o.json);
+        if (!o.json) print_vcrit(r);
+        rows.push_back(vcrit_json(r, o));
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "dustcake_bench: v_crit %s: %s\n", model.c_str(), e.what());
+        rc = 1;
+      }
+    }
+    out["vcrit"] = rows;
+  }
   if (o.lammps) {
     out["lammps_build"] = build_info_json(build_info);
     out["lammps_build_seconds"] =
