@@ -183,4 +183,14 @@ if(DUSTCAKE_BUILD_BENCH)
            COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:dustcake_bench> -DPKG_LMP=${_bench_pkg_lmp}
                    -DOUT=${DCL_OUT}/bench_package.json -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/scripts/bench_lammps_json.cmake)
   set_tests_properties(cli.lammps.bench_package_json PROPERTIES LABELS unit SKIP_REGULAR_EXPRESSION "SKIPPED: " TIMEOUT 300)
+  # `dustcake_bench --vcrit`: the time-to-v_crit keys on a coarse scan (dt = T_min/10, T_min/20), with stock lmp
+  # when it is installed (16 LAMMPS runs).
+  set(_bench_vcrit_lmp OFF)
+  if(DUSTCAKE_LMP_FOR_TESTS)
+    set(_bench_vcrit_lmp ON)
+  endif()
+  add_test(NAME cli.lammps.bench_vcrit_json
+           COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:dustcake_bench> -DLMP=${_bench_vcrit_lmp}
+                   -DOUT=${DCL_OUT}/bench_vcrit.json -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/scripts/bench_vcrit_json.cmake)
+  set_tests_properties(cli.lammps.bench_vcrit_json PROPERTIES LABELS unit TIMEOUT 300)
 endif()
