@@ -15,7 +15,7 @@ endif()
 # the plain table come with it). `cmake --build build --target bench_lammps`. bench/lammps_package.sh is the
 # older shell form on `dustcake lammps export` decks (memory per grain from two sizes), kept for that.
 if(DUSTCAKE_BENCH_SOURCES)
-  add_custom_target(bench_lammps COMMAND $<TARGET_FILE:dustcake_bench> --lammps --models default
+  add_custom_target(bench_lammps COMMAND $<TARGET_FILE:dustcake_bench> --lammps --models default --no-vcrit
                     DEPENDS dustcake_bench USES_TERMINAL WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
                     COMMENT "pair dustcake vs pair granular (dustcake_bench --lammps)")
 endif()
