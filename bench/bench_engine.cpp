@@ -799,6 +799,7 @@ Json vcrit_json(const VcritRow& r, const Options& o) {
         fa.ok && fb.ok ? Json(std::abs(fa.vc.v_crit - fb.vc.v_crit) / fb.vc.v_crit) : Json(nullptr);
   } else {
     c["vcrit_lammps_m_per_s"] = nullptr;
+    c["dt_converged_lammps_s"] = nullptr;
     c["time_to_vcrit_lammps_s"] = nullptr;
     c["time_to_vcrit_ratio"] = nullptr;
     if (!r.lammps_error.empty()) c["lammps_error"] = r.lammps_error;
