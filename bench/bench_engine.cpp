@@ -659,8 +659,8 @@ Json step_point_json(const experiments::StepPoint& p) {
 struct VcritRow {
   std::string model;
   experiments::StepScan dc, lmp;
-  std::vector<double> lammps_loop_s;
-  std::vector<double> dc_repeat_s;    // wall times of the repeated embedded bisections at its converged step  // per point of lmp: the sum of LAMMPS's "Loop time" over the bisection's runs
+  std::vector<double> lammps_loop_s;  // per point of lmp: the sum of LAMMPS's "Loop time" over the bisection's runs
+  std::vector<double> dc_repeat_s;    // wall times of the repeated embedded bisections at its converged step
   bool lammps_ran = false;
   std::string lammps_error, lammps_pair;
 };
