@@ -108,6 +108,62 @@ TEST_CASE("live moduli of the sc lattice: K = k_n/(3 d0), G = k_n/(2 d0); the co
   CHECK_FALSE(m.shear.above_solid);
 }
 
+TEST_CASE("live moduli, ramp and hold, on the sc lattice: the held plateau gives K = k_n/(3 d0), G = k_n/(2 d0); the "
+          "box is held after the ramp; the control does not move; halved, the same") {
+  const auto j = jkr();
+  IsotropicSetup s = lattice_setup();
+  s.moduli.hold_time = 0.5e-9;  // after the 1 ns ramp
+  const ProbeResult p = first_probe(sc_lattice(), s);
+  const LiveModulusResult& m = p.moduli;
+  REQUIRE(m.run);
+  const double d0 = (p.snapshot.box_hi.x() - p.snapshot.box_lo.x()) / 4.0;
+  const double tol = stiffness_tolerance(d0, s.moduli.amplitude);
+  const double K0 = j.k_n / (3 * d0), G0 = j.k_n / (2 * d0);
+  const auto& rec = m.bulk.plus_record;
+  MESSAGE("ramp and hold, sc lattice: K ", m.bulk.modulus, " +- ", m.bulk.sigma, " Pa (k_n/3d0 = ", K0, "), G ",
+          m.shear.modulus, " Pa (k_n/2d0 = ", G0, "); hold ", m.hold_time, " s from sample ", rec.hold_from, " of ",
+          rec.samples.size(), "; halved ", m.bulk_change, " / ", m.shear_change);
+  // The hold: the nearest whole number (>= 4) of the ramp's samples to hold_time.
+  const double sample_time = static_cast<double>(m.bulk.plan.sample_steps) * rec.dt;
+  CHECK(std::abs(m.hold_time - std::max(s.moduli.hold_time, 4 * sample_time)) <= 0.5 * sample_time * 1.000001);
+  CHECK(m.hold_time >= 4 * sample_time * 0.999999);
+  // The ramp to the amplitude, then the box held: from hold_from on every edge is the ramp's last (exactly: the
+  // step's scale factor is 1), the run hold_steps longer than its ramp.
+  REQUIRE(rec.hold_from > 0);
+  REQUIRE(rec.samples.size() >= rec.hold_from + 4);
+  CHECK(rec.samples[rec.hold_from - 1].strain >= 0.5 * s.moduli.amplitude);
+  CHECK(rec.stop_reason == "hold time reached");
+  for (const auto* r : {&m.bulk.plus_record, &m.bulk.minus_record, &m.shear.plus_record, &m.shear.minus_record,
+                        &m.bulk_half.plus_record, &m.shear_half.minus_record}) {
+    REQUIRE(r->hold_from > 0);
+    for (std::size_t k = r->hold_from; k < r->samples.size(); ++k)
+      CHECK(r->samples[k].lengths == r->samples[r->hold_from - 1].lengths);
+    CHECK(std::abs(r->samples.back().axis_strain.z()) >= s.moduli.amplitude * 0.5 * 0.999999);
+  }
+  // The plateau of an elastic lattice: the bonds' stiffness, as the ramp's slope.
+  CHECK_REL(m.bulk.modulus, K0, tol);
+  CHECK_REL(m.shear.modulus, G0, tol);
+  CHECK_REL(m.bulk.plus, K0, 2 * tol);
+  CHECK_REL(m.bulk.minus, K0, 2 * tol);
+  CHECK(m.bulk.sigma < 1e-3 * m.bulk.modulus);  // the held lattice does not move: the plateau is flat
+  // The zero-strain control (the box held throughout) does not move, and is as long as the longest run.
+  CHECK(m.control.steps >= rec.steps);
+  CHECK(m.control.hold_from == 0);
+  for (const auto& x : m.control.samples) CHECK(x.axis_strain.cwiseAbs().maxCoeff() == 0.0);
+  CHECK(std::abs(m.bulk.drift) <= 1e-9 * std::abs(m.bulk.response));
+  CHECK(std::abs(m.shear.drift) <= 1e-9 * std::abs(m.shear.response));
+  // Linear: the halved set (the same ramp and hold) gives the same moduli.
+  CHECK(m.bulk_change >= 0);
+  CHECK(m.bulk_change < 0.01);
+  CHECK(m.shear_change < 0.01);
+  // Without the hold the same lattice gives the ramp's slope, the same modulus to the stiffness range.
+  IsotropicSetup s0 = lattice_setup();
+  const ProbeResult p0 = first_probe(sc_lattice(), s0);
+  CHECK(p0.moduli.bulk.plus_record.hold_from == 0);
+  CHECK(p0.moduli.hold_time == 0.0);
+  CHECK_REL(m.bulk.modulus, p0.moduli.bulk.modulus, 2 * tol);
+}
+
 TEST_CASE("live moduli: a modulus above the solid's is flagged") {
   const auto j = jkr();
   IsotropicSetup s = lattice_setup();
@@ -228,5 +284,12 @@ TEST_CASE("live moduli: bad set-ups refused, naming the parameter") {
   s.moduli.axis = 3;
   CHECK_THROWS_WITH_AS(s.validate(), doctest::Contains("moduli axis"), InputError);
   s.moduli.axis = 2;
+  s.moduli.hold_time = -1e-6;
+  CHECK_THROWS_WITH_AS(s.validate(), doctest::Contains("moduli hold time"), InputError);
+  s.moduli.hold_time = 1e-6;
   CHECK_NOTHROW(s.validate());
+  DeformPlan d;
+  d.edge_speed = Eigen::Vector3d::Constant(1e-3);
+  d.hold_steps = -1;
+  CHECK_THROWS_WITH_AS(d.validate(), doctest::Contains("hold steps"), InputError);
 }

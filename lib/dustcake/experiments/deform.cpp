@@ -16,6 +16,7 @@ namespace dustcake::experiments {
 
 void DeformPlan::validate() const {
   if (max_steps < 0) throw InputError("deformation max steps", std::to_string(max_steps), ">= 0 (0 = off)");
+  if (hold_steps < 0) throw InputError("deformation hold steps", std::to_string(hold_steps), ">= 0 (0 = no hold)");
   const bool held = !(edge_speed.cwiseAbs().maxCoeff() > 0.0);
   if (held && max_steps == 0)
     throw InputError("deformation edge speed", "0 on every axis", "non-zero (0 only for a control with max steps > 0)");
@@ -59,8 +60,9 @@ DeformRecord deform_system(nbody::System& sys, double vol, const DeformPlan& pla
   const double dt = sys.dt();
   const Eigen::Vector3d Lk0 = sys.periodic_box().length();
   const double L0 = Lk0.mean();
-  const Eigen::Vector3d& s = plan.edge_speed;
+  Eigen::Vector3d s = plan.edge_speed;  // set to 0 when a ramp-and-hold plan starts its hold
   const bool isotropic = s.x() == s.y() && s.y() == s.z();
+  long hold_end = -1;  // the step the hold ends at (ramp and hold), -1 before the hold
   const auto n = static_cast<double>(sys.size());
   const long S = plan.sample_steps;
   double sumP = 0, sumE = 0;
@@ -112,7 +114,19 @@ DeformRecord deform_system(nbody::System& sys, double vol, const DeformPlan& pla
     k = 0;
     // The stop rule: on the strain at this step (not the sample mean), the response of the sample, the contacts.
     stop.set_steps(rec.steps);
-    rec.stop_reason = stop.after(x, plan.control_axis < 0 ? e : ek[plan.control_axis], cc);
+    if (hold_end >= 0) {  // the hold: only its length and the contacts end it
+      if (rec.steps >= hold_end) rec.stop_reason = "hold time reached";
+      else if (cc == 0) rec.stop_reason = "no contacts left";
+    } else {
+      rec.stop_reason = stop.after(x, plan.control_axis < 0 ? e : ek[plan.control_axis], cc);
+      if (plan.hold_steps > 0 && rec.stop_reason == plan.strain_reason) {
+        // The ramp is done: hold the box from the next step on (f = 1 exactly: the edges stay as they are).
+        s.setZero();
+        hold_end = rec.steps + plan.hold_steps;
+        rec.hold_from = rec.samples.size();
+        rec.stop_reason.clear();
+      }
+    }
     if (after_sample) after_sample(rec);
     if (!rec.stop_reason.empty()) break;
   }
@@ -346,6 +360,7 @@ void LiveModulusSetup::validate() const {
   if (axis < 0 || axis > 2) throw InputError("moduli axis", std::to_string(axis), "0, 1 or 2 (x, y, z)");
   require_in_range("moduli solid bulk modulus", solid_bulk, 0.0, 1e15, "Pa", true);
   require_in_range("moduli solid shear modulus", solid_shear, 0.0, 1e15, "Pa", true);
+  require_in_range("moduli hold time", hold_time, 0.0, 1.0, "s", true);
 }
 
 LiveModulusPair finish_live_modulus(DeformMode mode, const DeformPlan& plan, DeformRecord plus, DeformRecord minus,
@@ -382,13 +397,44 @@ LiveModulusPair finish_live_modulus(DeformMode mode, const DeformPlan& plan, Def
     }
   }
   const double scale = mode == DeformMode::pure_shear ? 0.5 : 1.0;
-  const LineFit f = fit_line(xa, ya);
-  r.modulus = scale * f.slope;
-  r.sigma = scale * f.slope_sigma;
-  const LineFit fp = fit_line(xp, yp);
-  r.plus = scale * fp.slope;
-  r.plus_sigma = scale * fp.slope_sigma;
-  r.minus = scale * fit_line(xm, ym).slope;
+  if (plan.hold_steps > 0) {
+    // Ramp and hold: the plateau, the second half of the held samples (of all three runs: the shortest decides).
+    const std::size_t h0 = std::max(plus.hold_from, minus.hold_from);
+    if (plus.hold_from == 0 || minus.hold_from == 0 || h0 + 2 > n) return r;  // no plateau of >= 2 samples
+    const std::size_t from = std::min(h0 + (n - h0) / 2, n - 2);
+    // mean(y) / mean(x) over the plateau, and its standard error from the scatter of y about x mean(y)/mean(x).
+    auto plateau = [&](const std::vector<double>& x, const std::vector<double>& y, double& sigma) {
+      double sx = 0, sy = 0;
+      for (std::size_t k = from; k < n; ++k) {
+        sx += x[k];
+        sy += y[k];
+      }
+      const auto m = static_cast<double>(n - from);
+      if (sx == 0) {
+        sigma = 0;
+        return 0.0;
+      }
+      const double ratio = sy / sx;
+      double ss = 0;
+      for (std::size_t k = from; k < n; ++k) ss += (y[k] - ratio * x[k]) * (y[k] - ratio * x[k]);
+      sigma = std::sqrt(ss / (m - 1.0) / m) / std::abs(sx / m);
+      return ratio;
+    };
+    double sa = 0, sp = 0, sm = 0;
+    r.modulus = scale * plateau(xa, ya, sa);
+    r.sigma = scale * sa;
+    r.plus = scale * plateau(xp, yp, sp);
+    r.plus_sigma = scale * sp;
+    r.minus = scale * plateau(xm, ym, sm);
+  } else {
+    const LineFit f = fit_line(xa, ya);
+    r.modulus = scale * f.slope;
+    r.sigma = scale * f.slope_sigma;
+    const LineFit fp = fit_line(xp, yp);
+    r.plus = scale * fp.slope;
+    r.plus_sigma = scale * fp.slope_sigma;
+    r.minus = scale * fit_line(xm, ym).slope;
+  }
   r.above_solid = solid > 0 && std::max({r.modulus, r.plus, r.minus}) > solid;
   r.plan = plan;
   r.plus_record = std::move(plus);
@@ -433,16 +479,32 @@ LiveModulusResult live_moduli(const LiveFork& fork, const LiveModulusSetup& ms, 
   auto plan = [&](DeformMode mode, double sign, double amp, double rate) {
     return modulus_plan(s, mode, sign, amp, rate, L0, dt);
   };
-  const DeformPlan bp = plan(DeformMode::isotropic, 1, r.amplitude, r.strain_rate);
-  const DeformPlan sp = plan(DeformMode::pure_shear, 1, r.amplitude, r.strain_rate);
-  DeformRecord bplus = run(bp, "bulk-plus"), bminus = run(plan(DeformMode::isotropic, -1, r.amplitude, r.strain_rate), "bulk-minus");
-  DeformRecord splus = run(sp, "shear-plus"), sminus = run(plan(DeformMode::pure_shear, -1, r.amplitude, r.strain_rate), "shear-minus");
+  // Ramp and hold: the hold the nearest whole number of the ramp's samples (at least 4: a plateau of >= 2), every
+  // run alike.
+  long hold_steps = 0;
+  auto held = [&](DeformPlan p) {
+    if (ms.hold_time > 0) {
+      if (hold_steps == 0) {
+        const double samples = std::max(4.0, std::round(ms.hold_time / (dt * static_cast<double>(p.sample_steps))));
+        hold_steps = static_cast<long>(samples) * p.sample_steps;
+        r.hold_time = static_cast<double>(hold_steps) * dt;
+      }
+      p.hold_steps = hold_steps;
+      p.validate();
+    }
+    return p;
+  };
+  const DeformPlan bp = held(plan(DeformMode::isotropic, 1, r.amplitude, r.strain_rate));
+  const DeformPlan sp = held(plan(DeformMode::pure_shear, 1, r.amplitude, r.strain_rate));
+  DeformRecord bplus = run(bp, "bulk-plus"), bminus = run(held(plan(DeformMode::isotropic, -1, r.amplitude, r.strain_rate)), "bulk-minus");
+  DeformRecord splus = run(sp, "shear-plus"), sminus = run(held(plan(DeformMode::pure_shear, -1, r.amplitude, r.strain_rate)), "shear-minus");
   // The control: the box held for as long as the longest probe, sampled like them.
   DeformPlan cp = bp;
   cp.edge_speed.setZero();
   cp.response_weights = Eigen::Vector3d::Ones();
   cp.max_steps = std::max({bplus.steps, bminus.steps, splus.steps, sminus.steps});
   cp.max_strain = 1.0;
+  cp.hold_steps = 0;  // held throughout: it stops on max_steps
   r.control = run(cp, "moduli-control");
   r.bulk = finish_live_modulus(DeformMode::isotropic, bp, std::move(bplus), std::move(bminus), r.control, ms.solid_bulk);
   r.shear = finish_live_modulus(DeformMode::pure_shear, sp, std::move(splus), std::move(sminus), r.control, ms.solid_shear);
@@ -452,7 +514,7 @@ LiveModulusResult live_moduli(const LiveFork& fork, const LiveModulusSetup& ms, 
     auto half = [&](DeformMode mode, double sign) {
       DeformPlan h = plan(mode, sign, a, v);
       h.sample_steps = cp.sample_steps;
-      return h;
+      return held(h);
     };
     const DeformPlan bh = half(DeformMode::isotropic, 1), sh = half(DeformMode::pure_shear, 1);
     DeformRecord b1 = run(bh, "bulk-half-plus"), b2 = run(half(DeformMode::isotropic, -1), "bulk-half-minus");

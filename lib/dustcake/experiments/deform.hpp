@@ -56,6 +56,10 @@ struct DeformPlan {
   /// The weights n of the response S when edge_speed is 0 (the control: the weights of the run it controls);
   /// zero: n = s / max |s_k|.
   Eigen::Vector3d response_weights = Eigen::Vector3d::Zero();
+  /// Ramp and hold (> 0; EngineFeatures::ramp_hold): when the control strain reaches max_strain (at a sample's
+  /// end), the box is held (every edge speed 0) for this many more steps, sampled as before, and the run stops
+  /// there (DeformRecord::hold_from marks the first held sample; the stress-fraction rule is off in the hold).
+  long hold_steps = 0;
   nbody::ModelConfig model;
   double dt_fraction = 1.0 / 50.0;
   void validate() const;
@@ -72,6 +76,8 @@ struct DeformRecord {
   double dt = 0;                ///< [s]
   long steps = 0;
   std::string stop_reason;
+  /// Ramp and hold (DeformPlan::hold_steps > 0): the index of the first sample with the box held; 0 = no hold.
+  std::size_t hold_from = 0;
 };
 
 /// The response S of a sample for a plan (see above) [Pa].
@@ -250,6 +256,13 @@ StrengthControl finish_control(const StrengthResult& tension, DeformRecord contr
 /// unloading, the elastic branch; bulk -: continued loading, which restructures). The duration amplitude / rate
 /// decides which modulus is measured: a short probe gives the unrelaxed (contact-network, affine) modulus, a long one
 /// lets the network relax non-affinely (docs/tables.md "Which modulus").
+/// With hold_time > 0 (ramp and hold; EngineFeatures::ramp_hold) every probe run holds its box for hold_time after
+/// the ramp (the control as long as the longest run), and the modulus is read on the held plateau instead of the
+/// ramp's slope: over the second half of the hold's samples (at least 2), the mean of the antisymmetric response
+/// over the mean of the antisymmetric strain measure (K: 3 ln(1 + e), G: e, / 2), sigma the standard error of that
+/// ratio over those samples; `plus` and `minus` the same of each side against the control
+/// (docs/validation.md "Stress relaxation": at 1e-4 the held plateau passes the halving where the ramp's slope at
+/// 5e-4 does not).
 struct LiveModulusSetup {
   std::vector<double> phi;      ///< at these probe phis (each one of IsotropicSetup::probe_phi); empty = off [1]
   double amplitude = 1e-4;      ///< linear strain of each probe [1]
@@ -257,6 +270,7 @@ struct LiveModulusSetup {
   long samples = 20;            ///< samples over each probe (>= 2)
   int axis = 2;                 ///< the stretched axis of the shear
   bool convergence = true;      ///< run the halved set (amplitude and rate both halved)
+  double hold_time = 0;         ///< > 0: ramp and hold, the box held this long after the ramp (to the nearest sample, >= 4) [s]
   /// The solid's bulk and shear modulus (the physics bound: no porous modulus above them); 0 = not checked [Pa].
   double solid_bulk = 0, solid_shear = 0;
   void validate() const;
@@ -283,7 +297,8 @@ struct LiveModulusPair {
 
 struct LiveModulusResult {
   bool run = false;               ///< the forks ran at this probe
-  double amplitude = 0, strain_rate = 0, duration = 0;  ///< as run [1], [1/s], [s]
+  double amplitude = 0, strain_rate = 0, duration = 0;  ///< as run [1], [1/s], [s] (duration: the ramp's)
+  double hold_time = 0;           ///< the hold as run (a whole number of samples) [s]; 0 = no hold
   LiveModulusPair bulk, shear, bulk_half, shear_half;   ///< halved: record empty when not run
   /// |half / full - 1| of the +/- moduli and of the bulk's unloading (+) side [1]; -1 not run.
   double bulk_change = -1, shear_change = -1, unloading_change = -1;
@@ -302,7 +317,8 @@ LiveModulusResult live_moduli(const std::function<std::unique_ptr<nbody::System>
                               const LiveModulusSetup& s, double compression_rate, const nbody::ModelConfig& model,
                               double dt_fraction, double phi, double pressure, double coordination);
 /// The modulus of a +/- pair against its control (records of the + plan, the - plan and the held control, the
-/// same steps per sample) [Pa].
+/// same steps per sample) [Pa]: the least-squares slope over all samples, or (plan.hold_steps > 0) the held
+/// plateau (LiveModulusSetup).
 LiveModulusPair finish_live_modulus(DeformMode mode, const DeformPlan& plus_plan, DeformRecord plus, DeformRecord minus,
                                     const DeformRecord& control, double solid);
 

@@ -41,6 +41,7 @@ struct EngineFeatures {
   bool resolved_events = true;    ///< contact formation and rupture resolved inside the step (else at the steps)
   bool two_grain_drive = true;    ///< drive(): two grains along prescribed paths (the checks of `validate`)
   bool paired_control = true;     ///< a push stepped in lockstep with its zero-push copy (WaveSetup::paired_control)
+  bool ramp_hold = true;          ///< deformations that hold the box after their ramp (DeformPlan::hold_steps)
 };
 
 /// What an engine runs for a requested contact model.

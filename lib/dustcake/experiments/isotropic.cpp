@@ -577,9 +577,11 @@ Checkpoint IsotropicRun::checkpoint() const {
                                                s.strength.min_strain});
   if (!s.moduli.phi.empty()) {  // absent: no modulus forks (and the checkpoints of earlier versions)
     c.set("moduli.phi", s.moduli.phi);
-    c.set("moduli.values", std::vector<double>{s.moduli.amplitude, s.moduli.strain_rate, static_cast<double>(s.moduli.samples),
-                                               static_cast<double>(s.moduli.axis), s.moduli.convergence ? 1.0 : 0.0,
-                                               s.moduli.solid_bulk, s.moduli.solid_shear});
+    std::vector<double> mv{s.moduli.amplitude, s.moduli.strain_rate, static_cast<double>(s.moduli.samples),
+                           static_cast<double>(s.moduli.axis), s.moduli.convergence ? 1.0 : 0.0,
+                           s.moduli.solid_bulk, s.moduli.solid_shear};
+    if (s.moduli.hold_time > 0) mv.push_back(s.moduli.hold_time);  // ramp and hold (7 values: no hold)
+    c.set("moduli.values", mv);
   }
   c.set("vol", m_vol);
   c.set("r0", m_r0);
@@ -656,7 +658,7 @@ IsotropicRun::IsotropicRun(const Checkpoint& c) {
   if (has_array(c, "moduli.phi")) {
     s.moduli.phi = c.array("moduli.phi");
     const auto& v = c.array("moduli.values");
-    if (v.size() != 7) throw IoError("checkpoint: moduli.values of the wrong length");
+    if (v.size() != 7 && v.size() != 8) throw IoError("checkpoint: moduli.values of the wrong length");
     s.moduli.amplitude = v[0];
     s.moduli.strain_rate = v[1];
     s.moduli.samples = static_cast<long>(v[2]);
@@ -664,6 +666,7 @@ IsotropicRun::IsotropicRun(const Checkpoint& c) {
     s.moduli.convergence = v[4] != 0;
     s.moduli.solid_bulk = v[5];
     s.moduli.solid_shear = v[6];
+    s.moduli.hold_time = v.size() == 8 ? v[7] : 0.0;
   }
   s.validate();
   m_grains = c.grains;

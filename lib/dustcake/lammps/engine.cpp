@@ -25,6 +25,9 @@ experiments::EngineFeatures LammpsEngine::features() const {
   f.resolved_events = false;  // lmp forms and breaks contacts at its steps
   f.two_grain_drive = false;  // no deck for prescribed two-grain paths (Engine::drive refuses)
   f.paired_control = true;   // with the package: the pushed grains and their unpushed twins in one deck (run_push)
+  // No hold after a ramp: compute dustcake/box takes one constant erate for the whole run (the box of each step
+  // from it), so a deck that stops fix deform part-way would need a second box law there.
+  f.ramp_hold = false;
   return f;
 }
 

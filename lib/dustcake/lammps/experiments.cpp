@@ -861,6 +861,9 @@ experiments::DeformRecord run_deform_from(const aggregate::Aggregate& snap, cons
                                           const std::string& dir, const experiments::DeformHooks& hooks,
                                           const ForkStart* fork) {
   plan.validate();
+  if (plan.hold_steps > 0)  // EngineFeatures::ramp_hold is false: the callers do not ask
+    throw InputError("deformation hold steps", std::to_string(plan.hold_steps),
+                     "0 with --engine lammps (no hold after the ramp: compute dustcake/box has one box law per run)");
   if (fork && !ro.package)
     throw Error("internal: a fork of the live state needs pair_style dustcake (fix dustcake/resume)");
   if (fork && !hooks.empty()) throw Error("internal: no frames of a fork of the live state");
