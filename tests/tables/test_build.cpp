@@ -9,7 +9,9 @@
 #include <random>
 
 #include "dustcake/core/error.hpp"
+#include "dustcake/contact/pair.hpp"
 #include "dustcake/core/material.hpp"
+#include "dustcake/experiments/isotropic.hpp"
 #include "dustcake/experiments/embedded.hpp"
 #include "dustcake/lammps/engine.hpp"
 #include "dustcake/tables/assemble.hpp"
@@ -19,6 +21,8 @@
 #include "dustcake/tables/miluphcuda.hpp"
 #include "dustcake/tables/quality.hpp"
 #include "support/approx.hpp"
+#include "support/jkr.hpp"
+#include "support/lattices.hpp"
 
 using namespace dustcake;
 using namespace dustcake::tables;
@@ -608,6 +612,18 @@ TEST_CASE("table build: live moduli (probe records) give bulk_modulus_relaxed, s
   const Quantity& G = t.at("shear_modulus");
   CHECK(K.symbol == "K_rel");
   CHECK(K.method.find("held zero-strain control subtracted") != std::string::npos);
+  // Campaign revision 8: the probe each modulus comes from, with its amplitude, ramp and hold, in the method and
+  // the recipe (silica at 0.6 um: 1e-4 at 35 /s, a ramp of 2.86 us, held 1 us).
+  for (const Quantity* q : {&K, &G}) {
+    CHECK(q->method.find("ramp and hold") != std::string::npos);
+    CHECK(q->method.find("amplitude of 0.0001 of linear strain") != std::string::npos);
+    CHECK(q->method.find("a ramp of 2.86e-06 s") != std::string::npos);
+    CHECK(q->method.find("held 1e-06 s") != std::string::npos);
+  }
+  CHECK(t.provenance.input.find("campaign_revision: 8\n") != std::string::npos);
+  CHECK(t.provenance.input.find("ramp to 0.0001 of linear strain at 35 /s") != std::string::npos);
+  CHECK(t.provenance.input.find("strength_forks: tension and shear at 2.5 x") != std::string::npos);
+  CHECK(t.provenance.input.find("half-rate checks at 1.25 x") != std::string::npos);
   for (double phi : {0.2, 0.3, 0.4}) {
     CHECK_REL(evaluate(t, K, phi).value, 5e5 * std::pow(phi / 0.3, 4.0), 0.06);
     CHECK_REL(evaluate(t, G, phi).value, 3.5e5 * std::pow(phi / 0.3, 4.0), 0.06);
@@ -711,4 +727,111 @@ TEST_CASE("table build: re-assembly from a table's provenance recovers the live 
     if (ss.quantity == "tensile_strength") ss.bound.pop_back();
   CHECK_THROWS_WITH_AS(runs_from_provenance(broken), doctest::Contains("tensile_strength"), DomainError);
   std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("table build: campaign revision 8's live forks: the moduli a ramp to 1e-4 over 2.86 us held 1 us, the "
+          "strength forks at 2.5 x the compression's rate (revision 7's 10 x over 4), their half-rate checks at 1.25 x") {
+  CHECK(campaign_revision == 8);
+  const Material si = find_material("silica-pd08");
+  const double rate = campaign_strain_rate(si, 0.6e-6);
+  CHECK_REL(rate, 3.5e3, 1e-12);
+  const CampaignForks f = campaign_forks(si, rate);
+  CHECK(f.strength.phi.empty());
+  CHECK(f.moduli.phi.empty());
+  CHECK_REL(f.strength.strain_rate, 2.5 * rate, 1e-15);
+  CHECK_REL(f.strength.strain_rate, 0.25 * 10.0 * rate, 1e-15);  // revision 7 forked at 10 x
+  CHECK(f.strength.rate_check);  // the half-rate runs: at half the fork's rate, 1/8 of revision 7's
+  CHECK(f.strength.control);
+  CHECK(f.strength.shear);
+  CHECK(f.strength.max_strain == strength_max_strain);
+  CHECK(f.strength.min_strain == strength_min_strain);
+  CHECK(f.moduli.amplitude == 1e-4);
+  CHECK_REL(f.moduli.strain_rate, 35.0, 1e-12);  // 0.01 x 3.5e3 /s
+  CHECK_REL(f.moduli.amplitude / f.moduli.strain_rate, 2.857142857142857e-6, 1e-12);  // the ramp
+  CHECK_REL(f.moduli.hold_time, 1e-6, 1e-12);
+  CHECK(f.moduli.convergence);
+  CHECK(f.moduli.solid_bulk == solid_bulk_modulus(si));
+  CHECK(f.moduli.solid_shear == solid_shear_modulus(si));
+  // --strength-rate-scale F multiplies the revision's default (F = 4: revision 7's rate); --probe-scale the
+  // moduli's amplitude and rate alike, so the ramp and the hold stay.
+  const CampaignForks f4 = campaign_forks(si, rate, 1.0, 4.0);
+  CHECK_REL(f4.strength.strain_rate, 10.0 * rate, 1e-15);
+  CHECK(f4.moduli.hold_time == f.moduli.hold_time);
+  const CampaignForks h = campaign_forks(si, rate, 0.5);
+  CHECK(h.moduli.amplitude == 5e-5);
+  CHECK_REL(h.moduli.amplitude / h.moduli.strain_rate, f.moduli.amplitude / f.moduli.strain_rate, 1e-15);
+  CHECK(h.moduli.hold_time == f.moduli.hold_time);
+  CHECK(h.strength.strain_rate == f.strength.strain_rate);
+}
+
+TEST_CASE("table build: campaign revision 8's forks on the sc lattice (a tiny live state of known moduli): the held "
+          "plateau gives k_n/(3 d0) and k_n/(2 d0), the tension runs at 2.5 x and its check at 1.25 x the rate, and "
+          "both zero-strain controls stay put") {
+  constexpr double r0 = 0.6e-6;
+  const auto agg = test::periodic_sc(64, r0);
+  const Material si = find_material("silica-pd08");
+  const auto j = contact::pair_properties(si, r0, contact::Geometry::sphere_sphere).jkr;
+  // A compression rate of 2e6 /s: the moduli ramp 1e-4 at 2e4 /s (5 ns, ~1e3 steps), held 1.75 ns; the strength
+  // forks at 5e6 /s.
+  const double rate = 2e6;
+  const CampaignForks f = campaign_forks(si, rate);
+  experiments::IsotropicSetup s;
+  s.model = nbody::ModelConfig{};  // JKR + Wada springs, no damping: an affine sc deformation turns no bond
+  s.edge_speed = 1e-4;
+  s.sample_steps = 10;
+  s.max_filling_factor = 0.6;
+  const double a = 2 * r0 - j.delta0;
+  const double phi0 = agg.size() * 4.0 / 3.0 * M_PI * r0 * r0 * r0 / std::pow(4 * a, 3);
+  s.probe_phi = {phi0 * (1 + 1e-13)};
+  s.probe.max_strain = 1e-5;
+  s.probe.modulus_strain = 1e-6;
+  s.probe.sample_steps = 1;
+  s.probe.smoothing_strain = 0;
+  s.strength = f.strength;
+  s.strength.phi = s.probe_phi;
+  s.moduli = f.moduli;
+  s.moduli.phi = s.probe_phi;
+  s.moduli.solid_bulk = s.moduli.solid_shear = 0;  // the lattice's moduli are not porous ones
+  experiments::IsotropicRun run(agg, s);
+  while (!run.done() && run.result().probes.empty()) run.advance(10);
+  REQUIRE(run.result().probes.size() == 1);
+  const auto& p = run.result().probes.front();
+  const auto& m = p.moduli;
+  REQUIRE(m.run);
+  const double d0 = (p.snapshot.box_hi.x() - p.snapshot.box_lo.x()) / 4.0;
+  const double tol = test::jkr_stiffness_tolerance(j, d0, f.moduli.amplitude);
+  CHECK(m.amplitude == 1e-4);
+  CHECK_REL(m.duration, 5e-9, 1e-12);
+  CHECK(std::abs(m.hold_time - 1.75e-9) <= 0.5 * static_cast<double>(m.bulk.plan.sample_steps) * m.control.dt * 1.000001);
+  REQUIRE(m.bulk.plus_record.hold_from > 0);
+  CHECK_REL(m.bulk.modulus, j.k_n / (3 * d0), tol);
+  CHECK_REL(m.shear.modulus, j.k_n / (2 * d0), tol);
+  CHECK(m.bulk_change < 0.01);
+  CHECK(m.shear_change < 0.01);
+  CHECK(std::abs(m.bulk.drift) <= 1e-9 * std::abs(m.bulk.response));
+  CHECK(std::abs(m.shear.drift) <= 1e-9 * std::abs(m.shear.response));
+  for (const auto& x : m.control.samples) CHECK(x.axis_strain.cwiseAbs().maxCoeff() == 0.0);
+  // The strength forks at the revision's rates, as run (the records' strain against time).
+  const auto& st = p.strength;
+  REQUIRE(st.run);
+  CHECK_REL(st.strain_rate, 2.5 * rate, 1e-12);
+  auto measured_rate = [](const experiments::DeformRecord& r) {
+    REQUIRE(r.samples.size() >= 3);
+    const auto &x1 = r.samples[1], &x2 = r.samples.back();
+    return (x2.axis_strain.z() - x1.axis_strain.z()) / (x2.time - x1.time);
+  };
+  CHECK_REL(measured_rate(st.tension.record), 2.5 * rate, 1e-6);
+  REQUIRE(!st.tension_half.record.samples.empty());
+  CHECK_REL(measured_rate(st.tension_half.record), 1.25 * rate, 1e-6);
+  // The tension's zero-strain control: the lattice held in equilibrium does not move against the pull-off stress
+  // the tension passes through (its largest response), nor is its box strained.
+  double tension_max = 0;
+  for (const auto& x : st.tension.record.samples)
+    tension_max = std::max(tension_max, experiments::tensile_response(st.tension.plan, x));
+  CHECK(tension_max > 0.5 * j.Fc / (d0 * d0));
+  REQUIRE(!st.control.record.samples.empty());
+  CHECK(st.control.record.steps == st.tension.record.steps);
+  CHECK(std::abs(st.control.change) <= 1e-9 * tension_max);
+  for (const auto& x : st.control.record.samples) CHECK(x.axis_strain.cwiseAbs().maxCoeff() == 0.0);
+  CHECK(std::abs(st.shear_control.change) <= 1e-9 * tension_max);
 }

@@ -192,6 +192,7 @@ void run_build(BuildCli& o) {
     j["grains"] = static_cast<long>(r.grains);
     j["strain_rate_per_s"] = r.strain_rate;
     j["initial"] = r.initial;
+    j["campaign_revision"] = tables::campaign_revision;
     j["max_filling_factor"] = r.max_filling_factor;
     j["max_pressure_pa"] = r.max_pressure;
     j["work_dir"] = c.work_dir;
@@ -296,8 +297,8 @@ void setup_table_build(CLI::App& table) {
                  "Convergence studies: the moduli probes' amplitude and rate and the pulse force x this (default 1, "
                  "the campaign's; 0.01 .. 10)");
   c->add_option("--strength-rate-scale", o->strength_rate_scale,
-                 "Rate studies: the tension and shear forks' strain rate (10 x the compression's) and their half-rate "
-                 "checks x this (default 1, the campaign's; 0.01 .. 10)");
+                 "Rate studies: the tension and shear forks' strain rate (campaign revision 8: 2.5 x the compression's; "
+                 "revision 7's 10 x is 4) and their half-rate checks x this (default 1, the campaign's; 0.01 .. 10)");
   c->add_option("--max-pressure", o->max_pressure, "Or at this pressure (default: the preset's, 1e6Pa quick, 1e8Pa standard)");
   c->add_option("--stop-after-runs", o->stop_after, "Testing: stop after this many new runs")->group("");
   c->add_flag("--compression-only", o->compression_only,

@@ -25,6 +25,7 @@
 #include "dustcake/contact/pair.hpp"
 #include "dustcake/contact/waves.hpp"
 #include "dustcake/core/error.hpp"
+#include "dustcake/core/format.hpp"
 #include "dustcake/core/tasks.hpp"
 #include "dustcake/core/version.hpp"
 #include "dustcake/experiments/checkpoint.hpp"
@@ -45,11 +46,6 @@ constexpr double reference_strain_rate = 3.5e3;  // [1/s], silica-pd08 at 0.6 um
                                                  // (docs/validation.md "Size, seeds and rate"; docs/tables.md)
 constexpr double reference_radius = 0.6e-6;     // [m]
 constexpr double bin_width = 0.01;
-// Part of every run key with the dustcake version: bump it when the set-up or the content of a run changes, so
-// that old run files are recomputed. (The git sha is recorded in each file but not keyed, so that a rebuild
-// after an unrelated commit still resumes.)
-constexpr int campaign_revision = 7;  // 5: pulse speed with control; 6: tension and shear forked from the live state;
-                                      // 7: moduli forked from the live state, the shear's own rate check and control
 constexpr double probe_max_strain = 0.02;  // expansion probes stop at this linear strain (cost: ~5 % of a run each)
 // Window of the unloading modulus: the elastic (affine normal) response of a cake lasts ~1e-4 of linear strain,
 // then rolling relaxes the network and -dP/dlnV turns negative; the probes' default 2e-3 measures that relaxation.
@@ -402,8 +398,13 @@ struct Plan {
   std::string work_dir;
   double probe_scale = 1;  ///< BuildConfig::probe_scale
   double strength_rate_scale = 1;  ///< BuildConfig::strength_rate_scale
+  /// Whether the live moduli run (the engine has ramp-and-hold deformations: EngineFeatures::ramp_hold).
+  bool live_moduli = true;
   /// The strength forks' strain rate as a factor of the compression's: strength_rate_factor x strength_rate_scale.
   double strength_factor() const { return strength_rate_factor * strength_rate_scale; }
+  /// The moduli probes' ramp (amplitude / rate) and hold [s]; probe_scale scales amplitude and rate alike.
+  double moduli_ramp_time() const { return moduli_amplitude / (moduli_rate_factor * strain_rate); }
+  double moduli_hold_time() const { return moduli_hold_fraction * moduli_ramp_time(); }
 };
 
 /// The PD08 model (the registry's `default` preset, nbody::preset_for); without the plastic asperities for
@@ -428,6 +429,26 @@ std::string run_key(const BuildConfig& c, const Plan& p, std::uint64_t seed) {
   if (c.perturb != 0) os << ";perturb=" << c.perturb;
   return os.str();
 }
+
+}  // namespace
+
+CampaignForks campaign_forks(const Material& m, double strain_rate, double probe_scale, double strength_rate_scale) {
+  CampaignForks f;
+  f.strength.strain_rate = strength_rate_factor * strength_rate_scale * strain_rate;
+  f.strength.axis = 2;
+  f.strength.max_strain = strength_max_strain;
+  f.strength.stress_fraction = strength_stress_fraction;
+  f.strength.min_strain = strength_min_strain;
+  f.strength.smoothing_strain = strength_smoothing_strain;
+  f.moduli.amplitude = moduli_amplitude * probe_scale;
+  f.moduli.strain_rate = moduli_rate_factor * strain_rate * probe_scale;
+  f.moduli.hold_time = moduli_hold_fraction * moduli_amplitude / (moduli_rate_factor * strain_rate);
+  f.moduli.solid_bulk = solid_bulk_modulus(m);
+  f.moduli.solid_shear = solid_shear_modulus(m);
+  return f;
+}
+
+namespace {
 
 std::string run_file(const Plan& p, std::uint64_t seed) {
   return (std::filesystem::path(p.work_dir) /
@@ -459,21 +480,14 @@ RunRecord compute_run(const BuildConfig& c, const Plan& p, std::uint64_t seed, e
       if (q > phi0 + 0.02 && q < c.max_filling_factor) s.probe_phi.push_back(q);
   s.probe.max_strain = probe_max_strain;
   s.probe.modulus_strain = probe_modulus_strain;
+  const CampaignForks forks = campaign_forks(p.material, p.strain_rate, p.probe_scale, p.strength_rate_scale);
+  s.strength = forks.strength;
   if (campaign_runs_strength)
     for (double q : s.probe_phi)
       if (campaign_strength_probe(q)) s.strength.phi.push_back(q);
-  s.strength.strain_rate = p.strength_factor() * p.strain_rate;
-  s.strength.axis = 2;
-  s.strength.max_strain = strength_max_strain;
-  s.strength.stress_fraction = strength_stress_fraction;
-  s.strength.min_strain = strength_min_strain;
-  s.strength.smoothing_strain = strength_smoothing_strain;
-  // The moduli of the live state at every probe.
-  s.moduli.phi = s.probe_phi;
-  s.moduli.amplitude = moduli_amplitude * p.probe_scale;
-  s.moduli.strain_rate = moduli_rate_factor * p.strain_rate * p.probe_scale;
-  s.moduli.solid_bulk = solid_bulk_modulus(p.material);
-  s.moduli.solid_shear = solid_shear_modulus(p.material);
+  // The moduli of the live state at every probe: ramp and hold (not on an engine without the hold).
+  s.moduli = forks.moduli;
+  if (p.live_moduli) s.moduli.phi = s.probe_phi;
   // Progress: the edge shrinks linearly in time; it ends (at the latest) where phi = max_filling_factor.
   const double L_end = L0 * std::cbrt(vol / box.volume() / c.max_filling_factor);
   auto observer = [&](const experiments::IsotropicSample& x) {
@@ -731,17 +745,20 @@ std::vector<std::string> moduli_checks(const std::vector<RunRecord>& runs) {
 }
 
 /// How the live moduli are measured (the table's method text).
-std::string moduli_method(bool shear, double scale) {
-  const std::string what = shear ? "shear modulus G = d((sigma_xx - sigma_zz)/2)/de / 2 from +/- pure shear (z stretched, x "
+std::string moduli_method(bool shear, const Plan& p) {
+  const double scale = p.probe_scale;
+  const std::string what = shear ? "shear modulus G = (sigma_xx - sigma_zz)/2 / (2 e) from +/- pure shear (z stretched, x "
                                    "shrunk, and the reverse)"
                                  : "bulk modulus K = -dP/dlnV from +/- isotropic expansion and compression";
   return "relaxed " + what + " of the live compression state (experiments::live_moduli: the running state -- velocities, "
-         "spins, contact history, box -- forked), amplitude " + format_number(moduli_amplitude * scale) + " of linear strain at " +
-         format_number(moduli_rate_factor * scale) + " x the compression's strain rate (a probe of " +
-         format_number(moduli_amplitude / moduli_rate_factor) + " / rate), least squares over both signs with the held "
-         "zero-strain control subtracted sample by sample (the drift of the relaxing live stress); left out where halving "
-         "amplitude and rate (the same duration) moves it > " + percent(moduli_tolerance) + " %, where it is below 2 sigma or "
-         "above the solid's";
+         "spins, contact history, box -- forked), ramp and hold: the strain ramped to an amplitude of " +
+         format_human(moduli_amplitude * scale) + " of linear strain at " + format_human(moduli_rate_factor * scale) +
+         " x the compression's strain rate (a ramp of " + format_human(p.moduli_ramp_time(), 3) + " s), then the box held " +
+         format_human(p.moduli_hold_time(), 3) + " s (" + format_number(moduli_hold_fraction) +
+         " x the ramp); the modulus the held plateau, the mean response over the hold's second half over the strain, "
+         "both signs with the held zero-strain control subtracted sample by sample (the drift of the relaxing live "
+         "stress); left out where halving amplitude and rate (the same ramp and hold) moves it > " +
+         percent(moduli_tolerance) + " %, where it is below 2 sigma or above the solid's";
 }
 
 std::string probe_phi_text() {
@@ -800,7 +817,7 @@ Table assemble_table(const BuildConfig& c, const Plan& p, BuildResult& br) {
                     "half-rate shear (warnings beyond " + percent(strength_control_tolerance) + " % / " +
                     percent(strength_rate_tolerance) + " %)";
     else if (ss.quantity == relaxed_bulk_modulus_name || ss.quantity == "shear_modulus")
-      spec.method = moduli_method(ss.quantity == "shear_modulus", p.probe_scale) + ", " + probe_text;
+      spec.method = moduli_method(ss.quantity == "shear_modulus", p) + ", " + probe_text;
     else
       spec.method = "pulse speed with a paired zero-push control (experiments::measure_pulse: the probe start state opened "
                     "along z, a total force of " + format_number(campaign_sound_force(p.material, p.r0) * p.probe_scale) +
@@ -883,12 +900,29 @@ Table assemble_table(const BuildConfig& c, const Plan& p, BuildResult& br) {
      << "\nextrapolation_margin: " << fmt(margin.relative) << " (relative, in phi, beyond each end of a quantity's range)"
      << "\nmodel: " << model_text(campaign_model(p.material))
      << " (the preset default, the paper's model; plastic asperities only where the material has asperity_epsilon)\n";
+  in << "campaign_revision: " << campaign_revision << "\n";
+  if (p.live_moduli)
+    in << "moduli: bulk_modulus_relaxed and shear_modulus from a ramp and hold of the live state (+/- pairs and a held "
+          "control): ramp to " << format_human(moduli_amplitude * p.probe_scale) << " of linear strain at "
+       << format_human(moduli_rate_factor * p.probe_scale * p.strain_rate) << " /s (" << format_human(p.moduli_ramp_time(), 3)
+       << " s), held " << format_human(p.moduli_hold_time(), 3) << " s, read on the hold's second half; the halved set "
+       << format_human(0.5 * moduli_amplitude * p.probe_scale) << " at half the rate (the same ramp and hold); bulk_modulus is "
+          "the unloading modulus of the expansion probe's first " << fmt(probe_modulus_strain)
+       << " of strain at the compression's edge speed (unrelaxed)\n";
+  else
+    in << "moduli: bulk_modulus_relaxed and shear_modulus not measured (engine " << c.engine
+       << " has no ramp-and-hold deformation); bulk_modulus as always\n";
+  in << "strength_forks: tension and shear at " << format_human(p.strength_factor()) << " x the compression's strain rate ("
+     << format_human(p.strength_factor() * p.strain_rate) << " /s), half-rate checks at " << format_human(0.5 * p.strength_factor())
+     << " x; the isotropic expansion probe (tensile_strength_isotropic, bulk_modulus) at the compression's edge speed\n";
   if (p.probe_scale != 1.0)
     in << "probe_scale: " << fmt(p.probe_scale)
        << " (a convergence study: the moduli probes' amplitude and rate and the pulse force x this)\n";
   if (p.strength_rate_scale != 1.0)
     in << "strength_rate_scale: " << fmt(p.strength_rate_scale) << " (a rate study: the tension and shear forks at "
-       << fmt(p.strength_factor()) << " x the compression's strain rate, their half-rate checks at half that)\n";
+       << fmt(p.strength_factor()) << " x the compression's strain rate = " << fmt(p.strength_rate_scale)
+       << " x revision " << campaign_revision << "'s default " << fmt(strength_rate_factor)
+       << " x, their half-rate checks at half that)\n";
   if (c.compression_only) in << "compression_only: yes (no expansion probes, pulses or forks)\n";
   if (c.perturb != 0) in << "perturb: " << c.perturb << " (every initial coordinate moved by one ulp, signs from this and the seed)\n";
   for (const auto& r : br.runs)
@@ -1019,7 +1053,8 @@ void check_rates(const BuildConfig& c, const Plan& p, experiments::Engine& engin
 }  // namespace
 
 BuildResult assemble_from_runs(const BuildConfig& c0, std::vector<RunRecord> runs) {
-  const Plan p = resolve_plan(c0);
+  Plan p = resolve_plan(c0);
+  p.live_moduli = c0.engine != "lammps";  // (the recipe's line) LammpsEngine: EngineFeatures::ramp_hold false
   const BuildConfig c = with_limits(c0, p);
   BuildResult br;
   br.seeds = p.seeds;
@@ -1039,7 +1074,8 @@ BuildResult build_table(const BuildConfig& c_in, experiments::Engine& engine) {
   if (c_in.work_dir.empty()) throw InputError("--work-dir", "(empty)", "a directory path");
   BuildConfig c0 = c_in;
   c0.engine = engine.name();  // keyed in the run files and recorded in the recipe
-  const Plan p = resolve_plan(c0);
+  Plan p = resolve_plan(c0);
+  p.live_moduli = engine.features().ramp_hold;
   const BuildConfig c = with_limits(c0, p);
   if (c.require_resume && !std::filesystem::is_directory(p.work_dir))
     throw InputError("--resume", p.work_dir, "an existing work directory of an earlier build (none found)");

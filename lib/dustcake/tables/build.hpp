@@ -40,6 +40,15 @@ Quality parse_quality(const std::string& s);
 /// [box_lo, box_hi) goes the other way. J = 0 leaves `a` unchanged.
 void perturb_cake(aggregate::Aggregate& a, int perturb, std::uint64_t seed);
 
+/// The campaign revision: part of every run key with the dustcake version, bumped when the set-up or the content of
+/// a run changes, so that old run files in a work dir are recomputed, not reused (the git sha is recorded in each
+/// file but not keyed, so that a rebuild after an unrelated commit still resumes). Recorded in the recipe
+/// ("campaign_revision:") and in the CLI's build.json. 5: pulse speed with control; 6: tension and shear forked from
+/// the live state; 7: moduli forked from the live state, the shear's own rate check and control; 8: the moduli a
+/// ramp-and-hold plateau at 1e-4 (moduli_*), the strength forks at 1/4 of revision 7's rate, their half-rate checks
+/// at 1/8 (strength_rate_factor).
+inline constexpr int campaign_revision = 8;
+
 /// Seeds and grains of a quality preset (docs/tables.md "Quality presets").
 struct QualityPreset {
   int seeds = 0;
@@ -62,8 +71,10 @@ bool campaign_strength_probe(double phi);
 /// (experiments::live_strength: positions, velocities, spins, contact history and box copied from the running
 /// compression, so no release from rest and no ringing), each with its zero-strain control and a half-rate tension.
 inline constexpr bool campaign_runs_strength = true;
-/// The strain rate of the tension and shear runs: 10 x the compression's (the half-rate tension checks it) [1/s].
-inline constexpr double strength_rate_factor = 10.0;
+/// The strain rate of the tension and shear runs: 2.5 x the compression's (campaign revision 8; revision 7 forked
+/// at 10 x), the half-rate checks at 1.25 x (docs/validation.md "The strength forks' strain rate": slower forks give
+/// stronger samples, the tension at phi 0.3 passes halving from 1/2 of revision 7's rate down) [1].
+inline constexpr double strength_rate_factor = 2.5;
 /// They run until the stress fell below this fraction of its peak, or to this strain of the stretched axis.
 inline constexpr double strength_stress_fraction = 0.5, strength_max_strain = 0.3;
 /// Samples of this strain (the live stress fluctuates from one 200-step sample to the next by about P), and the
@@ -72,17 +83,32 @@ inline constexpr double strength_smoothing_strain = 2e-3, strength_min_strain = 
 /// The checks of a strength value (assembly warnings): the half-rate tension within this of the full-rate peak,
 /// the zero-strain control's stress change within this fraction of the tension's rise [1].
 inline constexpr double strength_rate_tolerance = 0.1, strength_control_tolerance = 0.1;
-/// The moduli probes (experiments::live_moduli, at every probe phi): +/- isotropic and pure shear of this linear
-/// strain at this factor x the campaign's strain rate (a probe of 5e-4 / (0.05 x 3.5e3 /s) = 2.9 us for silica at
-/// 0.6 um, long past the fall of the unrelaxed response, which is ~17x stiffer at 20 ns; docs/validation.md "Moduli
-/// of the live state"), with the held control and the halved set
-/// (amplitude and rate both halved: the same duration); a modulus whose halved set moves it more than
-/// moduli_tolerance, or above the solid's, is left out of the table with a warning. At 1e-3 the response is no longer
-/// linear (silica phi 0.3: halving moves K by 43 %), below 2e-4 the live stress' fluctuation is as large as it.
-inline constexpr double moduli_amplitude = 5e-4, moduli_rate_factor = 0.05, moduli_tolerance = 0.1;
+/// The moduli probes (experiments::live_moduli, at every probe phi; campaign revision 8): +/- isotropic and pure
+/// shear ramped to this linear strain at this factor x the campaign's strain rate (1e-4 / (0.01 x 3.5e3 /s) =
+/// 2.86 us for silica at 0.6 um), then held for moduli_hold_fraction x the ramp's duration (1.0 us there), the
+/// modulus read on the held plateau (the hold's second half), with the held control and the halved set (amplitude
+/// and rate both halved: the same ramp and hold); a modulus whose halved set moves it more than moduli_tolerance,
+/// or above the solid's, is left out of the table with a warning. docs/validation.md "Stress relaxation": the
+/// unrelaxed response collapses within ~10 ns to a plateau flat from 1 to 10 us; this probe changes K by 0-1.4 %
+/// and G by 0-2.7 % on halving (two cakes, phi 0.2-0.4), where revision 7's ramp slope at 5e-4 (no hold) moved K
+/// at phi 0.4 by 43-50 % (the cake sits at its rolling yield there: 5e-4 slips its rolling contacts).
+inline constexpr double moduli_amplitude = 1e-4, moduli_rate_factor = 0.01, moduli_tolerance = 0.1;
+inline constexpr double moduli_hold_fraction = 0.35;
 /// The table's name of the live probe's bulk modulus (bulk_modulus keeps its meaning: the unloading modulus of the
 /// expansion probe's first 1e-4 of strain at the compression rate, the unrelaxed modulus).
 inline constexpr const char* relaxed_bulk_modulus_name = "bulk_modulus_relaxed";
+/// The campaign's live forks at each probe, as a build runs them (the phi lists left empty: the probes reached
+/// decide): the strength forks (tension, shear, their half-rate runs, the held control) at strength_rate_factor x
+/// strength_rate_scale x `strain_rate` (the compression's [1/s]), and the moduli probes, the ramp to
+/// moduli_amplitude x probe_scale at moduli_rate_factor x probe_scale x `strain_rate` held for moduli_hold_fraction
+/// x the ramp, with the halved set and the solid's bounds of `m`.
+struct CampaignForks {
+  experiments::LiveStrengthSetup strength;
+  experiments::LiveModulusSetup moduli;
+};
+CampaignForks campaign_forks(const Material& m, double strain_rate, double probe_scale = 1.0,
+                             double strength_rate_scale = 1.0);
+
 /// Total push force of the sound-speed measurement: PD08's weak force 5e-8 N (at silica 0.6 um) scaled with the
 /// pull-off force Fc of the material and radius (contact::pair_properties) [N].
 double campaign_sound_force(const Material& m, double r0);
@@ -109,12 +135,13 @@ struct BuildConfig {
   double max_filling_factor = 0;         ///< stop each compression here [1]; 0 = the preset's
   double max_pressure = 0;               ///< or here [Pa]; 0 = the preset's
   double strain_rate = 0;                ///< [1/s]; 0 = campaign_strain_rate(material, radius)
-  /// Convergence studies: the moduli probes' amplitude and strain rate (so their duration stays) and the pulse's push
+  /// Convergence studies: the moduli probes' amplitude and strain rate (so their ramp and hold stay) and the pulse's push
   /// force x this; 1 = the campaign's (moduli_amplitude, moduli_rate_factor, campaign_sound_force). Keyed in the
   /// run files and stated in the methods and the recipe only when it is not 1.
   double probe_scale = 1;
   /// Rate studies of the strengths: the strain rate of the tension and shear forks (strength_rate_factor x the
   /// compression's) x this, their half-rate checks with them (so their duration grows as 1/F); 1 = the campaign's.
+  /// Its base is the revision's default: at revision 8 F = 1 is 2.5 x (revision 7's 10 x: F = 4 now).
   /// The compression, the expansion probes, the moduli probes and the pulse are unchanged. Keyed in the run files
   /// (";strength_rate_scale=F") and stated in the methods and the recipe only when it is not 1.
   double strength_rate_scale = 1;
@@ -153,7 +180,8 @@ struct ProbeRecord {
   double shear_half = 0;
   int shear_half_passed = -1;
   double shear_control_change = 0, shear_control_signal = 0;
-  /// (revision >= 7) The moduli of the live state (experiments::live_moduli with the campaign's probe): K from the
+  /// (revision >= 7) The moduli of the live state (experiments::live_moduli with the campaign's probe; revision 7 the
+  /// ramp's slope at 5e-4, revision >= 8 the ramp-and-hold plateau at 1e-4): K from the
   /// +/- isotropic pair and its unloading (+) side alone, G from the +/- pure shear, each with the held control
   /// subtracted [Pa]; their regression 1-sigma, the halved set's relative change (-1 not run), the control's drift
   /// and the response at the end [Pa]. moduli_flags: -1 not run, else bit 0 K above the solid's, bit 1 G above it.
