@@ -8,9 +8,9 @@
 #           loss moduli against the period;
 #   nodamp  the 1e-4 step held 3 us with --damping none (does the modulus relax without the damping?);
 #   noroll  the same with --rolling none (what carries the relaxed modulus?);
-#   table   the table's probe on the same snapshot (`tensile --mode moduli`, 5e-4 at 175 /s: 2.9 us, and its halved set)
+#   table   campaign revision 7's table probe on the same snapshot (`tensile --mode moduli`, 5e-4 at 175 /s: 2.9 us, and its halved set)
 #           and the long small probe (2e-4 at 17.5 /s: 11.4 us);
-#   ramp    the table's probe as a relaxation run (`--rise-time 2.86us`: the same strain rate, 175 /s at 5e-4) at
+#   ramp    that probe as a relaxation run (revision 8's table probe: 1e-4 held 1 us) (`--rise-time 2.86us`: the same strain rate, 175 /s at 5e-4) at
 #           5e-4, 2.5e-4 (its halved set), 1e-4 and 5e-5, held 1 us: how many contacts slip in a slow probe;
 #   pulse   the pulse speed of the same snapshot (`wave --control --force 5e-8N`, the table's pulse);
 #   small   the proposed probe: steps of 2e-5 and its half 1e-5 (the halving check), 1 ns rise, held 3 us (the moduli

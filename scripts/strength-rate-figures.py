@@ -222,7 +222,7 @@ def main():
     phis = sorted({p for _, p in points})
     rows = []
 
-    print("Per seed and phi: T and Y [Pa] at each fork rate factor r (of the campaign's 10x the compression rate; "
+    print("Per seed and phi: T and Y [Pa] at each fork rate factor r (of campaign revision 7's 10x the compression rate, i.e. r = 1/4 is revision 8's; "
           "* = a lower bound, the peak not passed by a strain of 0.3), the change on halving |S(r/2)/S(r) - 1| and the "
           "local exponent a (S ~ r^a) between r and r/2, the zero-strain control |change|/rise of the rate-r forks.\n")
     hdr = "| seed, φ | " + " | ".join(f"T({rate_label(r)})" for r in rates) + " | T halving: change (a) | " + \

@@ -1,10 +1,13 @@
 // Long validation run of the moduli forks of the live compression state (docs/validation.md "Moduli of the live
 // state"): the campaign's 100-grain periodic PD08 silica RBD cake compressed at the campaign rate and forked at
-// phi 0.3 into +/- isotropic and pure-shear probes with their held control (experiments::live_moduli), at the
-// table's probe (tables::moduli_amplitude at tables::moduli_rate_factor x the campaign's strain rate) and at shorter
-// and longer durations and a larger amplitude, beside the expansion probe's unloading modulus. Minutes of CPU.
+// phi 0.3 into +/- isotropic and pure-shear probes with their held control (experiments::live_moduli), at campaign
+// revision 7's probe (5e-4 at 0.05 x the campaign's strain rate, the ramp's slope), at revision 8's (the table's:
+// tables::moduli_amplitude at tables::moduli_rate_factor x the rate, held tables::moduli_hold_fraction x the ramp)
+// and at shorter and longer durations and a larger amplitude, beside the expansion probe's unloading modulus.
+// Minutes of CPU.
 #include <doctest/doctest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 
@@ -44,7 +47,7 @@ TEST_CASE("live moduli: silica at phi 0.3, the table's probe converges, is below
   for (double r : cake.radius) vol += 4.0 / 3.0 * M_PI * r * r * r;
   IsotropicRun run(cake, s);
   struct Row {
-    double amplitude, rate_factor;
+    double amplitude, rate_factor, hold;
     LiveModulusResult r;
   };
   std::vector<Row> rows;
@@ -57,22 +60,26 @@ TEST_CASE("live moduli: silica at phi 0.3, the table's probe converges, is below
       return sys;
     };
     const double now = s.edge_speed / run.system().periodic_box().length().mean();
-    const std::vector<std::pair<double, double>> scan{{tables::moduli_amplitude, tables::moduli_rate_factor},
-                                                      {1e-4, 1.0}, {1e-4, 0.1}, {1e-3, 0.1}, {2e-4, 0.005},
-                                                      {5e-4, 0.5}, {5e-4, 0.0125}};
-    for (const auto& [a, f] : scan) {
+    // Revision 7's probe first (the assertions below are its measured figures), revision 8's (with its hold) last.
+    const double hold8 = tables::moduli_hold_fraction * tables::moduli_amplitude / (tables::moduli_rate_factor * rate);
+    const std::vector<std::array<double, 3>> scan{{5e-4, 0.05, 0.0}, {1e-4, 1.0, 0.0}, {1e-4, 0.1, 0.0},
+                                                  {1e-3, 0.1, 0.0}, {2e-4, 0.005, 0.0}, {5e-4, 0.5, 0.0},
+                                                  {5e-4, 0.0125, 0.0},
+                                                  {tables::moduli_amplitude, tables::moduli_rate_factor, hold8}};
+    for (const auto& [a, f, h] : scan) {
       LiveModulusSetup ms;
       ms.amplitude = a;
       ms.strain_rate = f * rate;  // the table's rule: a factor x the campaign's strain rate
+      ms.hold_time = h;
       ms.solid_bulk = tables::solid_bulk_modulus(m);
       ms.solid_shear = tables::solid_shear_modulus(m);
-      rows.push_back({a, f, live_moduli(fork, vol, ms, now, s.model, s.dt_fraction, pr.filling_factor, pr.pressure, pr.coordination)});
+      rows.push_back({a, f, h, live_moduli(fork, vol, ms, now, s.model, s.dt_fraction, pr.filling_factor, pr.pressure, pr.coordination)});
       const auto& r = rows.back().r;
-      std::printf("live moduli phi %.4f P %.4g Pa: amplitude %.3g rate %.3g x (%.4g /s; now %.4g /s) duration %.4g s: K %.4g +- %.2g Pa "
+      std::printf("live moduli phi %.4f P %.4g Pa: amplitude %.3g rate %.3g x (%.4g /s; now %.4g /s) duration %.4g s hold %.4g s: K %.4g +- %.2g Pa "
                   "(+ %.4g, - %.4g; halved %.4g, change %.3f, unloading change %.3f; drift %.4g Pa, response %.4g Pa, asymmetry %.4g Pa), G %.4g "
                   "+- %.2g Pa (+ %.4g, - %.4g; halved %.4g, change %.3f; drift %.4g Pa, response %.4g Pa); K+4G/3 %.4g Pa; "
                   "unloading probe K %.4g Pa\n",
-                  pr.filling_factor, pr.pressure, a, f, rate, now, r.duration, r.bulk.modulus, r.bulk.sigma, r.bulk.plus,
+                  pr.filling_factor, pr.pressure, a, f, rate, now, r.duration, r.hold_time, r.bulk.modulus, r.bulk.sigma, r.bulk.plus,
                   r.bulk.minus, r.bulk_half.modulus, r.bulk_change, r.unloading_change, r.bulk.drift, r.bulk.response, r.bulk.asymmetry,
                   r.shear.modulus, r.shear.sigma, r.shear.plus, r.shear.minus, r.shear_half.modulus, r.shear_change,
                   r.shear.drift, r.shear.response, r.bulk.modulus + 4.0 * r.shear.modulus / 3.0, pr.bulk_modulus);
@@ -80,20 +87,20 @@ TEST_CASE("live moduli: silica at phi 0.3, the table's probe converges, is below
     }
   };
   while (!run.done()) run.advance(1000);
-  REQUIRE(rows.size() == 7);
+  REQUIRE(rows.size() == 8);
   // The scan as CSV (docs/figures/live_moduli_silica_phi0.3.svg: dustcake plot live_moduli_scan.csv --x duration_s
   // --y K_Pa --y G_Pa --logx --logy --markers).
   if (std::FILE* f = std::fopen("live_moduli_scan.csv", "w")) {
     std::fprintf(f, "# live moduli of silica-pd08 (100 grains, seed 1) at phi 0.3, the probes of the validation test\n"
-                    "duration_s,amplitude,rate_factor,K_Pa,K_halved_Pa,K_unloading_Pa,G_Pa,G_halved_Pa,bulk_drift_Pa,"
+                    "duration_s,hold_s,amplitude,rate_factor,K_Pa,K_halved_Pa,K_unloading_Pa,G_Pa,G_halved_Pa,bulk_drift_Pa,"
                     "bulk_response_Pa,shear_drift_Pa,shear_response_Pa\n");
     for (const auto& w : rows)
-      std::fprintf(f, "%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n", w.r.duration, w.amplitude,
+      std::fprintf(f, "%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n", w.r.duration, w.r.hold_time, w.amplitude,
                    w.rate_factor, w.r.bulk.modulus, w.r.bulk_half.modulus, w.r.bulk.plus, w.r.shear.modulus,
                    w.r.shear_half.modulus, w.r.bulk.drift, w.r.bulk.response, w.r.shear.drift, w.r.shear.response);
     std::fclose(f);
   }
-  const auto& t = rows.front().r;  // the table's probe
+  const auto& t = rows.front().r;  // revision 7's probe (the table's until revision 8)
   CHECK(t.bulk.modulus > 0);
   CHECK(t.shear.modulus > 0);
   CHECK_FALSE(t.bulk.above_solid);
@@ -111,4 +118,15 @@ TEST_CASE("live moduli: silica at phi 0.3, the table's probe converges, is below
   CHECK(K_unloading > 5.0 * t.bulk.modulus);
   // At 1e-3 the response is not linear any more: halving moves K and G by more than the tolerance.
   CHECK_FALSE(LiveModulusResult::converged(rows[3].r.bulk_change));
+  // Revision 8's probe: the ramp and hold ran (a plateau), a porous modulus below the solid's and below the
+  // unloading K; its halving figures are printed above (docs/validation.md "Stress relaxation" measured them on
+  // 250-grain cakes: 0-1.4 % on K, 0-2.7 % on G).
+  const auto& r8 = rows.back().r;
+  CHECK(r8.hold_time > 0);
+  CHECK(r8.bulk.plus_record.hold_from > 0);
+  CHECK(r8.bulk.modulus > 0);
+  CHECK(r8.shear.modulus > 0);
+  CHECK_FALSE(r8.bulk.above_solid);
+  CHECK_FALSE(r8.shear.above_solid);
+  CHECK(K_unloading > 5.0 * r8.bulk.modulus);
 }
