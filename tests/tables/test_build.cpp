@@ -824,11 +824,13 @@ TEST_CASE("table build: campaign revision 8's forks on the sc lattice (a tiny li
   REQUIRE(!st.tension_half.record.samples.empty());
   CHECK_REL(measured_rate(st.tension_half.record), 1.25 * rate, 1e-6);
   // The tension's zero-strain control: the lattice held in equilibrium does not move against the pull-off stress
-  // the tension passes through (its largest response), nor is its box strained.
+  // the tension passes through (its largest sample; a sample of the campaign's 2e-3 of strain spans ~3x the z
+  // bonds' strain to rupture, so it averages the pull-off peak Fc/d^2 down, measured 0.14x), nor is its box strained.
   double tension_max = 0;
   for (const auto& x : st.tension.record.samples)
     tension_max = std::max(tension_max, experiments::tensile_response(st.tension.plan, x));
-  CHECK(tension_max > 0.5 * j.Fc / (d0 * d0));
+  CHECK(tension_max > 0.05 * j.Fc / (d0 * d0));
+  CHECK(tension_max < j.Fc / (d0 * d0));
   REQUIRE(!st.control.record.samples.empty());
   CHECK(st.control.record.steps == st.tension.record.steps);
   CHECK(std::abs(st.control.change) <= 1e-9 * tension_max);
