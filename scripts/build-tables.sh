@@ -119,6 +119,7 @@ for m in "${materials[@]}"; do
     echo "${cmd[*]}"
     echo '```'
     echo
+    echo "* Campaign revision $(sed -n 's/^ *"campaign_revision": \([0-9]*\).*/\1/p' "$out/build.json" | head -1) (build.json; docs/tables.md): bulk_modulus_relaxed and shear_modulus from the live state's ramp and hold (ramp to 1e-4 of linear strain at 0.01 x the compression's strain rate, held 0.35 x the ramp, read on the held plateau; each quantity's method below gives the ramp and hold in seconds), bulk_modulus the expansion probe's unloading modulus (first 1e-4 at the compression's rate); tensile_strength and shear_strength forked at 2.5 x the compression's strain rate, checked at half that."
     echo "* $cfg_note"
     echo "* build.json: the JSON summary of the build (runs with steps, dt, edge speed and wall time; fits; phi range)."
     echo "* *.svg: each measured quantity over the phi-binned seed means with its 1-sigma band."
