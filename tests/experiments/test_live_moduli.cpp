@@ -17,6 +17,7 @@
 #include "dustcake/experiments/deform.hpp"
 #include "dustcake/experiments/isotropic.hpp"
 #include "support/approx.hpp"
+#include "support/caught_lattice.hpp"
 #include "support/jkr.hpp"
 #include "support/lattices.hpp"
 
@@ -32,22 +33,9 @@ contact::Jkr jkr() {
   return contact::pair_properties(find_material("silica-pd08"), r0, contact::Geometry::sphere_sphere).jkr;
 }
 
-/// The sc lattice compressed slowly and caught at its first sample (a linear strain of ~1e-12: the bonds at delta0).
+/// The sc lattice caught at its first sample (support/caught_lattice.hpp), its moduli probed at that phi.
 IsotropicSetup lattice_setup() {
-  const auto agg = sc_lattice();
-  const auto j = jkr();
-  IsotropicSetup s;
-  s.model = nbody::ModelConfig{};  // JKR + Wada springs, no damping: an affine sc deformation turns no bond
-  s.edge_speed = 1e-4;
-  s.sample_steps = 10;
-  s.max_filling_factor = 0.6;
-  const double a = 2 * r0 - j.delta0;
-  const double phi0 = agg.size() * 4.0 / 3.0 * M_PI * r0 * r0 * r0 / std::pow(4 * a, 3);
-  s.probe_phi = {phi0 * (1 + 1e-13)};
-  s.probe.max_strain = 1e-5;
-  s.probe.modulus_strain = 1e-6;
-  s.probe.sample_steps = 1;
-  s.probe.smoothing_strain = 0;
+  IsotropicSetup s = test::caught_lattice_setup(sc_lattice(), 4, r0, jkr());
   s.moduli.phi = s.probe_phi;
   s.moduli.amplitude = 2e-5;  // a bond stretch of 2e-5 d0 = 0.1 delta0
   s.moduli.strain_rate = 2e4; // 1 ns of probe: ~1e3 steps

@@ -21,6 +21,7 @@
 #include "dustcake/tables/miluphcuda.hpp"
 #include "dustcake/tables/quality.hpp"
 #include "support/approx.hpp"
+#include "support/caught_lattice.hpp"
 #include "support/jkr.hpp"
 #include "support/lattices.hpp"
 
@@ -775,18 +776,7 @@ TEST_CASE("table build: campaign revision 8's forks on the sc lattice (a tiny li
   // forks at 5e6 /s.
   const double rate = 2e6;
   const CampaignForks f = campaign_forks(si, rate);
-  experiments::IsotropicSetup s;
-  s.model = nbody::ModelConfig{};  // JKR + Wada springs, no damping: an affine sc deformation turns no bond
-  s.edge_speed = 1e-4;
-  s.sample_steps = 10;
-  s.max_filling_factor = 0.6;
-  const double a = 2 * r0 - j.delta0;
-  const double phi0 = agg.size() * 4.0 / 3.0 * M_PI * r0 * r0 * r0 / std::pow(4 * a, 3);
-  s.probe_phi = {phi0 * (1 + 1e-13)};
-  s.probe.max_strain = 1e-5;
-  s.probe.modulus_strain = 1e-6;
-  s.probe.sample_steps = 1;
-  s.probe.smoothing_strain = 0;
+  experiments::IsotropicSetup s = test::caught_lattice_setup(agg, 4, r0, j);  // the bonds at delta0
   s.strength = f.strength;
   s.strength.phi = s.probe_phi;
   s.moduli = f.moduli;
