@@ -68,6 +68,7 @@ const char* kMaterial = "silica-pd08";
 struct Options {
   bool json = false, lammps = false, quick = false;
   long profile_steps = 0;  // > 0: run this many steps of the first case and model in-process (callgrind)
+  int profile_threads = 1;  // engine threads of the --profile run
   std::vector<std::string> cases = {"sc-block-1e4", "sc-block-1e5", "bpca-1e4", "dense-1e4"};
   std::vector<std::string> models = {"default", "lammps-2021"};
   int repeats = 3;
@@ -630,9 +631,10 @@ int main(int argc, char** argv) {
     else if (a == "--repeats") o.repeats = std::max(1, std::atoi(next().c_str()));
     else if (a == "--seconds") o.seconds = std::atof(next().c_str());
     else if (a == "--profile") o.profile_steps = std::atol(next().c_str());
+    else if (a == "--threads") o.profile_threads = std::max(1, std::atoi(next().c_str()));
     else if (a == "-h" || a == "--help") {
       std::printf("usage: dustcake_bench [--json] [--lammps] [--quick] [--cases LIST] [--models LIST] [--repeats N] "
-                  "[--seconds S] [--profile STEPS]\n  cases: sc-block-1e4,sc-block-1e5,bpca-1e4,dense-1e4 (and sc-block-64); models: default,lammps-2021\n");
+                  "[--seconds S] [--profile STEPS [--threads T]]\n  cases: sc-block-1e4,sc-block-1e5,bpca-1e4,dense-1e4 (and sc-block-64); models: default,lammps-2021\n");
       return 0;
     } else {
       std::fprintf(stderr, "dustcake_bench: unknown option %s (--help)\n", a.c_str());
@@ -643,7 +645,7 @@ int main(int argc, char** argv) {
     o.repeats = 1;
     o.seconds = std::min(o.seconds, 0.3);
   }
-  if (o.profile_steps > 0) {  // in-process, one thread: for callgrind / perf
+  if (o.profile_steps > 0) {  // in-process, one thread unless --threads: for callgrind / perf
     const Case cs = make_case(o.cases.at(0));
     set_threads(1);
     System sys(cs.agg, engine_options(o.models.at(0)));
@@ -651,10 +653,17 @@ int main(int argc, char** argv) {
     for (int i = 0; i < static_cast<int>(sys.size()); ++i) sys.set_velocity(i, v0[i]);
     Stepper st(cs, sys);
     for (int k = 0; k < 3; ++k) st();
+    set_threads(o.profile_threads);
+    const long ev0 = sys.events().onsets + sys.events().ruptures, rb0 = sys.neighbor_rebuilds();
+    const auto t0 = std::chrono::steady_clock::now();
     profiled_steps(st, o.profile_steps);
+    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const auto E = sys.energies();
     std::printf("%s/%s: %ld steps, %zu contacts, balance %.17g J, K %.17g J\n", cs.name.c_str(), o.models[0].c_str(),
                 o.profile_steps, sys.contacts().size(), E.balance(), E.kinetic());
+    std::printf("  %d thread(s): %.3g s wall, %.3g us a step; %ld events, %ld neighbour rebuilds in the steps\n",
+                o.profile_threads, el, 1e6 * el / static_cast<double>(o.profile_steps),
+                sys.events().onsets + sys.events().ruptures - ev0, sys.neighbor_rebuilds() - rb0);
     return 0;
   }
   Json out = Json::object();

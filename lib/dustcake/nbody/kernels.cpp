@@ -42,6 +42,9 @@ namespace {
 constexpr std::size_t kBlock = 256;  // as in system.cpp (a multiple of 4)
 // Below this much work (contacts + candidates/4) the pass runs on one thread.
 constexpr std::size_t kPassParallelMin = 2048;
+// Candidate pairs per chunk of the onset test, grains per chunk of the flat walls' onset test (share).
+constexpr std::size_t kCandChunk = 512;
+constexpr std::size_t kWallChunk = 1024;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 using F = ContactStore;
 using simd::Vd4;
@@ -336,37 +339,47 @@ struct ContactKernel {
 #if DUSTCAKE_AVX_DISPATCH
     const bool avx = vec && cpu_has_avx();
 #endif
-    team(T, [&](int t, int nt) {
-      System::ThreadEvents& te = S.m_tev[static_cast<std::size_t>(t)];
-      const auto [bb, eb] = slice(static_cast<std::size_t>(nb), t, nt);
+    // One index space of chunks shared by the threads (share): the blocks, then the candidate pairs, then the
+    // grains for the flat walls. A block's forces and dissipation sums are its own; the event candidates each
+    // thread collects are put in index order by process_events, whichever thread found them.
+    const std::size_t nbk = static_cast<std::size_t>(nb);
+    const std::size_t ncc = (static_cast<std::size_t>(ncand) + kCandChunk - 1) / kCandChunk;
+    const std::size_t nwc = nw > 0 ? (static_cast<std::size_t>(n) + kWallChunk - 1) / kWallChunk : 0;
+    share(T, nbk + ncc + nwc, [&](int slot, std::size_t ch) {
+      System::ThreadEvents& te = S.m_tev[static_cast<std::size_t>(slot)];
+      if (ch < nbk) {
 #if DUSTCAKE_AVX_DISPATCH
-      if (avx)
-        blocks_avx(S, m, bb, eb, nc, vec, moving, mode, dtw, te);
-      else
+        if (avx)
+          blocks_avx(S, m, ch, ch + 1, nc, vec, moving, mode, dtw, te);
+        else
 #endif
-        blocks(S, m, bb, eb, nc, vec, moving, mode, dtw, te);
-      // Onsets: candidate pairs not in contact whose overlap reaches the onset overlap.
-      const auto [cb, ce] = slice(static_cast<std::size_t>(ncand), t, nt);
-      for (std::size_t c = cb; c < ce; ++c) {
-        if (S.m_cand_in_contact[c]) continue;
-        const auto [i, j] = S.m_cand[c];
-        // the distance of fm::normal_of (the same bits), without the normal's division
-        const double d = fm::vsqrt(fm::norm2(S.m_box.image_of(S.m_x[i], S.m_x[j])));
-        const double delta = S.m_r[i] + S.m_r[j] - d;
-        if (delta < -skin) continue;
-        if (delta < S.m_onset[S.m_cand_pt[c]]) continue;
-        te.onset.push_back(static_cast<int>(c));
-      }
-      const auto [gb, ge] = slice(static_cast<std::size_t>(n), t, nt);
-      for (int w = 0; w < nw; ++w) {
-        const Wall& W = S.m_walls[static_cast<std::size_t>(w)];
-        const Eigen::Vector3d p = W.point(S.m_t);
-        const auto& in = S.m_wall_in_contact[static_cast<std::size_t>(w)];
-        for (std::size_t i = gb; i < ge; ++i) {
-          if (in[i]) continue;
-          const double delta = S.m_r[i] - (S.m_x[i] - p).dot(W.normal);
+          blocks(S, m, ch, ch + 1, nc, vec, moving, mode, dtw, te);
+      } else if (ch < nbk + ncc) {
+        // Onsets: candidate pairs not in contact whose overlap reaches the onset overlap.
+        const std::size_t q = ch - nbk, ce = std::min(static_cast<std::size_t>(ncand), (q + 1) * kCandChunk);
+        for (std::size_t c = q * kCandChunk; c < ce; ++c) {
+          if (S.m_cand_in_contact[c]) continue;
+          const auto [i, j] = S.m_cand[c];
+          // the distance of fm::normal_of (the same bits), without the normal's division
+          const double d = fm::vsqrt(fm::norm2(S.m_box.image_of(S.m_x[i], S.m_x[j])));
+          const double delta = S.m_r[i] + S.m_r[j] - d;
           if (delta < -skin) continue;
-          te.wall_onset.emplace_back(w, static_cast<int>(i));
+          if (delta < S.m_onset[S.m_cand_pt[c]]) continue;
+          te.onset.push_back(static_cast<int>(c));
+        }
+      } else {
+        const std::size_t q = ch - nbk - ncc;
+        const std::size_t gb = q * kWallChunk, ge = std::min(static_cast<std::size_t>(n), gb + kWallChunk);
+        for (int w = 0; w < nw; ++w) {
+          const Wall& W = S.m_walls[static_cast<std::size_t>(w)];
+          const Eigen::Vector3d p = W.point(S.m_t);
+          const auto& in = S.m_wall_in_contact[static_cast<std::size_t>(w)];
+          for (std::size_t i = gb; i < ge; ++i) {
+            if (in[i]) continue;
+            const double delta = S.m_r[i] - (S.m_x[i] - p).dot(W.normal);
+            if (delta < -skin) continue;
+            te.wall_onset.emplace_back(w, static_cast<int>(i));
+          }
         }
       }
     });

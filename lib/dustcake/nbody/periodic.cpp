@@ -48,15 +48,16 @@ void System::scale_periodic_box(const Eigen::Vector3d& factors) {
   // displacement counts), and at once if the shrink alone could bring new pairs into range.
   const std::size_t n = size();
   const int T = threads_for(n);
-  std::vector<double> d2(static_cast<std::size_t>(T), 0.0);
-  team(T, [&](int t, int nt) {
-    const auto [b, e] = slice(n, t, nt);
+  constexpr std::size_t kChunk = 256, kStride = 8;  // grains per chunk; doubles between two slots' maxima
+  std::vector<double> d2(kStride * static_cast<std::size_t>(T), 0.0);
+  share(T, (n + kChunk - 1) / kChunk, [&](int slot, std::size_t ch) {
     double m = 0;
-    for (std::size_t i = b; i < e; ++i) m = std::max(m, scale_grain(i, s));
-    d2[static_cast<std::size_t>(t)] = m;
+    for (std::size_t i = ch * kChunk, e = std::min(n, i + kChunk); i < e; ++i) m = std::max(m, scale_grain(i, s));
+    double& d = d2[kStride * static_cast<std::size_t>(slot)];
+    d = std::max(d, m);
   });
   double max_d2 = 0;
-  for (int t = 0; t < T; ++t) max_d2 = std::max(max_d2, d2[static_cast<std::size_t>(t)]);
+  for (double m : d2) max_d2 = std::max(max_d2, m);
   m_view_valid = false;
   if (s.check && max_d2 > 0.25 * m_skin * m_skin) rebuild_neighbors();
 }
@@ -69,17 +70,17 @@ double System::virial_pressure() const {
   const long nbc = static_cast<long>((nc + kVirialBlock - 1) / kVirialBlock);
   std::vector<double> part(static_cast<std::size_t>(nbg + nbc), 0.0);
   const int T = threads_for(n + nc);
-  team(T, [&](int t, int nt) {
-    const auto [gb, ge] = slice(static_cast<std::size_t>(nbg), t, nt);
-    for (std::size_t b = gb; b < ge; ++b) {
+  // One block of grains or of contacts per chunk (share): each partial sum is its block's, whichever thread.
+  share(T, static_cast<std::size_t>(nbg + nbc), [&](int, std::size_t ch) {
+    if (ch < static_cast<std::size_t>(nbg)) {
+      const std::size_t b = ch;
       double s = 0;
       const std::size_t e = std::min(n, (b + 1) * kVirialBlock);
       for (std::size_t i = b * kVirialBlock; i < e; ++i)
         if (m_invm[i] > 0.0) s += m_m[i] * m_v[i].squaredNorm();
       part[b] = s;
-    }
-    const auto [cb, ce] = slice(static_cast<std::size_t>(nbc), t, nt);
-    for (std::size_t b = cb; b < ce; ++b) {
+    } else {
+      const std::size_t b = ch - static_cast<std::size_t>(nbg);
       double s = 0;
       const std::size_t e = std::min(nc, (b + 1) * kVirialBlock);
       for (std::size_t k = b * kVirialBlock; k < e; ++k) {

@@ -20,6 +20,10 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr std::size_t kGrainsParallelMin = 4096;
 // Dissipation is summed per block of this many contacts (then the blocks in order): thread-count independent.
 constexpr std::size_t kBlock = 256;
+// Grains per chunk of the drift and the reduction (SharedChunks: the team's threads help each other).
+constexpr std::size_t kGrainChunk = 256;
+inline std::size_t chunks_of(std::size_t n, std::size_t per) { return (n + per - 1) / per; }
+constexpr std::size_t kSlotStride = 8;  // doubles between two slots' scratch values (one cache line)
 // Dense (species, species) -> pair-type table up to this many species (else the map).
 constexpr int kDenseSpecies = 64;
 }  // namespace
@@ -549,30 +553,33 @@ void System::advance(const Eigen::Vector3d* scale) {
   double max_d2 = 0.0;
   {
     const int T = threads_for(static_cast<std::size_t>(n));
-    std::vector<double> d2(static_cast<std::size_t>(T), 0.0);
-    team(T, [&](int t, int nt) {
-      const auto [b, e] = slice(static_cast<std::size_t>(n), t, nt);
+    std::vector<double> d2(kSlotStride * static_cast<std::size_t>(T), 0.0);  // per slot, a cache line apart
+    share(T, chunks_of(static_cast<std::size_t>(n), kGrainChunk), [&](int slot, std::size_t ch) {
       double m = 0.0;
-      for (std::size_t i = b; i < e; ++i) {
-        m_v_sync[i] = m_v[i];
-        if (m_invm[i] > 0.0) {
-          const double a = h * m_invm[i], c = h * m_invI[i];
-          double* v = m_v[i].data();
-          double* w = m_w[i].data();
-          const double* f = m_F[i].data();
-          const double* q = m_T[i].data();
-          for (int d = 0; d < 3; ++d) {
-            v[d] += a * f[d];
-            w[d] += c * q[d];
+      {
+        const std::size_t b = ch * kGrainChunk, e = std::min(static_cast<std::size_t>(n), b + kGrainChunk);
+        for (std::size_t i = b; i < e; ++i) {
+          m_v_sync[i] = m_v[i];
+          if (m_invm[i] > 0.0) {
+            const double a = h * m_invm[i], c = h * m_invI[i];
+            double* v = m_v[i].data();
+            double* w = m_w[i].data();
+            const double* f = m_F[i].data();
+            const double* q = m_T[i].data();
+            for (int d = 0; d < 3; ++d) {
+              v[d] += a * f[d];
+              w[d] += c * q[d];
+            }
           }
+          double* x = m_x[i].data();
+          const double* v = m_v[i].data();
+          for (int d = 0; d < 3; ++d) x[d] += dt * v[d];
+          if (box) m_x[i] = m_box.wrap(m_x[i]);
+          m = std::max(m, fm::norm2(m_box.image_of(m_x_build[i], m_x[i])));
         }
-        double* x = m_x[i].data();
-        const double* v = m_v[i].data();
-        for (int d = 0; d < 3; ++d) x[d] += dt * v[d];
-        if (box) m_x[i] = m_box.wrap(m_x[i]);
-        m = std::max(m, fm::norm2(m_box.image_of(m_x_build[i], m_x[i])));
       }
-      d2[static_cast<std::size_t>(t)] = m;
+      double& d = d2[kSlotStride * static_cast<std::size_t>(slot)];
+      d = std::max(d, m);
     });
     for (double m : d2) max_d2 = std::max(max_d2, m);
   }
@@ -629,6 +636,8 @@ void System::process_events(double dt_weight) {
   rupt.reserve(n_rupt);
   for (const auto& te : m_tev)
     for (const auto& [k, sc] : te.rupt) rupt.push_back(Rupture{k, sc, false, Eigen::Vector3d::Zero(), 0, 0, 0, 0, 0});
+  // In contact order, whichever thread flagged them (the contact pass shares its blocks: SharedChunks).
+  std::sort(rupt.begin(), rupt.end(), [](const Rupture& a, const Rupture& b) { return a.k < b.k; });
   std::vector<int> survivors;
   for (auto& r : rupt) {
     const std::size_t k = static_cast<std::size_t>(r.k);
@@ -729,6 +738,7 @@ void System::process_events(double dt_weight) {
   std::vector<int> onsets;
   onsets.reserve(n_onset);
   for (const auto& te : m_tev) onsets.insert(onsets.end(), te.onset.begin(), te.onset.end());
+  std::sort(onsets.begin(), onsets.end());  // candidate order, whichever thread found them
   for (int k : onsets) {
     const auto [i, j] = m_cand[static_cast<std::size_t>(k)];
     form_contact(i, j, k, false);
@@ -768,42 +778,43 @@ void System::refresh_damping(std::size_t k) {
 }
 
 void System::build_adjacency() {
-  // A counting sort of the contact ends by grain, in parallel over contiguous slices of the contacts: thread t
-  // counts the ends of its slice per grain, the grain's list gives each thread its place after the threads
-  // before it, and thread t fills its slice in order; so every grain's list is in contact order, as a serial
-  // pass would build it, for any number of threads.
+  // A counting sort of the contact ends by grain over S contiguous slices of the contacts: slice q counts the ends
+  // of its contacts per grain, the grain's list gives each slice its place after the slices before it, and slice q
+  // fills its part in order; so every grain's list is in contact order, as a serial pass would build it, for any
+  // number of slices and whichever thread does a slice (share).
   const std::size_t n = size(), nc = m_c.size();
   const int T = threads_for(n + nc);
-  std::vector<std::vector<int>> count(static_cast<std::size_t>(T));  // per thread: ends per grain, then fill offsets
-  std::vector<std::vector<int>> special(static_cast<std::size_t>(T));
+  const std::size_t S = static_cast<std::size_t>(T);
+  std::vector<std::vector<int>> count(S);  // per slice: ends per grain, then fill offsets
+  std::vector<std::vector<int>> special(S);
   m_adj_start.assign(n + 1, 0);
-  team(T, [&](int t, int nt) {
-    const std::size_t ut = static_cast<std::size_t>(t);
-    std::vector<int>& cnt = count[ut];
+  share(T, S, [&](int, std::size_t q) {
+    std::vector<int>& cnt = count[q];
     cnt.assign(n, 0);
-    const auto [cb, ce] = slice(nc, t, nt);
+    const auto [cb, ce] = slice(nc, static_cast<int>(q), T);
     for (std::size_t k = cb; k < ce; ++k) {
       ++cnt[static_cast<std::size_t>(m_c.i[k])];
       if (m_c.j[k] >= 0) ++cnt[static_cast<std::size_t>(m_c.j[k])];
     }
-    DUSTCAKE_OMP(omp barrier)
-    // per grain: the list's length, and each thread's start inside the list (relative)
-    const auto [gb, ge] = slice(n, t, nt);
-    for (std::size_t g = gb; g < ge; ++g) {
+  });
+  // per grain: the list's length, and each slice's start inside the list (relative)
+  share(T, chunks_of(n, kGrainChunk), [&](int, std::size_t ch) {
+    const std::size_t ge = std::min(n, (ch + 1) * kGrainChunk);
+    for (std::size_t g = ch * kGrainChunk; g < ge; ++g) {
       int s = 0;
-      for (int q = 0; q < nt; ++q) {
-        const int c = count[static_cast<std::size_t>(q)][g];
-        count[static_cast<std::size_t>(q)][g] = s;
+      for (std::size_t q = 0; q < S; ++q) {
+        const int c = count[q][g];
+        count[q][g] = s;
         s += c;
       }
       m_adj_start[g + 1] = s;
     }
-    DUSTCAKE_OMP(omp barrier)
-    DUSTCAKE_OMP(omp single)
-    {
-      for (std::size_t g = 0; g < n; ++g) m_adj_start[g + 1] += m_adj_start[g];
-      m_adj.resize(static_cast<std::size_t>(m_adj_start[n]));
-    }  // (implicit barrier)
+  });
+  for (std::size_t g = 0; g < n; ++g) m_adj_start[g + 1] += m_adj_start[g];
+  m_adj.resize(static_cast<std::size_t>(m_adj_start[n]));
+  share(T, S, [&](int, std::size_t q) {
+    std::vector<int>& cnt = count[q];
+    const auto [cb, ce] = slice(nc, static_cast<int>(q), T);
     for (std::size_t k = cb; k < ce; ++k) {  // contact order within each grain's list
       const int ci = m_c.i[k], cj = m_c.j[k];
       const std::size_t ui = static_cast<std::size_t>(ci);
@@ -813,7 +824,7 @@ void System::build_adjacency() {
         m_adj[static_cast<std::size_t>(m_adj_start[uj] + cnt[uj]++)] = 2 * static_cast<int>(k) + 1;
       }
       if (cj < 0 || m_invm[static_cast<std::size_t>(cj)] == 0.0 || m_invm[ui] == 0.0)
-        special[ut].push_back(static_cast<int>(k));
+        special[q].push_back(static_cast<int>(k));
     }
   });
   m_special.clear();
@@ -839,10 +850,11 @@ void System::reduce_forces(double dt_weight, const GrainScale* scale, double* ma
   // Per grain, in contact order: the same sums as a serial loop over the contacts, bitwise, for any number of
   // threads; then the second half kick.
   const int T = threads_for(static_cast<std::size_t>(n) + nc);
-  std::vector<double> d2(scale ? static_cast<std::size_t>(T) : 0, 0.0);
-  team(T, [&](int t, int nt) {
-    const auto [b0, e0] = slice(static_cast<std::size_t>(n), t, nt);
-    double dmax = 0.0;
+  std::vector<double> d2(scale ? kSlotStride * static_cast<std::size_t>(T) : 0, 0.0);
+  // Chunks of grains, then (when the contact pass did not sum them) the blocks of contacts: each chunk's result
+  // is its grains', its blocks' own, whichever thread does it.
+  const std::size_t ngc = chunks_of(static_cast<std::size_t>(n), kGrainChunk);
+  share(T, ngc + (sums ? static_cast<std::size_t>(nb) : 0), [&](int slot, std::size_t ch) {
     // Two-lane vectors (one SSE2 register each, in every build): (x, y) and (z, pad) of F and of the torque.
     typedef double V2 __attribute__((vector_size(16)));
     typedef std::int64_t M2 __attribute__((vector_size(16)));
@@ -853,32 +865,38 @@ void System::reduce_forces(double dt_weight, const GrainScale* scale, double* ma
     };
     const M2 flip[2] = {M2{0, 0}, M2{INT64_MIN, INT64_MIN}};  // sign bits: -F1 on j
     const ContactOut* out = m_c.out.data();
-    for (std::size_t i = b0; i < e0; ++i) {
-      const Eigen::Vector3d& fe = m_Fext[i];
-      V2 F01{fe.x(), fe.y()}, F23{fe.z(), 0.0}, T01{0.0, 0.0}, T23{0.0, 0.0};
-      for (int a = m_adj_start[i]; a < m_adj_start[i + 1]; ++a) {
-        const int side = m_adj[a] & 1;
-        const ContactOut& c = out[static_cast<std::size_t>(m_adj[a] >> 1)];
-        const M2 fl = flip[side];
-        F01 += reinterpret_cast<V2>(reinterpret_cast<M2>(ld2(c.F1)) ^ fl);
-        F23 += reinterpret_cast<V2>(reinterpret_cast<M2>(ld2(c.F1 + 2)) ^ fl);
-        const double* M = side ? c.M2 : c.M1;
-        T01 += ld2(M);
-        T23 += ld2(M + 2);
+    if (ch < ngc) {
+      double dmax = 0.0;
+      const std::size_t b0 = ch * kGrainChunk, e0 = std::min(static_cast<std::size_t>(n), b0 + kGrainChunk);
+      for (std::size_t i = b0; i < e0; ++i) {
+        const Eigen::Vector3d& fe = m_Fext[i];
+        V2 F01{fe.x(), fe.y()}, F23{fe.z(), 0.0}, T01{0.0, 0.0}, T23{0.0, 0.0};
+        for (int a = m_adj_start[i]; a < m_adj_start[i + 1]; ++a) {
+          const int side = m_adj[a] & 1;
+          const ContactOut& c = out[static_cast<std::size_t>(m_adj[a] >> 1)];
+          const M2 fl = flip[side];
+          F01 += reinterpret_cast<V2>(reinterpret_cast<M2>(ld2(c.F1)) ^ fl);
+          F23 += reinterpret_cast<V2>(reinterpret_cast<M2>(ld2(c.F1 + 2)) ^ fl);
+          const double* M = side ? c.M2 : c.M1;
+          T01 += ld2(M);
+          T23 += ld2(M + 2);
+        }
+        m_F[i] = Eigen::Vector3d(F01[0], F01[1], F23[0]);
+        m_T[i] = Eigen::Vector3d(T01[0], T01[1], T23[0]);
+        if (kick && m_invm[i] > 0.0) {
+          m_v[i] += h * m_invm[i] * m_F[i];
+          m_w[i] += h * m_invI[i] * m_T[i];
+        }
+        if (scale) dmax = std::max(dmax, scale_grain(i, *scale));
       }
-      m_F[i] = Eigen::Vector3d(F01[0], F01[1], F23[0]);
-      m_T[i] = Eigen::Vector3d(T01[0], T01[1], T23[0]);
-      if (kick && m_invm[i] > 0.0) {
-        m_v[i] += h * m_invm[i] * m_F[i];
-        m_w[i] += h * m_invI[i] * m_T[i];
+      if (scale) {
+        double& d = d2[kSlotStride * static_cast<std::size_t>(slot)];
+        d = std::max(d, dmax);
       }
-      if (scale) dmax = std::max(dmax, scale_grain(i, *scale));
-    }
-    if (scale) d2[static_cast<std::size_t>(t)] = dmax;
-    if (sums) {
-      const auto [bb, eb] = slice(static_cast<std::size_t>(nb), t, nt);
+    } else {
+      const std::size_t b = ch - ngc;
       const double *dr = m_c.p(F::d_roll), *ds = m_c.p(F::d_slide), *dtw = m_c.p(F::d_twist), *pd = m_c.p(F::pd);
-      for (std::size_t b = bb; b < eb; ++b) {
+      {
         double r[4] = {0, 0, 0, 0}, sl[4] = {0, 0, 0, 0}, tw[4] = {0, 0, 0, 0}, dm[4] = {0, 0, 0, 0};
         const std::size_t k1 = std::min(nc, (b + 1) * kBlock);
         for (std::size_t k = b * kBlock; k < k1; ++k) {
