@@ -1,9 +1,8 @@
 #pragma once
-// OpenMP for the N-body engine, and nothing of it when dustcake is built without OpenMP
-// (-DDUSTCAKE_WITH_OPENMP=OFF).
+// The N-body engine's threads. OpenMP gives their number (omp_get_max_threads(): OMP_NUM_THREADS,
+// omp_set_num_threads); without OpenMP (-DDUSTCAKE_WITH_OPENMP=OFF) the engine runs on the caller alone.
 //   DUSTCAKE_OMP(directive): a pragma that vanishes (without -Wunknown-pragmas warnings) without OpenMP.
-//   team(T, f): runs f(t, T) on T threads (t = 0 .. T-1) in one parallel region; T <= 1 calls f(0, 1) directly,
-//   with no OpenMP runtime call at all (small systems take this path every step).
+//   team_size(work, min): the threads for a phase (1 below min).
 //   slice(n, t, T): thread t's contiguous share [begin, end) of n items (the partition of schedule(static)).
 //   SharedChunks: n chunks of work shared by a team, each thread first doing its own slice, then helping the
 //   others with theirs (so a thread that is slower, or has the costlier chunks, is helped).
@@ -31,8 +30,8 @@
 
 namespace dustcake::nbody {
 
-/// Threads for a phase of `work` items: 1 below `min_work` (waking a team costs more than the work), else the
-/// OpenMP default (omp_get_max_threads()).
+/// Threads for a phase of `work` items: 1 below `min_work` (handing out chunks costs more than the work), else
+/// the OpenMP default (omp_get_max_threads()).
 inline int team_size(std::size_t work, std::size_t min_work) {
 #ifdef DUSTCAKE_WITH_OPENMP
   return work < min_work ? 1 : omp_get_max_threads();
@@ -41,19 +40,6 @@ inline int team_size(std::size_t work, std::size_t min_work) {
   (void)min_work;
   return 1;
 #endif
-}
-
-template <class F>
-inline void team(int T, F&& f) {
-#ifdef DUSTCAKE_WITH_OPENMP
-  if (T > 1) {
-DUSTCAKE_OMP(omp parallel num_threads(T))
-    f(omp_get_thread_num(), omp_get_num_threads());
-    return;
-  }
-#endif
-  (void)T;
-  f(0, 1);
 }
 
 inline std::pair<std::size_t, std::size_t> slice(std::size_t n, int t, int T) {
