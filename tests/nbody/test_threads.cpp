@@ -94,6 +94,19 @@ TEST_CASE("work sharing: SharedChunks and share do every chunk exactly once, one
   check_once(b);
 }
 
+TEST_CASE("work sharing: a share inside a chunk of a share runs alone and completes") {
+  std::vector<std::atomic<int>> done(64 * 50);
+  share(2, 64, [&](int, std::size_t c) {
+    share(2, 50, [&](int slot, std::size_t k) {
+      CHECK(slot == 0);
+      ++done[c * 50 + k];
+    });
+  });
+  int wrong = 0;
+  for (const auto& d : done) wrong += d.load() != 1;
+  CHECK(wrong == 0);
+}
+
 TEST_CASE("work sharing: an exception in the caller's chunk reaches the caller after the helpers are done") {
   std::atomic<int> ran{0};
   CHECK_THROWS_AS(share(2, 100,

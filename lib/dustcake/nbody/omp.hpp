@@ -113,11 +113,16 @@ class HelperPool {
   }
   /// fn(ctx, slot): slot 0 on the caller, 1 .. T-1 on the helpers that join.
   void run(int T, void (*fn)(void*, int), void* ctx) {
-    std::unique_lock<std::mutex> lock(m_use, std::try_to_lock);
-    if (!lock.owns_lock() || T <= 1) {
+    if (t_inside || T <= 1) {  // a share inside a chunk of a share runs alone (the lock is not reentrant)
       fn(ctx, 0);
       return;
     }
+    std::unique_lock<std::mutex> lock(m_use, std::try_to_lock);
+    if (!lock.owns_lock()) {
+      fn(ctx, 0);
+      return;
+    }
+    const Inside inside;
     ensure_helpers(T - 1);
     m_T = T;
     m_fn = fn;
@@ -177,7 +182,10 @@ class HelperPool {
       m_active.fetch_add(1, std::memory_order_seq_cst);
       if (m_open.load(std::memory_order_seq_cst) == s) {
         const int slot = m_next_slot.fetch_add(1, std::memory_order_relaxed);
-        if (slot < m_T) m_fn(m_ctx, slot);
+        if (slot < m_T) {
+          const Inside inside;
+          m_fn(m_ctx, slot);
+        }
       }
       m_active.fetch_sub(1, std::memory_order_seq_cst);
     }
@@ -185,6 +193,11 @@ class HelperPool {
   // How long a helper spins for the next job before it sleeps (a step's jobs follow each other within microseconds;
   // between steps the caller's own code runs), and how long the caller spins for the helpers' last chunks.
   static constexpr double kSpinSeconds = 50e-6;
+  static inline thread_local bool t_inside = false;  // this thread runs chunks of a share
+  struct Inside {
+    Inside() { t_inside = true; }
+    ~Inside() { t_inside = false; }
+  };
   std::mutex m_use;
   alignas(64) std::atomic<std::uint64_t> m_seq{0};  // the last job published
   alignas(64) std::atomic<std::uint64_t> m_open{0};  // the job helpers may join (0: none)
