@@ -33,6 +33,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -651,10 +652,20 @@ int main(int argc, char** argv) {
     for (int i = 0; i < static_cast<int>(sys.size()); ++i) sys.set_velocity(i, v0[i]);
     Stepper st(cs, sys);
     for (int k = 0; k < 3; ++k) st();
+    // the steps' CPU time on this thread (the load of other processes changes it less than the wall time)
+    auto cpu_now = [] {
+      timespec ts{};
+      clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+      return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+    };
+    const double c0 = cpu_now();
     profiled_steps(st, o.profile_steps);
+    const double cpu = cpu_now() - c0;
     const auto E = sys.energies();
     std::printf("%s/%s: %ld steps, %zu contacts, balance %.17g J, K %.17g J\n", cs.name.c_str(), o.models[0].c_str(),
                 o.profile_steps, sys.contacts().size(), E.balance(), E.kinetic());
+    std::printf("steps: %.4g CPU-s, %.4g particle-steps per CPU-s\n", cpu,
+                static_cast<double>(sys.size()) * static_cast<double>(o.profile_steps) / cpu);
     return 0;
   }
   Json out = Json::object();
