@@ -196,6 +196,21 @@ TEST_CASE("force kernels: the per-contact functions for a host's own contacts (t
           CHECK(x == y);
         CHECK(std::isfinite(es.F1.norm()));
         if (es.d_roll + es.d_slide > 0.0) ++slips;
+        // What the engine does not store but forms from the state when read (System::last_normal,
+        // last_spring_energy): bitwise the evaluation's values.
+        const NormalModel& nm = m.normal();
+        REQUIRE(nm.evaluation_in_history());  // every preset here is JKR (the test cannot pass vacuously)
+        double a_h = -1, fn_h = -1;
+        nm.last_evaluation(pt, ss, a_h, fn_h);
+        CHECK(a_h == es.a);
+        CHECK(fn_h == es.fn);
+        const TangentialModel* springs[3] = {&m.rolling(), &m.sliding(), &m.twisting()};
+        const double u[3] = {es.u_roll, es.u_slide, es.u_twist};
+        for (int q = 0; q < 3; ++q) {
+          if (q != 1 || c.preset == "lammps-2021") REQUIRE(springs[q]->energy_of_state());  // Wada sliding reads g
+          if (springs[q]->energy_of_state() && springs[q]->active())
+            CHECK(springs[q]->energy(pt, ContactGeometry{}, ss) == u[q]);
+        }
       }
     }
     if (c.preset != "lammps-2021") CHECK(slips > 0);  // the inelastic updates were exercised

@@ -74,12 +74,12 @@ DUSTCAKE_INLINE V3v gather3(const std::vector<Eigen::Vector3d>& a, const int* id
   return {Vd4{p0.x(), p1.x(), p2.x(), p3.x()}, Vd4{p0.y(), p1.y(), p2.y(), p3.y()}, Vd4{p0.z(), p1.z(), p2.z(), p3.z()}};
 }
 DUSTCAKE_INLINE V3v load3(const ContactStore& C, int field, std::size_t k) {
-  return {simd::load4(C.p(field) + k), simd::load4(C.p(field + 1) + k), simd::load4(C.p(field + 2) + k)};
+  return {simd::load4(C.ptr(field, k)), simd::load4(C.ptr(field + 1, k)), simd::load4(C.ptr(field + 2, k))};
 }
 DUSTCAKE_INLINE void store3(ContactStore& C, int field, std::size_t k, const V3v& v) {
-  simd::store4(C.p(field) + k, v.x);
-  simd::store4(C.p(field + 1) + k, v.y);
-  simd::store4(C.p(field + 2) + k, v.z);
+  simd::store4(C.ptr(field, k), v.x);
+  simd::store4(C.ptr(field + 1, k), v.y);
+  simd::store4(C.ptr(field + 2, k), v.z);
 }
 DUSTCAKE_INLINE void store3_lane(ContactStore& C, int field, std::size_t k, int l, const V3v& v) {
   C.at(field, k) = v.x[l];
@@ -256,6 +256,7 @@ struct ContactKernel {
       C.at(F::d_roll, k) = r.d_roll;
       C.at(F::d_slide, k) = r.d_slide;
       C.at(F::d_twist, k) = r.d_twist;
+      C.touched(k);
       C.at(F::u_roll, k) = r.u_roll;
       C.at(F::u_slide, k) = r.u_slide;
       C.at(F::u_twist, k) = r.u_twist;
@@ -393,8 +394,14 @@ struct VecCommon {
   double L[3];
   bool per[3];
   const contact::JkrCurve* curve;
-  VecCommon(const System& S, const contact::JkrCurve& c, double r1, double r2, double rupture)
-      : rr(r1 + r2), rupt(rupture), dt(S.dt()), curve(&c) {
+  // Which values of the last evaluation the group stores (the others System forms from the contact's state when
+  // read: System::last_normal, last_spring_energy): a and fn, u_roll, u_slide, u_twist.
+  bool keep[4];
+  template <class Models>
+  VecCommon(const System& S, const Models& m, const contact::JkrCurve& c, double r1, double r2, double rupture)
+      : rr(r1 + r2), rupt(rupture), dt(S.dt()), curve(&c),
+        keep{!m.nm.evaluation_in_history(), !m.rm.energy_of_state(), !m.sm.energy_of_state(),
+             !m.tm.energy_of_state()} {
     const auto& box = S.periodic_box();
     for (int d = 0; d < 3; ++d) {
       per[d] = box.periodic[static_cast<std::size_t>(d)];
@@ -451,6 +458,7 @@ struct GroupOut {
   const V3v &F1, &M1, &M2, &n1, &n2, &Ft;
   const Vd4 &phi, &s, &delta, &fn, &a, &fd, &pd, &d_roll, &d_slide, &d_twist, &u_roll, &u_slide, &u_twist;
   int off_t, off_n;  // history offsets of the twist angle and the JKR root
+  const bool* keep;  // VecCommon::keep: which of a/fn, u_roll, u_slide, u_twist are stored
   int n_h3 = 0;      // 3-vector histories (the lammps-2021 set's rolling and sliding springs)
   const V3v* h3[2] = {nullptr, nullptr};
   int off_h3[2] = {0, 0};
@@ -461,20 +469,29 @@ DUSTCAKE_INLINE void store_group(ContactStore& C, std::size_t k, const GroupOut&
   store3(C, F::n1x, k, o.n1);
   store3(C, F::n2x, k, o.n2);
   for (int q = 0; q < o.n_h3; ++q) store3(C, F::hist0 + o.off_h3[q], k, *o.h3[q]);
-  simd::store4(C.p(F::hist0 + o.off_t) + k, o.phi);
-  simd::store4(C.p(F::hist0 + o.off_n) + k, o.s);
-  simd::store4(C.p(F::delta) + k, o.delta);
-  simd::store4(C.p(F::fn) + k, o.fn);
-  simd::store4(C.p(F::a) + k, o.a);
-  simd::store4(C.p(F::fd) + k, o.fd);
-  simd::store4(C.p(F::pd) + k, o.pd);
+  simd::store4(C.ptr(F::hist0 + o.off_t, k), o.phi);
+  simd::store4(C.ptr(F::hist0 + o.off_n, k), o.s);
+  simd::store4(C.ptr(F::delta, k), o.delta);
+  if (o.keep[0]) {
+    simd::store4(C.ptr(F::fn, k), o.fn);
+    simd::store4(C.ptr(F::a, k), o.a);
+  }
+  simd::store4(C.ptr(F::fd, k), o.fd);
+  simd::store4(C.ptr(F::pd, k), o.pd);
   store3(C, F::ftx, k, o.Ft);
-  simd::store4(C.p(F::d_roll) + k, o.d_roll);
-  simd::store4(C.p(F::d_slide) + k, o.d_slide);
-  simd::store4(C.p(F::d_twist) + k, o.d_twist);
-  simd::store4(C.p(F::u_roll) + k, o.u_roll);
-  simd::store4(C.p(F::u_slide) + k, o.u_slide);
-  simd::store4(C.p(F::u_twist) + k, o.u_twist);
+  // The slip dissipations: not stored again where they are +0 in every lane, as stored before (no slip).
+  using simd::Vm4;
+  const bool dzero = !simd::any(reinterpret_cast<Vm4>(o.d_roll) | reinterpret_cast<Vm4>(o.d_slide) |
+                                reinterpret_cast<Vm4>(o.d_twist));
+  if (!(dzero && C.dissipation_zero(k))) {
+    simd::store4(C.ptr(F::d_roll, k), o.d_roll);
+    simd::store4(C.ptr(F::d_slide, k), o.d_slide);
+    simd::store4(C.ptr(F::d_twist, k), o.d_twist);
+    C.set_dissipation_zero(k, dzero);
+  }
+  if (o.keep[1]) simd::store4(C.ptr(F::u_roll, k), o.u_roll);
+  if (o.keep[2]) simd::store4(C.ptr(F::u_slide, k), o.u_slide);
+  if (o.keep[3]) simd::store4(C.ptr(F::u_twist, k), o.u_twist);
 }
 // Lane l into contact kk = k + l.
 DUSTCAKE_INLINE void store_group_lane(ContactStore& C, std::size_t kk, int l, const GroupOut& o) {
@@ -493,6 +510,7 @@ DUSTCAKE_INLINE void store_group_lane(ContactStore& C, std::size_t kk, int l, co
   C.at(F::d_roll, kk) = o.d_roll[l];
   C.at(F::d_slide, kk) = o.d_slide[l];
   C.at(F::d_twist, kk) = o.d_twist[l];
+  C.touched(kk);
   C.at(F::u_roll, kk) = o.u_roll[l];
   C.at(F::u_slide, kk) = o.u_slide[l];
   C.at(F::u_twist, kk) = o.u_twist[l];
@@ -537,7 +555,7 @@ struct VecGroup<ModelSet<NormalJkr, DM, RollingWada, SlidingWada, TwistingWada>>
     double r1, r2, c_damp;
     int off_t, off_n;
     Constants(const System& S, const typename K::Models& m)
-        : VecCommon(S, m.nm.curve(0), S.radii()[static_cast<std::size_t>(S.contact_grains(0).first)],
+        : VecCommon(S, m, m.nm.curve(0), S.radii()[static_cast<std::size_t>(S.contact_grains(0).first)],
                     S.radii()[static_cast<std::size_t>(S.contact_grains(0).first)], m.nm.rupture_overlap(0)),
           pr(m.rm.params(0)), ps(m.sm.params(0)), pt(m.tm.params(0)),
           r1(S.radii()[static_cast<std::size_t>(S.contact_grains(0).first)]), r2(r1), c_damp(0),
@@ -557,8 +575,8 @@ struct VecGroup<ModelSet<NormalJkr, DM, RollingWada, SlidingWada, TwistingWada>>
     Vm4 bad = simd::Traits<Vd4>::no();
     if (moving) bad |= (delta - c.rupt) < 0.0;
     V3v n1 = load3(C, F::n1x, k), n2 = load3(C, F::n2x, k);
-    Vd4 phi = simd::load4(C.p(F::hist0 + c.off_t) + k);
-    const Vd4 s0 = simd::load4(C.p(F::hist0 + c.off_n) + k);
+    Vd4 phi = simd::load4(C.ptr(F::hist0 + c.off_t, k));
+    const Vd4 s0 = simd::load4(C.ptr(F::hist0 + c.off_n, k));
     if (moving) {
       const V3v w1 = gather3(S.m_w, I), w2 = gather3(S.m_w, J);
       c.turn_pointers(w1, w2, n1, n2, bad);
@@ -608,11 +626,11 @@ struct VecGroup<ModelSet<NormalJkr, DM, RollingWada, SlidingWada, TwistingWada>>
     M1 = M1 + Mt;
     M2 = M2 - Mt;
     const V3v F1 = n * (-(fn + fd)) + Ft;
-    const Vd4 u_roll = fm::rolling_wada_energy(c.pr, n1, n2);
-    const Vd4 u_slide = fm::sliding_wada_energy(c.ps, z);
-    const Vd4 u_twist = fm::twisting_energy(c.pt.half_k, phi);
+    const Vd4 u_roll = c.keep[1] ? fm::rolling_wada_energy(c.pr, n1, n2) : z4;
+    const Vd4 u_slide = c.keep[2] ? fm::sliding_wada_energy(c.ps, z) : z4;
+    const Vd4 u_twist = c.keep[3] ? fm::twisting_energy(c.pt.half_k, phi) : z4;
     const GroupOut o{F1, M1, M2, n1, n2, Ft, phi, s, delta, fn, a, fd, pd, d_roll, d_slide, d_twist, u_roll, u_slide, u_twist,
-                     c.off_t, c.off_n};
+                     c.off_t, c.off_n, c.keep};
     finish_group<K>(S, C, m, k, moving, bad, o, te, dtw, acc);
   }
 };
@@ -628,7 +646,7 @@ struct VecGroup<ModelSet<NormalJkrLammps, DampingPd08, RollingSds, SlidingLinear
     double r1, r2, Reff, R, c_damp;
     int off_r, off_s, off_t, off_n;
     Constants(const System& S, const K::Models& m)
-        : VecCommon(S, m.nm.curve(0), S.radii()[static_cast<std::size_t>(S.contact_grains(0).first)],
+        : VecCommon(S, m, m.nm.curve(0), S.radii()[static_cast<std::size_t>(S.contact_grains(0).first)],
                     S.radii()[static_cast<std::size_t>(S.contact_grains(0).first)], m.nm.rupture_overlap(0)),
           pr(m.rm.params(0)), ps(m.sm.params(0)), pt(m.tm.params(0)),
           r1(S.radii()[static_cast<std::size_t>(S.contact_grains(0).first)]), r2(r1), Reff(r1 * r2 / (r1 + r2)),
@@ -648,8 +666,8 @@ struct VecGroup<ModelSet<NormalJkrLammps, DampingPd08, RollingSds, SlidingLinear
     if (moving) bad |= (delta - c.rupt) < 0.0;
     V3v n1 = load3(C, F::n1x, k), n2 = load3(C, F::n2x, k);
     V3v hr = load3(C, F::hist0 + c.off_r, k), hs = load3(C, F::hist0 + c.off_s, k);
-    Vd4 phi = simd::load4(C.p(F::hist0 + c.off_t) + k);
-    const Vd4 s0 = simd::load4(C.p(F::hist0 + c.off_n) + k);
+    Vd4 phi = simd::load4(C.ptr(F::hist0 + c.off_t, k));
+    const Vd4 s0 = simd::load4(C.ptr(F::hist0 + c.off_n, k));
     const V3v v1 = gather3(S.velocities(), I), v2 = gather3(S.velocities(), J);
     if (moving) {
       const V3v w1 = gather3(S.m_w, I), w2 = gather3(S.m_w, J);
@@ -677,11 +695,12 @@ struct VecGroup<ModelSet<NormalJkrLammps, DampingPd08, RollingSds, SlidingLinear
     M1 = M1 + Mt;
     M2 = M2 - Mt;
     const V3v F1 = n * (-(fn + fd)) + Ft;
-    const Vd4 u_roll = c.pr.half_k * fm::norm2(hr);
-    const Vd4 u_slide = c.ps.half_k * fm::norm2(hs);
-    const Vd4 u_twist = fm::twisting_energy(c.pt.half_k, phi);
+    const Vd4 z4 = simd::splat(0.0);
+    const Vd4 u_roll = c.keep[1] ? c.pr.half_k * fm::norm2(hr) : z4;
+    const Vd4 u_slide = c.keep[2] ? c.ps.half_k * fm::norm2(hs) : z4;
+    const Vd4 u_twist = c.keep[3] ? fm::twisting_energy(c.pt.half_k, phi) : z4;
     GroupOut o{F1, M1, M2, n1, n2, Ft, phi, s, delta, fn, a, fd, pd, d_roll, d_slide, d_twist, u_roll, u_slide, u_twist,
-               c.off_t, c.off_n};
+               c.off_t, c.off_n, c.keep};
     o.n_h3 = 2;
     o.h3[0] = &hr;
     o.h3[1] = &hs;

@@ -46,6 +46,13 @@ class NormalJkrCurve : public NormalModel {
     a = s * s;
     Fn = c.force(s);
   }
+  /// evaluate_contact() keeps s = sqrt(a) in the history: a = s^2 and Fn(s) again, the same bits.
+  bool evaluation_in_history() const final { return true; }
+  void last_evaluation(int pt, const ContactState& st, double& a, double& Fn) const final {
+    const double s = st.hist[m_offset];
+    a = s * s;
+    Fn = m_curve[pt].force(s);
+  }
   double energy(int pt, double delta) const final { return m_jkr[pt].energy(delta); }
   double equilibrium_overlap(int pt) const final { return m_jkr[pt].delta0; }
   double stiffness(int pt) const final { return m_jkr[pt].k_n; }
@@ -150,6 +157,7 @@ class RollingWada final : public TangentialModel {
   double energy(int pt, const ContactGeometry&, const ContactState& s) const override {
     return fm::rolling_wada_energy(m_p[pt], fm::v3(s.n1), fm::v3(s.n2));
   }
+  bool energy_of_state() const override { return true; }
   const fm::RollingWadaP& params(int pt) const { return m_p[pt]; }
   Eigen::Vector3d displacement(int pt, const ContactState& s) const { return m_R[pt] * (s.n1 + s.n2); }
 
@@ -236,6 +244,7 @@ class TwistingWada final : public TangentialModel {
   double energy(int pt, const ContactGeometry&, const ContactState& s) const override {
     return fm::twisting_energy(m_p[pt].half_k, s.hist[m_offset]);
   }
+  bool energy_of_state() const override { return true; }
   void advance(const ContactGeometry& g, ContactState& s, double dt) const override {
     s.hist[m_offset] += fm::twist_rate_dt(fm::v3(g.w1), fm::v3(g.w2), fm::v3(g.n), dt);
   }

@@ -87,6 +87,7 @@ class SlidingLinearHistory final : public TangentialModel {
   double energy(int pt, const ContactGeometry&, const ContactState& s) const override {
     return m_p[pt].half_k * fm::norm2(lammps_detail::get(s, m_offset));
   }
+  bool energy_of_state() const override { return true; }
   void advance(const ContactGeometry& g, ContactState& s, double dt) const override {
     const fm::V3<double> h = lammps_detail::get(s, m_offset);
     if (g.flat) {
@@ -131,6 +132,7 @@ class RollingSds final : public TangentialModel {
   double energy(int pt, const ContactGeometry&, const ContactState& s) const override {
     return m_p[pt].half_k * fm::norm2(lammps_detail::get(s, m_offset));
   }
+  bool energy_of_state() const override { return true; }
   void advance(const ContactGeometry& g, ContactState& s, double dt) const override {
     // The pair type is not passed to advance(); R_eff is recomputed from the radii as LAMMPS does.
     const double R = g.flat ? g.r1 : g.r1 * g.r2 / (g.r1 + g.r2);
@@ -166,6 +168,7 @@ class TwistingSds final : public TangentialModel {
   double energy(int pt, const ContactGeometry&, const ContactState& s) const override {
     return fm::twisting_energy(m_p[pt].half_k, s.hist[m_offset]);
   }
+  bool energy_of_state() const override { return true; }
   void advance(const ContactGeometry& g, ContactState& s, double dt) const override {
     s.hist[m_offset] += fm::twist_rate_dt(fm::v3(g.w1), fm::v3(g.w2), -fm::v3(g.n), dt);
   }

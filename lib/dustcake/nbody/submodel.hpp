@@ -97,6 +97,16 @@ class NormalModel : public SubModel {
     (void)s;
     evaluate(pt, delta, a, Fn);
   }
+  /// Whether last_evaluation() gives a and Fn of the contact's last evaluate_contact() bitwise from its state
+  /// alone (the history the model keeps); then the engine does not store them every step. Default: no.
+  virtual bool evaluation_in_history() const { return false; }
+  /// a and Fn of the last evaluate_contact() of a contact of pair type pt with state s (only where
+  /// evaluation_in_history()).
+  virtual void last_evaluation(int pt, const ContactState& s, double& a, double& Fn) const {
+    (void)pt;
+    (void)s;
+    a = Fn = 0.0;
+  }
   /// Elastic energy U(delta) [J] (zero for a = 0), so that dU/d delta = Fn.
   virtual double energy(int pt, double delta) const = 0;
   /// Equilibrium overlap (Fn = 0) [m], and the stiffness there [N/m] (for the time step).
@@ -126,6 +136,9 @@ class TangentialModel : public SubModel {
   virtual void compute(int pt, const ContactGeometry& g, const ContactState& s, TangentialResult& out) const = 0;
   /// Spring energy [J].
   virtual double energy(int pt, const ContactGeometry& g, const ContactState& s) const = 0;
+  /// Whether energy() reads only the pair type and the state, never the geometry: the engine then forms the
+  /// energy of the last evaluation when it is read instead of storing it every step. Default: no.
+  virtual bool energy_of_state() const { return false; }
   /// Advance history that integrates rates (twisting angle) by dt; default: nothing.
   virtual void advance(const ContactGeometry&, ContactState&, double /*dt*/) const {}
   /// Effective stiffness and mass factor for the time step: returns k [N/m] of the fastest mode (0: none).

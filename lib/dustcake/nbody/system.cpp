@@ -339,8 +339,7 @@ Contact System::contact_record(std::size_t k) const {
   c.s = state_of(k);
   c.asperity_taken = m_c.asp[k] != 0;
   c.delta = m_c.at(F::delta, k);
-  c.a = m_c.at(F::a, k);
-  c.fn_el = m_c.at(F::fn, k);
+  last_normal(k, c.a, c.fn_el);
   c.fn_damp = m_c.at(F::fd, k);
   if (c.pt >= 0) overlap_of(k, &c.n);
   c.F1 = m_c.out[k].f1();
@@ -351,10 +350,28 @@ Contact System::contact_record(std::size_t k) const {
   c.d_twist = m_c.at(F::d_twist, k);
   c.p_damp = m_c.at(F::pd, k);
   c.Ft = m_c.vec(F::ftx, k);
-  c.u_roll = m_c.at(F::u_roll, k);
-  c.u_slide = m_c.at(F::u_slide, k);
-  c.u_twist = m_c.at(F::u_twist, k);
+  c.u_roll = last_spring_energy(0, k);
+  c.u_slide = last_spring_energy(1, k);
+  c.u_twist = last_spring_energy(2, k);
   return c;
+}
+
+void System::last_normal(std::size_t k, double& a, double& fn) const {
+  using F = ContactStore;
+  const NormalModel& nm = m_model.normal();
+  if (m_c.pt[k] >= 0 && nm.evaluation_in_history()) {
+    nm.last_evaluation(m_c.pt[k], state_of(k), a, fn);
+    return;
+  }
+  a = m_c.at(F::a, k);
+  fn = m_c.at(F::fn, k);
+}
+
+double System::last_spring_energy(int spring, std::size_t k) const {
+  const TangentialModel& m = spring == 0 ? m_model.rolling() : spring == 1 ? m_model.sliding() : m_model.twisting();
+  if (m_c.pt[k] >= 0 && m.energy_of_state())  // (as the pass: 0 for an inactive spring)
+    return m.active() ? m.energy(m_c.pt[k], ContactGeometry{}, state_of(k)) : 0.0;
+  return m_c.at(spring == 0 ? ContactStore::u_roll : spring == 1 ? ContactStore::u_slide : ContactStore::u_twist, k);
 }
 
 ContactState System::state_of(std::size_t k) const {
@@ -660,9 +677,9 @@ void System::process_events(double dt_weight) {
     // step: their energies at the last evaluation are dissipated and the half kick their forces gave at the
     // start of this step is taken back, so that no spring energy appears or vanishes unbooked.
     m_diss.breaking += r.U_r;
-    m_diss.rolling += m_c.at(F::u_roll, k);
-    m_diss.sliding += m_c.at(F::u_slide, k);
-    m_diss.twisting += m_c.at(F::u_twist, k);
+    m_diss.rolling += last_spring_energy(0, k);
+    m_diss.sliding += last_spring_energy(1, k);
+    m_diss.twisting += last_spring_energy(2, k);
     if (m_opt.resolve_events) {
       const double h = 0.5 * m_dt;
       const Eigen::Vector3d Ft = m_c.vec(F::ftx, k);
@@ -675,7 +692,7 @@ void System::process_events(double dt_weight) {
         moved.push_back(cj);
       }
     }
-    if (r.invsum > 0.0) m_pending.push_back(Event{false, -1, ci, cj, r.n, r.u, r.E - r.U_r, m_c.at(F::fn, k), r.mu});
+    if (r.invsum > 0.0) m_pending.push_back(Event{false, -1, ci, cj, r.n, r.u, r.E - r.U_r, last_fn(k), r.mu});
     if (cj < 0)
       m_wall_in_contact[static_cast<std::size_t>(-1 - cj)][static_cast<std::size_t>(ci)] = 0;
     else if (m_c.cand[k] >= 0)
@@ -760,10 +777,12 @@ void System::refresh_damping(std::size_t k) {
   Eigen::Vector3d n;
   overlap_of(k, &n);
   const double ddelta_dt = -fm::dot(fm::v3(partner_velocity(k) - m_v[m_c.i[k]]), fm::v3(n));
-  const double fd = m_model.damping().force(m_c.pt[k], ddelta_dt, m_c.at(F::a, k));
+  double a, fn;
+  last_normal(k, a, fn);
+  const double fd = m_model.damping().force(m_c.pt[k], ddelta_dt, a);
   m_c.at(F::fd, k) = fd;
   m_c.at(F::pd, k) = fd * ddelta_dt;
-  const Eigen::Vector3d F1 = fm::eig(fm::v3(n) * (-(m_c.at(F::fn, k) + fd)) + fm::v3(m_c.vec(F::ftx, k)));
+  const Eigen::Vector3d F1 = fm::eig(fm::v3(n) * (-(fn + fd)) + fm::v3(m_c.vec(F::ftx, k)));
   m_c.out[k] = ContactOut(F1, m_c.out[k].m1(), m_c.out[k].m2());
 }
 
@@ -877,16 +896,15 @@ void System::reduce_forces(double dt_weight, const GrainScale* scale, double* ma
     if (scale) d2[static_cast<std::size_t>(t)] = dmax;
     if (sums) {
       const auto [bb, eb] = slice(static_cast<std::size_t>(nb), t, nt);
-      const double *dr = m_c.p(F::d_roll), *ds = m_c.p(F::d_slide), *dtw = m_c.p(F::d_twist), *pd = m_c.p(F::pd);
       for (std::size_t b = bb; b < eb; ++b) {
         double r[4] = {0, 0, 0, 0}, sl[4] = {0, 0, 0, 0}, tw[4] = {0, 0, 0, 0}, dm[4] = {0, 0, 0, 0};
         const std::size_t k1 = std::min(nc, (b + 1) * kBlock);
         for (std::size_t k = b * kBlock; k < k1; ++k) {
           const std::size_t l = k & 3;
-          r[l] += dr[k];
-          sl[l] += ds[k];
-          tw[l] += dtw[k];
-          dm[l] += pd[k] * dt_weight;
+          r[l] += m_c.at(F::d_roll, k);
+          sl[l] += m_c.at(F::d_slide, k);
+          tw[l] += m_c.at(F::d_twist, k);
+          dm[l] += m_c.at(F::pd, k) * dt_weight;
         }
         m_bsum[b] = BlockSum{lanes_sum(r), lanes_sum(sl), lanes_sum(tw), lanes_sum(dm)};
       }
@@ -933,7 +951,7 @@ void System::apply_event_corrections() {
     // n: the normal at the positions of the step's events (kept in the event; the grains may have been rescaled
     // since, step_scaled)
     const Eigen::Vector3d& n = e.n;
-    const double fn_new = e.onset ? m_c.at(ContactStore::fn, static_cast<std::size_t>(e.contact)) : 0.0;
+    const double fn_new = e.onset ? last_fn(static_cast<std::size_t>(e.contact)) : 0.0;
     const double u_pair_only = e.u_n + 0.5 * m_dt * (e.fn_old + fn_new) / e.mu;
     double K = e.K_target, u_target = 0.0;
     if (K < 0.0) {

@@ -264,6 +264,16 @@ class System {
   void sync_view();  // takes back records handed out by contacts_mutable()
   void remove_marked_contacts(std::vector<int>& keep_index);
   ContactState state_of(std::size_t k) const;
+  // Values of contact k's last evaluation that the contact pass stores only where its sub-models cannot form them
+  // from the contact's state (NormalModel::evaluation_in_history, TangentialModel::energy_of_state): the contact
+  // radius and elastic normal force, and the rolling (0), sliding (1) and twisting (2) spring energies.
+  void last_normal(std::size_t k, double& a, double& fn) const;
+  double last_fn(std::size_t k) const {
+    double a, fn;
+    last_normal(k, a, fn);
+    return fn;
+  }
+  double last_spring_energy(int spring, std::size_t k) const;
   // The contact pass (kernels.cpp): moving (dt_weight > 0, in step()) turns the pointers, advances the
   // histories and flags rupture and onset candidates; otherwise it only evaluates the forces.
   void contact_pass(double dt_weight);
