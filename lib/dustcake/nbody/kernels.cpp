@@ -73,13 +73,25 @@ DUSTCAKE_INLINE V3v gather3(const std::vector<Eigen::Vector3d>& a, const int* id
                         &p2 = a[static_cast<std::size_t>(idx[2])], &p3 = a[static_cast<std::size_t>(idx[3])];
   return {Vd4{p0.x(), p1.x(), p2.x(), p3.x()}, Vd4{p0.y(), p1.y(), p2.y(), p3.y()}, Vd4{p0.z(), p1.z(), p2.z(), p3.z()}};
 }
-DUSTCAKE_INLINE V3v load3(const ContactStore& C, int field, std::size_t k) {
-  return {simd::load4(C.ptr(field, k)), simd::load4(C.ptr(field + 1, k)), simd::load4(C.ptr(field + 2, k))};
+// The hot and cold blocks of contacts k .. k + 3 (k a multiple of 4) and the four lanes of a field in them: the
+// addresses of ContactStore::ptr, with the two block addresses taken once per group (ptr itself is not inlined
+// into the large kernel functions). A mismatch with ptr would break the bitwise test of tests/nbody/test_kernels.
+struct Blk {
+  double* hot;
+  double* cold;
+  Blk(ContactStore& C, std::size_t k) : hot(C.ptr(F::n1x, k)), cold(C.ptr(F::delta, k)) {}
+  DUSTCAKE_INLINE double* f(int field) const {
+    constexpr int L = static_cast<int>(ContactStore::kLanes);
+    return field < F::delta ? hot + field * L : field < F::hist0 ? cold + (field - F::delta) * L : hot + (field - F::hist0 + F::delta) * L;
+  }
+};
+DUSTCAKE_INLINE V3v load3(const Blk& B, int field) {
+  return {simd::load4(B.f(field)), simd::load4(B.f(field + 1)), simd::load4(B.f(field + 2))};
 }
-DUSTCAKE_INLINE void store3(ContactStore& C, int field, std::size_t k, const V3v& v) {
-  simd::store4(C.ptr(field, k), v.x);
-  simd::store4(C.ptr(field + 1, k), v.y);
-  simd::store4(C.ptr(field + 2, k), v.z);
+DUSTCAKE_INLINE void store3(const Blk& B, int field, const V3v& v) {
+  simd::store4(B.f(field), v.x);
+  simd::store4(B.f(field + 1), v.y);
+  simd::store4(B.f(field + 2), v.z);
 }
 DUSTCAKE_INLINE void store3_lane(ContactStore& C, int field, std::size_t k, int l, const V3v& v) {
   C.at(field, k) = v.x[l];
@@ -465,33 +477,34 @@ struct GroupOut {
 };
 // All four lanes into the store.
 DUSTCAKE_INLINE void store_group(ContactStore& C, std::size_t k, const GroupOut& o) {
+  const Blk B(C, k);
   store_out4(C.out.data() + k, o.F1, o.M1, o.M2);
-  store3(C, F::n1x, k, o.n1);
-  store3(C, F::n2x, k, o.n2);
-  for (int q = 0; q < o.n_h3; ++q) store3(C, F::hist0 + o.off_h3[q], k, *o.h3[q]);
-  simd::store4(C.ptr(F::hist0 + o.off_t, k), o.phi);
-  simd::store4(C.ptr(F::hist0 + o.off_n, k), o.s);
-  simd::store4(C.ptr(F::delta, k), o.delta);
+  store3(B, F::n1x, o.n1);
+  store3(B, F::n2x, o.n2);
+  for (int q = 0; q < o.n_h3; ++q) store3(B, F::hist0 + o.off_h3[q], *o.h3[q]);
+  simd::store4(B.f(F::hist0 + o.off_t), o.phi);
+  simd::store4(B.f(F::hist0 + o.off_n), o.s);
+  simd::store4(B.f(F::delta), o.delta);
   if (o.keep[0]) {
-    simd::store4(C.ptr(F::fn, k), o.fn);
-    simd::store4(C.ptr(F::a, k), o.a);
+    simd::store4(B.f(F::fn), o.fn);
+    simd::store4(B.f(F::a), o.a);
   }
-  simd::store4(C.ptr(F::fd, k), o.fd);
-  simd::store4(C.ptr(F::pd, k), o.pd);
-  store3(C, F::ftx, k, o.Ft);
+  simd::store4(B.f(F::fd), o.fd);
+  simd::store4(B.f(F::pd), o.pd);
+  store3(B, F::ftx, o.Ft);
   // The slip dissipations: not stored again where they are +0 in every lane, as stored before (no slip).
   using simd::Vm4;
   const bool dzero = !simd::any(reinterpret_cast<Vm4>(o.d_roll) | reinterpret_cast<Vm4>(o.d_slide) |
                                 reinterpret_cast<Vm4>(o.d_twist));
   if (!(dzero && C.dissipation_zero(k))) {
-    simd::store4(C.ptr(F::d_roll, k), o.d_roll);
-    simd::store4(C.ptr(F::d_slide, k), o.d_slide);
-    simd::store4(C.ptr(F::d_twist, k), o.d_twist);
+    simd::store4(B.f(F::d_roll), o.d_roll);
+    simd::store4(B.f(F::d_slide), o.d_slide);
+    simd::store4(B.f(F::d_twist), o.d_twist);
     C.set_dissipation_zero(k, dzero);
   }
-  if (o.keep[1]) simd::store4(C.ptr(F::u_roll, k), o.u_roll);
-  if (o.keep[2]) simd::store4(C.ptr(F::u_slide, k), o.u_slide);
-  if (o.keep[3]) simd::store4(C.ptr(F::u_twist, k), o.u_twist);
+  if (o.keep[1]) simd::store4(B.f(F::u_roll), o.u_roll);
+  if (o.keep[2]) simd::store4(B.f(F::u_slide), o.u_slide);
+  if (o.keep[3]) simd::store4(B.f(F::u_twist), o.u_twist);
 }
 // Lane l into contact kk = k + l.
 DUSTCAKE_INLINE void store_group_lane(ContactStore& C, std::size_t kk, int l, const GroupOut& o) {
@@ -574,9 +587,10 @@ struct VecGroup<ModelSet<NormalJkr, DM, RollingWada, SlidingWada, TwistingWada>>
     c.geometry(S, I, J, n, d, delta);
     Vm4 bad = simd::Traits<Vd4>::no();
     if (moving) bad |= (delta - c.rupt) < 0.0;
-    V3v n1 = load3(C, F::n1x, k), n2 = load3(C, F::n2x, k);
-    Vd4 phi = simd::load4(C.ptr(F::hist0 + c.off_t, k));
-    const Vd4 s0 = simd::load4(C.ptr(F::hist0 + c.off_n, k));
+    const Blk B(C, k);
+    V3v n1 = load3(B, F::n1x), n2 = load3(B, F::n2x);
+    Vd4 phi = simd::load4(B.f(F::hist0 + c.off_t));
+    const Vd4 s0 = simd::load4(B.f(F::hist0 + c.off_n));
     if (moving) {
       const V3v w1 = gather3(S.m_w, I), w2 = gather3(S.m_w, J);
       c.turn_pointers(w1, w2, n1, n2, bad);
@@ -664,10 +678,11 @@ struct VecGroup<ModelSet<NormalJkrLammps, DampingPd08, RollingSds, SlidingLinear
     c.geometry(S, I, J, n, d, delta);
     Vm4 bad = simd::Traits<Vd4>::no();
     if (moving) bad |= (delta - c.rupt) < 0.0;
-    V3v n1 = load3(C, F::n1x, k), n2 = load3(C, F::n2x, k);
-    V3v hr = load3(C, F::hist0 + c.off_r, k), hs = load3(C, F::hist0 + c.off_s, k);
-    Vd4 phi = simd::load4(C.ptr(F::hist0 + c.off_t, k));
-    const Vd4 s0 = simd::load4(C.ptr(F::hist0 + c.off_n, k));
+    const Blk B(C, k);
+    V3v n1 = load3(B, F::n1x), n2 = load3(B, F::n2x);
+    V3v hr = load3(B, F::hist0 + c.off_r), hs = load3(B, F::hist0 + c.off_s);
+    Vd4 phi = simd::load4(B.f(F::hist0 + c.off_t));
+    const Vd4 s0 = simd::load4(B.f(F::hist0 + c.off_n));
     const V3v v1 = gather3(S.velocities(), I), v2 = gather3(S.velocities(), J);
     if (moving) {
       const V3v w1 = gather3(S.m_w, I), w2 = gather3(S.m_w, J);
