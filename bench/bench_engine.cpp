@@ -40,6 +40,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -931,9 +932,18 @@ int main(int argc, char** argv) {
     Stepper st(cs, sys);
     for (int k = 0; k < 3; ++k) st();
     set_threads(o.profile_threads);
+    // the steps' CPU time on this thread (the load of other processes changes it less than the wall time; with
+    // --threads T > 1 only the calling thread's share)
+    auto cpu_now = [] {
+      timespec ts{};
+      clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+      return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+    };
     const long ev0 = sys.events().onsets + sys.events().ruptures, rb0 = sys.neighbor_rebuilds();
     const auto t0 = std::chrono::steady_clock::now();
+    const double c0 = cpu_now();
     profiled_steps(st, o.profile_steps);
+    const double cpu = cpu_now() - c0;
     const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const auto E = sys.energies();
     std::printf("%s/%s: %ld steps, %zu contacts, balance %.17g J, K %.17g J\n", cs.name.c_str(), o.models[0].c_str(),
@@ -941,6 +951,9 @@ int main(int argc, char** argv) {
     std::printf("  %d thread(s): %.3g s wall, %.3g us a step; %ld events, %ld neighbour rebuilds in the steps\n",
                 o.profile_threads, el, 1e6 * el / static_cast<double>(o.profile_steps),
                 sys.events().onsets + sys.events().ruptures - ev0, sys.neighbor_rebuilds() - rb0);
+    std::printf("steps: %.4g CPU-s, %.4g particle-steps per CPU-s%s\n", cpu,
+                static_cast<double>(sys.size()) * static_cast<double>(o.profile_steps) / cpu,
+                o.profile_threads > 1 ? " (the calling thread's CPU only)" : "");
     return 0;
   }
   Json out = Json::object();
