@@ -190,7 +190,7 @@ TEST_CASE("assemble: sound_speed_moduli = sqrt((K + 4G/3)/rho) when both moduli 
 }
 
 TEST_CASE("assemble: the shipped 2.x silica table re-assembled from its provenance keeps its live strengths and moduli") {
-  // tables/silica-pd08 (campaign revision 7): its probe quantities come back from the stored samples, node for node
+  // tables/silica-pd08 (campaign revision 8): its probe quantities come back from the stored samples, node for node
   // (before, runs_from_provenance dropped tensile_strength, shear_strength, bulk_modulus_relaxed and shear_modulus).
   const Table old = read_table(std::string(DUSTCAKE_SOURCE_DIR) + "/tables/silica-pd08/table.h5");
   REQUIRE(old.schema_version_read.rfind("2.", 0) == 0);
