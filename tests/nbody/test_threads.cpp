@@ -108,11 +108,19 @@ TEST_CASE("work sharing: a share inside a chunk of a share runs alone and comple
 }
 
 TEST_CASE("work sharing: an exception in the caller's chunk reaches the caller after the helpers are done") {
+  // A helper waits in its first chunk (of its own slice) until the caller has started: otherwise a helper that
+  // finished its slice while the caller was descheduled could take chunk 0 itself, and nothing would throw.
   std::atomic<int> ran{0};
+  std::atomic<bool> caller_started{false};
   CHECK_THROWS_AS(share(2, 100,
                         [&](int slot, std::size_t c) {
                           ++ran;
-                          if (slot == 0 && c == 0) throw std::runtime_error("chunk 0");
+                          if (slot == 0) {
+                            caller_started.store(true);
+                            if (c == 0) throw std::runtime_error("chunk 0");
+                          } else {
+                            while (!caller_started.load()) std::this_thread::yield();
+                          }
                         }),
                   std::runtime_error);
   CHECK(ran >= 1);
