@@ -77,9 +77,14 @@ struct ContactStore {
   double* ptr(int field, std::size_t k) { return const_cast<double*>(static_cast<const ContactStore*>(this)->ptr(field, k)); }
   const double* ptr(int field, std::size_t k) const {
     const std::size_t b = k / kLanes, l = k % kLanes;
-    if (field < delta) return m_hot.data() + b * hot_stride() + static_cast<std::size_t>(field) * kLanes + l;
-    if (field < hist0) return m_cold.data() + b * cold_stride() + static_cast<std::size_t>(field - delta) * kLanes + l;
-    return m_hot.data() + b * hot_stride() + static_cast<std::size_t>(field - hist0 + delta) * kLanes + l;
+    const double* block = is_cold(field) ? m_cold.data() + b * cold_stride() : m_hot.data() + b * hot_stride();
+    return block + lane0_offset(field) + l;
+  }
+  /// Whether `field` lives in the cold blocks, and the offset of its lane 0 inside its block (hot: the pointers,
+  /// then the history; cold: the last evaluation): the one address rule, used by ptr() and the kernels' groups.
+  static constexpr bool is_cold(int field) { return field >= delta && field < hist0; }
+  static constexpr std::size_t lane0_offset(int field) {
+    return static_cast<std::size_t>(field < delta ? field : field < hist0 ? field - delta : field - hist0 + delta) * kLanes;
   }
   double& at(int field, std::size_t k) { return *ptr(field, k); }
   double at(int field, std::size_t k) const { return *ptr(field, k); }

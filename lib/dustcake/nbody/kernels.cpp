@@ -83,9 +83,8 @@ struct Blk {
   double* hot;
   double* cold;
   Blk(ContactStore& C, std::size_t k) : hot(C.ptr(F::n1x, k)), cold(C.ptr(F::delta, k)) {}
-  DUSTCAKE_INLINE double* f(int field) const {
-    constexpr int L = static_cast<int>(ContactStore::kLanes);
-    return field < F::delta ? hot + field * L : field < F::hist0 ? cold + (field - F::delta) * L : hot + (field - F::hist0 + F::delta) * L;
+  DUSTCAKE_INLINE double* f(int field) const {  // ContactStore's address rule, from the block's two bases
+    return (ContactStore::is_cold(field) ? cold : hot) + ContactStore::lane0_offset(field);
   }
 };
 DUSTCAKE_INLINE V3v load3(const Blk& B, int field) {
