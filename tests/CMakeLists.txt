@@ -15,7 +15,11 @@ configure_file(${CMAKE_CURRENT_SOURCE_DIR}/support/source_dir.hpp.in
 target_include_directories(dustcake_tests PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 # The HDF5 C API, for tests that write deliberately malformed files (tests/aggregate/test_io_hdf5_faults.cpp).
 target_link_libraries(dustcake_tests PRIVATE hdf5::hdf5)
-doctest_discover_tests(dustcake_tests PROPERTIES LABELS "unit")
+# A test case whose filter matches nothing would pass without running (doctest exits 0 on "test cases: 0"): a name
+# with a ';' is cut there by CMake's lists, so its --test-case matches no case. Every discovered test therefore fails
+# when doctest ran no test case (the regex avoids spaces, which the property list cannot carry).
+set(DUSTCAKE_DOCTEST_NONE_RAN "test.cases:.0.[|]")
+doctest_discover_tests(dustcake_tests PROPERTIES LABELS "unit" FAIL_REGULAR_EXPRESSION "${DUSTCAKE_DOCTEST_NONE_RAN}")
 
 # Long validation runs: `ctest -L validation`.
 file(GLOB DUSTCAKE_VALIDATION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/validation/*.cpp)
@@ -25,7 +29,7 @@ if(DUSTCAKE_VALIDATION_SOURCES)
   target_include_directories(dustcake_validation PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(dustcake_validation PRIVATE dustcake::dustcake doctest::doctest dustcake_warnings)
   target_include_directories(dustcake_validation PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-  doctest_discover_tests(dustcake_validation PROPERTIES LABELS "validation")
+  doctest_discover_tests(dustcake_validation PROPERTIES LABELS "validation" FAIL_REGULAR_EXPRESSION "${DUSTCAKE_DOCTEST_NONE_RAN}")
 endif()
 
 # The DUSTCAKE LAMMPS package built the cluster way (the whole of LAMMPS with CMake, 10-20 min on 2 cores) and

@@ -109,7 +109,7 @@ TEST_CASE("aggregate io: extended XYZ round trip is exact (%.17g) and rebuilds t
   CHECK(text.find("Lattice=\"") != std::string::npos);
 }
 
-TEST_CASE("aggregate io: writes are atomic; a failed write leaves the old file") {
+TEST_CASE("aggregate io: writes are atomic, a failed write leaves the old file") {
   const auto a = sample(false);
   const auto path = tmp("atomic.h5");
   write_hdf5(a, path);

@@ -33,7 +33,7 @@ TEST_CASE("unknown material lists the available ones") {
   CHECK_THROWS_WITH_AS(find_material("unobtainium"), doctest::Contains("silica-pd08"), InputError);
 }
 
-TEST_CASE("TOML materials with unit suffixes; round trip through material_to_toml") {
+TEST_CASE("TOML materials with unit suffixes, round trip through material_to_toml") {
   const char* text = R"(
 name = "my-silica"
 surface_energy = "25 mJ/m^2"

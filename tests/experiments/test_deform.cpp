@@ -107,7 +107,7 @@ TEST_CASE("deform: pure shear of the sc lattice: sigma_zz = -sigma_xx to first o
   }
 }
 
-TEST_CASE("deform: the stop rules (stress fallen from its peak; bad plans refused)") {
+TEST_CASE("deform: the stop rules (stress fallen from its peak, bad plans refused)") {
   const Material m = find_material("silica-pd08");
   const double d0 = aggregate::contact_distance(m, r0, r0);
   const auto snap = sc_lattice(5, d0);

@@ -53,7 +53,7 @@ ProbeResult first_probe(const aggregate::Aggregate& agg, const IsotropicSetup& s
 double stiffness_tolerance(double d0, double e) { return test::jkr_stiffness_tolerance(jkr(), d0, e); }
 }  // namespace
 
-TEST_CASE("live moduli of the sc lattice: K = k_n/(3 d0), G = k_n/(2 d0); the control at rest does not move; halved, "
+TEST_CASE("live moduli of the sc lattice: K = k_n/(3 d0), G = k_n/(2 d0), the control at rest does not move, halved, "
           "the same") {
   const auto j = jkr();
   IsotropicSetup s = lattice_setup();
@@ -96,8 +96,8 @@ TEST_CASE("live moduli of the sc lattice: K = k_n/(3 d0), G = k_n/(2 d0); the co
   CHECK_FALSE(m.shear.above_solid);
 }
 
-TEST_CASE("live moduli, ramp and hold, on the sc lattice: the held plateau gives K = k_n/(3 d0), G = k_n/(2 d0); the "
-          "box is held after the ramp; the control does not move; halved, the same") {
+TEST_CASE("live moduli, ramp and hold, on the sc lattice: the held plateau gives K = k_n/(3 d0), G = k_n/(2 d0), the "
+          "box is held after the ramp, the control does not move, halved, the same") {
   const auto j = jkr();
   IsotropicSetup s = lattice_setup();
   s.moduli.hold_time = 0.5e-9;  // after the 1 ns ramp

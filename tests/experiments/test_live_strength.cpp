@@ -65,8 +65,8 @@ aggregate::Aggregate small_bpca() {
 }
 }  // namespace
 
-TEST_CASE("live strength of the compressed sc lattice: from the compressed stress to the pull-off peak, past it; the "
-          "control stays put; half the rate, the same peak") {
+TEST_CASE("live strength of the compressed sc lattice: from the compressed stress to the pull-off peak, past it, the "
+          "control stays put, half the rate, the same peak") {
   const auto j = contact::pair_properties(find_material("silica-pd08"), r0, contact::Geometry::sphere_sphere).jkr;
   const ProbeResult p = lattice_probe(3e-3);
   const LiveStrengthResult& st = p.strength;

@@ -171,7 +171,7 @@ TEST_CASE("in-run probe of the compressed sc lattice: K at the compressed overla
   CHECK(p.snapshot.contact_n1.size() == p.snapshot.contacts.size());
 }
 
-TEST_CASE("probes leave the compression bitwise unchanged; probe results of a random aggregate") {
+TEST_CASE("probes leave the compression bitwise unchanged, probe results of a random aggregate") {
   const auto agg = small_bpca();
   auto s = fast_setup();
   const auto plain = run_isotropic(agg, s, false);

@@ -48,7 +48,7 @@ io::Series line(const std::string& label, double scale) {
 
 }  // namespace
 
-TEST_CASE("plot: the legend stands right of the frame, never over the data; no legend, no extra width") {
+TEST_CASE("plot: the legend stands right of the frame, never over the data, no legend, no extra width") {
   io::PlotSpec spec;
   spec.series = {line("a long label of the first series", 1), line("b", 2)};
   const std::string svg = io::render_svg(spec);

@@ -186,7 +186,7 @@ TEST_CASE("write faults: every writer fails cleanly, keeps the previous file and
                50000);
 }
 
-TEST_CASE("write faults: an unwritable directory names the file and the reason; nothing is created") {
+TEST_CASE("write faults: an unwritable directory names the file and the reason, nothing is created") {
   const fs::path dir = scratch("missing");
   const std::string p = (dir / "no" / "such" / "dir" / "t.h5").string();
   CHECK_THROWS_WITH_AS(tables::write_hdf5(tables::synthetic_demo_table(1, "x"), p),

@@ -258,7 +258,7 @@ TEST_CASE("lammps probe: a grain on a flat wall (R_eff = r), walls' E* = E/(2(1-
   }
 }
 
-TEST_CASE("lammps probe: trap 1, auto-mixed i != j JKR becomes Hooke; explicit coefficients avoid it") {
+TEST_CASE("lammps probe: trap 1, auto-mixed i != j JKR becomes Hooke, explicit coefficients avoid it") {
   DUSTCAKE_REQUIRE_LMP();
   const Setup s;
   const auto& j = s.c.pair.jkr;

@@ -12,7 +12,7 @@ using namespace dustcake;
 using namespace dustcake::nbody;
 using Eigen::Vector3d;
 
-TEST_CASE("BPCA aggregate hit by a monomer at 3 m/s: contacts form, roll and slide; the balance closes") {
+TEST_CASE("BPCA aggregate hit by a monomer at 3 m/s: contacts form, roll and slide, the balance closes") {
   aggregate::BuildOptions b;
   b.kind = aggregate::Kind::bpca;
   b.grains = 60;

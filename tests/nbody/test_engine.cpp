@@ -33,7 +33,7 @@ aggregate::Aggregate cubic_block(int n, double spacing, double r) {
 }
 }  // namespace
 
-TEST_CASE("registry: every row creates its kind; unknown keywords name the alternatives") {
+TEST_CASE("registry: every row creates its kind, unknown keywords name the alternatives") {
   for (const auto& e : registry()) {
     auto p = e.create(ModelConfig{});
     REQUIRE(p);
@@ -232,7 +232,7 @@ TEST_CASE("flat wall moving at a prescribed velocity records the force on it") {
   CHECK(std::abs(E.balance() - B0) < 0.02 * E.external_work);
 }
 
-TEST_CASE("viscoelastic damping (Krijt et al. 2013): needs T_vis; dissipates and is booked") {
+TEST_CASE("viscoelastic damping (Krijt et al. 2013): needs T_vis, dissipates and is booked") {
   VibrateSetup s;
   s.material = silica();
   s.radius = r0;

@@ -56,7 +56,7 @@ void write_text(const std::string& path, const std::string& s) {
 
 }  // namespace
 
-TEST_CASE("reader: opens a good file; lookup, units, grid, metadata") {
+TEST_CASE("reader: opens a good file, lookup, units, grid, metadata") {
   Tmp f("good.h5");
   REQUIRE(write_h5(f.path, good_spec()));
   Opened o(f.path);

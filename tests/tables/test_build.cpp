@@ -437,7 +437,7 @@ TEST_CASE("table build: --initial rbd|bpca|bcca samples, the periodic cube, the 
 }
 
 TEST_CASE("table build: uniaxial tension and pure shear past the peak (probe records) give tensile_strength and shear_strength, "
-          "a run stopped before the stress fell a lower bound; the new probe fields round-trip") {
+          "a run stopped before the stress fell a lower bound, the new probe fields round-trip") {
   const sirono::StrengthParams sp{1000.0, 0.05, 0.6, 0.8, 1.0};
   std::vector<RunRecord> runs;
   std::mt19937_64 rng(7);
@@ -521,8 +521,8 @@ TEST_CASE("table build: uniaxial tension and pure shear past the peak (probe rec
   CHECK(t.find("tensile_strength_isotropic") != nullptr);
 }
 
-TEST_CASE("table build: live moduli (probe records) give bulk_modulus_relaxed, shear_modulus and sound_speed_moduli; a "
-          "point failing the halving check or above the solid's is left out with a warning; the shear's own checks; "
+TEST_CASE("table build: live moduli (probe records) give bulk_modulus_relaxed, shear_modulus and sound_speed_moduli, a "
+          "point failing the halving check or above the solid's is left out with a warning, the shear's own checks, "
           "the revision-7 fields round-trip") {
   const sirono::StrengthParams sp{1000.0, 0.05, 0.6, 0.8, 1.0};
   const Material si = find_material("silica-pd08");

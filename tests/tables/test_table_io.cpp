@@ -86,7 +86,7 @@ void set_string_attr(hid_t obj, const char* name, const char* value) {
 
 }  // namespace
 
-TEST_CASE("table: rho and alpha follow phi; validate accepts the demo table") {
+TEST_CASE("table: rho and alpha follow phi, validate accepts the demo table") {
   const Table& t = demo();
   CHECK_NOTHROW(t.validate());
   const auto rho = t.rho(), alpha = t.alpha();
@@ -175,7 +175,7 @@ TEST_CASE("table: CSV round trip is exact and the text is stable") {
   dustcake::test::check_same_table(demo(), read_table(p.path), false);
 }
 
-TEST_CASE("table: the material description (a provisional material says so) survives HDF5 and CSV; absent stays absent") {
+TEST_CASE("table: the material description (a provisional material says so) survives HDF5 and CSV, absent stays absent") {
   Table t = demo();
   REQUIRE(t.material.description.empty());
   CHECK(to_csv(t).find("material.description") == std::string::npos);  // files without one are unchanged

@@ -82,7 +82,7 @@ TEST_CASE("seal: SHA-256 of the FIPS 180-4 / NIST test vectors") {
   CHECK(sha(std::string(1000000, 'a')) == "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
 }
 
-TEST_CASE("seal: a written table is sealed; both readers verify it and report it") {
+TEST_CASE("seal: a written table is sealed, both readers verify it and report it") {
   TempPath p("sealed.h5");
   const tables::Table t = tables::synthetic_demo_table(11, "seal test");
   tables::write_hdf5(t, p.path);
@@ -168,7 +168,7 @@ TEST_CASE("seal: 400 random mutations of a sealed table: none loads (fuzz-replay
   CHECK(accepted == 0);
 }
 
-TEST_CASE("seal: a deliberate edit is refused until resealed; reseal refuses invalid content and unsealed files") {
+TEST_CASE("seal: a deliberate edit is refused until resealed, reseal refuses invalid content and unsealed files") {
   TempPath p("edit.h5");
   tables::write_hdf5(tables::synthetic_demo_table(14, "edit test"), p.path);
   {
@@ -206,7 +206,7 @@ TEST_CASE("seal: a deliberate edit is refused until resealed; reseal refuses inv
   CHECK_THROWS_AS(tables::reseal_hdf5(c.path), IoError);
 }
 
-TEST_CASE("seal: an unsealed (older) table still loads, with a note; the SPH reader says it is unverified") {
+TEST_CASE("seal: an unsealed (older) table still loads, with a note, the SPH reader says it is unverified") {
   // The formerly shipped 1.0.0 tables were written before seals.
   const std::string path = std::string(DUSTCAKE_SOURCE_DIR) + "/tests/data/tables-1.0.0/silica-pd08/table.h5";
   REQUIRE(io::read_file(path).compare(0, 4, "\x89HDF") == 0);

@@ -85,7 +85,7 @@ TEST_CASE("engine validation: v_crit converges with dt and does not depend on th
   MESSAGE(table.str());
 }
 
-TEST_CASE("engine validation: calibrated asperities give 1.2 m/s at 0.6 um and predict 0.25 um; damping") {
+TEST_CASE("engine validation: calibrated asperities give 1.2 m/s at 0.6 um and predict 0.25 um, damping") {
   CollideSetup s;
   s.material = calibrated_silica();
   s.target = Target::flat;

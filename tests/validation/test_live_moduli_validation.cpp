@@ -23,7 +23,7 @@ using namespace dustcake;
 using namespace dustcake::experiments;
 
 TEST_CASE("live moduli: silica at phi 0.3, the table's probe converges, is below the solid's, and the drift is "
-          "subtracted; the duration scan") {
+          "subtracted, the duration scan") {
   const Material m = find_material("silica-pd08");
   const double r0 = m.default_radius;
   const double rate = tables::campaign_strain_rate(m, r0);

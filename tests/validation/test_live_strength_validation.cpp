@@ -16,7 +16,7 @@
 using namespace dustcake;
 using namespace dustcake::experiments;
 
-TEST_CASE("live strength: silica at phi 0.3 passes its peak; the points that pass the control and the rate check "
+TEST_CASE("live strength: silica at phi 0.3 passes its peak, the points that pass the control and the rate check "
           "are of the order of Tatsuuma et al. 2019") {
   const Material m = find_material("silica-pd08");
   const double r0 = m.default_radius;
