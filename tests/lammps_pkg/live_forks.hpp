@@ -74,7 +74,7 @@ inline ModuliGain moduli_gain(const experiments::ProbeResult& a, double modulus_
   for (const auto& c : a.curve)
     if (c.strain <= modulus_strain) xe.push_back(3.0 * std::log1p(c.strain));
   g.expansion = slope_gain(xe) / std::abs(a.bulk_modulus);
-  auto pair = [](const experiments::LiveModulusPair& p, bool shear, bool antisymmetric) {
+  auto pair = [&a](const experiments::LiveModulusPair& p, bool shear, bool antisymmetric) {
     const auto& P = p.plus_record.samples;
     const auto& M = p.minus_record.samples;
     std::vector<double> x;
@@ -86,7 +86,21 @@ inline ModuliGain moduli_gain(const experiments::ProbeResult& a, double modulus_
     }
     const double m = antisymmetric ? p.modulus : p.plus;
     // antisymmetric: y = (dS+ - dS-)/2, within dS; one-sided: dS+ minus the control's, within 2 dS
-    return (antisymmetric ? 1.0 : 2.0) * (shear ? 0.5 : 1.0) * slope_gain(x) / std::abs(m);
+    double gain = slope_gain(x);
+    if (p.plan.hold_steps > 0) {
+      // Ramp and hold: the plateau sum y / sum x over the window finish_live_modulus reads (the second half of the
+      // held samples of the pair and the control), moved by at most (window samples) / |sum x| per Pa of dS.
+      const std::size_t n = std::min({P.size(), M.size(), a.moduli.control.samples.size()});
+      const std::size_t h0 = std::max(p.plus_record.hold_from, p.minus_record.hold_from);
+      REQUIRE(h0 > 0);
+      REQUIRE(h0 + 2 <= n);
+      const std::size_t from = std::min(h0 + (n - h0) / 2, n - 2);
+      double sx = 0;
+      for (std::size_t k = from; k < n; ++k) sx += x[k];
+      REQUIRE(sx != 0);
+      gain = static_cast<double>(n - from) / std::abs(sx);
+    }
+    return (antisymmetric ? 1.0 : 2.0) * (shear ? 0.5 : 1.0) * gain / std::abs(m);
   };
   g.bulk = pair(a.moduli.bulk, false, true);
   g.shear = pair(a.moduli.shear, true, true);
@@ -154,9 +168,11 @@ inline std::string describe(const ForkDiff& d) {
 /// `rate_factor` x the campaign's strain rate in samples of `sample_steps` steps; one probe at the filling factor of
 /// about `probe_sample` samples in, with every fork at `fork_rate_factor` x the compression's strain rate, each to
 /// `fork_strain` (strength; the expansion to 4 x it) / `amplitude` (moduli).
-/// The compression stops two samples after the probe.
+/// The compression stops two samples after the probe. hold_time > 0: the moduli a ramp and hold (held this long after
+/// the ramp, LiveModulusSetup::hold_time), read on the held plateau.
 inline void run_live_fork_check(const std::string& lmp, std::size_t grains, long sample_steps, double rate_factor,
-                                int probe_sample, double fork_strain, double amplitude, double fork_rate_factor) {
+                                int probe_sample, double fork_strain, double amplitude, double fork_rate_factor,
+                                double hold_time = 0) {
   const Material mat = find_material("silica-pd08");
   const double r0 = 0.6e-6;
   const aggregate::Aggregate cake = tables::campaign_aggregate("rbd", mat.name, r0, grains, 1);
@@ -189,6 +205,7 @@ inline void run_live_fork_check(const std::string& lmp, std::size_t grains, long
   s.moduli.amplitude = amplitude;
   s.moduli.strain_rate = fork_rate_factor * rate;
   s.moduli.samples = 10;
+  s.moduli.hold_time = hold_time;
   experiments::RunControl rc;
   rc.progress = false;
   experiments::EmbeddedEngine emb;
@@ -218,6 +235,22 @@ inline void run_live_fork_check(const std::string& lmp, std::size_t grains, long
   CHECK(L.samples.size() == E.samples.size());
   const ForkDiff d = fork_diff(E.probes[0], L.probes[0]);
   MESSAGE("LAMMPS - engine: " << describe(d));
+  if (hold_time > 0) {  // the same hold on both engines: held from the same sample, as long
+    const auto &me = E.probes[0].moduli, &ml = L.probes[0].moduli;
+    MESSAGE("ramp and hold: engine K " << me.bulk.modulus << " G " << me.shear.modulus << " Pa, LAMMPS K "
+            << ml.bulk.modulus << " G " << ml.shear.modulus << " Pa; held " << ml.hold_time << " s from sample "
+            << ml.bulk.plus_record.hold_from << " of " << ml.bulk.plus_record.samples.size());
+    CHECK(ml.hold_time == me.hold_time);
+    for (auto [x, y] : {std::pair{&ml.bulk, &me.bulk}, std::pair{&ml.shear, &me.shear},
+                        std::pair{&ml.bulk_half, &me.bulk_half}, std::pair{&ml.shear_half, &me.shear_half}})
+      for (auto [u, v] : {std::pair{&x->plus_record, &y->plus_record}, std::pair{&x->minus_record, &y->minus_record}}) {
+        CHECK(u->hold_from > 0);
+        CHECK(u->hold_from == v->hold_from);
+        CHECK(u->stop_reason == "hold time reached");
+        CHECK(u->stop_reason == v->stop_reason);
+        for (std::size_t k = u->hold_from; k < u->samples.size(); ++k) CHECK(u->samples[k].lengths == u->samples[u->hold_from - 1].lengths);
+      }
+  }
   // The snapshot at the probe (the pulse's start): LAMMPS's frame written with the restart against the engine's
   // periodic_snapshot: the same JKR contacts, positions (minimum image) within 10 x the control's.
   {

@@ -745,6 +745,21 @@ Deck build_isotropic_deck(const aggregate::Aggregate& agg, const std::vector<Mat
   const double L0 = L.mean();
   const long S = spec.sample_steps;
   const Eigen::Vector3d& e = spec.erate;
+  const bool hold = spec.hold_steps > 0;
+  if (spec.hold_steps < 0) throw InputError("deformation hold steps", std::to_string(spec.hold_steps), ">= 0 (0 = no hold)");
+  if (hold) {
+    if (held) throw InputError("deformation hold steps", std::to_string(spec.hold_steps), "0 for a held box (no ramp to hold)");
+    if (spec.experiment != Experiment::deform)
+      throw Error("internal: a ramp and hold is a deformation deck (Experiment::deform)");
+    if (spec.hold_strain_axis < -1 || spec.hold_strain_axis > 2)
+      throw InputError("hold strain axis", std::to_string(spec.hold_strain_axis), "-1 (mean edge), 0, 1 or 2");
+    require_in_range("hold strain", spec.hold_strain, 0.0, 1.0, "", false);
+    if (spec.max_pressure > 0) throw Error("internal: a ramp and hold has no pressure halt");
+    if (spec.hold_steps > 2000000000L) throw InputError("deformation hold steps", std::to_string(spec.hold_steps), "<= 2e9");
+    if (spec.hold_steps % S != 0)
+      throw InputError("deformation hold steps", std::to_string(spec.hold_steps),
+                       "a whole number of samples of " + std::to_string(S) + " steps");
+  }
   std::ostringstream b;
   b << "# Box deformation: L_k(t) = L_k0 (1 + e_k t), e = (" << fmt_short(e.x()) << ", " << fmt_short(e.y()) << ", "
     << fmt_short(e.z()) << ") 1/s, L0 = " << fmt_short(L0) << " m\n";
@@ -809,11 +824,46 @@ Deck build_isotropic_deck(const aggregate::Aggregate& agg, const std::vector<Mat
     b << "dump fr all custom " << spec.frame_every << ' ' << kDeformFramesDump << " id x y z\n";
     b << "dump_modify fr sort id format float %.17g\n";
   }
+  if (hold) {
+    // The ramp's end: the first sample's last step with |strain| >= hold_strain (the reader's control strain, in
+    // its arithmetic; fix deform runs before fix halt, so the box is the step's).
+    b << "variable dcctl equal abs(";
+    if (spec.hold_strain_axis < 0)
+      b << "(lx+ly+lz)/3/" << fmt(L0) << "-1)\n";
+    else
+      b << "l" << "xyz"[spec.hold_strain_axis] << "/" << fmt(L[spec.hold_strain_axis]) << "-1)\n";
+    b << "fix rampend all halt " << S << " v_dcctl >= " << fmt(spec.hold_strain) << " error continue\n";
+  }
   b << "run " << spec.steps << "\n";
+  if (hold) {
+    // The hold: fix deform removed, the box held as the ramp left it. The averages and the rows restart in
+    // kDeformHoldOut (a fresh fix ave/time: the ramp's would carry its partial sample over). With the package a
+    // fresh compute dustcake/box of rate 0 on the ramp's end box (its edge ratio f_k = l_k / L_k(end) = 1 exactly,
+    // the embedded hold's), its mean-edge strain on 3 L0 of the ramp's start; the axis strains against the start
+    // box from v_ex v_ey v_ez (compute dustcake/box's own would be against its reference box, the ramp's end).
+    b << "# Ramp and hold: the box held for " << spec.hold_steps << " steps from the ramp's end\n";
+    b << "unfix rampend\nunfix shrink\nunfix out\nunfix pav\n";
+    if (c.pkg) {
+      b << "compute dchold all dustcake/box pk pv $(lx:%.17g) $(ly:%.17g) $(lz:%.17g) 0 0 0 " << fmt(3.0 * L0) << "\n";
+      b << "fix hav all ave/time 1 " << S << ' ' << S;
+      for (int k = 1; k <= 5; ++k) b << " c_dchold[" << k << "]";
+      b << " v_ex v_ey v_ez\n";
+    } else {
+      b << "fix hav all ave/time 1 " << S << ' ' << S << " c_p c_p[1] c_p[2] c_p[3] v_e v_ex v_ey v_ez\n";
+    }
+    b << "fix hout all print " << S << " \"$(step) $(time:%.17g) $(lx:%.17g) $(ly:%.17g) $(lz:%.17g) $(vol:%.17g)";
+    for (int k = 1; k <= 8; ++k) b << " $(f_hav[" << k << "]:%.17g)";
+    b << " $(c_csum)" << (c.pkg ? " $(c_dchold[1]:%.17g)" : "") << "\" file " << kDeformHoldOut
+      << " screen no title \"# step time lx ly lz vol pressure pxx pyy pzz strain ex ey ez contact_sum"
+      << (c.pkg ? " pressure_now" : "") << "\"\n";
+    b << "run " << spec.hold_steps << "\n";
+    add_meta(d, "hold_steps", std::to_string(spec.hold_steps));
+    add_meta(d, "hold_strain", spec.hold_strain);
+  }
   add_meta(d, "erate", fmt(e.x()) + " " + fmt(e.y()) + " " + fmt(e.z()));
   add_meta(d, "sample_steps", std::to_string(S));
   add_meta(d, "max_pressure", spec.max_pressure);
-  finish(c, b.str(), spec.steps, static_cast<int>(std::max<long>(1, spec.steps / 20)));
+  finish(c, b.str(), spec.steps + spec.hold_steps, static_cast<int>(std::max<long>(1, (spec.steps + spec.hold_steps) / 20)));
   if (from_restart) {
     c.deck.data.clear();  // the grains are the restart's
     add_meta(c.deck, "restart", opt.restart_file);

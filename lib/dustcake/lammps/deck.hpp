@@ -204,7 +204,18 @@ struct IsotropicSpec {
   /// the JKR contacts pair_style dustcake holds (fork_contacts_name: compute dustcake/contacts, atom-ID pairs), for
   /// the snapshot at the probe (ProbeResult::snapshot, the pulse's start).
   bool restart_frames = false;
+  /// Ramp and hold (deformation decks; > 0: experiments::DeformPlan::hold_steps): the ramp (fix deform, at most
+  /// `steps`) ends at the first sample's last step where |hold_strain_axis's strain| >= hold_strain (fix halt, checked
+  /// every sample: -1 the mean-edge strain (lx+ly+lz)/3/L0 - 1, else axis k's l_k/L_k0 - 1, the reader's arithmetic);
+  /// then `unfix` fix deform, the box held as it is for hold_steps more steps (a second `run`), sampled as before
+  /// into kDeformHoldOut (the same columns; strains against the ramp's start box; with the package a fresh
+  /// `compute dustcake/box` whose reference box is the ramp's end box and rate 0: every step's edge ratio 1).
+  long hold_steps = 0;
+  int hold_strain_axis = -1;
+  double hold_strain = 0;
 };
+/// The held samples of a ramp-and-hold deck (IsotropicSpec::hold_steps): kIsotropicOut's columns.
+inline constexpr const char* kDeformHoldOut = "hold.out";
 /// The restart the compression writes at `step` for the forks (in its deck directory).
 std::string fork_restart_name(long step);
 /// The probe's frame at `step` (IsotropicSpec::restart_frames): grains, and contacts.

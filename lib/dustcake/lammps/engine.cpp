@@ -25,9 +25,9 @@ experiments::EngineFeatures LammpsEngine::features() const {
   f.resolved_events = false;  // lmp forms and breaks contacts at its steps
   f.two_grain_drive = false;  // no deck for prescribed two-grain paths (Engine::drive refuses)
   f.paired_control = true;   // with the package: the pushed grains and their unpushed twins in one deck (run_push)
-  // No hold after a ramp: compute dustcake/box takes one constant erate for the whole run (the box of each step
-  // from it), so a deck that stops fix deform part-way would need a second box law there.
-  f.ramp_hold = false;
+  // Ramp and hold: the ramp's run ends at its strain (fix halt), then fix deform is removed and a second run holds
+  // the box (with the package a fresh compute dustcake/box on the ramp's end box; build_isotropic_deck).
+  f.ramp_hold = true;
   return f;
 }
 

@@ -578,8 +578,9 @@ struct BoxRow {
   long contacts = 0;
 };
 
-std::vector<BoxRow> read_box_rows(const std::string& dir, double grain_volume, std::size_t grains) {
-  const Table t = read_print_file(dir + "/" + kIsotropicOut);
+std::vector<BoxRow> read_box_rows(const std::string& dir, double grain_volume, std::size_t grains,
+                                  const char* file = kIsotropicOut) {
+  const Table t = read_print_file(dir + "/" + file);
   const int cs = t.column("step"), ctime = t.column("time"), clx = t.column("lx"), cly = t.column("ly"),
             clz = t.column("lz"), cvol = t.column("vol"), cp = t.column("pressure"), cxx = t.column("pxx"),
             cyy = t.column("pyy"), czz = t.column("pzz"), ce = t.column("strain"), cex = t.column("ex"),
@@ -861,9 +862,6 @@ experiments::DeformRecord run_deform_from(const aggregate::Aggregate& snap, cons
                                           const std::string& dir, const experiments::DeformHooks& hooks,
                                           const ForkStart* fork) {
   plan.validate();
-  if (plan.hold_steps > 0)  // EngineFeatures::ramp_hold is false: the callers do not ask
-    throw InputError("deformation hold steps", std::to_string(plan.hold_steps),
-                     "0 with --engine lammps (no hold after the ramp: compute dustcake/box has one box law per run)");
   if (fork && !ro.package)
     throw Error("internal: a fork of the live state needs pair_style dustcake (fix dustcake/resume)");
   if (fork && !hooks.empty()) throw Error("internal: no frames of a fork of the live state");
@@ -900,6 +898,16 @@ experiments::DeformRecord run_deform_from(const aggregate::Aggregate& snap, cons
   is.steps = samples * S;
   is.max_pressure = 0;
   is.experiment = Experiment::deform;
+  const bool hold = plan.hold_steps > 0;
+  if (hold) {  // the ramp ends where the stop rule's strain is reached (fix halt), then the box is held
+    if (held) throw InputError("deformation hold steps", std::to_string(plan.hold_steps), "0 for a held control");
+    if (plan.hold_steps % S != 0)
+      throw InputError("deformation hold steps", std::to_string(plan.hold_steps),
+                       "a whole number of samples of " + std::to_string(S) + " steps");
+    is.hold_steps = plan.hold_steps;
+    is.hold_strain_axis = plan.control_axis;
+    is.hold_strain = plan.max_strain;
+  }
   if (!hooks.empty()) is.frame_every = S;  // every sample: the final state is the sample the stop rule cuts at
   const Deck deck = build_isotropic_deck(pg.grains, mats, is, d);
   run_deck(deck, dir, ro);
@@ -917,7 +925,10 @@ experiments::DeformRecord run_deform_from(const aggregate::Aggregate& snap, cons
       }
   }
   experiments::DeformStopRule stop(plan);
-  for (const auto& b : read_box_rows(dir, vol, snap.size())) {
+  const std::vector<BoxRow> ramp = read_box_rows(dir, vol, snap.size());
+  bool holding = false;
+  for (std::size_t i = 0; i < ramp.size(); ++i) {
+    const BoxRow& b = ramp[i];
     rec.samples.push_back(b.x);
     rec.steps = b.step;
     stop.set_steps(b.step);
@@ -925,7 +936,41 @@ experiments::DeformRecord run_deform_from(const aggregate::Aggregate& snap, cons
     // compute contact/atom counts overlapping pairs only, not the stretched bonds (0 < r - R_i - R_j < delta_p)
     // that hold a stretched sample together: "no contacts left" cannot be told, the run ends at max strain.
     rec.stop_reason = stop.after(b.x, control, ro.package ? b.contacts : -1);
+    if (hold && rec.stop_reason == plan.strain_reason) {
+      // The ramp is done (deform_system's rule): the deck's fix halt ended it at this very sample, on the same
+      // strain in the same arithmetic; anything else is a deck that did not do what the plan asked.
+      if (i + 1 != ramp.size())
+        throw Error("LAMMPS deformation in " + dir + ": the ramp reached the strain " + fmt_short(plan.max_strain) +
+                    " at step " + std::to_string(b.step) + " but ran on to step " + std::to_string(ramp.back().step) +
+                    " (the deck's fix halt did not end it there)");
+      rec.stop_reason.clear();
+      rec.hold_from = rec.samples.size();
+      holding = true;
+      break;
+    }
     if (!rec.stop_reason.empty()) break;
+  }
+  if (hold && rec.stop_reason.empty() && !holding)
+    throw Error("LAMMPS deformation in " + dir + ": the ramp ended at step " + std::to_string(rec.steps) +
+                " before its strain reached " + fmt_short(plan.max_strain) + " (no hold)");
+  if (holding) {
+    // The held samples: kDeformHoldOut from the ramp's end on (its setup row at the ramp's last step is not a
+    // sample); only the hold's length and the contacts end it (deform_system).
+    const long ramp_end = rec.steps, hold_end = ramp_end + plan.hold_steps;
+    for (const auto& b : read_box_rows(dir, vol, snap.size(), kDeformHoldOut)) {
+      if (b.step <= ramp_end) continue;
+      if (b.step != rec.steps + S)
+        throw Error("LAMMPS deformation in " + dir + ": " + kDeformHoldOut + " has step " + std::to_string(b.step) +
+                    " after step " + std::to_string(rec.steps) + " (samples of " + std::to_string(S) + " steps)");
+      rec.samples.push_back(b.x);
+      rec.steps = b.step;
+      if (rec.steps >= hold_end) rec.stop_reason = "hold time reached";
+      else if (ro.package && b.contacts == 0) rec.stop_reason = "no contacts left";
+      if (!rec.stop_reason.empty()) break;
+    }
+    if (rec.stop_reason.empty())
+      throw Error("LAMMPS deformation in " + dir + ": the hold ended at step " + std::to_string(rec.steps) +
+                  ", before its end at step " + std::to_string(hold_end) + " (" + kDeformHoldOut + " cut short)");
   }
   if (rec.stop_reason.empty()) rec.stop_reason = "end of the LAMMPS run (" + std::to_string(rec.steps) + " steps)";
   if (!hooks.empty()) {

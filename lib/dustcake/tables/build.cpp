@@ -427,6 +427,8 @@ std::string run_key(const BuildConfig& c, const Plan& p, std::uint64_t seed) {
   if (p.strength_rate_scale != 1.0) os << ";strength_rate_scale=" << fmt(p.strength_rate_scale);
   if (c.compression_only) os << ";compression_only=1";
   if (c.perturb != 0) os << ";perturb=" << c.perturb;
+  // LAMMPS runs of revision 8 made before its ramp and hold have no live moduli: keyed apart, so recomputed.
+  if (c.engine == "lammps" && p.live_moduli) os << ";lammps_ramp_hold=1";
   return os.str();
 }
 
@@ -1054,7 +1056,7 @@ void check_rates(const BuildConfig& c, const Plan& p, experiments::Engine& engin
 
 BuildResult assemble_from_runs(const BuildConfig& c0, std::vector<RunRecord> runs) {
   Plan p = resolve_plan(c0);
-  p.live_moduli = c0.engine != "lammps";  // (the recipe's line) LammpsEngine: EngineFeatures::ramp_hold false
+  p.live_moduli = true;  // (the recipe's line) both engines have EngineFeatures::ramp_hold
   const BuildConfig c = with_limits(c0, p);
   BuildResult br;
   br.seeds = p.seeds;
