@@ -69,6 +69,19 @@ void FixDustcakeResume::initial_integrate(int)
   restored = 0;
 }
 
+// The end of a run: the forces and torques of its last step, put back at the next run's first step (its set-up
+// then resumes as after read_restart: the next run continues this one as an uninterrupted run would).
+void FixDustcakeResume::post_run()
+{
+  double **f = atom->f, **torque = atom->torque;
+  for (int i = 0; i < atom->nlocal; i++)
+    for (int k = 0; k < 3; k++) {
+      saved[i][k] = f[i][k];
+      saved[i][3 + k] = torque[i][k];
+    }
+  restored = 1;
+}
+
 /* ---------------------------------------------------------------------- */
 
 void FixDustcakeResume::grow_arrays(int nmax)

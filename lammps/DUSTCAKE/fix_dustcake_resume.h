@@ -16,6 +16,10 @@
    and its fixes' forces: the first step's half kick then uses the forces of the step the restart was written
    at, as the uninterrupted run (and dustcake's engine after restore_state) does. The set-up's own output (step
    0 of the resumed run) shows the set-up evaluation's forces. Without restart data (a fresh run) it does nothing.
+   Between two runs of one input it does the same: at the end of a run (post_run) it keeps every atom's force and
+   torque, and the next run's set-up resumes as after read_restart (a second run continues the first as one
+   uninterrupted run would, e.g. the hold after the ramp of dustcake's ramp-and-hold decks, whose `fix deform
+   ... remap x` moved the positions after the last step's forces).
 ------------------------------------------------------------------------- */
 
 #ifdef FIX_CLASS
@@ -38,6 +42,7 @@ class FixDustcakeResume : public Fix {
   int setmask() override;
   void init() override;
   void initial_integrate(int) override;
+  void post_run() override;
 
   void grow_arrays(int) override;
   void copy_arrays(int, int, int) override;
@@ -54,7 +59,8 @@ class FixDustcakeResume : public Fix {
   static constexpr int kValues = 6;   // force, torque
   double **saved;                     // per atom: the force and torque of the restart
   int nmax_saved;
-  int restored;                       // this rank unpacked restart data (cleared after the first set-up)
+  int restored;                       // this rank holds forces to put back: restart data, or the end of the last
+                                      // run (cleared after the first step)
   bool resume;                        // all ranks: the next set-up is the resumed one
 };
 

@@ -1,6 +1,7 @@
 // The ramp and hold of the live moduli (experiments::live_moduli with hold_time, DeformPlan::hold_steps) on LAMMPS:
 // the ramp's run ends at its strain (fix halt), fix deform is removed and a second run holds the box with a fresh
-// compute dustcake/box on the ramp's end box (lammps::build_isotropic_deck). On the bonded sc lattice caught at its
+// compute dustcake/box on the ramp's end box, fix dustcake/resume carrying the ramp's last forces and contact
+// history into the hold's run (lammps::build_isotropic_deck). On the bonded sc lattice caught at its
 // contact distance the held plateau gives K = k_n/(3 d0) and G = k_n/(2 d0), as on the engine
 // (tests/experiments/test_live_moduli.cpp), with the box held exactly and the zero-strain control at rest; the deck's
 // text and its refusals. The silica state against the engine: tests/lammps_pkg/test_live_forks.cpp.
@@ -147,6 +148,7 @@ TEST_CASE("LAMMPS deck: ramp and hold text (fix halt on the strain, unfix deform
   is.hold_strain = 1e-4;
   lammps::DeckOptions d;
   d.dustcake_style = "dustcake";
+  d.resume_fix = true;
   const lammps::Deck deck = lammps::build_isotropic_deck(lattice, mats, is, d);
   const std::string& in = deck.input;
   const auto at = [&](const std::string& t) {
@@ -171,7 +173,11 @@ TEST_CASE("LAMMPS deck: ramp and hold text (fix halt on the strain, unfix deform
   CHECK(ave < out);
   CHECK(out < run2);
   CHECK(deck.steps == 250);
-  // Refused: a hold that is not whole samples, a hold of a held box, a negative hold.
+  // Refused: a hold without fix dustcake/resume (the hold's set-up would recompute the ramp's last forces), a hold
+  // that is not whole samples, a negative hold, no strain or no axis to end the ramp at.
+  lammps::DeckOptions no_resume = d;
+  no_resume.resume_fix = false;
+  CHECK_THROWS_WITH_AS(lammps::build_isotropic_deck(lattice, mats, is, no_resume), doctest::Contains("dustcake/resume"), Error);
   lammps::IsotropicSpec bad = is;
   bad.hold_steps = 55;
   CHECK_THROWS_WITH_AS(lammps::build_isotropic_deck(lattice, mats, bad, d), doctest::Contains("whole number of samples"), InputError);

@@ -755,6 +755,10 @@ Deck build_isotropic_deck(const aggregate::Aggregate& agg, const std::vector<Mat
       throw InputError("hold strain axis", std::to_string(spec.hold_strain_axis), "-1 (mean edge), 0, 1 or 2");
     require_in_range("hold strain", spec.hold_strain, 0.0, 1.0, "", false);
     if (spec.max_pressure > 0) throw Error("internal: a ramp and hold has no pressure halt");
+    // The hold's run must continue the ramp's (its set-up would recompute the forces at the positions the ramp's
+    // last fix deform remapped, and rewrite the contact history): fix dustcake/resume carries them over.
+    if (!c.pkg || !opt.resume_fix)
+      throw Error("internal: a ramp and hold needs a package deck with fix dustcake/resume (DeckOptions::resume_fix)");
     if (spec.hold_steps > 2000000000L) throw InputError("deformation hold steps", std::to_string(spec.hold_steps), "<= 2e9");
     if (spec.hold_steps % S != 0)
       throw InputError("deformation hold steps", std::to_string(spec.hold_steps),
@@ -841,21 +845,17 @@ Deck build_isotropic_deck(const aggregate::Aggregate& agg, const std::vector<Mat
     // fresh compute dustcake/box of rate 0 on the ramp's end box (its edge ratio f_k = l_k / L_k(end) = 1 exactly,
     // the embedded hold's), its mean-edge strain on 3 L0 of the ramp's start; the axis strains against the start
     // box from v_ex v_ey v_ez (compute dustcake/box's own would be against its reference box, the ramp's end).
-    b << "# Ramp and hold: the box held for " << spec.hold_steps << " steps from the ramp's end\n";
+    b << "# Ramp and hold: the box held for " << spec.hold_steps << " steps from the ramp's end (fix dcresume: the "
+         "hold's first step uses the ramp's last forces, the contact history as the ramp left it)\n";
     b << "unfix rampend\nunfix shrink\nunfix out\nunfix pav\n";
-    if (c.pkg) {
-      b << "compute dchold all dustcake/box pk pv $(lx:%.17g) $(ly:%.17g) $(lz:%.17g) 0 0 0 " << fmt(3.0 * L0) << "\n";
-      b << "fix hav all ave/time 1 " << S << ' ' << S;
-      for (int k = 1; k <= 5; ++k) b << " c_dchold[" << k << "]";
-      b << " v_ex v_ey v_ez\n";
-    } else {
-      b << "fix hav all ave/time 1 " << S << ' ' << S << " c_p c_p[1] c_p[2] c_p[3] v_e v_ex v_ey v_ez\n";
-    }
+    b << "compute dchold all dustcake/box pk pv $(lx:%.17g) $(ly:%.17g) $(lz:%.17g) 0 0 0 " << fmt(3.0 * L0) << "\n";
+    b << "fix hav all ave/time 1 " << S << ' ' << S;
+    for (int k = 1; k <= 5; ++k) b << " c_dchold[" << k << "]";
+    b << " v_ex v_ey v_ez\n";
     b << "fix hout all print " << S << " \"$(step) $(time:%.17g) $(lx:%.17g) $(ly:%.17g) $(lz:%.17g) $(vol:%.17g)";
     for (int k = 1; k <= 8; ++k) b << " $(f_hav[" << k << "]:%.17g)";
-    b << " $(c_csum)" << (c.pkg ? " $(c_dchold[1]:%.17g)" : "") << "\" file " << kDeformHoldOut
-      << " screen no title \"# step time lx ly lz vol pressure pxx pyy pzz strain ex ey ez contact_sum"
-      << (c.pkg ? " pressure_now" : "") << "\"\n";
+    b << " $(c_csum) $(c_dchold[1]:%.17g)\" file " << kDeformHoldOut
+      << " screen no title \"# step time lx ly lz vol pressure pxx pyy pzz strain ex ey ez contact_sum pressure_now\"\n";
     b << "run " << spec.hold_steps << "\n";
     add_meta(d, "hold_steps", std::to_string(spec.hold_steps));
     add_meta(d, "hold_strain", spec.hold_strain);

@@ -901,6 +901,11 @@ experiments::DeformRecord run_deform_from(const aggregate::Aggregate& snap, cons
   const bool hold = plan.hold_steps > 0;
   if (hold) {  // the ramp ends where the stop rule's strain is reached (fix halt), then the box is held
     if (held) throw InputError("deformation hold steps", std::to_string(plan.hold_steps), "0 for a held control");
+    if (!ro.package)
+      throw InputError("deformation hold steps", std::to_string(plan.hold_steps),
+                       "0 on stock pair_style granular (the hold's run continues the ramp's with fix dustcake/resume: "
+                       "pair_style dustcake, the models other than the lammps-2021 family)");
+    d.resume_fix = true;  // the hold's first step uses the ramp's last forces (fix dustcake/resume across runs)
     if (plan.hold_steps % S != 0)
       throw InputError("deformation hold steps", std::to_string(plan.hold_steps),
                        "a whole number of samples of " + std::to_string(S) + " steps");
