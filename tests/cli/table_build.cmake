@@ -110,6 +110,22 @@ add_test(NAME cli.table_build.lammps_sound_speed
                  sh ${_cli} ${_bdir})
 set_tests_properties(cli.table_build.lammps_sound_speed PROPERTIES FIXTURES_REQUIRED tbuild_lmp LABELS unit SKIP_RETURN_CODE 77
                      PASS_REGULAR_EXPRESSION "\"unit\": \"m s-1\"")
+# The live moduli on LAMMPS (the ramp and hold, EngineFeatures::ramp_hold): the tiny build measures K_rel and G at
+# every probe and judges each point; at 60 grains and 3e4/s none is significant (< 2 sigma), on the embedded engine
+# alike, so the build's own verdicts are the evidence here (validation.table_build.lammps_moduli: a table with them).
+add_test(NAME cli.table_build.lammps_moduli_run
+         COMMAND sh -c "[ -f \"$1/lmp.json\" ] && [ -f \"$1/lmp.h5\" ] || { echo \"lmp.h5 absent: cli.table_build.lammps_run was skipped (no DUSTCAKE package)\"; exit 77; }; grep -q 'bulk_modulus_relaxed seed 1 phi 0.3' \"$1/lmp.json\" && grep -q 'shear_modulus seed 1 phi 0.3' \"$1/lmp.json\" && echo LIVE-MODULI-JUDGED"
+                 sh ${_bdir})
+set_tests_properties(cli.table_build.lammps_moduli_run PROPERTIES FIXTURES_REQUIRED tbuild_lmp LABELS unit SKIP_RETURN_CODE 77
+                     PASS_REGULAR_EXPRESSION "LIVE-MODULI-JUDGED")
+# The same on a campaign-rate seed (1 seed x 60 grains at the campaign's strain rate to phi 0.32, about 10 min on
+# LAMMPS): the table carries bulk_modulus_relaxed and shear_modulus.
+add_test(NAME validation.table_build.lammps_moduli
+         COMMAND sh -c "rm -rf \"$2/lmpmod.h5\" \"$2/lmpmod.h5.work\" && \"$1\" table build --quality quick --seeds 1 --grains 60 --max-filling-factor 0.32 --engine lammps --threads 1 -o \"$2/lmpmod.h5\" > /dev/null && \"$1\" table eval \"$2/lmpmod.h5\" -q bulk_modulus_relaxed --phi 0.3 --json && \"$1\" table eval \"$2/lmpmod.h5\" -q shear_modulus --phi 0.3 --json"
+                 sh ${_cli} ${_bdir})
+set_tests_properties(validation.table_build.lammps_moduli PROPERTIES FIXTURES_REQUIRED tbuild_dir LABELS validation TIMEOUT 3600
+                     SKIP_REGULAR_EXPRESSION "DUSTCAKE package not found"
+                     PASS_REGULAR_EXPRESSION "bulk_modulus_relaxed.*\"unit\": \"Pa\".*shear_modulus.*\"unit\": \"Pa\"")
 dustcake_tbuild_test(bad_ranks FAIL CMD ${_cli} table build --ranks 4 -o ${_bdir}/x.h5 MATCH "--ranks")
 dustcake_tbuild_test(bad_resume FAIL CMD ${_cli} table build --resume -o ${_bdir}/none.h5 MATCH "--resume.*none found")
 
