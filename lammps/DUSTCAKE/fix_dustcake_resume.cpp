@@ -10,6 +10,7 @@
 #include "memory.h"
 #include "modify.h"
 #include "pair_dustcake.h"
+#include "update.h"
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
@@ -40,6 +41,9 @@ int FixDustcakeResume::setmask() { return INITIAL_INTEGRATE; }
 
 void FixDustcakeResume::init()
 {
+  // Only the init of a run decides (an init outside one, e.g. write_restart's after a run, leaves the forces kept
+  // for the next run as they are).
+  if (update->whichflag == 0) return;
   int any = 0;
   MPI_Allreduce(&restored, &any, 1, MPI_INT, MPI_MAX, world);
   resume = any != 0;
