@@ -61,8 +61,9 @@ void check_held(const DeformRecord& r, const LiveModulusResult& m, double amplit
 }
 }  // namespace
 
-TEST_CASE("pair dustcake: ramp and hold on the sc lattice gives K = k_n/(3 d0), G = k_n/(2 d0) as the engine does; "
-          "the box held exactly; the zero-strain control at rest") {
+// (No ';' in a test name: doctest_discover_tests cuts the name there, and the ctest entry then runs no test case.)
+TEST_CASE("pair dustcake: ramp and hold on the sc lattice gives K = k_n/(3 d0), G = k_n/(2 d0) as the engine does, "
+          "the box held exactly, the zero-strain control at rest") {
   DUSTCAKE_REQUIRE_PKG_LMP(lmp);
   const auto j = jkr();
   const aggregate::Aggregate lattice = test::periodic_sc(64, r0);
