@@ -10,6 +10,7 @@
 #include "memory.h"
 #include "modify.h"
 #include "pair_dustcake.h"
+#include "update.h"
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
@@ -40,6 +41,9 @@ int FixDustcakeResume::setmask() { return INITIAL_INTEGRATE; }
 
 void FixDustcakeResume::init()
 {
+  // Only the init of a run decides (an init outside one, e.g. write_restart's after a run, leaves the forces kept
+  // for the next run as they are).
+  if (update->whichflag == 0) return;
   int any = 0;
   MPI_Allreduce(&restored, &any, 1, MPI_INT, MPI_MAX, world);
   resume = any != 0;
@@ -67,6 +71,19 @@ void FixDustcakeResume::initial_integrate(int)
     }
   resume = false;
   restored = 0;
+}
+
+// The end of a run: the forces and torques of its last step, put back at the next run's first step (its set-up
+// then resumes as after read_restart: the next run continues this one as an uninterrupted run would).
+void FixDustcakeResume::post_run()
+{
+  double **f = atom->f, **torque = atom->torque;
+  for (int i = 0; i < atom->nlocal; i++)
+    for (int k = 0; k < 3; k++) {
+      saved[i][k] = f[i][k];
+      saved[i][3 + k] = torque[i][k];
+    }
+  restored = 1;
 }
 
 /* ---------------------------------------------------------------------- */
