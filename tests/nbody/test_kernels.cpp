@@ -24,6 +24,9 @@ struct Run {
   EventCounts ev;
   ForceKernel kernel;
   std::vector<double> P;  // the virial pressure after every step (with a box rescaling per step)
+  // virial_pressure_and_stress()'s pressure after every step: on one thread its own loops over the grains and
+  // contacts, one contact at a time (the oracle of virial_pressure's four-lane contact sums)
+  std::vector<double> P_ref;
   long rebuilds = 0;
 };
 
@@ -55,7 +58,7 @@ Run run(const std::string& preset, const std::string& damping, bool generic, boo
     sys.set_velocity(i, Vector3d(N(rng), N(rng), N(rng)));
     sys.set_angular_velocity(i, Vector3d(N(rng), N(rng), N(rng)) / r0);
   }
-  std::vector<double> P;
+  std::vector<double> P, P_ref;
   for (int k = 0; k < steps; ++k) {
     if (scaling == Scaling::none) {
       sys.step();
@@ -68,9 +71,10 @@ Run run(const std::string& preset, const std::string& damping, bool generic, boo
       sys.scale_periodic_box(factors);
     }
     P.push_back(sys.virial_pressure());
+    P_ref.push_back(sys.virial_pressure_and_stress().first);
   }
   return Run{sys.positions(), sys.velocities(), sys.angular_velocities(), sys.energies(), sys.events(), sys.force_kernel(),
-             P, sys.neighbor_rebuilds()};
+             P, P_ref, sys.neighbor_rebuilds()};
 }
 
 void same(const Run& a, const Run& b) {
@@ -233,6 +237,7 @@ TEST_CASE("periodic box: step_scaled is bitwise step() followed by scale_periodi
       onsets += b.ev.onsets;
       same(a, b);
       CHECK(a.P == b.P);
+      CHECK(b.P == b.P_ref);  // the virial's contact sums by four (periodic.cpp) are the one-by-one sums
       CHECK(a.rebuilds == b.rebuilds);
       if (f.minCoeff() < 1.0) CHECK(b.rebuilds > 1);
     }

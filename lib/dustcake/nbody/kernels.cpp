@@ -18,6 +18,7 @@
 #include <limits>
 
 #include "dustcake/core/error.hpp"
+#include "dustcake/nbody/avx_dispatch.hpp"
 #include "dustcake/nbody/contact_eval.hpp"
 #include "dustcake/nbody/formulas.hpp"
 #include "dustcake/nbody/kernels.hpp"
@@ -52,18 +53,7 @@ using simd::Vm4;
 using V3d = fm::V3<double>;
 using V3v = fm::V3<Vd4>;
 
-// The portable (x86-64 baseline) build has no 32-byte registers: GCC keeps four-lane vectors on the stack there.
-// Its vectorised contact blocks are therefore compiled a second time for AVX and chosen at run time where the CPU
-// has it. Same IEEE operations lane by lane, no contraction: the same bits on either path (tests/nbody/test_kernels).
-#if defined(__x86_64__) && !defined(__AVX__) && defined(__GNUC__)
-#define DUSTCAKE_AVX_DISPATCH 1
-bool cpu_has_avx() {
-  static const bool yes = __builtin_cpu_supports("avx");
-  return yes;
-}
-#else
-#define DUSTCAKE_AVX_DISPATCH 0
-#endif
+// The vectorised contact blocks are compiled a second time for AVX in the portable build (avx_dispatch.hpp).
 
 // Dissipation accumulators of one block: four partial sums by contact index mod 4 (System::BlockSum).
 struct LaneSums {

@@ -2,7 +2,9 @@
 #include <algorithm>
 
 #include "dustcake/core/error.hpp"
+#include "dustcake/nbody/avx_dispatch.hpp"
 #include "dustcake/nbody/omp.hpp"
+#include "dustcake/nbody/simd.hpp"
 #include "dustcake/nbody/system.hpp"
 
 namespace dustcake::nbody {
@@ -11,6 +13,70 @@ namespace {
 // The virial is summed per block of this many grains or contacts, then over the blocks in order, so that it
 // does not depend on the number of threads.
 constexpr std::size_t kVirialBlock = 1024;
+
+// The contacts' part of one block of the virial: -sum r_ij . F_ij over the grain-grain contacts k0 .. k1 - 1
+// (System::image, F1 on i). Four contacts at a time: their separations, minimum images (compare and select) and
+// dot products in four lanes, then added one by one in contact order: the operations of the loop over the
+// contacts (s += -dot(image(k), out_f1(k))), the same bits, without its branches. The grains of the contacts
+// 32 ahead are prefetched.
+struct VirialContacts {
+  const Eigen::Vector3d* x;
+  const int *ci, *cj;
+  const ContactOut* out;
+  double L[3];
+  bool per[3];
+};
+template <class Unused = void>
+DUSTCAKE_INLINE double virial_contacts_body(const VirialContacts& a, std::size_t k0, std::size_t k1) {
+  using simd::Vd4;
+  constexpr std::size_t kAhead = 32;
+  double s = 0;
+  std::size_t k = k0;
+  for (; k + 4 <= k1; k += 4) {
+    if (k + kAhead + 4 <= k1)
+      for (std::size_t q = k + kAhead; q < k + kAhead + 4; ++q) {
+        __builtin_prefetch(a.x + a.ci[q]);
+        __builtin_prefetch(a.x + std::max(a.cj[q], 0));
+      }
+    const double* xi[4];
+    const double* xj[4];
+    const double* f[4];
+    for (std::size_t l = 0; l < 4; ++l) {
+      const int i = a.ci[k + l], j = a.cj[k + l];
+      xi[l] = a.x[static_cast<std::size_t>(i)].data();
+      xj[l] = a.x[static_cast<std::size_t>(j >= 0 ? j : i)].data();  // (a wall contact's lane is not added)
+      f[l] = a.out[k + l].F1;
+    }
+    fm::V3<Vd4> d{Vd4{xj[0][0], xj[1][0], xj[2][0], xj[3][0]} - Vd4{xi[0][0], xi[1][0], xi[2][0], xi[3][0]},
+                  Vd4{xj[0][1], xj[1][1], xj[2][1], xj[3][1]} - Vd4{xi[0][1], xi[1][1], xi[2][1], xi[3][1]},
+                  Vd4{xj[0][2], xj[1][2], xj[2][2], xj[3][2]} - Vd4{xi[0][2], xi[1][2], xi[2][2], xi[3][2]}};
+    if (a.per[0]) d.x = fm::min_image(d.x, a.L[0]);
+    if (a.per[1]) d.y = fm::min_image(d.y, a.L[1]);
+    if (a.per[2]) d.z = fm::min_image(d.z, a.L[2]);
+    const fm::V3<Vd4> F{Vd4{f[0][0], f[1][0], f[2][0], f[3][0]}, Vd4{f[0][1], f[1][1], f[2][1], f[3][1]},
+                        Vd4{f[0][2], f[1][2], f[2][2], f[3][2]}};
+    const Vd4 p = -fm::dot(d, F);
+    for (std::size_t l = 0; l < 4; ++l)
+      if (a.cj[k + l] >= 0) s += p[l];
+  }
+  for (; k < k1; ++k) {
+    if (a.cj[k] < 0) continue;
+    const Eigen::Vector3d &xi = a.x[static_cast<std::size_t>(a.ci[k])], &xj = a.x[static_cast<std::size_t>(a.cj[k])];
+    fm::V3<double> d{xj.x() - xi.x(), xj.y() - xi.y(), xj.z() - xi.z()};
+    if (a.per[0]) d.x = fm::min_image(d.x, a.L[0]);
+    if (a.per[1]) d.y = fm::min_image(d.y, a.L[1]);
+    if (a.per[2]) d.z = fm::min_image(d.z, a.L[2]);
+    const double* f = a.out[k].F1;
+    s += -fm::dot(d, fm::V3<double>{f[0], f[1], f[2]});
+  }
+  return s;
+}
+double virial_contacts(const VirialContacts& a, std::size_t k0, std::size_t k1) { return virial_contacts_body(a, k0, k1); }
+#if DUSTCAKE_AVX_DISPATCH
+__attribute__((target("avx"))) double virial_contacts_avx(const VirialContacts& a, std::size_t k0, std::size_t k1) {
+  return virial_contacts_body(a, k0, k1);
+}
+#endif
 }  // namespace
 
 void System::set_periodic_box(const PeriodicBox& b) {
@@ -70,6 +136,12 @@ double System::virial_pressure() const {
   const long nbc = static_cast<long>((nc + kVirialBlock - 1) / kVirialBlock);
   std::vector<double> part(static_cast<std::size_t>(nbg + nbc), 0.0);
   const int T = threads_for(n + nc);
+  const Eigen::Vector3d L = m_box.length();
+  const VirialContacts vc{m_x.data(), m_c.i.data(), m_c.j.data(), m_c.out.data(), {L.x(), L.y(), L.z()},
+                          {m_box.periodic[0], m_box.periodic[1], m_box.periodic[2]}};
+#if DUSTCAKE_AVX_DISPATCH
+  const bool avx = cpu_has_avx();
+#endif
   // One block of grains or of contacts per chunk (share): each partial sum is its block's, whichever thread.
   share(T, static_cast<std::size_t>(nbg + nbc), [&](int, std::size_t ch) {
     if (ch < static_cast<std::size_t>(nbg)) {
@@ -81,12 +153,15 @@ double System::virial_pressure() const {
       part[b] = s;
     } else {
       const std::size_t b = ch - static_cast<std::size_t>(nbg);
-      double s = 0;
       const std::size_t e = std::min(nc, (b + 1) * kVirialBlock);
-      for (std::size_t k = b * kVirialBlock; k < e; ++k) {
-        if (m_c.j[k] >= 0) s += -fm::dot(image(k), out_f1(k));  // r_ij . F_ij, r_ij = x_i - x_j, F1 on i
+      // r_ij . F_ij, r_ij = x_i - x_j, F1 on i
+#if DUSTCAKE_AVX_DISPATCH
+      if (avx) {
+        part[static_cast<std::size_t>(nbg) + b] = virial_contacts_avx(vc, b * kVirialBlock, e);
+        return;
       }
-      part[static_cast<std::size_t>(nbg) + b] = s;
+#endif
+      part[static_cast<std::size_t>(nbg) + b] = virial_contacts(vc, b * kVirialBlock, e);
     }
   });
   double s = 0;

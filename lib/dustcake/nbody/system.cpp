@@ -7,6 +7,7 @@
 
 #include "dustcake/contact/waves.hpp"
 #include "dustcake/core/error.hpp"
+#include "dustcake/nbody/avx_dispatch.hpp"
 #include "dustcake/nbody/formulas.hpp"
 #include "dustcake/nbody/omp.hpp"
 #include "dustcake/nbody/simd.hpp"
@@ -852,8 +853,86 @@ void System::build_adjacency() {
 }
 
 namespace {
+// Two-lane vectors (one SSE2 register each, in every build).
+typedef double V2 __attribute__((vector_size(16)));
+typedef std::int64_t M2 __attribute__((vector_size(16)));
+inline V2 ld2(const double* p) {
+  V2 v;
+  __builtin_memcpy(&v, p, sizeof v);
+  return v;
+}
 // Sums of one block (see System::BlockSum): four partial sums by k mod 4, then (p0 + p1) + (p2 + p3).
-inline double lanes_sum(const double p[4]) { return (p[0] + p[1]) + (p[2] + p[3]); }
+inline double lanes_sum(const V2& p01, const V2& p23) { return (p01[0] + p01[1]) + (p23[0] + p23[1]); }
+
+// The operands of the per-grain force sums and the second half kick (System::reduce_forces).
+struct GrainSums {
+  const int* start;  // m_adj_start
+  const int* adj;    // m_adj: 2 * contact + side
+  const ContactOut* out;
+  const Eigen::Vector3d* Fext;
+  Eigen::Vector3d *F, *T, *v, *w;
+  const double *invm, *invI;
+  double h;
+  bool kick;
+  // The second half kick of grain i from its sums F[i], T[i] (Eigen's v += (h m^-1) F, operation by operation).
+  DUSTCAKE_INLINE void kick_grain(std::size_t i) const {
+    if (!kick || !(invm[i] > 0.0)) return;
+    const double a = h * invm[i], b = h * invI[i];
+    for (int k = 0; k < 3; ++k) {
+      v[i][k] += a * F[i][k];
+      w[i][k] += b * T[i][k];
+    }
+  }
+};
+
+// Grains [b0, e0): F = Fext + the F1 of the grain's contacts in contact order (-F1 on grain j), T = the M1 (on
+// i) or M2 (on j) of them, then the kick. Two-lane vectors: (x, y) and (z, pad) of each.
+void grain_sums_sse(const GrainSums& g, std::size_t b0, std::size_t e0) {
+  const M2 flip[2] = {M2{0, 0}, M2{INT64_MIN, INT64_MIN}};  // sign bits: -F1 on j
+  for (std::size_t i = b0; i < e0; ++i) {
+    const Eigen::Vector3d& fe = g.Fext[i];
+    V2 F01{fe.x(), fe.y()}, F23{fe.z(), 0.0}, T01{0.0, 0.0}, T23{0.0, 0.0};
+    for (int a = g.start[i]; a < g.start[i + 1]; ++a) {
+      const int side = g.adj[a] & 1;
+      const ContactOut& c = g.out[static_cast<std::size_t>(g.adj[a] >> 1)];
+      const M2 fl = flip[side];
+      F01 += reinterpret_cast<V2>(reinterpret_cast<M2>(ld2(c.F1)) ^ fl);
+      F23 += reinterpret_cast<V2>(reinterpret_cast<M2>(ld2(c.F1 + 2)) ^ fl);
+      const double* M = side ? c.M2 : c.M1;
+      T01 += ld2(M);
+      T23 += ld2(M + 2);
+    }
+    g.F[i] = Eigen::Vector3d(F01[0], F01[1], F23[0]);
+    g.T[i] = Eigen::Vector3d(T01[0], T01[1], T23[0]);
+    g.kick_grain(i);
+  }
+}
+
+#if DUSTCAKE_AVX_DISPATCH
+// The same with four-lane vectors (one AVX register for each padded record vector): each lane adds the same
+// operands in the same order, so the same bits.
+__attribute__((target("avx"))) void grain_sums_avx(const GrainSums& g, std::size_t b0, std::size_t e0) {
+  typedef double V4 __attribute__((vector_size(32)));
+  typedef std::int64_t M4 __attribute__((vector_size(32)));
+  const M4 flip[2] = {M4{0, 0, 0, 0}, M4{INT64_MIN, INT64_MIN, INT64_MIN, INT64_MIN}};
+  for (std::size_t i = b0; i < e0; ++i) {
+    const Eigen::Vector3d& fe = g.Fext[i];
+    V4 Fs{fe.x(), fe.y(), fe.z(), 0.0}, Ts{0.0, 0.0, 0.0, 0.0};
+    for (int a = g.start[i]; a < g.start[i + 1]; ++a) {
+      const int side = g.adj[a] & 1;
+      const double* c = g.out[static_cast<std::size_t>(g.adj[a] >> 1)].F1;  // F1, M1, M2: 4 doubles each
+      V4 f, m;
+      __builtin_memcpy(&f, c, sizeof f);
+      __builtin_memcpy(&m, c + 4 + 4 * side, sizeof m);
+      Fs += reinterpret_cast<V4>(reinterpret_cast<M4>(f) ^ flip[side]);
+      Ts += m;
+    }
+    g.F[i] = Eigen::Vector3d(Fs[0], Fs[1], Fs[2]);
+    g.T[i] = Eigen::Vector3d(Ts[0], Ts[1], Ts[2]);
+    g.kick_grain(i);
+  }
+}
+#endif
 }  // namespace
 
 void System::reduce_forces(double dt_weight, const GrainScale* scale, double* max_d2) {
@@ -873,59 +952,55 @@ void System::reduce_forces(double dt_weight, const GrainScale* scale, double* ma
   // Chunks of grains, then (when the contact pass did not sum them) the blocks of contacts: each chunk's result
   // is its grains', its blocks' own, whichever thread does it.
   const std::size_t ngc = chunks_of(static_cast<std::size_t>(n), kGrainChunk);
+  const GrainSums gs{m_adj_start.data(), m_adj.data(), m_c.out.data(), m_Fext.data(), m_F.data(), m_T.data(), m_v.data(),
+                     m_w.data(), m_invm.data(), m_invI.data(), h, kick};
+#if DUSTCAKE_AVX_DISPATCH
+  const bool avx = cpu_has_avx();
+#endif
   share(T, ngc + (sums ? static_cast<std::size_t>(nb) : 0), [&](int slot, std::size_t ch) {
-    // Two-lane vectors (one SSE2 register each, in every build): (x, y) and (z, pad) of F and of the torque.
-    typedef double V2 __attribute__((vector_size(16)));
-    typedef std::int64_t M2 __attribute__((vector_size(16)));
-    auto ld2 = [](const double* p) {
-      V2 v;
-      __builtin_memcpy(&v, p, sizeof v);
-      return v;
-    };
-    const M2 flip[2] = {M2{0, 0}, M2{INT64_MIN, INT64_MIN}};  // sign bits: -F1 on j
-    const ContactOut* out = m_c.out.data();
     if (ch < ngc) {
-      double dmax = 0.0;
       const std::size_t b0 = ch * kGrainChunk, e0 = std::min(static_cast<std::size_t>(n), b0 + kGrainChunk);
-      for (std::size_t i = b0; i < e0; ++i) {
-        const Eigen::Vector3d& fe = m_Fext[i];
-        V2 F01{fe.x(), fe.y()}, F23{fe.z(), 0.0}, T01{0.0, 0.0}, T23{0.0, 0.0};
-        for (int a = m_adj_start[i]; a < m_adj_start[i + 1]; ++a) {
-          const int side = m_adj[a] & 1;
-          const ContactOut& c = out[static_cast<std::size_t>(m_adj[a] >> 1)];
-          const M2 fl = flip[side];
-          F01 += reinterpret_cast<V2>(reinterpret_cast<M2>(ld2(c.F1)) ^ fl);
-          F23 += reinterpret_cast<V2>(reinterpret_cast<M2>(ld2(c.F1 + 2)) ^ fl);
-          const double* M = side ? c.M2 : c.M1;
-          T01 += ld2(M);
-          T23 += ld2(M + 2);
-        }
-        m_F[i] = Eigen::Vector3d(F01[0], F01[1], F23[0]);
-        m_T[i] = Eigen::Vector3d(T01[0], T01[1], T23[0]);
-        if (kick && m_invm[i] > 0.0) {
-          m_v[i] += h * m_invm[i] * m_F[i];
-          m_w[i] += h * m_invI[i] * m_T[i];
-        }
-        if (scale) dmax = std::max(dmax, scale_grain(i, *scale));
-      }
+#if DUSTCAKE_AVX_DISPATCH
+      if (avx)
+        grain_sums_avx(gs, b0, e0);
+      else
+#endif
+        grain_sums_sse(gs, b0, e0);
       if (scale) {
+        double dmax = 0.0;
+        for (std::size_t i = b0; i < e0; ++i) dmax = std::max(dmax, scale_grain(i, *scale));
         double& d = d2[kSlotStride * static_cast<std::size_t>(slot)];
         d = std::max(d, dmax);
       }
     } else {
+      // The block's dissipation: lane l sums the contacts k = l mod 4 in order. The four contacts of a group
+      // are one vector of each field in the store (ContactStore::ptr), the tail's contacts one by one.
       const std::size_t b = ch - ngc;
-      {
-        double r[4] = {0, 0, 0, 0}, sl[4] = {0, 0, 0, 0}, tw[4] = {0, 0, 0, 0}, dm[4] = {0, 0, 0, 0};
-        const std::size_t k1 = std::min(nc, (b + 1) * kBlock);
-        for (std::size_t k = b * kBlock; k < k1; ++k) {
-          const std::size_t l = k & 3;
-          r[l] += m_c.at(F::d_roll, k);
-          sl[l] += m_c.at(F::d_slide, k);
-          tw[l] += m_c.at(F::d_twist, k);
-          dm[l] += m_c.at(F::pd, k) * dt_weight;
-        }
-        m_bsum[b] = BlockSum{lanes_sum(r), lanes_sum(sl), lanes_sum(tw), lanes_sum(dm)};
+      const std::size_t k0 = b * kBlock, k1 = std::min(nc, (b + 1) * kBlock);
+      const std::size_t kv = k0 + ((k1 - k0) & ~std::size_t{3});
+      const V2 w2{dt_weight, dt_weight};
+      V2 r01{0, 0}, r23{0, 0}, s01{0, 0}, s23{0, 0}, t01{0, 0}, t23{0, 0}, d01{0, 0}, d23{0, 0};
+      for (std::size_t k = k0; k < kv; k += 4) {
+        const double *pr = m_c.ptr(F::d_roll, k), *ps = m_c.ptr(F::d_slide, k), *pt = m_c.ptr(F::d_twist, k),
+                     *pp = m_c.ptr(F::pd, k);
+        r01 += ld2(pr);
+        r23 += ld2(pr + 2);
+        s01 += ld2(ps);
+        s23 += ld2(ps + 2);
+        t01 += ld2(pt);
+        t23 += ld2(pt + 2);
+        d01 += ld2(pp) * w2;
+        d23 += ld2(pp + 2) * w2;
       }
+      for (std::size_t k = kv; k < k1; ++k) {
+        const std::size_t l = k & 3;
+        V2 &r = l < 2 ? r01 : r23, &sl = l < 2 ? s01 : s23, &tw = l < 2 ? t01 : t23, &dm = l < 2 ? d01 : d23;
+        r[l & 1] += m_c.at(F::d_roll, k);
+        sl[l & 1] += m_c.at(F::d_slide, k);
+        tw[l & 1] += m_c.at(F::d_twist, k);
+        dm[l & 1] += m_c.at(F::pd, k) * dt_weight;
+      }
+      m_bsum[b] = BlockSum{lanes_sum(r01, r23), lanes_sum(s01, s23), lanes_sum(t01, t23), lanes_sum(d01, d23)};
     }
   });
   // Walls and prescribed grains (serial, in contact order).
