@@ -55,6 +55,80 @@ using V3v = fm::V3<Vd4>;
 
 // The vectorised contact blocks are compiled a second time for AVX in the portable build (avx_dispatch.hpp).
 
+// The onset test of candidate pairs c0 .. c1 - 1: the pairs not in contact whose overlap r_i + r_j - d reaches
+// the onset overlap of their pair type (d with the minimum image: PeriodicBox::image_of, the same bits), appended
+// to `out` in candidate order. Four candidates at a time: separations, minimum images (compare and select),
+// sqrt and overlaps in four lanes, the lanes' tests as the one-by-one loop's; the grains of the candidates 32
+// ahead are prefetched.
+struct OnsetTest {
+  const std::pair<int, int>* cand;
+  const char* in_contact;
+  const int* pt;
+  const double* onset;
+  const Eigen::Vector3d* x;
+  const double* r;
+  double L[3];
+  bool per[3];
+  double skin;
+};
+template <class Unused = void>
+DUSTCAKE_INLINE void onset_test_body(const OnsetTest& a, std::size_t c0, std::size_t c1, std::vector<int>& out) {
+  constexpr std::size_t kAhead = 32;
+  auto one = [&](std::size_t c) {
+    if (a.in_contact[c]) return;
+    const auto [i, j] = a.cand[c];
+    const Eigen::Vector3d &xi = a.x[static_cast<std::size_t>(i)], &xj = a.x[static_cast<std::size_t>(j)];
+    V3d d{xj.x() - xi.x(), xj.y() - xi.y(), xj.z() - xi.z()};
+    if (a.per[0]) d.x = fm::min_image(d.x, a.L[0]);
+    if (a.per[1]) d.y = fm::min_image(d.y, a.L[1]);
+    if (a.per[2]) d.z = fm::min_image(d.z, a.L[2]);
+    const double delta = a.r[i] + a.r[j] - fm::vsqrt(fm::norm2(d));
+    if (delta < -a.skin) return;
+    if (delta < a.onset[a.pt[c]]) return;
+    out.push_back(static_cast<int>(c));
+  };
+  std::size_t c = c0;
+  for (; c + 4 <= c1; c += 4) {
+    if (c + kAhead + 4 <= c1)
+      for (std::size_t q = c + kAhead; q < c + kAhead + 4; ++q) {
+        __builtin_prefetch(a.x + a.cand[q].first);
+        __builtin_prefetch(a.x + a.cand[q].second);
+      }
+    std::uint32_t in4;
+    __builtin_memcpy(&in4, a.in_contact + c, sizeof in4);
+    if (in4 == 0x01010101u) continue;  // all four in contact (a char is 0 or 1)
+    const double* xi[4];
+    const double* xj[4];
+    for (std::size_t l = 0; l < 4; ++l) {
+      xi[l] = a.x[static_cast<std::size_t>(a.cand[c + l].first)].data();
+      xj[l] = a.x[static_cast<std::size_t>(a.cand[c + l].second)].data();
+    }
+    V3v d{Vd4{xj[0][0], xj[1][0], xj[2][0], xj[3][0]} - Vd4{xi[0][0], xi[1][0], xi[2][0], xi[3][0]},
+          Vd4{xj[0][1], xj[1][1], xj[2][1], xj[3][1]} - Vd4{xi[0][1], xi[1][1], xi[2][1], xi[3][1]},
+          Vd4{xj[0][2], xj[1][2], xj[2][2], xj[3][2]} - Vd4{xi[0][2], xi[1][2], xi[2][2], xi[3][2]}};
+    if (a.per[0]) d.x = fm::min_image(d.x, a.L[0]);
+    if (a.per[1]) d.y = fm::min_image(d.y, a.L[1]);
+    if (a.per[2]) d.z = fm::min_image(d.z, a.L[2]);
+    const Vd4 rr = Vd4{a.r[a.cand[c].first], a.r[a.cand[c + 1].first], a.r[a.cand[c + 2].first], a.r[a.cand[c + 3].first]} +
+                   Vd4{a.r[a.cand[c].second], a.r[a.cand[c + 1].second], a.r[a.cand[c + 2].second], a.r[a.cand[c + 3].second]};
+    const Vd4 delta = rr - simd::vsqrt(fm::norm2(d));
+    const Vm4 near = ~(delta < -a.skin);
+    if (!simd::any(near)) continue;
+    for (std::size_t l = 0; l < 4; ++l)
+      if (near[l] && !a.in_contact[c + l] && !(delta[l] < a.onset[a.pt[c + l]])) out.push_back(static_cast<int>(c + l));
+  }
+  for (; c < c1; ++c) one(c);
+}
+void onset_test(const OnsetTest& a, std::size_t c0, std::size_t c1, std::vector<int>& out) {
+  onset_test_body(a, c0, c1, out);
+}
+#if DUSTCAKE_AVX_DISPATCH
+__attribute__((target("avx"))) void onset_test_avx(const OnsetTest& a, std::size_t c0, std::size_t c1,
+                                                    std::vector<int>& out) {
+  onset_test_body(a, c0, c1, out);
+}
+#endif
+
 // Dissipation accumulators of one block: four partial sums by contact index mod 4 (System::BlockSum).
 struct LaneSums {
   Vd4 roll{0, 0, 0, 0}, slide{0, 0, 0, 0}, twist{0, 0, 0, 0}, damp{0, 0, 0, 0};
@@ -348,6 +422,10 @@ struct ContactKernel {
     const std::size_t nbk = static_cast<std::size_t>(nb);
     const std::size_t ncc = (static_cast<std::size_t>(ncand) + kCandChunk - 1) / kCandChunk;
     const std::size_t nwc = nw > 0 ? (static_cast<std::size_t>(n) + kWallChunk - 1) / kWallChunk : 0;
+    const Eigen::Vector3d L = S.m_box.length();
+    const OnsetTest ot{S.m_cand.data(), S.m_cand_in_contact.data(), S.m_cand_pt.data(), S.m_onset.data(), S.m_x.data(),
+                       S.m_r.data(), {L.x(), L.y(), L.z()}, {S.m_box.periodic[0], S.m_box.periodic[1], S.m_box.periodic[2]},
+                       skin};
     share(T, nbk + ncc + nwc, [&](int slot, std::size_t ch) {
       System::ThreadEvents& te = S.m_tev[static_cast<std::size_t>(slot)];
       if (ch < nbk) {
@@ -360,16 +438,12 @@ struct ContactKernel {
       } else if (ch < nbk + ncc) {
         // Onsets: candidate pairs not in contact whose overlap reaches the onset overlap.
         const std::size_t q = ch - nbk, ce = std::min(static_cast<std::size_t>(ncand), (q + 1) * kCandChunk);
-        for (std::size_t c = q * kCandChunk; c < ce; ++c) {
-          if (S.m_cand_in_contact[c]) continue;
-          const auto [i, j] = S.m_cand[c];
-          // the distance of fm::normal_of (the same bits), without the normal's division
-          const double d = fm::vsqrt(fm::norm2(S.m_box.image_of(S.m_x[i], S.m_x[j])));
-          const double delta = S.m_r[i] + S.m_r[j] - d;
-          if (delta < -skin) continue;
-          if (delta < S.m_onset[S.m_cand_pt[c]]) continue;
-          te.onset.push_back(static_cast<int>(c));
-        }
+#if DUSTCAKE_AVX_DISPATCH
+        if (cpu_has_avx())
+          onset_test_avx(ot, q * kCandChunk, ce, te.onset);
+        else
+#endif
+          onset_test(ot, q * kCandChunk, ce, te.onset);
       } else {
         const std::size_t q = ch - nbk - ncc;
         const std::size_t gb = q * kWallChunk, ge = std::min(static_cast<std::size_t>(n), gb + kWallChunk);
