@@ -1,7 +1,7 @@
 // dustcake_bench: the N-body engine against LAMMPS on the same systems, in the same run (docs/performance.md).
 //
 //   dustcake_bench [--json] [--lammps] [--quick] [--cases a,b|none] [--models a,b] [--repeats N] [--seconds S]
-//                  [--vcrit|--no-vcrit] [--vcrit-steps 5,10,...] [--vcrit-tolerance 0.01]
+//                  [--vcrit|--no-vcrit] [--vcrit-steps 5,10,...] [--vcrit-tolerance 0.01] [--order input,spatial]
 //
 // Cases (all silica-pd08, r0 = 0.6 um, random velocities N(0, 0.01 m/s) per component, seed 1):
 //   sc-block-1e4, sc-block-1e5  simple-cubic blocks (22^3, 46^3) bonded at 1.3 delta0 (3 bonds per grain)
@@ -16,6 +16,12 @@
 // through LAMMPS 2021 (pair granular jkr + linear_history + sds + sds, the engine's time step, the same initial
 // velocities) on 1 and 2 MPI ranks; its rate is N x steps / "Loop time". ratio_per_core = dustcake 1 thread /
 // LAMMPS 1 rank; thread_speedup = dustcake 2 threads / 1 thread.
+// --order input,spatial: the engine's grain order (EngineOptions::grain_order; `input` the builders' numbering,
+// the default; `spatial` = `morton`): each (case, model) runs once per order, key grain_order. Keys
+// cross_half_contacts (of the grain-grain contacts, the fraction whose grains lie in different halves of the
+// grains: the two threads' ranges of the drift and the reduction) and foreign_contact_ends (of the contact ends,
+// the fraction whose grain lies in the other half than the contact's half of the contact blocks), at set-up and
+// after the timed segments (*_end).
 // With --lammps and a LAMMPS with the DUSTCAKE package (lammps::find_package_lmp: $DUSTCAKE_PKG_LMP, or
 // build/lammps/lmp of scripts/build-lammps.sh) each case also runs, in the same run and interleaved, two decks
 // that differ only in the pair style, on that one binary, on 1 and 2 MPI ranks: pair_style dustcake (the package,
@@ -52,6 +58,7 @@
 #include <omp.h>
 #endif
 
+#include "dustcake/nbody/omp.hpp"
 #include "dustcake/aggregate/builders.hpp"
 #include "dustcake/contact/pair.hpp"
 #include "dustcake/core/json.hpp"
@@ -82,6 +89,7 @@ struct Options {
   int profile_threads = 1;  // engine threads of the --profile run
   std::vector<std::string> cases = {"sc-block-1e4", "sc-block-1e5", "bpca-1e4", "dense-1e4"};
   std::vector<std::string> models = {"default", "lammps-2021"};
+  std::vector<aggregate::GrainOrder> orders = {aggregate::GrainOrder::input};
   int repeats = 3;
   double seconds = 1.0;  // per timed segment
   bool cases_given = false;
@@ -208,11 +216,38 @@ std::vector<Eigen::Vector3d> initial_velocities(std::size_t n) {
   return v;
 }
 
-EngineOptions engine_options(const std::string& model) {
+EngineOptions engine_options(const std::string& model, aggregate::GrainOrder order = aggregate::GrainOrder::input) {
   EngineOptions opt;
   opt.model = ModelConfig{};
   apply_preset(model, opt.model);
+  opt.grain_order = order;
   return opt;
+}
+
+// How the grains' order splits the contacts between two threads (their ranges: contiguous halves of the 256-grain
+// chunks of the drift and the reduction, and of the 256-contact blocks of the contact pass).
+struct Locality {
+  double cross = 0;    // grain-grain contacts whose grains lie in different halves of the grains
+  double foreign = 0;  // contact ends whose grain lies in the other half than the contact's block
+};
+Locality locality(const System& s) {
+  const std::size_t n = s.size(), nc = s.contact_count();
+  const std::size_t g_half = slice((n + 255) / 256, 0, 2).second * 256, c_half = slice((nc + 255) / 256, 0, 2).second * 256;
+  long pairs = 0, cross = 0, ends = 0, foreign = 0;
+  for (std::size_t k = 0; k < nc; ++k) {
+    const auto [i, j] = s.contact_grains(k);
+    const bool hc = k >= c_half, hi = static_cast<std::size_t>(i) >= g_half;
+    ++ends;
+    foreign += hi != hc;
+    if (j < 0) continue;
+    const bool hj = static_cast<std::size_t>(j) >= g_half;
+    ++pairs;
+    ++ends;
+    cross += hi != hj;
+    foreign += hj != hc;
+  }
+  return {pairs ? static_cast<double>(cross) / static_cast<double>(pairs) : 0.0,
+          ends ? static_cast<double>(foreign) / static_cast<double>(ends) : 0.0};
 }
 
 // ------------------------------------------------------------------------------------------- memory
@@ -231,6 +266,7 @@ struct EngineResult {
   double dt = 0;
   long steps = 0;
   double mem_per_grain = 0;     // peak RSS added by the engine / grains [B]
+  Locality loc0, loc1;          // at set-up, after the segments
 };
 
 double median(std::vector<double> v) {
@@ -277,10 +313,11 @@ __attribute__((noinline)) void profiled_steps(Stepper& st, long n) {
 }
 
 // Runs in the child: measures and writes "rate1 rate2 contacts dt steps rss_added" into fd.
-void engine_child(const Case& cs, const std::string& model, const Options& o, int fd) {
+void engine_child(const Case& cs, const std::string& model, aggregate::GrainOrder order, const Options& o, int fd) {
   const long rss0 = rss_bytes();
   set_threads(1);
-  System sys(cs.agg, engine_options(model));
+  System sys(cs.agg, engine_options(model, order));
+  const Locality loc0 = locality(sys);
   const auto v0 = initial_velocities(sys.size());
   for (int i = 0; i < static_cast<int>(sys.size()); ++i) sys.set_velocity(i, v0[i]);
   Stepper one_step(cs, sys);
@@ -310,12 +347,14 @@ void engine_child(const Case& cs, const std::string& model, const Options& o, in
   for (double x : r.all1) os << x << ' ';
   os << "| ";
   for (double x : r.all2) os << x << ' ';
-  os << "| " << sys.contacts().size() << ' ' << sys.dt() << ' ' << steps << ' ' << added << "\n";
+  const Locality loc1 = locality(sys);
+  os << "| " << sys.contacts().size() << ' ' << sys.dt() << ' ' << steps << ' ' << added << ' ' << loc0.cross << ' '
+     << loc0.foreign << ' ' << loc1.cross << ' ' << loc1.foreign << "\n";
   const std::string s = os.str();
   if (write(fd, s.data(), s.size()) != static_cast<ssize_t>(s.size())) _exit(3);
 }
 
-EngineResult run_engine(const Case& cs, const std::string& model, const Options& o) {
+EngineResult run_engine(const Case& cs, const std::string& model, aggregate::GrainOrder order, const Options& o) {
   int p[2];
   if (pipe(p) != 0) throw std::runtime_error("pipe failed");
   std::fflush(stdout);
@@ -324,7 +363,7 @@ EngineResult run_engine(const Case& cs, const std::string& model, const Options&
   if (pid == 0) {
     close(p[0]);
     try {
-      engine_child(cs, model, o, p[1]);
+      engine_child(cs, model, order, o, p[1]);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "dustcake_bench: %s/%s: %s\n", cs.name.c_str(), model.c_str(), e.what());
       _exit(2);
@@ -353,13 +392,15 @@ EngineResult run_engine(const Case& cs, const std::string& model, const Options&
     const double x = std::stod(tok);
     (part == 0 ? r.all1 : part == 1 ? r.all2 : tail).push_back(x);
   }
-  if (tail.size() != 4) throw std::runtime_error("engine run: malformed child output");
+  if (tail.size() != 8) throw std::runtime_error("engine run: malformed child output");
   r.rate1 = median(r.all1);
   r.rate2 = median(r.all2);
   r.contacts = static_cast<long>(tail[0]);
   r.dt = tail[1];
   r.steps = static_cast<long>(tail[2]);
   r.mem_per_grain = tail[3] / static_cast<double>(cs.agg.size());
+  r.loc0 = {tail[4], tail[5]};
+  r.loc1 = {tail[6], tail[7]};
   return r;
 }
 
@@ -880,13 +921,23 @@ int main(int argc, char** argv) {
     } else if (a == "--vcrit-tolerance") o.vcrit_tolerance = std::atof(next().c_str());
     else if (a == "--vcrit-precision") o.vcrit_precision = std::atof(next().c_str());
     else if (a == "--models") o.models = split(next());
+    else if (a == "--order") {
+      o.orders.clear();
+      try {
+        for (const auto& x : split(next())) o.orders.push_back(aggregate::parse_grain_order(x, "--order"));
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "dustcake_bench: %s\n", e.what());
+        return 2;
+      }
+      if (o.orders.empty()) o.orders = {aggregate::GrainOrder::input};
+    }
     else if (a == "--repeats") o.repeats = std::max(1, std::atoi(next().c_str()));
     else if (a == "--seconds") o.seconds = std::atof(next().c_str());
     else if (a == "--profile") o.profile_steps = std::atol(next().c_str());
     else if (a == "--threads") o.profile_threads = std::max(1, std::atoi(next().c_str()));
     else if (a == "-h" || a == "--help") {
       std::printf("usage: dustcake_bench [--json] [--lammps] [--quick] [--cases LIST|none] [--models LIST] [--repeats N] "
-                  "[--seconds S] [--profile STEPS [--threads T]]\n"
+                  "[--seconds S] [--profile STEPS [--threads T]] [--order input,spatial]\n"
                   "                      [--vcrit|--no-vcrit] [--vcrit-steps N1,N2,...] [--vcrit-tolerance REL] [--vcrit-precision REL]\n"
                   "  cases: sc-block-1e4,sc-block-1e5,bpca-1e4,dense-1e4 (and sc-block-64); models: default,lammps-2021\n"
                   "  --vcrit: the time to a converged v_crit (two grains, dt = T_min/n for n in --vcrit-steps, default\n"
@@ -926,7 +977,7 @@ int main(int argc, char** argv) {
   if (o.profile_steps > 0) {  // in-process, one thread unless --threads: for callgrind / perf
     const Case cs = make_case(o.cases.at(0));
     set_threads(1);
-    System sys(cs.agg, engine_options(o.models.at(0)));
+    System sys(cs.agg, engine_options(o.models.at(0), o.orders.at(0)));
     const auto v0 = initial_velocities(sys.size());
     for (int i = 0; i < static_cast<int>(sys.size()); ++i) sys.set_velocity(i, v0[i]);
     Stepper st(cs, sys);
@@ -954,6 +1005,9 @@ int main(int argc, char** argv) {
     std::printf("steps: %.4g CPU-s, %.4g particle-steps per CPU-s%s\n", cpu,
                 static_cast<double>(sys.size()) * static_cast<double>(o.profile_steps) / cpu,
                 o.profile_threads > 1 ? " (the calling thread's CPU only)" : "");
+    const Locality loc = locality(sys);
+    std::printf("grain order %s: of two threads' halves, %.4f of the contacts cross, %.4f of the contact ends are foreign\n",
+                grain_order_name(o.orders.at(0)), loc.cross, loc.foreign);
     return 0;
   }
   Json out = Json::object();
@@ -983,10 +1037,11 @@ int main(int argc, char** argv) {
     LammpsResult lr;
     PackageResult pr;
     bool lammps_done = false;
-    for (const auto& model : o.models) {
+    for (const auto& model : o.models)
+    for (const auto order : o.orders) {
       EngineResult er;
       try {
-        er = run_engine(cs, model, o);
+        er = run_engine(cs, model, order, o);
       } catch (const std::exception& e) {
         std::fprintf(stderr, "dustcake_bench: %s\n", e.what());
         rc = 1;
@@ -1017,6 +1072,11 @@ int main(int argc, char** argv) {
       c["dustcake_2t_all"] = Json::Array(er.all2.begin(), er.all2.end());
       c["thread_speedup"] = er.rate1 > 0 ? er.rate2 / er.rate1 : 0.0;
       c["dustcake_peak_bytes_per_grain"] = er.mem_per_grain;
+      c["grain_order"] = aggregate::grain_order_name(order);
+      c["cross_half_contacts"] = er.loc0.cross;
+      c["foreign_contact_ends"] = er.loc0.foreign;
+      c["cross_half_contacts_end"] = er.loc1.cross;
+      c["foreign_contact_ends_end"] = er.loc1.foreign;
       if (lr.ran) {
         c["lammps_1r_particle_steps_per_s"] = lr.rate1;
         c["lammps_2r_particle_steps_per_s"] = lr.rate2;
@@ -1045,7 +1105,8 @@ int main(int argc, char** argv) {
         }
       }
       if (!o.json) {
-        std::printf("%-14s %-12s %7zu %6.2f %10.4g %10.4g %10s %10s %8s %8.2f %9.0f %9s\n", cs.name.c_str(), model.c_str(),
+        const std::string label = order == aggregate::GrainOrder::input ? model : model + "/" + grain_order_name(order);
+        std::printf("%-14s %-12s %7zu %6.2f %10.4g %10.4g %10s %10s %8s %8.2f %9.0f %9s\n", cs.name.c_str(), label.c_str(),
                     cs.agg.size(), 2.0 * er.contacts / n, er.rate1, er.rate2,
                     lr.ran ? std::to_string(lr.rate1).substr(0, 10).c_str() : "-",
                     lr.ran ? std::to_string(lr.rate2).substr(0, 10).c_str() : "-",

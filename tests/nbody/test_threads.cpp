@@ -187,3 +187,76 @@ TEST_CASE("engine: a periodic compression on 1, 2 and 3 threads gives bitwise th
   }
 }
 #endif
+
+#ifdef DUSTCAKE_WITH_OPENMP
+TEST_CASE("engine: a BPCA aggregate in Morton order is bitwise the same on 1, 2 and 3 threads, and the input order's physics") {
+  // 6000 grains (above the one-thread thresholds), numbered in growth order by the builder; the engine's spatial
+  // order (EngineOptions::grain_order) renumbers them once at set-up.
+  aggregate::BuildOptions b;
+  b.kind = aggregate::Kind::bpca;
+  b.grains = 6000;
+  b.radius = r0;
+  b.material = "silica-pd08";
+  b.seed = 5;
+  const auto agg = aggregate::build(b);
+  struct Out {
+    std::vector<Vector3d> x, v, w;  // in the aggregate's numbering
+    double balance, kinetic;
+    EventCounts ev;
+  };
+  auto run = [&](int threads, aggregate::GrainOrder order) {
+    const int saved = omp_get_max_threads();
+    omp_set_num_threads(threads);
+    EngineOptions opt;
+    apply_preset("default", opt.model);
+    opt.grain_order = order;
+    System sys(agg, opt);
+    const int n = static_cast<int>(sys.size());
+    std::vector<Vector3d> v0(static_cast<std::size_t>(n)), w0(v0);
+    std::mt19937_64 rng(7);
+    std::normal_distribution<double> N(0.0, 0.05);
+    for (int i = 0; i < n; ++i) {
+      v0[static_cast<std::size_t>(i)] = Vector3d(N(rng), N(rng), N(rng));
+      w0[static_cast<std::size_t>(i)] = Vector3d(N(rng), N(rng), N(rng)) / r0;
+    }
+    for (int i = 0; i < n; ++i) {  // the same velocities for the same grain of the aggregate
+      sys.set_velocity(i, v0[static_cast<std::size_t>(sys.input_index(i))]);
+      sys.set_angular_velocity(i, w0[static_cast<std::size_t>(sys.input_index(i))]);
+    }
+    sys.run(60);
+    omp_set_num_threads(saved);
+    Out o{std::vector<Vector3d>(static_cast<std::size_t>(n)), std::vector<Vector3d>(static_cast<std::size_t>(n)),
+          std::vector<Vector3d>(static_cast<std::size_t>(n)), sys.energies().balance(), sys.energies().kinetic(),
+          sys.events()};
+    for (int i = 0; i < n; ++i) {
+      const std::size_t k = static_cast<std::size_t>(sys.input_index(i));
+      o.x[k] = sys.positions()[static_cast<std::size_t>(i)];
+      o.v[k] = sys.velocities()[static_cast<std::size_t>(i)];
+      o.w[k] = sys.angular_velocities()[static_cast<std::size_t>(i)];
+    }
+    return o;
+  };
+  const Out one = run(1, aggregate::GrainOrder::morton);
+  for (int threads : {2, 3}) {
+    CAPTURE(threads);
+    const Out o = run(threads, aggregate::GrainOrder::morton);
+    CHECK(o.x == one.x);
+    CHECK(o.v == one.v);
+    CHECK(o.w == one.w);
+    CHECK(o.balance == one.balance);
+    CHECK(o.ev.ruptures == one.ev.ruptures);
+    CHECK(o.ev.onsets == one.ev.onsets);
+  }
+  // The input order: the same run up to the round-off of sums in another order (a relative 1e-16 per step, grown
+  // over 60 steps; the bound 1e-9 r0 on the positions and 1e-9 on the kinetic energy leaves orders of magnitude),
+  // and not bitwise (else the renumbering did nothing).
+  const Out in = run(1, aggregate::GrainOrder::input);
+  double dx = 0;
+  for (std::size_t k = 0; k < in.x.size(); ++k) dx = std::max(dx, (in.x[k] - one.x[k]).norm());
+  CHECK(dx < 1e-9 * r0);
+  CHECK(std::abs(in.kinetic - one.kinetic) < 1e-9 * one.kinetic);
+  CHECK(in.ev.ruptures == one.ev.ruptures);
+  CHECK(in.ev.onsets == one.ev.onsets);
+  CHECK(in.x != one.x);
+}
+#endif

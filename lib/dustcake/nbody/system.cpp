@@ -69,7 +69,14 @@ System::System(const aggregate::Aggregate& agg, const EngineOptions& opt)
   init_from(agg);
 }
 
-void System::init_from(const aggregate::Aggregate& agg) {
+void System::init_from(const aggregate::Aggregate& input) {
+  // A spatial order of the grains (EngineOptions::grain_order): the aggregate renumbered once, here.
+  aggregate::Aggregate ordered;
+  if (m_opt.grain_order != aggregate::GrainOrder::input) {
+    m_input_index = aggregate::grain_order(input, m_opt.grain_order);
+    ordered = aggregate::renumbered(input, m_input_index, aggregate::grain_order_name(m_opt.grain_order));
+  }
+  const aggregate::Aggregate& agg = m_input_index.empty() ? input : ordered;
   const std::size_t n = agg.size();
   if (agg.radius.size() != n || agg.material.size() != n)
     throw InputError("aggregate", std::to_string(n) + " positions", "as many radii and material indices");

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "dustcake/aggregate/aggregate.hpp"
+#include "dustcake/aggregate/order.hpp"
 #include "dustcake/core/material.hpp"
 #include "dustcake/nbody/contact_store.hpp"
 #include "dustcake/nbody/kernels.hpp"
@@ -84,6 +85,14 @@ struct EngineOptions {
   /// Use the generic (virtual) force kernel even where the registry has a specialised one (for tests and
   /// benchmarks of the kernels; the numbers are the same).
   bool generic_kernel = false;
+  /// The engine's numbering of the grains (aggregate/order.hpp): `input`, the aggregate's own (the default), or
+  /// `morton`, the grains sorted along a space-filling curve once at set-up, which keeps most contacts inside one
+  /// thread's range of grains and contacts (docs/performance.md, "Spatial order"). With a spatial order grain i
+  /// of the System is grain System::input_index(i) of the aggregate, and every index of the System's API
+  /// (set_velocity, positions(), contacts, states) is the System's. The numbers then differ from the input
+  /// order's in the last digits (the sums per grain run in another order); either order's results are
+  /// independent of the thread count.
+  aggregate::GrainOrder grain_order = aggregate::GrainOrder::input;
 };
 
 inline constexpr double kDtWarnFraction = 1.0 / 10.0;  ///< see docs/engine.md "Time step"
@@ -151,6 +160,8 @@ class System {
 
   // -- state
   std::size_t size() const { return m_x.size(); }
+  /// The aggregate's index of grain i (EngineOptions::grain_order; i itself in the input order).
+  int input_index(int i) const { return m_input_index.empty() ? i : m_input_index[static_cast<std::size_t>(i)]; }
   const std::vector<Eigen::Vector3d>& positions() const { return m_x; }
   const std::vector<Eigen::Vector3d>& velocities() const { return m_v; }
   const std::vector<Eigen::Vector3d>& angular_velocities() const { return m_w; }
@@ -316,6 +327,7 @@ class System {
   std::vector<Eigen::Vector3d> m_x, m_v, m_w, m_F, m_T, m_Fext, m_v_sync, m_x_build;
   std::vector<double> m_r, m_m, m_I, m_invm, m_invI;
   std::vector<int> m_mat, m_species;
+  std::vector<int> m_input_index;  // the aggregate's index of each grain; empty in the input order
   std::vector<int> m_ext_grains;  // grains with a non-zero external force (ascending)
   std::vector<std::pair<int, double>> m_species_def;  // (material, radius)
   std::map<std::pair<int, int>, int> m_pair_type;       // (species, species) -> pt
