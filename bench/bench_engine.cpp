@@ -319,7 +319,7 @@ void engine_child(const Case& cs, const std::string& model, aggregate::GrainOrde
   System sys(cs.agg, engine_options(model, order));
   const Locality loc0 = locality(sys);
   const auto v0 = initial_velocities(sys.size());
-  for (int i = 0; i < static_cast<int>(sys.size()); ++i) sys.set_velocity(i, v0[i]);
+  for (int i = 0; i < static_cast<int>(sys.size()); ++i) sys.set_velocity(i, v0[static_cast<std::size_t>(sys.input_index(i))]);
   Stepper one_step(cs, sys);
   for (int k = 0; k < 3; ++k) one_step();  // set-up and warm-up
   // Steps per segment from a short calibration at 1 thread.
@@ -979,7 +979,7 @@ int main(int argc, char** argv) {
     set_threads(1);
     System sys(cs.agg, engine_options(o.models.at(0), o.orders.at(0)));
     const auto v0 = initial_velocities(sys.size());
-    for (int i = 0; i < static_cast<int>(sys.size()); ++i) sys.set_velocity(i, v0[i]);
+    for (int i = 0; i < static_cast<int>(sys.size()); ++i) sys.set_velocity(i, v0[static_cast<std::size_t>(sys.input_index(i))]);
     Stepper st(cs, sys);
     for (int k = 0; k < 3; ++k) st();
     set_threads(o.profile_threads);

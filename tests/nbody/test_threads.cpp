@@ -67,6 +67,32 @@ TEST_CASE("work sharing: SharedChunks and share do every chunk exactly once, one
         for (const auto& d : done) wrong += d.load() != 1;
         CHECK(wrong == 0);
       }
+      {  // in segments (empty ones too): every chunk once, and thread t's own part is slice t of every segment
+        const std::size_t seg[4] = {n, 0, n / 3 + 1, 7};
+        const std::size_t total = n + (n / 3 + 1) + 7;
+        SharedChunks q;
+        q.reset(seg, 4, T);
+        std::vector<std::atomic<int>> done(total);
+        std::vector<std::thread> th;
+        for (int t = 0; t < T; ++t)
+          th.emplace_back([&, t] { q.run(t, [&](std::size_t c) { ++done[c]; }); });
+        for (auto& x : th) x.join();
+        int wrong = 0;
+        for (const auto& d : done) wrong += d.load() != 1;
+        CHECK(wrong == 0);
+        // one thread alone takes its own part first, in order, then the others' parts from their ends
+        SharedChunks r;
+        r.reset(seg, 4, T);
+        std::vector<std::size_t> seq;
+        r.run(T - 1, [&](std::size_t c) { seq.push_back(c); });
+        REQUIRE(seq.size() == total);
+        std::size_t off = 0, k = 0;
+        for (int s = 0; s < 4; ++s) {
+          const auto [b, e] = slice(seg[s], T - 1, T);
+          for (std::size_t c = b; c < e; ++c) CHECK(seq[k++] == off + c);
+          off += seg[s];
+        }
+      }
       for (int rep = 0; rep < 20; ++rep) {  // share: the caller and whichever helpers join
         Tally t(n, T);
         tally_share(T, n, t);

@@ -358,7 +358,7 @@ struct ContactKernel {
     const std::size_t nbk = static_cast<std::size_t>(nb);
     const std::size_t ncc = (static_cast<std::size_t>(ncand) + kCandChunk - 1) / kCandChunk;
     const std::size_t nwc = nw > 0 ? (static_cast<std::size_t>(n) + kWallChunk - 1) / kWallChunk : 0;
-    share(T, nbk + ncc + nwc, [&](int slot, std::size_t ch) {
+    share(T, {nbk, ncc, nwc}, [&](int slot, std::size_t ch) {
       System::ThreadEvents& te = S.m_tev[static_cast<std::size_t>(slot)];
       if (ch < nbk) {
 #if DUSTCAKE_AVX_DISPATCH

@@ -4,8 +4,9 @@
 //   DUSTCAKE_OMP(directive): a pragma that vanishes (without -Wunknown-pragmas warnings) without OpenMP.
 //   team_size(work, min): the threads for a phase (1 below min).
 //   slice(n, t, T): thread t's contiguous share [begin, end) of n items (the partition of schedule(static)).
-//   SharedChunks: n chunks of work shared by a team, each thread first doing its own slice, then helping the
-//   others with theirs (so a thread that is slower, or has the costlier chunks, is helped).
+//   SharedChunks: n chunks of work (in one or several segments) shared by a team, each thread first doing its own
+//   slice of every segment, then helping the others with theirs from their ends (so a thread that is slower, or
+//   has the costlier chunks, is helped).
 //   share(T, n, f): f(slot, chunk) for every chunk 0 .. n-1, by the caller and the engine's helper threads that
 //   are free now (at most T - 1 of them), over SharedChunks; it returns when every chunk is done and waits for
 //   no helper that has not started (the engine's per-step phases: drift, contact pass, reduction, virial).
@@ -16,6 +17,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <exception>
+#include <initializer_list>
 #include <memory>
 #include <mutex>
 #include <thread>
@@ -49,50 +51,82 @@ inline std::pair<std::size_t, std::size_t> slice(std::size_t n, int t, int T) {
   return {b, b + q + (ut < r ? 1 : 0)};
 }
 
-/// Chunks 0 .. n-1 of one phase, shared by the T threads of a team. Thread t takes the chunks of its own slice
-/// (slice(n, t, T)) in order, then the next untaken chunks of the slices of threads t+1, t+2, ... (mod T), one
-/// at a time: an atomic counter per slice, so every chunk is done exactly once, by whichever thread gets it.
-/// Most chunks stay with the thread whose slice they are in (the static partition's locality); the others even
-/// out what the static partition cannot know: chunks of unequal cost, a thread slowed by another process.
+/// Chunks 0 .. n-1 of one phase, shared by the T threads of a team, in one segment or in several consecutive
+/// segments (chunk indices run through the segments in order: a phase with parts of different kinds, e.g. the
+/// contact pass's blocks, then its candidate pairs). Thread t's own part is slice t of every segment
+/// (slice(size, t, T)), so that with T = 2 thread 0 takes the first half of each kind of work and thread 1 the
+/// second: the same halves of the grains and contacts in every phase of a step (a grain's lines stay on one core
+/// from the drift to the contact pass to the reduction). Thread t takes its own chunks from the front, in order;
+/// then it helps the others, taking their untaken chunks from the back (the end of thread t-1's part borders
+/// thread t's own part: the neighbours of its grains). One atomic (begin, end) pair per part, so every chunk is
+/// done exactly once, by whichever thread gets it. Most chunks stay with the thread whose part they are in (the
+/// static partition's locality); the others even out what the static partition cannot know: chunks of unequal
+/// cost, a thread slowed by another process.
 /// Which thread does a chunk changes no number only if a chunk's result does not depend on it: the engine's
 /// chunks write their own outputs (per contact, per grain, per block), and what they collect per thread (event
 /// candidates, a maximum) is put in a fixed order afterwards (index order, max), never in thread order.
-///   reset(n, T) before the parallel region (not thread-safe); then run(t, f) by each thread t < T: f(chunk).
-/// T = 1 (or no OpenMP) runs the chunks in order, with one uncontended atomic increment per chunk.
+///   reset(n, T) or reset(sizes, S, T) before the threads start (not thread-safe); then run(t, f) by each thread
+///   t < T: f(chunk).
+/// T = 1 (or no OpenMP) runs the chunks in order, with one uncontended atomic operation per chunk.
 class SharedChunks {
  public:
-  void reset(std::size_t n, int T) {
-    if (T > m_cap) {
-      m_slices.reset(new Slice[static_cast<std::size_t>(T)]);
-      m_cap = T;
+  void reset(std::size_t n, int T) { reset(&n, 1, T); }
+  void reset(const std::size_t* sizes, int S, int T) {
+    const std::size_t parts = static_cast<std::size_t>(T) * static_cast<std::size_t>(S);
+    if (parts > m_cap) {
+      m_parts.reset(new Part[parts]);
+      m_cap = parts;
     }
     m_T = T;
-    for (int t = 0; t < T; ++t) {
-      const auto [b, e] = slice(n, t, T);
-      m_slices[static_cast<std::size_t>(t)].next.store(b, std::memory_order_relaxed);
-      m_slices[static_cast<std::size_t>(t)].end = e;
+    m_S = S;
+    std::size_t offset = 0;
+    for (int s = 0; s < S; ++s) {
+      for (int t = 0; t < T; ++t) {
+        const auto [b, e] = slice(sizes[s], t, T);
+        Part& p = part(t, s);
+        p.offset = offset;
+        p.range.store(pack(b, e), std::memory_order_relaxed);
+      }
+      offset += sizes[s];
     }
   }
   template <class F>
   void run(int t, F&& f) {
-    for (int q = 0; q < m_T; ++q) {
-      Slice& s = m_slices[static_cast<std::size_t>((t + q) % m_T)];
-      for (;;) {
-        const std::size_t c = s.next.fetch_add(1, std::memory_order_relaxed);
-        if (c >= s.end) break;
-        f(c);
+    for (int s = 0; s < m_S; ++s)
+      for (Part& p = part(t, s);;) {
+        std::uint64_t r = p.range.load(std::memory_order_relaxed);
+        // the owner's front: begin + 1
+        while (begin_of(r) < end_of(r) && !p.range.compare_exchange_weak(r, r + (1ull << 32), std::memory_order_relaxed)) {
+        }
+        if (begin_of(r) >= end_of(r)) break;
+        f(p.offset + begin_of(r));
       }
-    }
+    for (int q = 1; q < m_T; ++q)
+      for (int s = 0; s < m_S; ++s)
+        for (Part& p = part((t + q) % m_T, s);;) {
+          std::uint64_t r = p.range.load(std::memory_order_relaxed);
+          // a helper's back: end - 1
+          while (begin_of(r) < end_of(r) && !p.range.compare_exchange_weak(r, r - 1, std::memory_order_relaxed)) {
+          }
+          if (begin_of(r) >= end_of(r)) break;
+          f(p.offset + end_of(r) - 1);
+        }
   }
   int threads() const { return m_T; }
 
  private:
-  struct alignas(64) Slice {  // one cache line per slice: the owner's increments do not contend with the others'
-    std::atomic<std::size_t> next{0};
-    std::size_t end = 0;
+  // a part's untaken chunks [begin, end) (relative to its segment), 32 bits each, in one atomic word
+  static std::uint64_t pack(std::size_t b, std::size_t e) { return (static_cast<std::uint64_t>(b) << 32) | e; }
+  static std::size_t begin_of(std::uint64_t r) { return static_cast<std::size_t>(r >> 32); }
+  static std::size_t end_of(std::uint64_t r) { return static_cast<std::size_t>(r & 0xffffffffu); }
+  struct alignas(64) Part {  // one cache line per part: the owner's operations do not contend with the others'
+    std::atomic<std::uint64_t> range{0};
+    std::size_t offset = 0;  // the segment's first chunk
   };
-  std::unique_ptr<Slice[]> m_slices;
-  int m_cap = 0, m_T = 0;
+  Part& part(int t, int s) { return m_parts[static_cast<std::size_t>(t) * static_cast<std::size_t>(m_S) + static_cast<std::size_t>(s)]; }
+  std::unique_ptr<Part[]> m_parts;
+  std::size_t m_cap = 0;
+  int m_T = 0, m_S = 1;
 };
 
 namespace detail {
@@ -213,18 +247,25 @@ class HelperPool {
 
 /// f(slot, chunk) for chunks 0 .. n-1 (SharedChunks over T slots: slot 0 the caller, the others the helpers that
 /// join). Slots are for per-thread scratch (event candidates, a maximum): one thread at a time holds a slot.
-/// T <= 1: the chunks in order on the caller.
+/// T <= 1: the chunks in order on the caller. With several segments (sizes, in order; the chunk indices run
+/// through them: 0 .. sum - 1) each thread's own part is its slice of every segment (SharedChunks).
 template <class F>
-void share(int T, std::size_t n, F&& f) {
+void share(int T, std::initializer_list<std::size_t> segments, F&& f) {
+  std::size_t n = 0;
+  for (std::size_t s : segments) n += s;
   if (T <= 1 || n <= 1) {
     for (std::size_t c = 0; c < n; ++c) f(0, c);
     return;
   }
   SharedChunks q;
-  q.reset(n, T);
+  q.reset(segments.begin(), static_cast<int>(segments.size()), T);
   auto body = [&](int slot) { q.run(slot, [&](std::size_t c) { f(slot, c); }); };
   using Body = decltype(body);
   detail::HelperPool::instance().run(T, [](void* b, int slot) { (*static_cast<Body*>(b))(slot); }, &body);
+}
+template <class F>
+void share(int T, std::size_t n, F&& f) {
+  share(T, {n}, std::forward<F>(f));
 }
 
 }  // namespace dustcake::nbody

@@ -71,7 +71,7 @@ double System::virial_pressure() const {
   std::vector<double> part(static_cast<std::size_t>(nbg + nbc), 0.0);
   const int T = threads_for(n + nc);
   // One block of grains or of contacts per chunk (share): each partial sum is its block's, whichever thread.
-  share(T, static_cast<std::size_t>(nbg + nbc), [&](int, std::size_t ch) {
+  share(T, {static_cast<std::size_t>(nbg), static_cast<std::size_t>(nbc)}, [&](int, std::size_t ch) {
     if (ch < static_cast<std::size_t>(nbg)) {
       const std::size_t b = ch;
       double s = 0;

@@ -880,7 +880,7 @@ void System::reduce_forces(double dt_weight, const GrainScale* scale, double* ma
   // Chunks of grains, then (when the contact pass did not sum them) the blocks of contacts: each chunk's result
   // is its grains', its blocks' own, whichever thread does it.
   const std::size_t ngc = chunks_of(static_cast<std::size_t>(n), kGrainChunk);
-  share(T, ngc + (sums ? static_cast<std::size_t>(nb) : 0), [&](int slot, std::size_t ch) {
+  share(T, {ngc, sums ? static_cast<std::size_t>(nb) : 0}, [&](int slot, std::size_t ch) {
     // Two-lane vectors (one SSE2 register each, in every build): (x, y) and (z, pad) of F and of the torque.
     typedef double V2 __attribute__((vector_size(16)));
     typedef std::int64_t M2 __attribute__((vector_size(16)));
