@@ -46,7 +46,7 @@ TEST_CASE("grain order: Morton order of a shuffled simple-cubic block cuts few c
   CHECK(cross_half(s) > 0.4);
   const auto order = grain_order(s, GrainOrder::morton);
   const Aggregate m = renumbered(s, order, "morton");
-  CHECK(cross_half(m) == doctest::Approx(64.0 / 1344.0).epsilon(0));
+  CHECK(cross_half(m) == 64.0 / 1344.0);  // the same division
   // the same grains and the same bonds (as pairs of centres, i < j kept), every contact sorted
   CHECK(contact_ends(m).size() == 1344u);
   std::set<std::array<double, 3>> xa, xm;
