@@ -67,6 +67,32 @@ TEST_CASE("work sharing: SharedChunks and share do every chunk exactly once, one
         for (const auto& d : done) wrong += d.load() != 1;
         CHECK(wrong == 0);
       }
+      {  // in segments (empty ones too): every chunk once, and thread t's own part is slice t of every segment
+        const std::size_t seg[4] = {n, 0, n / 3 + 1, 7};
+        const std::size_t total = n + (n / 3 + 1) + 7;
+        SharedChunks q;
+        q.reset(seg, 4, T);
+        std::vector<std::atomic<int>> done(total);
+        std::vector<std::thread> th;
+        for (int t = 0; t < T; ++t)
+          th.emplace_back([&, t] { q.run(t, [&](std::size_t c) { ++done[c]; }); });
+        for (auto& x : th) x.join();
+        int wrong = 0;
+        for (const auto& d : done) wrong += d.load() != 1;
+        CHECK(wrong == 0);
+        // one thread alone takes its own part first, in order, then the others' parts from their ends
+        SharedChunks r;
+        r.reset(seg, 4, T);
+        std::vector<std::size_t> seq;
+        r.run(T - 1, [&](std::size_t c) { seq.push_back(c); });
+        REQUIRE(seq.size() == total);
+        std::size_t off = 0, k = 0;
+        for (int s = 0; s < 4; ++s) {
+          const auto [b, e] = slice(seg[s], T - 1, T);
+          for (std::size_t c = b; c < e; ++c) CHECK(seq[k++] == off + c);
+          off += seg[s];
+        }
+      }
       for (int rep = 0; rep < 20; ++rep) {  // share: the caller and whichever helpers join
         Tally t(n, T);
         tally_share(T, n, t);
@@ -185,5 +211,78 @@ TEST_CASE("engine: a periodic compression on 1, 2 and 3 threads gives bitwise th
     CHECK(o.ev.onsets == one.ev.onsets);
     CHECK(o.rebuilds == one.rebuilds);
   }
+}
+#endif
+
+#ifdef DUSTCAKE_WITH_OPENMP
+TEST_CASE("engine: a BPCA aggregate in Morton order is bitwise the same on 1, 2 and 3 threads, and the input order's physics") {
+  // 6000 grains (above the one-thread thresholds), numbered in growth order by the builder; the engine's spatial
+  // order (EngineOptions::grain_order) renumbers them once at set-up.
+  aggregate::BuildOptions b;
+  b.kind = aggregate::Kind::bpca;
+  b.grains = 6000;
+  b.radius = r0;
+  b.material = "silica-pd08";
+  b.seed = 5;
+  const auto agg = aggregate::build(b);
+  struct Out {
+    std::vector<Vector3d> x, v, w;  // in the aggregate's numbering
+    double balance, kinetic;
+    EventCounts ev;
+  };
+  auto run = [&](int threads, aggregate::GrainOrder order) {
+    const int saved = omp_get_max_threads();
+    omp_set_num_threads(threads);
+    EngineOptions opt;
+    apply_preset("default", opt.model);
+    opt.grain_order = order;
+    System sys(agg, opt);
+    const int n = static_cast<int>(sys.size());
+    std::vector<Vector3d> v0(static_cast<std::size_t>(n)), w0(v0);
+    std::mt19937_64 rng(7);
+    std::normal_distribution<double> N(0.0, 0.05);
+    for (int i = 0; i < n; ++i) {
+      v0[static_cast<std::size_t>(i)] = Vector3d(N(rng), N(rng), N(rng));
+      w0[static_cast<std::size_t>(i)] = Vector3d(N(rng), N(rng), N(rng)) / r0;
+    }
+    for (int i = 0; i < n; ++i) {  // the same velocities for the same grain of the aggregate
+      sys.set_velocity(i, v0[static_cast<std::size_t>(sys.input_index(i))]);
+      sys.set_angular_velocity(i, w0[static_cast<std::size_t>(sys.input_index(i))]);
+    }
+    sys.run(60);
+    omp_set_num_threads(saved);
+    Out o{std::vector<Vector3d>(static_cast<std::size_t>(n)), std::vector<Vector3d>(static_cast<std::size_t>(n)),
+          std::vector<Vector3d>(static_cast<std::size_t>(n)), sys.energies().balance(), sys.energies().kinetic(),
+          sys.events()};
+    for (int i = 0; i < n; ++i) {
+      const std::size_t k = static_cast<std::size_t>(sys.input_index(i));
+      o.x[k] = sys.positions()[static_cast<std::size_t>(i)];
+      o.v[k] = sys.velocities()[static_cast<std::size_t>(i)];
+      o.w[k] = sys.angular_velocities()[static_cast<std::size_t>(i)];
+    }
+    return o;
+  };
+  const Out one = run(1, aggregate::GrainOrder::morton);
+  for (int threads : {2, 3}) {
+    CAPTURE(threads);
+    const Out o = run(threads, aggregate::GrainOrder::morton);
+    CHECK(o.x == one.x);
+    CHECK(o.v == one.v);
+    CHECK(o.w == one.w);
+    CHECK(o.balance == one.balance);
+    CHECK(o.ev.ruptures == one.ev.ruptures);
+    CHECK(o.ev.onsets == one.ev.onsets);
+  }
+  // The input order: the same run up to the round-off of sums in another order (a relative 1e-16 per step, grown
+  // over 60 steps; the bound 1e-9 r0 on the positions and 1e-9 on the kinetic energy leaves orders of magnitude),
+  // and not bitwise (else the renumbering did nothing).
+  const Out in = run(1, aggregate::GrainOrder::input);
+  double dx = 0;
+  for (std::size_t k = 0; k < in.x.size(); ++k) dx = std::max(dx, (in.x[k] - one.x[k]).norm());
+  CHECK(dx < 1e-9 * r0);
+  CHECK(std::abs(in.kinetic - one.kinetic) < 1e-9 * one.kinetic);
+  CHECK(in.ev.ruptures == one.ev.ruptures);
+  CHECK(in.ev.onsets == one.ev.onsets);
+  CHECK(in.x != one.x);
 }
 #endif

@@ -425,7 +425,7 @@ struct ContactKernel {
     const OnsetTest ot{S.m_cand.data(), S.m_cand_in_contact.data(), S.m_cand_pt.data(), S.m_onset.data(), S.m_x.data(),
                        S.m_r.data(), {L.x(), L.y(), L.z()}, {S.m_box.periodic[0], S.m_box.periodic[1], S.m_box.periodic[2]},
                        skin};
-    share(T, nbk + ncc + nwc, [&](int slot, std::size_t ch) {
+    share(T, {nbk, ncc, nwc}, [&](int slot, std::size_t ch) {
       System::ThreadEvents& te = S.m_tev[static_cast<std::size_t>(slot)];
       if (ch < nbk) {
 #if DUSTCAKE_AVX_DISPATCH

@@ -70,7 +70,14 @@ System::System(const aggregate::Aggregate& agg, const EngineOptions& opt)
   init_from(agg);
 }
 
-void System::init_from(const aggregate::Aggregate& agg) {
+void System::init_from(const aggregate::Aggregate& input) {
+  // A spatial order of the grains (EngineOptions::grain_order): the aggregate renumbered once, here.
+  aggregate::Aggregate ordered;
+  if (m_opt.grain_order != aggregate::GrainOrder::input) {
+    m_input_index = aggregate::grain_order(input, m_opt.grain_order);
+    ordered = aggregate::renumbered(input, m_input_index, aggregate::grain_order_name(m_opt.grain_order));
+  }
+  const aggregate::Aggregate& agg = m_input_index.empty() ? input : ordered;
   const std::size_t n = agg.size();
   if (agg.radius.size() != n || agg.material.size() != n)
     throw InputError("aggregate", std::to_string(n) + " positions", "as many radii and material indices");
@@ -957,7 +964,7 @@ void System::reduce_forces(double dt_weight, const GrainScale* scale, double* ma
 #if DUSTCAKE_AVX_DISPATCH
   const bool avx = cpu_has_avx();
 #endif
-  share(T, ngc + (sums ? static_cast<std::size_t>(nb) : 0), [&](int slot, std::size_t ch) {
+  share(T, {ngc, sums ? static_cast<std::size_t>(nb) : 0}, [&](int slot, std::size_t ch) {
     if (ch < ngc) {
       const std::size_t b0 = ch * kGrainChunk, e0 = std::min(static_cast<std::size_t>(n), b0 + kGrainChunk);
 #if DUSTCAKE_AVX_DISPATCH
