@@ -22,7 +22,8 @@ Printed (markdown, stdout):
     --criterion (5 %: issue 10's halving criterion), and the strain at the peak against the fork's limit --limit;
   * per phi and rate: mean, standard error and seed count of T and Y for each N (the size step), and the ratio of
     each N's mean to the largest N's;
-  * the CPU seconds of the --cpu files (/usr/bin/time -f "... user %U sys %S wall %e" output, one run each).
+  * the CPU seconds of the --cpu files (/usr/bin/time -f "... user %U sys %S wall %e" output of one build), and per
+    worker thread (one run each) from FILE's sibling FILE.threads when present (lines "epoch tid ticks").
 The shear never falls below half its peak by the strain limit (its peak is a lower bound at every rate), so the
 shear's flow stress Y_0.1, the mean S over a strain of 0.08-0.12, is tabulated beside it ("F" in the CSV).
 Writes --figure (T, Y and Y_0.1 against r per phi, one line per N and seed; a last row: the seed means of T and Y_0.1
@@ -48,7 +49,7 @@ _spec.loader.exec_module(srf)  # read_probes, read_curves, loglog_panel, decade_
 
 REV8_FACTOR = 2.5  # tables::strength_rate_factor at campaign revision 8
 MIN_STRAIN = 0.02  # tables::strength_min_strain: the peak is sought from this strain on
-FLOW_STRAIN, FLOW_WINDOW = 0.1, (0.08, 0.12)  # the shear's flow stress Y_0.1: mean S over this strain window
+FLOW_WINDOW = (0.08, 0.12)  # the shear's flow stress Y_0.1: mean S over this strain window
 COLOURS = {100: "#2ca02c", 250: "#1f77b4", 400: "#d62728", 1000: "#9467bd"}
 DASH = {1: "", 2: "5,3", 3: "2,2", 4: "8,2,2,2", 5: "1,3"}
 
@@ -112,7 +113,7 @@ def collect(dirs):
                     ye, yc = peak_strain(cv.get((phi, "shear" + suffix), []), Y)
                     yf = flow_stress(cv.get((phi, "shear" + suffix), []))
                     rec = dict(T=T, Tp=Tp, Te=te, Tcurve=tc, Y=Y, Yp=Yp, Ye=ye, Ycurve=yc, F=yf, Fp=yf == yf,
-                               Fe=FLOW_STRAIN, src=f)
+                               Fe=float("nan"), src=f)
                     P = pts.setdefault(k, {})
                     if rr in P:
                         for qq in ("T", "Y", "F"):
@@ -296,6 +297,20 @@ def main():
             m = re.search(r"user ([\d.]+) sys ([\d.]+) wall ([\d.]+)", txt)
             if m:
                 print(f"| {label} | {float(m.group(1)) + float(m.group(2)):.0f} | {float(m.group(3)):.0f} |")
+            threads = os.path.splitext(path)[0] + ".threads"
+            if os.path.exists(threads):
+                # lines "epoch tid ticks" sampled from /proc/PID/task/TID/stat (utime + stime, 100 ticks/s): the
+                # last sample of each worker thread (the ones that ran a seed: > 10 % of the total)
+                last, first = {}, {}
+                for line in open(threads):
+                    t, tid, ticks = line.split()
+                    first.setdefault(tid, int(t))
+                    last[tid] = (int(t), int(ticks))
+                tot = sum(v[1] for v in last.values())
+                for tid, (t, ticks) in sorted(last.items(), key=lambda x: x[1][0]):
+                    if ticks > 0.1 * tot:
+                        print(f"| {label}, thread {tid} (one run; sampled every 5 s, last at +{t - first[tid]} s) | "
+                              f"≥ {ticks / 100:.0f} | – |")
 
     if a.csv:
         with open(a.csv + ".tmp", "w", newline="") as f:
