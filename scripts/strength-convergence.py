@@ -20,6 +20,7 @@ Printed (markdown, stdout):
   * per N, seed and phi: T(r) and Y(r) at every rate found (* = a lower bound: the peak not passed by the strain
     limit), the ratio to the slowest rate's value, the change on halving |S(r/2)/S(r) - 1| with the verdict against
     --criterion (5 %: issue 10's halving criterion), and the strain at the peak against the fork's limit --limit;
+  * per quantity, N, phi and rate: the range of the peak strains over the seeds and how many are lower bounds;
   * per phi and rate: mean, standard error and seed count of T and Y for each N (the size step), and the ratio of
     each N's mean to the largest N's;
   * the CPU seconds of the --cpu files (/usr/bin/time -f "... user %U sys %S wall %e" output of one build), and per
@@ -227,6 +228,26 @@ def main():
                 parts.append(f"{rl(r)} → {rl(r / 2)}: {ok}/{len(sel)} (lower bounds at r: {lb})")
             if parts:
                 print(f"* {q}, N = {N}: " + "; ".join(parts))
+
+    # The strain of the peak against the fork's limit, per quantity, N, phi and rate.
+    print("\n#### The strain at the peak against the strain limit %g: range over seeds, lower bounds / forks\n" % a.limit)
+    print("| quantity, N, φ | " + " | ".join(f"r = {rl(r)}" for r in sorted({x["rate"] for x in rows}, reverse=True)) + " |")
+    allr = sorted({x["rate"] for x in rows}, reverse=True)
+    print("|" + "---|" * (len(allr) + 1))
+    for q in ("T", "Y"):
+        for N in Ns:
+            for phi in phis:
+                cells = [f"{q}, {N}, {phi:g}"]
+                for r in allr:
+                    sel = [x for x in rows if x["quantity"] == q and x["N"] == N and x["phi"] == phi and x["rate"] == r]
+                    if not sel:
+                        cells.append("–")
+                        continue
+                    e = [x["peak_strain"] for x in sel]
+                    lb = sum(1 for x in sel if not x["passed"])
+                    cells.append("%.2f–%.2f, %d/%d LB" % (min(e), max(e), lb, len(sel)))
+                if any(c != "–" for c in cells[1:]):
+                    print("| " + " | ".join(cells) + " |")
 
     # Size: per phi and rate, the seed mean for each N.
     print("\n#### Size: seed mean ± standard error [Pa] (seeds), ratio to the largest N's mean\n")
