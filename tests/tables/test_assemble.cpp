@@ -217,4 +217,45 @@ TEST_CASE("assemble: the shipped 2.x silica table re-assembled from its provenan
   CHECK(t.find("tensile_strength") != nullptr);
   CHECK(t.find("bulk_modulus_relaxed") != nullptr);
   CHECK(t.find("shear_modulus") != nullptr);
+  // The runs keep the table's revision (its recipe's "campaign_revision: 8") and its method texts; with the texts
+  // dropped, revision 8's texts are generated, and they are the ones the build wrote.
+  auto runs = runs_from_provenance(old);
+  REQUIRE(!runs.empty());
+  for (auto& r : runs) {
+    CHECK(r.revision == 8);
+    const std::string& m = r.methods.at("bulk_modulus_relaxed");  // the measurement, not the assembly's text
+    CHECK(old.at("bulk_modulus_relaxed").method.rfind(m + "; ", 0) == 0);
+    CHECK(m.find("samples in") == std::string::npos);
+    r.methods.clear();
+  }
+  BuildConfig c;
+  c.material = old.material.name;
+  c.radius = old.material.monomer_radius;
+  c.seeds = static_cast<int>(runs.size());
+  c.grains = 400;
+  const Table fresh = assemble_from_runs(c, runs).table;
+  for (const std::string q : {"tensile_strength", "bulk_modulus_relaxed", "shear_modulus", "tensile_strength_isotropic",
+                              "bulk_modulus", "sound_speed"}) {
+    CAPTURE(q);
+    CHECK(fresh.at(q).method == old.at(q).method);
+  }
+}
+
+TEST_CASE("assemble: a 1.0.0 table re-assembled keeps its own method texts (its campaign revision not recorded)") {
+  const Table old = read_table(shipped("ice-wada"));
+  const auto runs = runs_from_provenance(old);
+  REQUIRE(!runs.empty());
+  for (const auto& r : runs) CHECK(r.revision == 0);
+  const BuildResult br = reassemble(old);
+  // The measurement as the old table described it, then this assembly's own description (not the old fit's).
+  const std::string& was = old.at("tensile_strength_isotropic").method;
+  const std::string& is = br.table.at("tensile_strength_isotropic").method;
+  const std::string measured = was.substr(0, was.find("; power-law fit"));
+  CHECK(measured.find("max of -P over the isotropic expansion, expansion probes of the compressed cakes") == 0);
+  CHECK(is.rfind(measured + "; named tensile_strength in the schema 1.0.0 file (renamed on reading); ", 0) == 0);
+  CHECK(is.find("power-law fit (1-sigma band") == std::string::npos);
+  CHECK(is.find(" samples in ") != std::string::npos);
+  CHECK(br.table.find("sound_speed") == nullptr);  // the far-end mean speed: not under the pulse's name
+  CHECK(br.table.provenance.input.find("campaign_revision: unrecorded (the runs': revision not recorded seeds") !=
+        std::string::npos);
 }

@@ -730,6 +730,169 @@ TEST_CASE("table build: re-assembly from a table's provenance recovers the live 
   std::filesystem::remove_all(dir);
 }
 
+namespace {
+
+// Three runs with every probe quantity (T_iso, K, c_s, live K_rel and G, tension and shear passing their checks),
+// as the revision-7/8 campaign writes them.
+std::vector<RunRecord> runs_with_every_probe() {
+  const sirono::StrengthParams sp{1000.0, 0.05, 0.6, 0.8, 1.0};
+  std::vector<RunRecord> runs;
+  std::mt19937_64 rng(31);
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (std::uint64_t s = 1; s <= 3; ++s) {
+    RunRecord r = synthetic_run(s, sp, 0.05);
+    for (auto& q : r.probes) {
+      set_live_moduli(q, rng, n);
+      if (!campaign_strength_probe(q.phi)) continue;
+      q.tensile_uniaxial = 2e3 * std::pow(q.phi / 0.3, 2.0) * std::exp(0.03 * n(rng));
+      q.tensile_peak_passed = 1;
+      q.tensile_half = 0.97 * q.tensile_uniaxial;
+      q.tensile_half_passed = 1;
+      q.shear_peak = 1e3 * std::pow(q.phi / 0.3, 2.0) * std::exp(0.03 * n(rng));
+      q.shear_peak_passed = 1;
+      q.shear_half = 0.98 * q.shear_peak;
+      q.shear_half_passed = 1;
+    }
+    runs.push_back(r);
+  }
+  return runs;
+}
+
+// The runs written as run files keyed with campaign revision `rev` and read back (a work dir of that revision).
+std::vector<RunRecord> relabelled(std::vector<RunRecord> runs, int rev) {
+  for (auto& r : runs) {
+    const std::string key = "material=silica-pd08;seed=" + std::to_string(r.seed) + ";campaign_revision=" + std::to_string(rev);
+    RunRecord back;
+    REQUIRE(run_from_text(run_to_text(r, key), key, back));
+    REQUIRE(back.revision == rev);
+    r = back;
+  }
+  return runs;
+}
+
+}  // namespace
+
+TEST_CASE("table build: each quantity's method follows the campaign revision of its runs (run files relabelled to "
+          "revisions 7, 6 and 4); runs measured differently are refused") {
+  BuildConfig c;
+  c.seeds = 3;
+  c.grains = 100;
+  const auto runs = runs_with_every_probe();
+  const BuildResult now = assemble_from_runs(c, runs);
+  REQUIRE(runs.front().revision == campaign_revision);
+  const Table& t8 = now.table;
+  CHECK(t8.provenance.input.find("campaign_revision: 8\n") != std::string::npos);
+  CHECK(t8.provenance.input.find("campaign_revision=8\n") != std::string::npos);  // each run line
+
+  // Revision 7: the same numbers under revision 7's methods (the moduli the 5e-4 ramp's slope at 0.05 x the rate, no
+  // hold; the forks at 10 x), said in the methods and the recipe; the unchanged methods stay as they are.
+  const BuildResult r7 = assemble_from_runs(c, relabelled(runs, 7));
+  const Table& t7 = r7.table;
+  for (const std::string q : {"tensile_strength", "shear_strength", "bulk_modulus_relaxed", "shear_modulus",
+                              "tensile_strength_isotropic", "bulk_modulus", "sound_speed"}) {
+    CAPTURE(q);
+    CHECK(t7.at(q).values == t8.at(q).values);
+  }
+  for (const std::string q : {"bulk_modulus_relaxed", "shear_modulus"}) {
+    CAPTURE(q);
+    const std::string& m = t7.at(q).method;
+    CHECK(m.find("amplitude 5e-04 of linear strain at 0.05 x the compression's strain rate") != std::string::npos);
+    CHECK(m.find("least squares over both signs") != std::string::npos);
+    CHECK(m.find("ramp and hold") == std::string::npos);
+    CHECK(m.find("measured at campaign revision 7 (assembled by revision 8") != std::string::npos);
+    CHECK(t8.at(q).method.find("ramp and hold") != std::string::npos);
+  }
+  CHECK(t7.at("tensile_strength").method.find("z stretched at 10 x the compression's strain rate") != std::string::npos);
+  CHECK(t8.at("tensile_strength").method.find("z stretched at 2.5 x the compression's strain rate") != std::string::npos);
+  CHECK(t7.at("shear_strength").method.find("x shrunk at 10 x") != std::string::npos);
+  CHECK(t7.at("shear_strength").method.find("checked by the held control") != std::string::npos);
+  for (const std::string q : {"tensile_strength_isotropic", "bulk_modulus", "sound_speed"}) {
+    CAPTURE(q);
+    CHECK(t7.at(q).method == t8.at(q).method);  // the same method at revisions 5-8
+  }
+  const std::string& in7 = t7.provenance.input;
+  CHECK(in7.find("campaign_revision: 7 (the runs': revision 7 seeds 1, 2, 3; assembled by dustcake at revision 8") !=
+        std::string::npos);
+  CHECK(in7.find("campaign_revision: 8") == std::string::npos);
+  CHECK(in7.find("strength_forks: (seeds 1, 2, 3) tension and shear at 10 x") != std::string::npos);
+  CHECK(in7.find("half-rate checks at 5 x") != std::string::npos);
+  CHECK(in7.find("the least-squares slope over the ramp, no hold") != std::string::npos);
+  CHECK(in7.find("ramp to 0.0005 of linear strain at 175 /s") != std::string::npos);  // 0.05 x 3.5e3 /s
+  CHECK(in7.find("campaign_revision=7\n") != std::string::npos);
+
+  // Re-assembled from the revision-7 table's own provenance: its texts and revision come back, not revision 8's.
+  {
+    const auto dir = std::filesystem::temp_directory_path() / "dustcake-test-revision7";
+    std::filesystem::create_directories(dir);
+    const std::string path = (dir / "t7.h5").string();
+    write_hdf5(t7, path);
+    const auto back = runs_from_provenance(read_table(path));
+    REQUIRE(back.size() == 3);
+    for (const auto& r : back) CHECK(r.revision == 7);
+    const Table again = assemble_from_runs(c, back).table;
+    for (const std::string q : {"tensile_strength", "shear_strength", "bulk_modulus_relaxed", "shear_modulus"}) {
+      CAPTURE(q);
+      CHECK(again.at(q).method == t7.at(q).method);
+    }
+    CHECK(again.provenance.input.find("campaign_revision: 7 (the runs'") != std::string::npos);
+    std::filesystem::remove_all(dir);
+  }
+
+  // Revision 6 measured no live moduli: a revision-6 run that has them is refused, naming the quantity; without them,
+  // its shear (no checks at revision 6) is described without its checks.
+  CHECK_THROWS_WITH_AS(assemble_from_runs(c, relabelled(runs, 6)),
+                       doctest::Contains("bulk_modulus_relaxed samples of seed 1 come from a campaign revision 6 run"),
+                       DomainError);
+  auto no_moduli = runs;
+  for (auto& r : no_moduli)
+    for (auto& q : r.probes) q.moduli_flags = -1;
+  const Table t6 = assemble_from_runs(c, relabelled(no_moduli, 6)).table;
+  CHECK(t6.find("bulk_modulus_relaxed") == nullptr);
+  CHECK(t6.at("shear_strength").method.find("x shrunk at 10 x") != std::string::npos);
+  CHECK(t6.at("shear_strength").method.find("checked by") == std::string::npos);
+  CHECK(t6.provenance.input.find("moduli: (seeds 1, 2, 3) bulk_modulus_relaxed and shear_modulus not measured (campaign "
+                                 "revision 6)") != std::string::npos);
+
+  // Revision 4: the sound speed was the far-end mean without a control: left out with a warning, not put under the
+  // pulse's name; T_iso and K (unchanged methods) stay.
+  auto old = no_moduli;
+  for (auto& r : old)
+    for (auto& q : r.probes) q.tensile_peak_passed = q.shear_peak_passed = -1;
+  const BuildResult r4 = assemble_from_runs(c, relabelled(old, 4));
+  CHECK(r4.table.find("sound_speed") == nullptr);
+  CHECK(r4.table.find("tensile_strength") == nullptr);
+  CHECK(r4.table.at("bulk_modulus").method == t8.at("bulk_modulus").method);
+  int far = 0;
+  for (const auto& w : r4.warnings) far += w.find("far-end mean speed without a zero-push control") != std::string::npos;
+  CHECK(far == 3);
+  CHECK(r4.table.provenance.input.find("strength_forks: (seeds 1, 2, 3) none (campaign revision 4") != std::string::npos);
+
+  // Runs of revisions 7 and 8 together: the forks' rates differ, so tensile_strength is refused, naming both.
+  auto mixed = relabelled(runs, 7);
+  mixed[2] = runs[2];
+  CHECK_THROWS_WITH_AS(assemble_from_runs(c, mixed),
+                       doctest::Contains("the tensile_strength samples come from runs that measured it differently: "
+                                         "revision 7 (seeds 1, 2); against revision 8 (seed 3)"),
+                       DomainError);
+  // Compressions and the unchanged probes of both revisions together are fine.
+  for (auto& r : mixed)
+    for (auto& q : r.probes) q.moduli_flags = q.tensile_peak_passed = q.shear_peak_passed = -1;
+  const Table tm = assemble_from_runs(c, mixed).table;
+  CHECK(tm.at("sound_speed").method == t8.at("sound_speed").method);
+  CHECK(tm.provenance.input.find("campaign_revision: 7 8 (the runs': revision 7 seeds 1, 2; revision 8 seed 3;") !=
+        std::string::npos);
+  // A run file whose key records no revision: its revision-dependent quantities are refused.
+  RunRecord unknown;
+  REQUIRE(run_from_text(run_to_text(runs[0], "k"), "k", unknown));
+  CHECK(unknown.revision == 0);
+  auto none = runs;
+  none[0] = unknown;
+  CHECK_THROWS_WITH_AS(assemble_from_runs(c, none), doctest::Contains("a run whose campaign revision is not recorded"),
+                       DomainError);
+  // A later revision than this dustcake's: refused.
+  CHECK_THROWS_AS(assemble_from_runs(c, relabelled(runs, campaign_revision + 1)), DomainError);
+}
+
 TEST_CASE("table build: campaign revision 8's live forks: the moduli a ramp to 1e-4 over 2.86 us held 1 us, the "
           "strength forks at 2.5 x the compression's rate (revision 7's 10 x over 4), their half-rate checks at 1.25 x") {
   CHECK(campaign_revision == 8);

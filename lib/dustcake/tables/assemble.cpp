@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <numeric>
+#include <regex>
 #include <sstream>
 
 #include "dustcake/contact/pair.hpp"
@@ -695,6 +697,27 @@ std::vector<Quantity> chain_speed_quantities(const Material& mat, double r0, con
   return out;
 }
 
+namespace {
+
+/// The measurement part of a stored probe quantity's method: the text before the assembly's own description (2.x:
+/// "; N samples in M nodes ..."; 1.x: "; power-law fit ..."), which the re-assembly writes anew, with the reader's
+/// rename note of a 1.x quantity kept.
+std::string measurement_part(const std::string& method) {
+  std::size_t cut = method.find("; power-law fit");
+  static const std::regex nodes("; [0-9]+ samples in [0-9]+ nodes");
+  std::smatch m;
+  if (std::regex_search(method, m, nodes)) cut = std::min(cut, static_cast<std::size_t>(m.position(0)));
+  std::string x = method.substr(0, cut);
+  const std::size_t note = method.find("; named ");
+  if (cut != std::string::npos && note != std::string::npos && note > cut) {
+    const std::size_t end = method.find("(renamed on reading)", note);
+    if (end != std::string::npos) x += method.substr(note, end + 20 - note);
+  }
+  return x;
+}
+
+}  // namespace
+
 std::vector<RunRecord> runs_from_provenance(const Table& t) {
   std::vector<RunRecord> runs;
   auto run_of = [&](std::uint64_t seed) -> RunRecord& {
@@ -767,8 +790,36 @@ std::vector<RunRecord> runs_from_provenance(const Table& t) {
       }
     }
   }
+  // Each run's campaign revision: its recipe line's campaign_revision=N (tables from revision 8 on, after this
+  // field was added), else the recipe's "campaign_revision: N" (revision 8's first tables), else 0 (not recorded);
+  // and the stored method of each probe quantity, the description of these samples.
+  int table_revision = 0;
+  std::map<std::uint64_t, int> run_revision;
+  {
+    std::istringstream in(t.provenance.input);
+    std::string line;
+    while (std::getline(in, line)) {
+      if (line.rfind("campaign_revision: ", 0) == 0) {
+        std::istringstream ls(line.substr(19));
+        if (!(ls >> table_revision)) table_revision = 0;
+      }
+      const std::string tag = " campaign_revision=";
+      const auto at = line.rfind(tag);
+      if (line.rfind("run seed=", 0) == 0 && at != std::string::npos) {
+        std::uint64_t seed = 0;
+        int rev = 0;
+        std::istringstream ss(line.substr(9)), rs(line.substr(at + tag.size()));
+        if ((ss >> seed) && (rs >> rev)) run_revision[seed] = rev;
+      }
+    }
+  }
   std::sort(runs.begin(), runs.end(), [](const RunRecord& a, const RunRecord& b) { return a.seed < b.seed; });
   for (auto& r : runs) {
+    const auto rv = run_revision.find(r.seed);
+    r.revision = rv != run_revision.end() ? rv->second : table_revision;
+    for (const char* n : {"tensile_strength_isotropic", "bulk_modulus", "sound_speed", "tensile_strength", "shear_strength",
+                          relaxed_bulk_modulus_name, "shear_modulus"})
+      if (const Quantity* q = t.find(n)) r.methods[n] = measurement_part(q->method);
     std::sort(r.samples.begin(), r.samples.end(),
               [](const experiments::IsotropicSample& a, const experiments::IsotropicSample& b) { return a.filling_factor < b.filling_factor; });
     std::sort(r.probes.begin(), r.probes.end(), [](const ProbeRecord& a, const ProbeRecord& b) { return a.phi < b.phi; });

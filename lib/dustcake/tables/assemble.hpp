@@ -168,7 +168,10 @@ std::vector<Quantity> chain_speed_quantities(const Material& m, double r0, const
 /// changed). Not in the provenance, hence 0: the coordination numbers, the samples with P <= 0, times, steps, the
 /// probes' strains, regression errors and check figures. A table whose sound_speed is not the pulse speed with its
 /// paired control (campaign revision < 5, the 1.x files: the far-end mean speed without a control) gives its samples
-/// back as sound_far_mean, so re-assembly has no sound_speed rather than old numbers under the pulse's name.
+/// back as sound_far_mean, so re-assembly has no sound_speed rather than old numbers under the pulse's name. Each
+/// run keeps the table's method text of every probe quantity (RunRecord::methods: re-assembly describes the samples
+/// as the table did, not with the current revision's protocol) and its campaign revision (the recipe's run line,
+/// else its campaign_revision line, else 0).
 /// DomainError when a sample set's bound flags do not match its samples.
 std::vector<RunRecord> runs_from_provenance(const Table& t);
 

@@ -13,6 +13,7 @@
 #include <memory>
 #include <mutex>
 #include <numbers>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <thread>
@@ -274,6 +275,11 @@ bool run_from_text(const std::string& text, const std::string& key, RunRecord& r
       out.samples.push_back(x);
     }
     if (!end || meta["key"] != key) return false;
+    // The revision that produced the run, from its key (0 = a key without one).
+    out.revision = 0;
+    const std::string& k = meta["key"];
+    const std::string tag = "campaign_revision=";
+    if (const auto at = k.find(tag); at != std::string::npos) out.revision = std::stoi(k.substr(at + tag.size()));
     out.seed = std::stoull(meta.at("seed"));
     out.grains = std::stoull(meta.at("grains"));
     out.steps = std::stol(meta.at("steps"));
@@ -627,6 +633,28 @@ bool modulus_checks_pass(const ProbeRecord& q, double value, double sigma, doubl
          (q.moduli_flags & bit) == 0;
 }
 
+/// Whether a run's sound_speed is the far-end mean speed without a control (campaign revision < 5), not the pulse:
+/// left out of the table's sound_speed (revision_checks warns). A run rebuilt from a table has the pulse's samples
+/// only (runs_from_provenance puts an older table's into sound_far_mean).
+bool far_mean_sound_speed(const RunRecord& r) {
+  return r.revision > 0 && r.revision < 5 && r.methods.count("sound_speed") == 0;
+}
+
+/// The warnings of runs of older revisions: each run whose sound speeds far_mean_sound_speed leaves out.
+std::vector<std::string> revision_checks(const std::vector<RunRecord>& runs) {
+  std::vector<std::string> w;
+  for (const auto& r : runs) {
+    if (!far_mean_sound_speed(r)) continue;
+    int n = 0;
+    for (const auto& q : r.probes) n += q.sound_speed > 0 && q.sound_responded > 0 ? 1 : 0;
+    if (n > 0)
+      w.push_back("sound_speed seed " + std::to_string(r.seed) + ": a campaign revision " + std::to_string(r.revision) +
+                  " run, whose " + std::to_string(n) + " sound speed(s) are the far-end mean speed without a zero-push "
+                  "control, not the pulse speed: left out of the table");
+  }
+  return w;
+}
+
 /// The probe sample sets of the runs: tensile_strength_isotropic (max -P of the isotropic expansion; a lower bound
 /// unless the expansion ran past the strain where Tatsuuma et al. 2019 find the peak, phi halved: linear strain
 /// 2^(1/3) - 1, and the maximum lies before its end), bulk_modulus (unloading K > 2 sigma_K), sound_speed (the
@@ -650,7 +678,7 @@ std::vector<SampleSet> probe_samples(const std::vector<RunRecord>& runs) {
         sK.value.push_back(q.bulk_modulus);
         sK.seed.push_back(r.seed);
       }
-      if (q.sound_speed > 0 && q.sound_responded > 0) {
+      if (q.sound_speed > 0 && q.sound_responded > 0 && !far_mean_sound_speed(r)) {
         sC.phi.push_back(q.phi);
         sC.value.push_back(q.sound_speed);
         sC.seed.push_back(r.seed);
@@ -744,15 +772,53 @@ std::vector<std::string> moduli_checks(const std::vector<RunRecord>& runs) {
   return w;
 }
 
-/// How the live moduli are measured (the table's method text).
-std::string moduli_method(bool shear, const Plan& p) {
+/// What the probes of a campaign revision were, as far as the table's method texts state them (the constants of
+/// build.hpp for the current revision, the history before it): the sound speed the pulse with its paired control
+/// from revision 5 (before: the far-end mean speed, no control); tension and shear forked from the live state from
+/// 6, at 10 x the compression's rate in 6 and 7, strength_rate_factor x from 8; the shear's own checks from 7; the
+/// live moduli from 7, revision 7 the least-squares slope of a 5e-4 ramp at 0.05 x the rate, from 8 the
+/// ramp-and-hold plateau (moduli_amplitude, moduli_rate_factor, moduli_hold_fraction).
+struct RevisionProtocol {
+  int revision = 0;
+  bool pulse = false, live_strength = false, shear_checks = false, live_moduli = false, moduli_hold = false;
+  double strength_factor = 0;  ///< the forks' rate over the compression's at --strength-rate-scale 1
+  double moduli_amplitude = 0, moduli_rate_factor = 0;
+};
+
+RevisionProtocol revision_protocol(int r) {
+  RevisionProtocol x;
+  x.revision = r;
+  x.pulse = r >= 5;
+  x.live_strength = r >= 6;
+  x.shear_checks = x.live_moduli = r >= 7;
+  x.moduli_hold = r >= 8;
+  x.strength_factor = r >= 8 ? strength_rate_factor : 10.0;
+  x.moduli_amplitude = r >= 8 ? moduli_amplitude : 5e-4;
+  x.moduli_rate_factor = r >= 8 ? moduli_rate_factor : 0.05;
+  return x;
+}
+
+/// How the live moduli are measured (the table's method text) at a revision with them.
+std::string moduli_method(bool shear, const RevisionProtocol& rp, const Plan& p) {
   const double scale = p.probe_scale;
+  const std::string fork = " of the live compression state (experiments::live_moduli: the running state -- velocities, "
+                           "spins, contact history, box -- forked), ";
+  if (!rp.moduli_hold) {  // revision 7: the slope of the ramp
+    const std::string what = shear ? "shear modulus G = d((sigma_xx - sigma_zz)/2)/de / 2 from +/- pure shear (z stretched, "
+                                     "x shrunk, and the reverse)"
+                                   : "bulk modulus K = -dP/dlnV from +/- isotropic expansion and compression";
+    return "relaxed " + what + fork + "amplitude " + format_number(rp.moduli_amplitude * scale) + " of linear strain at " +
+           format_number(rp.moduli_rate_factor * scale) + " x the compression's strain rate (a probe of " +
+           format_number(rp.moduli_amplitude / rp.moduli_rate_factor) + " / rate), least squares over both signs with the "
+           "held zero-strain control subtracted sample by sample (the drift of the relaxing live stress); left out where "
+           "halving amplitude and rate (the same duration) moves it > " + percent(moduli_tolerance) +
+           " %, where it is below 2 sigma or above the solid's";
+  }
   const std::string what = shear ? "shear modulus G = (sigma_xx - sigma_zz)/2 / (2 e) from +/- pure shear (z stretched, x "
                                    "shrunk, and the reverse)"
                                  : "bulk modulus K = -dP/dlnV from +/- isotropic expansion and compression";
-  return "relaxed " + what + " of the live compression state (experiments::live_moduli: the running state -- velocities, "
-         "spins, contact history, box -- forked), ramp and hold: the strain ramped to an amplitude of " +
-         format_human(moduli_amplitude * scale) + " of linear strain at " + format_human(moduli_rate_factor * scale) +
+  return "relaxed " + what + fork + "ramp and hold: the strain ramped to an amplitude of " +
+         format_human(rp.moduli_amplitude * scale) + " of linear strain at " + format_human(rp.moduli_rate_factor * scale) +
          " x the compression's strain rate (a ramp of " + format_human(p.moduli_ramp_time(), 3) + " s), then the box held " +
          format_human(p.moduli_hold_time(), 3) + " s (" + format_number(moduli_hold_fraction) +
          " x the ramp); the modulus the held plateau, the mean response over the hold's second half over the strain, "
@@ -767,6 +833,123 @@ std::string probe_phi_text() {
   return "expansion probes of the compressed samples at phi " + x +
          " (where reached; experiments::ProbeResult, box edge growing at the compression speed up to a linear strain " +
          format_number(probe_max_strain) + ")";
+}
+
+/// The method text of a probe quantity as campaign revision `revision` measured it; nullopt where that revision
+/// did not measure it under this name (the sound speed before 5 was the far-end mean without a control; no live
+/// forks before 6, no live moduli before 7), or the revision is later than this dustcake's. Revision 0 (not
+/// recorded) has a text only for the quantities whose method never changed (tensile_strength_isotropic,
+/// bulk_modulus).
+std::optional<std::string> revision_method(const std::string& q, int revision, const Plan& p) {
+  if (revision > campaign_revision) return std::nullopt;
+  const std::string probe_text = probe_phi_text();
+  if (q == "tensile_strength_isotropic")
+    return "max of -P over the isotropic expansion, " + probe_text +
+           "; a lower bound where the expansion stopped before the stress fell (the samples' bound flags)";
+  if (q == "bulk_modulus")
+    return "unloading bulk modulus K = -dP/dlnV over the first " + format_number(probe_modulus_strain) +
+           " of linear strain of the expansion at the compression's edge speed (probes with K < 2 sigma_K left out), " +
+           probe_text;
+  if (revision <= 0) return std::nullopt;
+  const RevisionProtocol rp = revision_protocol(revision);
+  const double factor = rp.strength_factor * p.strength_rate_scale;
+  if (q == "tensile_strength" && rp.live_strength)
+    return "uniaxial tension of the live compression state (Tatsuuma et al. 2019's protocol; "
+           "experiments::live_strength: the running state -- velocities, spins, contact history, box -- forked "
+           "at the probe phis 0.2, 0.3, 0.4, z stretched at " + format_number(factor) +
+           " x the compression's strain rate, x and y fixed, samples of " + format_number(strength_smoothing_strain) +
+           " of strain) until -sigma_zz fell below " + format_number(strength_stress_fraction) +
+           " of its peak (sought from a strain of " + format_number(strength_min_strain) +
+           " on: the box reversal's elastic spike) or the strain reached " + format_number(strength_max_strain) +
+           "; the peak of -sigma_zz, a lower bound where the run stopped before the stress fell (the samples' bound "
+           "flags); checked by a zero-strain control (the same fork, box held) and a half-rate tension (the recipe's "
+           "probe lines, warnings beyond " + percent(strength_control_tolerance) + " % / " +
+           percent(strength_rate_tolerance) + " %)";
+  if (q == "shear_strength" && rp.live_strength)
+    return "pure shear of the live compression state (experiments::live_strength: z stretched and x shrunk at " +
+           format_number(factor) + " x the compression's strain rate) until (sigma_xx - sigma_zz)/2 fell below " +
+           format_number(strength_stress_fraction) + " of its peak or the strain reached " +
+           format_number(strength_max_strain) + "; its peak, a lower bound where the run stopped before the stress "
+           "fell, at the probe phis 0.2, 0.3, 0.4" +
+           (rp.shear_checks ? "; checked by the held control read as (sigma_xx - sigma_zz)/2 and a half-rate shear "
+                              "(warnings beyond " + percent(strength_control_tolerance) + " % / " +
+                                  percent(strength_rate_tolerance) + " %)"
+                            : std::string());
+  if ((q == relaxed_bulk_modulus_name || q == "shear_modulus") && rp.live_moduli)
+    return moduli_method(q == "shear_modulus", rp, p) + ", " + probe_text;
+  if (q == "sound_speed" && rp.pulse)
+    return "pulse speed with a paired zero-push control (experiments::measure_pulse: the probe start state opened "
+           "along z, a total force of " + format_number(campaign_sound_force(p.material, p.r0) * p.probe_scale) +
+           " N = PD08's 5e-8 N scaled with Fc" +
+           (p.probe_scale != 1.0 ? " x the probe scale " + format_number(p.probe_scale) : std::string()) +
+           " on the bottom layer, the same slab stepped alongside without the push; "
+           "a grain arrives when its displacement relative to its unpushed copy exceeds 0.1 nm; per depth bin of 2 r0 "
+           "the median arrival, speed = 1/slope of a robust time-of-flight line over the bins) at the probe phis";
+  return std::nullopt;
+}
+
+std::string seed_list(const std::vector<std::uint64_t>& seeds) {
+  std::string x;
+  for (auto s : seeds) x += (x.empty() ? "" : ", ") + std::to_string(s);
+  return (seeds.size() == 1 ? "seed " : "seeds ") + x;
+}
+
+/// The method text of a probe quantity from the runs whose samples it holds: a run rebuilt from a table gives that
+/// table's text, any other run its revision's (revision_method); one text for all, else DomainError (the samples
+/// were measured differently). A text of an older revision that differs from the current one says so.
+std::string quantity_method(const SampleSet& ss, const std::vector<RunRecord>& runs, const Plan& p) {
+  struct Use {
+    std::string text;
+    bool stored = false;
+    std::map<int, std::vector<std::uint64_t>> seeds;  ///< by revision
+  };
+  std::vector<Use> uses;
+  for (const auto& r : runs) {
+    if (std::find(ss.seed.begin(), ss.seed.end(), r.seed) == ss.seed.end()) continue;
+    Use u;
+    if (const auto it = r.methods.find(ss.quantity); it != r.methods.end()) {
+      u.text = it->second;
+      u.stored = true;
+    } else if (auto m = revision_method(ss.quantity, r.revision, p)) {
+      u.text = *m;
+    } else {
+      throw DomainError("assemble_from_runs: " + ss.quantity + " samples of seed " + std::to_string(r.seed) + " come from " +
+                        (r.revision <= 0 ? std::string("a run whose campaign revision is not recorded")
+                                         : "a campaign revision " + std::to_string(r.revision) + " run") +
+                        ", and this dustcake (revision " + std::to_string(campaign_revision) +
+                        ") knows no method of that revision for " + ss.quantity +
+                        ": recompute the run (table build does) or leave its samples out");
+    }
+    auto same = std::find_if(uses.begin(), uses.end(), [&](const Use& x) { return x.text == u.text; });
+    if (same == uses.end()) {
+      uses.push_back(std::move(u));
+      same = uses.end() - 1;
+    }
+    same->seeds[r.revision].push_back(r.seed);
+  }
+  if (uses.empty()) return revision_method(ss.quantity, campaign_revision, p).value_or("");
+  auto describe = [](const Use& u) {
+    std::string x;
+    for (const auto& [rev, seeds] : u.seeds)
+      x += (x.empty() ? "" : ", ") + (rev > 0 ? "revision " + std::to_string(rev) : std::string("revision not recorded")) +
+           " (" + seed_list(seeds) + (u.stored ? ", rebuilt from a table" : "") + ")";
+    return x;
+  };
+  if (uses.size() > 1) {
+    std::string what;
+    for (const auto& u : uses) what += (what.empty() ? "" : "; against ") + describe(u);
+    throw DomainError("assemble_from_runs: the " + ss.quantity + " samples come from runs that measured it differently: " +
+                      what + ". Assemble runs of one method together (table build recomputes runs of an older revision)");
+  }
+  const Use& u = uses.front();
+  if (u.stored) return u.text;
+  if (u.text != revision_method(ss.quantity, campaign_revision, p).value_or("")) {
+    std::string revs;
+    for (const auto& [rev, seeds] : u.seeds) revs += (revs.empty() ? "" : ", ") + std::to_string(rev);
+    return u.text + "; measured at campaign revision " + revs + " (assembled by revision " +
+           std::to_string(campaign_revision) + ", which measures it otherwise)";
+  }
+  return u.text;
 }
 
 /// The table from the runs: one function per quantity (tables/assemble.hpp), then the grid, then provenance.
@@ -786,45 +969,10 @@ Table assemble_table(const BuildConfig& c, const Plan& p, BuildResult& br) {
   const auto probes = probe_samples(br.runs);
   for (auto& w : strength_checks(br.runs)) br.warnings.push_back(std::move(w));
   for (auto& w : moduli_checks(br.runs)) br.warnings.push_back(std::move(w));
-  const std::string probe_text = probe_phi_text();
+  for (auto& w : revision_checks(br.runs)) br.warnings.push_back(std::move(w));
   for (const auto& ss : probes) {
     QuantitySpec spec = quantity_spec(ss.quantity, p.material, p.r0);
-    if (ss.quantity == "tensile_strength_isotropic")
-      spec.method = "max of -P over the isotropic expansion, " + probe_text +
-                    "; a lower bound where the expansion stopped before the stress fell (the samples' bound flags)";
-    else if (ss.quantity == "bulk_modulus")
-      spec.method = "unloading bulk modulus K = -dP/dlnV over the first " + format_number(probe_modulus_strain) +
-                    " of linear strain of the expansion at the compression's edge speed (probes with K < 2 sigma_K left out), " +
-                    probe_text;
-    else if (ss.quantity == "tensile_strength")
-      spec.method = "uniaxial tension of the live compression state (Tatsuuma et al. 2019's protocol; "
-                    "experiments::live_strength: the running state -- velocities, spins, contact history, box -- forked "
-                    "at the probe phis 0.2, 0.3, 0.4, z stretched at " + format_number(p.strength_factor()) +
-                    " x the compression's strain rate, x and y fixed, samples of " + format_number(strength_smoothing_strain) +
-                    " of strain) until -sigma_zz fell below " + format_number(strength_stress_fraction) +
-                    " of its peak (sought from a strain of " + format_number(strength_min_strain) +
-                    " on: the box reversal's elastic spike) or the strain reached " +
-                    format_number(strength_max_strain) + "; the peak of -sigma_zz, a lower bound where the run stopped "
-                    "before the stress fell (the samples' bound flags); checked by a zero-strain control (the same fork, "
-                    "box held) and a half-rate tension (the recipe's probe lines, warnings beyond " +
-                    percent(strength_control_tolerance) + " % / " + percent(strength_rate_tolerance) + " %)";
-    else if (ss.quantity == "shear_strength")
-      spec.method = "pure shear of the live compression state (experiments::live_strength: z stretched and x shrunk at " +
-                    format_number(p.strength_factor()) + " x the compression's strain rate) until (sigma_xx - sigma_zz)/2 "
-                    "fell below " + format_number(strength_stress_fraction) + " of its peak or the strain reached " +
-                    format_number(strength_max_strain) + "; its peak, a lower bound where the run stopped before the stress "
-                    "fell, at the probe phis 0.2, 0.3, 0.4; checked by the held control read as (sigma_xx - sigma_zz)/2 and a "
-                    "half-rate shear (warnings beyond " + percent(strength_control_tolerance) + " % / " +
-                    percent(strength_rate_tolerance) + " %)";
-    else if (ss.quantity == relaxed_bulk_modulus_name || ss.quantity == "shear_modulus")
-      spec.method = moduli_method(ss.quantity == "shear_modulus", p) + ", " + probe_text;
-    else
-      spec.method = "pulse speed with a paired zero-push control (experiments::measure_pulse: the probe start state opened "
-                    "along z, a total force of " + format_number(campaign_sound_force(p.material, p.r0) * p.probe_scale) +
-                    " N = PD08's 5e-8 N scaled with Fc" + (p.probe_scale != 1.0 ? " x the probe scale " + format_number(p.probe_scale) : std::string()) +
-                    " on the bottom layer, the same slab stepped alongside without the push; "
-                    "a grain arrives when its displacement relative to its unpushed copy exceeds 0.1 nm; per depth bin of 2 r0 "
-                    "the median arrival, speed = 1/slope of a robust time-of-flight line over the bins) at the probe phis";
+    spec.method = quantity_method(ss, br.runs, p);
     if (auto pc = probe_curve(ss, spec)) curves.push_back(std::move(*pc));
   }
   std::vector<const MeasuredCurve*> cptr;
@@ -900,35 +1048,83 @@ Table assemble_table(const BuildConfig& c, const Plan& p, BuildResult& br) {
      << "\nextrapolation_margin: " << fmt(margin.relative) << " (relative, in phi, beyond each end of a quantity's range)"
      << "\nmodel: " << model_text(campaign_model(p.material))
      << " (the preset default, the paper's model; plastic asperities only where the material has asperity_epsilon)\n";
-  in << "campaign_revision: " << campaign_revision << "\n";
-  if (p.live_moduli)
-    in << "moduli: bulk_modulus_relaxed and shear_modulus from a ramp and hold of the live state (+/- pairs and a held "
-          "control): ramp to " << format_human(moduli_amplitude * p.probe_scale) << " of linear strain at "
-       << format_human(moduli_rate_factor * p.probe_scale * p.strain_rate) << " /s (" << format_human(p.moduli_ramp_time(), 3)
-       << " s), held " << format_human(p.moduli_hold_time(), 3) << " s, read on the hold's second half; the halved set "
-       << format_human(0.5 * moduli_amplitude * p.probe_scale) << " at half the rate (the same ramp and hold); bulk_modulus is "
-          "the unloading modulus of the expansion probe's first " << fmt(probe_modulus_strain)
-       << " of strain at the compression's edge speed (unrelaxed)\n";
-  else
-    in << "moduli: bulk_modulus_relaxed and shear_modulus not measured (engine " << c.engine
-       << " has no ramp-and-hold deformation); bulk_modulus as always\n";
-  in << "strength_forks: tension and shear at " << format_human(p.strength_factor()) << " x the compression's strain rate ("
-     << format_human(p.strength_factor() * p.strain_rate) << " /s), half-rate checks at " << format_human(0.5 * p.strength_factor())
-     << " x; the isotropic expansion probe (tensile_strength_isotropic, bulk_modulus) at the compression's edge speed\n";
+  // The revisions of the runs (each run's own; "campaign_revision: 8" alone when all are the current one), and the
+  // forks' lines of each revision, prefixed with its runs where they are not all the current revision's.
+  std::map<int, std::vector<std::uint64_t>> by_revision;
+  for (const auto& r : br.runs) by_revision[r.revision].push_back(r.seed);
+  if (by_revision.empty()) by_revision[campaign_revision];
+  const bool current = by_revision.size() == 1 && by_revision.begin()->first == campaign_revision;
+  if (current) {
+    in << "campaign_revision: " << campaign_revision << "\n";
+  } else {
+    in << "campaign_revision:";
+    for (const auto& [rev, seeds] : by_revision) in << " " << (rev > 0 ? std::to_string(rev) : std::string("unrecorded"));
+    in << " (the runs':";
+    for (const auto& [rev, seeds] : by_revision)
+      in << " " << (rev > 0 ? "revision " + std::to_string(rev) : std::string("revision not recorded")) << " "
+         << seed_list(seeds) << ";";
+    in << " assembled by dustcake at revision " << campaign_revision << "; each quantity's method is its runs')\n";
+  }
+  for (const auto& [rev, seeds] : by_revision) {
+    const std::string who = current ? std::string() : "(" + seed_list(seeds) + ") ";
+    if (rev <= 0 || rev > campaign_revision) {
+      in << "moduli: " << who << "campaign revision not recorded: see each quantity's method\n"
+         << "strength_forks: " << who << "campaign revision not recorded: see each quantity's method\n";
+      continue;
+    }
+    const RevisionProtocol rp = revision_protocol(rev);
+    const double factor = rp.strength_factor * p.strength_rate_scale;
+    if (!p.live_moduli)
+      in << "moduli: " << who << "bulk_modulus_relaxed and shear_modulus not measured (engine " << c.engine
+         << " has no ramp-and-hold deformation); bulk_modulus as always\n";
+    else if (!rp.live_moduli)
+      in << "moduli: " << who << "bulk_modulus_relaxed and shear_modulus not measured (campaign revision " << rev
+         << "); bulk_modulus as always\n";
+    else if (!rp.moduli_hold)
+      in << "moduli: " << who << "bulk_modulus_relaxed and shear_modulus from a ramp of the live state (+/- pairs and a "
+            "held control, campaign revision " << rev << "): ramp to " << format_human(rp.moduli_amplitude * p.probe_scale)
+         << " of linear strain at " << format_human(rp.moduli_rate_factor * p.probe_scale * p.strain_rate) << " /s ("
+         << format_human(rp.moduli_amplitude / (rp.moduli_rate_factor * p.strain_rate), 3)
+         << " s), the least-squares slope over the ramp, no hold; the halved set "
+         << format_human(0.5 * rp.moduli_amplitude * p.probe_scale) << " at half the rate (the same duration); "
+            "bulk_modulus is the unloading modulus of the expansion probe's first " << fmt(probe_modulus_strain)
+         << " of strain at the compression's edge speed (unrelaxed)\n";
+    else
+      in << "moduli: " << who << "bulk_modulus_relaxed and shear_modulus from a ramp and hold of the live state (+/- pairs "
+            "and a held control): ramp to " << format_human(rp.moduli_amplitude * p.probe_scale) << " of linear strain at "
+         << format_human(rp.moduli_rate_factor * p.probe_scale * p.strain_rate) << " /s (" << format_human(p.moduli_ramp_time(), 3)
+         << " s), held " << format_human(p.moduli_hold_time(), 3) << " s, read on the hold's second half; the halved set "
+         << format_human(0.5 * rp.moduli_amplitude * p.probe_scale) << " at half the rate (the same ramp and hold); "
+            "bulk_modulus is the unloading modulus of the expansion probe's first " << fmt(probe_modulus_strain)
+         << " of strain at the compression's edge speed (unrelaxed)\n";
+    if (rp.live_strength)
+      in << "strength_forks: " << who << "tension and shear at " << format_human(factor) << " x the compression's strain rate ("
+         << format_human(factor * p.strain_rate) << " /s), half-rate checks at " << format_human(0.5 * factor) << " x"
+         << (rp.shear_checks ? "" : " (the tension's only: the shear has no checks at this revision)")
+         << "; the isotropic expansion probe (tensile_strength_isotropic, bulk_modulus) at the compression's edge speed\n";
+    else
+      in << "strength_forks: " << who << "none (campaign revision " << rev
+         << " ran no tension or shear forks); the isotropic expansion probe (tensile_strength_isotropic, bulk_modulus) at "
+            "the compression's edge speed\n";
+  }
   if (p.probe_scale != 1.0)
     in << "probe_scale: " << fmt(p.probe_scale)
        << " (a convergence study: the moduli probes' amplitude and rate and the pulse force x this)\n";
   if (p.strength_rate_scale != 1.0)
-    in << "strength_rate_scale: " << fmt(p.strength_rate_scale) << " (a rate study: the tension and shear forks at "
-       << fmt(p.strength_factor()) << " x the compression's strain rate = " << fmt(p.strength_rate_scale)
-       << " x revision " << campaign_revision << "'s default " << fmt(strength_rate_factor)
-       << " x, their half-rate checks at half that)\n";
+    for (const auto& [rev, seeds] : by_revision)
+      if (rev > 0 && rev <= campaign_revision && revision_protocol(rev).live_strength) {
+        const double base = revision_protocol(rev).strength_factor;
+        in << "strength_rate_scale: " << (current ? std::string() : "(" + seed_list(seeds) + ") ") << fmt(p.strength_rate_scale)
+           << " (a rate study: the tension and shear forks at " << fmt(base * p.strength_rate_scale)
+           << " x the compression's strain rate = " << fmt(p.strength_rate_scale) << " x revision " << rev
+           << "'s default " << fmt(base) << " x, their half-rate checks at half that)\n";
+      }
   if (c.compression_only) in << "compression_only: yes (no expansion probes, pulses or forks)\n";
   if (c.perturb != 0) in << "perturb: " << c.perturb << " (every initial coordinate moved by one ulp, signs from this and the seed)\n";
   for (const auto& r : br.runs)
     in << "run seed=" << r.seed << " grains=" << r.grains << " steps=" << r.steps << " dt_s=" << fmt(r.dt)
        << " edge_speed_m_per_s=" << fmt(r.edge_speed) << " initial_edge_m=" << fmt(r.initial_edge)
-       << " samples=" << r.samples.size() << " stop=\"" << r.stop_reason << "\"\n";
+       << " samples=" << r.samples.size() << " stop=\"" << r.stop_reason << "\" campaign_revision=" << r.revision << "\n";
   for (const auto& r : br.runs)
     for (const auto& q : r.probes)
       in << "probe seed=" << r.seed << " phi=" << fmt(q.phi) << " pressure_Pa=" << fmt(q.pressure)

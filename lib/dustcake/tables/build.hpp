@@ -15,6 +15,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -217,6 +218,15 @@ struct RunRecord {
   std::vector<StrengthCurve> strength_curves;  ///< computed runs only (not in the run file; its own CSV beside it)
   bool reused = false;       ///< loaded from the work dir, not computed now
   std::string file;
+  /// The campaign revision that produced the run: campaign_revision for a run computed now; a run file's from its
+  /// key (";campaign_revision=N"); a run rebuilt from a table (runs_from_provenance) from the recipe's run line or
+  /// its "campaign_revision:" line; 0 = not recorded. The assembly describes each quantity with the method of its
+  /// runs' revision (docs/table-format.md "Provenance across campaign revisions").
+  int revision = campaign_revision;
+  /// Rebuilt from a table (runs_from_provenance): each probe quantity's method text as that table stored it, up to
+  /// the assembly's own description (the measurement of these samples; used verbatim by the assembly in place of
+  /// the revision's text). Empty otherwise.
+  std::map<std::string, std::string> methods;
 };
 
 /// Binned compression curve: per bin the mean over seeds of each seed's bin mean, and its standard error.
@@ -248,7 +258,12 @@ struct BuildResult {
 BuildResult build_table(const BuildConfig& cfg, experiments::Engine& engine);
 
 /// The table from given runs (the second half of build_table; for tests and re-assembly): bins, fits, grid,
-/// quantities, provenance. cfg gives material, radius, quality, seeds, grains and the command line.
+/// quantities, provenance. cfg gives material, radius, quality, seeds, grains and the command line. Each probe
+/// quantity's method text follows the campaign revision of the runs whose samples it holds (RunRecord::revision;
+/// a run rebuilt from a table keeps that table's text), as do the recipe's campaign_revision, moduli and
+/// strength_forks lines; sound speeds of runs before revision 5 (the far-end mean, no control) are left out with a
+/// warning. DomainError when a quantity's samples come from runs whose methods differ (revisions that measured it
+/// differently), from a revision that did not measure it, or from runs whose revision is not recorded.
 BuildResult assemble_from_runs(const BuildConfig& cfg, std::vector<RunRecord> runs);
 
 /// Bins compression samples of several runs in phi (width dphi) and averages (see StrengthBin).
