@@ -16,7 +16,9 @@
 #include <sstream>
 #include <thread>
 
+#ifdef DUSTCAKE_WITH_OPENMP
 #include <omp.h>
+#endif
 
 #include "dustcake/core/error.hpp"
 #include "dustcake/core/units.hpp"
@@ -572,7 +574,9 @@ CalibrationResult calibrate(const CalibrationConfig& c, const CalibrationTarget&
     std::mutex error_mutex;
     std::atomic<int> next{0};
     auto worker = [&] {
+#ifdef DUSTCAKE_WITH_OPENMP
       omp_set_num_threads(1);
+#endif
       for (int s; (s = next.fetch_add(1)) < c.seeds;) {
         try {
           run_seed(s);
@@ -584,9 +588,13 @@ CalibrationResult calibrate(const CalibrationConfig& c, const CalibrationTarget&
     };
     const int nt = std::max(1, std::min(c.threads, c.seeds));
     if (nt == 1) {
+#ifdef DUSTCAKE_WITH_OPENMP
       const int omp_before = omp_get_max_threads();
       worker();
       omp_set_num_threads(omp_before);
+#else
+      worker();
+#endif
     } else {
       std::vector<std::thread> pool;
       for (int t = 0; t < nt; ++t) pool.emplace_back(worker);
