@@ -89,7 +89,8 @@ struct Reader {
       if (H5Dread(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, ptrs.data()) < 0) fail(std::string("cannot read ") + name);
       for (char* p : ptrs) out.emplace_back(p ? p : "");
       Handle space(H5Dget_space(ds), H5Sclose);
-      H5Dvlen_reclaim(type, space, H5P_DEFAULT, ptrs.data());
+      if (space < 0 || H5Dvlen_reclaim(type, space, H5P_DEFAULT, ptrs.data()) < 0)
+        fail(std::string("cannot free the strings read from ") + name);
     } else {
       const std::size_t len = H5Tget_size(ftype);
       std::vector<char> buf(len * d[0]);

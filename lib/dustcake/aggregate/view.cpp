@@ -155,7 +155,11 @@ void Trajectory::finish() {
   }
   const int fd = m_fd;
   m_fd = -1;
-  if (::fsync(fd) != 0 || ::close(fd) != 0) throw IoError("cannot write '" + partial + "': " + std::strerror(errno));
+  // Both always (a failed fsync must not leak the descriptor); the first error is the one reported.
+  const int synced = ::fsync(fd) == 0 ? 0 : errno;
+  const int closed = ::close(fd) == 0 ? 0 : errno;
+  if (synced != 0 || closed != 0)
+    throw IoError("cannot write '" + partial + "': " + std::strerror(synced != 0 ? synced : closed));
   if (std::rename(partial.c_str(), m_path.c_str()) != 0)
     throw IoError("cannot write '" + m_path + "': " + std::strerror(errno));
 }

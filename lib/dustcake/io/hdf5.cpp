@@ -392,7 +392,7 @@ std::vector<std::string> read_strings(hid_t parent, const std::string& name, con
     std::vector<char*> p(static_cast<std::size_t>(n), nullptr);
     check_status(H5Dread(ds, mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, p.data()), ctx + " cannot be read");
     for (char* s : p) out.emplace_back(s ? s : "");
-    H5Dvlen_reclaim(mem, space, H5P_DEFAULT, p.data());
+    check_status(H5Dvlen_reclaim(mem, space, H5P_DEFAULT, p.data()), ctx + ": its strings cannot be freed");
     return out;
   }
   const std::size_t len = H5Tget_size(ftype);

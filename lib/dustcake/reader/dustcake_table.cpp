@@ -311,8 +311,8 @@ std::string read_string_attr(hid_t obj, const std::string& where, const char* na
   if (size == 0 || size > (1u << 24)) fail(DUSTCAKE_ERR_FORMAT, where + ": attribute " + name + " has a bad size");
   std::vector<char> buf(size + 1, '\0');
   H mem(H5Tcopy(H5T_C_S1), H5Tclose);
-  H5Tset_size(mem.id, size + 1);
-  H5Tset_strpad(mem.id, H5T_STR_NULLTERM);
+  if (!mem.ok() || H5Tset_size(mem.id, size + 1) < 0 || H5Tset_strpad(mem.id, H5T_STR_NULLTERM) < 0)
+    fail(DUSTCAKE_ERR_FORMAT, where + ": attribute " + name + ": no string type");
   if (H5Aread(a.id, mem.id, buf.data()) < 0) fail(DUSTCAKE_ERR_FORMAT, where + ": attribute " + name + " unreadable");
   return std::string(buf.data());
 }
