@@ -773,7 +773,7 @@ std::vector<RunRecord> relabelled(std::vector<RunRecord> runs, int rev) {
 }  // namespace
 
 TEST_CASE("table build: each quantity's method follows the campaign revision of its runs (run files relabelled to "
-          "revisions 7, 6 and 4); runs measured differently are refused") {
+          "revisions 7, 6 and 4), runs measured differently are refused") {
   BuildConfig c;
   c.seeds = 3;
   c.grains = 100;
