@@ -19,6 +19,7 @@
 
 #include "dustcake/core/error.hpp"
 #include "dustcake/nbody/avx_dispatch.hpp"
+#include "dustcake/nbody/separation4.hpp"
 #include "dustcake/nbody/contact_eval.hpp"
 #include "dustcake/nbody/formulas.hpp"
 #include "dustcake/nbody/kernels.hpp"
@@ -67,8 +68,7 @@ struct OnsetTest {
   const double* onset;
   const Eigen::Vector3d* x;
   const double* r;
-  double L[3];
-  bool per[3];
+  sep::Image box;
   double skin;
 };
 template <class Unused = void>
@@ -77,11 +77,7 @@ DUSTCAKE_INLINE void onset_test_body(const OnsetTest& a, std::size_t c0, std::si
   auto one = [&](std::size_t c) {
     if (a.in_contact[c]) return;
     const auto [i, j] = a.cand[c];
-    const Eigen::Vector3d &xi = a.x[static_cast<std::size_t>(i)], &xj = a.x[static_cast<std::size_t>(j)];
-    V3d d{xj.x() - xi.x(), xj.y() - xi.y(), xj.z() - xi.z()};
-    if (a.per[0]) d.x = fm::min_image(d.x, a.L[0]);
-    if (a.per[1]) d.y = fm::min_image(d.y, a.L[1]);
-    if (a.per[2]) d.z = fm::min_image(d.z, a.L[2]);
+    const V3d d = sep::separation(a.x, i, j, a.box);
     const double delta = a.r[i] + a.r[j] - fm::vsqrt(fm::norm2(d));
     if (delta < -a.skin) return;
     if (delta < a.onset[a.pt[c]]) return;
@@ -97,18 +93,9 @@ DUSTCAKE_INLINE void onset_test_body(const OnsetTest& a, std::size_t c0, std::si
     std::uint32_t in4;
     __builtin_memcpy(&in4, a.in_contact + c, sizeof in4);
     if (in4 == 0x01010101u) continue;  // all four in contact (a char is 0 or 1)
-    const double* xi[4];
-    const double* xj[4];
-    for (std::size_t l = 0; l < 4; ++l) {
-      xi[l] = a.x[static_cast<std::size_t>(a.cand[c + l].first)].data();
-      xj[l] = a.x[static_cast<std::size_t>(a.cand[c + l].second)].data();
-    }
-    V3v d{Vd4{xj[0][0], xj[1][0], xj[2][0], xj[3][0]} - Vd4{xi[0][0], xi[1][0], xi[2][0], xi[3][0]},
-          Vd4{xj[0][1], xj[1][1], xj[2][1], xj[3][1]} - Vd4{xi[0][1], xi[1][1], xi[2][1], xi[3][1]},
-          Vd4{xj[0][2], xj[1][2], xj[2][2], xj[3][2]} - Vd4{xi[0][2], xi[1][2], xi[2][2], xi[3][2]}};
-    if (a.per[0]) d.x = fm::min_image(d.x, a.L[0]);
-    if (a.per[1]) d.y = fm::min_image(d.y, a.L[1]);
-    if (a.per[2]) d.z = fm::min_image(d.z, a.L[2]);
+    const int ii[4] = {a.cand[c].first, a.cand[c + 1].first, a.cand[c + 2].first, a.cand[c + 3].first};
+    const int jj[4] = {a.cand[c].second, a.cand[c + 1].second, a.cand[c + 2].second, a.cand[c + 3].second};
+    const V3v d = sep::separations4(a.x, ii, jj, a.box);
     const Vd4 rr = Vd4{a.r[a.cand[c].first], a.r[a.cand[c + 1].first], a.r[a.cand[c + 2].first], a.r[a.cand[c + 3].first]} +
                    Vd4{a.r[a.cand[c].second], a.r[a.cand[c + 1].second], a.r[a.cand[c + 2].second], a.r[a.cand[c + 3].second]};
     const Vd4 delta = rr - simd::vsqrt(fm::norm2(d));
@@ -423,7 +410,7 @@ struct ContactKernel {
     const std::size_t nwc = nw > 0 ? (static_cast<std::size_t>(n) + kWallChunk - 1) / kWallChunk : 0;
     const Eigen::Vector3d L = S.m_box.length();
     const OnsetTest ot{S.m_cand.data(), S.m_cand_in_contact.data(), S.m_cand_pt.data(), S.m_onset.data(), S.m_x.data(),
-                       S.m_r.data(), {L.x(), L.y(), L.z()}, {S.m_box.periodic[0], S.m_box.periodic[1], S.m_box.periodic[2]},
+                       S.m_r.data(), {{L.x(), L.y(), L.z()}, {S.m_box.periodic[0], S.m_box.periodic[1], S.m_box.periodic[2]}},
                        skin};
     share(T, {nbk, ncc, nwc}, [&](int slot, std::size_t ch) {
       System::ThreadEvents& te = S.m_tev[static_cast<std::size_t>(slot)];

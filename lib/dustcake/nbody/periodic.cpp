@@ -4,6 +4,7 @@
 #include "dustcake/core/error.hpp"
 #include "dustcake/nbody/avx_dispatch.hpp"
 #include "dustcake/nbody/omp.hpp"
+#include "dustcake/nbody/separation4.hpp"
 #include "dustcake/nbody/simd.hpp"
 #include "dustcake/nbody/system.hpp"
 
@@ -23,8 +24,7 @@ struct VirialContacts {
   const Eigen::Vector3d* x;
   const int *ci, *cj;
   const ContactOut* out;
-  double L[3];
-  bool per[3];
+  sep::Image box;
 };
 template <class Unused = void>
 DUSTCAKE_INLINE double virial_contacts_body(const VirialContacts& a, std::size_t k0, std::size_t k1) {
@@ -38,21 +38,14 @@ DUSTCAKE_INLINE double virial_contacts_body(const VirialContacts& a, std::size_t
         __builtin_prefetch(a.x + a.ci[q]);
         __builtin_prefetch(a.x + std::max(a.cj[q], 0));
       }
-    const double* xi[4];
-    const double* xj[4];
+    int ii[4], jj[4];
     const double* f[4];
     for (std::size_t l = 0; l < 4; ++l) {
-      const int i = a.ci[k + l], j = a.cj[k + l];
-      xi[l] = a.x[static_cast<std::size_t>(i)].data();
-      xj[l] = a.x[static_cast<std::size_t>(j >= 0 ? j : i)].data();  // (a wall contact's lane is not added)
+      ii[l] = a.ci[k + l];
+      jj[l] = a.cj[k + l] >= 0 ? a.cj[k + l] : ii[l];  // (a wall contact's lane is not added)
       f[l] = a.out[k + l].F1;
     }
-    fm::V3<Vd4> d{Vd4{xj[0][0], xj[1][0], xj[2][0], xj[3][0]} - Vd4{xi[0][0], xi[1][0], xi[2][0], xi[3][0]},
-                  Vd4{xj[0][1], xj[1][1], xj[2][1], xj[3][1]} - Vd4{xi[0][1], xi[1][1], xi[2][1], xi[3][1]},
-                  Vd4{xj[0][2], xj[1][2], xj[2][2], xj[3][2]} - Vd4{xi[0][2], xi[1][2], xi[2][2], xi[3][2]}};
-    if (a.per[0]) d.x = fm::min_image(d.x, a.L[0]);
-    if (a.per[1]) d.y = fm::min_image(d.y, a.L[1]);
-    if (a.per[2]) d.z = fm::min_image(d.z, a.L[2]);
+    const fm::V3<Vd4> d = sep::separations4(a.x, ii, jj, a.box);
     const fm::V3<Vd4> F{Vd4{f[0][0], f[1][0], f[2][0], f[3][0]}, Vd4{f[0][1], f[1][1], f[2][1], f[3][1]},
                         Vd4{f[0][2], f[1][2], f[2][2], f[3][2]}};
     const Vd4 p = -fm::dot(d, F);
@@ -61,11 +54,7 @@ DUSTCAKE_INLINE double virial_contacts_body(const VirialContacts& a, std::size_t
   }
   for (; k < k1; ++k) {
     if (a.cj[k] < 0) continue;
-    const Eigen::Vector3d &xi = a.x[static_cast<std::size_t>(a.ci[k])], &xj = a.x[static_cast<std::size_t>(a.cj[k])];
-    fm::V3<double> d{xj.x() - xi.x(), xj.y() - xi.y(), xj.z() - xi.z()};
-    if (a.per[0]) d.x = fm::min_image(d.x, a.L[0]);
-    if (a.per[1]) d.y = fm::min_image(d.y, a.L[1]);
-    if (a.per[2]) d.z = fm::min_image(d.z, a.L[2]);
+    const fm::V3<double> d = sep::separation(a.x, a.ci[k], a.cj[k], a.box);
     const double* f = a.out[k].F1;
     s += -fm::dot(d, fm::V3<double>{f[0], f[1], f[2]});
   }
@@ -137,8 +126,8 @@ double System::virial_pressure() const {
   std::vector<double> part(static_cast<std::size_t>(nbg + nbc), 0.0);
   const int T = threads_for(n + nc);
   const Eigen::Vector3d L = m_box.length();
-  const VirialContacts vc{m_x.data(), m_c.i.data(), m_c.j.data(), m_c.out.data(), {L.x(), L.y(), L.z()},
-                          {m_box.periodic[0], m_box.periodic[1], m_box.periodic[2]}};
+  const VirialContacts vc{m_x.data(), m_c.i.data(), m_c.j.data(), m_c.out.data(),
+                          {{L.x(), L.y(), L.z()}, {m_box.periodic[0], m_box.periodic[1], m_box.periodic[2]}}};
 #if DUSTCAKE_AVX_DISPATCH
   const bool avx = cpu_has_avx();
 #endif
