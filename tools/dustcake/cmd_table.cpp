@@ -270,12 +270,16 @@ void setup_table(CLI::App& app) {
   }
   // miluphcuda
   {
-    auto* c = cmd->add_subcommand("miluphcuda", "Write the miluphcuda Sirono (eos.type = 10) material snippet from a table's fits");
+    auto* c = cmd->add_subcommand("miluphcuda",
+                                  "Write the miluphcuda material snippet from a table: Sirono (eos.type = 10) when its fits "
+                                  "pass, else P-alpha (eos.type = 6) when its crush-curve fit passes (--miluphcuda-model)");
     auto file = std::make_shared<std::string>(), out = std::make_shared<std::string>(), name = std::make_shared<std::string>();
     auto kfit = std::make_shared<std::string>();
     auto sml = std::make_shared<std::string>();
     auto force = std::make_shared<bool>(false);
     auto ic_rho = std::make_shared<std::string>();
+    auto model = std::make_shared<std::string>("auto"), range = std::make_shared<std::string>();
+    auto json = std::make_shared<bool>(false);
     c->add_option("FILE", *file, "Table file with a sirono_geretshauser fit")->required();
     c->add_option("--initial-rho", *ic_rho, "Also print the Sirono initial-state columns for a stress-free start at this density");
     c->add_option("-o,--output", *out, "Output .cfg (default: stdout)");
@@ -290,8 +294,16 @@ void setup_table(CLI::App& app) {
     c->add_option("--fit", *fit_name, "Name of the Sirono fit (default sirono_geretshauser: NaN-safe and continuous at the plateau)");
     c->add_flag("--force", *force_q,
                 "Write even from a degenerate fit or a set whose Sigma drops at phi = 0.125 (WARNING lines in the comment)");
+    c->add_option("--miluphcuda-model", *model,
+                  "auto (default: Sirono when its fits pass, else P-alpha when its crush-curve fit passes, else refused "
+                  "naming both), sirono or palpha");
+    c->add_option("--miluphcuda-phi-range", *range,
+                  "LO:HI: fit only the table's compression data in this phi range (what an SPH run of a given density "
+                  "visits); the snippet says that outside it the table is not represented");
+    c->add_flag("--json", *json, "Print JSON: which model was written and why, both fits' quality figures (the .cfg needs -o)");
     c->callback([=] {
       Files().in("FILE", *file).out("--output", *out).check();
+      if (*json && out->empty()) throw InputError("--json", "(given)", "with -o FILE (the snippet goes to the file, the JSON to stdout)");
       // The name goes into a libconfig string of the .cfg: letters, digits and _ - . + only (no quote, no
       // semicolon, no comment character can reach the file).
       auto check_name = [](const std::string& option, const std::string& n) {
@@ -303,8 +315,10 @@ void setup_table(CLI::App& app) {
       if (!name->empty()) check_name("--name", *name);
       const double sml_si = sml->empty() ? 0.0 : quantity(*sml, units::dim::length, "--sml");
       if (!sml->empty()) require_positive("--sml", sml_si, "m");
-      const Table t = tables::read_table(*file);
       tables::MiluphcudaTableOptions mo;
+      mo.model = tables::parse_miluphcuda_model(*model, "--miluphcuda-model");
+      if (!range->empty()) parse_phi_range(*range, "--miluphcuda-phi-range", mo);
+      const Table t = tables::read_table(*file);
       mo.strength_fit = *fit_name;
       mo.k_fit = *kfit;
       mo.force = *force_q;
@@ -313,10 +327,16 @@ void setup_table(CLI::App& app) {
       mo.cfg.source = *file;
       mo.cfg.allow_nan_region = *force;
       if (!sml->empty()) mo.cfg.sml = sml_si;
-      std::string cfg = tables::miluphcuda_from_table(t, mo);
+      const tables::MiluphcudaSnippet sn = tables::miluphcuda_snippet(t, mo);
+      std::string cfg = sn.cfg;
       if (!ic_rho->empty()) {
-        const tables::FitRecord* sf = find_fit(t, *fit_name);
+        if (sn.model != tables::MiluphcudaModel::sirono)
+          throw InputError("--initial-rho", *ic_rho,
+                           "only with the Sirono snippet (this one is P-alpha: its particles start at alpha_jutzi = "
+                           "porjutzi_alpha_0, see the snippet's comment)");
+        const tables::FitRecord* sf = &*sn.sirono.fit;
         const tables::FitRecord* kf = find_fit(t, *kfit);
+        if (!kf) kf = find_fit(t, find_fit(t, "bulk_modulus_relaxed_power_law") ? "bulk_modulus_relaxed_power_law" : "bulk_modulus_power_law");
         const auto sp = tables::sirono_parameters(*sf, *kf, t.material.matrix_density);
         const double rho = units::parse_quantity(*ic_rho, units::dim::density, "--initial-rho", true);
         cfg += "# Initial state (stress-free start, inferred; see docs/table-format.md) at rho = " + format_number(rho) +
@@ -326,6 +346,9 @@ void setup_table(CLI::App& app) {
       }
       if (out->empty()) std::cout << cfg;
       else io::write_file_atomic(*out, cfg);
+      if (*json) std::cout << miluphcuda_snippet_json(sn, *out).dump() << "\n";
+      else if (!out->empty())
+        std::cerr << "table miluphcuda: wrote " << *out << ": model " << tables::to_string(sn.model) << " (" << sn.why << ")\n";
     });
   }
   // compare

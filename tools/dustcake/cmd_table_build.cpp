@@ -27,6 +27,7 @@ namespace {
 
 struct BuildCli {
   std::string material = "silica-pd08", radius, quality = "standard", output, csv, miluphcuda;
+  std::string miluphcuda_model = "auto", miluphcuda_phi_range;
   std::string work_dir, plot_prefix, strain_rate, max_phi, max_pressure, probe_scale, strength_rate_scale, initial = "rbd";
   int seeds = 0, threads = 2, stop_after = 0, perturb = 0;
   bool compression_only = false;
@@ -88,6 +89,12 @@ void run_build(BuildCli& o) {
   f.out_dir("--lammps-dir", o.engine.lammps_dir);
   if (!o.plot_prefix.empty()) f.out("--plot-prefix", o.plot_prefix + "compressive_strength.svg");
   f.check();
+  // The snippet's options are checked now, before the campaign (a bad value would otherwise cost the whole build).
+  tables::MiluphcudaTableOptions miluphcuda_options;
+  miluphcuda_options.model = tables::parse_miluphcuda_model(o.miluphcuda_model, "--miluphcuda-model");
+  if (!o.miluphcuda_phi_range.empty()) parse_phi_range(o.miluphcuda_phi_range, "--miluphcuda-phi-range", miluphcuda_options);
+  if (o.miluphcuda.empty() && (o.given("--miluphcuda-model") || o.given("--miluphcuda-phi-range")))
+    throw InputError(o.given("--miluphcuda-model") ? "--miluphcuda-model" : "--miluphcuda-phi-range", "(given)", "with --miluphcuda FILE (it chooses what that snippet is written from)");
   tables::BuildConfig c;
   c.material = o.material;
   (void)find_material(o.material);  // a bad name or TOML file: refused now
@@ -165,18 +172,22 @@ void run_build(BuildCli& o) {
   for (const auto& w : r.warnings) std::cerr << "table build: WARNING: " << w << "\n";
   std::vector<std::string> plots;
   if (!o.plot_prefix.empty()) plots = write_plots(r, o.plot_prefix);
+  Json miluphcuda_json(nullptr);
   if (!o.miluphcuda.empty()) {
-    tables::MiluphcudaTableOptions mo;
+    tables::MiluphcudaTableOptions mo = miluphcuda_options;
     mo.cfg.material_name = r.table.material.name;
     mo.cfg.source = o.output + " (dustcake table build)";
     mo.force = o.miluphcuda_force;
-    std::string cfg;
+    tables::MiluphcudaSnippet sn;
     try {
-      cfg = tables::miluphcuda_from_table(r.table, mo);
+      sn = tables::miluphcuda_snippet(r.table, mo);
     } catch (const Error& e) {
       throw DomainError("--miluphcuda: " + o.output + " is written, but no snippet: " + e.what());
     }
-    io::write_file_atomic(o.miluphcuda, cfg);
+    io::write_file_atomic(o.miluphcuda, sn.cfg);
+    miluphcuda_json = miluphcuda_snippet_json(sn, o.miluphcuda);
+    if (!o.json)
+      std::cerr << "table build: wrote " << o.miluphcuda << ": miluphcuda model " << tables::to_string(sn.model) << " (" << sn.why << ")\n";
   }
   int reused = 0;
   for (const auto& x : r.runs) reused += x.reused ? 1 : 0;
@@ -241,6 +252,7 @@ void run_build(BuildCli& o) {
     for (const auto& f : plots) pl.push_back(f);
     j["plots"] = pl;
     j["wall_seconds"] = r.wall_seconds;
+    j["miluphcuda"] = miluphcuda_json;
     std::cout << j.dump() << "\n";
   } else {
     std::cout << "table build " << r.table.material.name << " (r0 = " << format_number(r.table.material.monomer_radius)
@@ -273,9 +285,15 @@ void setup_table_build(CLI::App& table) {
   c->add_option("-o,--output", o->output, "HDF5 table to write")->required();
   c->add_option("--csv", o->csv, "Also write the CSV table here");
   c->add_option("--miluphcuda", o->miluphcuda,
-                 "Also write the miluphcuda Sirono snippet (fits sirono_geretshauser and bulk_modulus_relaxed_power_law, else "
-                 "bulk_modulus_power_law); refused for a "
-                 "degenerate fit or a Sigma that drops at phi = 0.125");
+                 "Also write the miluphcuda snippet: Sirono (fits sirono_geretshauser and bulk_modulus_relaxed_power_law, else "
+                 "bulk_modulus_power_law; refused for a degenerate fit or a Sigma that drops at phi = 0.125), else P-alpha "
+                 "(the crush curve fitted to the compression data; refused when that fit is degenerate): --miluphcuda-model");
+  c->add_option("--miluphcuda-model", o->miluphcuda_model,
+                "What --miluphcuda writes: auto (default: the Sirono snippet when its fits pass, else the P-alpha one when "
+                "its crush-curve fit passes, else refused naming both), sirono or palpha");
+  c->add_option("--miluphcuda-phi-range", o->miluphcuda_phi_range,
+                "LO:HI: fit the --miluphcuda snippet only to the compression data in this phi range (what an SPH run of a "
+                "given density visits; the snippet says that outside it the table is not represented)");
   c->add_flag("--miluphcuda-force", o->miluphcuda_force,
               "Write the --miluphcuda snippet even from a degenerate fit or with a Sigma drop at phi = 0.125 (WARNING lines)");
   c->add_option("--initial", o->initial,

@@ -2,11 +2,13 @@
 // Helpers shared by the `table` subcommands (cmd_table.cpp, cmd_table_build.cpp): a fit as JSON (parameters,
 // quality figures) and the lookup of a fit by name, written once for all of them.
 #include <cmath>
+#include <cstdlib>
 #include <string>
 
 #include "dustcake/core/error.hpp"
 #include "dustcake/core/json.hpp"
 #include "dustcake/tables/fits.hpp"
+#include "dustcake/tables/miluphcuda.hpp"
 #include "dustcake/tables/quality.hpp"
 #include "dustcake/tables/table.hpp"
 
@@ -46,6 +48,70 @@ inline Json fit_quality_json(const tables::FitRecord& f) {
   j["parameters_at_bound"] = tables::extra_number(f, "parameters_at_bound").value_or(0.0);
   j["degenerate"] = q->degenerate;
   j["summary"] = q->summary();
+  return j;
+}
+
+/// `--miluphcuda-phi-range LO:HI` into the options (0 <= LO < HI <= 1), or InputError naming the option.
+inline void parse_phi_range(const std::string& text, const std::string& option, tables::MiluphcudaTableOptions& o) {
+  const auto colon = text.find(':');
+  auto num = [&](const std::string& s, double& v) {
+    char* end = nullptr;
+    v = std::strtod(s.c_str(), &end);
+    return !s.empty() && end && *end == '\0' && std::isfinite(v);
+  };
+  double lo = 0, hi = 0;
+  if (colon == std::string::npos || !num(text.substr(0, colon), lo) || !num(text.substr(colon + 1), hi) || !(lo >= 0) ||
+      !(hi <= 1) || !(lo < hi))
+    throw InputError(option, text, "LO:HI, two filling factors with 0 <= LO < HI <= 1 (e.g. 0.2:0.4)");
+  o.phi_lo = lo;
+  o.phi_hi = hi;
+}
+
+/// One candidate of the snippet as JSON: {assessed, fit, quality, refusals, max_abs_dln, max_abs_dln_phi, phi_range,
+/// crushcurve_style, style_choice}.
+inline Json miluphcuda_candidate_json(const tables::MiluphcudaCandidate& c) {
+  Json j = Json::object();
+  j["assessed"] = c.assessed;
+  j["fit"] = c.fit_name.empty() ? Json(nullptr) : Json(c.fit_name);
+  if (c.fit) {
+    tables::FitRecord f = *c.fit;
+    j["parameters"] = fit_parameters_json(f);
+    j["quality"] = fit_quality_json(f);
+    Json r = Json::array();
+    r.push_back(f.phi_min);
+    r.push_back(f.phi_max);
+    j["phi_range"] = r;
+    j["rms_dlog"] = f.rms_dlog;
+  } else {
+    j["parameters"] = Json(nullptr);
+    j["quality"] = Json(nullptr);
+    j["phi_range"] = Json(nullptr);
+    j["rms_dlog"] = Json(nullptr);
+  }
+  Json rs = Json::array();
+  for (const auto& r : c.refusals) rs.push_back(r);
+  j["refusals"] = rs;
+  j["passes"] = c.assessed && c.refusals.empty();
+  j["max_abs_dln_table"] = std::isfinite(c.max_abs_dln) ? Json(c.max_abs_dln) : Json(nullptr);
+  j["max_abs_dln_table_phi"] = std::isfinite(c.max_abs_dln_phi) ? Json(c.max_abs_dln_phi) : Json(nullptr);
+  j["crushcurve_style"] = c.crushcurve_style >= 0 ? Json(c.crushcurve_style) : Json(nullptr);
+  j["style_choice"] = c.style_choice.empty() ? Json(nullptr) : Json(c.style_choice);
+  return j;
+}
+
+/// The snippet's choice as JSON: {written, model, why, forced, phi_range, sirono, palpha}.
+inline Json miluphcuda_snippet_json(const tables::MiluphcudaSnippet& s, const std::string& file) {
+  Json j = Json::object();
+  j["written"] = file.empty() ? Json(nullptr) : Json(file);
+  j["model"] = tables::to_string(s.model);
+  j["why"] = s.why;
+  j["forced"] = s.forced;
+  Json r = Json::array();
+  r.push_back(s.phi_lo);
+  r.push_back(s.phi_hi);
+  j["phi_range"] = r;
+  j["sirono"] = miluphcuda_candidate_json(s.sirono);
+  j["palpha"] = miluphcuda_candidate_json(s.palpha);
   return j;
 }
 

@@ -63,23 +63,6 @@ std::uint8_t combine_bounds(std::uint8_t a, std::uint8_t b) {
   return 0;  // a lower and an upper bound together say nothing
 }
 
-/// Chi^2/dof of a fit against points with relative errors, and the covariance scaled by max(1, chi2/dof): the band
-/// then covers both the seed scatter and the misfit of the functional form.
-void scale_covariance(FitRecord& f, const std::vector<double>& phi, const std::vector<double>& q, const std::vector<double>& sl) {
-  double chi2 = 0;
-  int free_p = 0;
-  for (const auto& par : f.parameters)
-    if (!par.fixed) ++free_p;
-  for (std::size_t i = 0; i < phi.size(); ++i) {
-    const double r = (std::log(fit_value(f, phi[i])) - std::log(q[i])) / sl[i];
-    chi2 += r * r;
-  }
-  const int dof = static_cast<int>(phi.size()) - free_p;
-  const double s = std::max(1.0, dof > 0 ? chi2 / dof : 1.0);
-  for (double& v : f.covariance) v *= s;
-  set_extra_number(f, "covariance_scale_chi2_reduced", s);
-}
-
 /// Scales, assesses and stores the quality of a fit; a degenerate one adds a warning.
 bool finish_fit(FitRecord& f, const std::vector<double>& phi, const std::vector<double>& q, const std::vector<double>& sl,
                 std::vector<std::string>& warnings) {

@@ -7,10 +7,12 @@
 #include <gsl/gsl_vector.h>
 
 #include <algorithm>
+#include <array>
 #include <cfloat>
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <optional>
 
 #include "dustcake/core/error.hpp"
 
@@ -33,6 +35,60 @@ double jump_at_plateau(const StrengthParams& p) {
 }
 double miluphcuda_tensile(double phi) { return std::pow(10.0, tensile_c1 + tensile_c2 * phi); }
 }  // namespace sirono
+
+namespace palpha {
+namespace {
+/// The crush curve's formula without the elastic branch (any p < p_s; X, Y > 1 below p_e): smooth in every
+/// parameter, for derivatives at a fixed pressure.
+double alpha_formula(const CrushCurve& c, double p) {
+  if (p >= c.p_s) return 1.0;
+  const double Y = (c.p_s - p) / (c.p_s - c.p_e);
+  if (c.style == 0) return 1.0 + (c.alpha_0 - 1.0) * Y * Y;
+  const double F = (c.alpha_0 - 1.0) / (c.alpha_e - 1.0);
+  const double first = p < c.p_t ? (c.alpha_e - c.alpha_t) * std::pow((c.p_t - p) / (c.p_t - c.p_e), c.n1) : 0.0;
+  return 1.0 + F * (first + (c.alpha_t - 1.0) * std::pow(Y, c.n2));
+}
+double dalpha_dp_formula(const CrushCurve& c, double p) {
+  if (p >= c.p_s) return 0.0;
+  if (c.style == 0) return -2.0 * (c.alpha_0 - 1.0) * (c.p_s - p) / ((c.p_s - c.p_e) * (c.p_s - c.p_e));
+  // As ratios X^(n-1)/(p_t - p_e): miluphcuda's pow(p_t - p, n1 - 1)/pow(p_t - p_e, n1) is the same number where
+  // both powers are finite (miluphcuda_pow_safe).
+  const double F = (c.alpha_0 - 1.0) / (c.alpha_e - 1.0);
+  double d = -F * (c.alpha_t - 1.0) * c.n2 * std::pow((c.p_s - p) / (c.p_s - c.p_e), c.n2 - 1.0) / (c.p_s - c.p_e);
+  if (p < c.p_t)
+    d -= F * (c.alpha_e - c.alpha_t) * c.n1 * std::pow((c.p_t - p) / (c.p_t - c.p_e), c.n1 - 1.0) / (c.p_t - c.p_e);
+  return d;
+}
+}  // namespace
+
+bool miluphcuda_pow_safe(const CrushCurve& c) {
+  if (c.style == 0) return true;
+  return c.n1 * std::fabs(std::log(c.p_t - c.p_e)) < pow_exponent_limit &&
+         c.n2 * std::fabs(std::log(c.p_s - c.p_e)) < pow_exponent_limit;
+}
+
+double alpha(const CrushCurve& c, double p) {
+  if (p <= c.p_e) return c.alpha_0;
+  return alpha_formula(c, p);
+}
+double dalpha_dp(const CrushCurve& c, double p) {
+  if (p <= c.p_e) return 0.0;  // dalphadp_elastic = 0 (pressure.cu)
+  return dalpha_dp_formula(c, p);
+}
+double pressure(const CrushCurve& c, double a) {
+  if (a >= c.alpha_0) return c.p_e;
+  if (a <= 1.0) return c.p_s;
+  // alpha falls monotonically from alpha_0 at p_e to 1 at p_s: bisection in ln p until the interval stops shrinking.
+  double lo = std::log(c.p_e), hi = std::log(c.p_s);
+  for (int i = 0; i < 200; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    if (!(mid > lo && mid < hi)) break;
+    if (alpha_formula(c, std::exp(mid)) > a) lo = mid;
+    else hi = mid;
+  }
+  return std::exp(0.5 * (lo + hi));
+}
+}  // namespace palpha
 
 namespace {
 
@@ -123,6 +179,12 @@ void check_samples(const std::vector<double>& x, const std::vector<double>& q, s
     for (double s : opt.sigma_ln)
       if (!(s > 0 && std::isfinite(s))) throw InputError(what + " sigma_ln", format_number(s), "> 0 and finite");
   }
+}
+
+std::optional<double> extra_number_of(const FitRecord& f, const std::string& key) {
+  for (const auto& [k, v] : f.extra_numbers)
+    if (k == key) return v;
+  return std::nullopt;
 }
 
 std::vector<double> weights(size_t n, const FitOptions& opt) {
@@ -326,6 +388,194 @@ sirono::StrengthParams strength_params(const FitRecord& f) {
   return p;
 }
 
+namespace {
+/// u -> the crush curve: p_e = e^u0; style 1: p_t = p_e + e^u1, p_s = p_t + e^u2, alpha_t = 1 + (alpha_0 - 1) s(u3),
+/// n1 = e^u4, n2 = e^u5; style 0: p_s = p_e + e^u1.
+palpha::CrushCurve curve_from_u(const double* u, int style, double a0) {
+  palpha::CrushCurve c;
+  c.style = style;
+  c.alpha_0 = c.alpha_e = a0;
+  c.p_e = std::exp(u[0]);
+  if (style == 0) {
+    c.p_s = c.p_t = c.p_e + std::exp(u[1]);
+    c.alpha_t = a0;
+    c.n1 = 0.0;
+    c.n2 = 2.0;
+    return c;
+  }
+  c.p_t = c.p_e + std::exp(u[1]);
+  c.p_s = c.p_t + std::exp(u[2]);
+  c.alpha_t = 1.0 + (a0 - 1.0) / (1.0 + std::exp(-u[3]));
+  const double n1max = palpha::n1_limit(c), n2max = palpha::n2_limit(c);
+  c.n1 = n1max / (1.0 + std::exp(-u[4]));
+  c.n2 = n2max / (1.0 + std::exp(-u[5]));
+  return c;
+}
+}  // namespace
+
+FitRecord fit_palpha_crush_curve(const std::vector<double>& phi, const std::vector<double>& sig, int style,
+                                 const FitOptions& opt) {
+  if (style != 0 && style != 1) throw InputError("crushcurve_style", std::to_string(style), "0 (quadratic) or 1 (two power laws)");
+  check_samples(phi, sig, 5, "P-alpha fit", opt);
+  for (size_t i = 0; i < phi.size(); ++i)
+    if (!(phi[i] < 1)) throw InputError("P-alpha fit phi[" + std::to_string(i) + "]", format_number(phi[i]), "< 1");
+  const double dmin = *std::min_element(phi.begin(), phi.end()), dmax = *std::max_element(phi.begin(), phi.end());
+  if (!(dmax > dmin)) throw InputError("P-alpha fit phi range", format_number(dmin), "at least two distinct phi");
+  const double a0 = 1.0 / dmin;
+  std::vector<double> lnq(sig.size());
+  for (size_t i = 0; i < sig.size(); ++i) lnq[i] = std::log(sig[i]);
+  Problem P;
+  P.x = &phi;
+  P.lnq = &lnq;
+  P.w = weights(phi.size(), opt);
+  P.p = style == 0 ? 2 : 6;
+  const size_t np = P.p;
+  // ln P(alpha = 1/phi) and its gradient by implicit differentiation of alpha(P; u) = 1/phi at fixed alpha:
+  // d ln P / du_k = -(d alpha/du_k at fixed P) / (P d alpha/dP); d alpha/du_k by central differences of the formula.
+  P.model = [=](const double* u, double x, double* g) {
+    const palpha::CrushCurve c = curve_from_u(u, style, a0);
+    const double p = palpha::pressure(c, 1.0 / x);
+    const double dadp = palpha::dalpha_dp_formula(c, p);
+    std::vector<double> v(u, u + np);
+    for (size_t k = 0; k < np; ++k) {
+      const double h = 1e-6 * std::max(1.0, std::fabs(u[k]));
+      v[k] = u[k] + h;
+      const double ap = palpha::alpha_formula(curve_from_u(v.data(), style, a0), p);
+      v[k] = u[k] - h;
+      const double am = palpha::alpha_formula(curve_from_u(v.data(), style, a0), p);
+      v[k] = u[k];
+      g[k] = dadp < 0 ? -((ap - am) / (2 * h)) / (p * dadp) : 0.0;
+    }
+    return std::log(p);
+  };
+  auto chi2_of = [&](const std::vector<double>& u) {
+    const palpha::CrushCurve c = curve_from_u(u.data(), style, a0);
+    double s = 0;
+    for (size_t i = 0; i < phi.size(); ++i) {
+      const double r = P.w[i] * (std::log(palpha::pressure(c, 1.0 / phi[i])) - lnq[i]);
+      s += r * r;
+    }
+    return std::isfinite(s) ? s : std::numeric_limits<double>::infinity();
+  };
+  // Start: a coarse grid over the crush curve's shape (the ends from the data: p_e near the first point, p_s above
+  // the last), the best few refined.
+  const double s_lo = sig[static_cast<size_t>(std::min_element(phi.begin(), phi.end()) - phi.begin())];
+  const double s_hi = *std::max_element(sig.begin(), sig.end());
+  std::vector<std::pair<double, std::vector<double>>> starts;
+  const double ps_f[] = {1.05, 1.5, 3.0, 10.0, 100.0};
+  for (double fe : {0.5, 0.9, 0.999})
+    for (double fs : ps_f) {
+      const double pe = fe * s_lo, ps = fs * s_hi;
+      if (style == 0) {
+        std::vector<double> u{std::log(pe), std::log(ps - pe)};
+        starts.emplace_back(chi2_of(u), u);
+        continue;
+      }
+      for (int it = 0; it < 8; ++it) {
+        const double pt = pe * std::pow(ps / pe, (it + 0.5) / 8.0);
+        for (double st : {-2.0, 0.0, 2.0})
+          for (double n1 : {1.0, 3.0, 10.0, 30.0})
+            for (double n2 : {1.0, 3.0, 10.0}) {
+              palpha::CrushCurve g;
+              g.p_e = pe;
+              g.p_t = pt;
+              g.p_s = ps;
+              const double f1 = std::min(0.9, n1 / palpha::n1_limit(g)), f2 = std::min(0.9, n2 / palpha::n2_limit(g));
+              std::vector<double> u{std::log(pe), std::log(pt - pe), std::log(ps - pt), st, std::log(f1 / (1 - f1)),
+                                    std::log(f2 / (1 - f2))};
+              starts.emplace_back(chi2_of(u), u);
+            }
+      }
+    }
+  std::sort(starts.begin(), starts.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  if (starts.empty() || !std::isfinite(starts.front().first)) throw DomainError("P-alpha fit: no finite starting point");
+  Solution best;
+  double best_chi2 = std::numeric_limits<double>::infinity();
+  for (size_t k = 0; k < std::min<size_t>(3, starts.size()); ++k) {
+    try {
+      Solution s = solve(P, starts[k].second, opt.max_iterations, opt.sigma_ln.empty());
+      const double c2 = chi2_of(s.u);
+      if (c2 < best_chi2) {
+        best_chi2 = c2;
+        best = s;
+      }
+    } catch (const DomainError&) {
+    }
+  }
+  if (!std::isfinite(best_chi2)) throw DomainError("P-alpha fit: the least-squares fit failed from every start");
+  const palpha::CrushCurve c = curve_from_u(best.u.data(), style, a0);
+  // Jacobian d theta / d u, theta = (p_elastic, p_transition, p_compacted, alpha_0, alpha_e, alpha_t, n1, n2), by
+  // central differences of the parametrisation (the n limits depend on the pressures).
+  constexpr size_t nt = 8;
+  std::vector<double> J(nt * np, 0.0);
+  auto Jat = [&](size_t r, size_t col) -> double& { return J[r * np + col]; };
+  auto theta = [&](const std::vector<double>& u) {
+    const palpha::CrushCurve k = curve_from_u(u.data(), style, a0);
+    return std::array<double, nt>{k.p_e, k.p_t, k.p_s, k.alpha_0, k.alpha_e, k.alpha_t, k.n1, k.n2};
+  };
+  for (size_t k = 0; k < np; ++k) {
+    std::vector<double> up = best.u, um = best.u;
+    const double h = 1e-6 * std::max(1.0, std::fabs(best.u[k]));
+    up[k] += h;
+    um[k] -= h;
+    const auto tp = theta(up), tm = theta(um);
+    for (size_t i = 0; i < nt; ++i) Jat(i, k) = style == 0 && i != 0 && i != 2 ? 0.0 : (tp[i] - tm[i]) / (2 * h);
+  }
+  FitRecord f;
+  f.name = "palpha_jutzi";
+  f.quantity = "compressive_strength";
+  f.model = style == 0
+                ? "P-alpha crush curve, miluphcuda crushcurve_style 0 (src/pressure.cu): alpha(P) = 1 + (alpha_0 - 1)((p_s - P)/(p_s - "
+                  "p_e))^2 for p_e < P < p_s; Sigma(phi) = P at alpha = 1/phi"
+                : "P-alpha crush curve, miluphcuda crushcurve_style 1 (Jutzi et al. 2008; src/pressure.cu): alpha(P) = 1 + (alpha_0 - "
+                  "1)/(alpha_e - 1) [(alpha_e - alpha_t)((p_t - P)/(p_t - p_e))^n1 (P < p_t) + (alpha_t - 1)((p_s - P)/(p_s - "
+                  "p_e))^n2] for p_e < P < p_s; Sigma(phi) = P at alpha = 1/phi";
+  const double inf = std::numeric_limits<double>::infinity();
+  const bool fx = style == 0;
+  f.parameters = {{"p_elastic", "Pa", c.p_e, false, 0.0, inf},
+                  {"p_transition", "Pa", c.p_t, fx, fx ? -inf : c.p_e, inf},
+                  {"p_compacted", "Pa", c.p_s, false, fx ? c.p_e : c.p_t, inf},
+                  {"alpha_0", "1", c.alpha_0, true},
+                  {"alpha_e", "1", c.alpha_e, true},
+                  {"alpha_t", "1", c.alpha_t, fx, fx ? -inf : 1.0, fx ? inf : a0},
+                  {"n1", "1", c.n1, fx, fx ? -inf : 0.0, fx ? inf : palpha::n1_limit(c)},
+                  {"n2", "1", c.n2, fx, fx ? -inf : 0.0, fx ? inf : palpha::n2_limit(c)}};
+  f.covariance.assign(nt * nt, 0.0);
+  for (size_t i = 0; i < nt; ++i)
+    for (size_t j = 0; j < nt; ++j) {
+      double v = 0;
+      for (size_t k = 0; k < np; ++k)
+        for (size_t l = 0; l < np; ++l) v += Jat(i, k) * best.cov_u[k * np + l] * Jat(j, l);
+      f.covariance[i * nt + j] = v;
+    }
+  f.phi_min = dmin;
+  f.phi_max = dmax;
+  f.n_points = static_cast<int>(phi.size());
+  double ss = 0;
+  for (size_t i = 0; i < phi.size(); ++i) {
+    const double r = lnq[i] - std::log(palpha::pressure(c, 1.0 / phi[i]));
+    ss += r * r;
+  }
+  f.rms_dlog = std::sqrt(ss / static_cast<double>(phi.size()));
+  f.extra_numbers = {{"crushcurve_style", static_cast<double>(style)}, {"iterations", static_cast<double>(best.iterations)}};
+  return f;
+}
+
+palpha::CrushCurve crush_curve(const FitRecord& f) {
+  palpha::CrushCurve c;
+  const auto st = extra_number_of(f, "crushcurve_style");
+  c.style = st ? static_cast<int>(*st) : 1;
+  c.p_e = f.value("p_elastic");
+  c.p_s = f.value("p_compacted");
+  c.p_t = f.find("p_transition") ? f.value("p_transition") : c.p_s;
+  c.alpha_0 = f.value("alpha_0");
+  c.alpha_e = f.find("alpha_e") ? f.value("alpha_e") : c.alpha_0;
+  c.alpha_t = f.find("alpha_t") ? f.value("alpha_t") : c.alpha_0;
+  c.n1 = f.find("n1") ? f.value("n1") : 0.0;
+  c.n2 = f.find("n2") ? f.value("n2") : 2.0;
+  return c;
+}
+
 FitRecord fit_power_law(const std::vector<double>& x, const std::vector<double>& q, const std::string& name,
                         const std::string& quantity, const std::string& unit, double x_ref, const FitOptions& opt) {
   check_samples(x, q, 3, "power-law fit", opt);
@@ -381,8 +631,9 @@ double power_law_value(const FitRecord& f, double x) {
 double fit_value(const FitRecord& f, double phi) {
   if (f.name == "sirono_geretshauser" || (f.find("pm") && f.find("phi0") && f.find("phimax") && f.find("delta")))
     return sirono::branch(strength_params(f), phi);
+  if (f.find("p_elastic") && f.find("p_compacted")) return palpha::pressure(crush_curve(f), 1.0 / phi);
   if (f.find("a") && f.find("n") && f.find("phi_ref")) return power_law_value(f, phi);
-  throw InputError("fit model", f.name, "sirono_geretshauser or a power law (a, n, phi_ref)");
+  throw InputError("fit model", f.name, "sirono_geretshauser, palpha_jutzi or a power law (a, n, phi_ref)");
 }
 
 double fit_sigma(const FitRecord& f, double phi) {

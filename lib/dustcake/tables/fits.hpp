@@ -10,6 +10,8 @@
 // (phimax - phi0)/(phimax - phi) - 1 = (phi - phi0)/(phimax - phi), so phi0 < phi < phimax is needed for a
 // real result; 2.302585 is miluphcuda's literal for ln 10. Tensile strength in miluphcuda is
 // T = -10^(2.8 + 1.48 phi) Pa, hard-coded, with no key.
+#include <algorithm>
+#include <cmath>
 #include <limits>
 #include <string>
 #include <vector>
@@ -44,6 +46,46 @@ double jump_at_plateau(const StrengthParams& p);
 double miluphcuda_tensile(double phi);
 }  // namespace sirono
 
+/// miluphcuda's P-alpha crush curves (Jutzi et al. 2008), as miluphcuda consumes them: dalpha/dp per particle in
+/// src/pressure.cu (calculatePressure, the PALPHA_POROSITY block, `crushcurve_style`), alpha advanced in time by
+/// dalphadt (src/internal_forces.cu, never positive). P is the porous material's pressure p_solid / alpha, alpha the
+/// distention 1/phi. With X = (p_t - p)/(p_t - p_e), Y = (p_s - p)/(p_s - p_e), F = (alpha_0 - 1)/(alpha_e - 1):
+///   style 0 (quadratic):    dalpha/dp = -2 (alpha_0 - 1)(p_s - p)/(p_s - p_e)^2              for p_e < p < p_s
+///   style 1 (two power laws): dalpha/dp = -F [(alpha_e - alpha_t) n1 X^(n1-1)/(p_t - p_e)     (p_e < p < p_t only)
+///                                           + (alpha_t - 1) n2 Y^(n2-1)/(p_s - p_e)]          for p_e < p < p_s
+///   0 for p <= p_e (dalphadp_elastic = 0 in the code) and for p >= p_s.
+/// Integrated from alpha_0 at p_e (the state a particle starts in: alpha_jutzi = alpha_0, p <= p_e):
+///   style 0: alpha(p) = 1 + (alpha_0 - 1) Y^2
+///   style 1: alpha(p) = 1 + F [(alpha_e - alpha_t) X^n1 (p < p_t) + (alpha_t - 1) Y^n2]
+/// Keys porjutzi_p_elastic, _p_transition, _p_compacted, _alpha_0, _alpha_e, _alpha_t, _n1, _n2 (src/config_parameter.cu).
+namespace palpha {
+struct CrushCurve {
+  int style = 1;          ///< crushcurve_style: 0 quadratic, 1 Jutzi 2008's two power laws
+  double p_e = 0;         ///< porjutzi_p_elastic [Pa]
+  double p_t = 0;         ///< porjutzi_p_transition [Pa] (style 1)
+  double p_s = 0;         ///< porjutzi_p_compacted [Pa]
+  double alpha_0 = 1;     ///< porjutzi_alpha_0 [1]: the distention at p_e
+  double alpha_e = 1;     ///< porjutzi_alpha_e [1] (style 1; the fits set alpha_e = alpha_0, so F = 1)
+  double alpha_t = 1;     ///< porjutzi_alpha_t [1] (style 1)
+  double n1 = 0, n2 = 0;  ///< porjutzi_n1, _n2 [1] (style 1)
+};
+/// miluphcuda evaluates style 1 as pow(p_t - p, n1 - 1)/pow(p_t - p_e, n1) (and the same with p_s, n2): a power of
+/// a pressure in Pa overflows (inf/inf = NaN dalphadp) or underflows (0/0) once n |ln(p - p_e)| passes ~709. The
+/// fits keep n |ln(p_t - p_e)| and n2 |ln(p_s - p_e)| below this limit (n1 <= n1_limit, n2 <= n2_limit).
+inline constexpr double pow_exponent_limit = 700.0;
+inline double n1_limit(const CrushCurve& c) { return pow_exponent_limit / std::max(1e-3, std::fabs(std::log(c.p_t - c.p_e))); }
+inline double n2_limit(const CrushCurve& c) { return pow_exponent_limit / std::max(1e-3, std::fabs(std::log(c.p_s - c.p_e))); }
+/// Both powers finite in miluphcuda's arithmetic (style 0: always).
+bool miluphcuda_pow_safe(const CrushCurve& c);
+/// alpha(p) on the crush curve (alpha_0 below p_e, 1 above p_s).
+double alpha(const CrushCurve& c, double p);
+/// dalpha/dp exactly as miluphcuda computes it [1/Pa].
+double dalpha_dp(const CrushCurve& c, double p);
+/// The crush curve read backwards: the pressure on it at distention a [Pa] (p_e for a >= alpha_0, p_s for a <= 1),
+/// by bisection in ln p to the last bit. Sigma(phi) of the P-alpha model is pressure(c, 1/phi).
+double pressure(const CrushCurve& c, double a);
+}  // namespace palpha
+
 struct FitOptions {
   int max_iterations = 200;
   /// Per-point 1-sigma of ln q (relative errors). Empty: unweighted, and the covariance is scaled by the
@@ -76,6 +118,20 @@ FitRecord fit_sirono_strength(const std::vector<double>& phi, const std::vector<
                               const FitOptions& opt = {});
 sirono::StrengthParams strength_params(const FitRecord& sirono_fit);
 
+/// Fits miluphcuda's P-alpha crush curve to Sigma samples [Pa] read as the crush curve, P = Sigma(phi) at
+/// alpha = 1/phi: residuals ln P(alpha_i) - ln Sigma_i weighted by opt.sigma_ln (the Sirono fits' figure). alpha_0 =
+/// alpha_e = 1/min(phi) are fixed (the crush curve starts at the lowest density fitted: a run's particles start
+/// there, alpha_jutzi = alpha_0, below p_e); free: p_elastic, p_compacted and, for style 1, p_transition, alpha_t,
+/// n1, n2 (bounds p_e > 0, p_e < p_t < p_s, 1 < alpha_t < alpha_e, 0 < n1 < n1_limit, 0 < n2 < n2_limit -- where
+/// miluphcuda's powers stay finite --, recorded in each FitParameter). Start:
+/// the best of a coarse grid, then trust-region least squares. Record name "palpha_jutzi", parameters p_elastic,
+/// p_transition, p_compacted [Pa], alpha_0, alpha_e (fixed), alpha_t, n1, n2 (style 0: p_transition = p_compacted,
+/// alpha_t = alpha_0, n1 = 0, n2 = 2, all fixed: style 1 with those values is style 0), extra crushcurve_style, iterations. InputError for < 5 points, bad
+/// data, or a style other than 0 and 1.
+FitRecord fit_palpha_crush_curve(const std::vector<double>& phi, const std::vector<double>& sigma_pa, int style = 1,
+                                 const FitOptions& opt = {});
+palpha::CrushCurve crush_curve(const FitRecord& palpha_fit);
+
 /// Power law q = a (phi / phi_ref)^n (the low-density form; also K(rho) = K_0 (rho/rho_0)^gamma_K with
 /// K_0 = a, rho_0 = phi_ref rho_s, gamma_K = n), fitted in log space; phi_ref fixed (default: geometric
 /// mean of phi, which decorrelates a and n). Record parameters a [unit], n [1], phi_ref [1] (fixed).
@@ -86,7 +142,8 @@ FitRecord fit_power_law(const std::vector<double>& phi, const std::vector<double
 double power_law_value(const FitRecord& f, double phi);
 
 /// Value of a fit record's model at phi: Sirono branch for "sirono_geretshauser" or any record with pm, phi0,
-/// phimax, delta (e.g. table build's "sirono_geretshauser_free"), a (phi/phi_ref)^n for
+/// phimax, delta (e.g. table build's "sirono_geretshauser_free"), the P-alpha crush curve's pressure at alpha =
+/// 1/phi for a record with p_elastic and p_compacted ("palpha_jutzi"), a (phi/phi_ref)^n for
 /// power-law records (any record with a, n, phi_ref). Throws InputError for other models.
 double fit_value(const FitRecord& f, double phi);
 /// 1-sigma of the fitted model at phi from the parameter covariance: sqrt(g^T C g), g = d q / d p by

@@ -1,11 +1,13 @@
 #include "dustcake/tables/miluphcuda.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
 
 #include "dustcake/core/error.hpp"
+#include "dustcake/core/keywords.hpp"
 #include "dustcake/core/version.hpp"
 #include "dustcake/tables/assemble.hpp"
 #include "dustcake/tables/build.hpp"
@@ -142,37 +144,19 @@ std::string miluphcuda_sirono_cfg(const SironoParameters& p, const MiluphcudaOpt
 namespace {
 
 /// Quality of a stored Sirono fit from a file that predates the quality figures: against the file's own
-/// compressive-strength samples, binned per seed as table build does.
+/// compressive-strength samples, binned per seed as table build does (compression_points).
 std::optional<FitQuality> assess_from_samples(const Table& t, const FitRecord& f) {
-  const SampleSet* raw = nullptr;
-  for (const auto& s : t.provenance.samples)
-    if (s.quantity == "compressive_strength") raw = &s;
-  if (!raw || raw->seed.size() != raw->phi.size() || raw->phi.empty()) return std::nullopt;
-  std::vector<RunRecord> runs;
-  std::vector<std::uint64_t> seeds;
-  for (std::size_t i = 0; i < raw->phi.size(); ++i) {
-    std::size_t k = 0;
-    while (k < seeds.size() && seeds[k] != raw->seed[i]) ++k;
-    if (k == seeds.size()) {
-      seeds.push_back(raw->seed[i]);
-      runs.emplace_back();
-      runs.back().seed = raw->seed[i];
+  const CompressionPoints cp = compression_points(t);
+  if (cp.source != "binned samples") return std::nullopt;
+  std::vector<double> phi, q, sl;
+  for (std::size_t i = 0; i < cp.phi.size(); ++i)
+    if (cp.phi[i] >= f.phi_min - 1e-12 && cp.phi[i] <= f.phi_max + 1e-12) {
+      phi.push_back(cp.phi[i]);
+      q.push_back(cp.sigma_pa[i]);
+      sl.push_back(cp.sigma_ln[i]);
     }
-    experiments::IsotropicSample x;
-    x.filling_factor = raw->phi[i];
-    x.pressure = raw->value[i];
-    runs[k].samples.push_back(x);
-  }
+  if (phi.size() < 5) return std::nullopt;
   try {
-    const CompressionCurve cc = compression_curve(runs, static_cast<int>(runs.size()));
-    std::vector<double> phi, q, sl;
-    for (const auto& b : cc.used)
-      if (b.phi >= f.phi_min - 1e-12 && b.phi <= f.phi_max + 1e-12) {
-        phi.push_back(b.phi);
-        q.push_back(b.pressure);
-        sl.push_back(std::max(0.01, b.sigma / b.pressure));
-      }
-    if (phi.size() < 5) return std::nullopt;
     // The bounds its parametrisation had (fit_sirono_strength): phi0 below the data (and 0.125), phimax in (the
     // top of the data or 0.58, 1).
     FitRecord g = f;
@@ -207,7 +191,242 @@ std::optional<FitQuality> assess_power_law_from_samples(const Table& t, const Fi
 
 }  // namespace
 
-std::string miluphcuda_from_table(const Table& t, const MiluphcudaTableOptions& o) {
+CompressionPoints compression_points(const Table& t) {
+  CompressionPoints out;
+  const SampleSet* raw = nullptr;
+  for (const auto& s : t.provenance.samples)
+    if (s.quantity == "compressive_strength") raw = &s;
+  if (raw && raw->seed.size() == raw->phi.size() && !raw->phi.empty()) {
+    std::vector<RunRecord> runs;
+    std::vector<std::uint64_t> seeds;
+    for (std::size_t i = 0; i < raw->phi.size(); ++i) {
+      std::size_t k = 0;
+      while (k < seeds.size() && seeds[k] != raw->seed[i]) ++k;
+      if (k == seeds.size()) {
+        seeds.push_back(raw->seed[i]);
+        runs.emplace_back();
+        runs.back().seed = raw->seed[i];
+      }
+      experiments::IsotropicSample x;
+      x.filling_factor = raw->phi[i];
+      x.pressure = raw->value[i];
+      runs[k].samples.push_back(x);
+    }
+    try {
+      const CompressionCurve cc = compression_curve(runs, static_cast<int>(runs.size()));
+      // Inside the table's own simulated range of Sigma (the build's bins; the re-binned samples may reach a bin
+      // further).
+      const Quantity* q = t.find("compressive_strength");
+      for (const auto& b : cc.used) {
+        if (q && (b.phi < q->valid_phi_min * (1 - 1e-9) || b.phi > q->valid_phi_max * (1 + 1e-9))) continue;
+        out.phi.push_back(b.phi);
+        out.sigma_pa.push_back(b.pressure);
+        out.sigma_ln.push_back(std::max(0.01, b.sigma / b.pressure));  // compressive_strength_curve's floor
+      }
+      out.source = "binned samples";
+      return out;
+    } catch (const Error&) {
+      out = {};
+    }
+  }
+  if (const Quantity* q = t.find("compressive_strength")) {
+    for (std::size_t i = 0; i < q->values.size(); ++i) {
+      const bool measured = !q->flags.empty() && q->flags[i] == static_cast<std::uint8_t>(PointFlag::measured);
+      const bool bound = !q->bounds.empty() && q->bounds[i] != 0;
+      if (!measured || bound || !(q->values[i] > 0) || !std::isfinite(q->values[i])) continue;
+      out.phi.push_back(t.phi[i]);
+      out.sigma_pa.push_back(q->values[i]);
+      out.sigma_ln.push_back(q->sigma.empty() ? 0.01 : std::max(0.01, q->sigma[i] / q->values[i]));
+    }
+    if (!out.phi.empty()) out.source = "measured nodes";
+  }
+  return out;
+}
+
+namespace {
+constexpr std::array<Keyword<MiluphcudaModel>, 3> kMiluphcudaModels{
+    {{MiluphcudaModel::automatic, "auto"}, {MiluphcudaModel::sirono, "sirono"}, {MiluphcudaModel::palpha, "palpha"}}};
+}  // namespace
+
+MiluphcudaModel parse_miluphcuda_model(const std::string& s, const std::string& option) {
+  return parse_keyword(kMiluphcudaModels, s, option,
+                       "auto (the Sirono snippet when its fits pass, else the P-alpha one), sirono or palpha");
+}
+std::string to_string(MiluphcudaModel m) { return std::string(keyword_of(kMiluphcudaModels, m)); }
+
+const std::vector<std::string>& miluphcuda_palpha_float_keys() {
+  static const std::vector<std::string> k{"porjutzi_p_elastic", "porjutzi_p_transition", "porjutzi_p_compacted",
+                                          "porjutzi_alpha_0",   "porjutzi_alpha_e",      "porjutzi_alpha_t",
+                                          "porjutzi_n1",        "porjutzi_n2",           "cs_porous",
+                                          "bulk_modulus",       "shear_modulus",         "rho_0",
+                                          "n",                  "rho_limit"};
+  return k;
+}
+
+std::string miluphcuda_palpha_cfg(const PalphaParameters& p, const MiluphcudaOptions& o, const FitRecord* cf) {
+  const auto& c = p.crush;
+  if (c.style != 0 && c.style != 1) throw InputError("crushcurve_style", std::to_string(c.style), "0 or 1");
+  require_positive("porjutzi_p_elastic", c.p_e, "Pa");
+  if (!(c.p_s > c.p_e) || !std::isfinite(c.p_s))
+    throw InputError("porjutzi_p_compacted", format_number(c.p_s), "> porjutzi_p_elastic = " + format_number(c.p_e) + " Pa, finite");
+  if (c.style == 1 && !(c.p_t > c.p_e && c.p_t <= c.p_s))
+    throw InputError("porjutzi_p_transition", format_number(c.p_t),
+                     "in (p_elastic, p_compacted] = (" + format_number(c.p_e) + ", " + format_number(c.p_s) + "] Pa");
+  if (!(c.alpha_0 > 1) || !std::isfinite(c.alpha_0)) throw InputError("porjutzi_alpha_0", format_number(c.alpha_0), "> 1, finite");
+  if (c.style == 1) {
+    if (!(c.alpha_e > 1) || !std::isfinite(c.alpha_e)) throw InputError("porjutzi_alpha_e", format_number(c.alpha_e), "> 1, finite");
+    require_in_range("porjutzi_alpha_t", c.alpha_t, 1.0, c.alpha_e);
+    require_positive("porjutzi_n1", c.n1);
+    require_positive("porjutzi_n2", c.n2);
+    if (!palpha::miluphcuda_pow_safe(c))
+      throw InputError("porjutzi_n1, porjutzi_n2", format_number(c.n1) + ", " + format_number(c.n2),
+                       "n1 |ln(p_transition - p_elastic)| and n2 |ln(p_compacted - p_elastic)| < 700 (miluphcuda computes "
+                       "pow(p_t - p, n1 - 1)/pow(p_t - p_e, n1) in Pa: beyond it inf/inf = NaN in dalphadp)");
+  }
+  require_positive("cs_porous", p.cs_porous, "m/s");
+  require_positive("bulk_modulus", p.bulk_modulus, "Pa");
+  require_positive("shear_modulus", p.shear_modulus, "Pa");
+  require_positive("rho_0", p.rho_0, "kg m-3");
+  require_positive("n", p.murnaghan_n);
+  require_in_range("rho_limit", p.rho_limit, 0.0, 1.0);
+  const double cs_solid = std::sqrt(p.bulk_modulus / p.rho_0 / c.alpha_0);
+  std::ostringstream h;
+  h << "# miluphcuda material: P-alpha porosity model (Jutzi et al. 2008) on a Murnaghan matrix (eos.type = 6), SI units.\n"
+    << "# Written by dustcake " << version_string << " (" << git_sha << ")"
+    << (o.source.empty() ? std::string() : " from " + o.source) << ".\n"
+    << "# Compile miluphcuda with PALPHA_POROSITY (include/parameter.h; SOLID for the deviatoric stress, and\n"
+    << "# STRESS_PALPHA_POROSITY to scale it with the distention). Keys are read with config_setting_lookup_float (a\n"
+    << "# missing key or an integer literal silently becomes 0.0): every float key is written with a '.'; eos.type,\n"
+    << "# crushcurve_style and ID are integers (config_setting_lookup_int).\n"
+    << "# Why type 6: the table knows the matrix through its density and elastic moduli only; Tillotson (type 5) needs\n"
+    << "# energies and coefficients (till_*) the table does not measure, and quasi-static compaction at P << K_s\n"
+    << "# does not reach them.\n"
+    << "#\n"
+    << "# The crush curve (src/pressure.cu, calculatePressure: dalphadp; alpha = 1/phi, P = p_solid/alpha; alpha\n"
+    << "# is advanced by dalphadt <= 0, src/internal_forces.cu), crushcurve_style " << c.style << ":\n";
+  if (c.style == 0)
+    h << "#   alpha(P) = 1 + (alpha_0 - 1)((p_compacted - P)/(p_compacted - p_elastic))^2 for p_elastic < P < p_compacted\n";
+  else
+    h << "#   alpha(P) = 1 + (alpha_0 - 1)/(alpha_e - 1) [(alpha_e - alpha_t)((p_transition - P)/(p_transition - p_elastic))^n1\n"
+      << "#              (P < p_transition) + (alpha_t - 1)((p_compacted - P)/(p_compacted - p_elastic))^n2]\n";
+  h << "#   dalpha/dp = 0 for P <= p_elastic (elastic) and for P >= p_compacted (alpha = 1). The table's compressive\n"
+    << "#   strength is this curve read as P = Sigma(phi) at alpha = 1/phi.\n"
+    << "# Start the particles at alpha_jutzi = porjutzi_alpha_0 = " << format_number(c.alpha_0) << " (phi = "
+    << format_number(1.0 / c.alpha_0) << ", rho = " << format_number(p.rho_0 / c.alpha_0) << " kg m-3) and p <= p_elastic:\n"
+    << "#   miluphcuda integrates dalpha/dp from the initial alpha, so a particle that starts elsewhere does not follow\n"
+    << "#   the table. /alpha_jutzi and /p must be in the input file.\n"
+    << "# miluphcuda also limits the pressure change per time step to porjutzi_p_elastic (src/config_parameter.cu,\n"
+    << "#   max_abs_pressure_change).\n";
+  if (cf) {
+    h << "# Crush-curve fit " << cf->name << ": " << cf->n_points << " points, phi in [" << format_number(cf->phi_min) << ", "
+      << format_number(cf->phi_max) << "], rms of ln(Sigma/fit) = " << format_number(cf->rms_dlog) << ".\n";
+    if (const auto q = stored_quality(*cf)) h << "# Crush-curve fit quality: " << q->summary() << ".\n";
+    h << "# NOT REPRESENTED outside phi in [" << format_number(cf->phi_min) << ", " << format_number(cf->phi_max)
+      << "]: below, the material is elastic (no crushing below p_elastic);\n"
+      << "#   above, the curve runs on to alpha = 1 at p_compacted = " << format_number(c.p_s)
+      << " Pa, an extrapolation of the form, not the table.\n";
+  }
+  h << "# Sound speed (src/soundspeed.cu): linear in alpha from cs_porous at alpha_0 to sqrt(bulk_modulus/(rho_0 alpha_0))\n"
+    << "#   = " << format_number(cs_solid) << " m/s at alpha = 1 (src/config_parameter.cu, cs_solid); the table's c_s(phi)\n"
+    << "#   is followed only at alpha_0 (cs_porous = the table's sound_speed there).\n"
+    << "# Not set by this snippet: the tensile and shear strength (the plasticity model's keys; the P-alpha model has\n"
+    << "#   no tensile strength), the time step and the smoothing length.\n"
+    << "# Matrix (the material's): bulk_modulus = E/(3(1 - 2 nu)), shear_modulus = E/(2(1 + nu)), rho_0 = matrix density;\n"
+    << "#   Murnaghan n = " << format_number(p.murnaghan_n) << " (miluphcuda's default: p_solid = K_s (eta - 1), the table knows no\n"
+    << "#   matrix exponent), rho_limit = " << format_number(p.rho_limit) << " (miluphcuda's default: p_solid = 0 below eta = rho alpha/rho_0 = rho_limit).\n";
+  for (const auto& n : o.notes) h << "# " << n << "\n";
+  if (!(o.sml > 0)) h << "# sml (smoothing length [m]) is a property of the run, not of the table: add it below.\n";
+  const auto f = libconfig_float;
+  h << "materials = (\n"
+    << "  {\n"
+    << "    ID = " << o.material_id << ";\n"
+    << "    name = \"" << o.material_name << "\";\n";
+  if (o.sml > 0) h << "    sml = " << f(o.sml) << ";\n";
+  h << "    eos = {\n"
+    << "      type = 6;\n"
+    << "      crushcurve_style = " << c.style << ";\n"
+    << "      porjutzi_p_elastic = " << f(c.p_e) << ";\n"
+    << "      porjutzi_p_transition = " << f(c.p_t) << ";\n"
+    << "      porjutzi_p_compacted = " << f(c.p_s) << ";\n"
+    << "      porjutzi_alpha_0 = " << f(c.alpha_0) << ";\n"
+    << "      porjutzi_alpha_e = " << f(c.alpha_e) << ";\n"
+    << "      porjutzi_alpha_t = " << f(c.alpha_t) << ";\n"
+    << "      porjutzi_n1 = " << f(c.n1) << ";\n"
+    << "      porjutzi_n2 = " << f(c.n2) << ";\n"
+    << "      cs_porous = " << f(p.cs_porous) << ";\n"
+    << "      bulk_modulus = " << f(p.bulk_modulus) << ";\n"
+    << "      shear_modulus = " << f(p.shear_modulus) << ";\n"
+    << "      rho_0 = " << f(p.rho_0) << ";\n"
+    << "      n = " << f(p.murnaghan_n) << ";\n"
+    << "      rho_limit = " << f(p.rho_limit) << ";\n"
+    << "    };\n"
+    << "  }\n"
+    << ");\n";
+  return h.str();
+}
+
+namespace {
+
+std::string join(const std::vector<std::string>& v, const std::string& sep = "; ") {
+  std::string all;
+  for (const auto& r : v) all += (all.empty() ? "" : sep) + r;
+  return all;
+}
+
+bool has_range(const MiluphcudaTableOptions& o) { return std::isfinite(o.phi_lo) || std::isfinite(o.phi_hi); }
+
+/// The compression points inside the options' phi range.
+CompressionPoints points_in_range(const Table& t, const MiluphcudaTableOptions& o) {
+  CompressionPoints all = compression_points(t), out;
+  out.source = all.source;
+  const double lo = std::isfinite(o.phi_lo) ? o.phi_lo : 0.0, hi = std::isfinite(o.phi_hi) ? o.phi_hi : 1.0;
+  for (std::size_t i = 0; i < all.phi.size(); ++i)
+    if (all.phi[i] >= lo - 1e-12 && all.phi[i] <= hi + 1e-12) {
+      out.phi.push_back(all.phi[i]);
+      out.sigma_pa.push_back(all.sigma_pa[i]);
+      out.sigma_ln.push_back(all.sigma_ln[i]);
+    }
+  return out;
+}
+
+/// max |ln(fit / table Sigma)| over the table's grid points inside the fit's phi range (and its ends).
+void compare_with_table(const Table& t, MiluphcudaCandidate& c) {
+  const Quantity* q = t.find("compressive_strength");
+  if (!q || !c.fit) return;
+  std::vector<double> ph{c.fit->phi_min, c.fit->phi_max};
+  for (double x : t.phi)
+    if (x > c.fit->phi_min && x < c.fit->phi_max) ph.push_back(x);
+  double worst = -1, where = 0;
+  for (double x : ph) {
+    const double v = fit_value(*c.fit, x), s = evaluate(t, *q, x).value;
+    if (!(v > 0 && s > 0) || !std::isfinite(v) || !std::isfinite(s)) continue;
+    const double d = std::fabs(std::log(v / s));
+    if (d > worst) {
+      worst = d;
+      where = x;
+    }
+  }
+  if (worst >= 0) {
+    c.max_abs_dln = worst;
+    c.max_abs_dln_phi = where;
+  }
+}
+
+std::string range_text(double lo, double hi) { return "phi in [" + format_number(lo) + ", " + format_number(hi) + "]"; }
+
+struct SironoPlan {
+  MiluphcudaCandidate cand;
+  SironoParameters sp;
+  MiluphcudaOptions mo;
+  FitRecord kf;
+};
+
+/// The Sirono candidate: the stored fits (or, with a phi range, the plateau fit made now on the range's points)
+/// against the degenerate rule and the plateau rule. InputError for a missing fit.
+SironoPlan sirono_plan(const Table& t, const MiluphcudaTableOptions& o) {
+  SironoPlan pl;
+  auto& cand = pl.cand;
+  cand.assessed = true;
   const FitRecord* sf = nullptr;
   const FitRecord* kf = nullptr;
   std::string k_fit = o.k_fit;
@@ -225,9 +444,11 @@ std::string miluphcuda_from_table(const Table& t, const MiluphcudaTableOptions& 
     throw InputError("--k-fit", k_fit,
                      "a power-law bulk-modulus fit of the table (this table has none: the fit needs >= 3 bulk-modulus "
                      "nodes with K > 2 sigma_K, see the bulk_modulus method; a higher --quality gives more probes)");
-  MiluphcudaOptions mo = o.cfg;
-  std::vector<std::string> refusals;
-  auto check = [&](const FitRecord& f, const char* what) {
+  pl.kf = *kf;
+  MiluphcudaOptions& mo = pl.mo;
+  mo = o.cfg;
+  auto& refusals = cand.refusals;
+  auto check = [&](const FitRecord& f, const char* what) -> std::optional<FitQuality> {
     std::optional<FitQuality> q = stored_quality(f);
     std::string origin = "stored";
     if (!q) {
@@ -237,21 +458,56 @@ std::string miluphcuda_from_table(const Table& t, const MiluphcudaTableOptions& 
     if (!q) {
       refusals.push_back(std::string(what) + " fit " + f.name + ": no quality figures (a file that predates them, without samples to "
                          "assess it against)");
-      return;
+      return q;
     }
     if (origin != "stored") mo.notes.push_back(std::string(what) + " fit " + f.name + " quality (" + origin + "): " + q->summary());
     if (q->degenerate) refusals.push_back(std::string(what) + " fit " + f.name + " is degenerate: " + q->summary());
+    return q;
   };
-  check(*sf, "Sigma");
+  if (has_range(o)) {
+    // The plateau-continuous fit made now on the range's points (the form miluphcuda evaluates).
+    const CompressionPoints pts = points_in_range(t, o);
+    FitRecord g;
+    try {
+      FitOptions fo = miluphcuda_plateau_fit_options();
+      std::vector<double> ph, q, sl;
+      for (std::size_t i = 0; i < pts.phi.size(); ++i)
+        if (pts.phi[i] > sirono::phi_plateau * (1 + 1e-12)) {
+          ph.push_back(pts.phi[i]);
+          q.push_back(pts.sigma_pa[i]);
+          sl.push_back(pts.sigma_ln[i]);
+        }
+      fo.sigma_ln = sl;
+      g = fit_sirono_strength(ph, q, fo);
+      g.name = o.strength_fit + "_phi_range";
+      scale_covariance(g, ph, q, sl);
+      store_quality(g, assess_fit(g, ph, q, sl));
+      set_extra_text(g, "note", "made by table miluphcuda on the table's compression data in " +
+                                    range_text(o.phi_lo, o.phi_hi) + " (" + pts.source + ")");
+    } catch (const Error& e) {
+      cand.fit_name = o.strength_fit + "_phi_range";
+      refusals.push_back("the Sirono fit on " + range_text(o.phi_lo, o.phi_hi) + " is not possible: " + e.what());
+      return pl;
+    }
+    cand.fit = g;
+    mo.notes.push_back("Sigma fit " + g.name + ": refitted on the table's compression data in " + range_text(o.phi_lo, o.phi_hi) +
+                       "; outside it miluphcuda's Sigma is NOT the table's (the form's extrapolation; the plateau below 0.125)");
+  } else {
+    cand.fit = *sf;
+  }
+  const FitRecord& use = *cand.fit;
+  cand.fit_name = use.name;
+  cand.quality = check(use, "Sigma");
   check(*kf, "K");
-  const SironoParameters sp = sirono_parameters(*sf, *kf, t.material.matrix_density);
+  pl.sp = sirono_parameters(use, *kf, t.material.matrix_density);
+  const SironoParameters& sp = pl.sp;
   const double above = sirono::branch(sp.strength, sirono::phi_plateau), plateau = sp.strength.alpha * sirono::plateau_pa;
   if (!(above >= plateau * (1.0 - plateau_drop_tolerance))) {
-    std::string jump = "Sigma of " + sf->name + " drops at miluphcuda's plateau: " + format_number(plateau) + " Pa at phi = 0.125, " +
+    std::string jump = "Sigma of " + use.name + " drops at miluphcuda's plateau: " + format_number(plateau) + " Pa at phi = 0.125, " +
                        format_number(above) + " Pa just above (a jump of " + format_number(above - plateau) + " Pa, ratio " +
                        format_number(above / plateau) + ")";
     for (const auto& f : t.fits)
-      if (f.name == "sirono_geretshauser_nan_safe" && f.name != sf->name) {
+      if (f.name == "sirono_geretshauser_nan_safe" && f.name != use.name) {
         const double a2 = sirono::branch(strength_params(f), sirono::phi_plateau);
         jump += "; the unconstrained NaN-safe fit would jump to " + format_number(a2) + " Pa (ratio " + format_number(a2 / sirono::plateau_pa) + ")";
       }
@@ -263,15 +519,226 @@ std::string miluphcuda_from_table(const Table& t, const MiluphcudaTableOptions& 
     mo.notes.push_back("shear_modulus: the table's measured G at rho_0 (phi = " + format_number(phi_ref) +
                        "); miluphcuda's Sirono model overrides it with mu = K/2 on plastic yield");
   }
-  if (!refusals.empty()) {
-    std::string all;
-    for (const auto& r : refusals) all += (all.empty() ? "" : "; ") + r;
-    if (!o.force) throw DomainError("miluphcuda snippet not written: " + all + " (force with --miluphcuda-force / --force)");
-    for (const auto& r : refusals) mo.notes.push_back("WARNING (forced): " + r);
-    mo.allow_plateau_drop = true;
-  }
-  return miluphcuda_sirono_cfg(sp, mo, sf, kf);
+  compare_with_table(t, cand);
+  return pl;
 }
+
+struct PalphaPlan {
+  MiluphcudaCandidate cand;
+  PalphaParameters pp;
+  MiluphcudaOptions mo;
+};
+
+/// The P-alpha candidate: the crush curve fitted now to the table's compression data (the stored palpha_jutzi fit
+/// where the table has one and no range is asked), styles 0 and 1 unless one is asked, the better one that passes.
+PalphaPlan palpha_plan(const Table& t, const MiluphcudaTableOptions& o) {
+  PalphaPlan pl;
+  auto& cand = pl.cand;
+  cand.assessed = true;
+  cand.fit_name = "palpha_jutzi";
+  pl.mo = o.cfg;
+  const FitRecord* stored = nullptr;
+  for (const auto& f : t.fits)
+    if (f.name == "palpha_jutzi") stored = &f;
+  if (stored && !has_range(o) && (o.crushcurve_style < 0 || extra_number(*stored, "crushcurve_style") == o.crushcurve_style)) {
+    cand.fit = *stored;
+    cand.quality = stored_quality(*stored);
+    cand.crushcurve_style = static_cast<int>(extra_number(*stored, "crushcurve_style").value_or(1));
+    cand.style_choice = "the table's stored fit";
+  } else {
+    const CompressionPoints pts = points_in_range(t, o);
+    if (pts.phi.size() < 5) {
+      cand.refusals.push_back("the P-alpha fit needs >= 5 compression points" +
+                              (has_range(o) ? " in " + range_text(o.phi_lo, o.phi_hi) : std::string()) + ", the table has " +
+                              std::to_string(pts.phi.size()));
+      return pl;
+    }
+    std::vector<int> styles = o.crushcurve_style >= 0 ? std::vector<int>{o.crushcurve_style} : std::vector<int>{1, 0};
+    struct Tried {
+      int style;
+      FitRecord f;
+      FitQuality q;
+    };
+    std::vector<Tried> tried;
+    std::vector<std::string> failed;
+    for (int st : styles) {
+      try {
+        FitOptions fo;
+        fo.sigma_ln = pts.sigma_ln;
+        FitRecord f = fit_palpha_crush_curve(pts.phi, pts.sigma_pa, st, fo);
+        scale_covariance(f, pts.phi, pts.sigma_pa, pts.sigma_ln);
+        const FitQuality q = assess_fit(f, pts.phi, pts.sigma_pa, pts.sigma_ln);
+        store_quality(f, q);
+        set_extra_text(f, "note", "made by table miluphcuda on the table's compression data (" + pts.source + ") in " +
+                                      range_text(f.phi_min, f.phi_max));
+        tried.push_back({st, f, q});
+      } catch (const Error& e) {
+        failed.push_back("style " + std::to_string(st) + ": " + e.what());
+      }
+    }
+    if (tried.empty()) {
+      cand.refusals.push_back("the P-alpha fit is not possible: " + join(failed));
+      return pl;
+    }
+    // The better style: one that passes the degenerate rule before one that does not, then the lower chi2/dof.
+    std::size_t k = 0;
+    for (std::size_t i = 1; i < tried.size(); ++i) {
+      const bool bi = !tried[i].q.degenerate, bk = !tried[k].q.degenerate;
+      if ((bi && !bk) || (bi == bk && tried[i].q.chi2_dof < tried[k].q.chi2_dof)) k = i;
+    }
+    std::string choice;
+    for (const auto& x : tried)
+      choice += (choice.empty() ? "" : "; ") + std::string("style ") + std::to_string(x.style) + ": " + x.q.summary();
+    cand.style_choice = tried.size() == 1 ? "crushcurve_style " + std::to_string(tried[k].style) + " as asked (" + choice + ")"
+                                          : "crushcurve_style " + std::to_string(tried[k].style) +
+                                                " (passing the degenerate rule first, then the lower chi2/dof; " + choice + ")";
+    cand.fit = tried[k].f;
+    cand.quality = tried[k].q;
+    cand.crushcurve_style = tried[k].style;
+  }
+  const FitRecord& f = *cand.fit;
+  if (!cand.quality) cand.refusals.push_back("crush-curve fit " + f.name + ": no quality figures");
+  else if (cand.quality->degenerate)
+    cand.refusals.push_back("crush-curve fit " + f.name + " (crushcurve_style " + std::to_string(cand.crushcurve_style) +
+                            ", " + range_text(f.phi_min, f.phi_max) + ") is degenerate: " + cand.quality->summary());
+  compare_with_table(t, cand);
+  // The matrix and cs_porous.
+  PalphaParameters& pp = pl.pp;
+  pp.crush = crush_curve(f);
+  const auto& m = t.material;
+  if (!(m.youngs_modulus > 0) || !(m.poisson_ratio > -1 && m.poisson_ratio < 0.5) || !(m.matrix_density > 0)) {
+    cand.refusals.push_back("the table's material lacks the matrix's E, nu or density (E = " + format_number(m.youngs_modulus) +
+                            " Pa, nu = " + format_number(m.poisson_ratio) + ")");
+    return pl;
+  }
+  pp.bulk_modulus = m.youngs_modulus / (3.0 * (1.0 - 2.0 * m.poisson_ratio));
+  pp.shear_modulus = m.youngs_modulus / (2.0 * (1.0 + m.poisson_ratio));
+  pp.rho_0 = m.matrix_density;
+  const double phi0 = 1.0 / pp.crush.alpha_0;
+  const Quantity* cs = t.find("sound_speed");
+  if (!cs) {
+    cand.refusals.push_back("the table has no sound_speed for cs_porous");
+    return pl;
+  }
+  const auto e = evaluate(t, *cs, phi0);
+  pp.cs_porous = e.value;
+  pl.mo.notes.push_back("cs_porous: the table's sound_speed at phi = " + format_number(phi0) + " (alpha_0)" +
+                        ((e.flags & (DUSTCAKE_FLAG_BELOW_VALID | DUSTCAKE_FLAG_ABOVE_VALID)) ? ", OUTSIDE its measured phi range [" +
+                                                                                                   format_number(cs->valid_phi_min) + ", " +
+                                                                                                   format_number(cs->valid_phi_max) + "]"
+                                                                                             : std::string()) +
+                        ((e.flags & (DUSTCAKE_FLAG_LOWER_BOUND | DUSTCAKE_FLAG_UPPER_BOUND)) ? " (a bound there, not an estimate)" : ""));
+  if (const Quantity* g = t.find("shear_modulus"))
+    pl.mo.notes.push_back("the table's measured shear modulus at alpha_0 is " + format_number(evaluate(t, *g, phi0).value) +
+                          " Pa; shear_modulus below is the matrix's (P-alpha scales the deviatoric response with the distention "
+                          "only under STRESS_PALPHA_POROSITY)");
+  pl.mo.notes.push_back("crush-curve style: " + cand.style_choice);
+  if (std::isfinite(cand.max_abs_dln))
+    pl.mo.notes.push_back("max |ln(Sigma_fit/Sigma_table)| over the fitted range = " + format_number(cand.max_abs_dln) + " (at phi = " +
+                          format_number(cand.max_abs_dln_phi) + ")");
+  return pl;
+}
+
+std::string candidate_text(const char* model, const MiluphcudaCandidate& c) {
+  return std::string(model) + " (" + (c.fit_name.empty() ? std::string("no fit") : c.fit_name) + "): " + join(c.refusals);
+}
+
+}  // namespace
+
+MiluphcudaSnippet miluphcuda_snippet(const Table& t, const MiluphcudaTableOptions& o) {
+  if (has_range(o)) {
+    const double lo = std::isfinite(o.phi_lo) ? o.phi_lo : 0.0, hi = std::isfinite(o.phi_hi) ? o.phi_hi : 1.0;
+    if (!(lo >= 0 && hi <= 1 && lo < hi))
+      throw InputError("--miluphcuda-phi-range", format_number(lo) + ":" + format_number(hi), "lo:hi with 0 <= lo < hi <= 1");
+  }
+  MiluphcudaSnippet out;
+  std::optional<SironoPlan> sp;
+  std::optional<PalphaPlan> pp;
+  if (o.model != MiluphcudaModel::palpha) {
+    try {
+      sp = sirono_plan(t, o);
+    } catch (const InputError& e) {
+      if (o.model == MiluphcudaModel::sirono) throw;
+      sp.emplace();
+      sp->cand.assessed = true;
+      sp->cand.fit_name = o.strength_fit;
+      sp->cand.refusals.push_back(std::string("no Sirono snippet: ") + e.what());
+    }
+    out.sirono = sp->cand;
+  }
+  const bool sirono_ok = sp && sp->cand.refusals.empty();
+  if (o.model == MiluphcudaModel::palpha || (o.model == MiluphcudaModel::automatic && !sirono_ok)) {
+    pp = palpha_plan(t, o);
+    out.palpha = pp->cand;
+  }
+  const bool palpha_ok = pp && pp->cand.refusals.empty();
+  auto write_sirono = [&](bool forced) {
+    MiluphcudaOptions mo = sp->mo;
+    if (forced) {
+      for (const auto& r : sp->cand.refusals) mo.notes.push_back("WARNING (forced): " + r);
+      mo.allow_plateau_drop = true;
+    }
+    if (o.model == MiluphcudaModel::automatic)
+      mo.notes.push_back("model: sirono (--miluphcuda-model auto: " + out.why + ")");
+    out.model = MiluphcudaModel::sirono;
+    out.forced = forced;
+    out.phi_lo = sp->cand.fit->phi_min;
+    out.phi_hi = sp->cand.fit->phi_max;
+    out.cfg = miluphcuda_sirono_cfg(sp->sp, mo, &*sp->cand.fit, &sp->kf);
+  };
+  auto write_palpha = [&](bool forced) {
+    MiluphcudaOptions mo = pp->mo;
+    if (forced)
+      for (const auto& r : pp->cand.refusals) mo.notes.push_back("WARNING (forced): " + r);
+    mo.notes.insert(mo.notes.begin(), "model: palpha (" + out.why + ")");
+    out.model = MiluphcudaModel::palpha;
+    out.forced = forced;
+    out.phi_lo = pp->cand.fit->phi_min;
+    out.phi_hi = pp->cand.fit->phi_max;
+    out.cfg = miluphcuda_palpha_cfg(pp->pp, mo, &*pp->cand.fit);
+  };
+  const std::string force_hint = " (force with --miluphcuda-force / --force)";
+  if (o.model == MiluphcudaModel::sirono) {
+    if (!sirono_ok && !o.force) throw DomainError("miluphcuda snippet not written: " + join(sp->cand.refusals) + force_hint);
+    out.why = sirono_ok ? "asked for (--miluphcuda-model sirono); its fits pass" : "asked for and FORCED: " + join(sp->cand.refusals);
+    write_sirono(!sirono_ok);
+    return out;
+  }
+  if (o.model == MiluphcudaModel::palpha) {
+    if (!palpha_ok && (!o.force || !pp->cand.fit || !(pp->pp.cs_porous > 0)))
+      throw DomainError("miluphcuda snippet not written: " + candidate_text("P-alpha", pp->cand) + force_hint);
+    out.why = palpha_ok ? "asked for (--miluphcuda-model palpha); its fit passes" : "asked for and FORCED: " + join(pp->cand.refusals);
+    write_palpha(!palpha_ok);
+    return out;
+  }
+  if (sirono_ok) {
+    out.why = "the Sirono fits pass the degenerate rule and the plateau rule";
+    write_sirono(false);
+    return out;
+  }
+  if (palpha_ok) {
+    out.why = "--miluphcuda-model auto: the Sirono snippet is refused (" + join(sp->cand.refusals) +
+              "); the P-alpha crush-curve fit passes";
+    write_palpha(false);
+    return out;
+  }
+  const std::string both = join(sp->cand.refusals) + "; and no P-alpha snippet: " + candidate_text("P-alpha", pp->cand);
+  if (!o.force) throw DomainError("miluphcuda snippet not written: " + both + force_hint);
+  // Forced with both refused: the Sirono snippet as before (--miluphcuda-force kept as it was), else P-alpha.
+  out.why = "FORCED, both refused: " + both;
+  if (sp->cand.fit) {
+    try {
+      write_sirono(true);
+      return out;
+    } catch (const InputError&) {
+      if (!pp->cand.fit || !(pp->pp.cs_porous > 0)) throw;  // (a Sirono set miluphcuda cannot evaluate: NaN region)
+    }
+  }
+  write_palpha(true);
+  return out;
+}
+
+std::string miluphcuda_from_table(const Table& t, const MiluphcudaTableOptions& o) { return miluphcuda_snippet(t, o).cfg; }
 
 SironoInitialState sirono_initial_state(const SironoParameters& p, double rho) {
   require_positive("rho", rho, "kg m-3");

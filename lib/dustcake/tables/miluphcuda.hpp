@@ -4,10 +4,12 @@
 // a missing key, or one written as an integer ("1000"), silently stays 0.0. Every float key is therefore
 // written, always with a '.' or an exponent. The comment block lists what miluphcuda hard-codes.
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "dustcake/tables/fits.hpp"
+#include "dustcake/tables/quality.hpp"
 #include "dustcake/tables/table.hpp"
 
 namespace dustcake::tables {
@@ -52,8 +54,40 @@ std::string miluphcuda_sirono_cfg(const SironoParameters& p, const MiluphcudaOpt
 /// fraction is a drop (the plateau-constrained fit meets it to round-off).
 inline constexpr double plateau_drop_tolerance = 1e-6;
 
+/// Everything eos.type = 6 (Murnaghan matrix + P-alpha porosity, PALPHA_POROSITY) reads (SI units).
+struct PalphaParameters {
+  palpha::CrushCurve crush;    ///< porjutzi_* and crushcurve_style
+  double bulk_modulus = 0;     ///< the matrix's K_s = E / (3 (1 - 2 nu)) [Pa] (Murnaghan K_0)
+  double shear_modulus = 0;    ///< the matrix's G_s = E / (2 (1 + nu)) [Pa]
+  double rho_0 = 0;            ///< the matrix density [kg m^-3] (Murnaghan rho_0)
+  double murnaghan_n = 1.0;    ///< n (miluphcuda's default 1: the linear "liquid" EoS)
+  double rho_limit = 0.9;      ///< rho_limit (miluphcuda's default): p_solid = 0 below eta = 0.9
+  double cs_porous = 0;        ///< [m/s]: the sound speed at alpha_0 (linear in alpha to the matrix's at 1)
+};
+/// The P-alpha snippet: `materials = ( { ID; name; [sml;] eos = { type = 6; crushcurve_style; porjutzi_*; cs_porous;
+/// bulk_modulus; shear_modulus; rho_0; n; rho_limit }; } );` after a comment block (what miluphcuda does with each
+/// key, what the table cannot set, the fit's quality and range, opt.notes). Throws InputError for non-finite or
+/// non-positive values or an inconsistent crush curve (p_e < p_t <= p_s, 1 <= alpha_t <= alpha_e, alpha_0 > 1).
+std::string miluphcuda_palpha_cfg(const PalphaParameters& p, const MiluphcudaOptions& opt = {},
+                                  const FitRecord* crush_fit = nullptr);
+/// Names of the float keys miluphcuda_palpha_cfg writes inside eos {} (type and crushcurve_style are ints).
+const std::vector<std::string>& miluphcuda_palpha_float_keys();
+
+/// Which model `table miluphcuda` / `table build --miluphcuda` writes: auto = the Sirono snippet when its fits pass,
+/// else the P-alpha one when its fit passes, else refused naming both.
+enum class MiluphcudaModel { automatic, sirono, palpha };
+MiluphcudaModel parse_miluphcuda_model(const std::string& s, const std::string& option = "--miluphcuda-model");
+std::string to_string(MiluphcudaModel m);
+
 /// What `dustcake table miluphcuda` and `table build --miluphcuda` write from a table.
 struct MiluphcudaTableOptions {
+  MiluphcudaModel model = MiluphcudaModel::automatic;
+  /// Fit only the table's compression data in [phi_lo, phi_hi] (the range an SPH run of a given density visits):
+  /// the Sirono and P-alpha fits are then made now from those points (the stored Sirono fits cover the whole range).
+  /// NaN: the whole simulated range.
+  double phi_lo = std::numeric_limits<double>::quiet_NaN(), phi_hi = std::numeric_limits<double>::quiet_NaN();
+  /// P-alpha crush-curve style: -1 = the better of 0 and 1 (the lower chi2/dof among those that pass, else style 1).
+  int crushcurve_style = -1;
   std::string strength_fit = "sirono_geretshauser";    ///< the Sirono fit to write
   /// The power-law bulk-modulus fit; "" = bulk_modulus_relaxed_power_law where the table has it (the relaxed
   /// modulus of the live moduli probe: what an SPH step sees, docs/tables.md "Which modulus"), else
@@ -69,6 +103,40 @@ struct MiluphcudaTableOptions {
 /// refused unless forced) and the plateau rule (Sigma must not drop at phi = 0.125; the jump is named). The shear
 /// modulus key takes the table's shear_modulus at rho_0 when the table has one. InputError for a missing fit.
 std::string miluphcuda_from_table(const Table& t, const MiluphcudaTableOptions& o);
+
+/// One model's candidate for the snippet: its fit, quality and why it is refused (empty when it passes).
+struct MiluphcudaCandidate {
+  bool assessed = false;                 ///< false: not tried (the other model was asked for)
+  std::string fit_name;                  ///< the fit the snippet would be written from
+  std::optional<FitRecord> fit;          ///< the fit (a copy; made now for P-alpha or a --phi-range)
+  std::optional<FitQuality> quality;     ///< its quality figures
+  std::vector<std::string> refusals;     ///< why not (degenerate, plateau drop, missing fit or sound speed)
+  double max_abs_dln = std::numeric_limits<double>::quiet_NaN();  ///< max |ln(Sigma_fit/Sigma_table)| over the fitted range
+  double max_abs_dln_phi = std::numeric_limits<double>::quiet_NaN();  ///< where
+  int crushcurve_style = -1;             ///< P-alpha: the style written
+  std::string style_choice;              ///< P-alpha: why this style
+};
+/// The snippet, which model was written and why, and both candidates' figures.
+struct MiluphcudaSnippet {
+  std::string cfg;
+  MiluphcudaModel model = MiluphcudaModel::sirono;  ///< sirono or palpha
+  std::string why;                                  ///< one sentence
+  bool forced = false;                              ///< written from a refused candidate (force)
+  MiluphcudaCandidate sirono, palpha;
+  double phi_lo = 0, phi_hi = 0;                    ///< the phi range the written fit covers
+};
+/// miluphcuda_from_table with the choice explained. DomainError when refused: the message names every tried
+/// model's reasons and quality figures.
+MiluphcudaSnippet miluphcuda_snippet(const Table& t, const MiluphcudaTableOptions& o);
+
+/// The table's compression data the fits are made from: the phi-binned seed means of the file's
+/// compressive-strength samples (as table build bins them; sigma_ln = max(0.01, sigma/P)) inside the simulated
+/// range, else the measured nodes of compressive_strength with their sigma. Empty when the table has neither.
+struct CompressionPoints {
+  std::vector<double> phi, sigma_pa, sigma_ln;
+  std::string source;  ///< "binned samples" | "measured nodes"
+};
+CompressionPoints compression_points(const Table& t);
 
 /// A float literal that libconfig parses as a float: %.17g, with ".0" added when it has no '.'/exponent.
 std::string libconfig_float(double v);

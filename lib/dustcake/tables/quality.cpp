@@ -128,6 +128,23 @@ FitQuality assess_fit(const FitRecord& f, const std::vector<double>& phi, const 
   return out;
 }
 
+/// Chi^2/dof of a fit against points with relative errors, and the covariance scaled by max(1, chi2/dof): the band
+/// then covers both the seed scatter and the misfit of the functional form.
+void scale_covariance(FitRecord& f, const std::vector<double>& phi, const std::vector<double>& q, const std::vector<double>& sl) {
+  double chi2 = 0;
+  int free_p = 0;
+  for (const auto& par : f.parameters)
+    if (!par.fixed) ++free_p;
+  for (std::size_t i = 0; i < phi.size(); ++i) {
+    const double r = (std::log(fit_value(f, phi[i])) - std::log(q[i])) / sl[i];
+    chi2 += r * r;
+  }
+  const int dof = static_cast<int>(phi.size()) - free_p;
+  const double s = std::max(1.0, dof > 0 ? chi2 / dof : 1.0);
+  for (double& v : f.covariance) v *= s;
+  set_extra_number(f, "covariance_scale_chi2_reduced", s);
+}
+
 void store_quality(FitRecord& f, const FitQuality& q) {
   set_extra_number(f, "chi2_dof", std::isfinite(q.chi2_dof) ? q.chi2_dof : -1.0);
   set_extra_number(f, "max_relative_error", std::isfinite(q.max_relative_error) ? q.max_relative_error : 1e300);

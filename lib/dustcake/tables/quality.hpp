@@ -46,6 +46,11 @@ struct FitQuality {
 FitQuality assess_fit(const FitRecord& f, const std::vector<double>& phi, const std::vector<double>& q,
                       const std::vector<double>& sigma_ln, const FitQualityRules& rules = {});
 
+/// Scales the record's covariance by max(1, chi2/dof) of the fit against the points (relative errors sl), so that its
+/// band covers both the seed scatter and the misfit of the functional form; records covariance_scale_chi2_reduced.
+/// Every stored fit goes through it before assess_fit (table build, and the fits `table miluphcuda` makes).
+void scale_covariance(FitRecord& f, const std::vector<double>& phi, const std::vector<double>& q, const std::vector<double>& sl);
+
 /// Writes the figures into the record: extra numbers chi2_dof, max_relative_error, band_coverage,
 /// parameters_at_bound (count), degenerate (0/1); extra text quality (summary()). Replaces earlier figures.
 void store_quality(FitRecord& f, const FitQuality& q);
