@@ -99,13 +99,19 @@ for m in "${materials[@]}"; do
   reused=$(grep -c '"reused": true' "$out/build.json" || true)
   time_note="Build time: ${wall} s wall, ${cpu} s CPU (user + sys of \`table build\`, --threads $threads) on $(nproc) cores, load average $load0 at the start and $load1 at the end (other jobs share the machine); ${reused} of its runs were reused from the work directory (their time is not counted)."
   "$D" table check "$out/table.h5"
-  if "$D" table miluphcuda "$out/table.h5" -o "$out/miluphcuda.cfg" 2> "$out/miluphcuda.err"; then
-    cfg_note="miluphcuda.cfg: \`$D table miluphcuda $out/table.h5 -o $out/miluphcuda.cfg\` (fit sirono_geretshauser: not degenerate, and Sigma non-decreasing across miluphcuda's plateau at phi = 0.125 -- $(grep -o 'Sigma rises there\|continuous, Sigma non-decreasing' "$out/miluphcuda.cfg" | head -1); its comment block lists what miluphcuda hard-codes)"
+  # The snippet (--miluphcuda-model auto: Sirono when its fits pass, else P-alpha when its crush-curve fit passes);
+  # its --json says which model was written and why.
+  if "$D" table miluphcuda "$out/table.h5" -o "$out/miluphcuda.cfg" --json > "$out/miluphcuda.json" 2> "$out/miluphcuda.err"; then
+    model=$(sed -n 's/^  "model": "\(.*\)",*$/\1/p' "$out/miluphcuda.json" | head -1)
+    why=$(sed -n 's/^  "why": "\(.*\)",*$/\1/p' "$out/miluphcuda.json" | head -1)
+    cfg_note="miluphcuda.cfg: \`$D table miluphcuda $out/table.h5 -o $out/miluphcuda.cfg\`: model $model ($why)"
+    [ "$model" != sirono ] || cfg_note="$cfg_note; Sigma across miluphcuda's plateau at phi = 0.125: $(grep -o 'Sigma rises there\|continuous, Sigma non-decreasing' "$out/miluphcuda.cfg" | head -1)"
+    cfg_note="$cfg_note; its comment block lists what miluphcuda hard-codes and what the snippet cannot represent"
   else
     rm -f "$out/miluphcuda.cfg"
-    cfg_note="miluphcuda.cfg not written: \`dustcake table miluphcuda\` refused the table: $(tr '\n' ' ' < "$out/miluphcuda.err")"
+    cfg_note="miluphcuda.cfg not written: \`dustcake table miluphcuda\` (--miluphcuda-model auto) refused the table: $(tr '\n' ' ' < "$out/miluphcuda.err")"
   fi
-  rm -f "$out/miluphcuda.err"
+  rm -f "$out/miluphcuda.err" "$out/miluphcuda.json"
   {
     echo "# $m table ($quality quality)"
     echo

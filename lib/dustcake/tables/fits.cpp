@@ -63,8 +63,8 @@ double dalpha_dp_formula(const CrushCurve& c, double p) {
 
 bool miluphcuda_pow_safe(const CrushCurve& c) {
   if (c.style == 0) return true;
-  return c.n1 * std::fabs(std::log(c.p_t - c.p_e)) < pow_exponent_limit &&
-         c.n2 * std::fabs(std::log(c.p_s - c.p_e)) < pow_exponent_limit;
+  // ln(DBL_MAX) = 709.78 (and the smallest normal's -708.4): the powers are finite below 708 either way.
+  return c.n1 * std::fabs(std::log(c.p_t - c.p_e)) < 708.0 && c.n2 * std::fabs(std::log(c.p_s - c.p_e)) < 708.0;
 }
 
 double alpha(const CrushCurve& c, double p) {

@@ -70,12 +70,13 @@ struct CrushCurve {
   double n1 = 0, n2 = 0;  ///< porjutzi_n1, _n2 [1] (style 1)
 };
 /// miluphcuda evaluates style 1 as pow(p_t - p, n1 - 1)/pow(p_t - p_e, n1) (and the same with p_s, n2): a power of
-/// a pressure in Pa overflows (inf/inf = NaN dalphadp) or underflows (0/0) once n |ln(p - p_e)| passes ~709. The
-/// fits keep n |ln(p_t - p_e)| and n2 |ln(p_s - p_e)| below this limit (n1 <= n1_limit, n2 <= n2_limit).
+/// a pressure in Pa overflows (inf/inf = NaN dalphadp) or underflows (0/0) once n |ln(p - p_e)| passes ~708. The
+/// fits keep n1 |ln(p_t - p_e)| and n2 |ln(p_s - p_e)| below 700 (n1 <= n1_limit, n2 <= n2_limit); the emitter
+/// refuses a set beyond 708 (miluphcuda_pow_safe).
 inline constexpr double pow_exponent_limit = 700.0;
 inline double n1_limit(const CrushCurve& c) { return pow_exponent_limit / std::max(1e-3, std::fabs(std::log(c.p_t - c.p_e))); }
 inline double n2_limit(const CrushCurve& c) { return pow_exponent_limit / std::max(1e-3, std::fabs(std::log(c.p_s - c.p_e))); }
-/// Both powers finite in miluphcuda's arithmetic (style 0: always).
+/// Both powers finite in miluphcuda's arithmetic, n |ln(p - p_e)| < 708 (style 0: always).
 bool miluphcuda_pow_safe(const CrushCurve& c);
 /// alpha(p) on the crush curve (alpha_0 below p_e, 1 above p_s).
 double alpha(const CrushCurve& c, double p);

@@ -280,7 +280,7 @@ std::string miluphcuda_palpha_cfg(const PalphaParameters& p, const MiluphcudaOpt
     require_positive("porjutzi_n2", c.n2);
     if (!palpha::miluphcuda_pow_safe(c))
       throw InputError("porjutzi_n1, porjutzi_n2", format_number(c.n1) + ", " + format_number(c.n2),
-                       "n1 |ln(p_transition - p_elastic)| and n2 |ln(p_compacted - p_elastic)| < 700 (miluphcuda computes "
+                       "n1 |ln(p_transition - p_elastic)| and n2 |ln(p_compacted - p_elastic)| < 708 (miluphcuda computes "
                        "pow(p_t - p, n1 - 1)/pow(p_t - p_e, n1) in Pa: beyond it inf/inf = NaN in dalphadp)");
   }
   require_positive("cs_porous", p.cs_porous, "m/s");
@@ -412,6 +412,17 @@ void compare_with_table(const Table& t, MiluphcudaCandidate& c) {
   }
 }
 
+/// The largest miss of the fit against the table inside its range, as a comment line (a WARNING beyond a factor 2:
+/// the degenerate rule weighs each point by its error, and the bins near a steep rise carry large ones).
+void add_miss_note(const MiluphcudaCandidate& c, MiluphcudaOptions& mo) {
+  if (!std::isfinite(c.max_abs_dln)) return;
+  const std::string line = "max |ln(Sigma_fit/Sigma_table)| over the fitted range = " + format_number(c.max_abs_dln) + " (a factor " +
+                           format_number(std::exp(c.max_abs_dln)) + ", at phi = " + format_number(c.max_abs_dln_phi) + ")";
+  mo.notes.push_back(c.max_abs_dln > std::log(2.0) ? "WARNING: " + line + ": the fit passes the degenerate rule on the points' "
+                                                                          "errors but misses the table by more than 2x there"
+                                                   : line);
+}
+
 std::string range_text(double lo, double hi) { return "phi in [" + format_number(lo) + ", " + format_number(hi) + "]"; }
 
 struct SironoPlan {
@@ -520,6 +531,7 @@ SironoPlan sirono_plan(const Table& t, const MiluphcudaTableOptions& o) {
                        "); miluphcuda's Sirono model overrides it with mu = K/2 on plastic yield");
   }
   compare_with_table(t, cand);
+  add_miss_note(cand, mo);
   return pl;
 }
 
@@ -633,9 +645,7 @@ PalphaPlan palpha_plan(const Table& t, const MiluphcudaTableOptions& o) {
                           " Pa; shear_modulus below is the matrix's (P-alpha scales the deviatoric response with the distention "
                           "only under STRESS_PALPHA_POROSITY)");
   pl.mo.notes.push_back("crush-curve style: " + cand.style_choice);
-  if (std::isfinite(cand.max_abs_dln))
-    pl.mo.notes.push_back("max |ln(Sigma_fit/Sigma_table)| over the fitted range = " + format_number(cand.max_abs_dln) + " (at phi = " +
-                          format_number(cand.max_abs_dln_phi) + ")");
+  add_miss_note(cand, pl.mo);
   return pl;
 }
 
@@ -723,7 +733,11 @@ MiluphcudaSnippet miluphcuda_snippet(const Table& t, const MiluphcudaTableOption
     return out;
   }
   const std::string both = join(sp->cand.refusals) + "; and no P-alpha snippet: " + candidate_text("P-alpha", pp->cand);
-  if (!o.force) throw DomainError("miluphcuda snippet not written: " + both + force_hint);
+  if (!o.force)
+    throw DomainError("miluphcuda snippet not written: " + both +
+                      (has_range(o) ? force_hint
+                                    : " (force with --miluphcuda-force / --force, or fit only the phi range your run visits "
+                                      "with --miluphcuda-phi-range LO:HI)"));
   // Forced with both refused: the Sirono snippet as before (--miluphcuda-force kept as it was), else P-alpha.
   out.why = "FORCED, both refused: " + both;
   if (sp->cand.fit) {
