@@ -115,3 +115,20 @@ dustcake_table_test(old_silica_miluphcuda_forced CMD ${_cli} table miluphcuda ${
 dustcake_table_test(old_ice_miluphcuda CMD ${_cli} table miluphcuda ${_shipped}/ice-wada/table.h5
                     MATCH "Sigma rises there.*assessed now against the file's compressive_strength samples")
 dustcake_table_test(compare_unknown_law FAIL CMD ${_cli} table compare ${_shipped}/ice-wada/table.h5 --law nolaw MATCH "kataoka2013")
+# The shipped standard tables (tables/): neither model fits silica's whole range (both reasons named, and the hint);
+# on a phi range the P-alpha snippet is written, says it is P-alpha and why, and what lies outside its range.
+set(_cur ${CMAKE_SOURCE_DIR}/tables)
+dustcake_table_test(silica_miluphcuda_both_refused FAIL CMD ${_cli} table miluphcuda ${_cur}/silica-pd08/table.h5
+                    MATCH "sirono_geretshauser is degenerate.*no P-alpha snippet.*palpha_jutzi.*chi2/dof.*--miluphcuda-phi-range")
+dustcake_table_test(silica_miluphcuda_palpha_range CMD ${_cli} table miluphcuda ${_cur}/silica-pd08/table.h5
+                    --miluphcuda-phi-range 0.3:0.4
+                    MATCH "P-alpha porosity model.*NOT REPRESENTED outside phi.*model: palpha.*type = 6;.*crushcurve_style = 0;")
+dustcake_table_test(silica_miluphcuda_json CMD ${_cli} table miluphcuda ${_cur}/silica-pd08/table.h5
+                    --miluphcuda-phi-range 0.3:0.4 -o ${_tdir}/silica_palpha.cfg --json
+                    MATCH "\"model\": \"palpha\".*\"why\": .*\"palpha\": .*\"passes\": true.*\"crushcurve_style\": 0")
+dustcake_table_test(miluphcuda_bad_range FAIL CMD ${_cli} table miluphcuda ${_cur}/silica-pd08/table.h5
+                    --miluphcuda-phi-range 0.5:0.4 MATCH "invalid --miluphcuda-phi-range = 0.5:0.4.*LO:HI")
+dustcake_table_test(miluphcuda_bad_model FAIL CMD ${_cli} table miluphcuda ${_cur}/silica-pd08/table.h5
+                    --miluphcuda-model tillotson MATCH "invalid --miluphcuda-model = tillotson.*auto.*sirono or palpha")
+dustcake_table_test(lab_miluphcuda_auto_sirono CMD ${_cli} table miluphcuda ${_cur}/silica-lab/table.h5
+                    -o ${_tdir}/lab.cfg --json MATCH "\"model\": \"sirono\"")
