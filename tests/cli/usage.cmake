@@ -95,6 +95,12 @@ dustcake_usage_test(build.max_phi RC 2 ARGS table build -o ${_u}/b8.h5 --max-fil
                     MATCH "--max-filling-factor = 0.9" ABSENT ${_u}/b8.h5.work)
 dustcake_usage_test(build.probe_scale RC 2 ARGS table build -o ${_u}/b9.h5 --probe-scale 0
                     MATCH "--probe-scale = 0; allowed: \\[0.01, 10\\]" ABSENT ${_u}/b9.h5.work)
+dustcake_usage_test(build.miluphcuda_model RC 2 ARGS table build -o ${_u}/bm1.h5 --miluphcuda ${_u}/bm1.cfg
+                    --miluphcuda-model tillotson MATCH "--miluphcuda-model = tillotson; allowed: auto" ABSENT ${_u}/bm1.h5.work)
+dustcake_usage_test(build.miluphcuda_phi_range RC 2 ARGS table build -o ${_u}/bm2.h5 --miluphcuda ${_u}/bm2.cfg
+                    --miluphcuda-phi-range 0.4 MATCH "--miluphcuda-phi-range = 0.4; allowed: LO:HI" ABSENT ${_u}/bm2.h5.work)
+dustcake_usage_test(build.miluphcuda_model_alone RC 2 ARGS table build -o ${_u}/bm3.h5 --miluphcuda-model palpha
+                    MATCH "--miluphcuda-model = \\(given\\); allowed: with --miluphcuda FILE" ABSENT ${_u}/bm3.h5.work)
 dustcake_usage_test(build.strength_rate_scale RC 2 ARGS table build -o ${_u}/b9s.h5 --strength-rate-scale 0
                     MATCH "--strength-rate-scale = 0; allowed: \\[0.01, 10\\]" ABSENT ${_u}/b9s.h5.work)
 dustcake_usage_test(build.strength_rate_scale_high RC 2 ARGS table build -o ${_u}/b9t.h5 --strength-rate-scale 20
