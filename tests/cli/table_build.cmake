@@ -66,11 +66,11 @@ dustcake_tbuild_test(reuse CMD ${_cli} table build ${_tiny} -o ${_bdir}/tiny.h5 
 # reused); F = 2 is keyed, doubles the forks' rate and leaves the compression bit for bit the default's.
 dustcake_tbuild_test(strength_rate_scale_one CMD ${_cli} table build ${_tiny} -o ${_bdir}/tiny_f1.h5
                      --work-dir ${_bdir}/tiny.h5.work --strength-rate-scale 1 --resume MATCH "2 run\\(s\\) reused")
-# Campaign revision 8 (the run keys, the --json summary, the strength forks' rates as run).
+# Campaign revision 9 (the run keys, the --json summary, the strength forks' rates and strain limits as run).
 add_test(NAME cli.table_build.revision
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/scripts/table_build_revision.sh ${_cli} ${_bdir})
 set_tests_properties(cli.table_build.revision PROPERTIES FIXTURES_REQUIRED tbuild_tiny LABELS unit
-                     PASS_REGULAR_EXPRESSION "revision 8 OK")
+                     PASS_REGULAR_EXPRESSION "revision 9 OK")
 add_test(NAME cli.table_build.strength_rate_scale
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/scripts/table_build_strength_rate.sh ${_cli} ${_bdir})
 set_tests_properties(cli.table_build.strength_rate_scale PROPERTIES FIXTURES_REQUIRED tbuild_tiny LABELS unit

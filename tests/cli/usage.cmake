@@ -97,6 +97,10 @@ dustcake_usage_test(build.probe_scale RC 2 ARGS table build -o ${_u}/b9.h5 --pro
                     MATCH "--probe-scale = 0; allowed: \\[0.01, 10\\]" ABSENT ${_u}/b9.h5.work)
 dustcake_usage_test(build.strength_rate_scale RC 2 ARGS table build -o ${_u}/b9s.h5 --strength-rate-scale 0
                     MATCH "--strength-rate-scale = 0; allowed: \\[0.01, 10\\]" ABSENT ${_u}/b9s.h5.work)
+dustcake_usage_test(build.strength_max_strain RC 2 ARGS table build -o ${_u}/b9m.h5 --strength-max-strain 0
+                    MATCH "--strength-max-strain = 0; allowed: \\[0.05, 1\\]" ABSENT ${_u}/b9m.h5.work)
+dustcake_usage_test(build.strength_max_strain_high RC 2 ARGS table build -o ${_u}/b9n.h5 --strength-max-strain 1.5
+                    MATCH "--strength-max-strain = 1.5; allowed: \\[0.05, 1\\]" ABSENT ${_u}/b9n.h5.work)
 dustcake_usage_test(build.strength_rate_scale_high RC 2 ARGS table build -o ${_u}/b9t.h5 --strength-rate-scale 20
                     MATCH "--strength-rate-scale = 20; allowed: \\[0.01, 10\\]" ABSENT ${_u}/b9t.h5.work)
 # A rate too fast for the campaign's probes: refused from the plan before any work (no work directory made).

@@ -6,6 +6,7 @@
 #include <hdf5.h>
 
 #include <cmath>
+#include <regex>
 #include <string>
 
 #include "dustcake_test_source_dir.hpp"
@@ -217,12 +218,15 @@ TEST_CASE("assemble: the shipped 2.x silica table re-assembled from its provenan
   CHECK(t.find("tensile_strength") != nullptr);
   CHECK(t.find("bulk_modulus_relaxed") != nullptr);
   CHECK(t.find("shear_modulus") != nullptr);
-  // The runs keep the table's revision (its recipe's "campaign_revision: 8") and its method texts; with the texts
-  // dropped, revision 8's texts are generated, and they are the ones the build wrote.
+  // The runs keep the table's revision (its recipe's "campaign_revision: N", 8 or later) and its method texts; with
+  // the texts dropped, that revision's texts are generated, and they are the ones the build wrote (a revision-8
+  // tensile_strength, whose method changed at revision 9, with the note that this dustcake measures it otherwise).
   auto runs = runs_from_provenance(old);
   REQUIRE(!runs.empty());
+  const int revision = runs.front().revision;
+  CHECK(revision >= 8);
   for (auto& r : runs) {
-    CHECK(r.revision == 8);
+    CHECK(r.revision == revision);
     const std::string& m = r.methods.at("bulk_modulus_relaxed");  // the measurement, not the assembly's text
     CHECK(old.at("bulk_modulus_relaxed").method.rfind(m + "; ", 0) == 0);
     CHECK(m.find("samples in") == std::string::npos);
@@ -237,7 +241,15 @@ TEST_CASE("assemble: the shipped 2.x silica table re-assembled from its provenan
   for (const std::string q : {"tensile_strength", "bulk_modulus_relaxed", "shear_modulus", "tensile_strength_isotropic",
                               "bulk_modulus", "sound_speed"}) {
     CAPTURE(q);
-    CHECK(fresh.at(q).method == old.at(q).method);
+    std::string want = old.at(q).method;
+    if (q == "tensile_strength" && revision < 9) {
+      const std::string note = "; measured at campaign revision " + std::to_string(revision) + " (assembled by revision " +
+                               std::to_string(campaign_revision) + ", which measures it otherwise)";
+      std::smatch at;
+      REQUIRE(std::regex_search(want, at, std::regex("; [0-9]+ samples in [0-9]+ nodes")));
+      want.insert(static_cast<std::size_t>(at.position(0)), note);
+    }
+    CHECK(fresh.at(q).method == want);
   }
 }
 

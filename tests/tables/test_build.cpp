@@ -444,6 +444,7 @@ TEST_CASE("table build: uniaxial tension and pure shear past the peak (probe rec
   std::normal_distribution<double> n(0.0, 1.0);
   for (std::uint64_t s = 1; s <= 3; ++s) {
     RunRecord r = synthetic_run(s, sp, 0.05);
+    r.revision = 8;  // revision 8's per-seed checks and shear peak (revision 9's node checks: the tests further down)
     for (auto& q : r.probes) {
       if (!campaign_strength_probe(q.phi)) continue;
       // T = 2e3 Pa (phi/0.3)^2, Y = 1e3 Pa (phi/0.3)^2 with 3 % scatter; at phi 0.4 the runs reached their strain
@@ -531,6 +532,7 @@ TEST_CASE("table build: live moduli (probe records) give bulk_modulus_relaxed, s
   std::normal_distribution<double> n(0.0, 1.0);
   for (std::uint64_t s = 1; s <= 3; ++s) {
     RunRecord r = synthetic_run(s, sp, 0.05);
+    r.revision = 8;  // revision 8's per-seed checks of the shear (revision 9's node checks: the tests further down)
     for (auto& q : r.probes) {
       set_live_moduli(q, rng, n);
       q.K_live_unloading = 1.1 * q.K_live;
@@ -621,9 +623,10 @@ TEST_CASE("table build: live moduli (probe records) give bulk_modulus_relaxed, s
     CHECK(q->method.find("a ramp of 2.86e-06 s") != std::string::npos);
     CHECK(q->method.find("held 1e-06 s") != std::string::npos);
   }
-  CHECK(t.provenance.input.find("campaign_revision: 8\n") != std::string::npos);
+  CHECK(t.provenance.input.find("campaign_revision: 8 (the runs': revision 8 seeds 1, 2, 3; assembled by dustcake at "
+                                 "revision 9") != std::string::npos);
   CHECK(t.provenance.input.find("ramp to 0.0001 of linear strain at 35 /s") != std::string::npos);
-  CHECK(t.provenance.input.find("strength_forks: tension and shear at 2.5 x") != std::string::npos);
+  CHECK(t.provenance.input.find("strength_forks: (seeds 1, 2, 3) tension and shear at 2.5 x") != std::string::npos);
   CHECK(t.provenance.input.find("half-rate checks at 1.25 x") != std::string::npos);
   for (double phi : {0.2, 0.3, 0.4}) {
     CHECK_REL(evaluate(t, K, phi).value, 5e5 * std::pow(phi / 0.3, 4.0), 0.06);
@@ -665,6 +668,7 @@ TEST_CASE("table build: re-assembly from a table's provenance recovers the live 
   std::normal_distribution<double> n(0.0, 1.0);
   for (std::uint64_t s = 1; s <= 3; ++s) {
     RunRecord r = synthetic_run(s, sp, 0.05);
+    r.revision = 8;  // revision 8's per-seed checks (revision 9's node checks: the tests further down)
     for (auto& q : r.probes) {
       set_live_moduli(q, rng, n);
       if (s == 2 && std::abs(q.phi - 0.25) < 0.01) q.K_live_change = 0.3;  // one K point fails halving
@@ -752,6 +756,14 @@ std::vector<RunRecord> runs_with_every_probe() {
       q.shear_peak_passed = 1;
       q.shear_half = 0.98 * q.shear_peak;
       q.shear_half_passed = 1;
+      // Revision 9: the shear's flow stress (here equal to the peak, so the tables of both revisions agree), its
+      // half-rate twin 2 % lower, the checks run.
+      q.shear_flow = q.shear_peak;
+      q.shear_flow_reached = 1;
+      q.shear_flow_end = strength_shear_max_strain;
+      q.shear_flow_half = q.shear_half;
+      q.shear_flow_half_reached = 1;
+      q.strength_checks = 1;
     }
     runs.push_back(r);
   }
@@ -773,16 +785,49 @@ std::vector<RunRecord> relabelled(std::vector<RunRecord> runs, int rev) {
 }  // namespace
 
 TEST_CASE("table build: each quantity's method follows the campaign revision of its runs (run files relabelled to "
-          "revisions 7, 6 and 4), runs measured differently are refused") {
+          "revisions 8, 7, 6 and 4), runs measured differently are refused") {
   BuildConfig c;
   c.seeds = 3;
   c.grains = 100;
   const auto runs = runs_with_every_probe();
   const BuildResult now = assemble_from_runs(c, runs);
   REQUIRE(runs.front().revision == campaign_revision);
-  const Table& t8 = now.table;
-  CHECK(t8.provenance.input.find("campaign_revision: 8\n") != std::string::npos);
-  CHECK(t8.provenance.input.find("campaign_revision=8\n") != std::string::npos);  // each run line
+  const Table& t9 = now.table;
+  CHECK(t9.provenance.input.find("campaign_revision: 9\n") != std::string::npos);
+  CHECK(t9.provenance.input.find("campaign_revision=9\n") != std::string::npos);  // each run line
+  // Revision 8: the same numbers (the synthetic shear's flow stress equals its peak, every check passes both ways)
+  // under revision 8's methods: the forks at 2.5 x to 0.3, the shear's peak, per-seed checks.
+  const Table t8 = assemble_from_runs(c, relabelled(runs, 8)).table;
+  for (const std::string q : {"tensile_strength", "shear_strength", "bulk_modulus_relaxed", "shear_modulus"}) {
+    CAPTURE(q);
+    CHECK(t8.at(q).values == t9.at(q).values);
+  }
+  CHECK(t8.at("tensile_strength").method.find("z stretched at 2.5 x the compression's strain rate") != std::string::npos);
+  CHECK(t8.at("tensile_strength").method.find("or the strain reached 0.3;") != std::string::npos);
+  CHECK(t8.at("tensile_strength").method.find("measured at campaign revision 8 (assembled by revision 9") != std::string::npos);
+  CHECK(t8.at("shear_strength").method.find("x shrunk at 2.5 x") != std::string::npos);
+  CHECK(t8.at("shear_strength").method.find("its peak, a lower bound") != std::string::npos);
+  CHECK(t8.at("shear_strength").method.find("flow stress") == std::string::npos);
+  CHECK(t8.at("bulk_modulus_relaxed").method == t9.at("bulk_modulus_relaxed").method);  // unchanged at revision 9
+  CHECK(t8.provenance.input.find("strength_forks: (seeds 1, 2, 3) tension and shear at 2.5 x") != std::string::npos);
+  // Revision 9's texts: the forks at 1.25 x, the tension to 0.45, the shear's flow stress, the node checks.
+  const std::string& m9 = t9.at("tensile_strength").method;
+  CHECK(m9.find("z stretched at 1.25 x the compression's strain rate") != std::string::npos);
+  CHECK(m9.find("to a strain of 0.45;") != std::string::npos);
+  CHECK(m9.find("forked at the probe phis 0.2, 0.3, 0.4") != std::string::npos);
+  CHECK(m9.find("checked on the node (the seed mean at a probe phi)") != std::string::npos);
+  CHECK(m9.find("measured at campaign revision") == std::string::npos);
+  const std::string& y9 = t9.at("shear_strength").method;
+  CHECK(y9.find("flow stress Y_0.1 of pure shear") != std::string::npos);
+  CHECK(y9.find("x shrunk at 1.25 x the compression's strain rate to a strain of 0.15") != std::string::npos);
+  CHECK(y9.find("over a strain of 0.08-0.12") != std::string::npos);
+  CHECK(y9.find("UNCHECKED") == std::string::npos);
+  CHECK(t9.provenance.input.find("strength_forks: tension and shear at 1.25 x the compression's strain rate (4375 /s) at "
+                                 "phi 0.2, 0.3, 0.4, the tension and its zero-strain control to a strain of 0.45, the "
+                                 "shear to 0.15") != std::string::npos);
+  CHECK(t9.provenance.input.find("half-rate checks at 0.625 x") != std::string::npos);
+  CHECK(t9.provenance.input.find("strength_node tensile_strength phi=0.3") != std::string::npos);
+  CHECK(t9.provenance.input.find("shear_flow_Pa=") != std::string::npos);
 
   // Revision 7: the same numbers under revision 7's methods (the moduli the 5e-4 ramp's slope at 0.05 x the rate, no
   // hold; the forks at 10 x), said in the methods and the recipe; the unchanged methods stay as they are.
@@ -791,7 +836,7 @@ TEST_CASE("table build: each quantity's method follows the campaign revision of 
   for (const std::string q : {"tensile_strength", "shear_strength", "bulk_modulus_relaxed", "shear_modulus",
                               "tensile_strength_isotropic", "bulk_modulus", "sound_speed"}) {
     CAPTURE(q);
-    CHECK(t7.at(q).values == t8.at(q).values);
+    CHECK(t7.at(q).values == t9.at(q).values);
   }
   for (const std::string q : {"bulk_modulus_relaxed", "shear_modulus"}) {
     CAPTURE(q);
@@ -799,21 +844,20 @@ TEST_CASE("table build: each quantity's method follows the campaign revision of 
     CHECK(m.find("amplitude 5e-04 of linear strain at 0.05 x the compression's strain rate") != std::string::npos);
     CHECK(m.find("least squares over both signs") != std::string::npos);
     CHECK(m.find("ramp and hold") == std::string::npos);
-    CHECK(m.find("measured at campaign revision 7 (assembled by revision 8") != std::string::npos);
-    CHECK(t8.at(q).method.find("ramp and hold") != std::string::npos);
+    CHECK(m.find("measured at campaign revision 7 (assembled by revision 9") != std::string::npos);
+    CHECK(t9.at(q).method.find("ramp and hold") != std::string::npos);
   }
   CHECK(t7.at("tensile_strength").method.find("z stretched at 10 x the compression's strain rate") != std::string::npos);
-  CHECK(t8.at("tensile_strength").method.find("z stretched at 2.5 x the compression's strain rate") != std::string::npos);
   CHECK(t7.at("shear_strength").method.find("x shrunk at 10 x") != std::string::npos);
   CHECK(t7.at("shear_strength").method.find("checked by the held control") != std::string::npos);
   for (const std::string q : {"tensile_strength_isotropic", "bulk_modulus", "sound_speed"}) {
     CAPTURE(q);
-    CHECK(t7.at(q).method == t8.at(q).method);  // the same method at revisions 5-8
+    CHECK(t7.at(q).method == t9.at(q).method);  // the same method at revisions 5-9
   }
   const std::string& in7 = t7.provenance.input;
-  CHECK(in7.find("campaign_revision: 7 (the runs': revision 7 seeds 1, 2, 3; assembled by dustcake at revision 8") !=
+  CHECK(in7.find("campaign_revision: 7 (the runs': revision 7 seeds 1, 2, 3; assembled by dustcake at revision 9") !=
         std::string::npos);
-  CHECK(in7.find("campaign_revision: 8") == std::string::npos);
+  CHECK(in7.find("campaign_revision: 9") == std::string::npos);
   CHECK(in7.find("strength_forks: (seeds 1, 2, 3) tension and shear at 10 x") != std::string::npos);
   CHECK(in7.find("half-rate checks at 5 x") != std::string::npos);
   CHECK(in7.find("the least-squares slope over the ramp, no hold") != std::string::npos);
@@ -861,25 +905,32 @@ TEST_CASE("table build: each quantity's method follows the campaign revision of 
   const BuildResult r4 = assemble_from_runs(c, relabelled(old, 4));
   CHECK(r4.table.find("sound_speed") == nullptr);
   CHECK(r4.table.find("tensile_strength") == nullptr);
-  CHECK(r4.table.at("bulk_modulus").method == t8.at("bulk_modulus").method);
+  CHECK(r4.table.at("bulk_modulus").method == t9.at("bulk_modulus").method);
   int far = 0;
   for (const auto& w : r4.warnings) far += w.find("far-end mean speed without a zero-push control") != std::string::npos;
   CHECK(far == 3);
   CHECK(r4.table.provenance.input.find("strength_forks: (seeds 1, 2, 3) none (campaign revision 4") != std::string::npos);
 
-  // Runs of revisions 7 and 8 together: the forks' rates differ, so tensile_strength is refused, naming both.
+  // Runs of revisions 7 and 9 together: the forks' rates differ, so tensile_strength is refused, naming both; and
+  // so are revisions 8 and 9 (the rate, the strain limit, the node checks).
   auto mixed = relabelled(runs, 7);
   mixed[2] = runs[2];
   CHECK_THROWS_WITH_AS(assemble_from_runs(c, mixed),
                        doctest::Contains("the tensile_strength samples come from runs that measured it differently: "
-                                         "revision 7 (seeds 1, 2); against revision 8 (seed 3)"),
+                                         "revision 7 (seeds 1, 2); against revision 9 (seed 3)"),
+                       DomainError);
+  auto mixed89 = relabelled(runs, 8);
+  mixed89[0] = runs[0];
+  CHECK_THROWS_WITH_AS(assemble_from_runs(c, mixed89),
+                       doctest::Contains("the tensile_strength samples come from runs that measured it differently: "
+                                         "revision 9 (seed 1); against revision 8 (seeds 2, 3)"),
                        DomainError);
   // Compressions and the unchanged probes of both revisions together are fine.
   for (auto& r : mixed)
     for (auto& q : r.probes) q.moduli_flags = q.tensile_peak_passed = q.shear_peak_passed = -1;
   const Table tm = assemble_from_runs(c, mixed).table;
-  CHECK(tm.at("sound_speed").method == t8.at("sound_speed").method);
-  CHECK(tm.provenance.input.find("campaign_revision: 7 8 (the runs': revision 7 seeds 1, 2; revision 8 seed 3;") !=
+  CHECK(tm.at("sound_speed").method == t9.at("sound_speed").method);
+  CHECK(tm.provenance.input.find("campaign_revision: 7 9 (the runs': revision 7 seeds 1, 2; revision 9 seed 3;") !=
         std::string::npos);
   // A run file whose key records no revision: its revision-dependent quantities are refused.
   RunRecord unknown;
@@ -893,21 +944,27 @@ TEST_CASE("table build: each quantity's method follows the campaign revision of 
   CHECK_THROWS_AS(assemble_from_runs(c, relabelled(runs, campaign_revision + 1)), DomainError);
 }
 
-TEST_CASE("table build: campaign revision 8's live forks: the moduli a ramp to 1e-4 over 2.86 us held 1 us, the "
-          "strength forks at 2.5 x the compression's rate (revision 7's 10 x over 4), their half-rate checks at 1.25 x") {
-  CHECK(campaign_revision == 8);
+TEST_CASE("table build: campaign revision 9's live forks: the moduli a ramp to 1e-4 over 2.86 us held 1 us, the "
+          "strength forks at 1.25 x the compression's rate (revision 8's 2.5 x over 2), their half-rate checks at "
+          "0.625 x, the tension to 0.45, the shear to 0.15 with its flow window 0.08-0.12") {
+  CHECK(campaign_revision == 9);
   const Material si = find_material("silica-pd08");
   const double rate = campaign_strain_rate(si, 0.6e-6);
   CHECK_REL(rate, 3.5e3, 1e-12);
   const CampaignForks f = campaign_forks(si, rate);
   CHECK(f.strength.phi.empty());
   CHECK(f.moduli.phi.empty());
-  CHECK_REL(f.strength.strain_rate, 2.5 * rate, 1e-15);
-  CHECK_REL(f.strength.strain_rate, 0.25 * 10.0 * rate, 1e-15);  // revision 7 forked at 10 x
-  CHECK(f.strength.rate_check);  // the half-rate runs: at half the fork's rate, 1/8 of revision 7's
+  CHECK_REL(f.strength.strain_rate, 1.25 * rate, 1e-15);
+  CHECK_REL(f.strength.strain_rate, 0.5 * 2.5 * rate, 1e-15);  // revision 8 forked at 2.5 x, revision 7 at 10 x
+  CHECK(f.strength.rate_check);  // the half-rate runs: at half the fork's rate, 1/4 of revision 8's
   CHECK(f.strength.control);
   CHECK(f.strength.shear);
-  CHECK(f.strength.max_strain == strength_max_strain);
+  CHECK(strength_max_strain == 0.45);
+  CHECK(f.strength.max_strain == 0.45);
+  CHECK(f.strength.shear_max_strain == 0.15);
+  CHECK(f.strength.shear_limit() == 0.15);
+  CHECK(f.strength.flow_lo == 0.08);
+  CHECK(f.strength.flow_hi == 0.12);
   CHECK(f.strength.min_strain == strength_min_strain);
   CHECK(f.moduli.amplitude == 1e-4);
   CHECK_REL(f.moduli.strain_rate, 35.0, 1e-12);  // 0.01 x 3.5e3 /s
@@ -918,8 +975,16 @@ TEST_CASE("table build: campaign revision 8's live forks: the moduli a ramp to 1
   CHECK(f.moduli.solid_shear == solid_shear_modulus(si));
   // --strength-rate-scale F multiplies the revision's default (F = 4: revision 7's rate); --probe-scale the
   // moduli's amplitude and rate alike, so the ramp and the hold stay.
-  const CampaignForks f4 = campaign_forks(si, rate, 1.0, 4.0);
+  const CampaignForks f4 = campaign_forks(si, rate, 1.0, 8.0);
   CHECK_REL(f4.strength.strain_rate, 10.0 * rate, 1e-15);
+  // --strength-max-strain: the tension's (and its control's) limit, the shear keeps its own; the quick preset's
+  // forks without the half-rate twins and the control.
+  const CampaignForks f3 = campaign_forks(si, rate, 1.0, 1.0, 0.3, false);
+  CHECK(f3.strength.max_strain == 0.3);
+  CHECK(f3.strength.shear_limit() == 0.15);
+  CHECK(!f3.strength.rate_check);
+  CHECK(!f3.strength.control);
+  CHECK(f3.strength.shear);
   CHECK(f4.moduli.hold_time == f.moduli.hold_time);
   const CampaignForks h = campaign_forks(si, rate, 0.5);
   CHECK(h.moduli.amplitude == 5e-5);
@@ -928,15 +993,15 @@ TEST_CASE("table build: campaign revision 8's live forks: the moduli a ramp to 1
   CHECK(h.strength.strain_rate == f.strength.strain_rate);
 }
 
-TEST_CASE("table build: campaign revision 8's forks on the sc lattice (a tiny live state of known moduli): the held "
-          "plateau gives k_n/(3 d0) and k_n/(2 d0), the tension runs at 2.5 x and its check at 1.25 x the rate, and "
-          "both zero-strain controls stay put") {
+TEST_CASE("table build: campaign revision 9's forks on the sc lattice (a tiny live state of known moduli): the held "
+          "plateau gives k_n/(3 d0) and k_n/(2 d0), the tension runs at 1.25 x and its check at 0.625 x the rate, the "
+          "shear stops at 0.15 with its flow stress, and the zero-strain controls stay put") {
   constexpr double r0 = 0.6e-6;
   const auto agg = test::periodic_sc(64, r0);
   const Material si = find_material("silica-pd08");
   const auto j = contact::pair_properties(si, r0, contact::Geometry::sphere_sphere).jkr;
   // A compression rate of 2e6 /s: the moduli ramp 1e-4 at 2e4 /s (5 ns, ~1e3 steps), held 1.75 ns; the strength
-  // forks at 5e6 /s.
+  // forks at 2.5e6 /s.
   const double rate = 2e6;
   const CampaignForks f = campaign_forks(si, rate);
   experiments::IsotropicSetup s = test::caught_lattice_setup(agg, 4, r0, j);  // the bonds at delta0
@@ -967,15 +1032,26 @@ TEST_CASE("table build: campaign revision 8's forks on the sc lattice (a tiny li
   // The strength forks at the revision's rates, as run (the records' strain against time).
   const auto& st = p.strength;
   REQUIRE(st.run);
-  CHECK_REL(st.strain_rate, 2.5 * rate, 1e-12);
+  CHECK_REL(st.strain_rate, 1.25 * rate, 1e-12);
   auto measured_rate = [](const experiments::DeformRecord& r) {
     REQUIRE(r.samples.size() >= 3);
     const auto &x1 = r.samples[1], &x2 = r.samples.back();
     return (x2.axis_strain.z() - x1.axis_strain.z()) / (x2.time - x1.time);
   };
-  CHECK_REL(measured_rate(st.tension.record), 2.5 * rate, 1e-6);
+  CHECK_REL(measured_rate(st.tension.record), 1.25 * rate, 1e-6);
   REQUIRE(!st.tension_half.record.samples.empty());
-  CHECK_REL(measured_rate(st.tension_half.record), 1.25 * rate, 1e-6);
+  CHECK_REL(measured_rate(st.tension_half.record), 0.625 * rate, 1e-6);
+  // The tension runs to 0.45, the shear and its twin stop at 0.15 (past the flow window: a flow stress each); the
+  // last sample's strain (its mean) lies within a sample's strain (the campaign's 2e-3) of the limit.
+  auto end_strain = [](const experiments::DeformRecord& r) { return r.samples.back().axis_strain.z(); };
+  CHECK(end_strain(st.tension.record) > 0.45 - 2e-3);
+  CHECK(end_strain(st.tension.record) < 0.46);
+  CHECK(end_strain(st.shear.record) > 0.15 - 2e-3);
+  CHECK(end_strain(st.shear.record) < 0.16);
+  CHECK(end_strain(st.shear_half.record) < 0.16);
+  CHECK(st.shear_flow.reached);
+  CHECK(st.shear_half_flow.reached);
+  CHECK(st.shear_flow.value == experiments::flow_stress(st.shear, 0.08, 0.12).value);
   // The tension's zero-strain control: the lattice held in equilibrium does not move against the pull-off stress
   // the tension passes through (its largest sample; a sample of the campaign's 2e-3 of strain spans ~3x the z
   // bonds' strain to rupture, so it averages the pull-off peak Fc/d^2 down, measured 0.14x), nor is its box strained.
@@ -989,4 +1065,290 @@ TEST_CASE("table build: campaign revision 8's forks on the sc lattice (a tiny li
   CHECK(std::abs(st.control.change) <= 1e-9 * tension_max);
   for (const auto& x : st.control.record.samples) CHECK(x.axis_strain.cwiseAbs().maxCoeff() == 0.0);
   CHECK(std::abs(st.shear_control.change) <= 1e-9 * tension_max);
+  CHECK(std::abs(st.flow_control.change) <= 1e-9 * tension_max);
+}
+
+TEST_CASE("table build: revision 9's pooled node check: a node that moves +4 +- 8 % on halving passes (unresolved), one "
+          "that moves +28 +- 5 % fails") {
+  // Five seeds with the paired differences d_i = half_i - full_i: mean +4 % of the mean value, standard error 8 %
+  // (the phi 0.4 tension of the 400-grain build), and mean +28 % with 5 % (its phi 0.3 tension at revision 8's rate).
+  const std::vector<double> full{1000.0, 1100.0, 900.0, 1050.0, 950.0};  // mean 1000
+  auto halves = [&](double mean_change, double sem) {
+    // d = mean_change * 1000 + e_i with e = (-2, -1, 0, 1, 2) * k: sd = k sqrt(2.5), sem = k sqrt(2.5) / sqrt(5) = k / sqrt(2)
+    const double k = sem * 1000.0 * std::sqrt(2.0);
+    std::vector<double> h;
+    for (int i = 0; i < 5; ++i) h.push_back(full[i] + mean_change * 1000.0 + (i - 2) * k);
+    return h;
+  };
+  const PooledCheck a = pooled_halving(full, halves(0.04, 0.08), strength_node_tolerance);
+  CHECK(a.seeds == 5);
+  CHECK_REL(a.change, 0.04, 1e-12);
+  CHECK_REL(a.error, 0.08, 1e-12);
+  CHECK(a.passed);
+  CHECK(!a.resolved);  // within 5 %, but its error is not
+  const PooledCheck b = pooled_halving(full, halves(0.28, 0.05), strength_node_tolerance);
+  CHECK_REL(b.change, 0.28, 1e-12);
+  CHECK_REL(b.error, 0.05, 1e-12);
+  CHECK(!b.passed);
+  CHECK(!b.resolved);
+  const PooledCheck r = pooled_halving(full, halves(-0.01, 0.02), strength_node_tolerance);
+  CHECK(r.passed);
+  CHECK(r.resolved);
+  // One seed: the change alone, its error unknown (unresolved).
+  const PooledCheck one = pooled_halving({1000.0}, {1030.0}, strength_node_tolerance);
+  CHECK(one.passed);
+  CHECK(one.error == 0);
+  CHECK(!one.resolved);
+  // The pooled control: mean change over mean rise.
+  const PooledCheck ctl = pooled_control({10.0, -30.0, 50.0}, {1000.0, 900.0, 1100.0}, strength_control_tolerance);
+  CHECK_REL(ctl.change, 10.0 / 1000.0, 1e-12);
+  CHECK(ctl.passed);
+  CHECK(!pooled_control({150.0, 80.0}, {1000.0, 1000.0}, strength_control_tolerance).passed);
+  CHECK_THROWS_AS(pooled_halving({1.0, 2.0}, {1.0}, 0.05), InputError);
+  CHECK_THROWS_AS(pooled_halving({}, {}, 0.05), InputError);
+  CHECK_THROWS_AS(pooled_halving({-1.0, -2.0}, {1.0, 1.0}, 0.05), InputError);
+
+  // In the assembly: five revision-9 runs whose tension at phi 0.4 moves +4 +- 8 % (kept) and at 0.3 +28 +- 5 %
+  // (left out with a warning naming the quantity, phi, change and error), every per-seed figure in the recipe.
+  const sirono::StrengthParams sp{1000.0, 0.05, 0.6, 0.8, 1.0};
+  std::vector<RunRecord> runs;
+  const auto h4 = halves(0.04, 0.08), h28 = halves(0.28, 0.05);
+  for (std::uint64_t s = 1; s <= 5; ++s) {
+    RunRecord run = synthetic_run(s, sp, 0.05);
+    for (auto& q : run.probes) {
+      if (!campaign_strength_probe(q.phi)) continue;
+      const double scale = q.phi / 0.3;
+      const std::size_t i = s - 1;
+      q.tensile_uniaxial = full[i] * scale;
+      q.tensile_peak_passed = 1;
+      q.tensile_half = (std::abs(q.phi - 0.3) < 0.01 ? h28[i] : std::abs(q.phi - 0.4) < 0.01 ? h4[i] : full[i] * 1.01) * scale;
+      q.tensile_half_passed = 1;
+      q.control_signal = q.tensile_uniaxial;
+      q.control_change = 0.01 * q.control_signal;
+      q.shear_peak = 3e3;
+      q.shear_peak_passed = 0;
+      q.shear_flow = 500.0 * scale * (1.0 + 0.01 * static_cast<double>(i));
+      q.shear_flow_reached = 1;
+      q.shear_flow_end = 0.15;
+      q.shear_flow_half = 1.02 * q.shear_flow;
+      q.shear_flow_half_reached = 1;
+      q.flow_control_signal = q.shear_flow;
+      q.flow_control_change = -0.02 * q.shear_flow;
+      q.strength_checks = 1;
+    }
+    runs.push_back(run);
+  }
+  BuildConfig c;
+  c.seeds = 5;
+  c.grains = 100;
+  const BuildResult br = assemble_from_runs(c, runs);
+  const auto nodes = strength_node_checks(br.runs);
+  int seen = 0;
+  for (const auto& n : nodes) {
+    if (n.quantity != "tensile_strength") continue;
+    CAPTURE(n.phi);
+    REQUIRE(n.seeds.size() == 5);
+    CHECK(n.checked);
+    if (std::abs(n.phi - 0.3) < 0.01) {
+      CHECK(!n.kept);
+      CHECK_REL(n.halving.change, 0.28, 1e-9);
+      ++seen;
+    }
+    if (std::abs(n.phi - 0.4) < 0.01) {
+      CHECK(n.kept);
+      CHECK_REL(n.halving.change, 0.04, 1e-9);
+      CHECK(!n.halving.resolved);
+      ++seen;
+    }
+  }
+  CHECK(seen == 2);
+  int w28 = 0;
+  for (const auto& w : br.warnings)
+    w28 += w.find("tensile_strength phi 0.3: halving the strain rate moves the node (the seed mean of 5 seeds) by +28 +- "
+                  "5 % (> 5 %): left out of the table") != std::string::npos;
+  CHECK(w28 == 1);
+  const Table& t = br.table;
+  std::size_t at03 = 0, at04 = 0;
+  for (const auto& ss : t.provenance.samples)
+    if (ss.quantity == "tensile_strength")
+      for (double phi : ss.phi) {
+        at03 += std::abs(phi - 0.3) < 0.01 ? 1 : 0;
+        at04 += std::abs(phi - 0.4) < 0.01 ? 1 : 0;
+      }
+  CHECK(at03 == 0);
+  CHECK(at04 == 5);  // each seed kept although three of them move > 10 % on their own
+  REQUIRE(t.find("tensile_strength") != nullptr);  // the nodes at 0.2 and 0.4
+  const Quantity& Y = t.at("shear_strength");  // the flow stress, every node passes
+  CHECK_REL(evaluate(t, Y, 0.3).value, 500.0 * 1.02, 0.01);
+  for (const auto& ss : t.provenance.samples)  // a flow stress is a value, not a bound, though the shear's peak never passed
+    if (ss.quantity == "shear_strength")
+      for (auto b : ss.bound) CHECK(b == 0);
+  const std::string& in = t.provenance.input;
+  CHECK(in.find("strength_node tensile_strength phi=0.3") != std::string::npos);
+  CHECK(in.find("verdict=left_out") != std::string::npos);
+  CHECK(in.find("verdict=passed_unresolved") != std::string::npos);
+  CHECK(in.find("tensile_half_rate_Pa=") != std::string::npos);  // the per-seed figures stay in the probe lines
+  CHECK(in.find("shear_flow_half_rate_Pa=") != std::string::npos);
+}
+
+TEST_CASE("table build: the shear's flow stress Y_0.1 is the exact mean over a strain of 0.08-0.12, a curve stopped "
+          "before 0.12 gives no value") {
+  // A curve S = 1000 + 5000 e + 30 (-1)^(k+1) Pa sampled at e = k / 500 (k = 1..75, to 0.15): the samples with
+  // 0.08 <= e <= 0.12 are k = 40..60 (21 samples; k / 500 rounds to the same doubles as the literals 0.08 and
+  // 0.12), the linear part's mean over them 1000 + 5000 x 0.1 = 1500 Pa, the alternating part's (10 odd k at +30,
+  // 11 even at -30) -30/21 Pa.
+  std::vector<double> e, S;
+  for (int k = 1; k <= 75; ++k) {
+    e.push_back(k / 500.0);
+    S.push_back(1000.0 + 5000.0 * e.back() + (k % 2 ? 30.0 : -30.0));
+  }
+  const experiments::FlowStress f = experiments::flow_stress(e, S, 0.08, 0.12);
+  CHECK(f.reached);
+  CHECK(f.samples == 21);
+  CHECK(f.first == 39);
+  CHECK(f.last == 59);
+  double direct = 0;
+  for (std::size_t k = 39; k <= 59; ++k) direct += S[k];
+  direct /= 21.0;
+  CHECK(f.value == direct);
+  CHECK_REL(f.value, 1500.0 - 30.0 / 21.0, 1e-12);
+  CHECK_REL(f.end_strain, 0.15, 1e-12);
+  // The sign of the strain does not matter (|strain|).
+  std::vector<double> neg;
+  for (double x : e) neg.push_back(-x);
+  CHECK(experiments::flow_stress(neg, S, 0.08, 0.12).value == f.value);
+  // Stopped at 0.11: inside the window, no value (not a bound).
+  std::vector<double> e2(e.begin(), e.begin() + 55), S2(S.begin(), S.begin() + 55);
+  REQUIRE(e2.back() < 0.12);
+  const experiments::FlowStress g = experiments::flow_stress(e2, S2, 0.08, 0.12);
+  CHECK(!g.reached);
+  CHECK(g.value == 0);
+  CHECK_REL(g.end_strain, 0.11, 1e-12);
+  CHECK_THROWS_AS(experiments::flow_stress(e, S2, 0.08, 0.12), InputError);
+  CHECK_THROWS_AS(experiments::flow_stress(e, S, 0.12, 0.08), InputError);
+
+  // In the assembly: a revision-9 shear that stopped before 0.12 gives no shear_strength sample, with a warning.
+  const sirono::StrengthParams sp{1000.0, 0.05, 0.6, 0.8, 1.0};
+  std::vector<RunRecord> runs;
+  for (std::uint64_t s = 1; s <= 3; ++s) {
+    RunRecord run = synthetic_run(s, sp, 0.05);
+    for (auto& q : run.probes) {
+      if (!campaign_strength_probe(q.phi)) continue;
+      const bool stopped = s == 2 && std::abs(q.phi - 0.3) < 0.01;
+      q.shear_peak_passed = 0;
+      q.shear_peak = 2e3;
+      q.shear_flow = stopped ? 0.0 : 1e3 * q.phi / 0.3;
+      q.shear_flow_reached = stopped ? 0 : 1;
+      q.shear_flow_end = stopped ? 0.11 : 0.15;
+      q.shear_flow_half = 1.01 * q.shear_flow;
+      q.shear_flow_half_reached = q.shear_flow_reached;
+      q.strength_checks = 1;
+    }
+    runs.push_back(run);
+  }
+  BuildConfig c;
+  c.seeds = 3;
+  c.grains = 100;
+  const BuildResult br = assemble_from_runs(c, runs);
+  int w = 0;
+  for (const auto& x : br.warnings)
+    w += x.find("shear_strength seed 2 phi 0.3: the shear stopped at a strain of 0.11, before the flow window's end 0.12: "
+                "no value") != std::string::npos;
+  CHECK(w == 1);
+  std::size_t at03 = 0;
+  for (const auto& ss : br.table.provenance.samples)
+    if (ss.quantity == "shear_strength")
+      for (double phi : ss.phi) at03 += std::abs(phi - 0.3) < 0.01 ? 1 : 0;
+  CHECK(at03 == 2);
+}
+
+TEST_CASE("table build: --strength-max-strain is keyed when not the default, validated, and stated in the method") {
+  BuildConfig c;
+  c.work_dir = "unused";
+  const std::string k0 = campaign_run_key(c, 1);
+  CHECK(k0.find(";campaign_revision=9") != std::string::npos);
+  CHECK(k0.find("strength_max_strain") == std::string::npos);
+  c.tension_max_strain = strength_max_strain;  // the default spelled out: the same key
+  CHECK(campaign_run_key(c, 1) == k0);
+  c.tension_max_strain = 0.3;
+  const std::string k3 = campaign_run_key(c, 1);
+  CHECK(k3 != k0);
+  CHECK(k3.find(";strength_max_strain=0.29999999999999999") != std::string::npos);
+  for (double bad : {0.01, 1.5, -0.2}) {
+    CAPTURE(bad);
+    c.tension_max_strain = bad;
+    CHECK_THROWS_WITH_AS(campaign_run_key(c, 1), doctest::Contains("--strength-max-strain"), InputError);
+  }
+  // The quick preset keys apart from standard (the quality is in the key) and runs the unchecked schedule.
+  BuildConfig q;
+  q.work_dir = "unused";
+  q.quality = Quality::quick;
+  CHECK(campaign_run_key(q, 1).find(";quality=quick;") != std::string::npos);
+  CHECK(strength_schedule(Quality::quick).phi == std::vector<double>{0.3, 0.4});
+  CHECK(!strength_schedule(Quality::quick).checks);
+  CHECK(strength_schedule(Quality::standard).checks);
+  CHECK(strength_schedule(Quality::standard).phi == std::vector<double>{0.2, 0.3, 0.4});
+  CHECK(!campaign_strength_probe(0.2, Quality::quick));
+  CHECK(campaign_strength_probe(0.3, Quality::quick));
+  CHECK(campaign_strength_probe(0.2, Quality::standard));
+  // In the method and the recipe.
+  BuildConfig a;
+  a.seeds = 3;
+  a.grains = 100;
+  a.tension_max_strain = 0.3;
+  const Table t = assemble_from_runs(a, runs_with_every_probe()).table;
+  CHECK(t.at("tensile_strength").method.find("to a strain of 0.3;") != std::string::npos);
+  CHECK(t.at("shear_strength").method.find("to a strain of 0.15") != std::string::npos);
+  CHECK(t.provenance.input.find("strength_max_strain: 0.3 (--strength-max-strain") != std::string::npos);
+}
+
+TEST_CASE("table build: the quick preset's strengths are flagged unchecked in the method, the recipe and a warning") {
+  // Revision-9 runs of the quick schedule: tension and shear at phi 0.3 and 0.4, no twins, no controls.
+  std::vector<RunRecord> runs = runs_with_every_probe();
+  for (auto& r : runs)
+    for (auto& q : r.probes) {
+      if (!campaign_strength_probe(q.phi, Quality::quick)) {
+        q.tensile_peak_passed = q.shear_peak_passed = -1;
+        q.shear_flow_reached = q.shear_flow_half_reached = -1;
+        q.strength_checks = -1;
+        continue;
+      }
+      q.tensile_half = 0;
+      q.tensile_half_passed = -1;
+      q.shear_half_passed = q.shear_flow_half_reached = -1;
+      q.strength_checks = 0;
+    }
+  BuildConfig c;
+  c.quality = Quality::quick;
+  c.seeds = 3;
+  c.grains = 100;
+  const BuildResult br = assemble_from_runs(c, runs);
+  const Table& t = br.table;
+  for (const std::string q : {"tensile_strength", "shear_strength"}) {
+    CAPTURE(q);
+    const std::string& m = t.at(q).method;
+    CHECK(m.find("UNCHECKED: no half-rate") != std::string::npos);
+    CHECK(m.find("forked at the probe phis 0.3, 0.4") != std::string::npos);
+    CHECK(m.find("checked on the node") == std::string::npos);
+    CHECK(t.at(q).valid_phi_min > 0.29);
+    int w = 0;
+    for (const auto& x : br.warnings)
+      w += x.find(q + ": unchecked at phi 0.3, 0.4 (this build ran no half-rate twins") != std::string::npos;
+    CHECK(w == 1);
+  }
+  CHECK(t.provenance.input.find("no half-rate checks and no zero-strain controls (the quick preset): tensile_strength "
+                                "and shear_strength UNCHECKED") != std::string::npos);
+  CHECK(t.provenance.input.find("checks=unchecked") != std::string::npos);
+  // Checked and unchecked runs together measured differently: refused.
+  auto mixed = runs;
+  mixed[0] = runs_with_every_probe()[0];
+  CHECK_THROWS_WITH_AS(assemble_from_runs(c, mixed), doctest::Contains("measured it differently"), DomainError);
+  // The unchecked text survives the table's provenance (re-assembly keeps the stored method).
+  const auto dir = std::filesystem::temp_directory_path() / "dustcake-test-unchecked";
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "q.h5").string();
+  write_hdf5(t, path);
+  const Table again = assemble_from_runs(c, runs_from_provenance(read_table(path))).table;
+  CHECK(again.at("tensile_strength").method == t.at("tensile_strength").method);
+  std::filesystem::remove_all(dir);
 }

@@ -31,12 +31,14 @@ TEST_CASE("live strength: silica at phi 0.3 passes its peak, the points that pas
     s.probe.max_strain = 0.02;
     s.probe.modulus_strain = 1e-4;
     s.strength.phi = {0.3};
-    // Campaign revision 7's fork rate, 10 x the compression's (revision 8 forks at tables::strength_rate_factor =
-    // 2.5 x): the assertions below are the figures measured at that rate on these 100-grain cakes; at slower forks
-    // the shear's peak lies beyond the strain limit (docs/validation.md "The strength forks' strain rate").
-    constexpr double revision7_factor = 10.0;
+    // Campaign revision 7's fork rate, 10 x the compression's, and its strain limit 0.3 for tension and shear
+    // (revision 9 forks at tables::strength_rate_factor = 1.25 x, the tension to 0.45, the shear to 0.15): the
+    // assertions below are the figures measured so on these 100-grain cakes; at slower forks the shear's peak lies
+    // beyond the strain limit (docs/validation.md "The strength forks' strain rate").
+    constexpr double revision7_factor = 10.0, revision7_max_strain = 0.3;
     s.strength.strain_rate = revision7_factor * rate;
-    s.strength.max_strain = tables::strength_max_strain;
+    s.strength.max_strain = revision7_max_strain;
+    s.strength.flow_hi = 0;  // no flow stress (revision 9's)
     s.strength.stress_fraction = tables::strength_stress_fraction;
     s.strength.smoothing_strain = tables::strength_smoothing_strain;
     s.strength.min_strain = tables::strength_min_strain;
@@ -54,7 +56,7 @@ TEST_CASE("live strength: silica at phi 0.3 passes its peak, the points that pas
             " Pa of a rise ", st.control.signal, " Pa; T / Tatsuuma 2019 = ", T / lit);
     // Past the peak inside the run: a later sample fell below half of it.
     CHECK(LiveStrengthResult::passed(st.tension));
-    CHECK(st.tension.peak_strain < 0.95 * tables::strength_max_strain);
+    CHECK(st.tension.peak_strain < 0.95 * revision7_max_strain);
     CHECK(LiveStrengthResult::passed(st.shear));
     // The table ships a point only when halving the rate moves it < 10 % and the held control changes < 10 % of the
     // rise (tables::strength_checks); those are of the order of the published law (not a fit: ice BCCA there).

@@ -27,7 +27,7 @@ namespace {
 
 struct BuildCli {
   std::string material = "silica-pd08", radius, quality = "standard", output, csv, miluphcuda;
-  std::string work_dir, plot_prefix, strain_rate, max_phi, max_pressure, probe_scale, strength_rate_scale, initial = "rbd";
+  std::string work_dir, plot_prefix, strain_rate, max_phi, max_pressure, probe_scale, strength_rate_scale, strength_max_strain, initial = "rbd";
   int seeds = 0, threads = 2, stop_after = 0, perturb = 0;
   bool compression_only = false;
   long grains = 0;
@@ -126,6 +126,10 @@ void run_build(BuildCli& o) {
   if (!o.probe_scale.empty()) c.probe_scale = quantity(o.probe_scale, units::dim::dimensionless, "--probe-scale");
   if (!o.strength_rate_scale.empty())
     c.strength_rate_scale = quantity(o.strength_rate_scale, units::dim::dimensionless, "--strength-rate-scale");
+  if (!o.strength_max_strain.empty()) {
+    c.tension_max_strain = quantity(o.strength_max_strain, units::dim::dimensionless, "--strength-max-strain");
+    require_in_range("--strength-max-strain", c.tension_max_strain, 0.05, 1.0, "", true, true);
+  }
   c.initial = o.initial;
   c.command_line = process_command_line();
   c.progress = !o.quiet;  // drawn on stderr whenever it is a terminal (experiments::Progress), also with --json
@@ -193,6 +197,8 @@ void run_build(BuildCli& o) {
     j["strain_rate_per_s"] = r.strain_rate;
     j["initial"] = r.initial;
     j["campaign_revision"] = tables::campaign_revision;
+    j["strength_max_strain"] = c.tension_max_strain > 0 ? c.tension_max_strain : tables::strength_max_strain;
+    j["strength_checks"] = tables::strength_schedule(c.quality).checks;
     j["max_filling_factor"] = r.max_filling_factor;
     j["max_pressure_pa"] = r.max_pressure;
     j["work_dir"] = c.work_dir;
@@ -297,8 +303,12 @@ void setup_table_build(CLI::App& table) {
                  "Convergence studies: the moduli probes' amplitude and rate and the pulse force x this (default 1, "
                  "the campaign's; 0.01 .. 10)");
   c->add_option("--strength-rate-scale", o->strength_rate_scale,
-                 "Rate studies: the tension and shear forks' strain rate (campaign revision 8: 2.5 x the compression's; "
-                 "revision 7's 10 x is 4) and their half-rate checks x this (default 1, the campaign's; 0.01 .. 10)");
+                 "Rate studies: the tension and shear forks' strain rate (campaign revision 9: 1.25 x the compression's; "
+                 "revision 8's 2.5 x is 2, revision 7's 10 x is 8) and their half-rate checks x this (default 1, the "
+                 "campaign's; 0.01 .. 10)");
+  c->add_option("--strength-max-strain", o->strength_max_strain,
+                 "The strain limit of the tension fork and its zero-strain control (default 0.45, campaign revision 9; "
+                 "the shear stops at 0.15; 0.05 .. 1)");
   c->add_option("--max-pressure", o->max_pressure, "Or at this pressure (default: the preset's, 1e6Pa quick, 1e8Pa standard)");
   c->add_option("--stop-after-runs", o->stop_after, "Testing: stop after this many new runs")->group("");
   c->add_flag("--compression-only", o->compression_only,

@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "dustcake/core/error.hpp"
+#include "dustcake/core/format.hpp"
 #include "dustcake/core/tasks.hpp"
 #include "dustcake/core/keywords.hpp"
 #include "dustcake/experiments/common.hpp"
@@ -229,6 +230,68 @@ void LiveStrengthSetup::validate() const {
   require_in_range("strength stress fraction", stress_fraction, 0.0, 1.0, "", true, false);
   require_in_range("strength smoothing strain", smoothing_strain, 0.0, max_strain, "", false, false);
   require_in_range("strength min strain", min_strain, 0.0, max_strain, "", true, false);
+  require_in_range("strength shear max strain", shear_max_strain, 0.0, 1.0, "", true, true);
+  if (shear && shear_max_strain > 0) {
+    require_in_range("strength smoothing strain", smoothing_strain, 0.0, shear_max_strain, "", false, false);
+    require_in_range("strength min strain", min_strain, 0.0, shear_max_strain, "", true, false);
+  }
+  if (flow_hi > 0) {
+    require_in_range("strength flow window start", flow_lo, 0.0, flow_hi, "", true, false);
+    require_in_range("strength flow window end", flow_hi, flow_lo, 1.0, "", false, true);
+  }
+}
+
+FlowStress flow_stress(const std::vector<double>& strain, const std::vector<double>& stress, double lo, double hi) {
+  if (strain.size() != stress.size())
+    throw InputError("flow stress curve", std::to_string(strain.size()) + " strains for " + std::to_string(stress.size()) +
+                                              " stresses", "one strain per stress");
+  if (!(lo >= 0 && hi > lo)) throw InputError("flow stress window", format_number(lo) + " .. " + format_number(hi), "0 <= lo < hi");
+  FlowStress f;
+  double sum = 0;
+  for (std::size_t k = 0; k < strain.size(); ++k) {
+    const double e = std::abs(strain[k]);
+    f.end_strain = std::max(f.end_strain, e);
+    if (e < lo || e > hi) continue;
+    if (f.samples == 0) f.first = k;
+    f.last = k;
+    sum += stress[k];
+    ++f.samples;
+  }
+  f.reached = f.samples > 0 && f.end_strain >= hi;
+  f.value = f.reached ? sum / f.samples : 0.0;
+  return f;
+}
+
+FlowStress flow_stress(const StrengthResult& r, double lo, double hi) {
+  std::vector<double> e, S;
+  const int ax = r.plan.control_axis < 0 ? 2 : r.plan.control_axis;
+  for (const auto& x : r.record.samples) {
+    e.push_back(r.plan.control_axis < 0 ? x.strain : x.axis_strain[ax]);
+    S.push_back(tensile_response(r.plan, x));
+  }
+  return flow_stress(e, S, lo, hi);
+}
+
+StrengthControl finish_flow_control(const StrengthResult& shear, const FlowStress& flow, const DeformRecord& control) {
+  StrengthControl c;
+  const auto& ts = shear.record.samples;
+  if (!flow.reached || ts.empty() || control.samples.empty()) return c;
+  const int ax = shear.plan.control_axis < 0 ? 2 : shear.plan.control_axis;
+  std::size_t k0 = 0;
+  while (k0 + 1 < ts.size() && std::abs(ts[k0].axis_strain[ax]) < shear.plan.min_strain) ++k0;
+  const std::size_t last = control.samples.size() - 1;
+  c.start = tensile_response(shear.plan, control.samples[std::min(k0, last)]);
+  double sum = 0;
+  int n = 0;
+  for (std::size_t k = flow.first; k <= flow.last; ++k) {
+    sum += tensile_response(shear.plan, control.samples[std::min(k, last)]);
+    ++n;
+  }
+  c.change = sum / n - c.start;
+  c.peak = tensile_response(shear.plan, control.samples.front());
+  for (const auto& x : control.samples) c.peak = std::max(c.peak, tensile_response(shear.plan, x));
+  c.signal = flow.value - tensile_response(shear.plan, ts[k0]);
+  return c;
 }
 
 StrengthControl finish_control(const StrengthResult& tension, DeformRecord control) {
@@ -293,7 +356,7 @@ LiveStrengthResult live_strength(const LiveFork& fork, const LiveStrengthSetup& 
     s.mode = mode;
     s.axis = ls.axis;
     s.edge_speed = rate * L0;
-    s.max_strain = ls.max_strain;
+    s.max_strain = mode == DeformMode::pure_shear ? ls.shear_limit() : ls.max_strain;
     s.stress_fraction = 0;  // run to max_strain; passed is decided on the whole curve below
     s.min_strain = ls.min_strain;
     s.model = model;
@@ -332,6 +395,10 @@ LiveStrengthResult live_strength(const LiveFork& fork, const LiveStrengthSetup& 
     r.rate_change = change(r.tension_half, r.tension);
     if (ls.shear) r.shear_rate_change = change(r.shear_half, r.shear);
   }
+  if (ls.shear && ls.flow_hi > 0) {
+    r.shear_flow = flow_stress(r.shear, ls.flow_lo, ls.flow_hi);
+    if (ls.rate_check) r.shear_half_flow = flow_stress(r.shear_half, ls.flow_lo, ls.flow_hi);
+  }
   if (ls.control) {
     // After tension and shear: it runs as long as the longer of the two (each stops when its stress has fallen).
     DeformPlan plan = r.tension.plan;
@@ -345,6 +412,7 @@ LiveStrengthResult live_strength(const LiveFork& fork, const LiveStrengthSetup& 
     if (ls.shear) {
       r.shear_control = finish_control(r.shear, rec);
       r.shear_control.record = DeformRecord{};
+      r.flow_control = finish_flow_control(r.shear, r.shear_flow, rec);
     }
     r.control = finish_control(r.tension, std::move(rec));
   }

@@ -197,8 +197,32 @@ struct LiveStrengthSetup {
   bool shear = true;            ///< run the pure shear
   bool control = true;          ///< run the zero-strain control
   bool rate_check = true;       ///< run the tension (and, with shear, the shear) again at half the rate
+  /// The pure shear and its half-rate twin stop at this strain of the stretched axis; 0 = max_strain [1]
+  /// (campaign revision 9: 0.15, past the flow window, while the tension runs to 0.45).
+  double shear_max_strain = 0;
+  /// The shear's flow stress Y_flow (flow_stress): the mean S over this window of the stretched axis' strain
+  /// (campaign revision 9: 0.08-0.12, "Y_0.1"); flow_hi <= 0: not computed [1].
+  double flow_lo = 0.08, flow_hi = 0.12;
+  double shear_limit() const { return shear_max_strain > 0 ? shear_max_strain : max_strain; }
   void validate() const;
 };
+
+/// The flow stress of a strength curve: the mean of S over the samples whose |strain| lies in [lo, hi] (each
+/// sample's S and its strain at the sample's end), the curve's plateau where it flows rather than fails (pure
+/// shear compacts the cake along the shrinking axis; docs/validation.md "Rate and size convergence of silica's
+/// strength forks": its peak rule never passes, Y_0.1 converges in rate). `reached`: the curve went to |strain| >=
+/// hi with a sample in the window; otherwise no value (value 0): a curve stopped inside the window gives no flow
+/// stress, not a bound.
+struct FlowStress {
+  double value = 0;          ///< mean S over the window [Pa]; 0 when not reached
+  bool reached = false;
+  double end_strain = 0;     ///< the largest |strain| of the curve [1]
+  std::size_t first = 0, last = 0;  ///< the window's first and last sample index (valid when reached)
+  int samples = 0;           ///< samples in the window
+};
+FlowStress flow_stress(const std::vector<double>& strain, const std::vector<double>& stress, double lo, double hi);
+/// The same on a strength run's record (S = tensile_response, strain of its control axis).
+FlowStress flow_stress(const StrengthResult& r, double lo, double hi);
 
 /// The zero-strain control of a tension run: S of the fork stepped with the box held, against the tension's S, over
 /// the window where the peak is sought (from the first sample at the tension's min_strain to its peak sample).
@@ -223,6 +247,12 @@ struct LiveStrengthResult {
   StrengthControl shear_control;
   /// |T(half rate) / T - 1|, |Y(half rate) / Y - 1| (rate_check) [1]; -1 not run.
   double rate_change = -1, shear_rate_change = -1;
+  /// The shear's flow stress over [flow_lo, flow_hi] (LiveStrengthSetup), of the shear and its half-rate twin, and
+  /// the held control read with the shear's weights over the same samples (flow_control: change = the control's
+  /// mean S over the window minus its S at the first sample from min_strain on; signal = Y_flow minus the shear's S
+  /// there); not run: reached false, record empty.
+  FlowStress shear_flow, shear_half_flow;
+  StrengthControl flow_control;
   /// Whether a run's peak was passed: S fell below stress_fraction of its peak after the peak (live_strength sets
   /// StrengthResult::peak_passed so).
   static bool passed(const StrengthResult& r) { return r.peak_passed; }
@@ -238,6 +268,9 @@ LiveStrengthResult live_strength(const std::function<std::unique_ptr<nbody::Syst
                                  double dt_fraction, double phi, double pressure, double coordination);
 /// The control's numbers from its record and the tension it controls.
 StrengthControl finish_control(const StrengthResult& tension, DeformRecord control);
+/// The control of a flow stress (LiveStrengthResult::flow_control) from the held record and the shear; the record
+/// is not kept.
+StrengthControl finish_flow_control(const StrengthResult& shear, const FlowStress& flow, const DeformRecord& control);
 
 // ----------------------------------------------------------------------------------- moduli of the live state
 /// Bulk and shear modulus forked from the live state of a running compression (IsotropicSetup::moduli;

@@ -455,7 +455,10 @@ bool has_array(const Checkpoint& c, const std::string& key) {
 // tension_half) peak, strain, passed flag, steps, and the control's start, change, peak, signal.
 // Then (since the shear's own rate check and control) the shear_half run, the shear rate change and the shear
 // control's four figures; checkpoints of earlier versions end before them.
-constexpr std::size_t strength_value_count_v1 = 2 + 3 * 4 + 4, strength_value_count = strength_value_count_v1 + 4 + 1 + 4;
+// Then (campaign revision 9) the shear's and the half-rate shear's flow stress (value, reached, end strain, samples)
+// and the flow control's four figures.
+constexpr std::size_t strength_value_count_v1 = 2 + 3 * 4 + 4, strength_value_count_v2 = strength_value_count_v1 + 4 + 1 + 4,
+                      strength_value_count = strength_value_count_v2 + 2 * 4 + 4;
 
 std::vector<double> strength_values(const LiveStrengthResult& r) {
   std::vector<double> v{r.strain_rate, r.rate_change};
@@ -473,11 +476,14 @@ std::vector<double> strength_values(const LiveStrengthResult& r) {
   run(r.shear_half);
   v.push_back(r.shear_rate_change);
   control(r.shear_control);
+  for (const FlowStress* f : {&r.shear_flow, &r.shear_half_flow})
+    for (double y : {f->value, f->reached ? 1.0 : 0.0, f->end_strain, static_cast<double>(f->samples)}) v.push_back(y);
+  control(r.flow_control);
   return v;
 }
 
 LiveStrengthResult strength_from_values(const std::vector<double>& v) {
-  if (v.size() != strength_value_count && v.size() != strength_value_count_v1)
+  if (v.size() != strength_value_count && v.size() != strength_value_count_v2 && v.size() != strength_value_count_v1)
     throw IoError("checkpoint: probe strength values of the wrong length");
   LiveStrengthResult r;
   r.run = true;
@@ -498,10 +504,19 @@ LiveStrengthResult strength_from_values(const std::vector<double>& v) {
   };
   for (StrengthResult* x : {&r.tension, &r.shear, &r.tension_half}) run(*x);
   control(r.control);
-  if (v.size() == strength_value_count) {
+  if (v.size() >= strength_value_count_v2) {
     run(r.shear_half);
     r.shear_rate_change = v[k++];
     control(r.shear_control);
+  }
+  if (v.size() == strength_value_count) {
+    for (FlowStress* f : {&r.shear_flow, &r.shear_half_flow}) {
+      f->value = v[k++];
+      f->reached = v[k++] != 0;
+      f->end_strain = v[k++];
+      f->samples = static_cast<int>(v[k++]);
+    }
+    control(r.flow_control);
   }
   return r;
 }
@@ -574,7 +589,8 @@ Checkpoint IsotropicRun::checkpoint() const {
                                                s.strength.max_strain, s.strength.stress_fraction,
                                                s.strength.shear ? 1.0 : 0.0, s.strength.control ? 1.0 : 0.0,
                                                s.strength.rate_check ? 1.0 : 0.0, s.strength.smoothing_strain,
-                                               s.strength.min_strain});
+                                               s.strength.min_strain, s.strength.shear_max_strain,
+                                               s.strength.flow_lo, s.strength.flow_hi});
   if (!s.moduli.phi.empty()) {  // absent: no modulus forks (and the checkpoints of earlier versions)
     c.set("moduli.phi", s.moduli.phi);
     std::vector<double> mv{s.moduli.amplitude, s.moduli.strain_rate, static_cast<double>(s.moduli.samples),
@@ -644,7 +660,7 @@ IsotropicRun::IsotropicRun(const Checkpoint& c) {
   if (has_array(c, "strength.phi")) {  // checkpoints of earlier versions have no strength forks
     s.strength.phi = c.array("strength.phi");
     const auto& v = c.array("strength.values");
-    if (v.size() != 9) throw IoError("checkpoint: strength.values of the wrong length");
+    if (v.size() != 9 && v.size() != 12) throw IoError("checkpoint: strength.values of the wrong length");
     s.strength.strain_rate = v[0];
     s.strength.axis = static_cast<int>(v[1]);
     s.strength.max_strain = v[2];
@@ -654,6 +670,15 @@ IsotropicRun::IsotropicRun(const Checkpoint& c) {
     s.strength.rate_check = v[6] != 0;
     s.strength.smoothing_strain = v[7];
     s.strength.min_strain = v[8];
+    // 12 values from campaign revision 9 on (the shear's own strain limit, its flow window); 9: as before (the shear
+    // to max_strain, the flow window the default's).
+    if (v.size() == 12) {
+      s.strength.shear_max_strain = v[9];
+      s.strength.flow_lo = v[10];
+      s.strength.flow_hi = v[11];
+    } else {
+      s.strength.shear_max_strain = 0;
+    }
   }
   if (has_array(c, "moduli.phi")) {
     s.moduli.phi = c.array("moduli.phi");

@@ -779,9 +779,11 @@ std::vector<RunRecord> runs_from_provenance(const Table& t) {
         pr->tensile_uniaxial = v;
         pr->tensile_peak_passed = passed;
       }
-      if (n == "shear_strength") {
+      if (n == "shear_strength") {  // the peak before revision 9, the flow stress Y_0.1 from 9 on (probe_samples)
         pr->shear_peak = v;
         pr->shear_peak_passed = passed;
+        pr->shear_flow = v;
+        pr->shear_flow_reached = 1;
       }
       if (n == relaxed_bulk_modulus_name || n == "shear_modulus") {
         pr->moduli_flags = 0;

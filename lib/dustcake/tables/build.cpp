@@ -65,6 +65,20 @@ std::string percent(double fraction) {
   return buf;
 }
 
+/// A node's phi in messages and the recipe's strength_node lines, 3 significant digits ("0.3").
+std::string phi_label(double phi) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", phi);
+  return buf;
+}
+
+/// A signed fraction as a percentage with 3 significant digits ("+4", "-28.3").
+std::string signed_percent(double fraction) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%+.3g", 100.0 * fraction);
+  return buf;
+}
+
 std::string radius_tag(double r0) {
   std::ostringstream os;
   os << std::llround(r0 * 1e9) << "nm";
@@ -121,10 +135,71 @@ const std::vector<double>& campaign_probe_phi() {
   return v;
 }
 
-bool campaign_strength_probe(double phi) {
-  for (double q : {0.2, 0.3, 0.4})
-    if (std::fabs(phi - q) < 0.02) return true;
+bool campaign_strength_probe(double phi) { return campaign_strength_probe(phi, Quality::standard); }
+
+StrengthSchedule strength_schedule(Quality q) {
+  if (q == Quality::quick) return {{0.3, 0.4}, false};
+  return {{0.2, 0.3, 0.4}, true};
+}
+
+bool campaign_strength_probe(double phi, Quality q) {
+  for (double x : strength_schedule(q).phi)
+    if (std::fabs(phi - x) < 0.02) return true;
   return false;
+}
+
+namespace {
+
+/// mean and standard error of the mean (0 for one value).
+std::pair<double, double> mean_sem(const std::vector<double>& v) {
+  double m = 0;
+  for (double x : v) m += x;
+  m /= static_cast<double>(v.size());
+  if (v.size() < 2) return {m, 0.0};
+  double s2 = 0;
+  for (double x : v) s2 += (x - m) * (x - m);
+  return {m, std::sqrt(s2 / static_cast<double>(v.size() - 1) / static_cast<double>(v.size()))};
+}
+
+void check_pooled_input(const std::vector<double>& a, const std::vector<double>& b, const char* what) {
+  if (a.empty() || a.size() != b.size())
+    throw InputError(std::string("pooled ") + what, std::to_string(a.size()) + " and " + std::to_string(b.size()) + " values",
+                     "two lists of the same length >= 1");
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (!std::isfinite(a[i]) || !std::isfinite(b[i]))
+      throw InputError(std::string("pooled ") + what, "a non-finite value at seed index " + std::to_string(i), "finite values");
+}
+
+}  // namespace
+
+PooledCheck pooled_halving(const std::vector<double>& full, const std::vector<double>& half, double tolerance) {
+  check_pooled_input(full, half, "halving");
+  std::vector<double> d;
+  for (std::size_t i = 0; i < full.size(); ++i) d.push_back(half[i] - full[i]);
+  const double m1 = mean_sem(full).first;
+  if (!(m1 > 0)) throw InputError("pooled halving", "mean of the full-rate values " + format_number(m1), "> 0");
+  const auto [md, sd] = mean_sem(d);
+  PooledCheck c;
+  c.seeds = static_cast<int>(full.size());
+  c.change = md / m1;
+  c.error = sd / m1;
+  c.passed = std::abs(c.change) <= tolerance;
+  c.resolved = c.passed && c.seeds >= 2 && c.error <= tolerance;
+  return c;
+}
+
+PooledCheck pooled_control(const std::vector<double>& change, const std::vector<double>& rise, double tolerance) {
+  check_pooled_input(change, rise, "control");
+  const double mr = mean_sem(rise).first;
+  if (!(mr > 0)) throw InputError("pooled control", "mean of the rises " + format_number(mr), "> 0");
+  const auto [mc, sc] = mean_sem(change);
+  PooledCheck c;
+  c.seeds = static_cast<int>(change.size());
+  c.change = mc / mr;
+  c.error = sc / mr;
+  c.passed = std::abs(c.change) <= tolerance;
+  c.resolved = c.passed && c.seeds >= 2 && c.error <= tolerance;
+  return c;
 }
 
 double campaign_sound_force(const Material& m, double r0) {
@@ -133,6 +208,93 @@ double campaign_sound_force(const Material& m, double r0) {
   return 5e-8 * contact::pair_properties(m, r0, contact::Geometry::sphere_sphere).jkr.Fc / fc_ref;
 }
 
+
+std::vector<StrengthNode> strength_node_checks(const std::vector<RunRecord>& runs) {
+  std::vector<StrengthNode> out;
+  for (const std::string quantity : {"tensile_strength", "shear_strength"}) {
+    const bool tension = quantity == "tensile_strength";
+    // The probes with a value (the tension: its peak; the shear: its flow stress where the fork reached the window's end).
+    std::vector<std::pair<std::size_t, std::size_t>> idx;
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      if (runs[i].revision < 9) continue;
+      for (std::size_t k = 0; k < runs[i].probes.size(); ++k) {
+        const ProbeRecord& q = runs[i].probes[k];
+        if (q.from_provenance) continue;
+        const bool has = tension ? q.tensile_peak_passed >= 0 && q.tensile_uniaxial > 0 && std::isfinite(q.tensile_uniaxial)
+                                 : q.shear_flow_reached == 1 && q.shear_flow > 0 && std::isfinite(q.shear_flow);
+        if (has) idx.emplace_back(i, k);
+      }
+    }
+    auto phi_of = [&](const std::pair<std::size_t, std::size_t>& x) { return runs[x.first].probes[x.second].phi; };
+    std::stable_sort(idx.begin(), idx.end(), [&](const auto& a, const auto& b) { return phi_of(a) < phi_of(b); });
+    // Nodes as sample_nodes forms them: the probes within 0.01 in phi of the node's first.
+    std::vector<std::vector<std::pair<std::size_t, std::size_t>>> groups;
+    for (const auto& x : idx) {
+      if (groups.empty() || phi_of(x) - phi_of(groups.back().front()) > 0.01) groups.emplace_back();
+      groups.back().push_back(x);
+    }
+    for (const auto& g : groups) {
+      StrengthNode n;
+      n.quantity = quantity;
+      n.members = g;
+      std::vector<double> full, half, change, rise;
+      for (const auto& [i, k] : g) {
+        const ProbeRecord& q = runs[i].probes[k];
+        n.phi += q.phi;
+        n.seeds.push_back(runs[i].seed);
+        const double v = tension ? q.tensile_uniaxial : q.shear_flow;
+        const bool paired = tension ? q.tensile_half_passed >= 0 && std::isfinite(q.tensile_half)
+                                    : q.shear_flow_half_reached == 1 && std::isfinite(q.shear_flow_half);
+        const double h = paired ? (tension ? q.tensile_half : q.shear_flow_half) : 0.0;
+        n.value.push_back(v);
+        n.half.push_back(h);
+        n.checked = n.checked && q.strength_checks == 1;
+        if (paired) {
+          full.push_back(v);
+          half.push_back(h);
+        }
+        const double c = tension ? q.control_change : q.flow_control_change;
+        const double s = tension ? q.control_signal : q.flow_control_signal;
+        if (std::isfinite(c) && std::isfinite(s)) {
+          change.push_back(c);
+          rise.push_back(s);
+        }
+      }
+      n.phi /= static_cast<double>(g.size());
+      if (!n.checked) {  // the quick preset: kept, flagged unchecked (assemble_table warns)
+        out.push_back(std::move(n));
+        continue;
+      }
+      const std::string what = tension ? "-sigma_zz" : "(sigma_xx - sigma_zz)/2 over the flow window";
+      if (full.empty()) {
+        n.kept = false;
+        n.reason = "no seed has its half-rate twin, so the rate convergence is not checked: left out of the table";
+      } else {
+        n.halving = pooled_halving(full, half, strength_node_tolerance);
+        if (!n.halving.passed) {
+          n.kept = false;
+          n.reason = "halving the strain rate moves the node (the seed mean of " + std::to_string(n.halving.seeds) +
+                     " seeds) by " + signed_percent(n.halving.change) + " +- " + percent(n.halving.error) + " % (> " +
+                     percent(strength_node_tolerance) + " %): left out of the table";
+        }
+      }
+      double mean_rise = 0;
+      for (double x : rise) mean_rise += x / static_cast<double>(rise.size());
+      if (!rise.empty() && mean_rise > 0) {
+        n.control = pooled_control(change, rise, strength_control_tolerance);
+        if (!n.control.passed) {
+          n.kept = false;
+          n.reason += std::string(n.reason.empty() ? "" : "; ") + "the pooled zero-strain control changes " + what +
+                      " by " + signed_percent(n.control.change) + " +- " + percent(n.control.error) + " % of the " +
+                      (tension ? "tension's" : "shear's") + " rise (> " + percent(strength_control_tolerance) +
+                      " %): left out of the table";
+        }
+      }
+      out.push_back(std::move(n));
+    }
+  }
+  return out;
+}
 
 // ---------------------------------------------------------------------------------------------------------
 // Run files
@@ -166,7 +328,10 @@ std::string run_to_text(const RunRecord& r, const std::string& key) {
        << fmt(q.K_live) << " " << fmt(q.K_live_sigma) << " " << fmt(q.K_live_unloading) << " " << fmt(q.K_live_change)
        << " " << fmt(q.K_live_drift) << " " << fmt(q.K_live_response) << " " << fmt(q.G_live) << " " << fmt(q.G_live_sigma)
        << " " << fmt(q.G_live_change) << " " << fmt(q.G_live_drift) << " " << fmt(q.G_live_response) << " "
-       << q.moduli_flags << " " << fmt(q.K_live_unloading_sigma) << " " << fmt(q.K_live_unloading_change) << "\n";
+       << q.moduli_flags << " " << fmt(q.K_live_unloading_sigma) << " " << fmt(q.K_live_unloading_change) << " "
+       << fmt(q.shear_flow) << " " << q.shear_flow_reached << " " << fmt(q.shear_flow_end) << " " << fmt(q.shear_flow_half)
+       << " " << q.shear_flow_half_reached << " " << fmt(q.flow_control_change) << " " << fmt(q.flow_control_signal) << " "
+       << q.strength_checks << "\n";
   os << "# end\n";
   return os.str();
 }
@@ -248,6 +413,21 @@ bool run_from_text(const std::string& text, const std::string& key, RunRecord& r
           q.moduli_flags = std::stoi(g[15]);
           q.K_live_unloading_sigma = std::stod(g[16]);
           q.K_live_unloading_change = std::stod(g[17]);
+          // Revision 9's fields (a revision-7/8 line ends before them).
+          std::string h[8];
+          int nh = 0;
+          while (nh < 8 && (ps >> h[nh])) ++nh;
+          if (nh != 0 && nh != 8) return false;
+          if (nh == 8) {
+            q.shear_flow = std::stod(h[0]);
+            q.shear_flow_reached = std::stoi(h[1]);
+            q.shear_flow_end = std::stod(h[2]);
+            q.shear_flow_half = std::stod(h[3]);
+            q.shear_flow_half_reached = std::stoi(h[4]);
+            q.flow_control_change = std::stod(h[5]);
+            q.flow_control_signal = std::stod(h[6]);
+            q.strength_checks = std::stoi(h[7]);
+          }
         }
         out.probes.push_back(q);
         continue;
@@ -404,6 +584,8 @@ struct Plan {
   std::string work_dir;
   double probe_scale = 1;  ///< BuildConfig::probe_scale
   double strength_rate_scale = 1;  ///< BuildConfig::strength_rate_scale
+  double tension_max_strain = strength_max_strain;  ///< BuildConfig::tension_max_strain resolved
+  StrengthSchedule strength = strength_schedule(Quality::standard);  ///< of the quality preset
   /// Whether the live moduli run (the engine has ramp-and-hold deformations: EngineFeatures::ramp_hold).
   bool live_moduli = true;
   /// The strength forks' strain rate as a factor of the compression's: strength_rate_factor x strength_rate_scale.
@@ -431,6 +613,7 @@ std::string run_key(const BuildConfig& c, const Plan& p, std::uint64_t seed) {
      << ";initial=" << p.initial << ";dustcake=" << version_string << ";campaign_revision=" << campaign_revision;
   if (p.probe_scale != 1.0) os << ";probe_scale=" << fmt(p.probe_scale);  // the campaign's keys stay as they were
   if (p.strength_rate_scale != 1.0) os << ";strength_rate_scale=" << fmt(p.strength_rate_scale);
+  if (p.tension_max_strain != strength_max_strain) os << ";strength_max_strain=" << fmt(p.tension_max_strain);
   if (c.compression_only) os << ";compression_only=1";
   if (c.perturb != 0) os << ";perturb=" << c.perturb;
   // LAMMPS runs of revision 8 made before its ramp and hold have no live moduli: keyed apart, so recomputed.
@@ -440,11 +623,17 @@ std::string run_key(const BuildConfig& c, const Plan& p, std::uint64_t seed) {
 
 }  // namespace
 
-CampaignForks campaign_forks(const Material& m, double strain_rate, double probe_scale, double strength_rate_scale) {
+CampaignForks campaign_forks(const Material& m, double strain_rate, double probe_scale, double strength_rate_scale,
+                             double tension_max_strain, bool checks) {
   CampaignForks f;
   f.strength.strain_rate = strength_rate_factor * strength_rate_scale * strain_rate;
   f.strength.axis = 2;
-  f.strength.max_strain = strength_max_strain;
+  f.strength.max_strain = tension_max_strain > 0 ? tension_max_strain : strength_max_strain;
+  f.strength.shear_max_strain = strength_shear_max_strain;
+  f.strength.flow_lo = shear_flow_strain_lo;
+  f.strength.flow_hi = shear_flow_strain_hi;
+  f.strength.rate_check = checks;
+  f.strength.control = checks;
   f.strength.stress_fraction = strength_stress_fraction;
   f.strength.min_strain = strength_min_strain;
   f.strength.smoothing_strain = strength_smoothing_strain;
@@ -488,11 +677,12 @@ RunRecord compute_run(const BuildConfig& c, const Plan& p, std::uint64_t seed, e
       if (q > phi0 + 0.02 && q < c.max_filling_factor) s.probe_phi.push_back(q);
   s.probe.max_strain = probe_max_strain;
   s.probe.modulus_strain = probe_modulus_strain;
-  const CampaignForks forks = campaign_forks(p.material, p.strain_rate, p.probe_scale, p.strength_rate_scale);
+  const CampaignForks forks = campaign_forks(p.material, p.strain_rate, p.probe_scale, p.strength_rate_scale,
+                                             p.tension_max_strain, p.strength.checks);
   s.strength = forks.strength;
   if (campaign_runs_strength)
     for (double q : s.probe_phi)
-      if (campaign_strength_probe(q)) s.strength.phi.push_back(q);
+      if (campaign_strength_probe(q, p.quality)) s.strength.phi.push_back(q);
   // The moduli of the live state at every probe: ramp and hold (not on an engine without the hold).
   s.moduli = forks.moduli;
   if (p.live_moduli) s.moduli.phi = s.probe_phi;
@@ -563,6 +753,18 @@ RunRecord compute_run(const BuildConfig& c, const Plan& p, std::uint64_t seed, e
       }
       q.shear_control_change = st.shear_control.change;
       q.shear_control_signal = st.shear_control.signal;
+      if (!st.shear.record.samples.empty()) {
+        q.shear_flow = st.shear_flow.value;
+        q.shear_flow_reached = st.shear_flow.reached ? 1 : 0;
+        q.shear_flow_end = st.shear_flow.end_strain;
+      }
+      if (!st.shear_half.record.samples.empty()) {
+        q.shear_flow_half = st.shear_half_flow.value;
+        q.shear_flow_half_reached = st.shear_half_flow.reached ? 1 : 0;
+      }
+      q.flow_control_change = st.flow_control.change;
+      q.flow_control_signal = st.flow_control.signal;
+      q.strength_checks = !st.tension_half.record.samples.empty() && !st.control.record.samples.empty() ? 1 : 0;
       auto curve = [&](const std::string& test, const experiments::StrengthResult* x, const experiments::DeformRecord& rec) {
         StrengthCurve c;
         c.phi = q.phi;
@@ -661,13 +863,35 @@ std::vector<std::string> revision_checks(const std::vector<RunRecord>& runs) {
 /// unless the expansion ran past the strain where Tatsuuma et al. 2019 find the peak, phi halved: linear strain
 /// 2^(1/3) - 1, and the maximum lies before its end), bulk_modulus (unloading K > 2 sigma_K), sound_speed (the
 /// wave experiment's far-end mean speed on the probe start state).
-std::vector<SampleSet> probe_samples(const std::vector<RunRecord>& runs) {
+/// Whether a run's strength samples are judged by revision 9's node checks (strength_node_checks), else per seed.
+bool node_rules(const RunRecord& r) { return r.revision >= 9; }
+
+/// Whether the strength checks ran in a run (revision >= 9: no probe of the quick preset's unchecked forks).
+bool run_strength_checked(const RunRecord& r) {
+  if (!node_rules(r)) return true;
+  for (const auto& q : r.probes)
+    if (q.strength_checks == 0) return false;
+  return true;
+}
+
+/// Whether the node of (quantity, run, probe) is kept (revision 9; a probe in no node: not a sample).
+bool node_kept(const std::vector<StrengthNode>& nodes, const std::string& quantity, std::size_t run, std::size_t probe) {
+  for (const auto& n : nodes)
+    if (n.quantity == quantity)
+      for (const auto& [i, k] : n.members)
+        if (i == run && k == probe) return n.kept;
+  return false;
+}
+
+std::vector<SampleSet> probe_samples(const std::vector<RunRecord>& runs, const std::vector<StrengthNode>& nodes) {
   SampleSet sT{"tensile_strength_isotropic", {}, {}, {}, {}}, sK{"bulk_modulus", {}, {}, {}, {}}, sC{"sound_speed", {}, {}, {}, {}};
   SampleSet sU{"tensile_strength", {}, {}, {}, {}}, sY{"shear_strength", {}, {}, {}, {}};
   SampleSet sKr{relaxed_bulk_modulus_name, {}, {}, {}, {}}, sG{"shear_modulus", {}, {}, {}, {}};
   const double peak_strain = std::cbrt(2.0) - 1.0;
-  for (const auto& r : runs)
-    for (const auto& q : r.probes) {
+  for (std::size_t i = 0; i < runs.size(); ++i)
+    for (std::size_t k = 0; k < runs[i].probes.size(); ++k) {
+      const RunRecord& r = runs[i];
+      const ProbeRecord& q = r.probes[k];
       if (q.tensile_strength > 0) {
         sT.phi.push_back(q.phi);
         sT.value.push_back(q.tensile_strength);
@@ -686,14 +910,26 @@ std::vector<SampleSet> probe_samples(const std::vector<RunRecord>& runs) {
         sC.seed.push_back(r.seed);
       }
       // Tension and shear past the peak: a run whose stress never fell below half its peak gives a lower bound; a
-      // tension that fails its rate check or its control is left out (strength_checks warns).
-      if (q.tensile_peak_passed >= 0 && q.tensile_uniaxial > 0 && strength_checks_pass(q)) {
+      // tension that fails its rate check or its control is left out (strength_checks warns): before revision 9
+      // per seed, from revision 9 on per node (strength_node_checks), where shear_strength is the shear's flow
+      // stress Y_0.1 (no value where the fork stopped before the window's end). Samples rebuilt from a table passed
+      // in the build that stored them.
+      const bool nodes9 = node_rules(r) && !q.from_provenance;
+      if (q.tensile_peak_passed >= 0 && q.tensile_uniaxial > 0 &&
+          (nodes9 ? node_kept(nodes, "tensile_strength", i, k) : node_rules(r) || strength_checks_pass(q))) {
         sU.phi.push_back(q.phi);
         sU.value.push_back(q.tensile_uniaxial);
         sU.seed.push_back(r.seed);
         sU.bound.push_back(static_cast<std::uint8_t>(q.tensile_peak_passed ? BoundFlag::value : BoundFlag::lower));
       }
-      if (q.shear_peak_passed >= 0 && q.shear_peak > 0 && shear_checks_pass(q)) {
+      if (node_rules(r)) {
+        if (q.shear_flow_reached == 1 && q.shear_flow > 0 && (!nodes9 || node_kept(nodes, "shear_strength", i, k))) {
+          sY.phi.push_back(q.phi);
+          sY.value.push_back(q.shear_flow);
+          sY.seed.push_back(r.seed);
+          sY.bound.push_back(static_cast<std::uint8_t>(BoundFlag::value));
+        }
+      } else if (q.shear_peak_passed >= 0 && q.shear_peak > 0 && shear_checks_pass(q)) {
         sY.phi.push_back(q.phi);
         sY.value.push_back(q.shear_peak);
         sY.seed.push_back(r.seed);
@@ -722,7 +958,7 @@ std::vector<std::string> strength_checks(const std::vector<RunRecord>& runs) {
   std::vector<std::string> w;
   for (const auto& r : runs)
     for (const auto& q : r.probes) {
-      if (q.tensile_peak_passed < 0 || q.from_provenance) continue;
+      if (q.tensile_peak_passed < 0 || q.from_provenance || node_rules(r)) continue;  // revision 9: node_warnings
       const std::string at = "seed " + std::to_string(r.seed) + " phi " + format_number(q.phi);
       if (q.tensile_half_passed >= 0 && q.tensile_uniaxial > 0) {
         const double change = std::abs(q.tensile_half / q.tensile_uniaxial - 1.0);
@@ -746,6 +982,34 @@ std::vector<std::string> strength_checks(const std::vector<RunRecord>& runs) {
                     percent(std::abs(q.shear_control_change) / q.shear_control_signal) + " % of the shear's rise " +
                     format_number(q.shear_control_signal) + " Pa: left out of the table");
     }
+  return w;
+}
+
+/// Revision 9's warnings of the strength forks: one per node left out (quantity, phi, the pooled change and its
+/// error), one per quantity whose nodes are unchecked (the quick preset), and one per shear fork stopped before the
+/// flow window's end (no value).
+std::vector<std::string> node_warnings(const std::vector<RunRecord>& runs, const std::vector<StrengthNode>& nodes) {
+  std::vector<std::string> w;
+  std::map<std::string, std::string> unchecked;  // quantity -> its phis
+  for (const auto& n : nodes) {
+    if (!n.checked) {
+      auto& x = unchecked[n.quantity];
+      x += (x.empty() ? "" : ", ") + phi_label(n.phi);
+      continue;
+    }
+    if (!n.kept) w.push_back(n.quantity + " phi " + phi_label(n.phi) + ": " + n.reason);
+  }
+  for (const auto& [q, phis] : unchecked)
+    w.push_back(q + ": unchecked at phi " + phis + " (this build ran no half-rate twins and no zero-strain controls, "
+                "the quick preset): neither its rate convergence nor its control is tested; --quality standard checks both");
+  for (const auto& r : runs) {
+    if (!node_rules(r)) continue;
+    for (const auto& q : r.probes)
+      if (!q.from_provenance && q.shear_flow_reached == 0)
+        w.push_back("shear_strength seed " + std::to_string(r.seed) + " phi " + format_number(q.phi) +
+                    ": the shear stopped at a strain of " + format_number(q.shear_flow_end) +
+                    ", before the flow window's end " + format_number(shear_flow_strain_hi) + ": no value");
+  }
   return w;
 }
 
@@ -783,8 +1047,11 @@ std::vector<std::string> moduli_checks(const std::vector<RunRecord>& runs) {
 struct RevisionProtocol {
   int revision = 0;
   bool pulse = false, live_strength = false, shear_checks = false, live_moduli = false, moduli_hold = false;
+  /// Revision 9: the checks judged on the node, shear_strength the shear's flow stress, the forks' own strain limits.
+  bool node_checks = false;
   double strength_factor = 0;  ///< the forks' rate over the compression's at --strength-rate-scale 1
   double moduli_amplitude = 0, moduli_rate_factor = 0;
+  double shear_max_strain = 0;  ///< the shear forks' strain limit (the tension's: revision_tension_max_strain)
 };
 
 RevisionProtocol revision_protocol(int r) {
@@ -794,9 +1061,25 @@ RevisionProtocol revision_protocol(int r) {
   x.live_strength = r >= 6;
   x.shear_checks = x.live_moduli = r >= 7;
   x.moduli_hold = r >= 8;
-  x.strength_factor = r >= 8 ? strength_rate_factor : 10.0;
+  x.node_checks = r >= 9;
+  x.strength_factor = r >= 9 ? strength_rate_factor : r == 8 ? 2.5 : 10.0;
+  x.shear_max_strain = r >= 9 ? strength_shear_max_strain : 0.3;
   x.moduli_amplitude = r >= 8 ? moduli_amplitude : 5e-4;
   x.moduli_rate_factor = r >= 8 ? moduli_rate_factor : 0.05;
+  return x;
+}
+
+/// The tension forks' strain limit of a revision's runs: 0.3 before revision 9, then the plan's (--strength-max-strain).
+double revision_tension_max_strain(const RevisionProtocol& rp, const Plan& p) {
+  return rp.node_checks ? p.tension_max_strain : 0.3;
+}
+
+/// The strength probes' phis as the method texts list them: revision 9 the preset's (strength_schedule), before
+/// it 0.2, 0.3, 0.4.
+std::string strength_phi_text(const RevisionProtocol& rp, const Plan& p) {
+  if (!rp.node_checks) return "0.2, 0.3, 0.4";
+  std::string x;
+  for (double v : p.strength.phi) x += (x.empty() ? "" : ", ") + format_number(v);
   return x;
 }
 
@@ -842,7 +1125,7 @@ std::string probe_phi_text() {
 /// forks before 6, no live moduli before 7), or the revision is later than this dustcake's. Revision 0 (not
 /// recorded) has a text only for the quantities whose method never changed (tensile_strength_isotropic,
 /// bulk_modulus).
-std::optional<std::string> revision_method(const std::string& q, int revision, const Plan& p) {
+std::optional<std::string> revision_method(const std::string& q, int revision, const Plan& p, bool checked) {
   if (revision > campaign_revision) return std::nullopt;
   const std::string probe_text = probe_phi_text();
   if (q == "tensile_strength_isotropic")
@@ -855,6 +1138,39 @@ std::optional<std::string> revision_method(const std::string& q, int revision, c
   if (revision <= 0) return std::nullopt;
   const RevisionProtocol rp = revision_protocol(revision);
   const double factor = rp.strength_factor * p.strength_rate_scale;
+  if (rp.node_checks && (q == "tensile_strength" || q == "shear_strength")) {
+    const bool tension = q == "tensile_strength";
+    const std::string fork = "experiments::live_strength: the running state -- velocities, spins, contact history, "
+                             "box -- forked at the probe phis " + strength_phi_text(rp, p) + ", ";
+    std::string m = tension
+        ? "uniaxial tension of the live compression state (Tatsuuma et al. 2019's protocol; " + fork + "z stretched at " +
+              format_number(factor) + " x the compression's strain rate, x and y fixed, samples of " +
+              format_number(strength_smoothing_strain) + " of strain) to a strain of " +
+              format_number(revision_tension_max_strain(rp, p)) + "; the peak of -sigma_zz from a strain of " +
+              format_number(strength_min_strain) + " on (the box reversal's elastic spike), a lower bound where the "
+              "stress had not fallen below " + format_number(strength_stress_fraction) + " of it by then (the samples' "
+              "bound flags)"
+        : "flow stress Y_0.1 of pure shear of the live compression state (" + fork + "z stretched and x shrunk at " +
+              format_number(factor) + " x the compression's strain rate to a strain of " + format_number(rp.shear_max_strain) +
+              "): the mean of (sigma_xx - sigma_zz)/2 over a strain of " + format_number(shear_flow_strain_lo) + "-" +
+              format_number(shear_flow_strain_hi) + " of the stretched axis (pure shear compacts the cake along x and "
+              "flows, its peak does not pass by a strain of 0.3; docs/validation.md); a fork stopped before " +
+              format_number(shear_flow_strain_hi) + " gives no value";
+    if (checked)
+      m += std::string("; checked on the node (the seed mean at a probe phi): a half-rate ") + (tension ? "tension" : "shear") +
+           " (the paired change of the mean on halving, with its standard error; a node moving more than " +
+           percent(strength_node_tolerance) + " % left out) and the zero-strain control (the same fork, box held" +
+           (tension ? ", its change of -sigma_zz over the window where the peak is sought"
+                    : ", read as (sigma_xx - sigma_zz)/2 over the flow window") +
+           ", pooled over the seeds; a node beyond " + percent(strength_control_tolerance) + " % of the " +
+           (tension ? "tension's" : "shear's") + " rise left out); the per-seed figures in the recipe's probe lines, "
+           "the nodes' in its strength_node lines";
+    else
+      m += std::string("; UNCHECKED: no half-rate ") + (tension ? "tension" : "shear") + " and no zero-strain control ran "
+           "(the quick preset), so neither the rate convergence nor the control of these values is tested by this build "
+           "(--quality standard checks both)";
+    return m;
+  }
   if (q == "tensile_strength" && rp.live_strength)
     return "uniaxial tension of the live compression state (Tatsuuma et al. 2019's protocol; "
            "experiments::live_strength: the running state -- velocities, spins, contact history, box -- forked "
@@ -862,7 +1178,7 @@ std::optional<std::string> revision_method(const std::string& q, int revision, c
            " x the compression's strain rate, x and y fixed, samples of " + format_number(strength_smoothing_strain) +
            " of strain) until -sigma_zz fell below " + format_number(strength_stress_fraction) +
            " of its peak (sought from a strain of " + format_number(strength_min_strain) +
-           " on: the box reversal's elastic spike) or the strain reached " + format_number(strength_max_strain) +
+           " on: the box reversal's elastic spike) or the strain reached " + format_number(revision_tension_max_strain(rp, p)) +
            "; the peak of -sigma_zz, a lower bound where the run stopped before the stress fell (the samples' bound "
            "flags); checked by a zero-strain control (the same fork, box held) and a half-rate tension (the recipe's "
            "probe lines, warnings beyond " + percent(strength_control_tolerance) + " % / " +
@@ -871,7 +1187,7 @@ std::optional<std::string> revision_method(const std::string& q, int revision, c
     return "pure shear of the live compression state (experiments::live_strength: z stretched and x shrunk at " +
            format_number(factor) + " x the compression's strain rate) until (sigma_xx - sigma_zz)/2 fell below " +
            format_number(strength_stress_fraction) + " of its peak or the strain reached " +
-           format_number(strength_max_strain) + "; its peak, a lower bound where the run stopped before the stress "
+           format_number(rp.shear_max_strain) + "; its peak, a lower bound where the run stopped before the stress "
            "fell, at the probe phis 0.2, 0.3, 0.4" +
            (rp.shear_checks ? "; checked by the held control read as (sigma_xx - sigma_zz)/2 and a half-rate shear "
                               "(warnings beyond " + percent(strength_control_tolerance) + " % / " +
@@ -912,7 +1228,7 @@ std::string quantity_method(const SampleSet& ss, const std::vector<RunRecord>& r
     if (const auto it = r.methods.find(ss.quantity); it != r.methods.end()) {
       u.text = it->second;
       u.stored = true;
-    } else if (auto m = revision_method(ss.quantity, r.revision, p)) {
+    } else if (auto m = revision_method(ss.quantity, r.revision, p, run_strength_checked(r))) {
       u.text = *m;
     } else {
       throw DomainError("assemble_from_runs: " + ss.quantity + " samples of seed " + std::to_string(r.seed) + " come from " +
@@ -929,7 +1245,7 @@ std::string quantity_method(const SampleSet& ss, const std::vector<RunRecord>& r
     }
     same->seeds[r.revision].push_back(r.seed);
   }
-  if (uses.empty()) return revision_method(ss.quantity, campaign_revision, p).value_or("");
+  if (uses.empty()) return revision_method(ss.quantity, campaign_revision, p, p.strength.checks).value_or("");
   auto describe = [](const Use& u) {
     std::string x;
     for (const auto& [rev, seeds] : u.seeds)
@@ -945,7 +1261,7 @@ std::string quantity_method(const SampleSet& ss, const std::vector<RunRecord>& r
   }
   const Use& u = uses.front();
   if (u.stored) return u.text;
-  if (u.text != revision_method(ss.quantity, campaign_revision, p).value_or("")) {
+  if (u.text != revision_method(ss.quantity, campaign_revision, p, p.strength.checks).value_or("")) {
     std::string revs;
     for (const auto& [rev, seeds] : u.seeds) revs += (revs.empty() ? "" : ", ") + std::to_string(rev);
     return u.text + "; measured at campaign revision " + revs + " (assembled by revision " +
@@ -968,8 +1284,10 @@ Table assemble_table(const BuildConfig& c, const Plan& p, BuildResult& br) {
   curves.push_back(compressive_strength_curve(
       cc, "N-body isotropic compression in a periodic box (virial pressure), " + std::to_string(p.seeds) + " seeds x " +
               std::to_string(p.grains) + " grains, initial structure " + p.initial));
-  const auto probes = probe_samples(br.runs);
+  const std::vector<StrengthNode> nodes = strength_node_checks(br.runs);
+  const auto probes = probe_samples(br.runs, nodes);
   for (auto& w : strength_checks(br.runs)) br.warnings.push_back(std::move(w));
+  for (auto& w : node_warnings(br.runs, nodes)) br.warnings.push_back(std::move(w));
   for (auto& w : moduli_checks(br.runs)) br.warnings.push_back(std::move(w));
   for (auto& w : revision_checks(br.runs)) br.warnings.push_back(std::move(w));
   for (const auto& ss : probes) {
@@ -1099,7 +1417,25 @@ Table assemble_table(const BuildConfig& c, const Plan& p, BuildResult& br) {
          << format_human(0.5 * rp.moduli_amplitude * p.probe_scale) << " at half the rate (the same ramp and hold); "
             "bulk_modulus is the unloading modulus of the expansion probe's first " << fmt(probe_modulus_strain)
          << " of strain at the compression's edge speed (unrelaxed)\n";
-    if (rp.live_strength)
+    bool checked = true;
+    for (const auto& r : br.runs)
+      if (r.revision == rev) checked = checked && run_strength_checked(r);
+    if (rp.node_checks) {
+      in << "strength_forks: " << who << "tension and shear at " << format_human(factor) << " x the compression's strain rate ("
+         << format_human(factor * p.strain_rate) << " /s) at phi " << strength_phi_text(rp, p) << ", the tension"
+         << (checked ? " and its zero-strain control" : "") << " to a strain of "
+         << format_number(revision_tension_max_strain(rp, p)) << ", the shear to " << format_number(rp.shear_max_strain)
+         << " (shear_strength: its flow stress Y_0.1, the mean (sigma_xx - sigma_zz)/2 over a strain of "
+         << format_number(shear_flow_strain_lo) << "-" << format_number(shear_flow_strain_hi) << "); ";
+      if (checked)
+        in << "half-rate checks at " << format_human(0.5 * factor) << " x; the checks judged on the node (the seed mean at "
+              "a probe phi): the paired change of the mean on halving within " << percent(strength_node_tolerance)
+           << " %, the pooled control within " << percent(strength_control_tolerance) << " % of the rise (strength_node lines)";
+      else
+        in << "no half-rate checks and no zero-strain controls (the quick preset): tensile_strength and shear_strength "
+              "UNCHECKED";
+      in << "; the isotropic expansion probe (tensile_strength_isotropic, bulk_modulus) at the compression's edge speed\n";
+    } else if (rp.live_strength)
       in << "strength_forks: " << who << "tension and shear at " << format_human(factor) << " x the compression's strain rate ("
          << format_human(factor * p.strain_rate) << " /s), half-rate checks at " << format_human(0.5 * factor) << " x"
          << (rp.shear_checks ? "" : " (the tension's only: the shear has no checks at this revision)")
@@ -1121,6 +1457,25 @@ Table assemble_table(const BuildConfig& c, const Plan& p, BuildResult& br) {
            << " x the compression's strain rate = " << fmt(p.strength_rate_scale) << " x revision " << rev
            << "'s default " << fmt(base) << " x, their half-rate checks at half that)\n";
       }
+  if (p.tension_max_strain != strength_max_strain)
+    in << "strength_max_strain: " << format_number(p.tension_max_strain) << " (--strength-max-strain: the tension fork's "
+          "and its control's strain limit; the campaign's " << format_number(strength_max_strain) << ")\n";
+  for (const auto& n : nodes) {
+    in << "strength_node " << n.quantity << " phi=" << phi_label(n.phi) << " seeds=";
+    for (std::size_t k = 0; k < n.seeds.size(); ++k) in << (k ? "," : "") << n.seeds[k];
+    in << " values_Pa=";
+    for (std::size_t k = 0; k < n.value.size(); ++k) in << (k ? "," : "") << fmt(n.value[k]);
+    if (!n.checked) {
+      in << " checks=unchecked\n";
+      continue;
+    }
+    in << " half_rate_Pa=";
+    for (std::size_t k = 0; k < n.half.size(); ++k) in << (k ? "," : "") << fmt(n.half[k]);
+    in << " halving_change=" << fmt(n.halving.change) << " +- " << fmt(n.halving.error) << " (" << n.halving.seeds
+       << " pairs) control_change=" << fmt(n.control.change) << " +- " << fmt(n.control.error) << " (" << n.control.seeds
+       << " seeds) verdict=" << (!n.kept ? "left_out" : n.halving.resolved && (n.control.seeds == 0 || n.control.resolved) ? "passed" : "passed_unresolved")
+       << "\n";
+  }
   if (c.compression_only) in << "compression_only: yes (no expansion probes, pulses or forks)\n";
   if (c.perturb != 0) in << "perturb: " << c.perturb << " (every initial coordinate moved by one ulp, signs from this and the seed)\n";
   for (const auto& r : br.runs)
@@ -1147,7 +1502,14 @@ Table assemble_table(const BuildConfig& c, const Plan& p, BuildResult& br) {
          << " +- " << fmt(q.K_live_unloading_sigma) << " unloading_halved_change=" << fmt(q.K_live_unloading_change)
          << " bulk_drift_Pa=" << fmt(q.K_live_drift) << " bulk_response_Pa=" << fmt(q.K_live_response)
          << " shear_modulus_Pa=" << fmt(q.G_live) << " +- " << fmt(q.G_live_sigma) << " shear_halved_change=" << fmt(q.G_live_change)
-         << " shear_drift_Pa=" << fmt(q.G_live_drift) << " shear_response_Pa=" << fmt(q.G_live_response) << "\n";
+         << " shear_drift_Pa=" << fmt(q.G_live_drift) << " shear_response_Pa=" << fmt(q.G_live_response)
+         << (node_rules(r) ? " shear_flow_Pa=" + fmt(q.shear_flow) + " reached=" + std::to_string(q.shear_flow_reached) +
+                                 " shear_end_strain=" + fmt(q.shear_flow_end) + " shear_flow_half_rate_Pa=" +
+                                 fmt(q.shear_flow_half) + " reached=" + std::to_string(q.shear_flow_half_reached) +
+                                 " flow_control_change_Pa=" + fmt(q.flow_control_change) + " flow_rise_Pa=" +
+                                 fmt(q.flow_control_signal) + " strength_checks=" + std::to_string(q.strength_checks)
+                           : std::string())
+         << "\n";
   for (const auto& w : br.warnings) in << "warning: " << w << "\n";
   t.provenance.input = in.str();
   t.validate();
@@ -1182,6 +1544,9 @@ Plan resolve_plan(const BuildConfig& c) {
   p.probe_scale = c.probe_scale;
   require_in_range("--strength-rate-scale", c.strength_rate_scale, 0.01, 10.0, "", true, true);
   p.strength_rate_scale = c.strength_rate_scale;
+  if (c.tension_max_strain != 0) require_in_range("--strength-max-strain", c.tension_max_strain, 0.05, 1.0, "", true, true);
+  p.tension_max_strain = c.tension_max_strain != 0 ? c.tension_max_strain : strength_max_strain;
+  p.strength = strength_schedule(p.quality);
   p.work_dir = c.work_dir;
   return p;
 }
@@ -1231,7 +1596,7 @@ void check_rates(const BuildConfig& c, const Plan& p, experiments::Engine& engin
               ") runs at the compression's edge speed and must take 3 samples over its modulus window (linear "
               "strain " + format_number(probe_modulus_strain) + ", time step " + format_number(dt) + " s)";
       }
-      if (campaign_runs_strength && campaign_strength_probe(q)) {
+      if (campaign_runs_strength && campaign_strength_probe(q, p.quality)) {
         const double rs = 100.0 / (p.strength_factor() * L0 * std::cbrt(phi0 / q));
         if (rs < rate_max) {
           rate_max = rs;
@@ -1249,6 +1614,11 @@ void check_rates(const BuildConfig& c, const Plan& p, experiments::Engine& engin
 }
 
 }  // namespace
+
+std::string campaign_run_key(const BuildConfig& c0, std::uint64_t seed) {
+  const Plan p = resolve_plan(c0);
+  return run_key(with_limits(c0, p), p, seed);
+}
 
 BuildResult assemble_from_runs(const BuildConfig& c0, std::vector<RunRecord> runs) {
   Plan p = resolve_plan(c0);

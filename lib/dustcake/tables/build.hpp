@@ -17,6 +17,7 @@
 #include <functional>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "dustcake/aggregate/aggregate.hpp"
@@ -47,8 +48,14 @@ void perturb_cake(aggregate::Aggregate& a, int perturb, std::uint64_t seed);
 /// ("campaign_revision:") and in the CLI's build.json. 5: pulse speed with control; 6: tension and shear forked from
 /// the live state; 7: moduli forked from the live state, the shear's own rate check and control; 8: the moduli a
 /// ramp-and-hold plateau at 1e-4 (moduli_*), the strength forks at 1/4 of revision 7's rate, their half-rate checks
-/// at 1/8 (strength_rate_factor).
-inline constexpr int campaign_revision = 8;
+/// at 1/8 (strength_rate_factor); 9 (docs/validation.md "Campaign revision 9"): the strength checks judged on the
+/// node (the seed mean at a probe phi: the paired change of the mean on halving with its standard error, and the
+/// pooled zero-strain control; strength_node_checks), the forks at 1/2 of revision 8's rate (1.25 x the
+/// compression's, the half-rate twins at 0.625 x), the tension and its control to a strain of 0.45
+/// (strength_max_strain, --strength-max-strain), the shear to 0.15 with shear_strength its flow stress Y_0.1 (the
+/// mean (sigma_xx - sigma_zz)/2 over a strain of 0.08-0.12) instead of its peak; the quick preset forks at phi 0.3
+/// and 0.4 only, without the half-rate twins and the controls, its strengths flagged unchecked.
+inline constexpr int campaign_revision = 9;
 
 /// Seeds and grains of a quality preset (docs/tables.md "Quality presets").
 struct QualityPreset {
@@ -59,6 +66,15 @@ struct QualityPreset {
   const char* purpose = "";
 };
 QualityPreset quality_preset(Quality q);
+/// The strength forks of a preset (campaign revision 9): the probes forked into tension and shear, and whether the
+/// half-rate twins and the zero-strain control run with them (the strength checks). standard and high: phi 0.2,
+/// 0.3, 0.4 with the checks; quick: phi 0.3 and 0.4 without them (a third of revision 8's quick fork steps: the
+/// 250-grain cake tears at phi 0.2, and the twins are half of the forks' cost), its strengths flagged unchecked.
+struct StrengthSchedule {
+  std::vector<double> phi;
+  bool checks = true;
+};
+StrengthSchedule strength_schedule(Quality q);
 
 /// The strain rate of the compression [1/s]: 3.5e3 s^-1 x (c_roll / r0) / (c_roll / r0 of silica-pd08 at 0.6 um).
 double campaign_strain_rate(const Material& m, double r0);
@@ -66,24 +82,51 @@ double campaign_strain_rate(const Material& m, double r0);
 double rolling_sound_speed(const Material& m, double r0);
 /// Probe filling factors of the campaign (where reached): 0.2, 0.25, 0.3, 0.35, 0.4.
 const std::vector<double>& campaign_probe_phi();
-/// The probes at which the snapshot is also stretched (uniaxial tension) and sheared past the peak: 0.2, 0.3, 0.4.
+/// The probes at which the snapshot is also stretched (uniaxial tension) and sheared past the peak: 0.2, 0.3, 0.4
+/// (the quick preset at revision 9: 0.3, 0.4; strength_schedule).
 bool campaign_strength_probe(double phi);
+bool campaign_strength_probe(double phi, Quality q);
 /// Whether the campaign runs tension and shear: forked from the live compression state at the strength probes
 /// (experiments::live_strength: positions, velocities, spins, contact history and box copied from the running
 /// compression, so no release from rest and no ringing), each with its zero-strain control and a half-rate tension.
 inline constexpr bool campaign_runs_strength = true;
-/// The strain rate of the tension and shear runs: 2.5 x the compression's (campaign revision 8; revision 7 forked
-/// at 10 x), the half-rate checks at 1.25 x (docs/validation.md "The strength forks' strain rate": slower forks give
-/// stronger samples, the tension at phi 0.3 passes halving from 1/2 of revision 7's rate down) [1].
-inline constexpr double strength_rate_factor = 2.5;
-/// They run until the stress fell below this fraction of its peak, or to this strain of the stretched axis.
-inline constexpr double strength_stress_fraction = 0.5, strength_max_strain = 0.3;
+/// The strain rate of the tension and shear runs: 1.25 x the compression's (campaign revision 9; revision 8 forked
+/// at 2.5 x, revision 7 at 10 x), the half-rate checks at 0.625 x (docs/validation.md "Rate and size convergence of
+/// silica's strength forks": at 400 grains revision 8's rate moves the tension's node at phi 0.3 by +28 +- 5 % on
+/// halving; at 250 grains r = 1/2 -> 1/4 moves it +0 +- 1 %) [1].
+inline constexpr double strength_rate_factor = 1.25;
+/// The tension and its zero-strain control run to this strain of the stretched axis (the default of
+/// BuildConfig::tension_max_strain, --strength-max-strain; revision 8: 0.3, where the phi 0.2 tension failed at
+/// 0.22-0.30), the pure shear and its twin to strength_shear_max_strain (past the flow window); the peak is passed
+/// when a later sample fell below strength_stress_fraction of it.
+inline constexpr double strength_stress_fraction = 0.5, strength_max_strain = 0.45, strength_shear_max_strain = 0.15;
+/// The window of the shear's flow stress Y_0.1, the table's shear_strength from revision 9 on [1].
+inline constexpr double shear_flow_strain_lo = 0.08, shear_flow_strain_hi = 0.12;
+/// The node checks of revision 9 (strength_node_checks): a node passes when halving the rate moves its seed mean by
+/// at most strength_node_tolerance (the issue's criterion, 5 %) and the pooled control's change is at most
+/// strength_control_tolerance of the pooled rise [1].
+inline constexpr double strength_node_tolerance = 0.05;
 /// Samples of this strain (the live stress fluctuates from one 200-step sample to the next by about P), and the
 /// peak sought from this strain on (the elastic spike of the box reversal has decayed; experiments::LiveStrengthSetup).
 inline constexpr double strength_smoothing_strain = 2e-3, strength_min_strain = 0.02;
-/// The checks of a strength value (assembly warnings): the half-rate tension within this of the full-rate peak,
-/// the zero-strain control's stress change within this fraction of the tension's rise [1].
+/// The checks of a strength value before revision 9 (per seed; assembly warnings): the half-rate tension within this
+/// of the full-rate peak, the zero-strain control's stress change within this fraction of the tension's rise (from
+/// revision 9 on the control's tolerance of the pooled node) [1].
 inline constexpr double strength_rate_tolerance = 0.1, strength_control_tolerance = 0.1;
+
+/// A pooled check of a strength node (campaign revision 9): the paired change of the seed mean, as
+/// scripts/strength-convergence.py's "Pooled" table. Halving: change = mean(half) / mean(full) - 1, error = the
+/// standard error of the per-seed differences half_i - full_i over |mean(full)|. Control: change = mean(control
+/// change_i) / mean(rise_i), error = the standard error of the control changes over mean(rise). passed: |change| <=
+/// tolerance; resolved: passed and error <= tolerance (with one seed the error is not known: 0, unresolved).
+struct PooledCheck {
+  int seeds = 0;
+  double change = 0, error = 0;
+  bool passed = false, resolved = false;
+};
+/// Throws InputError for lists of different lengths or none; values must be finite, mean(full) (mean(rise)) > 0.
+PooledCheck pooled_halving(const std::vector<double>& full, const std::vector<double>& half, double tolerance);
+PooledCheck pooled_control(const std::vector<double>& change, const std::vector<double>& rise, double tolerance);
 /// The moduli probes (experiments::live_moduli, at every probe phi; campaign revision 8): +/- isotropic and pure
 /// shear ramped to this linear strain at this factor x the campaign's strain rate (1e-4 / (0.01 x 3.5e3 /s) =
 /// 2.86 us for silica at 0.6 um), then held for moduli_hold_fraction x the ramp's duration (1.0 us there), the
@@ -107,8 +150,10 @@ struct CampaignForks {
   experiments::LiveStrengthSetup strength;
   experiments::LiveModulusSetup moduli;
 };
+/// `tension_max_strain` the tension's and its control's strain limit (0 = strength_max_strain), `checks` whether
+/// the half-rate twins and the control run (strength_schedule).
 CampaignForks campaign_forks(const Material& m, double strain_rate, double probe_scale = 1.0,
-                             double strength_rate_scale = 1.0);
+                             double strength_rate_scale = 1.0, double tension_max_strain = 0.0, bool checks = true);
 
 /// Total push force of the sound-speed measurement: PD08's weak force 5e-8 N (at silica 0.6 um) scaled with the
 /// pull-off force Fc of the material and radius (contact::pair_properties) [N].
@@ -146,6 +191,10 @@ struct BuildConfig {
   /// The compression, the expansion probes, the moduli probes and the pulse are unchanged. Keyed in the run files
   /// (";strength_rate_scale=F") and stated in the methods and the recipe only when it is not 1.
   double strength_rate_scale = 1;
+  /// --strength-max-strain: the strain limit of the tension fork and its zero-strain control (the shear keeps
+  /// strength_shear_max_strain); 0 = strength_max_strain (0.45). Keyed (";strength_max_strain=X") and stated in the
+  /// method and the recipe only when it is not the default; 0.05 .. 1.
+  double tension_max_strain = 0;
   std::string command_line;
   bool progress = true;                  ///< progress line on a terminal (stderr)
 };
@@ -181,6 +230,15 @@ struct ProbeRecord {
   double shear_half = 0;
   int shear_half_passed = -1;
   double shear_control_change = 0, shear_control_signal = 0;
+  /// (revision >= 9) The shear's flow stress Y_0.1 (experiments::flow_stress over shear_flow_strain_lo .. _hi) of
+  /// the shear and of its half-rate twin [Pa], whether each reached the window's end (-1 not run, 0 stopped
+  /// before it: no value), the strain the shear reached, the held control read over the same samples (change and
+  /// the shear's rise, experiments::finish_flow_control) [Pa], and whether the strength checks ran at this probe
+  /// (-1 no forks, 0 the quick preset's unchecked forks, 1 the half-rate twins and the control).
+  double shear_flow = 0, shear_flow_half = 0, shear_flow_end = 0;
+  int shear_flow_reached = -1, shear_flow_half_reached = -1;
+  double flow_control_change = 0, flow_control_signal = 0;
+  int strength_checks = -1;
   /// (revision >= 7) The moduli of the live state (experiments::live_moduli with the campaign's probe; revision 7 the
   /// ramp's slope at 5e-4, revision >= 8 the ramp-and-hold plateau at 1e-4): K from the
   /// +/- isotropic pair and its unloading (+) side alone, G from the +/- pure shear, each with the held control
@@ -268,6 +326,26 @@ BuildResult assemble_from_runs(const BuildConfig& cfg, std::vector<RunRecord> ru
 
 /// Bins compression samples of several runs in phi (width dphi) and averages (see StrengthBin).
 std::vector<StrengthBin> bin_strength(const std::vector<RunRecord>& runs, double dphi = 0.01);
+
+/// The run key of seed `seed` of a build (what a run file must carry to be reused; docs/tables.md "Work directory").
+std::string campaign_run_key(const BuildConfig& cfg, std::uint64_t seed);
+
+/// The node checks of the strength forks of campaign revision 9 (strength_node_checks): per quantity
+/// (tensile_strength, shear_strength) and node (the strength probes of the runs within 0.01 in phi) the pooled
+/// halving and control, whether the node is kept, and the per-seed figures.
+struct StrengthNode {
+  std::string quantity;
+  double phi = 0;                       ///< mean phi of the node's probes
+  std::vector<std::uint64_t> seeds;     ///< the seeds with a value
+  std::vector<double> value, half;      ///< per seed: the value and its half-rate twin's (0: none)
+  bool checked = true;                  ///< false: no twin or control ran (the quick preset): kept, unchecked
+  PooledCheck halving, control;         ///< seeds 0: not evaluated (no pair, or no rise)
+  bool kept = true;
+  std::string reason;                   ///< why not kept (the warning's text after the quantity and phi)
+  std::vector<std::pair<std::size_t, std::size_t>> members;  ///< per seed: (run index, probe index) in `runs`
+};
+/// The revision-9 runs' strength nodes (runs of earlier revisions and runs rebuilt from a table are not in them).
+std::vector<StrengthNode> strength_node_checks(const std::vector<RunRecord>& runs);
 
 /// Serialisation of a run (the work-dir file; %.17g, so a reloaded run is bit-identical).
 std::string run_to_text(const RunRecord& r, const std::string& key);
