@@ -8,6 +8,11 @@ control's |change| / rise, K_rel (bulk_modulus_relaxed) and G (shear_modulus) wi
 the point passes the build's checks (strength: half-rate within 10 %, control within 10 %; a peak not passed is a
 lower bound "LB", kept flagged; moduli: > 2 sigma, halved within 10 %, not above the solid's). The same rules as
 strength_checks_pass / shear_checks_pass / modulus_checks_pass, read from the '# probe:' lines.
+
+Campaign revision 9 run files also carry the shear's flow stress Y_0.1 ("F", the table's shear_strength from
+revision 9 on; "LB" here: the fork stopped before 0.12, no value) and whether the checks ran ("unchecked": the
+quick preset). These per-seed figures are for reading only: from revision 9 the build judges the checks on the node
+(the seed mean at a probe phi; tables::strength_node_checks, the recipe's strength_node lines).
 """
 import glob
 import os
@@ -45,7 +50,7 @@ def main():
         print(__doc__)
         return 2
     for wd in sys.argv[1:]:
-        counts = {"T": [0, 0], "Y": [0, 0], "K_rel": [0, 0], "G": [0, 0]}
+        counts = {"T": [0, 0], "Y": [0, 0], "K_rel": [0, 0], "G": [0, 0], "F": [0, 0]}
         print(f"== {wd}")
         for path in sorted(glob.glob(os.path.join(wd, "*_s[0-9]*.csv"))):
             if path.endswith(".strength.csv"):
@@ -56,12 +61,17 @@ def main():
                 row = [f"seed {seed} phi {phi:.3f}"]
                 T = strength(q[11], q[17], q[19], q[21], q[13])
                 Y = ("-", None)
-                K = G = ("-", None)
+                K = G = F = ("-", None)
                 if len(q) >= 41:
                     Y = strength(q[14], q[23], q[25], q[26], q[16])
                     K = modulus(q[27], q[28], q[30], q[38], 1)
                     G = modulus(q[33], q[34], q[35], q[38], 2)
-                for name, (txt, ok) in zip(("T", "Y", "K_rel", "G"), (T, Y, K, G)):
+                if len(q) >= 49:
+                    if q[48] == 0:  # the quick preset: no twins, no control
+                        F = (f"{q[41]:8.4g} unchecked" if q[42] == 1 else "-", None)
+                    elif q[42] >= 0:
+                        F = strength(q[41], q[44], q[46], q[47], q[42])
+                for name, (txt, ok) in zip(("T", "Y", "K_rel", "G", "F"), (T, Y, K, G, F)):
                     row.append(f"{name} {txt}")
                     if ok is not None:
                         counts[name][0] += 1 if ok else 0
