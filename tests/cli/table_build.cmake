@@ -54,7 +54,13 @@ dustcake_tbuild_test(eval_tensile CMD ${_cli} table eval ${_bdir}/tiny.h5 -q ten
 dustcake_tbuild_test(eval_sound_speed CMD ${_cli} table eval ${_bdir}/tiny.csv -q sound_speed --phi 0.3 --json
                      MATCH "\"unit\": \"m s-1\"")
 dustcake_tbuild_test(eval_shear CMD ${_cli} table eval ${_bdir}/tiny.h5 -q shear_strength_von_mises --phi 0.3 MATCH "shear_strength_von_mises")
-dustcake_tbuild_test(no_uniaxial_yet FAIL CMD ${_cli} table eval ${_bdir}/tiny.h5 -q tensile_strength --phi 0.3 MATCH "tensile_strength_isotropic")
+# The quick preset's uniaxial tension and shear (campaign revision 9: phi 0.3 and 0.4, no half-rate twins or controls)
+# are in the table, flagged unchecked in their methods.
+dustcake_tbuild_test(uniaxial_unchecked CMD ${_cli} table eval ${_bdir}/tiny.h5 -q tensile_strength --phi 0.35 MATCH "tensile_strength")
+dustcake_tbuild_test(uniaxial_unchecked_method CMD ${_cli} table show ${_bdir}/tiny.h5 --no-plot
+                     MATCH "UNCHECKED: no half-rate tension and no zero-strain control ran")
+dustcake_tbuild_test(shear_flow_unchecked CMD ${_cli} table show ${_bdir}/tiny.h5 --no-plot
+                     MATCH "flow stress Y_0.1 of pure shear.*UNCHECKED: no half-rate shear")
 dustcake_tbuild_test(initial_recorded CMD ${_cli} table show ${_bdir}/tiny.h5 --no-plot MATCH "initial       rbd: laterally periodic RBD cake")
 # The material's description travels into the table (a provisional material says so there) and `table show` prints it.
 dustcake_tbuild_test(description_recorded CMD ${_cli} table show ${_bdir}/tiny.csv --no-plot

@@ -742,8 +742,10 @@ RunRecord compute_run(const BuildConfig& c, const Plan& p, std::uint64_t seed, e
       q.shear_peak = st.shear.peak_stress;
       q.shear_peak_strain = st.shear.peak_strain;
       q.shear_peak_passed = passed(st.shear);
-      q.tensile_half = st.tension_half.peak_stress;
-      q.tensile_half_passed = passed(st.tension_half);
+      if (!st.tension_half.record.samples.empty()) {  // not run: -1 (the quick preset's unchecked forks)
+        q.tensile_half = st.tension_half.peak_stress;
+        q.tensile_half_passed = passed(st.tension_half);
+      }
       q.control_change = st.control.change;
       q.control_peak = st.control.peak;
       q.control_signal = st.control.signal;
