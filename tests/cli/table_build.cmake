@@ -54,7 +54,13 @@ dustcake_tbuild_test(eval_tensile CMD ${_cli} table eval ${_bdir}/tiny.h5 -q ten
 dustcake_tbuild_test(eval_sound_speed CMD ${_cli} table eval ${_bdir}/tiny.csv -q sound_speed --phi 0.3 --json
                      MATCH "\"unit\": \"m s-1\"")
 dustcake_tbuild_test(eval_shear CMD ${_cli} table eval ${_bdir}/tiny.h5 -q shear_strength_von_mises --phi 0.3 MATCH "shear_strength_von_mises")
-dustcake_tbuild_test(no_uniaxial_yet FAIL CMD ${_cli} table eval ${_bdir}/tiny.h5 -q tensile_strength --phi 0.3 MATCH "tensile_strength_isotropic")
+# The quick preset's uniaxial tension and shear (campaign revision 9: phi 0.3 and 0.4, no half-rate twins or controls)
+# are in the table, flagged unchecked in their methods.
+dustcake_tbuild_test(uniaxial_unchecked CMD ${_cli} table eval ${_bdir}/tiny.h5 -q tensile_strength --phi 0.35 MATCH "tensile_strength")
+dustcake_tbuild_test(uniaxial_unchecked_method CMD ${_cli} table show ${_bdir}/tiny.h5 --no-plot
+                     MATCH "UNCHECKED: no half-rate tension and no zero-strain control ran")
+dustcake_tbuild_test(shear_flow_unchecked CMD ${_cli} table show ${_bdir}/tiny.h5 --no-plot
+                     MATCH "flow stress Y_0.1 of pure shear.*UNCHECKED: no half-rate shear")
 dustcake_tbuild_test(initial_recorded CMD ${_cli} table show ${_bdir}/tiny.h5 --no-plot MATCH "initial       rbd: laterally periodic RBD cake")
 # The material's description travels into the table (a provisional material says so there) and `table show` prints it.
 dustcake_tbuild_test(description_recorded CMD ${_cli} table show ${_bdir}/tiny.csv --no-plot
@@ -66,11 +72,11 @@ dustcake_tbuild_test(reuse CMD ${_cli} table build ${_tiny} -o ${_bdir}/tiny.h5 
 # reused); F = 2 is keyed, doubles the forks' rate and leaves the compression bit for bit the default's.
 dustcake_tbuild_test(strength_rate_scale_one CMD ${_cli} table build ${_tiny} -o ${_bdir}/tiny_f1.h5
                      --work-dir ${_bdir}/tiny.h5.work --strength-rate-scale 1 --resume MATCH "2 run\\(s\\) reused")
-# Campaign revision 8 (the run keys, the --json summary, the strength forks' rates as run).
+# Campaign revision 9 (the run keys, the --json summary, the strength forks' rates and strain limits as run).
 add_test(NAME cli.table_build.revision
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/scripts/table_build_revision.sh ${_cli} ${_bdir})
 set_tests_properties(cli.table_build.revision PROPERTIES FIXTURES_REQUIRED tbuild_tiny LABELS unit
-                     PASS_REGULAR_EXPRESSION "revision 8 OK")
+                     PASS_REGULAR_EXPRESSION "revision 9 OK")
 add_test(NAME cli.table_build.strength_rate_scale
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/scripts/table_build_strength_rate.sh ${_cli} ${_bdir})
 set_tests_properties(cli.table_build.strength_rate_scale PROPERTIES FIXTURES_REQUIRED tbuild_tiny LABELS unit
