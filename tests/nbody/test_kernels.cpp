@@ -35,8 +35,10 @@ enum class Scaling { none, separate, fused };
 
 // A bonded simple-cubic block (optionally periodic, optionally with a second radius) with violent random
 // velocities and spins, so that contacts slip, break and form within the run.
+// fast_spins: every 11th grain spins at 0.02 rad per step, beyond the range of the rotation series (1e-2 rad), so
+// that its contacts leave the vector groups for the scalar path (GrainTurn::kTooFast).
 Run run(const std::string& preset, const std::string& damping, bool generic, bool periodic, bool two_radii, int steps,
-        Scaling scaling = Scaling::none, const Vector3d& factors = Vector3d::Ones()) {
+        Scaling scaling = Scaling::none, const Vector3d& factors = Vector3d::Ones(), bool fast_spins = false) {
   const auto p = contact::pair_properties(find_material("silica-pd08"), r0, contact::Geometry::sphere_sphere);
   auto agg = aggregate::bonded_cubic_block(7, 7, 7, 2 * r0 - 1.3 * p.jkr.delta0, r0, "silica-pd08");
   if (periodic) {
@@ -57,6 +59,12 @@ Run run(const std::string& preset, const std::string& damping, bool generic, boo
   for (int i = 0; i < static_cast<int>(sys.size()); ++i) {
     sys.set_velocity(i, Vector3d(N(rng), N(rng), N(rng)));
     sys.set_angular_velocity(i, Vector3d(N(rng), N(rng), N(rng)) / r0);
+  }
+  if (fast_spins) {
+    sys.refresh_forces();  // the set-up: the time step is known
+    REQUIRE(sys.dt() > 0.0);
+    for (int i = 0; i < static_cast<int>(sys.size()); i += 11)
+      sys.set_angular_velocity(i, Vector3d(N(rng), N(rng), N(rng)).normalized() * (0.02 / sys.dt()));
   }
   std::vector<double> P, P_ref;
   for (int k = 0; k < steps; ++k) {
@@ -129,6 +137,25 @@ TEST_CASE("force kernels: specialised and vectorised kernels give bitwise the ge
         if (c.preset != "lammps-2021") CHECK(s.E.dissipated.rolling + s.E.dissipated.sliding > 0);
         same(g, s);
       }
+  }
+}
+
+TEST_CASE("force kernels: fast spins beyond the rotation series and the lammps-2021 caps, vectorised bitwise generic") {
+  // The vector groups turn the pointers with each grain's rotation formed once per step in the drift
+  // (System's GrainTurn); a grain spinning beyond the series' range sends its contacts to the scalar path. The
+  // lammps-2021 caps skip their square root and division where no lane can reach the cap (fm::cap_history).
+  for (const std::string preset : {"default", "lammps-2021"}) {
+    for (bool periodic : {false, true}) {
+      CAPTURE(preset);
+      CAPTURE(periodic);
+      const Run g = run(preset, "", true, periodic, false, 40, Scaling::none, Vector3d::Ones(), true);
+      const Run s = run(preset, "", false, periodic, false, 40, Scaling::none, Vector3d::Ones(), true);
+      CHECK(g.kernel == ForceKernel::generic);
+      CHECK(s.kernel != ForceKernel::generic);
+      // the slips and caps were exercised (for lammps-2021 the caps' work is booked to the same channels)
+      CHECK(s.E.dissipated.rolling + s.E.dissipated.sliding + s.E.dissipated.twisting > 0);
+      same(g, s);
+    }
   }
 }
 

@@ -282,7 +282,14 @@ struct CapP {
 template <class T>
 DUSTCAKE_INLINE T cap_history(const CapP& p, V3<T>& h, const T& fn) {
   const T F_cap = p.mu * vabs(fn + p.Fc2);
-  const T x = vsqrt(norm2(h));
+  const T h2 = norm2(h);
+  // Where k^2 |h|^2 < F_cap^2 (1 - 1e-9) in every lane (and F_cap^2 far above the subnormals), the exact test
+  // below, k sqrt(|h|^2) > F_cap, is false in every lane whatever the rounding of the sqrt and the products (a few
+  // ulp against the 5e-10 margin): h stays and the work is +0, as the full path gives them, without its sqrt and
+  // division. NaN and overflow fail the pre-test and take the full path.
+  const T lhs = (p.k * p.k) * h2, rhs = (F_cap * F_cap) * (1.0 - 1e-9);
+  if (simd::all((lhs < rhs) & (rhs >= 1e-290))) return cst<T>(0.0);
+  const T x = vsqrt(h2);
   const T xc = F_cap * p.inv_k;
   const auto over = p.k * x > F_cap;
   const T f = xc / sel(over, x, cst<T>(1.0));
@@ -293,8 +300,9 @@ template <class T>
 DUSTCAKE_INLINE T cap_scalar(const CapP& p, T& phi, const T& fn) {
   const T F_cap = p.mu * vabs(fn + p.Fc2);
   const T x = vabs(phi);
-  const T xc = F_cap * p.inv_k;
   const auto over = p.k * x > F_cap;
+  if (!simd::any(over)) return cst<T>(0.0);  // phi stays, the work is +0 (the selects below), no division
+  const T xc = F_cap * p.inv_k;
   phi = sel(over, phi * (xc / sel(over, x, cst<T>(1.0))), phi);
   return sel(over, capped_work(p.k, xc, x), cst<T>(0.0));
 }

@@ -173,9 +173,21 @@ DUSTCAKE_INLINE void store_out4(ContactOut* o, const V3v& F1, const V3v& M1, con
   rows(M2, r);
   for (int l = 0; l < 4; ++l) simd::store4(o[l].M2, r[l]);
 }
-// This step's rotations (c, qv) of four grains spinning at w; `big` lanes need the exact sine (scalar path).
-DUSTCAKE_INLINE void spins(const V3v& w, double dt, Vd4& c, V3v& qv, Vm4& big) {
-  fm::step_rotation_series(w, dt, c, qv, big);
+// The 4 x 4 transpose of rows(): rows r[l] = (c, x, y, z) of four records into the four lanes of c, x, y, z.
+DUSTCAKE_INLINE void columns(const Vd4 r[4], Vd4& c, V3v& q) {
+  typedef std::int64_t I4 __attribute__((vector_size(32)));
+  const Vd4 t0 = __builtin_shuffle(r[0], r[1], I4{0, 4, 2, 6}), t1 = __builtin_shuffle(r[0], r[1], I4{1, 5, 3, 7});
+  const Vd4 t2 = __builtin_shuffle(r[2], r[3], I4{0, 4, 2, 6}), t3 = __builtin_shuffle(r[2], r[3], I4{1, 5, 3, 7});
+  c = __builtin_shuffle(t0, t2, I4{0, 1, 4, 5});
+  q.x = __builtin_shuffle(t1, t3, I4{0, 1, 4, 5});
+  q.y = __builtin_shuffle(t0, t2, I4{2, 3, 6, 7});
+  q.z = __builtin_shuffle(t1, t3, I4{2, 3, 6, 7});
+}
+// The step's rotations (c, qv) of the grains idx[0..3] (System::m_turn).
+DUSTCAKE_INLINE void gather_turn(const GrainTurn* T, const int* idx, Vd4& c, V3v& qv) {
+  Vd4 r[4];
+  for (int l = 0; l < 4; ++l) r[l] = simd::load4(&T[static_cast<std::size_t>(idx[l])].c);
+  columns(r, c, qv);
 }
 }  // namespace
 
@@ -485,17 +497,17 @@ struct VecCommon {
   }
   // dx, d, n, delta of four contacts
   void geometry(const System& S, const int* I, const int* J, V3v& n, Vd4& d, Vd4& delta) const;
-  // The pointers n1, n2 turned with their grains' rotations of the step (spins w1, w2); lanes whose spin is too
-  // fast for the rotation series are set in `bad`.
-  DUSTCAKE_INLINE void turn_pointers(const V3v& w1, const V3v& w2, V3v& n1, V3v& n2, Vm4& bad) const {
+  // The pointers n1, n2 turned with their grains' rotations of the step (System::m_turn, formed in the drift: the
+  // same operations as per contact end); lanes whose spin is too fast for the rotation series are set in `bad`.
+  DUSTCAKE_INLINE void turn_pointers(const GrainTurn* T, const int* I, const int* J, V3v& n1, V3v& n2,
+                                     Vm4& bad) const {
     Vd4 qw;
     V3v qv;
-    Vm4 big;
-    spins(w1, dt, qw, qv, big);
-    bad |= big;
+    gather_turn(T, I, qw, qv);
+    bad |= qw < 0.5 * GrainTurn::kTooFast;
     n1 = fm::turn(qw, qv, n1);
-    spins(w2, dt, qw, qv, big);
-    bad |= big;
+    gather_turn(T, J, qw, qv);
+    bad |= qw < 0.5 * GrainTurn::kTooFast;
     n2 = fm::turn(qw, qv, n2);
   }
   // s = sqrt(a) from the start s0 (JkrCurve::root's first two Halley steps); lanes where root() would go on
@@ -508,6 +520,12 @@ struct VecCommon {
     const Vd4 s1 = s0 - st1;
     const Vm4 v1 = s1 >= c.s_safe;
     const Vm4 c1 = simd::vabs(st1) <= contact::JkrCurve::kConverged * s1;
+    // Every lane converged in the first step (the usual case: the start is the last step's root): the second
+    // step's value is not taken in any lane (c1 ? s1 : s2), and the test below is ~(ok0 & v1) there.
+    if (simd::all(c1)) {
+      bad |= ~(ok0 & v1);
+      return s1;
+    }
     const Vd4 st2 = c.halley_step(s1, q);
     const Vd4 s2 = s1 - st2;
     const Vm4 v2 = s2 >= c.s_safe;
@@ -656,7 +674,7 @@ struct VecGroup<ModelSet<NormalJkr, DM, RollingWada, SlidingWada, TwistingWada>>
     const Vd4 s0 = simd::load4(B.f(F::hist0 + c.off_n));
     if (moving) {
       const V3v w1 = gather3(S.m_w, I), w2 = gather3(S.m_w, J);
-      c.turn_pointers(w1, w2, n1, n2, bad);
+      c.turn_pointers(S.m_turn.data(), I, J, n1, n2, bad);
       phi = phi + fm::twist_rate_dt(w1, w2, n, c.dt);
     }
     const Vd4 dcl = delta < c.rupt ? simd::splat(c.rupt) : delta;  // std::max(delta, rupt)
@@ -749,7 +767,7 @@ struct VecGroup<ModelSet<NormalJkrLammps, DampingPd08, RollingSds, SlidingLinear
     const V3v v1 = gather3(S.velocities(), I), v2 = gather3(S.velocities(), J);
     if (moving) {
       const V3v w1 = gather3(S.m_w, I), w2 = gather3(S.m_w, J);
-      c.turn_pointers(w1, w2, n1, n2, bad);
+      c.turn_pointers(S.m_turn.data(), I, J, n1, n2, bad);
       const Vd4 rv1 = simd::splat(c.r1), rv2 = simd::splat(c.r2), Rv = simd::splat(c.Reff);
       hr = fm::rolling_sds_advance(hr, w1, w2, n, Rv, c.dt);
       hs = fm::sliding_lh_advance(hs, v1, v2, w1, w2, rv1, rv2, n, c.dt);

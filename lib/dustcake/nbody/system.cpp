@@ -561,6 +561,43 @@ void System::form_contact(int i, int j, int cand, bool initial) {
 }
 
 // ------------------------------------------------------------------------------------------- stepping
+namespace {
+// The pointer rotations of grains [b, e) for this step (GrainTurn: fm::step_rotation_series of w dt), four grains in
+// four lanes (the same operations lane by lane as for one grain: the same bits), the rest one by one.
+template <class Unused = void>
+DUSTCAKE_INLINE void grain_turns_body(const Eigen::Vector3d* w, double dt, GrainTurn* out, std::size_t b, std::size_t e) {
+  using simd::Vd4;
+  std::size_t i = b;
+  for (; i + 4 <= e; i += 4) {
+    const fm::V3<Vd4> wv{Vd4{w[i].x(), w[i + 1].x(), w[i + 2].x(), w[i + 3].x()},
+                         Vd4{w[i].y(), w[i + 1].y(), w[i + 2].y(), w[i + 3].y()},
+                         Vd4{w[i].z(), w[i + 1].z(), w[i + 2].z(), w[i + 3].z()}};
+    Vd4 c;
+    fm::V3<Vd4> qv;
+    simd::Vm4 big;
+    fm::step_rotation_series(wv, dt, c, qv, big);
+    c = big ? simd::splat(GrainTurn::kTooFast) : c;
+    for (int l = 0; l < 4; ++l) out[i + static_cast<std::size_t>(l)] = GrainTurn{c[l], qv.x[l], qv.y[l], qv.z[l]};
+  }
+  for (; i < e; ++i) {
+    double c;
+    fm::V3<double> qv;
+    bool big;
+    fm::step_rotation_series(fm::v3(w[i]), dt, c, qv, big);
+    out[i] = GrainTurn{big ? GrainTurn::kTooFast : c, qv.x, qv.y, qv.z};
+  }
+}
+void grain_turns(const Eigen::Vector3d* w, double dt, GrainTurn* out, std::size_t b, std::size_t e) {
+  grain_turns_body(w, dt, out, b, e);
+}
+#if DUSTCAKE_AVX_DISPATCH
+__attribute__((target("avx"))) void grain_turns_avx(const Eigen::Vector3d* w, double dt, GrainTurn* out, std::size_t b,
+                                                     std::size_t e) {
+  grain_turns_body(w, dt, out, b, e);
+}
+#endif
+}  // namespace
+
 void System::step() { advance(nullptr); }
 
 void System::step_scaled(const Eigen::Vector3d& factors) {
@@ -579,6 +616,7 @@ void System::advance(const Eigen::Vector3d* scale) {
   {
     const int T = threads_for(static_cast<std::size_t>(n));
     std::vector<double> d2(kSlotStride * static_cast<std::size_t>(T), 0.0);  // per slot, a cache line apart
+    m_turn.resize(static_cast<std::size_t>(n));
     share(T, chunks_of(static_cast<std::size_t>(n), kGrainChunk), [&](int slot, std::size_t ch) {
       double m = 0.0;
       {
@@ -602,6 +640,13 @@ void System::advance(const Eigen::Vector3d* scale) {
           if (box) m_x[i] = m_box.wrap(m_x[i]);
           m = std::max(m, fm::norm2(m_box.image_of(m_x_build[i], m_x[i])));
         }
+        // this step's pointer rotations of the chunk's grains (m_turn), four grains at a time
+#if DUSTCAKE_AVX_DISPATCH
+        if (cpu_has_avx())
+          grain_turns_avx(m_w.data(), dt, m_turn.data(), b, e);
+        else
+#endif
+          grain_turns(m_w.data(), dt, m_turn.data(), b, e);
       }
       double& d = d2[kSlotStride * static_cast<std::size_t>(slot)];
       d = std::max(d, m);

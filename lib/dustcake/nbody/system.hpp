@@ -119,6 +119,16 @@ struct Contact {
   int wall_index() const { return -1 - j; }
 };
 
+/// One grain's rotation of a step as the unit quaternion (c, x, y, z) of fm::step_rotation_series, from its spin
+/// after the first half kick: formed once per grain in the drift (System::advance) for the vector groups of the
+/// contact pass (kernels.cpp), which turn both pointers of each contact with it instead of forming it per contact
+/// end (the same operations, so the same bits). c = kTooFast where the spin is too fast for the series (those
+/// contacts take the scalar path, which forms the exact rotation itself).
+struct alignas(32) GrainTurn {
+  double c, x, y, z;
+  static constexpr double kTooFast = -2.0;  // never a cosine
+};
+
 /// Counters of contact events.
 struct EventCounts {
   long onsets = 0, ruptures = 0;
@@ -325,6 +335,8 @@ class System {
   std::vector<Material> m_materials;
   // grains (SoA)
   std::vector<Eigen::Vector3d> m_x, m_v, m_w, m_F, m_T, m_Fext, m_v_sync, m_x_build;
+  // Per grain, this step's rotation of its contact pointers (GrainTurn), formed in the drift.
+  std::vector<GrainTurn> m_turn;
   std::vector<double> m_r, m_m, m_I, m_invm, m_invI;
   std::vector<int> m_mat, m_species;
   std::vector<int> m_input_index;  // the aggregate's index of each grain; empty in the input order
