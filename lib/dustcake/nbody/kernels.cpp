@@ -189,6 +189,22 @@ DUSTCAKE_INLINE void gather_turn(const GrainTurn* T, const int* idx, Vd4& c, V3v
   for (int l = 0; l < 4; ++l) r[l] = simd::load4(&T[static_cast<std::size_t>(idx[l])].c);
   columns(r, c, qv);
 }
+// The spins of the grains idx[0..3] from the same records (bitwise System::m_w after the first half kick).
+DUSTCAKE_INLINE V3v gather_spin(const GrainTurn* T, const int* idx) {
+  Vd4 r[4], pad;
+  V3v w;
+  for (int l = 0; l < 4; ++l) r[l] = simd::load4(T[static_cast<std::size_t>(idx[l])].w);
+  // columns() gives (row 0, 1, 2, 3) -> (c, x, y, z): here (wx, wy, wz, 0)
+  Vd4 wx;
+  V3v yz0;
+  columns(r, wx, yz0);
+  w.x = wx;
+  w.y = yz0.x;
+  w.z = yz0.y;
+  pad = yz0.z;
+  (void)pad;
+  return w;
+}
 }  // namespace
 
 template <class Set>
@@ -673,7 +689,7 @@ struct VecGroup<ModelSet<NormalJkr, DM, RollingWada, SlidingWada, TwistingWada>>
     Vd4 phi = simd::load4(B.f(F::hist0 + c.off_t));
     const Vd4 s0 = simd::load4(B.f(F::hist0 + c.off_n));
     if (moving) {
-      const V3v w1 = gather3(S.m_w, I), w2 = gather3(S.m_w, J);
+      const V3v w1 = gather_spin(S.m_turn.data(), I), w2 = gather_spin(S.m_turn.data(), J);
       c.turn_pointers(S.m_turn.data(), I, J, n1, n2, bad);
       phi = phi + fm::twist_rate_dt(w1, w2, n, c.dt);
     }
@@ -766,7 +782,7 @@ struct VecGroup<ModelSet<NormalJkrLammps, DampingPd08, RollingSds, SlidingLinear
     const Vd4 s0 = simd::load4(B.f(F::hist0 + c.off_n));
     const V3v v1 = gather3(S.velocities(), I), v2 = gather3(S.velocities(), J);
     if (moving) {
-      const V3v w1 = gather3(S.m_w, I), w2 = gather3(S.m_w, J);
+      const V3v w1 = gather_spin(S.m_turn.data(), I), w2 = gather_spin(S.m_turn.data(), J);
       c.turn_pointers(S.m_turn.data(), I, J, n1, n2, bad);
       const Vd4 rv1 = simd::splat(c.r1), rv2 = simd::splat(c.r2), Rv = simd::splat(c.Reff);
       hr = fm::rolling_sds_advance(hr, w1, w2, n, Rv, c.dt);

@@ -577,14 +577,17 @@ DUSTCAKE_INLINE void grain_turns_body(const Eigen::Vector3d* w, double dt, Grain
     simd::Vm4 big;
     fm::step_rotation_series(wv, dt, c, qv, big);
     c = big ? simd::splat(GrainTurn::kTooFast) : c;
-    for (int l = 0; l < 4; ++l) out[i + static_cast<std::size_t>(l)] = GrainTurn{c[l], qv.x[l], qv.y[l], qv.z[l]};
+    for (int l = 0; l < 4; ++l) {
+      const std::size_t k = i + static_cast<std::size_t>(l);
+      out[k] = GrainTurn{c[l], qv.x[l], qv.y[l], qv.z[l], {w[k].x(), w[k].y(), w[k].z(), 0.0}};
+    }
   }
   for (; i < e; ++i) {
     double c;
     fm::V3<double> qv;
     bool big;
     fm::step_rotation_series(fm::v3(w[i]), dt, c, qv, big);
-    out[i] = GrainTurn{big ? GrainTurn::kTooFast : c, qv.x, qv.y, qv.z};
+    out[i] = GrainTurn{big ? GrainTurn::kTooFast : c, qv.x, qv.y, qv.z, {w[i].x(), w[i].y(), w[i].z(), 0.0}};
   }
 }
 void grain_turns(const Eigen::Vector3d* w, double dt, GrainTurn* out, std::size_t b, std::size_t e) {

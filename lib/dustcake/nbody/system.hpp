@@ -120,12 +120,14 @@ struct Contact {
 };
 
 /// One grain's rotation of a step as the unit quaternion (c, x, y, z) of fm::step_rotation_series, from its spin
-/// after the first half kick: formed once per grain in the drift (System::advance) for the vector groups of the
-/// contact pass (kernels.cpp), which turn both pointers of each contact with it instead of forming it per contact
-/// end (the same operations, so the same bits). c = kTooFast where the spin is too fast for the series (those
-/// contacts take the scalar path, which forms the exact rotation itself).
-struct alignas(32) GrainTurn {
+/// after the first half kick, and that spin (w, padded): formed once per grain in the drift (System::advance) for
+/// the vector groups of the contact pass (kernels.cpp), which turn both pointers of each contact with it instead of
+/// forming it per contact end (the same operations, so the same bits), and read the spin from the same cache line.
+/// c = kTooFast where the spin is too fast for the series (those contacts take the scalar path, which forms the
+/// exact rotation itself).
+struct alignas(64) GrainTurn {
   double c, x, y, z;
+  double w[4];  // the spin (x, y, z, 0) [rad/s]
   static constexpr double kTooFast = -2.0;  // never a cosine
 };
 
