@@ -765,6 +765,85 @@ struct VecGroup<ModelSet<NormalJkrLammps, DampingPd08, RollingSds, SlidingLinear
           off_t(m.tm.history_offset()), off_n(m.nm.history_offset()) {}
   };
 
+  // The group where no lane leaves it for the scalar path (no rupture candidate, no spin beyond the rotation series,
+  // the JKR root within the groups' Halley steps: all known before the springs): the same operations as the rest of
+  // group() below, in its order, but each value stored as soon as it is final (the pointers right after their turns,
+  // the histories after their caps), so that fewer values live through the whole group. Returns false (nothing
+  // stored) where some lane leaves; group() then does the four lanes as before.
+  static DUSTCAKE_INLINE bool fast(System& S, const Constants& c, const Blk& B, const int* I, const int* J, const V3v& n,
+                                   const Vd4& d, const Vd4& delta, Vm4 bad, bool moving, ContactStore& C, std::size_t k,
+                                   double dtw, LaneSums& acc) {
+    Vd4 qw1, qw2;
+    V3v qv1, qv2;
+    if (moving) {
+      gather_turn(S.m_turn.data(), I, qw1, qv1);
+      gather_turn(S.m_turn.data(), J, qw2, qv2);
+      bad |= (qw1 < 0.5 * GrainTurn::kTooFast) | (qw2 < 0.5 * GrainTurn::kTooFast);
+    }
+    const Vd4 s0 = simd::load4(B.f(F::hist0 + c.off_n));
+    const Vd4 dcl = delta < c.rupt ? simd::splat(c.rupt) : delta;  // std::max(delta, rupt)
+    const Vd4 s = c.jkr_root(dcl, s0, bad);
+    if (simd::any(bad)) return false;
+    simd::store4(B.f(F::delta), delta);
+    simd::store4(B.f(F::hist0 + c.off_n), s);
+    const Vd4 fn = c.curve->force_of(s);
+    if (c.keep[0]) {
+      simd::store4(B.f(F::fn), fn);
+      simd::store4(B.f(F::a), s * s);
+    }
+    V3v hr = load3(B, F::hist0 + c.off_r), hs = load3(B, F::hist0 + c.off_s);
+    Vd4 phi = simd::load4(B.f(F::hist0 + c.off_t));
+    const V3v v1 = gather3(S.velocities(), I), v2 = gather3(S.velocities(), J);
+    if (moving) {
+      store3(B, F::n1x, fm::turn(qw1, qv1, load3(B, F::n1x)));
+      store3(B, F::n2x, fm::turn(qw2, qv2, load3(B, F::n2x)));
+      const V3v w1 = gather_spin(S.m_turn.data(), I), w2 = gather_spin(S.m_turn.data(), J);
+      const Vd4 rv1 = simd::splat(c.r1), rv2 = simd::splat(c.r2), Rv = simd::splat(c.Reff);
+      hr = fm::rolling_sds_advance(hr, w1, w2, n, Rv, c.dt);
+      hs = fm::sliding_lh_advance(hs, v1, v2, w1, w2, rv1, rv2, n, c.dt);
+      phi = phi + fm::twist_rate_dt(w1, w2, -n, c.dt);
+    }
+    const Vd4 dd = -fm::dot(v2 - v1, n);
+    const Vd4 fd = c.c_damp * dd;
+    const Vd4 pd = fd * dd;
+    simd::store4(B.f(F::fd), fd);
+    simd::store4(B.f(F::pd), pd);
+    const Vd4 d_roll = fm::cap_history(c.pr, hr, fn);
+    store3(B, F::hist0 + c.off_r, hr);
+    const Vd4 d_slide = fm::cap_history(c.ps, hs, fn);
+    store3(B, F::hist0 + c.off_s, hs);
+    const Vd4 d_twist = fm::cap_scalar(c.pt, phi, fn);
+    simd::store4(B.f(F::hist0 + c.off_t), phi);
+    // the slip dissipations as store_group stores them
+    const bool dzero = !simd::any(reinterpret_cast<Vm4>(d_roll) | reinterpret_cast<Vm4>(d_slide) |
+                                  reinterpret_cast<Vm4>(d_twist));
+    if (!(dzero && C.dissipation_zero(k))) {
+      simd::store4(B.f(F::d_roll), d_roll);
+      simd::store4(B.f(F::d_slide), d_slide);
+      simd::store4(B.f(F::d_twist), d_twist);
+      C.set_dissipation_zero(k, dzero);
+    }
+    const Vd4 z4 = simd::splat(0.0);
+    if (c.keep[1]) simd::store4(B.f(F::u_roll), c.pr.half_k * fm::norm2(hr));
+    if (c.keep[2]) simd::store4(B.f(F::u_slide), c.ps.half_k * fm::norm2(hs));
+    if (c.keep[3]) simd::store4(B.f(F::u_twist), fm::twisting_energy(c.pt.half_k, phi));
+    const V3v zero{z4, z4, z4};
+    const V3v Mr = fm::rolling_sds_torque(c.pr, c.R, hr, n);
+    V3v M1 = zero + Mr, M2 = zero - Mr, Ft = zero;
+    fm::sliding_lh_forces(c.ps, hs, simd::splat(c.r1), simd::splat(c.r2), d, n, Ft, M1, M2);
+    const V3v Mt = fm::twisting_sds_torque(c.pt, phi, n);
+    M1 = M1 + Mt;
+    M2 = M2 - Mt;
+    const V3v F1 = n * (-(fn + fd)) + Ft;
+    store3(B, F::ftx, Ft);
+    store_out4(C.out.data() + k, F1, M1, M2);
+    acc.roll += d_roll;
+    acc.slide += d_slide;
+    acc.twist += d_twist;
+    acc.damp += pd * dtw;
+    return true;
+  }
+
   static DUSTCAKE_INLINE void group(System& S, const K::Models& m, const Constants& c, std::size_t k, bool moving,
                     System::ThreadEvents& te, double dtw, LaneSums& acc) {
     ContactStore& C = S.m_c;
@@ -776,6 +855,7 @@ struct VecGroup<ModelSet<NormalJkrLammps, DampingPd08, RollingSds, SlidingLinear
     Vm4 bad = simd::Traits<Vd4>::no();
     if (moving) bad |= (delta - c.rupt) < 0.0;
     const Blk B(C, k);
+    if (fast(S, c, B, I, J, n, d, delta, bad, moving, C, k, dtw, acc)) return;
     V3v n1 = load3(B, F::n1x), n2 = load3(B, F::n2x);
     V3v hr = load3(B, F::hist0 + c.off_r), hs = load3(B, F::hist0 + c.off_s);
     Vd4 phi = simd::load4(B.f(F::hist0 + c.off_t));
