@@ -674,6 +674,102 @@ struct VecGroup<ModelSet<NormalJkr, DM, RollingWada, SlidingWada, TwistingWada>>
     }
   };
 
+  // The group where no lane leaves it for the scalar path (as the lammps-2021 group's fast(): the leave tests before
+  // the springs, each value stored as soon as it is final; the same operations in group()'s order). Returns false
+  // (nothing stored) where some lane leaves.
+  static DUSTCAKE_INLINE bool fast(System& S, const Constants& c, const Blk& B, const int* I, const int* J, const V3v& n,
+                                   const Vd4& d, const Vd4& delta, Vm4 bad, bool moving, ContactStore& C, std::size_t k,
+                                   double dtw, LaneSums& acc) {
+    Vd4 qw1, qw2;
+    V3v qv1, qv2;
+    if (moving) {
+      gather_turn(S.m_turn.data(), I, qw1, qv1);
+      gather_turn(S.m_turn.data(), J, qw2, qv2);
+      bad |= (qw1 < 0.5 * GrainTurn::kTooFast) | (qw2 < 0.5 * GrainTurn::kTooFast);
+    }
+    const Vd4 s0 = simd::load4(B.f(F::hist0 + c.off_n));
+    const Vd4 dcl = delta < c.rupt ? simd::splat(c.rupt) : delta;  // std::max(delta, rupt)
+    const Vd4 s = c.jkr_root(dcl, s0, bad);
+    if (simd::any(bad)) return false;
+    simd::store4(B.f(F::delta), delta);
+    simd::store4(B.f(F::hist0 + c.off_n), s);
+    const Vd4 fn = c.curve->force_of(s);
+    if (c.keep[0]) {
+      simd::store4(B.f(F::fn), fn);
+      simd::store4(B.f(F::a), s * s);
+    }
+    V3v n1 = load3(B, F::n1x), n2 = load3(B, F::n2x);
+    Vd4 phi = simd::load4(B.f(F::hist0 + c.off_t));
+    if (moving) {
+      n1 = fm::turn(qw1, qv1, n1);
+      n2 = fm::turn(qw2, qv2, n2);
+      const V3v w1 = gather_spin(S.m_turn.data(), I), w2 = gather_spin(S.m_turn.data(), J);
+      phi = phi + fm::twist_rate_dt(w1, w2, n, c.dt);
+    }
+    Vd4 fd = simd::splat(0.0), pd = simd::splat(0.0);
+    if constexpr (damped) {
+      const V3v v1 = gather3(S.velocities(), I), v2 = gather3(S.velocities(), J);
+      const Vd4 dd = -fm::dot(v2 - v1, n);
+      fd = c.c_damp * dd;
+      pd = fd * dd;
+    }
+    simd::store4(B.f(F::fd), fd);
+    simd::store4(B.f(F::pd), pd);
+    const Vd4 z4 = simd::splat(0.0);
+    const Vd4 r1v = simd::splat(c.r1), r2v = simd::splat(c.r2);
+    Vd4 d_roll = z4, d_slide = z4, d_twist = z4;
+    Vd4 lever;
+    V3v z = fm::sliding_wada_zeta(n1, n2, r1v, r2v, n, d, &lever);
+    const Vm4 slip_r = fm::rolling_wada_may_slip(c.pr, n1, n2);
+    if (simd::any(slip_r)) {
+      Vm4 moved;
+      d_roll = fm::rolling_wada_slip(c.pr, slip_r, n1, n2, moved);
+      const Vd4 u_before = fm::sliding_wada_energy(c.ps, z);
+      z = fm::sliding_wada_zeta(n1, n2, r1v, r2v, n, d, &lever);
+      d_roll = d_roll != 0.0 ? d_roll - (fm::sliding_wada_energy(c.ps, z) - u_before) : d_roll;
+    }
+    const Vm4 slip_s = fm::sliding_wada_may_slip(c.ps, z);
+    if (simd::any(slip_s)) {
+      const Vd4 u_before = fm::rolling_wada_energy(c.pr, n1, n2);
+      Vm4 moved;
+      d_slide = fm::sliding_wada_slip(c.ps, slip_s, r1v, r2v, n, d, n1, n2, moved);
+      z = fm::sliding_wada_zeta(n1, n2, r1v, r2v, n, d, &lever);
+      d_slide = d_slide != 0.0 ? d_slide - (fm::rolling_wada_energy(c.pr, n1, n2) - u_before) : d_slide;
+    }
+    store3(B, F::n1x, n1);
+    store3(B, F::n2x, n2);
+    const Vm4 slip_t = fm::twisting_wada_may_slip(c.pt, phi);
+    if (simd::any(slip_t)) d_twist = fm::twisting_wada_slip(c.pt, slip_t, phi);
+    simd::store4(B.f(F::hist0 + c.off_t), phi);
+    // the slip dissipations as store_group stores them
+    const bool dzero = !simd::any(reinterpret_cast<Vm4>(d_roll) | reinterpret_cast<Vm4>(d_slide) |
+                                  reinterpret_cast<Vm4>(d_twist));
+    if (!(dzero && C.dissipation_zero(k))) {
+      simd::store4(B.f(F::d_roll), d_roll);
+      simd::store4(B.f(F::d_slide), d_slide);
+      simd::store4(B.f(F::d_twist), d_twist);
+      C.set_dissipation_zero(k, dzero);
+    }
+    acc.roll += d_roll;
+    acc.slide += d_slide;
+    acc.twist += d_twist;
+    acc.damp += pd * dtw;
+    if (c.keep[1]) simd::store4(B.f(F::u_roll), fm::rolling_wada_energy(c.pr, n1, n2));
+    if (c.keep[2]) simd::store4(B.f(F::u_slide), fm::sliding_wada_energy(c.ps, z));
+    if (c.keep[3]) simd::store4(B.f(F::u_twist), fm::twisting_energy(c.pt.half_k, phi));
+    const V3v zero{z4, z4, z4};
+    const V3v Mr = fm::rolling_wada_torque(c.pr, n1, n2);
+    V3v M1 = zero + Mr, M2 = zero - Mr, Ft = zero;
+    fm::sliding_wada_forces(c.ps, z, lever, n1, n2, r1v, r2v, Ft, M1, M2);
+    const V3v Mt = fm::twisting_wada_torque(c.pt, phi, n);
+    M1 = M1 + Mt;
+    M2 = M2 - Mt;
+    const V3v F1 = n * (-(fn + fd)) + Ft;
+    store3(B, F::ftx, Ft);
+    store_out4(C.out.data() + k, F1, M1, M2);
+    return true;
+  }
+
   static DUSTCAKE_INLINE void group(System& S, const typename K::Models& m, const Constants& c, std::size_t k, bool moving,
                     System::ThreadEvents& te, double dtw, LaneSums& acc) {
     ContactStore& C = S.m_c;
@@ -685,6 +781,7 @@ struct VecGroup<ModelSet<NormalJkr, DM, RollingWada, SlidingWada, TwistingWada>>
     Vm4 bad = simd::Traits<Vd4>::no();
     if (moving) bad |= (delta - c.rupt) < 0.0;
     const Blk B(C, k);
+    if (fast(S, c, B, I, J, n, d, delta, bad, moving, C, k, dtw, acc)) return;
     V3v n1 = load3(B, F::n1x), n2 = load3(B, F::n2x);
     Vd4 phi = simd::load4(B.f(F::hist0 + c.off_t));
     const Vd4 s0 = simd::load4(B.f(F::hist0 + c.off_n));
