@@ -173,9 +173,37 @@ DUSTCAKE_INLINE void store_out4(ContactOut* o, const V3v& F1, const V3v& M1, con
   rows(M2, r);
   for (int l = 0; l < 4; ++l) simd::store4(o[l].M2, r[l]);
 }
-// This step's rotations (c, qv) of four grains spinning at w; `big` lanes need the exact sine (scalar path).
-DUSTCAKE_INLINE void spins(const V3v& w, double dt, Vd4& c, V3v& qv, Vm4& big) {
-  fm::step_rotation_series(w, dt, c, qv, big);
+// The 4 x 4 transpose of rows(): rows r[l] = (c, x, y, z) of four records into the four lanes of c, x, y, z.
+DUSTCAKE_INLINE void columns(const Vd4 r[4], Vd4& c, V3v& q) {
+  typedef std::int64_t I4 __attribute__((vector_size(32)));
+  const Vd4 t0 = __builtin_shuffle(r[0], r[1], I4{0, 4, 2, 6}), t1 = __builtin_shuffle(r[0], r[1], I4{1, 5, 3, 7});
+  const Vd4 t2 = __builtin_shuffle(r[2], r[3], I4{0, 4, 2, 6}), t3 = __builtin_shuffle(r[2], r[3], I4{1, 5, 3, 7});
+  c = __builtin_shuffle(t0, t2, I4{0, 1, 4, 5});
+  q.x = __builtin_shuffle(t1, t3, I4{0, 1, 4, 5});
+  q.y = __builtin_shuffle(t0, t2, I4{2, 3, 6, 7});
+  q.z = __builtin_shuffle(t1, t3, I4{2, 3, 6, 7});
+}
+// The step's rotations (c, qv) of the grains idx[0..3] (System::m_turn).
+DUSTCAKE_INLINE void gather_turn(const GrainTurn* T, const int* idx, Vd4& c, V3v& qv) {
+  Vd4 r[4];
+  for (int l = 0; l < 4; ++l) r[l] = simd::load4(&T[static_cast<std::size_t>(idx[l])].c);
+  columns(r, c, qv);
+}
+// The spins of the grains idx[0..3] from the same records (bitwise System::m_w after the first half kick).
+DUSTCAKE_INLINE V3v gather_spin(const GrainTurn* T, const int* idx) {
+  Vd4 r[4], pad;
+  V3v w;
+  for (int l = 0; l < 4; ++l) r[l] = simd::load4(T[static_cast<std::size_t>(idx[l])].w);
+  // columns() gives (row 0, 1, 2, 3) -> (c, x, y, z): here (wx, wy, wz, 0)
+  Vd4 wx;
+  V3v yz0;
+  columns(r, wx, yz0);
+  w.x = wx;
+  w.y = yz0.x;
+  w.z = yz0.y;
+  pad = yz0.z;
+  (void)pad;
+  return w;
 }
 }  // namespace
 
@@ -485,17 +513,17 @@ struct VecCommon {
   }
   // dx, d, n, delta of four contacts
   void geometry(const System& S, const int* I, const int* J, V3v& n, Vd4& d, Vd4& delta) const;
-  // The pointers n1, n2 turned with their grains' rotations of the step (spins w1, w2); lanes whose spin is too
-  // fast for the rotation series are set in `bad`.
-  DUSTCAKE_INLINE void turn_pointers(const V3v& w1, const V3v& w2, V3v& n1, V3v& n2, Vm4& bad) const {
+  // The pointers n1, n2 turned with their grains' rotations of the step (System::m_turn, formed in the drift: the
+  // same operations as per contact end); lanes whose spin is too fast for the rotation series are set in `bad`.
+  DUSTCAKE_INLINE void turn_pointers(const GrainTurn* T, const int* I, const int* J, V3v& n1, V3v& n2,
+                                     Vm4& bad) const {
     Vd4 qw;
     V3v qv;
-    Vm4 big;
-    spins(w1, dt, qw, qv, big);
-    bad |= big;
+    gather_turn(T, I, qw, qv);
+    bad |= qw < 0.5 * GrainTurn::kTooFast;
     n1 = fm::turn(qw, qv, n1);
-    spins(w2, dt, qw, qv, big);
-    bad |= big;
+    gather_turn(T, J, qw, qv);
+    bad |= qw < 0.5 * GrainTurn::kTooFast;
     n2 = fm::turn(qw, qv, n2);
   }
   // s = sqrt(a) from the start s0 (JkrCurve::root's first two Halley steps); lanes where root() would go on
@@ -508,6 +536,12 @@ struct VecCommon {
     const Vd4 s1 = s0 - st1;
     const Vm4 v1 = s1 >= c.s_safe;
     const Vm4 c1 = simd::vabs(st1) <= contact::JkrCurve::kConverged * s1;
+    // Every lane converged in the first step (the usual case: the start is the last step's root): the second
+    // step's value is not taken in any lane (c1 ? s1 : s2), and the test below is ~(ok0 & v1) there.
+    if (simd::all(c1)) {
+      bad |= ~(ok0 & v1);
+      return s1;
+    }
     const Vd4 st2 = c.halley_step(s1, q);
     const Vd4 s2 = s1 - st2;
     const Vm4 v2 = s2 >= c.s_safe;
@@ -640,6 +674,102 @@ struct VecGroup<ModelSet<NormalJkr, DM, RollingWada, SlidingWada, TwistingWada>>
     }
   };
 
+  // The group where no lane leaves it for the scalar path (as the lammps-2021 group's fast(): the leave tests before
+  // the springs, each value stored as soon as it is final; the same operations in group()'s order). Returns false
+  // (nothing stored) where some lane leaves.
+  static DUSTCAKE_INLINE bool fast(System& S, const Constants& c, const Blk& B, const int* I, const int* J, const V3v& n,
+                                   const Vd4& d, const Vd4& delta, Vm4 bad, bool moving, ContactStore& C, std::size_t k,
+                                   double dtw, LaneSums& acc) {
+    Vd4 qw1, qw2;
+    V3v qv1, qv2;
+    if (moving) {
+      gather_turn(S.m_turn.data(), I, qw1, qv1);
+      gather_turn(S.m_turn.data(), J, qw2, qv2);
+      bad |= (qw1 < 0.5 * GrainTurn::kTooFast) | (qw2 < 0.5 * GrainTurn::kTooFast);
+    }
+    const Vd4 s0 = simd::load4(B.f(F::hist0 + c.off_n));
+    const Vd4 dcl = delta < c.rupt ? simd::splat(c.rupt) : delta;  // std::max(delta, rupt)
+    const Vd4 s = c.jkr_root(dcl, s0, bad);
+    if (simd::any(bad)) return false;
+    simd::store4(B.f(F::delta), delta);
+    simd::store4(B.f(F::hist0 + c.off_n), s);
+    const Vd4 fn = c.curve->force_of(s);
+    if (c.keep[0]) {
+      simd::store4(B.f(F::fn), fn);
+      simd::store4(B.f(F::a), s * s);
+    }
+    V3v n1 = load3(B, F::n1x), n2 = load3(B, F::n2x);
+    Vd4 phi = simd::load4(B.f(F::hist0 + c.off_t));
+    if (moving) {
+      n1 = fm::turn(qw1, qv1, n1);
+      n2 = fm::turn(qw2, qv2, n2);
+      const V3v w1 = gather_spin(S.m_turn.data(), I), w2 = gather_spin(S.m_turn.data(), J);
+      phi = phi + fm::twist_rate_dt(w1, w2, n, c.dt);
+    }
+    Vd4 fd = simd::splat(0.0), pd = simd::splat(0.0);
+    if constexpr (damped) {
+      const V3v v1 = gather3(S.velocities(), I), v2 = gather3(S.velocities(), J);
+      const Vd4 dd = -fm::dot(v2 - v1, n);
+      fd = c.c_damp * dd;
+      pd = fd * dd;
+    }
+    simd::store4(B.f(F::fd), fd);
+    simd::store4(B.f(F::pd), pd);
+    const Vd4 z4 = simd::splat(0.0);
+    const Vd4 r1v = simd::splat(c.r1), r2v = simd::splat(c.r2);
+    Vd4 d_roll = z4, d_slide = z4, d_twist = z4;
+    Vd4 lever;
+    V3v z = fm::sliding_wada_zeta(n1, n2, r1v, r2v, n, d, &lever);
+    const Vm4 slip_r = fm::rolling_wada_may_slip(c.pr, n1, n2);
+    if (simd::any(slip_r)) {
+      Vm4 moved;
+      d_roll = fm::rolling_wada_slip(c.pr, slip_r, n1, n2, moved);
+      const Vd4 u_before = fm::sliding_wada_energy(c.ps, z);
+      z = fm::sliding_wada_zeta(n1, n2, r1v, r2v, n, d, &lever);
+      d_roll = d_roll != 0.0 ? d_roll - (fm::sliding_wada_energy(c.ps, z) - u_before) : d_roll;
+    }
+    const Vm4 slip_s = fm::sliding_wada_may_slip(c.ps, z);
+    if (simd::any(slip_s)) {
+      const Vd4 u_before = fm::rolling_wada_energy(c.pr, n1, n2);
+      Vm4 moved;
+      d_slide = fm::sliding_wada_slip(c.ps, slip_s, r1v, r2v, n, d, n1, n2, moved);
+      z = fm::sliding_wada_zeta(n1, n2, r1v, r2v, n, d, &lever);
+      d_slide = d_slide != 0.0 ? d_slide - (fm::rolling_wada_energy(c.pr, n1, n2) - u_before) : d_slide;
+    }
+    store3(B, F::n1x, n1);
+    store3(B, F::n2x, n2);
+    const Vm4 slip_t = fm::twisting_wada_may_slip(c.pt, phi);
+    if (simd::any(slip_t)) d_twist = fm::twisting_wada_slip(c.pt, slip_t, phi);
+    simd::store4(B.f(F::hist0 + c.off_t), phi);
+    // the slip dissipations as store_group stores them
+    const bool dzero = !simd::any(reinterpret_cast<Vm4>(d_roll) | reinterpret_cast<Vm4>(d_slide) |
+                                  reinterpret_cast<Vm4>(d_twist));
+    if (!(dzero && C.dissipation_zero(k))) {
+      simd::store4(B.f(F::d_roll), d_roll);
+      simd::store4(B.f(F::d_slide), d_slide);
+      simd::store4(B.f(F::d_twist), d_twist);
+      C.set_dissipation_zero(k, dzero);
+    }
+    acc.roll += d_roll;
+    acc.slide += d_slide;
+    acc.twist += d_twist;
+    acc.damp += pd * dtw;
+    if (c.keep[1]) simd::store4(B.f(F::u_roll), fm::rolling_wada_energy(c.pr, n1, n2));
+    if (c.keep[2]) simd::store4(B.f(F::u_slide), fm::sliding_wada_energy(c.ps, z));
+    if (c.keep[3]) simd::store4(B.f(F::u_twist), fm::twisting_energy(c.pt.half_k, phi));
+    const V3v zero{z4, z4, z4};
+    const V3v Mr = fm::rolling_wada_torque(c.pr, n1, n2);
+    V3v M1 = zero + Mr, M2 = zero - Mr, Ft = zero;
+    fm::sliding_wada_forces(c.ps, z, lever, n1, n2, r1v, r2v, Ft, M1, M2);
+    const V3v Mt = fm::twisting_wada_torque(c.pt, phi, n);
+    M1 = M1 + Mt;
+    M2 = M2 - Mt;
+    const V3v F1 = n * (-(fn + fd)) + Ft;
+    store3(B, F::ftx, Ft);
+    store_out4(C.out.data() + k, F1, M1, M2);
+    return true;
+  }
+
   static DUSTCAKE_INLINE void group(System& S, const typename K::Models& m, const Constants& c, std::size_t k, bool moving,
                     System::ThreadEvents& te, double dtw, LaneSums& acc) {
     ContactStore& C = S.m_c;
@@ -651,12 +781,13 @@ struct VecGroup<ModelSet<NormalJkr, DM, RollingWada, SlidingWada, TwistingWada>>
     Vm4 bad = simd::Traits<Vd4>::no();
     if (moving) bad |= (delta - c.rupt) < 0.0;
     const Blk B(C, k);
+    if (fast(S, c, B, I, J, n, d, delta, bad, moving, C, k, dtw, acc)) return;
     V3v n1 = load3(B, F::n1x), n2 = load3(B, F::n2x);
     Vd4 phi = simd::load4(B.f(F::hist0 + c.off_t));
     const Vd4 s0 = simd::load4(B.f(F::hist0 + c.off_n));
     if (moving) {
-      const V3v w1 = gather3(S.m_w, I), w2 = gather3(S.m_w, J);
-      c.turn_pointers(w1, w2, n1, n2, bad);
+      const V3v w1 = gather_spin(S.m_turn.data(), I), w2 = gather_spin(S.m_turn.data(), J);
+      c.turn_pointers(S.m_turn.data(), I, J, n1, n2, bad);
       phi = phi + fm::twist_rate_dt(w1, w2, n, c.dt);
     }
     const Vd4 dcl = delta < c.rupt ? simd::splat(c.rupt) : delta;  // std::max(delta, rupt)
@@ -731,6 +862,85 @@ struct VecGroup<ModelSet<NormalJkrLammps, DampingPd08, RollingSds, SlidingLinear
           off_t(m.tm.history_offset()), off_n(m.nm.history_offset()) {}
   };
 
+  // The group where no lane leaves it for the scalar path (no rupture candidate, no spin beyond the rotation series,
+  // the JKR root within the groups' Halley steps: all known before the springs): the same operations as the rest of
+  // group() below, in its order, but each value stored as soon as it is final (the pointers right after their turns,
+  // the histories after their caps), so that fewer values live through the whole group. Returns false (nothing
+  // stored) where some lane leaves; group() then does the four lanes as before.
+  static DUSTCAKE_INLINE bool fast(System& S, const Constants& c, const Blk& B, const int* I, const int* J, const V3v& n,
+                                   const Vd4& d, const Vd4& delta, Vm4 bad, bool moving, ContactStore& C, std::size_t k,
+                                   double dtw, LaneSums& acc) {
+    Vd4 qw1, qw2;
+    V3v qv1, qv2;
+    if (moving) {
+      gather_turn(S.m_turn.data(), I, qw1, qv1);
+      gather_turn(S.m_turn.data(), J, qw2, qv2);
+      bad |= (qw1 < 0.5 * GrainTurn::kTooFast) | (qw2 < 0.5 * GrainTurn::kTooFast);
+    }
+    const Vd4 s0 = simd::load4(B.f(F::hist0 + c.off_n));
+    const Vd4 dcl = delta < c.rupt ? simd::splat(c.rupt) : delta;  // std::max(delta, rupt)
+    const Vd4 s = c.jkr_root(dcl, s0, bad);
+    if (simd::any(bad)) return false;
+    simd::store4(B.f(F::delta), delta);
+    simd::store4(B.f(F::hist0 + c.off_n), s);
+    const Vd4 fn = c.curve->force_of(s);
+    if (c.keep[0]) {
+      simd::store4(B.f(F::fn), fn);
+      simd::store4(B.f(F::a), s * s);
+    }
+    V3v hr = load3(B, F::hist0 + c.off_r), hs = load3(B, F::hist0 + c.off_s);
+    Vd4 phi = simd::load4(B.f(F::hist0 + c.off_t));
+    const V3v v1 = gather3(S.velocities(), I), v2 = gather3(S.velocities(), J);
+    if (moving) {
+      store3(B, F::n1x, fm::turn(qw1, qv1, load3(B, F::n1x)));
+      store3(B, F::n2x, fm::turn(qw2, qv2, load3(B, F::n2x)));
+      const V3v w1 = gather_spin(S.m_turn.data(), I), w2 = gather_spin(S.m_turn.data(), J);
+      const Vd4 rv1 = simd::splat(c.r1), rv2 = simd::splat(c.r2), Rv = simd::splat(c.Reff);
+      hr = fm::rolling_sds_advance(hr, w1, w2, n, Rv, c.dt);
+      hs = fm::sliding_lh_advance(hs, v1, v2, w1, w2, rv1, rv2, n, c.dt);
+      phi = phi + fm::twist_rate_dt(w1, w2, -n, c.dt);
+    }
+    const Vd4 dd = -fm::dot(v2 - v1, n);
+    const Vd4 fd = c.c_damp * dd;
+    const Vd4 pd = fd * dd;
+    simd::store4(B.f(F::fd), fd);
+    simd::store4(B.f(F::pd), pd);
+    const Vd4 d_roll = fm::cap_history(c.pr, hr, fn);
+    store3(B, F::hist0 + c.off_r, hr);
+    const Vd4 d_slide = fm::cap_history(c.ps, hs, fn);
+    store3(B, F::hist0 + c.off_s, hs);
+    const Vd4 d_twist = fm::cap_scalar(c.pt, phi, fn);
+    simd::store4(B.f(F::hist0 + c.off_t), phi);
+    // the slip dissipations as store_group stores them
+    const bool dzero = !simd::any(reinterpret_cast<Vm4>(d_roll) | reinterpret_cast<Vm4>(d_slide) |
+                                  reinterpret_cast<Vm4>(d_twist));
+    if (!(dzero && C.dissipation_zero(k))) {
+      simd::store4(B.f(F::d_roll), d_roll);
+      simd::store4(B.f(F::d_slide), d_slide);
+      simd::store4(B.f(F::d_twist), d_twist);
+      C.set_dissipation_zero(k, dzero);
+    }
+    const Vd4 z4 = simd::splat(0.0);
+    if (c.keep[1]) simd::store4(B.f(F::u_roll), c.pr.half_k * fm::norm2(hr));
+    if (c.keep[2]) simd::store4(B.f(F::u_slide), c.ps.half_k * fm::norm2(hs));
+    if (c.keep[3]) simd::store4(B.f(F::u_twist), fm::twisting_energy(c.pt.half_k, phi));
+    const V3v zero{z4, z4, z4};
+    const V3v Mr = fm::rolling_sds_torque(c.pr, c.R, hr, n);
+    V3v M1 = zero + Mr, M2 = zero - Mr, Ft = zero;
+    fm::sliding_lh_forces(c.ps, hs, simd::splat(c.r1), simd::splat(c.r2), d, n, Ft, M1, M2);
+    const V3v Mt = fm::twisting_sds_torque(c.pt, phi, n);
+    M1 = M1 + Mt;
+    M2 = M2 - Mt;
+    const V3v F1 = n * (-(fn + fd)) + Ft;
+    store3(B, F::ftx, Ft);
+    store_out4(C.out.data() + k, F1, M1, M2);
+    acc.roll += d_roll;
+    acc.slide += d_slide;
+    acc.twist += d_twist;
+    acc.damp += pd * dtw;
+    return true;
+  }
+
   static DUSTCAKE_INLINE void group(System& S, const K::Models& m, const Constants& c, std::size_t k, bool moving,
                     System::ThreadEvents& te, double dtw, LaneSums& acc) {
     ContactStore& C = S.m_c;
@@ -742,14 +952,15 @@ struct VecGroup<ModelSet<NormalJkrLammps, DampingPd08, RollingSds, SlidingLinear
     Vm4 bad = simd::Traits<Vd4>::no();
     if (moving) bad |= (delta - c.rupt) < 0.0;
     const Blk B(C, k);
+    if (fast(S, c, B, I, J, n, d, delta, bad, moving, C, k, dtw, acc)) return;
     V3v n1 = load3(B, F::n1x), n2 = load3(B, F::n2x);
     V3v hr = load3(B, F::hist0 + c.off_r), hs = load3(B, F::hist0 + c.off_s);
     Vd4 phi = simd::load4(B.f(F::hist0 + c.off_t));
     const Vd4 s0 = simd::load4(B.f(F::hist0 + c.off_n));
     const V3v v1 = gather3(S.velocities(), I), v2 = gather3(S.velocities(), J);
     if (moving) {
-      const V3v w1 = gather3(S.m_w, I), w2 = gather3(S.m_w, J);
-      c.turn_pointers(w1, w2, n1, n2, bad);
+      const V3v w1 = gather_spin(S.m_turn.data(), I), w2 = gather_spin(S.m_turn.data(), J);
+      c.turn_pointers(S.m_turn.data(), I, J, n1, n2, bad);
       const Vd4 rv1 = simd::splat(c.r1), rv2 = simd::splat(c.r2), Rv = simd::splat(c.Reff);
       hr = fm::rolling_sds_advance(hr, w1, w2, n, Rv, c.dt);
       hs = fm::sliding_lh_advance(hs, v1, v2, w1, w2, rv1, rv2, n, c.dt);
