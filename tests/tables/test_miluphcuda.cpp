@@ -587,3 +587,99 @@ TEST_CASE("miluphcuda: a phi range fits only the points inside it and says what 
   CHECK(parse_miluphcuda_model("palpha") == MiluphcudaModel::palpha);
   CHECK(to_string(MiluphcudaModel::automatic) == "auto");
 }
+
+TEST_CASE("miluphcuda: a refusal on the whole range lists the phi ranges whose snippet passes, with their command") {
+  // A crush curve (style 0) on [0.2, 0.6] with a 30 % wiggle of period 0.031 above phi = 0.32 (2 % errors): no smooth
+  // form passes a range that reaches into the wiggle, so only [0.2, 0.3] of the 7 ranges (LO = 0.2 ... 0.5) passes.
+  palpha::CrushCurve c;
+  c.style = 0;
+  c.p_e = 1e4;
+  c.p_s = 1e7;
+  c.alpha_0 = 5.0;
+  const Table t = synthetic_table(
+      [&](double x) { return palpha::pressure(c, 1.0 / x) * (x > 0.32 ? 1.0 + 0.3 * std::sin(200.0 * (x - 0.32)) : 1.0); }, 0.2, 0.6);
+  MiluphcudaTableOptions o;
+  o.cfg.material_name = "synthetic";
+  o.table_file = "synthetic.h5";
+  o.snippet_file = "out/synthetic.cfg";
+  std::string msg;
+  MiluphcudaRangeScan scan;
+  try {
+    miluphcuda_snippet(t, o);
+  } catch (const MiluphcudaRefused& e) {
+    msg = e.what();
+    scan = e.scan();
+    CHECK(e.tried().sirono.assessed);
+    CHECK(e.tried().palpha.assessed);
+  }
+  CAPTURE(msg);
+  REQUIRE(scan.scanned);
+  CHECK(scan.phi_min == 0.2);
+  CHECK(scan.phi_max == 0.6);
+  CHECK(scan.tried == 7);
+  REQUIRE(scan.passing.size() == 1);
+  const MiluphcudaPassingRange& r = scan.passing[0];
+  CHECK(r.phi_lo == 0.2);
+  CHECK(r.phi_hi == 0.3);
+  const std::string cmd = "dustcake table miluphcuda synthetic.h5 --miluphcuda-phi-range 0.2:0.3 -o out/synthetic_phi0.2-0.3.cfg";
+  CHECK(r.command == cmd);
+  CHECK(msg.find("phi ranges whose snippet passes (1 of 7 scanned") != std::string::npos);
+  CHECK(msg.find(cmd) != std::string::npos);
+  // The command's range writes that snippet: the same model, style and figures (what the list reports).
+  MiluphcudaTableOptions ro = o;
+  ro.phi_lo = 0.2;
+  ro.phi_hi = 0.3;
+  const MiluphcudaSnippet s = miluphcuda_snippet(t, ro);
+  CHECK(s.model == r.model);
+  const MiluphcudaCandidate& sc = s.model == MiluphcudaModel::palpha ? s.palpha : s.sirono;
+  CHECK(sc.crushcurve_style == r.crushcurve_style);
+  REQUIRE(sc.quality.has_value());
+  CHECK(sc.quality->chi2_dof == r.chi2_dof);
+  CHECK(sc.max_abs_dln == r.max_abs_dln);
+  CHECK(r.max_abs_dln < 0.05);  // noise-free crush-curve data there
+  CHECK(r.text().find("chi2/dof = ") != std::string::npos);
+  // A model asked for is in the command; a range asked for, or force, scans nothing.
+  MiluphcudaTableOptions po = o;
+  po.model = MiluphcudaModel::palpha;
+  const MiluphcudaRangeScan ps = miluphcuda_scan_phi_ranges(t, po);
+  REQUIRE(ps.passing.size() == 1);
+  CHECK(ps.passing[0].model == MiluphcudaModel::palpha);
+  CHECK(ps.passing[0].crushcurve_style == 0);
+  CHECK(ps.passing[0].command ==
+        "dustcake table miluphcuda synthetic.h5 --miluphcuda-phi-range 0.2:0.3 --miluphcuda-model palpha -o out/synthetic_phi0.2-0.3.cfg");
+  MiluphcudaTableOptions wo = o;
+  wo.phi_lo = 0.3;
+  wo.phi_hi = 0.6;
+  try {
+    miluphcuda_snippet(t, wo);
+    FAIL("the wiggly range passed");
+  } catch (const MiluphcudaRefused& e) {
+    CHECK_FALSE(e.scan().scanned);
+    CHECK(std::string(e.what()).find("phi ranges whose snippet passes") == std::string::npos);
+  }
+  CHECK_THROWS_AS(miluphcuda_scan_phi_ranges(t, o, 0.0), InputError);
+  CHECK_THROWS_AS(miluphcuda_scan_phi_ranges(t, o, 0.1, -0.05), InputError);
+}
+
+TEST_CASE("miluphcuda: a refusal where no phi range passes lists none and says so") {
+  // A 30 % wiggle of period 0.031 over the whole of [0.13, 0.5] (2 % errors): every 0.1-wide range fails.
+  const Table t = synthetic_table([](double x) { return 50.0 * std::pow(x / 0.2, 6.0) * (1 + 0.3 * std::sin(200 * x)); }, 0.13, 0.5);
+  std::string msg;
+  MiluphcudaRangeScan scan;
+  try {
+    miluphcuda_snippet(t, MiluphcudaTableOptions{});
+  } catch (const MiluphcudaRefused& e) {
+    msg = e.what();
+    scan = e.scan();
+  }
+  CAPTURE(msg);
+  REQUIRE(scan.scanned);
+  CHECK(scan.tried == 6);  // LO = 0.15, 0.2, ..., 0.4
+  CHECK(scan.passing.empty());
+  CHECK(msg.find("miluphcuda snippet not written") != std::string::npos);
+  CHECK(msg.find("no phi range passes either: none of the 6 phi ranges scanned") != std::string::npos);
+  // A simulated range narrower than the width: nothing to scan, said so.
+  const MiluphcudaRangeScan narrow = miluphcuda_scan_phi_ranges(t, MiluphcudaTableOptions{}, 0.5);
+  CHECK(narrow.tried == 0);
+  CHECK(narrow.text().find("no phi range scanned") != std::string::npos);
+}

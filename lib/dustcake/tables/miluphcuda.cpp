@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <sstream>
 
 #include "dustcake/core/error.hpp"
@@ -708,15 +711,24 @@ MiluphcudaSnippet miluphcuda_snippet(const Table& t, const MiluphcudaTableOption
     out.cfg = miluphcuda_palpha_cfg(pp->pp, mo, &*pp->cand.fit);
   };
   const std::string force_hint = " (force with --miluphcuda-force / --force)";
+  // A refusal: on the whole range (not forced) with the phi ranges whose snippet passes, each with its command.
+  auto refuse = [&](std::string msg) {
+    MiluphcudaRangeScan scan;
+    if (!has_range(o) && o.scan_phi_ranges) {
+      scan = miluphcuda_scan_phi_ranges(t, o);
+      msg += "\n" + scan.text();
+    }
+    return MiluphcudaRefused(msg, out, scan);
+  };
   if (o.model == MiluphcudaModel::sirono) {
-    if (!sirono_ok && !o.force) throw DomainError("miluphcuda snippet not written: " + join(sp->cand.refusals) + force_hint);
+    if (!sirono_ok && !o.force) throw refuse("miluphcuda snippet not written: " + join(sp->cand.refusals) + force_hint);
     out.why = sirono_ok ? "asked for (--miluphcuda-model sirono); its fits pass" : "asked for and FORCED: " + join(sp->cand.refusals);
     write_sirono(!sirono_ok);
     return out;
   }
   if (o.model == MiluphcudaModel::palpha) {
     if (!palpha_ok && (!o.force || !pp->cand.fit || !(pp->pp.cs_porous > 0)))
-      throw DomainError("miluphcuda snippet not written: " + candidate_text("P-alpha", pp->cand) + force_hint);
+      throw refuse("miluphcuda snippet not written: " + candidate_text("P-alpha", pp->cand) + force_hint);
     out.why = palpha_ok ? "asked for (--miluphcuda-model palpha); its fit passes" : "asked for and FORCED: " + join(pp->cand.refusals);
     write_palpha(!palpha_ok);
     return out;
@@ -734,7 +746,7 @@ MiluphcudaSnippet miluphcuda_snippet(const Table& t, const MiluphcudaTableOption
   }
   const std::string both = join(sp->cand.refusals) + "; and no P-alpha snippet: " + candidate_text("P-alpha", pp->cand);
   if (!o.force)
-    throw DomainError("miluphcuda snippet not written: " + both +
+    throw refuse("miluphcuda snippet not written: " + both +
                       (has_range(o) ? force_hint
                                     : " (force with --miluphcuda-force / --force, or fit only the phi range your run visits "
                                       "with --miluphcuda-phi-range LO:HI)"));
@@ -753,6 +765,131 @@ MiluphcudaSnippet miluphcuda_snippet(const Table& t, const MiluphcudaTableOption
 }
 
 std::string miluphcuda_from_table(const Table& t, const MiluphcudaTableOptions& o) { return miluphcuda_snippet(t, o).cfg; }
+
+namespace {
+
+/// A word of a shell command, single-quoted unless it is made of characters no shell treats specially.
+std::string shell_word(const std::string& w) {
+  const bool plain = !w.empty() && std::all_of(w.begin(), w.end(), [](char ch) {
+    return std::isalnum(static_cast<unsigned char>(ch)) || std::strchr("_-.,/:=+@%", ch) != nullptr;
+  });
+  if (plain) return w;
+  std::string q = "'";
+  for (char ch : w) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  return q + "'";
+}
+
+/// The command that writes the snippet of `o` on [lo, hi] (the options `table miluphcuda` has for what `o` sets).
+std::string range_command(const Table& t, const MiluphcudaTableOptions& o, double lo, double hi) {
+  const std::string range = format_number(lo) + ":" + format_number(hi);
+  const std::string tag = "_phi" + format_number(lo) + "-" + format_number(hi);
+  std::string cfg;
+  if (o.snippet_file.empty()) {
+    cfg = (o.cfg.material_name.empty() ? std::string("miluphcuda") : o.cfg.material_name) + tag + ".cfg";
+  } else {
+    std::filesystem::path p(o.snippet_file);
+    const std::string ext = p.extension().empty() ? std::string(".cfg") : p.extension().string();
+    p.replace_filename(p.stem().string() + tag + ext);
+    cfg = p.string();
+  }
+  std::string c = "dustcake table miluphcuda " + shell_word(o.table_file.empty() ? std::string("FILE.h5") : o.table_file) +
+                  " --miluphcuda-phi-range " + range;
+  if (o.model != MiluphcudaModel::automatic) c += " --miluphcuda-model " + to_string(o.model);
+  if (o.strength_fit != "sirono_geretshauser") c += " --fit " + shell_word(o.strength_fit);
+  if (!o.k_fit.empty()) c += " --k-fit " + shell_word(o.k_fit);
+  if (!o.cfg.material_name.empty() && o.cfg.material_name != t.material.name) c += " --name " + shell_word(o.cfg.material_name);
+  if (std::isfinite(o.cfg.sml)) c += " --sml " + format_number(o.cfg.sml) + "m";
+  if (o.cfg.allow_nan_region) c += " --allow-nan-region";
+  return c + " -o " + shell_word(cfg);
+}
+
+/// Three significant digits (the figures of the scan's text; JSON keeps every digit).
+std::string g3(double v) {
+  std::ostringstream os;
+  os.precision(3);
+  os << v;
+  return os.str();
+}
+
+/// k step rounded to 1e-9 (0.05 x 6 = 0.3, not 0.30000000000000004: the range text is the command's).
+double grid_value(double v) { return std::round(v * 1e9) / 1e9; }
+
+}  // namespace
+
+std::string MiluphcudaPassingRange::text() const {
+  std::string s = "phi " + format_number(phi_lo) + ":" + format_number(phi_hi) + ": " + to_string(model) + " (" + fit_name;
+  if (model == MiluphcudaModel::palpha) s += ", crushcurve_style " + std::to_string(crushcurve_style);
+  s += "), chi2/dof = " + (std::isfinite(chi2_dof) ? g3(chi2_dof) : std::string("n/a"));
+  if (std::isfinite(max_abs_dln))
+    s += ", max |ln(Sigma_fit/Sigma_table)| = " + g3(max_abs_dln) + " (a factor " + g3(std::exp(max_abs_dln)) +
+         ", at phi = " + g3(max_abs_dln_phi) + (max_abs_dln > std::log(2.0) ? "; WARNING: it misses the table by more than 2x there" : "") +
+         ")";
+  return s + ": " + command;
+}
+
+std::string MiluphcudaRangeScan::text() const {
+  if (!scanned) return "";
+  const std::string how = "width " + format_number(width) + ", LO every " + format_number(step) + " inside the simulated range " +
+                          "phi in [" + g3(phi_min) + ", " + g3(phi_max) + "]";
+  if (tried == 0) return "no phi range scanned (" + how + "): none fits inside";
+  if (passing.empty())
+    return "no phi range passes either: none of the " + std::to_string(tried) + " phi ranges scanned (" + how +
+           ") gives a snippet that passes";
+  std::string s = "phi ranges whose snippet passes (" + std::to_string(passing.size()) + " of " + std::to_string(tried) +
+                  " scanned, " + how + "; the snippet represents the table only inside its range):";
+  for (const auto& r : passing) s += "\n  " + r.text();
+  return s;
+}
+
+MiluphcudaRangeScan miluphcuda_scan_phi_ranges(const Table& t, const MiluphcudaTableOptions& o, double width, double step) {
+  if (!(width > 0 && width <= 1)) throw InputError("phi-range scan width", format_number(width), "0 < width <= 1");
+  if (!(step > 0 && step <= 1)) throw InputError("phi-range scan step", format_number(step), "0 < step <= 1");
+  MiluphcudaRangeScan s;
+  s.scanned = true;
+  s.width = width;
+  s.step = step;
+  const Quantity* q = t.find("compressive_strength");
+  if (q && std::isfinite(q->valid_phi_min) && std::isfinite(q->valid_phi_max) && q->valid_phi_max > q->valid_phi_min) {
+    s.phi_min = q->valid_phi_min;
+    s.phi_max = q->valid_phi_max;
+  } else {
+    const CompressionPoints pts = compression_points(t);
+    if (pts.phi.empty()) return s;
+    s.phi_min = *std::min_element(pts.phi.begin(), pts.phi.end());
+    s.phi_max = *std::max_element(pts.phi.begin(), pts.phi.end());
+  }
+  const double eps = 1e-9;
+  for (long k = static_cast<long>(std::ceil(s.phi_min / step - eps));; ++k) {
+    const double lo = grid_value(k * step), hi = grid_value(k * step + width);
+    if (hi > s.phi_max + eps || hi > 1.0) break;
+    if (lo < 0) continue;
+    ++s.tried;
+    MiluphcudaTableOptions sub = o;
+    sub.phi_lo = lo;
+    sub.phi_hi = hi;
+    sub.force = false;
+    sub.scan_phi_ranges = false;
+    MiluphcudaSnippet sn;
+    try {
+      sn = miluphcuda_snippet(t, sub);
+    } catch (const Error&) {
+      continue;  // refused there (or its fit not possible): not listed
+    }
+    MiluphcudaPassingRange r;
+    r.phi_lo = lo;
+    r.phi_hi = hi;
+    r.model = sn.model;
+    const MiluphcudaCandidate& c = sn.model == MiluphcudaModel::palpha ? sn.palpha : sn.sirono;
+    r.crushcurve_style = sn.model == MiluphcudaModel::palpha ? c.crushcurve_style : -1;
+    r.fit_name = c.fit_name;
+    if (c.quality) r.chi2_dof = c.quality->chi2_dof;
+    r.max_abs_dln = c.max_abs_dln;
+    r.max_abs_dln_phi = c.max_abs_dln_phi;
+    r.command = range_command(t, o, lo, hi);
+    s.passing.push_back(std::move(r));
+  }
+  return s;
+}
 
 SironoInitialState sirono_initial_state(const SironoParameters& p, double rho) {
   require_positive("rho", rho, "kg m-3");

@@ -6,8 +6,10 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "dustcake/core/error.hpp"
 #include "dustcake/tables/fits.hpp"
 #include "dustcake/tables/quality.hpp"
 #include "dustcake/tables/table.hpp"
@@ -96,6 +98,12 @@ struct MiluphcudaTableOptions {
   /// Write even from a degenerate fit or a set whose Sigma drops at phi = 0.125 (WARNING lines in the comment).
   bool force = false;
   MiluphcudaOptions cfg;                                ///< name, sml, source, allow_nan_region
+  /// A refusal on the whole range (no phi range asked, not forced) scans the sub-ranges whose snippet passes
+  /// (miluphcuda_scan_phi_ranges) and lists them in the MiluphcudaRefused it throws. Off: not scanned.
+  bool scan_phi_ranges = true;
+  /// For the commands the scan prints: the table file (`dustcake table miluphcuda TABLE ...`; "" = FILE.h5) and the
+  /// snippet path asked for (its stem + "_phiLO-HI" + its extension is the -o; "" = <material name>_phiLO-HI.cfg).
+  std::string table_file, snippet_file;
 };
 /// The snippet from a table's fits, or a DomainError saying why not: the fits' quality figures (a degenerate fit --
 /// a parameter at its bound, a relative error > 100 %, chi2/dof > 10 -- is refused unless forced; a fit from a file
@@ -125,8 +133,50 @@ struct MiluphcudaSnippet {
   MiluphcudaCandidate sirono, palpha;
   double phi_lo = 0, phi_hi = 0;                    ///< the phi range the written fit covers
 };
-/// miluphcuda_from_table with the choice explained. DomainError when refused: the message names every tried
-/// model's reasons and quality figures.
+/// One phi range of the scan whose snippet passes (what `table miluphcuda --miluphcuda-phi-range LO:HI` writes).
+struct MiluphcudaPassingRange {
+  double phi_lo = 0, phi_hi = 0;                   ///< the range asked for (multiples of the step)
+  MiluphcudaModel model = MiluphcudaModel::sirono;  ///< the model written there (sirono or palpha)
+  int crushcurve_style = -1;                        ///< P-alpha: the style written; -1 for Sirono
+  std::string fit_name;                             ///< the fit written
+  double chi2_dof = std::numeric_limits<double>::quiet_NaN();     ///< its chi2/dof
+  double max_abs_dln = std::numeric_limits<double>::quiet_NaN();  ///< max |ln(Sigma_fit/Sigma_table)| over the range
+  double max_abs_dln_phi = std::numeric_limits<double>::quiet_NaN();  ///< where
+  std::string command;                              ///< the exact command that writes it
+  std::string text() const;                         ///< one line: range, model, style, figures, command
+};
+/// The scan of a refusal: ranges [LO, LO + width] with LO every `step` (multiples of it) inside the table's
+/// simulated range of compressive_strength (the compression points' extent where it has none).
+struct MiluphcudaRangeScan {
+  bool scanned = false;
+  double width = 0.1, step = 0.05;
+  double phi_min = 0, phi_max = 0;                  ///< the simulated range scanned
+  int tried = 0;                                    ///< ranges tried
+  std::vector<MiluphcudaPassingRange> passing;      ///< those whose snippet passes, by LO
+  std::string text() const;                         ///< the list, or that none passes (and why none was tried)
+};
+/// Tries every range of the scan with `o` (its model, fits, names; force off) and keeps those whose snippet passes.
+/// InputError for width or step outside (0, 1].
+MiluphcudaRangeScan miluphcuda_scan_phi_ranges(const Table& t, const MiluphcudaTableOptions& o, double width = 0.1,
+                                               double step = 0.05);
+
+/// A refusal of the snippet (a DomainError): the candidates tried and, where the whole range was refused, the scan of
+/// the sub-ranges whose snippet passes (also in the message).
+class MiluphcudaRefused : public DomainError {
+ public:
+  MiluphcudaRefused(const std::string& message, MiluphcudaSnippet tried, MiluphcudaRangeScan scan)
+      : DomainError(message), m_tried(std::move(tried)), m_scan(std::move(scan)) {}
+  const MiluphcudaSnippet& tried() const noexcept { return m_tried; }  ///< candidates (cfg empty)
+  const MiluphcudaRangeScan& scan() const noexcept { return m_scan; }
+
+ private:
+  MiluphcudaSnippet m_tried;
+  MiluphcudaRangeScan m_scan;
+};
+
+/// miluphcuda_from_table with the choice explained. MiluphcudaRefused when refused: the message names every tried
+/// model's reasons and quality figures and (whole range, not forced, o.scan_phi_ranges) the phi ranges whose snippet
+/// passes, each with the command that writes it.
 MiluphcudaSnippet miluphcuda_snippet(const Table& t, const MiluphcudaTableOptions& o);
 
 /// The table's compression data the fits are made from: the phi-binned seed means of the file's
