@@ -327,7 +327,16 @@ void setup_table(CLI::App& app) {
       mo.cfg.source = *file;
       mo.cfg.allow_nan_region = *force;
       if (!sml->empty()) mo.cfg.sml = sml_si;
-      const tables::MiluphcudaSnippet sn = tables::miluphcuda_snippet(t, mo);
+      mo.table_file = *file;  // for the commands of a refusal's passing phi ranges
+      mo.snippet_file = *out;
+      tables::MiluphcudaSnippet sn;
+      try {
+        sn = tables::miluphcuda_snippet(t, mo);
+      } catch (const tables::MiluphcudaRefused& e) {
+        // Refused: --json still says why and which phi ranges pass; nothing is written; the exit stays non-zero.
+        if (*json) std::cout << miluphcuda_refusal_json(e).dump() << "\n";
+        throw;
+      }
       std::string cfg = sn.cfg;
       if (!ic_rho->empty()) {
         if (sn.model != tables::MiluphcudaModel::sirono)

@@ -173,21 +173,29 @@ void run_build(BuildCli& o) {
   std::vector<std::string> plots;
   if (!o.plot_prefix.empty()) plots = write_plots(r, o.plot_prefix);
   Json miluphcuda_json(nullptr);
+  std::string miluphcuda_refusal;  // non-empty: the snippet was refused (thrown after the summary)
   if (!o.miluphcuda.empty()) {
     tables::MiluphcudaTableOptions mo = miluphcuda_options;
     mo.cfg.material_name = r.table.material.name;
     mo.cfg.source = o.output + " (dustcake table build)";
     mo.force = o.miluphcuda_force;
+    mo.table_file = o.output;  // for the commands of a refusal's passing phi ranges
+    mo.snippet_file = o.miluphcuda;
     tables::MiluphcudaSnippet sn;
     try {
       sn = tables::miluphcuda_snippet(r.table, mo);
+      io::write_file_atomic(o.miluphcuda, sn.cfg);
+      miluphcuda_json = miluphcuda_snippet_json(sn, o.miluphcuda);
+      if (!o.json)
+        std::cerr << "table build: wrote " << o.miluphcuda << ": miluphcuda model " << tables::to_string(sn.model) << " (" << sn.why << ")\n";
+    } catch (const tables::MiluphcudaRefused& e) {
+      // Refused (nothing written to the snippet path): the summary and --json still come, with the phi ranges whose
+      // snippet passes; the error (and the non-zero exit) after them.
+      miluphcuda_refusal = "--miluphcuda: " + o.output + " is written, but no snippet: " + e.what();
+      miluphcuda_json = miluphcuda_refusal_json(e);
     } catch (const Error& e) {
       throw DomainError("--miluphcuda: " + o.output + " is written, but no snippet: " + e.what());
     }
-    io::write_file_atomic(o.miluphcuda, sn.cfg);
-    miluphcuda_json = miluphcuda_snippet_json(sn, o.miluphcuda);
-    if (!o.json)
-      std::cerr << "table build: wrote " << o.miluphcuda << ": miluphcuda model " << tables::to_string(sn.model) << " (" << sn.why << ")\n";
   }
   int reused = 0;
   for (const auto& x : r.runs) reused += x.reused ? 1 : 0;
@@ -271,6 +279,7 @@ void run_build(BuildCli& o) {
     for (const auto& f : plots) std::cout << ", " << f;
     std::cout << " (" << format_number(r.wall_seconds) << " s)\n";
   }
+  if (!miluphcuda_refusal.empty()) throw DomainError(miluphcuda_refusal);
 }
 
 }  // namespace

@@ -99,10 +99,66 @@ inline Json miluphcuda_candidate_json(const tables::MiluphcudaCandidate& c) {
   return j;
 }
 
-/// The snippet's choice as JSON: {written, model, why, forced, phi_range, sirono, palpha}.
+/// A number or null (NaN / infinite).
+inline Json finite_or_null(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
+
+/// The refusal's scan as JSON: passing_ranges = [{phi_range, model, crushcurve_style, fit, chi2_dof, max_abs_dln_table,
+/// max_abs_dln_table_phi, command, text}] and passing_ranges_scan = {scanned, width, step, phi_range, tried, text}.
+inline void miluphcuda_scan_json(const tables::MiluphcudaRangeScan& s, Json& j) {
+  Json ranges = Json::array();
+  for (const auto& r : s.passing) {
+    Json rj = Json::object();
+    Json pr = Json::array();
+    pr.push_back(r.phi_lo);
+    pr.push_back(r.phi_hi);
+    rj["phi_range"] = pr;
+    rj["model"] = tables::to_string(r.model);
+    rj["crushcurve_style"] = r.crushcurve_style >= 0 ? Json(r.crushcurve_style) : Json(nullptr);
+    rj["fit"] = r.fit_name;
+    rj["chi2_dof"] = finite_or_null(r.chi2_dof);
+    rj["max_abs_dln_table"] = finite_or_null(r.max_abs_dln);
+    rj["max_abs_dln_table_phi"] = finite_or_null(r.max_abs_dln_phi);
+    rj["command"] = r.command;
+    rj["text"] = r.text();
+    ranges.push_back(rj);
+  }
+  j["passing_ranges"] = ranges;
+  Json sj = Json::object();
+  sj["scanned"] = s.scanned;
+  sj["width"] = s.width;
+  sj["step"] = s.step;
+  Json pr = Json::array();
+  pr.push_back(s.phi_min);
+  pr.push_back(s.phi_max);
+  sj["phi_range"] = s.scanned ? pr : Json(nullptr);
+  sj["tried"] = s.tried;
+  sj["text"] = s.text();
+  j["passing_ranges_scan"] = sj;
+}
+
+/// A refused snippet as JSON: the keys of miluphcuda_snippet_json (written, model, why, forced, phi_range null) with
+/// refused = true, error (the message), the candidates tried and the scan's passing_ranges.
+inline Json miluphcuda_refusal_json(const tables::MiluphcudaRefused& e) {
+  Json j = Json::object();
+  j["written"] = Json(nullptr);
+  j["refused"] = true;
+  j["error"] = std::string(e.what());
+  j["model"] = Json(nullptr);
+  j["why"] = Json(nullptr);
+  j["forced"] = false;
+  j["phi_range"] = Json(nullptr);
+  j["sirono"] = miluphcuda_candidate_json(e.tried().sirono);
+  j["palpha"] = miluphcuda_candidate_json(e.tried().palpha);
+  miluphcuda_scan_json(e.scan(), j);
+  return j;
+}
+
+/// The snippet's choice as JSON: {written, refused (false), model, why, forced, phi_range, sirono, palpha,
+/// passing_ranges ([]: a written snippet scans nothing), passing_ranges_scan}.
 inline Json miluphcuda_snippet_json(const tables::MiluphcudaSnippet& s, const std::string& file) {
   Json j = Json::object();
   j["written"] = file.empty() ? Json(nullptr) : Json(file);
+  j["refused"] = false;
   j["model"] = tables::to_string(s.model);
   j["why"] = s.why;
   j["forced"] = s.forced;
@@ -112,6 +168,7 @@ inline Json miluphcuda_snippet_json(const tables::MiluphcudaSnippet& s, const st
   j["phi_range"] = r;
   j["sirono"] = miluphcuda_candidate_json(s.sirono);
   j["palpha"] = miluphcuda_candidate_json(s.palpha);
+  miluphcuda_scan_json(tables::MiluphcudaRangeScan{}, j);
   return j;
 }
 
