@@ -333,9 +333,8 @@ void setup_table(CLI::App& app) {
       try {
         sn = tables::miluphcuda_snippet(t, mo);
       } catch (const tables::MiluphcudaRefused& e) {
-        // Refused: --json still says why and which phi ranges pass; nothing is written; the exit stays non-zero.
-        if (*json) std::cout << miluphcuda_refusal_json(e).dump() << "\n";
-        throw;
+        // Refused: nothing is written, exit 1; the --json error object carries why and which phi ranges pass.
+        throw DetailedError(e.what(), miluphcuda_refusal_json(e));
       }
       std::string cfg = sn.cfg;
       if (!ic_rho->empty()) {

@@ -189,8 +189,8 @@ void run_build(BuildCli& o) {
       if (!o.json)
         std::cerr << "table build: wrote " << o.miluphcuda << ": miluphcuda model " << tables::to_string(sn.model) << " (" << sn.why << ")\n";
     } catch (const tables::MiluphcudaRefused& e) {
-      // Refused (nothing written to the snippet path): the summary and --json still come, with the phi ranges whose
-      // snippet passes; the error (and the non-zero exit) after them.
+      // Refused (nothing written to the snippet path): the summary still comes, the error (exit 1) after it; under
+      // --json one object, the summary with the miluphcuda key (the phi ranges whose snippet passes) and the error.
       miluphcuda_refusal = "--miluphcuda: " + o.output + " is written, but no snippet: " + e.what();
       miluphcuda_json = miluphcuda_refusal_json(e);
     } catch (const Error& e) {
@@ -261,6 +261,8 @@ void run_build(BuildCli& o) {
     j["plots"] = pl;
     j["wall_seconds"] = r.wall_seconds;
     j["miluphcuda"] = miluphcuda_json;
+    // A refused snippet: the same object, with error, kind and exit_code, is the --json error report (exit 1).
+    if (!miluphcuda_refusal.empty()) throw DetailedError(miluphcuda_refusal, j);
     std::cout << j.dump() << "\n";
   } else {
     std::cout << "table build " << r.table.material.name << " (r0 = " << format_number(r.table.material.monomer_radius)

@@ -3,7 +3,25 @@
 // calls library code; main() only calls the setups. Callbacks throw dustcake::Error on bad input.
 #include <CLI/CLI.hpp>
 
+#include <string>
+#include <utility>
+
+#include "dustcake/core/error.hpp"
+#include "dustcake/core/json.hpp"
+
 namespace dustcake::cli {
+
+/// A runtime failure (exit 1) whose --json error object carries more than the message: the keys of `details` join
+/// {error, kind, exit_code} in that one object on stdout (e.g. a refused miluphcuda snippet: the build's summary, the
+/// candidates, the phi ranges whose snippet passes).
+class DetailedError : public DomainError {
+ public:
+  DetailedError(const std::string& message, Json details) : DomainError(message), m_details(std::move(details)) {}
+  const Json& details() const noexcept { return m_details; }
+
+ private:
+  Json m_details;
+};
 
 void setup_analytic(CLI::App& app);
 void setup_materials(CLI::App& app);

@@ -91,13 +91,17 @@ bool wants_json(int argc, char** argv) {
   return false;
 }
 
-int report(int argc, char** argv, int code, const std::string& kind, const std::string& message) {
+int report(int argc, char** argv, int code, const std::string& kind, const std::string& message,
+           const dustcake::Json* details = nullptr) {
   std::cerr << "dustcake: " << (code == kExitInternal ? "internal error" : "error") << ": " << message << "\n";
   if (wants_json(argc, argv)) {
     dustcake::Json j = dustcake::Json::object();
     j["error"] = message;
     j["kind"] = kind;
     j["exit_code"] = code;
+    if (details && details->is_object())
+      for (const auto& [k, v] : details->as_object())
+        if (!j.find(k)) j[k] = v;
     std::cout << j.dump() << "\n";
   }
   return code;
@@ -143,6 +147,8 @@ int main(int argc, char** argv) {
     return kExitUsage;
   } catch (const dustcake::InputError& e) {
     return report(argc, argv, kExitUsage, "usage", e.what());
+  } catch (const dustcake::cli::DetailedError& e) {
+    return report(argc, argv, kExitRuntime, "runtime", e.what(), &e.details());
   } catch (const dustcake::Error& e) {
     return report(argc, argv, kExitRuntime, "runtime", e.what());
   } catch (const std::filesystem::filesystem_error& e) {

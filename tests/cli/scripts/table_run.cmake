@@ -1,6 +1,6 @@
 # (helper script, run with cmake -P; tests/cli/*.cmake are include()d, scripts/ are not)
 # Runs CMD (arguments separated by |) and checks: exit status (EXPECT_FAIL: non-zero wanted), output regex MATCH,
-# and optionally that FILE exists afterwards. Used by tests/cli/table.cmake.
+# optionally that FILE exists afterwards and that ABSENT does not (a refused output left unwritten). Used by tests/cli/table.cmake.
 string(REPLACE "|" ";" CMD "${CMD}")
 execute_process(COMMAND ${CMD} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 set(all "${out}${err}")
@@ -17,4 +17,7 @@ if(DEFINED MATCH AND NOT all MATCHES "${MATCH}")
 endif()
 if(DEFINED FILE AND NOT EXISTS "${FILE}")
   message(FATAL_ERROR "${FILE} was not written")
+endif()
+if(DEFINED ABSENT AND EXISTS "${ABSENT}")
+  message(FATAL_ERROR "${ABSENT} was written")
 endif()
