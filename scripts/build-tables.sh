@@ -109,7 +109,17 @@ for m in "${materials[@]}"; do
     cfg_note="$cfg_note; its comment block lists what miluphcuda hard-codes and what the snippet cannot represent"
   else
     rm -f "$out/miluphcuda.cfg"
-    cfg_note="miluphcuda.cfg not written: \`dustcake table miluphcuda\` (--miluphcuda-model auto) refused the table: $(tr '\n' ' ' < "$out/miluphcuda.err")"
+    cfg_note="miluphcuda.cfg not written: \`dustcake table miluphcuda\` (--miluphcuda-model auto) refused the table: $(sed -n '/^dustcake: error: /{s/^dustcake: error: //;p;q}' "$out/miluphcuda.err")"
+    # The refusal's scan (its --json error object): the phi ranges whose snippet passes, each with its command
+    # (passing_ranges[].text = "<figures>: <command>"), or that none passes (passing_ranges_scan.text).
+    scan=$(sed -n 's/^    "text": "\([^\\]*\).*",*$/\1/p' "$out/miluphcuda.json" | head -1)
+    [ -z "$scan" ] || cfg_note="$cfg_note"$'\n'"* The refusal's scan: $scan"
+    mapfile -t texts < <(sed -n 's/^      "text": "\(.*\)",*$/\1/p' "$out/miluphcuda.json")
+    mapfile -t cmds < <(sed -n 's/^      "command": "\(.*\)",*$/\1/p' "$out/miluphcuda.json")
+    for i in "${!texts[@]}"; do
+      c=${cmds[i]:-}
+      cfg_note="$cfg_note"$'\n'"  * ${texts[i]%": $c"}: \`$c\`"
+    done
   fi
   rm -f "$out/miluphcuda.err" "$out/miluphcuda.json"
   {
