@@ -8,7 +8,7 @@ set_tests_properties(cli.table.demo PROPERTIES FIXTURES_SETUP table_dir LABELS u
 set_tests_properties(cli.table.demo_write PROPERTIES FIXTURES_SETUP table_demo FIXTURES_REQUIRED table_dir LABELS unit)
 
 function(dustcake_table_test name)
-  cmake_parse_arguments(T "FAIL" "MATCH;FILE" "CMD" ${ARGN})
+  cmake_parse_arguments(T "FAIL" "MATCH;FILE;ABSENT" "CMD" ${ARGN})
   string(REPLACE ";" "|" cmdq "${T_CMD}")
   set(extra)
   if(T_FAIL)
@@ -19,6 +19,9 @@ function(dustcake_table_test name)
   endif()
   if(T_FILE)
     list(APPEND extra -DFILE=${T_FILE})
+  endif()
+  if(T_ABSENT)
+    list(APPEND extra -DABSENT=${T_ABSENT})
   endif()
   add_test(NAME cli.table.${name} COMMAND ${CMAKE_COMMAND} "-DCMD=${cmdq}" ${extra} -P ${_run})
   set_tests_properties(cli.table.${name} PROPERTIES FIXTURES_REQUIRED table_demo LABELS unit)
@@ -126,6 +129,18 @@ dustcake_table_test(silica_miluphcuda_palpha_range CMD ${_cli} table miluphcuda 
 dustcake_table_test(silica_miluphcuda_json CMD ${_cli} table miluphcuda ${_cur}/silica-pd08/table.h5
                     --miluphcuda-phi-range 0.3:0.4 -o ${_tdir}/silica_palpha.cfg --json
                     MATCH "\"model\": \"palpha\".*\"why\": .*\"palpha\": .*\"passes\": true.*\"crushcurve_style\": 0")
+# Refused on the whole range, the refusal lists the 0.1-wide phi ranges whose snippet passes, each with its figures
+# and the command that writes it: at least 0.3:0.4 (P-alpha style 0, docs/validation.md); nothing is written to -o; under
+# --json one object, the error with the refusal's keys and passing_ranges.
+dustcake_table_test(silica_miluphcuda_passing_ranges FAIL CMD ${_cli} table miluphcuda ${_cur}/silica-pd08/table.h5
+                    -o ${_tdir}/silica_refused.cfg
+                    MATCH "miluphcuda snippet not written.*phi ranges whose snippet passes \\([0-9]+ of 8 scanned, width 0.1, LO every 0.05.*phi 0.3:0.4: palpha \\(palpha_jutzi, crushcurve_style 0\\), chi2/dof = [0-9.]+, max \\|ln\\(Sigma_fit/Sigma_table\\)\\| = [0-9.]+ \\(a factor [0-9.]+, at phi = [0-9.]+\\): dustcake table miluphcuda [^ ]*/tables/silica-pd08/table.h5 --miluphcuda-phi-range 0.3:0.4 -o [^ ]*/silica_refused_phi0.3-0.4.cfg"
+                    ABSENT ${_tdir}/silica_refused.cfg)
+# (no unbalanced \\[ in MATCH: CMake would join the list elements after it, ABSENT, into the regex)
+dustcake_table_test(silica_miluphcuda_passing_ranges_json FAIL CMD ${_cli} table miluphcuda ${_cur}/silica-pd08/table.h5
+                    -o ${_tdir}/silica_refused_json.cfg --json
+                    ABSENT ${_tdir}/silica_refused_json.cfg
+                    MATCH "\"error\": \"miluphcuda snippet not written.*\"exit_code\": 1,.*\"written\": null,[^a-z]*\"refused\": true,.*\"passing_ranges\": ..*\"phi_range\": .[^0-9]*0.3,[^0-9]*0.4[^0-9]*.,[^a-z]*\"model\": \"palpha\",[^a-z]*\"crushcurve_style\": 0,.*\"command\": \"dustcake table miluphcuda [^\"]*/tables/silica-pd08/table.h5 --miluphcuda-phi-range 0.3:0.4 -o [^\"]*/silica_refused_json_phi0.3-0.4.cfg\".*\"passing_ranges_scan\": {[^}]*\"tried\": 8")
 dustcake_table_test(miluphcuda_bad_range FAIL CMD ${_cli} table miluphcuda ${_cur}/silica-pd08/table.h5
                     --miluphcuda-phi-range 0.5:0.4 MATCH "invalid --miluphcuda-phi-range = 0.5:0.4.*LO:HI")
 dustcake_table_test(miluphcuda_bad_model FAIL CMD ${_cli} table miluphcuda ${_cur}/silica-pd08/table.h5

@@ -66,6 +66,15 @@ dustcake_tbuild_test(reuse CMD ${_cli} table build ${_tiny} -o ${_bdir}/tiny.h5 
 # reused); F = 2 is keyed, doubles the forks' rate and leaves the compression bit for bit the default's.
 dustcake_tbuild_test(strength_rate_scale_one CMD ${_cli} table build ${_tiny} -o ${_bdir}/tiny_f1.h5
                      --work-dir ${_bdir}/tiny.h5.work --strength-rate-scale 1 --resume MATCH "2 run\\(s\\) reused")
+# --miluphcuda refused (the tiny table's whole-range fits are degenerate, both models): exit 1, the table written, no
+# snippet; under --json one object: the error and the build summary whose miluphcuda key lists the phi ranges whose
+# snippet passes (the scan; docs/tables.md §4). (If a change makes the tiny table's snippet pass, this test says so.)
+add_test(NAME cli.table_build.miluphcuda_refused_scan
+         COMMAND ${CMAKE_COMMAND} "-DCMD=${_cli}|table|build|${_tinyq}|-o|${_bdir}/tiny_m.h5|--work-dir|${_bdir}/tiny.h5.work|--resume|--miluphcuda|${_bdir}/tiny_m.cfg|--json"
+                 -DEXPECT_FAIL=1 -DABSENT=${_bdir}/tiny_m.cfg -DFILE=${_bdir}/tiny_m.h5
+                 "-DMATCH=\"error\": \"--miluphcuda: [^\"]*tiny_m.h5 is written, but no snippet: miluphcuda snippet not written.*\"exit_code\": 1,.*\"output\": .*\"miluphcuda\": {[^a-z]*\"written\": null,[^a-z]*\"refused\": true,.*\"passing_ranges\": .*\"passing_ranges_scan\": {[^a-z]*\"scanned\": true,"
+                 -P ${_run})
+set_tests_properties(cli.table_build.miluphcuda_refused_scan PROPERTIES FIXTURES_REQUIRED tbuild_tiny LABELS unit)
 # Campaign revision 8 (the run keys, the --json summary, the strength forks' rates as run).
 add_test(NAME cli.table_build.revision
          COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/scripts/table_build_revision.sh ${_cli} ${_bdir})
