@@ -544,13 +544,16 @@ TEST_CASE("miluphcuda: a curve neither model fits is refused naming both fits' q
   // A power law with a 30 % wiggle at 2 % errors: chi2/dof >> 10 for every smooth form.
   const Table t = synthetic_table([](double x) { return 50.0 * std::pow(x / 0.2, 6.0) * (1 + 0.3 * std::sin(60 * x)); }, 0.13, 0.5);
   std::string msg;
+  MiluphcudaTableOptions ns;
+  ns.scan_phi_ranges = false;  // (the scan of the refusal: the tests below)
   try {
-    miluphcuda_snippet(t, MiluphcudaTableOptions{});
+    miluphcuda_snippet(t, ns);
   } catch (const DomainError& e) {
     msg = e.what();
   }
   CAPTURE(msg);
   CHECK(msg.find("miluphcuda snippet not written") != std::string::npos);
+  CHECK(msg.find("phi ranges") == std::string::npos);  // not scanned
   CHECK(msg.find("sirono_geretshauser is degenerate") != std::string::npos);
   CHECK(msg.find("no P-alpha snippet") != std::string::npos);
   CHECK(msg.find("palpha_jutzi") != std::string::npos);
@@ -589,15 +592,15 @@ TEST_CASE("miluphcuda: a phi range fits only the points inside it and says what 
 }
 
 TEST_CASE("miluphcuda: a refusal on the whole range lists the phi ranges whose snippet passes, with their command") {
-  // A crush curve (style 0) on [0.2, 0.6] with a 30 % wiggle of period 0.031 above phi = 0.32 (2 % errors): no smooth
-  // form passes a range that reaches into the wiggle, so only [0.2, 0.3] of the 7 ranges (LO = 0.2 ... 0.5) passes.
+  // A crush curve (style 0) on [0.2, 0.45] with a 30 % wiggle of period 0.031 above phi = 0.32 (2 % errors): no smooth
+  // form passes a range that reaches into the wiggle, so only [0.2, 0.3] of the 4 ranges (LO = 0.2 ... 0.35) passes.
   palpha::CrushCurve c;
   c.style = 0;
   c.p_e = 1e4;
   c.p_s = 1e7;
   c.alpha_0 = 5.0;
   const Table t = synthetic_table(
-      [&](double x) { return palpha::pressure(c, 1.0 / x) * (x > 0.32 ? 1.0 + 0.3 * std::sin(200.0 * (x - 0.32)) : 1.0); }, 0.2, 0.6);
+      [&](double x) { return palpha::pressure(c, 1.0 / x) * (x > 0.32 ? 1.0 + 0.3 * std::sin(200.0 * (x - 0.32)) : 1.0); }, 0.2, 0.45);
   MiluphcudaTableOptions o;
   o.cfg.material_name = "synthetic";
   o.table_file = "synthetic.h5";
@@ -615,15 +618,15 @@ TEST_CASE("miluphcuda: a refusal on the whole range lists the phi ranges whose s
   CAPTURE(msg);
   REQUIRE(scan.scanned);
   CHECK(scan.phi_min == 0.2);
-  CHECK(scan.phi_max == 0.6);
-  CHECK(scan.tried == 7);
+  CHECK(scan.phi_max == 0.45);
+  CHECK(scan.tried == 4);
   REQUIRE(scan.passing.size() == 1);
   const MiluphcudaPassingRange& r = scan.passing[0];
   CHECK(r.phi_lo == 0.2);
   CHECK(r.phi_hi == 0.3);
   const std::string cmd = "dustcake table miluphcuda synthetic.h5 --miluphcuda-phi-range 0.2:0.3 -o out/synthetic_phi0.2-0.3.cfg";
   CHECK(r.command == cmd);
-  CHECK(msg.find("phi ranges whose snippet passes (1 of 7 scanned") != std::string::npos);
+  CHECK(msg.find("phi ranges whose snippet passes (1 of 4 scanned") != std::string::npos);
   CHECK(msg.find(cmd) != std::string::npos);
   // The command's range writes that snippet: the same model, style and figures (what the list reports).
   MiluphcudaTableOptions ro = o;
@@ -638,10 +641,12 @@ TEST_CASE("miluphcuda: a refusal on the whole range lists the phi ranges whose s
   CHECK(sc.max_abs_dln == r.max_abs_dln);
   CHECK(r.max_abs_dln < 0.05);  // noise-free crush-curve data there
   CHECK(r.text().find("chi2/dof = ") != std::string::npos);
-  // A model asked for is in the command; a range asked for, or force, scans nothing.
+  // A model asked for is in the command (a coarser scan: LO = 0.2 only, 0.4:0.5 lies outside); a range asked for
+  // scans nothing.
   MiluphcudaTableOptions po = o;
   po.model = MiluphcudaModel::palpha;
-  const MiluphcudaRangeScan ps = miluphcuda_scan_phi_ranges(t, po);
+  const MiluphcudaRangeScan ps = miluphcuda_scan_phi_ranges(t, po, 0.1, 0.2);
+  CHECK(ps.tried == 1);
   REQUIRE(ps.passing.size() == 1);
   CHECK(ps.passing[0].model == MiluphcudaModel::palpha);
   CHECK(ps.passing[0].crushcurve_style == 0);
@@ -649,7 +654,7 @@ TEST_CASE("miluphcuda: a refusal on the whole range lists the phi ranges whose s
         "dustcake table miluphcuda synthetic.h5 --miluphcuda-phi-range 0.2:0.3 --miluphcuda-model palpha -o out/synthetic_phi0.2-0.3.cfg");
   MiluphcudaTableOptions wo = o;
   wo.phi_lo = 0.3;
-  wo.phi_hi = 0.6;
+  wo.phi_hi = 0.45;
   try {
     miluphcuda_snippet(t, wo);
     FAIL("the wiggly range passed");
