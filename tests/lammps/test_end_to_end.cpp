@@ -114,6 +114,53 @@ TEST_CASE("lammps end to end: LAMMPS's own error text becomes the dustcake::Erro
   std::filesystem::remove_all(dir);
 }
 
+// Open MPI failing to start (its singleton MPI_Init could not fork its daemon; seen once on the loaded CI machine): the
+// run is launched again; a LAMMPS error after the banner, or a failure that is not Open MPI's start, is not.
+TEST_CASE("lammps runner: a failed Open MPI start is launched again, at most three times in all") {
+  const std::string ompi =
+      "  ompi_mpi_init: ompi_rte_init failed\n  --> Returned \"Unable to start a daemon on the local node\" (-127) "
+      "instead of \"Success\" (0)\n*** An error occurred in MPI_Init\n";
+  CHECK(lammps::mpi_start_failed(ompi));
+  CHECK(lammps::mpi_start_failed("[vm:1] [[INVALID],INVALID] ORTE_ERROR_LOG: orte_init failed\n"));
+  CHECK_FALSE(lammps::mpi_start_failed("LAMMPS (29 Sep 2021 - Update 2)\nERROR: Unknown command: x\n"));
+  CHECK_FALSE(lammps::mpi_start_failed("LAMMPS (29 Sep 2021)\n" + ompi));  // LAMMPS had started: not a start failure
+  CHECK_FALSE(lammps::mpi_start_failed(""));
+
+  const std::string dir = test::probe_dir("mpi_start");
+  io::write_file_atomic(dir + "/in.dustcake", "units si\n");
+  // A stand-in for lmp: fails like Open MPI's start for the first `fails` launches (counted in a file), then runs.
+  const auto fake = [&](int fails) {
+    const std::string script = dir + "/fake_lmp.sh";
+    io::write_file_atomic(script, "#!/bin/sh\nn=$(cat count 2>/dev/null || echo 0)\nn=$((n + 1))\necho $n > count\n"
+                                  "if [ $n -le " + std::to_string(fails) + " ]; then\n  echo '  ompi_mpi_init: "
+                                  "ompi_rte_init failed'\n  echo '*** An error occurred in MPI_Init'\n  exit 1\nfi\n"
+                                  "echo 'LAMMPS (fake)'\nexit 0\n");
+    std::filesystem::permissions(script, std::filesystem::perms::owner_all);
+    std::filesystem::remove(dir + "/count");
+    lammps::RunOptions o;
+    o.lmp = script;
+    return o;
+  };
+  const auto launches = [&] { return std::stoi(io::read_file(dir + "/count")); };
+  {
+    const auto r = lammps::run_lammps(dir, fake(1));
+    CHECK(r.exit_code == 0);
+    CHECK(r.start_retries == 1);
+    CHECK(launches() == 2);
+    CHECK(r.screen.find("LAMMPS (fake)") != std::string::npos);
+  }
+  {
+    const auto r = lammps::run_lammps(dir, fake(2));
+    CHECK(r.start_retries == 2);
+    CHECK(launches() == 3);
+  }
+  // Three failed starts: the error, with Open MPI's text, after the third launch.
+  const auto o = fake(5);
+  CHECK_THROWS_WITH_AS(lammps::run_lammps(dir, o), doctest::Contains("ompi_rte_init failed"), Error);
+  CHECK(launches() == 3);
+  std::filesystem::remove_all(dir);
+}
+
 TEST_CASE("lammps end to end: wave along a chain and compression of a small block run and parse") {
   DUSTCAKE_REQUIRE_LMP();
   const Material m = find_material("silica-pd08");

@@ -1,5 +1,7 @@
 #include "dustcake/lammps/runner.hpp"
 
+#include <thread>
+
 #include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -149,15 +151,8 @@ std::vector<std::string> lammps_command(const RunOptions& opt, const std::string
   return argv;
 }
 
-RunResult run_lammps(const std::string& dir, const RunOptions& opt, const std::string& input) {
-  if (opt.ranks < 1 || opt.ranks > 4096) throw InputError("--ranks", std::to_string(opt.ranks), "1 .. 4096");
-  const auto lmp = opt.lmp.empty() ? find_lmp() : std::optional<std::string>(opt.lmp);
-  if (!lmp) throw Error("LAMMPS not found: no `lmp` on the PATH (install the Debian package lammps, or set DUSTCAKE_LMP)");
-  if (!std::filesystem::exists(dir + "/" + input)) throw IoError("no LAMMPS input " + dir + "/" + input);
-  RunResult res;
-  res.command = lammps_command(opt, *lmp, input);
-  if (opt.ranks > 1 && !which(res.command[0])) throw Error("mpirun not found on the PATH (install openmpi-bin)");
-  const std::string screen = dir + "/" + kScreenFile;
+// One launch of LAMMPS in `dir` with res.command: its exit code, wall time and screen output into res.
+static void launch_lammps(const std::string& dir, RunResult& res, const std::string& screen) {
   const auto t0 = std::chrono::steady_clock::now();
   const pid_t pid = ::fork();
   if (pid < 0) throw Error("cannot start LAMMPS: fork failed");
@@ -178,9 +173,37 @@ RunResult run_lammps(const std::string& dir, const RunOptions& opt, const std::s
   }
   res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   res.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  res.screen.clear();
   try {
     res.screen = io::read_file(screen);
   } catch (const IoError&) {
+  }
+}
+
+bool mpi_start_failed(const std::string& screen) {
+  if (screen.find("LAMMPS (") != std::string::npos) return false;
+  for (const char* m : {"ompi_rte_init failed", "orte_init failed", "Unable to start a daemon on the local node"})
+    if (screen.find(m) != std::string::npos) return true;
+  return false;
+}
+
+RunResult run_lammps(const std::string& dir, const RunOptions& opt, const std::string& input) {
+  if (opt.ranks < 1 || opt.ranks > 4096) throw InputError("--ranks", std::to_string(opt.ranks), "1 .. 4096");
+  const auto lmp = opt.lmp.empty() ? find_lmp() : std::optional<std::string>(opt.lmp);
+  if (!lmp) throw Error("LAMMPS not found: no `lmp` on the PATH (install the Debian package lammps, or set DUSTCAKE_LMP)");
+  if (!std::filesystem::exists(dir + "/" + input)) throw IoError("no LAMMPS input " + dir + "/" + input);
+  RunResult res;
+  res.command = lammps_command(opt, *lmp, input);
+  if (opt.ranks > 1 && !which(res.command[0])) throw Error("mpirun not found on the PATH (install openmpi-bin)");
+  const std::string screen = dir + "/" + kScreenFile;
+  // Open MPI may fail to start (mpi_start_failed) before LAMMPS has read its input: then nothing of the run happened,
+  // and it is launched again, at most kStartAttempts times in all, after a pause of 1 s, then 2 s.
+  constexpr int kStartAttempts = 3;
+  for (int attempt = 1;; ++attempt) {
+    launch_lammps(dir, res, screen);
+    if (res.exit_code == 0 || attempt == kStartAttempts || !mpi_start_failed(res.screen)) break;
+    ++res.start_retries;
+    std::this_thread::sleep_for(std::chrono::seconds(attempt));
   }
   const std::string err = lammps_error_text(res.screen);
   if (res.exit_code != 0 || !err.empty()) {

@@ -27,7 +27,14 @@ struct RunResult {
   double wall_seconds = 0;
   std::string screen;                 ///< LAMMPS's screen output (also in screen.txt)
   std::vector<std::string> command;   ///< the argv that ran
+  int start_retries = 0;              ///< launches repeated because Open MPI failed to start (mpi_start_failed)
 };
+
+/// Whether a LAMMPS screen output is Open MPI failing to start, before LAMMPS itself ran: its MPI_Init (a
+/// singleton start forks an `orted` daemon) reports "ompi_rte_init failed" / "orte_init failed" / "Unable to start a
+/// daemon on the local node", and LAMMPS's banner ("LAMMPS (") never appeared. Seen once under a loaded CI machine
+/// (18 Dec 2026, cli.table_build.lammps_run); nothing of the run had happened, so run_lammps launches it again.
+bool mpi_start_failed(const std::string& screen);
 
 /// Path of the LAMMPS binary ($DUSTCAKE_LMP or `lmp` on the PATH), or nothing when there is none.
 std::optional<std::string> find_lmp();
