@@ -526,6 +526,31 @@ struct VecCommon {
     bad |= qw < 0.5 * GrainTurn::kTooFast;
     n2 = fm::turn(qw, qv, n2);
   }
+  // The start of both vector groups' fast paths (VecGroup<...>::fast): the grains' turns of the step gathered (when
+  // moving), the JKR root s from the stored start (the history at off_n), and, where no lane leaves for the scalar
+  // path (a spin beyond the rotation series, a root past the groups' Halley steps), delta, s and the kept fn, a
+  // stored. Returns false (nothing stored) where some lane leaves.
+  DUSTCAKE_INLINE bool fast_start(const GrainTurn* T, const Blk& B, const int* I, const int* J, const Vd4& delta,
+                                  Vm4 bad, bool moving, int off_n, Vd4& qw1, V3v& qv1, Vd4& qw2, V3v& qv2, Vd4& s,
+                                  Vd4& fn) const {
+    if (moving) {
+      gather_turn(T, I, qw1, qv1);
+      gather_turn(T, J, qw2, qv2);
+      bad |= (qw1 < 0.5 * GrainTurn::kTooFast) | (qw2 < 0.5 * GrainTurn::kTooFast);
+    }
+    const Vd4 s0 = simd::load4(B.f(F::hist0 + off_n));
+    const Vd4 dcl = delta < rupt ? simd::splat(rupt) : delta;  // std::max(delta, rupt)
+    s = jkr_root(dcl, s0, bad);
+    if (simd::any(bad)) return false;
+    simd::store4(B.f(F::delta), delta);
+    simd::store4(B.f(F::hist0 + off_n), s);
+    fn = curve->force_of(s);
+    if (keep[0]) {
+      simd::store4(B.f(F::fn), fn);
+      simd::store4(B.f(F::a), s * s);
+    }
+    return true;
+  }
   // s = sqrt(a) from the start s0 (JkrCurve::root's first two Halley steps); lanes where root() would go on
   // (or fall back to the closed form) are set in `bad`.
   DUSTCAKE_INLINE Vd4 jkr_root(const Vd4& delta, const Vd4& s0, Vm4& bad) const {
@@ -680,24 +705,9 @@ struct VecGroup<ModelSet<NormalJkr, DM, RollingWada, SlidingWada, TwistingWada>>
   static DUSTCAKE_INLINE bool fast(System& S, const Constants& c, const Blk& B, const int* I, const int* J, const V3v& n,
                                    const Vd4& d, const Vd4& delta, Vm4 bad, bool moving, ContactStore& C, std::size_t k,
                                    double dtw, LaneSums& acc) {
-    Vd4 qw1, qw2;
+    Vd4 qw1, qw2, s, fn;
     V3v qv1, qv2;
-    if (moving) {
-      gather_turn(S.m_turn.data(), I, qw1, qv1);
-      gather_turn(S.m_turn.data(), J, qw2, qv2);
-      bad |= (qw1 < 0.5 * GrainTurn::kTooFast) | (qw2 < 0.5 * GrainTurn::kTooFast);
-    }
-    const Vd4 s0 = simd::load4(B.f(F::hist0 + c.off_n));
-    const Vd4 dcl = delta < c.rupt ? simd::splat(c.rupt) : delta;  // std::max(delta, rupt)
-    const Vd4 s = c.jkr_root(dcl, s0, bad);
-    if (simd::any(bad)) return false;
-    simd::store4(B.f(F::delta), delta);
-    simd::store4(B.f(F::hist0 + c.off_n), s);
-    const Vd4 fn = c.curve->force_of(s);
-    if (c.keep[0]) {
-      simd::store4(B.f(F::fn), fn);
-      simd::store4(B.f(F::a), s * s);
-    }
+    if (!c.fast_start(S.m_turn.data(), B, I, J, delta, bad, moving, c.off_n, qw1, qv1, qw2, qv2, s, fn)) return false;
     V3v n1 = load3(B, F::n1x), n2 = load3(B, F::n2x);
     Vd4 phi = simd::load4(B.f(F::hist0 + c.off_t));
     if (moving) {
@@ -870,24 +880,9 @@ struct VecGroup<ModelSet<NormalJkrLammps, DampingPd08, RollingSds, SlidingLinear
   static DUSTCAKE_INLINE bool fast(System& S, const Constants& c, const Blk& B, const int* I, const int* J, const V3v& n,
                                    const Vd4& d, const Vd4& delta, Vm4 bad, bool moving, ContactStore& C, std::size_t k,
                                    double dtw, LaneSums& acc) {
-    Vd4 qw1, qw2;
+    Vd4 qw1, qw2, s, fn;
     V3v qv1, qv2;
-    if (moving) {
-      gather_turn(S.m_turn.data(), I, qw1, qv1);
-      gather_turn(S.m_turn.data(), J, qw2, qv2);
-      bad |= (qw1 < 0.5 * GrainTurn::kTooFast) | (qw2 < 0.5 * GrainTurn::kTooFast);
-    }
-    const Vd4 s0 = simd::load4(B.f(F::hist0 + c.off_n));
-    const Vd4 dcl = delta < c.rupt ? simd::splat(c.rupt) : delta;  // std::max(delta, rupt)
-    const Vd4 s = c.jkr_root(dcl, s0, bad);
-    if (simd::any(bad)) return false;
-    simd::store4(B.f(F::delta), delta);
-    simd::store4(B.f(F::hist0 + c.off_n), s);
-    const Vd4 fn = c.curve->force_of(s);
-    if (c.keep[0]) {
-      simd::store4(B.f(F::fn), fn);
-      simd::store4(B.f(F::a), s * s);
-    }
+    if (!c.fast_start(S.m_turn.data(), B, I, J, delta, bad, moving, c.off_n, qw1, qv1, qw2, qv2, s, fn)) return false;
     V3v hr = load3(B, F::hist0 + c.off_r), hs = load3(B, F::hist0 + c.off_s);
     Vd4 phi = simd::load4(B.f(F::hist0 + c.off_t));
     const V3v v1 = gather3(S.velocities(), I), v2 = gather3(S.velocities(), J);
